@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# One command for a fresh Debian 12 machine (as root): install every package the project
+# needs, configure and build into build/. Safe to run again; it only does what is missing.
+#   scripts/setup.sh            install + Release build in build/
+#   scripts/setup.sh --deps     install packages only
+#   BUILD_DIR=build-asan CMAKE_ARGS="-DDTG_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo" scripts/setup.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PACKAGES=(
+  g++ cmake make pkg-config
+  libeigen3-dev libceres-dev libgeographiclib-dev
+  libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libfmt-dev libspdlog-dev
+  libsqlite3-dev libasio-dev libtbb-dev
+  libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
+  gnuplot-nox python3 python3-numpy python3-scipy
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+[ "${1:-}" = "--deps" ] && exit 0
+
+BUILD_DIR=${BUILD_DIR:-build}
+# shellcheck disable=SC2086
+cmake -S . -B "$BUILD_DIR" ${CMAKE_ARGS:-} >/dev/null
+cmake --build "$BUILD_DIR" -j"${JOBS:-2}"

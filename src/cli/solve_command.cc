@@ -1,0 +1,78 @@
+#include "cli/cli_common.h"
+
+#include <iostream>
+#include <memory>
+
+#include "dtg/calibration.h"
+#include "dtg/error.h"
+#include "dtg/measurements.h"
+#include "dtg/passport.h"
+#include "seed/eight_position.h"
+#include "seed/seed_solvers.h"
+
+namespace dtg::cli {
+
+namespace {
+
+struct SolveOptions {
+  std::string measurements;
+  SiteOptions site;
+  std::string method = "analytic";
+  std::string passport;
+  std::string json_out;
+  IterativeOptions iterative;
+};
+
+int RunSolve(const SolveOptions& o) {
+  const Site site = o.site.Resolve();
+  const MeasurementSet set = ReadMeasurementsCsv(o.measurements);
+  const StandPassport passport = o.passport.empty() ? StandPassport{} : ReadPassportJson(o.passport);
+  CalibrationResult result;
+  if (o.method == "analytic" || o.method == "iterative") {
+    std::vector<EightPositionProblem> problems;
+    for (const std::string& gyro : GyroIds(set))
+      problems.push_back(BuildEightPositionProblem(set, gyro, passport, site));
+    result = o.method == "analytic" ? AnalyticCalibration(problems)
+                                    : IterativeCalibration(problems, o.iterative);
+  } else {
+    ThrowBadInput("cli.method", "--method " + o.method + " is not available");
+  }
+  result.site = SiteJson(site);
+  if (!o.json_out.empty()) WriteCalibrationJson(o.json_out, result);
+  std::cout << FormatCalibrationTable(result);
+  return 0;
+}
+
+}  // namespace
+
+void RegisterSolve(CLI::App& app, Action* action);
+const CommandRegistration kRegistration(&RegisterSolve);
+
+// dtgcal solve MEAS.csv --lat DEG --method analytic|iterative|joint [--passport P] [--json OUT]
+void RegisterSolve(CLI::App& app, Action* action) {
+  auto o = std::make_shared<SolveOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "solve",
+      "Estimate the gyro's parameters from a measurements file (dtg-measurements/1).\n"
+      "Units: K* deg/h/mA, wg*/wkv* deg/h/g, wh deg/h/g^2, w0* deg/h, currents mA, angles deg.");
+  sub->add_option("measurements", o->measurements, "measurements CSV (dtg-measurements/1)")
+      ->required();
+  o->site.Register(sub);
+  sub->add_option("--method", o->method,
+                  "analytic: seed eq. 7, exact 4x4 solve; iterative: successive approximations")
+      ->check(CLI::IsMember({"analytic", "iterative"}))
+      ->default_val("analytic");
+  sub->add_option("--passport", o->passport,
+                  "stand passport JSON (dtg-stand-passport/1): orientation errors of each "
+                  "position, deg; ideal stand when absent");
+  sub->add_option("--json", o->json_out, "write the result as dtg-calibration/1 JSON to this file");
+  sub->add_option("--tolerance", o->iterative.tolerance,
+                  "iterative: stop when the relative change of K and Wn is below this")
+      ->default_val(o->iterative.tolerance);
+  sub->add_option("--max-iterations", o->iterative.max_iterations,
+                  "iterative: give up (exit 3) after this many iterations")
+      ->default_val(o->iterative.max_iterations);
+  sub->callback([o, action] { *action = [o] { return RunSolve(*o); }; });
+}
+
+}  // namespace dtg::cli

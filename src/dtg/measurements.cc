@@ -1,0 +1,275 @@
+#include "dtg/measurements.h"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "dtg/atomic_file.h"
+#include "dtg/error.h"
+#include "dtg/text_number.h"
+
+namespace dtg {
+
+namespace {
+
+constexpr double kMaxAngle_deg = 360.0;
+
+struct Field {
+  std::string text;
+  int column = 0;  // 1-based column of the field's first character
+};
+
+// Splits one CSV line. Fields may be double-quoted ("a,b" and "" escapes); blanks are trimmed.
+std::vector<Field> SplitCsvLine(const std::string& line, const std::string& source, int line_no) {
+  std::vector<Field> fields;
+  size_t i = 0;
+  while (true) {
+    Field f;
+    f.column = static_cast<int>(i) + 1;
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+    if (i < line.size() && line[i] == '"') {
+      const int quote_col = static_cast<int>(i) + 1;
+      ++i;
+      bool closed = false;
+      while (i < line.size()) {
+        if (line[i] == '"') {
+          if (i + 1 < line.size() && line[i + 1] == '"') {
+            f.text += '"';
+            i += 2;
+            continue;
+          }
+          ++i;
+          closed = true;
+          break;
+        }
+        f.text += line[i++];
+      }
+      if (!closed)
+        ThrowBadInput("csv.quote", Where(source, line_no, quote_col) + ": unterminated quote");
+      while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+      if (i < line.size() && line[i] != ',')
+        ThrowBadInput("csv.quote", Where(source, line_no, static_cast<int>(i) + 1) +
+                                       ": text after a closing quote");
+    } else {
+      const size_t start = i;
+      while (i < line.size() && line[i] != ',') ++i;
+      f.text = line.substr(start, i - start);
+      while (!f.text.empty() && (f.text.back() == ' ' || f.text.back() == '\t' ||
+                                 f.text.back() == '\r'))
+        f.text.pop_back();
+    }
+    fields.push_back(f);
+    if (i >= line.size()) break;
+    ++i;  // the comma
+  }
+  return fields;
+}
+
+bool IsBlank(const std::string& line) {
+  return line.find_first_not_of(" \t\r") == std::string::npos;
+}
+
+const char* const kRequired[] = {"start", "position", "theta_deg", "phi_deg", "Jx_mA", "Jy_mA"};
+
+}  // namespace
+
+void ValidateMeasurementSet(const MeasurementSet& set) {
+  if (set.rows.empty()) ThrowBadInput("csv.empty", set.source + ": no measurement rows");
+  struct Seen {
+    double theta, phi;
+    int line;
+  };
+  std::map<std::string, Seen> labels;
+  const bool sigmas = set.rows.front().sigma_J_mA.has_value();
+  for (const MeasurementRow& r : set.rows) {
+    const std::string at = Where(set.source, r.line, 0);
+    if (r.sigma_J_mA.has_value() != sigmas)
+      ThrowBadInput("csv.sigma", at + ": sigma_Jx_mA/sigma_Jy_mA given on some rows only");
+    auto [it, inserted] = labels.emplace(r.position, Seen{r.theta_deg, r.phi_deg, r.line});
+    if (!inserted && (it->second.theta != r.theta_deg || it->second.phi != r.phi_deg))
+      ThrowBadInput("csv.label-angles",
+                    at + ": position '" + r.position + "' has theta_deg=" +
+                        FormatDouble(r.theta_deg) + ", phi_deg=" + FormatDouble(r.phi_deg) +
+                        " but line " + std::to_string(it->second.line) + " gave it theta_deg=" +
+                        FormatDouble(it->second.theta) + ", phi_deg=" +
+                        FormatDouble(it->second.phi) + " (one label is one stand position)");
+  }
+}
+
+MeasurementSet ParseMeasurementsCsv(const std::string& text, const std::string& source) {
+  MeasurementSet set;
+  set.source = source;
+  if (text.empty()) ThrowBadInput("csv.empty", source + ": empty file");
+  for (size_t i = 0; i < text.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c == 0 || (c < 0x20 && c != '\n' && c != '\r' && c != '\t') || c == 0x7f) {
+      int line = 1, col = 1;
+      for (size_t k = 0; k < i; ++k) {
+        if (text[k] == '\n') {
+          ++line;
+          col = 1;
+        } else {
+          ++col;
+        }
+      }
+      ThrowBadInput("csv.binary", Where(source, line, col) +
+                                      ": control byte in the file: not a text CSV file");
+    }
+  }
+
+  std::istringstream in(text);
+  std::string line;
+  int line_no = 0;
+  std::vector<Field> header;
+  std::map<std::string, size_t> col;
+  int header_line = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 BOM
+    if (IsBlank(line) || line[line.find_first_not_of(" \t")] == '#') continue;
+    std::vector<Field> fields = SplitCsvLine(line, source, line_no);
+    if (header.empty()) {
+      header = fields;
+      header_line = line_no;
+      for (size_t k = 0; k < header.size(); ++k) {
+        const Field& h = header[k];
+        if (h.text.empty())
+          ThrowBadInput("csv.header", Where(source, line_no, h.column) + ": empty column name");
+        if (!col.emplace(h.text, k).second)
+          ThrowBadInput("csv.header", Where(source, line_no, h.column) + ": column '" + h.text +
+                                          "' appears twice");
+      }
+      for (const char* name : kRequired)
+        if (!col.count(name))
+          ThrowBadInput("csv.missing-column",
+                        Where(source, line_no, 1) + ": required column '" + name +
+                            "' is missing (required: start, position, theta_deg, phi_deg, "
+                            "Jx_mA, Jy_mA)");
+      if (col.count("sigma_Jx_mA") != col.count("sigma_Jy_mA"))
+        ThrowBadInput("csv.missing-column",
+                      Where(source, line_no, 1) +
+                          ": give both sigma_Jx_mA and sigma_Jy_mA, or neither");
+      continue;
+    }
+    if (fields.size() != header.size())
+      ThrowBadInput("csv.ragged", Where(source, line_no, fields.back().column) + ": " +
+                                      std::to_string(fields.size()) + " fields, but the header (line " +
+                                      std::to_string(header_line) + ") has " +
+                                      std::to_string(header.size()));
+    auto field = [&](const char* name) -> const Field& { return fields[col.at(name)]; };
+    auto text_of = [&](const char* name) {
+      const Field& f = field(name);
+      if (f.text.empty())
+        ThrowBadInput("csv.empty-field",
+                      Where(source, line_no, f.column) + ": empty " + name);
+      return f.text;
+    };
+    auto number = [&](const char* name) {
+      const Field& f = field(name);
+      const std::optional<double> v = ParseFiniteDouble(f.text);
+      if (!v)
+        ThrowBadInput("csv.number", Where(source, line_no, f.column) + ": " + name + " = '" +
+                                        f.text + "' is not a finite number");
+      return *v;
+    };
+    auto angle = [&](const char* name) {
+      const double v = number(name);
+      if (std::fabs(v) > kMaxAngle_deg)
+        ThrowBadInput("csv.range", Where(source, line_no, field(name).column) + ": " + name +
+                                       " = " + field(name).text + " is outside [-360, 360] deg");
+      return v;
+    };
+    MeasurementRow r;
+    r.line = line_no;
+    r.start = text_of("start");
+    r.position = text_of("position");
+    if (col.count("gyro")) r.gyro = text_of("gyro");
+    r.theta_deg = angle("theta_deg");
+    r.phi_deg = angle("phi_deg");
+    if (col.count("base_azimuth_deg")) r.base_azimuth_deg = angle("base_azimuth_deg");
+    r.J_mA = {number("Jx_mA"), number("Jy_mA")};
+    if (col.count("sigma_Jx_mA")) {
+      const Eigen::Vector2d s(number("sigma_Jx_mA"), number("sigma_Jy_mA"));
+      for (int k = 0; k < 2; ++k)
+        if (!(s(k) > 0.0))
+          ThrowBadInput("csv.range",
+                        Where(source, line_no, field(k ? "sigma_Jy_mA" : "sigma_Jx_mA").column) +
+                            ": sigma must be positive (mA)");
+      r.sigma_J_mA = s;
+    }
+    if (col.count("samples")) {
+      const Field& f = field("samples");
+      const std::optional<long> n = ParseLong(f.text);
+      if (!n || *n < 1)
+        ThrowBadInput("csv.number", Where(source, line_no, f.column) + ": samples = '" + f.text +
+                                        "' is not a positive whole number");
+      r.samples = *n;
+    }
+    if (col.count("duration_s")) {
+      const double d = number("duration_s");
+      if (d < 0)
+        ThrowBadInput("csv.range", Where(source, line_no, field("duration_s").column) +
+                                       ": duration_s must not be negative");
+      r.duration_s = d;
+    }
+    set.rows.push_back(r);
+  }
+  if (header.empty()) ThrowBadInput("csv.empty", source + ": no header row (only comments?)");
+  if (set.rows.empty()) ThrowBadInput("csv.empty", source + ": header but no measurement rows");
+  ValidateMeasurementSet(set);
+  return set;
+}
+
+MeasurementSet ReadMeasurementsCsv(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) ThrowBadInput("csv.open", path + ": cannot open measurements file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ParseMeasurementsCsv(ss.str(), path);
+}
+
+std::string FormatMeasurementsCsv(const MeasurementSet& set, const std::string& comment) {
+  bool sigmas = !set.rows.empty(), samples = !set.rows.empty(), duration = !set.rows.empty();
+  for (const MeasurementRow& r : set.rows) {
+    sigmas = sigmas && r.sigma_J_mA.has_value();
+    samples = samples && r.samples.has_value();
+    duration = duration && r.duration_s.has_value();
+  }
+  std::ostringstream out;
+  out << "# dtg-measurements/1\n";
+  if (!comment.empty()) {
+    std::istringstream c(comment);
+    std::string l;
+    while (std::getline(c, l)) out << "# " << l << "\n";
+  }
+  out << "gyro,start,position,theta_deg,phi_deg,base_azimuth_deg,Jx_mA,Jy_mA";
+  if (sigmas) out << ",sigma_Jx_mA,sigma_Jy_mA";
+  if (samples) out << ",samples";
+  if (duration) out << ",duration_s";
+  out << "\n";
+  auto quoted = [](const std::string& s) {
+    if (s.find_first_of(",\"#") == std::string::npos) return s;
+    std::string q = "\"";
+    for (char c : s) q += (c == '"') ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+  };
+  for (const MeasurementRow& r : set.rows) {
+    out << quoted(r.gyro) << ',' << quoted(r.start) << ',' << quoted(r.position) << ','
+        << FormatDouble(r.theta_deg) << ',' << FormatDouble(r.phi_deg) << ','
+        << FormatDouble(r.base_azimuth_deg) << ',' << FormatDouble(r.J_mA(0)) << ','
+        << FormatDouble(r.J_mA(1));
+    if (sigmas) out << ',' << FormatDouble((*r.sigma_J_mA)(0)) << ',' << FormatDouble((*r.sigma_J_mA)(1));
+    if (samples) out << ',' << *r.samples;
+    if (duration) out << ',' << FormatDouble(*r.duration_s);
+    out << "\n";
+  }
+  return out.str();
+}
+
+void WriteMeasurementsCsv(const std::string& path, const MeasurementSet& set,
+                          const std::string& comment) {
+  WriteFileAtomically(path, FormatMeasurementsCsv(set, comment));
+}
+
+}  // namespace dtg

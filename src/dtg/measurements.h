@@ -1,0 +1,48 @@
+// Measurements file `dtg-measurements/1` (contract.md): one CSV row per (start, position) with
+// the mean torquer currents measured there.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dtg {
+
+struct MeasurementRow {
+  std::string gyro = "gyro";
+  std::string start;     // turn-on id: rows of one start share one w0
+  std::string position;  // stand position label: rows of one label share one set of angles
+  double theta_deg = 0.0;
+  double phi_deg = 0.0;
+  double base_azimuth_deg = 0.0;
+  Eigen::Vector2d J_mA = Eigen::Vector2d::Zero();      // mean torquer currents
+  std::optional<Eigen::Vector2d> sigma_J_mA;           // standard uncertainty of those means
+  std::optional<long> samples;
+  std::optional<double> duration_s;
+  int line = 0;  // line in the source file, for messages; 0 when made in memory
+};
+
+struct MeasurementSet {
+  std::string source;  // file name, for messages
+  std::vector<MeasurementRow> rows;
+};
+
+// Reads and validates a measurements CSV. Rejects, with file:line:column and dtg::Error
+// (bad input): empty or binary files, missing required columns, duplicate columns, ragged rows,
+// non-numbers, NaN/inf, angles outside [-360, 360] deg, non-positive sigmas, only one of the two
+// sigma columns, one position label with two different (theta, phi).
+MeasurementSet ReadMeasurementsCsv(const std::string& path);
+MeasurementSet ParseMeasurementsCsv(const std::string& text, const std::string& source);
+
+// Writes the contract columns (sigma, samples and duration columns when every row has them),
+// atomically; values with 17 significant digits so that a round trip is exact.
+std::string FormatMeasurementsCsv(const MeasurementSet& set, const std::string& comment = "");
+void WriteMeasurementsCsv(const std::string& path, const MeasurementSet& set,
+                          const std::string& comment = "");
+
+// Checks the cross-row rules (labels with one (theta, phi), sigmas on all rows or none) of a set
+// made in memory; the reader applies it too.
+void ValidateMeasurementSet(const MeasurementSet& set);
+
+}  // namespace dtg

@@ -1,0 +1,202 @@
+#include "dtg/plan.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "dtg/error.h"
+#include "dtg/text_number.h"
+
+namespace dtg {
+
+int TestPlan::PositionCount() const {
+  int n = 0;
+  for (const PlannedStart& s : starts) n += static_cast<int>(s.positions.size());
+  return n;
+}
+
+double TestPlan::MeasuringTime_s() const {
+  double t = 0;
+  for (const PlannedStart& s : starts)
+    for (const PlannedPosition& p : s.positions) t += p.dwell_s + p.settle_s;
+  return t;
+}
+
+namespace {
+
+class PlanReader {
+ public:
+  explicit PlanReader(std::string source) : source_(std::move(source)) {}
+
+  std::string At(const YAML::Node& n) const {
+    return Where(source_, n.Mark().line + 1, n.Mark().column + 1);
+  }
+
+  void Keys(const YAML::Node& map, const std::set<std::string>& allowed, const std::string& what) {
+    if (!map.IsMap()) ThrowBadInput("plan.schema", At(map) + ": " + what + " must be a mapping");
+    for (const auto& kv : map) {
+      const std::string k = kv.first.as<std::string>();
+      if (!allowed.count(k)) {
+        std::string list;
+        for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        ThrowBadInput("plan.key", At(kv.first) + ": unknown key '" + k + "' in " + what +
+                                      " (allowed: " + list + ")");
+      }
+    }
+  }
+
+  double Number(const YAML::Node& map, const char* key, double fallback, bool required = false) {
+    const YAML::Node n = map[key];
+    if (!n) {
+      if (required) ThrowBadInput("plan.key", At(map) + ": '" + key + "' is required");
+      return fallback;
+    }
+    const std::optional<double> v = n.IsScalar() ? ParseFiniteDouble(n.Scalar()) : std::nullopt;
+    if (!v) ThrowBadInput("plan.number", At(n) + ": " + key + " must be a finite number");
+    return *v;
+  }
+
+  double Angle(const YAML::Node& map, const char* key, double fallback, bool required) {
+    const double v = Number(map, key, fallback, required);
+    if (std::fabs(v) > 360.0)
+      ThrowBadInput("plan.range", At(map[key]) + ": " + key + " outside [-360, 360] deg");
+    return v;
+  }
+
+  double Positive(const YAML::Node& map, const char* key, double fallback) {
+    const double v = Number(map, key, fallback);
+    if (!(v > 0.0)) ThrowBadInput("plan.range", At(map[key]) + ": " + key + " must be positive");
+    return v;
+  }
+
+  std::string Text(const YAML::Node& map, const char* key) {
+    const YAML::Node n = map[key];
+    if (!n) ThrowBadInput("plan.key", At(map) + ": '" + key + "' is required");
+    if (!n.IsScalar() || n.Scalar().empty())
+      ThrowBadInput("plan.schema", At(n) + ": " + key + " must be a non-empty text");
+    return n.Scalar();
+  }
+
+  TestPlan Read(const YAML::Node& root) {
+    Keys(root, {"format", "name", "sample_rate_hz", "dwell_s", "settle_s", "base_azimuths_deg",
+                "repeats", "starts", "description"},
+         "the plan");
+    if (!root["format"] || !root["format"].IsScalar() ||
+        root["format"].Scalar() != "dtg-test-plan/1")
+      ThrowBadInput("plan.format", At(root) + ": format must be dtg-test-plan/1");
+    TestPlan plan;
+    plan.name = root["name"] ? Text(root, "name") : "plan";
+    plan.sample_rate_hz = Positive(root, "sample_rate_hz", 100.0);
+    const double dwell = Positive(root, "dwell_s", 60.0);
+    const double settle = Number(root, "settle_s", 30.0);
+    if (settle < 0) ThrowBadInput("plan.range", At(root["settle_s"]) + ": settle_s must be >= 0");
+
+    std::vector<double> azimuths = {0.0};
+    if (const YAML::Node az = root["base_azimuths_deg"]) {
+      if (!az.IsSequence() || az.size() == 0)
+        ThrowBadInput("plan.schema", At(az) + ": base_azimuths_deg must be a non-empty list");
+      azimuths.clear();
+      for (const YAML::Node& a : az) {
+        const std::optional<double> v = a.IsScalar() ? ParseFiniteDouble(a.Scalar()) : std::nullopt;
+        if (!v || std::fabs(*v) > 360.0)
+          ThrowBadInput("plan.range", At(a) + ": base azimuth must be a number in [-360, 360] deg");
+        azimuths.push_back(*v);
+      }
+    }
+    const double repeats_d = Number(root, "repeats", 1.0);
+    if (repeats_d < 1 || repeats_d != std::floor(repeats_d) || repeats_d > 10000)
+      ThrowBadInput("plan.range", At(root["repeats"]) + ": repeats must be a whole number >= 1");
+    const int repeats = static_cast<int>(repeats_d);
+
+    const YAML::Node starts = root["starts"];
+    if (!starts || !starts.IsSequence() || starts.size() == 0)
+      ThrowBadInput("plan.schema", At(root) + ": 'starts' must be a non-empty list of starts");
+    std::vector<PlannedStart> base;
+    std::set<std::string> ids;
+    std::map<std::string, std::pair<double, double>> label_angles;
+    for (const YAML::Node& s : starts) {
+      Keys(s, {"id", "positions", "dwell_s", "settle_s"}, "a start");
+      PlannedStart ps;
+      ps.id = Text(s, "id");
+      if (!ids.insert(ps.id).second)
+        ThrowBadInput("plan.duplicate", At(s["id"]) + ": start id '" + ps.id + "' used twice");
+      const double s_dwell = Positive(s, "dwell_s", dwell);
+      const double s_settle = Number(s, "settle_s", settle);
+      const YAML::Node positions = s["positions"];
+      if (!positions || !positions.IsSequence() || positions.size() == 0)
+        ThrowBadInput("plan.schema", At(s) + ": 'positions' must be a non-empty list");
+      for (const YAML::Node& p : positions) {
+        Keys(p, {"label", "theta_deg", "phi_deg", "dwell_s", "settle_s"}, "a position");
+        PlannedPosition pp;
+        pp.label = Text(p, "label");
+        pp.theta_deg = Angle(p, "theta_deg", 0, true);
+        pp.phi_deg = Angle(p, "phi_deg", 0, true);
+        pp.dwell_s = Positive(p, "dwell_s", s_dwell);
+        pp.settle_s = Number(p, "settle_s", s_settle);
+        if (pp.settle_s < 0) ThrowBadInput("plan.range", At(p) + ": settle_s must be >= 0");
+        auto [it, inserted] = label_angles.emplace(pp.label, std::make_pair(pp.theta_deg, pp.phi_deg));
+        if (!inserted && it->second != std::make_pair(pp.theta_deg, pp.phi_deg))
+          ThrowBadInput("plan.label-angles", At(p) + ": position '" + pp.label +
+                                                 "' was given other angles before: one label "
+                                                 "is one stand position");
+        if (!ps.positions.empty() && ps.positions.front().theta_deg != pp.theta_deg)
+          ThrowBadInput("plan.safety",
+                        At(p) + ": theta changes inside start '" + ps.id +
+                            "': the gyro must be switched off before the frame (xi) turns, so "
+                            "positions with another theta belong to another start");
+        ps.positions.push_back(pp);
+      }
+      base.push_back(ps);
+    }
+    const bool many = azimuths.size() > 1 || repeats > 1;
+    for (int r = 1; r <= repeats; ++r)
+      for (double az : azimuths)
+        for (const PlannedStart& s : base) {
+          PlannedStart e = s;
+          e.base_azimuth_deg = az;
+          if (many) {
+            e.id = s.id;
+            if (azimuths.size() > 1) e.id += "_az" + FormatDouble(az);
+            if (repeats > 1) e.id += "_r" + std::to_string(r);
+          }
+          plan.starts.push_back(e);
+        }
+    return plan;
+  }
+
+ private:
+  std::string source_;
+};
+
+}  // namespace
+
+TestPlan ParseTestPlanYaml(const std::string& text, const std::string& source) {
+  if (text.find('\0') != std::string::npos)
+    ThrowBadInput("plan.binary", source + ": NUL byte: not a YAML text file");
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    ThrowBadInput("plan.syntax", Where(source, e.mark.line + 1, e.mark.column + 1) + ": " + e.msg);
+  }
+  if (!root || root.IsNull()) ThrowBadInput("plan.empty", source + ": empty plan");
+  try {
+    return PlanReader(source).Read(root);
+  } catch (const YAML::Exception& e) {
+    ThrowBadInput("plan.schema", Where(source, e.mark.line + 1, e.mark.column + 1) + ": " + e.msg);
+  }
+}
+
+TestPlan ReadTestPlanYaml(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) ThrowBadInput("plan.open", path + ": cannot open plan file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ParseTestPlanYaml(ss.str(), path);
+}
+
+}  // namespace dtg

@@ -1,0 +1,44 @@
+// Test plan `dtg-test-plan/1` (YAML, hand-written): which stand positions to visit, grouped into
+// gyro starts, with dwell and sampling. See data/plans/eight-position.yaml for the seed's plan and
+// docs/formats.md for every key.
+//
+// A start is one turn-on of the gyro. The GVK-6 must be switched off before any rotation about
+// the frame axis xi (model.md section 6), so all positions of one start share theta: the reader
+// refuses a plan that would turn the frame with the gyro running.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace dtg {
+
+struct PlannedPosition {
+  std::string label;  // stand position label, e.g. "1A"
+  double theta_deg = 0.0;
+  double phi_deg = 0.0;
+  double dwell_s = 60.0;   // sampling time at the position
+  double settle_s = 30.0;  // wait after the loop is closed before sampling
+};
+
+struct PlannedStart {
+  std::string id;  // unique start id, used as the measurement file's `start`
+  double base_azimuth_deg = 0.0;
+  std::vector<PlannedPosition> positions;
+};
+
+struct TestPlan {
+  std::string name;
+  double sample_rate_hz = 100.0;
+  std::vector<PlannedStart> starts;  // expanded over base azimuths and repeats, in order
+  int PositionCount() const;
+  // Total dwell + settle over the plan, s (transitions and spin-ups are the sequencer's).
+  double MeasuringTime_s() const;
+};
+
+// Rejects with file:line:column: bad YAML, unknown keys, missing keys, non-numbers, angles
+// outside [-360, 360] deg, non-positive dwell or rate, duplicate start ids, one label with two
+// different angle pairs, theta changing inside a start.
+TestPlan ReadTestPlanYaml(const std::string& path);
+TestPlan ParseTestPlanYaml(const std::string& text, const std::string& source);
+
+}  // namespace dtg

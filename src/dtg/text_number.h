@@ -1,0 +1,17 @@
+// Strict number parsing for hand-edited files: the whole field must be a finite number.
+#pragma once
+
+#include <optional>
+#include <string>
+
+namespace dtg {
+
+// Returns the value of `text` (surrounding blanks allowed) or nullopt when it is not entirely a
+// finite decimal number. "nan", "inf", "1.5x", "" are all rejected.
+std::optional<double> ParseFiniteDouble(const std::string& text);
+std::optional<long> ParseLong(const std::string& text);
+
+// Shortest text that reads back to exactly `value` (round trip), e.g. "74.932", "1e-05".
+std::string FormatDouble(double value);
+
+}  // namespace dtg

@@ -1,0 +1,28 @@
+# Tests mirror the modules: tests/<module>/CMakeLists.txt each adds its own executables.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Shared helpers: running the built dtgcal, temporary directories, synthetic data.
+add_library(dtg_test_support STATIC support/test_support.cc)
+target_include_directories(dtg_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dtg_test_support PUBLIC dtg_core GTest::gtest)
+target_compile_definitions(dtg_test_support PUBLIC
+  DTGCAL_EXE="$<TARGET_FILE:dtgcal>"
+  DTG_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  DTG_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
+
+# dtg_add_test(NAME SOURCES... LIBS ...): one gtest executable registered with CTest.
+function(dtg_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE dtg_test_support ${T_LIBS} GTest::gtest_main)
+  add_dependencies(${name} dtgcal)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+file(GLOB DTG_TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${DTG_TEST_DIRS})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
