@@ -1,0 +1,2 @@
+dtg_add_test(core_model_test SOURCES model_test.cc)
+dtg_add_test(core_io_test SOURCES io_test.cc)

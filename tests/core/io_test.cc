@@ -1,0 +1,3 @@
+#include <gtest/gtest.h>
+#include "dtg/measurements.h"
+TEST(Io, Todo) {}
