@@ -1,1 +1,15 @@
-
+# Speed and accuracy benchmarks: every benchmarks/<name>_benchmark.cc is one Google Benchmark
+# executable build/benchmarks/<name>_benchmark, linked with all libraries. Scripts (*.py, *.sh)
+# drive the CLI. Figures go to docs/benchmarks.md and the issue notes.
+find_package(benchmark REQUIRED)
+file(GLOB DTG_BENCHMARKS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cc)
+foreach(src ${DTG_BENCHMARKS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/benchmarks)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests)
+  target_link_libraries(${name} PRIVATE dtg_core dtg_estimators benchmark::benchmark)
+  if(TARGET dtg_hw)
+    target_link_libraries(${name} PRIVATE dtg_hw)
+  endif()
+endforeach()
