@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# The whole test suite: installs missing packages, builds (Release by default), runs CTest.
+#   scripts/test.sh              Release build in build/, all tests
+#   scripts/test.sh --sanitize   ASan+UBSan build in build-asan/ (or $BUILD_DIR), all tests
+# Extra arguments after -- go to ctest, e.g. scripts/test.sh -- -R seed
+set -euo pipefail
+cd "$(dirname "$0")/.."
+sanitize=0
+ctest_args=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --sanitize) sanitize=1 ;;
+    --) shift; ctest_args=("$@"); break ;;
+    *) echo "test.sh: unknown option $1" >&2; exit 2 ;;
+  esac
+  shift
+done
+if [ "$sanitize" = 1 ]; then
+  export BUILD_DIR=${BUILD_DIR:-build-asan}
+  export CMAKE_ARGS="-DDTG_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDTG_BUILD_BENCHMARKS=OFF"
+  # Abort on the first error so that CTest reports it as a failure.
+  export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
+  export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+else
+  export BUILD_DIR=${BUILD_DIR:-build}
+fi
+scripts/setup.sh
+ctest --test-dir "$BUILD_DIR" --output-on-failure -j2 --timeout 900 "${ctest_args[@]}"
