@@ -21,8 +21,15 @@ function(dtg_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
+# DTG_TEST_ONLY (a list such as "core;cli") limits the build to some test folders while a
+# module is being written; empty (the default, and CI) builds them all.
+set(DTG_TEST_ONLY "" CACHE STRING "Build only these tests/ sub-folders (empty: all)")
 file(GLOB DTG_TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${DTG_TEST_DIRS})
+  get_filename_component(dir_name ${dir} NAME)
+  if(DTG_TEST_ONLY AND NOT dir_name IN_LIST DTG_TEST_ONLY)
+    continue()
+  endif()
   if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -188,8 +188,29 @@ std::string GroupPositions(const EightPositionProblem& p, int g) {
   return s;
 }
 
+// Gram matrix of the unit-normalised columns of M: its determinant is the product of the squared
+// singular values, 1 for orthogonal columns and 0 for a rank-deficient M. Fixed size: cheap.
+double NormalisedGramDeterminant(const EightPositionProblem& p) {
+  const Currents<double> in{p};
+  Eigen::Matrix4d G = Eigen::Matrix4d::Zero();
+  V2<double> dJ;
+  Eigen::Vector2d dn, dw;
+  for (int g = 0; g < 2; ++g)
+    for (const OppositePair& pr : p.pairs[g]) {
+      PairColumn(p, in, pr, &dJ, &dn, &dw);
+      Eigen::Vector4d col;
+      col << dJ, dn;
+      const double norm = col.norm();
+      if (norm > 0) G += (col / norm) * (col / norm).transpose();
+    }
+  return G.determinant();
+}
+
 // Rank check of the seed's system in double, with a message that names the positions at fault.
 void CheckSolvable(const EightPositionProblem& p) {
+  // sigma_min / sigma_max > ~1e-9 for any healthy plan; this bound on the Gram determinant is far
+  // below what any plan of the seed's kind gives (~1e-2) and far above a singular one (~1e-30).
+  if (std::fabs(NormalisedGramDeterminant(p)) > 1e-20) return;
   Eigen::Matrix<double, 4, Eigen::Dynamic> M(4, p.pairs[0].size() + p.pairs[1].size());
   std::array<Eigen::Matrix<double, 2, Eigen::Dynamic>, 2> dJ, dN;
   const Currents<double> in{p};
@@ -213,7 +234,7 @@ void CheckSolvable(const EightPositionProblem& p) {
     if (Ms.col(c).norm() > 0) Ms.col(c).normalize();
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Ms);
   const Eigen::VectorXd sv = svd.singularValues();
-  if (sv(0) > 0 && sv(sv.size() - 1) / sv(0) > 1e-9) return;
+  if (sv(0) > 0 && sv(sv.size() - 1) / sv(0) > 1e-10) return;
   // Which group? Group 1 fixes K through dJ, group 2 Wn through dn.
   auto rank2 = [](const Eigen::Matrix<double, 2, Eigen::Dynamic>& m) {
     const Eigen::JacobiSVD<Eigen::MatrixXd> s(m);

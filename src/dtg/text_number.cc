@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include <fmt/format.h>
+
 namespace dtg {
 
 namespace {
@@ -43,12 +45,8 @@ std::optional<long> ParseLong(const std::string& text) {
 }
 
 std::string FormatDouble(double value) {
-  char buf[32];
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, value);
-    if (std::strtod(buf, nullptr) == value) break;
-  }
-  return buf;
+  // fmt's default is the shortest text that reads back exactly (Dragonbox): "90", "74.932".
+  return fmt::format("{}", value);
 }
 
 }  // namespace dtg

@@ -1,3 +1,155 @@
+// Readers and writers of the contract formats: round trips are exact, errors name the place.
 #include <gtest/gtest.h>
+
+#include <functional>
+
+#include "dtg/error.h"
 #include "dtg/measurements.h"
-TEST(Io, Todo) {}
+#include "dtg/passport.h"
+#include "dtg/plan.h"
+#include "dtg/text_number.h"
+#include "dtg/units.h"
+#include "support/test_support.h"
+
+namespace dtg {
+namespace {
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kBadInput);
+    return e.what();
+  }
+  ADD_FAILURE() << "no error";
+  return "";
+}
+
+TEST(TextNumber, StrictFiniteNumbers) {
+  EXPECT_EQ(ParseFiniteDouble(" 1.5e-3 "), 1.5e-3);
+  EXPECT_EQ(ParseFiniteDouble("-0"), 0.0);
+  for (const char* bad : {"", "nan", "inf", "-inf", "1.5x", "0x10", "1,5", "1e999"})
+    EXPECT_FALSE(ParseFiniteDouble(bad).has_value()) << bad;
+  for (double v : {74.932, 0.1 + 0.2, 1e-300, -123456789.123456789})
+    EXPECT_EQ(std::strtod(FormatDouble(v).c_str(), nullptr), v);
+  EXPECT_EQ(FormatDouble(74.932), "74.932");
+}
+
+TEST(MeasurementsCsv, ColumnOrderFreeCommentsAndUnknownColumnsKept) {
+  const MeasurementSet s = ParseMeasurementsCsv(
+      "# comment\n"
+      "Jy_mA,note,position,start,phi_deg,theta_deg,Jx_mA,gyro,base_azimuth_deg,samples\n"
+      "\n"
+      "0.2, hello ,1A,s1,0,0,0.1,SN7,10.75,6000\n"
+      "  # indented comment\n"
+      "0.4,\"a, quoted\",1B,s1,90,0,0.3,SN7,10.75,6000\n",
+      "m.csv");
+  ASSERT_EQ(s.rows.size(), 2u);
+  EXPECT_EQ(s.rows[1].position, "1B");
+  EXPECT_EQ(s.rows[1].gyro, "SN7");
+  EXPECT_DOUBLE_EQ(s.rows[1].J_mA(0), 0.3);
+  EXPECT_DOUBLE_EQ(s.rows[1].J_mA(1), 0.4);
+  EXPECT_DOUBLE_EQ(s.rows[0].base_azimuth_deg, 10.75);
+  EXPECT_EQ(*s.rows[0].samples, 6000);
+  EXPECT_EQ(s.rows[1].line, 6);
+  EXPECT_FALSE(s.rows[0].sigma_J_mA.has_value());
+}
+
+TEST(MeasurementsCsv, RoundTripIsExact) {
+  MeasurementSet s;
+  s.source = "mem";
+  MeasurementRow r;
+  r.gyro = "a,b";  // needs quoting
+  r.start = "s1";
+  r.position = "1A";
+  r.theta_deg = 0;
+  r.phi_deg = 270;
+  r.base_azimuth_deg = -10.75;
+  r.J_mA = {0.1 + 0.2, -1.0 / 3.0};
+  r.sigma_J_mA = Eigen::Vector2d(1e-4, 2.5e-4);
+  r.samples = 6000;
+  r.duration_s = 60.0;
+  s.rows.push_back(r);
+  const MeasurementSet back = ParseMeasurementsCsv(FormatMeasurementsCsv(s, "two\nlines"), "x");
+  ASSERT_EQ(back.rows.size(), 1u);
+  EXPECT_EQ(back.rows[0].gyro, "a,b");
+  EXPECT_EQ(back.rows[0].J_mA, r.J_mA);
+  EXPECT_EQ(*back.rows[0].sigma_J_mA, *r.sigma_J_mA);
+  EXPECT_EQ(back.rows[0].base_azimuth_deg, -10.75);
+  EXPECT_EQ(*back.rows[0].samples, 6000);
+  EXPECT_EQ(*back.rows[0].duration_s, 60.0);
+}
+
+TEST(MeasurementsCsv, CrossRowRules) {
+  const std::string h = "start,position,theta_deg,phi_deg,Jx_mA,Jy_mA\n";
+  EXPECT_NE(ErrorOf([&] { ParseMeasurementsCsv(h + "s1,1A,0,0,1,2\ns2,1A,90,0,1,2\n", "m.csv"); })
+                .find("m.csv:3: position '1A'"),
+            std::string::npos);
+  // The same label at the same angles in two starts is fine (a second run).
+  EXPECT_EQ(ParseMeasurementsCsv(h + "s1,1A,0,0,1,2\ns2,1A,0,0,1,2\n", "m.csv").rows.size(), 2u);
+}
+
+TEST(Passport, RoundTripAndMissingPositionsIdeal) {
+  StandPassport p;
+  p.stand = "SN-001";
+  p.positions["1A"].angles_rad = {0.001, -0.002, 10.75 * kDegToRad};
+  p.positions["1A"].sigma_rad[2] = 0.001 * kDegToRad;
+  test::ScratchDir dir;
+  WritePassportJson(dir.File("p.json"), p);
+  const StandPassport back = ReadPassportJson(dir.File("p.json"));
+  EXPECT_EQ(back.stand, "SN-001");
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(back.positions.at("1A").angles_rad[k], p.positions["1A"].angles_rad[k], 1e-17);
+  EXPECT_FALSE(back.positions.at("1A").sigma_rad[0].has_value());
+  EXPECT_NEAR(*back.positions.at("1A").sigma_rad[2], 0.001 * kDegToRad, 1e-18);
+  EXPECT_EQ(back.AnglesRad("2B"), (std::array<double, 3>{0, 0, 0}));
+}
+
+TEST(Plan, SeedPlanShipped) {
+  const TestPlan plan = ReadTestPlanYaml(std::string(DTG_SOURCE_DIR) + "/data/plans/eight-position.yaml");
+  ASSERT_EQ(plan.starts.size(), 2u);
+  EXPECT_EQ(plan.PositionCount(), 8);
+  EXPECT_EQ(plan.starts[1].positions[3].label, "2D");
+  EXPECT_DOUBLE_EQ(plan.starts[1].positions[3].theta_deg, 90);
+  EXPECT_DOUBLE_EQ(plan.starts[1].positions[3].phi_deg, 270);
+  EXPECT_DOUBLE_EQ(plan.MeasuringTime_s(), 8 * (60.0 + 30.0));
+  EXPECT_DOUBLE_EQ(plan.sample_rate_hz, 100.0);
+}
+
+TEST(Plan, AzimuthsAndRepeatsExpand) {
+  const TestPlan plan = ReadTestPlanYaml(std::string(DTG_SOURCE_DIR) + "/data/plans/four-azimuths.yaml");
+  ASSERT_EQ(plan.starts.size(), 8u);
+  EXPECT_EQ(plan.starts[2].id, "s1_az90");
+  EXPECT_DOUBLE_EQ(plan.starts[7].base_azimuth_deg, 270);
+}
+
+TEST(Plan, ErrorsNameLineAndColumn) {
+  const std::string head = "format: dtg-test-plan/1\nstarts:\n  - id: s1\n    positions:\n";
+  EXPECT_NE(ErrorOf([&] {
+              ParseTestPlanYaml(head + "      - {label: 1A, theta_deg: 0, phi_deg: 0}\n"
+                                       "      - {label: 2A, theta_deg: 90, phi_deg: 0}\n",
+                                "p.yaml");
+            }).find("p.yaml:6:9: theta changes inside start 's1'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] {
+              ParseTestPlanYaml(head + "      - {label: 1A, theta_deg: x, phi_deg: 0}\n", "p.yaml");
+            }).find("p.yaml:5:"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] {
+              ParseTestPlanYaml(head + "      - {label: 1A, theta_deg: 0, phi: 0}\n", "p.yaml");
+            }).find("unknown key 'phi'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ParseTestPlanYaml("format: dtg-test-plan/1\nstarts: [\n", "p.yaml"); })
+                .find("p.yaml:"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ParseTestPlanYaml("", "p.yaml"); }).find("empty"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] {
+              ParseTestPlanYaml("format: dtg-test-plan/1\ndwell_s: -1\n" + head.substr(24) +
+                                    "      - {label: 1A, theta_deg: 0, phi_deg: 0}\n",
+                                "p.yaml");
+            }).find("dwell_s must be positive"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace dtg

@@ -295,3 +295,57 @@ TEST(Analytic, RepeatedRowsAndSeveralRunsStillExact) {
 
 }  // namespace
 }  // namespace dtg
+
+namespace dtg {
+namespace {
+
+// Sigma propagation is exact first order: compare with central finite differences of the
+// point solution with respect to every input current (both methods).
+TEST(SeedSigmas, MatchFiniteDifferencePropagation) {
+  std::mt19937_64 rng(3);
+  const auto plan = EightPositionPlan();
+  const GyroParameters g = test::RandomGyro(rng);
+  const StandPassport passport = test::RandomPassport(plan, 3.0, rng);
+  MeasurementSet set = SyntheticMeasurements(plan, g, Table2Drifts(), passport, kMoscow);
+  for (size_t i = 0; i < set.rows.size(); ++i)
+    set.rows[i].sigma_J_mA = Eigen::Vector2d(1e-4 * (1 + i % 3), 2e-4);
+  auto values = [&](const MeasurementSet& s, bool iterative) {
+    std::vector<EightPositionProblem> p = {BuildEightPositionProblem(s, "gyro", passport, kMoscow)};
+    const CalibrationResult c =
+        iterative ? IterativeCalibration(p, IterativeOptions{}) : AnalyticCalibration(p);
+    std::vector<double> v;
+    for (int k = 0; k < 8; ++k) v.push_back(c.gyros[0].parameters.at(kGyroParameterNames[k]).value);
+    for (const auto& [start, w0] : c.gyros[0].drift_deg_h) {
+      v.push_back(w0[0].value);
+      v.push_back(w0[1].value);
+    }
+    return std::make_pair(v, c);
+  };
+  for (bool iterative : {false, true}) {
+    const auto [v0, c0] = values(set, iterative);
+    std::vector<double> var(v0.size(), 0.0);
+    const double h = 1e-6;
+    for (size_t i = 0; i < set.rows.size(); ++i)
+      for (int ax = 0; ax < 2; ++ax) {
+        MeasurementSet plus = set, minus = set;
+        plus.rows[i].J_mA(ax) += h;
+        minus.rows[i].J_mA(ax) -= h;
+        const auto vp = values(plus, iterative).first, vm = values(minus, iterative).first;
+        for (size_t k = 0; k < v0.size(); ++k) {
+          const double d = (vp[k] - vm[k]) / (2 * h) * (*set.rows[i].sigma_J_mA)(ax);
+          var[k] += d * d;
+        }
+      }
+    std::vector<double> sig;
+    for (int k = 0; k < 8; ++k) sig.push_back(*c0.gyros[0].parameters.at(kGyroParameterNames[k]).sigma);
+    for (const auto& [start, w0] : c0.gyros[0].drift_deg_h) {
+      sig.push_back(*w0[0].sigma);
+      sig.push_back(*w0[1].sigma);
+    }
+    for (size_t k = 0; k < v0.size(); ++k)
+      EXPECT_NEAR(sig[k] / std::sqrt(var[k]), 1.0, 1e-5) << (iterative ? "iterative " : "analytic ") << k;
+  }
+}
+
+}  // namespace
+}  // namespace dtg
