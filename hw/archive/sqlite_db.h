@@ -1,0 +1,81 @@
+// A thin RAII layer over the SQLite C API: one connection, prepared statements, transactions.
+// Errors become dtg::Error (bad input, id "archive.sqlite") carrying SQLite's message and the
+// file name, so that a wrong or damaged archive gives a clear message and exit 2.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+struct sqlite3;
+struct sqlite3_stmt;
+
+namespace dtg::hw {
+
+class SqliteDb;
+
+class SqliteStatement {
+ public:
+  SqliteStatement(SqliteDb& db, const std::string& sql);
+  ~SqliteStatement();
+  SqliteStatement(const SqliteStatement&) = delete;
+  SqliteStatement& operator=(const SqliteStatement&) = delete;
+
+  // Parameters are 1-based, as in SQL's ?1, ?2.
+  SqliteStatement& Bind(int index, std::int64_t value);
+  SqliteStatement& Bind(int index, double value);
+  SqliteStatement& Bind(int index, const std::string& value);
+  SqliteStatement& BindBlob(int index, const void* data, std::size_t bytes);
+  SqliteStatement& BindNull(int index);
+  // Steps once: true when a row is available, false when done.
+  bool Step();
+  // Steps to the end (for statements without rows).
+  void Run();
+  void Reset();
+
+  // Columns are 0-based.
+  std::int64_t Int(int column) const;
+  double Real(int column) const;
+  std::string Text(int column) const;
+  std::vector<unsigned char> Blob(int column) const;
+  bool IsNull(int column) const;
+
+ private:
+  SqliteDb& db_;
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+class SqliteDb {
+ public:
+  // Opens (creating when `create`) the file; sets WAL, synchronous=FULL, foreign keys and a busy
+  // timeout so that a concurrent reader (dtgcal sessions during a run) does not fail.
+  SqliteDb(const std::string& path, bool create);
+  ~SqliteDb();
+  SqliteDb(const SqliteDb&) = delete;
+  SqliteDb& operator=(const SqliteDb&) = delete;
+
+  void Exec(const std::string& sql);
+  std::int64_t LastInsertId() const;
+  int Changes() const;  // rows changed by the last statement
+  const std::string& path() const { return path_; }
+  sqlite3* handle() { return db_; }
+  [[noreturn]] void Fail(const std::string& what) const;
+
+ private:
+  std::string path_;
+  sqlite3* db_ = nullptr;
+};
+
+// BEGIN IMMEDIATE on construction; ROLLBACK unless Commit() was called.
+class SqliteTransaction {
+ public:
+  explicit SqliteTransaction(SqliteDb& db);
+  ~SqliteTransaction();
+  void Commit();
+
+ private:
+  SqliteDb& db_;
+  bool done_ = false;
+};
+
+}  // namespace dtg::hw

@@ -1,0 +1,35 @@
+// Builds the sim backend (`dtgcal run --backend sim`, and the emulator's device) from a gyro
+// description, a site, an optional stand passport and a seed.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "dtg/passport.h"
+#include "dtg/plan.h"
+#include "dtg/site.h"
+#include "hw/sim/sim_rig.h"
+#include "sim/gyro_description.h"
+
+namespace dtg::hw {
+
+struct SimBackendOptions {
+  std::string gyro_file;      // gyro description YAML; empty: the Table 2 gyro below
+  std::string passport_file;  // stand passport JSON (dtg-stand-passport/1); empty: ideal stand
+  Site site;
+  std::uint64_t seed = 1;     // every random draw of the simulation comes from it
+  SimRigOptions rig;
+};
+
+// The seed's Table 2 gyro (model.md section 7: one start, means; w0 of group 1) with the noise of
+// a healthy 14-bit channel: 0.002 mA white current noise, 0.02 deg/h turn-on spread.
+sim::GyroDescription Table2SimGyro();
+
+sim::GyroDescription LoadSimGyro(const std::string& gyro_file);
+
+// `plan` maps the passport's labels to position codes; positions of the passport not in the plan
+// are ignored (the stand has no labels of its own).
+std::unique_ptr<SimRig> MakeSimRig(const SimBackendOptions& options, const TestPlan& plan);
+
+}  // namespace dtg::hw

@@ -1,0 +1,5 @@
+# Hardware module: archive, sequencer (with the safety property), sim backend, protocol, CLI.
+find_package(rapidcheck REQUIRED)
+dtg_add_test(hw_archive_test SOURCES archive_test.cc LIBS dtg_hw)
+dtg_add_test(hw_sequencer_test SOURCES sequencer_test.cc LIBS dtg_hw)
+dtg_add_test(hw_safety_property_test SOURCES safety_property_test.cc LIBS dtg_hw rapidcheck)

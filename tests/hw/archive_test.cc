@@ -1,0 +1,159 @@
+// The session archive: schema, durability settings, chunks, append-only results, export with
+// batch-means uncertainties that stay honest for correlated noise.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "dtg/error.h"
+#include "hw/archive/archive.h"
+#include "hw/archive/batch_means.h"
+#include "hw/archive/export.h"
+#include "hw/archive/sqlite_db.h"
+#include "fake_rig.h"
+#include "support/test_support.h"
+
+namespace dtg::hw {
+namespace {
+
+std::vector<PositionRecord> TwoPositions() {
+  PositionRecord a;
+  a.seq = 0;
+  a.start_id = "s1";
+  a.label = "1A";
+  a.planned_samples = 64;
+  PositionRecord c = a;
+  c.seq = 1;
+  c.label = "1C";
+  c.phi_deg = 180;
+  return {a, c};
+}
+
+std::vector<CurrentSample> Samples(std::uint64_t first, int n, double jx) {
+  std::vector<CurrentSample> out;
+  for (int i = 0; i < n; ++i)
+    out.push_back({first + static_cast<std::uint64_t>(i), 0.01 * i, jx + 1e-3 * (i % 4), -jx});
+  return out;
+}
+
+TEST(Archive, UsesWalAndFullSync) {
+  test::ScratchDir dir;
+  Archive archive(dir.File("a.db"), true);
+  SqliteStatement mode(archive.db(), "PRAGMA journal_mode");
+  ASSERT_TRUE(mode.Step());
+  EXPECT_EQ(mode.Text(0), "wal");
+  SqliteStatement sync(archive.db(), "PRAGMA synchronous");
+  ASSERT_TRUE(sync.Step());
+  EXPECT_EQ(sync.Int(0), 2);  // FULL
+}
+
+TEST(Archive, StoresChunksAndSupersedesAndExports) {
+  test::ScratchDir dir;
+  Archive archive(dir.File("a.db"), true);
+  const std::int64_t id = archive.CreateSession(fake::TestSession("run1"), TwoPositions());
+  const std::vector<PositionRecord> positions = archive.Positions(id);
+  ASSERT_EQ(positions.size(), 2u);
+  const std::string turn_on = archive.NewTurnOn(id, "s1");
+  EXPECT_EQ(turn_on, "s1");
+  EXPECT_EQ(archive.NewTurnOn(id, "s1"), "s1.2");
+  for (const PositionRecord& p : positions) {
+    const std::int64_t m = archive.BeginMeasurement(p.id, turn_on);
+    archive.AppendChunk(m, Samples(0, 32, 0.1 * (p.seq + 1)));
+    archive.AppendChunk(m, Samples(32, 32, 0.1 * (p.seq + 1)));
+    archive.CompleteMeasurement(m);
+  }
+  // A second complete measurement of 1A supersedes the first.
+  const std::int64_t again = archive.BeginMeasurement(positions[0].id, "s1.2");
+  archive.AppendChunk(again, Samples(100, 64, 0.5));
+  archive.CompleteMeasurement(again);
+  const std::vector<MeasurementRecord> ms = archive.Measurements(positions[0].id);
+  ASSERT_EQ(ms.size(), 2u);
+  EXPECT_EQ(ms[0].state, "superseded");
+  EXPECT_EQ(ms[1].state, "complete");
+  EXPECT_EQ(ms[1].samples, 64);
+  EXPECT_EQ(archive.Samples(again).front().seq, 100u);
+
+  const ExportResult e = ExportSession(archive, "run1");
+  ASSERT_EQ(e.set.rows.size(), 2u);
+  EXPECT_EQ(e.set.rows[0].start, "s1.2");
+  EXPECT_EQ(e.set.rows[0].gyro, "G1");
+  EXPECT_NEAR(e.set.rows[0].J_mA(0), 0.5 + 1.5e-3, 1e-12);
+  EXPECT_EQ(*e.set.rows[1].samples, 64);
+  EXPECT_TRUE(e.missing.empty());
+}
+
+TEST(Archive, OpenMeasurementsBecomeAbortedAndAreNotExported) {
+  test::ScratchDir dir;
+  Archive archive(dir.File("a.db"), true);
+  const std::int64_t id = archive.CreateSession(fake::TestSession("run1"), TwoPositions());
+  const std::vector<PositionRecord> positions = archive.Positions(id);
+  const std::string t = archive.NewTurnOn(id, "s1");
+  const std::int64_t m = archive.BeginMeasurement(positions[0].id, t);
+  archive.AppendChunk(m, Samples(0, 32, 0.1));
+  EXPECT_EQ(archive.AbortOpenMeasurements(id), 1);
+  EXPECT_EQ(archive.Measurements(positions[0].id)[0].state, "aborted");
+  try {
+    ExportSession(archive, "run1");
+    FAIL() << "exported a session without a complete position";
+  } catch (const dtg::Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kUnanswerable);
+  }
+}
+
+TEST(Archive, ResultsAreAppendOnly) {
+  test::ScratchDir dir;
+  Archive archive(dir.File("a.db"), true);
+  const std::int64_t id = archive.CreateSession(fake::TestSession("run1"), TwoPositions());
+  archive.AppendResult(id, "analytic", "{\"a\":1}");
+  archive.AppendResult(id, "analytic", "{\"a\":2}");
+  EXPECT_THROW(archive.db().Exec("UPDATE results SET json = 'x'"), dtg::Error);
+  EXPECT_THROW(archive.db().Exec("DELETE FROM results"), dtg::Error);
+  ASSERT_EQ(archive.Results(id).size(), 2u);
+  EXPECT_EQ(archive.Results(id)[0].json, "{\"a\":1}");
+}
+
+TEST(Archive, RefusesDuplicateSessionsAndForeignFiles) {
+  test::ScratchDir dir;
+  {
+    Archive archive(dir.File("a.db"), true);
+    archive.CreateSession(fake::TestSession("run1"), TwoPositions());
+    EXPECT_THROW(archive.CreateSession(fake::TestSession("run1"), TwoPositions()), dtg::Error);
+  }
+  Archive reopened(dir.File("a.db"), false);
+  EXPECT_EQ(reopened.Sessions().size(), 1u);
+  dir.Write("text.db", "this is not a database, just text that is long enough........");
+  try {
+    Archive bad(dir.File("text.db"), false);
+    FAIL();
+  } catch (const dtg::Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kBadInput);
+  }
+  EXPECT_THROW(Archive(dir.File("missing.db"), false), dtg::Error);
+}
+
+// AR(1) noise x_k = a x_{k-1} + e_k: the variance of the mean of N samples is
+// s_e^2 / (1 - a)^2 / N for N >> 1/(1 - a). Batch means must recover it; sd/sqrt(N) would be
+// sqrt((1 - a)/(1 + a)) times too small (0.23 for a = 0.9).
+TEST(BatchMeans, HonestForCorrelatedNoise) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> e(0.0, 1.0);
+  const double a = 0.9;
+  const int n = 6000;
+  const double true_sigma = 1.0 / (1.0 - a) / std::sqrt(static_cast<double>(n));
+  double sum_ratio2 = 0.0, sum_z2 = 0.0;
+  const int trials = 200;
+  for (int t = 0; t < trials; ++t) {
+    std::vector<double> x(n);
+    double v = e(rng) / std::sqrt(1 - a * a);
+    for (double& xi : x) xi = v = a * v + e(rng);
+    const BatchMeanResult r = BatchMean(x, 16);
+    sum_ratio2 += (r.sigma / true_sigma) * (r.sigma / true_sigma);
+    sum_z2 += (r.mean / true_sigma) * (r.mean / true_sigma);
+  }
+  EXPECT_NEAR(std::sqrt(sum_ratio2 / trials), 1.0, 0.12);  // the sigma is the right size
+  EXPECT_NEAR(std::sqrt(sum_z2 / trials), 1.0, 0.15);      // and the mean scatters by it
+  EXPECT_THROW(BatchMean(std::vector<double>(31, 1.0), 16), dtg::Error);
+}
+
+}  // namespace
+}  // namespace dtg::hw
