@@ -1,0 +1,84 @@
+// dtgcal simulate run as a user would: same seed same bytes, truth written, solve gives the gyro
+// back, bad input exits 2 without output files.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "support/test_support.h"
+
+namespace dtg {
+namespace {
+
+using test::FileExists;
+using test::ReadFile;
+using test::RunDtgcal;
+using test::ScratchDir;
+
+const std::string kPlan = std::string(DTG_SOURCE_DIR) + "/data/plans/eight-position.yaml";
+const std::string kGyro = std::string(DTG_SOURCE_DIR) + "/data/gyros/table2.yaml";
+
+std::vector<std::string> Args(const ScratchDir& d, const std::string& tag, const std::string& seed) {
+  return {"simulate", "--plan", kPlan, "--gyro", kGyro, "--lat", "55.75", "--seed", seed,
+          "--csv", d.File(tag + ".csv"), "--truth-json", d.File(tag + ".json"),
+          "--samples-out", d.File(tag + ".raw.csv")};
+}
+
+TEST(SimulateCli, SameSeedSameBytes) {
+  ScratchDir d;
+  ASSERT_EQ(RunDtgcal(Args(d, "a", "17")).exit_code, 0);
+  ASSERT_EQ(RunDtgcal(Args(d, "b", "17")).exit_code, 0);
+  ASSERT_EQ(RunDtgcal(Args(d, "c", "18")).exit_code, 0);
+  for (const char* ext : {".csv", ".json", ".raw.csv"}) {
+    EXPECT_EQ(ReadFile(d.File(std::string("a") + ext)), ReadFile(d.File(std::string("b") + ext))) << ext;
+    EXPECT_NE(ReadFile(d.File(std::string("a") + ext)), ReadFile(d.File(std::string("c") + ext))) << ext;
+  }
+  // 8 positions x 60 s x 100 Hz samples plus the header.
+  const std::string raw = ReadFile(d.File("a.raw.csv"));
+  EXPECT_EQ(std::count(raw.begin(), raw.end(), '\n'), 8 * 6000 + 1);
+}
+
+TEST(SimulateCli, SolveGivesTheGyroBackWithinItsSigmas) {
+  ScratchDir d;
+  ASSERT_EQ(RunDtgcal(Args(d, "m", "3")).exit_code, 0);
+  const auto solved = RunDtgcal({"solve", d.File("m.csv"), "--lat", "55.75", "--method",
+                                 "analytic", "--json", d.File("cal.json")});
+  ASSERT_EQ(solved.exit_code, 0) << solved.err;
+  const nlohmann::json cal = nlohmann::json::parse(ReadFile(d.File("cal.json")));
+  const nlohmann::json truth = nlohmann::json::parse(ReadFile(d.File("m.json")));
+  EXPECT_EQ(truth["format"], "dtg-sim-truth/1");
+  EXPECT_EQ(truth["visits"].size(), 8u);
+  for (const char* name : {"Kx", "Ky", "Kxy", "Kyx", "wgx", "wgy", "wkvx", "wkvy"}) {
+    const auto& p = cal["gyros"][0]["parameters"][name];
+    EXPECT_LT(std::fabs(p["value"].get<double>() - truth["gyro"][name].get<double>()),
+              4 * p["sigma"].get<double>())
+        << name;
+  }
+  for (const char* start : {"s1", "s2"})
+    for (const char* w : {"w0x", "w0y"}) {
+      const auto& p = cal["gyros"][0]["drift"][start][w];
+      EXPECT_LT(std::fabs(p["value"].get<double>() - truth["starts"][start][w].get<double>()),
+                4 * p["sigma"].get<double>())
+          << start << " " << w;
+    }
+}
+
+TEST(SimulateCli, BadGyroFileExitsTwoWithLocationAndWritesNothing) {
+  ScratchDir d;
+  d.Write("bad.yaml", "Kx: 75\nKy: 74\nnoise_sigma: 0.1\n");
+  const auto r = RunDtgcal({"simulate", "--plan", kPlan, "--gyro", d.File("bad.yaml"), "--lat",
+                            "55.75", "--csv", d.File("m.csv"), "--truth-json", d.File("t.json")});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("bad.yaml:3:1: unknown key 'noise_sigma'"), std::string::npos) << r.err;
+  EXPECT_FALSE(FileExists(d.File("m.csv")));
+  EXPECT_FALSE(FileExists(d.File("t.json")));
+}
+
+TEST(SimulateCli, MissingLatitudeIsBadUsage) {
+  ScratchDir d;
+  const auto r = RunDtgcal({"simulate", "--plan", kPlan, "--gyro", kGyro, "--csv", d.File("m.csv")});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_FALSE(FileExists(d.File("m.csv")));
+}
+
+}  // namespace
+}  // namespace dtg
