@@ -7,6 +7,7 @@
 #include "dtg/error.h"
 #include "dtg/measurements.h"
 #include "dtg/passport.h"
+#include "joint/joint_estimator.h"
 #include "seed/eight_position.h"
 #include "seed/seed_solvers.h"
 
@@ -21,10 +22,17 @@ struct SolveOptions {
   std::string passport;
   std::string json_out;
   IterativeOptions iterative;
+  JointOptions joint;
+  std::string loss = "none";
 };
 
 int RunSolve(const SolveOptions& o) {
   const Site site = o.site.Resolve();
+  if (o.method != "joint" && (o.joint.estimate_passport || o.joint.fit_wh || o.loss != "none" ||
+                              o.joint.allow_unobservable))
+    ThrowBadInput("cli.joint-only",
+                  "--estimate-passport, --fit-wh, --loss and --allow-unobservable need "
+                  "--method joint");
   const MeasurementSet set = ReadMeasurementsCsv(o.measurements);
   const StandPassport passport = o.passport.empty() ? StandPassport{} : ReadPassportJson(o.passport);
   CalibrationResult result;
@@ -34,6 +42,14 @@ int RunSolve(const SolveOptions& o) {
       problems.push_back(BuildEightPositionProblem(set, gyro, passport, site));
     result = o.method == "analytic" ? AnalyticCalibration(problems)
                                     : IterativeCalibration(problems, o.iterative);
+  } else if (o.method == "joint") {
+    JointOptions joint = o.joint;
+    joint.loss = o.loss == "huber"    ? JointLoss::kHuber
+                 : o.loss == "cauchy" ? JointLoss::kCauchy
+                                      : JointLoss::kNone;
+    std::string why;
+    if (!joint.Validate(&why)) ThrowBadInput("cli.joint", "--method joint: " + why);
+    result = JointCalibration(set, passport, site, joint);
   } else {
     ThrowBadInput("cli.method", "--method " + o.method + " is not available");
   }
@@ -59,8 +75,9 @@ void RegisterSolve(CLI::App& app, Action* action) {
       ->required();
   o->site.Register(sub);
   sub->add_option("--method", o->method,
-                  "analytic: seed eq. 7, exact 4x4 solve; iterative: successive approximations")
-      ->check(CLI::IsMember({"analytic", "iterative"}))
+                  "analytic: seed eq. 7, exact 4x4 solve; iterative: successive approximations; "
+                  "joint: Ceres least squares over every row (any plan, several gyros)")
+      ->check(CLI::IsMember({"analytic", "iterative", "joint"}))
       ->default_val("analytic");
   sub->add_option("--passport", o->passport,
                   "stand passport JSON (dtg-stand-passport/1): orientation errors of each "
@@ -72,6 +89,22 @@ void RegisterSolve(CLI::App& app, Action* action) {
   sub->add_option("--max-iterations", o->iterative.max_iterations,
                   "iterative: give up (exit 3) after this many iterations")
       ->default_val(o->iterative.max_iterations);
+  sub->add_flag("--estimate-passport", o->joint.estimate_passport,
+               "joint: also fit (alpha, beta, gamma) of every position in the file; passport "
+               "sigmas are priors; gauge mean gamma = 0 unless a gamma prior fixes it");
+  sub->add_flag("--fit-wh", o->joint.fit_wh,
+                "joint: fit the anisoelastic term wh, deg/h/g^2 (needs tilted positions)");
+  sub->add_option("--loss", o->loss,
+                  "joint: robust loss on the whitened current residuals: none|huber|cauchy")
+      ->check(CLI::IsMember({"none", "huber", "cauchy"}))
+      ->default_val("none");
+  sub->add_option("--loss-scale", o->joint.loss_scale,
+                  "joint: scale of the robust loss, in sigmas of the current residual")
+      ->default_val(o->joint.loss_scale);
+  sub->add_flag("--allow-unobservable", o->joint.allow_unobservable,
+                "joint: report unobservable directions in the result instead of exit 3");
+  sub->add_option("--threads", o->joint.num_threads, "joint: solver threads")
+      ->default_val(o->joint.num_threads);
   sub->callback([o, action] { *action = [o] { return RunSolve(*o); }; });
 }
 
