@@ -31,6 +31,7 @@ find_package(fmt REQUIRED)
 
 add_subdirectory(src)
 add_subdirectory(estimators)
+add_subdirectory(src/study)
 if(EXISTS ${CMAKE_SOURCE_DIR}/hw/CMakeLists.txt)
   add_subdirectory(hw)
 endif()

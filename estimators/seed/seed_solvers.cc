@@ -274,6 +274,14 @@ Eigen::MatrixXd ParameterJacobian(const EightPositionProblem& p, Solve solve) {
   return D;
 }
 
+Eigen::VectorXd SigmasFrom(const EightPositionProblem& p, const Eigen::MatrixXd& D) {
+  Eigen::VectorXd var_in(D.cols());
+  for (size_t i = 0; i < p.observations.size(); ++i)
+    var_in.segment<2>(2 * i) = p.observations[i].sigma_J_mA->cwiseAbs2();
+  // Inputs are independent: var(param_k) = sum_i D(k, i)^2 var_in(i).
+  return (D.cwiseAbs2() * var_in).cwiseMax(0.0).cwiseSqrt();
+}
+
 void Fill(const EightPositionProblem& p, const Solution<double>& s,
           const std::optional<Eigen::MatrixXd>& D, GyroCalibration* g, double* sum_sq,
           double* chi2, int* n_res) {
@@ -283,13 +291,7 @@ void Fill(const EightPositionProblem& p, const Solution<double>& s,
   gp.SetWn(s.Wn);
   g->SetValues(gp);
   std::optional<Eigen::VectorXd> sigma;
-  if (D) {
-    Eigen::VectorXd var_in(D->cols());
-    for (size_t i = 0; i < p.observations.size(); ++i)
-      var_in.segment<2>(2 * i) = p.observations[i].sigma_J_mA->cwiseAbs2();
-    const Eigen::MatrixXd cov = (*D) * var_in.asDiagonal() * D->transpose();
-    sigma = cov.diagonal().cwiseMax(0.0).cwiseSqrt();
-  }
+  if (D) sigma = SigmasFrom(p, *D);
   for (int i = 0; i < 8; ++i) {
     Estimate& e = g->parameters[kGyroParameterNames[i]];
     if (sigma) e.sigma = (*sigma)(i);
@@ -368,6 +370,21 @@ double IterationSpectralRadius(const EightPositionProblem& p) {
   const double tr = T.trace(), det = T.determinant(), disc = tr * tr / 4 - det;
   if (disc >= 0) return std::fabs(tr / 2) + std::sqrt(disc);
   return std::sqrt(det);
+}
+
+Eigen::VectorXd SeedParameterSigmas(const EightPositionProblem& problem, bool iterative,
+                                    const IterativeOptions& options) {
+  if (!problem.has_sigmas)
+    ThrowBadInput("seed.sigmas", "gyro '" + problem.gyro + "': no sigma_J to propagate");
+  const Eigen::MatrixXd D =
+      iterative ? ParameterJacobian(problem,
+                                    [&](const Currents<Jet1>& in) {
+                                      return Iterative(problem, in, options);
+                                    })
+                : ParameterJacobian(problem, [&](const Currents<Jet1>& in) {
+                    return Analytic(problem, in);
+                  });
+  return SigmasFrom(problem, D);
 }
 
 SeedSolution SolveAnalytic(const EightPositionProblem& problem) {

@@ -4,7 +4,7 @@
 file(GLOB DTG_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_executable(dtgcal ${DTG_CLI_SOURCES})
 target_include_directories(dtgcal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(dtgcal PRIVATE dtg_core dtg_estimators CLI11::CLI11 fmt::fmt)
+target_link_libraries(dtgcal PRIVATE dtg_core dtg_estimators dtg_study CLI11::CLI11 fmt::fmt)
 if(TARGET dtg_hw)
   target_link_libraries(dtgcal PRIVATE dtg_hw)
 endif()

@@ -1,0 +1,1 @@
+dtg_add_test(study_test SOURCES study_test.cc LIBS dtg_study)

@@ -1,0 +1,120 @@
+// Study engine: reproducibility across threads and shards, and the physics it must show.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "dtg/error.h"
+#include "study/study_output.h"
+#include "study/study_runner.h"
+#include "study/study_spec.h"
+#include "support/test_support.h"
+
+namespace dtg::test {
+namespace {
+
+const std::string kData = std::string(DTG_SOURCE_DIR) + "/data/";
+
+// A small study: 2 grid points x 40 trials, three methods.
+std::string SmallStudy(const ScratchDir& dir) {
+  dir.Write("s.yaml",
+            "format: dtg-study/1\nname: small\nseed: 9\ntrials: 40\n"
+            "plan: " + kData + "plans/eight-position.yaml\n"
+            "gyro: " + kData + "gyros/table2.yaml\n"
+            "latitude_deg: 55.75\nmethods: [analytic-ideal, analytic-passport, iterative]\n"
+            "vary:\n  misalignment_deg: [0, 3]\n  adc_bits: [14]\n");
+  return dir.File("s.yaml");
+}
+
+TEST(Study, SameRowsForAnyThreadCount) {
+  ScratchDir dir;
+  const study::StudySpec spec = study::ReadStudySpec(SmallStudy(dir));
+  study::RunOptions one, many;
+  one.threads = 1;
+  many.threads = 2;
+  const std::string a = study::FormatTrialsCsvRows(spec, study::RunTrials(spec, one));
+  const std::string b = study::FormatTrialsCsvRows(spec, study::RunTrials(spec, many));
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 80 * 3);
+}
+
+TEST(Study, ShardedAndMergedEqualsSingleRunByteForByte) {
+  ScratchDir dir;
+  const std::string study = SmallStudy(dir);
+  const CommandResult single =
+      RunDtgcal({"study", "run", study, "--out", dir.File("single"), "--no-plots"});
+  ASSERT_EQ(single.exit_code, 0) << single.err;
+  std::vector<std::string> merge = {"study", "merge"};
+  for (int k = 1; k <= 3; ++k) {
+    const std::string out = dir.File("shard" + std::to_string(k));
+    const CommandResult r = RunDtgcal({"study", "run", study, "--out", out, "--shard",
+                                       std::to_string(k) + "/3", "--threads", "1", "--no-plots"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    merge.push_back(out);
+  }
+  // Shards in any order.
+  std::swap(merge[2], merge[4]);
+  merge.insert(merge.end(), {"--out", dir.File("merged"), "--no-plots"});
+  const CommandResult m = RunDtgcal(merge);
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  for (const char* f : {"trials.csv", "summary.json", "shard.json"})
+    EXPECT_EQ(ReadFile(dir.File("single/") + f), ReadFile(dir.File("merged/") + f)) << f;
+  // A missing shard is refused.
+  const CommandResult bad = RunDtgcal({"study", "merge", dir.File("shard1"), dir.File("shard3"),
+                                       "--out", dir.File("bad"), "--no-plots"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("missing"), std::string::npos) << bad.err;
+  EXPECT_FALSE(FileExists(dir.File("bad/summary.json")));
+}
+
+// Ignoring misalignment biases K (error grows with it); the passport removes it; noise-level
+// sigmas are honest (z2 ~ 1) for the methods that know the stand.
+TEST(Study, MisalignmentBiasAndHonestSigmas) {
+  ScratchDir dir;
+  dir.Write("s.yaml",
+            "format: dtg-study/1\nname: m\nseed: 3\ntrials: 300\n"
+            "plan: " + kData + "plans/eight-position.yaml\n"
+            "gyro: " + kData + "gyros/table2.yaml\n"
+            "latitude_deg: 55.75\nmethods: [analytic-ideal, analytic-passport]\n"
+            "vary:\n  misalignment_deg: [0, 5]\n  adc_bits: [14]\n");
+  const study::StudySpec spec = study::ReadStudySpec(dir.File("s.yaml"));
+  const std::string csv = study::TrialsCsvHeader(spec) +
+                          study::FormatTrialsCsvRows(spec, study::RunTrials(spec, {}));
+  const nlohmann::json s = nlohmann::json::parse(study::SummarizeTrialsCsv(spec, csv));
+  const auto& aligned = s["points"][0]["methods"];
+  const auto& misaligned = s["points"][1]["methods"];
+  const double noise_rms = aligned["analytic-passport"]["parameters"]["Kx"]["rms"];
+  EXPECT_GT(misaligned["analytic-ideal"]["parameters"]["Kx"]["rms"].get<double>(), 10 * noise_rms);
+  EXPECT_LT(misaligned["analytic-passport"]["parameters"]["Kx"]["rms"].get<double>(), 1.3 * noise_rms);
+  // 300 trials: the standard error of a mean of chi2(1) values is sqrt(2/300) = 0.08.
+  for (const char* p : {"Kx", "Ky", "wgx", "wgy"})
+    EXPECT_NEAR(misaligned["analytic-passport"]["parameters"][p]["z2"].get<double>(), 1.0, 0.35) << p;
+}
+
+TEST(Study, BadStudyFilesRefused) {
+  ScratchDir dir;
+  const std::string head = "format: dtg-study/1\ntrials: 10\nplan: " + kData +
+                           "plans/eight-position.yaml\ngyro: " + kData +
+                           "gyros/table2.yaml\nlatitude_deg: 55.75\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {head + "methods: [magic]\n", "s.yaml:6:11: unknown method 'magic'"},
+      {head + "methods: [iterative]\nvary:\n  wobble_deg: [1]\n", "s.yaml:8:3: unknown axis"},
+      {head + "methods: [iterative]\nvary:\n  adc_bits: [10.5]\n", "adc_bits = 10.5"},
+      {head + "methods: [iterative]\nvary:\n  misalignment_deg: [x]\n", "s.yaml:8:22"},
+      {"format: dtg-study/1\ntrials: [\n", "s.yaml:"},
+      {head, "'methods' is required"},
+  };
+  for (const auto& [text, expect] : cases) {
+    dir.Write("s.yaml", text);
+    const CommandResult r = RunDtgcal({"study", "run", dir.File("s.yaml"), "--out", dir.File("o")});
+    EXPECT_EQ(r.exit_code, 2) << text;
+    EXPECT_NE(r.err.find(expect), std::string::npos) << r.err;
+    EXPECT_FALSE(FileExists(dir.File("o")));
+  }
+  dir.Write("s.yaml", head + "methods: [iterative]\n");
+  EXPECT_EQ(RunDtgcal({"study", "run", dir.File("s.yaml"), "--out", dir.File("o"), "--shard", "4/3"})
+                .exit_code,
+            2);
+}
+
+}  // namespace
+}  // namespace dtg::test
