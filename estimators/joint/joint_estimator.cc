@@ -257,9 +257,14 @@ ceres::Solver::Summary Solve(BuiltProblem* B, const JointOptions& o) {
   so.num_threads = o.num_threads;
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
-  so.function_tolerance = 1e-15;
-  so.gradient_tolerance = 1e-15;
-  so.parameter_tolerance = 1e-13;
+  // The problem is nearly linear from the rate-space starting values, so Gauss-Newton steps are
+  // accepted at once: a large initial trust region saves the LM warm-up iterations. Stopping
+  // at a relative step of 1e-11 keeps every parameter far below 1e-9 relative (the analytic
+  // agreement test) without chasing round-off in the cost.
+  so.initial_trust_region_radius = 1e10;
+  so.function_tolerance = 1e-13;
+  so.gradient_tolerance = 1e-14;
+  so.parameter_tolerance = 1e-11;
   // Eliminate the per-start drifts first (every residual has exactly one w0 block, so they form
   // an independent set); the reduced system over the gyro blocks and the shared angles is an
   // arrow, factored sparsely: linear in the number of gyros. Small reduced systems are cheaper

@@ -1,0 +1,93 @@
+// Joint fit of N gyros sharing one stand (issue 3): each gyro measured on 8 positions x 4 base
+// azimuths (0/90/180/270 deg, two starts per azimuth), passport estimated with 10-arcsec tilt
+// priors; 24 parameters per gyro + 24 angles. Times the whole JointCalibration (solve, Jacobian,
+// covariance and observability); reports peak resident memory of the process (getrusage), so run
+// one size per process for a clean figure:
+//   build/benchmarks/joint_many_gyros_benchmark --benchmark_filter='/1000$'
+// The data are generated here with the shared model (PredictCurrents_mA) and a fixed seed.
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+
+#include <random>
+
+#include "dtg/dtg_model.h"
+#include "dtg/rotations.h"
+#include "dtg/units.h"
+#include "joint/joint_estimator.h"
+
+namespace dtg {
+namespace {
+
+struct Scenario {
+  MeasurementSet set;
+  StandPassport priors;
+};
+
+Scenario MakeScenario(int gyros, const Site& site) {
+  std::mt19937_64 rng(42);
+  std::normal_distribution<double> tilt(0.0, 10.0 * kArcsecToRad), noise(0.0, 3e-4);
+  std::uniform_real_distribution<double> gamma(-0.05 * kDegToRad, 0.05 * kDegToRad), scale(60, 90),
+      small(-3, 3);
+  const char* letters = "ABCD";
+  std::map<std::string, std::array<double, 3>> truth;
+  Scenario s;
+  for (int group = 1; group <= 2; ++group)
+    for (int k = 0; k < 4; ++k) {
+      const std::string label = std::to_string(group) + letters[k];
+      truth[label] = {tilt(rng), tilt(rng), gamma(rng)};
+      PassportEntry& e = s.priors.positions[label];
+      e.sigma_rad[0] = e.sigma_rad[1] = 10.0 * kArcsecToRad;
+    }
+  for (int g = 0; g < gyros; ++g) {
+    GyroParameters p;
+    p.scale_deg_h_mA = {scale(rng), small(rng), small(rng), scale(rng)};
+    p.gdrift_deg_h_g = {small(rng), small(rng), small(rng), small(rng)};
+    for (int az = 0; az < 4; ++az)
+      for (int group = 1; group <= 2; ++group) {
+        const double w0[2] = {small(rng), small(rng)};
+        for (int k = 0; k < 4; ++k) {
+          MeasurementRow r;
+          r.gyro = "g" + std::to_string(g);
+          r.start = "s" + std::to_string(group) + "a" + std::to_string(az);
+          r.position = std::to_string(group) + letters[k];
+          r.theta_deg = group == 1 ? 0.0 : 90.0;
+          r.phi_deg = 90.0 * k;
+          r.base_azimuth_deg = 90.0 * az;
+          const auto& e = truth[r.position];
+          const Mat3<double> At = CaseFromGeo(r.theta_deg * kDegToRad, r.phi_deg * kDegToRad,
+                                              r.base_azimuth_deg * kDegToRad, e[0], e[1], e[2]);
+          const CaseInputs<double> in = CaseInputsOf(At, site.EarthRate_g_deg_h());
+          r.J_mA = PredictCurrents_mA(p.scale_deg_h_mA.data(), p.gdrift_deg_h_g.data(), 0.0, w0, in) +
+                   Eigen::Vector2d(noise(rng), noise(rng));
+          r.sigma_J_mA = Eigen::Vector2d::Constant(3e-4);
+          s.set.rows.push_back(r);
+        }
+      }
+  }
+  return s;
+}
+
+void BM_JointManyGyros(benchmark::State& state) {
+  const Site site = MakeSite(55.75, 150.0);
+  const Scenario s = MakeScenario(static_cast<int>(state.range(0)), site);
+  JointOptions o;
+  o.estimate_passport = true;
+  int parameters = 0;
+  for (auto _ : state) {
+    const CalibrationResult r = JointCalibration(s.set, s.priors, site, o);
+    parameters = r.parameter_count;
+    benchmark::DoNotOptimize(r.gyros.data());
+  }
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  state.counters["parameters"] = parameters;
+  state.counters["rows"] = static_cast<double>(s.set.rows.size());
+  state.counters["peak_rss_MB"] = u.ru_maxrss / 1024.0;
+}
+BENCHMARK(BM_JointManyGyros)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()->UseRealTime();
+
+}  // namespace
+}  // namespace dtg
+
+BENCHMARK_MAIN();
