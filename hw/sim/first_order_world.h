@@ -50,7 +50,7 @@ class FirstOrderWorld : public SimWorld {
   void SetDrive(bool on) override;
   void SetLoop(bool closed) override;
   GyroStatus Status() const override;
-  Eigen::Vector2d Currents_mA() const override { return J_mA_; }
+  Eigen::Vector2d Currents_mA() override { return J_mA_; }
   long XiMotionUnsafeSteps() const override { return unsafe_steps_; }
   double IndexStep_s() const override { return 360.0 / options_.crank_rate_deg_s; }
   double SpinUp_s() const override { return options_.spin_up_s; }

@@ -1,7 +1,8 @@
 #include "hw/sim/sim_backend.h"
 
+#include "dtg/error.h"
 #include "hw/sim/first_order_world.h"
-#include "hw/stand.h"
+#include "hw/sim/physics_world.h"
 
 namespace dtg::hw {
 
@@ -24,18 +25,26 @@ sim::GyroDescription LoadSimGyro(const std::string& gyro_file) {
 std::unique_ptr<SimRig> MakeSimRig(const SimBackendOptions& options, const TestPlan& plan) {
   const sim::GyroDescription gyro = LoadSimGyro(options.gyro_file);
   FirstOrderWorld::StandAngles angles;
-  if (!options.passport_file.empty()) {
-    const StandPassport passport = ReadPassportJson(options.passport_file);
-    for (const PlannedStart& s : plan.starts)
-      for (const PlannedPosition& p : s.positions)
-        angles[{XiIndexOfTheta(p.theta_deg), ZIndexOfPhi(p.phi_deg)}] = passport.AnglesRad(p.label);
-  }
-  FirstOrderWorldOptions world;
-  world.seed = options.seed;
+  if (!options.passport_file.empty())
+    angles = physics::MakePassportByIndex(plan, ReadPassportJson(options.passport_file));
   SimRigOptions rig = options.rig;
   rig.sample_rate_hz = plan.sample_rate_hz;
-  return std::make_unique<SimRig>(
-      std::make_unique<FirstOrderWorld>(gyro, options.site, angles, world), gyro.id, rig);
+  std::unique_ptr<SimWorld> world;
+  if (options.model == "physics") {
+    physics::GyroOnStandConfig config;
+    config.gyro = gyro;
+    config.site = options.site;
+    config.passport = angles;
+    config.seed = options.seed;
+    world = std::make_unique<PhysicsWorld>(config);
+  } else if (options.model == "first-order") {
+    FirstOrderWorldOptions first_order;
+    first_order.seed = options.seed;
+    world = std::make_unique<FirstOrderWorld>(gyro, options.site, angles, first_order);
+  } else {
+    ThrowBadInput("sim.model", "sim model must be physics or first-order, not '" + options.model + "'");
+  }
+  return std::make_unique<SimRig>(std::move(world), gyro.id, rig);
 }
 
 }  // namespace dtg::hw

@@ -19,6 +19,9 @@ struct SimBackendOptions {
   std::string passport_file;  // stand passport JSON (dtg-stand-passport/1); empty: ideal stand
   Site site;
   std::uint64_t seed = 1;     // every random draw of the simulation comes from it
+  // "physics": the dynamic model of hw/physics (default); "first-order": the static model with a
+  // first-order loop (hw/sim/first_order_world.h), 10x faster, for long studies.
+  std::string model = "physics";
   SimRigOptions rig;
 };
 

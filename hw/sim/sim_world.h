@@ -32,7 +32,7 @@ class SimWorld {
   virtual void SetLoop(bool closed) = 0;
   virtual GyroStatus Status() const = 0;
   // Torquer currents as the ADC reads them now, mA.
-  virtual Eigen::Vector2d Currents_mA() const = 0;
+  virtual Eigen::Vector2d Currents_mA() = 0;  // may draw reading noise
 
   // Physical record of the safety rule, kept by the model itself and independent of every check
   // in the sequencer: how many model steps the frame turned (xi) with the loop closed or the

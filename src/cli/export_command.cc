@@ -1,0 +1,59 @@
+// dtgcal export A.db --session NAME --csv OUT.csv
+#include <iostream>
+#include <memory>
+
+#include "cli/hw_cli.h"
+#include "dtg/measurements.h"
+#include "hw/archive/export.h"
+
+namespace dtg::cli {
+
+namespace {
+
+struct ExportOptions {
+  std::string archive;
+  std::string session;
+  std::string csv;
+  int batches = 16;
+};
+
+int RunExport(const ExportOptions& o) {
+  hw::Archive archive(o.archive, false);
+  const hw::ExportResult e = hw::ExportSession(archive, o.session, o.batches);
+  if (!e.missing.empty()) {
+    std::string labels;
+    for (const std::string& l : e.missing) labels += " " + l;
+    std::cerr << "dtgcal: warning: session '" << o.session
+              << "' is not complete; positions without a complete measurement:" << labels << "\n";
+  }
+  WriteMeasurementsCsv(o.csv, e.set,
+                       "dtg-measurements/1 exported from " + o.archive + ", session " + o.session +
+                           "; sigma_J = batch-means standard uncertainty (" +
+                           std::to_string(o.batches) + " batches)");
+  std::cerr << "dtgcal: wrote " << e.set.rows.size() << " row(s) to " << o.csv << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void RegisterExport(CLI::App& app, Action* action);
+const CommandRegistration kRegistration(&RegisterExport);
+
+void RegisterExport(CLI::App& app, Action* action) {
+  auto o = std::make_shared<ExportOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "export",
+      "Write a session's measurements (dtg-measurements/1 CSV): one row per position with a "
+      "complete measurement; start = the gyro turn-on it was measured in; Jx_mA, Jy_mA means; "
+      "sigma_J*_mA by batch means (honest for correlated noise); samples; duration_s.");
+  sub->add_option("archive", o->archive, "session archive (SQLite)")->required();
+  sub->add_option("--session", o->session, "session name")->required();
+  sub->add_option("--csv", o->csv, "output measurements file")->required();
+  sub->add_option("--batches", o->batches,
+                  "batches for the standard uncertainty of each mean (>= 2)")
+      ->default_val(16)
+      ->check(CLI::Range(2, 1000));
+  sub->callback([o, action] { *action = [o] { return RunExport(*o); }; });
+}
+
+}  // namespace dtg::cli

@@ -1,0 +1,62 @@
+// Pieces shared by the hardware subcommands (run, certify, emulator, export, sessions): the
+// --backend spec, building a rig, the progress display and the Ctrl-C handling.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <memory>
+#include <string>
+
+#include "cli/cli_common.h"
+#include "dtg/plan.h"
+#include "hw/archive/archive.h"
+#include "hw/rig.h"
+#include "hw/sequencer/sequencer.h"
+
+namespace dtg::cli {
+
+constexpr const char* kSoftwareVersion = "dtgcal 0.1.0";
+constexpr const char* kDefaultArchive = "dtgcal.db";
+constexpr const char* kDefaultLatitude = "55.75";  // the seed's site, Moscow
+
+// Everything `dtgcal run` and `dtgcal certify` take.
+struct RunOptions {
+  std::string plan_file;
+  std::string backend = "sim";  // sim | serial:DEV | tcp:HOST:PORT
+  std::string archive = kDefaultArchive;
+  std::string session;
+  std::string resume;
+  std::string gyro_file;      // sim
+  std::string passport_file;  // sim: the simulated stand's orientation errors
+  std::string time_scale = "max";
+  std::string faults;         // sim
+  std::string sim_model = "physics";  // sim: physics | first-order
+  std::string operator_name;
+  long seed = 1;
+  double reply_timeout_s = 10.0;  // protocol: one reply
+  double link_timeout_s = 30.0;   // protocol: how long to keep reconnecting
+  SiteOptions site;
+  void Register(CLI::App* app, bool certify);
+};
+
+// The plan file, or the shipped eight-position plan when none is given: looked up in the source
+// tree next to the executable (build/dtgcal -> data/plans/), else an embedded copy of it.
+std::string LoadPlanText(const std::string& plan_file, std::string* source);
+
+// Runs a new session or resumes one. Returns 0 when the session is complete, 130 after Ctrl-C
+// (the session is resumable); throws dtg::Error otherwise. `session_name` receives the name.
+int ExecuteRun(const RunOptions& options, std::string* session_name);
+
+// Ctrl-C sets the flag during a run instead of killing the process; a second Ctrl-C kills.
+const std::atomic<bool>* InstallStopHandler();
+
+// Progress: on a terminal one rewritten line, otherwise a plain log line per phase.
+hw::ProgressSink MakeProgressPrinter();
+
+// The site a session was created with (its SiteJson in the archive).
+Site SessionSite(const hw::SessionRecord& session);
+
+std::string FormatDuration(double seconds);  // "1h02m03s"
+std::string CompactUtc();                    // "20261213T105355Z", for default session names
+
+}  // namespace dtg::cli
