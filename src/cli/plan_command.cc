@@ -1,0 +1,178 @@
+// dtgcal plan PLAN.yaml [PLAN2.yaml ...] --lat DEG [--passport S.json] [--gyro G.yaml]
+//   [--sigma-current-mA S] [--estimate-passport] [--level-prior-arcsec A] [--fit-wh] [--json OUT]
+// Predicted 1-sigma (Cramér–Rao bound) of every joint-model parameter, rank, unobservable
+// directions and stand time, for one plan or several side by side.
+#include <fmt/format.h>
+
+#include <iostream>
+#include <memory>
+
+#include "cli/cli_common.h"
+#include "dtg/atomic_file.h"
+#include "dtg/error.h"
+#include "hw/sequencer/execution_plan.h"
+#include "sim/gyro_description.h"
+#include "study/plan_design.h"
+
+namespace dtg::cli {
+
+namespace {
+
+struct PlanOptions {
+  std::vector<std::string> plans;
+  SiteOptions site;
+  std::string passport, gyro, json_out;
+  double sigma_current_mA = -1, level_prior_arcsec = -1;
+  bool estimate_passport = false, fit_wh = false;
+};
+
+struct PlanReport {
+  std::string path;
+  TestPlan plan;
+  CalibrationResult prediction;
+  double duration_s = 0;
+};
+
+nlohmann::ordered_json SigmaJson(const Estimate& e, const char* unit) {
+  nlohmann::ordered_json j;
+  j["sigma"] = e.sigma ? nlohmann::ordered_json(*e.sigma) : nlohmann::ordered_json(nullptr);
+  if (unit) j["unit"] = unit;
+  return j;
+}
+
+nlohmann::ordered_json ReportJson(const PlanReport& r) {
+  nlohmann::ordered_json j;
+  j["format"] = "dtg-plan-report/1";
+  j["plan"] = r.plan.name;
+  j["file"] = r.path;
+  const nlohmann::ordered_json full = ToJson(r.prediction);
+  for (const GyroCalibration& g : r.prediction.gyros) {
+    for (const char* name : kGyroParameterNames) {
+      const auto it = g.parameters.find(name);
+      if (it != g.parameters.end() && it->second.fitted)
+        j["parameters"][name] = SigmaJson(it->second, UnitOfParameter(name));
+    }
+    for (const auto& [start, w0] : g.drift_deg_h) {
+      j["drift"][start]["w0x"] = SigmaJson(w0[0], "deg/h");
+      j["drift"][start]["w0y"] = SigmaJson(w0[1], "deg/h");
+    }
+  }
+  if (r.prediction.passport_deg)
+    for (const auto& [label, a] : *r.prediction.passport_deg) {
+      j["passport"][label]["alpha_deg"] = SigmaJson(a[0], "deg");
+      j["passport"][label]["beta_deg"] = SigmaJson(a[1], "deg");
+      j["passport"][label]["gamma_deg"] = SigmaJson(a[2], "deg");
+    }
+  j["rank"] = r.prediction.rank;
+  j["parameter_count"] = r.prediction.parameter_count;
+  j["unobservable"] = full["observability"]["unobservable"];
+  j["duration_s"] = r.duration_s;
+  j["positions"] = r.plan.PositionCount();
+  j["starts"] = r.plan.starts.size();
+  return j;
+}
+
+std::string Cell(const Estimate& e) {
+  return e.sigma ? fmt::format("{:>14.6g}", *e.sigma) : fmt::format("{:>14}", "unobservable");
+}
+
+int RunPlan(const PlanOptions& o) {
+  const Site site = o.site.Resolve();
+  const StandPassport passport = o.passport.empty() ? StandPassport{} : ReadPassportJson(o.passport);
+  const std::string gyro_path =
+      o.gyro.empty() ? std::string(DTG_DATA_DIR) + "/gyros/table2.yaml" : o.gyro;
+  const sim::GyroDescription gyro = sim::ReadGyroDescriptionYaml(gyro_path);
+  study::PlanDesignOptions po;
+  po.estimate_passport = o.estimate_passport;
+  po.fit_wh = o.fit_wh;
+  if (o.sigma_current_mA >= 0) {
+    if (!(o.sigma_current_mA > 0)) ThrowBadInput("cli.sigma", "--sigma-current-mA must be positive");
+    po.sigma_current_mA = o.sigma_current_mA;
+  }
+  if (o.level_prior_arcsec >= 0) {
+    if (!(o.level_prior_arcsec > 0))
+      ThrowBadInput("cli.level", "--level-prior-arcsec must be positive");
+    po.level_prior_arcsec = o.level_prior_arcsec;
+  }
+  std::vector<PlanReport> reports;
+  for (const std::string& path : o.plans) {
+    PlanReport r;
+    r.path = path;
+    r.plan = ReadTestPlanYaml(path);
+    r.prediction = study::PredictPlan(r.plan, gyro, passport, site, po);
+    const hw::PositionCode home{};
+    r.duration_s = hw::PlannedDuration_s(hw::OrderPlan(r.plan, home, 0.0), home, hw::RigTiming{});
+    reports.push_back(std::move(r));
+  }
+  // Table: one column per plan.
+  std::string out = fmt::format("{:<18}", "predicted 1-sigma");
+  for (const PlanReport& r : reports) out += fmt::format(" {:>14}", r.plan.name.substr(0, 14));
+  out += "  unit\n";
+  for (const char* name : kGyroParameterNames) {
+    const auto& p0 = reports.front().prediction.gyros.front().parameters;
+    if (!p0.count(name) || !p0.at(name).fitted) continue;
+    out += fmt::format("{:<18}", name);
+    for (const PlanReport& r : reports) out += " " + Cell(r.prediction.gyros.front().parameters.at(name));
+    out += fmt::format("  {}\n", UnitOfParameter(name));
+  }
+  auto line = [&](const char* what, auto value) {
+    out += fmt::format("{:<18}", what);
+    for (const PlanReport& r : reports) out += fmt::format(" {:>14}", value(r));
+    out += "\n";
+  };
+  line("positions", [](const PlanReport& r) { return std::to_string(r.plan.PositionCount()); });
+  line("starts", [](const PlanReport& r) { return std::to_string(r.plan.starts.size()); });
+  line("rank", [](const PlanReport& r) {
+    return fmt::format("{}/{}", r.prediction.rank, r.prediction.parameter_count);
+  });
+  line("unobservable", [](const PlanReport& r) { return std::to_string(r.prediction.unobservable.size()); });
+  line("stand time (h)", [](const PlanReport& r) { return fmt::format("{:.2f}", r.duration_s / 3600); });
+  for (const PlanReport& r : reports)
+    for (const UnobservableDirection& d : r.prediction.unobservable) {
+      out += fmt::format("{}: {} direction mixes", r.plan.name,
+                         d.relative_singular_value < 1e-8 ? "unobservable" : "weak");
+      for (const std::string& p : d.parameters) out += " " + p;
+      out += "\n";
+    }
+  if (!o.json_out.empty()) {
+    nlohmann::ordered_json j;
+    if (reports.size() == 1) {
+      j = ReportJson(reports.front());
+    } else {
+      j = nlohmann::ordered_json::array();
+      for (const PlanReport& r : reports) j.push_back(ReportJson(r));
+    }
+    WriteFileAtomically(o.json_out, j.dump(2) + "\n");
+  }
+  std::cout << out;
+  return 0;
+}
+
+void RegisterPlan(CLI::App& app, Action* action) {
+  auto o = std::make_shared<PlanOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "plan",
+      "Predict what test plans can determine: the Cramér–Rao 1-sigma of every joint-model "
+      "parameter (K* deg/h/mA, wg*/wkv* deg/h/g, w0 deg/h, angles deg), the rank, the "
+      "unobservable directions and the stand time; several plans side by side");
+  sub->add_option("plans", o->plans, "test plans (YAML, dtg-test-plan/1)")->required();
+  o->site.Register(sub);
+  sub->add_option("--passport", o->passport,
+                  "stand passport JSON: nominal angles (deg) and, with sigmas, priors");
+  sub->add_option("--gyro", o->gyro,
+                  "gyro description (YAML, dtg-gyro/1) with its noise; default data/gyros/table2.yaml");
+  sub->add_option("--sigma-current-mA", o->sigma_current_mA,
+                  "white noise of one current sample, mA (1-sigma, per axis), instead of the gyro's");
+  sub->add_flag("--estimate-passport", o->estimate_passport,
+                "the stand's angles are parameters too (passport sigmas are priors)");
+  sub->add_option("--level-prior-arcsec", o->level_prior_arcsec,
+                  "inclinometer prior on alpha and beta of every position, arcsec (1-sigma)");
+  sub->add_flag("--fit-wh", o->fit_wh, "include the anisoelastic term wh (deg/h/g^2)");
+  sub->add_option("--json", o->json_out, "write dtg-plan-report/1 JSON (an array for several plans)");
+  sub->callback([o, action] { *action = [o] { return RunPlan(*o); }; });
+}
+
+const CommandRegistration kRegistration(&RegisterPlan);
+
+}  // namespace
+}  // namespace dtg::cli
