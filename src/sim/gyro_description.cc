@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "dtg/error.h"
@@ -49,10 +50,13 @@ GyroDescription ReadRoot(const YAML::Node& root, const std::string& source) {
   GyroDescription g;
   std::map<std::string, double*> numeric = NumericKeys(g);
   bool has_kx = false, has_ky = false;
+  std::set<std::string> seen;
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     const YAML::Node& value = kv.second;
     const std::string where = At(source, value);
+    if (!seen.insert(key).second)
+      ThrowBadInput("gyro.duplicate", At(source, kv.first) + ": key '" + key + "' given twice");
     if (auto it = numeric.find(key); it != numeric.end()) {
       const std::optional<double> v = value.IsScalar() ? ParseFiniteDouble(value.Scalar()) : std::nullopt;
       if (!v) ThrowBadInput("gyro.number", where + ": " + key + " must be a finite number");

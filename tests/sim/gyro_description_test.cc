@@ -51,6 +51,8 @@ TEST(GyroDescription, BadInputNamesFileLineColumn) {
   EXPECT_NE(Message("Kx: [75\n").find("g.yaml:"), std::string::npos);
   EXPECT_NE(Message("- 1\n- 2\n").find("mapping"), std::string::npos);
   EXPECT_NE(Message("").find("empty"), std::string::npos);
+  EXPECT_NE(Message("Kx: 75\nKy: 74\nKx: 76\n").find("g.yaml:3:1: key 'Kx' given twice"),
+            std::string::npos);
   EXPECT_NE(Message("format: dtg-gyro/2\nKx: 1\nKy: 1\n").find("g.yaml:1:9"), std::string::npos);
 }
 

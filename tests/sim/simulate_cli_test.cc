@@ -73,6 +73,45 @@ TEST(SimulateCli, BadGyroFileExitsTwoWithLocationAndWritesNothing) {
   EXPECT_FALSE(FileExists(d.File("t.json")));
 }
 
+TEST(SimulateCli, PassportAndBaseAzimuthRoundTripThroughSolve) {
+  // The seed's Table 3 angles as a passport; the analytic solution with the same passport gives
+  // the gyro back within its sigmas, and the truth lists passport + lock angles per visit.
+  ScratchDir d;
+  d.Write("p.json", R"({"format": "dtg-stand-passport/1", "stand": "T3", "positions": {
+    "1A": {"alpha_deg": 0, "beta_deg": 0, "gamma_deg": 10.75},
+    "1B": {"alpha_deg": 0, "beta_deg": 0, "gamma_deg": 10.75},
+    "1C": {"alpha_deg": 0, "beta_deg": 0, "gamma_deg": 10.75},
+    "1D": {"alpha_deg": 0, "beta_deg": 0, "gamma_deg": 10.75},
+    "2A": {"alpha_deg": 0, "beta_deg": 10.75, "gamma_deg": 0},
+    "2B": {"alpha_deg": 10.75, "beta_deg": 0, "gamma_deg": 0},
+    "2C": {"alpha_deg": 0, "beta_deg": -10.75, "gamma_deg": 0},
+    "2D": {"alpha_deg": -10.75, "beta_deg": 0, "gamma_deg": 0}}})");
+  ASSERT_EQ(RunDtgcal({"simulate", "--plan", kPlan, "--gyro", kGyro, "--lat", "55.75",
+                       "--passport", d.File("p.json"), "--level", "means", "--csv",
+                       d.File("m.csv"), "--truth-json", d.File("t.json")})
+                .exit_code,
+            0);
+  const nlohmann::json truth = nlohmann::json::parse(ReadFile(d.File("t.json")));
+  EXPECT_NEAR(truth["visits"][0]["gamma_deg"].get<double>(), 10.75, 6 * 30.0 / 3600);
+  EXPECT_EQ(truth["passport"]["stand"], "T3");
+  const auto solved = RunDtgcal({"solve", d.File("m.csv"), "--lat", "55.75", "--passport",
+                                 d.File("p.json"), "--json", d.File("cal.json")});
+  ASSERT_EQ(solved.exit_code, 0) << solved.err;
+  const nlohmann::json cal = nlohmann::json::parse(ReadFile(d.File("cal.json")));
+  for (const char* name : {"Kx", "Ky", "Kxy", "Kyx", "wgx", "wgy", "wkvx", "wkvy"}) {
+    const auto& p = cal["gyros"][0]["parameters"][name];
+    EXPECT_LT(std::fabs(p["value"].get<double>() - truth["gyro"][name].get<double>()),
+              4 * p["sigma"].get<double>())
+        << name;
+  }
+  // Means are drawn directly: raw samples cannot be written then.
+  EXPECT_EQ(RunDtgcal({"simulate", "--plan", kPlan, "--gyro", kGyro, "--lat", "55.75", "--level",
+                       "means", "--csv", d.File("x.csv"), "--samples-out", d.File("x.raw")})
+                .exit_code,
+            2);
+  EXPECT_FALSE(FileExists(d.File("x.csv")));
+}
+
 TEST(SimulateCli, MissingLatitudeIsBadUsage) {
   ScratchDir d;
   const auto r = RunDtgcal({"simulate", "--plan", kPlan, "--gyro", kGyro, "--csv", d.File("m.csv")});

@@ -231,6 +231,26 @@ TEST(StaticSimulator, AdcStepVisibleAtTenBitsNotAtFourteen) {
   EXPECT_LT(worst14, 5 * noise_of_mean);   // it does not
 }
 
+TEST(StaticSimulator, MeansLevelFallsBackToSamplesWhenTheAdcIsNotDithered) {
+  // Noise 1 uA below the 10-bit step: the exact-mean shortcut would be wrong, so the fast level
+  // must simulate the samples, and then it makes exactly the draws of the sample level.
+  GyroDescription g = NoiseFree(ShippedTable2Gyro());
+  g.noise.noise_current_sigma_mA = 0.001;
+  g.noise.adc_bits = 10;
+  g.noise.adc_range_mA = 2.0;
+  StaticSimulationOptions fast, full;
+  fast.level = StaticSimulationOptions::Level::kMeans;
+  full.level = StaticSimulationOptions::Level::kSamples;
+  NormalSource a(8), b(8);
+  const StaticSimulation sa = SimulateStatic(ShippedEightPositionPlan(), g, {}, MakeSite(55.75, 0), a, fast);
+  const StaticSimulation sb = SimulateStatic(ShippedEightPositionPlan(), g, {}, MakeSite(55.75, 0), b, full);
+  for (size_t i = 0; i < sa.measurements.rows.size(); ++i)
+    EXPECT_EQ(sa.measurements.rows[i].J_mA, sb.measurements.rows[i].J_mA);
+  // Not dithered: the sigma carries the whole q^2/12 of the staircase, not q^2/12/N.
+  EXPECT_NEAR((*sa.measurements.rows[0].sigma_J_mA)(0),
+              std::sqrt(1e-6 / 6000 + std::pow(4.0 / 1024, 2) / 12), 1e-12);
+}
+
 TEST(CurrentAdc, ClipsAtFullScale) {
   const CurrentAdc adc(10, 2.0);
   EXPECT_DOUBLE_EQ(adc.step_mA(), 4.0 / 1024);
