@@ -91,6 +91,7 @@ class ProtocolRig : public Rig, private Stand, private GyroElectronics {
 
  private:
   void Move(StandAxis axis, int index) override {
+    known_code_.reset();  // unknown until read back after the move
     move_in_flight_ = true;
     WithLink([&] {
       Send(std::string("STAND:MOVE ") + AxisName(axis) + "," + std::to_string(index), "OK",

@@ -1,0 +1,318 @@
+// From outside, as an operator would (issue 5): the emulator on loopback (TCP) or on a pty,
+// `dtgcal run` / `export` / `solve`, a hard kill and a resume, and injected faults.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "child_process.h"
+#include "dtg/error.h"
+#include "hw/archive/archive.h"
+#include "hw/protocol/protocol_rig.h"
+#include "support/test_support.h"
+
+namespace dtg::hw {
+namespace {
+
+using dtg::test::FileExists;
+using dtg::test::ReadFile;
+using dtg::test::RunDtgcal;
+using dtg::test::ScratchDir;
+using test::ChildProcess;
+using test::StartEmulator;
+
+// The Table 2 gyro with a clean stand (no lock scatter), so that the reported sigmas are the
+// whole error budget and "within the sigmas" is a sharp test.
+constexpr const char* kGyroYaml = R"(id: TEST-G1
+Kx: 74.932
+Ky: 74.437
+Kxy: 1.502
+Kyx: -1.436
+wgx: 2.050
+wgy: 2.070
+wkvx: 0.279
+wkvy: 0.260
+w0x: -1.101
+w0y: -0.881
+turn_on_spread_deg_h: 0.02
+noise_current_sigma_mA: 0.002
+lock_repeatability_arcsec: 0
+)";
+
+const std::map<std::string, double> kTruth = {
+    {"Kx", 74.932}, {"Ky", 74.437},  {"Kxy", 1.502},   {"Kyx", -1.436},
+    {"wgx", 2.050}, {"wgy", 2.070}, {"wkvx", 0.279}, {"wkvy", 0.260}};
+
+std::string Plan() { return std::string(DTG_SOURCE_DIR) + "/data/plans/eight-position.yaml"; }
+
+// Export + an independent solve through the CLI; every parameter within 4 reported sigmas.
+void ExpectRecoversGyro(const ScratchDir& dir, const std::string& archive, const std::string& session) {
+  const auto e = RunDtgcal({"export", archive, "--session", session, "--csv", dir.File("m.csv")});
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  const auto s = RunDtgcal({"solve", dir.File("m.csv"), "--lat", "55.75", "--json", dir.File("r.json")});
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  const nlohmann::json r = nlohmann::json::parse(ReadFile(dir.File("r.json")));
+  const nlohmann::json& p = r["gyros"][0]["parameters"];
+  for (const auto& [name, truth] : kTruth) {
+    const double value = p[name]["value"].get<double>();
+    const double sigma = p[name]["sigma"].get<double>();
+    EXPECT_GT(sigma, 0.0) << name;
+    EXPECT_LT(std::abs(value - truth), 4.0 * sigma) << name << " = " << value << " +- " << sigma;
+  }
+}
+
+struct Counts {
+  long complete_samples = 0, planned_samples = 0;
+  int positions = 0, complete = 0, aborted = 0, superseded = 0;
+};
+
+Counts CountSamples(const std::string& path, const std::string& session) {
+  Archive archive(path, false);
+  Counts c;
+  const auto s = archive.FindSession(session);
+  for (const PositionRecord& p : archive.Positions(s->id)) {
+    ++c.positions;
+    c.planned_samples += p.planned_samples;
+    for (const MeasurementRecord& m : archive.Measurements(p.id)) {
+      if (m.state == "complete") {
+        ++c.complete;
+        c.complete_samples += m.samples;
+        EXPECT_EQ(m.samples, p.planned_samples) << p.label;
+      }
+      c.aborted += m.state == "aborted";
+      c.superseded += m.state == "superseded";
+    }
+  }
+  return c;
+}
+
+bool HasEvent(const std::string& path, const std::string& session, const std::string& kind,
+              const std::string& text) {
+  Archive archive(path, false);
+  for (const EventRecord& e : archive.Events(archive.FindSession(session)->id))
+    if (e.kind == kind && e.message.find(text) != std::string::npos) return true;
+  return false;
+}
+
+// The device is left safe: read back over the protocol, as the lab would.
+void ExpectDeviceSafe(const std::string& address) {
+  ProtocolRigOptions o;
+  o.tcp_host = address.substr(0, address.rfind(':'));
+  o.tcp_port = address.substr(address.rfind(':') + 1);
+  o.link_timeout_s = 5;
+  const std::unique_ptr<Rig> rig = MakeProtocolRig(o);
+  const GyroStatus s = rig->gyro().Status();
+  EXPECT_FALSE(s.drive_on);
+  EXPECT_FALSE(s.loop_closed);
+}
+
+TEST(EndToEnd, TcpLoopbackRecoversTheEmulatorsGyro) {
+  ScratchDir dir;
+  dir.Write("g.yaml", kGyroYaml);
+  ChildProcess emulator({"emulator", "--tcp", "127.0.0.1:0", "--gyro", dir.File("g.yaml")});
+  const std::string address = StartEmulator(emulator);
+  ASSERT_EQ(address.rfind("127.0.0.1:", 0), 0u);
+  const auto r = RunDtgcal({"run", "--plan", Plan(), "--backend", "tcp:" + address, "--archive",
+                            dir.File("a.db"), "--session", "tcp1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Counts c = CountSamples(dir.File("a.db"), "tcp1");
+  EXPECT_EQ(c.complete, 8);
+  EXPECT_EQ(c.complete_samples, 8 * 6000);
+  ExpectRecoversGyro(dir, dir.File("a.db"), "tcp1");
+  const auto l = RunDtgcal({"sessions", dir.File("a.db")});
+  EXPECT_NE(l.out.find("tcp1"), std::string::npos);
+  EXPECT_NE(l.out.find("complete"), std::string::npos);
+}
+
+TEST(EndToEnd, PtyRecoversTheEmulatorsGyro) {
+  ScratchDir dir;
+  dir.Write("g.yaml", kGyroYaml);
+  ChildProcess emulator({"emulator", "--pty", "--gyro", dir.File("g.yaml")});
+  const std::string device = StartEmulator(emulator);
+  ASSERT_EQ(device.rfind("/dev/pts/", 0), 0u);
+  const auto r = RunDtgcal({"run", "--plan", Plan(), "--backend", "serial:" + device, "--archive",
+                            dir.File("a.db"), "--session", "pty1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ExpectRecoversGyro(dir, dir.File("a.db"), "pty1");
+}
+
+TEST(EndToEnd, KillMinus9ThenResumeStoresEveryPlannedSampleOnce) {
+  ScratchDir dir;
+  dir.Write("g.yaml", kGyroYaml);
+  // 250 simulated s per wall s: the plan's ~990 s take ~4 s, long enough to kill it mid-way.
+  ChildProcess emulator({"emulator", "--tcp", "127.0.0.1:0", "--gyro", dir.File("g.yaml"),
+                         "--time-scale", "250"});
+  const std::string address = StartEmulator(emulator);
+  const std::string db = dir.File("a.db");
+  {
+    ChildProcess run({"run", "--plan", Plan(), "--backend", "tcp:" + address, "--archive", db,
+                      "--session", "k1"});
+    // Kill while the third position is being sampled (bounded wait).
+    bool killed = false;
+    for (int i = 0; i < 600 && !killed; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      if (!FileExists(db)) continue;
+      try {
+        Archive archive(db, false);
+        const auto s = archive.FindSession("k1");
+        if (!s) continue;
+        int complete = 0;
+        for (const PositionRecord& p : archive.Positions(s->id))
+          complete += archive.CompleteMeasurementOf(p.id) ? 1 : 0;
+        if (complete >= 2) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(150));
+          run.Signal(SIGKILL);
+          killed = true;
+        }
+      } catch (const dtg::Error&) {
+        // the schema is being created: try again
+      }
+    }
+    ASSERT_TRUE(killed) << "the run never got two positions in";
+    EXPECT_EQ(run.Wait(10), 128 + SIGKILL);
+  }
+  const Counts before = CountSamples(db, "k1");
+  EXPECT_GE(before.complete, 2);
+  EXPECT_LT(before.complete, 8);
+  const auto r = RunDtgcal({"run", "--resume", "k1", "--archive", db, "--backend", "tcp:" + address});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Counts after = CountSamples(db, "k1");
+  EXPECT_EQ(after.complete, 8);
+  EXPECT_EQ(after.complete_samples, after.planned_samples);
+  EXPECT_EQ(after.planned_samples, 8 * 6000);
+  // At most the killed position is aborted; a complete one is measured again only for its
+  // opposite partner's turn-on (one per start at most in the 8-position plan: <= 1 here, since
+  // the first start is complete or the kill hit it).
+  EXPECT_LE(after.aborted, 1);
+  EXPECT_LE(after.superseded, 2);
+  ExpectRecoversGyro(dir, db, "k1");
+}
+
+TEST(EndToEnd, LinkCutFor5sStopsResumablyOrReconnects) {
+  ScratchDir dir;
+  dir.Write("g.yaml", kGyroYaml);
+  const std::string db = dir.File("a.db");
+  {
+    // A short link timeout: stop cleanly with exit 4, session resumable, then resume.
+    ChildProcess emulator({"emulator", "--tcp", "127.0.0.1:0", "--gyro", dir.File("g.yaml"),
+                           "--faults", "link-drop:after=300:for=5"});
+    const std::string address = StartEmulator(emulator);
+    const auto r = RunDtgcal({"run", "--plan", Plan(), "--backend", "tcp:" + address, "--archive",
+                              db, "--session", "cut1", "--link-timeout", "2"});
+    EXPECT_EQ(r.exit_code, 4) << r.err;
+    EXPECT_NE(r.err.find("link"), std::string::npos) << r.err;
+    EXPECT_EQ(Archive(db, false).FindSession("cut1")->state, "failed");
+    std::this_thread::sleep_for(std::chrono::seconds(4));  // the drop ends
+    const auto resumed = RunDtgcal({"run", "--resume", "cut1", "--archive", db, "--backend",
+                                    "tcp:" + address});
+    ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+    EXPECT_EQ(CountSamples(db, "cut1").complete, 8);
+  }
+  {
+    // A long enough link timeout: reconnect, verify the state, continue.
+    ChildProcess emulator({"emulator", "--tcp", "127.0.0.1:0", "--gyro", dir.File("g.yaml"),
+                           "--faults", "link-drop:after=300:for=5"});
+    const std::string address = StartEmulator(emulator);
+    const auto r = RunDtgcal({"run", "--plan", Plan(), "--backend", "tcp:" + address, "--archive",
+                              db, "--session", "cut2", "--link-timeout", "30"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(HasEvent(db, "cut2", "link", "reconnected"));
+    const Counts c = CountSamples(db, "cut2");
+    EXPECT_EQ(c.complete_samples, 8 * 6000);
+    ExpectRecoversGyro(dir, db, "cut2");
+  }
+}
+
+void ExpectHardwareStop(const std::string& faults, const std::string& message_part) {
+  ScratchDir dir;
+  ChildProcess emulator({"emulator", "--tcp", "127.0.0.1:0", "--faults", faults});
+  const std::string address = StartEmulator(emulator);
+  const std::string db = dir.File("a.db");
+  const auto r = RunDtgcal({"run", "--plan", Plan(), "--backend", "tcp:" + address, "--archive",
+                            db, "--session", "f"});
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_NE(r.err.find(message_part), std::string::npos) << r.err;
+  EXPECT_TRUE(HasEvent(db, "f", "fault", message_part));
+  EXPECT_EQ(Archive(db, false).FindSession("f")->state, "failed");
+  ExpectDeviceSafe(address);
+}
+
+TEST(EndToEnd, WrongPositionCodeStopsWithExit4AndGyroSafe) {
+  // Move 1 brings the platform to 1B; its code then reads one slot off.
+  ExpectHardwareStop("wrong-code:move=2", "position code");
+}
+
+TEST(EndToEnd, StuckMotorStopsWithExit4AndGyroSafe) {
+  ExpectHardwareStop("stuck:move=3", "stalled");
+}
+
+TEST(EndToEnd, GarbledRepliesAreRetried) {
+  ScratchDir dir;
+  dir.Write("g.yaml", kGyroYaml);
+  ChildProcess emulator({"emulator", "--tcp", "127.0.0.1:0", "--gyro", dir.File("g.yaml"),
+                         "--faults", "garble:p=0.02:seed=5"});
+  const std::string address = StartEmulator(emulator);
+  const std::string db = dir.File("a.db");
+  const auto r = RunDtgcal({"run", "--plan", Plan(), "--backend", "tcp:" + address, "--archive",
+                            db, "--session", "g"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(HasEvent(db, "g", "retry", "garbled"));
+  EXPECT_EQ(CountSamples(db, "g").complete_samples, 8 * 6000);
+  ExpectRecoversGyro(dir, db, "g");
+}
+
+TEST(EndToEnd, CtrlCLeavesTheGyroSafeAndTheSessionResumable) {
+  ScratchDir dir;
+  ChildProcess emulator({"emulator", "--tcp", "127.0.0.1:0", "--time-scale", "100"});
+  const std::string address = StartEmulator(emulator);
+  const std::string db = dir.File("a.db");
+  ChildProcess run({"run", "--plan", Plan(), "--backend", "tcp:" + address, "--archive", db,
+                    "--session", "c"});
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  run.Signal(SIGINT);
+  EXPECT_EQ(run.Wait(30), 130);
+  EXPECT_EQ(Archive(db, false).FindSession("c")->state, "interrupted");
+  ExpectDeviceSafe(address);
+}
+
+TEST(EndToEnd, CertifyWithDefaultsStoresAResult) {
+  ScratchDir dir;
+  const auto r = RunDtgcal({"certify", "--backend", "sim", "--archive", dir.File("A.db"),
+                            "--session", "main", "--json", dir.File("r.json")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("Kx"), std::string::npos);
+  Archive archive(dir.File("A.db"), false);
+  const auto results = archive.Results(archive.FindSession("main")->id);
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_EQ(results[0].method, "analytic");
+  EXPECT_TRUE(FileExists(dir.File("r.json")));
+  // A second certify of a complete session appends, never overwrites.
+  const auto again = RunDtgcal({"certify", "--resume", "main", "--archive", dir.File("A.db")});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(archive.Results(archive.FindSession("main")->id).size(), 2u);
+}
+
+TEST(EndToEnd, BadInputGivesExit2AndNoFiles) {
+  ScratchDir dir;
+  EXPECT_EQ(RunDtgcal({"run", "--plan", dir.File("missing.yaml"), "--archive", dir.File("a.db")})
+                .exit_code,
+            2);
+  EXPECT_FALSE(FileExists(dir.File("a.db")));
+  EXPECT_EQ(RunDtgcal({"run", "--backend", "bogus", "--archive", dir.File("b.db")}).exit_code, 2);
+  EXPECT_EQ(RunDtgcal({"run", "--faults", "meteor:at=1", "--archive", dir.File("c.db")}).exit_code,
+            2);
+  EXPECT_EQ(RunDtgcal({"sessions", dir.File("none.db")}).exit_code, 2);
+  EXPECT_EQ(RunDtgcal({"emulator", "--tcp", "10.0.0.1:5025"}).exit_code, 2);
+  // A tcp backend with nothing listening: a link failure, exit 4.
+  EXPECT_EQ(RunDtgcal({"run", "--backend", "tcp:127.0.0.1:1", "--archive", dir.File("d.db"),
+                       "--link-timeout", "1"})
+                .exit_code,
+            4);
+}
+
+}  // namespace
+}  // namespace dtg::hw
