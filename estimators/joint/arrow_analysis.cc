@@ -112,9 +112,11 @@ JacobianAnalysis AnalyzeArrowJacobian(const ceres::CRSMatrix& J, const ArrowPart
     }
   };
 
-  // Pass 1: local SVDs and the Gram matrix of the shared columns (for the reference value).
+  // Pass 1: per group, a QR of [A B] (A: its own columns, B: the shared ones) reduces the rows to
+  // at most n + n_p: Q^T [A B] = [[R11 R12], [0 R22]]; the SVD of the small R11 has A's singular
+  // values. The Gram matrix of every shared column gives the reference value.
   std::vector<LocalFactor> local(n_groups);
-  std::vector<MatrixXd> U_of(n_groups), B_of(n_groups);
+  std::vector<MatrixXd> U_of(n_groups), R12_of(n_groups), R22_of(n_groups);
   double s_ref = 0.0;
   MatrixXd gram_shared = MatrixXd::Zero(n_p, n_p);
   for (int g = 0; g < n_groups; ++g) {
@@ -123,19 +125,30 @@ JacobianAnalysis AnalyzeArrowJacobian(const ceres::CRSMatrix& J, const ArrowPart
     f.n = part.local_columns[g].second - f.begin;
     MatrixXd A, B;
     fill_rows(rows_of[g], f.begin, f.n, &A, &B);
+    if (n_p > 0) gram_shared.noalias() += B.transpose() * B;
+    const int m = static_cast<int>(A.rows());
+    const int k = std::min(m, f.n + n_p);
+    const int k1 = std::min(k, f.n);
+    MatrixXd R(k, f.n + n_p);
+    if (m > 0) {
+      MatrixXd M(m, f.n + n_p);
+      M << A, B;
+      Eigen::HouseholderQR<MatrixXd> qr(M);
+      R = qr.matrixQR().topRows(k).triangularView<Eigen::Upper>();
+    }
     f.s = VectorXd::Zero(f.n);
-    if (A.rows() > 0 && f.n > 0) {
-      Eigen::JacobiSVD<MatrixXd> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    if (k1 > 0 && f.n > 0) {
+      Eigen::BDCSVD<MatrixXd> svd(R.topLeftCorner(k1, f.n), Eigen::ComputeFullU | Eigen::ComputeFullV);
       f.s.head(svd.singularValues().size()) = svd.singularValues();
       f.V = svd.matrixV();
       U_of[g] = svd.matrixU();
     } else {
       f.V = MatrixXd::Identity(f.n, f.n);
-      U_of[g] = MatrixXd::Identity(A.rows(), A.rows());
+      U_of[g] = MatrixXd::Identity(k1, k1);
     }
+    R12_of[g] = R.block(0, f.n, k1, n_p);
+    R22_of[g] = R.bottomRightCorner(k - k1, n_p);
     if (f.n > 0) s_ref = std::max(s_ref, f.s(0));
-    if (n_p > 0) gram_shared.noalias() += B.transpose() * B;
-    B_of[g] = std::move(B);
   }
   MatrixXd A_shared, B_shared;
   fill_rows(shared_rows, 0, 0, &A_shared, &B_shared);
@@ -147,24 +160,27 @@ JacobianAnalysis AnalyzeArrowJacobian(const ceres::CRSMatrix& J, const ArrowPart
   if (s_ref <= 0.0) s_ref = 1.0;
   out.largest_singular_value = s_ref;
 
-  // Pass 2: ranks, the part of the shared columns each group leaves over, X_g.
+  // Pass 2: ranks, the part of the shared columns each group leaves over (R22, and R12 along
+  // R11's null directions), X_g = A^+ B.
   RowCompressor Z(n_p);
   for (int g = 0; g < n_groups; ++g) {
     LocalFactor& f = local[g];
     while (f.rank < f.n && f.s(f.rank) / s_ref >= opt.null_threshold) ++f.rank;
     const MatrixXd& U = U_of[g];
-    const MatrixXd& B = B_of[g];
-    const int m = static_cast<int>(U.rows());
-    const int r = std::min(f.rank, m);
+    const MatrixXd& R12 = R12_of[g];
+    const int k1 = static_cast<int>(U.rows());
+    const int r = std::min(f.rank, k1);
     if (n_p > 0) {
-      Z.Append(U.rightCols(m - r).transpose() * B);
-      const MatrixXd UtB = U.leftCols(r).transpose() * B;
+      Z.Append(U.rightCols(k1 - r).transpose() * R12);
+      Z.Append(R22_of[g]);
+      const MatrixXd UtB = U.leftCols(r).transpose() * R12;
       f.X = f.V.leftCols(r) * f.s.head(r).cwiseInverse().asDiagonal() * UtB;
     } else {
       f.X.setZero(f.n, 0);
     }
     U_of[g].resize(0, 0);
-    B_of[g].resize(0, 0);
+    R12_of[g].resize(0, 0);
+    R22_of[g].resize(0, 0);
     out.rank += f.rank;
   }
   Z.Append(B_shared);
@@ -179,7 +195,7 @@ JacobianAnalysis AnalyzeArrowJacobian(const ceres::CRSMatrix& J, const ArrowPart
   if (n_p > 0) {
     const MatrixXd& Zm = Z.Result();
     if (Zm.rows() > 0) {
-      Eigen::JacobiSVD<MatrixXd> svd(Zm, Eigen::ComputeFullV);
+      Eigen::BDCSVD<MatrixXd> svd(Zm, Eigen::ComputeFullV);
       s_p.head(svd.singularValues().size()) = svd.singularValues();
       V_p = svd.matrixV();
     }
