@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
+#include "dtg/measurements.h"
 #include "dtg/units.h"
 #include "sim/current_adc.h"
 #include "sim_test_helpers.h"
@@ -66,6 +68,31 @@ TEST(StaticSimulator, NoiseFreeSolvesBackExactlyWithTurnedBaseAndPassport) {
     for (const StartTruth& st : s.truth.starts)
       for (int a = 0; a < 2; ++a)
         EXPECT_NEAR(r.gyros[0].drift_deg_h.at(st.id)[a].value, st.w0_deg_h(a), 1e-10);
+  }
+}
+
+TEST(StaticSimulator, MatchesTheIndependentNumpyModelOfDataExamples) {
+  // data/examples/table2-turned-base.csv comes from scripts/make_examples.py, a numpy
+  // implementation of model.md that shares no code with this one: Table 2 gyro, Table 3
+  // passport, lat 55.75, w0 per start (-1.101, -0.881) and (-1.105, -0.867).
+  const std::string dir = std::string(DTG_SOURCE_DIR) + "/data/examples/";
+  const MeasurementSet numpy = ReadMeasurementsCsv(dir + "table2-turned-base.csv");
+  const StandPassport passport = ReadPassportJson(dir + "table3-passport.json");
+  GyroDescription g = NoiseFree(ShippedTable2Gyro());
+  const Site site = MakeSite(55.75, 0);
+  for (const auto& [start, w0] : std::map<std::string, Eigen::Vector2d>{
+           {"s1", {-1.101, -0.881}}, {"s2", {-1.105, -0.867}}}) {
+    g.w0_mean_deg_h = w0;
+    NormalSource rng(1);
+    const StaticSimulation s = SimulateStatic(ShippedEightPositionPlan(), g, passport, site, rng);
+    for (const MeasurementRow& want : numpy.rows) {
+      if (want.start != start) continue;
+      for (const MeasurementRow& got : s.measurements.rows) {
+        if (got.position == want.position) {
+          EXPECT_LT((got.J_mA - want.J_mA).norm(), 1e-12) << want.position;
+        }
+      }
+    }
   }
 }
 
