@@ -188,8 +188,9 @@ std::string GroupPositions(const EightPositionProblem& p, int g) {
   return s;
 }
 
-// Gram matrix of the unit-normalised columns of M: its determinant is the product of the squared
-// singular values, 1 for orthogonal columns and 0 for a rank-deficient M. Fixed size: cheap.
+// Determinant of the Gram matrix G of the unit-normalised columns of M: the product of its
+// eigenvalues (the squared singular values of the column-scaled M), each at most the number of
+// columns. Fixed size: cheap enough for every solve.
 double NormalisedGramDeterminant(const EightPositionProblem& p) {
   const Currents<double> in{p};
   Eigen::Matrix4d G = Eigen::Matrix4d::Zero();
@@ -208,9 +209,11 @@ double NormalisedGramDeterminant(const EightPositionProblem& p) {
 
 // Rank check of the seed's system in double, with a message that names the positions at fault.
 void CheckSolvable(const EightPositionProblem& p) {
-  // sigma_min / sigma_max > ~1e-9 for any healthy plan; this bound on the Gram determinant is far
-  // below what any plan of the seed's kind gives (~1e-2) and far above a singular one (~1e-30).
-  if (std::fabs(NormalisedGramDeterminant(p)) > 1e-20) return;
+  // Fast path: with m columns every eigenvalue of G is at most m, so det(G) > 1e-10 m^3 bounds
+  // lambda_min > 1e-10 and sigma_min / sigma_max > 1e-5 / m: well conditioned. The seed's plans
+  // give det(G) ~ 1e-2. Anything else gets the SVD below.
+  const double m = static_cast<double>(p.pairs[0].size() + p.pairs[1].size());
+  if (NormalisedGramDeterminant(p) > 1e-10 * m * m * m) return;
   Eigen::Matrix<double, 4, Eigen::Dynamic> M(4, p.pairs[0].size() + p.pairs[1].size());
   std::array<Eigen::Matrix<double, 2, Eigen::Dynamic>, 2> dJ, dN;
   const Currents<double> in{p};
@@ -234,7 +237,7 @@ void CheckSolvable(const EightPositionProblem& p) {
     if (Ms.col(c).norm() > 0) Ms.col(c).normalize();
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Ms);
   const Eigen::VectorXd sv = svd.singularValues();
-  if (sv(0) > 0 && sv(sv.size() - 1) / sv(0) > 1e-10) return;
+  if (sv(0) > 0 && sv(sv.size() - 1) / sv(0) > 1e-7) return;
   // Which group? Group 1 fixes K through dJ, group 2 Wn through dn.
   auto rank2 = [](const Eigen::Matrix<double, 2, Eigen::Dynamic>& m) {
     const Eigen::JacobiSVD<Eigen::MatrixXd> s(m);

@@ -1,1 +1,1 @@
-dtg_add_test(cli_solve_test SOURCES solve_cli_test.cc LIBS dtg_estimators)
+dtg_add_test(cli_solve_test SOURCES solve_cli_test.cc LIBS dtg_estimators dtg_study)

@@ -8,6 +8,7 @@
 #include "dtg/units.h"
 #include "seed/eight_position.h"
 #include "seed/seed_solvers.h"
+#include "study/worst_pattern.h"
 #include "support/test_support.h"
 
 namespace dtg::test {
@@ -228,43 +229,14 @@ TEST(SolveCli, MissingPositionIsExitThreeNamingIt) {
 }
 
 // The sign pattern of +-eps on the 24 angles that maximises the iteration's spectral radius
-// (single-flip hill climb; model.md section 4), as a passport.
+// (model.md section 4), as a passport.
 StandPassport WorstPattern(double eps_deg, const Site& site) {
-  const auto plan = EightPositionPlan();
-  auto passport_of = [&](unsigned pattern, double e_deg) {
-    StandPassport p;
-    int bit = 0;
-    for (const auto& pos : plan)
-      for (int k = 0; k < 3; ++k)
-        p.positions[pos.label].angles_rad[k] = ((pattern >> bit++) & 1 ? 1 : -1) * e_deg * kDegToRad;
-    return p;
-  };
-  auto rho = [&](unsigned pattern) {
-    const StandPassport p = passport_of(pattern, 5.0);
-    const MeasurementSet set = SyntheticMeasurements(plan, Table2Gyro(), {}, p, site);
-    return IterationSpectralRadius(BuildEightPositionProblem(set, "gyro", p, site));
-  };
-  std::mt19937_64 rng(5);
-  unsigned best = 0;
-  double best_rho = 0;
-  for (int restart = 0; restart < 12; ++restart) {
-    unsigned s = static_cast<unsigned>(rng()) & 0xFFFFFFu;
-    double r = rho(s);
-    for (bool improved = true; improved;) {
-      improved = false;
-      for (int b = 0; b < 24; ++b)
-        if (const double c = rho(s ^ (1u << b)); c > r) {
-          r = c;
-          s ^= 1u << b;
-          improved = true;
-        }
-    }
-    if (r > best_rho) {
-      best_rho = r;
-      best = s;
-    }
-  }
-  return passport_of(best, eps_deg);
+  std::vector<study::LabelledPosition> positions;
+  for (const auto& p : EightPositionPlan()) positions.push_back({p.label, p.start, p.theta_deg, p.phi_deg});
+  StandPassport passport;
+  for (const auto& [label, s] : study::WorstSignPattern(positions, Table2Gyro(), site))
+    for (int k = 0; k < 3; ++k) passport.positions[label].angles_rad[k] = s[k] * eps_deg * kDegToRad;
+  return passport;
 }
 
 TEST(SolveCli, DivergentIterationIsExitThreeWithSpectralRadius) {

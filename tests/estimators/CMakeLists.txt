@@ -1,1 +1,1 @@
-dtg_add_test(seed_solvers_test SOURCES seed_solvers_test.cc LIBS dtg_estimators)
+dtg_add_test(seed_solvers_test SOURCES seed_solvers_test.cc LIBS dtg_estimators dtg_study)

@@ -8,6 +8,7 @@
 #include "dtg/units.h"
 #include "seed/eight_position.h"
 #include "seed/seed_solvers.h"
+#include "study/worst_pattern.h"
 #include "support/test_support.h"
 
 namespace dtg {
@@ -98,45 +99,24 @@ TEST(Iterative, AgreesWhereConvergentAndReportsDivergence) {
 TEST(Iterative, SpectralRadiusOfWorstSignPattern) {
   const auto plan = EightPositionPlan();
   const GyroParameters g = test::Table2Gyro();
-  auto rho_for = [&](double eps_deg, unsigned pattern) {
+  std::vector<study::LabelledPosition> positions;
+  for (const auto& p : plan) positions.push_back({p.label, p.start, p.theta_deg, p.phi_deg});
+  const auto signs = study::WorstSignPattern(positions, g, kMoscow, 5.0);
+  auto rho_for = [&](double eps_deg, bool all_plus) {
     StandPassport passport;
-    int bit = 0;
-    for (const auto& pos : plan) {
-      PassportEntry& e = passport.positions[pos.label];
+    for (const auto& pos : plan)
       for (int k = 0; k < 3; ++k)
-        e.angles_rad[k] = ((pattern >> bit++) & 1 ? 1 : -1) * eps_deg * kDegToRad;
-    }
+        passport.positions[pos.label].angles_rad[k] =
+            (all_plus ? 1 : signs.at(pos.label)[k]) * eps_deg * kDegToRad;
     const MeasurementSet set = SyntheticMeasurements(plan, g, Table2Drifts(), passport, kMoscow);
     return IterationSpectralRadius(BuildEightPositionProblem(set, "gyro", passport, kMoscow));
   };
-  std::mt19937_64 rng(5);
-  unsigned best = 0;
-  double best_rho = 0;
-  for (int restart = 0; restart < 12; ++restart) {
-    unsigned s = static_cast<unsigned>(rng()) & 0xFFFFFFu;
-    double r = rho_for(5.0, s);
-    for (bool improved = true; improved;) {
-      improved = false;
-      for (int b = 0; b < 24; ++b) {
-        const double c = rho_for(5.0, s ^ (1u << b));
-        if (c > r) {
-          r = c;
-          s ^= 1u << b;
-          improved = true;
-        }
-      }
-    }
-    if (r > best_rho) {
-      best_rho = r;
-      best = s;
-    }
-  }
-  EXPECT_NEAR(best_rho, 0.3569, 0.002);
-  EXPECT_NEAR(rho_for(10.0, best), 1.5426, 0.01);
-  EXPECT_NEAR(rho_for(15.0, best), 24.39, 0.2);
+  EXPECT_NEAR(rho_for(5.0, false), 0.3569, 0.002);
+  EXPECT_NEAR(rho_for(10.0, false), 1.5426, 0.01);
+  EXPECT_NEAR(rho_for(15.0, false), 24.39, 0.2);
   // Every pattern that is the same on all positions leaves the group-1 load factor differences
   // zero (N_1 = 0): rho = 0, the iteration is exact after one step.
-  EXPECT_LT(rho_for(15.0, 0xFFFFFFu), 1e-9);
+  EXPECT_LT(rho_for(15.0, true), 1e-9);
 }
 
 // For random (not adversarial) misalignment the iteration converges far beyond 15 deg
