@@ -80,6 +80,7 @@ TEST(StaticSimulator, MatchesTheIndependentNumpyModelOfDataExamples) {
   const StandPassport passport = ReadPassportJson(dir + "table3-passport.json");
   GyroDescription g = NoiseFree(ShippedTable2Gyro());
   const Site site = MakeSite(55.75, 0);
+  int compared = 0;
   for (const auto& [start, w0] : std::map<std::string, Eigen::Vector2d>{
            {"s1", {-1.101, -0.881}}, {"s2", {-1.105, -0.867}}}) {
     g.w0_mean_deg_h = w0;
@@ -90,10 +91,12 @@ TEST(StaticSimulator, MatchesTheIndependentNumpyModelOfDataExamples) {
       for (const MeasurementRow& got : s.measurements.rows) {
         if (got.position == want.position) {
           EXPECT_LT((got.J_mA - want.J_mA).norm(), 1e-12) << want.position;
+          ++compared;
         }
       }
     }
   }
+  EXPECT_EQ(compared, 8);
 }
 
 TEST(StaticSimulator, TruthIsReturnedAndConsistent) {
