@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -253,6 +254,11 @@ int ExecuteRun(const RunOptions& o, std::string* session_name) {
 
   std::unique_ptr<hw::Rig> rig = MakeRig(backend, o, stored, plan, site, run_number);
   const hw::RigIdentity id = rig->Identity();
+  // planned_samples = dwell x the plan's rate: the device must sample at that rate.
+  if (std::abs(rig->gyro().SampleRate_hz() - plan.sample_rate_hz) > 1e-9 * plan.sample_rate_hz)
+    ThrowBadInput("run.sample-rate", "the plan samples at " + std::to_string(plan.sample_rate_hz) +
+                                         " Hz but the device at " +
+                                         std::to_string(rig->gyro().SampleRate_hz()) + " Hz");
   if (session->id == 0) {
     session->id = hw::CreatePlannedSession(*archive, *session, plan, *rig);
     session->gyro_serial = id.gyro_serial;
