@@ -228,9 +228,11 @@ void Sequencer::MeasurePosition(const PositionRecord& p, const std::string& turn
         std::min<std::size_t>(chunk, static_cast<std::size_t>(p.planned_samples - stored));
     const std::vector<CurrentSample> samples = gyro.Read(next_seq_, n, n);
     if (samples.size() != n || samples.front().seq != next_seq_)
-      ThrowHardware("hw.samples-lost", "the device returned samples " +
-                                           std::to_string(samples.front().seq) + ".. when " +
-                                           std::to_string(next_seq_) + " was due");
+      ThrowHardware("hw.samples-lost",
+                    "the device returned samples " + std::to_string(samples.front().seq) +
+                        ".. when " + std::to_string(next_seq_) +
+                        " was due: its buffer overflowed because the host fell behind (with the "
+                        "simulator: a time scale faster than the archive can commit; use max)");
     const GyroStatus st = gyro.Status();
     if (st.rotor_at_stop || st.loop_saturated || !st.loop_closed)
       ThrowHardware("hw.loop-lost", std::string("while sampling at ") + p.label + ": " +
