@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/QR>
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -290,8 +291,22 @@ ceres::Solver::Summary Solve(BuiltProblem* B, const JointOptions& o) {
   return summary;
 }
 
-std::string DescribeDirections(const std::vector<UnobservableDirection>& dirs) {
-  std::string out;
+// The null space of a badly planned fit has many directions, and any basis of it is arbitrary;
+// so the message first names every parameter the unobservable subspace touches, then the
+// directions themselves (the first 12).
+std::string DescribeDirections(const std::vector<UnobservableDirection>& dirs,
+                               double null_threshold) {
+  std::vector<std::string> involved;
+  int nulls = 0;
+  for (const UnobservableDirection& d : dirs) {
+    if (d.relative_singular_value >= null_threshold) continue;
+    ++nulls;
+    for (const std::string& p : d.parameters)
+      if (std::find(involved.begin(), involved.end(), p) == involved.end()) involved.push_back(p);
+  }
+  std::string out = fmt::format("\n  {} unobservable direction(s) involving {} parameter(s):", nulls,
+                                involved.size());
+  for (const std::string& p : involved) out += " " + p;
   int shown = 0;
   for (const UnobservableDirection& d : dirs) {
     out += fmt::format("\n  direction (relative singular value {:.2g}) mixes", d.relative_singular_value);
@@ -403,7 +418,7 @@ CalibrationResult JointCalibration(const MeasurementSet& set, const StandPasspor
                     "of {}); add positions, base azimuths or passport priors, hold the passport, "
                     "or pass --allow-unobservable to get the result with this list:{}",
                     set.source.empty() ? "joint fit" : set.source, an.rank, an.columns,
-                    DescribeDirections(res.unobservable)));
+                    DescribeDirections(res.unobservable, o.null_threshold)));
   }
 
   const bool sigmas_known = L.has_sigmas || dof > 0;
