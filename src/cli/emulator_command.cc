@@ -34,7 +34,7 @@ int RunEmulator(const EmulatorOptions& o) {
   if (site_options.latitude_text.empty() && site_options.site_file.empty())
     site_options.latitude_text = kDefaultLatitude;
   hw::SimBackendOptions s;
-  s.gyro_file = o.gyro_file;
+  s.gyro_file = DefaultSimGyroFile(o.gyro_file);
   s.passport_file = o.passport_file;
   s.site = site_options.Resolve();
   s.seed = static_cast<std::uint64_t>(o.seed);
@@ -71,7 +71,7 @@ void RegisterEmulator(CLI::App& app, Action* action) {
       "ADDRESS`; runs until killed.");
   sub->add_option("--tcp", o->tcp, "listen on 127.0.0.1:PORT (port 0 picks a free port)");
   sub->add_flag("--pty", o->pty, "serve on a new pseudo-terminal; ADDRESS is its /dev/pts path");
-  sub->add_option("--gyro", o->gyro_file, "gyro description YAML; default: the Table 2 gyro");
+  sub->add_option("--gyro", o->gyro_file, "gyro description YAML; default: data/gyros/table2.yaml");
   sub->add_option("--stand-passport", o->passport_file,
                   "orientation errors of the simulated stand (needs --plan for the labels)");
   sub->add_option("--plan", o->plan_file, "plan whose labels the stand passport uses");

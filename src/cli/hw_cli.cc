@@ -37,8 +37,8 @@ void RunOptions::Register(CLI::App* app, bool certify) {
                           : "resume this interrupted session (the plan and site come from the "
                             "archive)");
   app->add_option("--gyro", gyro_file,
-                  "sim: gyro description YAML (src/sim/gyro_description.h keys); default: the "
-                  "seed's Table 2 gyro");
+                  "sim: gyro description YAML (src/sim/gyro_description.h keys); default: "
+                  "data/gyros/table2.yaml, the seed's Table 2 gyro");
   app->add_option("--stand-passport", passport_file,
                   "sim: orientation errors of the simulated stand (dtg-stand-passport/1 JSON)");
   app->add_option("--time-scale", time_scale,
@@ -63,32 +63,38 @@ void RunOptions::Register(CLI::App* app, bool certify) {
   site.Register(app);
 }
 
-std::string LoadPlanText(const std::string& plan_file, std::string* source) {
-  std::vector<std::string> candidates;
-  if (!plan_file.empty()) {
-    candidates.push_back(plan_file);
-  } else {
-    char exe[4096];
-    const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (n > 0) {
-      std::string dir(exe, static_cast<std::size_t>(n));
-      dir = dir.substr(0, dir.rfind('/'));
-      for (const char* rel : {"/../data/plans/eight-position.yaml", "/data/plans/eight-position.yaml",
-                              "/../../data/plans/eight-position.yaml"})
-        candidates.push_back(dir + rel);
-    }
+std::string FindShippedFile(const std::string& relative) {
+  char exe[4096];
+  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n <= 0) return "";
+  std::string dir(exe, static_cast<std::size_t>(n));
+  dir = dir.substr(0, dir.rfind('/'));
+  for (const char* up : {"/../", "/", "/../../"}) {
+    const std::string path = dir + up + relative;
+    if (std::ifstream(path)) return path;
   }
-  for (const std::string& path : candidates) {
+  return "";
+}
+
+std::string LoadPlanText(const std::string& plan_file, std::string* source) {
+  const std::string path =
+      plan_file.empty() ? FindShippedFile("data/plans/eight-position.yaml") : plan_file;
+  if (!path.empty()) {
     std::ifstream in(path);
-    if (!in) continue;
-    std::stringstream text;
-    text << in.rdbuf();
-    *source = path;
-    return text.str();
+    if (in) {
+      std::stringstream text;
+      text << in.rdbuf();
+      *source = path;
+      return text.str();
+    }
   }
   if (!plan_file.empty()) ThrowBadInput("plan.open", plan_file + ": cannot open the plan file");
   *source = "embedded eight-position plan";
   return kEmbeddedEightPositionPlan;
+}
+
+std::string DefaultSimGyroFile(const std::string& gyro_file) {
+  return gyro_file.empty() ? FindShippedFile("data/gyros/table2.yaml") : gyro_file;
 }
 
 namespace {
@@ -103,7 +109,7 @@ void OnInterrupt(int) {
 // What a resume needs to rebuild the same backend.
 nlohmann::json BackendOptionsJson(const RunOptions& o) {
   nlohmann::json j;
-  j["gyro_file"] = o.gyro_file;
+  j["gyro_file"] = DefaultSimGyroFile(o.gyro_file);
   j["passport_file"] = o.passport_file;
   j["seed"] = o.seed;
   j["faults"] = o.faults;

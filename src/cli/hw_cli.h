@@ -26,7 +26,7 @@ struct RunOptions {
   std::string archive = kDefaultArchive;
   std::string session;
   std::string resume;
-  std::string gyro_file;      // sim
+  std::string gyro_file;      // sim; default DefaultSimGyroFile("")
   std::string passport_file;  // sim: the simulated stand's orientation errors
   std::string time_scale = "max";
   std::string faults;         // sim
@@ -46,6 +46,13 @@ std::string LoadPlanText(const std::string& plan_file, std::string* source);
 // Runs a new session or resumes one. Returns 0 when the session is complete, 130 after Ctrl-C
 // (the session is resumable); throws dtg::Error otherwise. `session_name` receives the name.
 int ExecuteRun(const RunOptions& options, std::string* session_name);
+
+// A file shipped in the source tree (e.g. "data/gyros/table2.yaml"), looked up next to the
+// executable (build/dtgcal -> ../); "" when not found.
+std::string FindShippedFile(const std::string& relative);
+// The simulator's gyro: `gyro_file`, else the shipped data/gyros/table2.yaml, else "" (then the
+// sim backend's built-in copy of the Table 2 gyro, hw/sim/sim_backend.h).
+std::string DefaultSimGyroFile(const std::string& gyro_file);
 
 // Ctrl-C sets the flag during a run instead of killing the process; a second Ctrl-C kills.
 const std::atomic<bool>* InstallStopHandler();
