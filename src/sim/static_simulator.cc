@@ -1,5 +1,6 @@
 #include "sim/static_simulator.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "dtg/dtg_model.h"

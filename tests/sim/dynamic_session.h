@@ -8,6 +8,7 @@
 // For tests and benchmarks only: the production sequencer is hw/sequencer's, on the sim backend.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
