@@ -15,7 +15,8 @@
 
 namespace dtg::cli {
 
-constexpr const char* kSoftwareVersion = "dtgcal 0.1.0";
+// From the CMake project version (src/cli/CMakeLists.txt), the one place it is written.
+constexpr const char* kSoftwareVersion = "dtgcal " DTG_VERSION;
 constexpr const char* kDefaultArchive = "dtgcal.db";
 constexpr const char* kDefaultLatitude = "55.75";  // the seed's site, Moscow
 

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cli/cli_common.h"
+#include "cli/hw_cli.h"
 #include "dtg/error.h"
 
 int main(int argc, char** argv) {
@@ -13,7 +14,7 @@ int main(int argc, char** argv) {
       "Earth rate and gravity as references.\nExit status: 0 success, 2 bad usage or input, "
       "3 the data cannot answer, 4 hardware or link failure."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "dtgcal 0.1.0");
+  app.set_version_flag("--version", dtg::cli::kSoftwareVersion);
   dtg::cli::Action action;
   for (dtg::cli::CommandRegistrar r : dtg::cli::CommandRegistry()) r(app, &action);
   try {
