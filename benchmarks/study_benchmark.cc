@@ -23,9 +23,9 @@ StudySpec SpecWith(const std::string& methods) {
 
 void RunMethod(benchmark::State& state, const std::string& methods, bool sigmas) {
   const StudySpec spec = SpecWith(methods);
-  const std::vector<GridPoint> grid = spec.Grid();
+  const std::vector<PointSetup> points = PreparePoints(spec);
   long t = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(RunTrial(spec, grid, t++, sigmas));
+  for (auto _ : state) benchmark::DoNotOptimize(RunTrial(spec, points, t++, sigmas));
   state.SetItemsProcessed(state.iterations());
 }
 

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace dtg {
@@ -68,6 +69,23 @@ Mat3<T> CaseFromGeo(const T& theta_rad, const T& phi_rad, const T& psi_rad, cons
                     const T& beta_rad, const T& gamma_rad) {
   return OrientationError(alpha_rad, beta_rad, gamma_rad) * SetPosition(theta_rad, phi_rad) *
          R3(psi_rad);
+}
+
+// Partial derivatives of OrientationError with respect to alpha, beta, gamma (rad^-1), from the
+// same sines and cosines: dE/dalpha = R3 R2 R1', dE/dbeta = R3 R2' R1, dE/dgamma = R3' R2 R1.
+inline std::array<Mat3<double>, 3> OrientationErrorDerivatives(double alpha_rad, double beta_rad,
+                                                               double gamma_rad) {
+  const double ca = std::cos(alpha_rad), sa = std::sin(alpha_rad);
+  const double cb = std::cos(beta_rad), sb = std::sin(beta_rad);
+  const double cg = std::cos(gamma_rad), sg = std::sin(gamma_rad);
+  Mat3<double> r1, r2, r3, d1, d2, d3;
+  r1 << 1, 0, 0, 0, ca, sa, 0, -sa, ca;
+  r2 << cb, 0, -sb, 0, 1, 0, sb, 0, cb;
+  r3 << cg, sg, 0, -sg, cg, 0, 0, 0, 1;
+  d1 << 0, 0, 0, 0, -sa, ca, 0, -ca, -sa;
+  d2 << -sb, 0, -cb, 0, 0, 0, cb, 0, -sb;
+  d3 << -sg, cg, 0, -cg, -sg, 0, 0, 0, 0;
+  return {r3 * r2 * d1, r3 * d2 * r1, d3 * r2 * r1};
 }
 
 // Inverse of OrientationError: the (alpha, beta, gamma) with R3(g) R2(b) R1(a) = E.

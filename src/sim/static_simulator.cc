@@ -164,7 +164,7 @@ class Generator {
   // The exact sigma of a row's mean (header: three independent contributions).
   Eigen::Vector2d SigmaOfMean_mA(double theta_rad, double phi_rad, double psi_rad,
                                  const std::array<double, 3>& passport_rad,
-                                 const Eigen::Vector2d& w0_deg_h, long n, double dwell_start_s,
+                                 const Eigen::Vector2d& /*w0_deg_h*/, long n, double dwell_start_s,
                                  double dwell_s) const {
     const GyroNoise& noise = gyro_.noise;
     const double white = noise.noise_current_sigma_mA * noise.noise_current_sigma_mA /
@@ -178,19 +178,24 @@ class Generator {
 
     const double lock_sigma_rad = noise.lock_repeatability_arcsec * kArcsecToRad;
     if (lock_sigma_rad > 0) {
-      // Central differences: the currents are smooth in the angles; h = 1e-4 rad keeps the
-      // truncation error (~h^2) far below the derivative's size.
-      constexpr double h = 1e-4;
+      // G = dJ/d(alpha, beta, gamma) in closed form: with At = E B (B = A R3(psi)),
+      // dAt/dk = (dE/dk) B, dw = dAt w_g, dn = dAt e3, and from seed eq. 2
+      // dJ = K^-1 (dw - Wn dn - wh (dnz n + nz dn)) on the x, y components.
+      const std::array<Mat3<double>, 3> dE = OrientationErrorDerivatives(
+          passport_rad[kAlpha], passport_rad[kBeta], passport_rad[kGamma]);
+      const Mat3<double> B = SetPosition(theta_rad, phi_rad) * R3(psi_rad);
+      const Mat3<double> At =
+          OrientationError(passport_rad[kAlpha], passport_rad[kBeta], passport_rad[kGamma]) * B;
+      const Eigen::Vector3d n = At.col(2), w_g = site_.EarthRate_g_deg_h();
+      const Eigen::Matrix2d Wn = gyro_.parameters.Wn();
+      const double wh = gyro_.parameters.wh_deg_h_g2;
       Eigen::Matrix<double, 2, 3> G;
       for (int k = 0; k < 3; ++k) {
-        std::array<double, 3> plus = passport_rad, minus = passport_rad;
-        plus[k] += h;
-        minus[k] -= h;
-        G.col(k) = (SteadyStateCurrents_mA(gyro_.parameters, w0_deg_h, theta_rad, phi_rad,
-                                           psi_rad, plus, site_) -
-                    SteadyStateCurrents_mA(gyro_.parameters, w0_deg_h, theta_rad, phi_rad,
-                                           psi_rad, minus, site_)) /
-                   (2 * h);
+        const Mat3<double> dAt = dE[k] * B;
+        const Eigen::Vector3d dw = dAt * w_g, dn = dAt.col(2);
+        const Eigen::Vector2d drate = dw.head<2>() - Wn * dn.head<2>() -
+                                      wh * (dn(2) * n.head<2>() + n(2) * dn.head<2>());
+        G.col(k) = Kinv_ * drate;
       }
       var += lock_sigma_rad * lock_sigma_rad * (G * G.transpose()).diagonal();
     }

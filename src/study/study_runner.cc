@@ -76,46 +76,62 @@ std::pair<long, long> ShardRange(long total, int k, int n) {
   return {total * (k - 1) / n, total * k / n};
 }
 
-TrialRow RunTrial(const StudySpec& spec, const std::vector<GridPoint>& grid, long trial,
+std::vector<PointSetup> PreparePoints(const StudySpec& spec) {
+  std::vector<PointSetup> points;
+  for (const GridPoint& g : spec.Grid()) {
+    PointSetup ps;
+    sim::GyroDescription& gyro = ps.gyro;
+    gyro = spec.gyro;
+    sim::GyroNoise& noise = gyro.noise;
+    noise.noise_current_sigma_mA = Value(g, "noise_current_sigma_mA", noise.noise_current_sigma_mA);
+    noise.adc_bits = static_cast<int>(Value(g, "adc_bits", noise.adc_bits));
+    noise.turn_on_spread_deg_h = Value(g, "turn_on_spread_deg_h", noise.turn_on_spread_deg_h);
+    noise.drift_random_walk_deg_h_per_rth =
+        Value(g, "drift_random_walk_deg_h_per_rth", noise.drift_random_walk_deg_h_per_rth);
+    noise.lock_repeatability_arcsec =
+        Value(g, "lock_repeatability_arcsec", noise.lock_repeatability_arcsec);
+    TestPlan& plan = ps.plan;
+    plan = spec.plan;
+    const int repeats = static_cast<int>(Value(g, "repeats", 1));
+    if (repeats > 1) {
+      std::vector<PlannedStart> all;
+      for (int r = 1; r <= repeats; ++r)
+        for (PlannedStart s : spec.plan.starts) {
+          s.id += "_rep" + std::to_string(r);
+          all.push_back(s);
+        }
+      plan.starts = all;
+    }
+    ps.azimuth_error_deg = Value(g, "base_azimuth_error_deg", 0.0);
+    const double azimuth_known_deg = Value(g, "base_azimuth_deg", 0.0);
+    for (PlannedStart& s : plan.starts) {
+      // The truth; the file keeps the nominal value, which includes the known turn.
+      s.base_azimuth_deg += azimuth_known_deg + ps.azimuth_error_deg;
+      for (PlannedPosition& p : s.positions) p.dwell_s = Value(g, "dwell_s", p.dwell_s);
+    }
+    ps.misalignment_rad = Value(g, "misalignment_deg", 0.0) * kDegToRad;
+    ps.passport_sigma_rad = Value(g, "passport_error_deg", 0.0) * kDegToRad;
+    ps.site_true = MakeSite(spec.latitude_deg, spec.height_m);
+    ps.site_told = MakeSite(spec.latitude_deg + Value(g, "latitude_error_deg", 0.0), spec.height_m);
+    points.push_back(std::move(ps));
+  }
+  return points;
+}
+
+TrialRow RunTrial(const StudySpec& spec, const std::vector<PointSetup>& points, long trial,
                   bool sigmas) {
   TrialRow row;
   row.trial = trial;
   row.point = static_cast<int>(trial / spec.trials_per_point);
-  const GridPoint& g = grid.at(row.point);
+  const PointSetup& point = points.at(row.point);
+  const sim::GyroDescription& gyro = point.gyro;
+  const TestPlan& plan = point.plan;
+  const double azimuth_error_deg = point.azimuth_error_deg;
   sim::NormalSource rng(TrialSeed(spec.seed, static_cast<std::uint64_t>(trial)));
 
-  // The gyro and plan of this grid point.
-  sim::GyroDescription gyro = spec.gyro;
-  sim::GyroNoise& noise = gyro.noise;
-  noise.noise_current_sigma_mA = Value(g, "noise_current_sigma_mA", noise.noise_current_sigma_mA);
-  noise.adc_bits = static_cast<int>(Value(g, "adc_bits", noise.adc_bits));
-  noise.turn_on_spread_deg_h = Value(g, "turn_on_spread_deg_h", noise.turn_on_spread_deg_h);
-  noise.drift_random_walk_deg_h_per_rth =
-      Value(g, "drift_random_walk_deg_h_per_rth", noise.drift_random_walk_deg_h_per_rth);
-  noise.lock_repeatability_arcsec =
-      Value(g, "lock_repeatability_arcsec", noise.lock_repeatability_arcsec);
-  TestPlan plan = spec.plan;
-  const int repeats = static_cast<int>(Value(g, "repeats", 1));
-  if (repeats > 1) {
-    std::vector<PlannedStart> all;
-    for (int r = 1; r <= repeats; ++r)
-      for (PlannedStart s : spec.plan.starts) {
-        s.id += "_rep" + std::to_string(r);
-        all.push_back(s);
-      }
-    plan.starts = all;
-  }
-  const double azimuth_error_deg = Value(g, "base_azimuth_error_deg", 0.0);
-  const double azimuth_known_deg = Value(g, "base_azimuth_deg", 0.0);
-  for (PlannedStart& s : plan.starts) {
-    // The truth; the file keeps the nominal value, which includes the known turn.
-    s.base_azimuth_deg += azimuth_known_deg + azimuth_error_deg;
-    for (PlannedPosition& p : s.positions) p.dwell_s = Value(g, "dwell_s", p.dwell_s);
-  }
-
   // The stand's true orientation errors, and the passport the estimators are given.
-  const double m_rad = Value(g, "misalignment_deg", 0.0) * kDegToRad;
-  const double passport_sigma_rad = Value(g, "passport_error_deg", 0.0) * kDegToRad;
+  const double m_rad = point.misalignment_rad;
+  const double passport_sigma_rad = point.passport_sigma_rad;
   StandPassport truth, known;
   const auto* worst = spec.worst_pattern ? &WorstPatternOf(spec) : nullptr;
   for (const PlannedStart& s : spec.plan.starts)
@@ -133,9 +149,8 @@ TrialRow RunTrial(const StudySpec& spec, const std::vector<GridPoint>& grid, lon
       }
     }
 
-  const Site site_true = MakeSite(spec.latitude_deg, spec.height_m);
-  const Site site_told =
-      MakeSite(spec.latitude_deg + Value(g, "latitude_error_deg", 0.0), spec.height_m);
+  const Site& site_true = point.site_true;
+  const Site& site_told = point.site_told;
   sim::StaticSimulationOptions sim_options;
   sim_options.level = sim::StaticSimulationOptions::Level::kMeans;
   sim::StaticSimulation simulation = sim::SimulateStatic(plan, gyro, truth, site_true, rng, sim_options);
@@ -196,12 +211,12 @@ std::vector<TrialRow> RunTrials(const StudySpec& spec, const RunOptions& options
   const long last = options.last_trial < 0 ? total : std::min(options.last_trial, total);
   if (first < 0 || first > last) ThrowBadInput("study.range", "empty or invalid trial range");
   if (spec.worst_pattern) WorstPatternOf(spec);  // once, before the workers start
-  const std::vector<GridPoint> grid = spec.Grid();
+  const std::vector<PointSetup> points = PreparePoints(spec);
   std::vector<TrialRow> rows(static_cast<size_t>(last - first));
   std::atomic<long> done{0};
   auto body = [&](const tbb::blocked_range<long>& r) {
     for (long t = r.begin(); t != r.end(); ++t) {
-      rows[static_cast<size_t>(t - first)] = RunTrial(spec, grid, t, options.sigmas);
+      rows[static_cast<size_t>(t - first)] = RunTrial(spec, points, t, options.sigmas);
       const long d = ++done;
       if (options.progress) options.progress(d);
     }

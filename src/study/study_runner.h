@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "dtg/site.h"
 #include "study/study_spec.h"
 
 namespace dtg::study {
@@ -48,8 +49,19 @@ std::pair<long, long> ShardRange(long total, int k, int n);
 
 std::vector<TrialRow> RunTrials(const StudySpec& spec, const RunOptions& options);
 
-// One trial (at grid point `grid[trial / trials_per_point]`), exposed for tests and benchmarks.
-TrialRow RunTrial(const StudySpec& spec, const std::vector<GridPoint>& grid, long trial,
+// What every trial of one grid point shares: its gyro, plan and sites, made once.
+struct PointSetup {
+  sim::GyroDescription gyro;
+  TestPlan plan;  // with the grid's dwell, repeats and true base azimuth
+  double azimuth_error_deg = 0.0;
+  double misalignment_rad = 0.0;
+  double passport_sigma_rad = 0.0;
+  Site site_true, site_told;
+};
+std::vector<PointSetup> PreparePoints(const StudySpec& spec);
+
+// One trial (at point `points[trial / trials_per_point]`), exposed for tests and benchmarks.
+TrialRow RunTrial(const StudySpec& spec, const std::vector<PointSetup>& points, long trial,
                   bool sigmas);
 
 }  // namespace dtg::study

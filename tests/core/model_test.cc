@@ -140,3 +140,20 @@ TEST(Model, PredictedCurrentsNullTheRateEquation) {
 
 }  // namespace
 }  // namespace dtg
+
+namespace dtg {
+namespace {
+
+// The closed-form derivatives of E against central differences.
+TEST(Rotations, OrientationErrorDerivativesMatchFiniteDifferences) {
+  const double a = 0.11, b = -0.07, g = 0.19, h = 1e-6;
+  const std::array<Mat3<double>, 3> d = OrientationErrorDerivatives(a, b, g);
+  const Mat3<double> fd[3] = {
+      (OrientationError(a + h, b, g) - OrientationError(a - h, b, g)) / (2 * h),
+      (OrientationError(a, b + h, g) - OrientationError(a, b - h, g)) / (2 * h),
+      (OrientationError(a, b, g + h) - OrientationError(a, b, g - h)) / (2 * h)};
+  for (int k = 0; k < 3; ++k) EXPECT_LT((d[k] - fd[k]).cwiseAbs().maxCoeff(), 1e-9) << k;
+}
+
+}  // namespace
+}  // namespace dtg
