@@ -421,6 +421,17 @@ CalibrationResult JointCalibration(const MeasurementSet& set, const StandPasspor
                     DescribeDirections(res.unobservable, o.null_threshold)));
   }
 
+  // A fit that ran out of iterations is not an answer (contract.md: divergence is exit 3). It
+  // happens where weak directions make the cost nearly flat; they are named.
+  if (summary.termination_type == ceres::NO_CONVERGENCE && !o.allow_unobservable)
+    ThrowUnanswerable(
+        "joint.no-convergence",
+        fmt::format("{}: the joint fit did not converge in {} iterations (Jacobian rank {} of {}); "
+                    "add priors or positions, or pass --allow-unobservable to get the last "
+                    "iterate with the weak directions:{}",
+                    set.source.empty() ? "joint fit" : set.source, o.max_iterations, an.rank,
+                    an.columns, DescribeDirections(res.unobservable, o.near_threshold)));
+
   const bool sigmas_known = L.has_sigmas || dof > 0;
   auto estimate = [&](double value, int column, double unit_scale) {
     Estimate e;

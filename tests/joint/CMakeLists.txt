@@ -4,3 +4,4 @@ dtg_add_test(joint_consistency_test SOURCES consistency_test.cc LIBS dtg_estimat
 dtg_add_test(joint_passport_test SOURCES passport_test.cc LIBS dtg_estimators)
 dtg_add_test(joint_multigyro_test SOURCES multigyro_test.cc LIBS dtg_estimators)
 dtg_add_test(joint_cli_test SOURCES cli_test.cc LIBS dtg_estimators)
+dtg_add_test(joint_no_convergence_test SOURCES no_convergence_test.cc)
