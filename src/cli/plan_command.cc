@@ -30,6 +30,7 @@ struct PlanReport {
   std::string path;
   TestPlan plan;
   CalibrationResult prediction;
+  Eigen::Vector2d row_sigma_mA = Eigen::Vector2d::Zero();
   double duration_s = 0;
 };
 
@@ -67,6 +68,8 @@ nlohmann::ordered_json ReportJson(const PlanReport& r) {
   j["parameter_count"] = r.prediction.parameter_count;
   j["unobservable"] = full["observability"]["unobservable"];
   j["duration_s"] = r.duration_s;
+  j["noise"]["row_sigma_Jx_mA"] = r.row_sigma_mA(0);
+  j["noise"]["row_sigma_Jy_mA"] = r.row_sigma_mA(1);
   j["positions"] = r.plan.PositionCount();
   j["starts"] = r.plan.starts.size();
   return j;
@@ -99,7 +102,9 @@ int RunPlan(const PlanOptions& o) {
     PlanReport r;
     r.path = path;
     r.plan = ReadTestPlanYaml(path);
-    r.prediction = study::PredictPlan(r.plan, gyro, passport, site, po);
+    study::PlanPrediction p = study::PredictPlan(r.plan, gyro, passport, site, po);
+    r.prediction = std::move(p.result);
+    r.row_sigma_mA = p.row_sigma_mA;
     const hw::PositionCode home{};
     r.duration_s = hw::PlannedDuration_s(hw::OrderPlan(r.plan, home, 0.0), home, hw::RigTiming{});
     reports.push_back(std::move(r));
@@ -162,7 +167,9 @@ void RegisterPlan(CLI::App& app, Action* action) {
   sub->add_option("--gyro", o->gyro,
                   "gyro description (YAML, dtg-gyro/1) with its noise; default data/gyros/table2.yaml");
   sub->add_option("--sigma-current-mA", o->sigma_current_mA,
-                  "white noise of one current sample, mA (1-sigma, per axis), instead of the gyro's");
+                  "white noise of one current sample, mA (1-sigma, per axis); then the only noise "
+                  "(no ADC, drift walk or lock error): each position mean has S/sqrt(dwell_s x "
+                  "sample_rate_hz)");
   sub->add_flag("--estimate-passport", o->estimate_passport,
                 "the stand's angles are parameters too (passport sigmas are priors)");
   sub->add_option("--level-prior-arcsec", o->level_prior_arcsec,

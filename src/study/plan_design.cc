@@ -6,11 +6,15 @@
 
 namespace dtg::study {
 
-CalibrationResult PredictPlan(const TestPlan& plan, const sim::GyroDescription& gyro_in,
+PlanPrediction PredictPlan(const TestPlan& plan, const sim::GyroDescription& gyro_in,
                               const StandPassport& passport_in, const Site& site,
                               const PlanDesignOptions& options) {
   sim::GyroDescription gyro = gyro_in;
-  if (options.sigma_current_mA) gyro.noise.noise_current_sigma_mA = *options.sigma_current_mA;
+  if (options.sigma_current_mA) {
+    gyro.noise = sim::GyroNoise{};
+    gyro.noise.noise_current_sigma_mA = *options.sigma_current_mA;
+    gyro.noise.lock_repeatability_arcsec = 0.0;
+  }
   // Turn-on spread only moves w0, which is estimated per start: it cannot change the bound.
   gyro.noise.turn_on_spread_deg_h = 0.0;
   StandPassport passport = passport_in;
@@ -37,7 +41,10 @@ CalibrationResult PredictPlan(const TestPlan& plan, const sim::GyroDescription& 
   jo.estimate_passport = options.estimate_passport;
   jo.fit_wh = options.fit_wh;
   jo.allow_unobservable = true;
-  return JointCalibration(set, passport, site, jo);
+  PlanPrediction out;
+  out.row_sigma_mA = set.rows.front().sigma_J_mA.value_or(Eigen::Vector2d::Zero());
+  out.result = JointCalibration(set, passport, site, jo);
+  return out;
 }
 
 }  // namespace dtg::study

@@ -8,6 +8,7 @@
 // the rank and the unobservable directions in parameter names.
 #pragma once
 
+#include <Eigen/Core>
 #include <optional>
 
 #include "dtg/calibration.h"
@@ -21,13 +22,22 @@ namespace dtg::study {
 struct PlanDesignOptions {
   bool estimate_passport = false;  // the passport is a parameter (with passport sigmas as priors)
   bool fit_wh = false;
-  // Per-sample white current noise, mA, instead of the gyro description's.
+  // White current noise of one sample, mA (1-sigma per axis). When given it is the only noise:
+  // the ADC, the random walk and the lock repeatability of the gyro description are switched
+  // off, so the result is the plain Cramér–Rao bound for row sigmas S / sqrt(dwell x rate).
   std::optional<double> sigma_current_mA;
   // A level prior (inclinometer) on alpha and beta of every position without passport sigmas.
   std::optional<double> level_prior_arcsec;
 };
 
-CalibrationResult PredictPlan(const TestPlan& plan, const sim::GyroDescription& gyro,
+struct PlanPrediction {
+  CalibrationResult result;
+  // The standard uncertainty of each position mean the bound was computed with, mA (x, y of
+  // the first row; rows differ only through dwell and the lock term).
+  Eigen::Vector2d row_sigma_mA = Eigen::Vector2d::Zero();
+};
+
+PlanPrediction PredictPlan(const TestPlan& plan, const sim::GyroDescription& gyro,
                               const StandPassport& passport, const Site& site,
                               const PlanDesignOptions& options);
 

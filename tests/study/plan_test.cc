@@ -5,6 +5,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dtg/dtg_model.h"
+#include "dtg/rotations.h"
+#include "dtg/units.h"
+#include "sim/gyro_description.h"
 #include "study/plan_design.h"
 #include "study/study_output.h"
 #include "study/study_runner.h"
@@ -56,6 +60,61 @@ TEST(Plan, PassportObservabilityOfTheSeedPlanAndOfFourAzimuths) {
   EXPECT_EQ(j[1]["parameter_count"], 8 + 8 * 2 + 8 * 3);
   EXPECT_TRUE(j[1]["passport"]["2C"]["gamma_deg"]["sigma"].is_number());
   EXPECT_GT(j[1]["duration_s"].get<double>(), 32 * 90.0);
+}
+
+// With --sigma-current-mA S the bound is the textbook one: rows with sigma S / sqrt(N), Fisher
+// information F = G^T G / sigma^2 from the model's derivatives (central differences of
+// PredictCurrents_mA with respect to the 8 gyro parameters and each start's w0 here, an
+// implementation that shares nothing with the joint estimator but the model function).
+TEST(Plan, WhiteNoiseBoundEqualsIndependentFisherComputation) {
+  ScratchDir dir;
+  const double S_mA = 0.01;
+  const CommandResult r = RunDtgcal({"plan", kData + "plans/four-azimuths.yaml", "--lat", "55.75",
+                                     "--sigma-current-mA", "0.01", "--json", dir.File("p.json")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json plan = nlohmann::json::parse(ReadFile(dir.File("p.json")));
+  const TestPlan tp = ReadTestPlanYaml(kData + "plans/four-azimuths.yaml");
+  const double N = tp.starts[0].positions[0].dwell_s * tp.sample_rate_hz;
+  const double sigma_row = S_mA / std::sqrt(N);
+  EXPECT_NEAR(plan["noise"]["row_sigma_Jx_mA"].get<double>(), sigma_row, 1e-12);
+  const sim::GyroDescription gyro = sim::ReadGyroDescriptionYaml(kData + "gyros/table2.yaml");
+  const Site site = MakeSite(55.75, 0.0);
+  const int n_starts = static_cast<int>(tp.starts.size());
+  const int n_par = 8 + 2 * n_starts;
+  // Parameter vector: Kx Kxy Kyx Ky wgx wgy wkvx wkvy, then w0 per start.
+  Eigen::VectorXd x0(n_par);
+  for (int k = 0; k < 4; ++k) x0(k) = gyro.parameters.scale_deg_h_mA[k];
+  for (int k = 0; k < 4; ++k) x0(4 + k) = gyro.parameters.gdrift_deg_h_g[k];
+  for (int s = 0; s < n_starts; ++s) x0.segment<2>(8 + 2 * s) = gyro.w0_mean_deg_h;
+  auto currents = [&](const Eigen::VectorXd& x) {
+    std::vector<double> J;
+    for (int s = 0; s < n_starts; ++s)
+      for (const PlannedPosition& p : tp.starts[s].positions) {
+        const CaseInputs<double> in = CaseInputsOf(
+            CaseFromGeo(p.theta_deg * kDegToRad, p.phi_deg * kDegToRad,
+                        tp.starts[s].base_azimuth_deg * kDegToRad, 0.0, 0.0, 0.0),
+            site.EarthRate_g_deg_h());
+        const Eigen::Vector2d j =
+            PredictCurrents_mA(x.data(), x.data() + 4, 0.0, x.data() + 8 + 2 * s, in);
+        J.push_back(j(0));
+        J.push_back(j(1));
+      }
+    return Eigen::Map<Eigen::VectorXd>(J.data(), J.size()).eval();
+  };
+  const Eigen::VectorXd J0 = currents(x0);
+  Eigen::MatrixXd G(J0.size(), n_par);
+  for (int k = 0; k < n_par; ++k) {
+    const double h = 1e-6 * std::max(1.0, std::fabs(x0(k)));
+    Eigen::VectorXd xp = x0, xm = x0;
+    xp(k) += h;
+    xm(k) -= h;
+    G.col(k) = (currents(xp) - currents(xm)) / (2 * h);
+  }
+  const Eigen::MatrixXd cov = (G.transpose() * G / (sigma_row * sigma_row)).inverse();
+  const char* names[8] = {"Kx", "Kxy", "Kyx", "Ky", "wgx", "wgy", "wkvx", "wkvy"};
+  for (int k = 0; k < 8; ++k)
+    EXPECT_NEAR(plan["parameters"][names[k]]["sigma"].get<double>() / std::sqrt(cov(k, k)), 1.0, 1e-5)
+        << names[k];
 }
 
 TEST(Plan, BadInputRefused) {
