@@ -4,6 +4,8 @@
 // sustains while committing every chunk as it arrives).
 #include <benchmark/benchmark.h>
 
+#include "support/test_support.h"
+
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -17,22 +19,8 @@ namespace dtg::hw {
 namespace {
 
 TestPlan Plan() {
-  TestPlan plan;
-  plan.name = "eight";
-  plan.sample_rate_hz = 100.0;
-  for (int g = 0; g < 2; ++g) {
-    PlannedStart s;
-    s.id = "s" + std::to_string(g + 1);
-    for (int k = 0; k < 4; ++k) {
-      PlannedPosition p;
-      p.label = std::to_string(g + 1) + std::string(1, static_cast<char>('A' + k));
-      p.theta_deg = 90.0 * g;
-      p.phi_deg = 90.0 * k;
-      s.positions.push_back(p);
-    }
-    plan.starts.push_back(s);
-  }
-  return plan;
+  // Default dwell 60 s and settle 30 s of PlannedPosition, as the original plan here had.
+  return test::EightPositionTestPlan(100.0, PlannedPosition{}.dwell_s, PlannedPosition{}.settle_s);
 }
 
 SessionRecord Session() {

@@ -58,26 +58,7 @@ SimBackendOptions FastSim() {
   return o;
 }
 
-TestPlan SmallPlan() {
-  TestPlan plan;
-  plan.name = "small";
-  plan.sample_rate_hz = 20.0;
-  for (int g = 0; g < 2; ++g) {
-    PlannedStart s;
-    s.id = "s" + std::to_string(g + 1);
-    for (int k = 0; k < 4; ++k) {
-      PlannedPosition p;
-      p.label = std::to_string(g + 1) + std::string(1, static_cast<char>('A' + k));
-      p.theta_deg = 90.0 * g;
-      p.phi_deg = 90.0 * k;
-      p.dwell_s = 5.0;
-      p.settle_s = 5.0;
-      s.positions.push_back(p);
-    }
-    plan.starts.push_back(s);
-  }
-  return plan;
-}
+TestPlan SmallPlan() { return test::EightPositionTestPlan(20.0, 5.0, 5.0, "small"); }
 
 std::string Payload(const std::string& framed) {
   std::string p;

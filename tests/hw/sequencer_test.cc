@@ -15,24 +15,7 @@ namespace dtg::hw {
 namespace {
 
 TestPlan EightPositionPlan(double dwell_s = 2.0, double settle_s = 1.0) {
-  TestPlan plan;
-  plan.name = "eight";
-  plan.sample_rate_hz = 10.0;
-  for (int g = 0; g < 2; ++g) {
-    PlannedStart s;
-    s.id = "s" + std::to_string(g + 1);
-    for (int k = 0; k < 4; ++k) {
-      PlannedPosition p;
-      p.label = std::to_string(g + 1) + std::string(1, static_cast<char>('A' + k));
-      p.theta_deg = 90.0 * g;
-      p.phi_deg = 90.0 * k;
-      p.dwell_s = dwell_s;
-      p.settle_s = settle_s;
-      s.positions.push_back(p);
-    }
-    plan.starts.push_back(s);
-  }
-  return plan;
+  return test::EightPositionTestPlan(10.0, dwell_s, settle_s);
 }
 
 long StoredCompleteSamples(Archive& archive, std::int64_t session) {

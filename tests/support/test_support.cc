@@ -125,6 +125,27 @@ std::vector<SyntheticPosition> EightPositionPlan(double base_azimuth_deg,
   return plan;
 }
 
+TestPlan EightPositionTestPlan(double sample_rate_hz, double dwell_s, double settle_s,
+                               const std::string& name) {
+  TestPlan plan;
+  plan.name = name;
+  plan.sample_rate_hz = sample_rate_hz;
+  for (const SyntheticPosition& sp : EightPositionPlan()) {
+    if (plan.starts.empty() || plan.starts.back().id != sp.start) {
+      plan.starts.emplace_back();
+      plan.starts.back().id = sp.start;
+    }
+    PlannedPosition p;
+    p.label = sp.label;
+    p.theta_deg = sp.theta_deg;
+    p.phi_deg = sp.phi_deg;
+    p.dwell_s = dwell_s;
+    p.settle_s = settle_s;
+    plan.starts.back().positions.push_back(p);
+  }
+  return plan;
+}
+
 MeasurementSet SyntheticMeasurements(const std::vector<SyntheticPosition>& plan,
                                      const GyroParameters& gyro,
                                      const std::map<std::string, Eigen::Vector2d>& w0_deg_h,

@@ -10,6 +10,7 @@
 #include "dtg/dtg_model.h"
 #include "dtg/measurements.h"
 #include "dtg/passport.h"
+#include "dtg/plan.h"
 #include "dtg/site.h"
 
 namespace dtg::test {
@@ -52,6 +53,11 @@ struct SyntheticPosition {
 // The seed's plan: 1A..1D (theta 0) in start s1, 2A..2D (theta 90) in start s2, phi 0/90/180/270.
 std::vector<SyntheticPosition> EightPositionPlan(double base_azimuth_deg = 0.0,
                                                  const std::string& start_suffix = "");
+
+// The seed's plan as a TestPlan (what the sequencer runs): starts s1 (theta 0) and s2 (theta 90),
+// positions 1A..2D at phi 0/90/180/270, with the given sampling and times.
+TestPlan EightPositionTestPlan(double sample_rate_hz, double dwell_s, double settle_s,
+                               const std::string& name = "eight");
 
 // Exact steady-state currents of `gyro` at every position (PredictCurrents_mA), with the given
 // passport angles and per-start drifts w0 (deg/h, keyed by start id).
