@@ -16,7 +16,12 @@ option(DTG_BUILD_BENCHMARKS "Build the benchmarks" ON)
 
 add_compile_options(-Wall -Wextra)
 if(DTG_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # Eigen picks its own aligned allocator under ASan (Memory.h: !defined(__SANITIZE_ADDRESS__)),
+  # while Debian's libceres.a, linked statically, was built with plain malloc: one program would
+  # then free with the wrong allocator through merged template instances. glibc's malloc is
+  # 16-byte aligned on x86-64, which is all Eigen needs here, so both sides use it.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+                      -DEIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

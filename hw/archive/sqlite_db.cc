@@ -16,8 +16,15 @@ SqliteDb::SqliteDb(const std::string& path, bool create) : path_(path) {
   }
   sqlite3_busy_timeout(db_, 10000);
   sqlite3_extended_result_codes(db_, 1);
-  // WAL: readers never block the writer; FULL: a commit survives a power cut, not only a crash.
-  Exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON;");
+  try {
+    // WAL: readers never block the writer; FULL: a commit survives a power cut, not only a crash.
+    Exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON;");
+  } catch (...) {
+    // A throwing constructor runs no destructor: close here (a foreign file fails right here).
+    sqlite3_close_v2(db_);
+    db_ = nullptr;
+    throw;
+  }
 }
 
 SqliteDb::~SqliteDb() { sqlite3_close_v2(db_); }
