@@ -1,23 +1,26 @@
 // Observability and covariance of a least-squares problem from its Jacobian at the solution,
-// exploiting the joint fit's block-arrow structure: columns split into "local" groups (one gyro:
-// its K, Wn, wh and every w0 of its starts) that never share a row with another local group, and
-// one "shared" group (the passport angles) that any row may touch.
+// exploiting the joint fit's nested block-arrow structure: columns split into "local" groups (one
+// gyro) that never share a row with another local group, and one "shared" group (the passport
+// angles) that any row may touch; inside a local group, optional "sub-blocks" (one start's w0)
+// that never share a row with another sub-block, around the group's "core" (K, Wn, wh).
 //
-// With the columns scaled to unit norm (D = diag of column norms, Js = J D^-1), for each local
-// group g (rows R_g that touch it):
-//   Js[R_g, g] = U_g S_g V_g^T                                    (thin SVD, rank r_g)
-//   Z_g = U_perp^T Js[R_g, shared]                                 rows the group leaves over
-// and the shared part is the SVD of Z = [Z_1; ...; Z_G; Js[rows touching no local group, shared]]
-// = U_p S_p V_p^T. Then rank(J) = sum r_g + rank(Z) and the normal-equation blocks follow:
-//   Cov_shared = V_p S_p^-2 V_p^T,   X_g = Js[R_g,g]^+ Js[R_g,shared],
-//   Cov_g      = V_g S_g^-2 V_g^T + X_g Cov_shared X_g^T          (Schur complement, exact).
-// Cost is linear in the number of groups; singular values come from the Jacobian itself (not
-// from J^T J), so a relative threshold of 1e-8 stays far above the round-off floor (~1e-15).
+// With the columns scaled to unit norm (Js = J D^-1), the blocks are eliminated bottom-up, each
+// by a QR of its rows and an SVD of its own R11 = U S V^T (see Eliminate in the .cc):
+//   sub-block s of group g:  rows R_s over [w0_s | core_g | shared]  -> X_s, rows left over
+//   core of group g:         those rows + rows with no sub-block over [core_g | shared] -> X_g
+//   shared:                  everything left over, Z = U_p S_p V_p^T
+// rank(J) = sum of the block ranks, and the covariance follows exactly (Schur complements):
+//   Cov_shared = V_p S_p^-2 V_p^T,  Cov_core = V_g S_g^-2 V_g^T + X_g Cov_shared X_g^T, ...
+// Cost is linear in the number of sub-blocks and groups, and every SVD is of a small block.
+// The singular values of a level are those of its Schur complement (its columns' information
+// once the levels below are free); they come from the Jacobian itself (not J^T J), so a relative
+// threshold of 1e-8 stays far above the round-off floor (~1e-15). The reference is the largest
+// singular value of the whole scaled Jacobian (power iteration).
 //
-// A direction is unobservable when its singular value relative to the largest one found is below
-// `null_threshold`, near-unobservable below `near_threshold`. A null direction of the shared part
-// also moves the local parameters by -X_g v (reported with it). The pseudo-inverse leaves out
-// only the null directions; columns with weight in a null direction get no sigma.
+// A direction is unobservable when its singular value relative to the reference is below
+// `null_threshold`, near-unobservable below `near_threshold`. A direction of a level also moves
+// the levels below it (-X v, reported with it). The pseudo-inverse leaves out only the null
+// directions; columns with weight in a null direction get no sigma.
 #pragma once
 
 #include <ceres/crs_matrix.h>
@@ -31,6 +34,8 @@ namespace dtg {
 struct ArrowPartition {
   std::vector<std::pair<int, int>> local_columns;  // [begin, end) of each local group
   int shared_begin = 0, shared_end = 0;            // [begin, end) of the shared group
+  // Empty, or per local group the [begin, end) of its sub-blocks (inside the group's range).
+  std::vector<std::vector<std::pair<int, int>>> sub_blocks;
 };
 
 struct JacobianDirection {
@@ -58,7 +63,8 @@ struct ArrowAnalysisOptions {
 // constraint of large weight) take part in the factorization but not in the column norms nor in
 // the reference singular value, so that their weight does not make every other direction look
 // relatively small.
-// Throws std::logic_error when a row touches two local groups (a bug in the caller's layout).
+// Throws std::logic_error when a row touches two local groups or two sub-blocks (a bug in the
+// caller's layout).
 JacobianAnalysis AnalyzeArrowJacobian(const ceres::CRSMatrix& jacobian,
                                       const ArrowPartition& partition,
                                       const ArrowAnalysisOptions& options,

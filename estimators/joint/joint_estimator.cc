@@ -115,38 +115,62 @@ Layout MakeLayout(const MeasurementSet& set, const StandPassport& passport) {
 // RateResidual_deg_h itself (residual at unit vectors), so it cannot disagree with the model.
 void InitialiseGyro(const MeasurementSet& set, const Layout& L, const Site& site, bool fit_wh,
                     GyroState* g) {
+  // The rate residual (seed eq. 2) is linear in K, Wn, wh and w0, and w0 enters it additively:
+  // r_i = G_i p + w0_s(i) - b_i. So the rate-space least squares splits exactly: centring G and b
+  // per start removes the w0s; p solves the centred rows (9 columns); each w0 is the mean
+  // of b - G p over its start's rows. G_i comes from unit steps (exact for a linear function).
   const int n_start = static_cast<int>(g->starts.size());
-  const int n = 8 + 1 + 2 * n_start;
+  constexpr int n = 9;
   const int m = 2 * static_cast<int>(g->rows.size());
-  Eigen::MatrixXd A(m, n);
+  Eigen::MatrixXd G(m, n);
   Eigen::VectorXd b(m);
+  std::vector<int> start_of_row(g->rows.size());
   const Eigen::Vector3d w_g = site.EarthRate_g_deg_h();
+  const double zero_w0[2] = {0.0, 0.0};
   for (size_t i = 0; i < g->rows.size(); ++i) {
     const RowIndex& ri = L.rows[g->rows[i]];
+    start_of_row[i] = ri.start;
     const auto& ang = L.positions[ri.position].angles_rad;
     const Mat3<double> At = OrientationError(ang[0], ang[1], ang[2]) * ri.set_position_R_c_g;
     const CaseInputs<double> in = CaseInputsOf<double>(At, w_g);
     const Eigen::Vector2d J = set.rows[g->rows[i]].J_mA;
-    auto residual = [&](const Eigen::VectorXd& p) {
-      const double wh = p(8);
-      return RateResidual_deg_h<double, double>(p.data(), p.data() + 4, wh,
-                                                p.data() + 9 + 2 * ri.start, in, J);
+    auto residual = [&](const Eigen::Matrix<double, n, 1>& p) {
+      return RateResidual_deg_h<double, double>(p.data(), p.data() + 4, p(8), zero_w0, in, J);
     };
-    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+    const Eigen::Matrix<double, n, 1> zero = Eigen::Matrix<double, n, 1>::Zero();
     const Eigen::Vector2d r0 = residual(zero);
     b.segment<2>(2 * i) = -r0;
-    for (int k = 0; k < n; ++k) {
-      Eigen::VectorXd e = zero;
-      e(k) = 1.0;
-      A.block(2 * i, k, 2, 1) = residual(e) - r0;
-    }
+    for (int k = 0; k < n; ++k)
+      G.block<2, 1>(2 * i, k) = residual(Eigen::Matrix<double, n, 1>::Unit(k)) - r0;
   }
-  if (!fit_wh) A.col(8).setZero();
-  const Eigen::VectorXd p = A.completeOrthogonalDecomposition().solve(b);
+  if (!fit_wh) G.col(8).setZero();
+  Eigen::MatrixXd mean_G = Eigen::MatrixXd::Zero(2 * n_start, n);
+  Eigen::VectorXd mean_b = Eigen::VectorXd::Zero(2 * n_start);
+  std::vector<int> count(n_start, 0);
+  for (size_t i = 0; i < g->rows.size(); ++i) {
+    const int s = start_of_row[i];
+    mean_G.middleRows<2>(2 * s) += G.middleRows<2>(2 * i);
+    mean_b.segment<2>(2 * s) += b.segment<2>(2 * i);
+    ++count[s];
+  }
+  for (int s = 0; s < n_start; ++s) {
+    mean_G.middleRows<2>(2 * s) /= count[s];
+    mean_b.segment<2>(2 * s) /= count[s];
+  }
+  Eigen::MatrixXd Gc = G;
+  Eigen::VectorXd bc = b;
+  for (size_t i = 0; i < g->rows.size(); ++i) {
+    Gc.middleRows<2>(2 * i) -= mean_G.middleRows<2>(2 * start_of_row[i]);
+    bc.segment<2>(2 * i) -= mean_b.segment<2>(2 * start_of_row[i]);
+  }
+  const Eigen::VectorXd p = Gc.completeOrthogonalDecomposition().solve(bc);
   for (int k = 0; k < 4; ++k) g->scale[k] = p(k);
   for (int k = 0; k < 4; ++k) g->gdrift[k] = p(4 + k);
   g->wh[0] = fit_wh ? p(8) : 0.0;
-  for (int s = 0; s < n_start; ++s) g->w0[s] = {p(9 + 2 * s), p(10 + 2 * s)};
+  for (int s = 0; s < n_start; ++s) {
+    const Eigen::Vector2d w0 = mean_b.segment<2>(2 * s) - mean_G.middleRows<2>(2 * s) * p;
+    g->w0[s] = {w0(0), w0(1)};
+  }
   const double det = g->scale[kKx] * g->scale[kKy] - g->scale[kKxy] * g->scale[kKyx];
   const double size = std::abs(g->scale[kKx]) + std::abs(g->scale[kKy]);
   if (!(std::abs(det) > 1e-12 * size * size) || !std::isfinite(det))
@@ -212,7 +236,9 @@ BuiltProblem Build(const MeasurementSet& set, Layout* L, const Site& site,
     } else {
       P.SetParameterBlockConstant(g.wh.data());
     }
+    B.partition.sub_blocks.emplace_back();
     for (size_t s = 0; s < g.starts.size(); ++s) {
+      B.partition.sub_blocks.back().push_back({col, col + 2});
       const std::string st = many_gyros ? "[" + g.id + ":" + g.starts[s] + "]"
                                         : "[" + g.starts[s] + "]";
       add(g.w0[s].data(), {"w0x" + st, "w0y" + st});
@@ -388,9 +414,13 @@ CalibrationResult JointCalibration(const MeasurementSet& set, const StandPasspor
   eo.num_threads = o.num_threads;
   double cost = 0.0;
   ceres::CRSMatrix jacobian;
-  B.problem->Evaluate(eo, nullptr, nullptr, nullptr, &jacobian);
-  eo.apply_loss_function = false;
-  B.problem->Evaluate(eo, &cost, nullptr, nullptr, nullptr);
+  // The Jacobian with the robust loss's reweighting (what the fit saw), the cost without it
+  // (chi2 is of the whitened residuals themselves); without a loss one evaluation gives both.
+  B.problem->Evaluate(eo, &cost, nullptr, nullptr, &jacobian);
+  if (o.loss != JointLoss::kNone) {
+    eo.apply_loss_function = false;
+    B.problem->Evaluate(eo, &cost, nullptr, nullptr, nullptr);
+  }
   ArrowAnalysisOptions ao;
   ao.null_threshold = o.null_threshold;
   ao.near_threshold = o.near_threshold;

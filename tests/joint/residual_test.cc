@@ -9,6 +9,7 @@
 
 #include "dtg/units.h"
 #include "joint/arrow_analysis.h"
+#include "arrow_fixtures.h"
 #include "joint/current_residual.h"
 
 namespace dtg {
@@ -77,45 +78,6 @@ TEST(PriorAndGauge, JacobiansMatchCentralDifferences) {
                                  1e-7);
 }
 
-// A random block-arrow Jacobian: `groups` local blocks of `n_local` columns, `n_shared` shared
-// columns, rows touching one local group and the shared ones, plus shared-only rows.
-ceres::CRSMatrix RandomArrow(int groups, int n_local, int n_shared, int rows_per_group,
-                             int shared_rows, std::mt19937_64& rng, ArrowPartition* part,
-                             Eigen::MatrixXd* dense) {
-  std::normal_distribution<double> n(0, 1);
-  const int cols = groups * n_local + n_shared;
-  const int rows = groups * rows_per_group + shared_rows;
-  dense->setZero(rows, cols);
-  part->local_columns.clear();
-  for (int g = 0; g < groups; ++g) {
-    part->local_columns.push_back({g * n_local, (g + 1) * n_local});
-    for (int r = 0; r < rows_per_group; ++r) {
-      for (int c = 0; c < n_local; ++c) (*dense)(g * rows_per_group + r, g * n_local + c) = n(rng);
-      for (int c = 0; c < n_shared; ++c)
-        (*dense)(g * rows_per_group + r, groups * n_local + c) = n(rng);
-    }
-  }
-  for (int r = 0; r < shared_rows; ++r)
-    for (int c = 0; c < n_shared; ++c) (*dense)(groups * rows_per_group + r, groups * n_local + c) = n(rng);
-  part->shared_begin = groups * n_local;
-  part->shared_end = cols;
-  // Wildly different column scales, as in the joint fit (angles in rad vs scales in deg/h/mA).
-  for (int c = 0; c < cols; ++c) dense->col(c) *= std::pow(10.0, (c % 7) - 3);
-  ceres::CRSMatrix J;
-  J.num_rows = rows;
-  J.num_cols = cols;
-  J.rows.push_back(0);
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c)
-      if ((*dense)(r, c) != 0.0) {
-        J.cols.push_back(c);
-        J.values.push_back((*dense)(r, c));
-      }
-    J.rows.push_back(static_cast<int>(J.cols.size()));
-  }
-  return J;
-}
-
 TEST(ArrowAnalysis, FullRankSigmasEqualDenseInverse) {
   std::mt19937_64 rng(3);
   ArrowPartition part;
@@ -140,33 +102,12 @@ TEST(ArrowAnalysis, RankAndNullDirectionsMatchDenseSvd) {
   // group 2 (mixes local and shared), and group 1's column 2 = its column 0 (local only).
   D.col(part.shared_begin + 1) = 2.0 * D.col(part.shared_begin) - D.col(part.local_columns[2].first);
   D.col(part.local_columns[1].first + 2) = D.col(part.local_columns[1].first);
-  ceres::CRSMatrix J;
-  J.num_rows = D.rows();
-  J.num_cols = D.cols();
-  J.rows.push_back(0);
-  for (int r = 0; r < D.rows(); ++r) {
-    for (int c = 0; c < D.cols(); ++c)
-      if (D(r, c) != 0.0) {
-        J.cols.push_back(c);
-        J.values.push_back(D(r, c));
-      }
-    J.rows.push_back(static_cast<int>(J.cols.size()));
-  }
-  const JacobianAnalysis a = AnalyzeArrowJacobian(J, part, ArrowAnalysisOptions{});
+  const JacobianAnalysis a = AnalyzeArrowJacobian(ToCrs(D), part, ArrowAnalysisOptions{});
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(D);
   svd.setThreshold(1e-10);
   EXPECT_EQ(a.rank, svd.rank());
   EXPECT_EQ(a.rank, D.cols() - 2);
-  int nulls = 0;
-  for (const JacobianDirection& d : a.directions) {
-    if (!d.null) continue;
-    ++nulls;
-    // Each reported direction, unscaled, must be annihilated by D.
-    Eigen::VectorXd v = Eigen::VectorXd::Zero(D.cols());
-    for (size_t i = 0; i < d.columns.size(); ++i) v(d.columns[i]) = d.weights[i] / D.col(d.columns[i]).norm();
-    EXPECT_LT((D * v).norm() / v.norm(), 1e-6 * D.norm());
-  }
-  EXPECT_EQ(nulls, 2);
+  EXPECT_EQ(CheckNullDirectionsAnnihilate(a, D), 2);
   // Columns that take part in a null direction have no sigma; the others do.
   EXPECT_FALSE(a.sigma[part.shared_begin + 1].has_value());
   EXPECT_FALSE(a.sigma[part.local_columns[1].first + 2].has_value());

@@ -1,0 +1,58 @@
+# DTG_STATIC_NUMERICS: link the C and Fortran libraries under Ceres (SuiteSparse, CXSparse,
+# LAPACK/ATLAS, libgfortran), glog/gflags, GeographicLib, yaml-cpp and SQLite from their static
+# archives (all Debian -dev packages ship them). Why: every shared library costs the process
+# page faults at start-up, about 25 us each on this class of VM; 31 libraries made `dtgcal solve`
+# spend 13 ms before main(), more than the joint fit itself (docs/benchmarks.md). libstdc++ and
+# the C++ libraries without an archive (TBB, fmt) stay shared, so there is one libstdc++.
+# Off under the sanitizers, which want every library instrumented the same way.
+include_guard(GLOBAL)
+
+set(DTG_YAML_CPP yaml-cpp)  # what the modules link for yaml-cpp: the target, or its archive
+set(_dtg_static_default ON)
+if(DTG_SANITIZE)
+  set(_dtg_static_default OFF)
+endif()
+option(DTG_STATIC_NUMERICS "Link Ceres' numeric libraries, glog, GeographicLib, yaml-cpp and SQLite statically" ${_dtg_static_default})
+if(NOT DTG_STATIC_NUMERICS)
+  return()
+endif()
+
+# find_library with only the archive name; a missing archive turns the option off with a note.
+function(_dtg_find_archive var name)
+  find_library(${var} NAMES lib${name}.a PATHS /usr/lib/x86_64-linux-gnu /usr/lib
+               PATH_SUFFIXES ../lib/gcc/x86_64-linux-gnu/12 NO_CACHE)
+  if(NOT ${var})
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=lib${name}.a
+                    OUTPUT_VARIABLE _p OUTPUT_STRIP_TRAILING_WHITESPACE)
+    if(EXISTS "${_p}")
+      set(${var} "${_p}")
+    endif()
+  endif()
+  set(${var} "${${var}}" PARENT_SCOPE)
+endfunction()
+
+set(_dtg_missing "")
+foreach(lib glog gflags spqr cholmod amd camd ccolamd colamd suitesparseconfig cxsparse lapack f77blas
+        atlas blas gfortran quadmath GeographicLib yaml-cpp sqlite3)
+  string(MAKE_C_IDENTIFIER "${lib}" _id)
+  _dtg_find_archive(DTG_A_${_id} ${lib})
+  if(NOT DTG_A_${_id})
+    list(APPEND _dtg_missing lib${lib}.a)
+  endif()
+endforeach()
+find_library(DTG_METIS NAMES metis libmetis.so.5 NO_CACHE)
+if(_dtg_missing OR NOT DTG_METIS)
+  message(STATUS "DTG_STATIC_NUMERICS: not found: ${_dtg_missing} ${DTG_METIS}; linking shared")
+  return()
+endif()
+
+# SuiteSparse and the BLAS/LAPACK stack refer to each other in both directions: one rescanned group.
+set_target_properties(Ceres::ceres PROPERTIES INTERFACE_LINK_LIBRARIES
+  "Threads::Threads;${DTG_A_glog};${DTG_A_gflags};unwind;$<LINK_GROUP:RESCAN,${DTG_A_spqr},${DTG_A_cholmod},${DTG_A_amd},${DTG_A_camd},${DTG_A_ccolamd},${DTG_A_colamd},${DTG_A_suitesparseconfig},${DTG_A_cxsparse},${DTG_A_lapack},${DTG_A_f77blas},${DTG_A_atlas},${DTG_A_blas},${DTG_A_gfortran},${DTG_A_quadmath}>;${DTG_METIS};gomp;rt;Eigen3::Eigen")
+set(GeographicLib_LIBRARIES ${DTG_A_GeographicLib})
+set(DTG_YAML_CPP ${DTG_A_yaml_cpp})
+if(TARGET SQLite::SQLite3)
+  set_target_properties(SQLite::SQLite3 PROPERTIES IMPORTED_LOCATION ${DTG_A_sqlite3}
+                        INTERFACE_LINK_LIBRARIES "dl;m;Threads::Threads")
+endif()
+message(STATUS "DTG_STATIC_NUMERICS: Ceres' numeric stack, glog, GeographicLib, yaml-cpp, SQLite linked statically")
