@@ -9,13 +9,13 @@
 #include <ceres/solver.h>
 #include <fmt/format.h>
 
-#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
 
 #include "dtg/error.h"
+#include "dtg/rate_space_fit.h"
 #include "dtg/units.h"
 #include "joint/arrow_analysis.h"
 #include "joint/current_residual.h"
@@ -109,68 +109,14 @@ Layout MakeLayout(const MeasurementSet& set, const StandPassport& passport) {
   return L;
 }
 
-// Starting values: seed eq. 2 is linear in (K, Wn, wh, w0) once the angles are fixed, so a
-// linear least-squares solve in rate space (angles at their starting values) gives them; on
-// noise-free data with the true passport it is already the answer. The linear system is read off
-// RateResidual_deg_h itself (residual at unit vectors), so it cannot disagree with the model.
-void InitialiseGyro(const MeasurementSet& set, const Layout& L, const Site& site, bool fit_wh,
-                    GyroState* g) {
-  // The rate residual (seed eq. 2) is linear in K, Wn, wh and w0, and w0 enters it additively:
-  // r_i = G_i p + w0_s(i) - b_i. So the rate-space least squares splits exactly: centring G and b
-  // per start removes the w0s; p solves the centred rows (9 columns); each w0 is the mean
-  // of b - G p over its start's rows. G_i comes from unit steps (exact for a linear function).
-  const int n_start = static_cast<int>(g->starts.size());
-  constexpr int n = 9;
-  const int m = 2 * static_cast<int>(g->rows.size());
-  Eigen::MatrixXd G(m, n);
-  Eigen::VectorXd b(m);
-  std::vector<int> start_of_row(g->rows.size());
-  const Eigen::Vector3d w_g = site.EarthRate_g_deg_h();
-  const double zero_w0[2] = {0.0, 0.0};
-  for (size_t i = 0; i < g->rows.size(); ++i) {
-    const RowIndex& ri = L.rows[g->rows[i]];
-    start_of_row[i] = ri.start;
-    const auto& ang = L.positions[ri.position].angles_rad;
-    const Mat3<double> At = OrientationError(ang[0], ang[1], ang[2]) * ri.set_position_R_c_g;
-    const CaseInputs<double> in = CaseInputsOf<double>(At, w_g);
-    const Eigen::Vector2d J = set.rows[g->rows[i]].J_mA;
-    auto residual = [&](const Eigen::Matrix<double, n, 1>& p) {
-      return RateResidual_deg_h<double, double>(p.data(), p.data() + 4, p(8), zero_w0, in, J);
-    };
-    const Eigen::Matrix<double, n, 1> zero = Eigen::Matrix<double, n, 1>::Zero();
-    const Eigen::Vector2d r0 = residual(zero);
-    b.segment<2>(2 * i) = -r0;
-    for (int k = 0; k < n; ++k)
-      G.block<2, 1>(2 * i, k) = residual(Eigen::Matrix<double, n, 1>::Unit(k)) - r0;
-  }
-  if (!fit_wh) G.col(8).setZero();
-  Eigen::MatrixXd mean_G = Eigen::MatrixXd::Zero(2 * n_start, n);
-  Eigen::VectorXd mean_b = Eigen::VectorXd::Zero(2 * n_start);
-  std::vector<int> count(n_start, 0);
-  for (size_t i = 0; i < g->rows.size(); ++i) {
-    const int s = start_of_row[i];
-    mean_G.middleRows<2>(2 * s) += G.middleRows<2>(2 * i);
-    mean_b.segment<2>(2 * s) += b.segment<2>(2 * i);
-    ++count[s];
-  }
-  for (int s = 0; s < n_start; ++s) {
-    mean_G.middleRows<2>(2 * s) /= count[s];
-    mean_b.segment<2>(2 * s) /= count[s];
-  }
-  Eigen::MatrixXd Gc = G;
-  Eigen::VectorXd bc = b;
-  for (size_t i = 0; i < g->rows.size(); ++i) {
-    Gc.middleRows<2>(2 * i) -= mean_G.middleRows<2>(2 * start_of_row[i]);
-    bc.segment<2>(2 * i) -= mean_b.segment<2>(2 * start_of_row[i]);
-  }
-  const Eigen::VectorXd p = Gc.completeOrthogonalDecomposition().solve(bc);
-  for (int k = 0; k < 4; ++k) g->scale[k] = p(k);
-  for (int k = 0; k < 4; ++k) g->gdrift[k] = p(4 + k);
-  g->wh[0] = fit_wh ? p(8) : 0.0;
-  for (int s = 0; s < n_start; ++s) {
-    const Eigen::Vector2d w0 = mean_b.segment<2>(2 * s) - mean_G.middleRows<2>(2 * s) * p;
-    g->w0[s] = {w0(0), w0(1)};
-  }
+// Starting values: seed eq. 2 is linear in (K, Wn, wh, w0) once the angles are fixed, so the
+// rate-space linear solution (dtg/rate_space_fit.h, angles at their starting values) gives them;
+// on noise-free data with the true passport it is already the answer.
+void InitialiseGyro(const RateSpaceFit& fit, bool fit_wh, GyroState* g) {
+  g->scale = fit.parameters.scale_deg_h_mA;
+  g->gdrift = fit.parameters.gdrift_deg_h_g;
+  g->wh[0] = fit_wh ? fit.parameters.wh_deg_h_g2 : 0.0;
+  for (size_t s = 0; s < g->starts.size(); ++s) g->w0[s] = {fit.w0_deg_h[s](0), fit.w0_deg_h[s](1)};
   const double det = g->scale[kKx] * g->scale[kKy] - g->scale[kKxy] * g->scale[kKyx];
   const double size = std::abs(g->scale[kKx]) + std::abs(g->scale[kKy]);
   if (!(std::abs(det) > 1e-12 * size * size) || !std::isfinite(det))
@@ -380,7 +326,8 @@ CalibrationResult JointCalibration(const MeasurementSet& set, const StandPasspor
   if (set.rows.empty()) ThrowBadInput("joint.empty", set.source + ": no measurement rows");
   ValidateMeasurementSet(set);
   Layout L = MakeLayout(set, passport);
-  for (GyroState& g : L.gyros) InitialiseGyro(set, L, site, o.fit_wh, &g);
+  const std::vector<RateSpaceFit> start = FitRateSpace(set, passport, site, o.fit_wh);
+  for (size_t i = 0; i < L.gyros.size(); ++i) InitialiseGyro(start[i], o.fit_wh, &L.gyros[i]);
   double j_size_mA = 0.0;
   for (const MeasurementRow& row : set.rows) j_size_mA = std::max(j_size_mA, row.J_mA.cwiseAbs().maxCoeff());
 

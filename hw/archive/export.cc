@@ -1,11 +1,46 @@
 #include "hw/archive/export.h"
 
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
 #include "dtg/error.h"
+#include "dtg/lock_sensitivity.h"
+#include "dtg/rate_space_fit.h"
+#include "dtg/units.h"
 #include "hw/archive/batch_means.h"
 
 namespace dtg::hw {
 
-ExportResult ExportSession(Archive& archive, const std::string& session_name, int batches) {
+namespace {
+
+// Adds the lock repeatability term to every row's sigma; false (rows untouched) when the rows do
+// not determine the first-order gyro model it needs.
+bool AddLockRepeatability(const ExportOptions& o, MeasurementSet* set, std::string* why) {
+  const double lock_rad = o.lock_repeatability_arcsec * kArcsecToRad;
+  const std::vector<RateSpaceFit> fits = FitRateSpace(*set, StandPassport{}, *o.site, false);
+  for (const RateSpaceFit& f : fits) {
+    if (!f.Determined() || std::abs(f.parameters.K().determinant()) < 1e-9) {
+      *why = "the complete positions do not determine K and Wn in rate space";
+      return false;
+    }
+  }
+  const Eigen::Vector3d w_g = o.site->EarthRate_g_deg_h();
+  for (MeasurementRow& row : set->rows) {
+    const RateSpaceFit& f = fits.front();  // an exported session has one gyro
+    const Eigen::Vector2d lock_var = LockRepeatabilityVariance_mA2(
+        f.parameters, row.theta_deg * kDegToRad, row.phi_deg * kDegToRad,
+        row.base_azimuth_deg * kDegToRad, {0.0, 0.0, 0.0}, w_g, lock_rad);
+    row.sigma_J_mA = (row.sigma_J_mA->cwiseAbs2() + lock_var).cwiseSqrt();
+  }
+  return true;
+}
+
+}  // namespace
+
+ExportResult ExportSession(Archive& archive, const std::string& session_name,
+                           const ExportOptions& options) {
+  const int batches = options.batches;
   const std::optional<SessionRecord> session = archive.FindSession(session_name);
   if (!session)
     ThrowBadInput("archive.no-session",
@@ -48,6 +83,20 @@ ExportResult ExportSession(Archive& archive, const std::string& session_name, in
     ThrowUnanswerable("export.empty",
                       "session '" + session_name + "' has no completely measured position yet");
   ValidateMeasurementSet(out.set);
+  out.sigma_note = "sigma_J = batch-means standard uncertainty (" + std::to_string(batches) +
+                   " batches)";
+  if (options.lock_repeatability_arcsec > 0.0) {
+    if (!options.site)
+      throw std::logic_error("ExportSession: the lock repeatability term needs the site");
+    std::string why;
+    char lock_text[32];
+    std::snprintf(lock_text, sizeof lock_text, "%g", options.lock_repeatability_arcsec);
+    out.lock_term = AddLockRepeatability(options, &out.set, &why);
+    out.sigma_note += out.lock_term
+                          ? std::string(" (+) stand lock repeatability ") + lock_text +
+                                " arcsec per angle (GUM type B, docs/hardware.md)"
+                          : std::string("; lock repeatability NOT included: ") + why;
+  }
   return out;
 }
 

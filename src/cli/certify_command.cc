@@ -31,10 +31,14 @@ int RunCertify(CertifyOptions o) {
   if (run_status != 0) return run_status;
 
   hw::Archive archive(o.run.archive, false);
-  const hw::ExportResult e = hw::ExportSession(archive, name);
-  if (!o.csv.empty())
-    WriteMeasurementsCsv(o.csv, e.set, "dtg-measurements/1 from " + o.run.archive + ", session " + name);
   const std::optional<hw::SessionRecord> session = archive.FindSession(name);
+  const hw::ExportResult e =
+      hw::ExportSession(archive, name, SessionExportOptions(*session, 16, -1.0));
+  if (e.sigma_note.find("NOT included") != std::string::npos)
+    std::cerr << "dtgcal: warning: " << e.sigma_note << "\n";
+  if (!o.csv.empty())
+    WriteMeasurementsCsv(o.csv, e.set, "dtg-measurements/1 from " + o.run.archive + ", session " +
+                                           name + "\n" + e.sigma_note);
   const Site site = SessionSite(*session);
   const StandPassport passport = o.passport.empty() ? StandPassport{} : ReadPassportJson(o.passport);
   std::vector<EightPositionProblem> problems;

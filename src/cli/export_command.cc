@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "cli/hw_cli.h"
+#include "dtg/error.h"
 #include "dtg/measurements.h"
 #include "hw/archive/export.h"
 
@@ -15,11 +16,18 @@ struct ExportOptions {
   std::string session;
   std::string csv;
   int batches = 16;
+  double lock_repeatability_arcsec = -1.0;  // < 0: the session's
 };
 
 int RunExport(const ExportOptions& o) {
   hw::Archive archive(o.archive, false);
-  const hw::ExportResult e = hw::ExportSession(archive, o.session, o.batches);
+  const std::optional<hw::SessionRecord> session = archive.FindSession(o.session);
+  if (!session)
+    ThrowBadInput("archive.no-session", o.archive + ": no session '" + o.session + "'");
+  const hw::ExportResult e = hw::ExportSession(
+      archive, o.session, SessionExportOptions(*session, o.batches, o.lock_repeatability_arcsec));
+  if (e.sigma_note.find("NOT included") != std::string::npos)
+    std::cerr << "dtgcal: warning: " << e.sigma_note << "\n";
   if (!e.missing.empty()) {
     std::string labels;
     for (const std::string& l : e.missing) labels += " " + l;
@@ -28,8 +36,7 @@ int RunExport(const ExportOptions& o) {
   }
   WriteMeasurementsCsv(o.csv, e.set,
                        "dtg-measurements/1 exported from " + o.archive + ", session " + o.session +
-                           "; sigma_J = batch-means standard uncertainty (" +
-                           std::to_string(o.batches) + " batches)");
+                           "\n" + e.sigma_note);
   std::cerr << "dtgcal: wrote " << e.set.rows.size() << " row(s) to " << o.csv << "\n";
   return 0;
 }
@@ -45,7 +52,8 @@ void RegisterExport(CLI::App& app, Action* action) {
       "export",
       "Write a session's measurements (dtg-measurements/1 CSV): one row per position with a "
       "complete measurement; start = the gyro turn-on it was measured in; Jx_mA, Jy_mA means; "
-      "sigma_J*_mA by batch means (honest for correlated noise); samples; duration_s.");
+      "sigma_J*_mA: batch means of the samples (honest for correlated noise) combined with the "
+      "stand's lock repeatability (see --lock-repeatability-arcsec); samples; duration_s.");
   sub->add_option("archive", o->archive, "session archive (SQLite)")->required();
   sub->add_option("--session", o->session, "session name")->required();
   sub->add_option("--csv", o->csv, "output measurements file")->required();
@@ -53,6 +61,11 @@ void RegisterExport(CLI::App& app, Action* action) {
                   "batches for the standard uncertainty of each mean (>= 2)")
       ->default_val(16)
       ->check(CLI::Range(2, 1000));
+  sub->add_option("--lock-repeatability-arcsec", o->lock_repeatability_arcsec,
+                  "the stand's locking repeatability, arcsec 1-sigma per angle per lock, added to "
+                  "sigma_J through the rows' first-order gyro model; 0: batch means only; default: "
+                  "the value recorded with the session (30 when none was)")
+      ->check(CLI::Range(0.0, 3600.0));
   sub->callback([o, action] { *action = [o] { return RunExport(*o); }; });
 }
 

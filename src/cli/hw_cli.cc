@@ -60,6 +60,11 @@ void RunOptions::Register(CLI::App* app, bool certify) {
                   "protocol: seconds to keep reconnecting after the link is lost before "
                   "stopping (exit 4, session resumable)")
       ->default_val(30.0);
+  app->add_option("--lock-repeatability-arcsec", lock_repeatability_arcsec,
+                  "the stand's locking repeatability, arcsec, 1-sigma per angle per lock; recorded "
+                  "with the session and added to the exported sigma_J (docs/hardware.md); "
+                  "default: sim, the gyro description's value; a real stand, 30 (model.md)")
+      ->check(CLI::Range(0.0, 3600.0));
   site.Register(app);
 }
 
@@ -114,6 +119,12 @@ nlohmann::json BackendOptionsJson(const RunOptions& o) {
   j["seed"] = o.seed;
   j["faults"] = o.faults;
   j["sim_model"] = o.sim_model;
+  double lock = o.lock_repeatability_arcsec;
+  if (lock < 0)
+    lock = o.backend == "sim" ? hw::LoadSimGyro(j["gyro_file"].get<std::string>())
+                                    .noise.lock_repeatability_arcsec
+                              : kStandLockRepeatability_arcsec;
+  j["lock_repeatability_arcsec"] = lock;
   return j;
 }
 
@@ -159,6 +170,21 @@ Site SessionSite(const hw::SessionRecord& session) {
                   j.value("g_source", "") == "site file"
                       ? std::optional<double>(j.at("g_mps2").get<double>())
                       : std::nullopt);
+}
+
+double SessionLockRepeatability_arcsec(const hw::SessionRecord& session) {
+  const nlohmann::json j = nlohmann::json::parse(session.backend_options_json);
+  return j.value("lock_repeatability_arcsec", kStandLockRepeatability_arcsec);
+}
+
+hw::ExportOptions SessionExportOptions(const hw::SessionRecord& session, int batches,
+                                       double lock_override_arcsec) {
+  hw::ExportOptions e;
+  e.batches = batches;
+  e.lock_repeatability_arcsec =
+      lock_override_arcsec >= 0 ? lock_override_arcsec : SessionLockRepeatability_arcsec(session);
+  e.site = SessionSite(session);
+  return e;
 }
 
 std::string CompactUtc() {

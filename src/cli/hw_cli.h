@@ -10,6 +10,7 @@
 #include "cli/cli_common.h"
 #include "dtg/plan.h"
 #include "hw/archive/archive.h"
+#include "hw/archive/export.h"
 #include "hw/rig.h"
 #include "hw/sequencer/sequencer.h"
 
@@ -19,6 +20,8 @@ namespace dtg::cli {
 constexpr const char* kSoftwareVersion = "dtgcal " DTG_VERSION;
 constexpr const char* kDefaultArchive = "dtgcal.db";
 constexpr const char* kDefaultLatitude = "55.75";  // the seed's site, Moscow
+// model.md section 1: the stand locks each axis with "30 arcsec or better" repeatability.
+constexpr double kStandLockRepeatability_arcsec = 30.0;
 
 // Everything `dtgcal run` and `dtgcal certify` take.
 struct RunOptions {
@@ -36,6 +39,9 @@ struct RunOptions {
   long seed = 1;
   double reply_timeout_s = 10.0;  // protocol: one reply
   double link_timeout_s = 30.0;   // protocol: how long to keep reconnecting
+  // The stand's locking repeatability, arcsec 1-sigma per angle per lock; < 0: the default
+  // (sim: the simulated gyro description's value; otherwise kStandLockRepeatability_arcsec).
+  double lock_repeatability_arcsec = -1.0;
   SiteOptions site;
   void Register(CLI::App* app, bool certify);
 };
@@ -63,6 +69,12 @@ hw::ProgressSink MakeProgressPrinter();
 
 // The site a session was created with (its SiteJson in the archive).
 Site SessionSite(const hw::SessionRecord& session);
+// The stand's locking repeatability recorded with a session (run --lock-repeatability-arcsec),
+// else kStandLockRepeatability_arcsec for sessions recorded before it was.
+double SessionLockRepeatability_arcsec(const hw::SessionRecord& session);
+// The export options of a session: its site and lock repeatability (override >= 0 wins).
+hw::ExportOptions SessionExportOptions(const hw::SessionRecord& session, int batches,
+                                       double lock_override_arcsec);
 
 std::string FormatDuration(double seconds);  // "1h02m03s"
 std::string CompactUtc();                    // "20261213T105355Z", for default session names

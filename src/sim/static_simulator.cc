@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "dtg/dtg_model.h"
+#include "dtg/lock_sensitivity.h"
 #include "dtg/rotations.h"
 #include "dtg/units.h"
 #include "sim/current_adc.h"
@@ -176,29 +177,9 @@ class Generator {
     const double walk_var = q_deg_h_rts * q_deg_h_rts * (dwell_start_s + dwell_s / 3.0);
     var += walk_var * (Kinv_ * Kinv_.transpose()).diagonal();
 
-    const double lock_sigma_rad = noise.lock_repeatability_arcsec * kArcsecToRad;
-    if (lock_sigma_rad > 0) {
-      // G = dJ/d(alpha, beta, gamma) in closed form: with At = E B (B = A R3(psi)),
-      // dAt/dk = (dE/dk) B, dw = dAt w_g, dn = dAt e3, and from seed eq. 2
-      // dJ = K^-1 (dw - Wn dn - wh (dnz n + nz dn)) on the x, y components.
-      const std::array<Mat3<double>, 3> dE = OrientationErrorDerivatives(
-          passport_rad[kAlpha], passport_rad[kBeta], passport_rad[kGamma]);
-      const Mat3<double> B = SetPosition(theta_rad, phi_rad) * R3(psi_rad);
-      const Mat3<double> At =
-          OrientationError(passport_rad[kAlpha], passport_rad[kBeta], passport_rad[kGamma]) * B;
-      const Eigen::Vector3d n = At.col(2), w_g = site_.EarthRate_g_deg_h();
-      const Eigen::Matrix2d Wn = gyro_.parameters.Wn();
-      const double wh = gyro_.parameters.wh_deg_h_g2;
-      Eigen::Matrix<double, 2, 3> G;
-      for (int k = 0; k < 3; ++k) {
-        const Mat3<double> dAt = dE[k] * B;
-        const Eigen::Vector3d dw = dAt * w_g, dn = dAt.col(2);
-        const Eigen::Vector2d drate = dw.head<2>() - Wn * dn.head<2>() -
-                                      wh * (dn(2) * n.head<2>() + n(2) * dn.head<2>());
-        G.col(k) = Kinv_ * drate;
-      }
-      var += lock_sigma_rad * lock_sigma_rad * (G * G.transpose()).diagonal();
-    }
+    var += LockRepeatabilityVariance_mA2(gyro_.parameters, theta_rad, phi_rad, psi_rad,
+                                         passport_rad, site_.EarthRate_g_deg_h(),
+                                         noise.lock_repeatability_arcsec * kArcsecToRad);
     return var.cwiseSqrt();
   }
 
