@@ -1,7 +1,6 @@
 // Speed of the acquisition path: how fast the sim backend runs an eight-position plan (device
-// seconds per wall second, both models), and how many 1 s sample chunks the archive commits per
-// second with synchronous=FULL (each commit is an fsync: the bound on the sample rate the archive
-// sustains while committing every chunk as it arrives).
+// seconds per wall second, both models), and how many 1 s sample chunks the archive stores per
+// second with synchronous=FULL, one chunk per transaction (each commit is an fsync) or many.
 #include <benchmark/benchmark.h>
 
 #include "support/test_support.h"
@@ -60,6 +59,8 @@ BENCHMARK_CAPTURE(BM_SimEightPositionPlan, physics, "physics")->Unit(benchmark::
 BENCHMARK_CAPTURE(BM_SimEightPositionPlan, first_order, "first-order")
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// Arg: chunks per transaction (1: one fsync per chunk; 60: what the sequencer commits at once
+// when the device is a minute ahead).
 void BM_ArchiveChunkCommit(benchmark::State& state) {
   const std::string path = TempPath("dtg_bench_chunks.db");
   std::filesystem::remove(path);
@@ -68,16 +69,17 @@ void BM_ArchiveChunkCommit(benchmark::State& state) {
   const std::int64_t position = archive.Positions(id)[0].id;
   const std::string turn_on = archive.NewTurnOn(id, "");
   const std::int64_t m = archive.BeginMeasurement(position, turn_on);
-  std::vector<CurrentSample> chunk(100);
+  const std::size_t per_commit = static_cast<std::size_t>(state.range(0));
+  std::vector<CurrentSample> batch(100 * per_commit);
   std::uint64_t seq = 0;
   for (auto _ : state) {
-    for (CurrentSample& s : chunk) s.seq = seq++;
-    archive.AppendChunk(m, chunk);
+    for (CurrentSample& s : batch) s.seq = seq++;
+    archive.AppendChunks(m, batch, 100);
   }
-  state.counters["chunks_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                                      benchmark::Counter::kIsRate);
+  state.counters["chunks_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations() * per_commit), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_ArchiveChunkCommit)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_ArchiveChunkCommit)->Arg(1)->Arg(60)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 }  // namespace
 }  // namespace dtg::hw

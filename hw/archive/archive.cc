@@ -1,5 +1,6 @@
 #include "hw/archive/archive.h"
 
+#include <algorithm>
 #include <cstring>
 #include <ctime>
 
@@ -283,19 +284,31 @@ std::int64_t Archive::BeginMeasurement(std::int64_t position_id, const std::stri
 }
 
 void Archive::AppendChunk(std::int64_t measurement_id, const std::vector<CurrentSample>& samples) {
+  AppendChunks(measurement_id, samples, samples.size());
+}
+
+void Archive::AppendChunks(std::int64_t measurement_id, const std::vector<CurrentSample>& samples,
+                           std::size_t chunk_size) {
   if (samples.empty()) return;
+  if (chunk_size == 0) ThrowBadInput("archive.chunk-size", "a chunk must hold at least one sample");
   for (std::size_t i = 1; i < samples.size(); ++i)
     if (samples[i].seq != samples[0].seq + i)
       ThrowBadInput("archive.chunk-gap", "a chunk of samples is not contiguous in seq");
-  const std::vector<unsigned char> blob = PackSamples(samples);
+  // One transaction for every chunk: one fsync however many chunks, and all-or-nothing.
   SqliteTransaction tx(db_);
-  SqliteStatement(db_, "INSERT INTO sample_chunks (measurement_id, first_seq, count, data) "
-                       "VALUES (?1, ?2, ?3, ?4)")
-      .Bind(1, measurement_id)
-      .Bind(2, static_cast<std::int64_t>(samples[0].seq))
-      .Bind(3, static_cast<std::int64_t>(samples.size()))
-      .BindBlob(4, blob.data(), blob.size())
-      .Run();
+  SqliteStatement insert(db_, "INSERT INTO sample_chunks (measurement_id, first_seq, count, data) "
+                              "VALUES (?1, ?2, ?3, ?4)");
+  for (std::size_t first = 0; first < samples.size(); first += chunk_size) {
+    const std::vector<CurrentSample> chunk(
+        samples.begin() + static_cast<std::ptrdiff_t>(first),
+        samples.begin() + static_cast<std::ptrdiff_t>(std::min(samples.size(), first + chunk_size)));
+    const std::vector<unsigned char> blob = PackSamples(chunk);
+    insert.Bind(1, measurement_id)
+        .Bind(2, static_cast<std::int64_t>(chunk[0].seq))
+        .Bind(3, static_cast<std::int64_t>(chunk.size()))
+        .BindBlob(4, blob.data(), blob.size())
+        .Run();
+  }
   tx.Commit();
 }
 

@@ -10,7 +10,8 @@
 //                            interruption has two turn-ons (s1, s1.2), each with its own w0
 //   measurements             one attempt at a position during one turn-on; state measuring ->
 //                            complete (or aborted when interrupted; superseded when replaced)
-//   sample_chunks            raw samples of a measurement, committed chunk by chunk as they arrive
+//   sample_chunks            raw samples of a measurement, committed as they arrive (one
+//                            transaction for all the chunks available at once)
 //                            (blob of little-endian float64 triples t_s, Jx_mA, Jy_mA)
 //   events                   faults, retries, guard refusals, operator actions
 //   results                  calibration results (dtg-calibration/1 JSON); append-only, enforced
@@ -96,6 +97,11 @@ class Archive {
   std::int64_t BeginMeasurement(std::int64_t position_id, const std::string& turn_on);
   // Appends one chunk in its own transaction (committed before returning).
   void AppendChunk(std::int64_t measurement_id, const std::vector<CurrentSample>& samples);
+  // Appends contiguous samples as consecutive chunks of `chunk_size` (one sample_chunks row each;
+  // the last may be shorter) in ONE transaction, committed before returning: a host that fell
+  // behind catches up with one fsync for many chunks, and a crash stores all of them or none.
+  void AppendChunks(std::int64_t measurement_id, const std::vector<CurrentSample>& samples,
+                    std::size_t chunk_size);
   // Marks complete and supersedes any earlier complete measurement of the same position.
   void CompleteMeasurement(std::int64_t measurement_id);
   // Every measurement still `measuring` in the session becomes `aborted` (after a crash/kill).

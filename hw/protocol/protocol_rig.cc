@@ -1,5 +1,6 @@
 #include "hw/protocol/protocol_rig.h"
 
+#include <algorithm>
 #include <chrono>
 #include <sstream>
 #include <thread>
@@ -68,6 +69,7 @@ class ProtocolRig : public Rig, private Stand, private GyroElectronics {
     // The device may need min_count / rate of its time to produce them; a real device runs at
     // time scale 1, the emulator at least as fast.
     const double wait_s = o_.reply_timeout_s + static_cast<double>(min_count) / rate_hz_;
+    max_count = std::max(min_count, std::min(max_count, MaxFetch()));
     return WithLink([&] {
       const std::string data = Block("DATA:FETCH? " + std::to_string(first_seq) + "," +
                                          std::to_string(min_count) + "," +
@@ -90,6 +92,14 @@ class ProtocolRig : public Rig, private Stand, private GyroElectronics {
   double SampleRate_hz() override { return rate_hz_; }
 
  private:
+  // A block must arrive within the reply timeout: over a serial line (10 bits a byte) at most
+  // half the timeout's worth of 32-byte records; never more than the protocol's 100000.
+  std::size_t MaxFetch() const {
+    constexpr std::size_t kProtocolMax = 100000;
+    if (o_.serial_device.empty()) return kProtocolMax;
+    const double records = 0.5 * o_.reply_timeout_s * (o_.baud / 10.0) / 32.0;
+    return std::clamp<std::size_t>(static_cast<std::size_t>(records), 1, kProtocolMax);
+  }
   void Move(StandAxis axis, int index) override {
     known_code_.reset();  // unknown until read back after the move
     move_in_flight_ = true;

@@ -221,27 +221,35 @@ void Sequencer::MeasurePosition(const PositionRecord& p, const std::string& turn
   GyroElectronics& gyro = rig_.gyro();
   const std::int64_t measurement = archive_.BeginMeasurement(p.id, turn_on);
   const std::size_t chunk = std::max<std::size_t>(1, std::lround(options_.chunk_s * rate_hz));
+  const std::size_t batch_max = chunk * std::max<std::size_t>(1, options_.max_chunks_per_commit);
   std::int64_t stored = 0;
   while (stored < p.planned_samples) {
     if (StopRequested()) return;
-    const std::size_t n =
-        std::min<std::size_t>(chunk, static_cast<std::size_t>(p.planned_samples - stored));
-    const std::vector<CurrentSample> samples = gyro.Read(next_seq_, n, n);
-    if (samples.size() != n || samples.front().seq != next_seq_)
+    const std::size_t remaining = static_cast<std::size_t>(p.planned_samples - stored);
+    // At least one chunk; more when the device is ahead (the host fell behind): those are
+    // stored together below, so catching up costs one commit instead of one per chunk.
+    const std::size_t n = std::min(chunk, remaining);
+    std::vector<CurrentSample> samples = gyro.Read(next_seq_, n, std::min(batch_max, remaining));
+    if (samples.size() < n || samples.front().seq != next_seq_)
       ThrowHardware("hw.samples-lost",
-                    "the device returned samples " + std::to_string(samples.front().seq) +
+                    "the device returned samples " +
+                        (samples.empty() ? std::string("none") : std::to_string(samples.front().seq)) +
                         ".. when " + std::to_string(next_seq_) +
                         " was due: its buffer overflowed because the host fell behind (with the "
-                        "simulator: a time scale faster than the archive can commit; use max)");
+                        "simulator: a time scale faster than it can simulate and store; use max)");
+    // Whole chunks only, except the last of the dwell; the rest is fetched again next time
+    // (the device discards only samples older than the first one asked for).
+    if (samples.size() > remaining) samples.resize(remaining);
+    if (samples.size() < remaining) samples.resize(samples.size() / chunk * chunk);
     const GyroStatus st = gyro.Status();
     if (st.rotor_at_stop || st.loop_saturated || !st.loop_closed)
       ThrowHardware("hw.loop-lost", std::string("while sampling at ") + p.label + ": " +
                                         (st.rotor_at_stop    ? "the rotor hit its stop"
                                          : st.loop_saturated ? "the loop saturated"
                                                              : "the loop opened"));
-    archive_.AppendChunk(measurement, samples);
+    archive_.AppendChunks(measurement, samples, chunk);
     next_seq_ = samples.back().seq + 1;
-    stored += static_cast<std::int64_t>(n);
+    stored += static_cast<std::int64_t>(samples.size());
     Report("sampling", static_cast<double>(stored) / static_cast<double>(p.planned_samples));
   }
   archive_.CompleteMeasurement(measurement);

@@ -4,7 +4,8 @@
 // and switches the drive off first when the frame turns about xi, and checks the position code
 // and the lock afterwards); spin up and close the loop if the gyro is not running; wait for
 // steady state (from the data, bounded by `settle_timeout`); sample for the dwell, committing
-// each chunk to the archive as it arrives; mark the measurement complete.
+// the chunks to the archive as they arrive (every chunk available at once in one transaction,
+// so a host that falls behind catches up); mark the measurement complete.
 //
 // Resume: the archive says what is complete. Measurements left `measuring` by a killed run become
 // `aborted` (their samples stay in the archive, unused). A position is measured again only when it
@@ -40,7 +41,10 @@ using ProgressSink = std::function<void(const SequencerProgress&)>;
 struct SequencerOptions {
   double settle_timeout_factor = 4.0;  // settle bound = factor * settle_s + settle_timeout_extra_s
   double settle_timeout_extra_s = 60.0;
-  double chunk_s = 1.0;  // samples per archive commit, s of data
+  double chunk_s = 1.0;  // samples per sample_chunks row, s of data
+  // When the device is ahead, up to this many chunks are fetched and committed in one
+  // transaction (bounds the size of one fetch and of one transaction).
+  std::size_t max_chunks_per_commit = 60;
 };
 
 enum class SequencerOutcome { kComplete, kInterrupted };

@@ -52,9 +52,11 @@ void SimRig::StepOnce() {
     rotor_stop_injected_ = true;
   const Eigen::Vector2d J = world_->Currents_mA();
   buffer_.push_back({next_seq_++, world_->Time_s(), J(0), J(1)});
-  const std::size_t cap =
-      static_cast<std::size_t>(std::max(1.0, options_.buffer_s * options_.sample_rate_hz));
-  while (buffer_.size() > cap) buffer_.pop_front();
+  while (buffer_.size() > BufferCapacity()) buffer_.pop_front();
+}
+
+std::size_t SimRig::BufferCapacity() const {
+  return static_cast<std::size_t>(std::max(1.0, options_.buffer_s * options_.sample_rate_hz));
 }
 
 void SimRig::AdvanceTo(double t_s) {
@@ -123,7 +125,13 @@ std::vector<CurrentSample> SimRig::Read(std::uint64_t first_seq, std::size_t min
   CatchUp();
   while (!buffer_.empty() && buffer_.front().seq < first_seq) buffer_.pop_front();
   const std::uint64_t have_from = buffer_.empty() ? next_seq_ : buffer_.front().seq;
-  const std::uint64_t wanted_end = std::max(have_from, first_seq) + min_count;
+  // With time scale max nothing ties the device to the wall clock, so it may as well have the
+  // most the host takes (at most a buffer full): a host that stores what it gets in one
+  // transaction then commits less often.
+  const std::size_t produce =
+      options_.time_scale > 0.0 ? min_count
+                                : std::max(min_count, std::min(max_count, BufferCapacity()));
+  const std::uint64_t wanted_end = std::max(have_from, first_seq) + produce;
   if (next_seq_ < wanted_end) {
     const double missing_s = static_cast<double>(wanted_end - next_seq_) / options_.sample_rate_hz;
     AdvanceTo(world_->Time_s() + missing_s);

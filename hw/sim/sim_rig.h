@@ -4,7 +4,8 @@
 // seconds per wall second) device time follows the wall clock, t = X (wall - wall0), as a free-
 // running device would: every call first catches the model up to that time, and a call that must
 // wait (a move, a spin-up, samples not produced yet) sleeps until the wall clock gets there.
-// With time scale `max` (0 here) time advances only on demand, as fast as the CPU allows.
+// With time scale `max` (0 here) time advances only on demand, as fast as the CPU allows (a Read
+// produces as many samples as the caller takes at most).
 //
 // Samples go into a bounded buffer (buffer_s of data); Read discards what the caller no longer
 // needs. Injected faults (hw/sim/fault_spec.h): wrong position code, stuck motor, rotor at stop.
@@ -77,6 +78,7 @@ class SimRig : public Rig, private Stand, private GyroElectronics {
   // Advances device time to t_s (sleeping first with a finite time scale).
   void AdvanceTo(double t_s);
   void StepOnce();
+  std::size_t BufferCapacity() const;  // samples
 
   std::unique_ptr<SimWorld> world_;
   std::string gyro_serial_;

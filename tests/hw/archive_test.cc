@@ -10,6 +10,7 @@
 #include "hw/archive/batch_means.h"
 #include "hw/archive/export.h"
 #include "hw/archive/sqlite_db.h"
+#include "commit_counter.h"
 #include "fake_rig.h"
 #include "support/test_support.h"
 
@@ -98,6 +99,50 @@ TEST(Archive, OpenMeasurementsBecomeAbortedAndAreNotExported) {
   } catch (const dtg::Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::kUnanswerable);
   }
+}
+
+// A new archive with one measurement open (of 1A, turn-on s1).
+struct OpenMeasurement {
+  test::ScratchDir dir;
+  Archive archive{dir.File("a.db"), true};
+  std::int64_t session = archive.CreateSession(fake::TestSession("run1"), TwoPositions());
+  std::int64_t m = archive.BeginMeasurement(archive.Positions(session)[0].id,
+                                            archive.NewTurnOn(session, "s1"));
+};
+
+// 250 samples in chunks of 100: rows of 100, 100 and 50, committed by one transaction.
+TEST(Archive, AppendChunksStoresManyChunksInOneTransaction) {
+  OpenMeasurement open;
+  Archive& archive = open.archive;
+  const std::int64_t m = open.m;
+  probe::ChunkCommitCounter counter(archive.db());
+  archive.AppendChunks(m, Samples(1000, 250, 0.2), 100);
+  EXPECT_EQ(counter.commits(), 1);
+  EXPECT_EQ(counter.rows(), 3);
+  SqliteStatement rows(archive.db(), "SELECT first_seq, count FROM sample_chunks ORDER BY first_seq");
+  std::vector<std::pair<std::int64_t, std::int64_t>> got;
+  while (rows.Step()) got.emplace_back(rows.Int(0), rows.Int(1));
+  const std::vector<std::pair<std::int64_t, std::int64_t>> want = {{1000, 100}, {1100, 100}, {1200, 50}};
+  EXPECT_EQ(got, want);
+  const std::vector<CurrentSample> back = archive.Samples(m);
+  ASSERT_EQ(back.size(), 250u);
+  EXPECT_EQ(back.back().seq, 1249u);
+  EXPECT_DOUBLE_EQ(back[249].Jx_mA, 0.2 + 1e-3 * (249 % 4));
+  EXPECT_THROW(archive.AppendChunks(m, Samples(0, 10, 0.2), 0), dtg::Error);
+}
+
+// All or nothing: the second chunk collides with a stored one (same first_seq), so the first,
+// new chunk of the same call must not be stored either.
+TEST(Archive, AppendChunksIsAllOrNothing) {
+  OpenMeasurement open;
+  Archive& archive = open.archive;
+  const std::int64_t m = open.m;
+  archive.AppendChunk(m, Samples(100, 10, 0.1));
+  EXPECT_THROW(archive.AppendChunks(m, Samples(0, 200, 0.1), 100), dtg::Error);
+  SqliteStatement count(archive.db(), "SELECT count(*), sum(count) FROM sample_chunks");
+  ASSERT_TRUE(count.Step());
+  EXPECT_EQ(count.Int(0), 1);
+  EXPECT_EQ(count.Int(1), 10);
 }
 
 TEST(Archive, ResultsAreAppendOnly) {

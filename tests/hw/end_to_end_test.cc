@@ -12,6 +12,7 @@
 #include "child_process.h"
 #include "dtg/error.h"
 #include "hw/archive/archive.h"
+#include "hw/archive/sqlite_db.h"
 #include "hw/protocol/protocol_rig.h"
 #include "support/test_support.h"
 
@@ -294,6 +295,47 @@ TEST(EndToEnd, CertifyWithDefaultsStoresAResult) {
   const auto again = RunDtgcal({"certify", "--resume", "main", "--archive", dir.File("A.db")});
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_EQ(archive.Results(archive.FindSession("main")->id).size(), 2u);
+}
+
+// A device far ahead of the wall clock: the first-order sim (about 10,000 device s per wall s
+// here) at 5000x with 1200 s dwells, so a host that commits every 1 s chunk on its own (one fsync
+// each) falls behind by more than the device's 600 s buffer where fsyncs are slow. Every
+// planned sample must be stored once: 2 positions x 1200 s x 100 Hz, in 1 s rows of 100.
+TEST(EndToEnd, FastSimDeviceNeverOutrunsTheArchive) {
+  ScratchDir dir;
+  dir.Write("two.yaml", R"(format: dtg-test-plan/1
+name: two-long
+sample_rate_hz: 100
+dwell_s: 1200
+settle_s: 30
+base_azimuths_deg: [0]
+repeats: 1
+starts:
+  - id: s1
+    positions:
+      - {label: 1A, theta_deg: 0, phi_deg: 0}
+      - {label: 1C, theta_deg: 0, phi_deg: 180}
+)");
+  const std::string db = dir.File("a.db");
+  const auto r = RunDtgcal({"run", "--plan", dir.File("two.yaml"), "--backend", "sim",
+                            "--sim-model", "first-order", "--time-scale", "5000", "--archive", db,
+                            "--session", "fast"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  Archive archive(db, false);
+  SqliteStatement q(archive.db(),
+                    "SELECT count(*), sum(c.count), count(DISTINCT c.first_seq), "
+                    "max(c.first_seq + c.count) - min(c.first_seq) FROM sample_chunks c "
+                    "JOIN measurements m ON m.id = c.measurement_id WHERE m.state = 'complete' "
+                    "GROUP BY m.id ORDER BY m.id");
+  int measurements = 0;
+  while (q.Step()) {
+    ++measurements;
+    EXPECT_EQ(q.Int(0), 1200);    // one row per 1 s chunk
+    EXPECT_EQ(q.Int(1), 120000);  // 1200 s x 100 Hz
+    EXPECT_EQ(q.Int(2), 1200);    // no chunk stored twice
+    EXPECT_EQ(q.Int(3), 120000);  // and the rows span exactly the samples: no gap, no overlap
+  }
+  EXPECT_EQ(measurements, 2);
 }
 
 TEST(EndToEnd, BadInputGivesExit2AndNoFiles) {

@@ -3,6 +3,7 @@
 // gyro's real state at that moment (the safety property checks this record, not the guard).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <random>
 #include <string>
@@ -76,18 +77,25 @@ class FakeRig : public Rig, private Stand, private GyroElectronics {
   std::vector<CurrentSample> Read(std::uint64_t first_seq, std::size_t min_count,
                                   std::size_t max_count) override {
     MaybeLinkError();
-    (void)max_count;
+    // `backlog` samples beyond the minimum are already waiting, as on a device the host fell
+    // behind; samples from first_seq on can be fetched again (the device keeps them).
+    const std::size_t n = std::min(max_count, min_count + backlog);
     std::vector<CurrentSample> out;
-    if (next_seq_ < first_seq) next_seq_ = first_seq;
-    for (std::size_t i = 0; i < min_count; ++i) {
-      t_s_ += 1.0 / rate_hz_;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint64_t seq = first_seq + i;
+      if (seq >= next_seq_) {
+        t_s_ += static_cast<double>(seq + 1 - next_seq_) / rate_hz_;
+        next_seq_ = seq + 1;
+      }
       const double j = loop_closed_ ? 0.1 + 0.01 * code_.z_index : 0.0;
-      out.push_back({next_seq_++, t_s_, j, -j});
+      out.push_back({seq, t_s_ - static_cast<double>(next_seq_ - 1 - seq) / rate_hz_, j, -j});
     }
     return out;
   }
   std::uint64_t NextSeq() override { return next_seq_; }
   double SampleRate_hz() override { return rate_hz_; }
+
+  std::size_t backlog = 0;  // samples the device holds beyond what the host asks for at least
 
   const std::vector<XiMotionRecord>& xi_motions() const { return xi_motions_; }
   int z_moves() const { return z_moves_; }

@@ -5,6 +5,7 @@
 #include <atomic>
 
 #include "dtg/error.h"
+#include "commit_counter.h"
 #include "fake_rig.h"
 #include "hw/sequencer/execution_plan.h"
 #include "hw/sequencer/sequencer.h"
@@ -64,6 +65,55 @@ TEST(Sequencer, CompletesWithEverySampleOnceAndOneTurnOnPerStart) {
   EXPECT_FALSE(rig.loop_closed());
   EXPECT_EQ(archive.FindSession("s")->state, "complete");
   EXPECT_GT(r.actual_s, 0.0);
+}
+
+struct BacklogRun {
+  int commits = 0, rows = 0;
+  long samples = 0;
+  bool contiguous = true;  // every complete measurement holds seq first..first+N-1, once each
+};
+
+// The eight-position plan at 10 Hz, dwell 2 s: 20 samples (two 1 s chunks of 10) per position.
+BacklogRun RunWithBacklog(std::size_t backlog, std::size_t max_chunks_per_commit) {
+  dtg::test::ScratchDir dir;
+  Archive archive(dir.File("a.db"), true);
+  fake::FakeRig rig({});
+  rig.backlog = backlog;
+  const std::int64_t id =
+      CreatePlannedSession(archive, fake::TestSession("s"), EightPositionPlan(), rig);
+  SequencerOptions options;
+  options.max_chunks_per_commit = max_chunks_per_commit;
+  probe::ChunkCommitCounter counter(archive.db());
+  Sequencer seq(rig, archive, id, options);
+  EXPECT_EQ(seq.Run().outcome, SequencerOutcome::kComplete);
+  BacklogRun r{counter.commits(), counter.rows(), StoredCompleteSamples(archive, id)};
+  for (const PositionRecord& p : archive.Positions(id)) {
+    const std::vector<CurrentSample> s = archive.Samples(archive.CompleteMeasurementOf(p.id)->id);
+    for (std::size_t i = 1; i < s.size(); ++i) r.contiguous &= s[i].seq == s[0].seq + i;
+  }
+  return r;
+}
+
+TEST(Sequencer, ABacklogIsCommittedTogetherWithEverySampleOnce) {
+  // Device not ahead: one commit per chunk, 8 positions x 2 chunks.
+  const BacklogRun none = RunWithBacklog(0, 60);
+  EXPECT_EQ(none.commits, 16);
+  EXPECT_EQ(none.rows, 16);
+  // Device far ahead: both chunks of a position in one commit, still one row per chunk.
+  const BacklogRun far = RunWithBacklog(1000, 60);
+  EXPECT_EQ(far.commits, 8);
+  EXPECT_EQ(far.rows, 16);
+  // 7 samples ahead: 17 arrive, one whole chunk is stored and the other 7 are fetched again.
+  const BacklogRun partial = RunWithBacklog(7, 60);
+  EXPECT_EQ(partial.commits, 16);
+  EXPECT_EQ(partial.rows, 16);
+  // A batch is bounded: one chunk per commit when so configured.
+  const BacklogRun bounded = RunWithBacklog(1000, 1);
+  EXPECT_EQ(bounded.commits, 16);
+  for (const BacklogRun& r : {none, far, partial, bounded}) {
+    EXPECT_EQ(r.samples, 8 * 20);
+    EXPECT_TRUE(r.contiguous);
+  }
 }
 
 TEST(Sequencer, StopLeavesGyroSafeAndResumeCompletesWithoutNeedlessRepeats) {
