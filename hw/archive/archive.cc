@@ -151,12 +151,17 @@ std::int64_t Archive::EnsureSerial(const std::string& table, const std::string& 
 }
 
 std::int64_t Archive::CreateSession(const SessionRecord& s,
-                                    const std::vector<PositionRecord>& positions) {
-  if (FindSession(s.name))
-    ThrowBadInput("archive.session-exists",
-                  db_.path() + ": session '" + s.name +
-                      "' already exists; resume it with --resume or choose another name");
-  SqliteTransaction tx(db_);
+                                    const std::vector<PositionRecord>& positions, NameClash clash,
+                                    std::string* name_used) {
+  SqliteTransaction tx(db_);  // BEGIN IMMEDIATE: no other writer between the check and the insert
+  std::string name = s.name;
+  for (int n = 2; FindSession(name); ++n) {
+    if (clash == NameClash::kRefuse)
+      ThrowBadInput("archive.session-exists",
+                    db_.path() + ": session '" + s.name +
+                        "' already exists; resume it with --resume or choose another name");
+    name = s.name + "-" + std::to_string(n);
+  }
   const std::int64_t stand_id = EnsureSerial("stands", s.stand_serial);
   const std::int64_t gyro_id = EnsureSerial("gyros", s.gyro_serial);
   SqliteStatement(db_,
@@ -164,7 +169,7 @@ std::int64_t Archive::CreateSession(const SessionRecord& s,
                   "site_json, operator, software_version, backend, backend_options_json, state, "
                   "created_utc, planned_duration_s) VALUES "
                   "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)")
-      .Bind(1, s.name)
+      .Bind(1, name)
       .Bind(2, stand_id)
       .Bind(3, gyro_id)
       .Bind(4, s.plan_yaml)
@@ -197,6 +202,7 @@ std::int64_t Archive::CreateSession(const SessionRecord& s,
         .Run();
   }
   tx.Commit();
+  if (name_used) *name_used = name;
   return session_id;
 }
 

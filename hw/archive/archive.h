@@ -75,15 +75,21 @@ struct ResultRecord {
 
 std::string UtcNow();  // ISO 8601, seconds
 
+enum class NameClash { kRefuse, kAddSuffix };
+
 class Archive {
  public:
   // Creates the file and the schema when missing (`create`); otherwise refuses a file that is
   // not a dtgcal archive (dtg::Error, bad input).
   Archive(const std::string& path, bool create);
 
-  // Creates a session with its planned positions in one transaction; refuses an existing name.
+  // Creates a session with its planned positions in one transaction. An existing name is refused
+  // (kRefuse) or replaced by the first free NAME-2, NAME-3... (kAddSuffix, for default names),
+  // chosen inside the write transaction so that two processes creating at once still differ;
+  // `name_used` receives the name stored.
   std::int64_t CreateSession(const SessionRecord& session,
-                             const std::vector<PositionRecord>& positions);
+                             const std::vector<PositionRecord>& positions,
+                             NameClash clash = NameClash::kRefuse, std::string* name_used = nullptr);
   std::optional<SessionRecord> FindSession(const std::string& name);
   std::vector<SessionRecord> Sessions();
   void SetSessionState(std::int64_t session_id, const std::string& state);

@@ -5,7 +5,7 @@
 namespace dtg::hw {
 
 std::int64_t CreatePlannedSession(Archive& archive, SessionRecord session, const TestPlan& plan,
-                                  Rig& rig) {
+                                  Rig& rig, NameClash clash, std::string* name_used) {
   const RigIdentity id = rig.Identity();
   session.stand_serial = id.stand_serial;
   session.gyro_serial = id.gyro_serial;
@@ -26,7 +26,7 @@ std::int64_t CreatePlannedSession(Archive& archive, SessionRecord session, const
     r.planned_samples = steps[i].planned_samples;
     records.push_back(r);
   }
-  const std::int64_t session_id = archive.CreateSession(session, records);
+  const std::int64_t session_id = archive.CreateSession(session, records, clash, name_used);
   archive.LogEvent(session_id, "session",
                    "created on " + session.backend + " (" + id.description + "), planned " +
                        std::to_string(session.planned_duration_s) + " s of device time");

@@ -24,8 +24,7 @@ struct CertifyOptions {
 };
 
 int RunCertify(CertifyOptions o) {
-  if (o.run.session.empty() && o.run.resume.empty())
-    o.run.session = "certify-" + CompactUtc();
+  o.run.default_session_prefix = "certify";
   std::string name;
   const int run_status = ExecuteRun(o.run, &name);
   if (run_status != 0) return run_status;

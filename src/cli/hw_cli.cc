@@ -31,7 +31,9 @@ void RunOptions::Register(CLI::App* app, bool certify) {
   app->add_option("--archive", archive, "session archive (SQLite), created when missing")
       ->default_val(kDefaultArchive);
   app->add_option("--session", session,
-                  "name of the new session; default: PLAN-NAME-YYYYMMDDTHHMMSSZ");
+                  std::string("name of the new session; default: ") +
+                      (certify ? "certify" : "PLAN-NAME") +
+                      "-YYYYMMDDTHHMMSSZ, with -2, -3... appended when the archive has it");
   app->add_option("--resume", resume,
                   certify ? "resume this interrupted certify session instead of starting one"
                           : "resume this interrupted session (the plan and site come from the "
@@ -271,7 +273,9 @@ int ExecuteRun(const RunOptions& o, std::string* session_name) {
     (void)unused;
     archive = std::make_unique<hw::Archive>(o.archive, true);
     session = hw::SessionRecord{};
-    session->name = o.session.empty() ? plan.name + "-" + CompactUtc() : o.session;
+    const std::string prefix =
+        o.default_session_prefix.empty() ? plan.name : o.default_session_prefix;
+    session->name = o.session.empty() ? prefix + "-" + CompactUtc() : o.session;
     session->plan_yaml = text;
     session->plan_name = plan.name;
     session->site_json = SiteJson(site).dump();
@@ -292,7 +296,11 @@ int ExecuteRun(const RunOptions& o, std::string* session_name) {
                                          " Hz but the device at " +
                                          std::to_string(rig->gyro().SampleRate_hz()) + " Hz");
   if (session->id == 0) {
-    session->id = hw::CreatePlannedSession(*archive, *session, plan, *rig);
+    // A default name is only unique to the second: two runs within one get NAME-2.
+    session->id = hw::CreatePlannedSession(
+        *archive, *session, plan, *rig,
+        o.session.empty() ? hw::NameClash::kAddSuffix : hw::NameClash::kRefuse, &session->name);
+    *session_name = session->name;
     session->gyro_serial = id.gyro_serial;
   } else if (!session->gyro_serial.empty() && id.gyro_serial != session->gyro_serial) {
     hw::ThrowHardware("hw.wrong-gyro", "the backend reports gyro '" + id.gyro_serial +

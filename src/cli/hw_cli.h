@@ -29,6 +29,7 @@ struct RunOptions {
   std::string backend = "sim";  // sim | serial:DEV | tcp:HOST:PORT
   std::string archive = kDefaultArchive;
   std::string session;
+  std::string default_session_prefix;  // default name PREFIX-YYYYMMDDTHHMMSSZ; empty: the plan's name
   std::string resume;
   std::string gyro_file;      // sim; default DefaultSimGyroFile("")
   std::string passport_file;  // sim: the simulated stand's orientation errors

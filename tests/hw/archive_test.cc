@@ -176,6 +176,21 @@ TEST(Archive, RefusesDuplicateSessionsAndForeignFiles) {
   EXPECT_THROW(Archive(dir.File("missing.db"), false), dtg::Error);
 }
 
+TEST(Archive, DefaultNamesGetTheFirstFreeSuffix) {
+  test::ScratchDir dir;
+  Archive archive(dir.File("a.db"), true);
+  std::vector<std::string> names(3);
+  for (std::string& name : names)
+    archive.CreateSession(fake::TestSession("certify-T"), TwoPositions(), NameClash::kAddSuffix,
+                          &name);
+  EXPECT_EQ(names, (std::vector<std::string>{"certify-T", "certify-T-2", "certify-T-3"}));
+  EXPECT_EQ(archive.Sessions().size(), 3u);
+  EXPECT_EQ(archive.Positions(archive.FindSession("certify-T-3")->id).size(), 2u);
+  // An explicit name is still refused, and refusing stores nothing.
+  EXPECT_THROW(archive.CreateSession(fake::TestSession("certify-T-2"), TwoPositions()), dtg::Error);
+  EXPECT_EQ(archive.Sessions().size(), 3u);
+}
+
 // AR(1) noise x_k = a x_{k-1} + e_k: the variance of the mean of N samples is
 // s_e^2 / (1 - a)^2 / N for N >> 1/(1 - a). Batch means must recover it; sd/sqrt(N) would be
 // sqrt((1 - a)/(1 + a)) times too small (0.23 for a = 0.9).

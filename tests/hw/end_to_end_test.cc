@@ -338,6 +338,35 @@ starts:
   EXPECT_EQ(measurements, 2);
 }
 
+// Default names have 1 s resolution: two certify runs in a row (each well under a second with a
+// 10 s dwell at time scale max) must still both succeed, as two sessions with a result each.
+TEST(EndToEnd, BackToBackCertifyRunsGetDistinctDefaultNames) {
+  ScratchDir dir;
+  std::string plan = ReadFile(Plan());
+  plan.replace(plan.find("dwell_s: 60"), 11, "dwell_s: 10");
+  plan.replace(plan.find("settle_s: 30"), 12, "settle_s: 5 ");
+  dir.Write("short.yaml", plan);
+  const std::string db = dir.File("A.db");
+  for (int i = 0; i < 2; ++i) {
+    const auto r = RunDtgcal({"certify", "--plan", dir.File("short.yaml"), "--time-scale", "max",
+                              "--archive", db});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  Archive archive(db, false);
+  const std::vector<SessionRecord> sessions = archive.Sessions();
+  ASSERT_EQ(sessions.size(), 2u);
+  EXPECT_NE(sessions[0].name, sessions[1].name);
+  for (const SessionRecord& s : sessions) {
+    EXPECT_EQ(s.name.rfind("certify-", 0), 0u) << s.name;
+    EXPECT_EQ(s.state, "complete");
+    EXPECT_EQ(archive.Results(s.id).size(), 1u) << s.name;
+  }
+  // Same second: the second is the first with -2 (otherwise both are plain time stamps).
+  if (sessions[1].name.size() > sessions[0].name.size()) {
+    EXPECT_EQ(sessions[1].name, sessions[0].name + "-2");
+  }
+}
+
 TEST(EndToEnd, BadInputGivesExit2AndNoFiles) {
   ScratchDir dir;
   EXPECT_EQ(RunDtgcal({"run", "--plan", dir.File("missing.yaml"), "--archive", dir.File("a.db")})
