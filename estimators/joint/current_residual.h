@@ -28,13 +28,16 @@
 
 namespace dtg {
 
-class WhitenedCurrentResidual {
+// The model as a template, differentiated by Ceres' autodiff: the reference that the analytic
+// Jacobian below is tested against (tests/joint/residual_test.cc), and the slower alternative
+// measured in benchmarks/joint_residual_benchmark.cc.
+class WhitenedCurrentResidualAutoDiff {
  public:
   // set_position_R_c_g: A(theta, phi) R3(psi), the nominal geographic-to-case rotation of the
   // row; w_g_deg_h: Earth rate in ENU; J_mA: measured mean currents; inv_sigma_1_mA: 1/sigma_J.
-  WhitenedCurrentResidual(const Eigen::Matrix3d& set_position_R_c_g,
-                          const Eigen::Vector3d& w_g_deg_h, const Eigen::Vector2d& J_mA,
-                          const Eigen::Vector2d& inv_sigma_1_mA)
+  WhitenedCurrentResidualAutoDiff(const Eigen::Matrix3d& set_position_R_c_g,
+                                  const Eigen::Vector3d& w_g_deg_h, const Eigen::Vector2d& J_mA,
+                                  const Eigen::Vector2d& inv_sigma_1_mA)
       : set_position_R_c_g_(set_position_R_c_g),
         w_g_deg_h_(w_g_deg_h),
         J_mA_(J_mA),
@@ -56,14 +59,48 @@ class WhitenedCurrentResidual {
   static ceres::CostFunction* Create(const Eigen::Matrix3d& set_position_R_c_g,
                                      const Eigen::Vector3d& w_g_deg_h, const Eigen::Vector2d& J_mA,
                                      const Eigen::Vector2d& inv_sigma_1_mA) {
-    return new ceres::AutoDiffCostFunction<WhitenedCurrentResidual, 2, kScaleSize, kGDriftSize, 1,
-                                           kStartDriftSize, kAngleSize>(
-        new WhitenedCurrentResidual(set_position_R_c_g, w_g_deg_h, J_mA, inv_sigma_1_mA));
+    return new ceres::AutoDiffCostFunction<WhitenedCurrentResidualAutoDiff, 2, kScaleSize,
+                                           kGDriftSize, 1, kStartDriftSize, kAngleSize>(
+        new WhitenedCurrentResidualAutoDiff(set_position_R_c_g, w_g_deg_h, J_mA, inv_sigma_1_mA));
   }
 
  private:
   Eigen::Matrix3d set_position_R_c_g_;
   Eigen::Vector3d w_g_deg_h_;
+  Eigen::Vector2d J_mA_;
+  Eigen::Vector2d inv_sigma_1_mA_;
+};
+
+// The same residual with its Jacobian in closed form, what the joint fit uses (about 4 times
+// cheaper than the size-14 Jets; benchmarks/joint_residual_benchmark.cc). With
+// b = w_c - w0 - Wn n - wh nz n (x, y) and J^ = K^-1 b:
+//   dJ^/dw0     = -K^-1
+//   dJ^/dK_ij   = -K^-1 e_i J^_j                       (d(K^-1) = -K^-1 dK K^-1)
+//   dJ^/dWn     = -K^-1 dWn/d(wgx, wgy, wkvx, wkvy) n,   dJ^/dwh = -K^-1 nz n
+//   dJ^/dangle  = K^-1 (dw - Wn dn - wh (dnz n + nz dn)),  dw = dE B w_g, dn = dE B e3
+// each row then scaled by 1/sigma_J.
+class WhitenedCurrentResidual
+    : public ceres::SizedCostFunction<2, kScaleSize, kGDriftSize, 1, kStartDriftSize, kAngleSize> {
+ public:
+  WhitenedCurrentResidual(const Eigen::Matrix3d& set_position_R_c_g,
+                          const Eigen::Vector3d& w_g_deg_h, const Eigen::Vector2d& J_mA,
+                          const Eigen::Vector2d& inv_sigma_1_mA)
+      : Bw_(set_position_R_c_g * w_g_deg_h),
+        Be3_(set_position_R_c_g.col(2)),
+        J_mA_(J_mA),
+        inv_sigma_1_mA_(inv_sigma_1_mA) {}
+
+  static ceres::CostFunction* Create(const Eigen::Matrix3d& set_position_R_c_g,
+                                     const Eigen::Vector3d& w_g_deg_h, const Eigen::Vector2d& J_mA,
+                                     const Eigen::Vector2d& inv_sigma_1_mA) {
+    return new WhitenedCurrentResidual(set_position_R_c_g, w_g_deg_h, J_mA, inv_sigma_1_mA);
+  }
+
+  bool Evaluate(double const* const* p, double* residual, double** jac) const override;
+
+ private:
+  Eigen::Vector3d Bw_;   // B w_g: the Earth rate in the nominal case frame
+  Eigen::Vector3d Be3_;  // B e3: "up" in the nominal case frame
   Eigen::Vector2d J_mA_;
   Eigen::Vector2d inv_sigma_1_mA_;
 };

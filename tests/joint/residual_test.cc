@@ -51,6 +51,31 @@ void CheckAgainstCentralDifferences(const ceres::CostFunction& f, std::vector<st
   }
 }
 
+// Two cost functions of the same blocks agree in residual and every Jacobian entry to 1e-10.
+void ExpectSameResidualAndJacobian(const ceres::CostFunction& a, const ceres::CostFunction& b,
+                                   std::vector<std::vector<double>> x) {
+  const auto& sizes = a.parameter_block_sizes();
+  const int m = a.num_residuals();
+  std::vector<const double*> ptr;
+  for (auto& blk : x) ptr.push_back(blk.data());
+  std::vector<std::vector<double>> ja(sizes.size()), jb(sizes.size());
+  std::vector<double*> pa, pb;
+  for (size_t k = 0; k < sizes.size(); ++k) {
+    ja[k].assign(m * sizes[k], 0.0);
+    jb[k].assign(m * sizes[k], 0.0);
+    pa.push_back(ja[k].data());
+    pb.push_back(jb[k].data());
+  }
+  std::vector<double> ra(m), rb(m);
+  ASSERT_TRUE(a.Evaluate(ptr.data(), ra.data(), pa.data()));
+  ASSERT_TRUE(b.Evaluate(ptr.data(), rb.data(), pb.data()));
+  for (int i = 0; i < m; ++i) EXPECT_NEAR(ra[i], rb[i], 1e-10 * std::max(1.0, std::abs(rb[i])));
+  for (size_t k = 0; k < sizes.size(); ++k)
+    for (size_t i = 0; i < ja[k].size(); ++i)
+      EXPECT_NEAR(ja[k][i], jb[k][i], 1e-10 * std::max(1.0, std::abs(jb[k][i])))
+          << "block " << k << " entry " << i;
+}
+
 TEST(WhitenedCurrentResidual, JacobianMatchesCentralDifferences) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -58,8 +83,9 @@ TEST(WhitenedCurrentResidual, JacobianMatchesCentralDifferences) {
   for (int trial = 0; trial < 50; ++trial) {
     const double theta = (trial % 3) * 45.0 * kDegToRad, phi = (trial % 8) * 45.0 * kDegToRad;
     const Eigen::Matrix3d A = SetPosition(theta, phi) * R3(u(rng) * kPi);
-    std::unique_ptr<ceres::CostFunction> f(WhitenedCurrentResidual::Create(
-        A, w_g, Eigen::Vector2d(0.1 * u(rng), 0.1 * u(rng)), Eigen::Vector2d(1e3, 2e3)));
+    const Eigen::Vector2d J_mA(0.1 * u(rng), 0.1 * u(rng));
+    std::unique_ptr<ceres::CostFunction> f(
+        WhitenedCurrentResidual::Create(A, w_g, J_mA, Eigen::Vector2d(1e3, 2e3)));
     std::vector<std::vector<double>> x = {
         {75 + 5 * u(rng), 2 * u(rng), 2 * u(rng), 74 + 5 * u(rng)},
         {2 * u(rng), 2 * u(rng), 0.3 * u(rng), 0.3 * u(rng)},
@@ -67,6 +93,10 @@ TEST(WhitenedCurrentResidual, JacobianMatchesCentralDifferences) {
         {u(rng), u(rng)},
         {0.05 * u(rng), 0.05 * u(rng), 0.2 * u(rng)}};
     CheckAgainstCentralDifferences(*f, x, 1e-6);
+    // And against Ceres' autodiff of the templated model, to round-off.
+    std::unique_ptr<ceres::CostFunction> ad(
+        WhitenedCurrentResidualAutoDiff::Create(A, w_g, J_mA, Eigen::Vector2d(1e3, 2e3)));
+    ExpectSameResidualAndJacobian(*f, *ad, x);
   }
 }
 
