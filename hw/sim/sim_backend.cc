@@ -6,16 +6,11 @@
 
 namespace dtg::hw {
 
+extern const char* const kEmbeddedTable2GyroYaml;  // embedded_table2_gyro.cc.in
+
 sim::GyroDescription Table2SimGyro() {
-  sim::GyroDescription g;
-  g.id = "table2";
-  g.description = "seed Table 2 gyro (model.md section 7)";
-  g.parameters.SetK((Eigen::Matrix2d() << 74.932, 1.502, -1.436, 74.437).finished());
-  g.parameters.gdrift_deg_h_g = {2.050, 2.070, 0.279, 0.260};  // wgx, wgy, wkvx, wkvy
-  g.w0_mean_deg_h = Eigen::Vector2d(-1.101, -0.881);
-  g.noise.noise_current_sigma_mA = 0.002;
-  g.noise.turn_on_spread_deg_h = 0.02;
-  return g;
+  return sim::ParseGyroDescriptionYaml(kEmbeddedTable2GyroYaml,
+                                       "data/gyros/table2.yaml (built into dtgcal)");
 }
 
 sim::GyroDescription LoadSimGyro(const std::string& gyro_file) {

@@ -25,8 +25,8 @@ struct SimBackendOptions {
   SimRigOptions rig;
 };
 
-// The seed's Table 2 gyro (model.md section 7: one start, means; w0 of group 1) with the noise of
-// a healthy 14-bit channel: 0.002 mA white current noise, 0.02 deg/h turn-on spread.
+// The seed's Table 2 gyro: data/gyros/table2.yaml, compiled in at build time (hw/CMakeLists.txt),
+// so that the simulator has it without the source tree and it cannot differ from the file.
 sim::GyroDescription Table2SimGyro();
 
 sim::GyroDescription LoadSimGyro(const std::string& gyro_file);

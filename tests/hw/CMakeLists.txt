@@ -6,3 +6,4 @@ dtg_add_test(hw_safety_property_test SOURCES safety_property_test.cc LIBS dtg_hw
 dtg_add_test(hw_protocol_test SOURCES protocol_test.cc LIBS dtg_hw)
 dtg_add_test(hw_end_to_end_test SOURCES end_to_end_test.cc child_process.cc LIBS dtg_hw)
 dtg_add_test(hw_export_lock_test SOURCES export_lock_test.cc LIBS dtg_hw)
+dtg_add_test(hw_sim_gyro_test SOURCES sim_gyro_test.cc LIBS dtg_hw)
