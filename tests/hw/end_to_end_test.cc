@@ -193,39 +193,52 @@ TEST(EndToEnd, KillMinus9ThenResumeStoresEveryPlannedSampleOnce) {
   ExpectRecoversGyro(dir, db, "k1");
 }
 
-TEST(EndToEnd, LinkCutFor5sStopsResumablyOrReconnects) {
+// The link goes down for 5 s after 300 requests: over TCP the socket closes; over a pty the line
+// goes dead (bytes go nowhere), which the host only notices by a reply timeout. With a short link
+// timeout the run stops (exit 4) and the session resumes to completion; with a long one the host
+// reconnects, verifies the state and completes.
+void ExpectLinkDropStopsResumablyOrReconnects(bool pty) {
   ScratchDir dir;
   dir.Write("g.yaml", kGyroYaml);
   const std::string db = dir.File("a.db");
-  {
-    // A short link timeout: stop cleanly with exit 4, session resumable, then resume.
-    ChildProcess emulator({"emulator", "--tcp", "127.0.0.1:0", "--gyro", dir.File("g.yaml"),
-                           "--faults", "link-drop:after=300:for=5"});
-    const std::string address = StartEmulator(emulator);
-    const auto r = RunDtgcal({"run", "--plan", Plan(), "--backend", "tcp:" + address, "--archive",
-                              db, "--session", "cut1", "--link-timeout", "2"});
-    EXPECT_EQ(r.exit_code, 4) << r.err;
-    EXPECT_NE(r.err.find("link"), std::string::npos) << r.err;
-    EXPECT_EQ(Archive(db, false).FindSession("cut1")->state, "failed");
-    std::this_thread::sleep_for(std::chrono::seconds(4));  // the drop ends
-    const auto resumed = RunDtgcal({"run", "--resume", "cut1", "--archive", db, "--backend",
-                                    "tcp:" + address});
-    ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
-    EXPECT_EQ(CountSamples(db, "cut1").complete, 8);
-  }
-  {
-    // A long enough link timeout: reconnect, verify the state, continue.
-    ChildProcess emulator({"emulator", "--tcp", "127.0.0.1:0", "--gyro", dir.File("g.yaml"),
-                           "--faults", "link-drop:after=300:for=5"});
-    const std::string address = StartEmulator(emulator);
-    const auto r = RunDtgcal({"run", "--plan", Plan(), "--backend", "tcp:" + address, "--archive",
-                              db, "--session", "cut2", "--link-timeout", "30"});
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_TRUE(HasEvent(db, "cut2", "link", "reconnected"));
-    const Counts c = CountSamples(db, "cut2");
+  for (const std::string link_timeout_s : {"2", "30"}) {
+    const std::string session = "cut" + link_timeout_s;
+    std::vector<std::string> transport = {"--tcp", "127.0.0.1:0"};
+    if (pty) transport = {"--pty"};
+    std::vector<std::string> args = {"emulator", "--gyro", dir.File("g.yaml"), "--faults",
+                                     "link-drop:after=300:for=5"};
+    args.insert(args.begin() + 1, transport.begin(), transport.end());
+    ChildProcess emulator(args);
+    const std::string backend = (pty ? "serial:" : "tcp:") + StartEmulator(emulator);
+    const auto r = RunDtgcal({"run", "--plan", Plan(), "--backend", backend, "--archive", db,
+                              "--session", session, "--link-timeout", link_timeout_s,
+                              "--reply-timeout", "1"});
+    if (link_timeout_s == "2") {
+      EXPECT_EQ(r.exit_code, 4) << r.err;
+      EXPECT_NE(r.err.find("link"), std::string::npos) << r.err;
+      EXPECT_EQ(Archive(db, false).FindSession(session)->state, "failed");
+      EXPECT_LT(CountSamples(db, session).complete, 8);
+      std::this_thread::sleep_for(std::chrono::seconds(4));  // the drop ends
+      const auto resumed =
+          RunDtgcal({"run", "--resume", session, "--archive", db, "--backend", backend});
+      ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+    } else {
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      EXPECT_TRUE(HasEvent(db, session, "link", "reconnected"));
+    }
+    const Counts c = CountSamples(db, session);
+    EXPECT_EQ(c.complete, 8);
     EXPECT_EQ(c.complete_samples, 8 * 6000);
-    ExpectRecoversGyro(dir, db, "cut2");
+    ExpectRecoversGyro(dir, db, session);
   }
+}
+
+TEST(EndToEnd, LinkCutFor5sStopsResumablyOrReconnects) {
+  ExpectLinkDropStopsResumablyOrReconnects(false);
+}
+
+TEST(EndToEnd, PtyLinkDropStopsResumablyOrReconnects) {
+  ExpectLinkDropStopsResumablyOrReconnects(true);
 }
 
 void ExpectHardwareStop(const std::string& faults, const std::string& message_part) {
@@ -249,6 +262,11 @@ TEST(EndToEnd, WrongPositionCodeStopsWithExit4AndGyroSafe) {
 
 TEST(EndToEnd, StuckMotorStopsWithExit4AndGyroSafe) {
   ExpectHardwareStop("stuck:move=3", "stalled");
+}
+
+TEST(EndToEnd, RotorStopStopsWithExit4AndGyroSafe) {
+  // Device time 100 s: spin-up (30 s) and the 30 s settle of 1A are over, 1A is being sampled.
+  ExpectHardwareStop("rotor-stop:at=100", "rotor");
 }
 
 TEST(EndToEnd, GarbledRepliesAreRetried) {
