@@ -1,13 +1,15 @@
 # DTG_STATIC_NUMERICS: link the C and Fortran libraries under Ceres (SuiteSparse, CXSparse,
-# LAPACK/ATLAS, libgfortran), glog/gflags, GeographicLib, yaml-cpp and SQLite from their static
-# archives (all Debian -dev packages ship them). Why: every shared library costs the process
-# page faults at start-up, about 25 us each on this class of VM; 31 libraries made `dtgcal solve`
-# spend 13 ms before main(), more than the joint fit itself (docs/benchmarks.md). libstdc++ and
-# the C++ libraries without an archive (TBB, fmt) stay shared, so there is one libstdc++.
-# Off under the sanitizers, which want every library instrumented the same way.
+# LAPACK/ATLAS, libgfortran, libgomp), glog/gflags, GeographicLib, yaml-cpp and SQLite from their
+# static archives (all Debian -dev packages ship them), and fmt header-only. Why: every shared
+# library costs the process page faults at start-up, expensive on this class of VM (about 25 us
+# each); 31 libraries made `dtgcal solve` spend 13 ms before main(), more than the joint fit
+# itself (docs/benchmarks.md). libstdc++ and the C++ libraries without an archive (TBB) stay
+# shared, so there is one libstdc++. Off under the sanitizers, which want every library
+# instrumented the same way.
 include_guard(GLOBAL)
 
 set(DTG_YAML_CPP yaml-cpp)  # what the modules link for yaml-cpp: the target, or its archive
+set(DTG_FMT fmt::fmt)       # and for fmt: the shared library, or its header-only form
 set(_dtg_static_default ON)
 if(DTG_SANITIZE)
   set(_dtg_static_default OFF)
@@ -33,7 +35,7 @@ endfunction()
 
 set(_dtg_missing "")
 foreach(lib glog gflags spqr cholmod amd camd ccolamd colamd suitesparseconfig cxsparse lapack f77blas
-        atlas blas gfortran quadmath GeographicLib yaml-cpp sqlite3)
+        atlas blas gfortran quadmath gomp GeographicLib yaml-cpp sqlite3)
   string(MAKE_C_IDENTIFIER "${lib}" _id)
   _dtg_find_archive(DTG_A_${_id} ${lib})
   if(NOT DTG_A_${_id})
@@ -48,9 +50,10 @@ endif()
 
 # SuiteSparse and the BLAS/LAPACK stack refer to each other in both directions: one rescanned group.
 set_target_properties(Ceres::ceres PROPERTIES INTERFACE_LINK_LIBRARIES
-  "Threads::Threads;${DTG_A_glog};${DTG_A_gflags};unwind;$<LINK_GROUP:RESCAN,${DTG_A_spqr},${DTG_A_cholmod},${DTG_A_amd},${DTG_A_camd},${DTG_A_ccolamd},${DTG_A_colamd},${DTG_A_suitesparseconfig},${DTG_A_cxsparse},${DTG_A_lapack},${DTG_A_f77blas},${DTG_A_atlas},${DTG_A_blas},${DTG_A_gfortran},${DTG_A_quadmath}>;${DTG_METIS};gomp;rt;Eigen3::Eigen")
+  "Threads::Threads;${DTG_A_glog};${DTG_A_gflags};unwind;$<LINK_GROUP:RESCAN,${DTG_A_spqr},${DTG_A_cholmod},${DTG_A_amd},${DTG_A_camd},${DTG_A_ccolamd},${DTG_A_colamd},${DTG_A_suitesparseconfig},${DTG_A_cxsparse},${DTG_A_lapack},${DTG_A_f77blas},${DTG_A_atlas},${DTG_A_blas},${DTG_A_gfortran},${DTG_A_quadmath}>;${DTG_METIS};${DTG_A_gomp};dl;rt;Eigen3::Eigen")
 set(GeographicLib_LIBRARIES ${DTG_A_GeographicLib})
 set(DTG_YAML_CPP ${DTG_A_yaml_cpp})
+set(DTG_FMT fmt::fmt-header-only)
 if(TARGET SQLite::SQLite3)
   set_target_properties(SQLite::SQLite3 PROPERTIES IMPORTED_LOCATION ${DTG_A_sqlite3}
                         INTERFACE_LINK_LIBRARIES "dl;m;Threads::Threads")

@@ -6,4 +6,4 @@ add_library(dtg_core ${DTG_CORE_SOURCES})
 target_include_directories(dtg_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(dtg_core SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(dtg_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE ${GeographicLib_LIBRARIES} ${DTG_YAML_CPP} fmt::fmt)
+  PRIVATE ${GeographicLib_LIBRARIES} ${DTG_YAML_CPP} ${DTG_FMT})

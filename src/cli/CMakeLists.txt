@@ -12,7 +12,7 @@ target_include_directories(dtgcal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 # Defaults (shipped gyro descriptions, plans) are read from the source tree's data/.
 target_compile_definitions(dtgcal PRIVATE DTG_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
   DTG_VERSION="${PROJECT_VERSION}")
-target_link_libraries(dtgcal PRIVATE dtg_core dtg_estimators dtg_study CLI11::CLI11 fmt::fmt)
+target_link_libraries(dtgcal PRIVATE dtg_core dtg_estimators dtg_study CLI11::CLI11 ${DTG_FMT})
 if(TARGET dtg_hw)
   target_link_libraries(dtgcal PRIVATE dtg_hw)
 endif()
