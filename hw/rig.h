@@ -34,7 +34,8 @@ class Rig {
   virtual double DeviceTime_s() = 0;
   // The stand's base must be turned about the vertical to `azimuth_deg` (an operator action on
   // a real stand; the simulator and the emulator do it themselves). Throws dtg::Error (hardware)
-  // when the backend cannot.
+  // with id "hw.base-manual" when the base is turned by hand (the sequencer then asks the
+  // operator), other ids when the backend fails.
   virtual void SetBaseAzimuth(double azimuth_deg) = 0;
   // Where the backend reports retries, reconnections and faults it handled itself.
   virtual void SetEventSink(EventSink events) { (void)events; }

@@ -138,7 +138,7 @@ std::string DeviceFirmware::Handle(const std::string& raw) {
       pending_ = [this, axis, target] { rig_.DeviceMove(axis, target); };
       return FrameLine("OK");
     }
-    if (header == "STAND:BASE") {
+    if (header == "STAND:BASE" && base_command_) {
       const std::optional<double> deg = args.size() == 1 ? ParseFiniteDouble(args[0]) : std::nullopt;
       if (!deg) return Error(-104, "Data type error; STAND:BASE DEG");
       rig_.SetBaseAzimuth(*deg);

@@ -18,7 +18,10 @@ namespace dtg::hw::protocol {
 
 class DeviceFirmware {
  public:
-  explicit DeviceFirmware(SimRig& rig) : rig_(rig) {}
+  // `base_command` false: behave as a real stand, whose base is turned by hand: STAND:BASE is
+  // then an undefined header (-113) like any unknown command.
+  explicit DeviceFirmware(SimRig& rig, bool base_command = true)
+      : rig_(rig), base_command_(base_command) {}
   // One command line (without '\n'); returns the framed reply (line or block, '\n' included).
   std::string Handle(const std::string& line);
   // Puts the device in its safe state (loop open, drive off), as on power-up or *RST.
@@ -29,6 +32,7 @@ class DeviceFirmware {
   std::string RunPending();
 
   SimRig& rig_;
+  bool base_command_;
   std::function<void()> pending_;
   std::deque<std::string> errors_;  // SYST:ERR? queue, oldest first
 };

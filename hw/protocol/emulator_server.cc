@@ -22,10 +22,10 @@ struct EmulatorServer::Impl {
   std::chrono::steady_clock::time_point drop_until{};
 };
 
-EmulatorServer::EmulatorServer(std::unique_ptr<SimRig> rig, FaultSpec faults)
+EmulatorServer::EmulatorServer(std::unique_ptr<SimRig> rig, FaultSpec faults, bool base_command)
     : impl_(std::make_unique<Impl>()),
       rig_(std::move(rig)),
-      firmware_(*rig_),
+      firmware_(*rig_, base_command),
       faults_(faults),
       garble_rng_(faults.garble_seed) {
   firmware_.Reset();

@@ -16,7 +16,8 @@ namespace dtg::hw::protocol {
 
 class EmulatorServer {
  public:
-  EmulatorServer(std::unique_ptr<SimRig> rig, FaultSpec faults);
+  // `base_command` as in DeviceFirmware (false: a real stand's base, turned by hand).
+  EmulatorServer(std::unique_ptr<SimRig> rig, FaultSpec faults, bool base_command = true);
   ~EmulatorServer();
 
   // Binds "HOST:PORT" (HOST must be a loopback address; port 0 picks a free one) and returns the

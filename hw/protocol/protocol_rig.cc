@@ -48,7 +48,14 @@ class ProtocolRig : public Rig, private Stand, private GyroElectronics {
   }
   double DeviceTime_s() override { return Number(Query("SYST:TIME?")); }
   void SetBaseAzimuth(double azimuth_deg) override {
-    Command("STAND:BASE " + std::to_string(azimuth_deg));
+    try {
+      Command("STAND:BASE " + std::to_string(azimuth_deg));
+    } catch (const dtg::Error& e) {
+      // A real stand's controller does not know the emulator-only command: turned by hand.
+      if (e.id() != "hw.device-undefined-header") throw;
+      ThrowHardware("hw.base-manual", "the stand's base is turned by hand (the device does not "
+                                      "know STAND:BASE)");
+    }
   }
   void SetEventSink(EventSink events) override { events_ = std::move(events); }
 
@@ -161,13 +168,16 @@ class ProtocolRig : public Rig, private Stand, private GyroElectronics {
     if (events_) events_(kind, message);
   }
 
-  // One exchange, no retry: send, read one reply; device errors become hw.device-error.
+  // One exchange, no retry: send, read one reply; device errors become hw.device-error, or
+  // hw.device-undefined-header (-113) when the device does not know the command.
   std::string Exchange(const std::string& command, double timeout_s, bool block) {
     link_->Write(command + "\n", o_.reply_timeout_s);
     bool is_block = false;
     const std::string reply = link_->ReadReply(timeout_s, &is_block);
     if (!is_block && reply.rfind("ERR ", 0) == 0)
-      ThrowHardware("hw.device-error", "the device refused '" + command + "': " + reply.substr(4));
+      ThrowHardware(reply.rfind("ERR -113,", 0) == 0 ? "hw.device-undefined-header"
+                                                      : "hw.device-error",
+                    "the device refused '" + command + "': " + reply.substr(4));
     if (is_block != block)
       ThrowHardware("link.garbled", "unexpected reply kind to '" + command + "'");
     return reply;

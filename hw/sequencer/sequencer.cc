@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include "hw/hw_error.h"
 #include "hw/sequencer/execution_plan.h"
@@ -37,13 +38,15 @@ ExecutionStep StepOf(const PositionRecord& p) {
 }  // namespace
 
 Sequencer::Sequencer(Rig& rig, Archive& archive, std::int64_t session_id, SequencerOptions options,
-                     ProgressSink progress, const std::atomic<bool>* stop)
+                     ProgressSink progress, const std::atomic<bool>* stop,
+                     OperatorPrompt* prompt)
     : rig_(rig),
       archive_(archive),
       session_id_(session_id),
       options_(options),
       progress_(std::move(progress)),
       stop_(stop),
+      prompt_(prompt),
       guard_(rig.stand(), rig.gyro(),
              [this](const std::string& kind, const std::string& message) {
                LogEvent(kind, message);
@@ -137,10 +140,8 @@ SequencerReport Sequencer::Run() {
           guard_.MakeSafe();
           if (!turn_on.empty())
             ThrowHardware("hw.base-turn", "the base azimuth changes inside start " + start_id);
-          rig_.SetBaseAzimuth(p.base_azimuth_deg);
+          TurnBase(p.base_azimuth_deg);
           base_deg = p.base_azimuth_deg;
-          LogEvent("operator", "base azimuth set to " + std::to_string(p.base_azimuth_deg) +
-                                   " deg");
         }
         guard_.MoveTo(StepOf(p).code);
         if (turn_on.empty()) {
@@ -187,6 +188,25 @@ SequencerReport Sequencer::Run() {
     }
     throw;
   }
+}
+
+void Sequencer::TurnBase(double azimuth_deg) {
+  std::ostringstream deg;
+  deg << azimuth_deg;
+  try {
+    rig_.SetBaseAzimuth(azimuth_deg);
+    LogEvent("operator", "base azimuth set to " + deg.str() + " deg");
+    return;
+  } catch (const dtg::Error& e) {
+    if (e.id() != "hw.base-manual") throw;
+  }
+  // A real stand: the operator turns the base by hand; the gyro is already safe (see Run).
+  const std::string instruction = "turn the stand's base to " + deg.str() + " deg azimuth";
+  if (!prompt_ || !prompt_->Confirm(instruction))
+    ThrowHardware("hw.no-operator", "the stand's base must be turned by hand to " + deg.str() +
+                                        " deg azimuth, but no operator answered (no terminal on "
+                                        "standard input); resume the session at the stand");
+  LogEvent("operator", "the operator confirmed: base turned to " + deg.str() + " deg azimuth");
 }
 
 void Sequencer::Settle(const PositionRecord& p) {

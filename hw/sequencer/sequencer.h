@@ -22,6 +22,7 @@
 #include <string>
 
 #include "hw/archive/archive.h"
+#include "hw/operator_prompt.h"
 #include "hw/rig.h"
 #include "hw/safety_guard.h"
 
@@ -60,8 +61,11 @@ struct SequencerReport {
 
 class Sequencer {
  public:
+  // `prompt`: the operator, asked to turn the base when the rig cannot (nullptr: nobody, so such
+  // a run stops with hw.no-operator).
   Sequencer(Rig& rig, Archive& archive, std::int64_t session_id, SequencerOptions options = {},
-            ProgressSink progress = nullptr, const std::atomic<bool>* stop = nullptr);
+            ProgressSink progress = nullptr, const std::atomic<bool>* stop = nullptr,
+            OperatorPrompt* prompt = nullptr);
   // Runs (or resumes) the session. Throws dtg::Error after leaving the gyro safe and recording
   // the failure; returns kInterrupted after a stop request.
   SequencerReport Run();
@@ -71,6 +75,7 @@ class Sequencer {
  private:
   void MeasurePosition(const PositionRecord& p, const std::string& turn_on, double dwell_rate_hz);
   void Settle(const PositionRecord& p);
+  void TurnBase(double azimuth_deg);
   bool StopRequested() const { return stop_ && stop_->load(); }
   void Report(const std::string& phase, double fraction);
 
@@ -80,6 +85,7 @@ class Sequencer {
   SequencerOptions options_;
   ProgressSink progress_;
   const std::atomic<bool>* stop_;
+  OperatorPrompt* prompt_;
   SafetyGuard guard_;
   std::uint64_t next_seq_ = 0;
   SequencerProgress state_;

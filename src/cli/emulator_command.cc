@@ -22,6 +22,7 @@ struct EmulatorOptions {
   std::string time_scale = "max";
   std::string faults;
   std::string model = "physics";
+  bool manual_base = false;  // as a real stand: no STAND:BASE
   double sample_rate_hz = 100.0;
   long seed = 1;
   SiteOptions site;
@@ -49,7 +50,7 @@ int RunEmulator(const EmulatorOptions& o) {
     plan = ParseTestPlanYaml(LoadPlanText(o.plan_file, &source), source);
   }
   plan.sample_rate_hz = o.sample_rate_hz;
-  hw::protocol::EmulatorServer server(hw::MakeSimRig(s, plan), faults);
+  hw::protocol::EmulatorServer server(hw::MakeSimRig(s, plan), faults, !o.manual_base);
   const std::string address = o.pty ? server.OpenPty() : server.ListenTcp(o.tcp);
   std::printf("listening on %s\n", address.c_str());
   std::fflush(stdout);
@@ -83,6 +84,9 @@ void RegisterEmulator(CLI::App& app, Action* action) {
                   "stuck:move=K, rotor-stop:at=T (comma-separated)");
   sub->add_option("--sim-model", o->model, "physics (dynamic, default) or first-order")
       ->default_val("physics");
+  sub->add_flag("--manual-base", o->manual_base,
+                "behave as a real stand, whose base is turned by hand: STAND:BASE is an undefined "
+                "header (-113), so the host asks the operator");
   sub->add_option("--sample-rate", o->sample_rate_hz, "torquer-current samples per second, Hz")
       ->default_val(100.0);
   sub->add_option("--seed", o->seed, "seed of every random draw")->default_val(1);

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli/terminal_prompt.h"
 #include "dtg/error.h"
 #include "hw/hw_error.h"
 #include "hw/protocol/protocol_rig.h"
@@ -310,8 +311,9 @@ int ExecuteRun(const RunOptions& o, std::string* session_name) {
   if (!o.resume.empty())
     archive->LogEvent(session->id, "operator", "resume requested on " + backend);
 
+  TerminalPrompt prompt;
   hw::Sequencer sequencer(*rig, *archive, session->id, {}, MakeProgressPrinter(),
-                          InstallStopHandler());
+                          InstallStopHandler(), &prompt);
   const hw::SequencerReport report = sequencer.Run();
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);

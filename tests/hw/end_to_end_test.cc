@@ -385,6 +385,49 @@ TEST(EndToEnd, BackToBackCertifyRunsGetDistinctDefaultNames) {
   }
 }
 
+// A real stand's base is turned by hand: the emulator with --manual-base answers STAND:BASE with
+// -113, and the host asks the operator on the terminal. The plan visits base azimuths 0 and 90
+// (8 positions each, 10 s dwell = 1000 samples): one Enter confirms 0 deg, then standard input
+// ends at the prompt for 90 deg, so the run stops (exit 4) with exactly the 8 positions at 0 deg
+// complete; the resume asks for 90 deg only and completes.
+TEST(EndToEnd, ManualBaseAsksTheOperatorAndStopsResumablyWithoutOne) {
+  ScratchDir dir;
+  dir.Write("g.yaml", kGyroYaml);
+  std::string plan = ReadFile(Plan());
+  plan.replace(plan.find("dwell_s: 60"), 11, "dwell_s: 10");
+  plan.replace(plan.find("settle_s: 30"), 12, "settle_s: 5 ");
+  plan.replace(plan.find("base_azimuths_deg: [0]"), 22, "base_azimuths_deg: [0, 90]");
+  dir.Write("two-az.yaml", plan);
+  ChildProcess emulator({"emulator", "--tcp", "127.0.0.1:0", "--gyro", dir.File("g.yaml"),
+                         "--manual-base"});
+  const std::string backend = "tcp:" + StartEmulator(emulator);
+  const std::string db = dir.File("a.db");
+  const auto r = RunDtgcal({"run", "--plan", dir.File("two-az.yaml"), "--backend", backend,
+                            "--archive", db, "--session", "m"},
+                           "\n");
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_NE(r.err.find("turn the stand's base to 0 deg azimuth, then press Enter"),
+            std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("turn the stand's base to 90 deg azimuth, then press Enter"),
+            std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("hw.no-operator"), std::string::npos) << r.err;
+  EXPECT_TRUE(HasEvent(db, "m", "operator", "base turned to 0 deg azimuth"));
+  EXPECT_FALSE(HasEvent(db, "m", "operator", "base turned to 90 deg azimuth"));
+  EXPECT_TRUE(HasEvent(db, "m", "fault", "by hand to 90 deg"));
+  EXPECT_EQ(Archive(db, false).FindSession("m")->state, "failed");
+  EXPECT_EQ(CountSamples(db, "m").complete, 8);
+  ExpectDeviceSafe(backend.substr(4));
+
+  const auto resumed =
+      RunDtgcal({"run", "--resume", "m", "--archive", db, "--backend", backend}, "\n");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(resumed.err.find("to 0 deg azimuth, then press Enter"), std::string::npos);
+  EXPECT_TRUE(HasEvent(db, "m", "operator", "base turned to 90 deg azimuth"));
+  const Counts c = CountSamples(db, "m");
+  EXPECT_EQ(c.complete, 16);
+  EXPECT_EQ(c.complete_samples, 16 * 1000);
+}
+
 TEST(EndToEnd, BadInputGivesExit2AndNoFiles) {
   ScratchDir dir;
   EXPECT_EQ(RunDtgcal({"run", "--plan", dir.File("missing.yaml"), "--archive", dir.File("a.db")})
