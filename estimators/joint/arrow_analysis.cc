@@ -1,6 +1,7 @@
 #include "joint/arrow_analysis.h"
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 #include <Eigen/QR>
 #include <Eigen/SVD>
 #include <algorithm>
@@ -313,6 +314,19 @@ JacobianAnalysis AnalyzeArrowJacobian(const ceres::CRSMatrix& J, const ArrowPart
     }
     out.directions.push_back(std::move(d));
   };
+  // Null directions are gathered first: any basis of the null space is as true as another, so
+  // they are reported in the most readable one (below); near directions keep their own
+  // singular values.
+  std::vector<VectorXd> null_vectors;
+  double null_rel_max = 0.0;
+  auto collect = [&](const VectorXd& full, double rel) {
+    if (rel < opt.null_threshold) {
+      null_vectors.push_back(full / full.norm());
+      null_rel_max = std::max(null_rel_max, rel);
+    } else {
+      add_direction(full, rel);
+    }
+  };
   // Fills group g's core and sub-blocks of `full` from a move `shared` of the shared columns
   // and `core` of its core columns (already including the core's response to `shared`).
   auto back_substitute = [&](int g, const VectorXd& core, const VectorXd& shared, VectorXd* full) {
@@ -332,7 +346,7 @@ JacobianAnalysis AnalyzeArrowJacobian(const ceres::CRSMatrix& J, const ArrowPart
         if (rel >= opt.near_threshold) continue;
         VectorXd full = VectorXd::Zero(n_cols);
         full.segment(G.sub[s].first, f.n) = f.V.col(i);
-        add_direction(full, rel);
+        collect(full, rel);
       }
     }
     const Factor& f = G.core_factor;
@@ -341,7 +355,7 @@ JacobianAnalysis AnalyzeArrowJacobian(const ceres::CRSMatrix& J, const ArrowPart
       if (rel >= opt.near_threshold) continue;
       VectorXd full = VectorXd::Zero(n_cols);
       back_substitute(g, f.V.col(i), VectorXd::Zero(n_p), &full);
-      add_direction(full, rel);
+      collect(full, rel);
     }
   }
   for (int i = 0; i < n_p; ++i) {
@@ -351,7 +365,22 @@ JacobianAnalysis AnalyzeArrowJacobian(const ceres::CRSMatrix& J, const ArrowPart
     full.segment(part.shared_begin, n_p) = V_p.col(i);
     for (int g = 0; g < n_groups; ++g)
       back_substitute(g, -groups[g].core_factor.X * V_p.col(i), V_p.col(i), &full);
-    add_direction(full, rel);
+    collect(full, rel);
+  }
+  // The readable basis of the null space (reduced echelon form): a column-pivoted QR of N^T picks
+  // k parameters that the null space moves most independently; B = N N[pivots]^-1 then has, in
+  // direction j, weight 1 on pivot j and 0 on every other pivot: "moving parameter j (the others
+  // held) drags exactly these along". Typically much sparser than the SVD's rotated basis.
+  if (!null_vectors.empty()) {
+    const int k = static_cast<int>(null_vectors.size());
+    MatrixXd N(n_cols, k);
+    for (int j = 0; j < k; ++j) N.col(j) = null_vectors[j];
+    const Eigen::ColPivHouseholderQR<MatrixXd> qr(N.transpose());
+    MatrixXd P(k, k);
+    for (int j = 0; j < k; ++j) P.row(j) = N.row(qr.colsPermutation().indices()(j));
+    const Eigen::FullPivLU<MatrixXd> lu(P);
+    const MatrixXd B = lu.isInvertible() ? MatrixXd(N * lu.inverse()) : N;
+    for (int j = 0; j < k; ++j) add_direction(B.col(j), null_rel_max);
   }
   std::stable_sort(out.directions.begin(), out.directions.end(),
                    [](const JacobianDirection& a, const JacobianDirection& b) {

@@ -110,6 +110,37 @@ TEST(JointPassport, SeedPlanIsReportedUnobservable) {
   EXPECT_EQ(nulls, r.parameter_count - r.rank);
 }
 
+// The null space of the seed's plan is reported in a readable basis: model.md section 5 says a
+// tilt common to all positions of one start is absorbed by that start's w0, so among the null
+// directions there must be, for each start and each tilt angle, one that moves exactly the four
+// positions' angle and one w0 of that start, and nothing else.
+TEST(JointPassport, SeedPlanNullDirectionsNameTheCommonTiltOfEachStart) {
+  const auto plan = test::EightPositionPlan();
+  std::mt19937_64 rng(5);
+  const MeasurementSet set = test::SyntheticMeasurements(
+      plan, test::Table2Gyro(), test::RandomStartDrifts(plan, rng), StandPassport{}, kSite);
+  JointOptions o = EstimatePassport();
+  o.allow_unobservable = true;
+  const CalibrationResult r = JointCalibration(set, StandPassport{}, kSite, o);
+  for (const char* group : {"1", "2"})
+    for (const char* angle : {"alpha", "beta"}) {
+      const std::string start = std::string("s") + group;
+      bool found = false;
+      for (const UnobservableDirection& d : r.unobservable) {
+        if (d.relative_singular_value >= 1e-8 || d.parameters.size() != 5) continue;
+        int angles = 0, w0 = 0;
+        for (const std::string& p : d.parameters) {
+          for (const char* letter : {"A", "B", "C", "D"})
+            angles += p == std::string(angle) + "[" + group + letter + "]";
+          w0 += p == "w0x[" + start + "]" || p == "w0y[" + start + "]";
+        }
+        found = found || (angles == 4 && w0 == 1);
+      }
+      EXPECT_TRUE(found) << "no null direction of " << angle << " over group " << group
+                         << " with a w0 of " << start;
+    }
+}
+
 // wh needs tilted positions: on the seed's plan nx*nz = ny*nz = 0 everywhere, so --fit-wh is
 // exactly unobservable there; adding theta = 45 deg positions makes it observable and recovered.
 TEST(JointPassport, WhNeedsTiltedPositions) {
