@@ -1,6 +1,7 @@
 #include "hw/sim/sim_rig.h"
 
 #include <cmath>
+#include <cstdio>
 #include <thread>
 
 #include "dtg/error.h"
@@ -72,9 +73,30 @@ void SimRig::AdvanceTo(double t_s) {
 
 void SimRig::CatchUp() {
   if (options_.time_scale <= 0.0) return;
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
-  AdvanceTo(device0_s_ + wall_s * options_.time_scale);
+  const auto now = std::chrono::steady_clock::now();
+  const double wall_s = std::chrono::duration<double>(now - wall0_).count();
+  const double target_s = device0_s_ + wall_s * options_.time_scale;
+  // A time scale above what the model can compute would leave the device ever further behind
+  // its own clock, in ever longer bursts during which the host cannot react (Ctrl-C, faults).
+  // So one catch-up computes for at most kMaxCatchUp; if the device is still behind, its clock
+  // slips (re-based to now): it then runs as fast as it can, like `max`, and says so once.
+  constexpr auto kMaxCatchUp = std::chrono::milliseconds(200);
+  const double half_step = 0.5 / options_.sample_rate_hz;
+  for (long steps = 1; world_->Time_s() < target_s - half_step; ++steps) {
+    StepOnce();
+    if (steps % 256 == 0 && std::chrono::steady_clock::now() - now > kMaxCatchUp) {
+      wall0_ = std::chrono::steady_clock::now();
+      device0_s_ = world_->Time_s();
+      if (!slipped_)
+        std::fprintf(stderr,
+                     "dtgcal: note: the simulator cannot compute --time-scale %g; it runs as fast "
+                     "as it can (about %.0fx here)\n",
+                     options_.time_scale, steps / options_.sample_rate_hz /
+                                              std::chrono::duration<double>(wall0_ - now).count());
+      slipped_ = true;
+      return;
+    }
+  }
 }
 
 double SimRig::DeviceTime_s() {

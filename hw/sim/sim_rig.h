@@ -45,6 +45,8 @@ class SimRig : public Rig, private Stand, private GyroElectronics {
   GyroElectronics& gyro() override { return *this; }
   RigTiming Timing() override;
   double DeviceTime_s() override;
+  // True once a catch-up hit its compute bound and the device clock slipped (see CatchUp).
+  bool ClockSlipped() const { return slipped_; }
   void SetBaseAzimuth(double azimuth_deg) override;
 
   // Stand and electronics queries (also used by the emulator).
@@ -85,6 +87,7 @@ class SimRig : public Rig, private Stand, private GyroElectronics {
   SimRigOptions options_;
   std::chrono::steady_clock::time_point wall0_;
   double device0_s_ = 0.0;
+  bool slipped_ = false;  // the clock was re-based because the model could not keep up
   std::deque<CurrentSample> buffer_;
   std::uint64_t next_seq_ = 0;
   int moves_ = 0;

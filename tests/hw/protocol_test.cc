@@ -2,6 +2,9 @@
 // through the sequencer, checked against the physics model's own record of the safety rule.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <thread>
+
 #include "dtg/error.h"
 #include "fake_rig.h"
 #include "hw/protocol/codec.h"
@@ -128,6 +131,23 @@ TEST(SimBackend, SequencerNeverTurnsTheFrameUnsafelyOnEitherModel) {
     EXPECT_FALSE(rig->world().Status().drive_on) << model;
     EXPECT_NEAR(r.actual_s, r.planned_s, 0.25 * r.planned_s) << model;
   }
+}
+
+// A time scale the physics cannot compute must not leave the host stuck in one ever longer
+// catch-up (it could not react to Ctrl-C or faults): one call computes for at most ~0.2 s, then
+// the device clock slips and the device runs as fast as it can.
+TEST(SimBackend, UncomputableTimeScaleSlipsInsteadOfBlocking) {
+  SimBackendOptions o = FastSim();
+  o.model = "physics";
+  o.rig.time_scale = 1e7;  // 1e7 device-s per wall-s: far beyond the model's ~5e3
+  std::unique_ptr<SimRig> rig = MakeSimRig(o, SmallPlan());
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // now ~3e6 device-s are due
+  const auto t0 = std::chrono::steady_clock::now();
+  const double device_s = rig->DeviceTime_s();
+  const double call_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(call_s, 2.0);  // bounded by the 0.2 s compute cap (generous for a loaded machine)
+  EXPECT_TRUE(rig->ClockSlipped());
+  EXPECT_LT(device_s, 1e5);  // it did not pretend to have simulated what it could not
 }
 
 TEST(SimBackend, RotorAtStopStopsTheRun) {
