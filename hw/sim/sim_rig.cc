@@ -77,22 +77,27 @@ void SimRig::CatchUp() {
   const double wall_s = std::chrono::duration<double>(now - wall0_).count();
   const double target_s = device0_s_ + wall_s * options_.time_scale;
   // A time scale above what the model can compute would leave the device ever further behind
-  // its own clock, in ever longer bursts during which the host cannot react (Ctrl-C, faults).
-  // So one catch-up computes for at most kMaxCatchUp; if the device is still behind, its clock
-  // slips (re-based to now): it then runs as fast as it can, like `max`, and says so once.
+  // its own clock, in ever longer bursts during which the host can neither react (Ctrl-C,
+  // faults) nor read, so that the bursts overrun the sample buffer by themselves. So one
+  // catch-up computes for at most kMaxCatchUp and stops when the unread buffer is 3/4 full; if
+  // the device is still behind, its clock slips (re-based to now): it runs as fast as it can,
+  // like `max`, and says so once. (A real device has no such bursts: it samples while the host
+  // reads, and only a host slower than the device loses samples.)
   constexpr auto kMaxCatchUp = std::chrono::milliseconds(200);
   const double half_step = 0.5 / options_.sample_rate_hz;
+  const std::size_t fill_limit = 3 * BufferCapacity() / 4;
   for (long steps = 1; world_->Time_s() < target_s - half_step; ++steps) {
     StepOnce();
-    if (steps % 256 == 0 && std::chrono::steady_clock::now() - now > kMaxCatchUp) {
+    if (buffer_.size() >= fill_limit ||
+        (steps % 256 == 0 && std::chrono::steady_clock::now() - now > kMaxCatchUp)) {
       wall0_ = std::chrono::steady_clock::now();
       device0_s_ = world_->Time_s();
       if (!slipped_)
         std::fprintf(stderr,
-                     "dtgcal: note: the simulator cannot compute --time-scale %g; it runs as fast "
-                     "as it can (about %.0fx here)\n",
-                     options_.time_scale, steps / options_.sample_rate_hz /
-                                              std::chrono::duration<double>(wall0_ - now).count());
+                     "dtgcal: note: the simulated device cannot keep --time-scale %g (one catch-up "
+                     "would exceed 0.2 s of computing or fill its sample buffer); its "
+                     "clock slips and it runs as fast as it can\n",
+                     options_.time_scale);
       slipped_ = true;
       return;
     }
