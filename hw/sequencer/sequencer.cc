@@ -71,6 +71,7 @@ void Sequencer::Report(const std::string& phase, double fraction) {
 SequencerReport Sequencer::Run() {
   SequencerReport report;
   run_t0_s_ = rig_.DeviceTime_s();
+  accounted_t_s_ = run_t0_s_;
   const int aborted = archive_.AbortOpenMeasurements(session_id_);
   if (aborted > 0)
     LogEvent("resume", std::to_string(aborted) +
@@ -154,6 +155,7 @@ SequencerReport Sequencer::Run() {
         Settle(p);
         if (StopRequested()) break;
         MeasurePosition(p, turn_on, rig_.gyro().SampleRate_hz());
+        AccountDuration();  // now, not at the end: a killed run keeps the time it spent
         if (StopRequested()) break;
         ++report.measured;
       }
@@ -164,14 +166,14 @@ SequencerReport Sequencer::Run() {
                              "is resumable");
         archive_.SetSessionState(session_id_, "interrupted");
         report.outcome = SequencerOutcome::kInterrupted;
-        report.actual_s = rig_.DeviceTime_s() - run_t0_s_;
-        archive_.AddActualDuration(session_id_, report.actual_s);
+        AccountDuration();
+        report.actual_s = accounted_t_s_ - run_t0_s_;
         return report;
       }
       guard_.MakeSafe();  // the turn-on ends with its start
     }
-    report.actual_s = rig_.DeviceTime_s() - run_t0_s_;
-    archive_.AddActualDuration(session_id_, report.actual_s);
+    AccountDuration();
+    report.actual_s = accounted_t_s_ - run_t0_s_;
     Report("done", 1.0);
     archive_.SetSessionState(session_id_, "complete");
     LogEvent("run", "complete: planned " + std::to_string(report.planned_s) + " s, actual " +
@@ -188,6 +190,12 @@ SequencerReport Sequencer::Run() {
     }
     throw;
   }
+}
+
+void Sequencer::AccountDuration() {
+  const double now_s = rig_.DeviceTime_s();
+  archive_.AddActualDuration(session_id_, now_s - accounted_t_s_);
+  accounted_t_s_ = now_s;
 }
 
 void Sequencer::TurnBase(double azimuth_deg) {

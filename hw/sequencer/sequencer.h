@@ -76,6 +76,8 @@ class Sequencer {
   void MeasurePosition(const PositionRecord& p, const std::string& turn_on, double dwell_rate_hz);
   void Settle(const PositionRecord& p);
   void TurnBase(double azimuth_deg);
+  // Adds the device time since the last call to the session's actual duration in the archive.
+  void AccountDuration();
   bool StopRequested() const { return stop_ && stop_->load(); }
   void Report(const std::string& phase, double fraction);
 
@@ -90,6 +92,7 @@ class Sequencer {
   std::uint64_t next_seq_ = 0;
   SequencerProgress state_;
   double run_t0_s_ = 0.0;
+  double accounted_t_s_ = 0.0;  // device time up to which the session's actual duration is stored
   double remaining_planned_s_ = 0.0;
   double current_step_planned_s_ = 0.0;
 };

@@ -179,12 +179,16 @@ TEST(EndToEnd, KillMinus9ThenResumeStoresEveryPlannedSampleOnce) {
   const Counts before = CountSamples(db, "k1");
   EXPECT_GE(before.complete, 2);
   EXPECT_LT(before.complete, 8);
+  // The killed run's device time is kept: at least the 60 s dwell of each complete position.
+  auto actual_s = [&] { return Archive(db, false).FindSession("k1")->actual_duration_s; };
+  EXPECT_GE(actual_s(), 60.0 * before.complete);
   const auto r = RunDtgcal({"run", "--resume", "k1", "--archive", db, "--backend", "tcp:" + address});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Counts after = CountSamples(db, "k1");
   EXPECT_EQ(after.complete, 8);
   EXPECT_EQ(after.complete_samples, after.planned_samples);
   EXPECT_EQ(after.planned_samples, 8 * 6000);
+  EXPECT_GE(actual_s(), 60.0 * 8);  // both runs' time, every dwell included
   // At most the killed position is aborted; a complete one is measured again only for its
   // opposite partner's turn-on (one per start at most in the 8-position plan: <= 1 here, since
   // the first start is complete or the kill hit it).
