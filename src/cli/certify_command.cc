@@ -58,7 +58,7 @@ int RunCertify(CertifyOptions o) {
 }  // namespace
 
 void RegisterCertify(CLI::App& app, Action* action);
-const CommandRegistration kRegistration(&RegisterCertify);
+const CommandRegistration kRegistration("certify", &RegisterCertify);
 
 void RegisterCertify(CLI::App& app, Action* action) {
   auto o = std::make_shared<CertifyOptions>();

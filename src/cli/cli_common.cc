@@ -7,8 +7,8 @@
 
 namespace dtg::cli {
 
-std::vector<CommandRegistrar>& CommandRegistry() {
-  static std::vector<CommandRegistrar> registry;
+std::vector<RegisteredCommand>& CommandRegistry() {
+  static std::vector<RegisteredCommand> registry;
   return registry;
 }
 

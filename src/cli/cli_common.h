@@ -15,10 +15,17 @@ namespace dtg::cli {
 using Action = std::function<int()>;
 using CommandRegistrar = void (*)(CLI::App& app, Action* action);
 
-// Each *_command.cc holds one `static CommandRegistration r(&RegisterX);`; main() adds them all.
-std::vector<CommandRegistrar>& CommandRegistry();
+// Each *_command.cc holds one `const CommandRegistration r("name", &RegisterX);`. main() adds
+// only the subcommand named on the command line when there is one (building every
+// subcommand's options costs ~0.8 ms of a ~17 ms `dtgcal solve`), else all of them (--help,
+// typos: CLI11 then lists or suggests them).
+struct RegisteredCommand {
+  const char* name;
+  CommandRegistrar registrar;
+};
+std::vector<RegisteredCommand>& CommandRegistry();
 struct CommandRegistration {
-  explicit CommandRegistration(CommandRegistrar r) { CommandRegistry().push_back(r); }
+  CommandRegistration(const char* name, CommandRegistrar r) { CommandRegistry().push_back({name, r}); }
 };
 
 // --lat DEG (decimal or DMS) [--height M] | --site FILE.yaml, and an optional --g-mps2.

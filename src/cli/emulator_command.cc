@@ -61,7 +61,7 @@ int RunEmulator(const EmulatorOptions& o) {
 }  // namespace
 
 void RegisterEmulator(CLI::App& app, Action* action);
-const CommandRegistration kRegistration(&RegisterEmulator);
+const CommandRegistration kRegistration("emulator", &RegisterEmulator);
 
 void RegisterEmulator(CLI::App& app, Action* action) {
   auto o = std::make_shared<EmulatorOptions>();

@@ -44,7 +44,7 @@ int RunExport(const ExportOptions& o) {
 }  // namespace
 
 void RegisterExport(CLI::App& app, Action* action);
-const CommandRegistration kRegistration(&RegisterExport);
+const CommandRegistration kRegistration("export", &RegisterExport);
 
 void RegisterExport(CLI::App& app, Action* action) {
   auto o = std::make_shared<ExportOptions>();

@@ -53,7 +53,7 @@ int RunHistory(const HistoryOptions& o) {
 }  // namespace
 
 void RegisterHistory(CLI::App& app, Action* action);
-const CommandRegistration kRegistration(&RegisterHistory);
+const CommandRegistration kRegistration("history", &RegisterHistory);
 
 void RegisterHistory(CLI::App& app, Action* action) {
   auto o = std::make_shared<HistoryOptions>();

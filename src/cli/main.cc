@@ -3,6 +3,7 @@
 // 4 hardware or link failure.
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "cli/cli_common.h"
 #include "cli/hw_cli.h"
@@ -16,7 +17,16 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", dtg::cli::kSoftwareVersion);
   dtg::cli::Action action;
-  for (dtg::cli::CommandRegistrar r : dtg::cli::CommandRegistry()) r(app, &action);
+  // The subcommand is the first argument that is not an option (dtgcal has no top-level option
+  // taking a value); when it names a registered command only that one is built.
+  std::string wanted;
+  for (int i = 1; i < argc && wanted.empty(); ++i)
+    if (argv[i][0] != '-') wanted = argv[i];
+  bool known = false;
+  for (const dtg::cli::RegisteredCommand& c : dtg::cli::CommandRegistry())
+    known = known || wanted == c.name;
+  for (const dtg::cli::RegisteredCommand& c : dtg::cli::CommandRegistry())
+    if (!known || wanted == c.name) c.registrar(app, &action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

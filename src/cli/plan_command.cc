@@ -179,7 +179,7 @@ void RegisterPlan(CLI::App& app, Action* action) {
   sub->callback([o, action] { *action = [o] { return RunPlan(*o); }; });
 }
 
-const CommandRegistration kRegistration(&RegisterPlan);
+const CommandRegistration kRegistration("plan", &RegisterPlan);
 
 }  // namespace
 }  // namespace dtg::cli

@@ -7,7 +7,7 @@
 namespace dtg::cli {
 
 void RegisterRun(CLI::App& app, Action* action);
-const CommandRegistration kRegistration(&RegisterRun);
+const CommandRegistration kRegistration("run", &RegisterRun);
 
 void RegisterRun(CLI::App& app, Action* action) {
   auto o = std::make_shared<RunOptions>();

@@ -38,7 +38,7 @@ int RunSessions(const std::string& path, bool events) {
 }  // namespace
 
 void RegisterSessions(CLI::App& app, Action* action);
-const CommandRegistration kRegistration(&RegisterSessions);
+const CommandRegistration kRegistration("sessions", &RegisterSessions);
 
 void RegisterSessions(CLI::App& app, Action* action) {
   auto archive = std::make_shared<std::string>();

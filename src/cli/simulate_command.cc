@@ -56,7 +56,7 @@ int RunSimulate(const SimulateOptions& o) {
 }  // namespace
 
 void RegisterSimulate(CLI::App& app, Action* action);
-const CommandRegistration kRegistration(&RegisterSimulate);
+const CommandRegistration kRegistration("simulate", &RegisterSimulate);
 
 // dtgcal simulate --plan P.yaml --gyro G.yaml [--passport S.json] --lat DEG [--seed N] --csv OUT
 //                 [--truth-json T] [--samples-out RAW]

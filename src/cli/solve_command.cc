@@ -62,7 +62,7 @@ int RunSolve(const SolveOptions& o) {
 }  // namespace
 
 void RegisterSolve(CLI::App& app, Action* action);
-const CommandRegistration kRegistration(&RegisterSolve);
+const CommandRegistration kRegistration("solve", &RegisterSolve);
 
 // dtgcal solve MEAS.csv --lat DEG --method analytic|iterative|joint [--passport P] [--json OUT]
 void RegisterSolve(CLI::App& app, Action* action) {

@@ -94,7 +94,7 @@ void RegisterStudy(CLI::App& app, Action* action) {
   m->callback([merge, action] { *action = [merge] { return MergeStudy(*merge); }; });
 }
 
-const CommandRegistration kRegistration(&RegisterStudy);
+const CommandRegistration kRegistration("study", &RegisterStudy);
 
 }  // namespace
 }  // namespace dtg::cli

@@ -271,5 +271,20 @@ TEST(Help, EveryOptionStatesItsUnit) {
     EXPECT_NE(r.out.find(s), std::string::npos) << s;
 }
 
+// main() builds only the named subcommand; the top-level help and a mistyped name must still see
+// every one of them (contract.md: every subcommand documented; bad usage is exit 2).
+TEST(Help, TopLevelListsEverySubcommandAndATypoIsUsageError) {
+  const CommandResult help = RunDtgcal({"--help"});
+  EXPECT_EQ(help.exit_code, 0);
+  for (const char* c : {"certify", "emulator", "export", "history", "plan", "run", "sessions",
+                        "simulate", "solve", "study"})
+    EXPECT_NE(help.out.find(std::string("  ") + c + " "), std::string::npos) << c;
+  const CommandResult typo = RunDtgcal({"sovle", "x.csv"});
+  EXPECT_EQ(typo.exit_code, 2);
+  const CommandResult sub = RunDtgcal({"export", "--help"});
+  EXPECT_EQ(sub.exit_code, 0);
+  EXPECT_NE(sub.out.find("--lock-repeatability-arcsec"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace dtg::test
