@@ -92,6 +92,7 @@ ExportResult ExportSession(Archive& archive, const std::string& session_name,
     char lock_text[32];
     std::snprintf(lock_text, sizeof lock_text, "%g", options.lock_repeatability_arcsec);
     out.lock_term = AddLockRepeatability(options, &out.set, &why);
+    if (!out.lock_term) out.warning = "lock repeatability not included in sigma_J: " + why;
     out.sigma_note += out.lock_term
                           ? std::string(" (+) stand lock repeatability ") + lock_text +
                                 " arcsec per angle (GUM type B, docs/hardware.md)"

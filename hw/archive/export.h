@@ -35,6 +35,7 @@ struct ExportResult {
   std::vector<std::string> missing;  // labels of planned positions without a complete measurement
   bool lock_term = false;            // the lock repeatability is in sigma_J
   std::string sigma_note;            // how sigma_J was formed, for the file's comment
+  std::string warning;               // non-empty when a requested lock term was left out
 };
 
 // Throws dtg::Error (bad input) for an unknown session, (unanswerable) when no position is

@@ -33,8 +33,7 @@ int RunCertify(CertifyOptions o) {
   const std::optional<hw::SessionRecord> session = archive.FindSession(name);
   const hw::ExportResult e =
       hw::ExportSession(archive, name, SessionExportOptions(*session, 16, -1.0));
-  if (e.sigma_note.find("NOT included") != std::string::npos)
-    std::cerr << "dtgcal: warning: " << e.sigma_note << "\n";
+  if (!e.warning.empty()) std::cerr << "dtgcal: warning: " << e.warning << "\n";
   if (!o.csv.empty())
     WriteMeasurementsCsv(o.csv, e.set, "dtg-measurements/1 from " + o.run.archive + ", session " +
                                            name + "\n" + e.sigma_note);

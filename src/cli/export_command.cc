@@ -26,8 +26,7 @@ int RunExport(const ExportOptions& o) {
     ThrowBadInput("archive.no-session", o.archive + ": no session '" + o.session + "'");
   const hw::ExportResult e = hw::ExportSession(
       archive, o.session, SessionExportOptions(*session, o.batches, o.lock_repeatability_arcsec));
-  if (e.sigma_note.find("NOT included") != std::string::npos)
-    std::cerr << "dtgcal: warning: " << e.sigma_note << "\n";
+  if (!e.warning.empty()) std::cerr << "dtgcal: warning: " << e.warning << "\n";
   if (!e.missing.empty()) {
     std::string labels;
     for (const std::string& l : e.missing) labels += " " + l;

@@ -93,6 +93,7 @@ TEST(ExportLockRepeatability, SigmaIsTheLockScatterOfEachPosition) {
     }
   }
   EXPECT_NE(e.sigma_note.find("lock repeatability 30 arcsec"), std::string::npos) << e.sigma_note;
+  EXPECT_TRUE(e.warning.empty()) << e.warning;
 }
 
 TEST(ExportLockRepeatability, LeftOutWithANoteWhenTheRowsCannotGiveTheGyroModel) {
@@ -108,6 +109,7 @@ TEST(ExportLockRepeatability, LeftOutWithANoteWhenTheRowsCannotGiveTheGyroModel)
   const ExportResult e = ExportSession(archive, "run1", with_lock);
   EXPECT_FALSE(e.lock_term);
   EXPECT_NE(e.sigma_note.find("NOT included"), std::string::npos) << e.sigma_note;
+  EXPECT_NE(e.warning.find("do not determine K and Wn"), std::string::npos) << e.warning;
   for (const MeasurementRow& r : e.set.rows) EXPECT_LT(r.sigma_J_mA->norm(), 1e-12);  // round-off of constant samples
 }
 
