@@ -10,6 +10,7 @@
 #include <string>
 
 #include "hw/archive/archive.h"
+#include "hw/fake_rig.h"  // tests/hw: the session record the tests use
 #include "hw/sequencer/sequencer.h"
 #include "hw/sequencer/session_setup.h"
 #include "hw/sim/sim_backend.h"
@@ -20,18 +21,6 @@ namespace {
 TestPlan Plan() {
   // Default dwell 60 s and settle 30 s of PlannedPosition, as the original plan here had.
   return test::EightPositionTestPlan(100.0, PlannedPosition{}.dwell_s, PlannedPosition{}.settle_s);
-}
-
-SessionRecord Session() {
-  SessionRecord s;
-  s.name = "bench";
-  s.plan_yaml = "-";
-  s.plan_name = "eight";
-  s.site_json = "{}";
-  s.backend = "sim";
-  s.backend_options_json = "{}";
-  s.state = "new";
-  return s;
 }
 
 std::string TempPath(const char* name) {
@@ -48,7 +37,7 @@ void BM_SimEightPositionPlan(benchmark::State& state, const char* model) {
     o.site = MakeSite(55.75, 0.0);
     o.model = model;
     std::unique_ptr<SimRig> rig = MakeSimRig(o, Plan());
-    const std::int64_t id = CreatePlannedSession(archive, Session(), Plan(), *rig);
+    const std::int64_t id = CreatePlannedSession(archive, fake::TestSession("bench"), Plan(), *rig);
     Sequencer seq(*rig, archive, id);
     device_s += seq.Run().actual_s;
   }
@@ -65,7 +54,7 @@ void BM_ArchiveChunkCommit(benchmark::State& state) {
   const std::string path = TempPath("dtg_bench_chunks.db");
   std::filesystem::remove(path);
   Archive archive(path, true);
-  const std::int64_t id = archive.CreateSession(Session(), {PositionRecord{}});
+  const std::int64_t id = archive.CreateSession(fake::TestSession("bench"), {PositionRecord{}});
   const std::int64_t position = archive.Positions(id)[0].id;
   const std::string turn_on = archive.NewTurnOn(id, "");
   const std::int64_t m = archive.BeginMeasurement(position, turn_on);

@@ -411,9 +411,7 @@ JacobianAnalysis AnalyzeArrowJacobian(const ceres::CRSMatrix& J, const ArrowPart
     for (int i = 0; i < n_core; ++i) set_sigma(G.core[i], cov_rest(i, i));
     for (size_t s = 0; s < G.sub.size(); ++s) {
       const Factor& f = G.sub_factor[s];
-      const MatrixXd Vr_s = f.V.leftCols(f.rank) * f.s.head(f.rank).cwiseInverse().asDiagonal();
-      VectorXd var = Vr_s.cwiseAbs2().rowwise().sum();
-      var += ((f.X * cov_rest).cwiseProduct(f.X)).rowwise().sum();
+      const VectorXd var = OwnCovariance(f, cov_rest).diagonal();  // 2 x 2: as cheap as the diagonal
       for (int i = 0; i < f.n; ++i) set_sigma(G.sub[s].first + i, var(i));
     }
   }

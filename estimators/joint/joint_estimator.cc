@@ -117,9 +117,7 @@ void InitialiseGyro(const RateSpaceFit& fit, bool fit_wh, GyroState* g) {
   g->gdrift = fit.parameters.gdrift_deg_h_g;
   g->wh[0] = fit_wh ? fit.parameters.wh_deg_h_g2 : 0.0;
   for (size_t s = 0; s < g->starts.size(); ++s) g->w0[s] = {fit.w0_deg_h[s](0), fit.w0_deg_h[s](1)};
-  const double det = g->scale[kKx] * g->scale[kKy] - g->scale[kKxy] * g->scale[kKyx];
-  const double size = std::abs(g->scale[kKx]) + std::abs(g->scale[kKy]);
-  if (!(std::abs(det) > 1e-12 * size * size) || !std::isfinite(det))
+  if (!fit.ScaleInvertible())
     ThrowUnanswerable("joint.singular-scale",
                       fmt::format("gyro {}: the rows do not determine the scale matrix K (its "
                                   "starting value is singular); the plan needs positions that "

@@ -20,7 +20,7 @@ bool AddLockRepeatability(const ExportOptions& o, MeasurementSet* set, std::stri
   const double lock_rad = o.lock_repeatability_arcsec * kArcsecToRad;
   const std::vector<RateSpaceFit> fits = FitRateSpace(*set, StandPassport{}, *o.site, false);
   for (const RateSpaceFit& f : fits) {
-    if (!f.Determined() || std::abs(f.parameters.K().determinant()) < 1e-9) {
+    if (!f.Determined() || !f.ScaleInvertible()) {
       *why = "the complete positions do not determine K and Wn in rate space";
       return false;
     }
@@ -40,14 +40,20 @@ bool AddLockRepeatability(const ExportOptions& o, MeasurementSet* set, std::stri
 
 ExportResult ExportSession(Archive& archive, const std::string& session_name,
                            const ExportOptions& options) {
-  const int batches = options.batches;
   const std::optional<SessionRecord> session = archive.FindSession(session_name);
   if (!session)
     ThrowBadInput("archive.no-session",
                   archive.db().path() + ": no session '" + session_name + "'");
+  return ExportSession(archive, *session, options);
+}
+
+ExportResult ExportSession(Archive& archive, const SessionRecord& session,
+                           const ExportOptions& options) {
+  const int batches = options.batches;
+  const std::string& session_name = session.name;
   ExportResult out;
   out.set.source = archive.db().path() + ":" + session_name;
-  for (const PositionRecord& p : archive.Positions(session->id)) {
+  for (const PositionRecord& p : archive.Positions(session.id)) {
     const std::optional<MeasurementRecord> m = archive.CompleteMeasurementOf(p.id);
     if (!m) {
       out.missing.push_back(p.label);
@@ -64,7 +70,7 @@ ExportResult ExportSession(Archive& archive, const std::string& session_name,
     const BatchMeanResult bx = BatchMean(jx, batches);
     const BatchMeanResult by = BatchMean(jy, batches);
     MeasurementRow row;
-    row.gyro = session->gyro_serial.empty() ? "gyro" : session->gyro_serial;
+    row.gyro = session.gyro_serial.empty() ? "gyro" : session.gyro_serial;
     row.start = m->turn_on;
     row.position = p.label;
     row.theta_deg = p.theta_deg;

@@ -42,5 +42,8 @@ struct ExportResult {
 // complete.
 ExportResult ExportSession(Archive& archive, const std::string& session_name,
                            const ExportOptions& options = {});
+// The same for a session already looked up (its name and id are what is used).
+ExportResult ExportSession(Archive& archive, const SessionRecord& session,
+                           const ExportOptions& options = {});
 
 }  // namespace dtg::hw

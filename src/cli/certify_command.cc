@@ -31,13 +31,13 @@ int RunCertify(CertifyOptions o) {
 
   hw::Archive archive(o.run.archive, false);
   const std::optional<hw::SessionRecord> session = archive.FindSession(name);
-  const hw::ExportResult e =
-      hw::ExportSession(archive, name, SessionExportOptions(*session, 16, -1.0));
+  const hw::ExportOptions export_options = SessionExportOptions(*session, 16, -1.0);
+  const hw::ExportResult e = hw::ExportSession(archive, *session, export_options);
   if (!e.warning.empty()) std::cerr << "dtgcal: warning: " << e.warning << "\n";
   if (!o.csv.empty())
     WriteMeasurementsCsv(o.csv, e.set, "dtg-measurements/1 from " + o.run.archive + ", session " +
                                            name + "\n" + e.sigma_note);
-  const Site site = SessionSite(*session);
+  const Site site = *export_options.site;
   const StandPassport passport = o.passport.empty() ? StandPassport{} : ReadPassportJson(o.passport);
   std::vector<EightPositionProblem> problems;
   for (const std::string& gyro : GyroIds(e.set))

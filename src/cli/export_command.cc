@@ -25,7 +25,7 @@ int RunExport(const ExportOptions& o) {
   if (!session)
     ThrowBadInput("archive.no-session", o.archive + ": no session '" + o.session + "'");
   const hw::ExportResult e = hw::ExportSession(
-      archive, o.session, SessionExportOptions(*session, o.batches, o.lock_repeatability_arcsec));
+      archive, *session, SessionExportOptions(*session, o.batches, o.lock_repeatability_arcsec));
   if (!e.warning.empty()) std::cerr << "dtgcal: warning: " << e.warning << "\n";
   if (!e.missing.empty()) {
     std::string labels;

@@ -1,6 +1,7 @@
 #include "dtg/rate_space_fit.h"
 
 #include <Eigen/QR>
+#include <cmath>
 #include <map>
 
 #include "dtg/units.h"
@@ -75,6 +76,13 @@ RateSpaceFit FitOneGyro(const MeasurementSet& set, const std::vector<int>& rows,
 }
 
 }  // namespace
+
+bool RateSpaceFit::ScaleInvertible() const {
+  const auto& k = parameters.scale_deg_h_mA;
+  const double det = k[kKx] * k[kKy] - k[kKxy] * k[kKyx];
+  const double size = std::abs(k[kKx]) + std::abs(k[kKy]);
+  return std::isfinite(det) && std::abs(det) > 1e-12 * size * size;
+}
 
 std::vector<RateSpaceFit> FitRateSpace(const MeasurementSet& set, const StandPassport& passport,
                                        const Site& site, bool fit_wh) {

@@ -24,6 +24,9 @@ struct RateSpaceFit {
   int rank = 0;                          // of the centred rate-space matrix
   int unknowns = 0;                      // 8, or 9 with wh
   bool Determined() const { return rank == unknowns; }
+  // K is far from singular relative to its size (|det K| > 1e-12 (|Kx| + |Ky|)^2): J = K^-1 ...
+  // is then meaningful.
+  bool ScaleInvertible() const;
 };
 
 // One fit per gyro id, in order of first appearance.
