@@ -7,7 +7,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-# The executable lives at build/dtgcal (contract.md), not in a sub-folder.
+# The executable lives at build/dtgcal (docs/formats.md), not in a sub-folder.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 option(DTG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
@@ -37,13 +37,10 @@ find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
 include(StaticNumerics)
 
-add_subdirectory(src)
-add_subdirectory(estimators)
-add_subdirectory(src/study)
-if(EXISTS ${CMAKE_SOURCE_DIR}/hw/CMakeLists.txt)
-  add_subdirectory(hw)
-endif()
-add_subdirectory(src/cli)
+add_subdirectory(src)         # dtg_core, dtg_sim, dtg_study
+add_subdirectory(estimators)  # dtg_estimators
+add_subdirectory(hw)          # dtg_hw
+add_subdirectory(src/cli)     # the dtgcal executable
 
 if(DTG_BUILD_TESTS)
   enable_testing()

@@ -10,10 +10,8 @@ foreach(src ${DTG_BENCHMARKS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/benchmarks)
-  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
   # Synthetic scenarios come from the tests' support library (tests/support/test_support.h).
-  target_link_libraries(${name} PRIVATE dtg_core dtg_estimators dtg_study dtg_test_support benchmark::benchmark)
-  if(TARGET dtg_hw)
-    target_link_libraries(${name} PRIVATE dtg_hw)
-  endif()
+  target_link_libraries(${name} PRIVATE dtg_core dtg_sim dtg_estimators dtg_study dtg_hw dtg_test_support
+    benchmark::benchmark)
 endforeach()

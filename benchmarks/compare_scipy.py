@@ -7,7 +7,7 @@ deg): 256 rows, one gyro, 64 starts, the passport of the 8 position labels estim
 parameters.
 
 Everything on the scipy side is independent of the C++ code: the measurements are generated here
-with numpy from model.md (sections 2-3), and the fit is scipy.optimize.least_squares with its
+with numpy from docs/physics.md (sections 2-3), and the fit is scipy.optimize.least_squares with its
 default finite-difference Jacobian on the same whitened residuals; the gauge is imposed exactly by
 parameterisation (gamma of the last label = -sum of the others) rather than by a soft constraint.
 
@@ -30,14 +30,14 @@ import time
 import numpy as np
 from scipy.optimize import least_squares
 
-W_DEG_H = 7.292115e-5 * 180.0 / math.pi * 3600.0  # WGS84 Earth rate, deg/h (model.md section 2)
+W_DEG_H = 7.292115e-5 * 180.0 / math.pi * 3600.0  # WGS84 Earth rate, deg/h (docs/physics.md section 5)
 LAT_DEG, HEIGHT_M = 55.75, 150.0
 SIGMA_J_MA = 2e-4
 TILT_SIGMA_RAD = 10.0 / 3600.0 * math.pi / 180.0
 LABELS = ["1A", "1B", "1C", "1D", "2A", "2B", "2C", "2D"]
 
 
-# Passive rotations of model.md section 2.
+# Passive rotations of docs/physics.md section 5.
 def r1(a):
     c, s = math.cos(a), math.sin(a)
     return np.array([[1, 0, 0], [0, c, s], [0, -s, c]])
@@ -83,7 +83,7 @@ def plan_rows():
 
 def simulate(seed):
     rng = np.random.default_rng(seed)
-    K = np.array([[74.932, 1.502], [-1.436, 74.437]])  # Table 2 gyro (model.md section 7)
+    K = np.array([[74.932, 1.502], [-1.436, 74.437]])  # Table 2 gyro (docs/physics.md section 14)
     wg = dict(wgx=2.050, wgy=2.070, wkvx=0.279, wkvy=0.260)
     Wn = np.array([[wg["wgx"], -wg["wkvx"]], [wg["wkvy"], wg["wgy"]]])
     angles = {l: np.array([rng.normal(0, TILT_SIGMA_RAD), rng.normal(0, TILT_SIGMA_RAD),

@@ -9,11 +9,11 @@
 #include <filesystem>
 #include <string>
 
-#include "hw/archive/archive.h"
+#include "dtg/hw/archive/archive.h"
 #include "hw/fake_rig.h"  // tests/hw: the session record the tests use
-#include "hw/sequencer/sequencer.h"
-#include "hw/sequencer/session_setup.h"
-#include "hw/sim/sim_backend.h"
+#include "dtg/hw/sequencer/sequencer.h"
+#include "dtg/hw/sequencer/session_setup.h"
+#include "dtg/hw/sim_backend/sim_backend.h"
 
 namespace dtg::hw {
 namespace {

@@ -13,7 +13,7 @@
 #include "dtg/dtg_model.h"
 #include "dtg/rotations.h"
 #include "dtg/units.h"
-#include "joint/joint_estimator.h"
+#include "dtg/estimators/joint/joint_estimator.h"
 
 namespace dtg {
 namespace {

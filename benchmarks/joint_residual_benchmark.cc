@@ -9,8 +9,8 @@
 #include <random>
 
 #include "dtg/units.h"
-#include "joint/current_residual.h"
-#include "joint/joint_estimator.h"
+#include "dtg/estimators/joint/current_residual.h"
+#include "dtg/estimators/joint/joint_estimator.h"
 #include "support/test_support.h"
 
 namespace dtg {

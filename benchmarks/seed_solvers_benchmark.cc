@@ -5,8 +5,8 @@
 
 #include <random>
 
-#include "seed/eight_position.h"
-#include "seed/seed_solvers.h"
+#include "dtg/estimators/seed/eight_position.h"
+#include "dtg/estimators/seed/seed_solvers.h"
 #include "support/test_support.h"
 
 namespace dtg {

@@ -7,8 +7,8 @@
 
 #include "dtg/plan.h"
 #include "dtg/site.h"
-#include "sim/gyro_description.h"
-#include "sim/static_simulator.h"
+#include "dtg/sim/gyro_description.h"
+#include "dtg/sim/static_simulator.h"
 
 namespace {
 

@@ -4,8 +4,8 @@
 //   build/benchmarks/study_benchmark
 #include <benchmark/benchmark.h>
 
-#include "study/study_runner.h"
-#include "study/study_spec.h"
+#include "dtg/study/study_runner.h"
+#include "dtg/study/study_spec.h"
 #include "support/test_support.h"
 
 namespace dtg::study {

@@ -1,10 +1,10 @@
 #!/usr/bin/python3
 """Writes the example data sets of data/examples/ from an independent numpy implementation of
-model.md (sections 2 and 3), so that tests compare dtgcal against code it does not share.
+docs/physics.md (sections 2 and 3), so that tests compare dtgcal against code it does not share.
 
   /usr/bin/python3 scripts/make_examples.py   # rewrites data/examples/*
 
-Each CSV is noise-free: the currents are the exact steady state of the Table 2 gyro (model.md
+Each CSV is noise-free: the currents are the exact steady state of the Table 2 gyro (docs/physics.md
 section 7) with the Table 2 one-start drifts; sigma columns state a 2e-4 mA uncertainty so that
 sigma propagation can be exercised.
 """

@@ -41,7 +41,7 @@ produce() {
     find "$out/study-$b" -type f ! -name '*.json' ! -name '*.csv' -delete 2>/dev/null || true
   done
   # Durations and paths printed in the text are not behaviour either.
-  sed -i -E "s#$out#OUT#g; s#$here#SRC#g" "$out"/*.txt "$out"/*.err
+  find "$out" -type f -exec sed -i -E "s#$out#OUT#g; s#$here#SRC#g" {} +
   sed -i -E "/ after [0-9.]+ s$/d; s/[0-9.]+ s (wall|elapsed)//g; s/in [0-9.]+ s/in T s/g" "$out"/*.txt "$out"/*.err
 }
 

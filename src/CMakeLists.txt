@@ -1,9 +1,27 @@
-# dtg_core: the model, its I/O and the static simulator. Depends on no estimator and no hardware.
-# Sources are globbed so that each module's files stand alone (CONFIGURE_DEPENDS re-globs).
-file(GLOB DTG_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dtg/*.cc
-     ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cc)
+# The libraries under src/dtg, one per concept; every public header is included as "dtg/...".
+# Link direction (enforced by what each target links): core <- sim <- estimators <- study,
+# core <- sim <- hw; the CLI (src/cli) sits on top. Sources are globbed so that each module's
+# files stand alone (CONFIGURE_DEPENDS re-globs).
+
+# dtg_core: parameter table, model, rotations, site, file formats. Depends on nothing of ours.
+file(GLOB DTG_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dtg/*.cc)
 add_library(dtg_core ${DTG_CORE_SOURCES})
 target_include_directories(dtg_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(dtg_core SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(dtg_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE ${GeographicLib_LIBRARIES} ${DTG_YAML_CPP} ${DTG_FMT})
+
+# dtg_sim: the simulator's home: the static generator (dtg/sim) and the dynamic model of the
+# gyro's rate-sensor loop and the Geneva-drive stand (dtg/sim/physics). The stand backend that
+# serves this model to the sequencer is hw's sim_backend.
+file(GLOB_RECURSE DTG_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dtg/sim/*.cc)
+add_library(dtg_sim ${DTG_SIM_SOURCES})
+target_link_libraries(dtg_sim PUBLIC dtg_core PRIVATE ${DTG_YAML_CPP} ${DTG_FMT})
+
+# dtg_study: sensitivity studies and plan design (core <- estimators <- studies); parallel with
+# oneTBB; plots through gnuplot.
+find_package(TBB REQUIRED)
+file(GLOB DTG_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dtg/study/*.cc)
+add_library(dtg_study ${DTG_STUDY_SOURCES})
+target_link_libraries(dtg_study PUBLIC dtg_core dtg_sim dtg_estimators TBB::tbb
+  PRIVATE ${DTG_FMT} ${DTG_YAML_CPP})

@@ -3,13 +3,13 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Shared helpers: running the built dtgcal, temporary directories, synthetic data.
-add_library(dtg_test_support STATIC support/test_support.cc)
+add_library(dtg_test_support STATIC support/test_support.cc support/child_process.cc)
 target_include_directories(dtg_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dtg_test_support PUBLIC dtg_core GTest::gtest)
 target_compile_definitions(dtg_test_support PUBLIC
   DTGCAL_EXE="$<TARGET_FILE:dtgcal>"
   DTG_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  DTG_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
+)
 
 # dtg_add_test(NAME SOURCES... LIBS ...): one gtest executable registered with CTest.
 function(dtg_add_test name)

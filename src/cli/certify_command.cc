@@ -5,12 +5,12 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "cli/hw_cli.h"
+#include "hw_cli.h"
 #include "dtg/calibration.h"
 #include "dtg/measurements.h"
-#include "hw/archive/export.h"
-#include "seed/eight_position.h"
-#include "seed/seed_solvers.h"
+#include "dtg/hw/archive/export.h"
+#include "dtg/estimators/seed/eight_position.h"
+#include "dtg/estimators/seed/seed_solvers.h"
 
 namespace dtg::cli {
 

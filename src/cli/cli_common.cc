@@ -1,4 +1,4 @@
-#include "cli/cli_common.h"
+#include "cli_common.h"
 
 #include <nlohmann/json.hpp>
 

@@ -3,11 +3,11 @@
 #include <iostream>
 #include <memory>
 
-#include "cli/hw_cli.h"
+#include "hw_cli.h"
 #include "dtg/error.h"
 #include "dtg/plan.h"
-#include "hw/protocol/emulator_server.h"
-#include "hw/sim/sim_backend.h"
+#include "dtg/hw/protocol/emulator_server.h"
+#include "dtg/hw/sim_backend/sim_backend.h"
 
 namespace dtg::cli {
 

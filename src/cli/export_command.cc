@@ -2,10 +2,10 @@
 #include <iostream>
 #include <memory>
 
-#include "cli/hw_cli.h"
+#include "hw_cli.h"
 #include "dtg/error.h"
 #include "dtg/measurements.h"
-#include "hw/archive/export.h"
+#include "dtg/hw/archive/export.h"
 
 namespace dtg::cli {
 

@@ -7,7 +7,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "cli/hw_cli.h"
+#include "hw_cli.h"
 #include "dtg/calibration.h"
 #include "dtg/error.h"
 

@@ -1,4 +1,4 @@
-#include "cli/hw_cli.h"
+#include "hw_cli.h"
 
 #include <unistd.h>
 
@@ -11,12 +11,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "cli/terminal_prompt.h"
+#include "terminal_prompt.h"
 #include "dtg/error.h"
-#include "hw/hw_error.h"
-#include "hw/protocol/protocol_rig.h"
-#include "hw/sequencer/session_setup.h"
-#include "hw/sim/sim_backend.h"
+#include "dtg/hw/hw_error.h"
+#include "dtg/hw/protocol/protocol_rig.h"
+#include "dtg/hw/sequencer/session_setup.h"
+#include "dtg/hw/sim_backend/sim_backend.h"
 
 namespace dtg::cli {
 
@@ -40,7 +40,7 @@ void RunOptions::Register(CLI::App* app, bool certify) {
                           : "resume this interrupted session (the plan and site come from the "
                             "archive)");
   app->add_option("--gyro", gyro_file,
-                  "sim: gyro description YAML (src/sim/gyro_description.h keys); default: "
+                  "sim: gyro description YAML (keys: docs/formats.md, gyro description); default: "
                   "data/gyros/table2.yaml, the seed's Table 2 gyro");
   app->add_option("--stand-passport", passport_file,
                   "sim: orientation errors of the simulated stand (dtg-stand-passport/1 JSON)");
@@ -66,7 +66,7 @@ void RunOptions::Register(CLI::App* app, bool certify) {
   app->add_option("--lock-repeatability-arcsec", lock_repeatability_arcsec,
                   "the stand's locking repeatability, arcsec, 1-sigma per angle per lock; recorded "
                   "with the session and added to the exported sigma_J (docs/hardware.md); "
-                  "default: sim, the gyro description's value; a real stand, 30 (model.md)")
+                  "default: sim, the gyro description's value; a real stand, 30 (docs/physics.md)")
       ->check(CLI::Range(0.0, 3600.0));
   site.Register(app);
 }

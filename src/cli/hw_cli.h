@@ -7,12 +7,12 @@
 #include <memory>
 #include <string>
 
-#include "cli/cli_common.h"
+#include "cli_common.h"
 #include "dtg/plan.h"
-#include "hw/archive/archive.h"
-#include "hw/archive/export.h"
-#include "hw/rig.h"
-#include "hw/sequencer/sequencer.h"
+#include "dtg/hw/archive/archive.h"
+#include "dtg/hw/archive/export.h"
+#include "dtg/hw/rig.h"
+#include "dtg/hw/sequencer/sequencer.h"
 
 namespace dtg::cli {
 
@@ -20,7 +20,7 @@ namespace dtg::cli {
 constexpr const char* kSoftwareVersion = "dtgcal " DTG_VERSION;
 constexpr const char* kDefaultArchive = "dtgcal.db";
 constexpr const char* kDefaultLatitude = "55.75";  // the seed's site, Moscow
-// model.md section 1: the stand locks each axis with "30 arcsec or better" repeatability.
+// docs/physics.md section 2: the stand locks each axis with "30 arcsec or better" repeatability.
 constexpr double kStandLockRepeatability_arcsec = 30.0;
 
 // Everything `dtgcal run` and `dtgcal certify` take.
@@ -59,7 +59,7 @@ int ExecuteRun(const RunOptions& options, std::string* session_name);
 // executable (build/dtgcal -> ../); "" when not found.
 std::string FindShippedFile(const std::string& relative);
 // The simulator's gyro: `gyro_file`, else the shipped data/gyros/table2.yaml, else "" (then the
-// sim backend's built-in copy of the Table 2 gyro, hw/sim/sim_backend.h).
+// sim backend's built-in copy of the Table 2 gyro, hw/dtg/hw/sim_backend/sim_backend.h).
 std::string DefaultSimGyroFile(const std::string& gyro_file);
 
 // Ctrl-C sets the flag during a run instead of killing the process; a second Ctrl-C kills.

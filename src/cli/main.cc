@@ -1,12 +1,12 @@
 // dtgcal: certify dynamically tuned gyroscopes on a two-axis stand with Earth rate and gravity.
-// Exit status (contract.md): 0 success, 2 bad usage or input, 3 the data cannot answer,
+// Exit status (docs/cli.md): 0 success, 2 bad usage or input, 3 the data cannot answer,
 // 4 hardware or link failure.
 #include <exception>
 #include <iostream>
 #include <string>
 
-#include "cli/cli_common.h"
-#include "cli/hw_cli.h"
+#include "cli_common.h"
+#include "hw_cli.h"
 #include "dtg/error.h"
 
 int main(int argc, char** argv) {

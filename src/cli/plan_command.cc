@@ -7,12 +7,12 @@
 #include <iostream>
 #include <memory>
 
-#include "cli/cli_common.h"
+#include "cli_common.h"
 #include "dtg/atomic_file.h"
 #include "dtg/error.h"
-#include "hw/sequencer/execution_plan.h"
-#include "sim/gyro_description.h"
-#include "study/plan_design.h"
+#include "dtg/hw/sequencer/execution_plan.h"
+#include "dtg/sim/gyro_description.h"
+#include "dtg/study/plan_design.h"
 
 namespace dtg::cli {
 

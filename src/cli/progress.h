@@ -1,5 +1,5 @@
 // Progress of long work: a bar with ETA on a terminal, plain log lines (every 10 %) otherwise
-// (contract.md: "shows progress on a terminal and stays quiet when its output is not a terminal").
+// (docs/cli.md: "shows progress on a terminal and stays quiet when its output is not a terminal").
 // Thread-safe: Update may be called from worker threads.
 #pragma once
 

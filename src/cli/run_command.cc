@@ -2,7 +2,7 @@
 // dtgcal run --resume NAME --archive A.db
 #include <memory>
 
-#include "cli/hw_cli.h"
+#include "hw_cli.h"
 
 namespace dtg::cli {
 

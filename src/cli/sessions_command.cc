@@ -3,7 +3,7 @@
 #include <iostream>
 #include <memory>
 
-#include "cli/hw_cli.h"
+#include "hw_cli.h"
 
 namespace dtg::cli {
 

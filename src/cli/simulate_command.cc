@@ -1,18 +1,18 @@
 // dtgcal simulate: synthetic measurements with their truth, from the static generator
-// (src/sim/static_simulator.h). A thin wrapper: read the inputs, simulate, write atomically.
+// (src/dtg/sim/static_simulator.h). A thin wrapper: read the inputs, simulate, write atomically.
 #include <cstdint>
 #include <iostream>
 #include <memory>
 
-#include "cli/cli_common.h"
+#include "cli_common.h"
 #include "dtg/atomic_file.h"
 #include "dtg/error.h"
 #include "dtg/measurements.h"
 #include "dtg/passport.h"
 #include "dtg/plan.h"
-#include "sim/gyro_description.h"
-#include "sim/static_simulator.h"
-#include "sim/truth_json.h"
+#include "dtg/sim/gyro_description.h"
+#include "dtg/sim/static_simulator.h"
+#include "dtg/sim/truth_json.h"
 
 namespace dtg::cli {
 

@@ -1,4 +1,4 @@
-#include "cli/cli_common.h"
+#include "cli_common.h"
 
 #include <iostream>
 #include <memory>
@@ -7,9 +7,9 @@
 #include "dtg/error.h"
 #include "dtg/measurements.h"
 #include "dtg/passport.h"
-#include "joint/joint_estimator.h"
-#include "seed/eight_position.h"
-#include "seed/seed_solvers.h"
+#include "dtg/estimators/joint/joint_estimator.h"
+#include "dtg/estimators/seed/eight_position.h"
+#include "dtg/estimators/seed/seed_solvers.h"
 
 namespace dtg::cli {
 

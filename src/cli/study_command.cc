@@ -3,12 +3,12 @@
 #include <iostream>
 #include <memory>
 
-#include "cli/cli_common.h"
-#include "cli/progress.h"
+#include "cli_common.h"
+#include "progress.h"
 #include "dtg/error.h"
 #include "dtg/text_number.h"
-#include "study/study_output.h"
-#include "study/study_runner.h"
+#include "dtg/study/study_output.h"
+#include "dtg/study/study_runner.h"
 
 namespace dtg::cli {
 

@@ -1,4 +1,4 @@
-#include "cli/terminal_prompt.h"
+#include "terminal_prompt.h"
 
 #include <cstdio>
 #include <iostream>

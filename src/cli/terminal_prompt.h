@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "hw/operator_prompt.h"
+#include "dtg/hw/operator_prompt.h"
 
 namespace dtg::cli {
 

@@ -1,4 +1,4 @@
-// Output files are written completely or not at all (contract.md): write to a temporary name in
+// Output files are written completely or not at all (docs/formats.md): write to a temporary name in
 // the same directory, flush and fsync, then rename over the target.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Calibration result `dtg-calibration/1` (contract.md), the common output of every estimator.
+// Calibration result `dtg-calibration/1` (docs/formats.md), the common output of every estimator.
 #pragma once
 
 #include <array>

@@ -1,4 +1,4 @@
-// The DTG error model of seed eq. 2 / eq. 6 (model.md section 3), written once as templates and
+// The DTG error model of seed eq. 2 / eq. 6 (docs/physics.md section 7), written once as templates and
 // used by every estimator, the simulator and the tests, so that they cannot disagree.
 //
 //   w0x + wgx*nx - wkvx*ny + wh*nx*nz + Kx *Jx + Kxy*Jy = w_x
@@ -13,7 +13,7 @@
 //   n      = At (0, 0, 1)            g          specific force at rest (points up) in the case
 //   J = (Jx, Jy)                     mA         torquer currents
 //
-// Parameter blocks are grouped by physical meaning (style.md rule 5); their layouts are below so
+// Parameter blocks are grouped by physical meaning (docs/developing.md rule 5); their layouts are below so
 // that Ceres blocks, result I/O and the simulator use the same index names.
 #pragma once
 
@@ -65,7 +65,7 @@ struct CaseInputs {
   Eigen::Matrix<T, 3, 1> n_c_g;      // specific force in the case frame, units of g
 };
 
-// w_case = At w_g, n = At (0,0,1) (model.md section 2).
+// w_case = At w_g, n = At (0,0,1) (docs/physics.md section 5).
 template <typename T>
 CaseInputs<T> CaseInputsOf(const Mat3<T>& At, const Eigen::Vector3d& w_g_deg_h) {
   CaseInputs<T> in;

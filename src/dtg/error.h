@@ -1,5 +1,5 @@
-// Project exception for bad input and hardware faults (style.md rule 7).
-// Library code never prints or exits; the CLI maps ErrorKind to the exit status of contract.md.
+// Project exception for bad input and hardware faults (docs/developing.md rule 7).
+// Library code never prints or exits; the CLI maps ErrorKind to the exit status of docs/formats.md.
 #pragma once
 
 #include <stdexcept>

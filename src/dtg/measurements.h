@@ -1,4 +1,4 @@
-// Measurements file `dtg-measurements/1` (contract.md): one CSV row per (start, position) with
+// Measurements file `dtg-measurements/1` (docs/formats.md): one CSV row per (start, position) with
 // the mean torquer currents measured there.
 #pragma once
 

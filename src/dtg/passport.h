@@ -1,4 +1,4 @@
-// Stand passport `dtg-stand-passport/1` (contract.md): the orientation-error angles
+// Stand passport `dtg-stand-passport/1` (docs/formats.md): the orientation-error angles
 // (alpha, beta, gamma) of E = R3(gamma) R2(beta) R1(alpha) for each stand position label,
 // optionally with their standard uncertainties. Missing positions are ideal (angles 0).
 #pragma once

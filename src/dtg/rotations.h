@@ -1,4 +1,4 @@
-// Passive elementary rotations and the stand geometry of seed eq. 5 (model.md section 2).
+// Passive elementary rotations and the stand geometry of seed eq. 5 (docs/physics.md section 5).
 //
 // Every matrix is a frame transformation, x_case = At * x_geo, with the geographic frame
 // xi-eta-zeta = East-North-Up.

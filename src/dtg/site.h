@@ -1,5 +1,5 @@
 // The test site: where the stand stands, and the geophysical references it gives
-// (model.md section 2). Earth rate in the geographic ENU frame is (0, w_r, w_b) with
+// (docs/physics.md section 5). Earth rate in the geographic ENU frame is (0, w_r, w_b) with
 // w_r = W cos(lat) (horizontal, pointing North) and w_b = W sin(lat) (vertical, Up).
 #pragma once
 

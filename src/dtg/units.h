@@ -1,4 +1,4 @@
-// Unit conversions, in one place (style.md rule 1). Internally: angles in rad, rates in deg/h
+// Unit conversions, in one place (docs/developing.md rule 1). Internally: angles in rad, rates in deg/h
 // (the unit of the seed's tables), currents in mA, specific force in units of local g.
 #pragma once
 
@@ -10,7 +10,7 @@ constexpr double kRadToDeg = 180.0 / kPi;
 constexpr double kArcsecToRad = kDegToRad / 3600.0;
 constexpr double kRadPerSToDegPerH = kRadToDeg * 3600.0;
 
-// WGS84 Earth rotation rate, GeographicLib Constants::WGS84_omega() (model.md section 2).
+// WGS84 Earth rotation rate, GeographicLib Constants::WGS84_omega() (docs/physics.md section 5).
 constexpr double kEarthRate_rad_s = 7.292115e-5;
 constexpr double kEarthRate_deg_h = kEarthRate_rad_s * kRadPerSToDegPerH;
 

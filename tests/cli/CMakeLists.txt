@@ -1,2 +1,8 @@
+# Tests of the dtgcal command line, each running the built executable as a user would
+# (support/test_support.h RunDtgcal, support/child_process.h for background processes).
 dtg_add_test(cli_solve_test SOURCES solve_cli_test.cc LIBS dtg_estimators dtg_study)
 dtg_add_test(cli_history_test SOURCES history_cli_test.cc)
+dtg_add_test(cli_joint_test SOURCES joint_cli_test.cc LIBS dtg_estimators)
+dtg_add_test(cli_joint_no_convergence_test SOURCES joint_no_convergence_test.cc)
+dtg_add_test(cli_simulate_test SOURCES simulate_cli_test.cc)
+dtg_add_test(cli_hw_end_to_end_test SOURCES hw_end_to_end_test.cc LIBS dtg_hw)

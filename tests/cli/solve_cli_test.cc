@@ -6,9 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "dtg/units.h"
-#include "seed/eight_position.h"
-#include "seed/seed_solvers.h"
-#include "study/worst_pattern.h"
+#include "dtg/estimators/seed/eight_position.h"
+#include "dtg/estimators/seed/seed_solvers.h"
+#include "dtg/study/worst_pattern.h"
 #include "support/test_support.h"
 
 namespace dtg::test {
@@ -93,7 +93,7 @@ TEST(SolveCli, SiteFile) {
                                      dir.File("site.yaml"), "--json", dir.File("r.json")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(ReadFile(dir.File("r.json")));
-  EXPECT_NEAR(j["site"]["g_mps2"].get<double>(), 9.815246, 1e-6);  // model.md section 7
+  EXPECT_NEAR(j["site"]["g_mps2"].get<double>(), 9.815246, 1e-6);  // docs/physics.md section 14
   ExpectTable2(j, 1e-9);
 }
 
@@ -229,7 +229,7 @@ TEST(SolveCli, MissingPositionIsExitThreeNamingIt) {
 }
 
 // The sign pattern of +-eps on the 24 angles that maximises the iteration's spectral radius
-// (model.md section 4), as a passport.
+// (docs/physics.md section 10), as a passport.
 StandPassport WorstPattern(double eps_deg, const Site& site) {
   std::vector<study::LabelledPosition> positions;
   for (const auto& p : EightPositionPlan()) positions.push_back({p.label, p.start, p.theta_deg, p.phi_deg});
@@ -272,7 +272,7 @@ TEST(Help, EveryOptionStatesItsUnit) {
 }
 
 // main() builds only the named subcommand; the top-level help and a mistyped name must still see
-// every one of them (contract.md: every subcommand documented; bad usage is exit 2).
+// every one of them (docs/formats.md: every subcommand documented; bad usage is exit 2).
 TEST(Help, TopLevelListsEverySubcommandAndATypoIsUsageError) {
   const CommandResult help = RunDtgcal({"--help"});
   EXPECT_EQ(help.exit_code, 0);

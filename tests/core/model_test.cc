@@ -1,4 +1,4 @@
-// The reference numbers of model.md sections 2 and 7, recomputed here from the formulas.
+// The reference numbers of docs/physics.md section 5 and 7, recomputed here from the formulas.
 #include <GeographicLib/Constants.hpp>
 #include <gtest/gtest.h>
 
@@ -17,7 +17,7 @@ TEST(Rotations, ElementaryMatricesArePassive) {
   const Eigen::Vector3d x = R3(kPi / 2) * Eigen::Vector3d::UnitX();
   EXPECT_NEAR(x(0), 0.0, 1e-15);
   EXPECT_NEAR(x(1), -1.0, 1e-15);
-  // R1(a) row 2 = (0, c, s); R2(a) row 1 = (c, 0, -s) (model.md section 2, element by element).
+  // R1(a) row 2 = (0, c, s); R2(a) row 1 = (c, 0, -s) (docs/physics.md section 5, element by element).
   const double a = 0.3;
   EXPECT_DOUBLE_EQ(R1(a)(1, 2), std::sin(a));
   EXPECT_DOUBLE_EQ(R2(a)(0, 2), -std::sin(a));
@@ -33,13 +33,13 @@ TEST(Rotations, OrientationAnglesInvertOrientationError) {
 
 TEST(Site, EarthRateAt5575MatchesModelMd) {
   const Site s = MakeSite(55.75, 0.0);
-  EXPECT_NEAR(s.EarthRateHorizontal_deg_h(), 8.4652, 5e-5);  // model.md section 7 (checked)
+  EXPECT_NEAR(s.EarthRateHorizontal_deg_h(), 8.4652, 5e-5);  // docs/physics.md section 14 (checked)
   EXPECT_NEAR(s.EarthRateVertical_deg_h(), 12.4328, 5e-5);
 }
 
-// model.md gives W = 7.292115e-5 rad/s "= 15.0410686 deg/h"; the two do not agree: 7.292115e-5
+// docs/physics.md gives W = 7.292115e-5 rad/s "= 15.0410686 deg/h"; the two do not agree: 7.292115e-5
 // rad/s is 15.0410669 deg/h, and 15.0410686 deg/h is the IERS sidereal rate 7.2921158553e-5.
-// We follow GeographicLib's WGS84_omega() as model.md says; the difference is 1.1e-7 relative.
+// We follow GeographicLib's WGS84_omega() as docs/physics.md says; the difference is 1.1e-7 relative.
 TEST(Site, EarthRateIsGeographicLibWgs84Omega) {
   EXPECT_DOUBLE_EQ(kEarthRate_rad_s, GeographicLib::Constants::WGS84_omega());
   EXPECT_NEAR(kEarthRate_deg_h, 15.0410669, 1e-7);
@@ -82,7 +82,7 @@ TEST(Table3, TurnedBaseIsOrientationErrorPerPosition) {
   }
 }
 
-// Ideal stand (model.md section 4): group 1 w = w_r (sin phi, cos phi), n = 0; group 2
+// Ideal stand (docs/physics.md section 10): group 1 w = w_r (sin phi, cos phi), n = 0; group 2
 // w = w_b (sin phi, cos phi), n = (sin phi, cos phi).
 TEST(Geometry, IdealGroupsMatchModelMd) {
   const Site s = MakeSite(55.75, 0.0);
@@ -100,7 +100,7 @@ TEST(Geometry, IdealGroupsMatchModelMd) {
   }
 }
 
-// model.md section 7: currents of the Table 2 gyro on the ideal stand at 55.75 deg, with the
+// docs/physics.md section 14: currents of the Table 2 gyro on the ideal stand at 55.75 deg, with the
 // Table 2 one-start drifts (group 1: w0 = (-1.101, -0.881), group 2: (-1.105, -0.867)).
 TEST(Table2, CurrentsAt1Aand2A) {
   const Site s = MakeSite(55.75, 0.0);

@@ -1,1 +1,8 @@
-dtg_add_test(seed_solvers_test SOURCES seed_solvers_test.cc LIBS dtg_estimators dtg_study)
+# dtg_estimators: the seed's solutions, the joint fit, observability.
+dtg_add_test(estimators_seed_test SOURCES seed/seed_solvers_test.cc LIBS dtg_estimators dtg_study)
+dtg_add_test(estimators_joint_test
+             SOURCES joint/residual_test.cc joint/analytic_agreement_test.cc
+                     joint/consistency_test.cc joint/passport_test.cc joint/multigyro_test.cc
+             LIBS dtg_estimators)
+dtg_add_test(estimators_observability_test SOURCES observability/observability_test.cc
+             LIBS dtg_estimators)

@@ -6,10 +6,10 @@
 #include <random>
 
 #include "dtg/error.h"
-#include "hw/archive/archive.h"
-#include "hw/archive/batch_means.h"
-#include "hw/archive/export.h"
-#include "hw/archive/sqlite_db.h"
+#include "dtg/hw/archive/archive.h"
+#include "dtg/hw/archive/batch_means.h"
+#include "dtg/hw/archive/export.h"
+#include "dtg/hw/archive/sqlite_db.h"
 #include "commit_counter.h"
 #include "fake_rig.h"
 #include "support/test_support.h"

@@ -6,7 +6,7 @@
 
 #include <cstring>
 
-#include "hw/archive/sqlite_db.h"
+#include "dtg/hw/archive/sqlite_db.h"
 
 namespace dtg::hw::probe {
 

@@ -8,8 +8,8 @@
 
 #include "dtg/units.h"
 #include "fake_rig.h"
-#include "hw/archive/archive.h"
-#include "hw/archive/export.h"
+#include "dtg/hw/archive/archive.h"
+#include "dtg/hw/archive/export.h"
 #include "support/test_support.h"
 
 namespace dtg::hw {

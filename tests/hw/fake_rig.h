@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "hw/archive/archive.h"
-#include "hw/hw_error.h"
-#include "hw/rig.h"
+#include "dtg/hw/archive/archive.h"
+#include "dtg/hw/hw_error.h"
+#include "dtg/hw/rig.h"
 
 namespace dtg::hw::fake {
 

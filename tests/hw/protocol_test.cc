@@ -7,11 +7,11 @@
 
 #include "dtg/error.h"
 #include "fake_rig.h"
-#include "hw/protocol/codec.h"
-#include "hw/protocol/device_firmware.h"
-#include "hw/sequencer/sequencer.h"
-#include "hw/sequencer/session_setup.h"
-#include "hw/sim/sim_backend.h"
+#include "dtg/hw/protocol/codec.h"
+#include "dtg/hw/protocol/device_firmware.h"
+#include "dtg/hw/sequencer/sequencer.h"
+#include "dtg/hw/sequencer/session_setup.h"
+#include "dtg/hw/sim_backend/sim_backend.h"
 #include "support/test_support.h"
 
 namespace dtg::hw {

@@ -10,8 +10,8 @@
 
 #include "dtg/error.h"
 #include "fake_rig.h"
-#include "hw/sequencer/sequencer.h"
-#include "hw/sequencer/session_setup.h"
+#include "dtg/hw/sequencer/sequencer.h"
+#include "dtg/hw/sequencer/session_setup.h"
 
 namespace dtg::hw {
 namespace {

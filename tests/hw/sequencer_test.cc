@@ -7,9 +7,9 @@
 #include "dtg/error.h"
 #include "commit_counter.h"
 #include "fake_rig.h"
-#include "hw/sequencer/execution_plan.h"
-#include "hw/sequencer/sequencer.h"
-#include "hw/sequencer/session_setup.h"
+#include "dtg/hw/sequencer/execution_plan.h"
+#include "dtg/hw/sequencer/sequencer.h"
+#include "dtg/hw/sequencer/session_setup.h"
 #include "support/test_support.h"
 
 namespace dtg::hw {

@@ -1,8 +1,8 @@
 // The sim backend's built-in Table 2 gyro is the shipped data/gyros/table2.yaml, field by field.
 #include <gtest/gtest.h>
 
-#include "hw/sim/sim_backend.h"
-#include "sim/gyro_description.h"
+#include "dtg/hw/sim_backend/sim_backend.h"
+#include "dtg/sim/gyro_description.h"
 
 namespace dtg::hw {
 namespace {

@@ -1,11 +1,11 @@
-// A reference session on the dynamic model, following the seed's procedure (model.md section 6):
+// A reference session on the dynamic model, following the seed's procedure (docs/physics.md section 13):
 // per start, with the drive off and the rotor run down, turn the frame (xi) to the start's
 // theta; spin up; close the loop; then for each position turn the platform (z, loop closed),
 // settle, sample the currents at the plan's rate for the dwell; at the end open the loop and
 // switch the drive off. The row means carry sigma = noise / sqrt(N) (white noise and dithered
 // ADC only: use it with the random walk off).
 //
-// For tests and benchmarks only: the production sequencer is hw/sequencer's, on the sim backend.
+// For tests and benchmarks only: the production sequencer is hw/dtg/hw/sequencer's, on the sim backend.
 #pragma once
 
 #include <algorithm>
@@ -15,8 +15,8 @@
 #include "dtg/measurements.h"
 #include "dtg/plan.h"
 #include "dtg/units.h"
-#include "hw/physics/gyro_on_stand.h"
-#include "sim/current_adc.h"
+#include "dtg/sim/physics/gyro_on_stand.h"
+#include "dtg/sim/current_adc.h"
 
 namespace dtg::sim::test {
 

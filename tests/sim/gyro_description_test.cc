@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "dtg/error.h"
-#include "sim/gyro_description.h"
+#include "dtg/sim/gyro_description.h"
 #include "sim_test_helpers.h"
 #include "support/test_support.h"
 

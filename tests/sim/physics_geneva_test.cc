@@ -1,11 +1,11 @@
-// Geneva drive and stand axis against the seed's numbers (eq. 3, section 6 of model.md).
+// Geneva drive and stand axis against the seed's numbers (eq. 3, section 6 of docs/physics.md).
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "dtg/units.h"
-#include "hw/physics/geneva_drive.h"
-#include "hw/physics/stand_axis_model.h"
+#include "dtg/sim/physics/geneva_drive.h"
+#include "dtg/sim/physics/stand_axis_model.h"
 
 namespace dtg::hw::physics {
 namespace {

@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "dtg/units.h"
-#include "hw/physics/gyro_on_stand.h"
-#include "sim/static_simulator.h"
+#include "dtg/sim/physics/gyro_on_stand.h"
+#include "dtg/sim/static_simulator.h"
 #include "support/test_support.h"
 
 namespace dtg::hw::physics {

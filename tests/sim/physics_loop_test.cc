@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "dtg/units.h"
-#include "hw/physics/rate_sensor_loop.h"
+#include "dtg/sim/physics/rate_sensor_loop.h"
 #include "support/test_support.h"
 
 namespace dtg::hw::physics {

@@ -4,7 +4,7 @@
 
 #include "dtg/units.h"
 #include "dynamic_session.h"
-#include "seed/seed_solvers.h"
+#include "dtg/estimators/seed/seed_solvers.h"
 #include "sim_test_helpers.h"
 
 namespace dtg::sim {

@@ -9,10 +9,10 @@
 #include "dtg/passport.h"
 #include "dtg/plan.h"
 #include "dtg/site.h"
-#include "seed/eight_position.h"
-#include "seed/seed_solvers.h"
-#include "sim/gyro_description.h"
-#include "sim/static_simulator.h"
+#include "dtg/estimators/seed/eight_position.h"
+#include "dtg/estimators/seed/seed_solvers.h"
+#include "dtg/sim/gyro_description.h"
+#include "dtg/sim/static_simulator.h"
 
 namespace dtg::sim::test {
 

@@ -1,5 +1,5 @@
 // The static generator against numbers derived independently: the seed's analytic solution
-// (estimators/seed) solves its data back to the gyro it was given; its reported sigmas are the
+// (estimators/dtg/estimators/seed) solves its data back to the gyro it was given; its reported sigmas are the
 // scatter it produces; white noise averages as 1/sqrt(N); the ADC step shows at 10 bits only.
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 
 #include "dtg/measurements.h"
 #include "dtg/units.h"
-#include "sim/current_adc.h"
+#include "dtg/sim/current_adc.h"
 #include "sim_test_helpers.h"
 
 namespace dtg::sim {
@@ -36,7 +36,7 @@ StandPassport Table3Passport() {
 }
 
 TEST(StaticSimulator, NoiseFreeCurrentsAreModelMdReferenceNumbers) {
-  // model.md section 7 (checked): Table 2 gyro, ideal stand, lat 55.75, with the Table 2
+  // docs/physics.md section 14 (checked): Table 2 gyro, ideal stand, lat 55.75, with the Table 2
   // one-start drifts: group 1 w0 = (-1.101, -0.881), group 2 w0 = (-1.105, -0.867) deg/h.
   GyroDescription g = NoiseFree(ShippedTable2Gyro());
   const Site site = MakeSite(55.75, 0);
@@ -73,7 +73,7 @@ TEST(StaticSimulator, NoiseFreeSolvesBackExactlyWithTurnedBaseAndPassport) {
 
 TEST(StaticSimulator, MatchesTheIndependentNumpyModelOfDataExamples) {
   // data/examples/table2-turned-base.csv comes from scripts/make_examples.py, a numpy
-  // implementation of model.md that shares no code with this one: Table 2 gyro, Table 3
+  // implementation of docs/physics.md that shares no code with this one: Table 2 gyro, Table 3
   // passport, lat 55.75, w0 per start (-1.101, -0.881) and (-1.105, -0.867).
   const std::string dir = std::string(DTG_SOURCE_DIR) + "/data/examples/";
   const MeasurementSet numpy = ReadMeasurementsCsv(dir + "table2-turned-base.csv");

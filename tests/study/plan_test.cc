@@ -1,6 +1,6 @@
 // `dtgcal plan`: its Cramér–Rao sigmas against the Monte Carlo scatter of the joint estimator
 // (the shipped study data/studies/plan-crb.yaml, 2000 trials), and the observability facts of
-// model.md section 5.
+// docs/physics.md section 11.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -8,10 +8,10 @@
 #include "dtg/dtg_model.h"
 #include "dtg/rotations.h"
 #include "dtg/units.h"
-#include "sim/gyro_description.h"
-#include "study/plan_design.h"
-#include "study/study_output.h"
-#include "study/study_runner.h"
+#include "dtg/sim/gyro_description.h"
+#include "dtg/study/plan_design.h"
+#include "dtg/study/study_output.h"
+#include "dtg/study/study_runner.h"
 #include "support/test_support.h"
 
 namespace dtg::test {
@@ -43,7 +43,7 @@ TEST(Plan, PredictedSigmasMatchJointMonteCarloWithinTenPercent) {
   }
 }
 
-// model.md section 5: the seed's plan cannot estimate the passport; 4 azimuths + a 10-arcsec
+// docs/physics.md section 11: the seed's plan cannot estimate the passport; 4 azimuths + a 10-arcsec
 // level prior can.
 TEST(Plan, PassportObservabilityOfTheSeedPlanAndOfFourAzimuths) {
   ScratchDir dir;

@@ -4,9 +4,9 @@
 #include <nlohmann/json.hpp>
 
 #include "dtg/error.h"
-#include "study/study_output.h"
-#include "study/study_runner.h"
-#include "study/study_spec.h"
+#include "dtg/study/study_output.h"
+#include "dtg/study/study_runner.h"
+#include "dtg/study/study_spec.h"
 #include "support/test_support.h"
 
 namespace dtg::test {

@@ -1,0 +1,157 @@
+// The joint fit's measurement term: one (start, position, base azimuth) row of one gyro, in
+// current space (docs/physics.md section 5-7, seed eq. 2 and 5).
+//
+//   At  = E(alpha, beta, gamma) * A(theta, phi) * R3(psi)            (seed eq. 5)
+//   J^  = K^-1 (At w_g - w0 - Wn n - wh nz n),  n = At (0, 0, 1)      (seed eq. 2 solved for J)
+//   r   = (J^ - J_measured) / sigma_J                                 (dimensionless)
+//
+// Parameter blocks (layouts of src/dtg/dtg_model.h):
+//   scale  [4] Kx, Kxy, Kyx, Ky          deg/h/mA   per gyro
+//   gdrift [4] wgx, wgy, wkvx, wkvy      deg/h/g    per gyro
+//   wh     [1] anisoelastic drift        deg/h/g^2  per gyro (held constant unless --fit-wh)
+//   w0     [2] w0x, w0y                  deg/h      per (gyro, start)
+//   angles [3] alpha, beta, gamma        rad        per stand position label (held unless
+//                                                   --estimate-passport)
+// The residual lives in current space because the currents are what is measured with a known
+// noise: whitening by sigma_J makes the sum of squares a chi2 without a model of how K maps
+// current noise to rate.
+#pragma once
+
+#include <ceres/autodiff_cost_function.h>
+#include <ceres/cost_function.h>
+#include <ceres/sized_cost_function.h>
+
+#include <Eigen/Core>
+
+#include "dtg/dtg_model.h"
+#include "dtg/rotations.h"
+
+namespace dtg {
+
+// The model as a template, differentiated by Ceres' autodiff: the reference that the analytic
+// Jacobian below is tested against (tests/estimators/joint/residual_test.cc), and the slower alternative
+// measured in benchmarks/joint_residual_benchmark.cc.
+class WhitenedCurrentResidualAutoDiff {
+ public:
+  // set_position_R_c_g: A(theta, phi) R3(psi), the nominal geographic-to-case rotation of the
+  // row; w_g_deg_h: Earth rate in ENU; J_mA: measured mean currents; inv_sigma_1_mA: 1/sigma_J.
+  WhitenedCurrentResidualAutoDiff(const Eigen::Matrix3d& set_position_R_c_g,
+                                  const Eigen::Vector3d& w_g_deg_h, const Eigen::Vector2d& J_mA,
+                                  const Eigen::Vector2d& inv_sigma_1_mA)
+      : set_position_R_c_g_(set_position_R_c_g),
+        w_g_deg_h_(w_g_deg_h),
+        J_mA_(J_mA),
+        inv_sigma_1_mA_(inv_sigma_1_mA) {}
+
+  template <typename T>
+  bool operator()(const T* scale, const T* gdrift, const T* wh, const T* w0, const T* angles_rad,
+                  T* residual) const {
+    // E * (A R3(psi)): the nominal part is a constant, so only E is differentiated.
+    const Mat3<T> At = OrientationError(angles_rad[kAlpha], angles_rad[kBeta], angles_rad[kGamma]) *
+                       set_position_R_c_g_.cast<T>();
+    const CaseInputs<T> in = CaseInputsOf<T>(At, w_g_deg_h_);
+    const Eigen::Matrix<T, 2, 1> J = PredictCurrents_mA(scale, gdrift, wh[0], w0, in);
+    residual[0] = (J(0) - T(J_mA_(0))) * T(inv_sigma_1_mA_(0));
+    residual[1] = (J(1) - T(J_mA_(1))) * T(inv_sigma_1_mA_(1));
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Eigen::Matrix3d& set_position_R_c_g,
+                                     const Eigen::Vector3d& w_g_deg_h, const Eigen::Vector2d& J_mA,
+                                     const Eigen::Vector2d& inv_sigma_1_mA) {
+    return new ceres::AutoDiffCostFunction<WhitenedCurrentResidualAutoDiff, 2, kScaleSize,
+                                           kGDriftSize, 1, kStartDriftSize, kAngleSize>(
+        new WhitenedCurrentResidualAutoDiff(set_position_R_c_g, w_g_deg_h, J_mA, inv_sigma_1_mA));
+  }
+
+ private:
+  Eigen::Matrix3d set_position_R_c_g_;
+  Eigen::Vector3d w_g_deg_h_;
+  Eigen::Vector2d J_mA_;
+  Eigen::Vector2d inv_sigma_1_mA_;
+};
+
+// The same residual with its Jacobian in closed form, what the joint fit uses (about 4 times
+// cheaper than the size-14 Jets; benchmarks/joint_residual_benchmark.cc). With
+// b = w_c - w0 - Wn n - wh nz n (x, y) and J^ = K^-1 b:
+//   dJ^/dw0     = -K^-1
+//   dJ^/dK_ij   = -K^-1 e_i J^_j                       (d(K^-1) = -K^-1 dK K^-1)
+//   dJ^/dWn     = -K^-1 dWn/d(wgx, wgy, wkvx, wkvy) n,   dJ^/dwh = -K^-1 nz n
+//   dJ^/dangle  = K^-1 (dw - Wn dn - wh (dnz n + nz dn)),  dw = dE B w_g, dn = dE B e3
+// each row then scaled by 1/sigma_J.
+class WhitenedCurrentResidual
+    : public ceres::SizedCostFunction<2, kScaleSize, kGDriftSize, 1, kStartDriftSize, kAngleSize> {
+ public:
+  WhitenedCurrentResidual(const Eigen::Matrix3d& set_position_R_c_g,
+                          const Eigen::Vector3d& w_g_deg_h, const Eigen::Vector2d& J_mA,
+                          const Eigen::Vector2d& inv_sigma_1_mA)
+      : Bw_(set_position_R_c_g * w_g_deg_h),
+        Be3_(set_position_R_c_g.col(2)),
+        J_mA_(J_mA),
+        inv_sigma_1_mA_(inv_sigma_1_mA) {}
+
+  static ceres::CostFunction* Create(const Eigen::Matrix3d& set_position_R_c_g,
+                                     const Eigen::Vector3d& w_g_deg_h, const Eigen::Vector2d& J_mA,
+                                     const Eigen::Vector2d& inv_sigma_1_mA) {
+    return new WhitenedCurrentResidual(set_position_R_c_g, w_g_deg_h, J_mA, inv_sigma_1_mA);
+  }
+
+  bool Evaluate(double const* const* p, double* residual, double** jac) const override;
+
+ private:
+  Eigen::Vector3d Bw_;   // B w_g: the Earth rate in the nominal case frame
+  Eigen::Vector3d Be3_;  // B e3: "up" in the nominal case frame
+  Eigen::Vector2d J_mA_;
+  Eigen::Vector2d inv_sigma_1_mA_;
+};
+
+// Prior on one angle of the passport: r = (angle - prior) / sigma (docs/formats.md: passport sigmas
+// are priors when the angles are estimated). Linear, so its Jacobian is exact by construction.
+class AnglePriorResidual : public ceres::SizedCostFunction<1, kAngleSize> {
+ public:
+  AnglePriorResidual(int index, double prior_rad, double sigma_rad)
+      : index_(index), prior_rad_(prior_rad), inv_sigma_1_rad_(1.0 / sigma_rad) {}
+  bool Evaluate(double const* const* p, double* r, double** jac) const override {
+    r[0] = (p[0][index_] - prior_rad_) * inv_sigma_1_rad_;
+    if (jac && jac[0]) {
+      for (int k = 0; k < kAngleSize; ++k) jac[0][k] = k == index_ ? inv_sigma_1_rad_ : 0.0;
+    }
+    return true;
+  }
+
+ private:
+  int index_;
+  double prior_rad_, inv_sigma_1_rad_;
+};
+
+// Gauge of the common rotation about the case z axis (docs/physics.md section 11: rotating every E by
+// R3(g) is the same as rotating K, Wn and every w0, so the data cannot see it):
+//   r = (1/N) sum_i gamma_i / sigma_gauge.
+// Ceres 2.1 has no equality constraints; a soft constraint on an exactly unobservable direction
+// changes nothing else at the optimum (the data cost is flat along it), and leaves that direction
+// a variance sigma_gauge^2, negligible and well conditioned, instead of a singular Hessian.
+class MeanGammaGaugeResidual : public ceres::CostFunction {
+ public:
+  MeanGammaGaugeResidual(int positions, double sigma_rad)
+      : positions_(positions), weight_(1.0 / (positions * sigma_rad)) {
+    set_num_residuals(1);
+    for (int i = 0; i < positions; ++i) mutable_parameter_block_sizes()->push_back(kAngleSize);
+  }
+  bool Evaluate(double const* const* p, double* r, double** jac) const override {
+    r[0] = 0.0;
+    for (int i = 0; i < positions_; ++i) r[0] += p[i][kGamma] * weight_;
+    if (jac) {
+      for (int i = 0; i < positions_; ++i) {
+        if (!jac[i]) continue;
+        for (int k = 0; k < kAngleSize; ++k) jac[i][k] = k == kGamma ? weight_ : 0.0;
+      }
+    }
+    return true;
+  }
+
+ private:
+  int positions_;
+  double weight_;
+};
+
+}  // namespace dtg

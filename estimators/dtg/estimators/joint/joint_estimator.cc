@@ -1,0 +1,460 @@
+// JointCalibration: builds one ceres::Problem over every row, solves it, and turns the Jacobian
+// at the solution into sigmas and an observability report. The autodiff cost functor is
+// instantiated here only (compile time: one heavy translation unit).
+#include "dtg/estimators/joint/joint_estimator.h"
+
+#include <ceres/loss_function.h>
+#include <ceres/ordered_groups.h>
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+
+#include "dtg/error.h"
+#include "dtg/rate_space_fit.h"
+#include "dtg/units.h"
+#include "dtg/estimators/observability/observability.h"
+#include "dtg/estimators/joint/current_residual.h"
+
+namespace dtg {
+
+bool JointOptions::Validate(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!(loss_scale > 0) || !std::isfinite(loss_scale))
+    return fail(fmt::format("loss scale must be a positive number of sigmas, got {}", loss_scale));
+  if (!(null_threshold > 0) || !(near_threshold >= null_threshold) || !(near_threshold < 1))
+    return fail("thresholds must satisfy 0 < null_threshold <= near_threshold < 1");
+  if (!(gauge_sigma_rad > 0) || !std::isfinite(gauge_sigma_rad))
+    return fail("gauge sigma must be positive");
+  if (max_iterations < 1) return fail("max iterations must be >= 1");
+  if (num_threads < 1) return fail("threads must be >= 1");
+  if (noise_level_passes < 1) return fail("noise level passes must be >= 1");
+  return true;
+}
+
+namespace {
+
+struct GyroState {
+  std::string id;
+  std::array<double, kScaleSize> scale{};
+  std::array<double, kGDriftSize> gdrift{};
+  std::array<double, 1> wh{};
+  std::vector<std::string> starts;
+  std::map<std::string, int> start_index;
+  std::vector<std::array<double, kStartDriftSize>> w0;
+  std::vector<int> rows;
+};
+
+struct PositionState {
+  std::string label;
+  std::array<double, kAngleSize> angles_rad{};
+  std::array<std::optional<double>, kAngleSize> prior_sigma_rad{};
+  std::array<double, kAngleSize> prior_rad{};
+};
+
+struct RowIndex {
+  int gyro = 0, start = 0, position = 0;
+  Eigen::Matrix3d set_position_R_c_g;  // A(theta, phi) R3(psi)
+};
+
+struct Layout {
+  std::vector<GyroState> gyros;
+  std::vector<PositionState> positions;
+  std::vector<RowIndex> rows;
+  bool has_sigmas = false;
+};
+
+Layout MakeLayout(const MeasurementSet& set, const StandPassport& passport) {
+  Layout L;
+  std::map<std::string, int> gyro_index, position_index;
+  L.has_sigmas = !set.rows.empty() && set.rows.front().sigma_J_mA.has_value();
+  for (const MeasurementRow& row : set.rows) {
+    auto [git, gnew] = gyro_index.emplace(row.gyro, static_cast<int>(L.gyros.size()));
+    if (gnew) {
+      L.gyros.emplace_back();
+      L.gyros.back().id = row.gyro;
+    }
+    GyroState& g = L.gyros[git->second];
+    auto [sit, snew] = g.start_index.emplace(row.start, static_cast<int>(g.starts.size()));
+    if (snew) {
+      g.starts.push_back(row.start);
+      g.w0.push_back({0.0, 0.0});
+    }
+    auto [pit, pnew] = position_index.emplace(row.position, static_cast<int>(L.positions.size()));
+    if (pnew) {
+      PositionState p;
+      p.label = row.position;
+      p.angles_rad = passport.AnglesRad(row.position);
+      p.prior_rad = p.angles_rad;
+      const auto e = passport.positions.find(row.position);
+      if (e != passport.positions.end()) p.prior_sigma_rad = e->second.sigma_rad;
+      L.positions.push_back(p);
+    }
+    RowIndex ri;
+    ri.gyro = git->second;
+    ri.start = sit->second;
+    ri.position = pit->second;
+    ri.set_position_R_c_g = SetPosition(row.theta_deg * kDegToRad, row.phi_deg * kDegToRad) *
+                            R3(row.base_azimuth_deg * kDegToRad);
+    g.rows.push_back(static_cast<int>(L.rows.size()));
+    L.rows.push_back(ri);
+  }
+  return L;
+}
+
+// Starting values: seed eq. 2 is linear in (K, Wn, wh, w0) once the angles are fixed, so the
+// rate-space linear solution (dtg/rate_space_fit.h, angles at their starting values) gives them;
+// on noise-free data with the true passport it is already the answer.
+void InitialiseGyro(const RateSpaceFit& fit, bool fit_wh, GyroState* g) {
+  g->scale = fit.parameters.scale_deg_h_mA;
+  g->gdrift = fit.parameters.gdrift_deg_h_g;
+  g->wh[0] = fit_wh ? fit.parameters.wh_deg_h_g2 : 0.0;
+  for (size_t s = 0; s < g->starts.size(); ++s) g->w0[s] = {fit.w0_deg_h[s](0), fit.w0_deg_h[s](1)};
+  if (!fit.ScaleInvertible())
+    ThrowUnanswerable("joint.singular-scale",
+                      fmt::format("gyro {}: the rows do not determine the scale matrix K (its "
+                                  "starting value is singular); the plan needs positions that "
+                                  "turn the Earth rate in the case's x-y plane",
+                                  g->id));
+}
+
+struct BuiltProblem {
+  std::unique_ptr<ceres::Problem> problem;
+  std::vector<double*> variable_blocks;  // in column order of the analysis
+  ArrowPartition partition;
+  std::vector<std::string> column_names;
+  int priors = 0, gauge = 0, data_residuals = 0;
+  std::vector<ceres::ResidualBlockId> residual_order;  // the gauge, when present, last
+  std::vector<double*> w0_blocks;
+  std::vector<double*> other_blocks;
+};
+
+BuiltProblem Build(const MeasurementSet& set, Layout* L, const Site& site,
+                   const JointOptions& o, double noise_level_mA) {
+  BuiltProblem B;
+  ceres::Problem::Options po;
+  po.enable_fast_removal = false;
+  B.problem = std::make_unique<ceres::Problem>(po);
+  ceres::Problem& P = *B.problem;
+  const Eigen::Vector3d w_g = site.EarthRate_g_deg_h();
+  const bool many_gyros = L->gyros.size() > 1;
+  for (size_t r = 0; r < L->rows.size(); ++r) {
+    const RowIndex& ri = L->rows[r];
+    const MeasurementRow& row = set.rows[r];
+    const Eigen::Vector2d inv_sigma =
+        row.sigma_J_mA ? Eigen::Vector2d(row.sigma_J_mA->cwiseInverse())
+                       : Eigen::Vector2d::Constant(1.0 / noise_level_mA);
+    GyroState& g = L->gyros[ri.gyro];
+    ceres::LossFunction* loss = nullptr;
+    if (o.loss == JointLoss::kHuber) loss = new ceres::HuberLoss(o.loss_scale);
+    if (o.loss == JointLoss::kCauchy) loss = new ceres::CauchyLoss(o.loss_scale);
+    B.residual_order.push_back(P.AddResidualBlock(
+        WhitenedCurrentResidual::Create(ri.set_position_R_c_g, w_g, row.J_mA, inv_sigma), loss,
+        g.scale.data(), g.gdrift.data(), g.wh.data(), g.w0[ri.start].data(),
+        L->positions[ri.position].angles_rad.data()));
+    B.data_residuals += 2;
+  }
+  int col = 0;
+  for (GyroState& g : L->gyros) {
+    const std::string tag = many_gyros ? "[" + g.id + "]" : "";
+    const int begin = col;
+    auto add = [&](double* block, const std::vector<std::string>& names) {
+      B.variable_blocks.push_back(block);
+      for (const std::string& n : names) B.column_names.push_back(n);
+      col += static_cast<int>(names.size());
+    };
+    add(g.scale.data(), {"Kx" + tag, "Kxy" + tag, "Kyx" + tag, "Ky" + tag});
+    add(g.gdrift.data(), {"wgx" + tag, "wgy" + tag, "wkvx" + tag, "wkvy" + tag});
+    B.other_blocks.push_back(g.scale.data());
+    B.other_blocks.push_back(g.gdrift.data());
+    if (o.fit_wh) {
+      add(g.wh.data(), {"wh" + tag});
+      B.other_blocks.push_back(g.wh.data());
+    } else {
+      P.SetParameterBlockConstant(g.wh.data());
+    }
+    B.partition.sub_blocks.emplace_back();
+    for (size_t s = 0; s < g.starts.size(); ++s) {
+      B.partition.sub_blocks.back().push_back({col, col + 2});
+      const std::string st = many_gyros ? "[" + g.id + ":" + g.starts[s] + "]"
+                                        : "[" + g.starts[s] + "]";
+      add(g.w0[s].data(), {"w0x" + st, "w0y" + st});
+      B.w0_blocks.push_back(g.w0[s].data());
+    }
+    B.partition.local_columns.push_back({begin, col});
+  }
+  B.partition.shared_begin = col;
+  bool gamma_prior = false;
+  std::vector<double*> angle_blocks;
+  for (PositionState& p : L->positions) {
+    if (!o.estimate_passport) {
+      P.SetParameterBlockConstant(p.angles_rad.data());
+      continue;
+    }
+    B.variable_blocks.push_back(p.angles_rad.data());
+    B.other_blocks.push_back(p.angles_rad.data());
+    angle_blocks.push_back(p.angles_rad.data());
+    for (const char* n : {"alpha", "beta", "gamma"}) B.column_names.push_back(std::string(n) + "[" + p.label + "]");
+    col += kAngleSize;
+    for (int k = 0; k < kAngleSize; ++k) {
+      if (!p.prior_sigma_rad[k]) continue;
+      B.residual_order.push_back(P.AddResidualBlock(
+          new AnglePriorResidual(k, p.prior_rad[k], *p.prior_sigma_rad[k]), nullptr,
+          p.angles_rad.data()));
+      ++B.priors;
+      if (k == kGamma) gamma_prior = true;
+    }
+  }
+  B.partition.shared_end = col;
+  if (o.estimate_passport && !gamma_prior && !angle_blocks.empty()) {
+    B.residual_order.push_back(P.AddResidualBlock(
+        new MeanGammaGaugeResidual(static_cast<int>(angle_blocks.size()), o.gauge_sigma_rad),
+        nullptr, angle_blocks));
+    B.gauge = 1;
+  }
+  return B;
+}
+
+ceres::Solver::Summary Solve(BuiltProblem* B, const JointOptions& o) {
+  ceres::Solver::Options so;
+  so.max_num_iterations = o.max_iterations;
+  so.num_threads = o.num_threads;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  // The problem is nearly linear from the rate-space starting values, so Gauss-Newton steps are
+  // accepted at once: a large initial trust region saves the LM warm-up iterations. Stopping
+  // at a relative step of 1e-11 keeps every parameter far below 1e-9 relative (the analytic
+  // agreement test) without chasing round-off in the cost.
+  so.initial_trust_region_radius = 1e10;
+  so.function_tolerance = 1e-13;
+  so.gradient_tolerance = 1e-14;
+  so.parameter_tolerance = 1e-11;
+  // Eliminate the per-start drifts first (every residual has exactly one w0 block, so they form
+  // an independent set); the reduced system over the gyro blocks and the shared angles is an
+  // arrow, factored sparsely: linear in the number of gyros. Small reduced systems are cheaper
+  // dense.
+  auto* ordering = new ceres::ParameterBlockOrdering;
+  for (double* b : B->w0_blocks) ordering->AddElementToGroup(b, 0);
+  int reduced = 0;
+  for (double* b : B->other_blocks) {
+    ordering->AddElementToGroup(b, 1);
+    reduced += B->problem->ParameterBlockSize(b);
+  }
+  so.linear_solver_ordering.reset(ordering);
+  if (reduced <= 200 || !ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
+    so.linear_solver_type = ceres::DENSE_SCHUR;
+  } else {
+    so.linear_solver_type = ceres::SPARSE_SCHUR;
+    so.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  }
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, B->problem.get(), &summary);
+  if (!summary.IsSolutionUsable())
+    ThrowUnanswerable("joint.solver", "the joint fit failed: " + summary.message);
+  return summary;
+}
+
+// The null space of a badly planned fit has many directions, and any basis of it is arbitrary;
+// so the message first names every parameter the unobservable subspace touches, then the
+// directions themselves (the first 12).
+std::string DescribeDirections(const std::vector<UnobservableDirection>& dirs,
+                               double null_threshold) {
+  std::vector<std::string> involved;
+  int nulls = 0;
+  for (const UnobservableDirection& d : dirs) {
+    if (d.relative_singular_value >= null_threshold) continue;
+    ++nulls;
+    for (const std::string& p : d.parameters)
+      if (std::find(involved.begin(), involved.end(), p) == involved.end()) involved.push_back(p);
+  }
+  std::string out = fmt::format("\n  {} unobservable direction(s) involving {} parameter(s):", nulls,
+                                involved.size());
+  for (const std::string& p : involved) out += " " + p;
+  int shown = 0;
+  for (const UnobservableDirection& d : dirs) {
+    out += fmt::format("\n  direction (relative singular value {:.2g}) mixes", d.relative_singular_value);
+    for (size_t i = 0; i < d.parameters.size() && i < 16; ++i) out += " " + d.parameters[i];
+    if (d.parameters.size() > 16) out += fmt::format(" ... ({} parameters)", d.parameters.size());
+    if (++shown >= 12) {
+      out += fmt::format("\n  ... {} direction(s) in all", dirs.size());
+      break;
+    }
+  }
+  return out;
+}
+
+// Current (mA) and rate (deg/h) residuals of every row at the layout's values.
+struct RowResiduals {
+  double current_sq_mA2 = 0.0, rate_sq_deg2_h2 = 0.0;
+  int components = 0;
+};
+RowResiduals ComputeRowResiduals(const MeasurementSet& set, const Layout& L, const Site& site) {
+  RowResiduals out;
+  const Eigen::Vector3d w_g = site.EarthRate_g_deg_h();
+  for (size_t r = 0; r < L.rows.size(); ++r) {
+    const RowIndex& ri = L.rows[r];
+    const GyroState& g = L.gyros[ri.gyro];
+    const auto& ang = L.positions[ri.position].angles_rad;
+    const Mat3<double> At = OrientationError(ang[0], ang[1], ang[2]) * ri.set_position_R_c_g;
+    const CaseInputs<double> in = CaseInputsOf<double>(At, w_g);
+    const double* w0 = g.w0[ri.start].data();
+    const Eigen::Vector2d J = PredictCurrents_mA(g.scale.data(), g.gdrift.data(), g.wh[0], w0, in);
+    out.current_sq_mA2 += (J - set.rows[r].J_mA).squaredNorm();
+    out.rate_sq_deg2_h2 += RateResidual_deg_h<double, double>(g.scale.data(), g.gdrift.data(),
+                                                              g.wh[0], w0, in, set.rows[r].J_mA)
+                               .squaredNorm();
+    out.components += 2;
+  }
+  return out;
+}
+
+}  // namespace
+
+CalibrationResult JointCalibration(const MeasurementSet& set, const StandPassport& passport,
+                                   const Site& site, const JointOptions& o) {
+  std::string why;
+  if (!o.Validate(&why)) ThrowBadInput("joint.options", "joint options: " + why);
+  if (set.rows.empty()) ThrowBadInput("joint.empty", set.source + ": no measurement rows");
+  ValidateMeasurementSet(set);
+  Layout L = MakeLayout(set, passport);
+  const std::vector<RateSpaceFit> start = FitRateSpace(set, passport, site, o.fit_wh);
+  for (size_t i = 0; i < L.gyros.size(); ++i) InitialiseGyro(start[i], o.fit_wh, &L.gyros[i]);
+  double j_size_mA = 0.0;
+  for (const MeasurementRow& row : set.rows) j_size_mA = std::max(j_size_mA, row.J_mA.cwiseAbs().maxCoeff());
+
+  // Solve. Without sigma columns the rows are weighted by one noise level s estimated from the
+  // residuals, s^2 = sum |J^ - J|^2 / dof; with priors the weight moves the solution, so solve
+  // again until s settles (without priors the first pass is final and only the scale changes).
+  double noise_used_mA = 1.0, noise_mA = 0.0, sigma_factor = 1.0;
+  BuiltProblem B;
+  ceres::Solver::Summary summary;
+  int iterations = 0, dof = 0;
+  const int passes = L.has_sigmas ? 1 : o.noise_level_passes;
+  for (int pass = 0; pass < passes; ++pass) {
+    B = Build(set, &L, site, o, noise_used_mA);
+    summary = Solve(&B, o);
+    iterations += static_cast<int>(summary.iterations.size()) - 1;
+    dof = B.data_residuals + B.priors + B.gauge - static_cast<int>(B.column_names.size());
+    if (L.has_sigmas || dof <= 0) break;
+    noise_mA = std::sqrt(ComputeRowResiduals(set, L, site).current_sq_mA2 / dof);
+    const double next = std::max(noise_mA, 1e-12 * j_size_mA + 1e-300);
+    if (B.priors == 0 || std::abs(next / noise_used_mA - 1.0) < 1e-3 || pass + 1 == passes) {
+      sigma_factor = noise_mA / noise_used_mA;
+      break;
+    }
+    noise_used_mA = next;
+  }
+
+  // The Jacobian at the solution, columns in the order of B.column_names.
+  ceres::Problem::EvaluateOptions eo;
+  eo.parameter_blocks = B.variable_blocks;
+  eo.residual_blocks = B.residual_order;
+  eo.num_threads = o.num_threads;
+  double cost = 0.0;
+  ceres::CRSMatrix jacobian;
+  // The Jacobian with the robust loss's reweighting (what the fit saw), the cost without it
+  // (chi2 is of the whitened residuals themselves); without a loss one evaluation gives both.
+  B.problem->Evaluate(eo, &cost, nullptr, nullptr, &jacobian);
+  if (o.loss != JointLoss::kNone) {
+    eo.apply_loss_function = false;
+    B.problem->Evaluate(eo, &cost, nullptr, nullptr, nullptr);
+  }
+  ArrowAnalysisOptions ao;
+  ao.null_threshold = o.null_threshold;
+  ao.near_threshold = o.near_threshold;
+  std::vector<int> constraint_rows;
+  if (B.gauge) constraint_rows.push_back(jacobian.num_rows - 1);
+  const JacobianAnalysis an = AnalyzeArrowJacobian(jacobian, B.partition, ao, constraint_rows);
+
+  CalibrationResult res;
+  res.method = "joint";
+  res.rank = an.rank;
+  res.parameter_count = an.columns;
+  bool any_null = false;
+  for (const JacobianDirection& d : an.directions) {
+    UnobservableDirection u;
+    for (int c : d.columns) u.parameters.push_back(B.column_names[c]);
+    u.weights = d.weights;
+    u.relative_singular_value = d.relative_singular_value;
+    res.unobservable.push_back(u);
+    any_null = any_null || d.null;
+  }
+  if (any_null && !o.allow_unobservable) {
+    ThrowUnanswerable(
+        "joint.unobservable",
+        fmt::format("{}: the data cannot determine every requested parameter (Jacobian rank {} "
+                    "of {}); add positions, base azimuths or passport priors, hold the passport, "
+                    "or pass --allow-unobservable to get the result with this list:{}",
+                    set.source.empty() ? "joint fit" : set.source, an.rank, an.columns,
+                    DescribeDirections(res.unobservable, o.null_threshold)));
+  }
+
+  // A fit that ran out of iterations is not an answer (docs/formats.md: divergence is exit 3). It
+  // happens where weak directions make the cost nearly flat; they are named.
+  if (summary.termination_type == ceres::NO_CONVERGENCE && !o.allow_unobservable)
+    ThrowUnanswerable(
+        "joint.no-convergence",
+        fmt::format("{}: the joint fit did not converge in {} iterations (Jacobian rank {} of {}); "
+                    "add priors or positions, or pass --allow-unobservable to get the last "
+                    "iterate with the weak directions:{}",
+                    set.source.empty() ? "joint fit" : set.source, o.max_iterations, an.rank,
+                    an.columns, DescribeDirections(res.unobservable, o.near_threshold)));
+
+  const bool sigmas_known = L.has_sigmas || dof > 0;
+  auto estimate = [&](double value, int column, double unit_scale) {
+    Estimate e;
+    e.value = value * unit_scale;
+    if (sigmas_known && an.sigma[column]) e.sigma = *an.sigma[column] * sigma_factor * unit_scale;
+    return e;
+  };
+  int col = 0;
+  for (const GyroState& g : L.gyros) {
+    GyroCalibration gc;
+    gc.id = g.id;
+    const char* scale_names[4] = {"Kx", "Kxy", "Kyx", "Ky"};
+    const char* gdrift_names[4] = {"wgx", "wgy", "wkvx", "wkvy"};
+    for (int k = 0; k < 4; ++k) gc.parameters[scale_names[k]] = estimate(g.scale[k], col++, 1.0);
+    for (int k = 0; k < 4; ++k) gc.parameters[gdrift_names[k]] = estimate(g.gdrift[k], col++, 1.0);
+    if (o.fit_wh) {
+      gc.parameters["wh"] = estimate(g.wh[0], col++, 1.0);
+    } else {
+      Estimate wh;
+      wh.fitted = false;
+      gc.parameters["wh"] = wh;
+    }
+    for (size_t s = 0; s < g.starts.size(); ++s) {
+      std::array<Estimate, 2>& w0 = gc.drift_deg_h[g.starts[s]];
+      w0[0] = estimate(g.w0[s][0], col++, 1.0);
+      w0[1] = estimate(g.w0[s][1], col++, 1.0);
+    }
+    res.gyros.push_back(gc);
+  }
+  if (o.estimate_passport) {
+    std::map<std::string, std::array<Estimate, 3>> angles;
+    for (const PositionState& p : L.positions)
+      for (int k = 0; k < kAngleSize; ++k) angles[p.label][k] = estimate(p.angles_rad[k], col++, kRadToDeg);
+    res.passport_deg = angles;
+  }
+  const RowResiduals rr = ComputeRowResiduals(set, L, site);
+  res.residual_rms_deg_h = std::sqrt(rr.rate_sq_deg2_h2 / rr.components);
+  res.dof = dof;
+  if (L.has_sigmas) res.chi2 = 2.0 * cost;
+  res.method_details["iterations"] = iterations;
+  res.method_details["linear_solver"] = ceres::LinearSolverTypeToString(
+      summary.linear_solver_type_used);
+  res.method_details["termination"] = ceres::TerminationTypeToString(summary.termination_type);
+  if (!L.has_sigmas) res.method_details["noise_level_mA"] = noise_mA;
+  if (o.estimate_passport) res.method_details["gauge"] = B.gauge ? "mean gamma = 0" : "priors";
+  if (o.loss != JointLoss::kNone)
+    res.method_details["loss"] = o.loss == JointLoss::kHuber ? "huber" : "cauchy";
+  return res;
+}
+
+}  // namespace dtg

@@ -1,0 +1,71 @@
+// The joint estimator (docs/physics.md section 11, the design card): one nonlinear least-squares problem
+// over every row of a measurements file, solved with Ceres.
+//
+//   minimise  sum_rows rho(|(J^(p) - J_measured) / sigma_J|^2)          current residuals, mA
+//           + sum_priors ((angle - passport) / sigma_passport)^2       passport priors, rad
+//           + (mean gamma / sigma_gauge)^2                             gauge, when no gamma prior
+// over, per gyro: K (Kx, Kxy, Kyx, Ky; deg/h/mA), Wn (wgx, wgy, wkvx, wkvy; deg/h/g), optionally
+// wh (deg/h/g^2); per (gyro, start): w0 (deg/h); per stand position label, with
+// --estimate-passport: (alpha, beta, gamma) (rad inside, deg in the result), shared by every
+// start, base azimuth and gyro that uses the label. J^ is PredictCurrents_mA of dtg_model.h.
+//
+// Without sigma columns the rows get one common noise level s (mA), estimated from the residuals
+// (s^2 = chi2_data / dof, iterated with the priors in place), so the sigmas are those of the
+// usual s^2 (J^T J)^-1 scaling; chi2 is then not reported.
+//
+// Uncertainty and observability come from the Jacobian at the solution (observability.h).
+// A direction whose relative singular value is below JointOptions::null_threshold makes the
+// problem unanswerable: dtg::Error (unanswerable, exit 3) listing the directions in parameter
+// names, unless allow_unobservable (then the result carries the list and null sigmas).
+#pragma once
+
+#include <string>
+
+#include "dtg/calibration.h"
+#include "dtg/measurements.h"
+#include "dtg/passport.h"
+#include "dtg/site.h"
+
+namespace dtg {
+
+enum class JointLoss { kNone, kHuber, kCauchy };
+
+struct JointOptions {
+  // Fit (alpha, beta, gamma) of every position label in the file; passport sigmas are priors,
+  // passport values without sigmas are starting values. false: angles held at the passport.
+  bool estimate_passport = false;
+  // Fit the anisoelastic g^2 term wh (observable only where nx*nz or ny*nz != 0).
+  bool fit_wh = false;
+  // Robust loss on the whitened current residuals; loss_scale is in units of sigma_J
+  // (Ceres' HuberLoss(a)/CauchyLoss(a) with a = loss_scale).
+  JointLoss loss = JointLoss::kNone;
+  double loss_scale = 3.0;
+  // Return a result (list in observability.unobservable, null sigmas) instead of exit 3.
+  bool allow_unobservable = false;
+  // Relative singular value of the column-scaled Jacobian below which a direction is
+  // unobservable (exit 3) / near-unobservable (listed only). Round-off sits near 1e-15; 1e-8
+  // leaves seven orders of margin. 1e-3 flags directions whose sigma is inflated > 1000 times
+  // over a well-determined parameter of the same column norm: measured, the common tilts of a
+  // theta group on 8 positions x 4 azimuths without priors (absorbed by w0 at first order,
+  // docs/physics.md section 11) sit at 1.5e-5..3.3e-5, while every direction of the same plan with
+  // 10-arcsec tilt priors is above 1e-2.
+  double null_threshold = 1e-8;
+  double near_threshold = 1e-3;
+  // Width of the soft mean-gamma gauge (rad). Only the variance along the gauge direction
+  // depends on it: it adds (gauge_sigma)^2 in quadrature to the angles' variances (1e-7 rad =
+  // 0.02 arcsec, negligible beside arcsecond sigmas), while keeping the constraint row within
+  // ~1e6 of the data rows so that the SVD stays accurate.
+  double gauge_sigma_rad = 1e-7;
+  int max_iterations = 200;
+  int num_threads = 1;
+  // Refinements of the common noise level when the file has no sigma columns.
+  int noise_level_passes = 3;
+  bool Validate(std::string* why) const;
+};
+
+// Throws dtg::Error: bad input (invalid options, empty set, mixed sigmas), unanswerable
+// (unobservable directions without allow_unobservable, a singular K, solver failure).
+CalibrationResult JointCalibration(const MeasurementSet& set, const StandPassport& passport,
+                                   const Site& site, const JointOptions& options);
+
+}  // namespace dtg

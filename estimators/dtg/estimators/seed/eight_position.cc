@@ -1,0 +1,151 @@
+#include "dtg/estimators/seed/eight_position.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+#include <tuple>
+
+#include "dtg/dtg_model.h"
+#include "dtg/error.h"
+#include "dtg/units.h"
+
+namespace dtg {
+
+namespace {
+
+// Angles are compared as written in the file, within this much (a hand-typed 90 vs 90.0000001).
+constexpr double kAngleMatch_deg = 1e-6;
+
+double Wrap360(double a_deg) {
+  double w = std::fmod(a_deg, 360.0);
+  if (w < 0) w += 360.0;
+  return w;
+}
+
+bool SameAngle(double a_deg, double b_deg) {
+  const double d = std::fabs(Wrap360(a_deg - b_deg));
+  return d < kAngleMatch_deg || std::fabs(d - 360.0) < kAngleMatch_deg;
+}
+
+}  // namespace
+
+std::vector<std::string> GyroIds(const MeasurementSet& set) {
+  std::vector<std::string> ids;
+  std::set<std::string> seen;
+  for (const MeasurementRow& r : set.rows)
+    if (seen.insert(r.gyro).second) ids.push_back(r.gyro);
+  return ids;
+}
+
+EightPositionProblem BuildEightPositionProblem(const MeasurementSet& set, const std::string& gyro,
+                                               const StandPassport& passport, const Site& site) {
+  EightPositionProblem p;
+  p.gyro = gyro;
+  const Eigen::Vector3d w_g_deg_h = site.EarthRate_g_deg_h();
+
+  // Average repeated rows of one (start, position, base azimuth).
+  std::map<std::tuple<std::string, std::string, double>, int> index;
+  std::map<std::string, int> start_index;
+  std::vector<Eigen::Vector2d> var_sum;
+  for (const MeasurementRow& r : set.rows) {
+    if (r.gyro != gyro) continue;
+    const auto key = std::make_tuple(r.start, r.position, Wrap360(r.base_azimuth_deg));
+    auto it = index.find(key);
+    if (it == index.end()) {
+      it = index.emplace(key, static_cast<int>(p.observations.size())).first;
+      PositionObservation o;
+      o.start = r.start;
+      o.position = r.position;
+      o.theta_deg = r.theta_deg;
+      o.phi_deg = r.phi_deg;
+      o.base_azimuth_deg = r.base_azimuth_deg;
+      auto [s, fresh] = start_index.emplace(r.start, static_cast<int>(p.starts.size()));
+      if (fresh) p.starts.push_back(r.start);
+      o.start_index = s->second;
+      p.observations.push_back(o);
+      var_sum.push_back(Eigen::Vector2d::Zero());
+    }
+    PositionObservation& o = p.observations[it->second];
+    o.J_mA += r.J_mA;
+    if (r.sigma_J_mA) var_sum[it->second] += r.sigma_J_mA->cwiseAbs2();
+    ++o.rows;
+  }
+  if (p.observations.empty())
+    ThrowBadInput("seed.gyro", set.source + ": no rows for gyro '" + gyro + "'");
+  p.has_sigmas = set.rows.front().sigma_J_mA.has_value();
+  for (size_t i = 0; i < p.observations.size(); ++i) {
+    PositionObservation& o = p.observations[i];
+    o.J_mA /= o.rows;
+    // The mean of k rows with variances s_i^2 has variance sum(s_i^2) / k^2.
+    if (p.has_sigmas) o.sigma_J_mA = var_sum[i].cwiseSqrt() / o.rows;
+    const std::array<double, 3> e = passport.AnglesRad(o.position);
+    const Mat3<double> At = CaseFromGeo(o.theta_deg * kDegToRad, o.phi_deg * kDegToRad,
+                                        o.base_azimuth_deg * kDegToRad, e[0], e[1], e[2]);
+    const CaseInputs<double> in = CaseInputsOf(At, w_g_deg_h);
+    o.w_deg_h = in.w_c_deg_h.head<2>();
+    o.n_g = in.n_c_g;
+  }
+
+  // Two theta groups.
+  std::vector<double> thetas;
+  for (const PositionObservation& o : p.observations) {
+    bool known = false;
+    for (double t : thetas) known = known || SameAngle(t, o.theta_deg);
+    if (!known) thetas.push_back(o.theta_deg);
+  }
+  if (thetas.size() != 2) {
+    std::string list;
+    for (double t : thetas) list += fmt::format("{}{:g}", list.empty() ? "" : ", ", t);
+    ThrowUnanswerable("seed.structure",
+                      fmt::format("gyro '{}': the analytic and iterative methods need exactly two "
+                                  "theta groups (e.g. 0 and 90 deg); the file has theta = {} deg. "
+                                  "Use --method joint for other plans.",
+                                  gyro, list));
+  }
+  if (std::fabs(std::cos(thetas[1] * kDegToRad)) > std::fabs(std::cos(thetas[0] * kDegToRad)))
+    std::swap(thetas[0], thetas[1]);
+  p.group_theta_deg = {thetas[0], thetas[1]};
+
+  // Opposite pairs within one start and one base azimuth.
+  std::vector<std::string> unpaired;
+  for (int g = 0; g < 2; ++g) {
+    std::vector<bool> used(p.observations.size(), false);
+    for (size_t i = 0; i < p.observations.size(); ++i) {
+      const PositionObservation& a = p.observations[i];
+      if (used[i] || !SameAngle(a.theta_deg, thetas[g])) continue;
+      for (size_t k = i + 1; k < p.observations.size(); ++k) {
+        const PositionObservation& c = p.observations[k];
+        if (used[k] || c.start_index != a.start_index || !SameAngle(c.theta_deg, a.theta_deg) ||
+            !SameAngle(c.base_azimuth_deg, a.base_azimuth_deg) ||
+            !SameAngle(c.phi_deg, a.phi_deg + 180.0))
+          continue;
+        used[i] = used[k] = true;
+        p.pairs[g].push_back({static_cast<int>(i), static_cast<int>(k)});
+        break;
+      }
+      if (!used[i])
+        unpaired.push_back(fmt::format("{} (start {}, phi {:g} deg: no phi {:g} deg in that start)",
+                                       a.position, a.start, a.phi_deg, Wrap360(a.phi_deg + 180.0)));
+    }
+  }
+  for (int g = 0; g < 2; ++g) {
+    if (p.pairs[g].size() < 2) {
+      std::string have;
+      for (const OppositePair& pr : p.pairs[g])
+        have += fmt::format(" {}/{}", p.observations[pr.a].position, p.observations[pr.c].position);
+      std::string missing;
+      for (const std::string& u : unpaired) missing += "\n  unpaired: " + u;
+      ThrowUnanswerable(
+          "seed.structure",
+          fmt::format("gyro '{}': theta = {:g} deg group has {} opposite-position pair(s) in one "
+                      "start (found:{}); the seed's method needs two (phi and phi+180, e.g. "
+                      "A/C and B/D){}",
+                      gyro, thetas[g], p.pairs[g].size(), have.empty() ? " none" : have, missing));
+    }
+  }
+  return p;
+}
+
+}  // namespace dtg

@@ -1,0 +1,61 @@
+// The structure the seed's two solutions need (docs/physics.md section 10): two theta groups, each with
+// opposite-position pairs (phi, phi + 180 deg) measured in one start, so that the difference of a
+// pair removes that start's drift w0.
+//
+// Built from a measurements file, a stand passport and a site: the geometry (At, and from it the
+// case rate w and the load factor n of every position) is done here once, so that the solvers are
+// pure linear algebra (fast enough for studies of millions of cases).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dtg/measurements.h"
+#include "dtg/passport.h"
+#include "dtg/site.h"
+
+namespace dtg {
+
+// One (start, position, base azimuth) of one gyro; repeated rows are averaged into it.
+struct PositionObservation {
+  std::string start;
+  std::string position;
+  double theta_deg = 0, phi_deg = 0, base_azimuth_deg = 0;
+  Eigen::Vector2d J_mA = Eigen::Vector2d::Zero();      // mean currents
+  std::optional<Eigen::Vector2d> sigma_J_mA;           // of the mean
+  Eigen::Vector2d w_deg_h = Eigen::Vector2d::Zero();   // case rate (x, y) from At
+  Eigen::Vector3d n_g = Eigen::Vector3d::Zero();       // load factor from At
+  int start_index = 0;
+  int rows = 0;  // measurement rows averaged
+};
+
+// Opposite positions a, c (indices into observations): same start, same group, phi differing by
+// 180 deg. Its column of the seed's system is [J(a) - J(c); n(a) - n(c)] -> w(a) - w(c).
+struct OppositePair {
+  int a = 0, c = 0;
+};
+
+struct EightPositionProblem {
+  std::string gyro;
+  std::vector<PositionObservation> observations;
+  std::vector<std::string> starts;
+  // Group 0: the theta whose spin axis is nearest the vertical (the seed's group 1: n ~ 0, it
+  // determines K); group 1: the other (spin axis horizontal: determines Wn).
+  std::array<double, 2> group_theta_deg{};
+  std::array<std::vector<OppositePair>, 2> pairs;
+  bool has_sigmas = false;
+};
+
+// Gyro ids in order of first appearance.
+std::vector<std::string> GyroIds(const MeasurementSet& set);
+
+// Throws dtg::Error (unanswerable, exit 3) naming the positions when the structure is missing:
+// not exactly two theta groups, a position without its opposite in the same start, fewer than
+// two pairs in a group.
+EightPositionProblem BuildEightPositionProblem(const MeasurementSet& set, const std::string& gyro,
+                                               const StandPassport& passport, const Site& site);
+
+}  // namespace dtg

@@ -1,0 +1,449 @@
+#include "dtg/estimators/seed/seed_solvers.h"
+
+#include <ceres/jet.h>
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "dtg/error.h"
+
+namespace dtg {
+
+namespace {
+
+using Jet1 = ceres::Jet<double, 1>;
+template <typename T>
+using V2 = Eigen::Matrix<T, 2, 1>;
+template <typename T>
+using M2 = Eigen::Matrix<T, 2, 2>;
+
+// An input current as the scalar type of the solve: for Jets, the one input being differentiated
+// carries derivative 1.
+template <typename T>
+T Lift(double v, bool seed);
+template <>
+double Lift<double>(double v, bool) {
+  return v;
+}
+template <>
+Jet1 Lift<Jet1>(double v, bool seed) {
+  Jet1 j(v);
+  if (seed) j.v[0] = 1.0;
+  return j;
+}
+double Magnitude(double v) { return std::fabs(v); }
+double Magnitude(const Jet1& j) { return std::max(std::fabs(j.a), std::fabs(j.v[0])); }
+
+// The measured currents of a problem, with input `seed` (2 * observation + axis) differentiated.
+template <typename T>
+struct Currents {
+  const EightPositionProblem& p;
+  int seed = -1;
+  V2<T> J(int i) const {
+    const Eigen::Vector2d& j = p.observations[i].J_mA;
+    return V2<T>(Lift<T>(j(0), 2 * i == seed), Lift<T>(j(1), 2 * i + 1 == seed));
+  }
+};
+
+template <typename T>
+struct Solution {
+  M2<T> K, Wn;
+  std::vector<V2<T>> w0;
+  int iterations = 0;
+  bool converged = true;
+};
+
+// Column of the seed's system for one pair: [dJ; dn] and dw.
+template <typename T>
+void PairColumn(const EightPositionProblem& p, const Currents<T>& in, const OppositePair& pr,
+                V2<T>* dJ, Eigen::Vector2d* dn, Eigen::Vector2d* dw) {
+  *dJ = in.J(pr.a) - in.J(pr.c);
+  *dn = (p.observations[pr.a].n_g - p.observations[pr.c].n_g).head<2>();
+  *dw = p.observations[pr.a].w_deg_h - p.observations[pr.c].w_deg_h;
+}
+
+template <typename T>
+void StartDrifts(const EightPositionProblem& p, const Currents<T>& in, Solution<T>* s) {
+  s->w0.assign(p.starts.size(), V2<T>::Zero());
+  std::vector<int> count(p.starts.size(), 0);
+  for (size_t i = 0; i < p.observations.size(); ++i) {
+    const PositionObservation& o = p.observations[i];
+    const V2<T> r = o.w_deg_h.cast<T>() - s->K * in.J(static_cast<int>(i)) -
+                    s->Wn * o.n_g.head<2>().cast<T>();
+    s->w0[o.start_index] += r;
+    ++count[o.start_index];
+  }
+  for (size_t k = 0; k < s->w0.size(); ++k) s->w0[k] /= T(count[k]);
+}
+
+template <typename T>
+Solution<T> Analytic(const EightPositionProblem& p, const Currents<T>& in) {
+  Eigen::Matrix<T, 2, 4> P;
+  const size_t m = p.pairs[0].size() + p.pairs[1].size();
+  V2<T> dJ;
+  Eigen::Vector2d dn, dw;
+  if (m == 4) {
+    // The seed's case: exactly determined, solved directly (better conditioned than normal eqs).
+    Eigen::Matrix<T, 4, 4> M;
+    Eigen::Matrix<T, 2, 4> W;
+    int k = 0;
+    for (int g = 0; g < 2; ++g)
+      for (const OppositePair& pr : p.pairs[g]) {
+        PairColumn(p, in, pr, &dJ, &dn, &dw);
+        M.col(k) << dJ, dn.cast<T>();
+        W.col(k++) = dw.cast<T>();
+      }
+    P = W * M.inverse();
+  } else {
+    Eigen::Matrix<T, 4, 4> MMt = Eigen::Matrix<T, 4, 4>::Zero();
+    Eigen::Matrix<T, 2, 4> WMt = Eigen::Matrix<T, 2, 4>::Zero();
+    for (int g = 0; g < 2; ++g)
+      for (const OppositePair& pr : p.pairs[g]) {
+        PairColumn(p, in, pr, &dJ, &dn, &dw);
+        Eigen::Matrix<T, 4, 1> col;
+        col << dJ, dn.cast<T>();
+        MMt += col * col.transpose();
+        WMt += dw.cast<T>() * col.transpose();
+      }
+    P = WMt * MMt.inverse();
+  }
+  Solution<T> s;
+  s.K = P.template leftCols<2>();
+  s.Wn = P.template rightCols<2>();
+  StartDrifts(p, in, &s);
+  return s;
+}
+
+// Per-group sums of the iterative method: with them K and Wn updates are 2x2 products.
+template <typename T>
+struct GroupSums {
+  M2<T> JJt = M2<T>::Zero(), WJt = M2<T>::Zero(), NJt = M2<T>::Zero();
+  M2<T> NNt = M2<T>::Zero(), WNt = M2<T>::Zero(), JNt = M2<T>::Zero();
+};
+
+template <typename T>
+GroupSums<T> SumsOf(const EightPositionProblem& p, const Currents<T>& in, int g) {
+  GroupSums<T> s;
+  V2<T> dJ;
+  Eigen::Vector2d dn, dw;
+  for (const OppositePair& pr : p.pairs[g]) {
+    PairColumn(p, in, pr, &dJ, &dn, &dw);
+    const V2<T> n = dn.cast<T>(), w = dw.cast<T>();
+    s.JJt += dJ * dJ.transpose();
+    s.WJt += w * dJ.transpose();
+    s.NJt += n * dJ.transpose();
+    s.NNt += n * n.transpose();
+    s.WNt += w * n.transpose();
+    s.JNt += dJ * n.transpose();
+  }
+  return s;
+}
+
+template <typename T>
+Solution<T> Iterative(const EightPositionProblem& p, const Currents<T>& in,
+                      const IterativeOptions& opt) {
+  const GroupSums<T> g1 = SumsOf(p, in, 0), g2 = SumsOf(p, in, 1);
+  const M2<T> inv_JJt1 = g1.JJt.inverse(), inv_NNt2 = g2.NNt.inverse();
+  Solution<T> s;
+  s.Wn = M2<T>::Zero();
+  s.K = M2<T>::Zero();
+  s.converged = false;
+  for (int it = 1; it <= opt.max_iterations; ++it) {
+    const M2<T> K = (g1.WJt - s.Wn * g1.NJt) * inv_JJt1;
+    const M2<T> Wn = (g2.WNt - K * g2.JNt) * inv_NNt2;
+    double change = 0, size = 0;
+    for (int k = 0; k < 4; ++k) {
+      change = std::max({change, Magnitude(K(k) - s.K(k)), Magnitude(Wn(k) - s.Wn(k))});
+      size = std::max({size, Magnitude(K(k)), Magnitude(Wn(k))});
+    }
+    s.K = K;
+    s.Wn = Wn;
+    s.iterations = it;
+    if (!std::isfinite(change) || change > 1e12 * std::max(size, 1.0) || size > 1e30) break;
+    if (it > 1 && change <= opt.tolerance * size) {
+      s.converged = true;
+      break;
+    }
+  }
+  StartDrifts(p, in, &s);
+  return s;
+}
+
+SeedSolution ToSeedSolution(const Solution<double>& s) {
+  SeedSolution out;
+  out.K_deg_h_mA = s.K;
+  out.Wn_deg_h_g = s.Wn;
+  out.w0_deg_h = s.w0;
+  out.iterations = s.iterations;
+  out.converged = s.converged;
+  return out;
+}
+
+std::string GroupPositions(const EightPositionProblem& p, int g) {
+  std::string s;
+  for (const OppositePair& pr : p.pairs[g])
+    s += fmt::format("{}{}/{}", s.empty() ? "" : ", ", p.observations[pr.a].position,
+                     p.observations[pr.c].position);
+  return s;
+}
+
+// Determinant of the Gram matrix G of the unit-normalised columns of M: the product of its
+// eigenvalues (the squared singular values of the column-scaled M), each at most the number of
+// columns. Fixed size: cheap enough for every solve.
+double NormalisedGramDeterminant(const EightPositionProblem& p) {
+  const Currents<double> in{p};
+  Eigen::Matrix4d G = Eigen::Matrix4d::Zero();
+  V2<double> dJ;
+  Eigen::Vector2d dn, dw;
+  for (int g = 0; g < 2; ++g)
+    for (const OppositePair& pr : p.pairs[g]) {
+      PairColumn(p, in, pr, &dJ, &dn, &dw);
+      Eigen::Vector4d col;
+      col << dJ, dn;
+      const double norm = col.norm();
+      if (norm > 0) G += (col / norm) * (col / norm).transpose();
+    }
+  return G.determinant();
+}
+
+// Rank check of the seed's system in double, with a message that names the positions at fault.
+void CheckSolvable(const EightPositionProblem& p) {
+  // Fast path: with m columns every eigenvalue of G is at most m, so det(G) > 1e-10 m^3 bounds
+  // lambda_min > 1e-10 and sigma_min / sigma_max > 1e-5 / m: well conditioned. The seed's plans
+  // give det(G) ~ 1e-2. Anything else gets the SVD below.
+  const double m = static_cast<double>(p.pairs[0].size() + p.pairs[1].size());
+  if (NormalisedGramDeterminant(p) > 1e-10 * m * m * m) return;
+  Eigen::Matrix<double, 4, Eigen::Dynamic> M(4, p.pairs[0].size() + p.pairs[1].size());
+  std::array<Eigen::Matrix<double, 2, Eigen::Dynamic>, 2> dJ, dN;
+  const Currents<double> in{p};
+  int k = 0;
+  for (int g = 0; g < 2; ++g) {
+    dJ[g].resize(2, p.pairs[g].size());
+    dN[g].resize(2, p.pairs[g].size());
+    int j = 0;
+    for (const OppositePair& pr : p.pairs[g]) {
+      V2<double> dj;
+      Eigen::Vector2d dn, dw;
+      PairColumn(p, in, pr, &dj, &dn, &dw);
+      M.col(k++) << dj, dn;
+      dJ[g].col(j) = dj;
+      dN[g].col(j++) = dn;
+    }
+  }
+  // Columns scaled to unit length so that the test does not depend on units (mA vs g).
+  Eigen::Matrix<double, 4, Eigen::Dynamic> Ms = M;
+  for (int c = 0; c < Ms.cols(); ++c)
+    if (Ms.col(c).norm() > 0) Ms.col(c).normalize();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Ms);
+  const Eigen::VectorXd sv = svd.singularValues();
+  if (sv(0) > 0 && sv(sv.size() - 1) / sv(0) > 1e-7) return;
+  // Which group? Group 1 fixes K through dJ, group 2 Wn through dn.
+  auto rank2 = [](const Eigen::Matrix<double, 2, Eigen::Dynamic>& m) {
+    const Eigen::JacobiSVD<Eigen::MatrixXd> s(m);
+    return s.singularValues()(0) > 0 && s.singularValues()(1) / s.singularValues()(0) > 1e-9;
+  };
+  std::string why;
+  if (!rank2(dJ[0]))
+    why = fmt::format("the current differences of group theta = {:g} deg ({}) are collinear",
+                      p.group_theta_deg[0], GroupPositions(p, 0));
+  else if (!rank2(dN[1]))
+    why = fmt::format("the load-factor differences of group theta = {:g} deg ({}) are collinear",
+                      p.group_theta_deg[1], GroupPositions(p, 1));
+  else
+    why = fmt::format("the two groups ({}; {}) do not separate K from Wn", GroupPositions(p, 0),
+                      GroupPositions(p, 1));
+  ThrowUnanswerable("seed.singular",
+                    fmt::format("gyro '{}': the seed's system is singular: {}", p.gyro, why));
+}
+
+// Derivative of every parameter (Kx Ky Kxy Kyx wgx wgy wkvx wkvy, then w0x w0y per start) with
+// respect to every input current (2 per observation).
+template <typename Solve>
+Eigen::MatrixXd ParameterJacobian(const EightPositionProblem& p, Solve solve) {
+  const int n_in = 2 * static_cast<int>(p.observations.size());
+  const int n_par = 8 + 2 * static_cast<int>(p.starts.size());
+  Eigen::MatrixXd D(n_par, n_in);
+  for (int k = 0; k < n_in; ++k) {
+    const Solution<Jet1> s = solve(Currents<Jet1>{p, k});
+    const Jet1 v[8] = {s.K(0, 0), s.K(1, 1), s.K(0, 1), s.K(1, 0),
+                       s.Wn(0, 0), s.Wn(1, 1), -s.Wn(0, 1), s.Wn(1, 0)};
+    for (int i = 0; i < 8; ++i) D(i, k) = v[i].v[0];
+    for (size_t st = 0; st < s.w0.size(); ++st) {
+      D(8 + 2 * st, k) = s.w0[st](0).v[0];
+      D(9 + 2 * st, k) = s.w0[st](1).v[0];
+    }
+  }
+  return D;
+}
+
+Eigen::VectorXd SigmasFrom(const EightPositionProblem& p, const Eigen::MatrixXd& D) {
+  Eigen::VectorXd var_in(D.cols());
+  for (size_t i = 0; i < p.observations.size(); ++i)
+    var_in.segment<2>(2 * i) = p.observations[i].sigma_J_mA->cwiseAbs2();
+  // Inputs are independent: var(param_k) = sum_i D(k, i)^2 var_in(i).
+  return (D.cwiseAbs2() * var_in).cwiseMax(0.0).cwiseSqrt();
+}
+
+void Fill(const EightPositionProblem& p, const Solution<double>& s,
+          const std::optional<Eigen::MatrixXd>& D, GyroCalibration* g, double* sum_sq,
+          double* chi2, int* n_res) {
+  g->id = p.gyro;
+  GyroParameters gp;
+  gp.SetK(s.K);
+  gp.SetWn(s.Wn);
+  g->SetValues(gp);
+  std::optional<Eigen::VectorXd> sigma;
+  if (D) sigma = SigmasFrom(p, *D);
+  for (int i = 0; i < 8; ++i) {
+    Estimate& e = g->parameters[kGyroParameterNames[i]];
+    if (sigma) e.sigma = (*sigma)(i);
+  }
+  Estimate& wh = g->parameters["wh"];
+  wh.value = 0.0;
+  wh.fitted = false;
+  for (size_t st = 0; st < p.starts.size(); ++st) {
+    std::array<Estimate, 2>& w0 = g->drift_deg_h[p.starts[st]];
+    for (int c = 0; c < 2; ++c) {
+      w0[c].value = s.w0[st](c);
+      if (sigma) w0[c].sigma = (*sigma)(8 + 2 * st + c);
+    }
+  }
+  const Currents<double> in{p};
+  for (size_t i = 0; i < p.observations.size(); ++i) {
+    const PositionObservation& o = p.observations[i];
+    const Eigen::Vector2d r =
+        o.w_deg_h - s.K * in.J(static_cast<int>(i)) - s.Wn * o.n_g.head<2>() - s.w0[o.start_index];
+    *sum_sq += r.squaredNorm();
+    *n_res += 2;
+    if (o.sigma_J_mA) {
+      // The residual's covariance from the current noise alone: K diag(sigma^2) K^T.
+      const Eigen::Matrix2d C = s.K * o.sigma_J_mA->cwiseAbs2().asDiagonal() * s.K.transpose();
+      *chi2 += r.dot(C.ldlt().solve(r));
+    }
+  }
+}
+
+template <typename SolveDouble, typename SolveJet>
+CalibrationResult Calibrate(const std::vector<EightPositionProblem>& gyros, const char* method,
+                            SolveDouble solve_double, SolveJet solve_jet) {
+  CalibrationResult r;
+  r.method = method;
+  double sum_sq = 0, chi2 = 0;
+  int n_res = 0;
+  bool sigmas = true;
+  for (const EightPositionProblem& p : gyros) {
+    const Solution<double> s = solve_double(p);
+    std::optional<Eigen::MatrixXd> D;
+    if (p.has_sigmas)
+      D = ParameterJacobian(p, [&](const Currents<Jet1>& in) { return solve_jet(p, in); });
+    sigmas = sigmas && p.has_sigmas;
+    GyroCalibration g;
+    Fill(p, s, D, &g, &sum_sq, &chi2, &n_res);
+    r.gyros.push_back(g);
+    const int n_par = 8 + 2 * static_cast<int>(p.starts.size());
+    r.parameter_count += n_par;
+    r.rank += n_par;  // CheckSolvable guarantees full rank
+  }
+  r.dof = n_res - r.parameter_count;
+  r.residual_rms_deg_h = n_res ? std::sqrt(sum_sq / n_res) : 0.0;
+  if (sigmas) r.chi2 = chi2;
+  return r;
+}
+
+}  // namespace
+
+bool IterativeOptions::Validate(std::string* why) const {
+  if (!(tolerance > 0 && tolerance < 1)) {
+    *why = "tolerance must lie in (0, 1)";
+    return false;
+  }
+  if (max_iterations < 1) {
+    *why = "max_iterations must be at least 1";
+    return false;
+  }
+  return true;
+}
+
+double IterationSpectralRadius(const EightPositionProblem& p) {
+  const Currents<double> in{p};
+  const GroupSums<double> g1 = SumsOf(p, in, 0), g2 = SumsOf(p, in, 1);
+  const Eigen::Matrix2d T = g1.NJt * g1.JJt.inverse() * g2.JNt * g2.NNt.inverse();
+  // Eigenvalues of a 2x2: tr/2 +- sqrt(tr^2/4 - det); complex pair: |lambda| = sqrt(det).
+  const double tr = T.trace(), det = T.determinant(), disc = tr * tr / 4 - det;
+  if (disc >= 0) return std::fabs(tr / 2) + std::sqrt(disc);
+  return std::sqrt(det);
+}
+
+Eigen::VectorXd SeedParameterSigmas(const EightPositionProblem& problem, bool iterative,
+                                    const IterativeOptions& options) {
+  if (!problem.has_sigmas)
+    ThrowBadInput("seed.sigmas", "gyro '" + problem.gyro + "': no sigma_J to propagate");
+  const Eigen::MatrixXd D =
+      iterative ? ParameterJacobian(problem,
+                                    [&](const Currents<Jet1>& in) {
+                                      return Iterative(problem, in, options);
+                                    })
+                : ParameterJacobian(problem, [&](const Currents<Jet1>& in) {
+                    return Analytic(problem, in);
+                  });
+  return SigmasFrom(problem, D);
+}
+
+SeedSolution SolveAnalytic(const EightPositionProblem& problem) {
+  CheckSolvable(problem);
+  return ToSeedSolution(Analytic(problem, Currents<double>{problem}));
+}
+
+SeedSolution SolveIterative(const EightPositionProblem& problem, const IterativeOptions& options) {
+  CheckSolvable(problem);
+  SeedSolution s = ToSeedSolution(Iterative(problem, Currents<double>{problem}, options));
+  s.spectral_radius = IterationSpectralRadius(problem);
+  return s;
+}
+
+CalibrationResult AnalyticCalibration(const std::vector<EightPositionProblem>& gyros) {
+  for (const EightPositionProblem& p : gyros) CheckSolvable(p);
+  CalibrationResult r = Calibrate(
+      gyros, "analytic",
+      [](const EightPositionProblem& p) { return Analytic(p, Currents<double>{p}); },
+      [](const EightPositionProblem& p, const Currents<Jet1>& in) { return Analytic(p, in); });
+  int pairs = 0;
+  for (const EightPositionProblem& p : gyros) pairs += p.pairs[0].size() + p.pairs[1].size();
+  r.method_details["opposite_pairs"] = pairs;
+  return r;
+}
+
+CalibrationResult IterativeCalibration(const std::vector<EightPositionProblem>& gyros,
+                                       const IterativeOptions& options) {
+  std::string why;
+  if (!options.Validate(&why)) ThrowBadInput("iterative.options", why);
+  int max_iterations = 0;
+  double max_rho = 0;
+  for (const EightPositionProblem& p : gyros) {
+    const SeedSolution s = SolveIterative(p, options);
+    max_rho = std::max(max_rho, s.spectral_radius);
+    max_iterations = std::max(max_iterations, s.iterations);
+    if (!s.converged)
+      ThrowUnanswerable(
+          "iterative.diverged",
+          fmt::format("gyro '{}': the iterative solution {} after {} iterations: the spectral "
+                      "radius of its iteration matrix is {:.4g}{}. Use --method analytic.",
+                      p.gyro, s.spectral_radius >= 1 ? "diverges" : "did not converge",
+                      s.iterations, s.spectral_radius,
+                      s.spectral_radius >= 1 ? " (>= 1: the misalignment is too large for it)"
+                                             : " (close to 1: raise --max-iterations)"));
+  }
+  // The Jet pass repeats the iteration; derivatives converge at the same rate as the values.
+  CalibrationResult r = Calibrate(
+      gyros, "iterative",
+      [&](const EightPositionProblem& p) { return Iterative(p, Currents<double>{p}, options); },
+      [&](const EightPositionProblem& p, const Currents<Jet1>& in) {
+        return Iterative(p, in, options);
+      });
+  r.method_details["iterations"] = max_iterations;
+  r.method_details["spectral_radius"] = max_rho;
+  return r;
+}
+
+}  // namespace dtg

@@ -1,0 +1,437 @@
+#include "dtg/hw/archive/archive.h"
+
+#include <algorithm>
+#include <cstring>
+#include <ctime>
+
+#include "dtg/error.h"
+
+namespace dtg::hw {
+
+namespace {
+
+constexpr int kSchemaVersion = 1;
+
+// Foreign keys everywhere: a chunk without its measurement, or a measurement without its
+// position, cannot exist.
+constexpr const char* kSchema = R"sql(
+CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS stands (id INTEGER PRIMARY KEY, serial TEXT NOT NULL UNIQUE,
+  first_seen_utc TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS gyros (id INTEGER PRIMARY KEY, serial TEXT NOT NULL UNIQUE,
+  first_seen_utc TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS sessions (id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE,
+  stand_id INTEGER REFERENCES stands(id), gyro_id INTEGER REFERENCES gyros(id),
+  plan_yaml TEXT NOT NULL, plan_name TEXT NOT NULL, site_json TEXT NOT NULL,
+  operator TEXT NOT NULL, software_version TEXT NOT NULL, backend TEXT NOT NULL,
+  backend_options_json TEXT NOT NULL, state TEXT NOT NULL, created_utc TEXT NOT NULL,
+  planned_duration_s REAL NOT NULL, actual_duration_s REAL NOT NULL DEFAULT 0);
+CREATE TABLE IF NOT EXISTS positions (id INTEGER PRIMARY KEY,
+  session_id INTEGER NOT NULL REFERENCES sessions(id), seq INTEGER NOT NULL,
+  start_id TEXT NOT NULL, label TEXT NOT NULL, theta_deg REAL NOT NULL, phi_deg REAL NOT NULL,
+  base_azimuth_deg REAL NOT NULL, dwell_s REAL NOT NULL, settle_s REAL NOT NULL,
+  planned_samples INTEGER NOT NULL, UNIQUE (session_id, seq));
+CREATE TABLE IF NOT EXISTS turn_ons (id INTEGER PRIMARY KEY,
+  session_id INTEGER NOT NULL REFERENCES sessions(id), start_id TEXT NOT NULL,
+  name TEXT NOT NULL, created_utc TEXT NOT NULL, UNIQUE (session_id, name));
+CREATE TABLE IF NOT EXISTS measurements (id INTEGER PRIMARY KEY,
+  position_id INTEGER NOT NULL REFERENCES positions(id),
+  turn_on_id INTEGER NOT NULL REFERENCES turn_ons(id), state TEXT NOT NULL,
+  started_utc TEXT NOT NULL, ended_utc TEXT);
+CREATE TABLE IF NOT EXISTS sample_chunks (id INTEGER PRIMARY KEY,
+  measurement_id INTEGER NOT NULL REFERENCES measurements(id), first_seq INTEGER NOT NULL,
+  count INTEGER NOT NULL, data BLOB NOT NULL, UNIQUE (measurement_id, first_seq));
+CREATE TABLE IF NOT EXISTS events (id INTEGER PRIMARY KEY,
+  session_id INTEGER NOT NULL REFERENCES sessions(id), time_utc TEXT NOT NULL,
+  kind TEXT NOT NULL, message TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS results (id INTEGER PRIMARY KEY,
+  session_id INTEGER NOT NULL REFERENCES sessions(id), created_utc TEXT NOT NULL,
+  method TEXT NOT NULL, json TEXT NOT NULL);
+CREATE TRIGGER IF NOT EXISTS results_append_only_update BEFORE UPDATE ON results
+  BEGIN SELECT RAISE(ABORT, 'calibration results are append-only'); END;
+CREATE TRIGGER IF NOT EXISTS results_append_only_delete BEFORE DELETE ON results
+  BEGIN SELECT RAISE(ABORT, 'calibration results are append-only'); END;
+CREATE INDEX IF NOT EXISTS chunks_by_measurement ON sample_chunks (measurement_id);
+CREATE INDEX IF NOT EXISTS measurements_by_position ON measurements (position_id);
+)sql";
+
+// Samples are stored as float64 triples in little-endian order (the host order on every target
+// the project builds for; checked at compile time).
+static_assert(sizeof(double) == 8, "float64 samples");
+
+std::vector<unsigned char> PackSamples(const std::vector<CurrentSample>& samples) {
+  std::vector<unsigned char> blob(samples.size() * 24);
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const double v[3] = {samples[i].t_s, samples[i].Jx_mA, samples[i].Jy_mA};
+    std::memcpy(blob.data() + 24 * i, v, 24);
+  }
+  return blob;
+}
+
+SessionRecord ReadSession(const SqliteStatement& s) {
+  SessionRecord r;
+  r.id = s.Int(0);
+  r.name = s.Text(1);
+  r.plan_yaml = s.Text(2);
+  r.plan_name = s.Text(3);
+  r.site_json = s.Text(4);
+  r.operator_name = s.Text(5);
+  r.software_version = s.Text(6);
+  r.backend = s.Text(7);
+  r.backend_options_json = s.Text(8);
+  r.stand_serial = s.Text(9);
+  r.gyro_serial = s.Text(10);
+  r.state = s.Text(11);
+  r.created_utc = s.Text(12);
+  r.planned_duration_s = s.Real(13);
+  r.actual_duration_s = s.Real(14);
+  return r;
+}
+
+constexpr const char* kSessionColumns =
+    "SELECT s.id, s.name, s.plan_yaml, s.plan_name, s.site_json, s.operator, "
+    "s.software_version, s.backend, s.backend_options_json, COALESCE(st.serial, ''), "
+    "COALESCE(g.serial, ''), s.state, s.created_utc, s.planned_duration_s, s.actual_duration_s "
+    "FROM sessions s LEFT JOIN stands st ON st.id = s.stand_id "
+    "LEFT JOIN gyros g ON g.id = s.gyro_id ";
+
+}  // namespace
+
+std::string UtcNow() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return text;
+}
+
+Archive::Archive(const std::string& path, bool create) : db_(path, create) {
+  // A file that is not SQLite fails at the first statement: report it as "not an archive".
+  try {
+    SqliteStatement tables(db_, "SELECT count(*) FROM sqlite_master WHERE name = 'meta'");
+    tables.Step();
+    const bool has_meta = tables.Int(0) > 0;
+    if (!has_meta) {
+      SqliteStatement any(db_, "SELECT count(*) FROM sqlite_master");
+      any.Step();
+      if (any.Int(0) > 0 || !create)
+        ThrowBadInput("archive.not-an-archive", path + ": not a dtgcal archive (no meta table)");
+      SqliteTransaction tx(db_);
+      db_.Exec(kSchema);
+      SqliteStatement(db_, "INSERT INTO meta (key, value) VALUES ('format', 'dtg-archive'), "
+                           "('schema_version', ?1)")
+          .Bind(1, std::to_string(kSchemaVersion))
+          .Run();
+      tx.Commit();
+    } else {
+      SqliteStatement version(db_, "SELECT value FROM meta WHERE key = 'schema_version'");
+      if (!version.Step() || version.Text(0) != std::to_string(kSchemaVersion))
+        ThrowBadInput("archive.version", path + ": archive schema version " +
+                                             (version.Text(0).empty() ? "?" : version.Text(0)) +
+                                             " is not supported (expected " +
+                                             std::to_string(kSchemaVersion) + ")");
+    }
+  } catch (const dtg::Error& e) {
+    if (e.id() != "archive.sqlite") throw;
+    ThrowBadInput("archive.not-an-archive", path + ": not a dtgcal archive: " + e.what());
+  }
+}
+
+std::int64_t Archive::EnsureSerial(const std::string& table, const std::string& serial) {
+  SqliteStatement(db_, "INSERT OR IGNORE INTO " + table +
+                           " (serial, first_seen_utc) VALUES (?1, ?2)")
+      .Bind(1, serial)
+      .Bind(2, UtcNow())
+      .Run();
+  SqliteStatement q(db_, "SELECT id FROM " + table + " WHERE serial = ?1");
+  q.Bind(1, serial);
+  q.Step();
+  return q.Int(0);
+}
+
+std::int64_t Archive::CreateSession(const SessionRecord& s,
+                                    const std::vector<PositionRecord>& positions, NameClash clash,
+                                    std::string* name_used) {
+  SqliteTransaction tx(db_);  // BEGIN IMMEDIATE: no other writer between the check and the insert
+  std::string name = s.name;
+  for (int n = 2; FindSession(name); ++n) {
+    if (clash == NameClash::kRefuse)
+      ThrowBadInput("archive.session-exists",
+                    db_.path() + ": session '" + s.name +
+                        "' already exists; resume it with --resume or choose another name");
+    name = s.name + "-" + std::to_string(n);
+  }
+  const std::int64_t stand_id = EnsureSerial("stands", s.stand_serial);
+  const std::int64_t gyro_id = EnsureSerial("gyros", s.gyro_serial);
+  SqliteStatement(db_,
+                  "INSERT INTO sessions (name, stand_id, gyro_id, plan_yaml, plan_name, "
+                  "site_json, operator, software_version, backend, backend_options_json, state, "
+                  "created_utc, planned_duration_s) VALUES "
+                  "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)")
+      .Bind(1, name)
+      .Bind(2, stand_id)
+      .Bind(3, gyro_id)
+      .Bind(4, s.plan_yaml)
+      .Bind(5, s.plan_name)
+      .Bind(6, s.site_json)
+      .Bind(7, s.operator_name)
+      .Bind(8, s.software_version)
+      .Bind(9, s.backend)
+      .Bind(10, s.backend_options_json)
+      .Bind(11, s.state)
+      .Bind(12, UtcNow())
+      .Bind(13, s.planned_duration_s)
+      .Run();
+  const std::int64_t session_id = db_.LastInsertId();
+  SqliteStatement insert(db_,
+                         "INSERT INTO positions (session_id, seq, start_id, label, theta_deg, "
+                         "phi_deg, base_azimuth_deg, dwell_s, settle_s, planned_samples) VALUES "
+                         "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+  for (const PositionRecord& p : positions) {
+    insert.Bind(1, session_id)
+        .Bind(2, static_cast<std::int64_t>(p.seq))
+        .Bind(3, p.start_id)
+        .Bind(4, p.label)
+        .Bind(5, p.theta_deg)
+        .Bind(6, p.phi_deg)
+        .Bind(7, p.base_azimuth_deg)
+        .Bind(8, p.dwell_s)
+        .Bind(9, p.settle_s)
+        .Bind(10, p.planned_samples)
+        .Run();
+  }
+  tx.Commit();
+  if (name_used) *name_used = name;
+  return session_id;
+}
+
+std::optional<SessionRecord> Archive::FindSession(const std::string& name) {
+  SqliteStatement q(db_, std::string(kSessionColumns) + "WHERE s.name = ?1");
+  q.Bind(1, name);
+  if (!q.Step()) return std::nullopt;
+  return ReadSession(q);
+}
+
+std::vector<SessionRecord> Archive::Sessions() {
+  SqliteStatement q(db_, std::string(kSessionColumns) + "ORDER BY s.id");
+  std::vector<SessionRecord> out;
+  while (q.Step()) out.push_back(ReadSession(q));
+  return out;
+}
+
+void Archive::SetSessionState(std::int64_t session_id, const std::string& state) {
+  SqliteStatement(db_, "UPDATE sessions SET state = ?2 WHERE id = ?1")
+      .Bind(1, session_id)
+      .Bind(2, state)
+      .Run();
+}
+
+void Archive::AddActualDuration(std::int64_t session_id, double seconds) {
+  SqliteStatement(db_, "UPDATE sessions SET actual_duration_s = actual_duration_s + ?2 "
+                       "WHERE id = ?1")
+      .Bind(1, session_id)
+      .Bind(2, seconds)
+      .Run();
+}
+
+std::vector<PositionRecord> Archive::Positions(std::int64_t session_id) {
+  SqliteStatement q(db_, "SELECT id, seq, start_id, label, theta_deg, phi_deg, base_azimuth_deg, "
+                         "dwell_s, settle_s, planned_samples FROM positions WHERE session_id = ?1 "
+                         "ORDER BY seq");
+  q.Bind(1, session_id);
+  std::vector<PositionRecord> out;
+  while (q.Step()) {
+    PositionRecord p;
+    p.id = q.Int(0);
+    p.seq = static_cast<int>(q.Int(1));
+    p.start_id = q.Text(2);
+    p.label = q.Text(3);
+    p.theta_deg = q.Real(4);
+    p.phi_deg = q.Real(5);
+    p.base_azimuth_deg = q.Real(6);
+    p.dwell_s = q.Real(7);
+    p.settle_s = q.Real(8);
+    p.planned_samples = q.Int(9);
+    out.push_back(p);
+  }
+  return out;
+}
+
+std::string Archive::NewTurnOn(std::int64_t session_id, const std::string& start_id) {
+  SqliteStatement count(db_, "SELECT count(*) FROM turn_ons WHERE session_id = ?1 AND "
+                             "start_id = ?2");
+  count.Bind(1, session_id).Bind(2, start_id);
+  count.Step();
+  const std::int64_t n = count.Int(0);
+  const std::string name = n == 0 ? start_id : start_id + "." + std::to_string(n + 1);
+  SqliteStatement(db_, "INSERT INTO turn_ons (session_id, start_id, name, created_utc) "
+                       "VALUES (?1, ?2, ?3, ?4)")
+      .Bind(1, session_id)
+      .Bind(2, start_id)
+      .Bind(3, name)
+      .Bind(4, UtcNow())
+      .Run();
+  return name;
+}
+
+std::int64_t Archive::BeginMeasurement(std::int64_t position_id, const std::string& turn_on) {
+  SqliteStatement(db_,
+                  "INSERT INTO measurements (position_id, turn_on_id, state, started_utc) "
+                  "SELECT ?1, t.id, 'measuring', ?3 FROM turn_ons t JOIN positions p "
+                  "ON p.session_id = t.session_id WHERE p.id = ?1 AND t.name = ?2")
+      .Bind(1, position_id)
+      .Bind(2, turn_on)
+      .Bind(3, UtcNow())
+      .Run();
+  if (db_.Changes() != 1)
+    ThrowBadInput("archive.turn-on", db_.path() + ": no turn-on '" + turn_on + "' in the session");
+  return db_.LastInsertId();
+}
+
+void Archive::AppendChunk(std::int64_t measurement_id, const std::vector<CurrentSample>& samples) {
+  AppendChunks(measurement_id, samples, samples.size());
+}
+
+void Archive::AppendChunks(std::int64_t measurement_id, const std::vector<CurrentSample>& samples,
+                           std::size_t chunk_size) {
+  if (samples.empty()) return;
+  if (chunk_size == 0) ThrowBadInput("archive.chunk-size", "a chunk must hold at least one sample");
+  for (std::size_t i = 1; i < samples.size(); ++i)
+    if (samples[i].seq != samples[0].seq + i)
+      ThrowBadInput("archive.chunk-gap", "a chunk of samples is not contiguous in seq");
+  // One transaction for every chunk: one fsync however many chunks, and all-or-nothing.
+  SqliteTransaction tx(db_);
+  SqliteStatement insert(db_, "INSERT INTO sample_chunks (measurement_id, first_seq, count, data) "
+                              "VALUES (?1, ?2, ?3, ?4)");
+  for (std::size_t first = 0; first < samples.size(); first += chunk_size) {
+    const std::vector<CurrentSample> chunk(
+        samples.begin() + static_cast<std::ptrdiff_t>(first),
+        samples.begin() + static_cast<std::ptrdiff_t>(std::min(samples.size(), first + chunk_size)));
+    const std::vector<unsigned char> blob = PackSamples(chunk);
+    insert.Bind(1, measurement_id)
+        .Bind(2, static_cast<std::int64_t>(chunk[0].seq))
+        .Bind(3, static_cast<std::int64_t>(chunk.size()))
+        .BindBlob(4, blob.data(), blob.size())
+        .Run();
+  }
+  tx.Commit();
+}
+
+void Archive::CompleteMeasurement(std::int64_t measurement_id) {
+  SqliteTransaction tx(db_);
+  SqliteStatement(db_, "UPDATE measurements SET state = 'superseded' WHERE state = 'complete' "
+                       "AND position_id = (SELECT position_id FROM measurements WHERE id = ?1)")
+      .Bind(1, measurement_id)
+      .Run();
+  SqliteStatement(db_, "UPDATE measurements SET state = 'complete', ended_utc = ?2 WHERE id = ?1")
+      .Bind(1, measurement_id)
+      .Bind(2, UtcNow())
+      .Run();
+  tx.Commit();
+}
+
+int Archive::AbortOpenMeasurements(std::int64_t session_id) {
+  SqliteStatement(db_, "UPDATE measurements SET state = 'aborted', ended_utc = ?2 "
+                       "WHERE state = 'measuring' AND position_id IN "
+                       "(SELECT id FROM positions WHERE session_id = ?1)")
+      .Bind(1, session_id)
+      .Bind(2, UtcNow())
+      .Run();
+  return db_.Changes();
+}
+
+void Archive::Supersede(std::int64_t measurement_id) {
+  SqliteStatement(db_, "UPDATE measurements SET state = 'superseded' WHERE id = ?1")
+      .Bind(1, measurement_id)
+      .Run();
+}
+
+std::vector<MeasurementRecord> Archive::Measurements(std::int64_t position_id) {
+  SqliteStatement q(db_, "SELECT m.id, m.position_id, t.name, m.state, "
+                         "(SELECT COALESCE(SUM(count), 0) FROM sample_chunks c "
+                         "WHERE c.measurement_id = m.id) FROM measurements m "
+                         "JOIN turn_ons t ON t.id = m.turn_on_id WHERE m.position_id = ?1 "
+                         "ORDER BY m.id");
+  q.Bind(1, position_id);
+  std::vector<MeasurementRecord> out;
+  while (q.Step()) {
+    MeasurementRecord m;
+    m.id = q.Int(0);
+    m.position_id = q.Int(1);
+    m.turn_on = q.Text(2);
+    m.state = q.Text(3);
+    m.samples = q.Int(4);
+    out.push_back(m);
+  }
+  return out;
+}
+
+std::optional<MeasurementRecord> Archive::CompleteMeasurementOf(std::int64_t position_id) {
+  for (const MeasurementRecord& m : Measurements(position_id))
+    if (m.state == "complete") return m;
+  return std::nullopt;
+}
+
+std::vector<CurrentSample> Archive::Samples(std::int64_t measurement_id) {
+  SqliteStatement q(db_, "SELECT first_seq, count, data FROM sample_chunks "
+                         "WHERE measurement_id = ?1 ORDER BY first_seq");
+  q.Bind(1, measurement_id);
+  std::vector<CurrentSample> out;
+  while (q.Step()) {
+    const std::uint64_t first = static_cast<std::uint64_t>(q.Int(0));
+    const std::int64_t count = q.Int(1);
+    const std::vector<unsigned char> blob = q.Blob(2);
+    if (static_cast<std::int64_t>(blob.size()) != 24 * count)
+      ThrowBadInput("archive.damaged", db_.path() + ": a sample chunk has the wrong size");
+    for (std::int64_t i = 0; i < count; ++i) {
+      double v[3];
+      std::memcpy(v, blob.data() + 24 * i, 24);
+      out.push_back({first + static_cast<std::uint64_t>(i), v[0], v[1], v[2]});
+    }
+  }
+  return out;
+}
+
+void Archive::LogEvent(std::int64_t session_id, const std::string& kind,
+                       const std::string& message) {
+  SqliteStatement(db_, "INSERT INTO events (session_id, time_utc, kind, message) "
+                       "VALUES (?1, ?2, ?3, ?4)")
+      .Bind(1, session_id)
+      .Bind(2, UtcNow())
+      .Bind(3, kind)
+      .Bind(4, message)
+      .Run();
+}
+
+std::vector<EventRecord> Archive::Events(std::int64_t session_id) {
+  SqliteStatement q(db_, "SELECT time_utc, kind, message FROM events WHERE session_id = ?1 "
+                         "ORDER BY id");
+  q.Bind(1, session_id);
+  std::vector<EventRecord> out;
+  while (q.Step()) out.push_back({q.Text(0), q.Text(1), q.Text(2)});
+  return out;
+}
+
+std::int64_t Archive::AppendResult(std::int64_t session_id, const std::string& method,
+                                   const std::string& json) {
+  SqliteStatement(db_, "INSERT INTO results (session_id, created_utc, method, json) "
+                       "VALUES (?1, ?2, ?3, ?4)")
+      .Bind(1, session_id)
+      .Bind(2, UtcNow())
+      .Bind(3, method)
+      .Bind(4, json)
+      .Run();
+  return db_.LastInsertId();
+}
+
+std::vector<ResultRecord> Archive::Results(std::int64_t session_id) {
+  SqliteStatement q(db_, "SELECT id, created_utc, method, json FROM results WHERE session_id = ?1 "
+                         "ORDER BY id");
+  q.Bind(1, session_id);
+  std::vector<ResultRecord> out;
+  while (q.Step()) out.push_back({q.Int(0), q.Text(1), q.Text(2), q.Text(3)});
+  return out;
+}
+
+}  // namespace dtg::hw

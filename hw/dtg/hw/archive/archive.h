@@ -1,0 +1,134 @@
+// The session archive: one SQLite file (WAL, synchronous=FULL) that holds everything a run
+// produces, so that nothing measured is lost and every run can be resumed or audited.
+//
+// Tables (schema version 1; docs/hardware.md shows the SQL):
+//   stands, gyros            serial numbers seen
+//   sessions                 one per `dtgcal run --session NAME`: plan (YAML text), site (JSON),
+//                            operator, software version, backend, state, planned/actual duration
+//   positions                the planned positions of a session in execution order (seq)
+//   turn_ons                 each turn-on of the gyro ("start"): a plan start measured across an
+//                            interruption has two turn-ons (s1, s1.2), each with its own w0
+//   measurements             one attempt at a position during one turn-on; state measuring ->
+//                            complete (or aborted when interrupted; superseded when replaced)
+//   sample_chunks            raw samples of a measurement, committed as they arrive (one
+//                            transaction for all the chunks available at once)
+//                            (blob of little-endian float64 triples t_s, Jx_mA, Jy_mA)
+//   events                   faults, retries, guard refusals, operator actions
+//   results                  calibration results (dtg-calibration/1 JSON); append-only, enforced
+//                            by triggers that abort any UPDATE or DELETE
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dtg/hw/archive/sqlite_db.h"
+#include "dtg/hw/gyro_electronics.h"
+
+namespace dtg::hw {
+
+struct SessionRecord {
+  std::int64_t id = 0;
+  std::string name;
+  std::string plan_yaml;    // the plan file's text, so the session can be resumed without it
+  std::string plan_name;
+  std::string site_json;    // SiteJson of the site
+  std::string operator_name;
+  std::string software_version;
+  std::string backend;      // sim, serial:DEV, tcp:HOST:PORT
+  std::string backend_options_json;  // what a resume needs to rebuild the backend (gyro file...)
+  std::string stand_serial;
+  std::string gyro_serial;
+  std::string state;        // running, interrupted, failed, complete
+  std::string created_utc;
+  double planned_duration_s = 0.0;
+  double actual_duration_s = 0.0;  // device time spent, summed over every run of the session
+};
+
+struct PositionRecord {
+  std::int64_t id = 0;
+  int seq = 0;               // execution order, 0-based
+  std::string start_id;      // the plan's start
+  std::string label;
+  double theta_deg = 0.0, phi_deg = 0.0, base_azimuth_deg = 0.0;
+  double dwell_s = 0.0, settle_s = 0.0;
+  std::int64_t planned_samples = 0;
+};
+
+struct MeasurementRecord {
+  std::int64_t id = 0;
+  std::int64_t position_id = 0;
+  std::string turn_on;  // name of the turn-on (export's `start`)
+  std::string state;    // measuring, complete, aborted, superseded
+  std::int64_t samples = 0;
+};
+
+struct EventRecord {
+  std::string time_utc, kind, message;
+};
+
+struct ResultRecord {
+  std::int64_t id = 0;
+  std::string created_utc, method, json;
+};
+
+std::string UtcNow();  // ISO 8601, seconds
+
+enum class NameClash { kRefuse, kAddSuffix };
+
+class Archive {
+ public:
+  // Creates the file and the schema when missing (`create`); otherwise refuses a file that is
+  // not a dtgcal archive (dtg::Error, bad input).
+  Archive(const std::string& path, bool create);
+
+  // Creates a session with its planned positions in one transaction. An existing name is refused
+  // (kRefuse) or replaced by the first free NAME-2, NAME-3... (kAddSuffix, for default names),
+  // chosen inside the write transaction so that two processes creating at once still differ;
+  // `name_used` receives the name stored.
+  std::int64_t CreateSession(const SessionRecord& session,
+                             const std::vector<PositionRecord>& positions,
+                             NameClash clash = NameClash::kRefuse, std::string* name_used = nullptr);
+  std::optional<SessionRecord> FindSession(const std::string& name);
+  std::vector<SessionRecord> Sessions();
+  void SetSessionState(std::int64_t session_id, const std::string& state);
+  void AddActualDuration(std::int64_t session_id, double seconds);
+
+  std::vector<PositionRecord> Positions(std::int64_t session_id);
+
+  // Turn-ons of a plan start in this session: the next one is named start_id, then start_id.2...
+  std::string NewTurnOn(std::int64_t session_id, const std::string& start_id);
+
+  std::int64_t BeginMeasurement(std::int64_t position_id, const std::string& turn_on);
+  // Appends one chunk in its own transaction (committed before returning).
+  void AppendChunk(std::int64_t measurement_id, const std::vector<CurrentSample>& samples);
+  // Appends contiguous samples as consecutive chunks of `chunk_size` (one sample_chunks row each;
+  // the last may be shorter) in ONE transaction, committed before returning: a host that fell
+  // behind catches up with one fsync for many chunks, and a crash stores all of them or none.
+  void AppendChunks(std::int64_t measurement_id, const std::vector<CurrentSample>& samples,
+                    std::size_t chunk_size);
+  // Marks complete and supersedes any earlier complete measurement of the same position.
+  void CompleteMeasurement(std::int64_t measurement_id);
+  // Every measurement still `measuring` in the session becomes `aborted` (after a crash/kill).
+  int AbortOpenMeasurements(std::int64_t session_id);
+  void Supersede(std::int64_t measurement_id);
+  std::vector<MeasurementRecord> Measurements(std::int64_t position_id);
+  std::optional<MeasurementRecord> CompleteMeasurementOf(std::int64_t position_id);
+  std::vector<CurrentSample> Samples(std::int64_t measurement_id);
+
+  void LogEvent(std::int64_t session_id, const std::string& kind, const std::string& message);
+  std::vector<EventRecord> Events(std::int64_t session_id);
+
+  std::int64_t AppendResult(std::int64_t session_id, const std::string& method,
+                            const std::string& json);
+  std::vector<ResultRecord> Results(std::int64_t session_id);
+
+  SqliteDb& db() { return db_; }
+
+ private:
+  std::int64_t EnsureSerial(const std::string& table, const std::string& serial);
+  SqliteDb db_;
+};
+
+}  // namespace dtg::hw

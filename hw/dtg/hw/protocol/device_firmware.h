@@ -1,0 +1,40 @@
+// The device side of the stand protocol (docs/protocol.md) on top of the sim backend: what a
+// microcontroller's firmware would do, command by command. Used by `dtgcal emulator`.
+//
+// Operations that take time (a move, a spin-up) are accepted at once with OK and run when the
+// next `*OPC?` arrives, which replies 1 once they finished (or an error reply); any other command
+// first completes a pending operation, so the device behaves as if the client always waited.
+// The firmware applies the safety interlock itself: STAND:MOVE XI is refused (-221) while the
+// drive is on or the loop closed.
+#pragma once
+
+#include <deque>
+#include <functional>
+#include <string>
+
+#include "dtg/hw/sim_backend/sim_rig.h"
+
+namespace dtg::hw::protocol {
+
+class DeviceFirmware {
+ public:
+  // `base_command` false: behave as a real stand, whose base is turned by hand: STAND:BASE is
+  // then an undefined header (-113) like any unknown command.
+  explicit DeviceFirmware(SimRig& rig, bool base_command = true)
+      : rig_(rig), base_command_(base_command) {}
+  // One command line (without '\n'); returns the framed reply (line or block, '\n' included).
+  std::string Handle(const std::string& line);
+  // Puts the device in its safe state (loop open, drive off), as on power-up or *RST.
+  void Reset();
+
+ private:
+  std::string Error(int code, const std::string& message);
+  std::string RunPending();
+
+  SimRig& rig_;
+  bool base_command_;
+  std::function<void()> pending_;
+  std::deque<std::string> errors_;  // SYST:ERR? queue, oldest first
+};
+
+}  // namespace dtg::hw::protocol

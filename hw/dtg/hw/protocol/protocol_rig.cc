@@ -1,0 +1,284 @@
+#include "dtg/hw/protocol/protocol_rig.h"
+
+#include <algorithm>
+#include <chrono>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include "dtg/error.h"
+#include "dtg/text_number.h"
+#include "dtg/hw/hw_error.h"
+#include "dtg/hw/protocol/codec.h"
+#include "dtg/hw/protocol/link.h"
+
+namespace dtg::hw {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::vector<std::string> Fields(const std::string& text) {
+  std::vector<std::string> out;
+  std::string part;
+  std::istringstream in(text);
+  while (std::getline(in, part, ',')) out.push_back(part);
+  return out;
+}
+
+class ProtocolRig : public Rig, private Stand, private GyroElectronics {
+ public:
+  explicit ProtocolRig(const ProtocolRigOptions& o) : o_(o) {
+    link_ = o.serial_device.empty() ? protocol::MakeTcpLink(o.tcp_host, o.tcp_port)
+                                    : protocol::MakeSerialLink(o.serial_device, o.baud);
+    WithLink([this] { return 0; });  // connect (and read the identity) under the same rules
+  }
+
+  RigIdentity Identity() override { return identity_; }
+  Stand& stand() override { return *this; }
+  GyroElectronics& gyro() override { return *this; }
+  RigTiming Timing() override {
+    const std::vector<std::string> f = Fields(Query("SYST:TIMING?"));
+    RigTiming t;
+    if (f.size() == 2) {
+      t.index_step_s = Number(f[0]);
+      t.spin_up_s = Number(f[1]);
+    }
+    return t;
+  }
+  double DeviceTime_s() override { return Number(Query("SYST:TIME?")); }
+  void SetBaseAzimuth(double azimuth_deg) override {
+    try {
+      Command("STAND:BASE " + std::to_string(azimuth_deg));
+    } catch (const dtg::Error& e) {
+      // A real stand's controller does not know the emulator-only command: turned by hand.
+      if (e.id() != "hw.device-undefined-header") throw;
+      ThrowHardware("hw.base-manual", "the stand's base is turned by hand (the device does not "
+                                      "know STAND:BASE)");
+    }
+  }
+  void SetEventSink(EventSink events) override { events_ = std::move(events); }
+
+  PositionCode ReadPositionCode() override {
+    const PositionCode code = ParseCode(Query("STAND:POS?"));
+    return code;
+  }
+  bool Locked() override { return Query("STAND:LOCK?") == "1"; }
+  MotorState Motor(StandAxis axis) override {
+    const std::string s = Query(std::string("STAND:MOT? ") + AxisName(axis));
+    if (s == "IDLE") return MotorState::kIdle;
+    if (s == "MOVING") return MotorState::kMoving;
+    return MotorState::kStalled;
+  }
+  GyroStatus Status() override { return ParseStatus(Query("GYRO:STAT?")); }
+  std::vector<CurrentSample> Read(std::uint64_t first_seq, std::size_t min_count,
+                                  std::size_t max_count) override {
+    // The device may need min_count / rate of its time to produce them; a real device runs at
+    // time scale 1, the emulator at least as fast.
+    const double wait_s = o_.reply_timeout_s + static_cast<double>(min_count) / rate_hz_;
+    max_count = std::max(min_count, std::min(max_count, MaxFetch()));
+    return WithLink([&] {
+      const std::string data = Block("DATA:FETCH? " + std::to_string(first_seq) + "," +
+                                         std::to_string(min_count) + "," +
+                                         std::to_string(max_count),
+                                     wait_s);
+      std::vector<CurrentSample> samples;
+      if (!protocol::DecodeSamples(data, &samples))
+        ThrowHardware("link.garbled", "sample block of " + std::to_string(data.size()) + " bytes");
+      if (samples.size() < min_count)
+        ThrowHardware("hw.samples-short", "the device returned " + std::to_string(samples.size()) +
+                                              " samples, " + std::to_string(min_count) + " due");
+      return samples;
+    });
+  }
+  std::uint64_t NextSeq() override {
+    const std::optional<long> v = ParseLong(Query("DATA:NEXT?"));
+    if (!v || *v < 0) ThrowHardware("hw.protocol", "bad DATA:NEXT? reply");
+    return static_cast<std::uint64_t>(*v);
+  }
+  double SampleRate_hz() override { return rate_hz_; }
+
+ private:
+  // A block must arrive within the reply timeout: over a serial line (10 bits a byte) at most
+  // half the timeout's worth of 32-byte records; never more than the protocol's 100000.
+  std::size_t MaxFetch() const {
+    constexpr std::size_t kProtocolMax = 100000;
+    if (o_.serial_device.empty()) return kProtocolMax;
+    const double records = 0.5 * o_.reply_timeout_s * (o_.baud / 10.0) / 32.0;
+    return std::clamp<std::size_t>(static_cast<std::size_t>(records), 1, kProtocolMax);
+  }
+  void Move(StandAxis axis, int index) override {
+    known_code_.reset();  // unknown until read back after the move
+    move_in_flight_ = true;
+    WithLink([&] {
+      Send(std::string("STAND:MOVE ") + AxisName(axis) + "," + std::to_string(index), "OK",
+           o_.reply_timeout_s);
+      Send("*OPC?", "1", o_.operation_timeout_s);
+      return 0;
+    });
+    move_in_flight_ = false;
+    known_code_ = ParseCode(Query("STAND:POS?"));
+  }
+  // While a switching command is under way its reply may be what the link lost, so the state
+  // check after a reconnection cannot know which state to expect: it skips that item.
+  void SetDrive(bool on) override {
+    expected_drive_.reset();
+    Command(std::string("GYRO:DRIVE ") + (on ? "ON" : "OFF"));
+    expected_drive_ = on;
+  }
+  void WaitSpunUp() override {
+    WithLink([&] {
+      // Re-issuing DRIVE ON is harmless and restores the pending spin-up after a reconnection.
+      Send("GYRO:DRIVE ON", "OK", o_.reply_timeout_s);
+      Send("*OPC?", "1", o_.operation_timeout_s);
+      return 0;
+    });
+  }
+  void SetLoop(bool closed) override {
+    expected_loop_.reset();
+    Command(std::string("GYRO:LOOP ") + (closed ? "CLOSED" : "OPEN"));
+    expected_loop_ = closed;
+  }
+
+  static double Number(const std::string& text) {
+    const std::optional<double> v = ParseFiniteDouble(text);
+    if (!v) ThrowHardware("hw.protocol", "expected a number, the device replied '" + text + "'");
+    return *v;
+  }
+  static PositionCode ParseCode(const std::string& text) {
+    const std::vector<std::string> f = Fields(text);
+    const std::optional<long> xi = f.size() == 2 ? ParseLong(f[0]) : std::nullopt;
+    const std::optional<long> z = f.size() == 2 ? ParseLong(f[1]) : std::nullopt;
+    if (!xi || !z) ThrowHardware("hw.protocol", "bad position code reply '" + text + "'");
+    return {static_cast<int>(*xi), static_cast<int>(*z)};
+  }
+  static GyroStatus ParseStatus(const std::string& text) {
+    const std::vector<std::string> f = Fields(text);
+    if (f.size() != 5) ThrowHardware("hw.protocol", "bad GYRO:STAT? reply '" + text + "'");
+    GyroStatus s;
+    s.drive_on = f[0] == "1";
+    s.spun_up = f[1] == "1";
+    s.loop_closed = f[2] == "1";
+    s.rotor_at_stop = f[3] == "1";
+    s.loop_saturated = f[4] == "1";
+    return s;
+  }
+
+  void Event(const std::string& kind, const std::string& message) {
+    if (events_) events_(kind, message);
+  }
+
+  // One exchange, no retry: send, read one reply; device errors become hw.device-error, or
+  // hw.device-undefined-header (-113) when the device does not know the command.
+  std::string Exchange(const std::string& command, double timeout_s, bool block) {
+    link_->Write(command + "\n", o_.reply_timeout_s);
+    bool is_block = false;
+    const std::string reply = link_->ReadReply(timeout_s, &is_block);
+    if (!is_block && reply.rfind("ERR ", 0) == 0)
+      ThrowHardware(reply.rfind("ERR -113,", 0) == 0 ? "hw.device-undefined-header"
+                                                      : "hw.device-error",
+                    "the device refused '" + command + "': " + reply.substr(4));
+    if (is_block != block)
+      ThrowHardware("link.garbled", "unexpected reply kind to '" + command + "'");
+    return reply;
+  }
+  void Send(const std::string& command, const std::string& expected, double timeout_s) {
+    const std::string reply = Exchange(command, timeout_s, false);
+    if (reply != expected)
+      ThrowHardware("hw.protocol", "'" + command + "' answered '" + reply + "', not '" + expected + "'");
+  }
+  std::string Block(const std::string& command, double timeout_s) {
+    return Exchange(command, timeout_s, true);
+  }
+  std::string Query(const std::string& command) {
+    return WithLink([&] { return Exchange(command, o_.reply_timeout_s, false); });
+  }
+  void Command(const std::string& command) {
+    WithLink([&] {
+      Send(command, "OK", o_.reply_timeout_s);
+      return 0;
+    });
+  }
+
+  // Connects and checks that the device is the one we were talking to, in the state we left it.
+  void Connect() {
+    link_->Open(o_.reply_timeout_s);
+    const std::vector<std::string> idn = Fields(Exchange("*IDN?", o_.reply_timeout_s, false));
+    if (idn.size() < 4) ThrowHardware("hw.protocol", "bad *IDN? reply");
+    RigIdentity id{idn[2], idn[3], idn[0] + "," + idn[1]};
+    if (connected_once_ &&
+        (id.stand_serial != identity_.stand_serial || id.gyro_serial != identity_.gyro_serial))
+      ThrowHardware("hw.state-changed", "after reconnecting, the device identifies as " +
+                                            id.stand_serial + "/" + id.gyro_serial + ", not " +
+                                            identity_.stand_serial + "/" + identity_.gyro_serial);
+    identity_ = id;
+    rate_hz_ = Number(Exchange("DATA:RATE?", o_.reply_timeout_s, false));
+    if (!(rate_hz_ > 0)) ThrowHardware("hw.protocol", "the device reports no sample rate");
+    if (connected_once_) {
+      const PositionCode code = ParseCode(Exchange("STAND:POS?", o_.reply_timeout_s, false));
+      if (known_code_ && !move_in_flight_ && code != *known_code_)
+        ThrowHardware("hw.state-changed", "after reconnecting, the stand reports " +
+                                              ToString(code) + ", expected " + ToString(*known_code_));
+      const GyroStatus s = ParseStatus(Exchange("GYRO:STAT?", o_.reply_timeout_s, false));
+      if ((expected_drive_ && s.drive_on != *expected_drive_) ||
+          (expected_loop_ && s.loop_closed != *expected_loop_))
+        ThrowHardware("hw.state-changed",
+                      "after reconnecting, the gyro's drive/loop state differs from the last "
+                      "commanded one (device reset?)");
+      Event("link", "reconnected to " + link_->Name() + "; identity, position " + ToString(code) +
+                        " and gyro state verified");
+    }
+    connected_once_ = true;
+    connected_ = true;
+  }
+
+  template <typename F>
+  auto WithLink(F f) -> decltype(f()) {
+    std::optional<Clock::time_point> lost_since;
+    int garbled = 0;
+    for (;;) {
+      try {
+        if (!connected_) Connect();
+        return f();
+      } catch (const dtg::Error& e) {
+        if (!IsLinkError(e)) throw;
+        if (e.id() == "link.garbled" && connected_ && ++garbled <= o_.garbled_retries) {
+          Event("retry", std::string("garbled reply, repeating the command: ") + e.what());
+          // A partial frame may still arrive; a fresh connection is the only clean resync.
+          link_->Close();
+          connected_ = false;
+          continue;
+        }
+        link_->Close();
+        connected_ = false;
+        const Clock::time_point now = Clock::now();
+        if (!lost_since) {
+          lost_since = now;
+          Event("link", std::string("link lost, reconnecting: ") + e.what());
+        }
+        if (now - *lost_since > std::chrono::duration<double>(o_.link_timeout_s))
+          ThrowHardware("link.lost", "no working link to " + link_->Name() + " for " +
+                                         std::to_string(o_.link_timeout_s) +
+                                         " s; last error: " + e.what());
+        std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      }
+    }
+  }
+
+  ProtocolRigOptions o_;
+  std::unique_ptr<protocol::Link> link_;
+  EventSink events_;
+  RigIdentity identity_;
+  double rate_hz_ = 100.0;
+  bool connected_ = false, connected_once_ = false, move_in_flight_ = false;
+  std::optional<PositionCode> known_code_;
+  std::optional<bool> expected_drive_, expected_loop_;
+};
+
+}  // namespace
+
+std::unique_ptr<Rig> MakeProtocolRig(const ProtocolRigOptions& options) {
+  return std::make_unique<ProtocolRig>(options);
+}
+
+}  // namespace dtg::hw

@@ -1,0 +1,90 @@
+#include "dtg/hw/sequencer/execution_plan.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+namespace dtg::hw {
+
+int ZSteps(int from, int to) {
+  const int d = ((to - from) % kZIndexCount + kZIndexCount) % kZIndexCount;
+  return std::min(d, kZIndexCount - d);
+}
+
+std::vector<ExecutionStep> OrderPlan(const TestPlan& plan, const PositionCode& from,
+                                     double from_base_azimuth_deg) {
+  struct Group {
+    const PlannedStart* start;
+    int xi_index;
+    bool used = false;
+  };
+  std::vector<Group> groups;
+  for (const PlannedStart& s : plan.starts) {
+    if (s.positions.empty()) continue;
+    groups.push_back({&s, XiIndexOfTheta(s.positions.front().theta_deg)});
+  }
+  std::vector<ExecutionStep> out;
+  PositionCode at = from;
+  double base_deg = from_base_azimuth_deg;
+  for (std::size_t n = 0; n < groups.size(); ++n) {
+    // Cost: a base turn outweighs any travel (it needs the operator), then xi steps, then the
+    // plan's own order as the tie-break so that equal plans execute as written.
+    Group* best = nullptr;
+    double best_cost = std::numeric_limits<double>::infinity();
+    for (Group& g : groups) {
+      if (g.used) continue;
+      const bool base_turn = std::abs(g.start->base_azimuth_deg - base_deg) > 1e-9;
+      const double cost = (base_turn ? 1000.0 : 0.0) + std::abs(g.xi_index - at.xi_index);
+      if (cost < best_cost) {
+        best_cost = cost;
+        best = &g;
+      }
+    }
+    best->used = true;
+    base_deg = best->start->base_azimuth_deg;
+    at.xi_index = best->xi_index;
+    std::vector<const PlannedPosition*> left;
+    for (const PlannedPosition& p : best->start->positions) left.push_back(&p);
+    while (!left.empty()) {
+      std::size_t pick = 0;
+      for (std::size_t i = 1; i < left.size(); ++i)
+        if (ZSteps(at.z_index, ZIndexOfPhi(left[i]->phi_deg)) <
+            ZSteps(at.z_index, ZIndexOfPhi(left[pick]->phi_deg)))
+          pick = i;
+      const PlannedPosition& p = *left[pick];
+      left.erase(left.begin() + static_cast<long>(pick));
+      ExecutionStep step;
+      step.start_id = best->start->id;
+      step.label = p.label;
+      step.theta_deg = p.theta_deg;
+      step.phi_deg = p.phi_deg;
+      step.base_azimuth_deg = best->start->base_azimuth_deg;
+      step.dwell_s = p.dwell_s;
+      step.settle_s = p.settle_s;
+      step.code = {XiIndexOfTheta(p.theta_deg), ZIndexOfPhi(p.phi_deg)};
+      step.planned_samples = std::lround(p.dwell_s * plan.sample_rate_hz);
+      at.z_index = step.code.z_index;
+      out.push_back(step);
+    }
+  }
+  return out;
+}
+
+double PlannedDuration_s(const std::vector<ExecutionStep>& steps, const PositionCode& from,
+                         const RigTiming& timing) {
+  double total = 0.0;
+  PositionCode at = from;
+  std::string start;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const ExecutionStep& s = steps[i];
+    total += timing.index_step_s *
+             (std::abs(s.code.xi_index - at.xi_index) + ZSteps(at.z_index, s.code.z_index));
+    if (i == 0 || s.start_id != start) total += timing.spin_up_s;
+    start = s.start_id;
+    total += s.settle_s + s.dwell_s;
+    at = s.code;
+  }
+  return total;
+}
+
+}  // namespace dtg::hw

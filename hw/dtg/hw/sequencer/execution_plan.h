@@ -1,0 +1,42 @@
+// The order in which a test plan is executed (issue 5: "orders the plan to minimise gyro restarts
+// and travel").
+//
+// Restarts: every plan start is one turn-on of the gyro and the safety rule forces one more
+// wherever the frame turns (xi), so the plan's starts fix the number of restarts; the ordering
+// keeps the positions of a start together (never splitting one start over two turn-ons) and
+// visits starts of the same base azimuth together (a base turn is an operator action).
+// Travel: starts are chained greedily by (base turns, xi steps) from the current position, and
+// inside a start the platform visits its positions by nearest neighbour on the 8-slot circle.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "dtg/plan.h"
+#include "dtg/hw/rig.h"
+#include "dtg/hw/stand.h"
+
+namespace dtg::hw {
+
+struct ExecutionStep {
+  std::string start_id;
+  std::string label;
+  double theta_deg = 0.0, phi_deg = 0.0, base_azimuth_deg = 0.0;
+  double dwell_s = 0.0, settle_s = 0.0;
+  PositionCode code;  // target position code
+  long planned_samples = 0;
+};
+
+// Throws dtg::Error (bad input) when an angle is off the 45 deg grid or out of range.
+std::vector<ExecutionStep> OrderPlan(const TestPlan& plan, const PositionCode& from,
+                                     double from_base_azimuth_deg);
+
+// Platform steps between two z indices on the 8-slot circle (0..4).
+int ZSteps(int from, int to);
+
+// Predicted device time of executing `steps` from `from`, s: travel (Geneva steps), one spin-up
+// per start, settle and dwell of every position.
+double PlannedDuration_s(const std::vector<ExecutionStep>& steps, const PositionCode& from,
+                         const RigTiming& timing);
+
+}  // namespace dtg::hw

@@ -1,0 +1,36 @@
+#include "dtg/hw/sequencer/session_setup.h"
+
+#include "dtg/hw/sequencer/execution_plan.h"
+
+namespace dtg::hw {
+
+std::int64_t CreatePlannedSession(Archive& archive, SessionRecord session, const TestPlan& plan,
+                                  Rig& rig, NameClash clash, std::string* name_used) {
+  const RigIdentity id = rig.Identity();
+  session.stand_serial = id.stand_serial;
+  session.gyro_serial = id.gyro_serial;
+  const PositionCode from = rig.stand().ReadPositionCode();
+  const std::vector<ExecutionStep> steps = OrderPlan(plan, from, 0.0);
+  session.planned_duration_s = PlannedDuration_s(steps, from, rig.Timing());
+  std::vector<PositionRecord> records;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    PositionRecord r;
+    r.seq = static_cast<int>(i);
+    r.start_id = steps[i].start_id;
+    r.label = steps[i].label;
+    r.theta_deg = steps[i].theta_deg;
+    r.phi_deg = steps[i].phi_deg;
+    r.base_azimuth_deg = steps[i].base_azimuth_deg;
+    r.dwell_s = steps[i].dwell_s;
+    r.settle_s = steps[i].settle_s;
+    r.planned_samples = steps[i].planned_samples;
+    records.push_back(r);
+  }
+  const std::int64_t session_id = archive.CreateSession(session, records, clash, name_used);
+  archive.LogEvent(session_id, "session",
+                   "created on " + session.backend + " (" + id.description + "), planned " +
+                       std::to_string(session.planned_duration_s) + " s of device time");
+  return session_id;
+}
+
+}  // namespace dtg::hw

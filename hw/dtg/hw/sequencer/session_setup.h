@@ -1,0 +1,20 @@
+// A new session: the plan ordered for this rig (execution_plan.h), its positions and planned
+// duration written to the archive in one transaction.
+#pragma once
+
+#include <cstdint>
+
+#include "dtg/plan.h"
+#include "dtg/hw/archive/archive.h"
+#include "dtg/hw/rig.h"
+
+namespace dtg::hw {
+
+// `session` carries the name, plan text, site, operator, version and backend; this fills the
+// stand and gyro serials from the rig, the planned duration, and returns the session id.
+// `clash` and `name_used` as in Archive::CreateSession.
+std::int64_t CreatePlannedSession(Archive& archive, SessionRecord session, const TestPlan& plan,
+                                  Rig& rig, NameClash clash = NameClash::kRefuse,
+                                  std::string* name_used = nullptr);
+
+}  // namespace dtg::hw

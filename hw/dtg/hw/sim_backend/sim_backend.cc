@@ -1,0 +1,45 @@
+#include "dtg/hw/sim_backend/sim_backend.h"
+
+#include "dtg/error.h"
+#include "dtg/hw/sim_backend/first_order_world.h"
+#include "dtg/hw/sim_backend/physics_world.h"
+
+namespace dtg::hw {
+
+extern const char* const kEmbeddedTable2GyroYaml;  // embedded_table2_gyro.cc.in
+
+sim::GyroDescription Table2SimGyro() {
+  return sim::ParseGyroDescriptionYaml(kEmbeddedTable2GyroYaml,
+                                       "data/gyros/table2.yaml (built into dtgcal)");
+}
+
+sim::GyroDescription LoadSimGyro(const std::string& gyro_file) {
+  return gyro_file.empty() ? Table2SimGyro() : sim::ReadGyroDescriptionYaml(gyro_file);
+}
+
+std::unique_ptr<SimRig> MakeSimRig(const SimBackendOptions& options, const TestPlan& plan) {
+  const sim::GyroDescription gyro = LoadSimGyro(options.gyro_file);
+  FirstOrderWorld::StandAngles angles;
+  if (!options.passport_file.empty())
+    angles = physics::MakePassportByIndex(plan, ReadPassportJson(options.passport_file));
+  SimRigOptions rig = options.rig;
+  rig.sample_rate_hz = plan.sample_rate_hz;
+  std::unique_ptr<SimWorld> world;
+  if (options.model == "physics") {
+    physics::GyroOnStandConfig config;
+    config.gyro = gyro;
+    config.site = options.site;
+    config.passport = angles;
+    config.seed = options.seed;
+    world = std::make_unique<PhysicsWorld>(config);
+  } else if (options.model == "first-order") {
+    FirstOrderWorldOptions first_order;
+    first_order.seed = options.seed;
+    world = std::make_unique<FirstOrderWorld>(gyro, options.site, angles, first_order);
+  } else {
+    ThrowBadInput("sim.model", "sim model must be physics or first-order, not '" + options.model + "'");
+  }
+  return std::make_unique<SimRig>(std::move(world), gyro.id, rig);
+}
+
+}  // namespace dtg::hw

@@ -1,0 +1,38 @@
+// Builds the sim backend (`dtgcal run --backend sim`, and the emulator's device) from a gyro
+// description, a site, an optional stand passport and a seed.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "dtg/passport.h"
+#include "dtg/plan.h"
+#include "dtg/site.h"
+#include "dtg/hw/sim_backend/sim_rig.h"
+#include "dtg/sim/gyro_description.h"
+
+namespace dtg::hw {
+
+struct SimBackendOptions {
+  std::string gyro_file;      // gyro description YAML; empty: the Table 2 gyro below
+  std::string passport_file;  // stand passport JSON (dtg-stand-passport/1); empty: ideal stand
+  Site site;
+  std::uint64_t seed = 1;     // every random draw of the simulation comes from it
+  // "physics": the dynamic model of src/dtg/sim/physics (default); "first-order": the static model with a
+  // first-order loop (hw/dtg/hw/sim_backend/first_order_world.h), 10x faster, for long studies.
+  std::string model = "physics";
+  SimRigOptions rig;
+};
+
+// The seed's Table 2 gyro: data/gyros/table2.yaml, compiled in at build time (hw/CMakeLists.txt),
+// so that the simulator has it without the source tree and it cannot differ from the file.
+sim::GyroDescription Table2SimGyro();
+
+sim::GyroDescription LoadSimGyro(const std::string& gyro_file);
+
+// `plan` maps the passport's labels to position codes; positions of the passport not in the plan
+// are ignored (the stand has no labels of its own).
+std::unique_ptr<SimRig> MakeSimRig(const SimBackendOptions& options, const TestPlan& plan);
+
+}  // namespace dtg::hw

@@ -1,0 +1,136 @@
+#include "dtg/sim/gyro_description.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "dtg/error.h"
+#include "dtg/text_number.h"
+
+namespace dtg::sim {
+
+double GyroNoise::AdcStep_mA() const {
+  return adc_bits > 0 ? 2.0 * adc_range_mA / std::ldexp(1.0, adc_bits) : 0.0;
+}
+
+namespace {
+
+std::string At(const std::string& source, const YAML::Node& n) {
+  return Where(source, n.Mark().line + 1, n.Mark().column + 1);
+}
+
+// Where each numeric key goes; one table so that the reader, the error message listing the
+// allowed keys and the documentation cannot drift apart.
+std::map<std::string, double*> NumericKeys(GyroDescription& g) {
+  GyroParameters& p = g.parameters;
+  return {{"Kx", &p.scale_deg_h_mA[kKx]},
+          {"Ky", &p.scale_deg_h_mA[kKy]},
+          {"Kxy", &p.scale_deg_h_mA[kKxy]},
+          {"Kyx", &p.scale_deg_h_mA[kKyx]},
+          {"wgx", &p.gdrift_deg_h_g[kWgx]},
+          {"wgy", &p.gdrift_deg_h_g[kWgy]},
+          {"wkvx", &p.gdrift_deg_h_g[kWkvx]},
+          {"wkvy", &p.gdrift_deg_h_g[kWkvy]},
+          {"wh", &p.wh_deg_h_g2},
+          {"w0x", &g.w0_mean_deg_h(0)},
+          {"w0y", &g.w0_mean_deg_h(1)},
+          {"noise_current_sigma_mA", &g.noise.noise_current_sigma_mA},
+          {"turn_on_spread_deg_h", &g.noise.turn_on_spread_deg_h},
+          {"drift_random_walk_deg_h_per_rth", &g.noise.drift_random_walk_deg_h_per_rth},
+          {"adc_range_mA", &g.noise.adc_range_mA},
+          {"lock_repeatability_arcsec", &g.noise.lock_repeatability_arcsec}};
+}
+
+GyroDescription ReadRoot(const YAML::Node& root, const std::string& source) {
+  if (!root.IsMap()) ThrowBadInput("gyro.schema", At(source, root) + ": a gyro description must be a mapping");
+  GyroDescription g;
+  std::map<std::string, double*> numeric = NumericKeys(g);
+  bool has_kx = false, has_ky = false;
+  std::set<std::string> seen;
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    const YAML::Node& value = kv.second;
+    const std::string where = At(source, value);
+    if (!seen.insert(key).second)
+      ThrowBadInput("gyro.duplicate", At(source, kv.first) + ": key '" + key + "' given twice");
+    if (auto it = numeric.find(key); it != numeric.end()) {
+      const std::optional<double> v = value.IsScalar() ? ParseFiniteDouble(value.Scalar()) : std::nullopt;
+      if (!v) ThrowBadInput("gyro.number", where + ": " + key + " must be a finite number");
+      *it->second = *v;
+      has_kx |= key == "Kx";
+      has_ky |= key == "Ky";
+    } else if (key == "adc_bits") {
+      const std::optional<long> v = value.IsScalar() ? ParseLong(value.Scalar()) : std::nullopt;
+      if (!v || *v < 0 || *v > 24)
+        ThrowBadInput("gyro.range", where + ": adc_bits must be a whole number in 0..24 (0: no ADC)");
+      g.noise.adc_bits = static_cast<int>(*v);
+    } else if (key == "id" || key == "description" || key == "format") {
+      if (!value.IsScalar() || (key == "id" && value.Scalar().empty()))
+        ThrowBadInput("gyro.schema", where + ": " + key + " must be a text");
+      if (key == "id") g.id = value.Scalar();
+      if (key == "description") g.description = value.Scalar();
+      if (key == "format" && value.Scalar() != "dtg-gyro/1")
+        ThrowBadInput("gyro.format", where + ": format must be dtg-gyro/1");
+    } else {
+      std::string list = "id, description, format, adc_bits";
+      for (const auto& n : numeric) list += ", " + n.first;
+      ThrowBadInput("gyro.key", At(source, kv.first) + ": unknown key '" + key +
+                                    "' in the gyro description (allowed: " + list + ")");
+    }
+  }
+  if (!has_kx || !has_ky)
+    ThrowBadInput("gyro.key", At(source, root) + ": Kx and Ky (deg/h/mA) are required");
+  ValidateGyroDescription(g, At(source, root));
+  return g;
+}
+
+}  // namespace
+
+void ValidateGyroDescription(const GyroDescription& g, const std::string& where) {
+  const GyroParameters& p = g.parameters;
+  const Eigen::Matrix2d K = p.K();
+  if (!(K(0, 0) > 0 && K(1, 1) > 0 && K.determinant() > 0))
+    ThrowBadInput("gyro.scale", where + ": the scale matrix K = [[Kx, Kxy], [Kyx, Ky]] must have "
+                                        "Kx > 0, Ky > 0 and det K > 0 (a torquer that works)");
+  const GyroNoise& n = g.noise;
+  if (n.noise_current_sigma_mA < 0 || n.turn_on_spread_deg_h < 0 ||
+      n.drift_random_walk_deg_h_per_rth < 0 || n.lock_repeatability_arcsec < 0)
+    ThrowBadInput("gyro.range", where + ": noise sigmas, spread, random walk and lock "
+                                        "repeatability must be >= 0");
+  if (n.adc_bits < 0 || n.adc_bits > 24)
+    ThrowBadInput("gyro.range", where + ": adc_bits must be in 0..24");
+  if (n.adc_bits > 0 && !(n.adc_range_mA > 0))
+    ThrowBadInput("gyro.range", where + ": adc_bits > 0 needs a positive adc_range_mA (full scale "
+                                        "+-range, mA)");
+}
+
+GyroDescription ParseGyroDescriptionYaml(const std::string& text, const std::string& source) {
+  if (text.find('\0') != std::string::npos)
+    ThrowBadInput("gyro.binary", source + ": NUL byte: not a YAML text file");
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    ThrowBadInput("gyro.syntax", Where(source, e.mark.line + 1, e.mark.column + 1) + ": " + e.msg);
+  }
+  if (!root || root.IsNull()) ThrowBadInput("gyro.empty", source + ": empty gyro description");
+  try {
+    return ReadRoot(root, source);
+  } catch (const YAML::Exception& e) {
+    ThrowBadInput("gyro.schema", Where(source, e.mark.line + 1, e.mark.column + 1) + ": " + e.msg);
+  }
+}
+
+GyroDescription ReadGyroDescriptionYaml(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) ThrowBadInput("gyro.open", path + ": cannot open gyro description");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ParseGyroDescriptionYaml(ss.str(), path);
+}
+
+}  // namespace dtg::sim

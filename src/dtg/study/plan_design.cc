@@ -1,0 +1,50 @@
+#include "dtg/study/plan_design.h"
+
+#include "dtg/units.h"
+#include "dtg/estimators/joint/joint_estimator.h"
+#include "dtg/sim/static_simulator.h"
+
+namespace dtg::study {
+
+PlanPrediction PredictPlan(const TestPlan& plan, const sim::GyroDescription& gyro_in,
+                              const StandPassport& passport_in, const Site& site,
+                              const PlanDesignOptions& options) {
+  sim::GyroDescription gyro = gyro_in;
+  if (options.sigma_current_mA) {
+    gyro.noise = sim::GyroNoise{};
+    gyro.noise.noise_current_sigma_mA = *options.sigma_current_mA;
+    gyro.noise.lock_repeatability_arcsec = 0.0;
+  }
+  // Turn-on spread only moves w0, which is estimated per start: it cannot change the bound.
+  gyro.noise.turn_on_spread_deg_h = 0.0;
+  StandPassport passport = passport_in;
+  for (const PlannedStart& s : plan.starts)
+    for (const PlannedPosition& p : s.positions) {
+      PassportEntry& e = passport.positions[p.label];
+      if (options.level_prior_arcsec)
+        for (int k : {kAlpha, kBeta})
+          if (!e.sigma_rad[k]) e.sigma_rad[k] = *options.level_prior_arcsec * kArcsecToRad;
+    }
+  // The simulator supplies each row's sigma; the currents are then replaced by the exact steady
+  // state at the nominal angles, so the fit below sits at the truth with zero residual.
+  sim::NormalSource rng(1);
+  sim::StaticSimulationOptions so;
+  so.level = sim::StaticSimulationOptions::Level::kMeans;
+  sim::StaticSimulation s = sim::SimulateStatic(plan, gyro, passport, site, rng, so);
+  MeasurementSet& set = s.measurements;
+  for (MeasurementRow& r : set.rows)
+    r.J_mA = sim::SteadyStateCurrents_mA(gyro.parameters, gyro.w0_mean_deg_h, r.theta_deg * kDegToRad,
+                                         r.phi_deg * kDegToRad, r.base_azimuth_deg * kDegToRad,
+                                         passport.AnglesRad(r.position), site);
+  set.source = plan.name;
+  JointOptions jo;
+  jo.estimate_passport = options.estimate_passport;
+  jo.fit_wh = options.fit_wh;
+  jo.allow_unobservable = true;
+  PlanPrediction out;
+  out.row_sigma_mA = set.rows.front().sigma_J_mA.value_or(Eigen::Vector2d::Zero());
+  out.result = JointCalibration(set, passport, site, jo);
+  return out;
+}
+
+}  // namespace dtg::study

@@ -1,0 +1,67 @@
+// Runs the trials of a study: each trial draws its truth (stand misalignment, passport error,
+// noise) from its own counter-based stream (trial_seed.h), simulates the plan with the static
+// generator (sim/static_simulator.h) and solves the same data with every method of the study.
+// Trials are independent, so they run in parallel (oneTBB) and any shard split gives the same
+// rows.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dtg/site.h"
+#include "dtg/study/study_spec.h"
+
+namespace dtg::study {
+
+// The gyro parameters a study scores, in this order (contract names).
+constexpr std::array<const char*, 8> kScoredParameters = {"Kx",  "Ky",  "Kxy",  "Kyx",
+                                                          "wgx", "wgy", "wkvx", "wkvy"};
+
+struct MethodOutcome {
+  std::string status = "ok";  // ok, diverged, singular, unobservable, failed
+  int iterations = 0;         // iterative only
+  double spectral_radius = 0; // iterative only
+  std::array<double, 8> error{};                  // estimate - truth, units of the parameter
+  std::array<std::optional<double>, 8> sigma{};   // reported 1-sigma
+};
+
+struct TrialRow {
+  long trial = 0;
+  int point = 0;
+  std::vector<MethodOutcome> methods;  // in StudySpec::methods order
+};
+
+struct RunOptions {
+  long first_trial = 0;  // [first, last) of the global trial index
+  long last_trial = -1;  // -1: all
+  int threads = 0;       // 0: all cores
+  bool sigmas = true;    // propagate sigmas for the seed's methods (joint always has them)
+  // Called from worker threads with the number of trials finished so far.
+  std::function<void(long done)> progress;
+};
+
+// The global trial range of shard k of n (1-based k): contiguous blocks.
+std::pair<long, long> ShardRange(long total, int k, int n);
+
+std::vector<TrialRow> RunTrials(const StudySpec& spec, const RunOptions& options);
+
+// What every trial of one grid point shares: its gyro, plan and sites, made once.
+struct PointSetup {
+  sim::GyroDescription gyro;
+  TestPlan plan;  // with the grid's dwell, repeats and true base azimuth
+  double azimuth_error_deg = 0.0;
+  double misalignment_rad = 0.0;
+  double passport_sigma_rad = 0.0;
+  Site site_true, site_told;
+};
+std::vector<PointSetup> PreparePoints(const StudySpec& spec);
+
+// One trial (at point `points[trial / trials_per_point]`), exposed for tests and benchmarks.
+TrialRow RunTrial(const StudySpec& spec, const std::vector<PointSetup>& points, long trial,
+                  bool sigmas);
+
+}  // namespace dtg::study

@@ -1,0 +1,221 @@
+#include "dtg/study/study_spec.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "dtg/error.h"
+#include "dtg/text_number.h"
+
+namespace dtg::study {
+
+const std::vector<std::string> kAxisNames = {
+    "misalignment_deg",       "passport_error_deg",   "base_azimuth_error_deg",
+    "latitude_error_deg",     "noise_current_sigma_mA", "adc_bits",
+    "turn_on_spread_deg_h",   "drift_random_walk_deg_h_per_rth", "lock_repeatability_arcsec",
+    "dwell_s",                "repeats",              "base_azimuth_deg"};
+
+const char* MethodName(Method m) {
+  switch (m) {
+    case Method::kAnalyticIdeal: return "analytic-ideal";
+    case Method::kAnalyticPassport: return "analytic-passport";
+    case Method::kIterative: return "iterative";
+    case Method::kJoint: return "joint";
+    case Method::kJointPassport: return "joint-passport";
+  }
+  return "?";
+}
+
+std::vector<GridPoint> StudySpec::Grid() const {
+  std::vector<GridPoint> grid(1);
+  for (size_t a = 0; a < axes.size(); ++a) {
+    std::vector<GridPoint> next;
+    for (const GridPoint& g : grid)
+      for (double v : axis_values[a]) {
+        GridPoint p = g;
+        p.values[axes[a]] = v;
+        next.push_back(p);
+      }
+    grid = next;
+  }
+  return grid;
+}
+
+long StudySpec::TotalTrials() const {
+  return static_cast<long>(Grid().size()) * trials_per_point;
+}
+
+namespace {
+
+std::string At(const std::string& src, const YAML::Node& n) {
+  return Where(src, n.Mark().line + 1, n.Mark().column + 1);
+}
+
+double Number(const std::string& src, const YAML::Node& n, const std::string& what) {
+  const std::optional<double> v = n.IsScalar() ? ParseFiniteDouble(n.Scalar()) : std::nullopt;
+  if (!v) ThrowBadInput("study.number", At(src, n) + ": " + what + " must be a finite number");
+  return *v;
+}
+
+void CheckAxisValue(const std::string& src, const YAML::Node& n, const std::string& axis, double v) {
+  auto fail = [&](const std::string& why) {
+    ThrowBadInput("study.range", At(src, n) + ": " + axis + " = " + FormatDouble(v) + ": " + why);
+  };
+  if (axis == "adc_bits" && (v < 0 || v > 24 || v != std::floor(v))) fail("a whole number 0..24");
+  if (axis == "repeats" && (v < 1 || v > 100 || v != std::floor(v))) fail("a whole number 1..100");
+  if (axis == "dwell_s" && !(v > 0)) fail("must be positive");
+  if (axis == "misalignment_deg" && (v < 0 || v > 30)) fail("must lie in [0, 30] deg");
+  if (axis == "base_azimuth_deg" && std::fabs(v) > 360) fail("must lie in [-360, 360] deg");
+  if (axis != "base_azimuth_error_deg" && axis != "latitude_error_deg" &&
+      axis != "base_azimuth_deg" && v < 0)
+    fail("must not be negative");
+}
+
+std::string Resolve(const std::string& study_path, const std::string& rel) {
+  namespace fs = std::filesystem;
+  const fs::path p(rel);
+  if (p.is_absolute()) return rel;
+  return (fs::path(study_path).parent_path() / p).lexically_normal().string();
+}
+
+}  // namespace
+
+StudySpec ReadStudySpecText(const std::string& path);
+
+StudySpec ReadStudySpec(const std::string& path) {
+  try {
+    return ReadStudySpecText(path);
+  } catch (const YAML::Exception& e) {
+    ThrowBadInput("study.schema", Where(path, e.mark.line + 1, e.mark.column + 1) + ": " + e.msg);
+  }
+}
+
+StudySpec ReadStudySpecText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) ThrowBadInput("study.open", path + ": cannot open study file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  StudySpec s;
+  s.source = path;
+  s.text = ss.str();
+  YAML::Node root;
+  try {
+    root = YAML::Load(s.text);
+  } catch (const YAML::Exception& e) {
+    ThrowBadInput("study.syntax", Where(path, e.mark.line + 1, e.mark.column + 1) + ": " + e.msg);
+  }
+  if (!root.IsMap()) ThrowBadInput("study.syntax", path + ": expected a mapping (dtg-study/1)");
+  const std::set<std::string> keys = {"format", "name", "description", "seed", "trials", "plan",
+                                      "gyro", "latitude_deg", "height_m", "methods",
+                                      "misalignment_pattern", "vary", "plot"};
+  for (const auto& kv : root)
+    if (!keys.count(kv.first.as<std::string>()))
+      ThrowBadInput("study.key", At(path, kv.first) + ": unknown key '" +
+                                     kv.first.as<std::string>() + "'");
+  if (!root["format"] || root["format"].as<std::string>() != "dtg-study/1")
+    ThrowBadInput("study.format", path + ": format must be dtg-study/1");
+  auto need = [&](const char* key) {
+    if (!root[key]) ThrowBadInput("study.key", path + ": '" + key + "' is required");
+    return root[key];
+  };
+  s.name = root["name"] ? root["name"].as<std::string>() : "study";
+  if (root["seed"]) {
+    const double seed = Number(path, root["seed"], "seed");
+    if (seed < 0 || seed != std::floor(seed) || seed > 9.0e15)
+      ThrowBadInput("study.range", At(path, root["seed"]) + ": seed must be a whole number >= 0");
+    s.seed = static_cast<std::uint64_t>(seed);
+  }
+  const double trials = Number(path, need("trials"), "trials");
+  if (trials < 1 || trials > 1e8 || trials != std::floor(trials))
+    ThrowBadInput("study.range", At(path, root["trials"]) + ": trials must be a whole number >= 1");
+  s.trials_per_point = static_cast<int>(trials);
+  s.plan_path = Resolve(path, need("plan").as<std::string>());
+  s.gyro_path = Resolve(path, need("gyro").as<std::string>());
+  s.plan = ReadTestPlanYaml(s.plan_path);
+  s.gyro = sim::ReadGyroDescriptionYaml(s.gyro_path);
+  s.latitude_deg = Number(path, need("latitude_deg"), "latitude_deg");
+  if (std::fabs(s.latitude_deg) > 90)
+    ThrowBadInput("study.range", At(path, root["latitude_deg"]) + ": latitude outside [-90, 90]");
+  if (root["height_m"]) s.height_m = Number(path, root["height_m"], "height_m");
+  const YAML::Node methods = need("methods");
+  if (!methods.IsSequence() || methods.size() == 0)
+    ThrowBadInput("study.schema", At(path, methods) + ": methods must be a non-empty list");
+  for (const YAML::Node& m : methods) {
+    const std::string name = m.as<std::string>();
+    bool found = false;
+    for (Method k : {Method::kAnalyticIdeal, Method::kAnalyticPassport, Method::kIterative,
+                     Method::kJoint, Method::kJointPassport})
+      if (name == MethodName(k)) {
+        s.methods.push_back(k);
+        found = true;
+      }
+    if (!found)
+      ThrowBadInput("study.method", At(path, m) + ": unknown method '" + name +
+                                        "' (analytic-ideal, analytic-passport, iterative, joint, "
+                                        "joint-passport)");
+  }
+  if (root["misalignment_pattern"]) {
+    const std::string p = root["misalignment_pattern"].as<std::string>();
+    if (p != "random" && p != "worst")
+      ThrowBadInput("study.value", At(path, root["misalignment_pattern"]) +
+                                       ": misalignment_pattern is random or worst");
+    s.worst_pattern = p == "worst";
+  }
+  if (const YAML::Node vary = root["vary"]) {
+    if (!vary.IsMap()) ThrowBadInput("study.schema", At(path, vary) + ": vary must be a mapping");
+    for (const auto& kv : vary) {
+      const std::string axis = kv.first.as<std::string>();
+      if (std::find(kAxisNames.begin(), kAxisNames.end(), axis) == kAxisNames.end()) {
+        std::string list;
+        for (const std::string& a : kAxisNames) list += (list.empty() ? "" : ", ") + a;
+        ThrowBadInput("study.axis", At(path, kv.first) + ": unknown axis '" + axis + "' (" + list + ")");
+      }
+      std::vector<double> values;
+      if (kv.second.IsSequence()) {
+        for (const YAML::Node& v : kv.second) values.push_back(Number(path, v, axis));
+      } else {
+        values.push_back(Number(path, kv.second, axis));
+      }
+      if (values.empty()) ThrowBadInput("study.schema", At(path, kv.second) + ": empty list");
+      for (size_t i = 0; i < values.size(); ++i)
+        CheckAxisValue(path, kv.second.IsSequence() ? kv.second[i] : kv.second, axis, values[i]);
+      s.axes.push_back(axis);
+      s.axis_values.push_back(values);
+    }
+  }
+  if (const YAML::Node plot = root["plot"]) {
+    if (plot["x"]) s.plot_x = plot["x"].as<std::string>();
+    if (plot["parameters"]) s.plot_parameters = plot["parameters"].as<std::vector<std::string>>();
+    if (plot["metric"]) s.plot_metrics = {plot["metric"].as<std::string>()};
+    if (plot["metrics"]) s.plot_metrics = plot["metrics"].as<std::vector<std::string>>();
+    if (plot["log_x"]) s.plot_log_x = plot["log_x"].as<bool>();
+    if (const YAML::Node ref = plot["reference"]) {
+      s.reference_title = ref["title"] ? ref["title"].as<std::string>() : "reference";
+      if (ref["values"])
+        for (const auto& kv : ref["values"])
+          s.reference[kv.first.as<std::string>()] = Number(path, kv.second, "reference value");
+    }
+    if (!s.plot_x.empty() && std::find(s.axes.begin(), s.axes.end(), s.plot_x) == s.axes.end())
+      ThrowBadInput("study.plot", At(path, plot["x"]) + ": plot x '" + s.plot_x +
+                                      "' is not one of the varied axes");
+    const std::set<std::string> metrics = {"rms", "scatter", "bias", "mean_sigma", "z2",
+                                           "failure_rate", "convergence_rate",
+                                           "predicted_convergence_rate", "mean_iterations",
+                                           "mean_spectral_radius"};
+    for (const std::string& m : s.plot_metrics)
+      if (!metrics.count(m))
+        ThrowBadInput("study.plot", At(path, plot) + ": unknown metric '" + m +
+                                        "' (rms, scatter, bias, mean_sigma, z2, failure_rate, "
+                                        "convergence_rate, predicted_convergence_rate, "
+                                        "mean_iterations, mean_spectral_radius)");
+  }
+  if (s.plot_x.empty() && !s.axes.empty()) s.plot_x = s.axes.front();
+  return s;
+}
+
+}  // namespace dtg::study

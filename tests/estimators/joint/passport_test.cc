@@ -1,0 +1,170 @@
+// Passport recovery and the observability facts of docs/physics.md section 11, checked on simulated
+// stands with the truth known.
+#include <gtest/gtest.h>
+
+#include "dtg/error.h"
+#include "dtg/estimators/joint/joint_estimator.h"
+#include "estimators/joint/joint_scenarios.h"
+
+namespace dtg {
+namespace {
+
+const Site kSite = MakeSite(55.75, 150.0);
+constexpr double kNoise_mA = 2e-4;  // ~0.015 deg/h on a 75 deg/h/mA gyro
+
+JointOptions EstimatePassport() {
+  JointOptions o;
+  o.estimate_passport = true;
+  return o;
+}
+
+// 8 positions x 4 base azimuths, 10-arcsec tilt priors: full rank, and every angle within 4 sigma
+// of the truth (also the gamma, whose gauge is mean gamma = 0 in truth and estimate).
+TEST(JointPassport, FourAzimuthsWithTiltPriorsRecoversEveryAngle) {
+  const auto plan = test::AzimuthPlan({0, 90, 180, 270});
+  int worst_trial = -1;
+  double worst_z = 0.0;
+  for (int trial = 0; trial < 10; ++trial) {
+    std::mt19937_64 rng(100 + trial);
+    const StandPassport truth =
+        test::GaugedRandomPassport(plan, 10.0 * kArcsecToRad, 0.05 * kDegToRad, rng);
+    const GyroParameters gyro = test::RandomGyro(rng);
+    MeasurementSet set =
+        test::SyntheticMeasurements(plan, gyro, test::RandomStartDrifts(plan, rng), truth, kSite);
+    test::AddCurrentNoise(&set, kNoise_mA, rng);
+    const CalibrationResult r = JointCalibration(
+        set, test::TiltPriorPassport(truth, 10.0 * kArcsecToRad), kSite, EstimatePassport());
+    EXPECT_EQ(r.rank, r.parameter_count);
+    EXPECT_EQ(r.parameter_count, 8 + 2 * 8 + 24);
+    for (const UnobservableDirection& d : r.unobservable)
+      EXPECT_GE(d.relative_singular_value, 1e-8);
+    ASSERT_TRUE(r.passport_deg.has_value());
+    for (const auto& [label, est] : *r.passport_deg)
+      for (int k = 0; k < 3; ++k) {
+        ASSERT_TRUE(est[k].sigma.has_value());
+        const double z =
+            (est[k].value - truth.positions.at(label).angles_rad[k] * kRadToDeg) / *est[k].sigma;
+        EXPECT_LT(std::abs(z), 4.0) << "trial " << trial << " " << label << " angle " << k;
+        if (std::abs(z) > worst_z) {
+          worst_z = std::abs(z);
+          worst_trial = trial;
+        }
+      }
+    // The gyro's scale factors come out too (within 4 sigma).
+    const GyroCalibration& g = r.gyros[0];
+    EXPECT_LT(std::abs(g.parameters.at("Kx").value - gyro.scale_deg_h_mA[kKx]),
+              4 * *g.parameters.at("Kx").sigma);
+  }
+  RecordProperty("worst_abs_z", std::to_string(worst_z) + " in trial " + std::to_string(worst_trial));
+}
+
+// Without priors the same plan loses 4 directions after the gauge: the common tilts (alpha, beta)
+// of each theta group are absorbed by the w0 of the starts at first order (docs/physics.md section 11).
+// At the second order they are barely seen (relative singular value ~2e-5), so they are listed
+// as near-unobservable rather than exactly null.
+TEST(JointPassport, FourAzimuthsWithoutPriorsLacksFourDirections) {
+  const auto plan = test::AzimuthPlan({0, 90, 180, 270});
+  std::mt19937_64 rng(9);
+  const StandPassport truth = test::GaugedRandomPassport(plan, 10.0 * kArcsecToRad, 0.0, rng);
+  const MeasurementSet set = test::SyntheticMeasurements(
+      plan, test::Table2Gyro(), test::RandomStartDrifts(plan, rng), truth, kSite);
+  const CalibrationResult r = JointCalibration(set, StandPassport{}, kSite, EstimatePassport());
+  int nulls = 0;
+  for (const UnobservableDirection& d : r.unobservable) {
+    EXPECT_LT(d.relative_singular_value, 1e-4);
+    ++nulls;
+    bool has_tilt = false, has_w0 = false;
+    for (const std::string& p : d.parameters) {
+      has_tilt = has_tilt || p.rfind("alpha[", 0) == 0 || p.rfind("beta[", 0) == 0;
+      has_w0 = has_w0 || p.rfind("w0", 0) == 0;
+      EXPECT_TRUE(p.rfind("gamma[", 0) != 0) << "the gauge should have fixed gamma: " << p;
+    }
+    EXPECT_TRUE(has_tilt && has_w0);
+  }
+  EXPECT_EQ(nulls, 4);
+}
+
+// The seed's plan (one azimuth, one mounting): 36 unknowns from 16 equations. Asked to estimate
+// the passport, the fit must refuse (exit 3) and, when allowed, list the lost directions.
+TEST(JointPassport, SeedPlanIsReportedUnobservable) {
+  const auto plan = test::EightPositionPlan();
+  std::mt19937_64 rng(4);
+  const StandPassport truth = test::RandomPassport(plan, 0.01, rng);
+  const MeasurementSet set = test::SyntheticMeasurements(
+      plan, test::Table2Gyro(), test::RandomStartDrifts(plan, rng), truth, kSite);
+  try {
+    JointCalibration(set, truth, kSite, EstimatePassport());
+    FAIL() << "expected unanswerable";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kUnanswerable);
+    EXPECT_NE(std::string(e.what()).find("alpha["), std::string::npos) << e.what();
+  }
+  JointOptions o = EstimatePassport();
+  o.allow_unobservable = true;
+  const CalibrationResult r = JointCalibration(set, truth, kSite, o);
+  EXPECT_EQ(r.parameter_count, 8 + 4 + 24);
+  // 16 equations; the mean-gamma gauge adds one: rank at most 17.
+  EXPECT_LE(r.rank, 17);
+  int nulls = 0;
+  for (const UnobservableDirection& d : r.unobservable) nulls += d.relative_singular_value < 1e-8;
+  EXPECT_EQ(nulls, r.parameter_count - r.rank);
+}
+
+// The null space of the seed's plan is reported in a readable basis: docs/physics.md section 11 says a
+// tilt common to all positions of one start is absorbed by that start's w0, so among the null
+// directions there must be, for each start and each tilt angle, one that moves exactly the four
+// positions' angle and one w0 of that start, and nothing else.
+TEST(JointPassport, SeedPlanNullDirectionsNameTheCommonTiltOfEachStart) {
+  const auto plan = test::EightPositionPlan();
+  std::mt19937_64 rng(5);
+  const MeasurementSet set = test::SyntheticMeasurements(
+      plan, test::Table2Gyro(), test::RandomStartDrifts(plan, rng), StandPassport{}, kSite);
+  JointOptions o = EstimatePassport();
+  o.allow_unobservable = true;
+  const CalibrationResult r = JointCalibration(set, StandPassport{}, kSite, o);
+  for (const char* group : {"1", "2"})
+    for (const char* angle : {"alpha", "beta"}) {
+      const std::string start = std::string("s") + group;
+      bool found = false;
+      for (const UnobservableDirection& d : r.unobservable) {
+        if (d.relative_singular_value >= 1e-8 || d.parameters.size() != 5) continue;
+        int angles = 0, w0 = 0;
+        for (const std::string& p : d.parameters) {
+          for (const char* letter : {"A", "B", "C", "D"})
+            angles += p == std::string(angle) + "[" + group + letter + "]";
+          w0 += p == "w0x[" + start + "]" || p == "w0y[" + start + "]";
+        }
+        found = found || (angles == 4 && w0 == 1);
+      }
+      EXPECT_TRUE(found) << "no null direction of " << angle << " over group " << group
+                         << " with a w0 of " << start;
+    }
+}
+
+// wh needs tilted positions: on the seed's plan nx*nz = ny*nz = 0 everywhere, so --fit-wh is
+// exactly unobservable there; adding theta = 45 deg positions makes it observable and recovered.
+TEST(JointPassport, WhNeedsTiltedPositions) {
+  std::mt19937_64 rng(21);
+  GyroParameters gyro = test::Table2Gyro();
+  gyro.wh_deg_h_g2 = 0.5;
+  JointOptions o;
+  o.fit_wh = true;
+  auto plan = test::EightPositionPlan();
+  MeasurementSet seed = test::SyntheticMeasurements(plan, gyro, test::RandomStartDrifts(plan, rng),
+                                                    StandPassport{}, kSite);
+  try {
+    JointCalibration(seed, StandPassport{}, kSite, o);
+    FAIL() << "expected unanswerable";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("wh"), std::string::npos) << e.what();
+  }
+  for (int k = 0; k < 4; ++k) plan.push_back({"3" + std::string(1, "ABCD"[k]), "s3", 45.0, 90.0 * k});
+  MeasurementSet tilted = test::SyntheticMeasurements(
+      plan, gyro, test::RandomStartDrifts(plan, rng), StandPassport{}, kSite);
+  const CalibrationResult r = JointCalibration(tilted, StandPassport{}, kSite, o);
+  EXPECT_NEAR(r.gyros[0].parameters.at("wh").value, 0.5, 1e-9);
+  EXPECT_TRUE(r.gyros[0].parameters.at("wh").fitted);
+}
+
+}  // namespace
+}  // namespace dtg

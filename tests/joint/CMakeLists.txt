@@ -1,8 +1,0 @@
-dtg_add_test(joint_residual_test SOURCES residual_test.cc LIBS dtg_estimators)
-dtg_add_test(joint_nested_arrow_test SOURCES nested_arrow_test.cc LIBS dtg_estimators)
-dtg_add_test(joint_analytic_agreement_test SOURCES analytic_agreement_test.cc LIBS dtg_estimators)
-dtg_add_test(joint_consistency_test SOURCES consistency_test.cc LIBS dtg_estimators)
-dtg_add_test(joint_passport_test SOURCES passport_test.cc LIBS dtg_estimators)
-dtg_add_test(joint_multigyro_test SOURCES multigyro_test.cc LIBS dtg_estimators)
-dtg_add_test(joint_cli_test SOURCES cli_test.cc LIBS dtg_estimators)
-dtg_add_test(joint_no_convergence_test SOURCES no_convergence_test.cc)
