@@ -22,7 +22,7 @@ struct HistoryOptions {
 int RunHistory(const HistoryOptions& o) {
   hw::Archive archive(o.archive, false);
   std::string out = fmt::format("{:<20} {:<32} {:<9}", "result time (UTC)", "session", "method");
-  for (const char* p : kGyroParameterNames) out += fmt::format(" {:>10}", p);
+  for (const ParameterInfo& p : kGyroParameterTable) out += fmt::format(" {:>10}", p.name);
   out += "\n";
   int shown = 0;
   for (const hw::SessionRecord& s : archive.Sessions()) {
@@ -34,10 +34,12 @@ int RunHistory(const HistoryOptions& o) {
                                             " is not dtg-calibration/1 JSON");
       const nlohmann::json& params = j["gyros"][0]["parameters"];
       out += fmt::format("{:<20} {:<32} {:<9}", r.created_utc, s.name, r.method);
-      for (const char* p : kGyroParameterNames)
+      for (const ParameterInfo& info : kGyroParameterTable) {
+        const char* p = info.name;
         out += params.contains(p) && params[p]["value"].is_number()
                    ? fmt::format(" {:>10.4f}", params[p]["value"].get<double>())
                    : fmt::format(" {:>10}", "-");
+      }
       out += "\n";
       ++shown;
     }

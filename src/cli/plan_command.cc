@@ -48,21 +48,19 @@ nlohmann::ordered_json ReportJson(const PlanReport& r) {
   j["file"] = r.path;
   const nlohmann::ordered_json full = ToJson(r.prediction);
   for (const GyroCalibration& g : r.prediction.gyros) {
-    for (const char* name : kGyroParameterNames) {
-      const auto it = g.parameters.find(name);
+    for (const ParameterInfo& info : kGyroParameterTable) {
+      const auto it = g.parameters.find(info.name);
       if (it != g.parameters.end() && it->second.fitted)
-        j["parameters"][name] = SigmaJson(it->second, UnitOfParameter(name));
+        j["parameters"][info.name] = SigmaJson(it->second, info.unit);
     }
-    for (const auto& [start, w0] : g.drift_deg_h) {
-      j["drift"][start]["w0x"] = SigmaJson(w0[0], "deg/h");
-      j["drift"][start]["w0y"] = SigmaJson(w0[1], "deg/h");
-    }
+    for (const auto& [start, w0] : g.drift_deg_h)
+      for (const ParameterInfo& info : kStartDriftTable)
+        j["drift"][start][info.name] = SigmaJson(w0[info.index], info.unit);
   }
   if (r.prediction.passport_deg)
     for (const auto& [label, a] : *r.prediction.passport_deg) {
-      j["passport"][label]["alpha_deg"] = SigmaJson(a[0], "deg");
-      j["passport"][label]["beta_deg"] = SigmaJson(a[1], "deg");
-      j["passport"][label]["gamma_deg"] = SigmaJson(a[2], "deg");
+      for (const ParameterInfo& info : kAngleTable)
+        j["passport"][label][std::string(info.name) + "_deg"] = SigmaJson(a[info.index], info.unit);
     }
   j["rank"] = r.prediction.rank;
   j["parameter_count"] = r.prediction.parameter_count;
@@ -113,12 +111,13 @@ int RunPlan(const PlanOptions& o) {
   std::string out = fmt::format("{:<18}", "predicted 1-sigma");
   for (const PlanReport& r : reports) out += fmt::format(" {:>14}", r.plan.name.substr(0, 14));
   out += "  unit\n";
-  for (const char* name : kGyroParameterNames) {
+  for (const ParameterInfo& info : kGyroParameterTable) {
+    const char* name = info.name;
     const auto& p0 = reports.front().prediction.gyros.front().parameters;
     if (!p0.count(name) || !p0.at(name).fitted) continue;
     out += fmt::format("{:<18}", name);
     for (const PlanReport& r : reports) out += " " + Cell(r.prediction.gyros.front().parameters.at(name));
-    out += fmt::format("  {}\n", UnitOfParameter(name));
+    out += fmt::format("  {}\n", info.unit);
   }
   auto line = [&](const char* what, auto value) {
     out += fmt::format("{:<18}", what);

@@ -7,34 +7,21 @@
 namespace dtg {
 
 const char* UnitOfParameter(const std::string& name) {
-  if (name[0] == 'K') return "deg/h/mA";
-  if (name == "wh") return "deg/h/g^2";
-  if (name.rfind("w0", 0) == 0) return "deg/h";
-  return "deg/h/g";
+  if (const ParameterInfo* p = FindGyroParameter(name)) return p->unit;
+  return kStartDriftTable[0].unit;  // w0x[...], w0y[...]
 }
 
 GyroParameters GyroCalibration::Values() const {
   GyroParameters p;
-  auto v = [&](const char* n) {
-    const auto it = parameters.find(n);
-    return it == parameters.end() ? 0.0 : it->second.value;
-  };
-  p.scale_deg_h_mA = {v("Kx"), v("Kxy"), v("Kyx"), v("Ky")};
-  p.gdrift_deg_h_g = {v("wgx"), v("wgy"), v("wkvx"), v("wkvy")};
-  p.wh_deg_h_g2 = v("wh");
+  for (const ParameterInfo& info : kGyroParameterTable) {
+    const auto it = parameters.find(info.name);
+    p.Value(info) = it == parameters.end() ? 0.0 : it->second.value;
+  }
   return p;
 }
 
 void GyroCalibration::SetValues(const GyroParameters& p) {
-  parameters["Kx"].value = p.scale_deg_h_mA[kKx];
-  parameters["Kxy"].value = p.scale_deg_h_mA[kKxy];
-  parameters["Kyx"].value = p.scale_deg_h_mA[kKyx];
-  parameters["Ky"].value = p.scale_deg_h_mA[kKy];
-  parameters["wgx"].value = p.gdrift_deg_h_g[kWgx];
-  parameters["wgy"].value = p.gdrift_deg_h_g[kWgy];
-  parameters["wkvx"].value = p.gdrift_deg_h_g[kWkvx];
-  parameters["wkvy"].value = p.gdrift_deg_h_g[kWkvy];
-  parameters["wh"].value = p.wh_deg_h_g2;
+  for (const ParameterInfo& info : kGyroParameterTable) parameters[info.name].value = p.Value(info);
 }
 
 namespace {
@@ -58,15 +45,15 @@ nlohmann::ordered_json ToJson(const CalibrationResult& r) {
     nlohmann::ordered_json gj;
     gj["id"] = g.id;
     nlohmann::ordered_json params;
-    for (const char* name : kGyroParameterNames) {
-      const auto it = g.parameters.find(name);
-      if (it != g.parameters.end()) params[name] = EstimateJson(it->second, UnitOfParameter(name));
+    for (const ParameterInfo& info : kGyroParameterTable) {
+      const auto it = g.parameters.find(info.name);
+      if (it != g.parameters.end()) params[info.name] = EstimateJson(it->second, info.unit);
     }
     gj["parameters"] = params;
     nlohmann::ordered_json drift = nlohmann::ordered_json::object();
     for (const auto& [start, w0] : g.drift_deg_h) {
-      drift[start]["w0x"] = EstimateJson(w0[0], "deg/h");
-      drift[start]["w0y"] = EstimateJson(w0[1], "deg/h");
+      for (const ParameterInfo& info : kStartDriftTable)
+        drift[start][info.name] = EstimateJson(w0[info.index], info.unit);
     }
     gj["drift"] = drift;
     j["gyros"].push_back(gj);
@@ -74,9 +61,8 @@ nlohmann::ordered_json ToJson(const CalibrationResult& r) {
   if (r.passport_deg) {
     nlohmann::ordered_json p = nlohmann::ordered_json::object();
     for (const auto& [label, a] : *r.passport_deg) {
-      p[label]["alpha_deg"] = EstimateJson(a[0], nullptr);
-      p[label]["beta_deg"] = EstimateJson(a[1], nullptr);
-      p[label]["gamma_deg"] = EstimateJson(a[2], nullptr);
+      for (const ParameterInfo& info : kAngleTable)
+        p[label][std::string(info.name) + "_deg"] = EstimateJson(a[info.index], nullptr);
     }
     j["passport"] = p;
   }
@@ -111,20 +97,19 @@ std::string FormatCalibrationTable(const CalibrationResult& r) {
   for (const GyroCalibration& g : r.gyros) {
     out += fmt::format("gyro {}\n  {:<16} {:>14} {:>12} {}\n", g.id, "parameter", "value",
                        "sigma", "unit");
-    for (const char* name : kGyroParameterNames) {
-      const auto it = g.parameters.find(name);
-      if (it != g.parameters.end()) row(name, it->second, UnitOfParameter(name));
+    for (const ParameterInfo& info : kGyroParameterTable) {
+      const auto it = g.parameters.find(info.name);
+      if (it != g.parameters.end()) row(info.name, it->second, info.unit);
     }
-    for (const auto& [start, w0] : g.drift_deg_h) {
-      row("w0x[" + start + "]", w0[0], "deg/h");
-      row("w0y[" + start + "]", w0[1], "deg/h");
-    }
+    for (const auto& [start, w0] : g.drift_deg_h)
+      for (const ParameterInfo& info : kStartDriftTable)
+        row(std::string(info.name) + "[" + start + "]", w0[info.index], info.unit);
   }
   if (r.passport_deg) {
     out += "passport (estimated)\n";
-    const char* names[3] = {"alpha", "beta", "gamma"};
     for (const auto& [label, a] : *r.passport_deg)
-      for (int k = 0; k < 3; ++k) row(std::string(names[k]) + "[" + label + "]", a[k], "deg");
+      for (const ParameterInfo& info : kAngleTable)
+        row(std::string(info.name) + "[" + label + "]", a[info.index], info.unit);
   }
   out += fmt::format("fit: residual rms {:.6g} deg/h, dof {}", r.residual_rms_deg_h, r.dof);
   if (r.chi2) out += fmt::format(", chi2 {:.4g}", *r.chi2);

@@ -18,14 +18,12 @@ struct Estimate {
   bool fitted = true;           // false: held at `value`, not estimated
 };
 
-// Contract names, in output order; units: K* deg/h/mA, wg*/wkv* deg/h/g, wh deg/h/g^2.
-constexpr std::array<const char*, 9> kGyroParameterNames = {
-    "Kx", "Ky", "Kxy", "Kyx", "wgx", "wgy", "wkvx", "wkvy", "wh"};
+// The unit of a gyro or start-drift parameter named as in dtg/parameters.h.
 const char* UnitOfParameter(const std::string& name);
 
 struct GyroCalibration {
   std::string id = "gyro";
-  std::map<std::string, Estimate> parameters;                 // keys of kGyroParameterNames
+  std::map<std::string, Estimate> parameters;                 // names of kGyroParameterTable
   std::map<std::string, std::array<Estimate, 2>> drift_deg_h;  // start -> (w0x, w0y)
 
   // Point values as the model's blocks.

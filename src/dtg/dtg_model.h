@@ -13,48 +13,54 @@
 //   n      = At (0, 0, 1)            g          specific force at rest (points up) in the case
 //   J = (Jx, Jy)                     mA         torquer currents
 //
-// Parameter blocks are grouped by physical meaning (docs/developing.md rule 5); their layouts are below so
-// that Ceres blocks, result I/O and the simulator use the same index names.
+// The parameters' identities (names, units, blocks, their place and sign in K and Wn) are the
+// table of dtg/parameters.h; K and Wn are assembled from it, so the sign of wkvx is written once.
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <array>
 
+#include "dtg/parameters.h"
 #include "dtg/rotations.h"
 
 namespace dtg {
 
-// Scale block, deg/h/mA.
-enum ScaleIndex { kKx = 0, kKxy = 1, kKyx = 2, kKy = 3, kScaleSize = 4 };
-// g-dependent drift block, deg/h/g.
-enum GDriftIndex { kWgx = 0, kWgy = 1, kWkvx = 2, kWkvy = 3, kGDriftSize = 4 };
-// Turn-on drift block, deg/h.
-enum StartDriftIndex { kW0x = 0, kW0y = 1, kStartDriftSize = 2 };
-// Orientation-error block of one stand position, rad.
-enum AngleIndex { kAlpha = 0, kBeta = 1, kGamma = 2, kAngleSize = 3 };
+// The 2x2 model matrix of a block (K from scale, Wn from gdrift): element (row, col) of each of
+// the block's table entries is sign * value.
+template <typename T>
+Eigen::Matrix<T, 2, 2> ModelMatrix(Block block, const T* values) {
+  Eigen::Matrix<T, 2, 2> m;
+  for (const ParameterInfo& p : kGyroParameterTable)
+    if (p.block == block) m(p.row, p.col) = p.sign > 0 ? values[p.index] : -values[p.index];
+  return m;
+}
 
-// The parameters of one gyro that do not change between starts.
+// The parameters of one gyro that do not change between starts, stored by block (the layouts of
+// dtg/parameters.h); a table entry reads and writes its value through Value().
 struct GyroParameters {
-  std::array<double, kScaleSize> scale_deg_h_mA{};   // Kx, Kxy, Kyx, Ky
-  std::array<double, kGDriftSize> gdrift_deg_h_g{};  // wgx, wgy, wkvx, wkvy
+  std::array<double, kScaleSize> scale_deg_h_mA{};   // layout ScaleIndex
+  std::array<double, kGDriftSize> gdrift_deg_h_g{};  // layout GDriftIndex
   double wh_deg_h_g2 = 0.0;                          // anisoelastic
 
-  Eigen::Matrix2d K() const {
-    Eigen::Matrix2d k;
-    k << scale_deg_h_mA[kKx], scale_deg_h_mA[kKxy], scale_deg_h_mA[kKyx], scale_deg_h_mA[kKy];
-    return k;
+  double& Value(const ParameterInfo& p) {
+    switch (p.block) {
+      case Block::kScale: return scale_deg_h_mA[p.index];
+      case Block::kGDrift: return gdrift_deg_h_g[p.index];
+      default: return wh_deg_h_g2;
+    }
   }
-  Eigen::Matrix2d Wn() const {
-    Eigen::Matrix2d w;
-    w << gdrift_deg_h_g[kWgx], -gdrift_deg_h_g[kWkvx], gdrift_deg_h_g[kWkvy], gdrift_deg_h_g[kWgy];
-    return w;
-  }
-  void SetK(const Eigen::Matrix2d& k) {
-    scale_deg_h_mA = {k(0, 0), k(0, 1), k(1, 0), k(1, 1)};
-  }
-  void SetWn(const Eigen::Matrix2d& w) {
-    gdrift_deg_h_g = {w(0, 0), w(1, 1), -w(0, 1), w(1, 0)};
+  double Value(const ParameterInfo& p) const { return const_cast<GyroParameters*>(this)->Value(p); }
+
+  Eigen::Matrix2d K() const { return ModelMatrix(Block::kScale, scale_deg_h_mA.data()); }
+  Eigen::Matrix2d Wn() const { return ModelMatrix(Block::kGDrift, gdrift_deg_h_g.data()); }
+  void SetK(const Eigen::Matrix2d& k) { SetFromMatrix(Block::kScale, k); }
+  void SetWn(const Eigen::Matrix2d& w) { SetFromMatrix(Block::kGDrift, w); }
+
+ private:
+  void SetFromMatrix(Block block, const Eigen::Matrix2d& m) {
+    for (const ParameterInfo& p : kGyroParameterTable)
+      if (p.block == block) Value(p) = p.sign > 0 ? m(p.row, p.col) : -m(p.row, p.col);
   }
 };
 
@@ -77,9 +83,10 @@ CaseInputs<T> CaseInputsOf(const Mat3<T>& At, const Eigen::Vector3d& w_g_deg_h) 
 // The g-dependent part Wn n + wh nz n, deg/h.
 template <typename T>
 Eigen::Matrix<T, 2, 1> GDependentDrift(const T* gdrift, const T& wh, const Eigen::Matrix<T, 3, 1>& n) {
+  const Eigen::Matrix<T, 2, 2> Wn = ModelMatrix(Block::kGDrift, gdrift);
   Eigen::Matrix<T, 2, 1> d;
-  d(0) = gdrift[kWgx] * n(0) - gdrift[kWkvx] * n(1) + wh * n(0) * n(2);
-  d(1) = gdrift[kWkvy] * n(0) + gdrift[kWgy] * n(1) + wh * n(1) * n(2);
+  d(0) = Wn(0, 0) * n(0) + Wn(0, 1) * n(1) + wh * n(0) * n(2);
+  d(1) = Wn(1, 0) * n(0) + Wn(1, 1) * n(1) + wh * n(1) * n(2);
   return d;
 }
 
@@ -89,9 +96,10 @@ Eigen::Matrix<T, 2, 1> RateResidual_deg_h(const T* scale, const T* gdrift, const
                                           const T* w0, const CaseInputs<T>& in,
                                           const Eigen::Matrix<TJ, 2, 1>& J_mA) {
   const Eigen::Matrix<T, 2, 1> g = GDependentDrift(gdrift, wh, in.n_c_g);
+  const Eigen::Matrix<T, 2, 2> K = ModelMatrix(Block::kScale, scale);
   Eigen::Matrix<T, 2, 1> r;
-  r(0) = w0[kW0x] + g(0) + scale[kKx] * T(J_mA(0)) + scale[kKxy] * T(J_mA(1)) - in.w_c_deg_h(0);
-  r(1) = w0[kW0y] + g(1) + scale[kKyx] * T(J_mA(0)) + scale[kKy] * T(J_mA(1)) - in.w_c_deg_h(1);
+  r(0) = w0[kW0x] + g(0) + K(0, 0) * T(J_mA(0)) + K(0, 1) * T(J_mA(1)) - in.w_c_deg_h(0);
+  r(1) = w0[kW0y] + g(1) + K(1, 0) * T(J_mA(0)) + K(1, 1) * T(J_mA(1)) - in.w_c_deg_h(1);
   return r;
 }
 
@@ -103,10 +111,11 @@ Eigen::Matrix<T, 2, 1> PredictCurrents_mA(const T* scale, const T* gdrift, const
   const T bx = in.w_c_deg_h(0) - w0[kW0x] - g(0);
   const T by = in.w_c_deg_h(1) - w0[kW0y] - g(1);
   // Explicit 2x2 inverse: cheap, and differentiable by Jets without pivoting branches.
-  const T det = scale[kKx] * scale[kKy] - scale[kKxy] * scale[kKyx];
+  const Eigen::Matrix<T, 2, 2> K = ModelMatrix(Block::kScale, scale);
+  const T det = K(0, 0) * K(1, 1) - K(0, 1) * K(1, 0);
   Eigen::Matrix<T, 2, 1> J;
-  J(0) = (scale[kKy] * bx - scale[kKxy] * by) / det;
-  J(1) = (-scale[kKyx] * bx + scale[kKx] * by) / det;
+  J(0) = (K(1, 1) * bx - K(0, 1) * by) / det;
+  J(1) = (-K(1, 0) * bx + K(0, 0) * by) / det;
   return J;
 }
 

@@ -1,2 +1,3 @@
 dtg_add_test(core_model_test SOURCES model_test.cc)
 dtg_add_test(core_io_test SOURCES io_test.cc)
+dtg_add_test(core_parameters_test SOURCES parameters_test.cc)

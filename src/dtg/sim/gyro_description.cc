@@ -26,23 +26,15 @@ std::string At(const std::string& source, const YAML::Node& n) {
 // Where each numeric key goes; one table so that the reader, the error message listing the
 // allowed keys and the documentation cannot drift apart.
 std::map<std::string, double*> NumericKeys(GyroDescription& g) {
-  GyroParameters& p = g.parameters;
-  return {{"Kx", &p.scale_deg_h_mA[kKx]},
-          {"Ky", &p.scale_deg_h_mA[kKy]},
-          {"Kxy", &p.scale_deg_h_mA[kKxy]},
-          {"Kyx", &p.scale_deg_h_mA[kKyx]},
-          {"wgx", &p.gdrift_deg_h_g[kWgx]},
-          {"wgy", &p.gdrift_deg_h_g[kWgy]},
-          {"wkvx", &p.gdrift_deg_h_g[kWkvx]},
-          {"wkvy", &p.gdrift_deg_h_g[kWkvy]},
-          {"wh", &p.wh_deg_h_g2},
-          {"w0x", &g.w0_mean_deg_h(0)},
-          {"w0y", &g.w0_mean_deg_h(1)},
-          {"noise_current_sigma_mA", &g.noise.noise_current_sigma_mA},
-          {"turn_on_spread_deg_h", &g.noise.turn_on_spread_deg_h},
-          {"drift_random_walk_deg_h_per_rth", &g.noise.drift_random_walk_deg_h_per_rth},
-          {"adc_range_mA", &g.noise.adc_range_mA},
-          {"lock_repeatability_arcsec", &g.noise.lock_repeatability_arcsec}};
+  std::map<std::string, double*> keys;
+  for (const ParameterInfo& info : kGyroParameterTable) keys[info.name] = &g.parameters.Value(info);
+  for (const ParameterInfo& info : kStartDriftTable) keys[info.name] = &g.w0_mean_deg_h(info.index);
+  keys.insert({{"noise_current_sigma_mA", &g.noise.noise_current_sigma_mA},
+               {"turn_on_spread_deg_h", &g.noise.turn_on_spread_deg_h},
+               {"drift_random_walk_deg_h_per_rth", &g.noise.drift_random_walk_deg_h_per_rth},
+               {"adc_range_mA", &g.noise.adc_range_mA},
+               {"lock_repeatability_arcsec", &g.noise.lock_repeatability_arcsec}});
+  return keys;
 }
 
 GyroDescription ReadRoot(const YAML::Node& root, const std::string& source) {
@@ -61,8 +53,8 @@ GyroDescription ReadRoot(const YAML::Node& root, const std::string& source) {
       const std::optional<double> v = value.IsScalar() ? ParseFiniteDouble(value.Scalar()) : std::nullopt;
       if (!v) ThrowBadInput("gyro.number", where + ": " + key + " must be a finite number");
       *it->second = *v;
-      has_kx |= key == "Kx";
-      has_ky |= key == "Ky";
+      has_kx |= it->second == &g.parameters.scale_deg_h_mA[kKx];
+      has_ky |= it->second == &g.parameters.scale_deg_h_mA[kKy];
     } else if (key == "adc_bits") {
       const std::optional<long> v = value.IsScalar() ? ParseLong(value.Scalar()) : std::nullopt;
       if (!v || *v < 0 || *v > 24)

@@ -11,17 +11,8 @@ nlohmann::ordered_json GyroDescriptionJson(const GyroDescription& g) {
   const GyroParameters& p = g.parameters;
   nlohmann::ordered_json j;
   j["id"] = g.id;
-  j["Kx"] = p.scale_deg_h_mA[kKx];
-  j["Ky"] = p.scale_deg_h_mA[kKy];
-  j["Kxy"] = p.scale_deg_h_mA[kKxy];
-  j["Kyx"] = p.scale_deg_h_mA[kKyx];
-  j["wgx"] = p.gdrift_deg_h_g[kWgx];
-  j["wgy"] = p.gdrift_deg_h_g[kWgy];
-  j["wkvx"] = p.gdrift_deg_h_g[kWkvx];
-  j["wkvy"] = p.gdrift_deg_h_g[kWkvy];
-  j["wh"] = p.wh_deg_h_g2;
-  j["w0x"] = g.w0_mean_deg_h(0);
-  j["w0y"] = g.w0_mean_deg_h(1);
+  for (const ParameterInfo& info : kGyroParameterTable) j[info.name] = p.Value(info);
+  for (const ParameterInfo& info : kStartDriftTable) j[info.name] = g.w0_mean_deg_h(info.index);
   j["noise_current_sigma_mA"] = g.noise.noise_current_sigma_mA;
   j["turn_on_spread_deg_h"] = g.noise.turn_on_spread_deg_h;
   j["drift_random_walk_deg_h_per_rth"] = g.noise.drift_random_walk_deg_h_per_rth;
@@ -39,7 +30,8 @@ nlohmann::ordered_json StaticTruthJson(const StaticSimulation& sim, std::uint64_
   j["seed"] = seed;
   j["gyro"] = GyroDescriptionJson(t.gyro);
   nlohmann::ordered_json starts = nlohmann::ordered_json::object();
-  for (const StartTruth& s : t.starts) starts[s.id] = {{"w0x", s.w0_deg_h(0)}, {"w0y", s.w0_deg_h(1)}};
+  for (const StartTruth& s : t.starts)
+    for (const ParameterInfo& info : kStartDriftTable) starts[s.id][info.name] = s.w0_deg_h(info.index);
   j["starts"] = starts;
   nlohmann::ordered_json visits = nlohmann::ordered_json::array();
   for (const VisitTruth& v : t.visits) {

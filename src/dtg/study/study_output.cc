@@ -45,8 +45,8 @@ std::vector<std::string> SplitComma(const std::string& line) {
 struct Accumulator {
   long n = 0, failures = 0, rho_below_1 = 0;
   double iterations = 0, spectral_radius = 0;
-  std::array<double, 8> sum{}, sum_sq{}, sigma_sum{}, z2_sum{};
-  std::array<long, 8> sigma_n{};
+  ScoredValues sum{}, sum_sq{}, sigma_sum{}, z2_sum{};
+  std::array<long, kSeedParameterCount> sigma_n{};
 };
 
 }  // namespace
@@ -80,7 +80,7 @@ std::string FormatTrialsCsvRows(const StudySpec& spec, const std::vector<TrialRo
       out += prefix + "," + MethodName(spec.methods[m]) + "," + o.status + "," +
              std::to_string(o.iterations) + "," + FormatDouble(o.spectral_radius);
       const bool ok = o.status == "ok" || o.status == "unobservable";
-      for (int k = 0; k < 8; ++k) {
+      for (std::size_t k = 0; k < kSeedParameterCount; ++k) {
         out += "," + (ok ? FormatDouble(o.error[k]) : std::string());
         out += "," + (ok && o.sigma[k] ? FormatDouble(*o.sigma[k]) : std::string());
       }
@@ -113,7 +113,7 @@ std::string SummarizeTrialsCsv(const StudySpec& spec, const std::string& csv_tex
       ++a.failures;
       continue;
     }
-    for (int k = 0; k < 8; ++k) {
+    for (std::size_t k = 0; k < kSeedParameterCount; ++k) {
       const double e = std::stod(f[base + 4 + 2 * k]);
       a.sum[k] += e;
       a.sum_sq[k] += e * e;
@@ -149,7 +149,7 @@ std::string SummarizeTrialsCsv(const StudySpec& spec, const std::string& csv_tex
       mj["mean_iterations"] = a.n ? a.iterations / a.n : 0.0;
       mj["mean_spectral_radius"] = a.n ? a.spectral_radius / a.n : 0.0;
       const long ok = a.n - a.failures;
-      for (int k = 0; k < 8; ++k) {
+      for (std::size_t k = 0; k < kSeedParameterCount; ++k) {
         nlohmann::ordered_json q;
         if (ok > 0) {
           const double mean = a.sum[k] / ok;

@@ -24,10 +24,10 @@ double Value(const GridPoint& g, const char* axis, double fallback) {
   return it == g.values.end() ? fallback : it->second;
 }
 
-std::array<double, 8> TruthVector(const GyroParameters& g) {
-  return {g.scale_deg_h_mA[kKx],  g.scale_deg_h_mA[kKy],  g.scale_deg_h_mA[kKxy],
-          g.scale_deg_h_mA[kKyx], g.gdrift_deg_h_g[kWgx], g.gdrift_deg_h_g[kWgy],
-          g.gdrift_deg_h_g[kWkvx], g.gdrift_deg_h_g[kWkvy]};
+ScoredValues TruthVector(const GyroParameters& g) {
+  ScoredValues v{};
+  for (std::size_t k = 0; k < v.size(); ++k) v[k] = g.Value(kGyroParameterTable[k]);
+  return v;
 }
 
 // The worst sign pattern depends only on the plan and the nominal gyro: found once per spec.
@@ -49,24 +49,24 @@ const std::map<std::string, std::array<int, 3>>& WorstPatternOf(const StudySpec&
   return it->second;
 }
 
-void Score(const CalibrationResult& c, const std::array<double, 8>& truth, MethodOutcome* out) {
+void Score(const CalibrationResult& c, const ScoredValues& truth, MethodOutcome* out) {
   const GyroCalibration& g = c.gyros.at(0);
-  for (int k = 0; k < 8; ++k) {
+  for (std::size_t k = 0; k < truth.size(); ++k) {
     const Estimate& e = g.parameters.at(kScoredParameters[k]);
     out->error[k] = e.value - truth[k];
     out->sigma[k] = e.sigma;
   }
 }
 
-void ScoreSeed(const SeedSolution& s, const std::optional<Eigen::VectorXd>& sigma,
-               const std::array<double, 8>& truth, MethodOutcome* out) {
+void ScoreSeed(const SeedSolution& s, const std::optional<SeedSigmas>& sigma,
+               const ScoredValues& truth, MethodOutcome* out) {
   GyroParameters est;
   est.SetK(s.K_deg_h_mA);
   est.SetWn(s.Wn_deg_h_g);
-  const std::array<double, 8> v = TruthVector(est);
-  for (int k = 0; k < 8; ++k) {
+  const ScoredValues v = TruthVector(est);
+  for (std::size_t k = 0; k < v.size(); ++k) {
     out->error[k] = v[k] - truth[k];
-    if (sigma) out->sigma[k] = (*sigma)(k);
+    if (sigma) out->sigma[k] = sigma->gyro[k];
   }
 }
 
@@ -156,7 +156,7 @@ TrialRow RunTrial(const StudySpec& spec, const std::vector<PointSetup>& points, 
   sim::StaticSimulation simulation = sim::SimulateStatic(plan, gyro, truth, site_true, rng, sim_options);
   MeasurementSet& set = simulation.measurements;
   for (MeasurementRow& r : set.rows) r.base_azimuth_deg -= azimuth_error_deg;
-  const std::array<double, 8> truth_vector = TruthVector(gyro.parameters);
+  const ScoredValues truth_vector = TruthVector(gyro.parameters);
   const std::string gyro_id = set.rows.front().gyro;
 
   for (Method method : spec.methods) {

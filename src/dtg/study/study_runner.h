@@ -12,21 +12,27 @@
 #include <string>
 #include <vector>
 
+#include "dtg/parameters.h"
 #include "dtg/site.h"
 #include "dtg/study/study_spec.h"
 
 namespace dtg::study {
 
-// The gyro parameters a study scores, in this order (contract names).
-constexpr std::array<const char*, 8> kScoredParameters = {"Kx",  "Ky",  "Kxy",  "Kyx",
-                                                          "wgx", "wgy", "wkvx", "wkvy"};
+// The gyro parameters a study scores: the seed's, the first kSeedParameterCount entries of the
+// parameter table (dtg/parameters.h), whose order every scored array below follows.
+inline constexpr std::array<const char*, kSeedParameterCount> kScoredParameters = [] {
+  std::array<const char*, kSeedParameterCount> names{};
+  for (std::size_t i = 0; i < names.size(); ++i) names[i] = kGyroParameterTable[i].name;
+  return names;
+}();
+using ScoredValues = std::array<double, kSeedParameterCount>;
 
 struct MethodOutcome {
   std::string status = "ok";  // ok, diverged, singular, unobservable, failed
   int iterations = 0;         // iterative only
   double spectral_radius = 0; // iterative only
-  std::array<double, 8> error{};                  // estimate - truth, units of the parameter
-  std::array<std::optional<double>, 8> sigma{};   // reported 1-sigma
+  ScoredValues error{};                                        // estimate - truth, parameter's unit
+  std::array<std::optional<double>, kSeedParameterCount> sigma{};  // reported 1-sigma
 };
 
 struct TrialRow {

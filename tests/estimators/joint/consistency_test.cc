@@ -43,16 +43,16 @@ void CheckConsistency(const std::vector<test::SyntheticPosition>& plan, const Jo
     test::AddCurrentNoise(&noisy, 3e-4, noise_rng);
     const CalibrationResult r = JointCalibration(noisy, given, site, o);
     for (int i = 0; i < 8; ++i) {
-      const Estimate& e = r.gyros[0].parameters.at(kGyroParameterNames[i]);
+      const Estimate& e = r.gyros[0].parameters.at(kGyroParameterTable[i].name);
       ASSERT_TRUE(e.sigma.has_value());
       const double z = (e.value - true_values[i]) / *e.sigma;
       mean_z2[i] += z * z / kSets;
     }
   }
   for (int i = 0; i < 8; ++i) {
-    EXPECT_GE(mean_z2[i], 0.85) << kGyroParameterNames[i];
-    EXPECT_LE(mean_z2[i], 1.18) << kGyroParameterNames[i];
-    ::testing::Test::RecordProperty(std::string("mean_z2_") + kGyroParameterNames[i], std::to_string(mean_z2[i]));
+    EXPECT_GE(mean_z2[i], 0.85) << kGyroParameterTable[i].name;
+    EXPECT_LE(mean_z2[i], 1.18) << kGyroParameterTable[i].name;
+    ::testing::Test::RecordProperty(std::string("mean_z2_") + kGyroParameterTable[i].name, std::to_string(mean_z2[i]));
   }
 }
 

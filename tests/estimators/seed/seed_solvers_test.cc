@@ -294,7 +294,7 @@ TEST(SeedSigmas, MatchFiniteDifferencePropagation) {
     const CalibrationResult c =
         iterative ? IterativeCalibration(p, IterativeOptions{}) : AnalyticCalibration(p);
     std::vector<double> v;
-    for (int k = 0; k < 8; ++k) v.push_back(c.gyros[0].parameters.at(kGyroParameterNames[k]).value);
+    for (int k = 0; k < 8; ++k) v.push_back(c.gyros[0].parameters.at(kGyroParameterTable[k].name).value);
     for (const auto& [start, w0] : c.gyros[0].drift_deg_h) {
       v.push_back(w0[0].value);
       v.push_back(w0[1].value);
@@ -317,7 +317,7 @@ TEST(SeedSigmas, MatchFiniteDifferencePropagation) {
         }
       }
     std::vector<double> sig;
-    for (int k = 0; k < 8; ++k) sig.push_back(*c0.gyros[0].parameters.at(kGyroParameterNames[k]).sigma);
+    for (int k = 0; k < 8; ++k) sig.push_back(*c0.gyros[0].parameters.at(kGyroParameterTable[k].name).sigma);
     for (const auto& [start, w0] : c0.gyros[0].drift_deg_h) {
       sig.push_back(*w0[0].sigma);
       sig.push_back(*w0[1].sigma);

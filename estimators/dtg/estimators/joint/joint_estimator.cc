@@ -41,6 +41,19 @@ bool JointOptions::Validate(std::string* why) const {
 
 namespace {
 
+// The column names of a parameter block in its layout order, from the parameter table, with a
+// suffix such as "[s1]" or "[1A]".
+std::vector<std::string> BlockColumnNames(Block block, int size, const std::string& suffix) {
+  std::vector<std::string> names;
+  for (int i = 0; i < size; ++i) {
+    const char* name = block == Block::kStartDrift ? kStartDriftTable[i].name
+                       : block == Block::kAngles   ? kAngleTable[i].name
+                                                   : GyroParameterAt(block, i).name;
+    names.push_back(name + suffix);
+  }
+  return names;
+}
+
 struct GyroState {
   std::string id;
   std::array<double, kScaleSize> scale{};
@@ -170,12 +183,12 @@ BuiltProblem Build(const MeasurementSet& set, Layout* L, const Site& site,
       for (const std::string& n : names) B.column_names.push_back(n);
       col += static_cast<int>(names.size());
     };
-    add(g.scale.data(), {"Kx" + tag, "Kxy" + tag, "Kyx" + tag, "Ky" + tag});
-    add(g.gdrift.data(), {"wgx" + tag, "wgy" + tag, "wkvx" + tag, "wkvy" + tag});
+    add(g.scale.data(), BlockColumnNames(Block::kScale, kScaleSize, tag));
+    add(g.gdrift.data(), BlockColumnNames(Block::kGDrift, kGDriftSize, tag));
     B.other_blocks.push_back(g.scale.data());
     B.other_blocks.push_back(g.gdrift.data());
     if (o.fit_wh) {
-      add(g.wh.data(), {"wh" + tag});
+      add(g.wh.data(), BlockColumnNames(Block::kAniso, 1, tag));
       B.other_blocks.push_back(g.wh.data());
     } else {
       P.SetParameterBlockConstant(g.wh.data());
@@ -185,7 +198,7 @@ BuiltProblem Build(const MeasurementSet& set, Layout* L, const Site& site,
       B.partition.sub_blocks.back().push_back({col, col + 2});
       const std::string st = many_gyros ? "[" + g.id + ":" + g.starts[s] + "]"
                                         : "[" + g.starts[s] + "]";
-      add(g.w0[s].data(), {"w0x" + st, "w0y" + st});
+      add(g.w0[s].data(), BlockColumnNames(Block::kStartDrift, kStartDriftSize, st));
       B.w0_blocks.push_back(g.w0[s].data());
     }
     B.partition.local_columns.push_back({begin, col});
@@ -201,7 +214,8 @@ BuiltProblem Build(const MeasurementSet& set, Layout* L, const Site& site,
     B.variable_blocks.push_back(p.angles_rad.data());
     B.other_blocks.push_back(p.angles_rad.data());
     angle_blocks.push_back(p.angles_rad.data());
-    for (const char* n : {"alpha", "beta", "gamma"}) B.column_names.push_back(std::string(n) + "[" + p.label + "]");
+    for (const std::string& n : BlockColumnNames(Block::kAngles, kAngleSize, "[" + p.label + "]"))
+      B.column_names.push_back(n);
     col += kAngleSize;
     for (int k = 0; k < kAngleSize; ++k) {
       if (!p.prior_sigma_rad[k]) continue;
@@ -418,16 +432,18 @@ CalibrationResult JointCalibration(const MeasurementSet& set, const StandPasspor
   for (const GyroState& g : L.gyros) {
     GyroCalibration gc;
     gc.id = g.id;
-    const char* scale_names[4] = {"Kx", "Kxy", "Kyx", "Ky"};
-    const char* gdrift_names[4] = {"wgx", "wgy", "wkvx", "wkvy"};
-    for (int k = 0; k < 4; ++k) gc.parameters[scale_names[k]] = estimate(g.scale[k], col++, 1.0);
-    for (int k = 0; k < 4; ++k) gc.parameters[gdrift_names[k]] = estimate(g.gdrift[k], col++, 1.0);
+    // Columns follow the blocks' layouts, as BlockColumnNames named them.
+    for (int k = 0; k < kScaleSize; ++k)
+      gc.parameters[GyroParameterAt(Block::kScale, k).name] = estimate(g.scale[k], col++, 1.0);
+    for (int k = 0; k < kGDriftSize; ++k)
+      gc.parameters[GyroParameterAt(Block::kGDrift, k).name] = estimate(g.gdrift[k], col++, 1.0);
+    const char* wh_name = GyroParameterAt(Block::kAniso, 0).name;
     if (o.fit_wh) {
-      gc.parameters["wh"] = estimate(g.wh[0], col++, 1.0);
+      gc.parameters[wh_name] = estimate(g.wh[0], col++, 1.0);
     } else {
       Estimate wh;
       wh.fitted = false;
-      gc.parameters["wh"] = wh;
+      gc.parameters[wh_name] = wh;
     }
     for (size_t s = 0; s < g.starts.size(); ++s) {
       std::array<Estimate, 2>& w0 = gc.drift_deg_h[g.starts[s]];

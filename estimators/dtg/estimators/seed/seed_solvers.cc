@@ -257,22 +257,31 @@ void CheckSolvable(const EightPositionProblem& p) {
                     fmt::format("gyro '{}': the seed's system is singular: {}", p.gyro, why));
 }
 
-// Derivative of every parameter (Kx Ky Kxy Kyx wgx wgy wkvx wkvy, then w0x w0y per start) with
-// respect to every input current (2 per observation).
+// The value of the seed's parameter at table position k from the solution's K and Wn.
+template <typename T>
+T SeedParameter(const Solution<T>& s, std::size_t k) {
+  const ParameterInfo& info = kGyroParameterTable[k];
+  const M2<T>& m = info.block == Block::kScale ? s.K : s.Wn;
+  return info.sign > 0 ? m(info.row, info.col) : -m(info.row, info.col);
+}
+
+// Rows of the parameter Jacobian: the seed's parameters by table position, then each start's w0.
+int W0Row(std::size_t start, int component) {
+  return static_cast<int>(kSeedParameterCount + kStartDriftSize * start) + component;
+}
+
+// Derivative of every parameter (rows as W0Row says) with respect to every input current (2 per
+// observation).
 template <typename Solve>
 Eigen::MatrixXd ParameterJacobian(const EightPositionProblem& p, Solve solve) {
   const int n_in = 2 * static_cast<int>(p.observations.size());
-  const int n_par = 8 + 2 * static_cast<int>(p.starts.size());
+  const int n_par = W0Row(p.starts.size(), 0);
   Eigen::MatrixXd D(n_par, n_in);
   for (int k = 0; k < n_in; ++k) {
     const Solution<Jet1> s = solve(Currents<Jet1>{p, k});
-    const Jet1 v[8] = {s.K(0, 0), s.K(1, 1), s.K(0, 1), s.K(1, 0),
-                       s.Wn(0, 0), s.Wn(1, 1), -s.Wn(0, 1), s.Wn(1, 0)};
-    for (int i = 0; i < 8; ++i) D(i, k) = v[i].v[0];
-    for (size_t st = 0; st < s.w0.size(); ++st) {
-      D(8 + 2 * st, k) = s.w0[st](0).v[0];
-      D(9 + 2 * st, k) = s.w0[st](1).v[0];
-    }
+    for (std::size_t i = 0; i < kSeedParameterCount; ++i) D(i, k) = SeedParameter(s, i).v[0];
+    for (size_t st = 0; st < s.w0.size(); ++st)
+      for (int c = 0; c < kStartDriftSize; ++c) D(W0Row(st, c), k) = s.w0[st](c).v[0];
   }
   return D;
 }
@@ -295,18 +304,20 @@ void Fill(const EightPositionProblem& p, const Solution<double>& s,
   g->SetValues(gp);
   std::optional<Eigen::VectorXd> sigma;
   if (D) sigma = SigmasFrom(p, *D);
-  for (int i = 0; i < 8; ++i) {
-    Estimate& e = g->parameters[kGyroParameterNames[i]];
-    if (sigma) e.sigma = (*sigma)(i);
+  for (std::size_t i = 0; i < kGyroParameterCount; ++i) {
+    Estimate& e = g->parameters[kGyroParameterTable[i].name];
+    if (!kGyroParameterTable[i].seed) {  // not in the seed's model (wh): held at 0
+      e.value = 0.0;
+      e.fitted = false;
+    } else if (sigma) {
+      e.sigma = (*sigma)(i);
+    }
   }
-  Estimate& wh = g->parameters["wh"];
-  wh.value = 0.0;
-  wh.fitted = false;
   for (size_t st = 0; st < p.starts.size(); ++st) {
     std::array<Estimate, 2>& w0 = g->drift_deg_h[p.starts[st]];
-    for (int c = 0; c < 2; ++c) {
+    for (int c = 0; c < kStartDriftSize; ++c) {
       w0[c].value = s.w0[st](c);
-      if (sigma) w0[c].sigma = (*sigma)(8 + 2 * st + c);
+      if (sigma) w0[c].sigma = (*sigma)(W0Row(st, c));
     }
   }
   const Currents<double> in{p};
@@ -341,7 +352,7 @@ CalibrationResult Calibrate(const std::vector<EightPositionProblem>& gyros, cons
     GyroCalibration g;
     Fill(p, s, D, &g, &sum_sq, &chi2, &n_res);
     r.gyros.push_back(g);
-    const int n_par = 8 + 2 * static_cast<int>(p.starts.size());
+    const int n_par = W0Row(p.starts.size(), 0);
     r.parameter_count += n_par;
     r.rank += n_par;  // CheckSolvable guarantees full rank
   }
@@ -375,8 +386,8 @@ double IterationSpectralRadius(const EightPositionProblem& p) {
   return std::sqrt(det);
 }
 
-Eigen::VectorXd SeedParameterSigmas(const EightPositionProblem& problem, bool iterative,
-                                    const IterativeOptions& options) {
+SeedSigmas SeedParameterSigmas(const EightPositionProblem& problem, bool iterative,
+                               const IterativeOptions& options) {
   if (!problem.has_sigmas)
     ThrowBadInput("seed.sigmas", "gyro '" + problem.gyro + "': no sigma_J to propagate");
   const Eigen::MatrixXd D =
@@ -387,7 +398,13 @@ Eigen::VectorXd SeedParameterSigmas(const EightPositionProblem& problem, bool it
                 : ParameterJacobian(problem, [&](const Currents<Jet1>& in) {
                     return Analytic(problem, in);
                   });
-  return SigmasFrom(problem, D);
+  const Eigen::VectorXd v = SigmasFrom(problem, D);
+  SeedSigmas out;
+  for (std::size_t i = 0; i < kSeedParameterCount; ++i) out.gyro[i] = v(i);
+  out.w0.resize(problem.starts.size());
+  for (std::size_t st = 0; st < problem.starts.size(); ++st)
+    for (int c = 0; c < kStartDriftSize; ++c) out.w0[st][c] = v(W0Row(st, c));
+  return out;
 }
 
 SeedSolution SolveAnalytic(const EightPositionProblem& problem) {

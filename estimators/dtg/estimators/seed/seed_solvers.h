@@ -47,11 +47,15 @@ SeedSolution SolveAnalytic(const EightPositionProblem& problem);
 // Does not throw on divergence: returns converged = false with the spectral radius.
 SeedSolution SolveIterative(const EightPositionProblem& problem, const IterativeOptions& options);
 
-// First-order standard deviations of (Kx Ky Kxy Kyx wgx wgy wkvx wkvy, then w0x w0y per start)
-// from the problem's sigma_J (which it must have): the lean path for studies, without building a
-// CalibrationResult. `iterative` differentiates the iteration instead of the direct solve.
-Eigen::VectorXd SeedParameterSigmas(const EightPositionProblem& problem, bool iterative,
-                                    const IterativeOptions& options = {});
+// First-order standard deviations of the seed's parameters from the problem's sigma_J (which it
+// must have): the lean path for studies, without building a CalibrationResult. `iterative`
+// differentiates the iteration instead of the direct solve.
+struct SeedSigmas {
+  std::array<double, kSeedParameterCount> gyro{};       // by position in kGyroParameterTable
+  std::vector<std::array<double, kStartDriftSize>> w0;  // per start (problem.starts)
+};
+SeedSigmas SeedParameterSigmas(const EightPositionProblem& problem, bool iterative,
+                               const IterativeOptions& options = {});
 
 // Spectral radius of the iteration matrix T for this problem.
 double IterationSpectralRadius(const EightPositionProblem& problem);
