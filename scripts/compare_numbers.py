@@ -3,7 +3,7 @@
 text with every number equal within a relative tolerance. Prints the worst relative difference
 per file, so that a refactor that reorders floating-point operations can say how far (in units of
 the last place) its outputs moved.
-    scripts/compare_numbers.py BEFORE_DIR AFTER_DIR [--rel 1e-12]
+    scripts/compare_numbers.py BEFORE_DIR AFTER_DIR [--rel 1e-12] [--abs 0]
 Exit 0 when every file matches within the tolerance, 1 otherwise."""
 import argparse, os, re, sys
 
@@ -19,6 +19,7 @@ def tokens(text):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument('before'); ap.add_argument('after'); ap.add_argument('--rel', type=float, default=1e-12)
+    ap.add_argument('--abs', type=float, default=0.0, help='differences below this pass whatever their relative size (rounding noise of quantities that are zero in exact arithmetic)')
     a = ap.parse_args()
     names = set()
     for root in (a.before, a.after):
@@ -35,7 +36,8 @@ def main():
         (tx, nx), (ty, ny) = tokens(x.decode(errors='replace')), tokens(y.decode(errors='replace'))
         if tx != ty or len(nx) != len(ny):
             print(f'{n}: text differs'); bad += 1; continue
-        worst = max(abs(u - v) / max(abs(u), abs(v), 1e-300) for u, v in zip(nx, ny))
+        rel = [abs(u - v) / max(abs(u), abs(v), 1e-300) for u, v in zip(nx, ny) if abs(u - v) > a.abs]
+        worst = max(rel, default=0.0)
         ok = worst <= a.rel
         bad += 0 if ok else 1
         print(f'{n}: numbers differ, worst relative {worst:.3g}{"" if ok else "  > tolerance"}')

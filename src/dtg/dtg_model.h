@@ -80,27 +80,42 @@ CaseInputs<T> CaseInputsOf(const Mat3<T>& At, const Eigen::Vector3d& w_g_deg_h) 
   return in;
 }
 
-// The g-dependent part Wn n + wh nz n, deg/h.
+// The g-dependent part Wn n + wh nz n, deg/h, for a given Wn.
 template <typename T>
-Eigen::Matrix<T, 2, 1> GDependentDrift(const T* gdrift, const T& wh, const Eigen::Matrix<T, 3, 1>& n) {
-  const Eigen::Matrix<T, 2, 2> Wn = ModelMatrix(Block::kGDrift, gdrift);
+Eigen::Matrix<T, 2, 1> GDependentDrift(const Eigen::Matrix<T, 2, 2>& Wn, const T& wh,
+                                       const Eigen::Matrix<T, 3, 1>& n) {
   Eigen::Matrix<T, 2, 1> d;
   d(0) = Wn(0, 0) * n(0) + Wn(0, 1) * n(1) + wh * n(0) * n(2);
   d(1) = Wn(1, 0) * n(0) + Wn(1, 1) * n(1) + wh * n(1) * n(2);
   return d;
 }
+// The same from the gdrift block.
+template <typename T>
+Eigen::Matrix<T, 2, 1> GDependentDrift(const T* gdrift, const T& wh, const Eigen::Matrix<T, 3, 1>& n) {
+  return GDependentDrift(ModelMatrix(Block::kGDrift, gdrift), wh, n);
+}
 
-// Left side minus right side of seed eq. 2 for measured currents J: the rate residual, deg/h.
+// Left side minus right side of seed eq. 2 for measured currents J, given the model matrices:
+// the rate residual K J + w0 + Wn n + wh nz n - w_case, deg/h (x, y).
+template <typename T, typename TJ>
+Eigen::Matrix<T, 2, 1> RateResidual_deg_h(const Eigen::Matrix<T, 2, 2>& K,
+                                          const Eigen::Matrix<T, 2, 2>& Wn, const T& wh,
+                                          const Eigen::Matrix<T, 2, 1>& w0,
+                                          const CaseInputs<T>& in,
+                                          const Eigen::Matrix<TJ, 2, 1>& J_mA) {
+  const Eigen::Matrix<T, 2, 1> g = GDependentDrift(Wn, wh, in.n_c_g);
+  Eigen::Matrix<T, 2, 1> r;
+  r(0) = w0(0) + g(0) + K(0, 0) * T(J_mA(0)) + K(0, 1) * T(J_mA(1)) - in.w_c_deg_h(0);
+  r(1) = w0(1) + g(1) + K(1, 0) * T(J_mA(0)) + K(1, 1) * T(J_mA(1)) - in.w_c_deg_h(1);
+  return r;
+}
+// The same from the parameter blocks (layouts of dtg/parameters.h).
 template <typename T, typename TJ>
 Eigen::Matrix<T, 2, 1> RateResidual_deg_h(const T* scale, const T* gdrift, const T& wh,
                                           const T* w0, const CaseInputs<T>& in,
                                           const Eigen::Matrix<TJ, 2, 1>& J_mA) {
-  const Eigen::Matrix<T, 2, 1> g = GDependentDrift(gdrift, wh, in.n_c_g);
-  const Eigen::Matrix<T, 2, 2> K = ModelMatrix(Block::kScale, scale);
-  Eigen::Matrix<T, 2, 1> r;
-  r(0) = w0[kW0x] + g(0) + K(0, 0) * T(J_mA(0)) + K(0, 1) * T(J_mA(1)) - in.w_c_deg_h(0);
-  r(1) = w0[kW0y] + g(1) + K(1, 0) * T(J_mA(0)) + K(1, 1) * T(J_mA(1)) - in.w_c_deg_h(1);
-  return r;
+  return RateResidual_deg_h(ModelMatrix(Block::kScale, scale), ModelMatrix(Block::kGDrift, gdrift),
+                            wh, Eigen::Matrix<T, 2, 1>(w0[kW0x], w0[kW0y]), in, J_mA);
 }
 
 // The currents that null the rotor in steady state: J = K^-1 (w_case - w0 - Wn n - wh nz n), mA.

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "dtg/dtg_model.h"
-#include "dtg/lock_sensitivity.h"
+#include "dtg/current_model.h"
 #include "dtg/rotations.h"
 #include "dtg/units.h"
 #include "dtg/sim/current_adc.h"
@@ -177,7 +177,7 @@ class Generator {
     const double walk_var = q_deg_h_rts * q_deg_h_rts * (dwell_start_s + dwell_s / 3.0);
     var += walk_var * (Kinv_ * Kinv_.transpose()).diagonal();
 
-    var += LockRepeatabilityVariance_mA2(gyro_.parameters, theta_rad, phi_rad, psi_rad,
+    var += LockRepeatabilityVariance_mA2(gyro_.parameters, SetPosition(theta_rad, phi_rad) * R3(psi_rad),
                                          passport_rad, site_.EarthRate_g_deg_h(),
                                          noise.lock_repeatability_arcsec * kArcsecToRad);
     return var.cwiseSqrt();

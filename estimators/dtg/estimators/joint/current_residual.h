@@ -23,6 +23,7 @@
 
 #include <Eigen/Core>
 
+#include "dtg/current_model.h"
 #include "dtg/dtg_model.h"
 #include "dtg/rotations.h"
 
@@ -71,22 +72,16 @@ class WhitenedCurrentResidualAutoDiff {
   Eigen::Vector2d inv_sigma_1_mA_;
 };
 
-// The same residual with its Jacobian in closed form, what the joint fit uses (about 4 times
-// cheaper than the size-14 Jets; benchmarks/joint_residual_benchmark.cc). With
-// b = w_c - w0 - Wn n - wh nz n (x, y) and J^ = K^-1 b:
-//   dJ^/dw0     = -K^-1
-//   dJ^/dK_ij   = -K^-1 e_i J^_j                       (d(K^-1) = -K^-1 dK K^-1)
-//   dJ^/dWn     = -K^-1 dWn/d(wgx, wgy, wkvx, wkvy) n,   dJ^/dwh = -K^-1 nz n
-//   dJ^/dangle  = K^-1 (dw - Wn dn - wh (dnz n + nz dn)),  dw = dE B w_g, dn = dE B e3
-// each row then scaled by 1/sigma_J.
+// The same residual with its Jacobian in closed form (dtg/current_model.h), what the joint fit
+// uses (about 4 times cheaper than the size-14 Jets; benchmarks/joint_residual_benchmark.cc):
+// J^ and dJ^/d(blocks) from PredictCurrentsWithJacobians_mA, each row scaled by 1/sigma_J.
 class WhitenedCurrentResidual
     : public ceres::SizedCostFunction<2, kScaleSize, kGDriftSize, 1, kStartDriftSize, kAngleSize> {
  public:
   WhitenedCurrentResidual(const Eigen::Matrix3d& set_position_R_c_g,
                           const Eigen::Vector3d& w_g_deg_h, const Eigen::Vector2d& J_mA,
                           const Eigen::Vector2d& inv_sigma_1_mA)
-      : Bw_(set_position_R_c_g * w_g_deg_h),
-        Be3_(set_position_R_c_g.col(2)),
+      : row_(NominalRowOf(set_position_R_c_g, w_g_deg_h)),
         J_mA_(J_mA),
         inv_sigma_1_mA_(inv_sigma_1_mA) {}
 
@@ -99,8 +94,7 @@ class WhitenedCurrentResidual
   bool Evaluate(double const* const* p, double* residual, double** jac) const override;
 
  private:
-  Eigen::Vector3d Bw_;   // B w_g: the Earth rate in the nominal case frame
-  Eigen::Vector3d Be3_;  // B e3: "up" in the nominal case frame
+  NominalRow row_;
   Eigen::Vector2d J_mA_;
   Eigen::Vector2d inv_sigma_1_mA_;
 };

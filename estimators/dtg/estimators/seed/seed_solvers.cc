@@ -54,6 +54,17 @@ struct Solution {
   bool converged = true;
 };
 
+// The model's rate residual (seed eq. 2, dtg_model.h) of one observation for a solution's K and
+// Wn, with wh = 0 (not part of the seed's model).
+template <typename T>
+V2<T> SeedRateResidual(const Solution<T>& s, const PositionObservation& o, const V2<T>& J,
+                       const V2<T>& w0) {
+  CaseInputs<T> in;
+  in.w_c_deg_h << T(o.w_deg_h(0)), T(o.w_deg_h(1)), T(0.0);
+  in.n_c_g = o.n_g.cast<T>();
+  return RateResidual_deg_h(s.K, s.Wn, T(0.0), w0, in, J);
+}
+
 // Column of the seed's system for one pair: [dJ; dn] and dw.
 template <typename T>
 void PairColumn(const EightPositionProblem& p, const Currents<T>& in, const OppositePair& pr,
@@ -69,9 +80,8 @@ void StartDrifts(const EightPositionProblem& p, const Currents<T>& in, Solution<
   std::vector<int> count(p.starts.size(), 0);
   for (size_t i = 0; i < p.observations.size(); ++i) {
     const PositionObservation& o = p.observations[i];
-    const V2<T> r = o.w_deg_h.cast<T>() - s->K * in.J(static_cast<int>(i)) -
-                    s->Wn * o.n_g.head<2>().cast<T>();
-    s->w0[o.start_index] += r;
+    // w - K J - Wn n: seed eq. 2 without w0 (and without wh, not in the seed's model).
+    s->w0[o.start_index] -= SeedRateResidual(*s, o, in.J(static_cast<int>(i)), V2<T>(V2<T>::Zero()));
     ++count[o.start_index];
   }
   for (size_t k = 0; k < s->w0.size(); ++k) s->w0[k] /= T(count[k]);
@@ -323,8 +333,7 @@ void Fill(const EightPositionProblem& p, const Solution<double>& s,
   const Currents<double> in{p};
   for (size_t i = 0; i < p.observations.size(); ++i) {
     const PositionObservation& o = p.observations[i];
-    const Eigen::Vector2d r =
-        o.w_deg_h - s.K * in.J(static_cast<int>(i)) - s.Wn * o.n_g.head<2>() - s.w0[o.start_index];
+    const Eigen::Vector2d r = -SeedRateResidual(s, o, in.J(static_cast<int>(i)), s.w0[o.start_index]);
     *sum_sq += r.squaredNorm();
     *n_res += 2;
     if (o.sigma_J_mA) {

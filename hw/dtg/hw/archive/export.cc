@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "dtg/error.h"
-#include "dtg/lock_sensitivity.h"
+#include "dtg/current_model.h"
 #include "dtg/rate_space_fit.h"
 #include "dtg/units.h"
 #include "dtg/hw/archive/batch_means.h"
@@ -29,8 +29,10 @@ bool AddLockRepeatability(const ExportOptions& o, MeasurementSet* set, std::stri
   for (MeasurementRow& row : set->rows) {
     const RateSpaceFit& f = fits.front();  // an exported session has one gyro
     const Eigen::Vector2d lock_var = LockRepeatabilityVariance_mA2(
-        f.parameters, row.theta_deg * kDegToRad, row.phi_deg * kDegToRad,
-        row.base_azimuth_deg * kDegToRad, {0.0, 0.0, 0.0}, w_g, lock_rad);
+        f.parameters,
+        SetPosition(row.theta_deg * kDegToRad, row.phi_deg * kDegToRad) *
+            R3(row.base_azimuth_deg * kDegToRad),
+        {0.0, 0.0, 0.0}, w_g, lock_rad);
     row.sigma_J_mA = (row.sigma_J_mA->cwiseAbs2() + lock_var).cwiseSqrt();
   }
   return true;
