@@ -1,7 +1,7 @@
 # The libraries under src/dtg, one per concept; every public header is included as "dtg/...".
 # Link direction (enforced by what each target links): core <- sim <- estimators <- study,
-# core <- sim <- hw; the CLI (src/cli) sits on top. Sources are globbed so that each module's
-# files stand alone (CONFIGURE_DEPENDS re-globs).
+# core <- sim <- hw; the application (dtg_app) on all of them; the CLI (src/cli) sits on top.
+# Sources are globbed so that each module's files stand alone (CONFIGURE_DEPENDS re-globs).
 
 # dtg_core: parameter table, model, rotations, site, file formats. Depends on nothing of ours.
 file(GLOB DTG_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dtg/*.cc)
@@ -25,3 +25,19 @@ file(GLOB DTG_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dtg/st
 add_library(dtg_study ${DTG_STUDY_SOURCES})
 target_link_libraries(dtg_study PUBLIC dtg_core dtg_sim dtg_estimators TBB::tbb
   PRIVATE ${DTG_FMT} ${DTG_YAML_CPP})
+
+# dtg_app: the application's workflow (backend spec -> rig, session run and resume, export,
+# certify, shipped data), below the CLI and above every other library. Never prints.
+include(GNUInstallDirs)
+file(GLOB DTG_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dtg/app/*.cc)
+# The default plan is compiled in from its data file, so the two cannot drift apart.
+set(DTG_PLAN_FILE ${CMAKE_SOURCE_DIR}/data/plans/eight-position.yaml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${DTG_PLAN_FILE})
+file(READ ${DTG_PLAN_FILE} DTG_EIGHT_POSITION_PLAN)
+configure_file(dtg/app/embedded_plan.cc.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_plan.cc @ONLY)
+add_library(dtg_app ${DTG_APP_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/embedded_plan.cc)
+# Shipped data (dtg/app/shipped_data.h): the installed data directory, used when it exists.
+target_compile_definitions(dtg_app PRIVATE
+  DTG_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/dtgcal/data"
+  DTG_VERSION="${PROJECT_VERSION}")
+target_link_libraries(dtg_app PUBLIC dtg_core dtg_sim dtg_estimators dtg_study dtg_hw)

@@ -1,0 +1,56 @@
+#include "dtg/app/certify.h"
+
+#include <optional>
+#include <vector>
+
+#include "dtg/app/session_site.h"
+#include "dtg/estimators/seed/eight_position.h"
+#include "dtg/estimators/seed/seed_solvers.h"
+#include "dtg/hw/archive/archive.h"
+#include "dtg/hw/archive/export.h"
+
+namespace dtg::app {
+
+CalibrationResult SolveExported(const MeasurementSet& set, const StandPassport& passport,
+                                const Site& site) {
+  std::vector<EightPositionProblem> problems;
+  for (const std::string& gyro : GyroIds(set))
+    problems.push_back(BuildEightPositionProblem(set, gyro, passport, site));
+  return AnalyticCalibration(problems);
+}
+
+CertifyResult Certify(CertifyOptions o, const CertifyHooks& hooks) {
+  o.run.default_session_prefix = "certify";
+  CertifyResult out;
+  out.run = RunSession(o.run, hooks.run);
+  out.session_name = out.run.session_name;
+  if (hooks.run_finished) hooks.run_finished(out.run);
+  if (out.run.outcome == RunOutcome::kInterrupted) return out;
+
+  const std::string& name = out.session_name;
+  hw::Archive archive(o.run.archive, false);
+  const std::optional<hw::SessionRecord> session = archive.FindSession(name);
+  const hw::ExportOptions export_options = SessionExportOptions(*session, 16, -1.0);
+  const hw::ExportResult e = hw::ExportSession(archive, *session, export_options);
+  out.export_warning = e.warning;
+  if (!e.warning.empty() && hooks.warning) hooks.warning(e.warning);
+  if (!o.csv_file.empty())
+    WriteMeasurementsCsv(o.csv_file, e.set,
+                         "dtg-measurements/1 from " + o.run.archive + ", session " + name + "\n" +
+                             e.sigma_note);
+  const Site site = *export_options.site;
+  const StandPassport passport =
+      o.passport_file.empty() ? StandPassport{} : ReadPassportJson(o.passport_file);
+  out.result = SolveExported(e.set, passport, site);
+  out.result.site = SiteJson(site);
+  out.result.method_details["session"] = name;
+  out.result.method_details["archive"] = o.run.archive;
+  out.result_id =
+      archive.AppendResult(session->id, out.result.method, ToJson(out.result).dump());
+  archive.LogEvent(session->id, "result",
+                   "calibration result " + std::to_string(out.result_id) + " stored");
+  if (!o.json_file.empty()) WriteCalibrationJson(o.json_file, out.result);
+  return out;
+}
+
+}  // namespace dtg::app

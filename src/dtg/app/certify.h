@@ -1,0 +1,49 @@
+// The main job: run (or resume) a session, export its measurements, solve them and append the
+// calibration result to the archive.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "dtg/app/session_run.h"
+#include "dtg/calibration.h"
+#include "dtg/measurements.h"
+#include "dtg/passport.h"
+#include "dtg/site.h"
+
+namespace dtg::app {
+
+struct CertifyOptions {
+  RunOptions run;             // default_session_prefix is set to "certify"
+  std::string csv_file;       // also write the exported measurements here (empty: no)
+  std::string json_file;      // also write the result (dtg-calibration/1) here (empty: no)
+  std::string passport_file;  // solve: the stand passport to take the angles from (empty: ideal)
+};
+
+struct CertifyHooks {
+  RunHooks run;
+  // Called when the run has finished (complete, already complete or interrupted).
+  std::function<void(const RunStatus&)> run_finished;
+  // Called with the export's warning (a requested lock term left out) as soon as it is known.
+  std::function<void(const std::string&)> warning;
+};
+
+struct CertifyResult {
+  RunStatus run;             // run.outcome kInterrupted: nothing below was done
+  std::string session_name;
+  std::int64_t result_id = 0;  // of the stored result
+  CalibrationResult result;
+  std::string export_warning;  // hw::ExportResult::warning
+};
+
+// Throws dtg::Error as the run, the export (no complete position: unanswerable), the passport
+// and the solver do.
+CertifyResult Certify(CertifyOptions options, const CertifyHooks& hooks = {});
+
+// The solve step: the calibration of every gyro of `set`, the angles of each position taken from
+// `passport`, at `site`.
+CalibrationResult SolveExported(const MeasurementSet& set, const StandPassport& passport,
+                                const Site& site);
+
+}  // namespace dtg::app

@@ -1,0 +1,150 @@
+#include "dtg/app/session_run.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "dtg/app/backend.h"
+#include "dtg/app/plan_source.h"
+#include "dtg/app/session_site.h"
+#include "dtg/app/version.h"
+#include "dtg/error.h"
+#include "dtg/hw/archive/archive.h"
+#include "dtg/hw/hw_error.h"
+#include "dtg/hw/sequencer/session_setup.h"
+#include "dtg/hw/sim_backend/sim_backend.h"
+#include "dtg/plan.h"
+
+namespace dtg::app {
+
+namespace {
+
+// What a resume needs to rebuild the same backend.
+nlohmann::json BackendOptionsJson(const RunOptions& o) {
+  nlohmann::json j;
+  j["gyro_file"] = DefaultSimGyroFile(o.gyro_file);
+  j["passport_file"] = o.passport_file;
+  j["seed"] = o.seed;
+  j["faults"] = o.faults;
+  j["sim_model"] = o.sim_model;
+  double lock = o.lock_repeatability_arcsec;
+  if (lock < 0)
+    lock = o.backend == "sim" ? hw::LoadSimGyro(j["gyro_file"].get<std::string>())
+                                    .noise.lock_repeatability_arcsec
+                              : kStandLockRepeatability_arcsec;
+  j["lock_repeatability_arcsec"] = lock;
+  return j;
+}
+
+// The rig options: what the session stored (gyro, passport, seed, model) and what this run was
+// given (time scale, faults, timeouts).
+BackendOptions RigOptions(const RunOptions& o, const nlohmann::json& stored, int run_number) {
+  BackendOptions b;
+  b.gyro_file = stored.value("gyro_file", std::string());
+  b.passport_file = stored.value("passport_file", std::string());
+  b.seed = static_cast<std::uint64_t>(stored.value("seed", 1L));
+  b.run_number = run_number;
+  b.sim_model = stored.value("sim_model", std::string("physics"));
+  b.time_scale = o.time_scale;
+  b.faults = o.faults;
+  b.reply_timeout_s = o.reply_timeout_s;
+  b.link_timeout_s = o.link_timeout_s;
+  return b;
+}
+
+}  // namespace
+
+std::string CompactUtc() {
+  std::string out;
+  for (char c : hw::UtcNow())  // 2026-12-13T10:53:55Z -> 20261213T105355Z
+    if (c != '-' && c != ':') out += c;
+  return out;
+}
+
+RunStatus RunSession(const RunOptions& o, const RunHooks& hooks) {
+  RunStatus status;
+  TestPlan plan;
+  Site site;
+  std::string backend = o.backend;
+  nlohmann::json stored;
+  std::unique_ptr<hw::Archive> archive;
+  std::optional<hw::SessionRecord> session;
+  int run_number = 0;
+  if (!o.resume.empty()) {
+    archive = std::make_unique<hw::Archive>(o.archive, false);
+    session = archive->FindSession(o.resume);
+    if (!session)
+      ThrowBadInput("archive.no-session", o.archive + ": no session '" + o.resume + "' to resume");
+    if (session->state == "complete") {
+      status.outcome = RunOutcome::kAlreadyComplete;
+      status.session_name = session->name;
+      return status;
+    }
+    plan = ParseTestPlanYaml(session->plan_yaml, o.archive + ":" + session->name + ":plan");
+    site = SessionSite(*session);
+    stored = nlohmann::json::parse(session->backend_options_json);
+    if (o.backend == "sim" && session->backend != "sim") backend = session->backend;
+    for (const hw::EventRecord& e : archive->Events(session->id))
+      if (e.kind == "run") ++run_number;
+  } else {
+    std::string source;
+    const std::string text = LoadPlanText(o.plan_file, &source);
+    plan = ParseTestPlanYaml(text, source);
+    SiteSpec site_spec = o.site;
+    if (site_spec.latitude_text.empty() && site_spec.site_file.empty())
+      site_spec.latitude_text = kDefaultLatitude;
+    site = site_spec.Resolve();
+    stored = BackendOptionsJson(o);
+    hw::FaultSpec unused = hw::ParseFaultSpec(o.faults);  // reject a bad spec before any file
+    (void)unused;
+    archive = std::make_unique<hw::Archive>(o.archive, true);
+    session = hw::SessionRecord{};
+    const std::string prefix =
+        o.default_session_prefix.empty() ? plan.name : o.default_session_prefix;
+    session->name = o.session.empty() ? prefix + "-" + CompactUtc() : o.session;
+    session->plan_yaml = text;
+    session->plan_name = plan.name;
+    session->site_json = SiteJson(site).dump();
+    const char* user = std::getenv("USER");
+    session->operator_name = !o.operator_name.empty() ? o.operator_name : (user ? user : "");
+    session->software_version = kSoftwareVersion;
+    session->backend = backend;
+    session->backend_options_json = stored.dump();
+    session->state = "new";
+  }
+
+  std::unique_ptr<hw::Rig> rig = MakeRig(backend, RigOptions(o, stored, run_number), plan, site);
+  const hw::RigIdentity id = rig->Identity();
+  // planned_samples = dwell x the plan's rate: the device must sample at that rate.
+  if (std::abs(rig->gyro().SampleRate_hz() - plan.sample_rate_hz) > 1e-9 * plan.sample_rate_hz)
+    ThrowBadInput("run.sample-rate", "the plan samples at " + std::to_string(plan.sample_rate_hz) +
+                                         " Hz but the device at " +
+                                         std::to_string(rig->gyro().SampleRate_hz()) + " Hz");
+  if (session->id == 0) {
+    // A default name is only unique to the second: two runs within one get NAME-2.
+    session->id = hw::CreatePlannedSession(
+        *archive, *session, plan, *rig,
+        o.session.empty() ? hw::NameClash::kAddSuffix : hw::NameClash::kRefuse, &session->name);
+    session->gyro_serial = id.gyro_serial;
+  } else if (!session->gyro_serial.empty() && id.gyro_serial != session->gyro_serial) {
+    hw::ThrowHardware("hw.wrong-gyro", "the backend reports gyro '" + id.gyro_serial +
+                                           "' but session '" + session->name + "' measures '" +
+                                           session->gyro_serial + "'");
+  }
+  status.session_name = session->name;
+  if (!o.resume.empty())
+    archive->LogEvent(session->id, "operator", "resume requested on " + backend);
+
+  const std::atomic<bool>* stop = hooks.begin_sequence ? hooks.begin_sequence() : nullptr;
+  hw::Sequencer sequencer(*rig, *archive, session->id, {}, hooks.progress, stop, hooks.prompt);
+  status.report = sequencer.Run();
+  if (hooks.end_sequence) hooks.end_sequence();
+  status.outcome = status.report.outcome == hw::SequencerOutcome::kInterrupted
+                       ? RunOutcome::kInterrupted
+                       : RunOutcome::kComplete;
+  return status;
+}
+
+}  // namespace dtg::app

@@ -1,0 +1,71 @@
+// A session run: create a session from a plan (or resume one from the archive), build its rig,
+// check it, and execute the plan on it with the sequencer (dtg/hw/sequencer/sequencer.h).
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <string>
+
+#include "dtg/app/site_spec.h"
+#include "dtg/hw/operator_prompt.h"
+#include "dtg/hw/sequencer/sequencer.h"
+
+namespace dtg::app {
+
+constexpr const char* kDefaultArchive = "dtgcal.db";
+constexpr const char* kDefaultLatitude = "55.75";  // the seed's site, Moscow
+
+// Everything a run of `dtgcal run` or `dtgcal certify` takes.
+struct RunOptions {
+  std::string plan_file;        // empty: the shipped eight-position plan (plan_source.h)
+  std::string backend = "sim";  // sim | serial:DEV | tcp:HOST:PORT (backend.h)
+  std::string archive = kDefaultArchive;  // created when missing (a new session)
+  // Name of a new session; empty: PREFIX-YYYYMMDDTHHMMSSZ, with -2, -3... on a clash.
+  std::string session;
+  std::string default_session_prefix;  // PREFIX of the default name; empty: the plan's name
+  std::string resume;         // resume this session instead of creating one
+  std::string gyro_file;      // sim; default DefaultSimGyroFile("")
+  std::string passport_file;  // sim: the simulated stand's orientation errors
+  std::string time_scale = "max";
+  std::string faults;                 // sim
+  std::string sim_model = "physics";  // sim: physics | first-order
+  std::string operator_name;          // empty: $USER
+  long seed = 1;
+  double reply_timeout_s = 10.0;  // protocol: one reply
+  double link_timeout_s = 30.0;   // protocol: how long to keep reconnecting
+  // The stand's locking repeatability, arcsec 1-sigma per angle per lock; < 0: the default
+  // (sim: the simulated gyro description's value; otherwise kStandLockRepeatability_arcsec).
+  double lock_repeatability_arcsec = -1.0;
+  SiteSpec site;  // a new session's site; neither --lat nor --site: kDefaultLatitude, height 0
+};
+
+// What the run reports to and asks of its caller; every member may be empty.
+struct RunHooks {
+  hw::ProgressSink progress;  // the sequencer's progress
+  // Called just before the sequencer starts; returns the flag it polls to stop (nullptr: never).
+  // The CLI installs its Ctrl-C handler here, so that Ctrl-C while connecting still kills.
+  std::function<const std::atomic<bool>*()> begin_sequence;
+  std::function<void()> end_sequence;  // called when the sequencer has returned
+  hw::OperatorPrompt* prompt = nullptr;  // asked to turn the base by hand (nullptr: nobody)
+};
+
+enum class RunOutcome {
+  kAlreadyComplete,  // --resume of a complete session: nothing was run
+  kComplete,         // the session is complete
+  kInterrupted,      // the stop flag was set; the session is resumable
+};
+
+struct RunStatus {
+  RunOutcome outcome = RunOutcome::kComplete;
+  std::string session_name;
+  hw::SequencerReport report;  // of this run (not kAlreadyComplete)
+};
+
+// Runs a new session or resumes one. Throws dtg::Error for bad input (exit 2) and hardware
+// faults (exit 4, the session stays resumable).
+RunStatus RunSession(const RunOptions& options, const RunHooks& hooks = {});
+
+// "20261213T105355Z" (now, UTC), for default session names.
+std::string CompactUtc();
+
+}  // namespace dtg::app

@@ -1,0 +1,30 @@
+// The site and stand facts stored with a session: written when the session is created
+// (SiteJson into SessionRecord::site_json, the lock repeatability into backend_options_json) and
+// read back for its export.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "dtg/hw/archive/archive.h"
+#include "dtg/hw/archive/export.h"
+#include "dtg/site.h"
+
+namespace dtg::app {
+
+// docs/physics.md section 2: the stand locks each axis with "30 arcsec or better" repeatability.
+constexpr double kStandLockRepeatability_arcsec = 30.0;
+
+// The site as stored with a session and in a calibration result (docs/formats.md): latitude_deg,
+// height_m, g_mps2, g_source, and the Earth-rate components it implies.
+nlohmann::ordered_json SiteJson(const Site& site);
+
+// The site a session was created with (its SiteJson in the archive).
+Site SessionSite(const hw::SessionRecord& session);
+// The stand's locking repeatability recorded with a session (run --lock-repeatability-arcsec),
+// else kStandLockRepeatability_arcsec for sessions recorded before it was.
+double SessionLockRepeatability_arcsec(const hw::SessionRecord& session);
+// The export options of a session: its site and lock repeatability (override >= 0 wins).
+hw::ExportOptions SessionExportOptions(const hw::SessionRecord& session, int batches,
+                                       double lock_override_arcsec);
+
+}  // namespace dtg::app

@@ -1,0 +1,19 @@
+// The site as a user names it: a latitude (decimal or DMS) and a height, or a site file.
+#pragma once
+
+#include <string>
+
+#include "dtg/site.h"
+
+namespace dtg::app {
+
+// --lat DEG [--height M] | --site FILE.yaml (the CLI binds its options to these fields).
+struct SiteSpec {
+  std::string latitude_text;  // decimal deg (55.75) or DMS (55d45'00"N), North positive
+  double height_m = 0.0;      // above the WGS84 ellipsoid
+  std::string site_file;      // YAML: latitude_deg, height_m, optional g_mps2
+  // Throws dtg::Error (bad input, "cli.site") when neither or both are given.
+  Site Resolve() const;
+};
+
+}  // namespace dtg::app

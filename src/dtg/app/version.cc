@@ -1,0 +1,7 @@
+#include "dtg/app/version.h"
+
+namespace dtg::app {
+
+const char* const kSoftwareVersion = "dtgcal " DTG_VERSION;  // src/CMakeLists.txt
+
+}  // namespace dtg::app
