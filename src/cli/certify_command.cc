@@ -1,16 +1,13 @@
 // dtgcal certify --backend sim|serial:DEV|tcp:HOST:PORT [--plan P] [--lat DEG] [--archive A.db]
-// The main job: run (or resume) a session, export it, solve with the seed's analytic method and
-// append the result to the archive.
+// The main job (dtg/app/certify.h): run (or resume) a session, export it, solve with the seed's
+// analytic method and append the result to the archive.
 #include <iostream>
 #include <memory>
-#include <nlohmann/json.hpp>
 
 #include "hw_cli.h"
+#include "terminal_prompt.h"
+#include "dtg/app/certify.h"
 #include "dtg/calibration.h"
-#include "dtg/measurements.h"
-#include "dtg/hw/archive/export.h"
-#include "dtg/estimators/seed/eight_position.h"
-#include "dtg/estimators/seed/seed_solvers.h"
 
 namespace dtg::cli {
 
@@ -23,34 +20,23 @@ struct CertifyOptions {
   std::string passport;  // solve: the stand passport to take the angles from
 };
 
-int RunCertify(CertifyOptions o) {
-  o.run.default_session_prefix = "certify";
-  std::string name;
-  const int run_status = ExecuteRun(o.run, &name);
+int RunCertify(const CertifyOptions& o) {
+  app::CertifyOptions c;
+  c.run = o.run;
+  c.csv_file = o.csv;
+  c.json_file = o.json;
+  c.passport_file = o.passport;
+  TerminalPrompt prompt;
+  app::CertifyHooks hooks;
+  hooks.run = TerminalRunHooks(&prompt);
+  int run_status = 0;
+  hooks.run_finished = [&](const app::RunStatus& s) { run_status = ReportRun(s, o.run.archive); };
+  hooks.warning = [](const std::string& w) { std::cerr << "dtgcal: warning: " << w << "\n"; };
+  const app::CertifyResult r = app::Certify(c, hooks);
   if (run_status != 0) return run_status;
-
-  hw::Archive archive(o.run.archive, false);
-  const std::optional<hw::SessionRecord> session = archive.FindSession(name);
-  const hw::ExportOptions export_options = SessionExportOptions(*session, 16, -1.0);
-  const hw::ExportResult e = hw::ExportSession(archive, *session, export_options);
-  if (!e.warning.empty()) std::cerr << "dtgcal: warning: " << e.warning << "\n";
-  if (!o.csv.empty())
-    WriteMeasurementsCsv(o.csv, e.set, "dtg-measurements/1 from " + o.run.archive + ", session " +
-                                           name + "\n" + e.sigma_note);
-  const Site site = *export_options.site;
-  const StandPassport passport = o.passport.empty() ? StandPassport{} : ReadPassportJson(o.passport);
-  std::vector<EightPositionProblem> problems;
-  for (const std::string& gyro : GyroIds(e.set))
-    problems.push_back(BuildEightPositionProblem(e.set, gyro, passport, site));
-  CalibrationResult result = AnalyticCalibration(problems);
-  result.site = SiteJson(site);
-  result.method_details["session"] = name;
-  result.method_details["archive"] = o.run.archive;
-  const std::int64_t id = archive.AppendResult(session->id, result.method, ToJson(result).dump());
-  archive.LogEvent(session->id, "result", "calibration result " + std::to_string(id) + " stored");
-  if (!o.json.empty()) WriteCalibrationJson(o.json, result);
-  std::cout << "session " << name << " (archive " << o.run.archive << ", result " << id << ")\n";
-  std::cout << FormatCalibrationTable(result);
+  std::cout << "session " << r.session_name << " (archive " << o.run.archive << ", result "
+            << r.result_id << ")\n";
+  std::cout << FormatCalibrationTable(r.result);
   return 0;
 }
 

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "dtg/app/session_site.h"
+#include "dtg/app/site_spec.h"
 #include "dtg/site.h"
 
 namespace dtg::cli {
@@ -28,16 +30,15 @@ struct CommandRegistration {
   CommandRegistration(const char* name, CommandRegistrar r) { CommandRegistry().push_back({name, r}); }
 };
 
-// --lat DEG (decimal or DMS) [--height M] | --site FILE.yaml, and an optional --g-mps2.
-struct SiteOptions {
-  std::string latitude_text;
-  double height_m = 0.0;
-  std::string site_file;
-  void Register(CLI::App* app);
-  // Throws dtg::Error (bad input) naming the option when neither or both are given.
-  Site Resolve() const;
+// --lat DEG (decimal or DMS) [--height M] | --site FILE.yaml bound to `site`.
+void RegisterSiteOptions(CLI::App* app, app::SiteSpec* site);
+
+// The site options of a subcommand; Resolve() throws dtg::Error (bad input) naming the option
+// when neither or both are given.
+struct SiteOptions : app::SiteSpec {
+  void Register(CLI::App* app) { RegisterSiteOptions(app, this); }
 };
 
-nlohmann::ordered_json SiteJson(const Site& site);
+using app::SiteJson;
 
 }  // namespace dtg::cli

@@ -4,6 +4,8 @@
 #include <memory>
 
 #include "hw_cli.h"
+#include "dtg/app/backend.h"
+#include "dtg/app/plan_source.h"
 #include "dtg/error.h"
 #include "dtg/plan.h"
 #include "dtg/hw/protocol/emulator_server.h"
@@ -35,7 +37,7 @@ int RunEmulator(const EmulatorOptions& o) {
   if (site_options.latitude_text.empty() && site_options.site_file.empty())
     site_options.latitude_text = kDefaultLatitude;
   hw::SimBackendOptions s;
-  s.gyro_file = DefaultSimGyroFile(o.gyro_file);
+  s.gyro_file = app::DefaultSimGyroFile(o.gyro_file);
   s.passport_file = o.passport_file;
   s.site = site_options.Resolve();
   s.seed = static_cast<std::uint64_t>(o.seed);
@@ -47,7 +49,7 @@ int RunEmulator(const EmulatorOptions& o) {
   TestPlan plan;
   if (!o.plan_file.empty()) {
     std::string source;
-    plan = ParseTestPlanYaml(LoadPlanText(o.plan_file, &source), source);
+    plan = ParseTestPlanYaml(app::LoadPlanText(o.plan_file, &source), source);
   }
   plan.sample_rate_hz = o.sample_rate_hz;
   hw::protocol::EmulatorServer server(hw::MakeSimRig(s, plan), faults, !o.manual_base);

@@ -1,31 +1,16 @@
-// dtgcal export A.db --session NAME --csv OUT.csv
+// dtgcal export A.db --session NAME --csv OUT.csv (dtg/app/session_export.h)
 #include <iostream>
 #include <memory>
 
 #include "hw_cli.h"
-#include "dtg/error.h"
-#include "dtg/measurements.h"
-#include "dtg/hw/archive/export.h"
+#include "dtg/app/session_export.h"
 
 namespace dtg::cli {
 
 namespace {
 
-struct ExportOptions {
-  std::string archive;
-  std::string session;
-  std::string csv;
-  int batches = 16;
-  double lock_repeatability_arcsec = -1.0;  // < 0: the session's
-};
-
-int RunExport(const ExportOptions& o) {
-  hw::Archive archive(o.archive, false);
-  const std::optional<hw::SessionRecord> session = archive.FindSession(o.session);
-  if (!session)
-    ThrowBadInput("archive.no-session", o.archive + ": no session '" + o.session + "'");
-  const hw::ExportResult e = hw::ExportSession(
-      archive, *session, SessionExportOptions(*session, o.batches, o.lock_repeatability_arcsec));
+int RunExport(const app::SessionExportRequest& o, const std::string& csv) {
+  const hw::ExportResult e = app::ExportStoredSession(o);
   if (!e.warning.empty()) std::cerr << "dtgcal: warning: " << e.warning << "\n";
   if (!e.missing.empty()) {
     std::string labels;
@@ -33,10 +18,8 @@ int RunExport(const ExportOptions& o) {
     std::cerr << "dtgcal: warning: session '" << o.session
               << "' is not complete; positions without a complete measurement:" << labels << "\n";
   }
-  WriteMeasurementsCsv(o.csv, e.set,
-                       "dtg-measurements/1 exported from " + o.archive + ", session " + o.session +
-                           "\n" + e.sigma_note);
-  std::cerr << "dtgcal: wrote " << e.set.rows.size() << " row(s) to " << o.csv << "\n";
+  app::WriteExportedCsv(csv, e, o);
+  std::cerr << "dtgcal: wrote " << e.set.rows.size() << " row(s) to " << csv << "\n";
   return 0;
 }
 
@@ -46,6 +29,9 @@ void RegisterExport(CLI::App& app, Action* action);
 const CommandRegistration kRegistration("export", &RegisterExport);
 
 void RegisterExport(CLI::App& app, Action* action) {
+  struct ExportOptions : app::SessionExportRequest {
+    std::string csv;
+  };
   auto o = std::make_shared<ExportOptions>();
   CLI::App* sub = app.add_subcommand(
       "export",
@@ -65,7 +51,7 @@ void RegisterExport(CLI::App& app, Action* action) {
                   "sigma_J through the rows' first-order gyro model; 0: batch means only; default: "
                   "the value recorded with the session (30 when none was)")
       ->check(CLI::Range(0.0, 3600.0));
-  sub->callback([o, action] { *action = [o] { return RunExport(*o); }; });
+  sub->callback([o, action] { *action = [o] { return RunExport(*o, o->csv); }; });
 }
 
 }  // namespace dtg::cli

@@ -6,21 +6,12 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
-#include <nlohmann/json.hpp>
-#include <sstream>
+#include <memory>
 
 #include "terminal_prompt.h"
-#include "dtg/error.h"
-#include "dtg/hw/hw_error.h"
-#include "dtg/hw/protocol/protocol_rig.h"
-#include "dtg/hw/sequencer/session_setup.h"
-#include "dtg/hw/sim_backend/sim_backend.h"
 
 namespace dtg::cli {
-
-extern const char* const kEmbeddedEightPositionPlan;
 
 void RunOptions::Register(CLI::App* app, bool certify) {
   app->add_option("--plan", plan_file,
@@ -30,7 +21,7 @@ void RunOptions::Register(CLI::App* app, bool certify) {
                   "tcp:HOST:PORT (e.g. tcp:127.0.0.1:5025)")
       ->default_val("sim");
   app->add_option("--archive", archive, "session archive (SQLite), created when missing")
-      ->default_val(kDefaultArchive);
+      ->default_val(app::kDefaultArchive);
   app->add_option("--session", session,
                   std::string("name of the new session; default: ") +
                       (certify ? "certify" : "PLAN-NAME") +
@@ -68,41 +59,7 @@ void RunOptions::Register(CLI::App* app, bool certify) {
                   "with the session and added to the exported sigma_J (docs/hardware.md); "
                   "default: sim, the gyro description's value; a real stand, 30 (docs/physics.md)")
       ->check(CLI::Range(0.0, 3600.0));
-  site.Register(app);
-}
-
-std::string FindShippedFile(const std::string& relative) {
-  char exe[4096];
-  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-  if (n <= 0) return "";
-  std::string dir(exe, static_cast<std::size_t>(n));
-  dir = dir.substr(0, dir.rfind('/'));
-  for (const char* up : {"/../", "/", "/../../"}) {
-    const std::string path = dir + up + relative;
-    if (std::ifstream(path)) return path;
-  }
-  return "";
-}
-
-std::string LoadPlanText(const std::string& plan_file, std::string* source) {
-  const std::string path =
-      plan_file.empty() ? FindShippedFile("data/plans/eight-position.yaml") : plan_file;
-  if (!path.empty()) {
-    std::ifstream in(path);
-    if (in) {
-      std::stringstream text;
-      text << in.rdbuf();
-      *source = path;
-      return text.str();
-    }
-  }
-  if (!plan_file.empty()) ThrowBadInput("plan.open", plan_file + ": cannot open the plan file");
-  *source = "embedded eight-position plan";
-  return kEmbeddedEightPositionPlan;
-}
-
-std::string DefaultSimGyroFile(const std::string& gyro_file) {
-  return gyro_file.empty() ? FindShippedFile("data/gyros/table2.yaml") : gyro_file;
+  RegisterSiteOptions(app, &site);
 }
 
 namespace {
@@ -114,94 +71,18 @@ void OnInterrupt(int) {
   std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C kills
 }
 
-// What a resume needs to rebuild the same backend.
-nlohmann::json BackendOptionsJson(const RunOptions& o) {
-  nlohmann::json j;
-  j["gyro_file"] = DefaultSimGyroFile(o.gyro_file);
-  j["passport_file"] = o.passport_file;
-  j["seed"] = o.seed;
-  j["faults"] = o.faults;
-  j["sim_model"] = o.sim_model;
-  double lock = o.lock_repeatability_arcsec;
-  if (lock < 0)
-    lock = o.backend == "sim" ? hw::LoadSimGyro(j["gyro_file"].get<std::string>())
-                                    .noise.lock_repeatability_arcsec
-                              : kStandLockRepeatability_arcsec;
-  j["lock_repeatability_arcsec"] = lock;
-  return j;
-}
-
-std::unique_ptr<hw::Rig> MakeRig(const std::string& backend, const RunOptions& o,
-                                 const nlohmann::json& stored, const TestPlan& plan,
-                                 const Site& site, int run_number) {
-  if (backend == "sim") {
-    hw::SimBackendOptions s;
-    s.gyro_file = stored.value("gyro_file", std::string());
-    s.passport_file = stored.value("passport_file", std::string());
-    // A resumed run is a new stretch of time: it must not replay the first run's noise.
-    s.seed = static_cast<std::uint64_t>(stored.value("seed", 1L)) + 1000003ULL * run_number;
-    s.site = site;
-    s.model = stored.value("sim_model", std::string("physics"));
-    s.rig.time_scale = hw::ParseTimeScale(o.time_scale);
-    s.rig.faults = hw::ParseFaultSpec(o.faults);
-    return hw::MakeSimRig(s, plan);
-  }
-  hw::ProtocolRigOptions p;
-  p.reply_timeout_s = o.reply_timeout_s;
-  p.link_timeout_s = o.link_timeout_s;
-  if (backend.rfind("tcp:", 0) == 0) {
-    const std::string rest = backend.substr(4);
-    const std::size_t colon = rest.rfind(':');
-    if (colon == std::string::npos || colon == 0)
-      ThrowBadInput("cli.backend", "--backend tcp:HOST:PORT, not '" + backend + "'");
-    p.tcp_host = rest.substr(0, colon);
-    p.tcp_port = rest.substr(colon + 1);
-  } else if (backend.rfind("serial:", 0) == 0 && backend.size() > 7) {
-    p.serial_device = backend.substr(7);
-  } else {
-    ThrowBadInput("cli.backend",
-                  "--backend must be sim, serial:DEV or tcp:HOST:PORT, not '" + backend + "'");
-  }
-  return hw::MakeProtocolRig(p);
-}
-
 }  // namespace
-
-Site SessionSite(const hw::SessionRecord& session) {
-  const nlohmann::json j = nlohmann::json::parse(session.site_json);
-  return MakeSite(j.at("latitude_deg").get<double>(), j.at("height_m").get<double>(),
-                  j.value("g_source", "") == "site file"
-                      ? std::optional<double>(j.at("g_mps2").get<double>())
-                      : std::nullopt);
-}
-
-double SessionLockRepeatability_arcsec(const hw::SessionRecord& session) {
-  const nlohmann::json j = nlohmann::json::parse(session.backend_options_json);
-  return j.value("lock_repeatability_arcsec", kStandLockRepeatability_arcsec);
-}
-
-hw::ExportOptions SessionExportOptions(const hw::SessionRecord& session, int batches,
-                                       double lock_override_arcsec) {
-  hw::ExportOptions e;
-  e.batches = batches;
-  e.lock_repeatability_arcsec =
-      lock_override_arcsec >= 0 ? lock_override_arcsec : SessionLockRepeatability_arcsec(session);
-  e.site = SessionSite(session);
-  return e;
-}
-
-std::string CompactUtc() {
-  std::string out;
-  for (char c : hw::UtcNow())  // 2026-12-13T10:53:55Z -> 20261213T105355Z
-    if (c != '-' && c != ':') out += c;
-  return out;
-}
 
 const std::atomic<bool>* InstallStopHandler() {
   g_stop.store(false);
   std::signal(SIGINT, OnInterrupt);
   std::signal(SIGTERM, OnInterrupt);
   return &g_stop;
+}
+
+void RemoveStopHandler() {
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
 }
 
 std::string FormatDuration(double seconds) {
@@ -237,100 +118,40 @@ hw::ProgressSink MakeProgressPrinter() {
   };
 }
 
-int ExecuteRun(const RunOptions& o, std::string* session_name) {
-  TestPlan plan;
-  Site site;
-  std::string backend = o.backend;
-  nlohmann::json stored;
-  std::unique_ptr<hw::Archive> archive;
-  std::optional<hw::SessionRecord> session;
-  int run_number = 0;
-  if (!o.resume.empty()) {
-    archive = std::make_unique<hw::Archive>(o.archive, false);
-    session = archive->FindSession(o.resume);
-    if (!session)
-      ThrowBadInput("archive.no-session", o.archive + ": no session '" + o.resume + "' to resume");
-    if (session->state == "complete") {
-      *session_name = session->name;
-      std::cerr << "dtgcal: session '" << session->name << "' is already complete\n";
-      return 0;
-    }
-    plan = ParseTestPlanYaml(session->plan_yaml, o.archive + ":" + session->name + ":plan");
-    site = SessionSite(*session);
-    stored = nlohmann::json::parse(session->backend_options_json);
-    if (o.backend == "sim" && session->backend != "sim") backend = session->backend;
-    for (const hw::EventRecord& e : archive->Events(session->id))
-      if (e.kind == "run") ++run_number;
-  } else {
-    std::string source;
-    const std::string text = LoadPlanText(o.plan_file, &source);
-    plan = ParseTestPlanYaml(text, source);
-    SiteOptions site_options = o.site;
-    if (site_options.latitude_text.empty() && site_options.site_file.empty())
-      site_options.latitude_text = kDefaultLatitude;
-    site = site_options.Resolve();
-    stored = BackendOptionsJson(o);
-    hw::FaultSpec unused = hw::ParseFaultSpec(o.faults);  // reject a bad spec before any file
-    (void)unused;
-    archive = std::make_unique<hw::Archive>(o.archive, true);
-    session = hw::SessionRecord{};
-    const std::string prefix =
-        o.default_session_prefix.empty() ? plan.name : o.default_session_prefix;
-    session->name = o.session.empty() ? prefix + "-" + CompactUtc() : o.session;
-    session->plan_yaml = text;
-    session->plan_name = plan.name;
-    session->site_json = SiteJson(site).dump();
-    const char* user = std::getenv("USER");
-    session->operator_name = !o.operator_name.empty() ? o.operator_name : (user ? user : "");
-    session->software_version = kSoftwareVersion;
-    session->backend = backend;
-    session->backend_options_json = stored.dump();
-    session->state = "new";
-  }
-  *session_name = session->name;
+app::RunHooks TerminalRunHooks(hw::OperatorPrompt* prompt) {
+  app::RunHooks hooks;
+  hooks.progress = MakeProgressPrinter();
+  hooks.begin_sequence = [] { return InstallStopHandler(); };
+  hooks.end_sequence = [] { RemoveStopHandler(); };
+  hooks.prompt = prompt;
+  return hooks;
+}
 
-  std::unique_ptr<hw::Rig> rig = MakeRig(backend, o, stored, plan, site, run_number);
-  const hw::RigIdentity id = rig->Identity();
-  // planned_samples = dwell x the plan's rate: the device must sample at that rate.
-  if (std::abs(rig->gyro().SampleRate_hz() - plan.sample_rate_hz) > 1e-9 * plan.sample_rate_hz)
-    ThrowBadInput("run.sample-rate", "the plan samples at " + std::to_string(plan.sample_rate_hz) +
-                                         " Hz but the device at " +
-                                         std::to_string(rig->gyro().SampleRate_hz()) + " Hz");
-  if (session->id == 0) {
-    // A default name is only unique to the second: two runs within one get NAME-2.
-    session->id = hw::CreatePlannedSession(
-        *archive, *session, plan, *rig,
-        o.session.empty() ? hw::NameClash::kAddSuffix : hw::NameClash::kRefuse, &session->name);
-    *session_name = session->name;
-    session->gyro_serial = id.gyro_serial;
-  } else if (!session->gyro_serial.empty() && id.gyro_serial != session->gyro_serial) {
-    hw::ThrowHardware("hw.wrong-gyro", "the backend reports gyro '" + id.gyro_serial +
-                                           "' but session '" + session->name + "' measures '" +
-                                           session->gyro_serial + "'");
+int ReportRun(const app::RunStatus& status, const std::string& archive) {
+  if (status.outcome == app::RunOutcome::kAlreadyComplete) {
+    std::cerr << "dtgcal: session '" << status.session_name << "' is already complete\n";
+    return 0;
   }
-  if (!o.resume.empty())
-    archive->LogEvent(session->id, "operator", "resume requested on " + backend);
-
-  TerminalPrompt prompt;
-  hw::Sequencer sequencer(*rig, *archive, session->id, {}, MakeProgressPrinter(),
-                          InstallStopHandler(), &prompt);
-  const hw::SequencerReport report = sequencer.Run();
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
-  std::cerr << "dtgcal: session '" << session->name << "': measured " << report.measured
+  const hw::SequencerReport& report = status.report;
+  std::cerr << "dtgcal: session '" << status.session_name << "': measured " << report.measured
             << " position(s)" << (report.remeasured ? " (" + std::to_string(report.remeasured) +
                                                          " again with their opposite partner)"
                                                    : std::string())
             << ", " << report.skipped << " already complete; device time planned "
             << FormatDuration(report.planned_s) << ", actual " << FormatDuration(report.actual_s)
             << "\n";
-  if (report.outcome == hw::SequencerOutcome::kInterrupted) {
+  if (status.outcome == app::RunOutcome::kInterrupted) {
     std::cerr << "dtgcal: interrupted; the gyro is safe (loop open, drive off). Resume with: "
                  "dtgcal run --resume "
-              << session->name << " --archive " << o.archive << "\n";
+              << status.session_name << " --archive " << archive << "\n";
     return 130;
   }
   return 0;
+}
+
+int ExecuteRun(const RunOptions& o) {
+  TerminalPrompt prompt;
+  return ReportRun(app::RunSession(o, TerminalRunHooks(&prompt)), o.archive);
 }
 
 }  // namespace dtg::cli

@@ -7,6 +7,7 @@
 
 #include "cli_common.h"
 #include "hw_cli.h"
+#include "dtg/app/version.h"
 #include "dtg/error.h"
 
 int main(int argc, char** argv) {
@@ -15,7 +16,7 @@ int main(int argc, char** argv) {
       "Earth rate and gravity as references.\nExit status: 0 success, 2 bad usage or input, "
       "3 the data cannot answer, 4 hardware or link failure."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", dtg::cli::kSoftwareVersion);
+  app.set_version_flag("--version", dtg::app::kSoftwareVersion);
   dtg::cli::Action action;
   // The subcommand is the first argument that is not an option (dtgcal has no top-level option
   // taking a value); when it names a registered command only that one is built.

@@ -8,9 +8,11 @@
 #include <memory>
 
 #include "cli_common.h"
+#include "dtg/app/shipped_data.h"
 #include "dtg/atomic_file.h"
 #include "dtg/error.h"
 #include "dtg/hw/sequencer/execution_plan.h"
+#include "dtg/hw/sim_backend/sim_backend.h"
 #include "dtg/sim/gyro_description.h"
 #include "dtg/study/plan_design.h"
 
@@ -82,9 +84,9 @@ std::string Cell(const Estimate& e) {
 int RunPlan(const PlanOptions& o) {
   const Site site = o.site.Resolve();
   const StandPassport passport = o.passport.empty() ? StandPassport{} : ReadPassportJson(o.passport);
-  const std::string gyro_path =
-      o.gyro.empty() ? std::string(DTG_DATA_DIR) + "/gyros/table2.yaml" : o.gyro;
-  const sim::GyroDescription gyro = sim::ReadGyroDescriptionYaml(gyro_path);
+  // Default: the shipped Table 2 gyro, else its built-in copy (LoadSimGyro of "").
+  const sim::GyroDescription gyro =
+      hw::LoadSimGyro(o.gyro.empty() ? app::FindShippedData("gyros/table2.yaml") : o.gyro);
   study::PlanDesignOptions po;
   po.estimate_passport = o.estimate_passport;
   po.fit_wh = o.fit_wh;

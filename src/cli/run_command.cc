@@ -21,10 +21,7 @@ void RegisterRun(CLI::App& app, Action* action) {
       "interrupted.");
   o->Register(sub, false);
   sub->callback([o, action] {
-    *action = [o] {
-      std::string name;
-      return ExecuteRun(*o, &name);
-    };
+    *action = [o] { return ExecuteRun(*o); };
   });
 }
 
