@@ -7,9 +7,7 @@
 #include "dtg/error.h"
 #include "dtg/measurements.h"
 #include "dtg/passport.h"
-#include "dtg/estimators/joint/joint_estimator.h"
-#include "dtg/estimators/seed/eight_position.h"
-#include "dtg/estimators/seed/seed_solvers.h"
+#include "dtg/estimators/calibrate.h"
 
 namespace dtg::cli {
 
@@ -35,24 +33,16 @@ int RunSolve(const SolveOptions& o) {
                   "--method joint");
   const MeasurementSet set = ReadMeasurementsCsv(o.measurements);
   const StandPassport passport = o.passport.empty() ? StandPassport{} : ReadPassportJson(o.passport);
-  CalibrationResult result;
-  if (o.method == "analytic" || o.method == "iterative") {
-    std::vector<EightPositionProblem> problems;
-    for (const std::string& gyro : GyroIds(set))
-      problems.push_back(BuildEightPositionProblem(set, gyro, passport, site));
-    result = o.method == "analytic" ? AnalyticCalibration(problems)
-                                    : IterativeCalibration(problems, o.iterative);
-  } else if (o.method == "joint") {
-    JointOptions joint = o.joint;
-    joint.loss = o.loss == "huber"    ? JointLoss::kHuber
-                 : o.loss == "cauchy" ? JointLoss::kCauchy
-                                      : JointLoss::kNone;
-    std::string why;
-    if (!joint.Validate(&why)) ThrowBadInput("cli.joint", "--method joint: " + why);
-    result = JointCalibration(set, passport, site, joint);
-  } else {
-    ThrowBadInput("cli.method", "--method " + o.method + " is not available");
-  }
+  CalibrationOptions options;
+  const std::optional<Method> method = MethodFromName(o.method);
+  if (!method) ThrowBadInput("cli.method", "--method " + o.method + " is not available");
+  options.method = *method;
+  options.iterative = o.iterative;
+  options.joint = o.joint;
+  options.joint.loss = o.loss == "huber"    ? JointLoss::kHuber
+                       : o.loss == "cauchy" ? JointLoss::kCauchy
+                                            : JointLoss::kNone;
+  CalibrationResult result = Calibrate(set, passport, site, options);
   result.site = SiteJson(site);
   if (!o.json_out.empty()) WriteCalibrationJson(o.json_out, result);
   std::cout << FormatCalibrationTable(result);

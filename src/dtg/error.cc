@@ -13,8 +13,9 @@ void ThrowBadInput(const std::string& id, const std::string& message) {
   throw Error(ErrorKind::kBadInput, id, message);
 }
 
-void ThrowUnanswerable(const std::string& id, const std::string& message) {
-  throw Error(ErrorKind::kUnanswerable, id, message);
+void ThrowUnanswerable(const std::string& id, const std::string& message, Reason reason,
+                       IterationState state) {
+  throw Error(ErrorKind::kUnanswerable, id, message, reason, state);
 }
 
 }  // namespace dtg

@@ -4,5 +4,6 @@ dtg_add_test(estimators_joint_test
              SOURCES joint/residual_test.cc joint/analytic_agreement_test.cc
                      joint/consistency_test.cc joint/passport_test.cc joint/multigyro_test.cc
              LIBS dtg_estimators)
+dtg_add_test(estimators_calibrate_test SOURCES calibrate_test.cc LIBS dtg_estimators)
 dtg_add_test(estimators_observability_test SOURCES observability/observability_test.cc
              LIBS dtg_estimators)

@@ -4,20 +4,11 @@
 #include <vector>
 
 #include "dtg/app/session_site.h"
-#include "dtg/estimators/seed/eight_position.h"
-#include "dtg/estimators/seed/seed_solvers.h"
+#include "dtg/estimators/calibrate.h"
 #include "dtg/hw/archive/archive.h"
 #include "dtg/hw/archive/export.h"
 
 namespace dtg::app {
-
-CalibrationResult SolveExported(const MeasurementSet& set, const StandPassport& passport,
-                                const Site& site) {
-  std::vector<EightPositionProblem> problems;
-  for (const std::string& gyro : GyroIds(set))
-    problems.push_back(BuildEightPositionProblem(set, gyro, passport, site));
-  return AnalyticCalibration(problems);
-}
 
 CertifyResult Certify(CertifyOptions o, const CertifyHooks& hooks) {
   o.run.default_session_prefix = "certify";
@@ -41,7 +32,7 @@ CertifyResult Certify(CertifyOptions o, const CertifyHooks& hooks) {
   const Site site = *export_options.site;
   const StandPassport passport =
       o.passport_file.empty() ? StandPassport{} : ReadPassportJson(o.passport_file);
-  out.result = SolveExported(e.set, passport, site);
+  out.result = Calibrate(e.set, passport, site, CalibrationOptions{});  // the seed's analytic method
   out.result.site = SiteJson(site);
   out.result.method_details["session"] = name;
   out.result.method_details["archive"] = o.run.archive;

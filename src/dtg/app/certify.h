@@ -41,9 +41,4 @@ struct CertifyResult {
 // and the solver do.
 CertifyResult Certify(CertifyOptions options, const CertifyHooks& hooks = {});
 
-// The solve step: the calibration of every gyro of `set`, the angles of each position taken from
-// `passport`, at `site`.
-CalibrationResult SolveExported(const MeasurementSet& set, const StandPassport& passport,
-                                const Site& site);
-
 }  // namespace dtg::app

@@ -1,7 +1,7 @@
 #include "dtg/study/plan_design.h"
 
 #include "dtg/units.h"
-#include "dtg/estimators/joint/joint_estimator.h"
+#include "dtg/estimators/calibrate.h"
 #include "dtg/sim/static_simulator.h"
 
 namespace dtg::study {
@@ -37,13 +37,14 @@ PlanPrediction PredictPlan(const TestPlan& plan, const sim::GyroDescription& gyr
                                          r.phi_deg * kDegToRad, r.base_azimuth_deg * kDegToRad,
                                          passport.AnglesRad(r.position), site);
   set.source = plan.name;
-  JointOptions jo;
-  jo.estimate_passport = options.estimate_passport;
-  jo.fit_wh = options.fit_wh;
-  jo.allow_unobservable = true;
+  CalibrationOptions co;
+  co.method = Method::kJoint;
+  co.joint.estimate_passport = options.estimate_passport;
+  co.joint.fit_wh = options.fit_wh;
+  co.joint.allow_unobservable = true;
   PlanPrediction out;
   out.row_sigma_mA = set.rows.front().sigma_J_mA.value_or(Eigen::Vector2d::Zero());
-  out.result = JointCalibration(set, passport, site, jo);
+  out.result = Calibrate(set, passport, site, co);
   return out;
 }
 

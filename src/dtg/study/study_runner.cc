@@ -8,9 +8,7 @@
 
 #include "dtg/error.h"
 #include "dtg/units.h"
-#include "dtg/estimators/joint/joint_estimator.h"
-#include "dtg/estimators/seed/eight_position.h"
-#include "dtg/estimators/seed/seed_solvers.h"
+#include "dtg/estimators/calibrate.h"
 #include "dtg/sim/static_simulator.h"
 #include "dtg/study/trial_seed.h"
 #include "dtg/study/worst_pattern.h"
@@ -55,18 +53,6 @@ void Score(const CalibrationResult& c, const ScoredValues& truth, MethodOutcome*
     const Estimate& e = g.parameters.at(kScoredParameters[k]);
     out->error[k] = e.value - truth[k];
     out->sigma[k] = e.sigma;
-  }
-}
-
-void ScoreSeed(const SeedSolution& s, const std::optional<SeedSigmas>& sigma,
-               const ScoredValues& truth, MethodOutcome* out) {
-  GyroParameters est;
-  est.SetK(s.K_deg_h_mA);
-  est.SetWn(s.Wn_deg_h_g);
-  const ScoredValues v = TruthVector(est);
-  for (std::size_t k = 0; k < v.size(); ++k) {
-    out->error[k] = v[k] - truth[k];
-    if (sigma) out->sigma[k] = sigma->gyro[k];
   }
 }
 
@@ -161,44 +147,37 @@ TrialRow RunTrial(const StudySpec& spec, const std::vector<PointSetup>& points, 
 
   for (Method method : spec.methods) {
     MethodOutcome out;
+    CalibrationOptions options;
+    options.seed_sigmas = sigmas;
+    StandPassport passport = known;
+    switch (method) {
+      case Method::kAnalyticIdeal:
+        passport = StandPassport{};
+        options.method = dtg::Method::kAnalytic;
+        break;
+      case Method::kAnalyticPassport: options.method = dtg::Method::kAnalytic; break;
+      case Method::kIterative: options.method = dtg::Method::kIterative; break;
+      case Method::kJoint:
+      case Method::kJointPassport:
+        options.method = dtg::Method::kJoint;
+        options.joint.estimate_passport = method == Method::kJointPassport;
+        options.joint.allow_unobservable = true;
+        break;
+    }
     try {
-      switch (method) {
-        case Method::kAnalyticIdeal:
-        case Method::kAnalyticPassport: {
-          const EightPositionProblem p = BuildEightPositionProblem(
-              set, gyro_id, method == Method::kAnalyticIdeal ? StandPassport{} : known, site_told);
-          const SeedSolution s = SolveAnalytic(p);
-          ScoreSeed(s, sigmas ? std::optional(SeedParameterSigmas(p, false)) : std::nullopt,
-                    truth_vector, &out);
-          break;
-        }
-        case Method::kIterative: {
-          const EightPositionProblem p = BuildEightPositionProblem(set, gyro_id, known, site_told);
-          const IterativeOptions options;
-          const SeedSolution s = SolveIterative(p, options);
-          out.iterations = s.iterations;
-          out.spectral_radius = s.spectral_radius;
-          if (!s.converged) {
-            out.status = "diverged";
-            break;
-          }
-          ScoreSeed(s, sigmas ? std::optional(SeedParameterSigmas(p, true, options)) : std::nullopt,
-                    truth_vector, &out);
-          break;
-        }
-        case Method::kJoint:
-        case Method::kJointPassport: {
-          JointOptions options;
-          options.estimate_passport = method == Method::kJointPassport;
-          options.allow_unobservable = true;
-          const CalibrationResult c = JointCalibration(set, known, site_told, options);
-          Score(c, truth_vector, &out);
-          if (!c.unobservable.empty()) out.status = "unobservable";
-          break;
-        }
+      const CalibrationResult c = Calibrate(set, passport, site_told, options);
+      Score(c, truth_vector, &out);
+      if (options.method == dtg::Method::kIterative) {
+        out.iterations = c.method_details.at("iterations").get<int>();
+        out.spectral_radius = c.method_details.at("spectral_radius").get<double>();
       }
+      if (!c.unobservable.empty()) out.status = "unobservable";
     } catch (const Error& e) {
-      out.status = e.id() == "seed.singular" ? "singular" : "failed";
+      out.status = e.reason() == Reason::kSingular   ? "singular"
+                   : e.reason() == Reason::kDiverged ? "diverged"
+                                                     : "failed";
+      out.iterations = e.iteration_state().iterations;
+      out.spectral_radius = e.iteration_state().spectral_radius;
     }
     row.methods.push_back(out);
   }

@@ -135,7 +135,8 @@ void InitialiseGyro(const RateSpaceFit& fit, bool fit_wh, GyroState* g) {
                       fmt::format("gyro {}: the rows do not determine the scale matrix K (its "
                                   "starting value is singular); the plan needs positions that "
                                   "turn the Earth rate in the case's x-y plane",
-                                  g->id));
+                                  g->id),
+                      Reason::kSingular);
 }
 
 struct BuiltProblem {
@@ -407,7 +408,8 @@ CalibrationResult JointCalibration(const MeasurementSet& set, const StandPasspor
                     "of {}); add positions, base azimuths or passport priors, hold the passport, "
                     "or pass --allow-unobservable to get the result with this list:{}",
                     set.source.empty() ? "joint fit" : set.source, an.rank, an.columns,
-                    DescribeDirections(res.unobservable, o.null_threshold)));
+                    DescribeDirections(res.unobservable, o.null_threshold)),
+        Reason::kUnobservable);
   }
 
   // A fit that ran out of iterations is not an answer (docs/formats.md: divergence is exit 3). It
@@ -419,7 +421,8 @@ CalibrationResult JointCalibration(const MeasurementSet& set, const StandPasspor
                     "add priors or positions, or pass --allow-unobservable to get the last "
                     "iterate with the weak directions:{}",
                     set.source.empty() ? "joint fit" : set.source, o.max_iterations, an.rank,
-                    an.columns, DescribeDirections(res.unobservable, o.near_threshold)));
+                    an.columns, DescribeDirections(res.unobservable, o.near_threshold)),
+        Reason::kDiverged);
 
   const bool sigmas_known = L.has_sigmas || dof > 0;
   auto estimate = [&](double value, int column, double unit_scale) {

@@ -264,7 +264,8 @@ void CheckSolvable(const EightPositionProblem& p) {
     why = fmt::format("the two groups ({}; {}) do not separate K from Wn", GroupPositions(p, 0),
                       GroupPositions(p, 1));
   ThrowUnanswerable("seed.singular",
-                    fmt::format("gyro '{}': the seed's system is singular: {}", p.gyro, why));
+                    fmt::format("gyro '{}': the seed's system is singular: {}", p.gyro, why),
+                    Reason::kSingular);
 }
 
 // The value of the seed's parameter at table position k from the solution's K and Wn.
@@ -458,7 +459,8 @@ CalibrationResult IterativeCalibration(const std::vector<EightPositionProblem>& 
                       p.gyro, s.spectral_radius >= 1 ? "diverges" : "did not converge",
                       s.iterations, s.spectral_radius,
                       s.spectral_radius >= 1 ? " (>= 1: the misalignment is too large for it)"
-                                             : " (close to 1: raise --max-iterations)"));
+                                             : " (close to 1: raise --max-iterations)"),
+          Reason::kDiverged, IterationState{s.iterations, s.spectral_radius});
   }
   // The Jet pass repeats the iteration; derivatives converge at the same rate as the values.
   CalibrationResult r = Calibrate(

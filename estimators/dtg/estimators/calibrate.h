@@ -1,0 +1,41 @@
+// The one entry to every estimator: Calibrate(measurements, passport, site, options) ->
+// CalibrationResult (dtg-calibration/1) for the seed's analytic and iterative solutions and the
+// joint fit. `dtgcal solve`, certify (dtg/app), studies and plan design all come through here,
+// so a method or an option added once is available to each of them.
+//
+// Failures throw dtg::Error: bad input (kBadInput), or the data cannot answer (kUnanswerable)
+// with a Reason (singular, diverged, unobservable) that callers steer by instead of ids.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "dtg/calibration.h"
+#include "dtg/estimators/joint/joint_estimator.h"
+#include "dtg/estimators/seed/seed_solvers.h"
+#include "dtg/measurements.h"
+#include "dtg/passport.h"
+#include "dtg/site.h"
+
+namespace dtg {
+
+enum class Method { kAnalytic, kIterative, kJoint };
+
+// The contract's method names: "analytic", "iterative", "joint".
+const char* MethodName(Method method);
+std::optional<Method> MethodFromName(std::string_view name);
+
+struct CalibrationOptions {
+  Method method = Method::kAnalytic;
+  IterativeOptions iterative;  // iterative only
+  JointOptions joint;          // joint only
+  // Seed methods: propagate sigma_J to the parameters' sigmas (first order, one Jet pass per
+  // input current). false leaves them null: the cheap path for studies that do not score them.
+  bool seed_sigmas = true;
+};
+
+CalibrationResult Calibrate(const MeasurementSet& set, const StandPassport& passport,
+                            const Site& site, const CalibrationOptions& options);
+
+}  // namespace dtg
