@@ -31,7 +31,6 @@ int RunCertify(const CertifyOptions& o) {
   hooks.run = TerminalRunHooks(&prompt);
   int run_status = 0;
   hooks.run_finished = [&](const app::RunStatus& s) { run_status = ReportRun(s, o.run.archive); };
-  hooks.warning = [](const std::string& w) { std::cerr << "dtgcal: warning: " << w << "\n"; };
   const app::CertifyResult r = app::Certify(c, hooks);
   if (run_status != 0) return run_status;
   std::cout << "session " << r.session_name << " (archive " << o.run.archive << ", result "

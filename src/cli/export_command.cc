@@ -11,7 +11,6 @@ namespace {
 
 int RunExport(const app::SessionExportRequest& o, const std::string& csv) {
   const hw::ExportResult e = app::ExportStoredSession(o);
-  if (!e.warning.empty()) std::cerr << "dtgcal: warning: " << e.warning << "\n";
   if (!e.missing.empty()) {
     std::string labels;
     for (const std::string& l : e.missing) labels += " " + l;

@@ -189,13 +189,23 @@ MeasurementSet ParseMeasurementsCsv(const std::string& text, const std::string& 
     r.phi_deg = angle("phi_deg");
     if (col.count("base_azimuth_deg")) r.base_azimuth_deg = angle("base_azimuth_deg");
     r.J_mA = {number("Jx_mA"), number("Jy_mA")};
+    if (col.count("lock_repeatability_arcsec")) {
+      const double l = number("lock_repeatability_arcsec");
+      if (l < 0)
+        ThrowBadInput("csv.range", Where(source, line_no, field("lock_repeatability_arcsec").column) +
+                                       ": lock_repeatability_arcsec must not be negative");
+      r.lock_repeatability_arcsec = l;
+    }
     if (col.count("sigma_Jx_mA")) {
       const Eigen::Vector2d s(number("sigma_Jx_mA"), number("sigma_Jy_mA"));
+      // A row whose samples did not scatter (sigma 0) still has the lock term to come.
+      const bool lock = r.lock_repeatability_arcsec && *r.lock_repeatability_arcsec > 0.0;
       for (int k = 0; k < 2; ++k)
-        if (!(s(k) > 0.0))
+        if (!(s(k) > 0.0) && !(lock && s(k) == 0.0))
           ThrowBadInput("csv.range",
                         Where(source, line_no, field(k ? "sigma_Jy_mA" : "sigma_Jx_mA").column) +
-                            ": sigma must be positive (mA)");
+                            (lock ? ": sigma must not be negative (mA)"
+                                  : ": sigma must be positive (mA)"));
       r.sigma_J_mA = s;
     }
     if (col.count("samples")) {
@@ -213,6 +223,7 @@ MeasurementSet ParseMeasurementsCsv(const std::string& text, const std::string& 
                                        ": duration_s must not be negative");
       r.duration_s = d;
     }
+    if (col.count("t_start_s")) r.t_start_s = number("t_start_s");
     set.rows.push_back(r);
   }
   if (header.empty()) ThrowBadInput("csv.empty", source + ": no header row (only comments?)");
@@ -231,10 +242,13 @@ MeasurementSet ReadMeasurementsCsv(const std::string& path) {
 
 std::string FormatMeasurementsCsv(const MeasurementSet& set, const std::string& comment) {
   bool sigmas = !set.rows.empty(), samples = !set.rows.empty(), duration = !set.rows.empty();
+  bool lock = !set.rows.empty(), t_start = !set.rows.empty();
   for (const MeasurementRow& r : set.rows) {
     sigmas = sigmas && r.sigma_J_mA.has_value();
     samples = samples && r.samples.has_value();
     duration = duration && r.duration_s.has_value();
+    lock = lock && r.lock_repeatability_arcsec.has_value();
+    t_start = t_start && r.t_start_s.has_value();
   }
   std::ostringstream out;
   out << "# dtg-measurements/1\n";
@@ -247,6 +261,8 @@ std::string FormatMeasurementsCsv(const MeasurementSet& set, const std::string& 
   if (sigmas) out << ",sigma_Jx_mA,sigma_Jy_mA";
   if (samples) out << ",samples";
   if (duration) out << ",duration_s";
+  if (lock) out << ",lock_repeatability_arcsec";
+  if (t_start) out << ",t_start_s";
   out << "\n";
   auto quoted = [](const std::string& s) {
     if (s.find_first_of(",\"#") == std::string::npos) return s;
@@ -262,6 +278,8 @@ std::string FormatMeasurementsCsv(const MeasurementSet& set, const std::string& 
     if (sigmas) out << ',' << FormatDouble((*r.sigma_J_mA)(0)) << ',' << FormatDouble((*r.sigma_J_mA)(1));
     if (samples) out << ',' << *r.samples;
     if (duration) out << ',' << FormatDouble(*r.duration_s);
+    if (lock) out << ',' << FormatDouble(*r.lock_repeatability_arcsec);
+    if (t_start) out << ',' << FormatDouble(*r.t_start_s);
     out << "\n";
   }
   return out.str();

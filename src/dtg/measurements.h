@@ -20,6 +20,12 @@ struct MeasurementRow {
   std::optional<Eigen::Vector2d> sigma_J_mA;           // standard uncertainty of those means
   std::optional<long> samples;
   std::optional<double> duration_s;
+  // The stand's locking repeatability at this visit, arcsec 1-sigma per angle per lock: a noise
+  // term the estimators add to sigma_J from their own gyro model (dtg/estimators/noise_terms.h);
+  // sigma_J itself is what the samples gave.
+  std::optional<double> lock_repeatability_arcsec;
+  std::optional<double> t_start_s;  // device time of the visit's first sample
+
   int line = 0;  // line in the source file, for messages; 0 when made in memory
 };
 
@@ -35,7 +41,8 @@ struct MeasurementSet {
 MeasurementSet ReadMeasurementsCsv(const std::string& path);
 MeasurementSet ParseMeasurementsCsv(const std::string& text, const std::string& source);
 
-// Writes the contract columns (sigma, samples and duration columns when every row has them),
+// Writes the contract columns (sigma, samples, duration, lock repeatability and start-time
+// columns when every row has them),
 // atomically; values with 17 significant digits so that a round trip is exact.
 std::string FormatMeasurementsCsv(const MeasurementSet& set, const std::string& comment = "");
 void WriteMeasurementsCsv(const std::string& path, const MeasurementSet& set,

@@ -27,20 +27,16 @@ CertifyOptions FirstOrderCertify(const test::ScratchDir& dir) {
 TEST(Certify, SimFirstOrderStoresOneResultWithinFiveSigmaOfTheTable2Gyro) {
   test::ScratchDir dir;
   const CertifyOptions o = FirstOrderCertify(dir);
-  std::vector<std::string> warnings;
   int finished = 0;
   CertifyHooks hooks;
   hooks.run_finished = [&](const RunStatus& s) {
     ++finished;
     EXPECT_EQ(s.outcome, RunOutcome::kComplete);
   };
-  hooks.warning = [&](const std::string& w) { warnings.push_back(w); };
   const CertifyResult r = Certify(o, hooks);
   EXPECT_EQ(finished, 1);
   EXPECT_EQ(r.run.outcome, RunOutcome::kComplete);
   EXPECT_EQ(r.session_name.rfind("certify-", 0), 0u) << r.session_name;
-  EXPECT_EQ(r.export_warning, "");
-  EXPECT_TRUE(warnings.empty());
   EXPECT_EQ(r.result.method, "analytic");
 
   hw::Archive archive(o.run.archive, false);

@@ -1,7 +1,9 @@
-// Export with the stand's locking repeatability: each row's sigma_J gains
-// s_lock * sqrt(sum_k (dJ/d angle_k)^2). The reference derivative here is a central finite
-// difference of the exact steady-state currents of the true gyro (not the closed form the
-// export uses), and the export only sees the samples: it must find the gyro model itself.
+// Export with the stand's locking repeatability: the export writes what it measured (the
+// batch-means sigma of the samples, the lock repeatability in its own column, each visit's first
+// sample time); the estimators add the lock term s_lock * sqrt(sum_k (dJ/d angle_k)^2) from
+// their own gyro model. The reference derivative here is a central finite difference of the
+// exact steady-state currents of the true gyro (not the closed form the estimators use), and
+// the estimator only sees the exported rows: it must find the gyro model itself.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +12,8 @@
 #include "fake_rig.h"
 #include "dtg/hw/archive/archive.h"
 #include "dtg/hw/archive/export.h"
+#include "dtg/estimators/calibrate.h"
+#include "dtg/estimators/noise_terms.h"
 #include "support/test_support.h"
 
 namespace dtg::hw {
@@ -77,6 +81,7 @@ TEST(ExportLockRepeatability, SigmaIsTheLockScatterOfEachPosition) {
   const ExportResult plain = ExportSession(archive, "run1", none);
   for (const MeasurementRow& r : plain.set.rows) EXPECT_LT(r.sigma_J_mA->norm(), 1e-12);  // round-off of constant samples
   EXPECT_FALSE(plain.lock_term);
+  for (const MeasurementRow& r : plain.set.rows) EXPECT_FALSE(r.lock_repeatability_arcsec);
 
   ExportOptions with_lock;
   with_lock.lock_repeatability_arcsec = kLockArcsec;
@@ -84,33 +89,41 @@ TEST(ExportLockRepeatability, SigmaIsTheLockScatterOfEachPosition) {
   const ExportResult e = ExportSession(archive, "run1", with_lock);
   ASSERT_TRUE(e.lock_term);
   ASSERT_EQ(e.set.rows.size(), plan.size());
+  for (const MeasurementRow& r : e.set.rows) {
+    EXPECT_LT(r.sigma_J_mA->norm(), 1e-12) << "the export adds nothing it would have to infer";
+    ASSERT_TRUE(r.lock_repeatability_arcsec);
+    EXPECT_EQ(*r.lock_repeatability_arcsec, kLockArcsec);
+    ASSERT_TRUE(r.t_start_s);
+    EXPECT_EQ(*r.t_start_s, 0.0);  // the first stored sample's time
+  }
+  EXPECT_NE(e.sigma_note.find("lock_repeatability_arcsec = 30 arcsec"), std::string::npos)
+      << e.sigma_note;
+
+  // The estimator's effective sigma, from the gyro it fits to the exported rows (the analytic
+  // method of the 8-position plan: exact on these noise-free rows), is the lock scatter.
+  std::map<std::string, GyroParameters> fitted;
+  const CalibrationResult r = Calibrate(e.set, StandPassport{}, site, CalibrationOptions{});
+  fitted[r.gyros[0].id] = r.gyros[0].Values();
+  const MeasurementSet effective = WithLockTerm(e.set, fitted, StandPassport{}, site);
   for (size_t i = 0; i < plan.size(); ++i) {
     const Eigen::Vector2d want = ReferenceLockSigma_mA(plan[i], site);
     for (int a = 0; a < 2; ++a) {
       // About 2.9e-5 mA (15 deg/h of Earth rate x 30 arcsec / 75 deg/h/mA): a real term.
       EXPECT_GT(want(a), 1e-6) << plan[i].label;
-      EXPECT_NEAR((*e.set.rows[i].sigma_J_mA)(a), want(a), 1e-6 * want(a) + 1e-12) << plan[i].label;
+      EXPECT_NEAR((*effective.rows[i].sigma_J_mA)(a), want(a), 1e-6 * want(a) + 1e-12) << plan[i].label;
     }
   }
-  EXPECT_NE(e.sigma_note.find("lock repeatability 30 arcsec"), std::string::npos) << e.sigma_note;
-  EXPECT_TRUE(e.warning.empty()) << e.warning;
-}
-
-TEST(ExportLockRepeatability, LeftOutWithANoteWhenTheRowsCannotGiveTheGyroModel) {
-  test::ScratchDir dir;
-  Archive archive(dir.File("a.db"), true);
-  const Site site = MakeSite(55.75, 150.0);
-  std::vector<test::SyntheticPosition> plan = test::EightPositionPlan();
-  plan.resize(2);  // 1A, 1B: four equations for K, Wn and w0
-  StoreSession(archive, plan, site);
-  ExportOptions with_lock;
-  with_lock.lock_repeatability_arcsec = kLockArcsec;
-  with_lock.site = site;
-  const ExportResult e = ExportSession(archive, "run1", with_lock);
-  EXPECT_FALSE(e.lock_term);
-  EXPECT_NE(e.sigma_note.find("NOT included"), std::string::npos) << e.sigma_note;
-  EXPECT_NE(e.warning.find("do not determine K and Wn"), std::string::npos) << e.warning;
-  for (const MeasurementRow& r : e.set.rows) EXPECT_LT(r.sigma_J_mA->norm(), 1e-12);  // round-off of constant samples
+  // The joint fit takes the same rows (sigma 0 plus the lock term) and finds the same gyro.
+  CalibrationOptions joint;
+  joint.method = Method::kJoint;
+  const CalibrationResult rj = Calibrate(e.set, StandPassport{}, site, joint);
+  for (const ParameterInfo& p : kGyroParameterTable)
+    if (p.seed)
+      EXPECT_NEAR(rj.gyros[0].parameters.at(p.name).value, test::Table2Gyro().Value(p), 1e-9)
+          << p.name;
+  // The round trip through the file keeps the column.
+  const MeasurementSet back = ParseMeasurementsCsv(FormatMeasurementsCsv(e.set), "export.csv");
+  for (const MeasurementRow& row : back.rows) EXPECT_EQ(*row.lock_repeatability_arcsec, kLockArcsec);
 }
 
 }  // namespace

@@ -3,6 +3,9 @@
 // joint fit. `dtgcal solve`, certify (dtg/app), studies and plan design all come through here,
 // so a method or an option added once is available to each of them.
 //
+// Noise terms that need a gyro model (the stand's lock repeatability) are added here, from the
+// method's own estimates, iterated with the fit (dtg/estimators/noise_terms.h).
+//
 // Failures throw dtg::Error: bad input (kBadInput), or the data cannot answer (kUnanswerable)
 // with a Reason (singular, diverged, unobservable) that callers steer by instead of ids.
 #pragma once
@@ -33,6 +36,9 @@ struct CalibrationOptions {
   // Seed methods: propagate sigma_J to the parameters' sigmas (first order, one Jet pass per
   // input current). false leaves them null: the cheap path for studies that do not score them.
   bool seed_sigmas = true;
+  // Rows with a lock repeatability (dtg/estimators/noise_terms.h): refits with the lock term
+  // from the previous fit's gyro after the first fit with the rows' own sigmas.
+  int noise_term_passes = 2;
 };
 
 CalibrationResult Calibrate(const MeasurementSet& set, const StandPassport& passport,

@@ -23,8 +23,6 @@ CertifyResult Certify(CertifyOptions o, const CertifyHooks& hooks) {
   const std::optional<hw::SessionRecord> session = archive.FindSession(name);
   const hw::ExportOptions export_options = SessionExportOptions(*session, 16, -1.0);
   const hw::ExportResult e = hw::ExportSession(archive, *session, export_options);
-  out.export_warning = e.warning;
-  if (!e.warning.empty() && hooks.warning) hooks.warning(e.warning);
   if (!o.csv_file.empty())
     WriteMeasurementsCsv(o.csv_file, e.set,
                          "dtg-measurements/1 from " + o.run.archive + ", session " + name + "\n" +

@@ -25,8 +25,6 @@ struct CertifyHooks {
   RunHooks run;
   // Called when the run has finished (complete, already complete or interrupted).
   std::function<void(const RunStatus&)> run_finished;
-  // Called with the export's warning (a requested lock term left out) as soon as it is known.
-  std::function<void(const std::string&)> warning;
 };
 
 struct CertifyResult {
@@ -34,7 +32,6 @@ struct CertifyResult {
   std::string session_name;
   std::int64_t result_id = 0;  // of the stored result
   CalibrationResult result;
-  std::string export_warning;  // hw::ExportResult::warning
 };
 
 // Throws dtg::Error as the run, the export (no complete position: unanswerable), the passport

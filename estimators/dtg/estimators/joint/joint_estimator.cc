@@ -15,7 +15,7 @@
 #include <memory>
 
 #include "dtg/error.h"
-#include "dtg/rate_space_fit.h"
+#include "dtg/estimators/joint/rate_space_fit.h"
 #include "dtg/units.h"
 #include "dtg/estimators/observability/observability.h"
 #include "dtg/estimators/joint/current_residual.h"

@@ -5,40 +5,10 @@
 #include <stdexcept>
 
 #include "dtg/error.h"
-#include "dtg/current_model.h"
-#include "dtg/rate_space_fit.h"
 #include "dtg/units.h"
 #include "dtg/hw/archive/batch_means.h"
 
 namespace dtg::hw {
-
-namespace {
-
-// Adds the lock repeatability term to every row's sigma; false (rows untouched) when the rows do
-// not determine the first-order gyro model it needs.
-bool AddLockRepeatability(const ExportOptions& o, MeasurementSet* set, std::string* why) {
-  const double lock_rad = o.lock_repeatability_arcsec * kArcsecToRad;
-  const std::vector<RateSpaceFit> fits = FitRateSpace(*set, StandPassport{}, *o.site, false);
-  for (const RateSpaceFit& f : fits) {
-    if (!f.Determined() || !f.ScaleInvertible()) {
-      *why = "the complete positions do not determine K and Wn in rate space";
-      return false;
-    }
-  }
-  const Eigen::Vector3d w_g = o.site->EarthRate_g_deg_h();
-  for (MeasurementRow& row : set->rows) {
-    const RateSpaceFit& f = fits.front();  // an exported session has one gyro
-    const Eigen::Vector2d lock_var = LockRepeatabilityVariance_mA2(
-        f.parameters,
-        SetPosition(row.theta_deg * kDegToRad, row.phi_deg * kDegToRad) *
-            R3(row.base_azimuth_deg * kDegToRad),
-        {0.0, 0.0, 0.0}, w_g, lock_rad);
-    row.sigma_J_mA = (row.sigma_J_mA->cwiseAbs2() + lock_var).cwiseSqrt();
-  }
-  return true;
-}
-
-}  // namespace
 
 ExportResult ExportSession(Archive& archive, const std::string& session_name,
                            const ExportOptions& options) {
@@ -85,6 +55,9 @@ ExportResult ExportSession(Archive& archive, const SessionRecord& session,
                             ? (samples.back().t_s - samples.front().t_s) / (samples.size() - 1)
                             : 0.0;
     row.duration_s = dt_s * static_cast<double>(samples.size());
+    if (!samples.empty()) row.t_start_s = samples.front().t_s;
+    if (options.lock_repeatability_arcsec > 0.0)
+      row.lock_repeatability_arcsec = options.lock_repeatability_arcsec;
     out.set.rows.push_back(row);
   }
   if (out.set.rows.empty())
@@ -94,17 +67,12 @@ ExportResult ExportSession(Archive& archive, const SessionRecord& session,
   out.sigma_note = "sigma_J = batch-means standard uncertainty (" + std::to_string(batches) +
                    " batches)";
   if (options.lock_repeatability_arcsec > 0.0) {
-    if (!options.site)
-      throw std::logic_error("ExportSession: the lock repeatability term needs the site");
-    std::string why;
     char lock_text[32];
     std::snprintf(lock_text, sizeof lock_text, "%g", options.lock_repeatability_arcsec);
-    out.lock_term = AddLockRepeatability(options, &out.set, &why);
-    if (!out.lock_term) out.warning = "lock repeatability not included in sigma_J: " + why;
-    out.sigma_note += out.lock_term
-                          ? std::string(" (+) stand lock repeatability ") + lock_text +
-                                " arcsec per angle (GUM type B, docs/hardware.md)"
-                          : std::string("; lock repeatability NOT included: ") + why;
+    out.lock_term = true;
+    out.sigma_note += std::string("; lock_repeatability_arcsec = ") + lock_text +
+                      " arcsec per angle per lock, added to sigma_J by the estimators from their "
+                      "own gyro model (GUM type B, docs/hardware.md)";
   }
   return out;
 }

@@ -1,4 +1,4 @@
-#include "dtg/rate_space_fit.h"
+#include "dtg/estimators/joint/rate_space_fit.h"
 
 #include <Eigen/QR>
 #include <cmath>
@@ -10,7 +10,9 @@ namespace dtg {
 
 namespace {
 
-constexpr int kUnknowns = 9;  // K (4), Wn (4), wh
+// The unknowns, block after block: scale, gdrift, wh.
+constexpr int kScaleAt = 0, kGDriftAt = kScaleAt + kScaleSize, kWhAt = kGDriftAt + kGDriftSize;
+constexpr int kUnknowns = kWhAt + 1;
 using Params = Eigen::Matrix<double, kUnknowns, 1>;
 
 // The rate residual r_i = G_i p + w0_s(i) - b_i (seed eq. 2), w0 entering additively. Centring
@@ -20,7 +22,7 @@ RateSpaceFit FitOneGyro(const MeasurementSet& set, const std::vector<int>& rows,
                         const StandPassport& passport, const Site& site, bool fit_wh) {
   RateSpaceFit fit;
   fit.gyro = set.rows[rows.front()].gyro;
-  fit.unknowns = fit_wh ? 9 : 8;
+  fit.unknowns = fit_wh ? kUnknowns : kUnknowns - 1;
   std::map<std::string, int> start_index;
   std::vector<int> start_of_row(rows.size());
   const int m = 2 * static_cast<int>(rows.size());
@@ -39,13 +41,14 @@ RateSpaceFit FitOneGyro(const MeasurementSet& set, const std::vector<int>& rows,
                                         a[kGamma]);
     const CaseInputs<double> in = CaseInputsOf<double>(At, w_g);
     auto residual = [&](const Params& p) {
-      return RateResidual_deg_h<double, double>(p.data(), p.data() + 4, p(8), zero_w0, in, row.J_mA);
+      return RateResidual_deg_h<double, double>(p.data() + kScaleAt, p.data() + kGDriftAt, p(kWhAt),
+                                                zero_w0, in, row.J_mA);
     };
     const Eigen::Vector2d r0 = residual(Params::Zero());
     b.segment<2>(2 * i) = -r0;
     for (int k = 0; k < kUnknowns; ++k) G.block<2, 1>(2 * i, k) = residual(Params::Unit(k)) - r0;
   }
-  if (!fit_wh) G.col(8).setZero();
+  if (!fit_wh) G.col(kWhAt).setZero();
   const int n_start = static_cast<int>(fit.starts.size());
   Eigen::MatrixXd mean_G = Eigen::MatrixXd::Zero(2 * n_start, kUnknowns);
   Eigen::VectorXd mean_b = Eigen::VectorXd::Zero(2 * n_start);
@@ -67,9 +70,9 @@ RateSpaceFit FitOneGyro(const MeasurementSet& set, const std::vector<int>& rows,
   const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(G);
   fit.rank = static_cast<int>(cod.rank());
   const Params p = cod.solve(b);
-  for (int k = 0; k < 4; ++k) fit.parameters.scale_deg_h_mA[k] = p(k);
-  for (int k = 0; k < 4; ++k) fit.parameters.gdrift_deg_h_g[k] = p(4 + k);
-  fit.parameters.wh_deg_h_g2 = fit_wh ? p(8) : 0.0;
+  for (int k = 0; k < kScaleSize; ++k) fit.parameters.scale_deg_h_mA[k] = p(kScaleAt + k);
+  for (int k = 0; k < kGDriftSize; ++k) fit.parameters.gdrift_deg_h_g[k] = p(kGDriftAt + k);
+  fit.parameters.wh_deg_h_g2 = fit_wh ? p(kWhAt) : 0.0;
   for (int s = 0; s < n_start; ++s)
     fit.w0_deg_h.push_back(mean_b.segment<2>(2 * s) - mean_G.middleRows<2>(2 * s) * p);
   return fit;
@@ -78,9 +81,9 @@ RateSpaceFit FitOneGyro(const MeasurementSet& set, const std::vector<int>& rows,
 }  // namespace
 
 bool RateSpaceFit::ScaleInvertible() const {
-  const auto& k = parameters.scale_deg_h_mA;
-  const double det = k[kKx] * k[kKy] - k[kKxy] * k[kKyx];
-  const double size = std::abs(k[kKx]) + std::abs(k[kKy]);
+  const Eigen::Matrix2d K = parameters.K();
+  const double det = K.determinant();
+  const double size = std::abs(K(0, 0)) + std::abs(K(1, 1));
   return std::isfinite(det) && std::abs(det) > 1e-12 * size * size;
 }
 

@@ -1,8 +1,7 @@
 // The calibration of seed eq. 2 as a linear least-squares problem in rate space: with the stand's
 // angles held (the passport), K J + w0 + Wn n + wh nz n = w_case is linear in K, Wn, wh and the
-// per-start w0. Unweighted, one gyro at a time. It is the joint fit's starting point and the
-// first-order gyro model that the archive export needs to turn the stand's locking
-// repeatability into current uncertainty; it is not a calibration result (no sigmas).
+// per-start w0. Unweighted, one gyro at a time. It is the joint fit's starting point; it is not
+// a calibration result (no sigmas).
 #pragma once
 
 #include <Eigen/Core>
