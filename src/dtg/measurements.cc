@@ -173,6 +173,13 @@ MeasurementSet ParseMeasurementsCsv(const std::string& text, const std::string& 
                                         f.text + "' is not a finite number");
       return *v;
     };
+    auto non_negative = [&](const char* name) {
+      const double v = number(name);
+      if (v < 0)
+        ThrowBadInput("csv.range", Where(source, line_no, field(name).column) + ": " + name +
+                                       " must not be negative");
+      return v;
+    };
     auto angle = [&](const char* name) {
       const double v = number(name);
       if (std::fabs(v) > kMaxAngle_deg)
@@ -189,13 +196,8 @@ MeasurementSet ParseMeasurementsCsv(const std::string& text, const std::string& 
     r.phi_deg = angle("phi_deg");
     if (col.count("base_azimuth_deg")) r.base_azimuth_deg = angle("base_azimuth_deg");
     r.J_mA = {number("Jx_mA"), number("Jy_mA")};
-    if (col.count("lock_repeatability_arcsec")) {
-      const double l = number("lock_repeatability_arcsec");
-      if (l < 0)
-        ThrowBadInput("csv.range", Where(source, line_no, field("lock_repeatability_arcsec").column) +
-                                       ": lock_repeatability_arcsec must not be negative");
-      r.lock_repeatability_arcsec = l;
-    }
+    if (col.count("lock_repeatability_arcsec"))
+      r.lock_repeatability_arcsec = non_negative("lock_repeatability_arcsec");
     if (col.count("sigma_Jx_mA")) {
       const Eigen::Vector2d s(number("sigma_Jx_mA"), number("sigma_Jy_mA"));
       // A row whose samples did not scatter (sigma 0) still has the lock term to come.
@@ -216,13 +218,7 @@ MeasurementSet ParseMeasurementsCsv(const std::string& text, const std::string& 
                                         "' is not a positive whole number");
       r.samples = *n;
     }
-    if (col.count("duration_s")) {
-      const double d = number("duration_s");
-      if (d < 0)
-        ThrowBadInput("csv.range", Where(source, line_no, field("duration_s").column) +
-                                       ": duration_s must not be negative");
-      r.duration_s = d;
-    }
+    if (col.count("duration_s")) r.duration_s = non_negative("duration_s");
     if (col.count("t_start_s")) r.t_start_s = number("t_start_s");
     set.rows.push_back(r);
   }

@@ -12,6 +12,17 @@
 
 namespace dtg::hw::test {
 
+void ExecDtgcal(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  std::string exe = DTGCAL_EXE;
+  argv.push_back(exe.data());
+  std::vector<std::string> copy = args;
+  for (std::string& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  execv(exe.c_str(), argv.data());
+  _exit(127);
+}
+
 ChildProcess::ChildProcess(const std::vector<std::string>& args, const std::string& stderr_file) {
   int pipe_fds[2];
   if (pipe(pipe_fds) != 0) throw std::runtime_error("pipe failed");
@@ -24,14 +35,7 @@ ChildProcess::ChildProcess(const std::vector<std::string>& args, const std::stri
     if (err >= 0) dup2(err, STDERR_FILENO);
     close(pipe_fds[0]);
     close(pipe_fds[1]);
-    std::vector<char*> argv;
-    std::string exe = DTGCAL_EXE;
-    argv.push_back(exe.data());
-    std::vector<std::string> copy = args;
-    for (std::string& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(exe.c_str(), argv.data());
-    _exit(127);
+    ExecDtgcal(args);
   }
   close(pipe_fds[1]);
   stdout_fd_ = pipe_fds[0];

@@ -10,6 +10,9 @@
 
 namespace dtg::hw::test {
 
+// In a forked child: replaces the process with DTGCAL_EXE ARGS (exit 127 when it cannot).
+[[noreturn]] void ExecDtgcal(const std::vector<std::string>& args);
+
 class ChildProcess {
  public:
   // Runs DTGCAL_EXE with `args`; stdout goes to a pipe (read by ReadLine), stderr to `stderr_file`

@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "support/child_process.h"
+
 #include "dtg/rotations.h"
 #include "dtg/units.h"
 
@@ -40,14 +42,7 @@ CommandResult RunDtgcal(const std::vector<std::string>& args, const std::string&
     ::dup2(err_pipe[1], 2);
     for (int fd : {out_pipe[0], out_pipe[1], err_pipe[0], err_pipe[1], in_pipe[0], in_pipe[1]})
       ::close(fd);
-    std::vector<char*> argv;
-    std::string exe = DTGCAL_EXE;
-    argv.push_back(exe.data());
-    std::vector<std::string> copy = args;
-    for (std::string& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(exe.c_str(), argv.data());
-    ::_exit(127);
+    hw::test::ExecDtgcal(args);
   }
   ::close(out_pipe[1]);
   ::close(err_pipe[1]);
