@@ -10,10 +10,10 @@
 #include <string>
 
 #include "dtg/hw/archive/archive.h"
-#include "hw/fake_rig.h"  // tests/hw: the session record the tests use
 #include "dtg/hw/sequencer/sequencer.h"
 #include "dtg/hw/sequencer/session_setup.h"
 #include "dtg/hw/sim_backend/sim_backend.h"
+#include "hw/fake_rig.h"  // tests/hw: the session record the tests use
 
 namespace dtg::hw {
 namespace {
@@ -41,12 +41,14 @@ void BM_SimEightPositionPlan(benchmark::State& state, const char* model) {
     Sequencer seq(*rig, archive, id);
     device_s += seq.Run().actual_s;
   }
-  state.counters["device_s_per_wall_s"] =
-      benchmark::Counter(device_s, benchmark::Counter::kIsRate);
+  state.counters["device_s_per_wall_s"] = benchmark::Counter(device_s, benchmark::Counter::kIsRate);
 }
-BENCHMARK_CAPTURE(BM_SimEightPositionPlan, physics, "physics")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_SimEightPositionPlan, physics, "physics")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_SimEightPositionPlan, first_order, "first-order")
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // Arg: chunks per transaction (1: one fsync per chunk; 60: what the sequencer commits at once
 // when the device is a minute ahead).

@@ -11,9 +11,9 @@
 #include <random>
 
 #include "dtg/dtg_model.h"
+#include "dtg/estimators/joint/joint_estimator.h"
 #include "dtg/rotations.h"
 #include "dtg/units.h"
-#include "dtg/estimators/joint/joint_estimator.h"
 
 namespace dtg {
 namespace {
@@ -57,8 +57,9 @@ Scenario MakeScenario(int gyros, const Site& site) {
           const Mat3<double> At = CaseFromGeo(r.theta_deg * kDegToRad, r.phi_deg * kDegToRad,
                                               r.base_azimuth_deg * kDegToRad, e[0], e[1], e[2]);
           const CaseInputs<double> in = CaseInputsOf(At, site.EarthRate_g_deg_h());
-          r.J_mA = PredictCurrents_mA(p.scale_deg_h_mA.data(), p.gdrift_deg_h_g.data(), 0.0, w0, in) +
-                   Eigen::Vector2d(noise(rng), noise(rng));
+          r.J_mA =
+              PredictCurrents_mA(p.scale_deg_h_mA.data(), p.gdrift_deg_h_g.data(), 0.0, w0, in) +
+              Eigen::Vector2d(noise(rng), noise(rng));
           r.sigma_J_mA = Eigen::Vector2d::Constant(3e-4);
           s.set.rows.push_back(r);
         }
@@ -84,8 +85,14 @@ void BM_JointManyGyros(benchmark::State& state) {
   state.counters["rows"] = static_cast<double>(s.set.rows.size());
   state.counters["peak_rss_MB"] = u.ru_maxrss / 1024.0;
 }
-BENCHMARK(BM_JointManyGyros)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)
-    ->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_JointManyGyros)
+    ->Arg(10)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace dtg

@@ -8,9 +8,9 @@
 #include <memory>
 #include <random>
 
-#include "dtg/units.h"
 #include "dtg/estimators/joint/current_residual.h"
 #include "dtg/estimators/joint/joint_estimator.h"
+#include "dtg/units.h"
 #include "support/test_support.h"
 
 namespace dtg {
@@ -46,8 +46,8 @@ void BM_JointScipyProblem(benchmark::State& state) {
       const std::string suffix = "a" + std::to_string(az) + "r" + std::to_string(run);
       const std::vector<test::SyntheticPosition> plan = test::EightPositionPlan(45.0 * az, suffix);
       const MeasurementSet part = test::SyntheticMeasurements(
-          plan, test::Table2Gyro(), {{"s1" + suffix, {-1.1, -0.87}}, {"s2" + suffix, {-1.05, -0.9}}},
-          StandPassport{}, site);
+          plan, test::Table2Gyro(),
+          {{"s1" + suffix, {-1.1, -0.87}}, {"s2" + suffix, {-1.05, -0.9}}}, StandPassport{}, site);
       for (MeasurementRow row : part.rows) {
         row.J_mA += Eigen::Vector2d(noise(rng), noise(rng));
         row.sigma_J_mA = Eigen::Vector2d(2e-4, 2e-4);

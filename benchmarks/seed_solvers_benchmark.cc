@@ -61,7 +61,8 @@ void BM_BuildProblem(benchmark::State& state) {
   const Site site = MakeSite(55.75, 0.0);
   const MeasurementSet set =
       test::SyntheticMeasurements(plan, test::Table2Gyro(), {}, passport, site);
-  for (auto _ : state) benchmark::DoNotOptimize(BuildEightPositionProblem(set, "gyro", passport, site));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(BuildEightPositionProblem(set, "gyro", passport, site));
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_BuildProblem);

@@ -6,9 +6,9 @@
 #include <string>
 
 #include "dtg/plan.h"
-#include "dtg/site.h"
 #include "dtg/sim/gyro_description.h"
 #include "dtg/sim/static_simulator.h"
+#include "dtg/site.h"
 
 namespace {
 
@@ -21,8 +21,7 @@ std::string SourceDir() {
 using dtg::sim::StaticSimulationOptions;
 
 void Simulate(benchmark::State& state, StaticSimulationOptions::Level level) {
-  const dtg::TestPlan plan =
-      dtg::ReadTestPlanYaml(SourceDir() + "/data/plans/eight-position.yaml");
+  const dtg::TestPlan plan = dtg::ReadTestPlanYaml(SourceDir() + "/data/plans/eight-position.yaml");
   const dtg::sim::GyroDescription gyro =
       dtg::sim::ReadGyroDescriptionYaml(SourceDir() + "/data/gyros/table2.yaml");
   const dtg::Site site = dtg::MakeSite(55.75, 150);
@@ -37,9 +36,13 @@ void Simulate(benchmark::State& state, StaticSimulationOptions::Level level) {
 }
 
 // Each mean drawn from its exact distribution: the fast path for studies.
-void BM_StaticMeans(benchmark::State& state) { Simulate(state, StaticSimulationOptions::Level::kMeans); }
+void BM_StaticMeans(benchmark::State& state) {
+  Simulate(state, StaticSimulationOptions::Level::kMeans);
+}
 // Every sample of 60 s at 100 Hz simulated: what `dtgcal simulate` does by default.
-void BM_StaticSamples(benchmark::State& state) { Simulate(state, StaticSimulationOptions::Level::kSamples); }
+void BM_StaticSamples(benchmark::State& state) {
+  Simulate(state, StaticSimulationOptions::Level::kSamples);
+}
 
 BENCHMARK(BM_StaticMeans);
 BENCHMARK(BM_StaticSamples);

@@ -13,7 +13,7 @@ PACKAGES=(
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libfmt-dev libspdlog-dev
   libsqlite3-dev libasio-dev libtbb-dev libgfortran-12-dev
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
-  gnuplot-nox python3 python3-numpy python3-scipy
+  gnuplot-nox python3 python3-numpy python3-scipy clang-format
 )
 
 missing=()

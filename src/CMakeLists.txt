@@ -1,5 +1,6 @@
 # The libraries under src/dtg, one per concept; every public header is included as "dtg/...".
-# Link direction (enforced by what each target links): core <- sim <- estimators <- study,
+# Link direction (enforced by what each target links): core <- estimators, core <- sim,
+# (estimators, sim) <- study,
 # core <- sim <- hw; the application (dtg_app) on all of them; the CLI (src/cli) sits on top.
 # Sources are globbed so that each module's files stand alone (CONFIGURE_DEPENDS re-globs).
 

@@ -4,10 +4,10 @@
 #include <iostream>
 #include <memory>
 
-#include "hw_cli.h"
-#include "terminal_prompt.h"
 #include "dtg/app/certify.h"
 #include "dtg/calibration.h"
+#include "hw_cli.h"
+#include "terminal_prompt.h"
 
 namespace dtg::cli {
 

@@ -27,7 +27,9 @@ struct RegisteredCommand {
 };
 std::vector<RegisteredCommand>& CommandRegistry();
 struct CommandRegistration {
-  CommandRegistration(const char* name, CommandRegistrar r) { CommandRegistry().push_back({name, r}); }
+  CommandRegistration(const char* name, CommandRegistrar r) {
+    CommandRegistry().push_back({name, r});
+  }
 };
 
 // --lat DEG (decimal or DMS) [--height M] | --site FILE.yaml bound to `site`.

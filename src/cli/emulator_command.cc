@@ -3,13 +3,13 @@
 #include <iostream>
 #include <memory>
 
-#include "hw_cli.h"
 #include "dtg/app/backend.h"
 #include "dtg/app/plan_source.h"
 #include "dtg/error.h"
-#include "dtg/plan.h"
 #include "dtg/hw/protocol/emulator_server.h"
 #include "dtg/hw/sim_backend/sim_backend.h"
+#include "dtg/plan.h"
+#include "hw_cli.h"
 
 namespace dtg::cli {
 

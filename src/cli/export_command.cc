@@ -2,8 +2,8 @@
 #include <iostream>
 #include <memory>
 
-#include "hw_cli.h"
 #include "dtg/app/session_export.h"
+#include "hw_cli.h"
 
 namespace dtg::cli {
 
@@ -36,8 +36,9 @@ void RegisterExport(CLI::App& app, Action* action) {
       "export",
       "Write a session's measurements (dtg-measurements/1 CSV): one row per position with a "
       "complete measurement; start = the gyro turn-on it was measured in; Jx_mA, Jy_mA means; "
-      "sigma_J*_mA: batch means of the samples (honest for correlated noise) combined with the "
-      "stand's lock repeatability (see --lock-repeatability-arcsec); samples; duration_s.");
+      "sigma_J*_mA: batch means of the samples (honest for correlated noise); samples; "
+      "duration_s; t_start_s; lock_repeatability_arcsec (see --lock-repeatability-arcsec), "
+      "which the estimators add to sigma_J from their own gyro model.");
   sub->add_option("archive", o->archive, "session archive (SQLite)")->required();
   sub->add_option("--session", o->session, "session name")->required();
   sub->add_option("--csv", o->csv, "output measurements file")->required();
@@ -45,10 +46,11 @@ void RegisterExport(CLI::App& app, Action* action) {
                   "batches for the standard uncertainty of each mean (>= 2)")
       ->default_val(16)
       ->check(CLI::Range(2, 1000));
-  sub->add_option("--lock-repeatability-arcsec", o->lock_repeatability_arcsec,
-                  "the stand's locking repeatability, arcsec 1-sigma per angle per lock, added to "
-                  "sigma_J through the rows' first-order gyro model; 0: batch means only; default: "
-                  "the value recorded with the session (30 when none was)")
+  sub->add_option(
+         "--lock-repeatability-arcsec", o->lock_repeatability_arcsec,
+         "the stand's locking repeatability, arcsec 1-sigma per angle per lock, written in "
+         "the lock_repeatability_arcsec column (the estimators add its term to sigma_J); "
+         "0: no column; default: the value recorded with the session (30 when none was)")
       ->check(CLI::Range(0.0, 3600.0));
   sub->callback([o, action] { *action = [o] { return RunExport(*o, o->csv); }; });
 }

@@ -7,9 +7,9 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "hw_cli.h"
 #include "dtg/calibration.h"
 #include "dtg/error.h"
+#include "hw_cli.h"
 
 namespace dtg::cli {
 
@@ -46,7 +46,8 @@ int RunHistory(const HistoryOptions& o) {
   }
   if (shown == 0)
     ThrowBadInput("history.gyro", o.archive + ": no calibration result for gyro '" + o.gyro +
-                                      "' (see 'dtgcal sessions " + o.archive + "' for the serials)");
+                                      "' (see 'dtgcal sessions " + o.archive +
+                                      "' for the serials)");
   out += "units: K* deg/h/mA, wg*/wkv* deg/h/g, wh deg/h/g^2\n";
   std::cout << out;
   return 0;
@@ -59,9 +60,10 @@ const CommandRegistration kRegistration("history", &RegisterHistory);
 
 void RegisterHistory(CLI::App& app, Action* action) {
   auto o = std::make_shared<HistoryOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "history", "Every calibration result of one gyro in an archive, oldest first "
-                 "(K* deg/h/mA, wg*/wkv* deg/h/g, wh deg/h/g^2).");
+  CLI::App* sub =
+      app.add_subcommand("history",
+                         "Every calibration result of one gyro in an archive, oldest first "
+                         "(K* deg/h/mA, wg*/wkv* deg/h/g, wh deg/h/g^2).");
   sub->add_option("archive", o->archive, "session archive (SQLite)")->required();
   sub->add_option("--gyro", o->gyro, "gyro serial, as 'dtgcal sessions' lists it")->required();
   sub->callback([o, action] { *action = [o] { return RunHistory(*o); }; });

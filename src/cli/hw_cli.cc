@@ -56,7 +56,8 @@ void RunOptions::Register(CLI::App* app, bool certify) {
       ->default_val(30.0);
   app->add_option("--lock-repeatability-arcsec", lock_repeatability_arcsec,
                   "the stand's locking repeatability, arcsec, 1-sigma per angle per lock; recorded "
-                  "with the session and added to the exported sigma_J (docs/hardware.md); "
+                  "with the session, exported in the lock_repeatability_arcsec column and added to "
+                  "sigma_J by the estimators (docs/hardware.md); "
                   "default: sim, the gyro description's value; a real stand, 30 (docs/physics.md)")
       ->check(CLI::Range(0.0, 3600.0));
   RegisterSiteOptions(app, &site);
@@ -98,8 +99,8 @@ hw::ProgressSink MakeProgressPrinter() {
   auto last_draw = std::make_shared<std::chrono::steady_clock::time_point>();
   return [tty, last_key, last_draw](const hw::SequencerProgress& p) {
     const std::string key = std::to_string(p.position) + p.phase;
-    const std::string line = "[" + std::to_string(p.position) + "/" +
-                             std::to_string(p.positions) + "] " + p.label + " " + p.phase;
+    const std::string line = "[" + std::to_string(p.position) + "/" + std::to_string(p.positions) +
+                             "] " + p.label + " " + p.phase;
     if (tty) {
       const auto now = std::chrono::steady_clock::now();
       if (key == *last_key && now - *last_draw < std::chrono::milliseconds(100)) return;
@@ -134,9 +135,10 @@ int ReportRun(const app::RunStatus& status, const std::string& archive) {
   }
   const hw::SequencerReport& report = status.report;
   std::cerr << "dtgcal: session '" << status.session_name << "': measured " << report.measured
-            << " position(s)" << (report.remeasured ? " (" + std::to_string(report.remeasured) +
-                                                         " again with their opposite partner)"
-                                                   : std::string())
+            << " position(s)"
+            << (report.remeasured ? " (" + std::to_string(report.remeasured) +
+                                        " again with their opposite partner)"
+                                  : std::string())
             << ", " << report.skipped << " already complete; device time planned "
             << FormatDuration(report.planned_s) << ", actual " << FormatDuration(report.actual_s)
             << "\n";

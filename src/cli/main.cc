@@ -6,9 +6,9 @@
 #include <string>
 
 #include "cli_common.h"
-#include "hw_cli.h"
 #include "dtg/app/version.h"
 #include "dtg/error.h"
+#include "hw_cli.h"
 
 int main(int argc, char** argv) {
   CLI::App app{

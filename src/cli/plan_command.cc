@@ -81,7 +81,8 @@ std::string Cell(const Estimate& e) {
 
 int RunPlan(const PlanOptions& o) {
   const Site site = o.site.Resolve();
-  const StandPassport passport = o.passport.empty() ? StandPassport{} : ReadPassportJson(o.passport);
+  const StandPassport passport =
+      o.passport.empty() ? StandPassport{} : ReadPassportJson(o.passport);
   // Default: the shipped Table 2 gyro, else its built-in copy (LoadSimGyro of "").
   const sim::GyroDescription gyro =
       hw::LoadSimGyro(o.gyro.empty() ? app::FindShippedData("gyros/table2.yaml") : o.gyro);
@@ -89,7 +90,8 @@ int RunPlan(const PlanOptions& o) {
   po.estimate_passport = o.estimate_passport;
   po.fit_wh = o.fit_wh;
   if (o.sigma_current_mA >= 0) {
-    if (!(o.sigma_current_mA > 0)) ThrowBadInput("cli.sigma", "--sigma-current-mA must be positive");
+    if (!(o.sigma_current_mA > 0))
+      ThrowBadInput("cli.sigma", "--sigma-current-mA must be positive");
     po.sigma_current_mA = o.sigma_current_mA;
   }
   if (o.level_prior_arcsec >= 0) {
@@ -118,7 +120,8 @@ int RunPlan(const PlanOptions& o) {
     const auto& p0 = reports.front().prediction.gyros.front().parameters;
     if (!p0.count(name) || !p0.at(name).fitted) continue;
     out += fmt::format("{:<18}", name);
-    for (const PlanReport& r : reports) out += " " + Cell(r.prediction.gyros.front().parameters.at(name));
+    for (const PlanReport& r : reports)
+      out += " " + Cell(r.prediction.gyros.front().parameters.at(name));
     out += fmt::format("  {}\n", info.unit);
   }
   auto line = [&](const char* what, auto value) {
@@ -131,8 +134,10 @@ int RunPlan(const PlanOptions& o) {
   line("rank", [](const PlanReport& r) {
     return fmt::format("{}/{}", r.prediction.rank, r.prediction.parameter_count);
   });
-  line("unobservable", [](const PlanReport& r) { return std::to_string(r.prediction.unobservable.size()); });
-  line("stand time (h)", [](const PlanReport& r) { return fmt::format("{:.2f}", r.duration_s / 3600); });
+  line("unobservable",
+       [](const PlanReport& r) { return std::to_string(r.prediction.unobservable.size()); });
+  line("stand time (h)",
+       [](const PlanReport& r) { return fmt::format("{:.2f}", r.duration_s / 3600); });
   for (const PlanReport& r : reports)
     for (const UnobservableDirection& d : r.prediction.unobservable) {
       out += fmt::format("{}: {} direction mixes", r.plan.name,
@@ -165,8 +170,9 @@ void RegisterPlan(CLI::App& app, Action* action) {
   o->site.Register(sub);
   sub->add_option("--passport", o->passport,
                   "stand passport JSON: nominal angles (deg) and, with sigmas, priors");
-  sub->add_option("--gyro", o->gyro,
-                  "gyro description (YAML, dtg-gyro/1) with its noise; default data/gyros/table2.yaml");
+  sub->add_option(
+      "--gyro", o->gyro,
+      "gyro description (YAML, dtg-gyro/1) with its noise; default data/gyros/table2.yaml");
   sub->add_option("--sigma-current-mA", o->sigma_current_mA,
                   "white noise of one current sample, mA (1-sigma, per axis); then the only noise "
                   "(no ADC, drift walk or lock error): each position mean has S/sqrt(dwell_s x "
@@ -176,7 +182,8 @@ void RegisterPlan(CLI::App& app, Action* action) {
   sub->add_option("--level-prior-arcsec", o->level_prior_arcsec,
                   "inclinometer prior on alpha and beta of every position, arcsec (1-sigma)");
   sub->add_flag("--fit-wh", o->fit_wh, "include the anisoelastic term wh (deg/h/g^2)");
-  sub->add_option("--json", o->json_out, "write dtg-plan-report/1 JSON (an array for several plans)");
+  sub->add_option("--json", o->json_out,
+                  "write dtg-plan-report/1 JSON (an array for several plans)");
   sub->callback([o, action] { *action = [o] { return RunPlan(*o); }; });
 }
 

@@ -20,9 +20,7 @@ void RegisterRun(CLI::App& app, Action* action) {
       "Exit status: 0 complete, 2 bad input, 4 hardware or link failure (resumable), 130 "
       "interrupted.");
   o->Register(sub, false);
-  sub->callback([o, action] {
-    *action = [o] { return ExecuteRun(*o); };
-  });
+  sub->callback([o, action] { *action = [o] { return ExecuteRun(*o); }; });
 }
 
 }  // namespace dtg::cli

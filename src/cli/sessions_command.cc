@@ -12,8 +12,8 @@ namespace {
 int RunSessions(const std::string& path, bool events) {
   hw::Archive archive(path, false);
   const std::vector<hw::SessionRecord> sessions = archive.Sessions();
-  std::printf("%-32s %-12s %-10s %-12s %9s %9s %-20s %s\n", "session", "state", "positions",
-              "gyro", "planned", "actual", "created", "backend");
+  std::printf("%-32s %-12s %-10s %-12s %9s %9s %-20s %s\n", "session", "state", "positions", "gyro",
+              "planned", "actual", "created", "backend");
   for (const hw::SessionRecord& s : sessions) {
     int complete = 0;
     const std::vector<hw::PositionRecord> positions = archive.Positions(s.id);
@@ -44,8 +44,9 @@ void RegisterSessions(CLI::App& app, Action* action) {
   auto archive = std::make_shared<std::string>();
   auto events = std::make_shared<bool>(false);
   CLI::App* sub = app.add_subcommand(
-      "sessions", "List the sessions of an archive: state, complete/planned positions, gyro, "
-                  "planned and actual device time, calibration results.");
+      "sessions",
+      "List the sessions of an archive: state, complete/planned positions, gyro, "
+      "planned and actual device time, calibration results.");
   sub->add_option("archive", *archive, "session archive (SQLite)")->required();
   sub->add_flag("--events", *events, "also list every event (faults, retries, operator actions)");
   sub->callback([archive, events, action] {

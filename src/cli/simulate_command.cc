@@ -29,7 +29,8 @@ int RunSimulate(const SimulateOptions& o) {
   const Site site = o.site.Resolve();
   const TestPlan plan = ReadTestPlanYaml(o.plan);
   const sim::GyroDescription gyro = sim::ReadGyroDescriptionYaml(o.gyro);
-  const StandPassport passport = o.passport.empty() ? StandPassport{} : ReadPassportJson(o.passport);
+  const StandPassport passport =
+      o.passport.empty() ? StandPassport{} : ReadPassportJson(o.passport);
   sim::StaticSimulationOptions options;
   options.level = o.level == "means" ? sim::StaticSimulationOptions::Level::kMeans
                                      : sim::StaticSimulationOptions::Level::kSamples;
@@ -43,7 +44,8 @@ int RunSimulate(const SimulateOptions& o) {
   const std::string comment = "simulated by dtgcal simulate: plan " + plan.name + ", gyro " +
                               gyro.id + ", seed " + std::to_string(o.seed) + ", level " + o.level;
   const std::string csv = FormatMeasurementsCsv(s.measurements, comment);
-  const std::string truth = o.truth_out.empty() ? "" : sim::StaticTruthJson(s, o.seed, SiteJson(site)).dump(2) + "\n";
+  const std::string truth =
+      o.truth_out.empty() ? "" : sim::StaticTruthJson(s, o.seed, SiteJson(site)).dump(2) + "\n";
   const std::string samples = o.samples_out.empty() ? "" : sim::FormatSamplesCsv(s);
   WriteFileAtomically(o.csv_out, csv);
   if (!o.truth_out.empty()) WriteFileAtomically(o.truth_out, truth);

@@ -5,9 +5,9 @@
 
 #include "dtg/calibration.h"
 #include "dtg/error.h"
+#include "dtg/estimators/calibrate.h"
 #include "dtg/measurements.h"
 #include "dtg/passport.h"
-#include "dtg/estimators/calibrate.h"
 
 namespace dtg::cli {
 
@@ -32,7 +32,8 @@ int RunSolve(const SolveOptions& o) {
                   "--estimate-passport, --fit-wh, --loss and --allow-unobservable need "
                   "--method joint");
   const MeasurementSet set = ReadMeasurementsCsv(o.measurements);
-  const StandPassport passport = o.passport.empty() ? StandPassport{} : ReadPassportJson(o.passport);
+  const StandPassport passport =
+      o.passport.empty() ? StandPassport{} : ReadPassportJson(o.passport);
   CalibrationOptions options;
   const std::optional<Method> method = MethodFromName(o.method);
   if (!method) ThrowBadInput("cli.method", "--method " + o.method + " is not available");
@@ -80,8 +81,8 @@ void RegisterSolve(CLI::App& app, Action* action) {
                   "iterative: give up (exit 3) after this many iterations")
       ->default_val(o->iterative.max_iterations);
   sub->add_flag("--estimate-passport", o->joint.estimate_passport,
-               "joint: also fit (alpha, beta, gamma) of every position in the file; passport "
-               "sigmas are priors; gauge mean gamma = 0 unless a gamma prior fixes it");
+                "joint: also fit (alpha, beta, gamma) of every position in the file; passport "
+                "sigmas are priors; gauge mean gamma = 0 unless a gamma prior fixes it");
   sub->add_flag("--fit-wh", o->joint.fit_wh,
                 "joint: fit the anisoelastic term wh, deg/h/g^2 (needs tilted positions)");
   sub->add_option("--loss", o->loss,

@@ -4,11 +4,11 @@
 #include <memory>
 
 #include "cli_common.h"
-#include "progress.h"
 #include "dtg/error.h"
-#include "dtg/text_number.h"
 #include "dtg/study/study_output.h"
 #include "dtg/study/study_runner.h"
+#include "dtg/text_number.h"
+#include "progress.h"
 
 namespace dtg::cli {
 
@@ -28,8 +28,10 @@ struct StudyMergeOptions {
 
 std::pair<int, int> ParseShard(const std::string& text) {
   const size_t slash = text.find('/');
-  const std::optional<long> k = slash == std::string::npos ? std::nullopt : ParseLong(text.substr(0, slash));
-  const std::optional<long> n = slash == std::string::npos ? std::nullopt : ParseLong(text.substr(slash + 1));
+  const std::optional<long> k =
+      slash == std::string::npos ? std::nullopt : ParseLong(text.substr(0, slash));
+  const std::optional<long> n =
+      slash == std::string::npos ? std::nullopt : ParseLong(text.substr(slash + 1));
   if (!k || !n || *n < 1 || *k < 1 || *k > *n || *n > 100000)
     ThrowBadInput("cli.shard", "--shard " + text + ": expected K/N with 1 <= K <= N (e.g. 3/8)");
   return {static_cast<int>(*k), static_cast<int>(*n)};
@@ -56,26 +58,30 @@ int RunStudy(const StudyRunOptions& o) {
             << spec.TotalTrials() << " -> " << o.out_dir << "/trials.csv, summary.json";
   if (plot.rendered) std::cout << ", plot.svg, plot.png";
   std::cout << "\n";
-  if (!plot.rendered && !o.no_plots) std::cerr << "dtgcal: warning: no plot: " << plot.message << "\n";
+  if (!plot.rendered && !o.no_plots)
+    std::cerr << "dtgcal: warning: no plot: " << plot.message << "\n";
   return 0;
 }
 
 int MergeStudy(const StudyMergeOptions& o) {
   const study::PlotStatus plot = study::MergeStudyOutputs(o.dirs, o.out_dir, !o.no_plots);
   std::cout << "merged " << o.dirs.size() << " shard(s) -> " << o.out_dir << "\n";
-  if (!plot.rendered && !o.no_plots) std::cerr << "dtgcal: warning: no plot: " << plot.message << "\n";
+  if (!plot.rendered && !o.no_plots)
+    std::cerr << "dtgcal: warning: no plot: " << plot.message << "\n";
   return 0;
 }
 
 void RegisterStudy(CLI::App& app, Action* action) {
   CLI::App* study = app.add_subcommand(
-      "study", "Sensitivity studies: Monte Carlo over a grid of misalignment, noise, ADC, passport "
-               "and alignment errors, comparing the estimators (see docs/studies.md)");
+      "study",
+      "Sensitivity studies: Monte Carlo over a grid of misalignment, noise, ADC, passport "
+      "and alignment errors, comparing the estimators (see docs/studies.md)");
   study->require_subcommand(1);
   auto run = std::make_shared<StudyRunOptions>();
   CLI::App* r = study->add_subcommand("run", "Run a study (or one shard of it)");
   r->add_option("study", run->study_file, "study file (YAML, dtg-study/1)")->required();
-  r->add_option("--out", run->out_dir, "output directory (trials.csv, summary.json, plots)")->required();
+  r->add_option("--out", run->out_dir, "output directory (trials.csv, summary.json, plots)")
+      ->required();
   r->add_option("--shard", run->shard,
                 "K/N: run only the K-th of N equal blocks of trials (job arrays); merge with "
                 "'dtgcal study merge'")

@@ -15,8 +15,7 @@ void WriteFileAtomically(const std::string& path, const std::string& contents) {
   if (path.empty()) ThrowBadInput("output.path", "empty output path");
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0)
-    ThrowBadInput("output.open", path + ": cannot write: " + std::strerror(errno));
+  if (fd < 0) ThrowBadInput("output.open", path + ": cannot write: " + std::strerror(errno));
   size_t done = 0;
   while (done < contents.size()) {
     const ssize_t n = ::write(fd, contents.data() + done, contents.size() - done);

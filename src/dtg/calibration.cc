@@ -95,8 +95,8 @@ std::string FormatCalibrationTable(const CalibrationResult& r) {
     out += fmt::format("  {:<16} {:14.6f} {} {}\n", name, e.value, sigma, unit);
   };
   for (const GyroCalibration& g : r.gyros) {
-    out += fmt::format("gyro {}\n  {:<16} {:>14} {:>12} {}\n", g.id, "parameter", "value",
-                       "sigma", "unit");
+    out += fmt::format("gyro {}\n  {:<16} {:>14} {:>12} {}\n", g.id, "parameter", "value", "sigma",
+                       "unit");
     for (const ParameterInfo& info : kGyroParameterTable) {
       const auto it = g.parameters.find(info.name);
       if (it != g.parameters.end()) row(info.name, it->second, info.unit);

@@ -23,7 +23,7 @@ const char* UnitOfParameter(const std::string& name);
 
 struct GyroCalibration {
   std::string id = "gyro";
-  std::map<std::string, Estimate> parameters;                 // names of kGyroParameterTable
+  std::map<std::string, Estimate> parameters;                  // names of kGyroParameterTable
   std::map<std::string, std::array<Estimate, 2>> drift_deg_h;  // start -> (w0x, w0y)
 
   // Point values as the model's blocks.
@@ -33,9 +33,9 @@ struct GyroCalibration {
 
 // One direction of parameter space that the data do not determine.
 struct UnobservableDirection {
-  std::vector<std::string> parameters;  // names it mixes, e.g. "alpha[1A]", "w0y[s1]"
-  std::vector<double> weights;          // components of the (scaled) null vector
-  double relative_singular_value = 0.0; // sigma_i / sigma_max of the scaled Jacobian
+  std::vector<std::string> parameters;   // names it mixes, e.g. "alpha[1A]", "w0y[s1]"
+  std::vector<double> weights;           // components of the (scaled) null vector
+  double relative_singular_value = 0.0;  // sigma_i / sigma_max of the scaled Jacobian
 };
 
 struct CalibrationResult {

@@ -7,16 +7,15 @@ NominalRow NominalRowOf(const Mat3<double>& set_position_R_c_g, const Eigen::Vec
 }
 
 Eigen::Vector2d PredictCurrentsWithJacobians_mA(const double* scale, const double* gdrift,
-                                                double wh, const double* w0,
-                                                const double* a, const NominalRow& row,
-                                                CurrentJacobians* H,
+                                                double wh, const double* w0, const double* a,
+                                                const NominalRow& row, CurrentJacobians* H,
                                                 const Eigen::Vector2d& row_scale, bool angles) {
   const Mat3<double> E = OrientationError(a[kAlpha], a[kBeta], a[kGamma]);
   const Eigen::Vector3d w_c = E * row.Bw_deg_h, n = E * row.Be3;
   const Eigen::Matrix2d K = ModelMatrix(Block::kScale, scale);
   const Eigen::Matrix2d Wn = ModelMatrix(Block::kGDrift, gdrift);
-  const Eigen::Vector2d b = w_c.head<2>() - Eigen::Vector2d(w0[kW0x], w0[kW0y]) -
-                            Wn * n.head<2>() - wh * n(2) * n.head<2>();
+  const Eigen::Vector2d b = w_c.head<2>() - Eigen::Vector2d(w0[kW0x], w0[kW0y]) - Wn * n.head<2>() -
+                            wh * n(2) * n.head<2>();
   const double det = K.determinant();
   Eigen::Matrix2d K_inv;
   K_inv << K(1, 1), -K(0, 1), -K(1, 0), K(0, 0);
@@ -35,7 +34,8 @@ Eigen::Vector2d PredictCurrentsWithJacobians_mA(const double* scale, const doubl
   H->wh = -S_K_inv * (n(2) * n.head<2>());
   H->w0 = -S_K_inv;
   if (angles) {
-    const std::array<Mat3<double>, 3> dE = OrientationErrorDerivatives(a[kAlpha], a[kBeta], a[kGamma]);
+    const std::array<Mat3<double>, 3> dE =
+        OrientationErrorDerivatives(a[kAlpha], a[kBeta], a[kGamma]);
     for (int k = 0; k < kAngleSize; ++k) {
       const Eigen::Vector3d dw = dE[k] * row.Bw_deg_h, dn = dE[k] * row.Be3;
       const Eigen::Vector2d db =

@@ -1,8 +1,9 @@
 // The model of one measurement row in current space with its Jacobians in closed form, written
 // once: what the joint fit's residual, the stand's lock-repeatability term (in the simulator and
 // in the estimators) and every other user of dJ/d(parameters) call. The template
-// PredictCurrents_mA of dtg_model.h is the same model for any scalar type; differentiated by
-// Ceres' autodiff it is the test oracle of this one (tests/core/current_model_test.cc).
+// PredictCurrents_mA of dtg_model.h is the same model for any scalar type: its central differences
+// (tests/core/current_model_test.cc) and its Ceres autodiff (tests/estimators/joint/
+// residual_test.cc) are the test oracles of this one.
 //
 //   At = E(alpha, beta, gamma) B,  B = A(theta, phi) R3(psi)      (docs/physics.md section 5)
 //   b  = w_c - w0 - Wn n - wh nz n,  w_c = At w_g,  n = At e3

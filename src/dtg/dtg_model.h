@@ -1,5 +1,5 @@
-// The DTG error model of seed eq. 2 / eq. 6 (docs/physics.md section 7), written once as templates and
-// used by every estimator, the simulator and the tests, so that they cannot disagree.
+// The DTG error model of seed eq. 2 / eq. 6 (docs/physics.md section 7), written once as templates
+// and used by every estimator, the simulator and the tests, so that they cannot disagree.
 //
 //   w0x + wgx*nx - wkvx*ny + wh*nx*nz + Kx *Jx + Kxy*Jy = w_x
 //   w0y + wkvy*nx + wgy*ny + wh*ny*nz + Kyx*Jx + Ky *Jy = w_y
@@ -45,9 +45,12 @@ struct GyroParameters {
 
   double& Value(const ParameterInfo& p) {
     switch (p.block) {
-      case Block::kScale: return scale_deg_h_mA[p.index];
-      case Block::kGDrift: return gdrift_deg_h_g[p.index];
-      default: return wh_deg_h_g2;
+      case Block::kScale:
+        return scale_deg_h_mA[p.index];
+      case Block::kGDrift:
+        return gdrift_deg_h_g[p.index];
+      default:
+        return wh_deg_h_g2;
     }
   }
   double Value(const ParameterInfo& p) const { return const_cast<GyroParameters*>(this)->Value(p); }
@@ -91,7 +94,8 @@ Eigen::Matrix<T, 2, 1> GDependentDrift(const Eigen::Matrix<T, 2, 2>& Wn, const T
 }
 // The same from the gdrift block.
 template <typename T>
-Eigen::Matrix<T, 2, 1> GDependentDrift(const T* gdrift, const T& wh, const Eigen::Matrix<T, 3, 1>& n) {
+Eigen::Matrix<T, 2, 1> GDependentDrift(const T* gdrift, const T& wh,
+                                       const Eigen::Matrix<T, 3, 1>& n) {
   return GDependentDrift(ModelMatrix(Block::kGDrift, gdrift), wh, n);
 }
 
@@ -100,8 +104,7 @@ Eigen::Matrix<T, 2, 1> GDependentDrift(const T* gdrift, const T& wh, const Eigen
 template <typename T, typename TJ>
 Eigen::Matrix<T, 2, 1> RateResidual_deg_h(const Eigen::Matrix<T, 2, 2>& K,
                                           const Eigen::Matrix<T, 2, 2>& Wn, const T& wh,
-                                          const Eigen::Matrix<T, 2, 1>& w0,
-                                          const CaseInputs<T>& in,
+                                          const Eigen::Matrix<T, 2, 1>& w0, const CaseInputs<T>& in,
                                           const Eigen::Matrix<TJ, 2, 1>& J_mA) {
   const Eigen::Matrix<T, 2, 1> g = GDependentDrift(Wn, wh, in.n_c_g);
   Eigen::Matrix<T, 2, 1> r;
@@ -111,8 +114,8 @@ Eigen::Matrix<T, 2, 1> RateResidual_deg_h(const Eigen::Matrix<T, 2, 2>& K,
 }
 // The same from the parameter blocks (layouts of dtg/parameters.h).
 template <typename T, typename TJ>
-Eigen::Matrix<T, 2, 1> RateResidual_deg_h(const T* scale, const T* gdrift, const T& wh,
-                                          const T* w0, const CaseInputs<T>& in,
+Eigen::Matrix<T, 2, 1> RateResidual_deg_h(const T* scale, const T* gdrift, const T& wh, const T* w0,
+                                          const CaseInputs<T>& in,
                                           const Eigen::Matrix<TJ, 2, 1>& J_mA) {
   return RateResidual_deg_h(ModelMatrix(Block::kScale, scale), ModelMatrix(Block::kGDrift, gdrift),
                             wh, Eigen::Matrix<T, 2, 1>(w0[kW0x], w0[kW0y]), in, J_mA);

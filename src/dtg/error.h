@@ -33,7 +33,10 @@ class Error : public std::runtime_error {
   // `id` is a stable, greppable identifier such as "csv.missing-column".
   Error(ErrorKind kind, std::string id, const std::string& message,
         Reason reason = Reason::kUnspecified, IterationState state = {})
-      : std::runtime_error(message), kind_(kind), id_(std::move(id)), reason_(reason),
+      : std::runtime_error(message),
+        kind_(kind),
+        id_(std::move(id)),
+        reason_(reason),
         state_(state) {}
   ErrorKind kind() const { return kind_; }
   const std::string& id() const { return id_; }

@@ -55,8 +55,8 @@ std::vector<Field> SplitCsvLine(const std::string& line, const std::string& sour
       const size_t start = i;
       while (i < line.size() && line[i] != ',') ++i;
       f.text = line.substr(start, i - start);
-      while (!f.text.empty() && (f.text.back() == ' ' || f.text.back() == '\t' ||
-                                 f.text.back() == '\r'))
+      while (!f.text.empty() &&
+             (f.text.back() == ' ' || f.text.back() == '\t' || f.text.back() == '\r'))
         f.text.pop_back();
     }
     fields.push_back(f);
@@ -88,12 +88,13 @@ void ValidateMeasurementSet(const MeasurementSet& set) {
       ThrowBadInput("csv.sigma", at + ": sigma_Jx_mA/sigma_Jy_mA given on some rows only");
     auto [it, inserted] = labels.emplace(r.position, Seen{r.theta_deg, r.phi_deg, r.line});
     if (!inserted && (it->second.theta != r.theta_deg || it->second.phi != r.phi_deg))
-      ThrowBadInput("csv.label-angles",
-                    at + ": position '" + r.position + "' has theta_deg=" +
-                        FormatDouble(r.theta_deg) + ", phi_deg=" + FormatDouble(r.phi_deg) +
-                        " but line " + std::to_string(it->second.line) + " gave it theta_deg=" +
-                        FormatDouble(it->second.theta) + ", phi_deg=" +
-                        FormatDouble(it->second.phi) + " (one label is one stand position)");
+      ThrowBadInput("csv.label-angles", at + ": position '" + r.position +
+                                            "' has theta_deg=" + FormatDouble(r.theta_deg) +
+                                            ", phi_deg=" + FormatDouble(r.phi_deg) + " but line " +
+                                            std::to_string(it->second.line) +
+                                            " gave it theta_deg=" + FormatDouble(it->second.theta) +
+                                            ", phi_deg=" + FormatDouble(it->second.phi) +
+                                            " (one label is one stand position)");
   }
 }
 
@@ -113,8 +114,8 @@ MeasurementSet ParseMeasurementsCsv(const std::string& text, const std::string& 
           ++col;
         }
       }
-      ThrowBadInput("csv.binary", Where(source, line, col) +
-                                      ": control byte in the file: not a text CSV file");
+      ThrowBadInput("csv.binary",
+                    Where(source, line, col) + ": control byte in the file: not a text CSV file");
     }
   }
 
@@ -147,22 +148,21 @@ MeasurementSet ParseMeasurementsCsv(const std::string& text, const std::string& 
                             "' is missing (required: start, position, theta_deg, phi_deg, "
                             "Jx_mA, Jy_mA)");
       if (col.count("sigma_Jx_mA") != col.count("sigma_Jy_mA"))
-        ThrowBadInput("csv.missing-column",
-                      Where(source, line_no, 1) +
-                          ": give both sigma_Jx_mA and sigma_Jy_mA, or neither");
+        ThrowBadInput(
+            "csv.missing-column",
+            Where(source, line_no, 1) + ": give both sigma_Jx_mA and sigma_Jy_mA, or neither");
       continue;
     }
     if (fields.size() != header.size())
-      ThrowBadInput("csv.ragged", Where(source, line_no, fields.back().column) + ": " +
-                                      std::to_string(fields.size()) + " fields, but the header (line " +
-                                      std::to_string(header_line) + ") has " +
-                                      std::to_string(header.size()));
+      ThrowBadInput("csv.ragged",
+                    Where(source, line_no, fields.back().column) + ": " +
+                        std::to_string(fields.size()) + " fields, but the header (line " +
+                        std::to_string(header_line) + ") has " + std::to_string(header.size()));
     auto field = [&](const char* name) -> const Field& { return fields[col.at(name)]; };
     auto text_of = [&](const char* name) {
       const Field& f = field(name);
       if (f.text.empty())
-        ThrowBadInput("csv.empty-field",
-                      Where(source, line_no, f.column) + ": empty " + name);
+        ThrowBadInput("csv.empty-field", Where(source, line_no, f.column) + ": empty " + name);
       return f.text;
     };
     auto number = [&](const char* name) {
@@ -204,10 +204,10 @@ MeasurementSet ParseMeasurementsCsv(const std::string& text, const std::string& 
       const bool lock = r.lock_repeatability_arcsec && *r.lock_repeatability_arcsec > 0.0;
       for (int k = 0; k < 2; ++k)
         if (!(s(k) > 0.0) && !(lock && s(k) == 0.0))
-          ThrowBadInput("csv.range",
-                        Where(source, line_no, field(k ? "sigma_Jy_mA" : "sigma_Jx_mA").column) +
-                            (lock ? ": sigma must not be negative (mA)"
-                                  : ": sigma must be positive (mA)"));
+          ThrowBadInput(
+              "csv.range",
+              Where(source, line_no, field(k ? "sigma_Jy_mA" : "sigma_Jx_mA").column) +
+                  (lock ? ": sigma must not be negative (mA)" : ": sigma must be positive (mA)"));
       r.sigma_J_mA = s;
     }
     if (col.count("samples")) {
@@ -271,7 +271,8 @@ std::string FormatMeasurementsCsv(const MeasurementSet& set, const std::string& 
         << FormatDouble(r.theta_deg) << ',' << FormatDouble(r.phi_deg) << ','
         << FormatDouble(r.base_azimuth_deg) << ',' << FormatDouble(r.J_mA(0)) << ','
         << FormatDouble(r.J_mA(1));
-    if (sigmas) out << ',' << FormatDouble((*r.sigma_J_mA)(0)) << ',' << FormatDouble((*r.sigma_J_mA)(1));
+    if (sigmas)
+      out << ',' << FormatDouble((*r.sigma_J_mA)(0)) << ',' << FormatDouble((*r.sigma_J_mA)(1));
     if (samples) out << ',' << *r.samples;
     if (duration) out << ',' << FormatDouble(*r.duration_s);
     if (lock) out << ',' << FormatDouble(*r.lock_repeatability_arcsec);

@@ -16,8 +16,8 @@ struct MeasurementRow {
   double theta_deg = 0.0;
   double phi_deg = 0.0;
   double base_azimuth_deg = 0.0;
-  Eigen::Vector2d J_mA = Eigen::Vector2d::Zero();      // mean torquer currents
-  std::optional<Eigen::Vector2d> sigma_J_mA;           // standard uncertainty of those means
+  Eigen::Vector2d J_mA = Eigen::Vector2d::Zero();  // mean torquer currents
+  std::optional<Eigen::Vector2d> sigma_J_mA;       // standard uncertainty of those means
   std::optional<long> samples;
   std::optional<double> duration_s;
   // The stand's locking repeatability at this visit, arcsec 1-sigma per angle per lock: a noise

@@ -31,7 +31,7 @@ struct ParameterInfo {
   const char* name;  // contract name: JSON keys, CSV/YAML keys, table rows
   const char* unit;  // unit in files and tables
   Block block;
-  int index;         // position inside its block
+  int index;  // position inside its block
   // The element of K (scale) or Wn (gdrift) the parameter is, and its sign there: the model
   // matrix element (row, col) = sign * value. Unused (0, 0, +1) for the other blocks.
   int row = 0, col = 0;
@@ -48,11 +48,15 @@ inline constexpr std::array<ParameterInfo, 9> kGyroParameterTable = {{
     {"Ky", "deg/h/mA", Block::kScale, kKy, 1, 1, 1.0, true, "scale factor, y axis"},
     {"Kxy", "deg/h/mA", Block::kScale, kKxy, 0, 1, 1.0, true, "cross-coupling of Jy into x"},
     {"Kyx", "deg/h/mA", Block::kScale, kKyx, 1, 0, 1.0, true, "cross-coupling of Jx into y"},
-    {"wgx", "deg/h/g", Block::kGDrift, kWgx, 0, 0, 1.0, true, "mass-unbalance drift, x, per g along x"},
-    {"wgy", "deg/h/g", Block::kGDrift, kWgy, 1, 1, 1.0, true, "mass-unbalance drift, y, per g along y"},
+    {"wgx", "deg/h/g", Block::kGDrift, kWgx, 0, 0, 1.0, true,
+     "mass-unbalance drift, x, per g along x"},
+    {"wgy", "deg/h/g", Block::kGDrift, kWgy, 1, 1, 1.0, true,
+     "mass-unbalance drift, y, per g along y"},
     // The quadrature drift of x enters with a minus sign: w_x gets -wkvx * ny (seed eq. 2).
-    {"wkvx", "deg/h/g", Block::kGDrift, kWkvx, 0, 1, -1.0, true, "quadrature drift, x, per g along y"},
-    {"wkvy", "deg/h/g", Block::kGDrift, kWkvy, 1, 0, 1.0, true, "quadrature drift, y, per g along x"},
+    {"wkvx", "deg/h/g", Block::kGDrift, kWkvx, 0, 1, -1.0, true,
+     "quadrature drift, x, per g along y"},
+    {"wkvy", "deg/h/g", Block::kGDrift, kWkvy, 1, 0, 1.0, true,
+     "quadrature drift, y, per g along x"},
     {"wh", "deg/h/g^2", Block::kAniso, 0, 0, 0, 1.0, false, "anisoelastic drift, per g^2 (nz n)"},
 }};
 // Per-start turn-on drift, block w0.

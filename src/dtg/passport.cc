@@ -27,7 +27,8 @@ StandPassport ReadPassportJson(const std::string& path) {
     ThrowBadInput("passport.format", path + ": \"format\" must be \"dtg-stand-passport/1\"");
   StandPassport p;
   if (j.contains("stand")) {
-    if (!j["stand"].is_string()) ThrowBadInput("passport.schema", path + ": /stand: expected a string");
+    if (!j["stand"].is_string())
+      ThrowBadInput("passport.schema", path + ": /stand: expected a string");
     p.stand = j["stand"].get<std::string>();
   }
   if (!j.contains("positions") || !j["positions"].is_object())

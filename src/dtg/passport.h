@@ -11,8 +11,8 @@
 namespace dtg {
 
 struct PassportEntry {
-  std::array<double, 3> angles_rad{};                   // alpha, beta, gamma
-  std::array<std::optional<double>, 3> sigma_rad{};     // priors where present
+  std::array<double, 3> angles_rad{};                // alpha, beta, gamma
+  std::array<std::optional<double>, 3> sigma_rad{};  // priors where present
   bool HasAnySigma() const { return sigma_rad[0] || sigma_rad[1] || sigma_rad[2]; }
 };
 

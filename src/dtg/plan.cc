@@ -82,8 +82,9 @@ class PlanReader {
   }
 
   TestPlan Read(const YAML::Node& root) {
-    Keys(root, {"format", "name", "sample_rate_hz", "dwell_s", "settle_s", "base_azimuths_deg",
-                "repeats", "starts", "description"},
+    Keys(root,
+         {"format", "name", "sample_rate_hz", "dwell_s", "settle_s", "base_azimuths_deg", "repeats",
+          "starts", "description"},
          "the plan");
     if (!root["format"] || !root["format"].IsScalar() ||
         root["format"].Scalar() != "dtg-test-plan/1")
@@ -138,7 +139,8 @@ class PlanReader {
         pp.dwell_s = Positive(p, "dwell_s", s_dwell);
         pp.settle_s = Number(p, "settle_s", s_settle);
         if (pp.settle_s < 0) ThrowBadInput("plan.range", At(p) + ": settle_s must be >= 0");
-        auto [it, inserted] = label_angles.emplace(pp.label, std::make_pair(pp.theta_deg, pp.phi_deg));
+        auto [it, inserted] =
+            label_angles.emplace(pp.label, std::make_pair(pp.theta_deg, pp.phi_deg));
         if (!inserted && it->second != std::make_pair(pp.theta_deg, pp.phi_deg))
           ThrowBadInput("plan.label-angles", At(p) + ": position '" + pp.label +
                                                  "' was given other angles before: one label "

@@ -3,8 +3,8 @@
 // docs/formats.md for every key.
 //
 // A start is one turn-on of the gyro. The GVK-6 must be switched off before any rotation about
-// the frame axis xi (docs/physics.md section 13), so all positions of one start share theta: the reader
-// refuses a plan that would turn the frame with the gyro running.
+// the frame axis xi (docs/physics.md section 13), so all positions of one start share theta: the
+// reader refuses a plan that would turn the frame with the gyro running.
 #pragma once
 
 #include <string>

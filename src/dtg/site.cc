@@ -1,9 +1,9 @@
 #include "dtg/site.h"
 
+#include <yaml-cpp/yaml.h>
 #include <GeographicLib/Constants.hpp>
 #include <GeographicLib/DMS.hpp>
 #include <GeographicLib/NormalGravity.hpp>
-#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <fstream>
@@ -13,9 +13,7 @@
 
 namespace dtg {
 
-double Site::EarthRateHorizontal_deg_h() const {
-  return kEarthRate_deg_h * std::cos(latitude_rad);
-}
+double Site::EarthRateHorizontal_deg_h() const { return kEarthRate_deg_h * std::cos(latitude_rad); }
 double Site::EarthRateVertical_deg_h() const { return kEarthRate_deg_h * std::sin(latitude_rad); }
 Eigen::Vector3d Site::EarthRate_g_deg_h() const {
   return {0.0, EarthRateHorizontal_deg_h(), EarthRateVertical_deg_h()};
@@ -28,7 +26,8 @@ double ParseLatitudeDeg(const std::string& text, const std::string& what) {
     GeographicLib::DMS::flag ind = GeographicLib::DMS::NONE;
     value = GeographicLib::DMS::Decode(text, ind);
     if (ind == GeographicLib::DMS::LONGITUDE)
-      ThrowBadInput("site.latitude", what + ": '" + text + "' is a longitude (E/W), not a latitude");
+      ThrowBadInput("site.latitude",
+                    what + ": '" + text + "' is a longitude (E/W), not a latitude");
   } catch (const GeographicLib::GeographicErr& e) {
     ThrowBadInput("site.latitude", what + ": cannot read latitude '" + text + "': " + e.what());
   }
@@ -83,8 +82,8 @@ Site ReadSiteYaml(const std::string& path) {
     try {
       return n.as<double>();
     } catch (const YAML::Exception&) {
-      ThrowBadInput("site.value", Where(path, n.Mark().line + 1, n.Mark().column + 1) + ": " +
-                                      key + " must be a number");
+      ThrowBadInput("site.value", Where(path, n.Mark().line + 1, n.Mark().column + 1) + ": " + key +
+                                      " must be a number");
     }
   };
   const YAML::Node lat = root["latitude_deg"];

@@ -12,8 +12,8 @@ namespace dtg {
 struct Site {
   double latitude_rad = 0.0;  // geodetic latitude, North positive
   double height_m = 0.0;      // height above the WGS84 ellipsoid
-  double g_mps2 = 0.0;        // magnitude of local gravity; informational: the model uses units of g
-  bool g_from_user = false;   // g_mps2 was given, not computed from WGS84 normal gravity
+  double g_mps2 = 0.0;       // magnitude of local gravity; informational: the model uses units of g
+  bool g_from_user = false;  // g_mps2 was given, not computed from WGS84 normal gravity
 
   double EarthRateHorizontal_deg_h() const;  // w_r
   double EarthRateVertical_deg_h() const;    // w_b

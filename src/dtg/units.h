@@ -1,5 +1,5 @@
-// Unit conversions, in one place (docs/developing.md rule 1). Internally: angles in rad, rates in deg/h
-// (the unit of the seed's tables), currents in mA, specific force in units of local g.
+// Unit conversions, in one place (docs/developing.md rule 1). Internally: angles in rad, rates in
+// deg/h (the unit of the seed's tables), currents in mA, specific force in units of local g.
 #pragma once
 
 namespace dtg {

@@ -13,9 +13,10 @@ TEST(HistoryCli, ListsEveryResultOfTheGyroWithItsValues) {
   ScratchDir dir;
   const std::string db = dir.File("a.db");
   for (const char* seed : {"1", "2"}) {
-    const CommandResult c = RunDtgcal({"certify", "--backend", "sim", "--sim-model", "first-order",
-                                       "--archive", db, "--session", std::string("run") + seed, "--seed", seed, "--json",
-                                       dir.File(std::string("r") + seed + ".json")});
+    const CommandResult c =
+        RunDtgcal({"certify", "--backend", "sim", "--sim-model", "first-order", "--archive", db,
+                   "--session", std::string("run") + seed, "--seed", seed, "--json",
+                   dir.File(std::string("r") + seed + ".json")});
     ASSERT_EQ(c.exit_code, 0) << c.err;
   }
   const nlohmann::json r1 = nlohmann::json::parse(ReadFile(dir.File("r1.json")));

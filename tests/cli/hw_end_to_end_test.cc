@@ -9,11 +9,11 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "support/child_process.h"
 #include "dtg/error.h"
 #include "dtg/hw/archive/archive.h"
 #include "dtg/hw/archive/sqlite_db.h"
 #include "dtg/hw/protocol/protocol_rig.h"
+#include "support/child_process.h"
 #include "support/test_support.h"
 
 namespace dtg::hw {
@@ -44,17 +44,19 @@ noise_current_sigma_mA: 0.002
 lock_repeatability_arcsec: 0
 )";
 
-const std::map<std::string, double> kTruth = {
-    {"Kx", 74.932}, {"Ky", 74.437},  {"Kxy", 1.502},   {"Kyx", -1.436},
-    {"wgx", 2.050}, {"wgy", 2.070}, {"wkvx", 0.279}, {"wkvy", 0.260}};
+const std::map<std::string, double> kTruth = {{"Kx", 74.932},  {"Ky", 74.437}, {"Kxy", 1.502},
+                                              {"Kyx", -1.436}, {"wgx", 2.050}, {"wgy", 2.070},
+                                              {"wkvx", 0.279}, {"wkvy", 0.260}};
 
 std::string Plan() { return std::string(DTG_SOURCE_DIR) + "/data/plans/eight-position.yaml"; }
 
 // Export + an independent solve through the CLI; every parameter within 4 reported sigmas.
-void ExpectRecoversGyro(const ScratchDir& dir, const std::string& archive, const std::string& session) {
+void ExpectRecoversGyro(const ScratchDir& dir, const std::string& archive,
+                        const std::string& session) {
   const auto e = RunDtgcal({"export", archive, "--session", session, "--csv", dir.File("m.csv")});
   ASSERT_EQ(e.exit_code, 0) << e.err;
-  const auto s = RunDtgcal({"solve", dir.File("m.csv"), "--lat", "55.75", "--json", dir.File("r.json")});
+  const auto s =
+      RunDtgcal({"solve", dir.File("m.csv"), "--lat", "55.75", "--json", dir.File("r.json")});
   ASSERT_EQ(s.exit_code, 0) << s.err;
   const nlohmann::json r = nlohmann::json::parse(ReadFile(dir.File("r.json")));
   const nlohmann::json& p = r["gyros"][0]["parameters"];
@@ -145,8 +147,8 @@ TEST(EndToEnd, KillMinus9ThenResumeStoresEveryPlannedSampleOnce) {
   ScratchDir dir;
   dir.Write("g.yaml", kGyroYaml);
   // 250 simulated s per wall s: the plan's ~990 s take ~4 s, long enough to kill it mid-way.
-  ChildProcess emulator({"emulator", "--tcp", "127.0.0.1:0", "--gyro", dir.File("g.yaml"),
-                         "--time-scale", "250"});
+  ChildProcess emulator(
+      {"emulator", "--tcp", "127.0.0.1:0", "--gyro", dir.File("g.yaml"), "--time-scale", "250"});
   const std::string address = StartEmulator(emulator);
   const std::string db = dir.File("a.db");
   {
@@ -182,7 +184,8 @@ TEST(EndToEnd, KillMinus9ThenResumeStoresEveryPlannedSampleOnce) {
   // The killed run's device time is kept: at least the 60 s dwell of each complete position.
   auto actual_s = [&] { return Archive(db, false).FindSession("k1")->actual_duration_s; };
   EXPECT_GE(actual_s(), 60.0 * before.complete);
-  const auto r = RunDtgcal({"run", "--resume", "k1", "--archive", db, "--backend", "tcp:" + address});
+  const auto r =
+      RunDtgcal({"run", "--resume", "k1", "--archive", db, "--backend", "tcp:" + address});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Counts after = CountSamples(db, "k1");
   EXPECT_EQ(after.complete, 8);
@@ -214,9 +217,9 @@ void ExpectLinkDropStopsResumablyOrReconnects(bool pty) {
     args.insert(args.begin() + 1, transport.begin(), transport.end());
     ChildProcess emulator(args);
     const std::string backend = (pty ? "serial:" : "tcp:") + StartEmulator(emulator);
-    const auto r = RunDtgcal({"run", "--plan", Plan(), "--backend", backend, "--archive", db,
-                              "--session", session, "--link-timeout", link_timeout_s,
-                              "--reply-timeout", "1"});
+    const auto r =
+        RunDtgcal({"run", "--plan", Plan(), "--backend", backend, "--archive", db, "--session",
+                   session, "--link-timeout", link_timeout_s, "--reply-timeout", "1"});
     if (link_timeout_s == "2") {
       EXPECT_EQ(r.exit_code, 4) << r.err;
       EXPECT_NE(r.err.find("link"), std::string::npos) << r.err;
@@ -250,8 +253,8 @@ void ExpectHardwareStop(const std::string& faults, const std::string& message_pa
   ChildProcess emulator({"emulator", "--tcp", "127.0.0.1:0", "--faults", faults});
   const std::string address = StartEmulator(emulator);
   const std::string db = dir.File("a.db");
-  const auto r = RunDtgcal({"run", "--plan", Plan(), "--backend", "tcp:" + address, "--archive",
-                            db, "--session", "f"});
+  const auto r = RunDtgcal(
+      {"run", "--plan", Plan(), "--backend", "tcp:" + address, "--archive", db, "--session", "f"});
   EXPECT_EQ(r.exit_code, 4) << r.err;
   EXPECT_NE(r.err.find(message_part), std::string::npos) << r.err;
   EXPECT_TRUE(HasEvent(db, "f", "fault", message_part));
@@ -280,8 +283,8 @@ TEST(EndToEnd, GarbledRepliesAreRetried) {
                          "--faults", "garble:p=0.02:seed=5"});
   const std::string address = StartEmulator(emulator);
   const std::string db = dir.File("a.db");
-  const auto r = RunDtgcal({"run", "--plan", Plan(), "--backend", "tcp:" + address, "--archive",
-                            db, "--session", "g"});
+  const auto r = RunDtgcal(
+      {"run", "--plan", Plan(), "--backend", "tcp:" + address, "--archive", db, "--session", "g"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(HasEvent(db, "g", "retry", "garbled"));
   EXPECT_EQ(CountSamples(db, "g").complete_samples, 8 * 6000);
@@ -293,8 +296,8 @@ TEST(EndToEnd, CtrlCLeavesTheGyroSafeAndTheSessionResumable) {
   ChildProcess emulator({"emulator", "--tcp", "127.0.0.1:0", "--time-scale", "100"});
   const std::string address = StartEmulator(emulator);
   const std::string db = dir.File("a.db");
-  ChildProcess run({"run", "--plan", Plan(), "--backend", "tcp:" + address, "--archive", db,
-                    "--session", "c"});
+  ChildProcess run(
+      {"run", "--plan", Plan(), "--backend", "tcp:" + address, "--archive", db, "--session", "c"});
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   run.Signal(SIGINT);
   EXPECT_EQ(run.Wait(30), 130);
@@ -339,9 +342,9 @@ starts:
       - {label: 1C, theta_deg: 0, phi_deg: 180}
 )");
   const std::string db = dir.File("a.db");
-  const auto r = RunDtgcal({"run", "--plan", dir.File("two.yaml"), "--backend", "sim",
-                            "--sim-model", "first-order", "--time-scale", "5000", "--archive", db,
-                            "--session", "fast"});
+  const auto r =
+      RunDtgcal({"run", "--plan", dir.File("two.yaml"), "--backend", "sim", "--sim-model",
+                 "first-order", "--time-scale", "5000", "--archive", db, "--session", "fast"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   Archive archive(db, false);
   SqliteStatement q(archive.db(),
@@ -370,8 +373,8 @@ TEST(EndToEnd, BackToBackCertifyRunsGetDistinctDefaultNames) {
   dir.Write("short.yaml", plan);
   const std::string db = dir.File("A.db");
   for (int i = 0; i < 2; ++i) {
-    const auto r = RunDtgcal({"certify", "--plan", dir.File("short.yaml"), "--time-scale", "max",
-                              "--archive", db});
+    const auto r = RunDtgcal(
+        {"certify", "--plan", dir.File("short.yaml"), "--time-scale", "max", "--archive", db});
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   Archive archive(db, false);
@@ -402,8 +405,8 @@ TEST(EndToEnd, ManualBaseAsksTheOperatorAndStopsResumablyWithoutOne) {
   plan.replace(plan.find("settle_s: 30"), 12, "settle_s: 5 ");
   plan.replace(plan.find("base_azimuths_deg: [0]"), 22, "base_azimuths_deg: [0, 90]");
   dir.Write("two-az.yaml", plan);
-  ChildProcess emulator({"emulator", "--tcp", "127.0.0.1:0", "--gyro", dir.File("g.yaml"),
-                         "--manual-base"});
+  ChildProcess emulator(
+      {"emulator", "--tcp", "127.0.0.1:0", "--gyro", dir.File("g.yaml"), "--manual-base"});
   const std::string backend = "tcp:" + StartEmulator(emulator);
   const std::string db = dir.File("a.db");
   const auto r = RunDtgcal({"run", "--plan", dir.File("two-az.yaml"), "--backend", backend,
@@ -411,9 +414,11 @@ TEST(EndToEnd, ManualBaseAsksTheOperatorAndStopsResumablyWithoutOne) {
                            "\n");
   EXPECT_EQ(r.exit_code, 4) << r.err;
   EXPECT_NE(r.err.find("turn the stand's base to 0 deg azimuth, then press Enter"),
-            std::string::npos) << r.err;
+            std::string::npos)
+      << r.err;
   EXPECT_NE(r.err.find("turn the stand's base to 90 deg azimuth, then press Enter"),
-            std::string::npos) << r.err;
+            std::string::npos)
+      << r.err;
   EXPECT_NE(r.err.find("hw.no-operator"), std::string::npos) << r.err;
   EXPECT_TRUE(HasEvent(db, "m", "operator", "base turned to 0 deg azimuth"));
   EXPECT_FALSE(HasEvent(db, "m", "operator", "base turned to 90 deg azimuth"));

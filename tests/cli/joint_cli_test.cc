@@ -26,8 +26,9 @@ std::string WriteSeedPlanCsv(const test::ScratchDir& dir, bool sigmas) {
 TEST(JointCli, OutputFollowsTheContract) {
   test::ScratchDir dir;
   const std::string csv = WriteSeedPlanCsv(dir, true);
-  const test::CommandResult r = test::RunDtgcal(
-      {"solve", csv, "--lat", "55.75", "--height", "150", "--method", "joint", "--json", dir.File("out.json")});
+  const test::CommandResult r =
+      test::RunDtgcal({"solve", csv, "--lat", "55.75", "--height", "150", "--method", "joint",
+                       "--json", dir.File("out.json")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(test::ReadFile(dir.File("out.json")));
   EXPECT_EQ(j["format"], "dtg-calibration/1");
@@ -41,7 +42,8 @@ TEST(JointCli, OutputFollowsTheContract) {
   }
   EXPECT_NEAR(g["parameters"]["Kx"]["value"].get<double>(), test::Table2Gyro().scale_deg_h_mA[kKx],
               5 * g["parameters"]["Kx"]["sigma"].get<double>());
-  for (const char* n : {"wgx", "wgy", "wkvx", "wkvy"}) EXPECT_EQ(g["parameters"][n]["unit"], "deg/h/g");
+  for (const char* n : {"wgx", "wgy", "wkvx", "wkvy"})
+    EXPECT_EQ(g["parameters"][n]["unit"], "deg/h/g");
   EXPECT_EQ(g["parameters"]["wh"]["fitted"], false);
   EXPECT_TRUE(g["parameters"]["wh"]["sigma"].is_null());
   EXPECT_EQ(g["drift"]["s1"]["w0x"]["unit"], "deg/h");
@@ -64,8 +66,9 @@ TEST(JointCli, WithoutSigmaColumnsEstimatesTheNoiseLevel) {
   std::normal_distribution<double> n(0, 2e-4);
   for (MeasurementRow& row : set.rows) row.J_mA += Eigen::Vector2d(n(rng), n(rng));
   WriteMeasurementsCsv(dir.File("m.csv"), set);
-  const test::CommandResult r = test::RunDtgcal(
-      {"solve", dir.File("m.csv"), "--lat", "55.75", "--method", "joint", "--json", dir.File("o.json")});
+  const test::CommandResult r =
+      test::RunDtgcal({"solve", dir.File("m.csv"), "--lat", "55.75", "--method", "joint", "--json",
+                       dir.File("o.json")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(test::ReadFile(dir.File("o.json")));
   EXPECT_TRUE(j["fit"]["chi2"].is_null());
@@ -104,9 +107,10 @@ TEST(JointCli, PassportRecoveryThroughTheCli) {
   test::ScratchDir dir;
   std::mt19937_64 rng(8);
   const auto plan = test::AzimuthPlan({0, 90, 180, 270});
-  const StandPassport truth = test::GaugedRandomPassport(plan, 10 * kArcsecToRad, 0.05 * kDegToRad, rng);
-  MeasurementSet set = test::SyntheticMeasurements(plan, test::Table2Gyro(),
-                                                   test::RandomStartDrifts(plan, rng), truth, kSite);
+  const StandPassport truth =
+      test::GaugedRandomPassport(plan, 10 * kArcsecToRad, 0.05 * kDegToRad, rng);
+  MeasurementSet set = test::SyntheticMeasurements(
+      plan, test::Table2Gyro(), test::RandomStartDrifts(plan, rng), truth, kSite);
   test::AddCurrentNoise(&set, 2e-4, rng);
   WriteMeasurementsCsv(dir.File("m.csv"), set);
   WritePassportJson(dir.File("p.json"), test::TiltPriorPassport(truth, 10 * kArcsecToRad));
@@ -144,8 +148,9 @@ TEST(JointCli, BadOptionsExitTwo) {
     EXPECT_FALSE(r.err.empty()) << joined;
   }
   // A robust loss is accepted and named in the fit section.
-  const test::CommandResult ok = test::RunDtgcal({"solve", csv, "--lat", "55.75", "--method",
-                                                  "joint", "--loss", "cauchy", "--loss-scale", "2"});
+  const test::CommandResult ok =
+      test::RunDtgcal({"solve", csv, "--lat", "55.75", "--method", "joint", "--loss", "cauchy",
+                       "--loss-scale", "2"});
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
   EXPECT_NE(ok.out.find("cauchy"), std::string::npos);
 }

@@ -1,6 +1,7 @@
 // A joint fit that runs out of iterations is not an answer: exit 3 naming the weak directions,
 // or the last iterate with --allow-unobservable. Eight base azimuths with the passport estimated
-// and no priors leave the group tilts weak (docs/physics.md section 11): the cost is nearly flat there.
+// and no priors leave the group tilts weak (docs/physics.md section 11): the cost is nearly flat
+// there.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -16,11 +17,12 @@ TEST(JointNoConvergence, ExitThreeUnlessAllowed) {
   std::string plan = ReadFile(data + "plans/four-azimuths.yaml");
   const std::string from = "base_azimuths_deg: [0, 90, 180, 270]";
   ASSERT_NE(plan.find(from), std::string::npos);
-  plan.replace(plan.find(from), from.size(), "base_azimuths_deg: [0, 45, 90, 135, 180, 225, 270, 315]");
+  plan.replace(plan.find(from), from.size(),
+               "base_azimuths_deg: [0, 45, 90, 135, 180, 225, 270, 315]");
   dir.Write("p8.yaml", plan);
   const CommandResult sim = RunDtgcal({"simulate", "--plan", dir.File("p8.yaml"), "--gyro",
-                                       data + "gyros/table2-white.yaml", "--lat", "55.75",
-                                       "--seed", "3", "--level", "means", "--csv", dir.File("m.csv")});
+                                       data + "gyros/table2-white.yaml", "--lat", "55.75", "--seed",
+                                       "3", "--level", "means", "--csv", dir.File("m.csv")});
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
   const CommandResult r = RunDtgcal({"solve", dir.File("m.csv"), "--lat", "55.75", "--method",
                                      "joint", "--estimate-passport", "--json", dir.File("o.json")});

@@ -17,10 +17,23 @@ using test::ScratchDir;
 const std::string kPlan = std::string(DTG_SOURCE_DIR) + "/data/plans/eight-position.yaml";
 const std::string kGyro = std::string(DTG_SOURCE_DIR) + "/data/gyros/table2.yaml";
 
-std::vector<std::string> Args(const ScratchDir& d, const std::string& tag, const std::string& seed) {
-  return {"simulate", "--plan", kPlan, "--gyro", kGyro, "--lat", "55.75", "--seed", seed,
-          "--csv", d.File(tag + ".csv"), "--truth-json", d.File(tag + ".json"),
-          "--samples-out", d.File(tag + ".raw.csv")};
+std::vector<std::string> Args(const ScratchDir& d, const std::string& tag,
+                              const std::string& seed) {
+  return {"simulate",
+          "--plan",
+          kPlan,
+          "--gyro",
+          kGyro,
+          "--lat",
+          "55.75",
+          "--seed",
+          seed,
+          "--csv",
+          d.File(tag + ".csv"),
+          "--truth-json",
+          d.File(tag + ".json"),
+          "--samples-out",
+          d.File(tag + ".raw.csv")};
 }
 
 TEST(SimulateCli, SameSeedSameBytes) {
@@ -29,8 +42,10 @@ TEST(SimulateCli, SameSeedSameBytes) {
   ASSERT_EQ(RunDtgcal(Args(d, "b", "17")).exit_code, 0);
   ASSERT_EQ(RunDtgcal(Args(d, "c", "18")).exit_code, 0);
   for (const char* ext : {".csv", ".json", ".raw.csv"}) {
-    EXPECT_EQ(ReadFile(d.File(std::string("a") + ext)), ReadFile(d.File(std::string("b") + ext))) << ext;
-    EXPECT_NE(ReadFile(d.File(std::string("a") + ext)), ReadFile(d.File(std::string("c") + ext))) << ext;
+    EXPECT_EQ(ReadFile(d.File(std::string("a") + ext)), ReadFile(d.File(std::string("b") + ext)))
+        << ext;
+    EXPECT_NE(ReadFile(d.File(std::string("a") + ext)), ReadFile(d.File(std::string("c") + ext)))
+        << ext;
   }
   // 8 positions x 60 s x 100 Hz samples plus the header.
   const std::string raw = ReadFile(d.File("a.raw.csv"));
@@ -40,8 +55,8 @@ TEST(SimulateCli, SameSeedSameBytes) {
 TEST(SimulateCli, SolveGivesTheGyroBackWithinItsSigmas) {
   ScratchDir d;
   ASSERT_EQ(RunDtgcal(Args(d, "m", "3")).exit_code, 0);
-  const auto solved = RunDtgcal({"solve", d.File("m.csv"), "--lat", "55.75", "--method",
-                                 "analytic", "--json", d.File("cal.json")});
+  const auto solved = RunDtgcal({"solve", d.File("m.csv"), "--lat", "55.75", "--method", "analytic",
+                                 "--json", d.File("cal.json")});
   ASSERT_EQ(solved.exit_code, 0) << solved.err;
   const nlohmann::json cal = nlohmann::json::parse(ReadFile(d.File("cal.json")));
   const nlohmann::json truth = nlohmann::json::parse(ReadFile(d.File("m.json")));
@@ -86,9 +101,9 @@ TEST(SimulateCli, PassportAndBaseAzimuthRoundTripThroughSolve) {
     "2B": {"alpha_deg": 10.75, "beta_deg": 0, "gamma_deg": 0},
     "2C": {"alpha_deg": 0, "beta_deg": -10.75, "gamma_deg": 0},
     "2D": {"alpha_deg": -10.75, "beta_deg": 0, "gamma_deg": 0}}})");
-  ASSERT_EQ(RunDtgcal({"simulate", "--plan", kPlan, "--gyro", kGyro, "--lat", "55.75",
-                       "--passport", d.File("p.json"), "--level", "means", "--csv",
-                       d.File("m.csv"), "--truth-json", d.File("t.json")})
+  ASSERT_EQ(RunDtgcal({"simulate", "--plan", kPlan, "--gyro", kGyro, "--lat", "55.75", "--passport",
+                       d.File("p.json"), "--level", "means", "--csv", d.File("m.csv"),
+                       "--truth-json", d.File("t.json")})
                 .exit_code,
             0);
   const nlohmann::json truth = nlohmann::json::parse(ReadFile(d.File("t.json")));
@@ -114,7 +129,8 @@ TEST(SimulateCli, PassportAndBaseAzimuthRoundTripThroughSolve) {
 
 TEST(SimulateCli, MissingLatitudeIsBadUsage) {
   ScratchDir d;
-  const auto r = RunDtgcal({"simulate", "--plan", kPlan, "--gyro", kGyro, "--csv", d.File("m.csv")});
+  const auto r =
+      RunDtgcal({"simulate", "--plan", kPlan, "--gyro", kGyro, "--csv", d.File("m.csv")});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_FALSE(FileExists(d.File("m.csv")));
 }

@@ -5,10 +5,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "dtg/units.h"
 #include "dtg/estimators/seed/eight_position.h"
 #include "dtg/estimators/seed/seed_solvers.h"
 #include "dtg/study/worst_pattern.h"
+#include "dtg/units.h"
 #include "support/test_support.h"
 
 namespace dtg::test {
@@ -16,8 +16,7 @@ namespace {
 
 const std::string kExamples = std::string(DTG_SOURCE_DIR) + "/data/examples/";
 
-const char* const kHeader =
-    "start,position,theta_deg,phi_deg,Jx_mA,Jy_mA\n";
+const char* const kHeader = "start,position,theta_deg,phi_deg,Jx_mA,Jy_mA\n";
 
 // The eight rows of table2-ideal.csv without its sigma columns, as a template for bad files.
 std::string GoodBody() {
@@ -120,7 +119,9 @@ std::vector<BadCase> BadCsvCases() {
   dup_label.replace(dup_label.find("s1,1B,0,90,"), 11, "s1,1A,0,90,");
   std::string empty_field = std::string(kHeader) + body;
   empty_field.replace(empty_field.find("s1,1B,"), 6, "s1,,");
-  std::string garbage = "\x7f" "ELF\x02\x01\x01\x00\x00\x00garbage";
+  std::string garbage =
+      "\x7f"
+      "ELF\x02\x01\x01\x00\x00\x00garbage";
   garbage[6] = '\0';
   return {
       {"empty", "", "bad.csv: empty"},
@@ -145,7 +146,8 @@ std::vector<BadCase> BadCsvCases() {
        "start,position,theta_deg,phi_deg,Jx_mA,Jy_mA,sigma_Jx_mA,sigma_Jy_mA\n"
        "s1,1A,0,0,1,2,-0.1,0.1\n",
        "bad.csv:2:15: sigma must be positive"},
-      {"unterminated_quote", std::string(kHeader) + "\"s1,1A,0,0,1,2\n", "bad.csv:2:1: unterminated"},
+      {"unterminated_quote", std::string(kHeader) + "\"s1,1A,0,0,1,2\n",
+       "bad.csv:2:1: unterminated"},
   };
 }
 
@@ -183,9 +185,9 @@ TEST(SolveCli, MalformedPassportRefused) {
   for (const auto& [text, expect] : cases) {
     ScratchDir dir;
     dir.Write("p.json", text);
-    const CommandResult r = RunDtgcal({"solve", kExamples + "table2-ideal.csv", "--lat", "55.75",
-                                       "--passport", dir.File("p.json"), "--json",
-                                       dir.File("out.json")});
+    const CommandResult r =
+        RunDtgcal({"solve", kExamples + "table2-ideal.csv", "--lat", "55.75", "--passport",
+                   dir.File("p.json"), "--json", dir.File("out.json")});
     EXPECT_EQ(r.exit_code, 2) << text;
     EXPECT_NE(r.err.find(expect), std::string::npos) << r.err;
     EXPECT_FALSE(FileExists(dir.File("out.json")));
@@ -195,10 +197,10 @@ TEST(SolveCli, MalformedPassportRefused) {
 TEST(SolveCli, BadOptionsAreUsageErrors) {
   const std::string csv = kExamples + "table2-ideal.csv";
   const std::vector<std::vector<std::string>> cases = {
-      {"solve", csv},                                    // no site
-      {"solve", csv, "--lat", "95"},                     // out of range
-      {"solve", csv, "--lat", "abc"},                    // not a latitude
-      {"solve", csv, "--lat", "37d E"},                  // a longitude
+      {"solve", csv},                    // no site
+      {"solve", csv, "--lat", "95"},     // out of range
+      {"solve", csv, "--lat", "abc"},    // not a latitude
+      {"solve", csv, "--lat", "37d E"},  // a longitude
       {"solve", csv, "--lat", "55", "--method", "magic"},
       {"solve", csv, "--lat", "55", "--site", "x.yaml"},  // both
       {"solve", "/nonexistent/m.csv", "--lat", "55"},
@@ -221,8 +223,8 @@ TEST(SolveCli, MissingPositionIsExitThreeNamingIt) {
   std::string body = GoodBody();
   body.erase(body.find("s2,2C"), body.find("s2,2D") - body.find("s2,2C"));
   dir.Write("m.csv", std::string(kHeader) + body);
-  const CommandResult r = RunDtgcal({"solve", dir.File("m.csv"), "--lat", "55.75", "--json",
-                                     dir.File("out.json")});
+  const CommandResult r =
+      RunDtgcal({"solve", dir.File("m.csv"), "--lat", "55.75", "--json", dir.File("out.json")});
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find("2A"), std::string::npos) << r.err;
   EXPECT_FALSE(FileExists(dir.File("out.json")));
@@ -232,10 +234,12 @@ TEST(SolveCli, MissingPositionIsExitThreeNamingIt) {
 // (docs/physics.md section 10), as a passport.
 StandPassport WorstPattern(double eps_deg, const Site& site) {
   std::vector<study::LabelledPosition> positions;
-  for (const auto& p : EightPositionPlan()) positions.push_back({p.label, p.start, p.theta_deg, p.phi_deg});
+  for (const auto& p : EightPositionPlan())
+    positions.push_back({p.label, p.start, p.theta_deg, p.phi_deg});
   StandPassport passport;
   for (const auto& [label, s] : study::WorstSignPattern(positions, Table2Gyro(), site))
-    for (int k = 0; k < 3; ++k) passport.positions[label].angles_rad[k] = s[k] * eps_deg * kDegToRad;
+    for (int k = 0; k < 3; ++k)
+      passport.positions[label].angles_rad[k] = s[k] * eps_deg * kDegToRad;
   return passport;
 }
 
@@ -245,7 +249,8 @@ TEST(SolveCli, DivergentIterationIsExitThreeWithSpectralRadius) {
   ScratchDir dir;
   const Site site = MakeSite(55.75, 0.0);
   const StandPassport passport = WorstPattern(12.0, site);
-  const MeasurementSet set = SyntheticMeasurements(EightPositionPlan(), Table2Gyro(), {}, passport, site);
+  const MeasurementSet set =
+      SyntheticMeasurements(EightPositionPlan(), Table2Gyro(), {}, passport, site);
   const EightPositionProblem problem = BuildEightPositionProblem(set, "gyro", passport, site);
   ASSERT_GT(IterationSpectralRadius(problem), 1.0);
   WriteMeasurementsCsv(dir.File("m.csv"), set);
@@ -253,11 +258,13 @@ TEST(SolveCli, DivergentIterationIsExitThreeWithSpectralRadius) {
   const CommandResult a = RunDtgcal({"solve", dir.File("m.csv"), "--lat", "55.75", "--passport",
                                      dir.File("p.json"), "--json", dir.File("a.json")});
   ASSERT_EQ(a.exit_code, 0) << a.err;
-  EXPECT_NEAR(nlohmann::json::parse(ReadFile(dir.File("a.json")))["gyros"][0]["parameters"]["Kx"]
-                  ["value"].get<double>(), 74.932, 1e-8);
-  const CommandResult r = RunDtgcal({"solve", dir.File("m.csv"), "--lat", "55.75", "--passport",
-                                     dir.File("p.json"), "--method", "iterative", "--json",
-                                     dir.File("out.json")});
+  EXPECT_NEAR(
+      nlohmann::json::parse(ReadFile(dir.File("a.json")))["gyros"][0]["parameters"]["Kx"]["value"]
+          .get<double>(),
+      74.932, 1e-8);
+  const CommandResult r =
+      RunDtgcal({"solve", dir.File("m.csv"), "--lat", "55.75", "--passport", dir.File("p.json"),
+                 "--method", "iterative", "--json", dir.File("out.json")});
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find("spectral radius"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty());

@@ -61,14 +61,19 @@ TEST(CurrentModel, JacobiansMatchCentralDifferences) {
     EXPECT_LT((analytic - numeric).norm(), 1e-6 * std::max(1.0, numeric.norm())) << what;
   };
   for (int k = 0; k < kScaleSize; ++k)
-    expect(H.scale.col(k), [k](Point& q) -> double& { return q.scale[k]; }, "scale");
+    expect(
+        H.scale.col(k), [k](Point& q) -> double& { return q.scale[k]; }, "scale");
   for (int k = 0; k < kGDriftSize; ++k)
-    expect(H.gdrift.col(k), [k](Point& q) -> double& { return q.gdrift[k]; }, "gdrift");
-  expect(H.wh, [](Point& q) -> double& { return q.wh; }, "wh");
+    expect(
+        H.gdrift.col(k), [k](Point& q) -> double& { return q.gdrift[k]; }, "gdrift");
+  expect(
+      H.wh, [](Point& q) -> double& { return q.wh; }, "wh");
   for (int k = 0; k < kStartDriftSize; ++k)
-    expect(H.w0.col(k), [k](Point& q) -> double& { return q.w0[k]; }, "w0");
+    expect(
+        H.w0.col(k), [k](Point& q) -> double& { return q.w0[k]; }, "w0");
   for (int k = 0; k < kAngleSize; ++k)
-    expect(H.angles.col(k), [k](Point& q) -> double& { return q.angles[k]; }, "angles");
+    expect(
+        H.angles.col(k), [k](Point& q) -> double& { return q.angles[k]; }, "angles");
 }
 
 TEST(CurrentModel, LockVarianceIsSumOfSquaredAngleSensitivities) {

@@ -82,8 +82,9 @@ TEST(MeasurementsCsv, RoundTripIsExact) {
 
 TEST(MeasurementsCsv, CrossRowRules) {
   const std::string h = "start,position,theta_deg,phi_deg,Jx_mA,Jy_mA\n";
-  EXPECT_NE(ErrorOf([&] { ParseMeasurementsCsv(h + "s1,1A,0,0,1,2\ns2,1A,90,0,1,2\n", "m.csv"); })
-                .find("m.csv:3: position '1A'"),
+  EXPECT_NE(ErrorOf([&] {
+              ParseMeasurementsCsv(h + "s1,1A,0,0,1,2\ns2,1A,90,0,1,2\n", "m.csv");
+            }).find("m.csv:3: position '1A'"),
             std::string::npos);
   // The same label at the same angles in two starts is fine (a second run).
   EXPECT_EQ(ParseMeasurementsCsv(h + "s1,1A,0,0,1,2\ns2,1A,0,0,1,2\n", "m.csv").rows.size(), 2u);
@@ -106,7 +107,8 @@ TEST(Passport, RoundTripAndMissingPositionsIdeal) {
 }
 
 TEST(Plan, SeedPlanShipped) {
-  const TestPlan plan = ReadTestPlanYaml(std::string(DTG_SOURCE_DIR) + "/data/plans/eight-position.yaml");
+  const TestPlan plan =
+      ReadTestPlanYaml(std::string(DTG_SOURCE_DIR) + "/data/plans/eight-position.yaml");
   ASSERT_EQ(plan.starts.size(), 2u);
   EXPECT_EQ(plan.PositionCount(), 8);
   EXPECT_EQ(plan.starts[1].positions[3].label, "2D");
@@ -117,7 +119,8 @@ TEST(Plan, SeedPlanShipped) {
 }
 
 TEST(Plan, AzimuthsAndRepeatsExpand) {
-  const TestPlan plan = ReadTestPlanYaml(std::string(DTG_SOURCE_DIR) + "/data/plans/four-azimuths.yaml");
+  const TestPlan plan =
+      ReadTestPlanYaml(std::string(DTG_SOURCE_DIR) + "/data/plans/four-azimuths.yaml");
   ASSERT_EQ(plan.starts.size(), 8u);
   EXPECT_EQ(plan.starts[2].id, "s1_az90");
   EXPECT_DOUBLE_EQ(plan.starts[7].base_azimuth_deg, 270);
@@ -126,8 +129,9 @@ TEST(Plan, AzimuthsAndRepeatsExpand) {
 TEST(Plan, ErrorsNameLineAndColumn) {
   const std::string head = "format: dtg-test-plan/1\nstarts:\n  - id: s1\n    positions:\n";
   EXPECT_NE(ErrorOf([&] {
-              ParseTestPlanYaml(head + "      - {label: 1A, theta_deg: 0, phi_deg: 0}\n"
-                                       "      - {label: 2A, theta_deg: 90, phi_deg: 0}\n",
+              ParseTestPlanYaml(head +
+                                    "      - {label: 1A, theta_deg: 0, phi_deg: 0}\n"
+                                    "      - {label: 2A, theta_deg: 90, phi_deg: 0}\n",
                                 "p.yaml");
             }).find("p.yaml:6:9: theta changes inside start 's1'"),
             std::string::npos);
@@ -139,8 +143,9 @@ TEST(Plan, ErrorsNameLineAndColumn) {
               ParseTestPlanYaml(head + "      - {label: 1A, theta_deg: 0, phi: 0}\n", "p.yaml");
             }).find("unknown key 'phi'"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([&] { ParseTestPlanYaml("format: dtg-test-plan/1\nstarts: [\n", "p.yaml"); })
-                .find("p.yaml:"),
+  EXPECT_NE(ErrorOf([&] {
+              ParseTestPlanYaml("format: dtg-test-plan/1\nstarts: [\n", "p.yaml");
+            }).find("p.yaml:"),
             std::string::npos);
   EXPECT_NE(ErrorOf([&] { ParseTestPlanYaml("", "p.yaml"); }).find("empty"), std::string::npos);
   EXPECT_NE(ErrorOf([&] {

@@ -1,6 +1,6 @@
 // The reference numbers of docs/physics.md section 5 and 7, recomputed here from the formulas.
-#include <GeographicLib/Constants.hpp>
 #include <gtest/gtest.h>
+#include <GeographicLib/Constants.hpp>
 
 #include "dtg/dtg_model.h"
 #include "dtg/error.h"
@@ -17,7 +17,8 @@ TEST(Rotations, ElementaryMatricesArePassive) {
   const Eigen::Vector3d x = R3(kPi / 2) * Eigen::Vector3d::UnitX();
   EXPECT_NEAR(x(0), 0.0, 1e-15);
   EXPECT_NEAR(x(1), -1.0, 1e-15);
-  // R1(a) row 2 = (0, c, s); R2(a) row 1 = (c, 0, -s) (docs/physics.md section 5, element by element).
+  // R1(a) row 2 = (0, c, s); R2(a) row 1 = (c, 0, -s) (docs/physics.md section 5, element by
+  // element).
   const double a = 0.3;
   EXPECT_DOUBLE_EQ(R1(a)(1, 2), std::sin(a));
   EXPECT_DOUBLE_EQ(R2(a)(0, 2), -std::sin(a));
@@ -37,9 +38,10 @@ TEST(Site, EarthRateAt5575MatchesModelMd) {
   EXPECT_NEAR(s.EarthRateVertical_deg_h(), 12.4328, 5e-5);
 }
 
-// docs/physics.md gives W = 7.292115e-5 rad/s "= 15.0410686 deg/h"; the two do not agree: 7.292115e-5
-// rad/s is 15.0410669 deg/h, and 15.0410686 deg/h is the IERS sidereal rate 7.2921158553e-5.
-// We follow GeographicLib's WGS84_omega() as docs/physics.md says; the difference is 1.1e-7 relative.
+// docs/physics.md gives W = 7.292115e-5 rad/s "= 15.0410686 deg/h"; the two do not
+// agree: 7.292115e-5 rad/s is 15.0410669 deg/h, and 15.0410686 deg/h is the IERS sidereal
+// rate 7.2921158553e-5. We follow GeographicLib's WGS84_omega() as docs/physics.md says; the
+// difference is 1.1e-7 relative.
 TEST(Site, EarthRateIsGeographicLibWgs84Omega) {
   EXPECT_DOUBLE_EQ(kEarthRate_rad_s, GeographicLib::Constants::WGS84_omega());
   EXPECT_NEAR(kEarthRate_deg_h, 15.0410669, 1e-7);
@@ -66,9 +68,11 @@ TEST(Site, LatitudeAsDecimalOrDms) {
 // in every position: gamma = psi in group 1; beta, alpha, -beta, -alpha in 2A..2D.
 TEST(Table3, TurnedBaseIsOrientationErrorPerPosition) {
   const double psi = 10.75 * kDegToRad;
-  struct Row { double theta, phi, alpha, beta, gamma; };
-  const Row rows[] = {{0, 0, 0, 0, 10.75},     {0, 90, 0, 0, 10.75},     {0, 180, 0, 0, 10.75},
-                      {0, 270, 0, 0, 10.75},   {90, 0, 0, 10.75, 0},     {90, 90, 10.75, 0, 0},
+  struct Row {
+    double theta, phi, alpha, beta, gamma;
+  };
+  const Row rows[] = {{0, 0, 0, 0, 10.75},     {0, 90, 0, 0, 10.75},   {0, 180, 0, 0, 10.75},
+                      {0, 270, 0, 0, 10.75},   {90, 0, 0, 10.75, 0},   {90, 90, 10.75, 0, 0},
                       {90, 180, 0, -10.75, 0}, {90, 270, -10.75, 0, 0}};
   for (const Row& r : rows) {
     const Mat3<double> A = SetPosition(r.theta * kDegToRad, r.phi * kDegToRad);
@@ -100,18 +104,18 @@ TEST(Geometry, IdealGroupsMatchModelMd) {
   }
 }
 
-// docs/physics.md section 14: currents of the Table 2 gyro on the ideal stand at 55.75 deg, with the
-// Table 2 one-start drifts (group 1: w0 = (-1.101, -0.881), group 2: (-1.105, -0.867)).
+// docs/physics.md section 14: currents of the Table 2 gyro on the ideal stand at 55.75 deg, with
+// the Table 2 one-start drifts (group 1: w0 = (-1.101, -0.881), group 2: (-1.105, -0.867)).
 TEST(Table2, CurrentsAt1Aand2A) {
   const Site s = MakeSite(55.75, 0.0);
   const GyroParameters g = test::Table2Gyro();
   const double w0_1[2] = {-1.101, -0.881}, w0_2[2] = {-1.105, -0.867};
-  const Eigen::Vector2d J1A = PredictCurrents_mA(
-      g.scale_deg_h_mA.data(), g.gdrift_deg_h_g.data(), 0.0, w0_1,
-      CaseInputsOf(SetPosition(0.0, 0.0), s.EarthRate_g_deg_h()));
-  const Eigen::Vector2d J2A = PredictCurrents_mA(
-      g.scale_deg_h_mA.data(), g.gdrift_deg_h_g.data(), 0.0, w0_2,
-      CaseInputsOf(SetPosition(kPi / 2, 0.0), s.EarthRate_g_deg_h()));
+  const Eigen::Vector2d J1A =
+      PredictCurrents_mA(g.scale_deg_h_mA.data(), g.gdrift_deg_h_g.data(), 0.0, w0_1,
+                         CaseInputsOf(SetPosition(0.0, 0.0), s.EarthRate_g_deg_h()));
+  const Eigen::Vector2d J2A =
+      PredictCurrents_mA(g.scale_deg_h_mA.data(), g.gdrift_deg_h_g.data(), 0.0, w0_2,
+                         CaseInputsOf(SetPosition(kPi / 2, 0.0), s.EarthRate_g_deg_h()));
   EXPECT_NEAR(J1A(0), 0.01217, 5e-6);
   EXPECT_NEAR(J1A(1), 0.12579, 5e-6);
   EXPECT_NEAR(J2A(0), 0.01544, 5e-6);
@@ -133,8 +137,8 @@ TEST(Model, PredictedCurrentsNullTheRateEquation) {
   EXPECT_LT(r.norm(), 1e-13);
   // Hand check of the x equation's g terms at this position.
   const Eigen::Vector3d n = in.n_c_g;
-  const double lhs = w0[0] + 2.050 * n(0) - 0.279 * n(1) + 0.37 * n(0) * n(2) + 74.932 * J(0) +
-                     1.502 * J(1);
+  const double lhs =
+      w0[0] + 2.050 * n(0) - 0.279 * n(1) + 0.37 * n(0) * n(2) + 74.932 * J(0) + 1.502 * J(1);
   EXPECT_NEAR(lhs, in.w_c_deg_h(0), 1e-12);
 }
 

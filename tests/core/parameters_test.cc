@@ -45,8 +45,8 @@ TEST(ParameterTable, EveryBlockIndexHasOneEntryAndNamesAreUnique) {
 TEST(ParameterTable, ModelMatricesAreSeedEquationTwo) {
   const GyroParameters p = Distinct();
   Eigen::Matrix2d K, Wn;
-  K << 71.0, 2.0, -3.0, 76.0;     // [[Kx, Kxy], [Kyx, Ky]]
-  Wn << 5.0, -11.0, 13.0, 7.0;    // [[wgx, -wkvx], [wkvy, wgy]]
+  K << 71.0, 2.0, -3.0, 76.0;   // [[Kx, Kxy], [Kyx, Ky]]
+  Wn << 5.0, -11.0, 13.0, 7.0;  // [[wgx, -wkvx], [wkvy, wgy]]
   EXPECT_EQ(p.K(), K);
   EXPECT_EQ(p.Wn(), Wn);
   GyroParameters q;

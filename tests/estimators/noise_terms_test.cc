@@ -31,10 +31,11 @@ TEST(NoiseTerms, EstimatorsAddTheLockTermTheSimulatorPutIn) {
   MeasurementSet exported = exact;
   const double lock_rad = gyro.noise.lock_repeatability_arcsec * kArcsecToRad;
   for (MeasurementRow& r : exported.rows) {
-    const Eigen::Vector2d lock_var = LockRepeatabilityVariance_mA2(
-        gyro.parameters,
-        SetPosition(r.theta_deg * kDegToRad, r.phi_deg * kDegToRad) * R3(r.base_azimuth_deg * kDegToRad),
-        {0.0, 0.0, 0.0}, site.EarthRate_g_deg_h(), lock_rad);
+    const Eigen::Vector2d lock_var =
+        LockRepeatabilityVariance_mA2(gyro.parameters,
+                                      SetPosition(r.theta_deg * kDegToRad, r.phi_deg * kDegToRad) *
+                                          R3(r.base_azimuth_deg * kDegToRad),
+                                      {0.0, 0.0, 0.0}, site.EarthRate_g_deg_h(), lock_rad);
     ASSERT_GT(lock_var.minCoeff(), 0.0);
     r.sigma_J_mA = (r.sigma_J_mA->cwiseAbs2() - lock_var).cwiseSqrt();
     r.lock_repeatability_arcsec = gyro.noise.lock_repeatability_arcsec;

@@ -5,12 +5,12 @@
 #include <cmath>
 #include <random>
 
+#include "commit_counter.h"
 #include "dtg/error.h"
 #include "dtg/hw/archive/archive.h"
 #include "dtg/hw/archive/batch_means.h"
 #include "dtg/hw/archive/export.h"
 #include "dtg/hw/archive/sqlite_db.h"
-#include "commit_counter.h"
 #include "fake_rig.h"
 #include "support/test_support.h"
 
@@ -106,8 +106,8 @@ struct OpenMeasurement {
   test::ScratchDir dir;
   Archive archive{dir.File("a.db"), true};
   std::int64_t session = archive.CreateSession(fake::TestSession("run1"), TwoPositions());
-  std::int64_t m = archive.BeginMeasurement(archive.Positions(session)[0].id,
-                                            archive.NewTurnOn(session, "s1"));
+  std::int64_t m =
+      archive.BeginMeasurement(archive.Positions(session)[0].id, archive.NewTurnOn(session, "s1"));
 };
 
 // 250 samples in chunks of 100: rows of 100, 100 and 50, committed by one transaction.
@@ -119,10 +119,12 @@ TEST(Archive, AppendChunksStoresManyChunksInOneTransaction) {
   archive.AppendChunks(m, Samples(1000, 250, 0.2), 100);
   EXPECT_EQ(counter.commits(), 1);
   EXPECT_EQ(counter.rows(), 3);
-  SqliteStatement rows(archive.db(), "SELECT first_seq, count FROM sample_chunks ORDER BY first_seq");
+  SqliteStatement rows(archive.db(),
+                       "SELECT first_seq, count FROM sample_chunks ORDER BY first_seq");
   std::vector<std::pair<std::int64_t, std::int64_t>> got;
   while (rows.Step()) got.emplace_back(rows.Int(0), rows.Int(1));
-  const std::vector<std::pair<std::int64_t, std::int64_t>> want = {{1000, 100}, {1100, 100}, {1200, 50}};
+  const std::vector<std::pair<std::int64_t, std::int64_t>> want = {
+      {1000, 100}, {1100, 100}, {1200, 50}};
   EXPECT_EQ(got, want);
   const std::vector<CurrentSample> back = archive.Samples(m);
   ASSERT_EQ(back.size(), 250u);

@@ -8,12 +8,12 @@
 
 #include <cmath>
 
-#include "dtg/units.h"
-#include "fake_rig.h"
-#include "dtg/hw/archive/archive.h"
-#include "dtg/hw/archive/export.h"
 #include "dtg/estimators/calibrate.h"
 #include "dtg/estimators/noise_terms.h"
+#include "dtg/hw/archive/archive.h"
+#include "dtg/hw/archive/export.h"
+#include "dtg/units.h"
+#include "fake_rig.h"
 #include "support/test_support.h"
 
 namespace dtg::hw {
@@ -42,12 +42,13 @@ void StoreSession(Archive& archive, const std::vector<test::SyntheticPosition>& 
   std::map<std::string, std::string> turn_on;
   const std::vector<PositionRecord> positions = archive.Positions(id);
   for (size_t i = 0; i < positions.size(); ++i) {
-    if (!turn_on.count(plan[i].start)) turn_on[plan[i].start] = archive.NewTurnOn(id, plan[i].start);
+    if (!turn_on.count(plan[i].start))
+      turn_on[plan[i].start] = archive.NewTurnOn(id, plan[i].start);
     const std::int64_t m = archive.BeginMeasurement(positions[i].id, turn_on[plan[i].start]);
     std::vector<CurrentSample> samples;
     for (int k = 0; k < 64; ++k)
-      samples.push_back({static_cast<std::uint64_t>(k), 0.01 * k, truth.rows[i].J_mA(0),
-                         truth.rows[i].J_mA(1)});
+      samples.push_back(
+          {static_cast<std::uint64_t>(k), 0.01 * k, truth.rows[i].J_mA(0), truth.rows[i].J_mA(1)});
     archive.AppendChunk(m, samples);
     archive.CompleteMeasurement(m);
   }
@@ -79,7 +80,8 @@ TEST(ExportLockRepeatability, SigmaIsTheLockScatterOfEachPosition) {
 
   ExportOptions none;
   const ExportResult plain = ExportSession(archive, "run1", none);
-  for (const MeasurementRow& r : plain.set.rows) EXPECT_LT(r.sigma_J_mA->norm(), 1e-12);  // round-off of constant samples
+  for (const MeasurementRow& r : plain.set.rows)
+    EXPECT_LT(r.sigma_J_mA->norm(), 1e-12);  // round-off of constant samples
   EXPECT_FALSE(plain.lock_term);
   for (const MeasurementRow& r : plain.set.rows) EXPECT_FALSE(r.lock_repeatability_arcsec);
 
@@ -110,7 +112,8 @@ TEST(ExportLockRepeatability, SigmaIsTheLockScatterOfEachPosition) {
     for (int a = 0; a < 2; ++a) {
       // About 2.9e-5 mA (15 deg/h of Earth rate x 30 arcsec / 75 deg/h/mA): a real term.
       EXPECT_GT(want(a), 1e-6) << plan[i].label;
-      EXPECT_NEAR((*effective.rows[i].sigma_J_mA)(a), want(a), 1e-6 * want(a) + 1e-12) << plan[i].label;
+      EXPECT_NEAR((*effective.rows[i].sigma_J_mA)(a), want(a), 1e-6 * want(a) + 1e-12)
+          << plan[i].label;
     }
   }
   // The joint fit takes the same rows (sigma 0 plus the lock term) and finds the same gyro.
@@ -123,7 +126,8 @@ TEST(ExportLockRepeatability, SigmaIsTheLockScatterOfEachPosition) {
           << p.name;
   // The round trip through the file keeps the column.
   const MeasurementSet back = ParseMeasurementsCsv(FormatMeasurementsCsv(e.set), "export.csv");
-  for (const MeasurementRow& row : back.rows) EXPECT_EQ(*row.lock_repeatability_arcsec, kLockArcsec);
+  for (const MeasurementRow& row : back.rows)
+    EXPECT_EQ(*row.lock_repeatability_arcsec, kLockArcsec);
 }
 
 }  // namespace

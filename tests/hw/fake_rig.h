@@ -104,7 +104,9 @@ class FakeRig : public Rig, private Stand, private GyroElectronics {
   bool loop_closed() const { return loop_closed_; }
 
  private:
-  bool Chance(double p) { return p > 0.0 && std::uniform_real_distribution<double>(0, 1)(rng_) < p; }
+  bool Chance(double p) {
+    return p > 0.0 && std::uniform_real_distribution<double>(0, 1)(rng_) < p;
+  }
   void MaybeLinkError() {
     if (Chance(faults_.link_error_p)) ThrowHardware("link.lost", "fake link error");
   }

@@ -6,12 +6,12 @@
 #include <thread>
 
 #include "dtg/error.h"
-#include "fake_rig.h"
 #include "dtg/hw/protocol/codec.h"
 #include "dtg/hw/protocol/device_firmware.h"
 #include "dtg/hw/sequencer/sequencer.h"
 #include "dtg/hw/sequencer/session_setup.h"
 #include "dtg/hw/sim_backend/sim_backend.h"
+#include "fake_rig.h"
 #include "support/test_support.h"
 
 namespace dtg::hw {
@@ -123,7 +123,8 @@ TEST(SimBackend, SequencerNeverTurnsTheFrameUnsafelyOnEitherModel) {
     SimBackendOptions o = FastSim();
     o.model = model;
     std::unique_ptr<SimRig> rig = MakeSimRig(o, SmallPlan());
-    const std::int64_t id = CreatePlannedSession(archive, fake::TestSession("s"), SmallPlan(), *rig);
+    const std::int64_t id =
+        CreatePlannedSession(archive, fake::TestSession("s"), SmallPlan(), *rig);
     Sequencer seq(*rig, archive, id);
     const SequencerReport r = seq.Run();
     EXPECT_EQ(r.outcome, SequencerOutcome::kComplete) << model;
@@ -144,7 +145,8 @@ TEST(SimBackend, UncomputableTimeScaleSlipsInsteadOfBlocking) {
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // now ~3e6 device-s are due
   const auto t0 = std::chrono::steady_clock::now();
   const double device_s = rig->DeviceTime_s();
-  const double call_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double call_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_LT(call_s, 2.0);  // bounded by the 0.2 s compute cap (generous for a loaded machine)
   EXPECT_TRUE(rig->ClockSlipped());
   EXPECT_LT(device_s, 1e5);  // it did not pretend to have simulated what it could not

@@ -4,14 +4,14 @@
 // must never turn the frame unsafely, and without lying electronics it must end safe.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
+#include <cstdlib>
 
 #include "dtg/error.h"
-#include "fake_rig.h"
 #include "dtg/hw/sequencer/sequencer.h"
 #include "dtg/hw/sequencer/session_setup.h"
+#include "fake_rig.h"
 
 namespace dtg::hw {
 namespace {
@@ -114,9 +114,15 @@ RC_GTEST_PROP(SafetyProperty, GuardAloneKeepsEveryXiMotionSafe, ()) {
   for (int i = 0; i < operations; ++i) {
     try {
       switch (*rc::gen::inRange(0, 4)) {
-        case 0: guard.SpinUp(); break;
-        case 1: guard.CloseLoop(); break;
-        case 2: guard.MakeSafe(); break;
+        case 0:
+          guard.SpinUp();
+          break;
+        case 1:
+          guard.CloseLoop();
+          break;
+        case 2:
+          guard.MakeSafe();
+          break;
         default:
           guard.MoveTo({*rc::gen::inRange(kXiIndexMin, kXiIndexMax + 1),
                         *rc::gen::inRange(0, kZIndexCount)});

@@ -4,12 +4,12 @@
 
 #include <atomic>
 
-#include "dtg/error.h"
 #include "commit_counter.h"
-#include "fake_rig.h"
+#include "dtg/error.h"
 #include "dtg/hw/sequencer/execution_plan.h"
 #include "dtg/hw/sequencer/sequencer.h"
 #include "dtg/hw/sequencer/session_setup.h"
+#include "fake_rig.h"
 #include "support/test_support.h"
 
 namespace dtg::hw {
@@ -51,7 +51,8 @@ TEST(Sequencer, CompletesWithEverySampleOnceAndOneTurnOnPerStart) {
   dtg::test::ScratchDir dir;
   Archive archive(dir.File("a.db"), true);
   fake::FakeRig rig({});
-  const std::int64_t id = CreatePlannedSession(archive, fake::TestSession("s"), EightPositionPlan(), rig);
+  const std::int64_t id =
+      CreatePlannedSession(archive, fake::TestSession("s"), EightPositionPlan(), rig);
   Sequencer seq(rig, archive, id);
   const SequencerReport r = seq.Run();
   EXPECT_EQ(r.outcome, SequencerOutcome::kComplete);
@@ -120,14 +121,16 @@ TEST(Sequencer, StopLeavesGyroSafeAndResumeCompletesWithoutNeedlessRepeats) {
   dtg::test::ScratchDir dir;
   Archive archive(dir.File("a.db"), true);
   fake::FakeRig rig({});
-  const std::int64_t id = CreatePlannedSession(archive, fake::TestSession("s"), EightPositionPlan(), rig);
+  const std::int64_t id =
+      CreatePlannedSession(archive, fake::TestSession("s"), EightPositionPlan(), rig);
   std::atomic<bool> stop{false};
   // Stop while sampling the 6th position (2B: 2A complete, its partner 2C not).
-  Sequencer first(rig, archive, id, {},
-                  [&stop](const SequencerProgress& p) {
-                    if (p.position == 6 && p.phase == "sampling") stop = true;
-                  },
-                  &stop);
+  Sequencer first(
+      rig, archive, id, {},
+      [&stop](const SequencerProgress& p) {
+        if (p.position == 6 && p.phase == "sampling") stop = true;
+      },
+      &stop);
   EXPECT_EQ(first.Run().outcome, SequencerOutcome::kInterrupted);
   EXPECT_FALSE(rig.drive_on());
   EXPECT_FALSE(rig.loop_closed());
@@ -156,7 +159,8 @@ TEST(Sequencer, WrongPositionCodeStopsWithGyroSafeAndEvent) {
   fake::FakeFaults faults;
   faults.wrong_code_p = 1.0;
   fake::FakeRig rig(faults);
-  const std::int64_t id = CreatePlannedSession(archive, fake::TestSession("s"), EightPositionPlan(), rig);
+  const std::int64_t id =
+      CreatePlannedSession(archive, fake::TestSession("s"), EightPositionPlan(), rig);
   Sequencer seq(rig, archive, id);
   try {
     seq.Run();
@@ -180,7 +184,8 @@ TEST(Sequencer, IgnoredDriveOffMakesTheGuardRefuse) {
   fake::FakeFaults faults;
   faults.ignore_drive_off_p = 1.0;
   fake::FakeRig rig(faults);
-  const std::int64_t id = CreatePlannedSession(archive, fake::TestSession("s"), EightPositionPlan(), rig);
+  const std::int64_t id =
+      CreatePlannedSession(archive, fake::TestSession("s"), EightPositionPlan(), rig);
   Sequencer seq(rig, archive, id);
   EXPECT_THROW(seq.Run(), dtg::Error);
   for (const fake::XiMotionRecord& x : rig.xi_motions()) EXPECT_FALSE(x.drive_on || x.loop_closed);

@@ -1,11 +1,12 @@
-// A reference session on the dynamic model, following the seed's procedure (docs/physics.md section 13):
-// per start, with the drive off and the rotor run down, turn the frame (xi) to the start's
+// A reference session on the dynamic model, following the seed's procedure (docs/physics.md section
+// 13): per start, with the drive off and the rotor run down, turn the frame (xi) to the start's
 // theta; spin up; close the loop; then for each position turn the platform (z, loop closed),
 // settle, sample the currents at the plan's rate for the dwell; at the end open the loop and
 // switch the drive off. The row means carry sigma = noise / sqrt(N) (white noise and dithered
 // ADC only: use it with the random walk off).
 //
-// For tests and benchmarks only: the production sequencer is hw/dtg/hw/sequencer's, on the sim backend.
+// For tests and benchmarks only: the production sequencer is hw/dtg/hw/sequencer's, on the sim
+// backend.
 #pragma once
 
 #include <algorithm>
@@ -14,9 +15,9 @@
 
 #include "dtg/measurements.h"
 #include "dtg/plan.h"
-#include "dtg/units.h"
-#include "dtg/sim/physics/gyro_on_stand.h"
 #include "dtg/sim/current_adc.h"
+#include "dtg/sim/physics/gyro_on_stand.h"
+#include "dtg/units.h"
 
 namespace dtg::sim::test {
 
@@ -34,8 +35,8 @@ inline void WaitMoveDone(hw::physics::GyroOnStand& g, hw::physics::Axis axis) {
 inline DynamicSession RunDynamicSession(const TestPlan& plan, hw::physics::GyroOnStand& g) {
   using hw::physics::Axis;
   DynamicSession out;
-  const int steps_per_sample =
-      std::max(1, static_cast<int>(std::lround(g.config().constants.loop_rate_hz / plan.sample_rate_hz)));
+  const int steps_per_sample = std::max(
+      1, static_cast<int>(std::lround(g.config().constants.loop_rate_hz / plan.sample_rate_hz)));
   const GyroNoise& noise = g.config().gyro.noise;
   const CurrentAdc adc(noise.adc_bits, noise.adc_range_mA);
   for (const PlannedStart& start : plan.starts) {

@@ -39,7 +39,8 @@ TEST(GyroDescription, DefaultsAndMinimalFile) {
 }
 
 TEST(GyroDescription, BadInputNamesFileLineColumn) {
-  EXPECT_NE(Message("Kx: 75\nKy: 74\nKz: 3\n").find("g.yaml:3:1: unknown key 'Kz'"), std::string::npos);
+  EXPECT_NE(Message("Kx: 75\nKy: 74\nKz: 3\n").find("g.yaml:3:1: unknown key 'Kz'"),
+            std::string::npos);
   EXPECT_NE(Message("Kx: 75\nKy: seventy\n").find("g.yaml:2:5: Ky must be a finite number"),
             std::string::npos);
   EXPECT_NE(Message("Kx: 75\nKy: .nan\n").find("g.yaml:2:5"), std::string::npos);
@@ -47,7 +48,8 @@ TEST(GyroDescription, BadInputNamesFileLineColumn) {
   EXPECT_NE(Message("Kx: 75\nKy: 74\nadc_bits: 10\n").find("adc_range_mA"), std::string::npos);
   EXPECT_NE(Message("Kx: 75\nKy: 74\nadc_bits: 10.5\n").find("g.yaml:3:11"), std::string::npos);
   EXPECT_NE(Message("Kx: 75\nKy: -74\n").find("scale matrix"), std::string::npos);
-  EXPECT_NE(Message("Kx: 75\nKy: 74\nnoise_current_sigma_mA: -1\n").find(">= 0"), std::string::npos);
+  EXPECT_NE(Message("Kx: 75\nKy: 74\nnoise_current_sigma_mA: -1\n").find(">= 0"),
+            std::string::npos);
   EXPECT_NE(Message("Kx: [75\n").find("g.yaml:"), std::string::npos);
   EXPECT_NE(Message("- 1\n- 2\n").find("mapping"), std::string::npos);
   EXPECT_NE(Message("").find("empty"), std::string::npos);

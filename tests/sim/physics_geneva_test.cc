@@ -3,9 +3,9 @@
 
 #include <cmath>
 
-#include "dtg/units.h"
 #include "dtg/sim/physics/geneva_drive.h"
 #include "dtg/sim/physics/stand_axis_model.h"
+#include "dtg/units.h"
 
 namespace dtg::hw::physics {
 namespace {

@@ -4,9 +4,9 @@
 
 #include <cmath>
 
-#include "dtg/units.h"
 #include "dtg/sim/physics/gyro_on_stand.h"
 #include "dtg/sim/static_simulator.h"
+#include "dtg/units.h"
 #include "support/test_support.h"
 
 namespace dtg::hw::physics {

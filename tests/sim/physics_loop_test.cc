@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "dtg/units.h"
 #include "dtg/sim/physics/rate_sensor_loop.h"
+#include "dtg/units.h"
 #include "support/test_support.h"
 
 namespace dtg::hw::physics {
@@ -53,7 +53,8 @@ TEST(RateSensorLoop, OpenLoopRotorStaysInInertialSpace) {
   // Open loop, no drift: theta_dot = -w (after the nutation has died out), so 1 deg/s about x
   // for 0.3 s deflects the rotor by 0.3 deg the other way.
   RateSensorLoop loop(LoopConstants{}, test::Table2Gyro(), 1e-3);
-  for (int i = 0; i < 300; ++i) loop.Step({1.0 * kDegSToRadS, 0.0}, Eigen::Vector2d::Zero(), 1.0, false);
+  for (int i = 0; i < 300; ++i)
+    loop.Step({1.0 * kDegSToRadS, 0.0}, Eigen::Vector2d::Zero(), 1.0, false);
   EXPECT_NEAR(loop.Deflection_rad()(0) * kRadToDeg, -0.3, 0.01);
   EXPECT_EQ(loop.StopHits(), 0);
   EXPECT_TRUE(loop.Current_mA().isZero());

@@ -2,9 +2,9 @@
 // estimator independent of the simulator), gives back the gyro it was given.
 #include <gtest/gtest.h>
 
+#include "dtg/estimators/seed/seed_solvers.h"
 #include "dtg/units.h"
 #include "dynamic_session.h"
-#include "dtg/estimators/seed/seed_solvers.h"
 #include "sim_test_helpers.h"
 
 namespace dtg::sim {
@@ -29,8 +29,8 @@ TEST(DynamicSession, NoiseFreeSessionSolvesBackExactly) {
   const test::DynamicSession s = test::RunDynamicSession(plan, gyro);
   EXPECT_EQ(s.stop_hits, 0);
   EXPECT_GT(s.simulated_s, 8 * 90.0);
-  const CalibrationResult r = AnalyticCalibration(
-      {BuildEightPositionProblem(s.set, g.id, passport, MakeSite(55.75, 150))});
+  const CalibrationResult r =
+      AnalyticCalibration({BuildEightPositionProblem(s.set, g.id, passport, MakeSite(55.75, 150))});
   for (const auto& [name, truth] : test::TrueParameters(g.parameters))
     EXPECT_NEAR(r.gyros[0].parameters.at(name).value, truth, 1e-6 * std::max(1.0, std::fabs(truth)))
         << name;

@@ -6,13 +6,13 @@
 #include <string>
 
 #include "dtg/calibration.h"
-#include "dtg/passport.h"
-#include "dtg/plan.h"
-#include "dtg/site.h"
 #include "dtg/estimators/seed/eight_position.h"
 #include "dtg/estimators/seed/seed_solvers.h"
+#include "dtg/passport.h"
+#include "dtg/plan.h"
 #include "dtg/sim/gyro_description.h"
 #include "dtg/sim/static_simulator.h"
+#include "dtg/site.h"
 
 namespace dtg::sim::test {
 
@@ -39,9 +39,9 @@ inline CalibrationResult SolveAnalytic(const StaticSimulation& s, const StandPas
 
 // The true value of each contract parameter name of a calibration result.
 inline std::map<std::string, double> TrueParameters(const GyroParameters& p) {
-  return {{"Kx", p.scale_deg_h_mA[kKx]},    {"Ky", p.scale_deg_h_mA[kKy]},
-          {"Kxy", p.scale_deg_h_mA[kKxy]},  {"Kyx", p.scale_deg_h_mA[kKyx]},
-          {"wgx", p.gdrift_deg_h_g[kWgx]},  {"wgy", p.gdrift_deg_h_g[kWgy]},
+  return {{"Kx", p.scale_deg_h_mA[kKx]},     {"Ky", p.scale_deg_h_mA[kKy]},
+          {"Kxy", p.scale_deg_h_mA[kKxy]},   {"Kyx", p.scale_deg_h_mA[kKyx]},
+          {"wgx", p.gdrift_deg_h_g[kWgx]},   {"wgy", p.gdrift_deg_h_g[kWgy]},
           {"wkvx", p.gdrift_deg_h_g[kWkvx]}, {"wkvy", p.gdrift_deg_h_g[kWkvy]}};
 }
 

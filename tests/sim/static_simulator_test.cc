@@ -1,14 +1,15 @@
 // The static generator against numbers derived independently: the seed's analytic solution
-// (estimators/dtg/estimators/seed) solves its data back to the gyro it was given; its reported sigmas are the
-// scatter it produces; white noise averages as 1/sqrt(N); the ADC step shows at 10 bits only.
+// (estimators/dtg/estimators/seed) solves its data back to the gyro it was given; its reported
+// sigmas are the scatter it produces; white noise averages as 1/sqrt(N); the ADC step shows at 10
+// bits only.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <map>
 
 #include "dtg/measurements.h"
-#include "dtg/units.h"
 #include "dtg/sim/current_adc.h"
+#include "dtg/units.h"
 #include "sim_test_helpers.h"
 
 namespace dtg::sim {
@@ -81,8 +82,8 @@ TEST(StaticSimulator, MatchesTheIndependentNumpyModelOfDataExamples) {
   GyroDescription g = NoiseFree(ShippedTable2Gyro());
   const Site site = MakeSite(55.75, 0);
   int compared = 0;
-  for (const auto& [start, w0] : std::map<std::string, Eigen::Vector2d>{
-           {"s1", {-1.101, -0.881}}, {"s2", {-1.105, -0.867}}}) {
+  for (const auto& [start, w0] :
+       std::map<std::string, Eigen::Vector2d>{{"s1", {-1.101, -0.881}}, {"s2", {-1.105, -0.867}}}) {
     g.w0_mean_deg_h = w0;
     NormalSource rng(1);
     const StaticSimulation s = SimulateStatic(ShippedEightPositionPlan(), g, passport, site, rng);
@@ -103,7 +104,8 @@ TEST(StaticSimulator, TruthIsReturnedAndConsistent) {
   const GyroDescription g = ShippedTable2Gyro();
   const Site site = MakeSite(55.75, 0);
   NormalSource rng(11);
-  const StaticSimulation s = SimulateStatic(ShippedEightPositionPlan(), g, Table3Passport(), site, rng);
+  const StaticSimulation s =
+      SimulateStatic(ShippedEightPositionPlan(), g, Table3Passport(), site, rng);
   ASSERT_EQ(s.truth.visits.size(), s.measurements.rows.size());
   ASSERT_EQ(s.truth.starts.size(), 2u);
   // Turn-on spread 0.03 deg/h: two starts do not draw the same w0.
@@ -111,8 +113,9 @@ TEST(StaticSimulator, TruthIsReturnedAndConsistent) {
   for (const VisitTruth& v : s.truth.visits) {
     const MeasurementRow& row = s.measurements.rows[static_cast<size_t>(v.row)];
     const Eigen::Vector2d w0 = s.truth.starts[row.start == "s1" ? 0 : 1].w0_deg_h;
-    const Eigen::Vector2d J = SteadyStateCurrents_mA(g.parameters, w0, row.theta_deg * kDegToRad,
-                                                     row.phi_deg * kDegToRad, 0, v.angles_rad, site);
+    const Eigen::Vector2d J =
+        SteadyStateCurrents_mA(g.parameters, w0, row.theta_deg * kDegToRad, row.phi_deg * kDegToRad,
+                               0, v.angles_rad, site);
     EXPECT_TRUE(J.isApprox(v.J_steady_mA, 1e-14));
     // Lock extras: 30 arcsec 1-sigma, so a draw beyond 6 sigma means a unit slip.
     for (double e : v.lock_extra_rad) EXPECT_LT(std::fabs(e), 180 * kArcsecToRad);
@@ -141,7 +144,8 @@ TEST(StaticSimulator, SameSeedSameNumbersOtherSeedOthers) {
 struct Consistency {
   double mean_z2 = 0, max_abs_z = 0;
 };
-Consistency RunConsistency(const GyroDescription& g, StaticSimulationOptions::Level level, int runs) {
+Consistency RunConsistency(const GyroDescription& g, StaticSimulationOptions::Level level,
+                           int runs) {
   const Site site = MakeSite(55.75, 0);
   const StandPassport passport = Table3Passport();
   StaticSimulationOptions options;
@@ -150,7 +154,8 @@ Consistency RunConsistency(const GyroDescription& g, StaticSimulationOptions::Le
   int n = 0;
   for (int run = 0; run < runs; ++run) {
     NormalSource rng(1000 + static_cast<std::uint64_t>(run));
-    const StaticSimulation s = SimulateStatic(ShippedEightPositionPlan(), g, passport, site, rng, options);
+    const StaticSimulation s =
+        SimulateStatic(ShippedEightPositionPlan(), g, passport, site, rng, options);
     const CalibrationResult r = SolveAnalytic(s, passport, site);
     for (const auto& [name, truth] : TrueParameters(g.parameters)) {
       const Estimate& e = r.gyros[0].parameters.at(name);
@@ -190,7 +195,8 @@ TEST(StaticSimulator, SigmasStayHonestWithRandomWalkDrift) {
 
 TEST(StaticSimulator, SampleLevelAgreesWithMeanLevel) {
   // The per-sample path has the same statistics as the exact draw of the means.
-  const Consistency c = RunConsistency(ShippedTable2Gyro(), StaticSimulationOptions::Level::kSamples, 60);
+  const Consistency c =
+      RunConsistency(ShippedTable2Gyro(), StaticSimulationOptions::Level::kSamples, 60);
   EXPECT_GT(c.mean_z2, 0.5);
   EXPECT_LT(c.mean_z2, 1.5);
   EXPECT_LT(c.max_abs_z, 4.0);
@@ -246,10 +252,12 @@ TEST(StaticSimulator, AdcStepVisibleAtTenBitsNotAtFourteen) {
     StaticSimulationOptions options;
     options.keep_samples = true;
     NormalSource rng(21);
-    const StaticSimulation s = SimulateStatic(ShippedEightPositionPlan(), g, {}, MakeSite(55.75, 0), rng, options);
+    const StaticSimulation s =
+        SimulateStatic(ShippedEightPositionPlan(), g, {}, MakeSite(55.75, 0), rng, options);
     for (const VisitTruth& v : s.truth.visits)
       for (int a = 0; a < 2; ++a) {
-        const double err = std::fabs(s.measurements.rows[static_cast<size_t>(v.row)].J_mA(a) - v.J_steady_mA(a));
+        const double err =
+            std::fabs(s.measurements.rows[static_cast<size_t>(v.row)].J_mA(a) - v.J_steady_mA(a));
         (bits == 10 ? worst10 : worst14) = std::max(bits == 10 ? worst10 : worst14, err);
         EXPECT_LT(err, adc.step_mA() / 2 + 5 * noise_of_mean);
       }
@@ -272,8 +280,10 @@ TEST(StaticSimulator, MeansLevelFallsBackToSamplesWhenTheAdcIsNotDithered) {
   fast.level = StaticSimulationOptions::Level::kMeans;
   full.level = StaticSimulationOptions::Level::kSamples;
   NormalSource a(8), b(8);
-  const StaticSimulation sa = SimulateStatic(ShippedEightPositionPlan(), g, {}, MakeSite(55.75, 0), a, fast);
-  const StaticSimulation sb = SimulateStatic(ShippedEightPositionPlan(), g, {}, MakeSite(55.75, 0), b, full);
+  const StaticSimulation sa =
+      SimulateStatic(ShippedEightPositionPlan(), g, {}, MakeSite(55.75, 0), a, fast);
+  const StaticSimulation sb =
+      SimulateStatic(ShippedEightPositionPlan(), g, {}, MakeSite(55.75, 0), b, full);
   for (size_t i = 0; i < sa.measurements.rows.size(); ++i)
     EXPECT_EQ(sa.measurements.rows[i].J_mA, sb.measurements.rows[i].J_mA);
   // Not dithered: the sigma carries the whole q^2/12 of the staircase, not q^2/12/N.
@@ -286,7 +296,7 @@ TEST(CurrentAdc, ClipsAtFullScale) {
   EXPECT_DOUBLE_EQ(adc.step_mA(), 4.0 / 1024);
   EXPECT_DOUBLE_EQ(adc.Convert(5.0), 511 * 4.0 / 1024);
   EXPECT_DOUBLE_EQ(adc.Convert(-5.0), -2.0);
-  EXPECT_DOUBLE_EQ(adc.Convert(0.0019), 0.0);       // below half a step
+  EXPECT_DOUBLE_EQ(adc.Convert(0.0019), 0.0);  // below half a step
   EXPECT_DOUBLE_EQ(adc.Convert(0.0020), 4.0 / 1024);
   EXPECT_DOUBLE_EQ(CurrentAdc(0, 2.0).Convert(0.123456), 0.123456);
 }

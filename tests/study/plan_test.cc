@@ -7,11 +7,11 @@
 
 #include "dtg/dtg_model.h"
 #include "dtg/rotations.h"
-#include "dtg/units.h"
 #include "dtg/sim/gyro_description.h"
 #include "dtg/study/plan_design.h"
 #include "dtg/study/study_output.h"
 #include "dtg/study/study_runner.h"
+#include "dtg/units.h"
 #include "support/test_support.h"
 
 namespace dtg::test {
@@ -22,16 +22,16 @@ const std::string kData = std::string(DTG_SOURCE_DIR) + "/data/";
 TEST(Plan, PredictedSigmasMatchJointMonteCarloWithinTenPercent) {
   const study::StudySpec spec = study::ReadStudySpec(kData + "studies/plan-crb.yaml");
   ASSERT_GE(spec.TotalTrials(), 2000);
-  const std::string csv = study::TrialsCsvHeader(spec) +
-                          study::FormatTrialsCsvRows(spec, study::RunTrials(spec, {}));
+  const std::string csv =
+      study::TrialsCsvHeader(spec) + study::FormatTrialsCsvRows(spec, study::RunTrials(spec, {}));
   const nlohmann::json s = nlohmann::json::parse(study::SummarizeTrialsCsv(spec, csv));
   const nlohmann::json& joint = s["points"][0]["methods"]["joint"];
   ASSERT_EQ(joint["failures"], 0);
 
   ScratchDir dir;
-  const CommandResult r = RunDtgcal({"plan", kData + "plans/four-azimuths.yaml", "--lat", "55.75",
-                                     "--height", "150", "--gyro", kData + "gyros/table2-white.yaml",
-                                     "--json", dir.File("p.json")});
+  const CommandResult r =
+      RunDtgcal({"plan", kData + "plans/four-azimuths.yaml", "--lat", "55.75", "--height", "150",
+                 "--gyro", kData + "gyros/table2-white.yaml", "--json", dir.File("p.json")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json plan = nlohmann::json::parse(ReadFile(dir.File("p.json")));
   EXPECT_EQ(plan["format"], "dtg-plan-report/1");
@@ -39,18 +39,18 @@ TEST(Plan, PredictedSigmasMatchJointMonteCarloWithinTenPercent) {
   for (const char* p : study::kScoredParameters) {
     const double predicted = plan["parameters"][p]["sigma"];
     const double scatter = joint["parameters"][p]["scatter"];
-    EXPECT_NEAR(scatter / predicted, 1.0, 0.10) << p << " predicted " << predicted << " MC " << scatter;
+    EXPECT_NEAR(scatter / predicted, 1.0, 0.10)
+        << p << " predicted " << predicted << " MC " << scatter;
   }
 }
 
-// docs/physics.md section 11: the seed's plan cannot estimate the passport; 4 azimuths + a 10-arcsec
-// level prior can.
+// docs/physics.md section 11: the seed's plan cannot estimate the passport; 4 azimuths + a
+// 10-arcsec level prior can.
 TEST(Plan, PassportObservabilityOfTheSeedPlanAndOfFourAzimuths) {
   ScratchDir dir;
-  const CommandResult r = RunDtgcal({"plan", kData + "plans/eight-position.yaml",
-                                     kData + "plans/four-azimuths.yaml", "--lat", "55.75",
-                                     "--estimate-passport", "--level-prior-arcsec", "10", "--json",
-                                     dir.File("p.json")});
+  const CommandResult r = RunDtgcal(
+      {"plan", kData + "plans/eight-position.yaml", kData + "plans/four-azimuths.yaml", "--lat",
+       "55.75", "--estimate-passport", "--level-prior-arcsec", "10", "--json", dir.File("p.json")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(ReadFile(dir.File("p.json")));
   ASSERT_EQ(j.size(), 2u);
@@ -90,10 +90,10 @@ TEST(Plan, WhiteNoiseBoundEqualsIndependentFisherComputation) {
     std::vector<double> J;
     for (int s = 0; s < n_starts; ++s)
       for (const PlannedPosition& p : tp.starts[s].positions) {
-        const CaseInputs<double> in = CaseInputsOf(
-            CaseFromGeo(p.theta_deg * kDegToRad, p.phi_deg * kDegToRad,
-                        tp.starts[s].base_azimuth_deg * kDegToRad, 0.0, 0.0, 0.0),
-            site.EarthRate_g_deg_h());
+        const CaseInputs<double> in =
+            CaseInputsOf(CaseFromGeo(p.theta_deg * kDegToRad, p.phi_deg * kDegToRad,
+                                     tp.starts[s].base_azimuth_deg * kDegToRad, 0.0, 0.0, 0.0),
+                         site.EarthRate_g_deg_h());
         const Eigen::Vector2d j =
             PredictCurrents_mA(x.data(), x.data() + 4, 0.0, x.data() + 8 + 2 * s, in);
         J.push_back(j(0));
@@ -113,7 +113,8 @@ TEST(Plan, WhiteNoiseBoundEqualsIndependentFisherComputation) {
   const Eigen::MatrixXd cov = (G.transpose() * G / (sigma_row * sigma_row)).inverse();
   const char* names[8] = {"Kx", "Kxy", "Kyx", "Ky", "wgx", "wgy", "wkvx", "wkvy"};
   for (int k = 0; k < 8; ++k)
-    EXPECT_NEAR(plan["parameters"][names[k]]["sigma"].get<double>() / std::sqrt(cov(k, k)), 1.0, 1e-5)
+    EXPECT_NEAR(plan["parameters"][names[k]]["sigma"].get<double>() / std::sqrt(cov(k, k)), 1.0,
+                1e-5)
         << names[k];
 }
 

@@ -18,10 +18,14 @@ const std::string kData = std::string(DTG_SOURCE_DIR) + "/data/";
 std::string SmallStudy(const ScratchDir& dir) {
   dir.Write("s.yaml",
             "format: dtg-study/1\nname: small\nseed: 9\ntrials: 40\n"
-            "plan: " + kData + "plans/eight-position.yaml\n"
-            "gyro: " + kData + "gyros/table2.yaml\n"
-            "latitude_deg: 55.75\nmethods: [analytic-ideal, analytic-passport, iterative]\n"
-            "vary:\n  misalignment_deg: [0, 3]\n  adc_bits: [14]\n");
+            "plan: " +
+                kData +
+                "plans/eight-position.yaml\n"
+                "gyro: " +
+                kData +
+                "gyros/table2.yaml\n"
+                "latitude_deg: 55.75\nmethods: [analytic-ideal, analytic-passport, iterative]\n"
+                "vary:\n  misalignment_deg: [0, 3]\n  adc_bits: [14]\n");
   return dir.File("s.yaml");
 }
 
@@ -72,22 +76,28 @@ TEST(Study, MisalignmentBiasAndHonestSigmas) {
   ScratchDir dir;
   dir.Write("s.yaml",
             "format: dtg-study/1\nname: m\nseed: 3\ntrials: 300\n"
-            "plan: " + kData + "plans/eight-position.yaml\n"
-            "gyro: " + kData + "gyros/table2.yaml\n"
-            "latitude_deg: 55.75\nmethods: [analytic-ideal, analytic-passport]\n"
-            "vary:\n  misalignment_deg: [0, 5]\n  adc_bits: [14]\n");
+            "plan: " +
+                kData +
+                "plans/eight-position.yaml\n"
+                "gyro: " +
+                kData +
+                "gyros/table2.yaml\n"
+                "latitude_deg: 55.75\nmethods: [analytic-ideal, analytic-passport]\n"
+                "vary:\n  misalignment_deg: [0, 5]\n  adc_bits: [14]\n");
   const study::StudySpec spec = study::ReadStudySpec(dir.File("s.yaml"));
-  const std::string csv = study::TrialsCsvHeader(spec) +
-                          study::FormatTrialsCsvRows(spec, study::RunTrials(spec, {}));
+  const std::string csv =
+      study::TrialsCsvHeader(spec) + study::FormatTrialsCsvRows(spec, study::RunTrials(spec, {}));
   const nlohmann::json s = nlohmann::json::parse(study::SummarizeTrialsCsv(spec, csv));
   const auto& aligned = s["points"][0]["methods"];
   const auto& misaligned = s["points"][1]["methods"];
   const double noise_rms = aligned["analytic-passport"]["parameters"]["Kx"]["rms"];
   EXPECT_GT(misaligned["analytic-ideal"]["parameters"]["Kx"]["rms"].get<double>(), 10 * noise_rms);
-  EXPECT_LT(misaligned["analytic-passport"]["parameters"]["Kx"]["rms"].get<double>(), 1.3 * noise_rms);
+  EXPECT_LT(misaligned["analytic-passport"]["parameters"]["Kx"]["rms"].get<double>(),
+            1.3 * noise_rms);
   // 300 trials: the standard error of a mean of chi2(1) values is sqrt(2/300) = 0.08.
   for (const char* p : {"Kx", "Ky", "wgx", "wgy"})
-    EXPECT_NEAR(misaligned["analytic-passport"]["parameters"][p]["z2"].get<double>(), 1.0, 0.35) << p;
+    EXPECT_NEAR(misaligned["analytic-passport"]["parameters"][p]["z2"].get<double>(), 1.0, 0.35)
+        << p;
 }
 
 TEST(Study, BadStudyFilesRefused) {
@@ -111,9 +121,10 @@ TEST(Study, BadStudyFilesRefused) {
     EXPECT_FALSE(FileExists(dir.File("o")));
   }
   dir.Write("s.yaml", head + "methods: [iterative]\n");
-  EXPECT_EQ(RunDtgcal({"study", "run", dir.File("s.yaml"), "--out", dir.File("o"), "--shard", "4/3"})
-                .exit_code,
-            2);
+  EXPECT_EQ(
+      RunDtgcal({"study", "run", dir.File("s.yaml"), "--out", dir.File("o"), "--shard", "4/3"})
+          .exit_code,
+      2);
 }
 
 }  // namespace

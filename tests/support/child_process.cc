@@ -50,8 +50,8 @@ ChildProcess::~ChildProcess() {
 }
 
 std::string ChildProcess::ReadLine(double timeout_s) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(
-                                                                static_cast<long>(timeout_s * 1000));
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
   for (;;) {
     const std::size_t eol = pending_.find('\n');
     if (eol != std::string::npos) {
@@ -77,8 +77,8 @@ void ChildProcess::Signal(int signal) {
 }
 
 int ChildProcess::Wait(double timeout_s) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(
-                                                                static_cast<long>(timeout_s * 1000));
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
   while (!reaped_) {
     int status = 0;
     const pid_t r = waitpid(pid_, &status, WNOHANG);

@@ -115,8 +115,9 @@ std::vector<SyntheticPosition> EightPositionPlan(double base_azimuth_deg,
   const char* letters = "ABCD";
   for (int group = 1; group <= 2; ++group)
     for (int k = 0; k < 4; ++k)
-      plan.push_back({std::to_string(group) + letters[k], "s" + std::to_string(group) + start_suffix,
-                      group == 1 ? 0.0 : 90.0, 90.0 * k, base_azimuth_deg});
+      plan.push_back({std::to_string(group) + letters[k],
+                      "s" + std::to_string(group) + start_suffix, group == 1 ? 0.0 : 90.0, 90.0 * k,
+                      base_azimuth_deg});
   return plan;
 }
 
@@ -153,7 +154,8 @@ MeasurementSet SyntheticMeasurements(const std::vector<SyntheticPosition>& plan,
     const Mat3<double> At = CaseFromGeo(p.theta_deg * kDegToRad, p.phi_deg * kDegToRad,
                                         p.base_azimuth_deg * kDegToRad, e[0], e[1], e[2]);
     const CaseInputs<double> in = CaseInputsOf(At, site.EarthRate_g_deg_h());
-    const Eigen::Vector2d w0 = w0_deg_h.count(p.start) ? w0_deg_h.at(p.start) : Eigen::Vector2d::Zero();
+    const Eigen::Vector2d w0 =
+        w0_deg_h.count(p.start) ? w0_deg_h.at(p.start) : Eigen::Vector2d::Zero();
     MeasurementRow r;
     r.gyro = gyro_id;
     r.start = p.start;

@@ -10,9 +10,12 @@ namespace dtg {
 
 const char* MethodName(Method method) {
   switch (method) {
-    case Method::kAnalytic: return "analytic";
-    case Method::kIterative: return "iterative";
-    case Method::kJoint: return "joint";
+    case Method::kAnalytic:
+      return "analytic";
+    case Method::kIterative:
+      return "iterative";
+    case Method::kJoint:
+      return "joint";
   }
   return "analytic";
 }

@@ -1,5 +1,5 @@
-// The gyro's service electronics as the sequencer sees it (docs/physics.md section 13): the drive that
-// spins the rotor, the rate-sensor feedback loop, and the stream of torquer currents.
+// The gyro's service electronics as the sequencer sees it (docs/physics.md section 13): the drive
+// that spins the rotor, the rate-sensor feedback loop, and the stream of torquer currents.
 //
 // Switching the drive and the loop is protected: only SafetyGuard may do it (the loop must never
 // be closed or the drive switched on while the frame turns about xi).
@@ -14,14 +14,14 @@ namespace dtg::hw {
 // repeats: the sequencer uses it to store every sample exactly once across reconnections).
 struct CurrentSample {
   std::uint64_t seq = 0;
-  double t_s = 0.0;   // device time
+  double t_s = 0.0;    // device time
   double Jx_mA = 0.0;  // torquer current about the case x axis
   double Jy_mA = 0.0;
 };
 
 struct GyroStatus {
   bool drive_on = false;
-  bool spun_up = false;         // rotor at its nominal speed
+  bool spun_up = false;  // rotor at its nominal speed
   bool loop_closed = false;
   bool rotor_at_stop = false;   // the rotor hit its 0.5 deg stop: the gyro is lost
   bool loop_saturated = false;  // the torquer current is at its limit

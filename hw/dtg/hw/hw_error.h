@@ -1,5 +1,6 @@
 // Hardware and link failures (docs/formats.md: exit 4). The id is stable and greppable, e.g.
-// "hw.position-code", "hw.link-lost"; library code throws, the CLI maps the kind to the exit status.
+// "hw.position-code", "hw.link-lost"; library code throws, the CLI maps the kind to the exit
+// status.
 #pragma once
 
 #include <string>

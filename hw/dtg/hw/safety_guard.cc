@@ -28,8 +28,8 @@ bool SafetyGuard::TryMakeSafe() noexcept {
     return true;
   } catch (const std::exception& e) {
     try {
-      Event("fault", std::string("could not confirm the gyro safe (loop open, drive off): ") +
-                         e.what());
+      Event("fault",
+            std::string("could not confirm the gyro safe (loop open, drive off): ") + e.what());
     } catch (...) {
     }
     return false;

@@ -1,7 +1,7 @@
 // The one place where the stand moves and the gyro's drive and loop are switched.
 //
-// The safety rule (docs/physics.md section 13): the GVK-6 precesses at most 6 deg/s, the Geneva drive
-// turns the frame at up to 13.6 deg/s, so a rotation about xi with the loop closed drives the
+// The safety rule (docs/physics.md section 13): the GVK-6 precesses at most 6 deg/s, the Geneva
+// drive turns the frame at up to 13.6 deg/s, so a rotation about xi with the loop closed drives the
 // rotor onto its stop and loses the gyro. Before any xi motion the loop must be open and the
 // drive off; rotations about z (the spin axis) need no such step.
 //

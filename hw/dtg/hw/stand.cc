@@ -14,9 +14,12 @@ std::string ToString(const PositionCode& code) {
 
 const char* MotorStateName(MotorState state) {
   switch (state) {
-    case MotorState::kIdle: return "IDLE";
-    case MotorState::kMoving: return "MOVING";
-    case MotorState::kStalled: return "STALLED";
+    case MotorState::kIdle:
+      return "IDLE";
+    case MotorState::kMoving:
+      return "MOVING";
+    case MotorState::kStalled:
+      return "STALLED";
   }
   return "?";
 }

@@ -1,7 +1,7 @@
-// The two-axis stand as the sequencer sees it (docs/physics.md section 2 and 6): a frame turning about
-// the horizontal axis xi (angle theta) and a platform turning about its own axis z (angle phi),
-// each indexed and locked by a Geneva drive in steps of 45 deg and read back by microswitches as
-// a position code.
+// The two-axis stand as the sequencer sees it (docs/physics.md section 2 and 6): a frame turning
+// about the horizontal axis xi (angle theta) and a platform turning about its own axis z (angle
+// phi), each indexed and locked by a Geneva drive in steps of 45 deg and read back by microswitches
+// as a position code.
 //
 // Index convention: angle_deg = 45 * index. The frame index lies in [-3, 3] (range +-165 deg);
 // the platform index in [0, 7] (phi = 0, 45, ..., 315 deg; the platform turns without a stop).
@@ -15,7 +15,7 @@
 
 namespace dtg::hw {
 
-enum class StandAxis { kXi, kZ };  // xi: frame (theta); z: platform (phi)
+enum class StandAxis { kXi, kZ };      // xi: frame (theta); z: platform (phi)
 const char* AxisName(StandAxis axis);  // "XI", "Z"
 
 constexpr double kIndexStep_deg = 45.0;

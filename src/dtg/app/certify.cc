@@ -24,18 +24,18 @@ CertifyResult Certify(CertifyOptions o, const CertifyHooks& hooks) {
   const hw::ExportOptions export_options = SessionExportOptions(*session, 16, -1.0);
   const hw::ExportResult e = hw::ExportSession(archive, *session, export_options);
   if (!o.csv_file.empty())
-    WriteMeasurementsCsv(o.csv_file, e.set,
-                         "dtg-measurements/1 from " + o.run.archive + ", session " + name + "\n" +
-                             e.sigma_note);
+    WriteMeasurementsCsv(
+        o.csv_file, e.set,
+        "dtg-measurements/1 from " + o.run.archive + ", session " + name + "\n" + e.sigma_note);
   const Site site = *export_options.site;
   const StandPassport passport =
       o.passport_file.empty() ? StandPassport{} : ReadPassportJson(o.passport_file);
-  out.result = Calibrate(e.set, passport, site, CalibrationOptions{});  // the seed's analytic method
+  out.result =
+      Calibrate(e.set, passport, site, CalibrationOptions{});  // the seed's analytic method
   out.result.site = SiteJson(site);
   out.result.method_details["session"] = name;
   out.result.method_details["archive"] = o.run.archive;
-  out.result_id =
-      archive.AppendResult(session->id, out.result.method, ToJson(out.result).dump());
+  out.result_id = archive.AppendResult(session->id, out.result.method, ToJson(out.result).dump());
   archive.LogEvent(session->id, "result",
                    "calibration result " + std::to_string(out.result_id) + " stored");
   if (!o.json_file.empty()) WriteCalibrationJson(o.json_file, out.result);

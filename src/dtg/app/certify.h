@@ -28,7 +28,7 @@ struct CertifyHooks {
 };
 
 struct CertifyResult {
-  RunStatus run;             // run.outcome kInterrupted: nothing below was done
+  RunStatus run;  // run.outcome kInterrupted: nothing below was done
   std::string session_name;
   std::int64_t result_id = 0;  // of the stored result
   CalibrationResult result;

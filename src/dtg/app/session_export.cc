@@ -11,17 +11,16 @@ namespace dtg::app {
 hw::ExportResult ExportStoredSession(const SessionExportRequest& r) {
   hw::Archive archive(r.archive, false);
   const std::optional<hw::SessionRecord> session = archive.FindSession(r.session);
-  if (!session)
-    ThrowBadInput("archive.no-session", r.archive + ": no session '" + r.session + "'");
-  return hw::ExportSession(
-      archive, *session, SessionExportOptions(*session, r.batches, r.lock_repeatability_arcsec));
+  if (!session) ThrowBadInput("archive.no-session", r.archive + ": no session '" + r.session + "'");
+  return hw::ExportSession(archive, *session,
+                           SessionExportOptions(*session, r.batches, r.lock_repeatability_arcsec));
 }
 
 void WriteExportedCsv(const std::string& csv_file, const hw::ExportResult& e,
                       const SessionExportRequest& r) {
   WriteMeasurementsCsv(csv_file, e.set,
-                       "dtg-measurements/1 exported from " + r.archive + ", session " +
-                           r.session + "\n" + e.sigma_note);
+                       "dtg-measurements/1 exported from " + r.archive + ", session " + r.session +
+                           "\n" + e.sigma_note);
 }
 
 }  // namespace dtg::app

@@ -31,9 +31,9 @@ nlohmann::json BackendOptionsJson(const RunOptions& o) {
   j["sim_model"] = o.sim_model;
   double lock = o.lock_repeatability_arcsec;
   if (lock < 0)
-    lock = o.backend == "sim" ? hw::LoadSimGyro(j["gyro_file"].get<std::string>())
-                                    .noise.lock_repeatability_arcsec
-                              : kStandLockRepeatability_arcsec;
+    lock = o.backend == "sim"
+               ? hw::LoadSimGyro(j["gyro_file"].get<std::string>()).noise.lock_repeatability_arcsec
+               : kStandLockRepeatability_arcsec;
   j["lock_repeatability_arcsec"] = lock;
   return j;
 }

@@ -17,15 +17,15 @@ constexpr const char* kDefaultLatitude = "55.75";  // the seed's site, Moscow
 
 // Everything a run of `dtgcal run` or `dtgcal certify` takes.
 struct RunOptions {
-  std::string plan_file;        // empty: the shipped eight-position plan (plan_source.h)
-  std::string backend = "sim";  // sim | serial:DEV | tcp:HOST:PORT (backend.h)
+  std::string plan_file;                  // empty: the shipped eight-position plan (plan_source.h)
+  std::string backend = "sim";            // sim | serial:DEV | tcp:HOST:PORT (backend.h)
   std::string archive = kDefaultArchive;  // created when missing (a new session)
   // Name of a new session; empty: PREFIX-YYYYMMDDTHHMMSSZ, with -2, -3... on a clash.
   std::string session;
   std::string default_session_prefix;  // PREFIX of the default name; empty: the plan's name
-  std::string resume;         // resume this session instead of creating one
-  std::string gyro_file;      // sim; default DefaultSimGyroFile("")
-  std::string passport_file;  // sim: the simulated stand's orientation errors
+  std::string resume;                  // resume this session instead of creating one
+  std::string gyro_file;               // sim; default DefaultSimGyroFile("")
+  std::string passport_file;           // sim: the simulated stand's orientation errors
   std::string time_scale = "max";
   std::string faults;                 // sim
   std::string sim_model = "physics";  // sim: physics | first-order
@@ -45,7 +45,7 @@ struct RunHooks {
   // Called just before the sequencer starts; returns the flag it polls to stop (nullptr: never).
   // The CLI installs its Ctrl-C handler here, so that Ctrl-C while connecting still kills.
   std::function<const std::atomic<bool>*()> begin_sequence;
-  std::function<void()> end_sequence;  // called when the sequencer has returned
+  std::function<void()> end_sequence;    // called when the sequencer has returned
   hw::OperatorPrompt* prompt = nullptr;  // asked to turn the base by hand (nullptr: nobody)
 };
 

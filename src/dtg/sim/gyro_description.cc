@@ -38,7 +38,8 @@ std::map<std::string, double*> NumericKeys(GyroDescription& g) {
 }
 
 GyroDescription ReadRoot(const YAML::Node& root, const std::string& source) {
-  if (!root.IsMap()) ThrowBadInput("gyro.schema", At(source, root) + ": a gyro description must be a mapping");
+  if (!root.IsMap())
+    ThrowBadInput("gyro.schema", At(source, root) + ": a gyro description must be a mapping");
   GyroDescription g;
   std::map<std::string, double*> numeric = NumericKeys(g);
   bool has_kx = false, has_ky = false;
@@ -50,7 +51,8 @@ GyroDescription ReadRoot(const YAML::Node& root, const std::string& source) {
     if (!seen.insert(key).second)
       ThrowBadInput("gyro.duplicate", At(source, kv.first) + ": key '" + key + "' given twice");
     if (auto it = numeric.find(key); it != numeric.end()) {
-      const std::optional<double> v = value.IsScalar() ? ParseFiniteDouble(value.Scalar()) : std::nullopt;
+      const std::optional<double> v =
+          value.IsScalar() ? ParseFiniteDouble(value.Scalar()) : std::nullopt;
       if (!v) ThrowBadInput("gyro.number", where + ": " + key + " must be a finite number");
       *it->second = *v;
       has_kx |= it->second == &g.parameters.scale_deg_h_mA[kKx];
@@ -58,7 +60,8 @@ GyroDescription ReadRoot(const YAML::Node& root, const std::string& source) {
     } else if (key == "adc_bits") {
       const std::optional<long> v = value.IsScalar() ? ParseLong(value.Scalar()) : std::nullopt;
       if (!v || *v < 0 || *v > 24)
-        ThrowBadInput("gyro.range", where + ": adc_bits must be a whole number in 0..24 (0: no ADC)");
+        ThrowBadInput("gyro.range",
+                      where + ": adc_bits must be a whole number in 0..24 (0: no ADC)");
       g.noise.adc_bits = static_cast<int>(*v);
     } else if (key == "id" || key == "description" || key == "format") {
       if (!value.IsScalar() || (key == "id" && value.Scalar().empty()))
@@ -86,18 +89,21 @@ void ValidateGyroDescription(const GyroDescription& g, const std::string& where)
   const GyroParameters& p = g.parameters;
   const Eigen::Matrix2d K = p.K();
   if (!(K(0, 0) > 0 && K(1, 1) > 0 && K.determinant() > 0))
-    ThrowBadInput("gyro.scale", where + ": the scale matrix K = [[Kx, Kxy], [Kyx, Ky]] must have "
-                                        "Kx > 0, Ky > 0 and det K > 0 (a torquer that works)");
+    ThrowBadInput("gyro.scale", where +
+                                    ": the scale matrix K = [[Kx, Kxy], [Kyx, Ky]] must have "
+                                    "Kx > 0, Ky > 0 and det K > 0 (a torquer that works)");
   const GyroNoise& n = g.noise;
   if (n.noise_current_sigma_mA < 0 || n.turn_on_spread_deg_h < 0 ||
       n.drift_random_walk_deg_h_per_rth < 0 || n.lock_repeatability_arcsec < 0)
-    ThrowBadInput("gyro.range", where + ": noise sigmas, spread, random walk and lock "
-                                        "repeatability must be >= 0");
+    ThrowBadInput("gyro.range", where +
+                                    ": noise sigmas, spread, random walk and lock "
+                                    "repeatability must be >= 0");
   if (n.adc_bits < 0 || n.adc_bits > 24)
     ThrowBadInput("gyro.range", where + ": adc_bits must be in 0..24");
   if (n.adc_bits > 0 && !(n.adc_range_mA > 0))
-    ThrowBadInput("gyro.range", where + ": adc_bits > 0 needs a positive adc_range_mA (full scale "
-                                        "+-range, mA)");
+    ThrowBadInput("gyro.range", where +
+                                    ": adc_bits > 0 needs a positive adc_range_mA (full scale "
+                                    "+-range, mA)");
 }
 
 GyroDescription ParseGyroDescriptionYaml(const std::string& text, const std::string& source) {

@@ -36,8 +36,8 @@ struct GyroNoise {
   double noise_current_sigma_mA = 0.0;
   double turn_on_spread_deg_h = 0.0;
   double drift_random_walk_deg_h_per_rth = 0.0;
-  int adc_bits = 0;             // 0: ideal (no quantisation)
-  double adc_range_mA = 0.0;    // full scale +-range, mA
+  int adc_bits = 0;           // 0: ideal (no quantisation)
+  double adc_range_mA = 0.0;  // full scale +-range, mA
   double lock_repeatability_arcsec = 30.0;
 
   // ADC step, mA; 0 without quantisation.

@@ -36,9 +36,9 @@
 #include "dtg/measurements.h"
 #include "dtg/passport.h"
 #include "dtg/plan.h"
-#include "dtg/site.h"
 #include "dtg/sim/gyro_description.h"
 #include "dtg/sim/random_normal.h"
+#include "dtg/site.h"
 
 namespace dtg::sim {
 
@@ -56,12 +56,12 @@ struct StaticSimulationOptions {
 
 // One visit of a stand position, as simulated.
 struct VisitTruth {
-  int row = 0;                              // index into the measurement rows
-  std::array<double, 3> lock_extra_rad{};   // random extra alpha, beta, gamma of this visit
-  std::array<double, 3> angles_rad{};       // passport + extra: the angles At was built from
-  Eigen::Vector2d J_steady_mA = Eigen::Vector2d::Zero();  // noise-free, start's w0, no walk
+  int row = 0;                             // index into the measurement rows
+  std::array<double, 3> lock_extra_rad{};  // random extra alpha, beta, gamma of this visit
+  std::array<double, 3> angles_rad{};      // passport + extra: the angles At was built from
+  Eigen::Vector2d J_steady_mA = Eigen::Vector2d::Zero();      // noise-free, start's w0, no walk
   Eigen::Vector2d walk_mean_deg_h = Eigen::Vector2d::Zero();  // mean of b(t) over the dwell
-  double dwell_start_s = 0.0;               // since the start's turn-on
+  double dwell_start_s = 0.0;                                 // since the start's turn-on
 };
 
 struct StartTruth {
@@ -95,8 +95,8 @@ struct StaticSimulation {
 // per visit: lock angles, then the drift walk and noise). Throws dtg::Error (bad input) on an
 // invalid gyro description.
 StaticSimulation SimulateStatic(const TestPlan& plan, const GyroDescription& gyro,
-                                const StandPassport& passport, const Site& site,
-                                NormalSource& rng, const StaticSimulationOptions& options = {});
+                                const StandPassport& passport, const Site& site, NormalSource& rng,
+                                const StaticSimulationOptions& options = {});
 
 // The noise-free steady-state currents at one stand orientation: PredictCurrents_mA with
 // At = CaseFromGeo(theta, phi, psi, angles). The dynamic model's steady state is tested against

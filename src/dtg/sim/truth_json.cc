@@ -31,7 +31,8 @@ nlohmann::ordered_json StaticTruthJson(const StaticSimulation& sim, std::uint64_
   j["gyro"] = GyroDescriptionJson(t.gyro);
   nlohmann::ordered_json starts = nlohmann::ordered_json::object();
   for (const StartTruth& s : t.starts)
-    for (const ParameterInfo& info : kStartDriftTable) starts[s.id][info.name] = s.w0_deg_h(info.index);
+    for (const ParameterInfo& info : kStartDriftTable)
+      starts[s.id][info.name] = s.w0_deg_h(info.index);
   j["starts"] = starts;
   nlohmann::ordered_json visits = nlohmann::ordered_json::array();
   for (const VisitTruth& v : t.visits) {
@@ -42,7 +43,8 @@ nlohmann::ordered_json StaticTruthJson(const StaticSimulation& sim, std::uint64_
     e["alpha_deg"] = v.angles_rad[0] * kRadToDeg;
     e["beta_deg"] = v.angles_rad[1] * kRadToDeg;
     e["gamma_deg"] = v.angles_rad[2] * kRadToDeg;
-    e["lock_extra_arcsec"] = {v.lock_extra_rad[0] / kArcsecToRad, v.lock_extra_rad[1] / kArcsecToRad,
+    e["lock_extra_arcsec"] = {v.lock_extra_rad[0] / kArcsecToRad,
+                              v.lock_extra_rad[1] / kArcsecToRad,
                               v.lock_extra_rad[2] / kArcsecToRad};
     e["Jx_steady_mA"] = v.J_steady_mA(0);
     e["Jy_steady_mA"] = v.J_steady_mA(1);

@@ -1,14 +1,14 @@
 #include "dtg/study/plan_design.h"
 
-#include "dtg/units.h"
 #include "dtg/estimators/calibrate.h"
 #include "dtg/sim/static_simulator.h"
+#include "dtg/units.h"
 
 namespace dtg::study {
 
 PlanPrediction PredictPlan(const TestPlan& plan, const sim::GyroDescription& gyro_in,
-                              const StandPassport& passport_in, const Site& site,
-                              const PlanDesignOptions& options) {
+                           const StandPassport& passport_in, const Site& site,
+                           const PlanDesignOptions& options) {
   sim::GyroDescription gyro = gyro_in;
   if (options.sigma_current_mA) {
     gyro.noise = sim::GyroNoise{};
@@ -33,9 +33,9 @@ PlanPrediction PredictPlan(const TestPlan& plan, const sim::GyroDescription& gyr
   sim::StaticSimulation s = sim::SimulateStatic(plan, gyro, passport, site, rng, so);
   MeasurementSet& set = s.measurements;
   for (MeasurementRow& r : set.rows)
-    r.J_mA = sim::SteadyStateCurrents_mA(gyro.parameters, gyro.w0_mean_deg_h, r.theta_deg * kDegToRad,
-                                         r.phi_deg * kDegToRad, r.base_azimuth_deg * kDegToRad,
-                                         passport.AnglesRad(r.position), site);
+    r.J_mA = sim::SteadyStateCurrents_mA(
+        gyro.parameters, gyro.w0_mean_deg_h, r.theta_deg * kDegToRad, r.phi_deg * kDegToRad,
+        r.base_azimuth_deg * kDegToRad, passport.AnglesRad(r.position), site);
   set.source = plan.name;
   CalibrationOptions co;
   co.method = Method::kJoint;

@@ -14,8 +14,8 @@
 #include "dtg/calibration.h"
 #include "dtg/passport.h"
 #include "dtg/plan.h"
-#include "dtg/site.h"
 #include "dtg/sim/gyro_description.h"
+#include "dtg/site.h"
 
 namespace dtg::study {
 
@@ -38,7 +38,7 @@ struct PlanPrediction {
 };
 
 PlanPrediction PredictPlan(const TestPlan& plan, const sim::GyroDescription& gyro,
-                              const StandPassport& passport, const Site& site,
-                              const PlanDesignOptions& options);
+                           const StandPassport& passport, const Site& site,
+                           const PlanDesignOptions& options);
 
 }  // namespace dtg::study

@@ -13,8 +13,8 @@
 #include "dtg/atomic_file.h"
 #include "dtg/error.h"
 #include "dtg/json_util.h"
-#include "dtg/text_number.h"
 #include "dtg/study/study_plots.h"
+#include "dtg/text_number.h"
 
 namespace dtg::study {
 
@@ -154,8 +154,8 @@ std::string SummarizeTrialsCsv(const StudySpec& spec, const std::string& csv_tex
         if (ok > 0) {
           const double mean = a.sum[k] / ok;
           q["bias"] = mean;
-          q["scatter"] = ok > 1 ? std::sqrt(std::max(0.0, (a.sum_sq[k] - ok * mean * mean) / (ok - 1)))
-                                : 0.0;
+          q["scatter"] =
+              ok > 1 ? std::sqrt(std::max(0.0, (a.sum_sq[k] - ok * mean * mean) / (ok - 1))) : 0.0;
           q["rms"] = std::sqrt(a.sum_sq[k] / ok);
         }
         if (a.sigma_n[k] > 0) {
@@ -210,25 +210,30 @@ PlotStatus MergeStudyOutputs(const std::vector<std::string>& dirs, const std::st
       study_file = s["study_file"];
       total = s["total_trials"];
     } else if (s["hash"] != hash) {
-      ThrowBadInput("study.merge", d + ": belongs to another study (or the study, plan or gyro "
-                                       "file changed) than " + dirs.front());
+      ThrowBadInput("study.merge", d +
+                                       ": belongs to another study (or the study, plan or gyro "
+                                       "file changed) than " +
+                                       dirs.front());
     }
     parts.push_back({s["first_trial"].get<long>(), s["last_trial"].get<long>(), d});
   }
-  std::sort(parts.begin(), parts.end(), [](const Part& a, const Part& b) { return a.first < b.first; });
+  std::sort(parts.begin(), parts.end(),
+            [](const Part& a, const Part& b) { return a.first < b.first; });
   long next = 0;
   for (const Part& p : parts) {
     if (p.first != next)
-      ThrowBadInput("study.merge", fmt::format("{}: trials {}..{} but {} expected next: shards {}",
-                                               p.dir, p.first, p.last, next,
-                                               p.first < next ? "overlap" : "are missing"));
+      ThrowBadInput("study.merge",
+                    fmt::format("{}: trials {}..{} but {} expected next: shards {}", p.dir, p.first,
+                                p.last, next, p.first < next ? "overlap" : "are missing"));
     next = p.last;
   }
   if (next != total)
-    ThrowBadInput("study.merge", fmt::format("trials {}..{} of {} are missing", next, total, total));
+    ThrowBadInput("study.merge",
+                  fmt::format("trials {}..{} of {} are missing", next, total, total));
   const StudySpec spec = ReadStudySpec(study_file);
   if (StudyHash(spec) != hash)
-    ThrowBadInput("study.merge", study_file + ": the study, plan or gyro file changed since the run");
+    ThrowBadInput("study.merge",
+                  study_file + ": the study, plan or gyro file changed since the run");
   std::string csv = TrialsCsvHeader(spec);
   for (const Part& p : parts) {
     const std::string text = ReadAll(p.dir + "/trials.csv");

@@ -14,10 +14,11 @@ namespace dtg::study {
 
 std::string AxisUnit(const std::string& axis) {
   static const std::map<std::string, std::string> units = {
-      {"_deg", "deg"},     {"_mA", "mA"},       {"_deg_h", "deg/h"}, {"_arcsec", "arcsec"},
-      {"_s", "s"},         {"_rth", "deg/h/sqrt(h)"}};
+      {"_deg", "deg"},       {"_mA", "mA"}, {"_deg_h", "deg/h"},
+      {"_arcsec", "arcsec"}, {"_s", "s"},   {"_rth", "deg/h/sqrt(h)"}};
   for (const auto& [suffix, unit] : units)
-    if (axis.size() > suffix.size() && axis.compare(axis.size() - suffix.size(), suffix.size(), suffix) == 0)
+    if (axis.size() > suffix.size() &&
+        axis.compare(axis.size() - suffix.size(), suffix.size(), suffix) == 0)
       return unit;
   return "";
 }
@@ -117,7 +118,8 @@ PlotStatus RenderStudyPlot(const std::string& dir, const StudySpec& spec,
                           spec.reference_title);
     body += "\n";
   }
-  std::string title = spec.name + ": " + std::to_string(spec.trials_per_point) + " trials per point";
+  std::string title =
+      spec.name + ": " + std::to_string(spec.trials_per_point) + " trials per point";
   std::string gp = "# gnuplot script written by dtgcal study; run in this directory\n";
   gp += "set key left top font ',8'\nset grid\n";
   for (const auto& [term, file] :

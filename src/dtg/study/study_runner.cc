@@ -7,11 +7,11 @@
 #include <mutex>
 
 #include "dtg/error.h"
-#include "dtg/units.h"
 #include "dtg/estimators/calibrate.h"
 #include "dtg/sim/static_simulator.h"
 #include "dtg/study/trial_seed.h"
 #include "dtg/study/worst_pattern.h"
+#include "dtg/units.h"
 
 namespace dtg::study {
 
@@ -40,8 +40,9 @@ const std::map<std::string, std::array<int, 3>>& WorstPatternOf(const StudySpec&
     for (const PlannedStart& s : spec.plan.starts)
       for (const PlannedPosition& p : s.positions)
         positions.push_back({p.label, s.id, p.theta_deg, p.phi_deg});
-    it = cache.emplace(key, WorstSignPattern(positions, spec.gyro.parameters,
-                                             MakeSite(spec.latitude_deg, spec.height_m)))
+    it = cache
+             .emplace(key, WorstSignPattern(positions, spec.gyro.parameters,
+                                            MakeSite(spec.latitude_deg, spec.height_m)))
              .first;
   }
   return it->second;
@@ -139,7 +140,8 @@ TrialRow RunTrial(const StudySpec& spec, const std::vector<PointSetup>& points, 
   const Site& site_told = point.site_told;
   sim::StaticSimulationOptions sim_options;
   sim_options.level = sim::StaticSimulationOptions::Level::kMeans;
-  sim::StaticSimulation simulation = sim::SimulateStatic(plan, gyro, truth, site_true, rng, sim_options);
+  sim::StaticSimulation simulation =
+      sim::SimulateStatic(plan, gyro, truth, site_true, rng, sim_options);
   MeasurementSet& set = simulation.measurements;
   for (MeasurementRow& r : set.rows) r.base_azimuth_deg -= azimuth_error_deg;
   const ScoredValues truth_vector = TruthVector(gyro.parameters);
@@ -155,8 +157,12 @@ TrialRow RunTrial(const StudySpec& spec, const std::vector<PointSetup>& points, 
         passport = StandPassport{};
         options.method = dtg::Method::kAnalytic;
         break;
-      case Method::kAnalyticPassport: options.method = dtg::Method::kAnalytic; break;
-      case Method::kIterative: options.method = dtg::Method::kIterative; break;
+      case Method::kAnalyticPassport:
+        options.method = dtg::Method::kAnalytic;
+        break;
+      case Method::kIterative:
+        options.method = dtg::Method::kIterative;
+        break;
       case Method::kJoint:
       case Method::kJointPassport:
         options.method = dtg::Method::kJoint;

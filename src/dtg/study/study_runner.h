@@ -28,10 +28,10 @@ inline constexpr std::array<const char*, kSeedParameterCount> kScoredParameters 
 using ScoredValues = std::array<double, kSeedParameterCount>;
 
 struct MethodOutcome {
-  std::string status = "ok";  // ok, diverged, singular, unobservable, failed
-  int iterations = 0;         // iterative only
-  double spectral_radius = 0; // iterative only
-  ScoredValues error{};                                        // estimate - truth, parameter's unit
+  std::string status = "ok";   // ok, diverged, singular, unobservable, failed
+  int iterations = 0;          // iterative only
+  double spectral_radius = 0;  // iterative only
+  ScoredValues error{};        // estimate - truth, parameter's unit
   std::array<std::optional<double>, kSeedParameterCount> sigma{};  // reported 1-sigma
 };
 

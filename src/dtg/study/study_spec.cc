@@ -14,19 +14,31 @@
 
 namespace dtg::study {
 
-const std::vector<std::string> kAxisNames = {
-    "misalignment_deg",       "passport_error_deg",   "base_azimuth_error_deg",
-    "latitude_error_deg",     "noise_current_sigma_mA", "adc_bits",
-    "turn_on_spread_deg_h",   "drift_random_walk_deg_h_per_rth", "lock_repeatability_arcsec",
-    "dwell_s",                "repeats",              "base_azimuth_deg"};
+const std::vector<std::string> kAxisNames = {"misalignment_deg",
+                                             "passport_error_deg",
+                                             "base_azimuth_error_deg",
+                                             "latitude_error_deg",
+                                             "noise_current_sigma_mA",
+                                             "adc_bits",
+                                             "turn_on_spread_deg_h",
+                                             "drift_random_walk_deg_h_per_rth",
+                                             "lock_repeatability_arcsec",
+                                             "dwell_s",
+                                             "repeats",
+                                             "base_azimuth_deg"};
 
 const char* MethodName(Method m) {
   switch (m) {
-    case Method::kAnalyticIdeal: return "analytic-ideal";
-    case Method::kAnalyticPassport: return "analytic-passport";
-    case Method::kIterative: return "iterative";
-    case Method::kJoint: return "joint";
-    case Method::kJointPassport: return "joint-passport";
+    case Method::kAnalyticIdeal:
+      return "analytic-ideal";
+    case Method::kAnalyticPassport:
+      return "analytic-passport";
+    case Method::kIterative:
+      return "iterative";
+    case Method::kJoint:
+      return "joint";
+    case Method::kJointPassport:
+      return "joint-passport";
   }
   return "?";
 }
@@ -46,9 +58,7 @@ std::vector<GridPoint> StudySpec::Grid() const {
   return grid;
 }
 
-long StudySpec::TotalTrials() const {
-  return static_cast<long>(Grid().size()) * trials_per_point;
-}
+long StudySpec::TotalTrials() const { return static_cast<long>(Grid().size()) * trials_per_point; }
 
 namespace {
 
@@ -62,7 +72,8 @@ double Number(const std::string& src, const YAML::Node& n, const std::string& wh
   return *v;
 }
 
-void CheckAxisValue(const std::string& src, const YAML::Node& n, const std::string& axis, double v) {
+void CheckAxisValue(const std::string& src, const YAML::Node& n, const std::string& axis,
+                    double v) {
   auto fail = [&](const std::string& why) {
     ThrowBadInput("study.range", At(src, n) + ": " + axis + " = " + FormatDouble(v) + ": " + why);
   };
@@ -110,13 +121,23 @@ StudySpec ReadStudySpecText(const std::string& path) {
     ThrowBadInput("study.syntax", Where(path, e.mark.line + 1, e.mark.column + 1) + ": " + e.msg);
   }
   if (!root.IsMap()) ThrowBadInput("study.syntax", path + ": expected a mapping (dtg-study/1)");
-  const std::set<std::string> keys = {"format", "name", "description", "seed", "trials", "plan",
-                                      "gyro", "latitude_deg", "height_m", "methods",
-                                      "misalignment_pattern", "vary", "plot"};
+  const std::set<std::string> keys = {"format",
+                                      "name",
+                                      "description",
+                                      "seed",
+                                      "trials",
+                                      "plan",
+                                      "gyro",
+                                      "latitude_deg",
+                                      "height_m",
+                                      "methods",
+                                      "misalignment_pattern",
+                                      "vary",
+                                      "plot"};
   for (const auto& kv : root)
     if (!keys.count(kv.first.as<std::string>()))
-      ThrowBadInput("study.key", At(path, kv.first) + ": unknown key '" +
-                                     kv.first.as<std::string>() + "'");
+      ThrowBadInput("study.key",
+                    At(path, kv.first) + ": unknown key '" + kv.first.as<std::string>() + "'");
   if (!root["format"] || root["format"].as<std::string>() != "dtg-study/1")
     ThrowBadInput("study.format", path + ": format must be dtg-study/1");
   auto need = [&](const char* key) {
@@ -173,7 +194,8 @@ StudySpec ReadStudySpecText(const std::string& path) {
       if (std::find(kAxisNames.begin(), kAxisNames.end(), axis) == kAxisNames.end()) {
         std::string list;
         for (const std::string& a : kAxisNames) list += (list.empty() ? "" : ", ") + a;
-        ThrowBadInput("study.axis", At(path, kv.first) + ": unknown axis '" + axis + "' (" + list + ")");
+        ThrowBadInput("study.axis",
+                      At(path, kv.first) + ": unknown axis '" + axis + "' (" + list + ")");
       }
       std::vector<double> values;
       if (kv.second.IsSequence()) {
@@ -203,9 +225,15 @@ StudySpec ReadStudySpecText(const std::string& path) {
     if (!s.plot_x.empty() && std::find(s.axes.begin(), s.axes.end(), s.plot_x) == s.axes.end())
       ThrowBadInput("study.plot", At(path, plot["x"]) + ": plot x '" + s.plot_x +
                                       "' is not one of the varied axes");
-    const std::set<std::string> metrics = {"rms", "scatter", "bias", "mean_sigma", "z2",
-                                           "failure_rate", "convergence_rate",
-                                           "predicted_convergence_rate", "mean_iterations",
+    const std::set<std::string> metrics = {"rms",
+                                           "scatter",
+                                           "bias",
+                                           "mean_sigma",
+                                           "z2",
+                                           "failure_rate",
+                                           "convergence_rate",
+                                           "predicted_convergence_rate",
+                                           "mean_iterations",
                                            "mean_spectral_radius"};
     for (const std::string& m : s.plot_metrics)
       if (!metrics.count(m))

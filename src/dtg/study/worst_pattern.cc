@@ -2,10 +2,10 @@
 
 #include <random>
 
-#include "dtg/rotations.h"
-#include "dtg/units.h"
 #include "dtg/estimators/seed/eight_position.h"
 #include "dtg/estimators/seed/seed_solvers.h"
+#include "dtg/rotations.h"
+#include "dtg/units.h"
 
 namespace dtg::study {
 
@@ -18,7 +18,8 @@ StandPassport PassportOf(const std::vector<LabelledPosition>& positions, std::ui
   for (const LabelledPosition& pos : positions) {
     if (p.positions.count(pos.label)) continue;
     for (int k = 0; k < 3; ++k)
-      p.positions[pos.label].angles_rad[k] = ((pattern >> bit++) & 1 ? 1 : -1) * eps_deg * kDegToRad;
+      p.positions[pos.label].angles_rad[k] =
+          ((pattern >> bit++) & 1 ? 1 : -1) * eps_deg * kDegToRad;
   }
   return p;
 }
@@ -38,7 +39,8 @@ double Rho(const std::vector<LabelledPosition>& positions, const GyroParameters&
     const CaseInputs<double> in = CaseInputsOf(
         CaseFromGeo(pos.theta_deg * kDegToRad, pos.phi_deg * kDegToRad, 0.0, e[0], e[1], e[2]),
         site.EarthRate_g_deg_h());
-    r.J_mA = PredictCurrents_mA(gyro.scale_deg_h_mA.data(), gyro.gdrift_deg_h_g.data(), 0.0, w0, in);
+    r.J_mA =
+        PredictCurrents_mA(gyro.scale_deg_h_mA.data(), gyro.gdrift_deg_h_g.data(), 0.0, w0, in);
     set.rows.push_back(r);
   }
   return IterationSpectralRadius(BuildEightPositionProblem(set, "gyro", passport, site));

@@ -1,7 +1,7 @@
-// The adversarial misalignment of docs/physics.md section 10: +-eps on every angle of every position,
-// with the signs that maximise the spectral radius of the iterative method's iteration matrix.
-// Found by single-flip hill climbing from 12 seeded random starts over the 2^(3n) patterns; an
-// independent numpy search (30 restarts) gives the same maximum for the seed's plan (0.3569 at
+// The adversarial misalignment of docs/physics.md section 10: +-eps on every angle of every
+// position, with the signs that maximise the spectral radius of the iterative method's iteration
+// matrix. Found by single-flip hill climbing from 12 seeded random starts over the 2^(3n) patterns;
+// an independent numpy search (30 restarts) gives the same maximum for the seed's plan (0.3569 at
 // 5 deg, tests/estimators/seed/seed_solvers_test.cc).
 #pragma once
 

@@ -4,9 +4,9 @@
 #include <gtest/gtest.h>
 
 #include "dtg/estimators/joint/joint_estimator.h"
-#include "estimators/joint/joint_scenarios.h"
 #include "dtg/estimators/seed/eight_position.h"
 #include "dtg/estimators/seed/seed_solvers.h"
+#include "estimators/joint/joint_scenarios.h"
 
 namespace dtg {
 namespace {
@@ -53,7 +53,8 @@ TEST(JointAgreesWithAnalytic, SeedPlanRandomGyrosAndMisalignedStands) {
     const StandPassport passport = test::RandomPassport(plan, 5.0, rng);
     const auto w0 = test::RandomStartDrifts(plan, rng);
     SCOPED_TRACE("trial " + std::to_string(trial));
-    CompareWithAnalytic(test::SyntheticMeasurements(plan, gyro, w0, passport, site), passport, site);
+    CompareWithAnalytic(test::SyntheticMeasurements(plan, gyro, w0, passport, site), passport,
+                        site);
   }
 }
 

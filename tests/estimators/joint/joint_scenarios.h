@@ -1,5 +1,6 @@
 // Simulated scenarios for the joint estimator's tests and benchmarks: truth is kept apart from
-// the measurements, all randomness from an explicit seed (docs/developing.md: simulators return truth).
+// the measurements, all randomness from an explicit seed (docs/developing.md: simulators return
+// truth).
 #pragma once
 
 #include <map>

@@ -22,8 +22,9 @@ TEST(JointMultiGyro, HundredGyrosShareOnePassport) {
   std::vector<GyroParameters> gyros;
   for (int g = 0; g < 100; ++g) {
     gyros.push_back(test::RandomGyro(rng));
-    MeasurementSet one = test::SyntheticMeasurements(
-        plan, gyros.back(), test::RandomStartDrifts(plan, rng), truth, site, "g" + std::to_string(g));
+    MeasurementSet one =
+        test::SyntheticMeasurements(plan, gyros.back(), test::RandomStartDrifts(plan, rng), truth,
+                                    site, "g" + std::to_string(g));
     test::AddCurrentNoise(&one, 3e-4, rng);
     test::Append(&set, one);
   }

@@ -55,12 +55,13 @@ TEST(JointPassport, FourAzimuthsWithTiltPriorsRecoversEveryAngle) {
     EXPECT_LT(std::abs(g.parameters.at("Kx").value - gyro.scale_deg_h_mA[kKx]),
               4 * *g.parameters.at("Kx").sigma);
   }
-  RecordProperty("worst_abs_z", std::to_string(worst_z) + " in trial " + std::to_string(worst_trial));
+  RecordProperty("worst_abs_z",
+                 std::to_string(worst_z) + " in trial " + std::to_string(worst_trial));
 }
 
 // Without priors the same plan loses 4 directions after the gauge: the common tilts (alpha, beta)
-// of each theta group are absorbed by the w0 of the starts at first order (docs/physics.md section 11).
-// At the second order they are barely seen (relative singular value ~2e-5), so they are listed
+// of each theta group are absorbed by the w0 of the starts at first order (docs/physics.md section
+// 11). At the second order they are barely seen (relative singular value ~2e-5), so they are listed
 // as near-unobservable rather than exactly null.
 TEST(JointPassport, FourAzimuthsWithoutPriorsLacksFourDirections) {
   const auto plan = test::AzimuthPlan({0, 90, 180, 270});
@@ -110,10 +111,10 @@ TEST(JointPassport, SeedPlanIsReportedUnobservable) {
   EXPECT_EQ(nulls, r.parameter_count - r.rank);
 }
 
-// The null space of the seed's plan is reported in a readable basis: docs/physics.md section 11 says a
-// tilt common to all positions of one start is absorbed by that start's w0, so among the null
-// directions there must be, for each start and each tilt angle, one that moves exactly the four
-// positions' angle and one w0 of that start, and nothing else.
+// The null space of the seed's plan is reported in a readable basis: docs/physics.md section 11
+// says a tilt common to all positions of one start is absorbed by that start's w0, so among the
+// null directions there must be, for each start and each tilt angle, one that moves exactly the
+// four positions' angle and one w0 of that start, and nothing else.
 TEST(JointPassport, SeedPlanNullDirectionsNameTheCommonTiltOfEachStart) {
   const auto plan = test::EightPositionPlan();
   std::mt19937_64 rng(5);
@@ -158,7 +159,8 @@ TEST(JointPassport, WhNeedsTiltedPositions) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("wh"), std::string::npos) << e.what();
   }
-  for (int k = 0; k < 4; ++k) plan.push_back({"3" + std::string(1, "ABCD"[k]), "s3", 45.0, 90.0 * k});
+  for (int k = 0; k < 4; ++k)
+    plan.push_back({"3" + std::string(1, "ABCD"[k]), "s3", 45.0, 90.0 * k});
   MeasurementSet tilted = test::SyntheticMeasurements(
       plan, gyro, test::RandomStartDrifts(plan, rng), StandPassport{}, kSite);
   const CalibrationResult r = JointCalibration(tilted, StandPassport{}, kSite, o);

@@ -1,5 +1,6 @@
-// Every derivative the joint fit uses, against central finite differences (docs/developing.md rule 6), and
-// the block-arrow covariance/observability analysis against a dense SVD and ceres::Covariance.
+// Every derivative the joint fit uses, against central finite differences (docs/developing.md rule
+// 6), and the block-arrow covariance/observability analysis against a dense SVD and
+// ceres::Covariance.
 #include <ceres/covariance.h>
 #include <ceres/problem.h>
 #include <gtest/gtest.h>
@@ -7,18 +8,18 @@
 #include <Eigen/SVD>
 #include <random>
 
-#include "dtg/units.h"
-#include "dtg/estimators/observability/observability.h"
-#include "estimators/observability/observability_fixtures.h"
 #include "dtg/estimators/joint/current_residual.h"
+#include "dtg/estimators/observability/observability.h"
+#include "dtg/units.h"
+#include "estimators/observability/observability_fixtures.h"
 
 namespace dtg {
 namespace {
 
 // Central differences of a cost function's residuals with respect to each block, step h per
 // unit of the parameter's size; the error of the difference is O(h^2).
-void CheckAgainstCentralDifferences(const ceres::CostFunction& f, std::vector<std::vector<double>> x,
-                                    double tol) {
+void CheckAgainstCentralDifferences(const ceres::CostFunction& f,
+                                    std::vector<std::vector<double>> x, double tol) {
   const int m = f.num_residuals();
   const auto& sizes = f.parameter_block_sizes();
   std::vector<const double*> ptr;
@@ -130,7 +131,8 @@ TEST(ArrowAnalysis, RankAndNullDirectionsMatchDenseSvd) {
   RandomArrow(4, 3, 5, 6, 0, rng, &part, &D);
   // Make two exact null directions: shared column 1 = 2 * shared column 0 - local column 0 of
   // group 2 (mixes local and shared), and group 1's column 2 = its column 0 (local only).
-  D.col(part.shared_begin + 1) = 2.0 * D.col(part.shared_begin) - D.col(part.local_columns[2].first);
+  D.col(part.shared_begin + 1) =
+      2.0 * D.col(part.shared_begin) - D.col(part.local_columns[2].first);
   D.col(part.local_columns[1].first + 2) = D.col(part.local_columns[1].first);
   const JacobianAnalysis a = AnalyzeArrowJacobian(ToCrs(D), part, ArrowAnalysisOptions{});
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(D);
@@ -157,15 +159,18 @@ TEST(ArrowAnalysis, AgreesWithCeresCovariance) {
   std::vector<double*> blocks = {scale.data(), gdrift.data(), w0[0].data(), w0[1].data()};
   for (int az = 0; az < 4; ++az)
     for (int p = 0; p < 8; ++p) {
-      const Eigen::Matrix3d A = SetPosition(p < 4 ? 0.0 : kPi / 2, (p % 4) * kPi / 2) * R3(az * kPi / 2);
+      const Eigen::Matrix3d A =
+          SetPosition(p < 4 ? 0.0 : kPi / 2, (p % 4) * kPi / 2) * R3(az * kPi / 2);
       problem.AddResidualBlock(
-          WhitenedCurrentResidual::Create(A, w_g, Eigen::Vector2d(0.01 * p, 0.1), Eigen::Vector2d(1e4, 1e4)),
+          WhitenedCurrentResidual::Create(A, w_g, Eigen::Vector2d(0.01 * p, 0.1),
+                                          Eigen::Vector2d(1e4, 1e4)),
           nullptr, scale.data(), gdrift.data(), wh.data(), w0[p < 4 ? 0 : 1].data(), ang[p].data());
     }
   problem.SetParameterBlockConstant(wh.data());
   for (auto& a : ang) {
     blocks.push_back(a.data());
-    for (int k = 0; k < 3; ++k) problem.AddResidualBlock(new AnglePriorResidual(k, 0.0, 5e-5), nullptr, a.data());
+    for (int k = 0; k < 3; ++k)
+      problem.AddResidualBlock(new AnglePriorResidual(k, 0.0, 5e-5), nullptr, a.data());
   }
   ceres::Problem::EvaluateOptions eo;
   eo.parameter_blocks = blocks;

@@ -53,7 +53,8 @@ inline ceres::CRSMatrix RandomArrow(int groups, int n_local, int n_shared, int r
     }
   }
   for (int r = 0; r < shared_rows; ++r)
-    for (int c = 0; c < n_shared; ++c) (*dense)(groups * rows_per_group + r, groups * n_local + c) = n(rng);
+    for (int c = 0; c < n_shared; ++c)
+      (*dense)(groups * rows_per_group + r, groups * n_local + c) = n(rng);
   part->shared_begin = groups * n_local;
   part->shared_end = cols;
   ScaleColumnsWildly(dense);
@@ -76,7 +77,8 @@ inline Eigen::MatrixXd RandomNestedArrow(int groups, int n_core, int subs, int r
     const int c0 = g * n_local;
     part->local_columns.push_back({c0, c0 + n_local});
     part->sub_blocks.emplace_back();
-    for (int s = 0; s < subs; ++s) part->sub_blocks.back().push_back({c0 + n_core + 2 * s, c0 + n_core + 2 * s + 2});
+    for (int s = 0; s < subs; ++s)
+      part->sub_blocks.back().push_back({c0 + n_core + 2 * s, c0 + n_core + 2 * s + 2});
     for (int r = 0; r < rows_per_group; ++r) {
       const int row = g * rows_per_group + r;
       for (int c = 0; c < n_core; ++c) D(row, c0 + c) = n(rng);
@@ -100,7 +102,8 @@ inline int CheckNullDirectionsAnnihilate(const JacobianAnalysis& a, const Eigen:
     if (!d.null) continue;
     ++nulls;
     Eigen::VectorXd v = Eigen::VectorXd::Zero(D.cols());
-    for (size_t i = 0; i < d.columns.size(); ++i) v(d.columns[i]) = d.weights[i] / D.col(d.columns[i]).norm();
+    for (size_t i = 0; i < d.columns.size(); ++i)
+      v(d.columns[i]) = d.weights[i] / D.col(d.columns[i]).norm();
     EXPECT_LT((D * v).norm() / v.norm(), 1e-6 * D.norm());
   }
   return nulls;

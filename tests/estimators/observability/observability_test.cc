@@ -7,8 +7,8 @@
 #include <Eigen/SVD>
 #include <random>
 
-#include "estimators/observability/observability_fixtures.h"
 #include "dtg/estimators/observability/observability.h"
+#include "estimators/observability/observability_fixtures.h"
 
 namespace dtg {
 namespace {

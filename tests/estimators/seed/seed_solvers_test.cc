@@ -5,10 +5,10 @@
 #include <random>
 
 #include "dtg/error.h"
-#include "dtg/units.h"
 #include "dtg/estimators/seed/eight_position.h"
 #include "dtg/estimators/seed/seed_solvers.h"
 #include "dtg/study/worst_pattern.h"
+#include "dtg/units.h"
 #include "support/test_support.h"
 
 namespace dtg {
@@ -28,8 +28,8 @@ double RelErr(double est, double truth) {
 }
 
 void ExpectRecovers(const SeedSolution& s, const GyroParameters& g,
-                    const std::map<std::string, Eigen::Vector2d>& w0,
-                    const EightPositionProblem& p, double tol, const std::string& what) {
+                    const std::map<std::string, Eigen::Vector2d>& w0, const EightPositionProblem& p,
+                    double tol, const std::string& what) {
   for (int i = 0; i < 4; ++i) {
     EXPECT_LT(RelErr(s.K_deg_h_mA(i), g.K()(i)), tol) << what << " K(" << i << ")";
     EXPECT_LT(RelErr(s.Wn_deg_h_g(i), g.Wn()(i)), tol) << what << " Wn(" << i << ")";
@@ -90,12 +90,12 @@ TEST(Iterative, AgreesWhereConvergentAndReportsDivergence) {
   EXPECT_GT(diverged, 0) << "the 25-deg cases should include divergent ones";
 }
 
-// docs/physics.md section 10 says: worst sign pattern +-eps on every angle gives rho(T) = 0.30 at 5 deg,
-// 1.18 at 10 deg, 17 at 15 deg. A hill climb over the 2^24 sign patterns finds worse ones: an
-// independent numpy implementation of docs/physics.md (30 random restarts, single-flip ascent) gives a
-// maximum of 0.3569 at 5 deg, and that pattern gives 1.5426 at 10 deg and 24.39 at 15 deg. So
-// docs/physics.md's figures are not the worst case (our note on issue 2 says so); the conclusion stands:
-// the iteration can diverge below the seed's 15 deg claim for an adversarial pattern.
+// docs/physics.md section 10 says: worst sign pattern +-eps on every angle gives rho(T) = 0.30 at 5
+// deg, 1.18 at 10 deg, 17 at 15 deg. A hill climb over the 2^24 sign patterns finds worse ones: an
+// independent numpy implementation of docs/physics.md (30 random restarts, single-flip ascent)
+// gives a maximum of 0.3569 at 5 deg, and that pattern gives 1.5426 at 10 deg and 24.39 at 15 deg.
+// So docs/physics.md's figures are not the worst case (our note on issue 2 says so); the conclusion
+// stands: the iteration can diverge below the seed's 15 deg claim for an adversarial pattern.
 TEST(Iterative, SpectralRadiusOfWorstSignPattern) {
   const auto plan = EightPositionPlan();
   const GyroParameters g = test::Table2Gyro();
@@ -141,7 +141,8 @@ TEST(Iterative, RandomMisalignmentConvergesBeyondFifteenDegrees) {
 TEST(Analytic, TurnedBaseBiasRemovedByTable3Passport) {
   const auto plan = EightPositionPlan(10.75);
   const GyroParameters g = test::Table2Gyro();
-  const MeasurementSet set = SyntheticMeasurements(plan, g, Table2Drifts(), StandPassport{}, kMoscow);
+  const MeasurementSet set =
+      SyntheticMeasurements(plan, g, Table2Drifts(), StandPassport{}, kMoscow);
   // The file says base azimuth 10.75 deg; the operator who does not know it writes 0.
   MeasurementSet unknown = set;
   for (MeasurementRow& r : unknown.rows) r.base_azimuth_deg = 0.0;
@@ -181,11 +182,11 @@ TEST(Analytic, SigmasMatchMonteCarloScatter) {
       r.J_mA(0) += sigma_mA * n01(rng);
       r.J_mA(1) += 1.5 * sigma_mA * n01(rng);
     }
-    const CalibrationResult c = AnalyticCalibration(
-        {BuildEightPositionProblem(noisy, "gyro", StandPassport{}, kMoscow)});
+    const CalibrationResult c =
+        AnalyticCalibration({BuildEightPositionProblem(noisy, "gyro", StandPassport{}, kMoscow)});
     for (const char* name : {"Kx", "Ky", "Kxy", "Kyx", "wgx", "wgy", "wkvx", "wkvy"}) {
-      const double d = c.gyros[0].parameters.at(name).value -
-                       predicted.gyros[0].parameters.at(name).value;
+      const double d =
+          c.gyros[0].parameters.at(name).value - predicted.gyros[0].parameters.at(name).value;
       sum_sq[name] += d * d;
     }
   }
@@ -294,7 +295,8 @@ TEST(SeedSigmas, MatchFiniteDifferencePropagation) {
     const CalibrationResult c =
         iterative ? IterativeCalibration(p, IterativeOptions{}) : AnalyticCalibration(p);
     std::vector<double> v;
-    for (int k = 0; k < 8; ++k) v.push_back(c.gyros[0].parameters.at(kGyroParameterTable[k].name).value);
+    for (int k = 0; k < 8; ++k)
+      v.push_back(c.gyros[0].parameters.at(kGyroParameterTable[k].name).value);
     for (const auto& [start, w0] : c.gyros[0].drift_deg_h) {
       v.push_back(w0[0].value);
       v.push_back(w0[1].value);
@@ -317,13 +319,15 @@ TEST(SeedSigmas, MatchFiniteDifferencePropagation) {
         }
       }
     std::vector<double> sig;
-    for (int k = 0; k < 8; ++k) sig.push_back(*c0.gyros[0].parameters.at(kGyroParameterTable[k].name).sigma);
+    for (int k = 0; k < 8; ++k)
+      sig.push_back(*c0.gyros[0].parameters.at(kGyroParameterTable[k].name).sigma);
     for (const auto& [start, w0] : c0.gyros[0].drift_deg_h) {
       sig.push_back(*w0[0].sigma);
       sig.push_back(*w0[1].sigma);
     }
     for (size_t k = 0; k < v0.size(); ++k)
-      EXPECT_NEAR(sig[k] / std::sqrt(var[k]), 1.0, 1e-5) << (iterative ? "iterative " : "analytic ") << k;
+      EXPECT_NEAR(sig[k] / std::sqrt(var[k]), 1.0, 1e-5)
+          << (iterative ? "iterative " : "analytic ") << k;
   }
 }
 

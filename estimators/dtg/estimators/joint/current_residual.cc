@@ -1,6 +1,5 @@
 #include "dtg/estimators/joint/current_residual.h"
 
-
 namespace dtg {
 
 bool WhitenedCurrentResidual::Evaluate(double const* const* p, double* residual,

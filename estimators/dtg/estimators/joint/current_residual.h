@@ -30,8 +30,8 @@
 namespace dtg {
 
 // The model as a template, differentiated by Ceres' autodiff: the reference that the analytic
-// Jacobian below is tested against (tests/estimators/joint/residual_test.cc), and the slower alternative
-// measured in benchmarks/joint_residual_benchmark.cc.
+// Jacobian below is tested against (tests/estimators/joint/residual_test.cc), and the slower
+// alternative measured in benchmarks/joint_residual_benchmark.cc.
 class WhitenedCurrentResidualAutoDiff {
  public:
   // set_position_R_c_g: A(theta, phi) R3(psi), the nominal geographic-to-case rotation of the
@@ -118,8 +118,8 @@ class AnglePriorResidual : public ceres::SizedCostFunction<1, kAngleSize> {
   double prior_rad_, inv_sigma_1_rad_;
 };
 
-// Gauge of the common rotation about the case z axis (docs/physics.md section 11: rotating every E by
-// R3(g) is the same as rotating K, Wn and every w0, so the data cannot see it):
+// Gauge of the common rotation about the case z axis (docs/physics.md section 11: rotating every E
+// by R3(g) is the same as rotating K, Wn and every w0, so the data cannot see it):
 //   r = (1/N) sum_i gamma_i / sigma_gauge.
 // Ceres 2.1 has no equality constraints; a soft constraint on an exactly unobservable direction
 // changes nothing else at the optimum (the data cost is flat along it), and leaves that direction

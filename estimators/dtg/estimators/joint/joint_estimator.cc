@@ -15,10 +15,10 @@
 #include <memory>
 
 #include "dtg/error.h"
-#include "dtg/estimators/joint/rate_space_fit.h"
-#include "dtg/units.h"
-#include "dtg/estimators/observability/observability.h"
 #include "dtg/estimators/joint/current_residual.h"
+#include "dtg/estimators/joint/rate_space_fit.h"
+#include "dtg/estimators/observability/observability.h"
+#include "dtg/units.h"
 
 namespace dtg {
 
@@ -150,8 +150,8 @@ struct BuiltProblem {
   std::vector<double*> other_blocks;
 };
 
-BuiltProblem Build(const MeasurementSet& set, Layout* L, const Site& site,
-                   const JointOptions& o, double noise_level_mA) {
+BuiltProblem Build(const MeasurementSet& set, Layout* L, const Site& site, const JointOptions& o,
+                   double noise_level_mA) {
   BuiltProblem B;
   ceres::Problem::Options po;
   po.enable_fast_removal = false;
@@ -162,9 +162,9 @@ BuiltProblem Build(const MeasurementSet& set, Layout* L, const Site& site,
   for (size_t r = 0; r < L->rows.size(); ++r) {
     const RowIndex& ri = L->rows[r];
     const MeasurementRow& row = set.rows[r];
-    const Eigen::Vector2d inv_sigma =
-        row.sigma_J_mA ? Eigen::Vector2d(row.sigma_J_mA->cwiseInverse())
-                       : Eigen::Vector2d::Constant(1.0 / noise_level_mA);
+    const Eigen::Vector2d inv_sigma = row.sigma_J_mA
+                                          ? Eigen::Vector2d(row.sigma_J_mA->cwiseInverse())
+                                          : Eigen::Vector2d::Constant(1.0 / noise_level_mA);
     GyroState& g = L->gyros[ri.gyro];
     ceres::LossFunction* loss = nullptr;
     if (o.loss == JointLoss::kHuber) loss = new ceres::HuberLoss(o.loss_scale);
@@ -197,8 +197,8 @@ BuiltProblem Build(const MeasurementSet& set, Layout* L, const Site& site,
     B.partition.sub_blocks.emplace_back();
     for (size_t s = 0; s < g.starts.size(); ++s) {
       B.partition.sub_blocks.back().push_back({col, col + 2});
-      const std::string st = many_gyros ? "[" + g.id + ":" + g.starts[s] + "]"
-                                        : "[" + g.starts[s] + "]";
+      const std::string st =
+          many_gyros ? "[" + g.id + ":" + g.starts[s] + "]" : "[" + g.starts[s] + "]";
       add(g.w0[s].data(), BlockColumnNames(Block::kStartDrift, kStartDriftSize, st));
       B.w0_blocks.push_back(g.w0[s].data());
     }
@@ -220,9 +220,9 @@ BuiltProblem Build(const MeasurementSet& set, Layout* L, const Site& site,
     col += kAngleSize;
     for (int k = 0; k < kAngleSize; ++k) {
       if (!p.prior_sigma_rad[k]) continue;
-      B.residual_order.push_back(P.AddResidualBlock(
-          new AnglePriorResidual(k, p.prior_rad[k], *p.prior_sigma_rad[k]), nullptr,
-          p.angles_rad.data()));
+      B.residual_order.push_back(
+          P.AddResidualBlock(new AnglePriorResidual(k, p.prior_rad[k], *p.prior_sigma_rad[k]),
+                             nullptr, p.angles_rad.data()));
       ++B.priors;
       if (k == kGamma) gamma_prior = true;
     }
@@ -289,12 +289,13 @@ std::string DescribeDirections(const std::vector<UnobservableDirection>& dirs,
     for (const std::string& p : d.parameters)
       if (std::find(involved.begin(), involved.end(), p) == involved.end()) involved.push_back(p);
   }
-  std::string out = fmt::format("\n  {} unobservable direction(s) involving {} parameter(s):", nulls,
-                                involved.size());
+  std::string out = fmt::format(
+      "\n  {} unobservable direction(s) involving {} parameter(s):", nulls, involved.size());
   for (const std::string& p : involved) out += " " + p;
   int shown = 0;
   for (const UnobservableDirection& d : dirs) {
-    out += fmt::format("\n  direction (relative singular value {:.2g}) mixes", d.relative_singular_value);
+    out += fmt::format("\n  direction (relative singular value {:.2g}) mixes",
+                       d.relative_singular_value);
     for (size_t i = 0; i < d.parameters.size() && i < 16; ++i) out += " " + d.parameters[i];
     if (d.parameters.size() > 16) out += fmt::format(" ... ({} parameters)", d.parameters.size());
     if (++shown >= 12) {
@@ -342,7 +343,8 @@ CalibrationResult JointCalibration(const MeasurementSet& set, const StandPasspor
   const std::vector<RateSpaceFit> start = FitRateSpace(set, passport, site, o.fit_wh);
   for (size_t i = 0; i < L.gyros.size(); ++i) InitialiseGyro(start[i], o.fit_wh, &L.gyros[i]);
   double j_size_mA = 0.0;
-  for (const MeasurementRow& row : set.rows) j_size_mA = std::max(j_size_mA, row.J_mA.cwiseAbs().maxCoeff());
+  for (const MeasurementRow& row : set.rows)
+    j_size_mA = std::max(j_size_mA, row.J_mA.cwiseAbs().maxCoeff());
 
   // Solve. Without sigma columns the rows are weighted by one noise level s estimated from the
   // residuals, s^2 = sum |J^ - J|^2 / dof; with priors the weight moves the solution, so solve
@@ -458,7 +460,8 @@ CalibrationResult JointCalibration(const MeasurementSet& set, const StandPasspor
   if (o.estimate_passport) {
     std::map<std::string, std::array<Estimate, 3>> angles;
     for (const PositionState& p : L.positions)
-      for (int k = 0; k < kAngleSize; ++k) angles[p.label][k] = estimate(p.angles_rad[k], col++, kRadToDeg);
+      for (int k = 0; k < kAngleSize; ++k)
+        angles[p.label][k] = estimate(p.angles_rad[k], col++, kRadToDeg);
     res.passport_deg = angles;
   }
   const RowResiduals rr = ComputeRowResiduals(set, L, site);
@@ -466,8 +469,8 @@ CalibrationResult JointCalibration(const MeasurementSet& set, const StandPasspor
   res.dof = dof;
   if (L.has_sigmas) res.chi2 = 2.0 * cost;
   res.method_details["iterations"] = iterations;
-  res.method_details["linear_solver"] = ceres::LinearSolverTypeToString(
-      summary.linear_solver_type_used);
+  res.method_details["linear_solver"] =
+      ceres::LinearSolverTypeToString(summary.linear_solver_type_used);
   res.method_details["termination"] = ceres::TerminationTypeToString(summary.termination_type);
   if (!L.has_sigmas) res.method_details["noise_level_mA"] = noise_mA;
   if (o.estimate_passport) res.method_details["gauge"] = B.gauge ? "mean gamma = 0" : "priors";

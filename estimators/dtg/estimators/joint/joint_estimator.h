@@ -1,5 +1,5 @@
-// The joint estimator (docs/physics.md section 11, the design card): one nonlinear least-squares problem
-// over every row of a measurements file, solved with Ceres.
+// The joint estimator (docs/physics.md section 11, the design card): one nonlinear least-squares
+// problem over every row of a measurements file, solved with Ceres.
 //
 //   minimise  sum_rows rho(|(J^(p) - J_measured) / sigma_J|^2)          current residuals, mA
 //           + sum_priors ((angle - passport) / sigma_passport)^2       passport priors, rad

@@ -36,9 +36,9 @@ RateSpaceFit FitOneGyro(const MeasurementSet& set, const std::vector<int>& rows,
     if (is_new) fit.starts.push_back(row.start);
     start_of_row[i] = it->second;
     const std::array<double, 3> a = passport.AnglesRad(row.position);
-    const Mat3<double> At = CaseFromGeo(row.theta_deg * kDegToRad, row.phi_deg * kDegToRad,
-                                        row.base_azimuth_deg * kDegToRad, a[kAlpha], a[kBeta],
-                                        a[kGamma]);
+    const Mat3<double> At =
+        CaseFromGeo(row.theta_deg * kDegToRad, row.phi_deg * kDegToRad,
+                    row.base_azimuth_deg * kDegToRad, a[kAlpha], a[kBeta], a[kGamma]);
     const CaseInputs<double> in = CaseInputsOf<double>(At, w_g);
     auto residual = [&](const Params& p) {
       return RateResidual_deg_h<double, double>(p.data() + kScaleAt, p.data() + kGDriftAt, p(kWhAt),
@@ -92,7 +92,8 @@ std::vector<RateSpaceFit> FitRateSpace(const MeasurementSet& set, const StandPas
   std::map<std::string, int> gyro_index;
   std::vector<std::vector<int>> rows_of;
   for (size_t r = 0; r < set.rows.size(); ++r) {
-    const auto [it, is_new] = gyro_index.emplace(set.rows[r].gyro, static_cast<int>(rows_of.size()));
+    const auto [it, is_new] =
+        gyro_index.emplace(set.rows[r].gyro, static_cast<int>(rows_of.size()));
     if (is_new) rows_of.emplace_back();
     rows_of[it->second].push_back(static_cast<int>(r));
   }

@@ -17,11 +17,11 @@ namespace dtg {
 
 struct RateSpaceFit {
   std::string gyro;
-  GyroParameters parameters;             // wh = 0 unless fitted
-  std::vector<std::string> starts;       // in order of first appearance in the rows
-  std::vector<Eigen::Vector2d> w0_deg_h; // per start
-  int rank = 0;                          // of the centred rate-space matrix
-  int unknowns = 0;                      // 8, or 9 with wh
+  GyroParameters parameters;              // wh = 0 unless fitted
+  std::vector<std::string> starts;        // in order of first appearance in the rows
+  std::vector<Eigen::Vector2d> w0_deg_h;  // per start
+  int rank = 0;                           // of the centred rate-space matrix
+  int unknowns = 0;                       // 8, or 9 with wh
   bool Determined() const { return rank == unknowns; }
   // K is far from singular relative to its size (|det K| > 1e-12 (|Kx| + |Ky|)^2): J = K^-1 ...
   // is then meaningful.

@@ -81,9 +81,11 @@ Factor Eliminate(const MatrixXd& M, int n, double s_ref, double null_threshold, 
       U = svd.matrixU();
     };
     if (n <= 16)
-      take(Eigen::JacobiSVD<MatrixXd>(R.topLeftCorner(k1, n), Eigen::ComputeFullU | Eigen::ComputeFullV));
+      take(Eigen::JacobiSVD<MatrixXd>(R.topLeftCorner(k1, n),
+                                      Eigen::ComputeFullU | Eigen::ComputeFullV));
     else
-      take(Eigen::BDCSVD<MatrixXd>(R.topLeftCorner(k1, n), Eigen::ComputeFullU | Eigen::ComputeFullV));
+      take(Eigen::BDCSVD<MatrixXd>(R.topLeftCorner(k1, n),
+                                   Eigen::ComputeFullU | Eigen::ComputeFullV));
   }
   while (f.rank < n && f.s(f.rank) / s_ref >= null_threshold) ++f.rank;
   const int r = std::min(f.rank, k1);
@@ -106,10 +108,10 @@ MatrixXd OwnCovariance(const Factor& f, const MatrixXd& cov_rest) {
 }
 
 struct Group {
-  std::vector<int> core;                       // global column of each core slot
-  std::vector<std::pair<int, int>> sub;        // global [begin, end) of each sub-block
-  std::vector<std::vector<int>> rows_of_sub;   // rows touching each sub-block
-  std::vector<int> core_rows;                  // rows touching the group but no sub-block
+  std::vector<int> core;                      // global column of each core slot
+  std::vector<std::pair<int, int>> sub;       // global [begin, end) of each sub-block
+  std::vector<std::vector<int>> rows_of_sub;  // rows touching each sub-block
+  std::vector<int> core_rows;                 // rows touching the group but no sub-block
   std::vector<Factor> sub_factor;
   Factor core_factor;
 };
@@ -140,7 +142,8 @@ JacobianAnalysis AnalyzeArrowJacobian(const ceres::CRSMatrix& J, const ArrowPart
           throw std::logic_error("AnalyzeArrowJacobian: a sub-block outside its group");
         const int s = static_cast<int>(groups[g].sub.size());
         for (int c = sb; c < se; ++c) {
-          if (sub_of[c] >= 0) throw std::logic_error("AnalyzeArrowJacobian: overlapping sub-blocks");
+          if (sub_of[c] >= 0)
+            throw std::logic_error("AnalyzeArrowJacobian: overlapping sub-blocks");
           sub_of[c] = s;
           slot_of[c] = c - sb;
         }
@@ -254,9 +257,8 @@ JacobianAnalysis AnalyzeArrowJacobian(const ceres::CRSMatrix& J, const ArrowPart
     for (size_t s = 0; s < G.sub.size(); ++s) {
       const int n_own = G.sub[s].second - G.sub[s].first;
       MatrixXd up;
-      G.sub_factor.push_back(
-          Eliminate(fill(G.rows_of_sub[s], g, n_own, static_cast<int>(s)), n_own, s_ref,
-                    opt.null_threshold, &up));
+      G.sub_factor.push_back(Eliminate(fill(G.rows_of_sub[s], g, n_own, static_cast<int>(s)), n_own,
+                                       s_ref, opt.null_threshold, &up));
       out.rank += G.sub_factor.back().rank;
       up_rows += static_cast<int>(up.rows());
       pieces.push_back(std::move(up));
@@ -411,7 +413,8 @@ JacobianAnalysis AnalyzeArrowJacobian(const ceres::CRSMatrix& J, const ArrowPart
     for (int i = 0; i < n_core; ++i) set_sigma(G.core[i], cov_rest(i, i));
     for (size_t s = 0; s < G.sub.size(); ++s) {
       const Factor& f = G.sub_factor[s];
-      const VectorXd var = OwnCovariance(f, cov_rest).diagonal();  // 2 x 2: as cheap as the diagonal
+      const VectorXd var =
+          OwnCovariance(f, cov_rest).diagonal();  // 2 x 2: as cheap as the diagonal
       for (int i = 0; i < f.n; ++i) set_sigma(G.sub[s].first + i, var(i));
     }
   }

@@ -48,14 +48,14 @@ struct JacobianDirection {
 struct JacobianAnalysis {
   int rank = 0;
   int columns = 0;
-  double largest_singular_value = 0.0;  // of the column-scaled Jacobian
-  std::vector<std::optional<double>> sigma;      // per column, unscaled; nullopt in null space
-  std::vector<JacobianDirection> directions;     // null first, then near, smallest first
+  double largest_singular_value = 0.0;        // of the column-scaled Jacobian
+  std::vector<std::optional<double>> sigma;   // per column, unscaled; nullopt in null space
+  std::vector<JacobianDirection> directions;  // null first, then near, smallest first
 };
 
 struct ArrowAnalysisOptions {
-  double null_threshold = 1e-8;   // relative singular value: unobservable below this
-  double near_threshold = 1e-5;   // near-unobservable below this
+  double null_threshold = 1e-8;     // relative singular value: unobservable below this
+  double near_threshold = 1e-5;     // near-unobservable below this
   double significant_weight = 0.1;  // a column is named in a direction when |w| >= this * max|w|
 };
 

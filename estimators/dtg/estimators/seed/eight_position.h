@@ -1,6 +1,6 @@
-// The structure the seed's two solutions need (docs/physics.md section 10): two theta groups, each with
-// opposite-position pairs (phi, phi + 180 deg) measured in one start, so that the difference of a
-// pair removes that start's drift w0.
+// The structure the seed's two solutions need (docs/physics.md section 10): two theta groups, each
+// with opposite-position pairs (phi, phi + 180 deg) measured in one start, so that the difference
+// of a pair removes that start's drift w0.
 //
 // Built from a measurements file, a stand passport and a site: the geometry (At, and from it the
 // case rate w and the load factor n of every position) is done here once, so that the solvers are
@@ -24,10 +24,10 @@ struct PositionObservation {
   std::string start;
   std::string position;
   double theta_deg = 0, phi_deg = 0, base_azimuth_deg = 0;
-  Eigen::Vector2d J_mA = Eigen::Vector2d::Zero();      // mean currents
-  std::optional<Eigen::Vector2d> sigma_J_mA;           // of the mean
-  Eigen::Vector2d w_deg_h = Eigen::Vector2d::Zero();   // case rate (x, y) from At
-  Eigen::Vector3d n_g = Eigen::Vector3d::Zero();       // load factor from At
+  Eigen::Vector2d J_mA = Eigen::Vector2d::Zero();     // mean currents
+  std::optional<Eigen::Vector2d> sigma_J_mA;          // of the mean
+  Eigen::Vector2d w_deg_h = Eigen::Vector2d::Zero();  // case rate (x, y) from At
+  Eigen::Vector3d n_g = Eigen::Vector3d::Zero();      // load factor from At
   int start_index = 0;
   int rows = 0;  // measurement rows averaged
 };

@@ -81,7 +81,8 @@ void StartDrifts(const EightPositionProblem& p, const Currents<T>& in, Solution<
   for (size_t i = 0; i < p.observations.size(); ++i) {
     const PositionObservation& o = p.observations[i];
     // w - K J - Wn n: seed eq. 2 without w0 (and without wh, not in the seed's model).
-    s->w0[o.start_index] -= SeedRateResidual(*s, o, in.J(static_cast<int>(i)), V2<T>(V2<T>::Zero()));
+    s->w0[o.start_index] -=
+        SeedRateResidual(*s, o, in.J(static_cast<int>(i)), V2<T>(V2<T>::Zero()));
     ++count[o.start_index];
   }
   for (size_t k = 0; k < s->w0.size(); ++k) s->w0[k] /= T(count[k]);
@@ -306,8 +307,8 @@ Eigen::VectorXd SigmasFrom(const EightPositionProblem& p, const Eigen::MatrixXd&
 }
 
 void Fill(const EightPositionProblem& p, const Solution<double>& s,
-          const std::optional<Eigen::MatrixXd>& D, GyroCalibration* g, double* sum_sq,
-          double* chi2, int* n_res) {
+          const std::optional<Eigen::MatrixXd>& D, GyroCalibration* g, double* sum_sq, double* chi2,
+          int* n_res) {
   g->id = p.gyro;
   GyroParameters gp;
   gp.SetK(s.K);
@@ -334,7 +335,8 @@ void Fill(const EightPositionProblem& p, const Solution<double>& s,
   const Currents<double> in{p};
   for (size_t i = 0; i < p.observations.size(); ++i) {
     const PositionObservation& o = p.observations[i];
-    const Eigen::Vector2d r = -SeedRateResidual(s, o, in.J(static_cast<int>(i)), s.w0[o.start_index]);
+    const Eigen::Vector2d r =
+        -SeedRateResidual(s, o, in.J(static_cast<int>(i)), s.w0[o.start_index]);
     *sum_sq += r.squaredNorm();
     *n_res += 2;
     if (o.sigma_J_mA) {
@@ -401,13 +403,11 @@ SeedSigmas SeedParameterSigmas(const EightPositionProblem& problem, bool iterati
   if (!problem.has_sigmas)
     ThrowBadInput("seed.sigmas", "gyro '" + problem.gyro + "': no sigma_J to propagate");
   const Eigen::MatrixXd D =
-      iterative ? ParameterJacobian(problem,
-                                    [&](const Currents<Jet1>& in) {
-                                      return Iterative(problem, in, options);
-                                    })
-                : ParameterJacobian(problem, [&](const Currents<Jet1>& in) {
-                    return Analytic(problem, in);
-                  });
+      iterative
+          ? ParameterJacobian(
+                problem, [&](const Currents<Jet1>& in) { return Iterative(problem, in, options); })
+          : ParameterJacobian(problem,
+                              [&](const Currents<Jet1>& in) { return Analytic(problem, in); });
   const Eigen::VectorXd v = SigmasFrom(problem, D);
   SeedSigmas out;
   for (std::size_t i = 0; i < kSeedParameterCount; ++i) out.gyro[i] = v(i);

@@ -119,8 +119,9 @@ Archive::Archive(const std::string& path, bool create) : db_(path, create) {
         ThrowBadInput("archive.not-an-archive", path + ": not a dtgcal archive (no meta table)");
       SqliteTransaction tx(db_);
       db_.Exec(kSchema);
-      SqliteStatement(db_, "INSERT INTO meta (key, value) VALUES ('format', 'dtg-archive'), "
-                           "('schema_version', ?1)")
+      SqliteStatement(db_,
+                      "INSERT INTO meta (key, value) VALUES ('format', 'dtg-archive'), "
+                      "('schema_version', ?1)")
           .Bind(1, std::to_string(kSchemaVersion))
           .Run();
       tx.Commit();
@@ -139,8 +140,8 @@ Archive::Archive(const std::string& path, bool create) : db_(path, create) {
 }
 
 std::int64_t Archive::EnsureSerial(const std::string& table, const std::string& serial) {
-  SqliteStatement(db_, "INSERT OR IGNORE INTO " + table +
-                           " (serial, first_seen_utc) VALUES (?1, ?2)")
+  SqliteStatement(db_,
+                  "INSERT OR IGNORE INTO " + table + " (serial, first_seen_utc) VALUES (?1, ?2)")
       .Bind(1, serial)
       .Bind(2, UtcNow())
       .Run();
@@ -228,17 +229,19 @@ void Archive::SetSessionState(std::int64_t session_id, const std::string& state)
 }
 
 void Archive::AddActualDuration(std::int64_t session_id, double seconds) {
-  SqliteStatement(db_, "UPDATE sessions SET actual_duration_s = actual_duration_s + ?2 "
-                       "WHERE id = ?1")
+  SqliteStatement(db_,
+                  "UPDATE sessions SET actual_duration_s = actual_duration_s + ?2 "
+                  "WHERE id = ?1")
       .Bind(1, session_id)
       .Bind(2, seconds)
       .Run();
 }
 
 std::vector<PositionRecord> Archive::Positions(std::int64_t session_id) {
-  SqliteStatement q(db_, "SELECT id, seq, start_id, label, theta_deg, phi_deg, base_azimuth_deg, "
-                         "dwell_s, settle_s, planned_samples FROM positions WHERE session_id = ?1 "
-                         "ORDER BY seq");
+  SqliteStatement q(db_,
+                    "SELECT id, seq, start_id, label, theta_deg, phi_deg, base_azimuth_deg, "
+                    "dwell_s, settle_s, planned_samples FROM positions WHERE session_id = ?1 "
+                    "ORDER BY seq");
   q.Bind(1, session_id);
   std::vector<PositionRecord> out;
   while (q.Step()) {
@@ -259,14 +262,16 @@ std::vector<PositionRecord> Archive::Positions(std::int64_t session_id) {
 }
 
 std::string Archive::NewTurnOn(std::int64_t session_id, const std::string& start_id) {
-  SqliteStatement count(db_, "SELECT count(*) FROM turn_ons WHERE session_id = ?1 AND "
-                             "start_id = ?2");
+  SqliteStatement count(db_,
+                        "SELECT count(*) FROM turn_ons WHERE session_id = ?1 AND "
+                        "start_id = ?2");
   count.Bind(1, session_id).Bind(2, start_id);
   count.Step();
   const std::int64_t n = count.Int(0);
   const std::string name = n == 0 ? start_id : start_id + "." + std::to_string(n + 1);
-  SqliteStatement(db_, "INSERT INTO turn_ons (session_id, start_id, name, created_utc) "
-                       "VALUES (?1, ?2, ?3, ?4)")
+  SqliteStatement(db_,
+                  "INSERT INTO turn_ons (session_id, start_id, name, created_utc) "
+                  "VALUES (?1, ?2, ?3, ?4)")
       .Bind(1, session_id)
       .Bind(2, start_id)
       .Bind(3, name)
@@ -302,12 +307,14 @@ void Archive::AppendChunks(std::int64_t measurement_id, const std::vector<Curren
       ThrowBadInput("archive.chunk-gap", "a chunk of samples is not contiguous in seq");
   // One transaction for every chunk: one fsync however many chunks, and all-or-nothing.
   SqliteTransaction tx(db_);
-  SqliteStatement insert(db_, "INSERT INTO sample_chunks (measurement_id, first_seq, count, data) "
-                              "VALUES (?1, ?2, ?3, ?4)");
+  SqliteStatement insert(db_,
+                         "INSERT INTO sample_chunks (measurement_id, first_seq, count, data) "
+                         "VALUES (?1, ?2, ?3, ?4)");
   for (std::size_t first = 0; first < samples.size(); first += chunk_size) {
     const std::vector<CurrentSample> chunk(
         samples.begin() + static_cast<std::ptrdiff_t>(first),
-        samples.begin() + static_cast<std::ptrdiff_t>(std::min(samples.size(), first + chunk_size)));
+        samples.begin() +
+            static_cast<std::ptrdiff_t>(std::min(samples.size(), first + chunk_size)));
     const std::vector<unsigned char> blob = PackSamples(chunk);
     insert.Bind(1, measurement_id)
         .Bind(2, static_cast<std::int64_t>(chunk[0].seq))
@@ -320,8 +327,9 @@ void Archive::AppendChunks(std::int64_t measurement_id, const std::vector<Curren
 
 void Archive::CompleteMeasurement(std::int64_t measurement_id) {
   SqliteTransaction tx(db_);
-  SqliteStatement(db_, "UPDATE measurements SET state = 'superseded' WHERE state = 'complete' "
-                       "AND position_id = (SELECT position_id FROM measurements WHERE id = ?1)")
+  SqliteStatement(db_,
+                  "UPDATE measurements SET state = 'superseded' WHERE state = 'complete' "
+                  "AND position_id = (SELECT position_id FROM measurements WHERE id = ?1)")
       .Bind(1, measurement_id)
       .Run();
   SqliteStatement(db_, "UPDATE measurements SET state = 'complete', ended_utc = ?2 WHERE id = ?1")
@@ -332,9 +340,10 @@ void Archive::CompleteMeasurement(std::int64_t measurement_id) {
 }
 
 int Archive::AbortOpenMeasurements(std::int64_t session_id) {
-  SqliteStatement(db_, "UPDATE measurements SET state = 'aborted', ended_utc = ?2 "
-                       "WHERE state = 'measuring' AND position_id IN "
-                       "(SELECT id FROM positions WHERE session_id = ?1)")
+  SqliteStatement(db_,
+                  "UPDATE measurements SET state = 'aborted', ended_utc = ?2 "
+                  "WHERE state = 'measuring' AND position_id IN "
+                  "(SELECT id FROM positions WHERE session_id = ?1)")
       .Bind(1, session_id)
       .Bind(2, UtcNow())
       .Run();
@@ -348,11 +357,12 @@ void Archive::Supersede(std::int64_t measurement_id) {
 }
 
 std::vector<MeasurementRecord> Archive::Measurements(std::int64_t position_id) {
-  SqliteStatement q(db_, "SELECT m.id, m.position_id, t.name, m.state, "
-                         "(SELECT COALESCE(SUM(count), 0) FROM sample_chunks c "
-                         "WHERE c.measurement_id = m.id) FROM measurements m "
-                         "JOIN turn_ons t ON t.id = m.turn_on_id WHERE m.position_id = ?1 "
-                         "ORDER BY m.id");
+  SqliteStatement q(db_,
+                    "SELECT m.id, m.position_id, t.name, m.state, "
+                    "(SELECT COALESCE(SUM(count), 0) FROM sample_chunks c "
+                    "WHERE c.measurement_id = m.id) FROM measurements m "
+                    "JOIN turn_ons t ON t.id = m.turn_on_id WHERE m.position_id = ?1 "
+                    "ORDER BY m.id");
   q.Bind(1, position_id);
   std::vector<MeasurementRecord> out;
   while (q.Step()) {
@@ -374,8 +384,9 @@ std::optional<MeasurementRecord> Archive::CompleteMeasurementOf(std::int64_t pos
 }
 
 std::vector<CurrentSample> Archive::Samples(std::int64_t measurement_id) {
-  SqliteStatement q(db_, "SELECT first_seq, count, data FROM sample_chunks "
-                         "WHERE measurement_id = ?1 ORDER BY first_seq");
+  SqliteStatement q(db_,
+                    "SELECT first_seq, count, data FROM sample_chunks "
+                    "WHERE measurement_id = ?1 ORDER BY first_seq");
   q.Bind(1, measurement_id);
   std::vector<CurrentSample> out;
   while (q.Step()) {
@@ -395,8 +406,9 @@ std::vector<CurrentSample> Archive::Samples(std::int64_t measurement_id) {
 
 void Archive::LogEvent(std::int64_t session_id, const std::string& kind,
                        const std::string& message) {
-  SqliteStatement(db_, "INSERT INTO events (session_id, time_utc, kind, message) "
-                       "VALUES (?1, ?2, ?3, ?4)")
+  SqliteStatement(db_,
+                  "INSERT INTO events (session_id, time_utc, kind, message) "
+                  "VALUES (?1, ?2, ?3, ?4)")
       .Bind(1, session_id)
       .Bind(2, UtcNow())
       .Bind(3, kind)
@@ -405,8 +417,9 @@ void Archive::LogEvent(std::int64_t session_id, const std::string& kind,
 }
 
 std::vector<EventRecord> Archive::Events(std::int64_t session_id) {
-  SqliteStatement q(db_, "SELECT time_utc, kind, message FROM events WHERE session_id = ?1 "
-                         "ORDER BY id");
+  SqliteStatement q(db_,
+                    "SELECT time_utc, kind, message FROM events WHERE session_id = ?1 "
+                    "ORDER BY id");
   q.Bind(1, session_id);
   std::vector<EventRecord> out;
   while (q.Step()) out.push_back({q.Text(0), q.Text(1), q.Text(2)});
@@ -415,8 +428,9 @@ std::vector<EventRecord> Archive::Events(std::int64_t session_id) {
 
 std::int64_t Archive::AppendResult(std::int64_t session_id, const std::string& method,
                                    const std::string& json) {
-  SqliteStatement(db_, "INSERT INTO results (session_id, created_utc, method, json) "
-                       "VALUES (?1, ?2, ?3, ?4)")
+  SqliteStatement(db_,
+                  "INSERT INTO results (session_id, created_utc, method, json) "
+                  "VALUES (?1, ?2, ?3, ?4)")
       .Bind(1, session_id)
       .Bind(2, UtcNow())
       .Bind(3, method)
@@ -426,8 +440,9 @@ std::int64_t Archive::AppendResult(std::int64_t session_id, const std::string& m
 }
 
 std::vector<ResultRecord> Archive::Results(std::int64_t session_id) {
-  SqliteStatement q(db_, "SELECT id, created_utc, method, json FROM results WHERE session_id = ?1 "
-                         "ORDER BY id");
+  SqliteStatement q(db_,
+                    "SELECT id, created_utc, method, json FROM results WHERE session_id = ?1 "
+                    "ORDER BY id");
   q.Bind(1, session_id);
   std::vector<ResultRecord> out;
   while (q.Step()) out.push_back({q.Int(0), q.Text(1), q.Text(2), q.Text(3)});

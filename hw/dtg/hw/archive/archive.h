@@ -31,16 +31,16 @@ namespace dtg::hw {
 struct SessionRecord {
   std::int64_t id = 0;
   std::string name;
-  std::string plan_yaml;    // the plan file's text, so the session can be resumed without it
+  std::string plan_yaml;  // the plan file's text, so the session can be resumed without it
   std::string plan_name;
-  std::string site_json;    // SiteJson of the site
+  std::string site_json;  // SiteJson of the site
   std::string operator_name;
   std::string software_version;
-  std::string backend;      // sim, serial:DEV, tcp:HOST:PORT
+  std::string backend;               // sim, serial:DEV, tcp:HOST:PORT
   std::string backend_options_json;  // what a resume needs to rebuild the backend (gyro file...)
   std::string stand_serial;
   std::string gyro_serial;
-  std::string state;        // running, interrupted, failed, complete
+  std::string state;  // running, interrupted, failed, complete
   std::string created_utc;
   double planned_duration_s = 0.0;
   double actual_duration_s = 0.0;  // device time spent, summed over every run of the session
@@ -48,8 +48,8 @@ struct SessionRecord {
 
 struct PositionRecord {
   std::int64_t id = 0;
-  int seq = 0;               // execution order, 0-based
-  std::string start_id;      // the plan's start
+  int seq = 0;           // execution order, 0-based
+  std::string start_id;  // the plan's start
   std::string label;
   double theta_deg = 0.0, phi_deg = 0.0, base_azimuth_deg = 0.0;
   double dwell_s = 0.0, settle_s = 0.0;
@@ -89,7 +89,8 @@ class Archive {
   // `name_used` receives the name stored.
   std::int64_t CreateSession(const SessionRecord& session,
                              const std::vector<PositionRecord>& positions,
-                             NameClash clash = NameClash::kRefuse, std::string* name_used = nullptr);
+                             NameClash clash = NameClash::kRefuse,
+                             std::string* name_used = nullptr);
   std::optional<SessionRecord> FindSession(const std::string& name);
   std::vector<SessionRecord> Sessions();
   void SetSessionState(std::int64_t session_id, const std::string& state);

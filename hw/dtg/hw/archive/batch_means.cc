@@ -9,9 +9,9 @@ namespace dtg::hw {
 
 BatchMeanResult BatchMean(const std::vector<double>& x, int batches) {
   if (batches < 2 || x.size() < 2 * static_cast<std::size_t>(batches))
-    ThrowUnanswerable("export.too-few-samples",
-                      std::to_string(x.size()) + " samples cannot give " +
-                          std::to_string(batches) + " batch means of at least 2 samples");
+    ThrowUnanswerable("export.too-few-samples", std::to_string(x.size()) + " samples cannot give " +
+                                                    std::to_string(batches) +
+                                                    " batch means of at least 2 samples");
   const std::size_t m = x.size() / static_cast<std::size_t>(batches);
   BatchMeanResult r;
   r.batches = batches;

@@ -5,8 +5,8 @@
 #include <stdexcept>
 
 #include "dtg/error.h"
-#include "dtg/units.h"
 #include "dtg/hw/archive/batch_means.h"
+#include "dtg/units.h"
 
 namespace dtg::hw {
 
@@ -64,8 +64,8 @@ ExportResult ExportSession(Archive& archive, const SessionRecord& session,
     ThrowUnanswerable("export.empty",
                       "session '" + session_name + "' has no completely measured position yet");
   ValidateMeasurementSet(out.set);
-  out.sigma_note = "sigma_J = batch-means standard uncertainty (" + std::to_string(batches) +
-                   " batches)";
+  out.sigma_note =
+      "sigma_J = batch-means standard uncertainty (" + std::to_string(batches) + " batches)";
   if (options.lock_repeatability_arcsec > 0.0) {
     char lock_text[32];
     std::snprintf(lock_text, sizeof lock_text, "%g", options.lock_repeatability_arcsec);

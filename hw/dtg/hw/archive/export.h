@@ -1,5 +1,5 @@
-// Archive -> measurements file (docs/formats.md, dtg-measurements/1): one row per position that has a
-// complete measurement, with `start` = the turn-on it was measured in (so rows of one start
+// Archive -> measurements file (docs/formats.md, dtg-measurements/1): one row per position that has
+// a complete measurement, with `start` = the turn-on it was measured in (so rows of one start
 // really share one w0), the mean currents, their batch-means standard uncertainty, `samples` and
 // `duration_s`.
 //
@@ -15,16 +15,16 @@
 #include <string>
 #include <vector>
 
+#include "dtg/hw/archive/archive.h"
 #include "dtg/measurements.h"
 #include "dtg/site.h"
-#include "dtg/hw/archive/archive.h"
 
 namespace dtg::hw {
 
 struct ExportOptions {
   int batches = 16;
   double lock_repeatability_arcsec = 0.0;  // 1-sigma per angle per lock; 0: no lock column
-  std::optional<Site> site;                // the session's site (recorded in the set's note)
+  std::optional<Site> site;                // the session's site, for the callers that solve
 };
 
 struct ExportResult {

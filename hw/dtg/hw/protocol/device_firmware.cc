@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "dtg/error.h"
-#include "dtg/text_number.h"
 #include "dtg/hw/protocol/codec.h"
+#include "dtg/text_number.h"
 
 namespace dtg::hw::protocol {
 
@@ -118,8 +118,8 @@ std::string DeviceFirmware::Handle(const std::string& raw) {
     if (header == "STAND:MOT?") {
       if (args.size() != 1 || (Upper(args[0]) != "XI" && Upper(args[0]) != "Z"))
         return Error(-109, "Missing parameter; STAND:MOT? XI|Z");
-      return FrameLine(MotorStateName(rig_.Motor(Upper(args[0]) == "XI" ? StandAxis::kXi
-                                                                         : StandAxis::kZ)));
+      return FrameLine(
+          MotorStateName(rig_.Motor(Upper(args[0]) == "XI" ? StandAxis::kXi : StandAxis::kZ)));
     }
     if (header == "STAND:MOVE") {
       if (args.size() != 2) return Error(-109, "Missing parameter; STAND:MOVE XI|Z,INDEX");
@@ -139,7 +139,8 @@ std::string DeviceFirmware::Handle(const std::string& raw) {
       return FrameLine("OK");
     }
     if (header == "STAND:BASE" && base_command_) {
-      const std::optional<double> deg = args.size() == 1 ? ParseFiniteDouble(args[0]) : std::nullopt;
+      const std::optional<double> deg =
+          args.size() == 1 ? ParseFiniteDouble(args[0]) : std::nullopt;
       if (!deg) return Error(-104, "Data type error; STAND:BASE DEG");
       rig_.SetBaseAzimuth(*deg);
       return FrameLine("OK");
@@ -153,7 +154,8 @@ std::string DeviceFirmware::Handle(const std::string& raw) {
     }
     if (header == "GYRO:LOOP") {
       const std::string v = args.size() == 1 ? Upper(args[0]) : "";
-      if (v != "CLOSED" && v != "OPEN") return Error(-104, "Data type error; GYRO:LOOP CLOSED|OPEN");
+      if (v != "CLOSED" && v != "OPEN")
+        return Error(-104, "Data type error; GYRO:LOOP CLOSED|OPEN");
       rig_.DeviceSetLoop(v == "CLOSED");
       return FrameLine("OK");
     }

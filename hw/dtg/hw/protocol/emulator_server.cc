@@ -45,8 +45,10 @@ std::string EmulatorServer::ListenTcp(const std::string& address) {
   asio::error_code ec;
   const asio::ip::address ip = asio::ip::make_address(host == "localhost" ? "127.0.0.1" : host, ec);
   if (ec || !ip.is_loopback())
-    ThrowBadInput("emulator.address", "--tcp: the emulator only listens on a loopback address "
-                                      "(127.0.0.1 or ::1), not '" + host + "'");
+    ThrowBadInput("emulator.address",
+                  "--tcp: the emulator only listens on a loopback address "
+                  "(127.0.0.1 or ::1), not '" +
+                      host + "'");
   unsigned long port_number = 0;
   try {
     port_number = std::stoul(port);
@@ -86,7 +88,8 @@ std::string EmulatorServer::OpenPty() {
 
 bool EmulatorServer::DropNow() {
   ++requests_;
-  if (dropped_ || !faults_.link_drop_after_requests || requests_ <= *faults_.link_drop_after_requests)
+  if (dropped_ || !faults_.link_drop_after_requests ||
+      requests_ <= *faults_.link_drop_after_requests)
     return false;
   dropped_ = true;
   impl_->drop_until = std::chrono::steady_clock::now() +

@@ -153,10 +153,9 @@ class TcpLink : public AsioLink<asio::ip::tcp::socket> {
     if (ec) ThrowHardware("link.lost", Name() + ": cannot resolve: " + ec.message());
     stream_ = std::make_unique<asio::ip::tcp::socket>(io_);
     asio::error_code result = asio::error::would_block;
-    asio::async_connect(*stream_, endpoints,
-                        [&](const asio::error_code& e, const asio::ip::tcp::endpoint&) {
-                          result = e;
-                        });
+    asio::async_connect(
+        *stream_, endpoints,
+        [&](const asio::error_code& e, const asio::ip::tcp::endpoint&) { result = e; });
     Run(timeout_s, &result, "connect");
     stream_->set_option(asio::ip::tcp::no_delay(true), ec);
   }
@@ -181,8 +180,8 @@ class SerialLink : public AsioLink<asio::serial_port> {
     if (!ec)
       stream_->set_option(asio::serial_port::stop_bits(asio::serial_port::stop_bits::one), ec);
     if (!ec)
-      stream_->set_option(
-          asio::serial_port::flow_control(asio::serial_port::flow_control::none), ec);
+      stream_->set_option(asio::serial_port::flow_control(asio::serial_port::flow_control::none),
+                          ec);
     if (ec) {
       stream_.reset();
       ThrowHardware("link.lost", Name() + ": cannot open: " + ec.message());

@@ -7,10 +7,10 @@
 #include <vector>
 
 #include "dtg/error.h"
-#include "dtg/text_number.h"
 #include "dtg/hw/hw_error.h"
 #include "dtg/hw/protocol/codec.h"
 #include "dtg/hw/protocol/link.h"
+#include "dtg/text_number.h"
 
 namespace dtg::hw {
 
@@ -53,8 +53,9 @@ class ProtocolRig : public Rig, private Stand, private GyroElectronics {
     } catch (const dtg::Error& e) {
       // A real stand's controller does not know the emulator-only command: turned by hand.
       if (e.id() != "hw.device-undefined-header") throw;
-      ThrowHardware("hw.base-manual", "the stand's base is turned by hand (the device does not "
-                                      "know STAND:BASE)");
+      ThrowHardware("hw.base-manual",
+                    "the stand's base is turned by hand (the device does not "
+                    "know STAND:BASE)");
     }
   }
   void SetEventSink(EventSink events) override { events_ = std::move(events); }
@@ -78,10 +79,10 @@ class ProtocolRig : public Rig, private Stand, private GyroElectronics {
     const double wait_s = o_.reply_timeout_s + static_cast<double>(min_count) / rate_hz_;
     max_count = std::max(min_count, std::min(max_count, MaxFetch()));
     return WithLink([&] {
-      const std::string data = Block("DATA:FETCH? " + std::to_string(first_seq) + "," +
-                                         std::to_string(min_count) + "," +
-                                         std::to_string(max_count),
-                                     wait_s);
+      const std::string data =
+          Block("DATA:FETCH? " + std::to_string(first_seq) + "," + std::to_string(min_count) + "," +
+                    std::to_string(max_count),
+                wait_s);
       std::vector<CurrentSample> samples;
       if (!protocol::DecodeSamples(data, &samples))
         ThrowHardware("link.garbled", "sample block of " + std::to_string(data.size()) + " bytes");
@@ -175,9 +176,9 @@ class ProtocolRig : public Rig, private Stand, private GyroElectronics {
     bool is_block = false;
     const std::string reply = link_->ReadReply(timeout_s, &is_block);
     if (!is_block && reply.rfind("ERR ", 0) == 0)
-      ThrowHardware(reply.rfind("ERR -113,", 0) == 0 ? "hw.device-undefined-header"
-                                                      : "hw.device-error",
-                    "the device refused '" + command + "': " + reply.substr(4));
+      ThrowHardware(
+          reply.rfind("ERR -113,", 0) == 0 ? "hw.device-undefined-header" : "hw.device-error",
+          "the device refused '" + command + "': " + reply.substr(4));
     if (is_block != block)
       ThrowHardware("link.garbled", "unexpected reply kind to '" + command + "'");
     return reply;
@@ -185,7 +186,8 @@ class ProtocolRig : public Rig, private Stand, private GyroElectronics {
   void Send(const std::string& command, const std::string& expected, double timeout_s) {
     const std::string reply = Exchange(command, timeout_s, false);
     if (reply != expected)
-      ThrowHardware("hw.protocol", "'" + command + "' answered '" + reply + "', not '" + expected + "'");
+      ThrowHardware("hw.protocol",
+                    "'" + command + "' answered '" + reply + "', not '" + expected + "'");
   }
   std::string Block(const std::string& command, double timeout_s) {
     return Exchange(command, timeout_s, true);
@@ -218,7 +220,8 @@ class ProtocolRig : public Rig, private Stand, private GyroElectronics {
       const PositionCode code = ParseCode(Exchange("STAND:POS?", o_.reply_timeout_s, false));
       if (known_code_ && !move_in_flight_ && code != *known_code_)
         ThrowHardware("hw.state-changed", "after reconnecting, the stand reports " +
-                                              ToString(code) + ", expected " + ToString(*known_code_));
+                                              ToString(code) + ", expected " +
+                                              ToString(*known_code_));
       const GyroStatus s = ParseStatus(Exchange("GYRO:STAT?", o_.reply_timeout_s, false));
       if ((expected_drive_ && s.drive_on != *expected_drive_) ||
           (expected_loop_ && s.loop_closed != *expected_loop_))

@@ -21,10 +21,10 @@ struct ProtocolRigOptions {
   std::string tcp_host, tcp_port;  // tcp backend
   std::string serial_device;       // serial backend
   unsigned baud = 115200;
-  double reply_timeout_s = 10.0;      // one ordinary reply
-  double operation_timeout_s = 900.0; // *OPC? after a move or a spin-up, wall s
-  double link_timeout_s = 30.0;       // keep reconnecting this long
-  int garbled_retries = 10;           // per command
+  double reply_timeout_s = 10.0;       // one ordinary reply
+  double operation_timeout_s = 900.0;  // *OPC? after a move or a spin-up, wall s
+  double link_timeout_s = 30.0;        // keep reconnecting this long
+  int garbled_retries = 10;            // per command
 };
 
 // Connects (bounded by link_timeout_s) and reads the identity.

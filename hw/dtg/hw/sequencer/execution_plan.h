@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "dtg/plan.h"
 #include "dtg/hw/rig.h"
 #include "dtg/hw/stand.h"
+#include "dtg/plan.h"
 
 namespace dtg::hw {
 

@@ -38,8 +38,7 @@ ExecutionStep StepOf(const PositionRecord& p) {
 }  // namespace
 
 Sequencer::Sequencer(Rig& rig, Archive& archive, std::int64_t session_id, SequencerOptions options,
-                     ProgressSink progress, const std::atomic<bool>* stop,
-                     OperatorPrompt* prompt)
+                     ProgressSink progress, const std::atomic<bool>* stop, OperatorPrompt* prompt)
     : rig_(rig),
       archive_(archive),
       session_id_(session_id),
@@ -47,10 +46,9 @@ Sequencer::Sequencer(Rig& rig, Archive& archive, std::int64_t session_id, Sequen
       progress_(std::move(progress)),
       stop_(stop),
       prompt_(prompt),
-      guard_(rig.stand(), rig.gyro(),
-             [this](const std::string& kind, const std::string& message) {
-               LogEvent(kind, message);
-             }) {
+      guard_(rig.stand(), rig.gyro(), [this](const std::string& kind, const std::string& message) {
+        LogEvent(kind, message);
+      }) {
   rig_.SetEventSink(
       [this](const std::string& kind, const std::string& message) { LogEvent(kind, message); });
 }
@@ -162,8 +160,9 @@ SequencerReport Sequencer::Run() {
       if (StopRequested()) {
         guard_.TryMakeSafe();
         archive_.AbortOpenMeasurements(session_id_);
-        LogEvent("operator", "stop requested: gyro left safe (loop open, drive off); the session "
-                             "is resumable");
+        LogEvent("operator",
+                 "stop requested: gyro left safe (loop open, drive off); the session "
+                 "is resumable");
         archive_.SetSessionState(session_id_, "interrupted");
         report.outcome = SequencerOutcome::kInterrupted;
         AccountDuration();
@@ -236,10 +235,11 @@ void Sequencer::Settle(const PositionRecord& p) {
     for (const CurrentSample& s : samples) detector.Add(s);
     next_seq_ = samples.back().seq + 1;
     const GyroStatus st = gyro.Status();
-    if (st.rotor_at_stop) ThrowHardware("hw.rotor-at-stop", "the rotor is at its stop at " + p.label);
+    if (st.rotor_at_stop)
+      ThrowHardware("hw.rotor-at-stop", "the rotor is at its stop at " + p.label);
     if (!st.loop_closed || !st.drive_on)
-      ThrowHardware("hw.loop-lost", "the loop opened or the drive stopped while settling at " +
-                                        p.label);
+      ThrowHardware("hw.loop-lost",
+                    "the loop opened or the drive stopped while settling at " + p.label);
     Report("settling", detector.Elapsed_s() / std::max(p.settle_s, 1e-9));
   }
 }
@@ -259,12 +259,13 @@ void Sequencer::MeasurePosition(const PositionRecord& p, const std::string& turn
     const std::size_t n = std::min(chunk, remaining);
     std::vector<CurrentSample> samples = gyro.Read(next_seq_, n, std::min(batch_max, remaining));
     if (samples.size() < n || samples.front().seq != next_seq_)
-      ThrowHardware("hw.samples-lost",
-                    "the device returned samples " +
-                        (samples.empty() ? std::string("none") : std::to_string(samples.front().seq)) +
-                        ".. when " + std::to_string(next_seq_) +
-                        " was due: its buffer overflowed because the host fell behind (with the "
-                        "simulator: a time scale faster than it can simulate and store; use max)");
+      ThrowHardware(
+          "hw.samples-lost",
+          "the device returned samples " +
+              (samples.empty() ? std::string("none") : std::to_string(samples.front().seq)) +
+              ".. when " + std::to_string(next_seq_) +
+              " was due: its buffer overflowed because the host fell behind (with the "
+              "simulator: a time scale faster than it can simulate and store; use max)");
     // Whole chunks only, except the last of the dwell; the rest is fetched again next time
     // (the device discards only samples older than the first one asked for).
     if (samples.size() > remaining) samples.resize(remaining);

@@ -29,13 +29,13 @@
 namespace dtg::hw {
 
 struct SequencerProgress {
-  int position = 0;        // 1-based, of `positions`
-  int positions = 0;       // positions to measure in this run
+  int position = 0;   // 1-based, of `positions`
+  int positions = 0;  // positions to measure in this run
   std::string label;
-  std::string phase;       // moving, spinning up, settling, sampling, done
-  double elapsed_s = 0.0;  // device time since this run began
+  std::string phase;         // moving, spinning up, settling, sampling, done
+  double elapsed_s = 0.0;    // device time since this run began
   double remaining_s = 0.0;  // planned device time still to go
-  double fraction = 0.0;   // of the current phase, 0..1
+  double fraction = 0.0;     // of the current phase, 0..1
 };
 using ProgressSink = std::function<void(const SequencerProgress&)>;
 
@@ -52,11 +52,11 @@ enum class SequencerOutcome { kComplete, kInterrupted };
 
 struct SequencerReport {
   SequencerOutcome outcome = SequencerOutcome::kComplete;
-  int measured = 0;         // positions measured in this run
-  int remeasured = 0;       // of them, positions that had a complete measurement before
-  int skipped = 0;          // positions already complete
-  double planned_s = 0.0;   // planned device time of this run
-  double actual_s = 0.0;    // device time it took
+  int measured = 0;        // positions measured in this run
+  int remeasured = 0;      // of them, positions that had a complete measurement before
+  int skipped = 0;         // positions already complete
+  double planned_s = 0.0;  // planned device time of this run
+  double actual_s = 0.0;   // device time it took
 };
 
 class Sequencer {

@@ -4,9 +4,9 @@
 
 #include <cstdint>
 
-#include "dtg/plan.h"
 #include "dtg/hw/archive/archive.h"
 #include "dtg/hw/rig.h"
+#include "dtg/plan.h"
 
 namespace dtg::hw {
 

@@ -38,8 +38,11 @@ FaultSpec ParseFaultSpec(const std::string& text) {
   FaultSpec spec;
   if (text.empty()) return spec;
   static const std::map<std::string, std::set<std::string>> kKeys = {
-      {"link-drop", {"after", "for"}}, {"garble", {"p", "seed"}}, {"wrong-code", {"move"}},
-      {"stuck", {"move"}},             {"rotor-stop", {"at"}}};
+      {"link-drop", {"after", "for"}},
+      {"garble", {"p", "seed"}},
+      {"wrong-code", {"move"}},
+      {"stuck", {"move"}},
+      {"rotor-stop", {"at"}}};
   for (const std::string& item : Split(text, ',')) {
     const std::vector<std::string> parts = Split(item, ':');
     if (parts.empty() || !kKeys.count(parts[0]))
@@ -50,7 +53,8 @@ FaultSpec ParseFaultSpec(const std::string& text) {
       const std::size_t eq = parts[i].find('=');
       const std::string key = parts[i].substr(0, eq);
       if (eq == std::string::npos || !kKeys.at(parts[0]).count(key))
-        ThrowBadInput("faults.unknown-key", "--faults: '" + item + "': unknown key '" + parts[i] + "'");
+        ThrowBadInput("faults.unknown-key",
+                      "--faults: '" + item + "': unknown key '" + parts[i] + "'");
       keys[key] = parts[i].substr(eq + 1);
     }
     const std::string& kind = parts[0];
@@ -61,7 +65,8 @@ FaultSpec ParseFaultSpec(const std::string& text) {
       spec.garble_probability = Number(keys, "p", item);
       if (spec.garble_probability > 1)
         ThrowBadInput("faults.bad-number", "--faults: garble p must lie in [0, 1]");
-      if (keys.count("seed")) spec.garble_seed = static_cast<std::uint64_t>(Number(keys, "seed", item));
+      if (keys.count("seed"))
+        spec.garble_seed = static_cast<std::uint64_t>(Number(keys, "seed", item));
     } else if (kind == "wrong-code") {
       spec.wrong_code_move = static_cast<int>(Number(keys, "move", item));
     } else if (kind == "stuck") {

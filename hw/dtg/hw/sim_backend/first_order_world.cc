@@ -43,8 +43,9 @@ void FirstOrderWorld::SetBaseAzimuth(double azimuth_deg) { base_azimuth_deg_ = a
 void FirstOrderWorld::SetDrive(bool on) {
   if (on && !drive_on_) {
     // A new turn-on: a new drift (docs/physics.md section 7, one w0 per start).
-    w0_deg_h_ = gyro_.w0_mean_deg_h + Eigen::Vector2d(rng_.Gaussian(gyro_.noise.turn_on_spread_deg_h),
-                                                      rng_.Gaussian(gyro_.noise.turn_on_spread_deg_h));
+    w0_deg_h_ =
+        gyro_.w0_mean_deg_h + Eigen::Vector2d(rng_.Gaussian(gyro_.noise.turn_on_spread_deg_h),
+                                              rng_.Gaussian(gyro_.noise.turn_on_spread_deg_h));
   }
   drive_on_ = on;
 }
@@ -76,8 +77,8 @@ Eigen::Vector2d FirstOrderWorld::SteadyCurrents_mA() const {
       CaseFromGeo(theta_rad, phi_rad, base_azimuth_deg_ * kDegToRad, e[0], e[1], e[2]);
   const CaseInputs<double> in = CaseInputsOf<double>(At, site_.EarthRate_g_deg_h());
   const GyroParameters& p = gyro_.parameters;
-  return PredictCurrents_mA<double>(p.scale_deg_h_mA.data(), p.gdrift_deg_h_g.data(),
-                                    p.wh_deg_h_g2, w0_deg_h_.data(), in);
+  return PredictCurrents_mA<double>(p.scale_deg_h_mA.data(), p.gdrift_deg_h_g.data(), p.wh_deg_h_g2,
+                                    w0_deg_h_.data(), in);
 }
 
 void FirstOrderWorld::Step(double dt_s) {
@@ -96,8 +97,10 @@ void FirstOrderWorld::Step(double dt_s) {
     // Microswitches every 45 deg: the code is the last index passed.
     const int passed = static_cast<int>(std::lround(angle_idx_[a]));
     if (std::abs(angle_idx_[a] - passed) < 1e-9) {
-      if (a == 0) code_.xi_index = passed;
-      else code_.z_index = ((passed % kZIndexCount) + kZIndexCount) % kZIndexCount;
+      if (a == 0)
+        code_.xi_index = passed;
+      else
+        code_.z_index = ((passed % kZIndexCount) + kZIndexCount) % kZIndexCount;
     }
     if (std::abs(target_[a] - angle_idx_[a]) < 1e-12) {
       angle_idx_[a] = target_[a];

@@ -1,5 +1,5 @@
-// A simple physical model for the sim backend, used while src/dtg/sim/physics offers no dynamic model:
-// the static model of seed eq. 2 (PredictCurrents_mA, the one every estimator uses) with
+// A simple physical model for the sim backend, used while src/dtg/sim/physics offers no dynamic
+// model: the static model of seed eq. 2 (PredictCurrents_mA, the one every estimator uses) with
 //  - a Geneva stand that moves one 45 deg step in IndexStep_s (one crank turn at 22 deg/s),
 //    angle linear in time inside a step, position code = the last index passed, locked at rest;
 //  - a drive that spins the rotor up linearly in spin_up_s and down in 2 spin_up_s;
@@ -16,17 +16,17 @@
 #include <map>
 #include <utility>
 
-#include "dtg/site.h"
 #include "dtg/hw/sim_backend/sim_world.h"
 #include "dtg/sim/current_adc.h"
 #include "dtg/sim/gyro_description.h"
 #include "dtg/sim/random_normal.h"
+#include "dtg/site.h"
 
 namespace dtg::hw {
 
 struct FirstOrderWorldOptions {
   double spin_up_s = 20.0;
-  double loop_tau_s = 1.5;      // first-order lag of the closed loop
+  double loop_tau_s = 1.5;  // first-order lag of the closed loop
   double crank_rate_deg_s = 22.0;
   std::uint64_t seed = 1;
 };

@@ -1,12 +1,12 @@
-// The sim backend's default model: the dynamic simulator of src/dtg/sim/physics (GyroOnStand: rate-sensor
-// loop after seed eq. 1, drive spin-up and run-down, Geneva-drive axes with microswitch codes,
-// rotor stop), adapted to the SimWorld stepping API. The physics steps at its loop rate (1 kHz);
-// Step(dt) runs whole loop periods and counts, period by period, every moment the frame turns
+// The sim backend's default model: the dynamic simulator of src/dtg/sim/physics (GyroOnStand:
+// rate-sensor loop after seed eq. 1, drive spin-up and run-down, Geneva-drive axes with microswitch
+// codes, rotor stop), adapted to the SimWorld stepping API. The physics steps at its loop rate (1
+// kHz); Step(dt) runs whole loop periods and counts, period by period, every moment the frame turns
 // about xi with the loop closed or the drive on (the physical record of the safety rule).
 #pragma once
 
-#include "dtg/sim/physics/gyro_on_stand.h"
 #include "dtg/hw/sim_backend/sim_world.h"
+#include "dtg/sim/physics/gyro_on_stand.h"
 
 namespace dtg::hw {
 

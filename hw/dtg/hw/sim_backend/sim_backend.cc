@@ -37,7 +37,8 @@ std::unique_ptr<SimRig> MakeSimRig(const SimBackendOptions& options, const TestP
     first_order.seed = options.seed;
     world = std::make_unique<FirstOrderWorld>(gyro, options.site, angles, first_order);
   } else {
-    ThrowBadInput("sim.model", "sim model must be physics or first-order, not '" + options.model + "'");
+    ThrowBadInput("sim.model",
+                  "sim model must be physics or first-order, not '" + options.model + "'");
   }
   return std::make_unique<SimRig>(std::move(world), gyro.id, rig);
 }

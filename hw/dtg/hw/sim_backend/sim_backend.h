@@ -6,11 +6,11 @@
 #include <memory>
 #include <string>
 
+#include "dtg/hw/sim_backend/sim_rig.h"
 #include "dtg/passport.h"
 #include "dtg/plan.h"
-#include "dtg/site.h"
-#include "dtg/hw/sim_backend/sim_rig.h"
 #include "dtg/sim/gyro_description.h"
+#include "dtg/site.h"
 
 namespace dtg::hw {
 
@@ -18,9 +18,10 @@ struct SimBackendOptions {
   std::string gyro_file;      // gyro description YAML; empty: the Table 2 gyro below
   std::string passport_file;  // stand passport JSON (dtg-stand-passport/1); empty: ideal stand
   Site site;
-  std::uint64_t seed = 1;     // every random draw of the simulation comes from it
-  // "physics": the dynamic model of src/dtg/sim/physics (default); "first-order": the static model with a
-  // first-order loop (hw/dtg/hw/sim_backend/first_order_world.h), 10x faster, for long studies.
+  std::uint64_t seed = 1;  // every random draw of the simulation comes from it
+  // "physics": the dynamic model of src/dtg/sim/physics (default); "first-order": the static model
+  // with a first-order loop (hw/dtg/hw/sim_backend/first_order_world.h), 10x faster, for long
+  // studies.
   std::string model = "physics";
   SimRigOptions rig;
 };

@@ -5,8 +5,8 @@
 #include <thread>
 
 #include "dtg/error.h"
-#include "dtg/text_number.h"
 #include "dtg/hw/hw_error.h"
+#include "dtg/text_number.h"
 
 namespace dtg::hw {
 
@@ -26,8 +26,10 @@ double ParseTimeScale(const std::string& text) {
   if (text == "max") return 0.0;
   const std::optional<double> v = ParseFiniteDouble(text);
   if (!v || *v <= 0.0)
-    ThrowBadInput("cli.time-scale", "--time-scale must be 'max' or a positive number of simulated "
-                                    "seconds per wall second, not '" + text + "'");
+    ThrowBadInput("cli.time-scale",
+                  "--time-scale must be 'max' or a positive number of simulated "
+                  "seconds per wall second, not '" +
+                      text + "'");
   return *v;
 }
 
@@ -62,9 +64,9 @@ std::size_t SimRig::BufferCapacity() const {
 
 void SimRig::AdvanceTo(double t_s) {
   if (options_.time_scale > 0.0) {
-    const auto due = wall0_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                  std::chrono::duration<double>((t_s - device0_s_) /
-                                                                options_.time_scale));
+    const auto due =
+        wall0_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                     std::chrono::duration<double>((t_s - device0_s_) / options_.time_scale));
     std::this_thread::sleep_until(due);
   }
   const double half_step = 0.5 / options_.sample_rate_hz;
@@ -155,9 +157,9 @@ std::vector<CurrentSample> SimRig::Read(std::uint64_t first_seq, std::size_t min
   // With time scale max nothing ties the device to the wall clock, so it may as well have the
   // most the host takes (at most a buffer full): a host that stores what it gets in one
   // transaction then commits less often.
-  const std::size_t produce =
-      options_.time_scale > 0.0 ? min_count
-                                : std::max(min_count, std::min(max_count, BufferCapacity()));
+  const std::size_t produce = options_.time_scale > 0.0
+                                  ? min_count
+                                  : std::max(min_count, std::min(max_count, BufferCapacity()));
   const std::uint64_t wanted_end = std::max(have_from, first_seq) + produce;
   if (next_seq_ < wanted_end) {
     const double missing_s = static_cast<double>(wanted_end - next_seq_) / options_.sample_rate_hz;

@@ -8,7 +8,8 @@
 // produces as many samples as the caller takes at most).
 //
 // Samples go into a bounded buffer (buffer_s of data); Read discards what the caller no longer
-// needs. Injected faults (hw/dtg/hw/sim_backend/fault_spec.h): wrong position code, stuck motor, rotor at stop.
+// needs. Injected faults (hw/dtg/hw/sim_backend/fault_spec.h): wrong position code, stuck motor,
+// rotor at stop.
 #pragma once
 
 #include <chrono>
@@ -22,12 +23,12 @@
 namespace dtg::hw {
 
 struct SimRigOptions {
-  double time_scale = 0.0;        // simulated s per wall s; 0: as fast as possible ("max")
+  double time_scale = 0.0;  // simulated s per wall s; 0: as fast as possible ("max")
   double sample_rate_hz = 100.0;
   double buffer_s = 600.0;        // device buffer of samples, s of data
   double move_timeout_s = 300.0;  // device time; a healthy 8-slot move takes 4 x 16.4 s
   double spin_up_timeout_s = 120.0;
-  double stall_detect_s = 5.0;    // a stuck motor is reported after this long
+  double stall_detect_s = 5.0;  // a stuck motor is reported after this long
   FaultSpec faults;
   std::string stand_serial = "SIM-STAND-1";
   bool Validate(std::string* why) const;

@@ -1,7 +1,8 @@
 // What the sim backend needs from a physical model of the stand and the gyro: a stepping API in
-// device time. SimRig (hw/dtg/hw/sim_backend/sim_rig.h) turns it into the Stand and GyroElectronics interfaces,
-// adds the time scale, the sample buffer and the injected faults; the model behind it is either
-// the dynamic simulator of src/dtg/sim/physics (PhysicsWorld) or the first-order one (FirstOrderWorld).
+// device time. SimRig (hw/dtg/hw/sim_backend/sim_rig.h) turns it into the Stand and GyroElectronics
+// interfaces, adds the time scale, the sample buffer and the injected faults; the model behind it
+// is either the dynamic simulator of src/dtg/sim/physics (PhysicsWorld) or the first-order one
+// (FirstOrderWorld).
 #pragma once
 
 #include <Eigen/Core>

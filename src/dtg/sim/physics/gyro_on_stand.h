@@ -26,14 +26,14 @@
 #include "dtg/passport.h"
 #include "dtg/plan.h"
 #include "dtg/rotations.h"
-#include "dtg/site.h"
+#include "dtg/sim/current_adc.h"
+#include "dtg/sim/gyro_description.h"
 #include "dtg/sim/physics/physics_constants.h"
 #include "dtg/sim/physics/rate_sensor_loop.h"
 #include "dtg/sim/physics/spin_drive.h"
 #include "dtg/sim/physics/stand_axis_model.h"
-#include "dtg/sim/current_adc.h"
-#include "dtg/sim/gyro_description.h"
 #include "dtg/sim/random_normal.h"
+#include "dtg/site.h"
 
 namespace dtg::hw::physics {
 
@@ -60,8 +60,8 @@ class GyroOnStand {
   explicit GyroOnStand(const GyroOnStandConfig& config);
 
   // --- time
-  void Step();                       // one loop period
-  void Advance(double duration_s);   // whole periods covering duration_s
+  void Step();                      // one loop period
+  void Advance(double duration_s);  // whole periods covering duration_s
   double time_s() const { return time_s_; }
   double dt_s() const { return dt_s_; }
 
@@ -127,7 +127,7 @@ class GyroOnStand {
   Mat3<double> At_ = Mat3<double>::Identity();
   Eigen::Vector3d w_case_rad_s_ = Eigen::Vector3d::Zero();
   Eigen::Vector2d gdrift_deg_h_ = Eigen::Vector2d::Zero();  // Wn n + wh nz n for At_
-  double attitude_theta_ = 1e300, attitude_phi_ = 1e300;   // angles At_ was built for
+  double attitude_theta_ = 1e300, attitude_phi_ = 1e300;    // angles At_ was built for
   bool attitude_dirty_ = true;
   Eigen::Vector2d w0_deg_h_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d walk_deg_h_ = Eigen::Vector2d::Zero();

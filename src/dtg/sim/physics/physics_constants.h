@@ -27,10 +27,10 @@ struct LoopConstants {
 
 // Drive (hysteresis synchronous motor of the rotor) and its electronics.
 struct DriveConstants {
-  double spin_frequency_hz = 200.0;         // nominal spin, informational (12000 rpm)
-  double spin_up_s = 20.0;                  // constant-torque run-up, 0 -> synchronous speed
-  double run_down_time_constant_s = 5.0;    // braked run-down: speed ~ exp(-t / tau)
-  double caged_spin_fraction = 0.1;         // below: the flexure holds the rotor to the case
+  double spin_frequency_hz = 200.0;       // nominal spin, informational (12000 rpm)
+  double spin_up_s = 20.0;                // constant-torque run-up, 0 -> synchronous speed
+  double run_down_time_constant_s = 5.0;  // braked run-down: speed ~ exp(-t / tau)
+  double caged_spin_fraction = 0.1;       // below: the flexure holds the rotor to the case
   bool Validate(std::string* why) const;
 };
 

@@ -9,10 +9,10 @@
 // (the spin axis' own rate) the equation is
 //   u_dot = lambda (u - r),  lambda = j w_n - 1 / T_n,   theta_dot = u - w,
 //   r = (K J + d) / s   (rad/s)
-// where K (2 x 2, docs/physics.md section 7) turns currents into precession rates, d is the drift of
-// seed eq. 2 (w0 + walk + Wn n + wh nz n) and s is the spin fraction (H = s H_nominal, and
-// w_n = s w_n_nominal). T_n, the nutation damping of seed eq. 1, keeps the free nutation
-// finite. In steady state theta = 0 and u = w, so K J + d = w: seed eq. 2 exactly.
+// where K (2 x 2, docs/physics.md section 7) turns currents into precession rates, d is the drift
+// of seed eq. 2 (w0 + walk + Wn n + wh nz n) and s is the spin fraction (H = s H_nominal, and w_n =
+// s w_n_nominal). T_n, the nutation damping of seed eq. 1, keeps the free nutation finite. In
+// steady state theta = 0 and u = w, so K J + d = w: seed eq. 2 exactly.
 //
 // Integration: the rotor is integrated exactly over each loop period with the current and the
 // case rate held (zero-order hold; e^{lambda dt} in closed form), the electronics are a sampled
@@ -46,7 +46,7 @@ class RateSensorLoop {
   void Step(const Eigen::Vector2d& w_case_rad_s, const Eigen::Vector2d& drift_deg_h,
             double spin_fraction, bool caged);
 
-  Eigen::Vector2d Current_mA() const { return J_mA_; }             // applied, noise-free
+  Eigen::Vector2d Current_mA() const { return J_mA_; }  // applied, noise-free
   Eigen::Vector2d Deflection_rad() const { return {theta_.real(), theta_.imag()}; }
   bool AtStop() const { return at_stop_; }
   int StopHits() const { return stop_hits_; }
@@ -58,12 +58,12 @@ class RateSensorLoop {
 
   LoopConstants c_;
   double dt_s_;
-  Eigen::Matrix2d K_rad_s_mA_;       // precession rate per current at nominal H
-  double Kc_mA_rad_;                 // electronics gain: current per rad of deflection
+  Eigen::Matrix2d K_rad_s_mA_;  // precession rate per current at nominal H
+  double Kc_mA_rad_;            // electronics gain: current per rad of deflection
   Eigen::Vector2d J_max_mA_;
   double theta_stop_rad_;
-  Eigen::Matrix3d Phi_;              // controller transition over dt
-  Eigen::Vector3d Gamma_;            // controller input over dt
+  Eigen::Matrix3d Phi_;    // controller transition over dt
+  Eigen::Vector3d Gamma_;  // controller input over dt
   // Rotor factors for the current spin fraction: e^{lambda dt} and (e^{lambda dt} - 1) / lambda.
   double factors_spin_ = -1.0;
   std::complex<double> e1_, e2_;

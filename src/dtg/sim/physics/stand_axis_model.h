@@ -1,7 +1,7 @@
-// One axis of the stand (docs/physics.md section 13): a DC motor with a 250:1 gearbox turns the crank of
-// an 8-slot Geneva drive (src/dtg/sim/physics/geneva_drive.h); the cross carries the frame (xi) or the
-// platform (z). Between strokes the locking disc holds the cross; a microswitch cam every 45 deg
-// reports the index as a code while the cross is locked.
+// One axis of the stand (docs/physics.md section 13): a DC motor with a 250:1 gearbox turns the
+// crank of an 8-slot Geneva drive (src/dtg/sim/physics/geneva_drive.h); the cross carries the frame
+// (xi) or the platform (z). Between strokes the locking disc holds the cross; a microswitch cam
+// every 45 deg reports the index as a code while the cross is locked.
 //
 // Motor: first order, crank rate r with r' = (dir r_nominal - r) / tau_motor when powered
 // (dir = +1 / -1) and r' = -r / tau_brake when switched off (windings shorted), integrated
@@ -32,7 +32,7 @@ class StandAxisModel {
 
   void Step(double dt_s);
 
-  double Angle_rad() const { return angle_rad_; }            // 45 deg x index when locked
+  double Angle_rad() const { return angle_rad_; }             // 45 deg x index when locked
   double MeanRate_rad_s() const { return mean_rate_rad_s_; }  // over the last step
   bool Locked() const { return geneva_.Locked(crank_rad_); }
   // Index of the nearest position (exact while locked).
