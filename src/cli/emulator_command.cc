@@ -36,15 +36,15 @@ int RunEmulator(const EmulatorOptions& o) {
   SiteOptions site_options = o.site;
   if (site_options.latitude_text.empty() && site_options.site_file.empty())
     site_options.latitude_text = kDefaultLatitude;
-  hw::SimBackendOptions s;
-  s.gyro_file = app::DefaultSimGyroFile(o.gyro_file);
-  s.passport_file = o.passport_file;
-  s.site = site_options.Resolve();
-  s.seed = static_cast<std::uint64_t>(o.seed);
-  s.model = o.model;
-  s.rig.time_scale = hw::ParseTimeScale(o.time_scale);
-  const hw::FaultSpec faults = hw::ParseFaultSpec(o.faults);
-  s.rig.faults = faults;
+  app::BackendOptions b;
+  b.gyro_file = app::DefaultSimGyroFile(o.gyro_file);
+  b.passport_file = o.passport_file;
+  b.seed = static_cast<std::uint64_t>(o.seed);
+  b.sim_model = o.model;
+  b.time_scale = o.time_scale;
+  b.faults = o.faults;
+  const hw::SimBackendOptions s = app::SimBackendOptionsOf(b, site_options.Resolve());
+  const hw::FaultSpec faults = s.rig.faults;
   // The plan only maps passport labels to position codes and sets the sample rate.
   TestPlan plan;
   if (!o.plan_file.empty()) {

@@ -43,17 +43,8 @@ struct GyroParameters {
   std::array<double, kGDriftSize> gdrift_deg_h_g{};  // layout GDriftIndex
   double wh_deg_h_g2 = 0.0;                          // anisoelastic
 
-  double& Value(const ParameterInfo& p) {
-    switch (p.block) {
-      case Block::kScale:
-        return scale_deg_h_mA[p.index];
-      case Block::kGDrift:
-        return gdrift_deg_h_g[p.index];
-      default:
-        return wh_deg_h_g2;
-    }
-  }
-  double Value(const ParameterInfo& p) const { return const_cast<GyroParameters*>(this)->Value(p); }
+  double& Value(const ParameterInfo& p) { return ValueOf(*this, p); }
+  double Value(const ParameterInfo& p) const { return ValueOf(*this, p); }
 
   Eigen::Matrix2d K() const { return ModelMatrix(Block::kScale, scale_deg_h_mA.data()); }
   Eigen::Matrix2d Wn() const { return ModelMatrix(Block::kGDrift, gdrift_deg_h_g.data()); }
@@ -61,6 +52,17 @@ struct GyroParameters {
   void SetWn(const Eigen::Matrix2d& w) { SetFromMatrix(Block::kGDrift, w); }
 
  private:
+  template <typename Self>  // GyroParameters or const GyroParameters
+  static auto ValueOf(Self& self, const ParameterInfo& p) -> decltype((self.wh_deg_h_g2)) {
+    switch (p.block) {
+      case Block::kScale:
+        return self.scale_deg_h_mA[p.index];
+      case Block::kGDrift:
+        return self.gdrift_deg_h_g[p.index];
+      default:
+        return self.wh_deg_h_g2;
+    }
+  }
   void SetFromMatrix(Block block, const Eigen::Matrix2d& m) {
     for (const ParameterInfo& p : kGyroParameterTable)
       if (p.block == block) Value(p) = p.sign > 0 ? m(p.row, p.col) : -m(p.row, p.col);

@@ -87,7 +87,6 @@ TEST(ExportLockRepeatability, SigmaIsTheLockScatterOfEachPosition) {
 
   ExportOptions with_lock;
   with_lock.lock_repeatability_arcsec = kLockArcsec;
-  with_lock.site = site;
   const ExportResult e = ExportSession(archive, "run1", with_lock);
   ASSERT_TRUE(e.lock_term);
   ASSERT_EQ(e.set.rows.size(), plan.size());
@@ -120,10 +119,11 @@ TEST(ExportLockRepeatability, SigmaIsTheLockScatterOfEachPosition) {
   CalibrationOptions joint;
   joint.method = Method::kJoint;
   const CalibrationResult rj = Calibrate(e.set, StandPassport{}, site, joint);
-  for (const ParameterInfo& p : kGyroParameterTable)
-    if (p.seed)
-      EXPECT_NEAR(rj.gyros[0].parameters.at(p.name).value, test::Table2Gyro().Value(p), 1e-9)
-          << p.name;
+  for (const ParameterInfo& p : kGyroParameterTable) {
+    if (!p.seed) continue;
+    EXPECT_NEAR(rj.gyros[0].parameters.at(p.name).value, test::Table2Gyro().Value(p), 1e-9)
+        << p.name;
+  }
   // The round trip through the file keeps the column.
   const MeasurementSet back = ParseMeasurementsCsv(FormatMeasurementsCsv(e.set), "export.csv");
   for (const MeasurementRow& row : back.rows)

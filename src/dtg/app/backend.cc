@@ -29,20 +29,22 @@ BackendSpec ParseBackendSpec(const std::string& spec) {
   return b;
 }
 
+hw::SimBackendOptions SimBackendOptionsOf(const BackendOptions& o, const Site& site) {
+  hw::SimBackendOptions s;
+  s.gyro_file = o.gyro_file;
+  s.passport_file = o.passport_file;
+  s.seed = o.seed + 1000003ULL * static_cast<std::uint64_t>(o.run_number);
+  s.site = site;
+  s.model = o.sim_model;
+  s.rig.time_scale = hw::ParseTimeScale(o.time_scale);
+  s.rig.faults = hw::ParseFaultSpec(o.faults);
+  return s;
+}
+
 std::unique_ptr<hw::Rig> MakeRig(const std::string& spec, const BackendOptions& o,
                                  const TestPlan& plan, const Site& site) {
   const BackendSpec b = ParseBackendSpec(spec);
-  if (b.kind == BackendSpec::Kind::kSim) {
-    hw::SimBackendOptions s;
-    s.gyro_file = o.gyro_file;
-    s.passport_file = o.passport_file;
-    s.seed = o.seed + 1000003ULL * static_cast<std::uint64_t>(o.run_number);
-    s.site = site;
-    s.model = o.sim_model;
-    s.rig.time_scale = hw::ParseTimeScale(o.time_scale);
-    s.rig.faults = hw::ParseFaultSpec(o.faults);
-    return hw::MakeSimRig(s, plan);
-  }
+  if (b.kind == BackendSpec::Kind::kSim) return hw::MakeSimRig(SimBackendOptionsOf(o, site), plan);
   hw::ProtocolRigOptions p;
   p.reply_timeout_s = o.reply_timeout_s;
   p.link_timeout_s = o.link_timeout_s;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "dtg/hw/rig.h"
+#include "dtg/hw/sim_backend/sim_backend.h"
 #include "dtg/plan.h"
 #include "dtg/site.h"
 
@@ -39,6 +40,9 @@ struct BackendOptions {
   double reply_timeout_s = 10.0;  // one reply
   double link_timeout_s = 30.0;   // how long to keep reconnecting
 };
+
+// The sim backend's options from the backend options (run/certify, and the emulator's simulator).
+hw::SimBackendOptions SimBackendOptionsOf(const BackendOptions& options, const Site& site);
 
 // Builds the rig of `spec` (parsed by ParseBackendSpec). sim: the simulated stand at `site`,
 // whose passport labels map to `plan`'s positions; protocol: connects (bounded by

@@ -27,7 +27,7 @@ CertifyResult Certify(CertifyOptions o, const CertifyHooks& hooks) {
     WriteMeasurementsCsv(
         o.csv_file, e.set,
         "dtg-measurements/1 from " + o.run.archive + ", session " + name + "\n" + e.sigma_note);
-  const Site site = *export_options.site;
+  const Site site = SessionSite(*session);
   const StandPassport passport =
       o.passport_file.empty() ? StandPassport{} : ReadPassportJson(o.passport_file);
   out.result =

@@ -36,7 +36,6 @@ hw::ExportOptions SessionExportOptions(const hw::SessionRecord& session, int bat
   e.batches = batches;
   e.lock_repeatability_arcsec =
       lock_override_arcsec >= 0 ? lock_override_arcsec : SessionLockRepeatability_arcsec(session);
-  e.site = SessionSite(session);
   return e;
 }
 

@@ -24,7 +24,6 @@ namespace dtg::hw {
 struct ExportOptions {
   int batches = 16;
   double lock_repeatability_arcsec = 0.0;  // 1-sigma per angle per lock; 0: no lock column
-  std::optional<Site> site;                // the session's site, for the callers that solve
 };
 
 struct ExportResult {
