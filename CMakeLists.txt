@@ -29,6 +29,8 @@ list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib ${CMAKE_SOURCE_DIR}
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(GeographicLib REQUIRED)
 find_package(Ceres 2.1 REQUIRED)
+# Boost.Math (header-only): the chi2, F and Student distributions of the consistency gate.
+find_package(Boost 1.74 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)

@@ -3,4 +3,4 @@
 file(GLOB_RECURSE DTG_ESTIMATOR_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dtg/*.cc)
 add_library(dtg_estimators ${DTG_ESTIMATOR_SOURCES})
 target_include_directories(dtg_estimators PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dtg_estimators PUBLIC dtg_core Ceres::ceres PRIVATE ${DTG_FMT})
+target_link_libraries(dtg_estimators PUBLIC dtg_core Ceres::ceres PRIVATE ${DTG_FMT} Boost::headers)

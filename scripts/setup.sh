@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 
 PACKAGES=(
   g++ cmake make pkg-config
-  libeigen3-dev libceres-dev libgeographiclib-dev
+  libeigen3-dev libceres-dev libboost-dev libgeographiclib-dev
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libfmt-dev libspdlog-dev
   libsqlite3-dev libasio-dev libtbb-dev libgfortran-12-dev
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev

@@ -6,6 +6,7 @@
 
 #include "dtg/app/certify.h"
 #include "dtg/calibration.h"
+#include "fit_options.h"
 #include "hw_cli.h"
 #include "terminal_prompt.h"
 
@@ -18,6 +19,7 @@ struct CertifyOptions {
   std::string csv;
   std::string json;
   std::string passport;  // solve: the stand passport to take the angles from
+  FitOptions fit;
 };
 
 int RunCertify(const CertifyOptions& o) {
@@ -26,6 +28,7 @@ int RunCertify(const CertifyOptions& o) {
   c.csv_file = o.csv;
   c.json_file = o.json;
   c.passport_file = o.passport;
+  o.fit.ApplyTo(&c.calibration);
   TerminalPrompt prompt;
   app::CertifyHooks hooks;
   hooks.run = TerminalRunHooks(&prompt);
@@ -57,6 +60,7 @@ void RegisterCertify(CLI::App& app, Action* action) {
   sub->add_option("--json", o->json, "also write the result (dtg-calibration/1) to this file");
   sub->add_option("--passport", o->passport,
                   "solve: stand passport JSON with the orientation errors of each position");
+  o->fit.Register(sub, false);
   sub->callback([o, action] { *action = [o] { return RunCertify(*o); }; });
 }
 

@@ -23,7 +23,7 @@ int RunHistory(const HistoryOptions& o) {
   hw::Archive archive(o.archive, false);
   std::string out = fmt::format("{:<20} {:<32} {:<9}", "result time (UTC)", "session", "method");
   for (const ParameterInfo& p : kGyroParameterTable) out += fmt::format(" {:>10}", p.name);
-  out += "\n";
+  out += fmt::format(" {:>12}\n", "consistent");
   int shown = 0;
   for (const hw::SessionRecord& s : archive.Sessions()) {
     if (s.gyro_serial != o.gyro) continue;
@@ -40,7 +40,12 @@ int RunHistory(const HistoryOptions& o) {
                    ? fmt::format(" {:>10.4f}", params[p]["value"].get<double>())
                    : fmt::format(" {:>10}", "-");
       }
-      out += "\n";
+      // A result stored by --accept-inconsistent is not a calibration: flagged on every line.
+      const nlohmann::json* consistent =
+          j.contains("fit") && j["fit"].contains("consistent") ? &j["fit"]["consistent"] : nullptr;
+      out += fmt::format(" {:>12}\n", !consistent || consistent->is_null() ? "untested"
+                                      : consistent->get<bool>()            ? "yes"
+                                                                           : "NO");
       ++shown;
     }
   }

@@ -125,6 +125,7 @@ app::RunHooks TerminalRunHooks(hw::OperatorPrompt* prompt) {
   hooks.begin_sequence = [] { return InstallStopHandler(); };
   hooks.end_sequence = [] { RemoveStopHandler(); };
   hooks.prompt = prompt;
+  hooks.log = [](const std::string& line) { std::cerr << "dtgcal: " << line << "\n"; };
   return hooks;
 }
 

@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "hw_cli.h"
 
@@ -25,9 +26,15 @@ int RunSessions(const std::string& path, bool events) {
                 FormatDuration(s.actual_duration_s).c_str(), s.created_utc.c_str(),
                 s.backend.c_str());
     const std::vector<hw::ResultRecord> results = archive.Results(s.id);
-    if (!results.empty())
-      std::printf("  %zu calibration result(s), last %s (%s)\n", results.size(),
-                  results.back().created_utc.c_str(), results.back().method.c_str());
+    if (!results.empty()) {
+      const nlohmann::json last = nlohmann::json::parse(results.back().json, nullptr, false);
+      const bool flagged =
+          last.is_object() && last.contains("fit") && last["fit"].contains("consistent") &&
+          last["fit"]["consistent"].is_boolean() && !last["fit"]["consistent"].get<bool>();
+      std::printf("  %zu calibration result(s), last %s (%s)%s\n", results.size(),
+                  results.back().created_utc.c_str(), results.back().method.c_str(),
+                  flagged ? ", INCONSISTENT (stored by --accept-inconsistent)" : "");
+    }
     if (events)
       for (const hw::EventRecord& e : archive.Events(s.id))
         std::printf("  %s %-9s %s\n", e.time_utc.c_str(), e.kind.c_str(), e.message.c_str());

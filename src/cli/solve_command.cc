@@ -1,4 +1,5 @@
 #include "cli_common.h"
+#include "fit_options.h"
 
 #include <iostream>
 #include <memory>
@@ -22,6 +23,7 @@ struct SolveOptions {
   IterativeOptions iterative;
   JointOptions joint;
   std::string loss = "none";
+  FitOptions fit;
 };
 
 int RunSolve(const SolveOptions& o) {
@@ -32,9 +34,14 @@ int RunSolve(const SolveOptions& o) {
                   "--estimate-passport, --fit-wh, --loss and --allow-unobservable need "
                   "--method joint");
   const MeasurementSet set = ReadMeasurementsCsv(o.measurements);
-  const StandPassport passport =
-      o.passport.empty() ? StandPassport{} : ReadPassportJson(o.passport);
+  if (o.fit.HasPriors() && !o.joint.estimate_passport)
+    ThrowBadInput("cli.prior",
+                  "--level-prior-arcsec and --azimuth-prior-arcsec need --method joint "
+                  "--estimate-passport");
+  StandPassport passport = o.passport.empty() ? StandPassport{} : ReadPassportJson(o.passport);
+  if (o.fit.HasPriors()) passport = o.fit.Priors(passport, set);
   CalibrationOptions options;
+  o.fit.ApplyTo(&options);
   const std::optional<Method> method = MethodFromName(o.method);
   if (!method) ThrowBadInput("cli.method", "--method " + o.method + " is not available");
   options.method = *method;
@@ -93,7 +100,9 @@ void RegisterSolve(CLI::App& app, Action* action) {
                   "joint: scale of the robust loss, in sigmas of the current residual")
       ->default_val(o->joint.loss_scale);
   sub->add_flag("--allow-unobservable", o->joint.allow_unobservable,
-                "joint: report unobservable directions in the result instead of exit 3");
+                "joint: a converged fit with unobservable directions is reported (listed, null "
+                "sigmas) instead of exit 3; a fit that did not converge is still exit 3");
+  o->fit.Register(sub, true);
   sub->add_option("--threads", o->joint.num_threads, "joint: solver threads")
       ->default_val(o->joint.num_threads);
   sub->callback([o, action] { *action = [o] { return RunSolve(*o); }; });

@@ -16,6 +16,10 @@ struct Estimate {
   double value = 0.0;
   std::optional<double> sigma;  // 1-sigma standard uncertainty; nullopt: the method gives none
   bool fitted = true;           // false: held at `value`, not estimated
+  // Effective degrees of freedom of sigma (Welch-Satterthwaite, GUM G.4); nullopt: infinite
+  // (every noise level known). The expanded uncertainty at 95 % is CoverageFactor(0.95, dof) sigma.
+  std::optional<double> dof;
+  std::optional<double> k95;  // coverage factor t_0.975(dof): U95 = k95 sigma
 };
 
 // The unit of a gyro or start-drift parameter named as in dtg/parameters.h.
@@ -38,6 +42,22 @@ struct UnobservableDirection {
   double relative_singular_value = 0.0;  // sigma_i / sigma_max of the scaled Jacobian
 };
 
+// One measurement row's residual and diagnostics (dtg/estimators/consistency/).
+struct RowResidual {
+  std::string gyro, start, position;
+  int line = 0;                                           // in the measurements file; 0 if none
+  Eigen::Vector2d residual_mA = Eigen::Vector2d::Zero();  // measured - predicted currents
+  // Residual of the generalised least-squares projection in units of its own standard deviation
+  // (internally studentized; with the estimated noise level when the rows have no sigmas).
+  std::optional<Eigen::Vector2d> residual_sigma;
+  std::optional<Eigen::Vector2d> leverage;  // 1 - var(residual) / var(measurement), per axis
+  // Fall of chi2 when this row gets a free offset (the outlier-shift test), and that offset:
+  // the deleted residual, mA.
+  std::optional<double> chi2_drop;
+  std::optional<Eigen::Vector2d> deleted_residual_mA;
+  std::optional<double> weight;  // robust loss weight of the row (1: full), when a loss was used
+};
+
 struct CalibrationResult {
   std::string method;  // analytic, iterative, joint
   std::vector<GyroCalibration> gyros;
@@ -46,6 +66,15 @@ struct CalibrationResult {
   double residual_rms_deg_h = 0.0;
   int dof = 0;
   std::optional<double> chi2;  // only with known sigmas
+  // The consistency gate (dtg/estimators/consistency/gate.h): p-value of the test named in
+  // `consistency_test` (chi2, F with the noise level's degrees of freedom, or the studentized
+  // outlier test without sigmas); consistent = p_value >= alpha.
+  std::optional<double> p_value;
+  std::optional<bool> consistent;
+  std::string consistency_test;
+  std::vector<RowResidual> rows;
+  std::string culprit;  // the most likely culprit row, or why none can be named
+  nlohmann::ordered_json noise = nlohmann::ordered_json::object();  // pooling, walk, lock terms
   int rank = 0;
   int parameter_count = 0;
   std::vector<UnobservableDirection> unobservable;
@@ -57,5 +86,9 @@ nlohmann::ordered_json ToJson(const CalibrationResult& r);
 void WriteCalibrationJson(const std::string& path, const CalibrationResult& r);
 // The human-readable table for standard output.
 std::string FormatCalibrationTable(const CalibrationResult& r);
+// Its parts: the per-row residual table (all rows up to 16, else the 8 largest) and the
+// observability line with its directions.
+std::string FormatRowTable(const std::vector<RowResidual>& rows);
+std::string FormatObservability(const CalibrationResult& r);
 
 }  // namespace dtg

@@ -20,6 +20,7 @@ enum class Reason {
   kSingular,      // the method's system is singular (e.g. the seed's 4x4)
   kDiverged,      // an iteration diverged or did not converge
   kUnobservable,  // directions of parameter space the data do not determine
+  kInconsistent,  // the residuals are too large for the stated noise (the consistency gate)
 };
 
 // What a failed iteration had reached, for callers that report it (studies): 0 when not known.

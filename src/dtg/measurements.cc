@@ -210,6 +210,16 @@ MeasurementSet ParseMeasurementsCsv(const std::string& text, const std::string& 
                   (lock ? ": sigma must not be negative (mA)" : ": sigma must be positive (mA)"));
       r.sigma_J_mA = s;
     }
+    if (col.count("sigma_dof")) {
+      if (!r.sigma_J_mA)
+        ThrowBadInput("csv.missing-column", Where(source, line_no, field("sigma_dof").column) +
+                                                ": sigma_dof needs the sigma_J columns");
+      const double nu = number("sigma_dof");
+      if (!(nu >= 1.0))
+        ThrowBadInput("csv.range", Where(source, line_no, field("sigma_dof").column) +
+                                       ": sigma_dof must be at least 1 (degrees of freedom)");
+      r.sigma_dof = nu;
+    }
     if (col.count("samples")) {
       const Field& f = field("samples");
       const std::optional<long> n = ParseLong(f.text);
@@ -238,14 +248,16 @@ MeasurementSet ReadMeasurementsCsv(const std::string& path) {
 
 std::string FormatMeasurementsCsv(const MeasurementSet& set, const std::string& comment) {
   bool sigmas = !set.rows.empty(), samples = !set.rows.empty(), duration = !set.rows.empty();
-  bool lock = !set.rows.empty(), t_start = !set.rows.empty();
+  bool lock = !set.rows.empty(), t_start = !set.rows.empty(), dof = !set.rows.empty();
   for (const MeasurementRow& r : set.rows) {
     sigmas = sigmas && r.sigma_J_mA.has_value();
     samples = samples && r.samples.has_value();
     duration = duration && r.duration_s.has_value();
     lock = lock && r.lock_repeatability_arcsec.has_value();
     t_start = t_start && r.t_start_s.has_value();
+    dof = dof && r.sigma_dof.has_value();
   }
+  dof = dof && sigmas;
   std::ostringstream out;
   out << "# dtg-measurements/1\n";
   if (!comment.empty()) {
@@ -255,6 +267,7 @@ std::string FormatMeasurementsCsv(const MeasurementSet& set, const std::string& 
   }
   out << "gyro,start,position,theta_deg,phi_deg,base_azimuth_deg,Jx_mA,Jy_mA";
   if (sigmas) out << ",sigma_Jx_mA,sigma_Jy_mA";
+  if (dof) out << ",sigma_dof";
   if (samples) out << ",samples";
   if (duration) out << ",duration_s";
   if (lock) out << ",lock_repeatability_arcsec";
@@ -273,6 +286,7 @@ std::string FormatMeasurementsCsv(const MeasurementSet& set, const std::string& 
         << FormatDouble(r.J_mA(1));
     if (sigmas)
       out << ',' << FormatDouble((*r.sigma_J_mA)(0)) << ',' << FormatDouble((*r.sigma_J_mA)(1));
+    if (dof) out << ',' << FormatDouble(*r.sigma_dof);
     if (samples) out << ',' << *r.samples;
     if (duration) out << ',' << FormatDouble(*r.duration_s);
     if (lock) out << ',' << FormatDouble(*r.lock_repeatability_arcsec);

@@ -18,6 +18,10 @@ struct MeasurementRow {
   double base_azimuth_deg = 0.0;
   Eigen::Vector2d J_mA = Eigen::Vector2d::Zero();  // mean torquer currents
   std::optional<Eigen::Vector2d> sigma_J_mA;       // standard uncertainty of those means
+  // Degrees of freedom of sigma_J when it was estimated from the samples (batch means: batches
+  // - 1); absent: sigma_J is known (type B). The estimators pool such sigmas and use it in the
+  // consistency gate and the coverage factor (dtg/estimators/consistency/).
+  std::optional<double> sigma_dof;
   std::optional<long> samples;
   std::optional<double> duration_s;
   // The stand's locking repeatability at this visit, arcsec 1-sigma per angle per lock: a noise

@@ -5,8 +5,11 @@
 #include <GeographicLib/DMS.hpp>
 #include <GeographicLib/NormalGravity.hpp>
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
+#include <sstream>
+#include <vector>
 
 #include "dtg/error.h"
 #include "dtg/units.h"
@@ -19,17 +22,51 @@ Eigen::Vector3d Site::EarthRate_g_deg_h() const {
   return {0.0, EarthRateHorizontal_deg_h(), EarthRateVertical_deg_h()};
 }
 
+namespace {
+
+// "55 45 30 N" / "55 45.5" / "-55 45": whitespace-separated degrees, minutes, seconds and an
+// optional hemisphere letter, rewritten in GeographicLib's DMS syntax (55d45'30"N); other text
+// is returned unchanged.
+std::string SpacedDmsToDms(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<std::string> tokens;
+  for (std::string t; in >> t;) tokens.push_back(t);
+  if (tokens.size() < 2 || tokens.size() > 4) return text;
+  std::string hemisphere;
+  if (tokens.back().size() == 1 && std::isalpha(static_cast<unsigned char>(tokens.back()[0]))) {
+    hemisphere = tokens.back();
+    tokens.pop_back();
+  }
+  if (tokens.empty() || tokens.size() > 3) return text;
+  static const char* const kMarks[] = {"d", "'", "\""};
+  std::string out;
+  for (size_t i = 0; i < tokens.size(); ++i) {
+    for (char c : tokens[i])
+      if (!std::isdigit(static_cast<unsigned char>(c)) && c != '.' && !(i == 0 && c == '-'))
+        return text;
+    out += tokens[i] + kMarks[i];
+  }
+  return out + hemisphere;
+}
+
+constexpr const char* kLatitudeForms =
+    "accepted forms: 55.75, -33.9, 55d45'N, 55d45'30\"N, 55:45:30, 55 45 30 N, 55\u00b045'30\"N "
+    "(North positive, S for South)";
+
+}  // namespace
+
 double ParseLatitudeDeg(const std::string& text, const std::string& what) {
-  if (text.empty()) ThrowBadInput("site.latitude", what + ": empty latitude");
+  if (text.empty()) ThrowBadInput("site.latitude", what + ": empty latitude; " + kLatitudeForms);
   double value = 0.0;
   try {
     GeographicLib::DMS::flag ind = GeographicLib::DMS::NONE;
-    value = GeographicLib::DMS::Decode(text, ind);
+    value = GeographicLib::DMS::Decode(SpacedDmsToDms(text), ind);
     if (ind == GeographicLib::DMS::LONGITUDE)
       ThrowBadInput("site.latitude",
                     what + ": '" + text + "' is a longitude (E/W), not a latitude");
   } catch (const GeographicLib::GeographicErr& e) {
-    ThrowBadInput("site.latitude", what + ": cannot read latitude '" + text + "': " + e.what());
+    ThrowBadInput("site.latitude", what + ": cannot read latitude '" + text + "': " + e.what() +
+                                       "; " + kLatitudeForms);
   }
   return value;
 }

@@ -13,5 +13,6 @@ constexpr double kRadPerSToDegPerH = kRadToDeg * 3600.0;
 // WGS84 Earth rotation rate, GeographicLib Constants::WGS84_omega() (docs/physics.md section 5).
 constexpr double kEarthRate_rad_s = 7.292115e-5;
 constexpr double kEarthRate_deg_h = kEarthRate_rad_s * kRadPerSToDegPerH;
+inline constexpr double kSecondsPerHour = 3600.0;
 
 }  // namespace dtg

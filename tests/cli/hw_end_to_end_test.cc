@@ -119,8 +119,8 @@ TEST(EndToEnd, TcpLoopbackRecoversTheEmulatorsGyro) {
   ChildProcess emulator({"emulator", "--tcp", "127.0.0.1:0", "--gyro", dir.File("g.yaml")});
   const std::string address = StartEmulator(emulator);
   ASSERT_EQ(address.rfind("127.0.0.1:", 0), 0u);
-  const auto r = RunDtgcal({"run", "--plan", Plan(), "--backend", "tcp:" + address, "--archive",
-                            dir.File("a.db"), "--session", "tcp1"});
+  const auto r = RunDtgcal({"run", "--plan", Plan(), "--lat", "55.75", "--backend",
+                            "tcp:" + address, "--archive", dir.File("a.db"), "--session", "tcp1"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Counts c = CountSamples(dir.File("a.db"), "tcp1");
   EXPECT_EQ(c.complete, 8);
@@ -137,8 +137,9 @@ TEST(EndToEnd, PtyRecoversTheEmulatorsGyro) {
   ChildProcess emulator({"emulator", "--pty", "--gyro", dir.File("g.yaml")});
   const std::string device = StartEmulator(emulator);
   ASSERT_EQ(device.rfind("/dev/pts/", 0), 0u);
-  const auto r = RunDtgcal({"run", "--plan", Plan(), "--backend", "serial:" + device, "--archive",
-                            dir.File("a.db"), "--session", "pty1"});
+  const auto r =
+      RunDtgcal({"run", "--plan", Plan(), "--lat", "55.75", "--backend", "serial:" + device,
+                 "--archive", dir.File("a.db"), "--session", "pty1"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   ExpectRecoversGyro(dir, dir.File("a.db"), "pty1");
 }
@@ -152,8 +153,8 @@ TEST(EndToEnd, KillMinus9ThenResumeStoresEveryPlannedSampleOnce) {
   const std::string address = StartEmulator(emulator);
   const std::string db = dir.File("a.db");
   {
-    ChildProcess run({"run", "--plan", Plan(), "--backend", "tcp:" + address, "--archive", db,
-                      "--session", "k1"});
+    ChildProcess run({"run", "--plan", Plan(), "--lat", "55.75", "--backend", "tcp:" + address,
+                      "--archive", db, "--session", "k1"});
     // Kill while the third position is being sampled (bounded wait).
     bool killed = false;
     for (int i = 0; i < 600 && !killed; ++i) {
@@ -218,8 +219,8 @@ void ExpectLinkDropStopsResumablyOrReconnects(bool pty) {
     ChildProcess emulator(args);
     const std::string backend = (pty ? "serial:" : "tcp:") + StartEmulator(emulator);
     const auto r =
-        RunDtgcal({"run", "--plan", Plan(), "--backend", backend, "--archive", db, "--session",
-                   session, "--link-timeout", link_timeout_s, "--reply-timeout", "1"});
+        RunDtgcal({"run", "--plan", Plan(), "--lat", "55.75", "--backend", backend, "--archive", db,
+                   "--session", session, "--link-timeout", link_timeout_s, "--reply-timeout", "1"});
     if (link_timeout_s == "2") {
       EXPECT_EQ(r.exit_code, 4) << r.err;
       EXPECT_NE(r.err.find("link"), std::string::npos) << r.err;
@@ -253,8 +254,8 @@ void ExpectHardwareStop(const std::string& faults, const std::string& message_pa
   ChildProcess emulator({"emulator", "--tcp", "127.0.0.1:0", "--faults", faults});
   const std::string address = StartEmulator(emulator);
   const std::string db = dir.File("a.db");
-  const auto r = RunDtgcal(
-      {"run", "--plan", Plan(), "--backend", "tcp:" + address, "--archive", db, "--session", "f"});
+  const auto r = RunDtgcal({"run", "--plan", Plan(), "--lat", "55.75", "--backend",
+                            "tcp:" + address, "--archive", db, "--session", "f"});
   EXPECT_EQ(r.exit_code, 4) << r.err;
   EXPECT_NE(r.err.find(message_part), std::string::npos) << r.err;
   EXPECT_TRUE(HasEvent(db, "f", "fault", message_part));
@@ -283,8 +284,8 @@ TEST(EndToEnd, GarbledRepliesAreRetried) {
                          "--faults", "garble:p=0.02:seed=5"});
   const std::string address = StartEmulator(emulator);
   const std::string db = dir.File("a.db");
-  const auto r = RunDtgcal(
-      {"run", "--plan", Plan(), "--backend", "tcp:" + address, "--archive", db, "--session", "g"});
+  const auto r = RunDtgcal({"run", "--plan", Plan(), "--lat", "55.75", "--backend",
+                            "tcp:" + address, "--archive", db, "--session", "g"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(HasEvent(db, "g", "retry", "garbled"));
   EXPECT_EQ(CountSamples(db, "g").complete_samples, 8 * 6000);
@@ -296,8 +297,8 @@ TEST(EndToEnd, CtrlCLeavesTheGyroSafeAndTheSessionResumable) {
   ChildProcess emulator({"emulator", "--tcp", "127.0.0.1:0", "--time-scale", "100"});
   const std::string address = StartEmulator(emulator);
   const std::string db = dir.File("a.db");
-  ChildProcess run(
-      {"run", "--plan", Plan(), "--backend", "tcp:" + address, "--archive", db, "--session", "c"});
+  ChildProcess run({"run", "--plan", Plan(), "--lat", "55.75", "--backend", "tcp:" + address,
+                    "--archive", db, "--session", "c"});
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   run.Signal(SIGINT);
   EXPECT_EQ(run.Wait(30), 130);
@@ -409,8 +410,8 @@ TEST(EndToEnd, ManualBaseAsksTheOperatorAndStopsResumablyWithoutOne) {
       {"emulator", "--tcp", "127.0.0.1:0", "--gyro", dir.File("g.yaml"), "--manual-base"});
   const std::string backend = "tcp:" + StartEmulator(emulator);
   const std::string db = dir.File("a.db");
-  const auto r = RunDtgcal({"run", "--plan", dir.File("two-az.yaml"), "--backend", backend,
-                            "--archive", db, "--session", "m"},
+  const auto r = RunDtgcal({"run", "--plan", dir.File("two-az.yaml"), "--lat", "55.75", "--backend",
+                            backend, "--archive", db, "--session", "m"},
                            "\n");
   EXPECT_EQ(r.exit_code, 4) << r.err;
   EXPECT_NE(r.err.find("turn the stand's base to 0 deg azimuth, then press Enter"),
@@ -449,8 +450,8 @@ TEST(EndToEnd, BadInputGivesExit2AndNoFiles) {
   EXPECT_EQ(RunDtgcal({"sessions", dir.File("none.db")}).exit_code, 2);
   EXPECT_EQ(RunDtgcal({"emulator", "--tcp", "10.0.0.1:5025"}).exit_code, 2);
   // A tcp backend with nothing listening: a link failure, exit 4.
-  EXPECT_EQ(RunDtgcal({"run", "--backend", "tcp:127.0.0.1:1", "--archive", dir.File("d.db"),
-                       "--link-timeout", "1"})
+  EXPECT_EQ(RunDtgcal({"run", "--lat", "55.75", "--backend", "tcp:127.0.0.1:1", "--archive",
+                       dir.File("d.db"), "--link-timeout", "1"})
                 .exit_code,
             4);
 }

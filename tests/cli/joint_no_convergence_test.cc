@@ -11,7 +11,7 @@
 namespace dtg::test {
 namespace {
 
-TEST(JointNoConvergence, ExitThreeUnlessAllowed) {
+TEST(JointNoConvergence, ExitThreeEvenWithAllowUnobservable) {
   ScratchDir dir;
   const std::string data = std::string(DTG_SOURCE_DIR) + "/data/";
   std::string plan = ReadFile(data + "plans/four-azimuths.yaml");
@@ -33,8 +33,11 @@ TEST(JointNoConvergence, ExitThreeUnlessAllowed) {
   const CommandResult allowed =
       RunDtgcal({"solve", dir.File("m.csv"), "--lat", "55.75", "--method", "joint",
                  "--estimate-passport", "--allow-unobservable", "--json", dir.File("o.json")});
-  ASSERT_EQ(allowed.exit_code, 0) << allowed.err;
-  EXPECT_NE(ReadFile(dir.File("o.json")).find("NO_CONVERGENCE"), std::string::npos);
+  // --allow-unobservable admits unobservable directions in a converged fit only: a fit that did
+  // not converge is never an answer (exit 3, no file).
+  EXPECT_EQ(allowed.exit_code, 3) << allowed.err;
+  EXPECT_NE(allowed.err.find("did not converge"), std::string::npos) << allowed.err;
+  EXPECT_FALSE(FileExists(dir.File("o.json")));
 }
 
 }  // namespace

@@ -1,8 +1,12 @@
 #include "dtg/estimators/calibrate.h"
 
+#include <cmath>
 #include <vector>
 
 #include "dtg/error.h"
+#include "dtg/estimators/consistency/drift_walk.h"
+#include "dtg/estimators/consistency/noise_pooling.h"
+#include "dtg/estimators/consistency/residual_analysis.h"
 #include "dtg/estimators/noise_terms.h"
 #include "dtg/estimators/seed/eight_position.h"
 
@@ -28,8 +32,11 @@ std::optional<Method> MethodFromName(std::string_view name) {
 
 namespace {
 
+// `previous`: a result whose K puts the drift walk into current space for the seed's sigmas
+// (their estimates do not depend on the weights, only their covariance does).
 CalibrationResult CalibrateOnce(const MeasurementSet& set, const StandPassport& passport,
-                                const Site& site, const CalibrationOptions& options) {
+                                const Site& site, const CalibrationOptions& options,
+                                const CalibrationResult* previous = nullptr) {
   if (options.method == Method::kJoint) {
     std::string why;
     if (!options.joint.Validate(&why)) ThrowBadInput("cli.joint", "--method joint: " + why);
@@ -40,6 +47,11 @@ CalibrationResult CalibrateOnce(const MeasurementSet& set, const StandPassport& 
   for (const std::string& gyro : GyroIds(set)) {
     problems.push_back(BuildEightPositionProblem(set, gyro, passport, site));
     if (!options.seed_sigmas) problems.back().has_sigmas = false;
+    if (previous && problems.back().has_sigmas)
+      for (const GyroCalibration& g : previous->gyros)
+        if (g.id == gyro)
+          problems.back().input_covariance_mA2 = SeedInputCovariance(
+              problems.back(), set, g.Values().K(), options.drift_walk_deg_h_rth);
   }
   return options.method == Method::kAnalytic ? AnalyticCalibration(problems)
                                              : IterativeCalibration(problems, options.iterative);
@@ -65,19 +77,76 @@ MeasurementSet FirstPassRows(const MeasurementSet& set) {
   return out;
 }
 
+// What the noise model was, for the result's "noise" object.
+nlohmann::ordered_json NoiseJson(const NoisePooling& pooling, const CalibrationOptions& o) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  if (pooling.AnyEstimated()) {
+    j["estimated_sigmas"] = nlohmann::ordered_json::array();
+    for (const PooledNoise& g : pooling.groups) {
+      nlohmann::ordered_json e;
+      e["gyro"] = g.gyro;
+      e["axis"] = g.axis ? "y" : "x";
+      e["rows"] = g.rows;
+      e["dof"] = g.dof;
+      e["bartlett_p"] = g.bartlett_p;
+      e["pooled"] = g.pooled;
+      j["estimated_sigmas"].push_back(e);
+    }
+  }
+  if (o.drift_walk_deg_h_rth > 0) j["drift_walk_deg_h_rth"] = o.drift_walk_deg_h_rth;
+  return j;
+}
+
 }  // namespace
 
 CalibrationResult Calibrate(const MeasurementSet& set, const StandPassport& passport,
                             const Site& site, const CalibrationOptions& options) {
-  if (!HasLockTerm(set)) return CalibrateOnce(set, passport, site, options);
-  CalibrationResult result = CalibrateOnce(FirstPassRows(set), passport, site, options);
-  for (int pass = 0; pass < options.noise_term_passes; ++pass) {
-    std::map<std::string, GyroParameters> gyros;
-    for (const GyroCalibration& g : result.gyros) gyros[g.id] = g.Values();
-    const MeasurementSet effective =
-        WithLockTerm(set, gyros, AnglesOfResult(result, passport), site);
-    result = CalibrateOnce(effective, passport, site, options);
+  if (!(options.drift_walk_deg_h_rth >= 0.0) || !std::isfinite(options.drift_walk_deg_h_rth))
+    ThrowBadInput("cli.drift-walk", "the drift random walk must be a finite number >= 0");
+  if (!(options.gate.alpha > 0.0 && options.gate.alpha < 1.0))
+    ThrowBadInput("cli.consistency-alpha", "--consistency-alpha must lie in (0, 1)");
+  MeasurementSet pooled = set;
+  NoisePooling pooling;
+  if (options.pool_noise) pooling = PoolEstimatedNoise(&pooled);
+  MeasurementSet effective = pooled;
+  CalibrationResult result;
+  if (!HasLockTerm(pooled)) {
+    result = CalibrateOnce(pooled, passport, site, options);
+  } else {
+    result = CalibrateOnce(FirstPassRows(pooled), passport, site, options);
+    for (int pass = 0; pass < options.noise_term_passes; ++pass) {
+      std::map<std::string, GyroParameters> gyros;
+      for (const GyroCalibration& g : result.gyros) gyros[g.id] = g.Values();
+      effective = WithLockTerm(pooled, gyros, AnglesOfResult(result, passport), site);
+      result = CalibrateOnce(effective, passport, site, options);
+    }
   }
+  const bool walk = options.drift_walk_deg_h_rth > 0.0 && HasDwellTimes(effective) &&
+                    effective.rows.front().sigma_J_mA.has_value();
+  if (walk && options.method != Method::kJoint) {
+    const CalibrationResult first = result;
+    result = CalibrateOnce(effective, passport, site, options, &first);
+  }
+  if (!options.analyse_residuals) return result;
+  result.noise = NoiseJson(pooling, options);
+  ResidualAnalysisInput in;
+  in.effective = &effective;
+  in.raw = &set;
+  in.result = &result;
+  in.angles = AnglesOfResult(result, passport);
+  in.site = site;
+  in.estimated_passport = options.method == Method::kJoint && options.joint.estimate_passport;
+  in.priors = passport;
+  in.gauge_sigma_rad = options.joint.gauge_sigma_rad;
+  in.drift_walk_deg_h_rth = options.drift_walk_deg_h_rth;
+  if (options.method == Method::kJoint) {
+    in.loss = options.joint.loss;
+    in.loss_scale = options.joint.loss_scale;
+  }
+  in.common_noise_dof = pooling.common_dof;
+  const ResidualAnalysis analysis = AnalyseResiduals(in);
+  if (analysis.walk_applied) result.noise["drift_walk_deg_h_rth"] = options.drift_walk_deg_h_rth;
+  ApplyConsistencyGate(analysis, set.source, options.gate, &result);
   return result;
 }
 

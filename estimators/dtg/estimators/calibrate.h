@@ -15,6 +15,7 @@
 #include <string_view>
 
 #include "dtg/calibration.h"
+#include "dtg/estimators/consistency/gate.h"
 #include "dtg/estimators/joint/joint_estimator.h"
 #include "dtg/estimators/seed/seed_solvers.h"
 #include "dtg/measurements.h"
@@ -39,6 +40,17 @@ struct CalibrationOptions {
   // Rows with a lock repeatability (dtg/estimators/noise_terms.h): refits with the lock term
   // from the previous fit's gyro after the first fit with the rows' own sigmas.
   int noise_term_passes = 2;
+  // Random walk of the turn-on drift inside a start, deg/h per root hour (the gyro
+  // description's drift_random_walk_deg_h_per_rth): correlates the rows of one start
+  // (dtg/estimators/consistency/residual_analysis.h, seed sigmas); 0: none.
+  double drift_walk_deg_h_rth = 0.0;
+  // Pool sigmas estimated from the samples (sigma_dof column) across the rows of a gyro where
+  // they are one noise level (dtg/estimators/consistency/noise_pooling.h).
+  bool pool_noise = true;
+  // Residual analysis and the consistency gate (dtg/estimators/consistency/gate.h); studies
+  // that only score values turn it off.
+  bool analyse_residuals = true;
+  GateOptions gate;
 };
 
 CalibrationResult Calibrate(const MeasurementSet& set, const StandPassport& passport,

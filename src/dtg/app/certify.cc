@@ -7,8 +7,24 @@
 #include "dtg/estimators/calibrate.h"
 #include "dtg/hw/archive/archive.h"
 #include "dtg/hw/archive/export.h"
+#include "dtg/hw/sim_backend/sim_backend.h"
 
 namespace dtg::app {
+
+namespace {
+
+// The drift walk the simulated gyro has (its description's drift_random_walk_deg_h_per_rth): the
+// estimators' row covariance for a sim session; 0 for a real stand (the gyro's own value is then
+// the user's to give).
+double SimulatedDriftWalk(const hw::SessionRecord& session) {
+  if (session.backend != "sim") return 0.0;
+  const nlohmann::json stored = nlohmann::json::parse(session.backend_options_json, nullptr, false);
+  const std::string file =
+      stored.is_object() ? stored.value("gyro_file", std::string()) : std::string();
+  return hw::LoadSimGyro(file).noise.drift_random_walk_deg_h_per_rth;
+}
+
+}  // namespace
 
 CertifyResult Certify(CertifyOptions o, const CertifyHooks& hooks) {
   o.run.default_session_prefix = "certify";
@@ -30,8 +46,10 @@ CertifyResult Certify(CertifyOptions o, const CertifyHooks& hooks) {
   const Site site = SessionSite(*session);
   const StandPassport passport =
       o.passport_file.empty() ? StandPassport{} : ReadPassportJson(o.passport_file);
-  out.result =
-      Calibrate(e.set, passport, site, CalibrationOptions{});  // the seed's analytic method
+  CalibrationOptions calibration = o.calibration;
+  if (calibration.drift_walk_deg_h_rth < 0.0)
+    calibration.drift_walk_deg_h_rth = SimulatedDriftWalk(*session);
+  out.result = Calibrate(e.set, passport, site, calibration);
   out.result.site = SiteJson(site);
   out.result.method_details["session"] = name;
   out.result.method_details["archive"] = o.run.archive;

@@ -8,6 +8,7 @@
 
 #include "dtg/app/session_run.h"
 #include "dtg/calibration.h"
+#include "dtg/estimators/calibrate.h"
 #include "dtg/measurements.h"
 #include "dtg/passport.h"
 #include "dtg/site.h"
@@ -19,6 +20,14 @@ struct CertifyOptions {
   std::string csv_file;       // also write the exported measurements here (empty: no)
   std::string json_file;      // also write the result (dtg-calibration/1) here (empty: no)
   std::string passport_file;  // solve: the stand passport to take the angles from (empty: ideal)
+  // The solve: the seed's analytic method with the consistency gate. A negative
+  // drift_walk_deg_h_rth means "not given": the simulator's gyro description's value on the sim
+  // backend, else 0.
+  CalibrationOptions calibration = [] {
+    CalibrationOptions c;
+    c.drift_walk_deg_h_rth = -1.0;
+    return c;
+  }();
 };
 
 struct CertifyHooks {
@@ -35,7 +44,9 @@ struct CertifyResult {
 };
 
 // Throws dtg::Error as the run, the export (no complete position: unanswerable), the passport
-// and the solver do.
+// and the solver do; an inconsistent fit (fit.inconsistent, exit 3) stores no result unless
+// calibration.gate.accept_inconsistent (then it is stored flagged fit.consistent: false). The
+// session's measurements stay in the archive either way.
 CertifyResult Certify(CertifyOptions options, const CertifyHooks& hooks = {});
 
 }  // namespace dtg::app

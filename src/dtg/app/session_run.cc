@@ -93,8 +93,18 @@ RunStatus RunSession(const RunOptions& o, const RunHooks& hooks) {
     const std::string text = LoadPlanText(o.plan_file, &source);
     plan = ParseTestPlanYaml(text, source);
     SiteSpec site_spec = o.site;
-    if (site_spec.latitude_text.empty() && site_spec.site_file.empty())
+    if (site_spec.latitude_text.empty() && site_spec.site_file.empty()) {
+      // Only the simulator has a site of its own; a real stand's Earth rate is where it stands.
+      if (o.backend != "sim")
+        ThrowBadInput("cli.site", "--backend " + o.backend +
+                                      " needs the stand's site: --lat DEG [--height M] or "
+                                      "--site FILE.yaml (only the simulator defaults to " +
+                                      std::string(kDefaultLatitude) + " deg)");
       site_spec.latitude_text = kDefaultLatitude;
+      if (hooks.log)
+        hooks.log("site: simulator default latitude " + std::string(kDefaultLatitude) +
+                  " deg, height 0 m (pass --lat or --site for another)");
+    }
     site = site_spec.Resolve();
     stored = BackendOptionsJson(o);
     hw::FaultSpec unused = hw::ParseFaultSpec(o.faults);  // reject a bad spec before any file

@@ -45,8 +45,9 @@ struct RunHooks {
   // Called just before the sequencer starts; returns the flag it polls to stop (nullptr: never).
   // The CLI installs its Ctrl-C handler here, so that Ctrl-C while connecting still kills.
   std::function<const std::atomic<bool>*()> begin_sequence;
-  std::function<void()> end_sequence;    // called when the sequencer has returned
-  hw::OperatorPrompt* prompt = nullptr;  // asked to turn the base by hand (nullptr: nobody)
+  std::function<void()> end_sequence;           // called when the sequencer has returned
+  hw::OperatorPrompt* prompt = nullptr;         // asked to turn the base by hand (nullptr: nobody)
+  std::function<void(const std::string&)> log;  // notes for the operator (e.g. a default site)
 };
 
 enum class RunOutcome {

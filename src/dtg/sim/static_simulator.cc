@@ -23,8 +23,6 @@ Eigen::Vector2d SteadyStateCurrents_mA(const GyroParameters& gyro, const Eigen::
 
 namespace {
 
-constexpr double kSecondsPerHour = 3600.0;
-
 // The drift random walk b(t) of one start, deg/h per axis, with E b(t)^2 = q^2 t.
 struct DriftWalk {
   double q_deg_h_rts = 0.0;  // deg/h per sqrt(s)

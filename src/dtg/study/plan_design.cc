@@ -1,6 +1,7 @@
 #include "dtg/study/plan_design.h"
 
 #include "dtg/estimators/calibrate.h"
+#include "dtg/passport_priors.h"
 #include "dtg/sim/static_simulator.h"
 #include "dtg/units.h"
 
@@ -17,14 +18,12 @@ PlanPrediction PredictPlan(const TestPlan& plan, const sim::GyroDescription& gyr
   }
   // Turn-on spread only moves w0, which is estimated per start: it cannot change the bound.
   gyro.noise.turn_on_spread_deg_h = 0.0;
-  StandPassport passport = passport_in;
+  std::vector<std::string> labels;
   for (const PlannedStart& s : plan.starts)
-    for (const PlannedPosition& p : s.positions) {
-      PassportEntry& e = passport.positions[p.label];
-      if (options.level_prior_arcsec)
-        for (int k : {kAlpha, kBeta})
-          if (!e.sigma_rad[k]) e.sigma_rad[k] = *options.level_prior_arcsec * kArcsecToRad;
-    }
+    for (const PlannedPosition& p : s.positions) labels.push_back(p.label);
+  std::optional<double> level_rad;
+  if (options.level_prior_arcsec) level_rad = *options.level_prior_arcsec * kArcsecToRad;
+  const StandPassport passport = WithAnglePriors(passport_in, labels, level_rad, std::nullopt);
   // The simulator supplies each row's sigma; the currents are then replaced by the exact steady
   // state at the nominal angles, so the fit below sits at the truth with zero residual.
   sim::NormalSource rng(1);
@@ -42,6 +41,7 @@ PlanPrediction PredictPlan(const TestPlan& plan, const sim::GyroDescription& gyr
   co.joint.estimate_passport = options.estimate_passport;
   co.joint.fit_wh = options.fit_wh;
   co.joint.allow_unobservable = true;
+  co.analyse_residuals = false;  // noise-free currents: the prediction needs the covariance only
   PlanPrediction out;
   out.row_sigma_mA = set.rows.front().sigma_J_mA.value_or(Eigen::Vector2d::Zero());
   out.result = Calibrate(set, passport, site, co);

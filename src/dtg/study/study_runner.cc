@@ -151,6 +151,7 @@ TrialRow RunTrial(const StudySpec& spec, const std::vector<PointSetup>& points, 
     MethodOutcome out;
     CalibrationOptions options;
     options.seed_sigmas = sigmas;
+    options.analyse_residuals = false;  // studies score the values; the gate is for certificates
     StandPassport passport = known;
     switch (method) {
       case Method::kAnalyticIdeal:

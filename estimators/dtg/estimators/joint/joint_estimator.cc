@@ -280,7 +280,7 @@ ceres::Solver::Summary Solve(BuiltProblem* B, const JointOptions& o) {
 // so the message first names every parameter the unobservable subspace touches, then the
 // directions themselves (the first 12).
 std::string DescribeDirections(const std::vector<UnobservableDirection>& dirs,
-                               double null_threshold) {
+                               double null_threshold, const char* kind = "unobservable") {
   std::vector<std::string> involved;
   int nulls = 0;
   for (const UnobservableDirection& d : dirs) {
@@ -289,8 +289,8 @@ std::string DescribeDirections(const std::vector<UnobservableDirection>& dirs,
     for (const std::string& p : d.parameters)
       if (std::find(involved.begin(), involved.end(), p) == involved.end()) involved.push_back(p);
   }
-  std::string out = fmt::format(
-      "\n  {} unobservable direction(s) involving {} parameter(s):", nulls, involved.size());
+  std::string out = fmt::format("\n  {} {} direction(s) involving {} parameter(s):", nulls, kind,
+                                involved.size());
   for (const std::string& p : involved) out += " " + p;
   int shown = 0;
   for (const UnobservableDirection& d : dirs) {
@@ -414,17 +414,28 @@ CalibrationResult JointCalibration(const MeasurementSet& set, const StandPasspor
         Reason::kUnobservable);
   }
 
-  // A fit that ran out of iterations is not an answer (docs/formats.md: divergence is exit 3). It
-  // happens where weak directions make the cost nearly flat; they are named.
-  if (summary.termination_type == ceres::NO_CONVERGENCE && !o.allow_unobservable)
+  // A fit that ran out of iterations is not an answer (docs/formats.md: divergence is exit 3),
+  // with or without --allow-unobservable (which admits unobservable directions in a converged
+  // fit only). It happens where weak directions make the cost nearly flat; they are named.
+  if (summary.termination_type != ceres::CONVERGENCE) {
+    bool weak = false;
+    for (const UnobservableDirection& d : res.unobservable)
+      weak = weak || d.relative_singular_value < o.near_threshold;
     ThrowUnanswerable(
         "joint.no-convergence",
-        fmt::format("{}: the joint fit did not converge in {} iterations (Jacobian rank {} of {}); "
-                    "add priors or positions, or pass --allow-unobservable to get the last "
-                    "iterate with the weak directions:{}",
-                    set.source.empty() ? "joint fit" : set.source, o.max_iterations, an.rank,
-                    an.columns, DescribeDirections(res.unobservable, o.near_threshold)),
+        fmt::format("{}: the joint fit did not converge ({} after {} iterations; Jacobian rank {} "
+                    "of {}): {}",
+                    set.source.empty() ? "joint fit" : set.source,
+                    ceres::TerminationTypeToString(summary.termination_type), iterations, an.rank,
+                    an.columns,
+                    weak ? "the cost is nearly flat along weak directions; add priors "
+                           "(--level-prior-arcsec), positions or base azimuths:" +
+                               DescribeDirections(res.unobservable, o.near_threshold, "weak")
+                         : std::string("every direction is determined, so look for gross errors "
+                                       "in the rows (a robust loss on them, a wrong sign or "
+                                       "label) or a starting point far from the answer")),
         Reason::kDiverged);
+  }
 
   const bool sigmas_known = L.has_sigmas || dof > 0;
   auto estimate = [&](double value, int column, double unit_scale) {

@@ -49,7 +49,8 @@ EightPositionProblem BuildEightPositionProblem(const MeasurementSet& set, const 
   std::map<std::tuple<std::string, std::string, double>, int> index;
   std::map<std::string, int> start_index;
   std::vector<Eigen::Vector2d> var_sum;
-  for (const MeasurementRow& r : set.rows) {
+  for (size_t row_index = 0; row_index < set.rows.size(); ++row_index) {
+    const MeasurementRow& r = set.rows[row_index];
     if (r.gyro != gyro) continue;
     const auto key = std::make_tuple(r.start, r.position, Wrap360(r.base_azimuth_deg));
     auto it = index.find(key);
@@ -71,6 +72,7 @@ EightPositionProblem BuildEightPositionProblem(const MeasurementSet& set, const 
     o.J_mA += r.J_mA;
     if (r.sigma_J_mA) var_sum[it->second] += r.sigma_J_mA->cwiseAbs2();
     ++o.rows;
+    o.set_rows.push_back(static_cast<int>(row_index));
   }
   if (p.observations.empty())
     ThrowBadInput("seed.gyro", set.source + ": no rows for gyro '" + gyro + "'");

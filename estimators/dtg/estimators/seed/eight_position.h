@@ -29,7 +29,8 @@ struct PositionObservation {
   Eigen::Vector2d w_deg_h = Eigen::Vector2d::Zero();  // case rate (x, y) from At
   Eigen::Vector3d n_g = Eigen::Vector3d::Zero();      // load factor from At
   int start_index = 0;
-  int rows = 0;  // measurement rows averaged
+  int rows = 0;               // measurement rows averaged
+  std::vector<int> set_rows;  // their indices in the measurement set
 };
 
 // Opposite positions a, c (indices into observations): same start, same group, phi differing by
@@ -47,6 +48,10 @@ struct EightPositionProblem {
   std::array<double, 2> group_theta_deg{};
   std::array<std::vector<OppositePair>, 2> pairs;
   bool has_sigmas = false;
+  // Covariance of the inputs (2 per observation: x, y), mA^2, when they are correlated (the
+  // drift's random walk inside a start, dtg/estimators/consistency/drift_walk.h); absent: the
+  // observations' sigma_J, independent.
+  std::optional<Eigen::MatrixXd> input_covariance_mA2;
 };
 
 // Gyro ids in order of first appearance.

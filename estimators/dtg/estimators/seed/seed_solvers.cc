@@ -299,6 +299,9 @@ Eigen::MatrixXd ParameterJacobian(const EightPositionProblem& p, Solve solve) {
 }
 
 Eigen::VectorXd SigmasFrom(const EightPositionProblem& p, const Eigen::MatrixXd& D) {
+  // Correlated inputs: var(param_k) = (D C D^T)_kk.
+  if (p.input_covariance_mA2)
+    return (D * *p.input_covariance_mA2).cwiseProduct(D).rowwise().sum().cwiseMax(0.0).cwiseSqrt();
   Eigen::VectorXd var_in(D.cols());
   for (size_t i = 0; i < p.observations.size(); ++i)
     var_in.segment<2>(2 * i) = p.observations[i].sigma_J_mA->cwiseAbs2();

@@ -50,6 +50,7 @@ ExportResult ExportSession(Archive& archive, const SessionRecord& session,
     row.base_azimuth_deg = p.base_azimuth_deg;
     row.J_mA = Eigen::Vector2d(bx.mean, by.mean);
     row.sigma_J_mA = Eigen::Vector2d(bx.sigma, by.sigma);
+    row.sigma_dof = bx.batches - 1;  // B batch means: B - 1 degrees of freedom
     row.samples = static_cast<long>(samples.size());
     const double dt_s = samples.size() > 1
                             ? (samples.back().t_s - samples.front().t_s) / (samples.size() - 1)

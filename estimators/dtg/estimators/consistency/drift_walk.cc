@@ -1,0 +1,66 @@
+#include "dtg/estimators/consistency/drift_walk.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "dtg/units.h"
+
+namespace dtg {
+
+Eigen::MatrixXd DriftWalkCovariance(const std::vector<double>& t_start_s,
+                                    const std::vector<double>& duration_s,
+                                    double walk_deg_h_rth) {
+  const int n = static_cast<int>(t_start_s.size());
+  const double q2 = walk_deg_h_rth * walk_deg_h_rth / kSecondsPerHour;  // deg^2/h^2 per s
+  const double t0 = n ? *std::min_element(t_start_s.begin(), t_start_s.end()) : 0.0;
+  Eigen::MatrixXd c(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double ai = t_start_s[i] - t0, aj = t_start_s[j] - t0;
+      if (i == j)
+        c(i, j) = q2 * (ai + duration_s[i] / 3.0);
+      else
+        c(i, j) = ai < aj ? q2 * (ai + duration_s[i] / 2.0) : q2 * (aj + duration_s[j] / 2.0);
+    }
+  return c;
+}
+
+bool HasDwellTimes(const MeasurementSet& set) {
+  for (const MeasurementRow& r : set.rows)
+    if (!r.t_start_s || !r.duration_s) return false;
+  return !set.rows.empty();
+}
+
+Eigen::MatrixXd SeedInputCovariance(const EightPositionProblem& p, const MeasurementSet& set,
+                                    const Eigen::Matrix2d& K, double walk_deg_h_rth) {
+  const int n = static_cast<int>(p.observations.size());
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  for (int i = 0; i < n; ++i)
+    if (p.observations[i].sigma_J_mA)
+      C.block<2, 2>(2 * i, 2 * i) = p.observations[i].sigma_J_mA->cwiseAbs2().asDiagonal();
+  const Eigen::Matrix2d Kinv = K.inverse();
+  const Eigen::Matrix2d S = Kinv * Kinv.transpose();
+  for (size_t st = 0; st < p.starts.size(); ++st) {
+    // The start's rows, and which observation each averages into.
+    std::vector<double> t, d;
+    std::vector<int> obs;
+    for (int i = 0; i < n; ++i) {
+      if (p.observations[i].start_index != static_cast<int>(st)) continue;
+      for (int r : p.observations[i].set_rows) {
+        t.push_back(*set.rows[r].t_start_s);
+        d.push_back(*set.rows[r].duration_s);
+        obs.push_back(i);
+      }
+    }
+    const Eigen::MatrixXd c = DriftWalkCovariance(t, d, walk_deg_h_rth);
+    for (size_t a = 0; a < obs.size(); ++a)
+      for (size_t b = 0; b < obs.size(); ++b) {
+        const double w = 1.0 / (p.observations[obs[a]].rows * p.observations[obs[b]].rows);
+        C.block<2, 2>(2 * obs[a], 2 * obs[b]) += w * c(a, b) * S;
+      }
+  }
+  return C;
+}
+
+}  // namespace dtg

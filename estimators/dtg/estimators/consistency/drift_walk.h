@@ -1,0 +1,32 @@
+// The turn-on drift's random walk inside a start as a covariance of the rows' mean currents
+// (docs/physics.md, "Honest uncertainty"). With b(t) the walk (E b(t)^2 = q^2 t) and row i
+// averaging over its dwell [a_i, a_i + T_i] (a from the start's first sample):
+//   cov(mean_i b, mean_j b) = q^2 (a_i + T_i / 2)   row i before row j
+//   var(mean_i b)           = q^2 (a_i + T_i / 3)
+// per axis in rate, deg^2/h^2; in current space times K^-1 K^-T. A constant added to every entry
+// of one start (the choice of origin) is absorbed by its w0, so only the differences matter.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "dtg/estimators/seed/eight_position.h"
+#include "dtg/measurements.h"
+
+namespace dtg {
+
+// n x n, deg^2/h^2, for dwells starting at t_start_s (any origin) lasting duration_s.
+Eigen::MatrixXd DriftWalkCovariance(const std::vector<double>& t_start_s,
+                                    const std::vector<double>& duration_s,
+                                    double walk_deg_h_rth);
+
+// Whether every row of the set has the times the walk needs.
+bool HasDwellTimes(const MeasurementSet& set);
+
+// The seed problem's input covariance, mA^2 (2 per observation, x then y): the observations'
+// own variances on the diagonal plus the walk between the observations of each start, from the
+// rows each observation averaged (set rows with PositionObservation::set_rows).
+Eigen::MatrixXd SeedInputCovariance(const EightPositionProblem& problem, const MeasurementSet& set,
+                                    const Eigen::Matrix2d& K_deg_h_mA, double walk_deg_h_rth);
+
+}  // namespace dtg

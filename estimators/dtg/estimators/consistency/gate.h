@@ -1,0 +1,31 @@
+// The consistency gate (docs/physics.md, "Consistency gate"; docs/cli.md, exit 3 fit.inconsistent):
+// a result is an answer only if its residuals are as large as the stated noise says.
+//   rows with known sigmas        chi2 ~ chi2(dof)
+//   sigmas from the samples       chi2 / dof ~ F(dof, nu), nu the noise level's degrees of freedom
+//   no sigma columns              the largest externally studentized residual, Bonferroni over
+//                                 every component (t with dof - 1 degrees of freedom)
+// Below alpha: dtg::Error (unanswerable, id fit.inconsistent, Reason::kInconsistent) naming the
+// rows that contribute most and, where the plan has the redundancy to tell, the most likely
+// culprit with its deleted residual; with accept_inconsistent the result carries consistent =
+// false instead.
+#pragma once
+
+#include <string>
+
+#include "dtg/calibration.h"
+#include "dtg/estimators/consistency/residual_analysis.h"
+
+namespace dtg {
+
+struct GateOptions {
+  double alpha = 1e-3;
+  bool accept_inconsistent = false;
+};
+
+// Fills the result's chi2, dof, p_value, consistent, consistency_test, rows and culprit from the
+// analysis, sets every fitted estimate's degrees of freedom and coverage factor, and throws as
+// above. `source` names the data in the message.
+void ApplyConsistencyGate(const ResidualAnalysis& analysis, const std::string& source,
+                          const GateOptions& options, CalibrationResult* result);
+
+}  // namespace dtg
