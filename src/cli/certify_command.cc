@@ -21,6 +21,10 @@ struct CertifyOptions {
 };
 
 int RunCertify(const CertifyOptions& o) {
+  std::vector<app::NamedPath> inputs = RunInputs(o.run);
+  inputs.push_back({"--passport", o.passport});
+  app::CheckOutputPaths(inputs,
+                        {{"--archive", o.run.archive}, {"--csv", o.csv}, {"--json", o.json}});
   app::CertifyOptions c;
   c.run = o.run;
   c.csv_file = o.csv;

@@ -1,10 +1,47 @@
 #include "cli_common.h"
 
+#include <algorithm>
+
 namespace dtg::cli {
 
 std::vector<RegisteredCommand>& CommandRegistry() {
   static std::vector<RegisteredCommand> registry;
   return registry;
+}
+
+namespace {
+
+// Levenshtein distance, by one row of the dynamic programme.
+std::size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+std::string UnknownSubcommand(const std::string& name) {
+  std::string best, all;
+  std::size_t best_distance = 3;  // suggest within two edits only
+  for (const RegisteredCommand& c : CommandRegistry()) {
+    all += std::string(all.empty() ? "" : ", ") + c.name;
+    const std::size_t d = EditDistance(name, c.name);
+    if (d < best_distance) {
+      best_distance = d;
+      best = c.name;
+    }
+  }
+  return "unknown subcommand '" + name + "' (" +
+         (best.empty() ? "subcommands: " + all : "did you mean " + best + "?") + ")";
 }
 
 void RegisterSiteOptions(CLI::App* app, app::SiteSpec* site) {

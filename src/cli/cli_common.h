@@ -32,6 +32,10 @@ struct CommandRegistration {
   }
 };
 
+// "unknown subcommand 'certfy' (did you mean certify?)": the nearest registered name within two
+// edits, else the list of subcommands.
+std::string UnknownSubcommand(const std::string& name);
+
 // --lat DEG (decimal or DMS) [--height M] | --site FILE.yaml bound to `site`.
 void RegisterSiteOptions(CLI::App* app, app::SiteSpec* site);
 

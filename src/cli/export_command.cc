@@ -2,6 +2,7 @@
 #include <iostream>
 #include <memory>
 
+#include "dtg/app/output_paths.h"
 #include "dtg/app/session_export.h"
 #include "hw_cli.h"
 
@@ -10,6 +11,7 @@ namespace dtg::cli {
 namespace {
 
 int RunExport(const app::SessionExportRequest& o, const std::string& csv) {
+  app::CheckOutputPaths({{"archive", o.archive}}, {{"--csv", csv}});
   const hw::ExportResult e = app::ExportStoredSession(o);
   if (!e.missing.empty()) {
     std::string labels;

@@ -151,7 +151,15 @@ int ReportRun(const app::RunStatus& status, const std::string& archive) {
   return 0;
 }
 
+std::vector<app::NamedPath> RunInputs(const app::RunOptions& o) {
+  return {{"--plan", o.plan_file},
+          {"--gyro", o.gyro_file},
+          {"--stand-passport", o.passport_file},
+          {"--site", o.site.site_file}};
+}
+
 int ExecuteRun(const RunOptions& o) {
+  app::CheckOutputPaths(RunInputs(o), {{"--archive", o.archive}});
   TerminalPrompt prompt;
   return ReportRun(app::RunSession(o, TerminalRunHooks(&prompt)), o.archive);
 }

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cli_common.h"
+#include "dtg/app/output_paths.h"
 #include "dtg/app/session_run.h"
 #include "dtg/hw/sequencer/sequencer.h"
 
@@ -28,6 +29,9 @@ app::RunHooks TerminalRunHooks(hw::OperatorPrompt* prompt);
 // Prints the run's report (or that the session was already complete) to stderr; returns the
 // exit status: 0 when the session is complete, 130 after Ctrl-C (the session is resumable).
 int ReportRun(const app::RunStatus& status, const std::string& archive);
+
+// The input files of a run (plan, gyro, stand passport, site), for app::CheckOutputPaths.
+std::vector<app::NamedPath> RunInputs(const app::RunOptions& o);
 
 // Runs a new session or resumes one (app::RunSession) on the terminal; returns ReportRun's
 // status and throws dtg::Error otherwise.

@@ -1,16 +1,55 @@
 // dtgcal: certify dynamically tuned gyroscopes on a two-axis stand with Earth rate and gravity.
 // Exit status (docs/cli.md): 0 success, 2 bad usage or input, 3 the data cannot answer,
-// 4 hardware or link failure.
+// 4 hardware or link failure. No exception leaves main() and none exits 1 (contract).
 #include <exception>
+#include <filesystem>
 #include <iostream>
+#include <new>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "cli_common.h"
 #include "dtg/app/version.h"
 #include "dtg/error.h"
+#include "dtg/input_file.h"
 #include "hw_cli.h"
 
+namespace {
+
+int Fail(const std::string& message, const std::string& id, int code = 2) {
+  std::cerr << "dtgcal: error: " << message << " [" << id << "]\n";
+  return code;
+}
+
+// The action, with every exception mapped to an exit status of the contract. Readers throw
+// dtg::Error with file:line:column; what reaches the other handlers has no place to give.
+int RunAction(const dtg::cli::Action& action) {
+  try {
+    return action ? action() : 2;
+  } catch (const dtg::Error& e) {
+    return Fail(e.what(), e.id(), e.exit_code());
+  } catch (const std::bad_alloc&) {
+    return Fail("out of memory (is an input far larger than a measurement needs?)",
+                "cli.out-of-memory");
+  } catch (const std::filesystem::filesystem_error& e) {
+    return Fail(e.what(), "cli.filesystem");
+  } catch (const nlohmann::json::exception& e) {
+    // type_error 316: text that is not UTF-8 on its way into a JSON document.
+    return Fail(e.what(), e.id == 316 ? "output.encoding" : "cli.json");
+  } catch (const std::exception& e) {
+    return Fail(std::string("unexpected error: ") + e.what(), "cli.unexpected");
+  } catch (...) {
+    return Fail("unexpected error", "cli.unexpected");
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  // Arguments become session names, paths and JSON text: refuse what is not UTF-8 up front.
+  for (int i = 1; i < argc; ++i)
+    if (dtg::FirstInvalidUtf8(argv[i]) != std::string::npos)
+      return Fail("argument " + std::to_string(i) + " is not valid UTF-8", "cli.encoding");
   CLI::App app{
       "dtgcal: certify dynamically tuned gyroscopes (DTG) on a two-axis test stand, using only "
       "Earth rate and gravity as references.\nExit status: 0 success, 2 bad usage or input, "
@@ -26,6 +65,7 @@ int main(int argc, char** argv) {
   bool known = false;
   for (const dtg::cli::RegisteredCommand& c : dtg::cli::CommandRegistry())
     known = known || wanted == c.name;
+  if (!wanted.empty() && !known) return Fail(dtg::cli::UnknownSubcommand(wanted), "cli.usage");
   for (const dtg::cli::RegisteredCommand& c : dtg::cli::CommandRegistry())
     if (!known || wanted == c.name) c.registrar(app, &action);
   try {
@@ -34,16 +74,5 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
-  try {
-    return action ? action() : 2;
-  } catch (const dtg::Error& e) {
-    std::cerr << "dtgcal: error: " << e.what() << " [" << e.id() << "]\n";
-    return e.exit_code();
-  } catch (const std::bad_alloc&) {
-    std::cerr << "dtgcal: error: out of memory\n";
-    return 1;
-  } catch (const std::exception& e) {
-    std::cerr << "dtgcal: internal error: " << e.what() << "\n";
-    return 1;
-  }
+  return RunAction(action);
 }

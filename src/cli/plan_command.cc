@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "cli_common.h"
+#include "dtg/app/output_paths.h"
 #include "dtg/app/shipped_data.h"
 #include "dtg/atomic_file.h"
 #include "dtg/error.h"
@@ -80,6 +81,10 @@ std::string Cell(const Estimate& e) {
 }
 
 int RunPlan(const PlanOptions& o) {
+  std::vector<app::NamedPath> inputs = {
+      {"--passport", o.passport}, {"--gyro", o.gyro}, {"--site", o.site.site_file}};
+  for (const std::string& p : o.plans) inputs.push_back({"plan", p});
+  app::CheckOutputPaths(inputs, {{"--json", o.json_out}});
   const Site site = o.site.Resolve();
   const StandPassport passport =
       o.passport.empty() ? StandPassport{} : ReadPassportJson(o.passport);

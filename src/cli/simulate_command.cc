@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "cli_common.h"
+#include "dtg/app/output_paths.h"
 #include "dtg/atomic_file.h"
 #include "dtg/error.h"
 #include "dtg/measurements.h"
@@ -26,6 +27,12 @@ struct SimulateOptions {
 };
 
 int RunSimulate(const SimulateOptions& o) {
+  app::CheckOutputPaths(
+      {{"--plan", o.plan},
+       {"--gyro", o.gyro},
+       {"--passport", o.passport},
+       {"--site", o.site.site_file}},
+      {{"--csv", o.csv_out}, {"--truth-json", o.truth_out}, {"--samples-out", o.samples_out}});
   const Site site = o.site.Resolve();
   const TestPlan plan = ReadTestPlanYaml(o.plan);
   const sim::GyroDescription gyro = sim::ReadGyroDescriptionYaml(o.gyro);

@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 
+#include "dtg/app/output_paths.h"
 #include "dtg/calibration.h"
 #include "dtg/error.h"
 #include "dtg/estimators/calibrate.h"
@@ -25,6 +26,9 @@ struct SolveOptions {
 };
 
 int RunSolve(const SolveOptions& o) {
+  app::CheckOutputPaths(
+      {{"measurements", o.measurements}, {"--passport", o.passport}, {"--site", o.site.site_file}},
+      {{"--json", o.json_out}});
   const Site site = o.site.Resolve();
   if (o.method != "joint" && (o.joint.estimate_passport || o.joint.fit_wh || o.loss != "none" ||
                               o.joint.allow_unobservable))

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "cli_common.h"
+#include "dtg/app/output_paths.h"
 #include "dtg/error.h"
 #include "dtg/study/study_output.h"
 #include "dtg/study/study_runner.h"
@@ -37,10 +38,22 @@ std::pair<int, int> ParseShard(const std::string& text) {
   return {static_cast<int>(*k), static_cast<int>(*n)};
 }
 
+// The files a study writes into --out, and --out itself, against its inputs.
+void CheckStudyOutputs(const std::vector<app::NamedPath>& inputs, const std::string& out_dir) {
+  std::vector<app::NamedPath> outputs = {{"--out", out_dir}};
+  for (const char* name :
+       {"trials.csv", "summary.json", "shard.json", "plot.svg", "plot.png", "plot.gp", "plot.dat"})
+    outputs.push_back({"--out", out_dir + "/" + name});
+  app::CheckOutputPaths(inputs, outputs);
+}
+
 int RunStudy(const StudyRunOptions& o) {
   const auto [k, n] = ParseShard(o.shard);
   if (o.threads < 0) ThrowBadInput("cli.threads", "--threads must be >= 0");
+  CheckStudyOutputs({{"study", o.study_file}}, o.out_dir);
   const study::StudySpec spec = study::ReadStudySpec(o.study_file);
+  CheckStudyOutputs({{"study", o.study_file}, {"plan", spec.plan_path}, {"gyro", spec.gyro_path}},
+                    o.out_dir);
   const auto [first, last] = study::ShardRange(spec.TotalTrials(), k, n);
   Progress progress("study " + spec.name, last - first);
   study::RunOptions run;
@@ -64,6 +77,9 @@ int RunStudy(const StudyRunOptions& o) {
 }
 
 int MergeStudy(const StudyMergeOptions& o) {
+  std::vector<app::NamedPath> inputs;
+  for (const std::string& d : o.dirs) inputs.push_back({"shard directory", d});
+  CheckStudyOutputs(inputs, o.out_dir);
   const study::PlotStatus plot = study::MergeStudyOutputs(o.dirs, o.out_dir, !o.no_plots);
   std::cout << "merged " << o.dirs.size() << " shard(s) -> " << o.out_dir << "\n";
   if (!plot.rendered && !o.no_plots)

@@ -1,40 +1,125 @@
 #include "dtg/json_util.h"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
+#include <set>
+#include <vector>
 
 #include "dtg/error.h"
 
 namespace dtg {
 
-nlohmann::json ReadJsonFile(const std::string& path, const std::string& id_prefix) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) ThrowBadInput(id_prefix + ".open", path + ": cannot open");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
+namespace {
+
+constexpr int kMaxJsonDepth = 64;  // a passport is 3 deep; deeper is not a document of ours
+
+// The DOM parser, but a parse error (syntax, or a number that overflows a double, which
+// nlohmann reports as out_of_range 406 without a place) keeps its byte offset instead of
+// throwing, so that the message can give the line and column.
+class PlacedDomParser : public nlohmann::detail::json_sax_dom_parser<nlohmann::json> {
+ public:
+  explicit PlacedDomParser(nlohmann::json& root)
+      : nlohmann::detail::json_sax_dom_parser<nlohmann::json>(root, false) {}
+  bool parse_error(std::size_t position, const std::string& /*last_token*/,
+                   const nlohmann::json::exception& ex) {
+    failed = true;
+    byte = position;
+    what = ex.what();
+    return false;
+  }
+  bool failed = false;
+  std::size_t byte = 0;
+  std::string what;
+};
+
+// The end of the JSON string starting at text[i] == '"' (one past its closing quote).
+std::size_t StringEnd(const std::string& text, std::size_t i) {
+  for (++i; i < text.size(); ++i) {
+    if (text[i] == '\\') {
+      ++i;
+    } else if (text[i] == '"') {
+      return i + 1;
+    }
+  }
+  return text.size();
+}
+
+// nlohmann keeps the last of two equal keys silently; a hand-edited file with one key twice is
+// a mistake. Scans the (already valid) text for keys, so the message has the second one's place.
+void RefuseDuplicateKeys(const std::string& text, const std::string& source,
+                         const std::string& id_prefix) {
+  std::vector<std::set<std::string>> objects;  // keys seen, per open object
+  std::vector<bool> is_object;                 // per open container
+  for (std::size_t i = 0; i < text.size();) {
+    const char c = text[i];
+    if (c == '{' || c == '[') {
+      is_object.push_back(c == '{');
+      if (c == '{') objects.emplace_back();
+      if (static_cast<int>(is_object.size()) > kMaxJsonDepth)
+        ThrowBadInput(id_prefix + ".depth", WhereInText(source, text, i) +
+                                                ": JSON nested deeper than " +
+                                                std::to_string(kMaxJsonDepth) + " levels");
+      ++i;
+    } else if (c == '}' || c == ']') {
+      if (!is_object.empty()) {
+        if (is_object.back()) objects.pop_back();
+        is_object.pop_back();
+      }
+      ++i;
+    } else if (c == '"') {
+      const std::size_t end = StringEnd(text, i);
+      std::size_t after = end;
+      while (after < text.size() && (text[after] == ' ' || text[after] == '\t' ||
+                                     text[after] == '\n' || text[after] == '\r'))
+        ++after;
+      if (after < text.size() && text[after] == ':' && !objects.empty()) {
+        std::string raw = text.substr(i, end - i);
+        // Escaped spellings of one key ("a" and "\u0061") are one key.
+        const std::string key = raw.find('\\') == std::string::npos
+                                    ? raw
+                                    : nlohmann::json::parse(raw).get<std::string>();
+        if (!objects.back().insert(key).second)
+          ThrowBadInput(id_prefix + ".duplicate", WhereInText(source, text, i) + ": key " + raw +
+                                                      " given twice in one object");
+      }
+      i = end;
+    } else {
+      ++i;
+    }
+  }
+}
+
+}  // namespace
+
+nlohmann::json ParseJsonText(const std::string& text, const std::string& source,
+                             const std::string& id_prefix) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
-    ThrowBadInput(id_prefix + ".empty", path + ": empty file");
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    // e.byte is 1-based and points just past the offending character.
-    const size_t at = e.byte == 0 ? 0 : std::min<size_t>(e.byte - 1, text.size());
-    int line = 1, col = 1;
-    for (size_t k = 0; k < at; ++k) {
-      if (text[k] == '\n') {
-        ++line;
-        col = 1;
-      } else {
-        ++col;
+    ThrowBadInput(id_prefix + ".empty", source + ": empty file");
+  nlohmann::json root;
+  PlacedDomParser dom(root);
+  nlohmann::json::sax_parse(text, &dom);
+  if (dom.failed) {
+    // The offset is 1-based and points just past the offending character.
+    const std::size_t at = dom.byte == 0 ? 0 : dom.byte - 1;
+    std::string what = dom.what;
+    for (const char* start : {"parse error", "number overflow"}) {
+      const auto p = what.find(start);
+      if (p != std::string::npos) {
+        what = what.substr(p);
+        break;
       }
     }
-    std::string what = e.what();
-    const auto p = what.find("parse error");
-    if (p != std::string::npos) what = what.substr(p);
-    ThrowBadInput(id_prefix + ".syntax", Where(path, line, col) + ": invalid JSON: " + what);
+    ThrowBadInput(id_prefix + ".syntax", WhereInText(source, text, at) + ": invalid JSON: " + what);
   }
+  RefuseDuplicateKeys(text, source, id_prefix);
+  return root;
+}
+
+nlohmann::json ReadJsonFile(const std::string& path, const InputKind& kind) {
+  return ParseJsonText(ReadInputFile(path, kind), path, kind.id_prefix);
+}
+
+nlohmann::json ReadJsonFile(const std::string& path, const std::string& id_prefix) {
+  return ReadJsonFile(path, InputKind{id_prefix.c_str(), "JSON file", 4 * kMiB});
 }
 
 double JsonNumber(const nlohmann::json& obj, const std::string& key, const std::string& where,

@@ -1,12 +1,13 @@
 #include "dtg/measurements.h"
 
+#include <cctype>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <sstream>
 
 #include "dtg/atomic_file.h"
 #include "dtg/error.h"
+#include "dtg/input_file.h"
 #include "dtg/text_number.h"
 
 namespace dtg {
@@ -14,6 +15,27 @@ namespace dtg {
 namespace {
 
 constexpr double kMaxAngle_deg = 360.0;
+// Physical limits (docs/formats.md, measurements CSV). A DTG's torquer currents are tens of mA;
+// 10 A is no torquer. Below 1 pA or above 1 A a sigma is a unit error, and 1e308 squares to inf.
+constexpr double kMaxCurrent_mA = 1e4;
+constexpr double kMinSigma_mA = 1e-9, kMaxSigma_mA = 1e3;
+constexpr double kMaxLock_arcsec = 3600.0;  // as --lock-repeatability-arcsec
+constexpr double kMaxTime_s = 1e10;         // ~300 years
+constexpr long kMaxSamples = 1'000'000'000'000L;
+
+bool IsDigits(const std::string& t, bool sign) {
+  std::size_t i = sign && !t.empty() && (t[0] == '-' || t[0] == '+') ? 1 : 0;
+  if (i >= t.size()) return false;
+  for (; i < t.size(); ++i)
+    if (!std::isdigit(static_cast<unsigned char>(t[i]))) return false;
+  return true;
+}
+
+// "1,5": a decimal comma, the digits after it starting the next field.
+bool LooksLikeDecimalComma(const std::string& whole, const std::string& fraction) {
+  const std::size_t e = fraction.find_first_of("eE");
+  return IsDigits(whole, true) && IsDigits(fraction.substr(0, e), false);
+}
 
 struct Field {
   std::string text;
@@ -131,6 +153,14 @@ MeasurementSet ParseMeasurementsCsv(const std::string& text, const std::string& 
     if (IsBlank(line) || line[line.find_first_not_of(" \t")] == '#') continue;
     std::vector<Field> fields = SplitCsvLine(line, source, line_no);
     if (header.empty()) {
+      for (const char* d : {";", "\t"})
+        if (fields.size() == 1 && line.find(d[0]) != std::string::npos)
+          ThrowBadInput("csv.delimiter",
+                        Where(source, line_no, static_cast<int>(line.find(d[0])) + 1) +
+                            ": the header is separated by " +
+                            (d[0] == ';' ? std::string("';'") : std::string("tabs")) +
+                            "; dtg-measurements/1 separates fields by ',' and writes decimals "
+                            "with a point");
       header = fields;
       header_line = line_no;
       for (size_t k = 0; k < header.size(); ++k) {
@@ -153,6 +183,17 @@ MeasurementSet ParseMeasurementsCsv(const std::string& text, const std::string& 
             Where(source, line_no, 1) + ": give both sigma_Jx_mA and sigma_Jy_mA, or neither");
       continue;
     }
+    // Extra fields made of digits: a decimal comma split a number. The rightmost pair is
+    // reported, since angles (left) are mostly whole and currents (right) never are.
+    if (fields.size() > header.size())
+      for (std::size_t k = fields.size() - 1; k-- > 0;)
+        if (LooksLikeDecimalComma(fields[k].text, fields[k + 1].text))
+          ThrowBadInput("csv.decimal-comma",
+                        Where(source, line_no, fields[k].column) + ": '" + fields[k].text + "," +
+                            fields[k + 1].text + "' looks like a decimal comma (the row has " +
+                            std::to_string(fields.size()) + " fields, the header " +
+                            std::to_string(header.size()) + "); write decimals with a point: " +
+                            fields[k].text + "." + fields[k + 1].text);
     if (fields.size() != header.size())
       ThrowBadInput("csv.ragged",
                     Where(source, line_no, fields.back().column) + ": " +
@@ -168,16 +209,24 @@ MeasurementSet ParseMeasurementsCsv(const std::string& text, const std::string& 
     auto number = [&](const char* name) {
       const Field& f = field(name);
       const std::optional<double> v = ParseFiniteDouble(f.text);
-      if (!v)
-        ThrowBadInput("csv.number", Where(source, line_no, f.column) + ": " + name + " = '" +
-                                        f.text + "' is not a finite number");
+      if (!v) {
+        const std::size_t comma = f.text.find(',');
+        const bool decimal_comma =
+            comma != std::string::npos &&
+            LooksLikeDecimalComma(f.text.substr(0, comma), f.text.substr(comma + 1));
+        ThrowBadInput(decimal_comma ? "csv.decimal-comma" : "csv.number",
+                      Where(source, line_no, f.column) + ": " + name + " = '" + f.text +
+                          (decimal_comma ? "' has a decimal comma; write decimals with a point"
+                                         : "' is not a finite number"));
+      }
       return *v;
     };
-    auto non_negative = [&](const char* name) {
+    auto bounded = [&](const char* name, double lo, double hi, const char* unit) {
       const double v = number(name);
-      if (v < 0)
+      if (!(v >= lo && v <= hi))
         ThrowBadInput("csv.range", Where(source, line_no, field(name).column) + ": " + name +
-                                       " must not be negative");
+                                       " = " + field(name).text + " is outside [" +
+                                       FormatDouble(lo) + ", " + FormatDouble(hi) + "] " + unit);
       return v;
     };
     auto angle = [&](const char* name) {
@@ -195,31 +244,37 @@ MeasurementSet ParseMeasurementsCsv(const std::string& text, const std::string& 
     r.theta_deg = angle("theta_deg");
     r.phi_deg = angle("phi_deg");
     if (col.count("base_azimuth_deg")) r.base_azimuth_deg = angle("base_azimuth_deg");
-    r.J_mA = {number("Jx_mA"), number("Jy_mA")};
+    r.J_mA = {bounded("Jx_mA", -kMaxCurrent_mA, kMaxCurrent_mA, "mA"),
+              bounded("Jy_mA", -kMaxCurrent_mA, kMaxCurrent_mA, "mA")};
     if (col.count("lock_repeatability_arcsec"))
-      r.lock_repeatability_arcsec = non_negative("lock_repeatability_arcsec");
+      r.lock_repeatability_arcsec =
+          bounded("lock_repeatability_arcsec", 0.0, kMaxLock_arcsec, "arcsec");
     if (col.count("sigma_Jx_mA")) {
       const Eigen::Vector2d s(number("sigma_Jx_mA"), number("sigma_Jy_mA"));
       // A row whose samples did not scatter (sigma 0) still has the lock term to come.
       const bool lock = r.lock_repeatability_arcsec && *r.lock_repeatability_arcsec > 0.0;
-      for (int k = 0; k < 2; ++k)
+      for (int k = 0; k < 2; ++k) {
+        const std::string at =
+            Where(source, line_no, field(k ? "sigma_Jy_mA" : "sigma_Jx_mA").column);
         if (!(s(k) > 0.0) && !(lock && s(k) == 0.0))
-          ThrowBadInput(
-              "csv.range",
-              Where(source, line_no, field(k ? "sigma_Jy_mA" : "sigma_Jx_mA").column) +
-                  (lock ? ": sigma must not be negative (mA)" : ": sigma must be positive (mA)"));
+          ThrowBadInput("csv.range", at + (lock ? ": sigma must not be negative (mA)"
+                                                : ": sigma must be positive (mA)"));
+        if (s(k) != 0.0 && !(s(k) >= kMinSigma_mA && s(k) <= kMaxSigma_mA))
+          ThrowBadInput("csv.range", at + ": sigma = " + FormatDouble(s(k)) +
+                                         " mA is outside [1e-9, 1000] mA (a unit error?)");
+      }
       r.sigma_J_mA = s;
     }
     if (col.count("samples")) {
       const Field& f = field("samples");
       const std::optional<long> n = ParseLong(f.text);
-      if (!n || *n < 1)
+      if (!n || *n < 1 || *n > kMaxSamples)
         ThrowBadInput("csv.number", Where(source, line_no, f.column) + ": samples = '" + f.text +
                                         "' is not a positive whole number");
       r.samples = *n;
     }
-    if (col.count("duration_s")) r.duration_s = non_negative("duration_s");
-    if (col.count("t_start_s")) r.t_start_s = number("t_start_s");
+    if (col.count("duration_s")) r.duration_s = bounded("duration_s", 0.0, kMaxTime_s, "s");
+    if (col.count("t_start_s")) r.t_start_s = bounded("t_start_s", -kMaxTime_s, kMaxTime_s, "s");
     set.rows.push_back(r);
   }
   if (header.empty()) ThrowBadInput("csv.empty", source + ": no header row (only comments?)");
@@ -229,11 +284,7 @@ MeasurementSet ParseMeasurementsCsv(const std::string& text, const std::string& 
 }
 
 MeasurementSet ReadMeasurementsCsv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) ThrowBadInput("csv.open", path + ": cannot open measurements file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ParseMeasurementsCsv(ss.str(), path);
+  return ParseMeasurementsCsv(ReadInputFile(path, kMeasurementsInput), path);
 }
 
 std::string FormatMeasurementsCsv(const MeasurementSet& set, const std::string& comment) {

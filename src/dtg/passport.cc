@@ -11,6 +11,7 @@ namespace dtg {
 
 namespace {
 constexpr double kMaxPassportAngle_deg = 30.0;
+constexpr double kMinSigma_deg = 1e-9;
 const char* const kAngleKeys[3] = {"alpha_deg", "beta_deg", "gamma_deg"};
 const char* const kSigmaKeys[3] = {"sigma_alpha_deg", "sigma_beta_deg", "sigma_gamma_deg"};
 }  // namespace
@@ -21,7 +22,7 @@ std::array<double, 3> StandPassport::AnglesRad(const std::string& label) const {
 }
 
 StandPassport ReadPassportJson(const std::string& path) {
-  const nlohmann::json j = ReadJsonFile(path, "passport");
+  const nlohmann::json j = ReadJsonFile(path, kPassportInput);
   if (!j.is_object()) ThrowBadInput("passport.schema", path + ": expected a JSON object");
   if (!j.contains("format") || j["format"] != "dtg-stand-passport/1")
     ThrowBadInput("passport.format", path + ": \"format\" must be \"dtg-stand-passport/1\"");
@@ -53,8 +54,11 @@ StandPassport ReadPassportJson(const std::string& path) {
       entry.angles_rad[k] = a * kDegToRad;
       if (e.contains(kSigmaKeys[k])) {
         const double s = JsonNumber(e, kSigmaKeys[k], where, "passport.value");
-        if (!(s > 0.0))
-          ThrowBadInput("passport.range", where + "/" + kSigmaKeys[k] + ": must be positive");
+        // Above 30 deg a prior says nothing about an angle limited to +-30 deg; below 1e-9 deg
+        // (4 microarcsec) its weight overflows the fit.
+        if (!(s >= kMinSigma_deg && s <= kMaxPassportAngle_deg))
+          ThrowBadInput("passport.range",
+                        where + "/" + kSigmaKeys[k] + ": must be positive, in [1e-9, 30] deg");
         entry.sigma_rad[k] = s * kDegToRad;
       }
     }

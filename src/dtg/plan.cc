@@ -3,13 +3,13 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 
 #include "dtg/error.h"
+#include "dtg/input_file.h"
 #include "dtg/text_number.h"
+#include "dtg/yaml_util.h"
 
 namespace dtg {
 
@@ -27,6 +27,13 @@ double TestPlan::MeasuringTime_s() const {
 }
 
 namespace {
+
+// Physical limits (docs/formats.md, test plan): a stand samples at most at 100 kHz and dwells
+// at most ~11 days at one position; below 0.01 s (or one sample) a position measures nothing.
+constexpr double kMinRate_hz = 0.01, kMaxRate_hz = 1e5;
+constexpr double kMinDwell_s = 0.01, kMaxTime_s = 1e6;
+constexpr double kMaxSamplesPerPosition = 1e7;  // the simulator holds a position's samples
+constexpr double kMaxVisits = 1e5;              // years of stand time
 
 class PlanReader {
  public:
@@ -67,10 +74,21 @@ class PlanReader {
     return v;
   }
 
-  double Positive(const YAML::Node& map, const char* key, double fallback) {
+  // A value in [lo, hi] (unit for the message).
+  double Bounded(const YAML::Node& map, const char* key, double fallback, double lo, double hi,
+                 const char* unit) {
     const double v = Number(map, key, fallback);
-    if (!(v > 0.0)) ThrowBadInput("plan.range", At(map[key]) + ": " + key + " must be positive");
+    if (!(v >= lo && v <= hi))
+      ThrowBadInput("plan.range", At(map[key] ? map[key] : map) + ": " + key + " = " +
+                                      FormatDouble(v) + " is outside [" + FormatDouble(lo) + ", " +
+                                      FormatDouble(hi) + "] " + unit);
     return v;
+  }
+  double Dwell(const YAML::Node& map, double fallback) {
+    return Bounded(map, "dwell_s", fallback, kMinDwell_s, kMaxTime_s, "s");
+  }
+  double Settle(const YAML::Node& map, double fallback) {
+    return Bounded(map, "settle_s", fallback, 0.0, kMaxTime_s, "s");
   }
 
   std::string Text(const YAML::Node& map, const char* key) {
@@ -91,10 +109,9 @@ class PlanReader {
       ThrowBadInput("plan.format", At(root) + ": format must be dtg-test-plan/1");
     TestPlan plan;
     plan.name = root["name"] ? Text(root, "name") : "plan";
-    plan.sample_rate_hz = Positive(root, "sample_rate_hz", 100.0);
-    const double dwell = Positive(root, "dwell_s", 60.0);
-    const double settle = Number(root, "settle_s", 30.0);
-    if (settle < 0) ThrowBadInput("plan.range", At(root["settle_s"]) + ": settle_s must be >= 0");
+    plan.sample_rate_hz = Bounded(root, "sample_rate_hz", 100.0, kMinRate_hz, kMaxRate_hz, "Hz");
+    const double dwell = Dwell(root, 60.0);
+    const double settle = Settle(root, 30.0);
 
     std::vector<double> azimuths = {0.0};
     if (const YAML::Node az = root["base_azimuths_deg"]) {
@@ -125,8 +142,8 @@ class PlanReader {
       ps.id = Text(s, "id");
       if (!ids.insert(ps.id).second)
         ThrowBadInput("plan.duplicate", At(s["id"]) + ": start id '" + ps.id + "' used twice");
-      const double s_dwell = Positive(s, "dwell_s", dwell);
-      const double s_settle = Number(s, "settle_s", settle);
+      const double s_dwell = Dwell(s, dwell);
+      const double s_settle = Settle(s, settle);
       const YAML::Node positions = s["positions"];
       if (!positions || !positions.IsSequence() || positions.size() == 0)
         ThrowBadInput("plan.schema", At(s) + ": 'positions' must be a non-empty list");
@@ -136,9 +153,13 @@ class PlanReader {
         pp.label = Text(p, "label");
         pp.theta_deg = Angle(p, "theta_deg", 0, true);
         pp.phi_deg = Angle(p, "phi_deg", 0, true);
-        pp.dwell_s = Positive(p, "dwell_s", s_dwell);
-        pp.settle_s = Number(p, "settle_s", s_settle);
-        if (pp.settle_s < 0) ThrowBadInput("plan.range", At(p) + ": settle_s must be >= 0");
+        pp.dwell_s = Dwell(p, s_dwell);
+        pp.settle_s = Settle(p, s_settle);
+        const double samples = pp.dwell_s * plan.sample_rate_hz;
+        if (samples < 1.0 || samples > kMaxSamplesPerPosition)
+          ThrowBadInput("plan.range", At(p) +
+                                          ": dwell_s x sample_rate_hz = " + FormatDouble(samples) +
+                                          " samples at this position, outside [1, 1e7]");
         auto [it, inserted] =
             label_angles.emplace(pp.label, std::make_pair(pp.theta_deg, pp.phi_deg));
         if (!inserted && it->second != std::make_pair(pp.theta_deg, pp.phi_deg))
@@ -154,6 +175,14 @@ class PlanReader {
       }
       base.push_back(ps);
     }
+    double visits = 0;
+    for (const PlannedStart& s : base) visits += static_cast<double>(s.positions.size());
+    visits *= static_cast<double>(azimuths.size()) * repeats;
+    if (visits > kMaxVisits)
+      ThrowBadInput("plan.range", At(root) + ": the plan expands to " + FormatDouble(visits) +
+                                      " position visits (positions x base azimuths x repeats), "
+                                      "more than " +
+                                      FormatDouble(kMaxVisits));
     const bool many = azimuths.size() > 1 || repeats > 1;
     for (int r = 1; r <= repeats; ++r)
       for (double az : azimuths)
@@ -179,12 +208,7 @@ class PlanReader {
 TestPlan ParseTestPlanYaml(const std::string& text, const std::string& source) {
   if (text.find('\0') != std::string::npos)
     ThrowBadInput("plan.binary", source + ": NUL byte: not a YAML text file");
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    ThrowBadInput("plan.syntax", Where(source, e.mark.line + 1, e.mark.column + 1) + ": " + e.msg);
-  }
+  const YAML::Node root = LoadConfigYaml(text, source, "plan");
   if (!root || root.IsNull()) ThrowBadInput("plan.empty", source + ": empty plan");
   try {
     return PlanReader(source).Read(root);
@@ -194,11 +218,7 @@ TestPlan ParseTestPlanYaml(const std::string& text, const std::string& source) {
 }
 
 TestPlan ReadTestPlanYaml(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) ThrowBadInput("plan.open", path + ": cannot open plan file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ParseTestPlanYaml(ss.str(), path);
+  return ParseTestPlanYaml(ReadInputFile(path, kPlanInput), path);
 }
 
 }  // namespace dtg

@@ -6,10 +6,12 @@
 #include <GeographicLib/NormalGravity.hpp>
 
 #include <cmath>
-#include <fstream>
 
 #include "dtg/error.h"
+#include "dtg/input_file.h"
+#include "dtg/text_number.h"
 #include "dtg/units.h"
+#include "dtg/yaml_util.h"
 
 namespace dtg {
 
@@ -66,25 +68,16 @@ Site MakeSite(double latitude_deg, double height_m, std::optional<double> g_mps2
   return s;
 }
 
-Site ReadSiteYaml(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) ThrowBadInput("site.open", path + ": cannot open site file");
-  YAML::Node root;
-  try {
-    root = YAML::Load(in);
-  } catch (const YAML::Exception& e) {
-    ThrowBadInput("site.syntax", Where(path, e.mark.line + 1, e.mark.column + 1) + ": " + e.msg);
-  }
+namespace {
+
+Site ReadSiteRoot(const YAML::Node& root, const std::string& path) {
   if (!root.IsMap()) ThrowBadInput("site.syntax", path + ": expected a mapping with latitude_deg");
   auto number = [&](const char* key) -> std::optional<double> {
     const YAML::Node n = root[key];
     if (!n) return std::nullopt;
-    try {
-      return n.as<double>();
-    } catch (const YAML::Exception&) {
-      ThrowBadInput("site.value", Where(path, n.Mark().line + 1, n.Mark().column + 1) + ": " + key +
-                                      " must be a number");
-    }
+    const std::optional<double> v = n.IsScalar() ? ParseFiniteDouble(n.Scalar()) : std::nullopt;
+    if (!v) ThrowBadInput("site.value", YamlAt(path, n) + ": " + key + " must be a finite number");
+    return v;
   };
   const YAML::Node lat = root["latitude_deg"];
   if (!lat || !lat.IsScalar())
@@ -102,6 +95,17 @@ Site ReadSiteYaml(const std::string& path) {
     return MakeSite(lat_deg, number("height_m").value_or(0.0), number("g_mps2"));
   } catch (const Error& e) {
     ThrowBadInput(e.id(), path + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+Site ReadSiteYaml(const std::string& path) {
+  const YAML::Node root = LoadConfigYaml(ReadInputFile(path, kSiteInput), path, "site");
+  try {
+    return ReadSiteRoot(root, path);
+  } catch (const YAML::Exception& e) {  // a key that is not text, a value of the wrong shape
+    ThrowBadInput("site.schema", Where(path, e.mark.line + 1, e.mark.column + 1) + ": " + e.msg);
   }
 }
 

@@ -152,7 +152,7 @@ TEST(Plan, ErrorsNameLineAndColumn) {
               ParseTestPlanYaml("format: dtg-test-plan/1\ndwell_s: -1\n" + head.substr(24) +
                                     "      - {label: 1A, theta_deg: 0, phi_deg: 0}\n",
                                 "p.yaml");
-            }).find("dwell_s must be positive"),
+            }).find("dwell_s = -1 is outside"),
             std::string::npos);
 }
 

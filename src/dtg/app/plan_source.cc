@@ -1,10 +1,8 @@
 #include "dtg/app/plan_source.h"
 
-#include <fstream>
-#include <sstream>
-
 #include "dtg/app/shipped_data.h"
 #include "dtg/error.h"
+#include "dtg/input_file.h"
 
 namespace dtg::app {
 
@@ -14,15 +12,10 @@ std::string LoadPlanText(const std::string& plan_file, std::string* source) {
   const std::string path =
       plan_file.empty() ? FindShippedData("plans/eight-position.yaml") : plan_file;
   if (!path.empty()) {
-    std::ifstream in(path);
-    if (in) {
-      std::stringstream text;
-      text << in.rdbuf();
-      *source = path;
-      return text.str();
-    }
+    std::string text = ReadInputFile(path, kPlanInput);
+    *source = path;
+    return text;
   }
-  if (!plan_file.empty()) ThrowBadInput("plan.open", plan_file + ": cannot open the plan file");
   *source = "embedded eight-position plan";
   return kEmbeddedEightPositionPlan;
 }

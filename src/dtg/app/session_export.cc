@@ -11,7 +11,16 @@ namespace dtg::app {
 hw::ExportResult ExportStoredSession(const SessionExportRequest& r) {
   hw::Archive archive(r.archive, false);
   const std::optional<hw::SessionRecord> session = archive.FindSession(r.session);
-  if (!session) ThrowBadInput("archive.no-session", r.archive + ": no session '" + r.session + "'");
+  if (!session) {
+    std::string names;
+    for (const hw::SessionRecord& s : archive.Sessions())
+      names += (names.empty() ? "" : ", ") + s.name;
+    ThrowBadInput(
+        "archive.no-session",
+        r.archive + ": no session '" + r.session + "' (" +
+            (names.empty() ? std::string("the archive has no sessions") : "sessions: " + names) +
+            ")");
+  }
   return hw::ExportSession(archive, *session,
                            SessionExportOptions(*session, r.batches, r.lock_repeatability_arcsec));
 }

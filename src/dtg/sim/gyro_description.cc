@@ -3,13 +3,13 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 
 #include "dtg/error.h"
+#include "dtg/input_file.h"
 #include "dtg/text_number.h"
+#include "dtg/yaml_util.h"
 
 namespace dtg::sim {
 
@@ -19,9 +19,12 @@ double GyroNoise::AdcStep_mA() const {
 
 namespace {
 
-std::string At(const std::string& source, const YAML::Node& n) {
-  return Where(source, n.Mark().line + 1, n.Mark().column + 1);
-}
+std::string At(const std::string& source, const YAML::Node& n) { return YamlAt(source, n); }
+
+constexpr double kMaxModelValue = 1e4;       // deg/h/mA, deg/h/g, deg/h/g^2, deg/h
+constexpr double kMaxCurrentSigma_mA = 1e3;  // white noise of one sample
+constexpr double kMaxCurrent_mA = 1e4;       // ADC full scale
+constexpr double kMaxLock_arcsec = 3600;     // as --lock-repeatability-arcsec
 
 // Where each numeric key goes; one table so that the reader, the error message listing the
 // allowed keys and the documentation cannot drift apart.
@@ -92,12 +95,30 @@ void ValidateGyroDescription(const GyroDescription& g, const std::string& where)
     ThrowBadInput("gyro.scale", where +
                                     ": the scale matrix K = [[Kx, Kxy], [Kyx, Ky]] must have "
                                     "Kx > 0, Ky > 0 and det K > 0 (a torquer that works)");
+  // Physical limits (docs/formats.md, gyro description): a DTG's scale factors are ~10-1000
+  // deg/h/mA and its drifts a few deg/h; 1e4 in each unit is beyond any gyro, and larger values
+  // overflow the simulator's sums of squares instead of simulating anything.
+  for (const ParameterInfo& info : kGyroParameterTable)
+    if (!(std::fabs(p.Value(info)) <= kMaxModelValue))
+      ThrowBadInput("gyro.range", where + ": " + info.name + " = " + FormatDouble(p.Value(info)) +
+                                      " " + info.unit + " is beyond +-1e4");
+  for (const ParameterInfo& info : kStartDriftTable)
+    if (!(std::fabs(g.w0_mean_deg_h(info.index)) <= kMaxModelValue))
+      ThrowBadInput("gyro.range", where + ": " + info.name + " is beyond +-1e4 deg/h");
   const GyroNoise& n = g.noise;
-  if (n.noise_current_sigma_mA < 0 || n.turn_on_spread_deg_h < 0 ||
-      n.drift_random_walk_deg_h_per_rth < 0 || n.lock_repeatability_arcsec < 0)
-    ThrowBadInput("gyro.range", where +
-                                    ": noise sigmas, spread, random walk and lock "
-                                    "repeatability must be >= 0");
+  const struct {
+    const char* key;
+    double value, max;
+  } noise[] = {
+      {"noise_current_sigma_mA", n.noise_current_sigma_mA, kMaxCurrentSigma_mA},
+      {"turn_on_spread_deg_h", n.turn_on_spread_deg_h, kMaxModelValue},
+      {"drift_random_walk_deg_h_per_rth", n.drift_random_walk_deg_h_per_rth, kMaxModelValue},
+      {"lock_repeatability_arcsec", n.lock_repeatability_arcsec, kMaxLock_arcsec},
+      {"adc_range_mA", n.adc_range_mA, kMaxCurrent_mA}};
+  for (const auto& k : noise)
+    if (!(k.value >= 0 && k.value <= k.max))
+      ThrowBadInput("gyro.range", where + ": " + k.key + " = " + FormatDouble(k.value) +
+                                      " is outside [0, " + FormatDouble(k.max) + "]");
   if (n.adc_bits < 0 || n.adc_bits > 24)
     ThrowBadInput("gyro.range", where + ": adc_bits must be in 0..24");
   if (n.adc_bits > 0 && !(n.adc_range_mA > 0))
@@ -109,12 +130,7 @@ void ValidateGyroDescription(const GyroDescription& g, const std::string& where)
 GyroDescription ParseGyroDescriptionYaml(const std::string& text, const std::string& source) {
   if (text.find('\0') != std::string::npos)
     ThrowBadInput("gyro.binary", source + ": NUL byte: not a YAML text file");
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    ThrowBadInput("gyro.syntax", Where(source, e.mark.line + 1, e.mark.column + 1) + ": " + e.msg);
-  }
+  const YAML::Node root = LoadConfigYaml(text, source, "gyro");
   if (!root || root.IsNull()) ThrowBadInput("gyro.empty", source + ": empty gyro description");
   try {
     return ReadRoot(root, source);
@@ -124,11 +140,7 @@ GyroDescription ParseGyroDescriptionYaml(const std::string& text, const std::str
 }
 
 GyroDescription ReadGyroDescriptionYaml(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) ThrowBadInput("gyro.open", path + ": cannot open gyro description");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ParseGyroDescriptionYaml(ss.str(), path);
+  return ParseGyroDescriptionYaml(ReadInputFile(path, kGyroInput), path);
 }
 
 }  // namespace dtg::sim

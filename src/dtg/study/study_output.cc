@@ -23,11 +23,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string ReadAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) ThrowBadInput("study.open", path + ": cannot open");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return ReadInputFile(path, InputKind{"study.merge", "trials file", 256 * kMiB});
 }
 
 std::vector<std::string> SplitComma(const std::string& line) {

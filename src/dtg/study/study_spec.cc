@@ -5,12 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include "dtg/error.h"
+#include "dtg/input_file.h"
 #include "dtg/text_number.h"
+#include "dtg/yaml_util.h"
 
 namespace dtg::study {
 
@@ -79,7 +79,15 @@ void CheckAxisValue(const std::string& src, const YAML::Node& n, const std::stri
   };
   if (axis == "adc_bits" && (v < 0 || v > 24 || v != std::floor(v))) fail("a whole number 0..24");
   if (axis == "repeats" && (v < 1 || v > 100 || v != std::floor(v))) fail("a whole number 1..100");
-  if (axis == "dwell_s" && !(v > 0)) fail("must be positive");
+  // The same physical limits as the gyro description and the plan (docs/formats.md).
+  if (axis == "dwell_s" && !(v >= 0.01 && v <= 1e6)) fail("must lie in [0.01, 1e6] s");
+  if (axis == "noise_current_sigma_mA" && v > 1e3) fail("must not exceed 1000 mA");
+  if ((axis == "turn_on_spread_deg_h" || axis == "drift_random_walk_deg_h_per_rth") && v > 1e4)
+    fail("must not exceed 1e4");
+  if (axis == "lock_repeatability_arcsec" && v > 3600) fail("must not exceed 3600 arcsec");
+  if (axis == "passport_error_deg" && v > 30) fail("must not exceed 30 deg");
+  if (axis == "base_azimuth_error_deg" && std::fabs(v) > 360) fail("must lie in [-360, 360] deg");
+  if (axis == "latitude_error_deg" && std::fabs(v) > 90) fail("must lie in [-90, 90] deg");
   if (axis == "misalignment_deg" && (v < 0 || v > 30)) fail("must lie in [0, 30] deg");
   if (axis == "base_azimuth_deg" && std::fabs(v) > 360) fail("must lie in [-360, 360] deg");
   if (axis != "base_azimuth_error_deg" && axis != "latitude_error_deg" &&
@@ -107,19 +115,10 @@ StudySpec ReadStudySpec(const std::string& path) {
 }
 
 StudySpec ReadStudySpecText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) ThrowBadInput("study.open", path + ": cannot open study file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
   StudySpec s;
   s.source = path;
-  s.text = ss.str();
-  YAML::Node root;
-  try {
-    root = YAML::Load(s.text);
-  } catch (const YAML::Exception& e) {
-    ThrowBadInput("study.syntax", Where(path, e.mark.line + 1, e.mark.column + 1) + ": " + e.msg);
-  }
+  s.text = ReadInputFile(path, kStudyInput);
+  const YAML::Node root = LoadConfigYaml(s.text, path, "study");
   if (!root.IsMap()) ThrowBadInput("study.syntax", path + ": expected a mapping (dtg-study/1)");
   const std::set<std::string> keys = {"format",
                                       "name",
@@ -163,6 +162,8 @@ StudySpec ReadStudySpecText(const std::string& path) {
   if (std::fabs(s.latitude_deg) > 90)
     ThrowBadInput("study.range", At(path, root["latitude_deg"]) + ": latitude outside [-90, 90]");
   if (root["height_m"]) s.height_m = Number(path, root["height_m"], "height_m");
+  if (s.height_m < -12000 || s.height_m > 10000)  // as the site file
+    ThrowBadInput("study.range", At(path, root["height_m"]) + ": height outside [-12000, 10000] m");
   const YAML::Node methods = need("methods");
   if (!methods.IsSequence() || methods.size() == 0)
     ThrowBadInput("study.schema", At(path, methods) + ": methods must be a non-empty list");

@@ -1,0 +1,24 @@
+// An output path that names an input (or another output, or the archive) would destroy it:
+// `export a.db --session S --csv a.db` turned the archive into a CSV. Every command checks its
+// paths here before reading or writing anything.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace dtg::app {
+
+// A path and the option that gave it ("--csv", "archive"), for the message. Empty paths (an
+// option not given) are skipped.
+struct NamedPath {
+  std::string option;
+  std::string path;
+};
+
+// Throws dtg::Error (bad input, id `cli.output-clash`, naming both options and the path) when an
+// output is the same file as an input or as another output: the same st_dev and st_ino when both
+// exist (hard links, symlinks, `./a` and `a`), else the same canonical path (an output that does
+// not exist yet).
+void CheckOutputPaths(const std::vector<NamedPath>& inputs, const std::vector<NamedPath>& outputs);
+
+}  // namespace dtg::app
