@@ -259,9 +259,11 @@ MeasurementSet ParseMeasurementsCsv(const std::string& text, const std::string& 
         if (!(s(k) > 0.0) && !(lock && s(k) == 0.0))
           ThrowBadInput("csv.range", at + (lock ? ": sigma must not be negative (mA)"
                                                 : ": sigma must be positive (mA)"));
-        if (s(k) != 0.0 && !(s(k) >= kMinSigma_mA && s(k) <= kMaxSigma_mA))
-          ThrowBadInput("csv.range", at + ": sigma = " + FormatDouble(s(k)) +
-                                         " mA is outside [1e-9, 1000] mA (a unit error?)");
+        // On a lock row the lock term comes on top, so a sigma of (nearly) 0 is what an export
+        // of noise-free samples writes; elsewhere 1 pA is the smallest a weight may come from.
+        if (!(s(k) <= kMaxSigma_mA) || (!lock && s(k) < kMinSigma_mA))
+          ThrowBadInput("csv.range", at + ": sigma = " + FormatDouble(s(k)) + " mA is outside [" +
+                                         (lock ? "0" : "1e-9") + ", 1000] mA (a unit error?)");
       }
       r.sigma_J_mA = s;
     }

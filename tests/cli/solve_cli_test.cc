@@ -138,7 +138,7 @@ std::vector<BadCase> BadCsvCases() {
       {"angle_out_of_range", range, "bad.csv:3:9: phi_deg = 900"},
       {"label_two_angles", dup_label, "bad.csv:3: position '1A'"},
       {"empty_field", empty_field, "bad.csv:3:4: empty position"},
-      {"binary", garbage, "bad.csv:1:1: control byte"},
+      {"binary", garbage, "bad.csv:1:7: NUL byte"},  // the reader stops at the first NUL
       {"one_sigma_column",
        "start,position,theta_deg,phi_deg,Jx_mA,Jy_mA,sigma_Jx_mA\ns1,1A,0,0,1,2,0.1\n",
        "bad.csv:1:1: give both sigma_Jx_mA and sigma_Jy_mA"},

@@ -118,7 +118,7 @@ void ValidateGyroDescription(const GyroDescription& g, const std::string& where)
   for (const auto& k : noise)
     if (!(k.value >= 0 && k.value <= k.max))
       ThrowBadInput("gyro.range", where + ": " + k.key + " = " + FormatDouble(k.value) +
-                                      " is outside [0, " + FormatDouble(k.max) + "]");
+                                      ": must be >= 0 and at most " + FormatDouble(k.max));
   if (n.adc_bits < 0 || n.adc_bits > 24)
     ThrowBadInput("gyro.range", where + ": adc_bits must be in 0..24");
   if (n.adc_bits > 0 && !(n.adc_range_mA > 0))
