@@ -75,7 +75,7 @@ void RefuseDuplicateKeys(const std::string& text, const std::string& source,
         std::string raw = text.substr(i, end - i);
         // Escaped spellings of one key ("a" and "\u0061") are one key.
         const std::string key = raw.find('\\') == std::string::npos
-                                    ? raw
+                                    ? raw.substr(1, raw.size() - 2)
                                     : nlohmann::json::parse(raw).get<std::string>();
         if (!objects.back().insert(key).second)
           ThrowBadInput(id_prefix + ".duplicate", WhereInText(source, text, i) + ": key " + raw +

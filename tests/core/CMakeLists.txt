@@ -1,4 +1,4 @@
 dtg_add_test(core_model_test SOURCES model_test.cc)
-dtg_add_test(core_io_test SOURCES io_test.cc)
+dtg_add_test(core_io_test SOURCES io_test.cc input_file_test.cc)
 dtg_add_test(core_parameters_test SOURCES parameters_test.cc)
 dtg_add_test(core_current_model_test SOURCES current_model_test.cc)
