@@ -1,4 +1,5 @@
 // dtgcal emulator --tcp 127.0.0.1:PORT | --pty [--gyro G.yaml] [--time-scale X] [--faults SPEC]
+//                 [--idle-timeout-s S]
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -26,6 +27,7 @@ struct EmulatorOptions {
   std::string model = "physics";
   bool manual_base = false;  // as a real stand: no STAND:BASE
   double sample_rate_hz = 100.0;
+  double idle_timeout_s = hw::protocol::EmulatorServer::kDefaultIdleTimeout_s;
   long seed = 1;
   SiteOptions site;
 };
@@ -52,7 +54,8 @@ int RunEmulator(const EmulatorOptions& o) {
     plan = ParseTestPlanYaml(app::LoadPlanText(o.plan_file, &source), source);
   }
   plan.sample_rate_hz = o.sample_rate_hz;
-  hw::protocol::EmulatorServer server(hw::MakeSimRig(s, plan), faults, !o.manual_base);
+  hw::protocol::EmulatorServer server(hw::MakeSimRig(s, plan), faults, !o.manual_base,
+                                      o.idle_timeout_s);
   const std::string address = o.pty ? server.OpenPty() : server.ListenTcp(o.tcp);
   std::printf("listening on %s\n", address.c_str());
   std::fflush(stdout);
@@ -92,6 +95,11 @@ void RegisterEmulator(CLI::App& app, Action* action) {
   sub->add_option("--sample-rate", o->sample_rate_hz, "torquer-current samples per second, Hz")
       ->default_val(100.0);
   sub->add_option("--seed", o->seed, "seed of every random draw")->default_val(1);
+  sub->add_option("--idle-timeout-s", o->idle_timeout_s,
+                  "TCP: drop a client that sends and reads nothing for this many seconds, so that "
+                  "a dead or idle host cannot hold the stand (0: never)")
+      ->default_val(hw::protocol::EmulatorServer::kDefaultIdleTimeout_s)
+      ->check(CLI::Range(0.0, 86400.0));
   o->site.Register(sub);
   sub->callback([o, action] { *action = [o] { return RunEmulator(*o); }; });
 }

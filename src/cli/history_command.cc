@@ -20,7 +20,7 @@ struct HistoryOptions {
 };
 
 int RunHistory(const HistoryOptions& o) {
-  hw::Archive archive(o.archive, false);
+  hw::Archive archive(o.archive, hw::OpenMode::kReadOnly);
   std::string out = fmt::format("{:<20} {:<32} {:<9}", "result time (UTC)", "session", "method");
   for (const ParameterInfo& p : kGyroParameterTable) out += fmt::format(" {:>10}", p.name);
   out += "\n";

@@ -66,22 +66,32 @@ void RunOptions::Register(CLI::App* app, bool certify) {
 namespace {
 
 std::atomic<bool> g_stop{false};
+std::atomic<int> g_interrupts{0};
+bool g_held = false;  // ExecuteRun holds the handler from before the session exists to its report
 
-void OnInterrupt(int) {
+// A signal only asks: the sequencer stops at its next check, leaves the gyro safe and records
+// `interrupted`. An impatient second Ctrl-C (or SIGTERM after SIGINT, as supervisors send) must
+// not kill the process in the middle of that; only a third Ctrl-C does, as an escape from a
+// wait the sequencer cannot leave (a prompt, a link being re-established). Readers still show
+// such a killed session as interrupted (Archive: its process is gone).
+void OnInterrupt(int signal) {
   g_stop.store(true);
-  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C kills
+  if (signal == SIGINT && g_interrupts.fetch_add(1) + 1 >= 3) std::signal(SIGINT, SIG_DFL);
 }
 
 }  // namespace
 
 const std::atomic<bool>* InstallStopHandler() {
+  if (g_held) return &g_stop;
   g_stop.store(false);
+  g_interrupts.store(0);
   std::signal(SIGINT, OnInterrupt);
   std::signal(SIGTERM, OnInterrupt);
   return &g_stop;
 }
 
 void RemoveStopHandler() {
+  if (g_held) return;
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
 }
@@ -153,6 +163,16 @@ int ReportRun(const app::RunStatus& status, const std::string& archive) {
 
 int ExecuteRun(const RunOptions& o) {
   TerminalPrompt prompt;
+  // Held for the whole command: a signal while the session is being created (a long plan is
+  // ordered first) or while the report is printed still ends in `interrupted` and its message.
+  InstallStopHandler();
+  g_held = true;
+  struct Release {
+    ~Release() {
+      g_held = false;
+      RemoveStopHandler();
+    }
+  } release;
   return ReportRun(app::RunSession(o, TerminalRunHooks(&prompt)), o.archive);
 }
 

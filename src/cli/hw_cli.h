@@ -33,7 +33,8 @@ int ReportRun(const app::RunStatus& status, const std::string& archive);
 // status and throws dtg::Error otherwise.
 int ExecuteRun(const RunOptions& options);
 
-// Ctrl-C sets the flag during a run instead of killing the process; a second Ctrl-C kills.
+// Ctrl-C and SIGTERM set the flag during a run instead of killing the process; a third Ctrl-C
+// kills.
 const std::atomic<bool>* InstallStopHandler();
 void RemoveStopHandler();
 

@@ -10,7 +10,7 @@ namespace dtg::cli {
 namespace {
 
 int RunSessions(const std::string& path, bool events) {
-  hw::Archive archive(path, false);
+  hw::Archive archive(path, hw::OpenMode::kReadOnly);
   const std::vector<hw::SessionRecord> sessions = archive.Sessions();
   std::printf("%-32s %-12s %-10s %-12s %9s %9s %-20s %s\n", "session", "state", "positions", "gyro",
               "planned", "actual", "created", "backend");

@@ -6,3 +6,6 @@ dtg_add_test(hw_safety_property_test SOURCES safety_property_test.cc LIBS dtg_hw
 dtg_add_test(hw_protocol_test SOURCES protocol_test.cc LIBS dtg_hw)
 dtg_add_test(hw_export_lock_test SOURCES export_lock_test.cc LIBS dtg_hw dtg_estimators)
 dtg_add_test(hw_sim_gyro_test SOURCES sim_gyro_test.cc LIBS dtg_hw)
+dtg_add_test(hw_archive_read_only_test SOURCES archive_read_only_test.cc LIBS dtg_hw)
+dtg_add_test(hw_session_owner_test SOURCES session_owner_test.cc LIBS dtg_hw)
+dtg_add_test(hw_emulator_hardening_test SOURCES emulator_hardening_test.cc LIBS dtg_hw)

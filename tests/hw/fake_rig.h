@@ -42,6 +42,15 @@ inline SessionRecord TestSession(const std::string& name) {
   return s;
 }
 
+// One planned position (1A of start s1, 10 samples), for tests about sessions, not plans.
+inline std::vector<PositionRecord> OnePosition() {
+  PositionRecord a;
+  a.start_id = "s1";
+  a.label = "1A";
+  a.planned_samples = 10;
+  return {a};
+}
+
 struct XiMotionRecord {
   bool drive_on = false, loop_closed = false;
 };

@@ -9,7 +9,7 @@
 namespace dtg::app {
 
 hw::ExportResult ExportStoredSession(const SessionExportRequest& r) {
-  hw::Archive archive(r.archive, false);
+  hw::Archive archive(r.archive, hw::OpenMode::kReadOnly);
   const std::optional<hw::SessionRecord> session = archive.FindSession(r.session);
   if (!session) ThrowBadInput("archive.no-session", r.archive + ": no session '" + r.session + "'");
   return hw::ExportSession(archive, *session,

@@ -55,6 +55,13 @@ CREATE INDEX IF NOT EXISTS chunks_by_measurement ON sample_chunks (measurement_i
 CREATE INDEX IF NOT EXISTS measurements_by_position ON measurements (position_id);
 )sql";
 
+// Additive to schema version 1 (older binaries never read it), so it is created by any writer.
+constexpr const char* kOwnerTable = R"sql(
+CREATE TABLE IF NOT EXISTS session_owners (session_id INTEGER PRIMARY KEY REFERENCES sessions(id),
+  pid INTEGER NOT NULL, boot_id TEXT NOT NULL, host TEXT NOT NULL, start_ticks INTEGER NOT NULL,
+  claimed_utc TEXT NOT NULL);
+)sql";
+
 // Samples are stored as float64 triples in little-endian order (the host order on every target
 // the project builds for; checked at compile time).
 static_assert(sizeof(double) == 8, "float64 samples");
@@ -106,19 +113,25 @@ std::string UtcNow() {
   return text;
 }
 
-Archive::Archive(const std::string& path, bool create) : db_(path, create) {
+Archive::Archive(const std::string& path, OpenMode mode) : db_(path, mode) {
   // A file that is not SQLite fails at the first statement: report it as "not an archive".
+  // Nothing is written before the file is known to be ours (or new and empty).
+  // Each query is finished before the next step: the journal mode cannot change while a
+  // statement holds a read transaction open.
+  auto count = [this](const char* sql) {
+    SqliteStatement q(db_, sql);
+    q.Step();
+    return q.Int(0);
+  };
   try {
-    SqliteStatement tables(db_, "SELECT count(*) FROM sqlite_master WHERE name = 'meta'");
-    tables.Step();
-    const bool has_meta = tables.Int(0) > 0;
+    const bool has_meta = count("SELECT count(*) FROM sqlite_master WHERE name = 'meta'") > 0;
     if (!has_meta) {
-      SqliteStatement any(db_, "SELECT count(*) FROM sqlite_master");
-      any.Step();
-      if (any.Int(0) > 0 || !create)
+      if (count("SELECT count(*) FROM sqlite_master") > 0 || mode != OpenMode::kCreate)
         ThrowBadInput("archive.not-an-archive", path + ": not a dtgcal archive (no meta table)");
+      db_.EnableWal();
       SqliteTransaction tx(db_);
       db_.Exec(kSchema);
+      db_.Exec(kOwnerTable);
       SqliteStatement(db_,
                       "INSERT INTO meta (key, value) VALUES ('format', 'dtg-archive'), "
                       "('schema_version', ?1)")
@@ -126,13 +139,21 @@ Archive::Archive(const std::string& path, bool create) : db_(path, create) {
           .Run();
       tx.Commit();
     } else {
-      SqliteStatement version(db_, "SELECT value FROM meta WHERE key = 'schema_version'");
-      if (!version.Step() || version.Text(0) != std::to_string(kSchemaVersion))
-        ThrowBadInput("archive.version", path + ": archive schema version " +
-                                             (version.Text(0).empty() ? "?" : version.Text(0)) +
-                                             " is not supported (expected " +
-                                             std::to_string(kSchemaVersion) + ")");
+      {
+        SqliteStatement version(db_, "SELECT value FROM meta WHERE key = 'schema_version'");
+        if (!version.Step() || version.Text(0) != std::to_string(kSchemaVersion))
+          ThrowBadInput("archive.version", path + ": archive schema version " +
+                                               (version.Text(0).empty() ? "?" : version.Text(0)) +
+                                               " is not supported (expected " +
+                                               std::to_string(kSchemaVersion) + ")");
+      }
+      if (mode != OpenMode::kReadOnly) {
+        db_.EnableWal();
+        db_.Exec(kOwnerTable);
+      }
     }
+    has_owner_table_ =
+        count("SELECT count(*) FROM sqlite_master WHERE name = 'session_owners'") > 0;
   } catch (const dtg::Error& e) {
     if (e.id() != "archive.sqlite") throw;
     ThrowBadInput("archive.not-an-archive", path + ": not a dtgcal archive: " + e.what());
@@ -185,6 +206,7 @@ std::int64_t Archive::CreateSession(const SessionRecord& s,
       .Bind(13, s.planned_duration_s)
       .Run();
   const std::int64_t session_id = db_.LastInsertId();
+  WriteOwner(session_id, CurrentProcess());
   SqliteStatement insert(db_,
                          "INSERT INTO positions (session_id, seq, start_id, label, theta_deg, "
                          "phi_deg, base_azimuth_deg, dwell_s, settle_s, planned_samples) VALUES "
@@ -208,17 +230,74 @@ std::int64_t Archive::CreateSession(const SessionRecord& s,
 }
 
 std::optional<SessionRecord> Archive::FindSession(const std::string& name) {
-  SqliteStatement q(db_, std::string(kSessionColumns) + "WHERE s.name = ?1");
-  q.Bind(1, name);
-  if (!q.Step()) return std::nullopt;
-  return ReadSession(q);
+  SessionRecord found;
+  {
+    SqliteStatement q(db_, std::string(kSessionColumns) + "WHERE s.name = ?1");
+    q.Bind(1, name);
+    if (!q.Step()) return std::nullopt;
+    found = ReadSession(q);
+  }
+  return Resolved(found);
 }
 
 std::vector<SessionRecord> Archive::Sessions() {
-  SqliteStatement q(db_, std::string(kSessionColumns) + "ORDER BY s.id");
   std::vector<SessionRecord> out;
-  while (q.Step()) out.push_back(ReadSession(q));
+  {
+    SqliteStatement q(db_, std::string(kSessionColumns) + "ORDER BY s.id");
+    while (q.Step()) out.push_back(ReadSession(q));
+  }
+  for (SessionRecord& s : out) s = Resolved(s);
   return out;
+}
+
+SessionRecord Archive::Resolved(SessionRecord session) {
+  // Only a session some process was running can be orphaned; the stored row is not changed
+  // (a reader may be read-only), the next run or resume writes the real state.
+  if (session.state != "running" && session.state != "new") return session;
+  const std::optional<ProcessIdentity> owner = Owner(session.id);
+  if (owner && Check(*owner) == Liveness::kGone) {
+    session.state = "interrupted";
+    session.orphaned = true;
+  }
+  return session;
+}
+
+std::optional<ProcessIdentity> Archive::Owner(std::int64_t session_id) {
+  if (!has_owner_table_) return std::nullopt;
+  SqliteStatement q(db_,
+                    "SELECT pid, boot_id, host, start_ticks FROM session_owners "
+                    "WHERE session_id = ?1");
+  q.Bind(1, session_id);
+  if (!q.Step()) return std::nullopt;
+  return ProcessIdentity{q.Int(0), q.Text(1), q.Text(2), q.Int(3)};
+}
+
+void Archive::WriteOwner(std::int64_t session_id, const ProcessIdentity& owner) {
+  SqliteStatement(db_,
+                  "INSERT OR REPLACE INTO session_owners (session_id, pid, boot_id, host, "
+                  "start_ticks, claimed_utc) VALUES (?1, ?2, ?3, ?4, ?5, ?6)")
+      .Bind(1, session_id)
+      .Bind(2, owner.pid)
+      .Bind(3, owner.boot_id)
+      .Bind(4, owner.host)
+      .Bind(5, owner.start_ticks)
+      .Bind(6, UtcNow())
+      .Run();
+}
+
+void Archive::ClaimSession(std::int64_t session_id) {
+  SqliteTransaction tx(db_);  // no other process between the check and the claim
+  const ProcessIdentity self = CurrentProcess();
+  const std::optional<ProcessIdentity> owner = Owner(session_id);
+  const bool is_self = owner && owner->pid == self.pid && owner->host == self.host &&
+                       owner->boot_id == self.boot_id && owner->start_ticks == self.start_ticks;
+  if (owner && !is_self && Check(*owner) == Liveness::kAlive)
+    ThrowBadInput("archive.session-busy",
+                  db_.path() + ": the session is being run by process " +
+                      std::to_string(owner->pid) + " on " + owner->host +
+                      "; wait for it or stop it (Ctrl-C, kill PID) before resuming");
+  WriteOwner(session_id, self);
+  tx.Commit();
 }
 
 void Archive::SetSessionState(std::int64_t session_id, const std::string& state) {

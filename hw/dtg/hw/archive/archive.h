@@ -16,6 +16,13 @@
 //   events                   faults, retries, guard refusals, operator actions
 //   results                  calibration results (dtg-calibration/1 JSON); append-only, enforced
 //                            by triggers that abort any UPDATE or DELETE
+//   session_owners           the process running a session (process_identity.h), so that a
+//                            session whose process was killed reads `interrupted`, not `running`
+//                            (added to version 1 archives when they are next written)
+//
+// Readers open the file read-only (OpenMode::kReadOnly): a file that is not ours is refused and
+// left byte-identical, and an archive on a read-only filesystem can be read. The file is switched
+// to WAL only by a writer, and only once it is known to be an archive.
 #pragma once
 
 #include <cstdint>
@@ -23,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "dtg/hw/archive/process_identity.h"
 #include "dtg/hw/archive/sqlite_db.h"
 #include "dtg/hw/gyro_electronics.h"
 
@@ -40,7 +48,10 @@ struct SessionRecord {
   std::string backend_options_json;  // what a resume needs to rebuild the backend (gyro file...)
   std::string stand_serial;
   std::string gyro_serial;
-  std::string state;  // running, interrupted, failed, complete
+  // new, running, interrupted, failed, complete. A session stored as new or running whose
+  // process no longer exists (killed, crashed) reads interrupted, with `orphaned` set.
+  std::string state;
+  bool orphaned = false;
   std::string created_utc;
   double planned_duration_s = 0.0;
   double actual_duration_s = 0.0;  // device time spent, summed over every run of the session
@@ -79,9 +90,12 @@ enum class NameClash { kRefuse, kAddSuffix };
 
 class Archive {
  public:
-  // Creates the file and the schema when missing (`create`); otherwise refuses a file that is
-  // not a dtgcal archive (dtg::Error, bad input).
-  Archive(const std::string& path, bool create);
+  // Opens for reading and writing, creating the file and the schema when missing (`create`);
+  // refuses a file that is not a dtgcal archive (dtg::Error, bad input) without changing it.
+  Archive(const std::string& path, bool create)
+      : Archive(path, create ? OpenMode::kCreate : OpenMode::kReadWrite) {}
+  // kReadOnly: what sessions, history and export use; writing methods then fail (bad input).
+  Archive(const std::string& path, OpenMode mode);
 
   // Creates a session with its planned positions in one transaction. An existing name is refused
   // (kRefuse) or replaced by the first free NAME-2, NAME-3... (kAddSuffix, for default names),
@@ -94,6 +108,11 @@ class Archive {
   std::optional<SessionRecord> FindSession(const std::string& name);
   std::vector<SessionRecord> Sessions();
   void SetSessionState(std::int64_t session_id, const std::string& state);
+  // Records this process as the one running the session. Refuses (bad input,
+  // archive.session-busy) when another process that still runs on this machine owns it: two
+  // processes must never measure one session.
+  void ClaimSession(std::int64_t session_id);
+  std::optional<ProcessIdentity> Owner(std::int64_t session_id);
   void AddActualDuration(std::int64_t session_id, double seconds);
 
   std::vector<PositionRecord> Positions(std::int64_t session_id);
@@ -129,7 +148,10 @@ class Archive {
 
  private:
   std::int64_t EnsureSerial(const std::string& table, const std::string& serial);
+  void WriteOwner(std::int64_t session_id, const ProcessIdentity& owner);
+  SessionRecord Resolved(SessionRecord session);  // state of an orphaned session: interrupted
   SqliteDb db_;
+  bool has_owner_table_ = false;  // false in a version 1 archive read before any write
 };
 
 }  // namespace dtg::hw

@@ -2,32 +2,78 @@
 
 #include <sqlite3.h>
 
+#include <cctype>
+
 #include "dtg/error.h"
 
 namespace dtg::hw {
 
-SqliteDb::SqliteDb(const std::string& path, bool create) : path_(path) {
-  const int flags = SQLITE_OPEN_READWRITE | (create ? SQLITE_OPEN_CREATE : 0);
-  if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
-    const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
-    sqlite3_close(db_);
-    db_ = nullptr;
-    ThrowBadInput("archive.open", path + ": cannot open the archive: " + message);
+namespace {
+
+// An RFC 3986 file: URI of a path, so that '?', '#' or '%' in a file name stay part of it.
+std::string FileUri(const std::string& path, const char* query) {
+  static const char* kHex = "0123456789ABCDEF";
+  std::string uri = "file:";
+  for (unsigned char c : path) {
+    if (std::isalnum(c) || c == '/' || c == '-' || c == '_' || c == '.' || c == '~') {
+      uri += static_cast<char>(c);
+    } else {
+      uri += '%';
+      uri += kHex[c >> 4];
+      uri += kHex[c & 15];
+    }
   }
-  sqlite3_busy_timeout(db_, 10000);
-  sqlite3_extended_result_codes(db_, 1);
+  return uri + "?" + query;
+}
+
+}  // namespace
+
+SqliteDb::SqliteDb(const std::string& path, OpenMode mode) : path_(path), mode_(mode) {
+  if (mode == OpenMode::kReadOnly) {
+    Open(FileUri(path, "mode=ro"), SQLITE_OPEN_READONLY | SQLITE_OPEN_URI);
+    // mode=ro opens lazily: the first read finds out whether the file can be read. A WAL file
+    // whose -shm cannot be created (read-only directory or filesystem) fails here; a file that
+    // is not SQLite (NOTADB) is left for the caller to name.
+    const int rc =
+        sqlite3_exec(db_, "SELECT count(*) FROM sqlite_master", nullptr, nullptr, nullptr);
+    if (rc != SQLITE_OK && (rc & 0xff) != SQLITE_NOTADB) {
+      Close();
+      Open(FileUri(path, "immutable=1"), SQLITE_OPEN_READONLY | SQLITE_OPEN_URI);
+    }
+    return;
+  }
+  Open(path, SQLITE_OPEN_READWRITE | (mode == OpenMode::kCreate ? SQLITE_OPEN_CREATE : 0));
   try {
-    // WAL: readers never block the writer; FULL: a commit survives a power cut, not only a crash.
-    Exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON;");
+    // FULL: a commit survives a power cut, not only a crash. Both are settings of this
+    // connection: nothing is written to the file.
+    Exec("PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON;");
   } catch (...) {
-    // A throwing constructor runs no destructor: close here (a foreign file fails right here).
-    sqlite3_close_v2(db_);
-    db_ = nullptr;
+    // A throwing constructor runs no destructor: close here.
+    Close();
     throw;
   }
 }
 
-SqliteDb::~SqliteDb() { sqlite3_close_v2(db_); }
+void SqliteDb::Open(const std::string& uri, int flags) {
+  if (sqlite3_open_v2(uri.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
+    const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    Close();
+    ThrowBadInput("archive.open", path_ + ": cannot open the archive: " + message);
+  }
+  sqlite3_busy_timeout(db_, 10000);
+  sqlite3_extended_result_codes(db_, 1);
+}
+
+void SqliteDb::Close() {
+  sqlite3_close_v2(db_);
+  db_ = nullptr;
+}
+
+void SqliteDb::EnableWal() {
+  if (mode_ != OpenMode::kReadOnly) Exec("PRAGMA journal_mode=WAL");
+}
+
+SqliteDb::~SqliteDb() { Close(); }
 
 void SqliteDb::Fail(const std::string& what) const {
   ThrowBadInput("archive.sqlite", path_ + ": " + what + ": " + sqlite3_errmsg(db_));

@@ -45,16 +45,28 @@ class SqliteStatement {
   sqlite3_stmt* stmt_ = nullptr;
 };
 
+// How a connection opens its file. kReadOnly never writes a byte to the file or its directory's
+// journal files it did not find there (a reader of somebody else's file, a read-only filesystem,
+// a chmod 444 archive); the writing modes may create the file (kCreate) and write to it.
+enum class OpenMode { kReadOnly, kReadWrite, kCreate };
+
 class SqliteDb {
  public:
-  // Opens (creating when `create`) the file; sets WAL, synchronous=FULL, foreign keys and a busy
-  // timeout so that a concurrent reader (dtgcal sessions during a run) does not fail.
-  SqliteDb(const std::string& path, bool create);
+  // Opens the file with a busy timeout (a concurrent reader, dtgcal sessions during a run, must
+  // not fail) and, unless read-only, synchronous=FULL and foreign keys. The journal mode is
+  // left alone: EnableWal() switches it once the caller knows the file is its own.
+  // kReadOnly first opens `mode=ro`; when even that cannot read (a WAL file whose -shm cannot be
+  // created: read-only directory or filesystem) it reopens with `immutable=1`, which SQLite
+  // documents as safe only when nobody writes the file, true of a read-only filesystem.
+  SqliteDb(const std::string& path, OpenMode mode);
   ~SqliteDb();
   SqliteDb(const SqliteDb&) = delete;
   SqliteDb& operator=(const SqliteDb&) = delete;
 
   void Exec(const std::string& sql);
+  // journal_mode=WAL (persistent in the file): readers never block the writer.
+  void EnableWal();
+  bool read_only() const { return mode_ == OpenMode::kReadOnly; }
   std::int64_t LastInsertId() const;
   int Changes() const;  // rows changed by the last statement
   const std::string& path() const { return path_; }
@@ -62,7 +74,11 @@ class SqliteDb {
   [[noreturn]] void Fail(const std::string& what) const;
 
  private:
+  void Open(const std::string& uri, int flags);
+  void Close();
+
   std::string path_;
+  OpenMode mode_;
   sqlite3* db_ = nullptr;
 };
 

@@ -34,4 +34,10 @@ bool DecodeSamples(const std::string& data, std::vector<CurrentSample>* samples)
 
 constexpr std::size_t kSampleRecordBytes = 32;
 
+// The payload a TCP device sends a second client while another one is connected, then closes
+// (docs/protocol.md, transport). The host treats it as a link that is not there yet, and keeps
+// reconnecting for its link timeout: the first client may be a host that just died.
+constexpr const char* kBusyPayload =
+    "ERR -200,\"Execution error; device busy: another client is connected\"";
+
 }  // namespace dtg::hw::protocol

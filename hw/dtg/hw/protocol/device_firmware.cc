@@ -43,13 +43,23 @@ std::string Number(double v) {
 }  // namespace
 
 std::string DeviceFirmware::Error(int code, const std::string& message) {
-  const std::string entry = std::to_string(code) + ",\"" + message + "\"";
+  // A message may quote what the client sent (an unknown header): bounded, so the queue of 16
+  // stays small whatever the client sends.
+  constexpr std::size_t kMaxMessage = 160;
+  const std::string text =
+      message.size() > kMaxMessage ? message.substr(0, kMaxMessage) + "..." : message;
+  const std::string entry = std::to_string(code) + ",\"" + text + "\"";
   errors_.push_back(entry);
   if (errors_.size() > 16) {  // IEEE 488.2: the queue reports its own overflow
     errors_.pop_front();
     errors_.front() = "-350,\"Queue overflow\"";
   }
   return FrameLine("ERR " + entry);
+}
+
+std::string DeviceFirmware::LineTooLong(std::size_t limit_bytes) {
+  return Error(-223, "Too much data; command line longer than " + std::to_string(limit_bytes) +
+                         " bytes, discarded");
 }
 
 void DeviceFirmware::Reset() {

@@ -26,6 +26,9 @@ class DeviceFirmware {
   std::string Handle(const std::string& line);
   // Puts the device in its safe state (loop open, drive off), as on power-up or *RST.
   void Reset();
+  // The reply to a command line longer than the input buffer (line_assembler.h): -223, queued
+  // like any error; nothing of the line is echoed.
+  std::string LineTooLong(std::size_t limit_bytes);
 
  private:
   std::string Error(int code, const std::string& message);

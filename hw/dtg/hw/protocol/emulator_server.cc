@@ -5,29 +5,52 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <array>
 #include <asio.hpp>
 #include <chrono>
+#include <deque>
 #include <thread>
 
 #include "dtg/error.h"
 #include "dtg/hw/hw_error.h"
+#include "dtg/hw/protocol/codec.h"
+#include "dtg/hw/protocol/line_assembler.h"
 
 namespace dtg::hw::protocol {
 
+using asio::ip::tcp;
+
+// One TCP connection. Commands are answered one at a time: the next line is taken only after
+// the previous reply is written, and more bytes are read only when no line is waiting, so a
+// client that sends without reading holds at most one read's worth of lines here.
+struct EmulatorServer::Client {
+  Client(asio::io_context& io, tcp::socket s) : socket(std::move(s)), idle(io) {}
+  tcp::socket socket;
+  asio::steady_timer idle;
+  LineAssembler lines;
+  std::deque<AssembledLine> waiting;
+  std::array<char, 65536> received;
+  std::string reply;
+  bool open = true;
+};
+
 struct EmulatorServer::Impl {
   asio::io_context io;
-  std::unique_ptr<asio::ip::tcp::acceptor> acceptor;
+  std::unique_ptr<tcp::acceptor> acceptor;
+  std::shared_ptr<Client> active;  // the client that drives the stand
   int pty_master = -1;
   int pty_slave = -1;  // kept open so the master never sees a hang-up between clients
   std::chrono::steady_clock::time_point drop_until{};
 };
 
-EmulatorServer::EmulatorServer(std::unique_ptr<SimRig> rig, FaultSpec faults, bool base_command)
+EmulatorServer::EmulatorServer(std::unique_ptr<SimRig> rig, FaultSpec faults, bool base_command,
+                               double idle_timeout_s)
     : impl_(std::make_unique<Impl>()),
       rig_(std::move(rig)),
       firmware_(*rig_, base_command),
       faults_(faults),
-      garble_rng_(faults.garble_seed) {
+      garble_rng_(faults.garble_seed),
+      idle_timeout_s_(idle_timeout_s) {
   firmware_.Reset();
 }
 
@@ -61,7 +84,8 @@ std::string EmulatorServer::ListenTcp(const std::string& address) {
   impl_->acceptor->open(endpoint.protocol(), ec);
   if (!ec) impl_->acceptor->set_option(asio::ip::tcp::acceptor::reuse_address(true), ec);
   if (!ec) impl_->acceptor->bind(endpoint, ec);
-  if (!ec) impl_->acceptor->listen(1, ec);
+  // A backlog, so that clients arriving together are all accepted (and told busy) at once.
+  if (!ec) impl_->acceptor->listen(64, ec);
   if (ec) ThrowHardware("emulator.listen", "cannot listen on " + address + ": " + ec.message());
   const asio::ip::tcp::endpoint bound = impl_->acceptor->local_endpoint();
   return bound.address().to_string() + ":" + std::to_string(bound.port());
@@ -119,28 +143,90 @@ void EmulatorServer::Serve() {
 }
 
 void EmulatorServer::ServeTcp() {
-  for (;;) {
-    asio::ip::tcp::socket socket(impl_->io);
-    asio::error_code ec;
-    impl_->acceptor->accept(socket, ec);
-    if (ec) continue;
-    if (std::chrono::steady_clock::now() < impl_->drop_until) continue;  // link down: refuse
-    socket.set_option(asio::ip::tcp::no_delay(true), ec);
-    std::string buffer;
-    for (;;) {
-      const std::size_t n = asio::read_until(socket, asio::dynamic_buffer(buffer), '\n', ec);
-      if (ec) break;
-      const std::string line = buffer.substr(0, n - 1);
-      buffer.erase(0, n);
-      if (DropNow()) break;  // the socket closes: the client sees the link go
-      asio::write(socket, asio::buffer(Reply(line)), ec);
-      if (ec) break;
+  AcceptNext();
+  impl_->io.run();  // single-threaded: the firmware sees one command at a time
+}
+
+void EmulatorServer::AcceptNext() {
+  impl_->acceptor->async_accept([this](asio::error_code ec, tcp::socket socket) {
+    if (ec) {
+      // Out of descriptors and the like: try again shortly rather than spin.
+      auto retry = std::make_shared<asio::steady_timer>(impl_->io, std::chrono::milliseconds(100));
+      retry->async_wait([this, retry](asio::error_code) { AcceptNext(); });
+      return;
     }
-  }
+    auto client = std::make_shared<Client>(impl_->io, std::move(socket));
+    if (std::chrono::steady_clock::now() < impl_->drop_until) {
+      Close(client);  // link down: refuse
+    } else if (impl_->active && impl_->active->open) {
+      Refuse(client);
+    } else {
+      asio::error_code ignored;
+      client->socket.set_option(tcp::no_delay(true), ignored);
+      impl_->active = client;
+      ArmIdle(client);
+      ReadMore(client);
+    }
+    AcceptNext();
+  });
+}
+
+void EmulatorServer::Refuse(std::shared_ptr<Client> client) {
+  // Not queued in SYST:ERR?: the queue belongs to the client that drives the stand.
+  client->reply = FrameLine(kBusyPayload);
+  asio::async_write(client->socket, asio::buffer(client->reply),
+                    [this, client](asio::error_code, std::size_t) { Close(client); });
+}
+
+void EmulatorServer::ArmIdle(const std::shared_ptr<Client>& client) {
+  if (!(idle_timeout_s_ > 0.0)) return;
+  client->idle.expires_after(std::chrono::duration_cast<asio::steady_timer::duration>(
+      std::chrono::duration<double>(idle_timeout_s_)));
+  client->idle.async_wait([this, client](asio::error_code ec) {
+    // A wait cancelled by re-arming, or one whose expiry was moved on after it had fired.
+    if (ec || !client->open || client->idle.expiry() > asio::steady_timer::clock_type::now())
+      return;
+    Close(client);
+  });
+}
+
+void EmulatorServer::ReadMore(const std::shared_ptr<Client>& client) {
+  client->socket.async_read_some(
+      asio::buffer(client->received), [this, client](asio::error_code ec, std::size_t n) {
+        if (ec || !client->open) return Close(client);
+        ArmIdle(client);
+        for (AssembledLine& line : client->lines.Feed(client->received.data(), n))
+          client->waiting.push_back(std::move(line));
+        Process(client);
+      });
+}
+
+void EmulatorServer::Process(const std::shared_ptr<Client>& client) {
+  if (!client->open) return;
+  if (client->waiting.empty()) return ReadMore(client);
+  const AssembledLine line = std::move(client->waiting.front());
+  client->waiting.pop_front();
+  if (DropNow()) return Close(client);  // the socket closes: the client sees the link go
+  client->reply = line.too_long ? firmware_.LineTooLong(kMaxCommandLine) : Reply(line.text);
+  asio::async_write(client->socket, asio::buffer(client->reply),
+                    [this, client](asio::error_code ec, std::size_t) {
+                      if (ec) return Close(client);
+                      ArmIdle(client);
+                      Process(client);
+                    });
+}
+
+void EmulatorServer::Close(const std::shared_ptr<Client>& client) {
+  client->open = false;
+  asio::error_code ignored;
+  client->idle.cancel();
+  client->socket.shutdown(tcp::socket::shutdown_both, ignored);
+  client->socket.close(ignored);
+  if (impl_->active == client) impl_->active.reset();
 }
 
 void EmulatorServer::ServePty() {
-  std::string buffer;
+  LineAssembler lines;
   char chunk[4096];
   for (;;) {
     pollfd p{impl_->pty_master, POLLIN, 0};
@@ -152,19 +238,16 @@ void EmulatorServer::ServePty() {
     }
     // A dropped serial line: bytes go nowhere, nothing comes back.
     if (std::chrono::steady_clock::now() < impl_->drop_until) {
-      buffer.clear();
+      lines.Clear();
       continue;
     }
-    buffer.append(chunk, static_cast<std::size_t>(n));
-    std::size_t eol;
-    while ((eol = buffer.find('\n')) != std::string::npos) {
-      const std::string line = buffer.substr(0, eol);
-      buffer.erase(0, eol + 1);
+    for (const AssembledLine& line : lines.Feed(chunk, static_cast<std::size_t>(n))) {
       if (DropNow()) {
-        buffer.clear();
+        lines.Clear();
         break;
       }
-      const std::string reply = Reply(line);
+      const std::string reply =
+          line.too_long ? firmware_.LineTooLong(kMaxCommandLine) : Reply(line.text);
       std::size_t written = 0;
       while (written < reply.size()) {
         const ssize_t w = write(impl_->pty_master, reply.data() + written, reply.size() - written);

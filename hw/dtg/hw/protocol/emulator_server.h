@@ -1,7 +1,13 @@
 // `dtgcal emulator`: serves the stand protocol (docs/protocol.md) of a simulated stand and gyro
-// over TCP on the loopback interface or over a pseudo-terminal, one client at a time, with the
-// link faults of the fault spec (drop for N s, garbled replies). The device keeps its state
-// across client connections, as real hardware would when the host program dies.
+// over TCP on the loopback interface or over a pseudo-terminal, with the link faults of the fault
+// spec (drop for N s, garbled replies). The device keeps its state across client connections, as
+// real hardware would when the host program dies.
+//
+// Hardening (issue 14): one client drives the stand at a time; a second TCP client gets the busy
+// reply (codec.h kBusyPayload) and is closed instead of waiting unseen in a backlog of 1; a
+// client that sends nothing and reads nothing for the idle timeout is dropped, so a dead or idle
+// host cannot block the stand; a command line longer than kMaxCommandLine is answered with -223
+// and discarded (line_assembler.h), so memory stays bounded whatever a client sends.
 #pragma once
 
 #include <memory>
@@ -17,7 +23,11 @@ namespace dtg::hw::protocol {
 class EmulatorServer {
  public:
   // `base_command` as in DeviceFirmware (false: a real stand's base, turned by hand).
-  EmulatorServer(std::unique_ptr<SimRig> rig, FaultSpec faults, bool base_command = true);
+  // `idle_timeout_s` (TCP only; 0: never): below the host's default --link-timeout of 30 s, so a
+  // host that reconnects after a half-open connection still gets in.
+  EmulatorServer(std::unique_ptr<SimRig> rig, FaultSpec faults, bool base_command = true,
+                 double idle_timeout_s = kDefaultIdleTimeout_s);
+  static constexpr double kDefaultIdleTimeout_s = 20.0;
   ~EmulatorServer();
 
   // Binds "HOST:PORT" (HOST must be a loopback address; port 0 picks a free one) and returns the
@@ -34,12 +44,21 @@ class EmulatorServer {
   void ServeTcp();
   void ServePty();
 
+  struct Client;
+  void AcceptNext();
+  void Refuse(std::shared_ptr<Client> client);
+  void ArmIdle(const std::shared_ptr<Client>& client);
+  void ReadMore(const std::shared_ptr<Client>& client);
+  void Process(const std::shared_ptr<Client>& client);
+  void Close(const std::shared_ptr<Client>& client);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::unique_ptr<SimRig> rig_;
   DeviceFirmware firmware_;
   FaultSpec faults_;
   std::mt19937_64 garble_rng_;
+  double idle_timeout_s_;
   long requests_ = 0;
   bool dropped_ = false;
 };

@@ -175,6 +175,8 @@ class ProtocolRig : public Rig, private Stand, private GyroElectronics {
     link_->Write(command + "\n", o_.reply_timeout_s);
     bool is_block = false;
     const std::string reply = link_->ReadReply(timeout_s, &is_block);
+    if (!is_block && reply == protocol::kBusyPayload)
+      ThrowHardware("link.busy", link_->Name() + " serves another client");
     if (!is_block && reply.rfind("ERR ", 0) == 0)
       ThrowHardware(
           reply.rfind("ERR -113,", 0) == 0 ? "hw.device-undefined-header" : "hw.device-error",

@@ -68,6 +68,9 @@ void Sequencer::Report(const std::string& phase, double fraction) {
 
 SequencerReport Sequencer::Run() {
   SequencerReport report;
+  // First of all: a session another live process is measuring must not be touched (its open
+  // measurement would be aborted below).
+  archive_.ClaimSession(session_id_);
   run_t0_s_ = rig_.DeviceTime_s();
   accounted_t_s_ = run_t0_s_;
   const int aborted = archive_.AbortOpenMeasurements(session_id_);
@@ -141,6 +144,7 @@ SequencerReport Sequencer::Run() {
             ThrowHardware("hw.base-turn", "the base azimuth changes inside start " + start_id);
           TurnBase(p.base_azimuth_deg);
           base_deg = p.base_azimuth_deg;
+          if (StopRequested()) break;  // asked while the operator turned the base
         }
         guard_.MoveTo(StepOf(p).code);
         if (turn_on.empty()) {

@@ -1,0 +1,388 @@
+#!/usr/bin/env python3
+"""Fault campaign for dtgcal's acquisition (issue 14, item 8). Not part of ctest: it runs the
+built dtgcal for minutes.
+
+Each session runs a short plan with one random fault (sim faults: wrong position code, stuck
+motor, rotor at its stop; emulator faults: link drops, garbled replies; kill -9 of the client,
+SIGINT, SIGTERM at random moments; a full disk, via a small tmpfs when run as root), then resumes
+it until it is complete, and checks the archive from outside with Python's own sqlite3 (opened
+read-only): every planned sample stored exactly once (lost = gaps and missing samples,
+duplicated = overlaps and extra samples), PRAGMA integrity_check, the gyro left safe after every
+stop that was not a kill (read back over the protocol), no firmware interlock refusal (-221, the
+host tried to turn the frame with the drive on or the loop closed) and no exit status outside
+0, 2, 4, 130. The fault and its moment come from --seed and the session number, so a session's
+fault is reproducible; the moment a signal lands in the run is wall-clock timing.
+
+  tests/faults/campaign.py --dtgcal build/dtgcal --sessions 200 --seed 1 --out /tmp/campaign.md
+"""
+import argparse
+import concurrent.futures
+import datetime
+import os
+import random
+import select
+import signal
+import socket
+import sqlite3
+import subprocess
+import sys
+import tempfile
+import time
+
+# The seed's eight positions (data/plans/eight-position.yaml) with short dwell and settle.
+PLAN = """format: dtg-test-plan/1
+name: campaign
+description: short plan of the fault campaign (tests/faults/campaign.py)
+sample_rate_hz: 20
+dwell_s: 4
+settle_s: 2
+base_azimuths_deg: [0]
+repeats: 1
+starts:
+""" + "".join(
+    "  - id: s%d\n    positions:\n" % start + "".join(
+        "      - {label: %d%s, theta_deg: %d, phi_deg: %d}\n" % (start, "ABCD"[k], theta, 90 * k)
+        for k in range(4))
+    for start, theta in ((1, 0), (2, 90)))
+
+# Weighted scenario list: (name, weight). Disk-full only as root (it mounts a tmpfs).
+SCENARIOS = [("kill-9", 4), ("sigint", 2), ("sigterm", 2), ("wrong-code", 1), ("stuck", 1),
+             ("rotor-stop", 1), ("link-drop", 2), ("garble", 2), ("emulator-kill-9", 2),
+             ("disk-full", 1)]
+ALLOWED_EXITS = {0, 2, 4, 130}
+MAX_RESUMES = 6
+
+
+def crc16(data):
+    crc = 0xFFFF
+    for byte in data:
+        crc ^= byte << 8
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x1021) if crc & 0x8000 else (crc << 1)
+            crc &= 0xFFFF
+    return crc
+
+
+def gyro_status(address):
+    """GYRO:STAT? over the protocol (docs/protocol.md): (drive_on, loop_closed), or None."""
+    host, port = address.rsplit(":", 1)
+    for _ in range(50):
+        try:
+            with socket.create_connection((host, int(port)), timeout=5) as s:
+                s.sendall(b"GYRO:STAT?\n")
+                data = b""
+                while not data.endswith(b"\n"):
+                    chunk = s.recv(4096)
+                    if not chunk:
+                        break
+                    data += chunk
+            line = data.strip()
+            if b"*" not in line:
+                raise OSError("no reply")
+            payload, crc = line.rsplit(b"*", 1)
+            if payload.startswith(b"ERR") or int(crc, 16) != crc16(payload):
+                raise OSError("busy or garbled")
+            fields = payload.decode().split(",")
+            return fields[0] == "1", fields[2] == "1"
+        except (OSError, ValueError):
+            time.sleep(0.1)
+    return None
+
+
+class Emulator:
+    def __init__(self, dtgcal, faults, seed, workdir):
+        args = [dtgcal, "emulator", "--tcp", "127.0.0.1:0", "--sim-model", "first-order",
+                "--sample-rate", "20", "--seed", str(seed)]
+        if faults:
+            args += ["--faults", faults]
+        self.proc = subprocess.Popen(args, stdout=subprocess.PIPE,
+                                     stderr=open(os.path.join(workdir, "emulator.err"), "w"))
+        ready, _, _ = select.select([self.proc.stdout], [], [], 20)
+        line = self.proc.stdout.readline().decode() if ready else ""
+        if not line.startswith("listening on "):
+            self.close()
+            raise RuntimeError("emulator did not start: %r" % line)
+        self.address = line.split()[-1]
+
+    def close(self):
+        if self.proc.poll() is None:
+            self.proc.kill()  # our own child, by its pid
+        self.proc.wait()
+
+
+def run_dtgcal(dtgcal, args, log, signal_after=None, sig=None):
+    """Runs dtgcal ARGS; with signal_after, sends `sig` after that many seconds (if it still
+    runs). Returns (exit status as the shell reports it, stderr text, wall seconds)."""
+    t0 = time.monotonic()
+    err_path = log + ".err"
+    with open(err_path, "w") as err:
+        proc = subprocess.Popen([dtgcal] + args, stdin=subprocess.DEVNULL,
+                                stdout=subprocess.DEVNULL, stderr=err)
+        if signal_after is not None:
+            try:
+                proc.wait(timeout=signal_after)
+            except subprocess.TimeoutExpired:
+                proc.send_signal(sig)
+        try:
+            proc.wait(timeout=300)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+    code = proc.returncode
+    code = 128 - code if code < 0 else code
+    with open(err_path) as f:
+        text = f.read()
+    return code, text, time.monotonic() - t0
+
+
+def check_archive(db, session):
+    """Independent read of the archive: counts, overlaps, gaps, integrity."""
+    con = sqlite3.connect("file:%s?mode=ro" % db, uri=True)
+    try:
+        integrity = con.execute("PRAGMA integrity_check").fetchone()[0]
+        fk = con.execute("PRAGMA foreign_key_check").fetchall()
+        sid, state = con.execute("SELECT id, state FROM sessions WHERE name = ?",
+                                 (session,)).fetchone()
+        lost = dup = 0
+        incomplete = 0
+        for pid, planned in con.execute(
+                "SELECT id, planned_samples FROM positions WHERE session_id = ?", (sid,)):
+            ms = con.execute("SELECT id FROM measurements WHERE position_id = ? AND "
+                             "state = 'complete'", (pid,)).fetchall()
+            if len(ms) != 1:
+                incomplete += 1
+                lost += planned if not ms else 0
+                if len(ms) > 1:
+                    dup += (len(ms) - 1) * planned
+                continue
+            chunks = con.execute("SELECT first_seq, count, length(data) FROM sample_chunks "
+                                 "WHERE measurement_id = ? ORDER BY first_seq",
+                                 (ms[0][0],)).fetchall()
+            stored = 0
+            expect = None
+            for first, count, nbytes in chunks:
+                if nbytes != 24 * count:
+                    lost += count
+                if expect is not None and first < expect:
+                    dup += expect - first
+                elif expect is not None and first > expect:
+                    lost += first - expect
+                expect = first + count
+                stored += count
+            if stored > planned:
+                dup += stored - planned
+            elif stored < planned:
+                lost += planned - stored
+        return {"integrity": integrity + ("" if not fk else " fk:%d" % len(fk)),
+                "state": state, "lost": lost, "dup": dup, "incomplete": incomplete}
+    finally:
+        con.close()
+
+
+def has_session(db, name):
+    if not os.path.exists(db):
+        return False
+    try:
+        con = sqlite3.connect("file:%s?mode=ro" % db, uri=True)
+        try:
+            return con.execute("SELECT count(*) FROM sessions WHERE name = ?",
+                               (name,)).fetchone()[0] > 0
+        finally:
+            con.close()
+    except sqlite3.Error:
+        return False
+
+
+def mount_tmpfs(path, size):
+    return subprocess.run(["mount", "-t", "tmpfs", "-o", "size=%s" % size, "tmpfs", path],
+                          capture_output=True).returncode == 0
+
+
+def one_session(index, opts, can_mount):
+    rng = random.Random(opts.seed * 1000003 + index)
+    names = [n for n, w in SCENARIOS for _ in range(w) if n != "disk-full" or can_mount]
+    scenario = rng.choice(names)
+    work = tempfile.mkdtemp(prefix="dtgfault-%03d-" % index, dir=opts.workdir)
+    plan = os.path.join(work, "plan.yaml")
+    with open(plan, "w") as f:
+        f.write(PLAN)
+    db_dir = work
+    mounted = False
+    if scenario == "disk-full":
+        db_dir = os.path.join(work, "disk")
+        os.mkdir(db_dir)
+        mounted = mount_tmpfs(db_dir, "%dk" % rng.choice([16, 24, 32, 48, 64]))
+    db = os.path.join(db_dir, "a.db")
+    name = "f%03d" % index
+    seed = str(rng.randrange(1, 1 << 30))
+    emulator = None
+    backend = ["--backend", "sim"]
+    first = ["run", "--plan", plan, "--archive", db, "--session", name, "--seed", seed,
+             "--sim-model", "first-order"]
+    signal_after = sig = None
+    faults = ""
+    if scenario in ("link-drop", "garble", "emulator-kill-9"):
+        if scenario == "link-drop":
+            faults = "link-drop:after=%d:for=%.1f" % (rng.randrange(5, 400),
+                                                       rng.uniform(0.3, 4.0))
+        elif scenario == "garble":
+            faults = "garble:p=%.3f:seed=%d" % (rng.uniform(0.005, 0.08), rng.randrange(1, 999))
+        emulator = Emulator(opts.dtgcal, faults, int(seed), work)
+        backend = ["--backend", "tcp:" + emulator.address, "--link-timeout",
+                   "%.1f" % rng.uniform(1.0, 5.0), "--reply-timeout", "5"]
+        if scenario == "emulator-kill-9":
+            signal_after, sig = rng.uniform(0.05, 1.5), signal.SIGKILL
+    elif scenario == "wrong-code":
+        first += ["--faults", "wrong-code:move=%d" % rng.randrange(1, 12)]
+    elif scenario == "stuck":
+        first += ["--faults", "stuck:move=%d" % rng.randrange(1, 12)]
+    elif scenario == "rotor-stop":
+        first += ["--faults", "rotor-stop:at=%.1f" % rng.uniform(5.0, 250.0)]
+    elif scenario in ("kill-9", "sigint", "sigterm"):
+        sig = {"kill-9": signal.SIGKILL, "sigint": signal.SIGINT,
+               "sigterm": signal.SIGTERM}[scenario]
+        signal_after = rng.uniform(0.02, 0.6)
+    result = {"index": index, "scenario": scenario, "faults": faults, "exits": [],
+              "violations": 0, "bad_exits": 0, "message_missing": 0, "recovery_s": 0.0,
+              "disk_full_hit": False, "skipped": ""}
+    if scenario == "disk-full" and not mounted:
+        result["skipped"] = "tmpfs mount failed"
+    try:
+        code, err, _ = run_dtgcal(opts.dtgcal, first + backend, os.path.join(work, "run0"),
+                                  signal_after, sig)
+        t_fault = time.monotonic()
+        result["exits"].append(code)
+        logs = [err]
+        if scenario in ("sigint", "sigterm") and code == 130 and "interrupted;" not in err:
+            result["message_missing"] += 1
+        if scenario == "disk-full":
+            result["disk_full_hit"] = code != 0
+            if mounted:  # free space: the operator grows the disk
+                subprocess.run(["mount", "-o", "remount,size=64m", db_dir], check=False)
+        # A stop that was not a kill must leave the gyro safe (read back over the protocol).
+        if emulator and code not in (0, 128 + signal.SIGKILL):
+            st = gyro_status(emulator.address)
+            if st is None or st[0] or st[1]:
+                result["violations"] += 1
+        complete = code == 0
+        fresh = [a for a in first if not a.startswith(("wrong-code:", "stuck:", "rotor-stop:"))]
+        fresh = [a for i, a in enumerate(fresh) if not (a == "--faults")]
+        for attempt in range(MAX_RESUMES):
+            if complete:
+                break
+            # A run stopped before its session existed (a full disk at creation) starts again.
+            args = (["run", "--resume", name, "--archive", db] if has_session(db, name)
+                    else fresh)
+            rc, err, _ = run_dtgcal(opts.dtgcal, args + backend,
+                                    os.path.join(work, "resume%d" % attempt))
+            result["exits"].append(rc)
+            logs.append(err)
+            complete = rc == 0
+        if code != 0:
+            result["recovery_s"] = time.monotonic() - t_fault
+        for c in result["exits"]:
+            if c not in ALLOWED_EXITS and not (c == 128 + signal.SIGKILL and sig == signal.SIGKILL):
+                result["bad_exits"] += 1
+        for text in logs:
+            if "device.interlock" in text or "ERR -221" in text or "-221," in text:
+                result["violations"] += 1
+        if os.path.exists(db):
+            result.update(check_archive(db, name))
+            listed = subprocess.run([opts.dtgcal, "sessions", db], capture_output=True, text=True)
+            result["listed_state"] = next((l.split()[1] for l in listed.stdout.splitlines()
+                                           if l.startswith(name + " ")), "?")
+        else:
+            result.update({"integrity": "no archive", "state": "none", "lost": 0, "dup": 0,
+                           "incomplete": 8, "listed_state": "?"})
+        result["completed"] = complete and result["state"] == "complete" and \
+            result["incomplete"] == 0
+    finally:
+        if emulator:
+            emulator.close()
+        if mounted:
+            subprocess.run(["umount", db_dir], check=False)
+        if not opts.keep:
+            subprocess.run(["rm", "-rf", work], check=False)
+    return result
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--dtgcal", default="build/dtgcal")
+    ap.add_argument("--sessions", type=int, default=200)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--out", default="", help="also write the table (Markdown) to this file")
+    ap.add_argument("--workdir", default=None, help="where session directories go (temp dir)")
+    ap.add_argument("--keep", action="store_true", help="keep every session's directory")
+    opts = ap.parse_args()
+    opts.dtgcal = os.path.abspath(opts.dtgcal)
+    can_mount = False
+    if os.geteuid() == 0:
+        probe = tempfile.mkdtemp(prefix="dtgfault-probe-", dir=opts.workdir)
+        can_mount = mount_tmpfs(probe, "64k")
+        if can_mount:
+            subprocess.run(["umount", probe], check=False)
+        os.rmdir(probe)
+    t0 = time.monotonic()
+    results = []
+    with concurrent.futures.ThreadPoolExecutor(max_workers=opts.jobs) as pool:
+        futures = [pool.submit(one_session, i, opts, can_mount) for i in range(opts.sessions)]
+        for f in concurrent.futures.as_completed(futures):
+            r = f.result()
+            results.append(r)
+            if not r["completed"] or r["lost"] or r["dup"] or r["violations"] or r["bad_exits"]:
+                print("session %d (%s %s): completed=%s lost=%d dup=%d violations=%d exits=%s "
+                      "integrity=%s" % (r["index"], r["scenario"], r["faults"], r["completed"],
+                                        r["lost"], r["dup"], r["violations"], r["exits"],
+                                        r["integrity"]), file=sys.stderr)
+    wall = time.monotonic() - t0
+    results.sort(key=lambda r: r["index"])
+    by = {}
+    for r in results:
+        by.setdefault(r["scenario"], []).append(r)
+    rows = []
+    for scenario, rs in sorted(by.items()):
+        rows.append((scenario, len(rs), sum(r["completed"] for r in rs),
+                     sum(r["exits"][0] != 0 for r in rs), sum(r["lost"] for r in rs),
+                     sum(r["dup"] for r in rs), sum(r["violations"] for r in rs),
+                     sum(r["bad_exits"] for r in rs), sum(r["message_missing"] for r in rs),
+                     sum(r["integrity"] == "ok" for r in rs),
+                     max(r["recovery_s"] for r in rs)))
+    total = ("all", len(results), sum(r["completed"] for r in results),
+             sum(r["exits"][0] != 0 for r in results), sum(r["lost"] for r in results),
+             sum(r["dup"] for r in results), sum(r["violations"] for r in results),
+             sum(r["bad_exits"] for r in results), sum(r["message_missing"] for r in results),
+             sum(r["integrity"] == "ok" for r in results),
+             max(r["recovery_s"] for r in results) if results else 0.0)
+    head = ("scenario", "sessions", "completed", "fault hit", "samples lost", "duplicated",
+            "safety violations", "bad exits", "no interrupt msg", "integrity ok",
+            "worst recovery s")
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for row in rows + [total]:
+        lines.append("| " + " | ".join(("%.2f" % v) if isinstance(v, float) else str(v)
+                                       for v in row) + " |")
+    orphan = sum(r.get("listed_state") == "running" for r in results)
+    notes = ["", "date: %s UTC; %d sessions, seed %d, %d jobs, %.0f s wall" %
+             (datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M"), len(results), opts.seed,
+              opts.jobs, wall),
+             "sessions listed as running after the campaign: %d" % orphan,
+             "disk full: " + ("tmpfs of 16-64 KiB, remounted at 64 MiB before the resume"
+                              if can_mount else "skipped (needs root to mount a tmpfs)")]
+    disk = by.get("disk-full", [])
+    if disk:
+        notes.append("disk-full sessions whose first run failed: %d of %d; their first exit "
+                     "statuses: %s" % (sum(r["disk_full_hit"] for r in disk), len(disk),
+                                       sorted({r["exits"][0] for r in disk})))
+    text = "\n".join(lines + notes) + "\n"
+    print(text)
+    if opts.out:
+        with open(opts.out, "w") as f:
+            f.write(text)
+    bad = total[1] - total[2] + total[4] + total[5] + total[6] + total[7] + total[8] + orphan + \
+        (total[1] - total[9])
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,129 @@
+// Readers open the archive read-only (issue 14, item 5): a foreign SQLite file is refused and
+// left byte for byte as it was, no -wal/-shm appears beside a file that is not ours, our archive
+// is switched to WAL only by a writer, and an archive in a read-only directory can be read.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "dtg/error.h"
+#include "dtg/hw/archive/archive.h"
+#include "dtg/hw/archive/sqlite_db.h"
+#include "fake_rig.h"
+#include "support/test_support.h"
+
+namespace dtg::hw {
+namespace {
+
+using test::FileExists;
+using test::ReadFile;
+
+// Bytes 18 and 19 of an SQLite file are its read and write format versions: 1 for a rollback
+// journal, 2 for WAL (sqlite.org/fileformat2.html, section 1.3.3).
+int FormatVersion(const std::string& path) { return ReadFile(path).at(18); }
+
+void ExpectNoSideFiles(const std::string& path) {
+  for (const char* suffix : {"-wal", "-shm", "-journal"})
+    EXPECT_FALSE(FileExists(path + suffix)) << path << suffix;
+}
+
+// Somebody else's database: one table, the default rollback journal.
+std::string MakeForeignFile(const test::ScratchDir& dir) {
+  const std::string path = dir.File("foreign.sqlite");
+  SqliteDb db(path, OpenMode::kCreate);
+  db.Exec("CREATE TABLE readings (t REAL, v REAL); INSERT INTO readings VALUES (1, 2), (3, 4);");
+  return path;
+}
+
+TEST(ArchiveReadOnly, ForeignSqliteFileIsRefusedNamedAndLeftByteIdentical) {
+  test::ScratchDir dir;
+  const std::string path = MakeForeignFile(dir);
+  const std::string before = ReadFile(path);
+  ASSERT_EQ(FormatVersion(path), 1);
+  for (OpenMode mode : {OpenMode::kReadOnly, OpenMode::kReadWrite, OpenMode::kCreate}) {
+    try {
+      Archive archive(path, mode);
+      ADD_FAILURE() << "a foreign file was accepted";
+    } catch (const dtg::Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::kBadInput);
+      EXPECT_EQ(e.id(), "archive.not-an-archive");
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(ReadFile(path), before) << "mode " << static_cast<int>(mode);
+    ExpectNoSideFiles(path);
+  }
+}
+
+TEST(ArchiveReadOnly, ReadersDoNotConvertOurArchiveWritersDo) {
+  test::ScratchDir dir;
+  const std::string path = dir.File("a.db");
+  {
+    Archive archive(path, true);
+    archive.CreateSession(fake::TestSession("r1"), fake::OnePosition());
+  }
+  {
+    // An archive in rollback-journal mode (copied by a tool, or older): readers keep it so.
+    SqliteDb db(path, OpenMode::kReadWrite);
+    db.Exec("PRAGMA journal_mode=DELETE");
+  }
+  ASSERT_EQ(FormatVersion(path), 1);
+  const std::string before = ReadFile(path);
+  {
+    Archive reader(path, OpenMode::kReadOnly);
+    ASSERT_EQ(reader.Sessions().size(), 1u);
+    EXPECT_EQ(reader.Sessions()[0].name, "r1");
+    EXPECT_THROW(reader.LogEvent(reader.Sessions()[0].id, "x", "y"), dtg::Error);
+  }
+  EXPECT_EQ(ReadFile(path), before);
+  ExpectNoSideFiles(path);
+  { Archive writer(path, false); }
+  EXPECT_EQ(FormatVersion(path), 2);
+}
+
+// Opens `path` read-only in a child process with the given uid (root ignores file modes, so a
+// root test drops to `nobody` to see them); 0: read the session, 1: failed, 2: could write.
+int ReadAsUser(const std::string& path, uid_t uid) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (getuid() == 0 && (setgid(uid) != 0 || setuid(uid) != 0)) _exit(3);
+    try {
+      Archive writer(path, false);
+      writer.LogEvent(1, "x", "y");
+      _exit(2);
+    } catch (...) {
+    }
+    try {
+      Archive archive(path, OpenMode::kReadOnly);
+      _exit(archive.Sessions().size() == 1 && archive.Sessions()[0].name == "r1" ? 0 : 1);
+    } catch (...) {
+      _exit(1);
+    }
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 100;
+}
+
+TEST(ArchiveReadOnly, ReadsAWalArchiveInAReadOnlyDirectory) {
+  test::ScratchDir scratch;
+  const std::string dir = scratch.File("ro");
+  ASSERT_EQ(mkdir(dir.c_str(), 0755), 0);
+  const std::string path = dir + "/a.db";
+  {
+    Archive archive(path, true);
+    archive.CreateSession(fake::TestSession("r1"), fake::OnePosition());
+  }
+  ASSERT_EQ(FormatVersion(path), 2);  // WAL, the case that needs a -shm to read
+  ExpectNoSideFiles(path);            // closed cleanly: checkpointed, side files removed
+  const std::string before = ReadFile(path);
+  ASSERT_EQ(chmod(scratch.path().c_str(), 0755), 0);
+  ASSERT_EQ(chmod(path.c_str(), 0444), 0);
+  ASSERT_EQ(chmod(dir.c_str(), 0555), 0);
+  EXPECT_EQ(ReadAsUser(path, getuid() == 0 ? 65534 : getuid()), 0);
+  chmod(dir.c_str(), 0755);
+  EXPECT_EQ(ReadFile(path), before);
+  ExpectNoSideFiles(path);
+}
+
+}  // namespace
+}  // namespace dtg::hw
