@@ -90,9 +90,9 @@ def gyro_status(address):
 
 
 class Emulator:
-    def __init__(self, dtgcal, faults, seed, workdir):
+    def __init__(self, dtgcal, faults, seed, workdir, time_scale):
         args = [dtgcal, "emulator", "--tcp", "127.0.0.1:0", "--sim-model", "first-order",
-                "--sample-rate", "20", "--seed", str(seed)]
+                "--sample-rate", "20", "--seed", str(seed), "--time-scale", time_scale]
         if faults:
             args += ["--faults", faults]
         self.proc = subprocess.Popen(args, stdout=subprocess.PIPE,
@@ -173,8 +173,12 @@ def check_archive(db, session):
                 dup += stored - planned
             elif stored < planned:
                 lost += planned - stored
+        # Faults the run rode out without stopping: reconnections, repeated commands.
+        rode_out = con.execute("SELECT count(*) FROM events WHERE session_id = ? AND kind IN "
+                               "('link', 'retry')", (sid,)).fetchone()[0]
         return {"integrity": integrity + ("" if not fk else " fk:%d" % len(fk)),
-                "state": state, "lost": lost, "dup": dup, "incomplete": incomplete}
+                "state": state, "lost": lost, "dup": dup, "incomplete": incomplete,
+                "rode_out": rode_out}
     finally:
         con.close()
 
@@ -191,6 +195,12 @@ def has_session(db, name):
             con.close()
     except sqlite3.Error:
         return False
+
+
+def listed_state(dtgcal, db, name):
+    listed = subprocess.run([dtgcal, "sessions", db], capture_output=True, text=True)
+    return next((l.split()[1] for l in listed.stdout.splitlines() if l.startswith(name + " ")),
+                "?")
 
 
 def mount_tmpfs(path, size):
@@ -223,15 +233,17 @@ def one_session(index, opts, can_mount):
     faults = ""
     if scenario in ("link-drop", "garble", "emulator-kill-9"):
         if scenario == "link-drop":
-            faults = "link-drop:after=%d:for=%.1f" % (rng.randrange(5, 400),
+            faults = "link-drop:after=%d:for=%.1f" % (rng.randrange(5, 250),
                                                        rng.uniform(0.3, 4.0))
         elif scenario == "garble":
             faults = "garble:p=%.3f:seed=%d" % (rng.uniform(0.005, 0.08), rng.randrange(1, 999))
-        emulator = Emulator(opts.dtgcal, faults, int(seed), work)
+        # At 300x the plan's ~6 device minutes take ~1.5 wall s: time for a kill to land mid-run.
+        emulator = Emulator(opts.dtgcal, faults, int(seed), work,
+                            "300" if scenario == "emulator-kill-9" else "max")
         backend = ["--backend", "tcp:" + emulator.address, "--link-timeout",
                    "%.1f" % rng.uniform(1.0, 5.0), "--reply-timeout", "5"]
         if scenario == "emulator-kill-9":
-            signal_after, sig = rng.uniform(0.05, 1.5), signal.SIGKILL
+            signal_after, sig = rng.uniform(0.05, 1.4), signal.SIGKILL
     elif scenario == "wrong-code":
         first += ["--faults", "wrong-code:move=%d" % rng.randrange(1, 12)]
     elif scenario == "stuck":
@@ -241,10 +253,13 @@ def one_session(index, opts, can_mount):
     elif scenario in ("kill-9", "sigint", "sigterm"):
         sig = {"kill-9": signal.SIGKILL, "sigint": signal.SIGINT,
                "sigterm": signal.SIGTERM}[scenario]
-        signal_after = rng.uniform(0.02, 0.6)
+        # At 300x the run takes ~1.5 wall s (at max 0.15 s: most signals would come too late).
+        first += ["--time-scale", "300"]
+        signal_after = rng.uniform(0.05, 1.4)
     result = {"index": index, "scenario": scenario, "faults": faults, "exits": [],
               "violations": 0, "bad_exits": 0, "message_missing": 0, "recovery_s": 0.0,
-              "disk_full_hit": False, "skipped": ""}
+              "disk_full_hit": False, "skipped": "", "unsafe_after_link_loss": 0,
+              "running_after_kill": 0}
     if scenario == "disk-full" and not mounted:
         result["skipped"] = "tmpfs mount failed"
     try:
@@ -259,14 +274,25 @@ def one_session(index, opts, can_mount):
             result["disk_full_hit"] = code != 0
             if mounted:  # free space: the operator grows the disk
                 subprocess.run(["mount", "-o", "remount,size=64m", db_dir], check=False)
-        # A stop that was not a kill must leave the gyro safe (read back over the protocol).
+        # A stop that was not a kill must leave the gyro safe (read back over the protocol),
+        # except when the link itself was down at the end: then making it safe is best effort
+        # (docs/hardware.md), and the next run makes it safe first; counted apart.
         if emulator and code not in (0, 128 + signal.SIGKILL):
             st = gyro_status(emulator.address)
-            if st is None or st[0] or st[1]:
+            unsafe = st is None or st[0] or st[1]
+            if unsafe and scenario == "link-drop" and "link.lost" in err:
+                result["unsafe_after_link_loss"] += 1
+            elif unsafe:
                 result["violations"] += 1
+        # A killed run's session must read interrupted at once (its process is gone), not
+        # running: what `dtgcal sessions` lists before anything resumes it.
+        if code == 128 + signal.SIGKILL and has_session(db, name):
+            state = listed_state(opts.dtgcal, db, name)
+            result["after_kill"] = state
+            if state not in ("interrupted", "complete"):
+                result["running_after_kill"] += 1
         complete = code == 0
-        fresh = [a for a in first if not a.startswith(("wrong-code:", "stuck:", "rotor-stop:"))]
-        fresh = [a for i, a in enumerate(fresh) if not (a == "--faults")]
+        fresh = first[:first.index("--sim-model") + 2]  # without faults or a time scale
         for attempt in range(MAX_RESUMES):
             if complete:
                 break
@@ -288,12 +314,10 @@ def one_session(index, opts, can_mount):
                 result["violations"] += 1
         if os.path.exists(db):
             result.update(check_archive(db, name))
-            listed = subprocess.run([opts.dtgcal, "sessions", db], capture_output=True, text=True)
-            result["listed_state"] = next((l.split()[1] for l in listed.stdout.splitlines()
-                                           if l.startswith(name + " ")), "?")
+            result["listed_state"] = listed_state(opts.dtgcal, db, name)
         else:
             result.update({"integrity": "no archive", "state": "none", "lost": 0, "dup": 0,
-                           "incomplete": 8, "listed_state": "?"})
+                           "incomplete": 8, "listed_state": "?", "rode_out": 0})
         result["completed"] = complete and result["state"] == "complete" and \
             result["incomplete"] == 0
     finally:
@@ -344,29 +368,42 @@ def main():
     rows = []
     for scenario, rs in sorted(by.items()):
         rows.append((scenario, len(rs), sum(r["completed"] for r in rs),
-                     sum(r["exits"][0] != 0 for r in rs), sum(r["lost"] for r in rs),
+                     sum(r["exits"][0] != 0 for r in rs), sum(r["rode_out"] > 0 for r in rs),
+                     sum(r["lost"] for r in rs),
                      sum(r["dup"] for r in rs), sum(r["violations"] for r in rs),
                      sum(r["bad_exits"] for r in rs), sum(r["message_missing"] for r in rs),
                      sum(r["integrity"] == "ok" for r in rs),
                      max(r["recovery_s"] for r in rs)))
     total = ("all", len(results), sum(r["completed"] for r in results),
-             sum(r["exits"][0] != 0 for r in results), sum(r["lost"] for r in results),
+             sum(r["exits"][0] != 0 for r in results), sum(r["rode_out"] > 0 for r in results),
+             sum(r["lost"] for r in results),
              sum(r["dup"] for r in results), sum(r["violations"] for r in results),
              sum(r["bad_exits"] for r in results), sum(r["message_missing"] for r in results),
              sum(r["integrity"] == "ok" for r in results),
              max(r["recovery_s"] for r in results) if results else 0.0)
-    head = ("scenario", "sessions", "completed", "fault hit", "samples lost", "duplicated",
+    head = ("scenario", "sessions", "completed", "first run stopped", "rode out in run",
+            "samples lost", "duplicated",
             "safety violations", "bad exits", "no interrupt msg", "integrity ok",
             "worst recovery s")
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for row in rows + [total]:
         lines.append("| " + " | ".join(("%.2f" % v) if isinstance(v, float) else str(v)
                                        for v in row) + " |")
-    orphan = sum(r.get("listed_state") == "running" for r in results)
+    orphan = sum(r.get("listed_state") == "running" for r in results) + \
+        sum(r["running_after_kill"] for r in results)
+    kills = [r for r in results if "after_kill" in r]
     notes = ["", "date: %s UTC; %d sessions, seed %d, %d jobs, %.0f s wall" %
              (datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M"), len(results), opts.seed,
               opts.jobs, wall),
-             "sessions listed as running after the campaign: %d" % orphan,
+             "killed runs whose session `dtgcal sessions` listed before the resume: %d, as "
+             "interrupted: %d, complete: %d, running: %d" % (
+                 len(kills), sum(r["after_kill"] == "interrupted" for r in kills),
+                 sum(r["after_kill"] == "complete" for r in kills),
+                 sum(r["running_after_kill"] for r in results)),
+             "sessions listed as running at the end: %d" % sum(
+                 r.get("listed_state") == "running" for r in results),
+             "link-drop stops (link.lost) that left the gyro running, the link being down: %d"
+             % sum(r["unsafe_after_link_loss"] for r in results),
              "disk full: " + ("tmpfs of 16-64 KiB, remounted at 64 MiB before the resume"
                               if can_mount else "skipped (needs root to mount a tmpfs)")]
     disk = by.get("disk-full", [])
@@ -379,8 +416,7 @@ def main():
     if opts.out:
         with open(opts.out, "w") as f:
             f.write(text)
-    bad = total[1] - total[2] + total[4] + total[5] + total[6] + total[7] + total[8] + orphan + \
-        (total[1] - total[9])
+    bad = total[1] - total[2] + sum(total[5:10]) + orphan + (total[1] - total[10])
     return 1 if bad else 0
 
 

@@ -54,6 +54,26 @@ TEST(ArchiveReadOnly, ForeignSqliteFileIsRefusedNamedAndLeftByteIdentical) {
   }
 }
 
+TEST(ArchiveReadOnly, EveryReaderCommandRefusesAForeignFileWithExit2AndLeavesIt) {
+  test::ScratchDir dir;
+  const std::string path = MakeForeignFile(dir);
+  const std::string before = ReadFile(path);
+  const std::vector<std::vector<std::string>> commands = {
+      {"sessions", path},
+      {"history", path, "--gyro", "G1"},
+      {"export", path, "--session", "s", "--csv", dir.File("out.csv")},
+      {"run", "--resume", "s", "--archive", path}};
+  for (const std::vector<std::string>& args : commands) {
+    const test::CommandResult r = test::RunDtgcal(args);
+    EXPECT_EQ(r.exit_code, 2) << args[0] << ": " << r.err;
+    EXPECT_NE(r.err.find(path), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("archive.not-an-archive"), std::string::npos) << r.err;
+    EXPECT_EQ(ReadFile(path), before) << args[0];
+    ExpectNoSideFiles(path);
+  }
+  EXPECT_FALSE(FileExists(dir.File("out.csv")));
+}
+
 TEST(ArchiveReadOnly, ReadersDoNotConvertOurArchiveWritersDo) {
   test::ScratchDir dir;
   const std::string path = dir.File("a.db");

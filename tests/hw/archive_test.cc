@@ -178,6 +178,27 @@ TEST(Archive, RefusesDuplicateSessionsAndForeignFiles) {
   EXPECT_THROW(Archive(dir.File("missing.db"), false), dtg::Error);
 }
 
+// A full disk is the machine's failure, not bad input: exit 4 (hardware), and the chunk that did
+// not fit is not stored. SQLite's max_page_count gives the same SQLITE_FULL as a full filesystem.
+TEST(Archive, AFullDiskIsAHardwareFailureAndStoresNothingOfTheChunk) {
+  test::ScratchDir dir;
+  Archive archive(dir.File("a.db"), true);
+  const std::int64_t id = archive.CreateSession(fake::TestSession("run1"), TwoPositions());
+  archive.NewTurnOn(id, "s1");
+  const std::int64_t m = archive.BeginMeasurement(archive.Positions(id)[0].id, "s1");
+  SqliteStatement pages(archive.db(), "PRAGMA page_count");
+  ASSERT_TRUE(pages.Step());
+  archive.db().Exec("PRAGMA max_page_count = " + std::to_string(pages.Int(0)));
+  try {
+    archive.AppendChunks(m, Samples(0, 20000, 1.0), 100);  // 480 kB: far more than fits
+    FAIL() << "a chunk was stored on a full disk";
+  } catch (const dtg::Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kHardware);
+    EXPECT_EQ(e.id(), "archive.disk-full");
+  }
+  EXPECT_TRUE(archive.Samples(m).empty());
+}
+
 TEST(Archive, DefaultNamesGetTheFirstFreeSuffix) {
   test::ScratchDir dir;
   Archive archive(dir.File("a.db"), true);

@@ -79,7 +79,7 @@ TEST(EmulatorHardening, A64MegabyteLineGetsOneErrorAndMemoryStaysBounded) {
   ASSERT_TRUE(client.Send("\n*IDN?\nSYST:ERR?\nSYST:ERR?\n"));
   const std::string error = client.ReadLine(30);
   EXPECT_EQ(Payload(error).rfind("ERR -223,", 0), 0u) << error.substr(0, 200);
-  EXPECT_LT(error.size(), 200u);  // nothing of the line echoed
+  EXPECT_LT(error.size(), 200u);                                    // nothing of the line echoed
   EXPECT_EQ(Payload(client.ReadLine(10)).rfind("DTGLAB,", 0), 0u);  // the next line is served
   const std::string queued = Payload(client.ReadLine(10));
   EXPECT_EQ(queued.rfind("-223,", 0), 0u) << queued;
@@ -131,8 +131,8 @@ TEST(EmulatorHardening, AnIdleClientIsDroppedAfterTheTimeout) {
 
 TEST(EmulatorHardening, AHostMeetingABusyDeviceReconnectsAndCompletes) {
   dtg::test::ScratchDir dir;
-  ChildProcess emulator({"emulator", "--tcp", "127.0.0.1:0", "--sim-model", "first-order",
-                         "--idle-timeout-s", "2"});
+  ChildProcess emulator(
+      {"emulator", "--tcp", "127.0.0.1:0", "--sim-model", "first-order", "--idle-timeout-s", "2"});
   const std::string address = StartEmulator(emulator);
   TcpTestClient stale(address);  // a host that went silent holding the connection
   ASSERT_TRUE(stale.Send("*IDN?\n"));

@@ -120,8 +120,8 @@ bool WaitRunning(const std::string& db, const std::string& name) {
 
 // A slow run: the physics simulator at 20 device s per wall s takes minutes for the plan.
 std::vector<std::string> SlowRun(const std::string& db, const std::string& name) {
-  return {"run",          "--backend", "sim", "--time-scale", "20",      "--archive",
-          db,             "--session", name,  "--sim-model",  "first-order"};
+  return {"run", "--backend", "sim", "--time-scale", "20",         "--archive",
+          db,    "--session", name,  "--sim-model",  "first-order"};
 }
 
 std::string SessionsLine(const std::string& db, const std::string& name) {

@@ -155,7 +155,7 @@ Archive::Archive(const std::string& path, OpenMode mode) : db_(path, mode) {
     has_owner_table_ =
         count("SELECT count(*) FROM sqlite_master WHERE name = 'session_owners'") > 0;
   } catch (const dtg::Error& e) {
-    if (e.id() != "archive.sqlite") throw;
+    if (e.id() != "archive.not-sqlite") throw;
     ThrowBadInput("archive.not-an-archive", path + ": not a dtgcal archive: " + e.what());
   }
 }

@@ -5,10 +5,28 @@
 #include <cctype>
 
 #include "dtg/error.h"
+#include "dtg/hw/hw_error.h"
 
 namespace dtg::hw {
 
 namespace {
+
+// SQLite's failure as our error. The file's content decides between "not SQLite" (the caller
+// names it as not an archive) and other bad input; a full disk or an I/O error is the machine's
+// failure, not the input's: exit 4, like the stand's, and the session stays resumable once
+// there is room (tests/faults/campaign.py, disk-full).
+[[noreturn]] void ThrowSqlite(int code, const std::string& message) {
+  switch (code & 0xff) {
+    case SQLITE_NOTADB:
+      ThrowBadInput("archive.not-sqlite", message);
+    case SQLITE_FULL:
+      ThrowHardware("archive.disk-full", message + " (free space, then resume the session)");
+    case SQLITE_IOERR:
+      ThrowHardware("archive.io", message);
+    default:
+      ThrowBadInput("archive.sqlite", message);
+  }
+}
 
 // An RFC 3986 file: URI of a path, so that '?', '#' or '%' in a file name stay part of it.
 std::string FileUri(const std::string& path, const char* query) {
@@ -76,15 +94,16 @@ void SqliteDb::EnableWal() {
 SqliteDb::~SqliteDb() { Close(); }
 
 void SqliteDb::Fail(const std::string& what) const {
-  ThrowBadInput("archive.sqlite", path_ + ": " + what + ": " + sqlite3_errmsg(db_));
+  ThrowSqlite(sqlite3_extended_errcode(db_), path_ + ": " + what + ": " + sqlite3_errmsg(db_));
 }
 
 void SqliteDb::Exec(const std::string& sql) {
   char* error = nullptr;
-  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &error) != SQLITE_OK) {
+  const int rc = sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &error);
+  if (rc != SQLITE_OK) {
     const std::string message = error ? error : "unknown error";
     sqlite3_free(error);
-    ThrowBadInput("archive.sqlite", path_ + ": " + message);
+    ThrowSqlite(rc, path_ + ": " + message);
   }
 }
 

@@ -1,6 +1,8 @@
 // A thin RAII layer over the SQLite C API: one connection, prepared statements, transactions.
-// Errors become dtg::Error (bad input, id "archive.sqlite") carrying SQLite's message and the
-// file name, so that a wrong or damaged archive gives a clear message and exit 2.
+// Errors become dtg::Error carrying SQLite's message and the file name: bad input (exit 2) with
+// id "archive.not-sqlite" for a file that is not SQLite and "archive.sqlite" otherwise, so that a
+// wrong or damaged archive gives a clear message; a full disk ("archive.disk-full") or an I/O
+// error ("archive.io") is a hardware failure (exit 4): the input was fine.
 #pragma once
 
 #include <cstdint>

@@ -9,8 +9,8 @@ std::vector<AssembledLine> LineAssembler::Feed(const char* data, std::size_t byt
   std::size_t at = 0;
   while (at < bytes) {
     const void* eol = std::memchr(data + at, '\n', bytes - at);
-    const std::size_t end = eol ? static_cast<std::size_t>(static_cast<const char*>(eol) - data)
-                                : bytes;
+    const std::size_t end =
+        eol ? static_cast<std::size_t>(static_cast<const char*>(eol) - data) : bytes;
     if (!discarding_) {
       if (partial_.size() + (end - at) > max_line_) {
         // Reported once, as soon as the limit is passed, not when (if ever) the line ends.

@@ -16,8 +16,8 @@ namespace dtg::hw::protocol {
 constexpr std::size_t kMaxCommandLine = 4096;
 
 struct AssembledLine {
-  std::string text;        // without '\n'; empty when too_long
-  bool too_long = false;   // the line exceeded the limit; its bytes are being discarded
+  std::string text;       // without '\n'; empty when too_long
+  bool too_long = false;  // the line exceeded the limit; its bytes are being discarded
 };
 
 class LineAssembler {
