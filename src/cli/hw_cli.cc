@@ -76,7 +76,10 @@ bool g_held = false;  // ExecuteRun holds the handler from before the session ex
 // such a killed session as interrupted (Archive: its process is gone).
 void OnInterrupt(int signal) {
   g_stop.store(true);
-  if (signal == SIGINT && g_interrupts.fetch_add(1) + 1 >= 3) std::signal(SIGINT, SIG_DFL);
+  if (signal == SIGINT && g_interrupts.fetch_add(1) + 1 >= 3) {
+    std::signal(SIGINT, SIG_DFL);
+    std::raise(SIGINT);
+  }
 }
 
 }  // namespace

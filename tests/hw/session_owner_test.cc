@@ -118,9 +118,10 @@ bool WaitRunning(const std::string& db, const std::string& name) {
   return false;
 }
 
-// A slow run: the physics simulator at 20 device s per wall s takes minutes for the plan.
+// A slow run: at 4 device s per wall s the first spin-up (20 device s) alone takes 5 wall s, and
+// the sequencer, waiting for it, cannot act on a stop before it ends.
 std::vector<std::string> SlowRun(const std::string& db, const std::string& name) {
-  return {"run", "--backend", "sim", "--time-scale", "20",         "--archive",
+  return {"run", "--backend", "sim", "--time-scale", "4",          "--archive",
           db,    "--session", name,  "--sim-model",  "first-order"};
 }
 
@@ -158,10 +159,14 @@ TEST(SessionOwner, AnyMixOfSigintAndSigtermEndsInterruptedWithTheMessage) {
   const std::string err = dir.File("err.txt");
   ChildProcess run(SlowRun(db, "t"), err);
   ASSERT_TRUE(WaitRunning(db, "t"));
-  // What an impatient operator and a supervisor do together; each one alone must also work.
-  run.Signal(SIGINT);
-  run.Signal(SIGTERM);
-  run.Signal(SIGINT);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // inside the first spin-up
+  // What an impatient operator and a supervisor do together, 100 ms apart so that the kernel
+  // delivers each (two pending SIGINTs would merge into one), all during the spin-up. Before
+  // issue 14 the second SIGINT killed the run: state running, no message.
+  for (int signal : {SIGINT, SIGTERM, SIGINT}) {
+    run.Signal(signal);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
   EXPECT_EQ(run.Wait(60), 130);
   Archive archive(db, OpenMode::kReadOnly);
   const auto s = archive.FindSession("t");
@@ -169,6 +174,26 @@ TEST(SessionOwner, AnyMixOfSigintAndSigtermEndsInterruptedWithTheMessage) {
   EXPECT_FALSE(s->orphaned);  // stored by the run itself, not inferred
   EXPECT_NE(dtg::test::ReadFile(err).find("interrupted; the gyro is safe"), std::string::npos)
       << dtg::test::ReadFile(err);
+}
+
+// The escape from a wait the sequencer cannot leave: a third Ctrl-C kills at once; the session,
+// with nobody left to record the stop, still reads interrupted (orphaned).
+TEST(SessionOwner, AThirdCtrlCKillsAndTheSessionStillReadsInterrupted) {
+  ScratchDir dir;
+  const std::string db = dir.File("a.db");
+  const std::string err = dir.File("err.txt");
+  ChildProcess run(SlowRun(db, "e"), err);
+  ASSERT_TRUE(WaitRunning(db, "e"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // inside the first spin-up
+  for (int i = 0; i < 3; ++i) {
+    run.Signal(SIGINT);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_EQ(run.Wait(60), 128 + SIGINT);
+  EXPECT_EQ(dtg::test::ReadFile(err).find("interrupted; the gyro is safe"), std::string::npos);
+  Archive archive(db, OpenMode::kReadOnly);
+  EXPECT_EQ(archive.FindSession("e")->state, "interrupted");
+  EXPECT_TRUE(archive.FindSession("e")->orphaned);
 }
 
 }  // namespace
