@@ -153,45 +153,50 @@ TEST(SessionOwner, RunKilledWithSigkillIsListedInterruptedAndResumes) {
   EXPECT_NE(SessionsLine(db, "k").find(" complete "), std::string::npos);
 }
 
-TEST(SessionOwner, AnyMixOfSigintAndSigtermEndsInterruptedWithTheMessage) {
-  ScratchDir dir;
-  const std::string db = dir.File("a.db");
-  const std::string err = dir.File("err.txt");
-  ChildProcess run(SlowRun(db, "t"), err);
-  ASSERT_TRUE(WaitRunning(db, "t"));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // inside the first spin-up
-  // What an impatient operator and a supervisor do together, 100 ms apart so that the kernel
-  // delivers each (two pending SIGINTs would merge into one), all during the spin-up. Before
-  // issue 14 the second SIGINT killed the run: state running, no message.
-  for (int signal : {SIGINT, SIGTERM, SIGINT}) {
+// Sends `signals` 100 ms apart (so that the kernel delivers each: two pending SIGINTs would merge
+// into one) to a slow run inside its first spin-up, where the sequencer cannot act on them yet;
+// returns the run's exit status (128 + signal when killed) and its stderr.
+struct SignalledRun {
+  int status = -1;
+  std::string err;
+};
+SignalledRun SignalDuringSpinUp(const ScratchDir& dir, const std::string& name,
+                                std::initializer_list<int> signals) {
+  const std::string err = dir.File(name + ".err");
+  ChildProcess run(SlowRun(dir.File("a.db"), name), err);
+  EXPECT_TRUE(WaitRunning(dir.File("a.db"), name));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  for (int signal : signals) {
     run.Signal(signal);
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
-  EXPECT_EQ(run.Wait(60), 130);
-  Archive archive(db, OpenMode::kReadOnly);
+  SignalledRun out;
+  out.status = run.Wait(60);
+  out.err = dtg::test::ReadFile(err);
+  return out;
+}
+
+// What an impatient operator and a supervisor do together. Before issue 14 the second SIGINT
+// killed the run: state running, no message.
+TEST(SessionOwner, AnyMixOfSigintAndSigtermEndsInterruptedWithTheMessage) {
+  ScratchDir dir;
+  const SignalledRun r = SignalDuringSpinUp(dir, "t", {SIGINT, SIGTERM, SIGINT});
+  EXPECT_EQ(r.status, 130);
+  Archive archive(dir.File("a.db"), OpenMode::kReadOnly);
   const auto s = archive.FindSession("t");
   EXPECT_EQ(s->state, "interrupted");
   EXPECT_FALSE(s->orphaned);  // stored by the run itself, not inferred
-  EXPECT_NE(dtg::test::ReadFile(err).find("interrupted; the gyro is safe"), std::string::npos)
-      << dtg::test::ReadFile(err);
+  EXPECT_NE(r.err.find("interrupted; the gyro is safe"), std::string::npos) << r.err;
 }
 
 // The escape from a wait the sequencer cannot leave: a third Ctrl-C kills at once; the session,
 // with nobody left to record the stop, still reads interrupted (orphaned).
 TEST(SessionOwner, AThirdCtrlCKillsAndTheSessionStillReadsInterrupted) {
   ScratchDir dir;
-  const std::string db = dir.File("a.db");
-  const std::string err = dir.File("err.txt");
-  ChildProcess run(SlowRun(db, "e"), err);
-  ASSERT_TRUE(WaitRunning(db, "e"));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // inside the first spin-up
-  for (int i = 0; i < 3; ++i) {
-    run.Signal(SIGINT);
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  EXPECT_EQ(run.Wait(60), 128 + SIGINT);
-  EXPECT_EQ(dtg::test::ReadFile(err).find("interrupted; the gyro is safe"), std::string::npos);
-  Archive archive(db, OpenMode::kReadOnly);
+  const SignalledRun r = SignalDuringSpinUp(dir, "e", {SIGINT, SIGINT, SIGINT});
+  EXPECT_EQ(r.status, 128 + SIGINT);
+  EXPECT_EQ(r.err.find("interrupted; the gyro is safe"), std::string::npos) << r.err;
+  Archive archive(dir.File("a.db"), OpenMode::kReadOnly);
   EXPECT_EQ(archive.FindSession("e")->state, "interrupted");
   EXPECT_TRUE(archive.FindSession("e")->orphaned);
 }
