@@ -411,7 +411,7 @@ def main():
         notes.append("disk-full sessions whose first run failed: %d of %d; their first exit "
                      "statuses: %s" % (sum(r["disk_full_hit"] for r in disk), len(disk),
                                        sorted({r["exits"][0] for r in disk})))
-    text = "\n".join(lines + notes) + "\n"
+    text = "\n".join(lines + [notes[0]] + ["- " + n for n in notes[1:]]) + "\n"
     print(text)
     if opts.out:
         with open(opts.out, "w") as f:
