@@ -37,7 +37,8 @@ std::vector<app::NamedPath> RunInputs(const app::RunOptions& o);
 // status and throws dtg::Error otherwise.
 int ExecuteRun(const RunOptions& options);
 
-// Ctrl-C sets the flag during a run instead of killing the process; a second Ctrl-C kills.
+// Ctrl-C and SIGTERM set the flag during a run instead of killing the process; a third Ctrl-C
+// kills.
 const std::atomic<bool>* InstallStopHandler();
 void RemoveStopHandler();
 
