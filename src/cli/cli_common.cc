@@ -46,8 +46,10 @@ std::string UnknownSubcommand(const std::string& name) {
 
 void RegisterSiteOptions(CLI::App* app, app::SiteSpec* site) {
   app->add_option("--lat", site->latitude_text,
-                  "geodetic latitude of the site, deg, North positive; decimal (55.75) or DMS "
-                  "(55d45'00\"N)");
+                  "geodetic latitude of the site, deg, North positive; decimal (55.75), DMS "
+                  "(55d45'00\"N, 55:45:00) or spaced (55 45 00 N). The data cannot check it: on "
+                  "the seed's plan a wrong latitude (even the wrong hemisphere) is absorbed into "
+                  "the g-drifts without a misfit, so check the site the output echoes");
   app->add_option("--height", site->height_m, "height of the site above the WGS84 ellipsoid, m")
       ->default_val(0.0);
   app->add_option("--site", site->site_file,

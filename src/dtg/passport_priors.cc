@@ -4,8 +4,7 @@
 
 namespace dtg {
 
-StandPassport WithAnglePriors(const StandPassport& passport,
-                              const std::vector<std::string>& labels,
+StandPassport WithAnglePriors(const StandPassport& passport, const std::vector<std::string>& labels,
                               std::optional<double> level_sigma_rad,
                               std::optional<double> azimuth_sigma_rad) {
   StandPassport out = passport;

@@ -1,7 +1,8 @@
-// Priors on the stand's angles from the command line (--level-prior-arcsec, --azimuth-prior-arcsec):
-// an inclinometer's or an autocollimator's 1-sigma on alpha and beta (level) or gamma (azimuth)
-// of every listed position, centred on the passport's angles (0 for a position it lacks). A
-// passport sigma already present is kept: the passport's own calibration is the better prior.
+// Priors on the stand's angles from the command line (--level-prior-arcsec,
+// --azimuth-prior-arcsec): an inclinometer's or an autocollimator's 1-sigma on alpha and beta
+// (level) or gamma (azimuth) of every listed position, centred on the passport's angles (0 for a
+// position it lacks). A passport sigma already present is kept: the passport's own calibration is
+// the better prior.
 #pragma once
 
 #include <optional>
@@ -12,8 +13,7 @@
 
 namespace dtg {
 
-StandPassport WithAnglePriors(const StandPassport& passport,
-                              const std::vector<std::string>& labels,
+StandPassport WithAnglePriors(const StandPassport& passport, const std::vector<std::string>& labels,
                               std::optional<double> level_sigma_rad,
                               std::optional<double> azimuth_sigma_rad);
 

@@ -9,3 +9,8 @@ dtg_add_test(cli_hw_end_to_end_test SOURCES hw_end_to_end_test.cc LIBS dtg_hw)
 dtg_add_test(cli_bad_input_test SOURCES bad_input_cli_test.cc)
 dtg_add_test(cli_output_clash_test SOURCES output_clash_cli_test.cc)
 dtg_add_test(cli_input_friction_test SOURCES input_friction_cli_test.cc)
+dtg_add_test(cli_consistency_test SOURCES consistency_cli_test.cc)
+# Every command of the README's "Using it" block, run as a newcomer would (issue 11, item 4).
+add_test(NAME cli_readme_commands
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands_test.py
+                 --dtgcal $<TARGET_FILE:dtgcal> --root ${PROJECT_SOURCE_DIR})

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "dtg/app/session_site.h"
+#include "dtg/error.h"
 #include "dtg/estimators/calibrate.h"
 #include "dtg/hw/archive/archive.h"
 #include "dtg/hw/archive/export.h"
@@ -49,7 +50,18 @@ CertifyResult Certify(CertifyOptions o, const CertifyHooks& hooks) {
   CalibrationOptions calibration = o.calibration;
   if (calibration.drift_walk_deg_h_rth < 0.0)
     calibration.drift_walk_deg_h_rth = SimulatedDriftWalk(*session);
-  out.result = Calibrate(e.set, passport, site, calibration);
+  try {
+    out.result = Calibrate(e.set, passport, site, calibration);
+  } catch (const Error& err) {
+    if (err.reason() != Reason::kInconsistent) throw;
+    // Nothing is stored, but nothing measured is lost: say how to get at it.
+    ThrowUnanswerable(err.id(),
+                      std::string(err.what()) + "\n  The session's measurements stay in " +
+                          o.run.archive + " (session " + name + "): 'dtgcal certify --resume " +
+                          name + " --archive " + o.run.archive +
+                          " --accept-inconsistent' stores the result flagged.",
+                      err.reason());
+  }
   out.result.site = SiteJson(site);
   out.result.method_details["session"] = name;
   out.result.method_details["archive"] = o.run.archive;

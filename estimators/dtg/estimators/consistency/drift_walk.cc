@@ -9,8 +9,7 @@
 namespace dtg {
 
 Eigen::MatrixXd DriftWalkCovariance(const std::vector<double>& t_start_s,
-                                    const std::vector<double>& duration_s,
-                                    double walk_deg_h_rth) {
+                                    const std::vector<double>& duration_s, double walk_deg_h_rth) {
   const int n = static_cast<int>(t_start_s.size());
   const double q2 = walk_deg_h_rth * walk_deg_h_rth / kSecondsPerHour;  // deg^2/h^2 per s
   const double t0 = n ? *std::min_element(t_start_s.begin(), t_start_s.end()) : 0.0;

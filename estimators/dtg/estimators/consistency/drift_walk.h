@@ -17,8 +17,7 @@ namespace dtg {
 
 // n x n, deg^2/h^2, for dwells starting at t_start_s (any origin) lasting duration_s.
 Eigen::MatrixXd DriftWalkCovariance(const std::vector<double>& t_start_s,
-                                    const std::vector<double>& duration_s,
-                                    double walk_deg_h_rth);
+                                    const std::vector<double>& duration_s, double walk_deg_h_rth);
 
 // Whether every row of the set has the times the walk needs.
 bool HasDwellTimes(const MeasurementSet& set);

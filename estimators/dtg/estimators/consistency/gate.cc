@@ -99,9 +99,8 @@ void ApplyConsistencyGate(const ResidualAnalysis& a, const std::string& source,
   SetCoverage(a.has_sigmas ? a.noise_dof : std::max(a.dof, 1), result);
   std::vector<int> order(a.rows.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int i, int j) {
-    return Contribution(a.rows[i]) > Contribution(a.rows[j]);
-  });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int i, int j) { return Contribution(a.rows[i]) > Contribution(a.rows[j]); });
   if (a.dof <= 0) {
     result->consistency_test = "none (no redundancy: the data cannot test themselves)";
     return;
@@ -128,9 +127,8 @@ void ApplyConsistencyGate(const ResidualAnalysis& a, const std::string& source,
       }
     }
     p = std::min(1.0, components * StudentTwoSidedP(t_max, a.dof - 1.0));
-    result->consistency_test =
-        fmt::format("max studentized residual {:.3g}, t({}) x {} (Bonferroni)", t_max, a.dof - 1,
-                    components);
+    result->consistency_test = fmt::format(
+        "max studentized residual {:.3g}, t({}) x {} (Bonferroni)", t_max, a.dof - 1, components);
   } else {
     result->consistency_test = "none (no sigmas and too little redundancy)";
     return;
@@ -144,8 +142,8 @@ void ApplyConsistencyGate(const ResidualAnalysis& a, const std::string& source,
       "{}: the measurements do not fit the model ({}): {}p = {:.3g} below --consistency-alpha "
       "{:g}.\n  Rows that contribute most:",
       source.empty() ? "fit" : source, result->consistency_test,
-      a.has_sigmas ? fmt::format("chi2 {:.5g} for {} degrees of freedom, ", a.chi2, a.dof) : "",
-      p, options.alpha);
+      a.has_sigmas ? fmt::format("chi2 {:.5g} for {} degrees of freedom, ", a.chi2, a.dof) : "", p,
+      options.alpha);
   for (size_t k = 0; k < order.size() && k < 3; ++k) msg += "\n" + RowLine(a.rows[order[k]]);
   if (!result->culprit.empty()) msg += "\n  " + result->culprit;
   msg +=

@@ -55,7 +55,7 @@ NoisePooling PoolEstimatedNoise(MeasurementSet* set, double homogeneity_alpha) {
       for (size_t k = 0; k < rows.size(); ++k) {
         const MeasurementRow& r = set->rows[rows[k]];
         const double nu = nus[k];
-        const double v = (*r.sigma_J_mA)(axis) * (*r.sigma_J_mA)(axis) * d[k];
+        const double v = (*r.sigma_J_mA)(axis) * (*r.sigma_J_mA)(axis)*d[k];
         positive = positive && v > 0.0;
         g.dof += nu;
         sum_nu_v += nu * v;

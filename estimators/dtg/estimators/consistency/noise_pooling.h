@@ -19,12 +19,12 @@ namespace dtg {
 
 struct PooledNoise {
   std::string gyro;
-  int axis = 0;              // 0: x, 1: y
-  int rows = 0;              // rows that entered
-  double dof = 0.0;          // sum of their degrees of freedom
-  double bartlett_p = 1.0;   // p-value of Bartlett's homogeneity test
-  bool pooled = false;       // true: every row of this gyro and axis carries s_p
-  double level_mA = 0.0;     // s_p for a row of unit duration (or one sample)
+  int axis = 0;             // 0: x, 1: y
+  int rows = 0;             // rows that entered
+  double dof = 0.0;         // sum of their degrees of freedom
+  double bartlett_p = 1.0;  // p-value of Bartlett's homogeneity test
+  bool pooled = false;      // true: every row of this gyro and axis carries s_p
+  double level_mA = 0.0;    // s_p for a row of unit duration (or one sample)
 };
 
 struct NoisePooling {

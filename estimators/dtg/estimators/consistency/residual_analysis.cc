@@ -160,16 +160,15 @@ class Analyser {
     const auto w0it = gc->drift_deg_h.find(row.start);
     const double w0[2] = {w0it->second[0].value, w0it->second[1].value};
     const std::array<double, 3> ang = in_.angles.AnglesRad(row.position);
-    const NominalRow nominal = NominalRowOf(
-        SetPosition(row.theta_deg * kDegToRad, row.phi_deg * kDegToRad) *
-            R3(row.base_azimuth_deg * kDegToRad),
-        w_g_);
+    const NominalRow nominal =
+        NominalRowOf(SetPosition(row.theta_deg * kDegToRad, row.phi_deg * kDegToRad) *
+                         R3(row.base_azimuth_deg * kDegToRad),
+                     w_g_);
     CurrentJacobians H;
     const auto lit = c.label_first.find(row.position);
-    const Eigen::Vector2d J =
-        PredictCurrentsWithJacobians_mA(p.scale_deg_h_mA.data(), p.gdrift_deg_h_g.data(),
-                                        p.wh_deg_h_g2, w0, ang.data(), nominal, &H, {1.0, 1.0},
-                                        lit != c.label_first.end());
+    const Eigen::Vector2d J = PredictCurrentsWithJacobians_mA(
+        p.scale_deg_h_mA.data(), p.gdrift_deg_h_g.data(), p.wh_deg_h_g2, w0, ang.data(), nominal,
+        &H, {1.0, 1.0}, lit != c.label_first.end());
     r = row.J_mA - J;
     G.setZero();
     const int g0 = c.gyro_first.at(row.gyro);
@@ -374,7 +373,7 @@ class Analyser {
                       const Eigen::Matrix2d& Ml_inv, const MatrixXd& Sgg, const VectorXd& e) {
     const int P = static_cast<int>(Ag.cols());
     const MatrixXd AlAg = Al.transpose() * Ag;
-    const MatrixXd Slg = -Ml_inv * AlAg * Sgg;                               // 2 x P
+    const MatrixXd Slg = -Ml_inv * AlAg * Sgg;  // 2 x P
     const Eigen::Matrix2d Sll = Ml_inv + Ml_inv * AlAg * Sgg * AlAg.transpose() * Ml_inv;
     MatrixXd S(P + 2, P + 2);
     S.topLeftCorner(P, P) = Sgg;
