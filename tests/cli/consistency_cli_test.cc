@@ -16,10 +16,9 @@ std::string Data() { return std::string(DTG_SOURCE_DIR) + "/data/"; }
 // A simulated measurements file of the given plan with sigma columns.
 std::string Simulate(const ScratchDir& dir, const std::string& plan, int seed) {
   const std::string csv = dir.File("m" + std::to_string(seed) + ".csv");
-  const CommandResult r =
-      RunDtgcal({"simulate", "--plan", Data() + "plans/" + plan, "--gyro",
-                 Data() + "gyros/table2.yaml", "--lat", "55.75", "--seed", std::to_string(seed),
-                 "--level", "means", "--csv", csv});
+  const CommandResult r = RunDtgcal({"simulate", "--plan", Data() + "plans/" + plan, "--gyro",
+                                     Data() + "gyros/table2.yaml", "--lat", "55.75", "--seed",
+                                     std::to_string(seed), "--level", "means", "--csv", csv});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return csv;
 }
@@ -37,8 +36,8 @@ TEST(ConsistencyCli, CleanSetsPassEveryMethod) {
   ScratchDir dir;
   const std::string csv = Simulate(dir, "eight-position.yaml", 11);
   for (const char* method : {"analytic", "iterative", "joint"}) {
-    const CommandResult r = RunDtgcal({"solve", csv, "--lat", "55.75", "--method", method,
-                                       "--json", dir.File(std::string(method) + ".json")});
+    const CommandResult r = RunDtgcal({"solve", csv, "--lat", "55.75", "--method", method, "--json",
+                                       dir.File(std::string(method) + ".json")});
     ASSERT_EQ(r.exit_code, 0) << method << r.err;
     EXPECT_NE(r.out.find(": consistent"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("site: latitude 55.75 deg"), std::string::npos) << r.out;
@@ -87,7 +86,8 @@ TEST(ConsistencyCli, BaseNotTurnedIsRefused) {
                   dir.File("r.json"), "Rows that contribute most");
 }
 
-// A drift jump inside a start (the second half of start s1 after its first row shifted by 0.1 deg/h in x).
+// A drift jump inside a start (the second half of start s1 after its first row shifted by 0.1 deg/h
+// in x).
 TEST(ConsistencyCli, DriftJumpIsRefused) {
   ScratchDir dir;
   MeasurementSet set = ReadMeasurementsCsv(Simulate(dir, "four-azimuths.yaml", 14));
@@ -105,11 +105,9 @@ TEST(ConsistencyCli, OptionsAreChecked) {
   ScratchDir dir;
   const std::string csv = Simulate(dir, "eight-position.yaml", 15);
   EXPECT_EQ(RunDtgcal({"solve", csv, "--lat", "55.75", "--consistency-alpha", "0"}).exit_code, 2);
-  EXPECT_EQ(RunDtgcal({"solve", csv, "--lat", "55.75", "--consistency-alpha", "1.5"}).exit_code,
-            2);
-  EXPECT_EQ(RunDtgcal({"solve", csv, "--lat", "55.75", "--drift-walk-deg-h-rth", "-1e-3"})
-                .exit_code,
-            2);
+  EXPECT_EQ(RunDtgcal({"solve", csv, "--lat", "55.75", "--consistency-alpha", "1.5"}).exit_code, 2);
+  EXPECT_EQ(
+      RunDtgcal({"solve", csv, "--lat", "55.75", "--drift-walk-deg-h-rth", "-1e-3"}).exit_code, 2);
   // Priors need the passport to be estimated.
   const CommandResult r = RunDtgcal({"solve", csv, "--lat", "55.75", "--level-prior-arcsec", "10"});
   EXPECT_EQ(r.exit_code, 2);

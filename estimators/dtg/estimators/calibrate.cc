@@ -50,7 +50,7 @@ CalibrationResult CalibrateOnce(const MeasurementSet& set, const StandPassport& 
     if (previous && problems.back().has_sigmas)
       for (const GyroCalibration& g : previous->gyros)
         if (g.id == gyro)
-          problems.back().input_covariance_mA2 = SeedInputCovariance(
+          problems.back().start_covariance_mA2 = SeedInputCovariance(
               problems.back(), set, g.Values().K(), options.drift_walk_deg_h_rth);
   }
   return options.method == Method::kAnalytic ? AnalyticCalibration(problems)

@@ -25,9 +25,8 @@ constexpr double kSigma_mA = 2e-4;
 
 MeasurementSet NoisySeedSet(uint64_t seed, const std::vector<test::SyntheticPosition>& plan) {
   std::mt19937_64 drift_rng(5);
-  MeasurementSet set =
-      test::SyntheticMeasurements(plan, test::Table2Gyro(),
-                                  test::RandomStartDrifts(plan, drift_rng), StandPassport{}, kSite);
+  MeasurementSet set = test::SyntheticMeasurements(
+      plan, test::Table2Gyro(), test::RandomStartDrifts(plan, drift_rng), StandPassport{}, kSite);
   std::mt19937_64 rng(seed);
   test::AddCurrentNoise(&set, kSigma_mA, rng);
   set.source = "synthetic.csv";
@@ -95,8 +94,7 @@ TEST(Gate, OutlierIsRefusedAndNamed) {
       EXPECT_EQ(e.id(), "fit.inconsistent");
       EXPECT_EQ(e.exit_code(), 3);
       EXPECT_EQ(e.reason(), Reason::kInconsistent);
-      EXPECT_NE(std::string(e.what()).find("position " + set.rows[5].position),
-                std::string::npos)
+      EXPECT_NE(std::string(e.what()).find("position " + set.rows[5].position), std::string::npos)
           << e.what();
     }
     CalibrationOptions accept = Options(m);

@@ -31,35 +31,40 @@ bool HasDwellTimes(const MeasurementSet& set) {
   return !set.rows.empty();
 }
 
-Eigen::MatrixXd SeedInputCovariance(const EightPositionProblem& p, const MeasurementSet& set,
-                                    const Eigen::Matrix2d& K, double walk_deg_h_rth) {
-  const int n = static_cast<int>(p.observations.size());
-  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(2 * n, 2 * n);
-  for (int i = 0; i < n; ++i)
-    if (p.observations[i].sigma_J_mA)
-      C.block<2, 2>(2 * i, 2 * i) = p.observations[i].sigma_J_mA->cwiseAbs2().asDiagonal();
+std::vector<Eigen::MatrixXd> SeedInputCovariance(const EightPositionProblem& p,
+                                                 const MeasurementSet& set,
+                                                 const Eigen::Matrix2d& K, double walk_deg_h_rth) {
   const Eigen::Matrix2d Kinv = K.inverse();
   const Eigen::Matrix2d S = Kinv * Kinv.transpose();
+  std::vector<Eigen::MatrixXd> out;
   for (size_t st = 0; st < p.starts.size(); ++st) {
-    // The start's rows, and which observation each averages into.
+    std::vector<int> obs;  // the start's observations, in order
+    for (size_t i = 0; i < p.observations.size(); ++i)
+      if (p.observations[i].start_index == static_cast<int>(st)) obs.push_back(static_cast<int>(i));
+    const int n = static_cast<int>(obs.size());
+    Eigen::MatrixXd C = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+    // Its rows, and which observation (local index) each averages into.
     std::vector<double> t, d;
-    std::vector<int> obs;
-    for (int i = 0; i < n; ++i) {
-      if (p.observations[i].start_index != static_cast<int>(st)) continue;
-      for (int r : p.observations[i].set_rows) {
+    std::vector<int> local;
+    for (int k = 0; k < n; ++k) {
+      const PositionObservation& o = p.observations[obs[k]];
+      if (o.sigma_J_mA) C.block<2, 2>(2 * k, 2 * k) = o.sigma_J_mA->cwiseAbs2().asDiagonal();
+      for (int r : o.set_rows) {
         t.push_back(*set.rows[r].t_start_s);
         d.push_back(*set.rows[r].duration_s);
-        obs.push_back(i);
+        local.push_back(k);
       }
     }
     const Eigen::MatrixXd c = DriftWalkCovariance(t, d, walk_deg_h_rth);
-    for (size_t a = 0; a < obs.size(); ++a)
-      for (size_t b = 0; b < obs.size(); ++b) {
-        const double w = 1.0 / (p.observations[obs[a]].rows * p.observations[obs[b]].rows);
-        C.block<2, 2>(2 * obs[a], 2 * obs[b]) += w * c(a, b) * S;
+    for (size_t a = 0; a < local.size(); ++a)
+      for (size_t b = 0; b < local.size(); ++b) {
+        const double w =
+            1.0 / (p.observations[obs[local[a]]].rows * p.observations[obs[local[b]]].rows);
+        C.block<2, 2>(2 * local[a], 2 * local[b]) += w * c(a, b) * S;
       }
+    out.push_back(std::move(C));
   }
-  return C;
+  return out;
 }
 
 }  // namespace dtg

@@ -22,10 +22,12 @@ Eigen::MatrixXd DriftWalkCovariance(const std::vector<double>& t_start_s,
 // Whether every row of the set has the times the walk needs.
 bool HasDwellTimes(const MeasurementSet& set);
 
-// The seed problem's input covariance, mA^2 (2 per observation, x then y): the observations'
-// own variances on the diagonal plus the walk between the observations of each start, from the
-// rows each observation averaged (set rows with PositionObservation::set_rows).
-Eigen::MatrixXd SeedInputCovariance(const EightPositionProblem& problem, const MeasurementSet& set,
-                                    const Eigen::Matrix2d& K_deg_h_mA, double walk_deg_h_rth);
+// The seed problem's input covariance per start (EightPositionProblem::start_covariance_mA2),
+// mA^2: the observations' own variances on the diagonal plus the walk between the observations
+// of the start, from the rows each observation averaged (PositionObservation::set_rows).
+std::vector<Eigen::MatrixXd> SeedInputCovariance(const EightPositionProblem& problem,
+                                                 const MeasurementSet& set,
+                                                 const Eigen::Matrix2d& K_deg_h_mA,
+                                                 double walk_deg_h_rth);
 
 }  // namespace dtg

@@ -48,10 +48,11 @@ struct EightPositionProblem {
   std::array<double, 2> group_theta_deg{};
   std::array<std::vector<OppositePair>, 2> pairs;
   bool has_sigmas = false;
-  // Covariance of the inputs (2 per observation: x, y), mA^2, when they are correlated (the
-  // drift's random walk inside a start, dtg/estimators/consistency/drift_walk.h); absent: the
-  // observations' sigma_J, independent.
-  std::optional<Eigen::MatrixXd> input_covariance_mA2;
+  // Covariance of the inputs of each start (2 per observation of the start, in the order of
+  // `observations`: x, y), mA^2, when they are correlated (the drift's random walk inside a
+  // start, dtg/estimators/consistency/drift_walk.h); absent: the observations' sigma_J,
+  // independent. Starts are independent of each other either way.
+  std::optional<std::vector<Eigen::MatrixXd>> start_covariance_mA2;
 };
 
 // Gyro ids in order of first appearance.

@@ -282,43 +282,128 @@ int W0Row(std::size_t start, int component) {
   return static_cast<int>(kSeedParameterCount + kStartDriftSize * start) + component;
 }
 
-// Derivative of every parameter (rows as W0Row says) with respect to every input current (2 per
-// observation).
+// The sensitivities of X = [K Wn] (2 x 4, column-major vec: 8 rows) to every input current (2
+// per observation: x, y). By Jets: one pass of the solve per input (the iterative method).
 template <typename Solve>
-Eigen::MatrixXd ParameterJacobian(const EightPositionProblem& p, Solve solve) {
+Eigen::MatrixXd XJacobianByJets(const EightPositionProblem& p, Solve solve) {
   const int n_in = 2 * static_cast<int>(p.observations.size());
-  const int n_par = W0Row(p.starts.size(), 0);
-  Eigen::MatrixXd D(n_par, n_in);
+  Eigen::MatrixXd DX(8, n_in);
   for (int k = 0; k < n_in; ++k) {
     const Solution<Jet1> s = solve(Currents<Jet1>{p, k});
-    for (std::size_t i = 0; i < kSeedParameterCount; ++i) D(i, k) = SeedParameter(s, i).v[0];
-    for (size_t st = 0; st < s.w0.size(); ++st)
-      for (int c = 0; c < kStartDriftSize; ++c) D(W0Row(st, c), k) = s.w0[st](c).v[0];
+    for (int e = 0; e < 4; ++e) {
+      DX(e, k) = s.K(e % 2, e / 2).v[0];
+      DX(4 + e, k) = s.Wn(e % 2, e / 2).v[0];
+    }
   }
-  return D;
+  return DX;
 }
 
-Eigen::VectorXd SigmasFrom(const EightPositionProblem& p, const Eigen::MatrixXd& D) {
-  // Correlated inputs: var(param_k) = (D C D^T)_kk.
-  if (p.input_covariance_mA2)
-    return (D * *p.input_covariance_mA2).cwiseProduct(D).rowwise().sum().cwiseMax(0.0).cwiseSqrt();
-  Eigen::VectorXd var_in(D.cols());
-  for (size_t i = 0; i < p.observations.size(); ++i)
-    var_in.segment<2>(2 * i) = p.observations[i].sigma_J_mA->cwiseAbs2();
-  // Inputs are independent: var(param_k) = sum_i D(k, i)^2 var_in(i).
-  return (D.cwiseAbs2() * var_in).cwiseMax(0.0).cwiseSqrt();
+// The same for the analytic solution in closed form, O(1) per input: X = W M^+ with the pair
+// columns M = [dJ; dn], so an input of pair j enters only column j of M (sign +1 for its a, -1
+// for its c) and
+//   dX = sign (-X e_c (M^+)_j + E_j ((M M^T)^-1)_c),   E = W - X M   (0 with four pairs).
+Eigen::MatrixXd XJacobianAnalytic(const EightPositionProblem& p, const Solution<double>& sol) {
+  const int m = static_cast<int>(p.pairs[0].size() + p.pairs[1].size());
+  Eigen::MatrixXd M(4, m), W(2, m);
+  std::vector<std::pair<int, int>> pair_of(p.observations.size(), {-1, 0});
+  const Currents<double> in{p};
+  int j = 0;
+  for (int g = 0; g < 2; ++g)
+    for (const OppositePair& pr : p.pairs[g]) {
+      V2<double> dJ;
+      Eigen::Vector2d dn, dw;
+      PairColumn(p, in, pr, &dJ, &dn, &dw);
+      M.col(j) << dJ, dn;
+      W.col(j) = dw;
+      pair_of[pr.a] = {j, +1};
+      pair_of[pr.c] = {j, -1};
+      ++j;
+    }
+  Eigen::Matrix<double, 2, 4> X;
+  X << sol.K, sol.Wn;
+  const Eigen::Matrix4d G = (M * M.transpose()).inverse();
+  const Eigen::MatrixXd Mp =
+      m == 4 ? Eigen::MatrixXd(M.inverse()) : Eigen::MatrixXd(M.transpose() * G);
+  const Eigen::MatrixXd E = W - X * M;
+  const int n_in = 2 * static_cast<int>(p.observations.size());
+  Eigen::MatrixXd DX = Eigen::MatrixXd::Zero(8, n_in);
+  for (size_t o = 0; o < p.observations.size(); ++o) {
+    const auto [col, sign] = pair_of[o];
+    if (col < 0) continue;  // in no pair: does not enter K, Wn
+    for (int c = 0; c < 2; ++c) {
+      Eigen::Matrix<double, 2, 4> dX = -X.col(c) * Mp.row(col);
+      if (m != 4) dX += E.col(col) * G.row(c);
+      dX *= sign;
+      DX.col(2 * o + c) = Eigen::Map<const Eigen::Matrix<double, 8, 1>>(dX.data());
+    }
+  }
+  return DX;
+}
+
+// First-order sigmas of the seed's parameters (table order), then of each start's w0, from the
+// sensitivities DX of X = [K Wn], in O(inputs): with the input noise e, covariance C (per start:
+// the observations' variances, or the start's block of problem.start_covariance_mA2),
+//   dX = DX e,   dw0_s = -(1/n_s) (K S_s e + Y_s DX e),   Y_s = [sum J; sum n]^T (x) I_2,
+// S_s summing the start's inputs per axis.
+Eigen::VectorXd SeedSigmaVector(const EightPositionProblem& p, const Solution<double>& sol,
+                                const Eigen::MatrixXd& DX) {
+  const int n_starts = static_cast<int>(p.starts.size());
+  std::vector<std::vector<int>> obs_of(n_starts);
+  for (size_t o = 0; o < p.observations.size(); ++o)
+    obs_of[p.observations[o].start_index].push_back(static_cast<int>(o));
+  auto block = [&](int st) {  // the start's input covariance, 2 n_s square
+    if (p.start_covariance_mA2) return (*p.start_covariance_mA2)[st];
+    const int n = static_cast<int>(obs_of[st].size());
+    Eigen::MatrixXd C = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+    for (int k = 0; k < n; ++k)
+      C.block<2, 2>(2 * k, 2 * k) =
+          p.observations[obs_of[st][k]].sigma_J_mA->cwiseAbs2().asDiagonal();
+    return C;
+  };
+  std::vector<Eigen::MatrixXd> C(n_starts), DXs(n_starts);
+  Eigen::Matrix<double, 8, 8> SigmaX = Eigen::Matrix<double, 8, 8>::Zero();
+  for (int st = 0; st < n_starts; ++st) {
+    C[st] = block(st);
+    DXs[st].resize(8, 2 * obs_of[st].size());
+    for (size_t k = 0; k < obs_of[st].size(); ++k)
+      DXs[st].middleCols<2>(2 * k) = DX.middleCols<2>(2 * obs_of[st][k]);
+    SigmaX += DXs[st] * C[st] * DXs[st].transpose();
+  }
+  Eigen::VectorXd out(kSeedParameterCount + kStartDriftSize * n_starts);
+  for (std::size_t i = 0; i < kSeedParameterCount; ++i) {
+    const ParameterInfo& info = kGyroParameterTable[i];
+    const int e = (info.block == Block::kScale ? 0 : 4) + 2 * info.col + info.row;
+    out(i) = std::sqrt(std::max(SigmaX(e, e), 0.0));
+  }
+  for (int st = 0; st < n_starts; ++st) {
+    const int n = static_cast<int>(obs_of[st].size());
+    Eigen::Vector4d y = Eigen::Vector4d::Zero();
+    for (int o : obs_of[st]) {
+      y.head<2>() += p.observations[o].J_mA;
+      y.tail<2>() += p.observations[o].n_g.head<2>();
+    }
+    Eigen::Matrix<double, 2, 8> Y;
+    for (int c = 0; c < 4; ++c) Y.middleCols<2>(2 * c) = y(c) * Eigen::Matrix2d::Identity();
+    Eigen::MatrixXd S = Eigen::MatrixXd::Zero(2, 2 * n);
+    for (int k = 0; k < n; ++k) S.middleCols<2>(2 * k) = Eigen::Matrix2d::Identity();
+    const Eigen::Matrix2d KS_C_SK = sol.K * (S * C[st] * S.transpose()) * sol.K.transpose();
+    const Eigen::Matrix2d cross = sol.K * (S * C[st] * DXs[st].transpose()) * Y.transpose();
+    const Eigen::Matrix2d V =
+        (KS_C_SK + Y * SigmaX * Y.transpose() + cross + cross.transpose()) / double(n * n);
+    for (int c = 0; c < kStartDriftSize; ++c)
+      out(kSeedParameterCount + kStartDriftSize * st + c) = std::sqrt(std::max(V(c, c), 0.0));
+  }
+  return out;
 }
 
 void Fill(const EightPositionProblem& p, const Solution<double>& s,
-          const std::optional<Eigen::MatrixXd>& D, GyroCalibration* g, double* sum_sq, double* chi2,
-          int* n_res) {
+          const std::optional<Eigen::VectorXd>& sigma, GyroCalibration* g, double* sum_sq,
+          double* chi2, int* n_res) {
   g->id = p.gyro;
   GyroParameters gp;
   gp.SetK(s.K);
   gp.SetWn(s.Wn);
   g->SetValues(gp);
-  std::optional<Eigen::VectorXd> sigma;
-  if (D) sigma = SigmasFrom(p, *D);
   for (std::size_t i = 0; i < kGyroParameterCount; ++i) {
     Estimate& e = g->parameters[kGyroParameterTable[i].name];
     if (!kGyroParameterTable[i].seed) {  // not in the seed's model (wh): held at 0
@@ -350,9 +435,10 @@ void Fill(const EightPositionProblem& p, const Solution<double>& s,
   }
 }
 
-template <typename SolveDouble, typename SolveJet>
+// `sensitivity(p, solution)` gives DX, the sensitivities of [K Wn] to the input currents.
+template <typename SolveDouble, typename Sensitivity>
 CalibrationResult Calibrate(const std::vector<EightPositionProblem>& gyros, const char* method,
-                            SolveDouble solve_double, SolveJet solve_jet) {
+                            SolveDouble solve_double, Sensitivity sensitivity) {
   CalibrationResult r;
   r.method = method;
   double sum_sq = 0, chi2 = 0;
@@ -360,12 +446,11 @@ CalibrationResult Calibrate(const std::vector<EightPositionProblem>& gyros, cons
   bool sigmas = true;
   for (const EightPositionProblem& p : gyros) {
     const Solution<double> s = solve_double(p);
-    std::optional<Eigen::MatrixXd> D;
-    if (p.has_sigmas)
-      D = ParameterJacobian(p, [&](const Currents<Jet1>& in) { return solve_jet(p, in); });
+    std::optional<Eigen::VectorXd> sigma;
+    if (p.has_sigmas) sigma = SeedSigmaVector(p, s, sensitivity(p, s));
     sigmas = sigmas && p.has_sigmas;
     GyroCalibration g;
-    Fill(p, s, D, &g, &sum_sq, &chi2, &n_res);
+    Fill(p, s, sigma, &g, &sum_sq, &chi2, &n_res);
     r.gyros.push_back(g);
     const int n_par = W0Row(p.starts.size(), 0);
     r.parameter_count += n_par;
@@ -405,13 +490,14 @@ SeedSigmas SeedParameterSigmas(const EightPositionProblem& problem, bool iterati
                                const IterativeOptions& options) {
   if (!problem.has_sigmas)
     ThrowBadInput("seed.sigmas", "gyro '" + problem.gyro + "': no sigma_J to propagate");
-  const Eigen::MatrixXd D =
+  const Solution<double> sol = iterative ? Iterative(problem, Currents<double>{problem}, options)
+                                         : Analytic(problem, Currents<double>{problem});
+  const Eigen::MatrixXd DX =
       iterative
-          ? ParameterJacobian(
+          ? XJacobianByJets(
                 problem, [&](const Currents<Jet1>& in) { return Iterative(problem, in, options); })
-          : ParameterJacobian(problem,
-                              [&](const Currents<Jet1>& in) { return Analytic(problem, in); });
-  const Eigen::VectorXd v = SigmasFrom(problem, D);
+          : XJacobianAnalytic(problem, sol);
+  const Eigen::VectorXd v = SeedSigmaVector(problem, sol, DX);
   SeedSigmas out;
   for (std::size_t i = 0; i < kSeedParameterCount; ++i) out.gyro[i] = v(i);
   out.w0.resize(problem.starts.size());
@@ -437,7 +523,9 @@ CalibrationResult AnalyticCalibration(const std::vector<EightPositionProblem>& g
   CalibrationResult r = Calibrate(
       gyros, "analytic",
       [](const EightPositionProblem& p) { return Analytic(p, Currents<double>{p}); },
-      [](const EightPositionProblem& p, const Currents<Jet1>& in) { return Analytic(p, in); });
+      [](const EightPositionProblem& p, const Solution<double>& s) {
+        return XJacobianAnalytic(p, s);
+      });
   int pairs = 0;
   for (const EightPositionProblem& p : gyros) pairs += p.pairs[0].size() + p.pairs[1].size();
   r.method_details["opposite_pairs"] = pairs;
@@ -469,8 +557,9 @@ CalibrationResult IterativeCalibration(const std::vector<EightPositionProblem>& 
   CalibrationResult r = Calibrate(
       gyros, "iterative",
       [&](const EightPositionProblem& p) { return Iterative(p, Currents<double>{p}, options); },
-      [&](const EightPositionProblem& p, const Currents<Jet1>& in) {
-        return Iterative(p, in, options);
+      [&](const EightPositionProblem& p, const Solution<double>&) {
+        return XJacobianByJets(p,
+                               [&](const Currents<Jet1>& in) { return Iterative(p, in, options); });
       });
   r.method_details["iterations"] = max_iterations;
   r.method_details["spectral_radius"] = max_rho;
