@@ -13,6 +13,8 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 option(DTG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DTG_BUILD_TESTS "Build the test suite" ON)
 option(DTG_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(DTG_FUZZ "Build only the libFuzzer targets of tests/fuzz (clang) and what they link" OFF)
+option(DTG_TSAN "ThreadSanitizer build of the hw tests only (tests/hw)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(DTG_SANITIZE)
@@ -23,6 +25,27 @@ if(DTG_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
                       -DEIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(DTG_FUZZ)
+  # docs/developing.md, "Fuzzing". The libraries get the coverage instrumentation
+  # (fuzzer-no-link); only the fuzz executables link libFuzzer's main (tests/fuzz).
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "DTG_FUZZ needs clang (CXX=clang++-14), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  if(DTG_SANITIZE OR DTG_TSAN)
+    message(FATAL_ERROR "DTG_FUZZ brings its own sanitizers: configure it in a build of its own")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined -gline-tables-only
+                      -DEIGEN_MALLOC_ALREADY_ALIGNED=1)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(DTG_TSAN)
+  if(DTG_SANITIZE)
+    message(FATAL_ERROR "DTG_TSAN and DTG_SANITIZE do not mix: configure a build of its own")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=thread)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib ${CMAKE_SOURCE_DIR}/cmake)
@@ -37,10 +60,19 @@ find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
 include(StaticNumerics)
 
-add_subdirectory(src)         # dtg_core, dtg_sim, dtg_study
-add_subdirectory(estimators)  # dtg_estimators
-add_subdirectory(hw)          # dtg_hw
-add_subdirectory(src/cli)     # the dtgcal executable
+if(DTG_FUZZ OR DTG_TSAN)
+  # Only what the fuzz targets or the hw tests link is built (no estimators, no CLI).
+  set(_dtg_libs EXCLUDE_FROM_ALL)
+endif()
+add_subdirectory(src ${_dtg_libs})         # dtg_core, dtg_sim, dtg_study
+add_subdirectory(estimators ${_dtg_libs})  # dtg_estimators
+add_subdirectory(hw ${_dtg_libs})          # dtg_hw
+add_subdirectory(src/cli ${_dtg_libs})     # the dtgcal executable
+
+if(DTG_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 if(DTG_BUILD_TESTS)
   enable_testing()

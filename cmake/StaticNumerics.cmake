@@ -11,7 +11,7 @@ include_guard(GLOBAL)
 set(DTG_YAML_CPP yaml-cpp)  # what the modules link for yaml-cpp: the target, or its archive
 set(DTG_FMT fmt::fmt)       # and for fmt: the shared library, or its header-only form
 set(_dtg_static_default ON)
-if(DTG_SANITIZE)
+if(DTG_SANITIZE OR DTG_FUZZ OR DTG_TSAN)
   set(_dtg_static_default OFF)
 endif()
 option(DTG_STATIC_NUMERICS "Link Ceres' numeric libraries, glog, GeographicLib, yaml-cpp and SQLite statically" ${_dtg_static_default})

@@ -17,13 +17,18 @@ function(dtg_add_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE dtg_test_support ${T_LIBS} GTest::gtest_main)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  add_dependencies(${name} dtgcal)
+  if(NOT DTG_TSAN)  # the TSan build has the hw tests only, which do not run dtgcal
+    add_dependencies(${name} dtgcal)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
 # DTG_TEST_ONLY (a list such as "core;cli") limits the build to some test folders while a
 # module is being written; empty (the default, and CI) builds them all.
 set(DTG_TEST_ONLY "" CACHE STRING "Build only these tests/ sub-folders (empty: all)")
+if(DTG_TSAN)
+  set(DTG_TEST_ONLY hw)  # the threads of acquisition; see tests/hw/CMakeLists.txt
+endif()
 file(GLOB DTG_TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${DTG_TEST_DIRS})
   get_filename_component(dir_name ${dir} NAME)

@@ -13,7 +13,11 @@ nlohmann::json ReadJsonFile(const std::string& path, const std::string& id_prefi
   if (!in) ThrowBadInput(id_prefix + ".open", path + ": cannot open");
   std::ostringstream ss;
   ss << in.rdbuf();
-  const std::string text = ss.str();
+  return ParseJsonText(ss.str(), path, id_prefix);
+}
+
+nlohmann::json ParseJsonText(const std::string& text, const std::string& path,
+                             const std::string& id_prefix) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     ThrowBadInput(id_prefix + ".empty", path + ": empty file");
   try {
@@ -34,6 +38,8 @@ nlohmann::json ReadJsonFile(const std::string& path, const std::string& id_prefi
     const auto p = what.find("parse error");
     if (p != std::string::npos) what = what.substr(p);
     ThrowBadInput(id_prefix + ".syntax", Where(path, line, col) + ": invalid JSON: " + what);
+  } catch (const nlohmann::json::out_of_range& e) {  // 406: a number beyond double's range
+    ThrowBadInput(id_prefix + ".syntax", path + ": invalid JSON: " + e.what());
   }
 }
 

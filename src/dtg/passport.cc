@@ -20,8 +20,8 @@ std::array<double, 3> StandPassport::AnglesRad(const std::string& label) const {
   return it == positions.end() ? std::array<double, 3>{0.0, 0.0, 0.0} : it->second.angles_rad;
 }
 
-StandPassport ReadPassportJson(const std::string& path) {
-  const nlohmann::json j = ReadJsonFile(path, "passport");
+namespace {
+StandPassport PassportFromJson(const nlohmann::json& j, const std::string& path) {
   if (!j.is_object()) ThrowBadInput("passport.schema", path + ": expected a JSON object");
   if (!j.contains("format") || j["format"] != "dtg-stand-passport/1")
     ThrowBadInput("passport.format", path + ": \"format\" must be \"dtg-stand-passport/1\"");
@@ -61,6 +61,15 @@ StandPassport ReadPassportJson(const std::string& path) {
     p.positions[label] = entry;
   }
   return p;
+}
+}  // namespace
+
+StandPassport ReadPassportJson(const std::string& path) {
+  return PassportFromJson(ReadJsonFile(path, "passport"), path);
+}
+
+StandPassport ParsePassportJson(const std::string& text, const std::string& source) {
+  return PassportFromJson(ParseJsonText(text, source, "passport"), source);
 }
 
 std::string FormatPassportJson(const StandPassport& passport) {

@@ -28,6 +28,8 @@ struct StandPassport {
 // non-numeric angles, non-positive sigmas, angles beyond +-30 deg (a stand that far off is not
 // "an error of a set position"; it is a wrong label).
 StandPassport ReadPassportJson(const std::string& path);
+// The same for the file's text; `source` names it in messages.
+StandPassport ParsePassportJson(const std::string& text, const std::string& source);
 std::string FormatPassportJson(const StandPassport& passport);
 void WritePassportJson(const std::string& path, const StandPassport& passport);
 

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <sstream>
 
 #include "dtg/error.h"
 #include "dtg/units.h"
@@ -67,11 +68,17 @@ Site MakeSite(double latitude_deg, double height_m, std::optional<double> g_mps2
 }
 
 Site ReadSiteYaml(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) ThrowBadInput("site.open", path + ": cannot open site file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ParseSiteYaml(ss.str(), path);
+}
+
+Site ParseSiteYaml(const std::string& text, const std::string& path) {
   YAML::Node root;
   try {
-    root = YAML::Load(in);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     ThrowBadInput("site.syntax", Where(path, e.mark.line + 1, e.mark.column + 1) + ": " + e.msg);
   }

@@ -36,5 +36,7 @@ double NormalGravity_mps2(double latitude_deg, double height_m);
 
 // Reads a site file (YAML): latitude_deg (number or DMS text), height_m, optional g_mps2.
 Site ReadSiteYaml(const std::string& path);
+// The same for the file's text; `path` names it in messages.
+Site ParseSiteYaml(const std::string& text, const std::string& path);
 
 }  // namespace dtg

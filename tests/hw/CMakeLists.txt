@@ -2,7 +2,11 @@
 find_package(rapidcheck REQUIRED)
 dtg_add_test(hw_archive_test SOURCES archive_test.cc LIBS dtg_hw)
 dtg_add_test(hw_sequencer_test SOURCES sequencer_test.cc LIBS dtg_hw)
-dtg_add_test(hw_safety_property_test SOURCES safety_property_test.cc LIBS dtg_hw rapidcheck)
 dtg_add_test(hw_protocol_test SOURCES protocol_test.cc LIBS dtg_hw)
-dtg_add_test(hw_export_lock_test SOURCES export_lock_test.cc LIBS dtg_hw dtg_estimators)
 dtg_add_test(hw_sim_gyro_test SOURCES sim_gyro_test.cc LIBS dtg_hw)
+# Not in the TSan build (DTG_TSAN: the tests above, which run the acquisition's code): the
+# property test (long under TSan, its sequencer runs above too) and the one that links Ceres.
+if(NOT DTG_TSAN)
+  dtg_add_test(hw_safety_property_test SOURCES safety_property_test.cc LIBS dtg_hw rapidcheck)
+  dtg_add_test(hw_export_lock_test SOURCES export_lock_test.cc LIBS dtg_hw dtg_estimators)
+endif()

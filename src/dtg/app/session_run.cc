@@ -84,7 +84,7 @@ RunStatus RunSession(const RunOptions& o, const RunHooks& hooks) {
     }
     plan = ParseTestPlanYaml(session->plan_yaml, o.archive + ":" + session->name + ":plan");
     site = SessionSite(*session);
-    stored = nlohmann::json::parse(session->backend_options_json);
+    stored = SessionBackendOptions(*session);
     if (o.backend == "sim" && session->backend != "sim") backend = session->backend;
     for (const hw::EventRecord& e : archive->Events(session->id))
       if (e.kind == "run") ++run_number;

@@ -2,6 +2,8 @@
 
 #include <optional>
 
+#include "dtg/error.h"
+#include "dtg/json_util.h"
 #include "dtg/units.h"
 
 namespace dtg::app {
@@ -17,17 +19,51 @@ nlohmann::ordered_json SiteJson(const Site& site) {
   return j;
 }
 
+namespace {
+
+// The archive's text columns are written by this program; anything unreadable is a corrupt
+// archive (bad input), never an nlohmann exception.
+nlohmann::json ParseStored(const std::string& text, const std::string& where) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    ThrowBadInput("archive.corrupt", where + ": " + e.what());
+  }
+}
+
+}  // namespace
+
 Site SessionSite(const hw::SessionRecord& session) {
-  const nlohmann::json j = nlohmann::json::parse(session.site_json);
-  return MakeSite(j.at("latitude_deg").get<double>(), j.at("height_m").get<double>(),
+  const std::string where = "session '" + session.name + "': site_json";
+  const nlohmann::json j = ParseStored(session.site_json, where);
+  if (!j.is_object()) ThrowBadInput("archive.corrupt", where + ": expected an object");
+  if (j.contains("g_source") && !j["g_source"].is_string())
+    ThrowBadInput("archive.corrupt", where + "/g_source: expected a string");
+  return MakeSite(JsonNumber(j, "latitude_deg", where, "archive.corrupt"),
+                  JsonNumber(j, "height_m", where, "archive.corrupt"),
                   j.value("g_source", "") == "site file"
-                      ? std::optional<double>(j.at("g_mps2").get<double>())
+                      ? std::optional<double>(JsonNumber(j, "g_mps2", where, "archive.corrupt"))
                       : std::nullopt);
 }
 
+nlohmann::json SessionBackendOptions(const hw::SessionRecord& session) {
+  const std::string where = "session '" + session.name + "': backend_options_json";
+  nlohmann::json j = ParseStored(session.backend_options_json, where);
+  if (!j.is_object()) ThrowBadInput("archive.corrupt", where + ": expected an object");
+  for (const char* key : {"gyro_file", "passport_file", "faults", "sim_model"})
+    if (j.contains(key) && !j[key].is_string())
+      ThrowBadInput("archive.corrupt", where + "/" + key + ": expected a string");
+  if (j.contains("seed") && !j["seed"].is_number_unsigned())
+    ThrowBadInput("archive.corrupt", where + "/seed: expected a whole number >= 0");
+  if (j.contains("lock_repeatability_arcsec") &&
+      !(JsonNumber(j, "lock_repeatability_arcsec", where, "archive.corrupt") >= 0))
+    ThrowBadInput("archive.corrupt", where + "/lock_repeatability_arcsec: negative");
+  return j;
+}
+
 double SessionLockRepeatability_arcsec(const hw::SessionRecord& session) {
-  const nlohmann::json j = nlohmann::json::parse(session.backend_options_json);
-  return j.value("lock_repeatability_arcsec", kStandLockRepeatability_arcsec);
+  return SessionBackendOptions(session).value("lock_repeatability_arcsec",
+                                              kStandLockRepeatability_arcsec);
 }
 
 hw::ExportOptions SessionExportOptions(const hw::SessionRecord& session, int batches,

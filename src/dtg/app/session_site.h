@@ -19,7 +19,11 @@ constexpr double kStandLockRepeatability_arcsec = 30.0;
 nlohmann::ordered_json SiteJson(const Site& site);
 
 // The site a session was created with (its SiteJson in the archive).
+// An unreadable stored value throws dtg::Error "archive.corrupt" (bad input), as below.
 Site SessionSite(const hw::SessionRecord& session);
+// The backend options stored with a session (a JSON object whose gyro_file, passport_file,
+// faults, sim_model, seed and lock_repeatability_arcsec, where present, have their types).
+nlohmann::json SessionBackendOptions(const hw::SessionRecord& session);
 // The stand's locking repeatability recorded with a session (run --lock-repeatability-arcsec),
 // else kStandLockRepeatability_arcsec for sessions recorded before it was.
 double SessionLockRepeatability_arcsec(const hw::SessionRecord& session);

@@ -96,24 +96,28 @@ std::string Resolve(const std::string& study_path, const std::string& rel) {
 
 }  // namespace
 
-StudySpec ReadStudySpecText(const std::string& path);
+StudySpec ParseStudySpecText(const std::string& text, const std::string& path);
 
 StudySpec ReadStudySpec(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) ThrowBadInput("study.open", path + ": cannot open study file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ParseStudySpec(ss.str(), path);
+}
+
+StudySpec ParseStudySpec(const std::string& text, const std::string& path) {
   try {
-    return ReadStudySpecText(path);
+    return ParseStudySpecText(text, path);
   } catch (const YAML::Exception& e) {
     ThrowBadInput("study.schema", Where(path, e.mark.line + 1, e.mark.column + 1) + ": " + e.msg);
   }
 }
 
-StudySpec ReadStudySpecText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) ThrowBadInput("study.open", path + ": cannot open study file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
+StudySpec ParseStudySpecText(const std::string& text, const std::string& path) {
   StudySpec s;
   s.source = path;
-  s.text = ss.str();
+  s.text = text;
   YAML::Node root;
   try {
     root = YAML::Load(s.text);

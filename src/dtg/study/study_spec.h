@@ -83,5 +83,7 @@ struct StudySpec {
 // Rejects with file:line:column: bad YAML, unknown keys or axes or methods, empty grids, values
 // out of range; reads the plan and gyro files relative to the study file.
 StudySpec ReadStudySpec(const std::string& path);
+// The same for the file's text; `path` names it in messages and anchors the relative paths.
+StudySpec ParseStudySpec(const std::string& text, const std::string& path);
 
 }  // namespace dtg::study

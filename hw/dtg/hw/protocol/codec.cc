@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <sstream>
 
 namespace dtg::hw::protocol {
 
@@ -44,6 +45,49 @@ bool UnframeLine(const std::string& line, std::string* payload) {
   if (l.compare(l.size() - 4, 4, expected) != 0) return false;
   *payload = body;
   return true;
+}
+
+long ReplyFrameLength(const std::string& buf) {
+  if (buf.empty()) return 0;
+  if (buf[0] != '#') {
+    const std::size_t eol = buf.find('\n');
+    return eol == std::string::npos ? 0 : static_cast<long>(eol + 1);
+  }
+  if (buf.size() < 2) return 0;
+  if (buf[1] < '1' || buf[1] > '9') return -1;
+  const std::size_t digits = static_cast<std::size_t>(buf[1] - '0');
+  if (buf.size() < 2 + digits) return 0;
+  std::size_t len = 0;
+  for (std::size_t i = 0; i < digits; ++i) {
+    const char c = buf[2 + i];
+    if (c < '0' || c > '9') return -1;
+    len = len * 10 + static_cast<std::size_t>(c - '0');
+  }
+  if (len > 64u * 1024 * 1024) return -1;
+  const std::size_t total = 2 + digits + len + 6;  // *CCCC\n
+  return buf.size() < total ? 0 : static_cast<long>(total);
+}
+
+bool UnframeReply(const std::string& frame, std::string* payload, bool* is_block) {
+  const std::string line = frame.substr(0, frame.size() - 1);
+  *is_block = line[0] == '#';
+  if (!*is_block) return UnframeLine(line, payload);
+  const std::size_t digits = static_cast<std::size_t>(line[1] - '0');
+  const std::size_t start = 2 + digits;
+  const std::string data = line.substr(start, line.size() - start - 5);
+  char crc[8];
+  std::snprintf(crc, sizeof crc, "*%04X", Crc16(data.data(), data.size()));
+  if (line.compare(line.size() - 5, 5, crc) != 0) return false;
+  *payload = data;
+  return true;
+}
+
+std::vector<std::string> ReplyFields(const std::string& payload) {
+  std::vector<std::string> out;
+  std::string part;
+  std::istringstream in(payload);
+  while (std::getline(in, part, ',')) out.push_back(part);
+  return out;
 }
 
 std::string EncodeSamples(const std::vector<CurrentSample>& samples) {

@@ -28,6 +28,16 @@ std::string FrameBlock(const std::string& data);
 // Checks and strips the CRC of one received line (without the '\n'); false when it does not match.
 bool UnframeLine(const std::string& line, std::string* payload);
 
+// The reply side of the wire (link.cc). Length of the complete frame (line or block, its '\n'
+// included) at the start of `buf`: 0 when incomplete, -1 when the bytes cannot be a frame.
+long ReplyFrameLength(const std::string& buf);
+// Checks and strips one complete frame as measured by ReplyFrameLength: a line's or a block's
+// CRC; `is_block` tells which. False when the CRC does not match.
+bool UnframeReply(const std::string& frame, std::string* payload, bool* is_block);
+
+// The comma-separated fields of a line reply ("0,4" -> {"0", "4"}), as the host reads them.
+std::vector<std::string> ReplyFields(const std::string& payload);
+
 std::string EncodeSamples(const std::vector<CurrentSample>& samples);
 // Returns false when the size is not a multiple of the record size.
 bool DecodeSamples(const std::string& data, std::vector<CurrentSample>* samples);

@@ -1,5 +1,6 @@
 #include "dtg/hw/protocol/link.h"
 
+#include <algorithm>
 #include <asio.hpp>
 #include <chrono>
 #include <cstdio>
@@ -14,29 +15,6 @@ namespace {
 std::chrono::steady_clock::duration Seconds(double s) {
   return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(s));
-}
-
-// Length of the complete frame at the start of `buf` (its '\n' included), 0 when incomplete,
-// -1 when the bytes cannot be a frame.
-long FrameLength(const std::string& buf) {
-  if (buf.empty()) return 0;
-  if (buf[0] != '#') {
-    const std::size_t eol = buf.find('\n');
-    return eol == std::string::npos ? 0 : static_cast<long>(eol + 1);
-  }
-  if (buf.size() < 2) return 0;
-  if (buf[1] < '1' || buf[1] > '9') return -1;
-  const std::size_t digits = static_cast<std::size_t>(buf[1] - '0');
-  if (buf.size() < 2 + digits) return 0;
-  std::size_t len = 0;
-  for (std::size_t i = 0; i < digits; ++i) {
-    const char c = buf[2 + i];
-    if (c < '0' || c > '9') return -1;
-    len = len * 10 + static_cast<std::size_t>(c - '0');
-  }
-  if (len > 64u * 1024 * 1024) return -1;
-  const std::size_t total = 2 + digits + len + 6;  // *CCCC\n
-  return buf.size() < total ? 0 : static_cast<long>(total);
 }
 
 // One implementation for both streams: asynchronous operations run for at most the timeout.
@@ -57,7 +35,7 @@ class AsioLink : public Link {
     RequireOpen();
     const auto deadline = std::chrono::steady_clock::now() + Seconds(timeout_s);
     for (;;) {
-      const long n = FrameLength(buffer_);
+      const long n = ReplyFrameLength(buffer_);
       if (n < 0) {
         buffer_.clear();
         ThrowHardware("link.garbled", Name() + ": unparseable reply frame");
@@ -116,23 +94,12 @@ class AsioLink : public Link {
   }
 
   std::string Unframe(const std::string& frame, bool* is_block) {
-    const std::string line = frame.substr(0, frame.size() - 1);
-    if (line[0] == '#') {
-      *is_block = true;
-      const std::size_t digits = static_cast<std::size_t>(line[1] - '0');
-      const std::size_t start = 2 + digits;
-      const std::string data = line.substr(start, line.size() - start - 5);
-      char crc[8];
-      std::snprintf(crc, sizeof crc, "*%04X", Crc16(data.data(), data.size()));
-      if (line.compare(line.size() - 5, 5, crc) != 0)
-        ThrowHardware("link.garbled", Name() + ": block reply failed its CRC");
-      return data;
-    }
-    *is_block = false;
     std::string payload;
-    if (!UnframeLine(line, &payload))
-      ThrowHardware("link.garbled", Name() + ": reply '" + line.substr(0, 60) + "' failed its CRC");
-    return payload;
+    if (UnframeReply(frame, &payload, is_block)) return payload;
+    if (*is_block) ThrowHardware("link.garbled", Name() + ": block reply failed its CRC");
+    ThrowHardware("link.garbled", Name() + ": reply '" +
+                                      frame.substr(0, std::min<std::size_t>(frame.size() - 1, 60)) +
+                                      "' failed its CRC");
   }
 
   asio::io_context io_;

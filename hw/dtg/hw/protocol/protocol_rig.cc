@@ -18,27 +18,21 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::vector<std::string> Fields(const std::string& text) {
-  std::vector<std::string> out;
-  std::string part;
-  std::istringstream in(text);
-  while (std::getline(in, part, ',')) out.push_back(part);
-  return out;
-}
+using protocol::ReplyFields;
 
 class ProtocolRig : public Rig, private Stand, private GyroElectronics {
  public:
   explicit ProtocolRig(const ProtocolRigOptions& o) : o_(o) {
     link_ = o.serial_device.empty() ? protocol::MakeTcpLink(o.tcp_host, o.tcp_port)
                                     : protocol::MakeSerialLink(o.serial_device, o.baud);
-    WithLink([this] { return 0; });  // connect (and read the identity) under the same rules
+    WithLink([] { return 0; });  // connect (and read the identity) under the same rules
   }
 
   RigIdentity Identity() override { return identity_; }
   Stand& stand() override { return *this; }
   GyroElectronics& gyro() override { return *this; }
   RigTiming Timing() override {
-    const std::vector<std::string> f = Fields(Query("SYST:TIMING?"));
+    const std::vector<std::string> f = ReplyFields(Query("SYST:TIMING?"));
     RigTiming t;
     if (f.size() == 2) {
       t.index_step_s = Number(f[0]);
@@ -147,14 +141,14 @@ class ProtocolRig : public Rig, private Stand, private GyroElectronics {
     return *v;
   }
   static PositionCode ParseCode(const std::string& text) {
-    const std::vector<std::string> f = Fields(text);
+    const std::vector<std::string> f = ReplyFields(text);
     const std::optional<long> xi = f.size() == 2 ? ParseLong(f[0]) : std::nullopt;
     const std::optional<long> z = f.size() == 2 ? ParseLong(f[1]) : std::nullopt;
     if (!xi || !z) ThrowHardware("hw.protocol", "bad position code reply '" + text + "'");
     return {static_cast<int>(*xi), static_cast<int>(*z)};
   }
   static GyroStatus ParseStatus(const std::string& text) {
-    const std::vector<std::string> f = Fields(text);
+    const std::vector<std::string> f = ReplyFields(text);
     if (f.size() != 5) ThrowHardware("hw.protocol", "bad GYRO:STAT? reply '" + text + "'");
     GyroStatus s;
     s.drive_on = f[0] == "1";
@@ -205,7 +199,7 @@ class ProtocolRig : public Rig, private Stand, private GyroElectronics {
   // Connects and checks that the device is the one we were talking to, in the state we left it.
   void Connect() {
     link_->Open(o_.reply_timeout_s);
-    const std::vector<std::string> idn = Fields(Exchange("*IDN?", o_.reply_timeout_s, false));
+    const std::vector<std::string> idn = ReplyFields(Exchange("*IDN?", o_.reply_timeout_s, false));
     if (idn.size() < 4) ThrowHardware("hw.protocol", "bad *IDN? reply");
     RigIdentity id{idn[2], idn[3], idn[0] + "," + idn[1]};
     if (connected_once_ &&

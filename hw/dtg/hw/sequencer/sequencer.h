@@ -94,7 +94,6 @@ class Sequencer {
   double run_t0_s_ = 0.0;
   double accounted_t_s_ = 0.0;  // device time up to which the session's actual duration is stored
   double remaining_planned_s_ = 0.0;
-  double current_step_planned_s_ = 0.0;
 };
 
 }  // namespace dtg::hw

@@ -1,0 +1,2 @@
+latitude_deg: 55.75
+height_m: 150

@@ -1,0 +1,132 @@
+#include "fuzz_targets.h"
+
+#include <memory>
+#include <sstream>
+
+#include "dtg/app/session_site.h"
+#include "dtg/error.h"
+#include "dtg/hw/protocol/codec.h"
+#include "dtg/hw/protocol/device_firmware.h"
+#include "dtg/hw/sim_backend/sim_backend.h"
+#include "dtg/measurements.h"
+#include "dtg/passport.h"
+#include "dtg/plan.h"
+#include "dtg/sim/gyro_description.h"
+#include "dtg/site.h"
+#include "dtg/study/study_spec.h"
+#include "dtg/text_number.h"
+
+namespace dtg::fuzz {
+
+namespace {
+
+void MeasurementsCsv(const std::string& in) { ParseMeasurementsCsv(in, "fuzz.csv"); }
+void PassportJson(const std::string& in) { ParsePassportJson(in, "fuzz.json"); }
+void PlanYaml(const std::string& in) { ParseTestPlanYaml(in, "fuzz.yaml"); }
+void GyroYaml(const std::string& in) { sim::ParseGyroDescriptionYaml(in, "fuzz.yaml"); }
+void SiteYaml(const std::string& in) { ParseSiteYaml(in, "fuzz.yaml"); }
+
+// A study names its plan and gyro files relative to itself: placed in data/studies/, the shipped
+// ones ("../plans/eight-position.yaml") resolve.
+void StudyYaml(const std::string& in) {
+  study::ParseStudySpec(in, std::string(DTG_SOURCE_DIR) + "/data/studies/fuzz.yaml");
+}
+
+// The device's command parser (the emulator's firmware) on a fast simulated stand: one command per
+// line, at most 32 lines. A fresh device per input, so that a finding reproduces from its file.
+void ProtocolCommand(const std::string& in) {
+  static const TestPlan plan =
+      ReadTestPlanYaml(std::string(DTG_SOURCE_DIR) + "/data/plans/eight-position.yaml");
+  hw::SimBackendOptions o;
+  o.site = MakeSite(55.75, 0.0);
+  o.model = "first-order";
+  std::unique_ptr<hw::SimRig> rig = hw::MakeSimRig(o, plan);
+  hw::protocol::DeviceFirmware firmware(*rig);
+  std::istringstream lines(in);
+  std::string line;
+  for (int n = 0; n < 32 && std::getline(lines, line); ++n) firmware.Handle(line);
+}
+
+// The host's reply parser: frames cut from the byte stream as the link does, their CRC checked,
+// blocks decoded as sample records and line replies read as the protocol rig reads them.
+void ProtocolReply(const std::string& in) {
+  std::string buffer = in;
+  for (int n = 0; n < 64; ++n) {
+    const long length = hw::protocol::ReplyFrameLength(buffer);
+    if (length <= 0) break;
+    const std::string frame = buffer.substr(0, static_cast<std::size_t>(length));
+    buffer.erase(0, static_cast<std::size_t>(length));
+    std::string payload;
+    bool is_block = false;
+    if (!hw::protocol::UnframeReply(frame, &payload, &is_block)) continue;
+    if (is_block) {
+      std::vector<hw::CurrentSample> samples;
+      hw::protocol::DecodeSamples(payload, &samples);
+      continue;
+    }
+    ParseFiniteDouble(payload);
+    ParseLong(payload);
+    for (const std::string& f : hw::protocol::ReplyFields(payload)) {
+      ParseFiniteDouble(f);
+      ParseLong(f);
+    }
+  }
+}
+
+// What a resume reads back from a session's archived text (src/dtg/app/session_run.cc): the first
+// byte picks the column, the rest is its text: '0' site_json, '1' backend_options_json, '2'
+// plan_yaml.
+void SessionMetadata(const std::string& in) {
+  if (in.empty()) return;
+  hw::SessionRecord s;
+  s.name = "fuzz";
+  const std::string text = in.substr(1);
+  switch (in[0] % 3) {
+    case 0:
+      s.site_json = text;
+      app::SessionSite(s);
+      break;
+    case 1:
+      s.backend_options_json = text;
+      app::SessionBackendOptions(s);
+      app::SessionLockRepeatability_arcsec(s);
+      break;
+    default:
+      s.plan_yaml = text;
+      ParseTestPlanYaml(s.plan_yaml, "archive:fuzz:plan");
+      break;
+  }
+}
+
+}  // namespace
+
+const std::vector<FuzzTarget>& FuzzTargets() {
+  static const std::vector<FuzzTarget> targets = {
+      {"measurements_csv", &MeasurementsCsv},
+      {"passport_json", &PassportJson},
+      {"plan_yaml", &PlanYaml},
+      {"gyro_yaml", &GyroYaml},
+      {"study_yaml", &StudyYaml},
+      {"site_yaml", &SiteYaml},
+      {"protocol_command", &ProtocolCommand},
+      {"protocol_reply", &ProtocolReply},
+      {"session_metadata", &SessionMetadata},
+  };
+  return targets;
+}
+
+const FuzzTarget* FindFuzzTarget(const std::string& name) {
+  for (const FuzzTarget& t : FuzzTargets())
+    if (name == t.name) return &t;
+  return nullptr;
+}
+
+void RunFuzzInput(const FuzzTarget& target, const std::string& input) {
+  try {
+    target.parse(input);
+  } catch (const dtg::Error&) {
+    // Rejected input: the parser's normal outcome.
+  }
+}
+
+}  // namespace dtg::fuzz
