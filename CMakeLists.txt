@@ -44,7 +44,8 @@ if(DTG_TSAN)
   if(DTG_SANITIZE)
     message(FATAL_ERROR "DTG_TSAN and DTG_SANITIZE do not mix: configure a build of its own")
   endif()
-  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -g)
+  # -Wno-tsan: libstdc++'s atomic_thread_fence (through Asio) draws a warning in every file.
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -g -Wno-tsan)
   add_link_options(-fsanitize=thread)
 endif()
 

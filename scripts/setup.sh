@@ -14,6 +14,7 @@ PACKAGES=(
   libsqlite3-dev libasio-dev libtbb-dev libgfortran-12-dev
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
   gnuplot-nox python3 python3-numpy python3-scipy clang-format
+  clang-14 libclang-rt-14-dev   # scripts/fuzz.sh: clang++-14 and its libFuzzer/ASan runtimes
 )
 
 missing=()

@@ -8,6 +8,8 @@
 #include "dtg/error.h"
 #include "dtg/hw/protocol/codec.h"
 #include "dtg/hw/protocol/device_firmware.h"
+#include "dtg/hw/protocol/emulator_server.h"
+#include "dtg/hw/protocol/protocol_rig.h"
 #include "dtg/hw/sequencer/sequencer.h"
 #include "dtg/hw/sequencer/session_setup.h"
 #include "dtg/hw/sim_backend/sim_backend.h"
@@ -168,6 +170,28 @@ TEST(SimBackend, RotorAtStopStopsTheRun) {
     EXPECT_NE(std::string(e.what()).find("stop"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(rig->world().Status().drive_on);
+}
+
+// The emulator and the protocol rig in one process, the server on a thread of its own (in use they
+// are two processes): a whole session over loopback TCP. Under DTG_TSAN (scripts/test.sh --tsan)
+// this is the race check of the link, the firmware, the sim backend and the sequencer together.
+TEST(EmulatorLink, SessionOverLoopbackTcpWithTheServerOnAThread) {
+  auto server =
+      std::make_unique<protocol::EmulatorServer>(MakeSimRig(FastSim(), SmallPlan()), FaultSpec{});
+  const std::string address = server->ListenTcp("127.0.0.1:0");
+  // Serve() never returns: the thread and its server live until the test process ends.
+  std::thread([s = server.release()] { s->Serve(); }).detach();
+  ProtocolRigOptions o;
+  o.tcp_host = address.substr(0, address.rfind(':'));
+  o.tcp_port = address.substr(address.rfind(':') + 1);
+  std::unique_ptr<Rig> rig = MakeProtocolRig(o);
+  dtg::test::ScratchDir dir;
+  Archive archive(dir.File("a.db"), true);
+  const std::int64_t id = CreatePlannedSession(archive, fake::TestSession("s"), SmallPlan(), *rig);
+  Sequencer seq(*rig, archive, id);
+  const SequencerReport r = seq.Run();
+  EXPECT_EQ(r.outcome, SequencerOutcome::kComplete);
+  EXPECT_EQ(rig->Identity().stand_serial, "SIM-STAND-1");
 }
 
 }  // namespace
