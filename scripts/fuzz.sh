@@ -44,6 +44,13 @@ max_len() {
     *) echo 4096 ;;
   esac
 }
+# protocol_command simulates the stand: a lawful input may take up to 4000 device-s (fuzz_targets.cc).
+timeout_s() {
+  case "$1" in
+    protocol_command) echo 60 ;;
+    *) echo 5 ;;
+  esac
+}
 dict() {
   case "$1" in
     measurements_csv) echo tests/fuzz/dict/measurements_csv.dict ;;
@@ -66,7 +73,7 @@ run_one() {
   [ -n "$seconds" ] && limit+=(-max_total_time="$seconds")
   [ ${#limit[@]} -eq 0 ] && limit=(-max_total_time=20)
   local start=$SECONDS rc=0
-  "$BUILD_DIR/fuzz/fuzz_$t" "${limit[@]}" -max_len="$(max_len "$t")" -timeout=5 \
+  "$BUILD_DIR/fuzz/fuzz_$t" "${limit[@]}" -max_len="$(max_len "$t")" -timeout="$(timeout_s "$t")" \
     -rss_limit_mb=2048 -dict="$(dict "$t")" -artifact_prefix="$crashes/" -print_final_stats=1 \
     "$corpus" "tests/fuzz/corpus/$t" >"$log" 2>&1 || rc=$?
   local execs rate

@@ -44,7 +44,10 @@ void ProtocolCommand(const std::string& in) {
   hw::protocol::DeviceFirmware firmware(*rig);
   std::istringstream lines(in);
   std::string line;
-  for (int n = 0; n < 32 && std::getline(lines, line); ++n) firmware.Handle(line);
+  // Lawful commands may take the device minutes (a fetch of 100000 samples is 1000 device-s, a
+  // move up to 300): an input stops after 3000 device-s, so that one costs seconds of simulation.
+  for (int n = 0; n < 32 && std::getline(lines, line) && rig->DeviceTime_s() < 3000.0; ++n)
+    firmware.Handle(line);
 }
 
 // The host's reply parser: frames cut from the byte stream as the link does, their CRC checked,

@@ -177,6 +177,10 @@ std::string DeviceFirmware::Handle(const std::string& raw) {
       if (!first || !min_count || !max_count || *first < 0 || *min_count < 0 ||
           *max_count < *min_count || *max_count > 100000)
         return Error(-222, "Data out of range; DATA:FETCH? FIRST,MIN,MAX (MAX <= 100000)");
+      // A FIRST far beyond the next sample would have the device produce (and the emulator
+      // simulate) everything up to it before replying: at most one MAX ahead.
+      if (static_cast<std::uint64_t>(*first) > rig_.NextSeq() + 100000)
+        return Error(-222, "Data out of range; DATA:FETCH? FIRST beyond NEXT + 100000");
       return FrameBlock(EncodeSamples(rig_.Read(static_cast<std::uint64_t>(*first),
                                                 static_cast<std::size_t>(*min_count),
                                                 static_cast<std::size_t>(*max_count))));
