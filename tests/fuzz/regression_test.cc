@@ -6,12 +6,17 @@
 
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 
 #include "fuzz_targets.h"
 #include "support/test_support.h"
 
 namespace dtg::fuzz {
+
+// gtest (and so CTest's test names) print a target as its name.
+void PrintTo(const FuzzTarget& target, std::ostream* os) { *os << target.name; }
+
 namespace {
 
 namespace fs = std::filesystem;
