@@ -99,7 +99,8 @@ Site ParseSiteYaml(const std::string& text, const std::string& path) {
   const double lat_deg =
       ParseLatitudeDeg(lat.Scalar(), Where(path, lat.Mark().line + 1, lat.Mark().column + 1));
   for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
+    // A mapping or sequence as a key is no key of ours (as<std::string> would throw yaml-cpp's).
+    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "(not a scalar)";
     if (key != "latitude_deg" && key != "height_m" && key != "g_mps2" && key != "name")
       ThrowBadInput("site.key", Where(path, kv.first.Mark().line + 1, kv.first.Mark().column + 1) +
                                     ": unknown key '" + key +

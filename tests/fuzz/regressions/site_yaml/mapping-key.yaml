@@ -1,0 +1,3 @@
+? {a: 1}
+: 2
+latitude_deg: 5

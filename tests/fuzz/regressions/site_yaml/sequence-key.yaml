@@ -1,0 +1,2 @@
+latitude_deg: 5
+[a]: 1
