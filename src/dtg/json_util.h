@@ -17,6 +17,7 @@ namespace dtg {
 nlohmann::json ReadJsonFile(const std::string& path, const InputKind& kind);
 // The same with a limit of 4 MiB, for documents without their own InputKind.
 nlohmann::json ReadJsonFile(const std::string& path, const std::string& id_prefix);
+// The same for a document's text; `source` names it in messages.
 nlohmann::json ParseJsonText(const std::string& text, const std::string& source,
                              const std::string& id_prefix);
 

@@ -122,7 +122,8 @@ Site ReadSiteRoot(const YAML::Node& root, const std::string& path) {
   const double lat_deg =
       ParseLatitudeDeg(lat.Scalar(), Where(path, lat.Mark().line + 1, lat.Mark().column + 1));
   for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
+    // A mapping or sequence as a key is no key of ours (as<std::string> would throw yaml-cpp's).
+    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "(not a scalar)";
     if (key != "latitude_deg" && key != "height_m" && key != "g_mps2" && key != "name")
       ThrowBadInput("site.key", Where(path, kv.first.Mark().line + 1, kv.first.Mark().column + 1) +
                                     ": unknown key '" + key +
@@ -138,7 +139,11 @@ Site ReadSiteRoot(const YAML::Node& root, const std::string& path) {
 }  // namespace
 
 Site ReadSiteYaml(const std::string& path) {
-  const YAML::Node root = LoadConfigYaml(ReadInputFile(path, kSiteInput), path, "site");
+  return ParseSiteYaml(ReadInputFile(path, kSiteInput), path);
+}
+
+Site ParseSiteYaml(const std::string& text, const std::string& path) {
+  const YAML::Node root = LoadConfigYaml(text, path, "site");
   try {
     return ReadSiteRoot(root, path);
   } catch (const YAML::Exception& e) {  // a key that is not text, a value of the wrong shape

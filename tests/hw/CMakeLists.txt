@@ -2,10 +2,15 @@
 find_package(rapidcheck REQUIRED)
 dtg_add_test(hw_archive_test SOURCES archive_test.cc LIBS dtg_hw)
 dtg_add_test(hw_sequencer_test SOURCES sequencer_test.cc LIBS dtg_hw)
-dtg_add_test(hw_safety_property_test SOURCES safety_property_test.cc LIBS dtg_hw rapidcheck)
 dtg_add_test(hw_protocol_test SOURCES protocol_test.cc LIBS dtg_hw)
-dtg_add_test(hw_export_lock_test SOURCES export_lock_test.cc LIBS dtg_hw dtg_estimators)
 dtg_add_test(hw_sim_gyro_test SOURCES sim_gyro_test.cc LIBS dtg_hw)
-dtg_add_test(hw_archive_read_only_test SOURCES archive_read_only_test.cc LIBS dtg_hw)
-dtg_add_test(hw_session_owner_test SOURCES session_owner_test.cc LIBS dtg_hw)
-dtg_add_test(hw_emulator_hardening_test SOURCES emulator_hardening_test.cc LIBS dtg_hw)
+# Not in the TSan build (DTG_TSAN: the tests above, which run the acquisition's code): the
+# property test (long under TSan, its sequencer runs above too), the one that links Ceres, and
+# those that run the dtgcal executable (not built there).
+if(NOT DTG_TSAN)
+  dtg_add_test(hw_safety_property_test SOURCES safety_property_test.cc LIBS dtg_hw rapidcheck)
+  dtg_add_test(hw_export_lock_test SOURCES export_lock_test.cc LIBS dtg_hw dtg_estimators)
+  dtg_add_test(hw_archive_read_only_test SOURCES archive_read_only_test.cc LIBS dtg_hw)
+  dtg_add_test(hw_session_owner_test SOURCES session_owner_test.cc LIBS dtg_hw)
+  dtg_add_test(hw_emulator_hardening_test SOURCES emulator_hardening_test.cc LIBS dtg_hw)
+endif()

@@ -104,20 +104,24 @@ std::string Resolve(const std::string& study_path, const std::string& rel) {
 
 }  // namespace
 
-StudySpec ReadStudySpecText(const std::string& path);
+StudySpec ParseStudySpecText(const std::string& text, const std::string& path);
 
 StudySpec ReadStudySpec(const std::string& path) {
+  return ParseStudySpec(ReadInputFile(path, kStudyInput), path);
+}
+
+StudySpec ParseStudySpec(const std::string& text, const std::string& path) {
   try {
-    return ReadStudySpecText(path);
+    return ParseStudySpecText(text, path);
   } catch (const YAML::Exception& e) {
     ThrowBadInput("study.schema", Where(path, e.mark.line + 1, e.mark.column + 1) + ": " + e.msg);
   }
 }
 
-StudySpec ReadStudySpecText(const std::string& path) {
+StudySpec ParseStudySpecText(const std::string& text, const std::string& path) {
   StudySpec s;
   s.source = path;
-  s.text = ReadInputFile(path, kStudyInput);
+  s.text = text;
   const YAML::Node root = LoadConfigYaml(s.text, path, "study");
   if (!root.IsMap()) ThrowBadInput("study.syntax", path + ": expected a mapping (dtg-study/1)");
   const std::set<std::string> keys = {"format",
