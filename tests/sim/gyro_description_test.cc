@@ -47,6 +47,9 @@ TEST(GyroDescription, BadInputNamesFileLineColumn) {
   EXPECT_NE(Message("Kx: 75\n").find("Kx and Ky"), std::string::npos);
   EXPECT_NE(Message("Kx: 75\nKy: 74\nadc_bits: 10\n").find("adc_range_mA"), std::string::npos);
   EXPECT_NE(Message("Kx: 75\nKy: 74\nadc_bits: 10.5\n").find("g.yaml:3:11"), std::string::npos);
+  // No converter is not a converter of 0 bits: the key is left out for an ideal channel.
+  EXPECT_NE(Message("Kx: 75\nKy: 74\nadc_bits: 0\n").find("1..32"), std::string::npos);
+  EXPECT_NE(Message("Kx: 75\nKy: 74\nadc_bits: 33\n").find("1..32"), std::string::npos);
   EXPECT_NE(Message("Kx: 75\nKy: -74\n").find("scale matrix"), std::string::npos);
   EXPECT_NE(Message("Kx: 75\nKy: 74\nnoise_current_sigma_mA: -1\n").find(">= 0"),
             std::string::npos);

@@ -62,9 +62,11 @@ GyroDescription ReadRoot(const YAML::Node& root, const std::string& source) {
       has_ky |= it->second == &g.parameters.scale_deg_h_mA[kKy];
     } else if (key == "adc_bits") {
       const std::optional<long> v = value.IsScalar() ? ParseLong(value.Scalar()) : std::nullopt;
-      if (!v || *v < 0 || *v > 24)
-        ThrowBadInput("gyro.range",
-                      where + ": adc_bits must be a whole number in 0..24 (0: no ADC)");
+      // 0 bits is no converter at all: an ideal channel is written by leaving the key out.
+      if (!v || *v < 1 || *v > 32)
+        ThrowBadInput("gyro.range", where +
+                                        ": adc_bits must be a whole number in 1..32 (leave the "
+                                        "key out for an ideal, unquantised channel)");
       g.noise.adc_bits = static_cast<int>(*v);
     } else if (key == "id" || key == "description" || key == "format") {
       if (!value.IsScalar() || (key == "id" && value.Scalar().empty()))
@@ -119,8 +121,8 @@ void ValidateGyroDescription(const GyroDescription& g, const std::string& where)
     if (!(k.value >= 0 && k.value <= k.max))
       ThrowBadInput("gyro.range", where + ": " + k.key + " = " + FormatDouble(k.value) +
                                       ": must be >= 0 and at most " + FormatDouble(k.max));
-  if (n.adc_bits < 0 || n.adc_bits > 24)
-    ThrowBadInput("gyro.range", where + ": adc_bits must be in 0..24");
+  if (n.adc_bits < 0 || n.adc_bits > 32)
+    ThrowBadInput("gyro.range", where + ": adc_bits must be in 0..32 (0: ideal)");
   if (n.adc_bits > 0 && !(n.adc_range_mA > 0))
     ThrowBadInput("gyro.range", where +
                                     ": adc_bits > 0 needs a positive adc_range_mA (full scale "

@@ -77,7 +77,8 @@ void CheckAxisValue(const std::string& src, const YAML::Node& n, const std::stri
   auto fail = [&](const std::string& why) {
     ThrowBadInput("study.range", At(src, n) + ": " + axis + " = " + FormatDouble(v) + ": " + why);
   };
-  if (axis == "adc_bits" && (v < 0 || v > 24 || v != std::floor(v))) fail("a whole number 0..24");
+  if (axis == "adc_bits" && (v < 0 || v > 32 || v != std::floor(v)))
+    fail("a whole number 0..32 (0: ideal)");
   if (axis == "repeats" && (v < 1 || v > 100 || v != std::floor(v))) fail("a whole number 1..100");
   // The same physical limits as the gyro description and the plan (docs/formats.md).
   if (axis == "dwell_s" && !(v >= 0.01 && v <= 1e6)) fail("must lie in [0.01, 1e6] s");
