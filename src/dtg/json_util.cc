@@ -94,6 +94,12 @@ nlohmann::json ParseJsonText(const std::string& text, const std::string& source,
                              const std::string& id_prefix) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     ThrowBadInput(id_prefix + ".empty", source + ": empty file");
+  // nlohmann's lexer reads a NUL as the end of the input and would accept what precedes it;
+  // files stop at a NUL when read (input_file.h), text from elsewhere (the archive) is checked
+  // here.
+  if (const std::size_t nul = text.find('\0'); nul != std::string::npos)
+    ThrowBadInput(id_prefix + ".binary",
+                  WhereInText(source, text, nul) + ": a NUL byte: not a JSON text");
   nlohmann::json root;
   PlacedDomParser dom(root);
   nlohmann::json::sax_parse(text, &dom);
