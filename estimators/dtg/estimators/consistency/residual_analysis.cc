@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 
 #include "dtg/current_model.h"
 #include "dtg/estimators/consistency/drift_walk.h"
@@ -39,14 +40,16 @@ struct StartBlock {
   // Covariance: diagonal (sd) unless the walk makes it dense (llt).
   VectorXd sd;
   bool dense = false;
-  Eigen::LLT<MatrixXd> llt;
+  // Engaged only when dense: a default-constructed LLT has an uninitialised status that its
+  // move constructor reads (UBSan), and blocks are moved into a vector.
+  std::optional<Eigen::LLT<MatrixXd>> llt;
   MatrixXd Whiten(const MatrixXd& m) const {  // C^-1/2 m (L^-1 m)
     if (!dense) return sd.cwiseInverse().asDiagonal() * m;
-    return llt.matrixL().solve(m);
+    return llt->matrixL().solve(m);
   }
   MatrixXd Dual(const MatrixXd& whitened) const {  // L^-T w: C^-1 m from L^-1 m
     if (!dense) return sd.cwiseInverse().asDiagonal() * whitened;
-    return llt.matrixU().solve(whitened);
+    return llt->matrixU().solve(whitened);
   }
 };
 
@@ -263,8 +266,9 @@ class Analyser {
     for (int k = 0; k < n; ++k)
       for (int m = 0; m < n; ++m) C.block<2, 2>(2 * k, 2 * m) = c(k, m) * S;
     C.diagonal() += b->sd.cwiseAbs2();
-    b->llt.compute(C);
-    if (b->llt.info() != Eigen::Success) {
+    b->llt.emplace(C);
+    if (b->llt->info() != Eigen::Success) {
+      b->llt.reset();
       Note("a walk covariance was not positive definite: not applied");
       return;
     }
@@ -387,7 +391,7 @@ class Analyser {
     // diag blocks of C^-1.
     const int n = static_cast<int>(b.rows.size());
     MatrixXd Cinv_rows;
-    if (b.dense) Cinv_rows = b.llt.solve(MatrixXd::Identity(2 * n, 2 * n));
+    if (b.dense) Cinv_rows = b.llt->solve(MatrixXd::Identity(2 * n, 2 * n));
     for (int k = 0; k < n; ++k) {
       Eigen::Matrix2d Ci;
       if (b.dense)
