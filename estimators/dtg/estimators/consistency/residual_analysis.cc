@@ -53,12 +53,6 @@ struct StartBlock {
   }
 };
 
-Eigen::Matrix2d KOf(const CalibrationResult& res, const std::string& gyro) {
-  for (const GyroCalibration& g : res.gyros)
-    if (g.id == gyro) return g.Values().K();
-  return Eigen::Matrix2d::Identity();
-}
-
 // The robust loss's weight rho'(s) of a row with squared whitened norm s (Ceres' Huber/Cauchy).
 double LossWeight(JointLoss loss, double a, double s) {
   if (loss == JointLoss::kHuber) return s <= a * a ? 1.0 : a / std::sqrt(s);
@@ -108,6 +102,8 @@ class Analyser {
     has_sigmas_ = !set.rows.empty() && set.rows.front().sigma_J_mA.has_value();
     out_->has_sigmas = has_sigmas_;
     w_g_ = in.site.EarthRate_g_deg_h();
+    // Each gyro's values once, not once per row.
+    for (const GyroCalibration& g : in.result->gyros) gyros_[g.id] = {&g, g.Values()};
     out_->rows.resize(set.rows.size());
     for (size_t i = 0; i < set.rows.size(); ++i) {
       const MeasurementRow& row = set.rows[i];
@@ -156,11 +152,9 @@ class Analyser {
   void RowModel(int i, const Columns& c, Eigen::Ref<MatrixXd> G, Eigen::Ref<MatrixXd> L,
                 Eigen::Ref<VectorXd> r) const {
     const MeasurementRow& row = in_.effective->rows[i];
-    const GyroCalibration* gc = nullptr;
-    for (const GyroCalibration& g : in_.result->gyros)
-      if (g.id == row.gyro) gc = &g;
-    const GyroParameters p = gc->Values();
-    const auto w0it = gc->drift_deg_h.find(row.start);
+    const FittedGyro& fitted = gyros_.at(row.gyro);
+    const GyroParameters& p = fitted.values;
+    const auto w0it = fitted.result->drift_deg_h.find(row.start);
     const double w0[2] = {w0it->second[0].value, w0it->second[1].value};
     const std::array<double, 3> ang = in_.angles.AnglesRad(row.position);
     const NominalRow nominal =
@@ -203,34 +197,40 @@ class Analyser {
     std::vector<StartBlock> blocks;
     for (const auto& key : order) {
       StartBlock b;
-      for (int i : by_start[key]) {
+      const std::vector<int>& rows = by_start[key];
+      const int all = static_cast<int>(rows.size());
+      MatrixXd G(2 * all, c.count), L(2 * all, 2);
+      VectorXd r(2 * all);
+      std::vector<int> kept;  // local indices of the rows the fit kept
+      for (int k = 0; k < all; ++k) {
+        const int i = rows[k];
+        RowModel(i, c, G.middleRows(2 * k, 2), L.middleRows(2 * k, 2), r.segment(2 * k, 2));
+        out_->rows[i].residual_mA = r.segment<2>(2 * k);
         if (in_.loss != JointLoss::kNone) {
-          MatrixXd G(2, c.count), L(2, 2);
-          VectorXd r(2);
-          RowModel(i, c, G, L, r);
-          const double s = r.cwiseQuotient(SigmaOf(i)).squaredNorm();
-          const double w = LossWeight(in_.loss, in_.loss_scale, s);
+          const Eigen::Vector2d z = r.segment<2>(2 * k).cwiseQuotient(SigmaOf(i));
+          const double w = LossWeight(in_.loss, in_.loss_scale, z.squaredNorm());
           out_->rows[i].weight = w;
           // A row the loss weighs below one half is treated as rejected by the fit.
           if (w < 0.5) {
-            out_->rows[i].residual_mA = r;
-            out_->rows[i].residual_sigma = r.cwiseQuotient(SigmaOf(i));
+            out_->rows[i].residual_sigma = z;
             continue;
           }
         }
-        b.rows.push_back(i);
+        kept.push_back(k);
       }
-      if (b.rows.empty()) continue;
-      const int n = static_cast<int>(b.rows.size());
+      if (kept.empty()) continue;
+      const int n = static_cast<int>(kept.size());
       b.G.resize(2 * n, c.count);
       b.L.resize(2 * n, 2);
       b.r.resize(2 * n);
       b.sd.resize(2 * n);
-      for (int k = 0; k < n; ++k) {
-        RowModel(b.rows[k], c, b.G.middleRows(2 * k, 2), b.L.middleRows(2 * k, 2),
-                 b.r.segment(2 * k, 2));
-        b.sd.segment<2>(2 * k) = SigmaOf(b.rows[k]);
-        out_->rows[b.rows[k]].residual_mA = b.r.segment<2>(2 * k);
+      for (int m = 0; m < n; ++m) {
+        const int k = kept[m];
+        b.rows.push_back(rows[k]);
+        b.G.middleRows(2 * m, 2) = G.middleRows(2 * k, 2);
+        b.L.middleRows(2 * m, 2) = L.middleRows(2 * k, 2);
+        b.r.segment<2>(2 * m) = r.segment<2>(2 * k);
+        b.sd.segment<2>(2 * m) = SigmaOf(rows[k]);
       }
       AddWalk(key.first, &b);
       blocks.push_back(std::move(b));
@@ -260,7 +260,7 @@ class Analyser {
       d.push_back(*set.rows[i].duration_s);
     }
     const Eigen::MatrixXd c = DriftWalkCovariance(t, d, in_.drift_walk_deg_h_rth);
-    const Eigen::Matrix2d Kinv = KOf(*in_.result, gyro).inverse();
+    const Eigen::Matrix2d Kinv = gyros_.at(gyro).values.K().inverse();
     const Eigen::Matrix2d S = Kinv * Kinv.transpose();
     MatrixXd C(2 * n, 2 * n);
     for (int k = 0; k < n; ++k)
@@ -420,8 +420,13 @@ class Analyser {
     out_->note += (out_->note.empty() ? "" : "; ") + s;
   }
 
+  struct FittedGyro {
+    const GyroCalibration* result = nullptr;
+    GyroParameters values;
+  };
   const ResidualAnalysisInput& in_;
   ResidualAnalysis* out_;
+  std::map<std::string, FittedGyro> gyros_;
   bool has_sigmas_ = false;
   Eigen::Vector3d w_g_;
 };
