@@ -2,8 +2,8 @@
 // azimuths (0/90/180/270 deg, two starts per azimuth), passport estimated with 10-arcsec tilt
 // priors; 24 parameters per gyro + 24 angles. Times the whole JointCalibration (solve, Jacobian,
 // covariance and observability); reports peak resident memory of the process (getrusage), so run
-// one size per process for a clean figure:
-//   build/benchmarks/joint_many_gyros_benchmark --benchmark_filter='/1000$'
+// one size per process for a clean figure (the second argument: JointOptions::num_threads):
+//   build/benchmarks/joint_many_gyros_benchmark --benchmark_filter='gyros:1000/threads:2'
 // The data are generated here with the shared model (PredictCurrents_mA) and a fixed seed.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -73,6 +73,7 @@ void BM_JointManyGyros(benchmark::State& state) {
   const Scenario s = MakeScenario(static_cast<int>(state.range(0)), site);
   JointOptions o;
   o.estimate_passport = true;
+  o.num_threads = static_cast<int>(state.range(1));
   int parameters = 0;
   for (auto _ : state) {
     const CalibrationResult r = JointCalibration(s.set, s.priors, site, o);
@@ -86,10 +87,8 @@ void BM_JointManyGyros(benchmark::State& state) {
   state.counters["peak_rss_MB"] = u.ru_maxrss / 1024.0;
 }
 BENCHMARK(BM_JointManyGyros)
-    ->Arg(10)
-    ->Arg(100)
-    ->Arg(1000)
-    ->Arg(10000)
+    ->ArgNames({"gyros", "threads"})
+    ->ArgsProduct({{10, 100, 1000, 10000}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();

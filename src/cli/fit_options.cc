@@ -1,6 +1,8 @@
 #include "fit_options.h"
 
+#include <algorithm>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "dtg/error.h"
@@ -20,6 +22,10 @@ void FitOptions::Register(CLI::App* app, bool priors) {
                   "random walk of the gyro's drift inside a start, deg/h per root hour: "
                   "correlates the rows of one start (needs the t_start_s and duration_s "
                   "columns); default 0, certify on the simulator: the gyro description's value");
+  app->add_option("--threads", threads,
+                  "joint fit: threads for the solver and the observability analysis (0: every "
+                  "core); any number gives the same answer to solver precision")
+      ->default_val(threads);
   if (!priors) return;
   app->add_option("--level-prior-arcsec", level_prior_arcsec,
                   "joint --estimate-passport: prior (1-sigma, arcsec) on alpha and beta of every "
@@ -40,6 +46,10 @@ void FitOptions::ApplyTo(CalibrationOptions* options) const {
       ThrowBadInput("cli.drift-walk", "--drift-walk-deg-h-rth must lie in [0, 100) deg/h/rt(h)");
     options->drift_walk_deg_h_rth = drift_walk_deg_h_rth;
   }
+  if (threads < 0 || threads > 1024)
+    ThrowBadInput("cli.threads", "--threads must lie in [0, 1024] (0: every core)");
+  options->joint.num_threads =
+      threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
 StandPassport FitOptions::Priors(const StandPassport& passport, const MeasurementSet& set) const {

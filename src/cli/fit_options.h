@@ -17,6 +17,7 @@ struct FitOptions {
   double drift_walk_deg_h_rth = -1.0;  // < 0: not given
   double level_prior_arcsec = -1.0;    // < 0: not given
   double azimuth_prior_arcsec = -1.0;
+  int threads = 1;  // joint fit; 0: every core
 
   // `priors`: also --level-prior-arcsec and --azimuth-prior-arcsec (joint with the passport
   // estimated).

@@ -84,12 +84,12 @@ int RunSolve(const SolveOptions& o) {
     passport = PassportAtPositions(passport, StandStopsOf(set), choice.source);
   if (o.fit.HasPriors()) passport = o.fit.Priors(passport, set);
   CalibrationOptions options;
-  o.fit.ApplyTo(&options);
   const std::optional<Method> method = MethodFromName(o.method);
   if (!method) ThrowBadInput("cli.method", "--method " + o.method + " is not available");
   options.method = *method;
   options.iterative = o.iterative;
   options.joint = o.joint;
+  o.fit.ApplyTo(&options);  // after the joint options: it sets their thread count
   options.joint.loss = o.loss == "huber"    ? JointLoss::kHuber
                        : o.loss == "cauchy" ? JointLoss::kCauchy
                                             : JointLoss::kNone;
@@ -163,8 +163,6 @@ void RegisterSolve(CLI::App& app, Action* action) {
                 "joint: a converged fit with unobservable directions is reported (listed, null "
                 "sigmas) instead of exit 3; a fit that did not converge is still exit 3");
   o->fit.Register(sub, true);
-  sub->add_option("--threads", o->joint.num_threads, "joint: solver threads")
-      ->default_val(o->joint.num_threads);
   sub->callback([o, action] { *action = [o] { return RunSolve(*o); }; });
 }
 

@@ -134,7 +134,8 @@ TEST(JointCli, BadOptionsExitTwo) {
       {"--method", "joint", "--loss", "squared"},
       {"--method", "joint", "--loss", "huber", "--loss-scale", "-1"},
       {"--method", "joint", "--loss-scale", "nan"},
-      {"--method", "joint", "--threads", "0"},
+      {"--method", "joint", "--threads", "-1"},
+      {"--method", "joint", "--threads", "two"},
       {"--method", "analytic", "--estimate-passport"},
       {"--method", "iterative", "--fit-wh"},
   };

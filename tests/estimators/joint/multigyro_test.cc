@@ -65,5 +65,94 @@ TEST(JointMultiGyro, HundredGyrosShareOnePassport) {
   }
 }
 
+// The two layouts of the joint problem (JointOptions::max_starts_per_gyro_block: one parameter
+// block per gyro, its rows stacked per position, or one block per start) are the same least
+// squares problem; so are 1 and 2 threads (the observability analysis splits its work in fixed
+// chunks). Each configuration the layout code treats apart is covered: wh held or fitted, a
+// robust loss (a residual block per row), the drift walk (one GLS block per start, several angle
+// blocks). Agreement to 1e-7 sigma is solver precision, not a loose match: a wrong column, block
+// or stacking moves values by sigmas and changes the sigmas themselves.
+TEST(JointMultiGyro, OneBlockPerGyroIsTheSameFitAsOneBlockPerStart) {
+  const Site site = MakeSite(55.75, 150.0);
+  const auto plan = test::AzimuthPlan({0, 90, 180, 270});
+  std::mt19937_64 rng(77);
+  const StandPassport truth =
+      test::GaugedRandomPassport(plan, 10.0 * kArcsecToRad, 0.05 * kDegToRad, rng);
+  MeasurementSet set;
+  set.source = "synthetic";
+  std::map<std::string, Eigen::Matrix2d> K;
+  for (int g = 0; g < 12; ++g) {
+    GyroParameters p = test::RandomGyro(rng);
+    p.wh_deg_h_g2 = 0.02 * g;
+    const std::string id = "g" + std::to_string(g);
+    MeasurementSet one =
+        test::SyntheticMeasurements(plan, p, test::RandomStartDrifts(plan, rng), truth, site, id);
+    test::AddCurrentNoise(&one, 3e-4, rng);
+    std::map<std::string, int> index_in_start;
+    for (MeasurementRow& r : one.rows) {
+      r.t_start_s = 30.0 + 100.0 * index_in_start[r.start]++;
+      r.duration_s = 60.0;
+    }
+    test::Append(&set, one);
+    K[id] = p.K();
+  }
+  const StandPassport priors = test::TiltPriorPassport(truth, 10.0 * kArcsecToRad);
+  struct Config {
+    const char* name;
+    bool fit_wh;
+    JointLoss loss;
+    double walk;
+  };
+  for (const Config& c : {Config{"held wh", false, JointLoss::kNone, 0.0},
+                          Config{"fitted wh", true, JointLoss::kNone, 0.0},
+                          Config{"huber", false, JointLoss::kHuber, 0.0},
+                          Config{"walk", true, JointLoss::kNone, 0.1}}) {
+    JointOptions o;
+    o.estimate_passport = true;
+    o.fit_wh = c.fit_wh;
+    o.loss = c.loss;
+    o.drift_walk_deg_h_rth = c.walk;
+    o.walk_K_deg_h_mA = K;
+    JointOptions per_start = o;
+    per_start.max_starts_per_gyro_block = 0;
+    JointOptions two_threads = o;
+    two_threads.num_threads = 2;
+    const CalibrationResult a = JointCalibration(set, priors, site, per_start);
+    for (const CalibrationResult& b : {JointCalibration(set, priors, site, o),
+                                       JointCalibration(set, priors, site, two_threads)}) {
+      EXPECT_EQ(a.rank, b.rank) << c.name;
+      EXPECT_EQ(a.parameter_count, b.parameter_count) << c.name;
+      EXPECT_EQ(a.dof, b.dof) << c.name;
+      if (c.walk > 0) EXPECT_EQ(b.method_details.value("walk_covariance_starts", 0), 12 * 8);
+      if (a.chi2) EXPECT_NEAR(*a.chi2, *b.chi2, 1e-9 * *a.chi2) << c.name;
+      ASSERT_EQ(a.gyros.size(), b.gyros.size());
+      for (size_t g = 0; g < a.gyros.size(); ++g) {
+        for (const auto& [name, e] : a.gyros[g].parameters) {
+          const Estimate& f = b.gyros[g].parameters.at(name);
+          ASSERT_EQ(e.fitted, f.fitted) << c.name << " " << name;
+          if (!e.fitted) continue;
+          EXPECT_NEAR(e.value, f.value, 1e-7 * *e.sigma) << c.name << " g" << g << " " << name;
+          EXPECT_NEAR(*e.sigma, *f.sigma, 1e-7 * *e.sigma) << c.name << " g" << g << " " << name;
+        }
+        for (const auto& [start, w0] : a.gyros[g].drift_deg_h)
+          for (int k = 0; k < 2; ++k) {
+            const Estimate& f = b.gyros[g].drift_deg_h.at(start)[k];
+            EXPECT_NEAR(w0[k].value, f.value, 1e-7 * *w0[k].sigma) << c.name << " " << start;
+            EXPECT_NEAR(*w0[k].sigma, *f.sigma, 1e-7 * *w0[k].sigma) << c.name << " " << start;
+          }
+      }
+      for (const auto& [label, angles] : *a.passport_deg)
+        for (int k = 0; k < 3; ++k) {
+          const Estimate& f = b.passport_deg->at(label)[k];
+          EXPECT_NEAR(angles[k].value, f.value, 1e-7 * *angles[k].sigma) << c.name << " " << label;
+          EXPECT_NEAR(*angles[k].sigma, *f.sigma, 1e-7 * *angles[k].sigma) << c.name;
+        }
+      EXPECT_LT((a.passport_covariance_rad2 - b.passport_covariance_rad2).norm(),
+                1e-7 * a.passport_covariance_rad2.norm())
+          << c.name;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace dtg

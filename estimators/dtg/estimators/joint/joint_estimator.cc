@@ -14,10 +14,13 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <unordered_map>
 
 #include "dtg/error.h"
 #include "dtg/estimators/consistency/drift_walk.h"
 #include "dtg/estimators/joint/current_residual.h"
+#include "dtg/estimators/joint/gyro_block_residual.h"
+#include "dtg/estimators/joint/problem_jacobian.h"
 #include "dtg/estimators/joint/rate_space_fit.h"
 #include "dtg/estimators/joint/start_gls_residual.h"
 #include "dtg/estimators/observability/observability.h"
@@ -63,9 +66,37 @@ struct GyroState {
   std::array<double, kGDriftSize> gdrift{};
   std::array<double, 1> wh{};
   std::vector<std::string> starts;
-  std::map<std::string, int> start_index;
+  std::unordered_map<std::string, int> start_index;
   std::vector<std::array<double, kStartDriftSize>> w0;
   std::vector<int> rows;
+  // The per-gyro parameter block when the layout has one (BuiltProblem::per_gyro): scale,
+  // gdrift, wh if fitted, then every start's w0; copied from and back to the fields above.
+  std::vector<double> block;
+  GyroBlockLayout LayoutOf(bool fit_wh) const {
+    GyroBlockLayout l;
+    l.wh_offset = fit_wh ? kScaleSize + kGDriftSize : -1;
+    l.w0_begin = kScaleSize + kGDriftSize + (fit_wh ? 1 : 0);
+    l.size = l.w0_begin + kStartDriftSize * static_cast<int>(starts.size());
+    l.held_wh = wh.data();
+    return l;
+  }
+  void Pack(bool fit_wh) {
+    const GyroBlockLayout l = LayoutOf(fit_wh);
+    block.assign(l.size, 0.0);
+    std::copy(scale.begin(), scale.end(), block.begin());
+    std::copy(gdrift.begin(), gdrift.end(), block.begin() + kScaleSize);
+    if (fit_wh) block[l.wh_offset] = wh[0];
+    for (size_t s = 0; s < starts.size(); ++s)
+      std::copy(w0[s].begin(), w0[s].end(), block.begin() + l.w0_begin + kStartDriftSize * s);
+  }
+  void Unpack(bool fit_wh) {
+    const GyroBlockLayout l = LayoutOf(fit_wh);
+    std::copy(block.begin(), block.begin() + kScaleSize, scale.begin());
+    std::copy(block.begin() + kScaleSize, block.begin() + kScaleSize + kGDriftSize, gdrift.begin());
+    if (fit_wh) wh[0] = block[l.wh_offset];
+    for (size_t s = 0; s < starts.size(); ++s)
+      std::copy_n(block.begin() + l.w0_begin + kStartDriftSize * s, kStartDriftSize, w0[s].begin());
+  }
 };
 
 struct PositionState {
@@ -89,21 +120,22 @@ struct Layout {
 
 Layout MakeLayout(const MeasurementSet& set, const StandPassport& passport) {
   Layout L;
-  std::map<std::string, int> gyro_index, position_index;
+  std::unordered_map<std::string, int> gyro_index, position_index;
   L.has_sigmas = !set.rows.empty() && set.rows.front().sigma_J_mA.has_value();
   for (const MeasurementRow& row : set.rows) {
-    auto [git, gnew] = gyro_index.emplace(row.gyro, static_cast<int>(L.gyros.size()));
+    auto [git, gnew] = gyro_index.try_emplace(row.gyro, static_cast<int>(L.gyros.size()));
     if (gnew) {
       L.gyros.emplace_back();
       L.gyros.back().id = row.gyro;
     }
     GyroState& g = L.gyros[git->second];
-    auto [sit, snew] = g.start_index.emplace(row.start, static_cast<int>(g.starts.size()));
+    auto [sit, snew] = g.start_index.try_emplace(row.start, static_cast<int>(g.starts.size()));
     if (snew) {
       g.starts.push_back(row.start);
       g.w0.push_back({0.0, 0.0});
     }
-    auto [pit, pnew] = position_index.emplace(row.position, static_cast<int>(L.positions.size()));
+    auto [pit, pnew] =
+        position_index.try_emplace(row.position, static_cast<int>(L.positions.size()));
     if (pnew) {
       PositionState p;
       p.label = row.position;
@@ -150,9 +182,66 @@ struct BuiltProblem {
   int priors = 0, gauge = 0, data_residuals = 0;
   int gls_starts = 0;                                  // starts fitted with their walk covariance
   std::vector<ceres::ResidualBlockId> residual_order;  // the gauge, when present, last
-  std::vector<double*> w0_blocks;
-  std::vector<double*> other_blocks;
+  // Schur ordering: the blocks eliminated first (each start's w0, or each gyro's whole block
+  // when per_gyro) and the rest (the gyro parameters unless per_gyro, the passport angles).
+  std::vector<double*> eliminated_blocks;
+  std::vector<double*> reduced_blocks;
+  bool per_gyro = false;
+  bool fit_wh = false;
+  // A measurement term of gyro gi's start s over `angles`; `inner` takes (scale, gdrift, wh, w0,
+  // angles...). Per start: one residual block. Per gyro: the terms of a gyro over one angle block
+  // wait in `pending` to become one residual block (AddPendingTerms), unless the term has a loss
+  // (which acts on a residual block's whole norm) or several angle blocks (a start's GLS term),
+  // then it is a block of its own.
+  void AddMeasurement(std::vector<GyroState>& gyros, int gi, int s, ceres::CostFunction* inner,
+                      ceres::LossFunction* loss, const std::vector<double*>& angles) {
+    GyroState& g = gyros[gi];
+    if (!per_gyro) {
+      std::vector<double*> blocks = {g.scale.data(), g.gdrift.data(), g.wh.data(), g.w0[s].data()};
+      blocks.insert(blocks.end(), angles.begin(), angles.end());
+      residual_order.push_back(problem->AddResidualBlock(inner, loss, blocks));
+      return;
+    }
+    GyroTerm t;
+    t.inner.reset(inner);
+    t.start = s;
+    if (loss || angles.size() != 1) {
+      std::vector<GyroTerm> one;
+      one.push_back(std::move(t));
+      std::vector<double*> blocks = {g.block.data()};
+      blocks.insert(blocks.end(), angles.begin(), angles.end());
+      residual_order.push_back(
+          problem->AddResidualBlock(new GyroBlockResidual(std::move(one), g.LayoutOf(fit_wh),
+                                                          static_cast<int>(angles.size())),
+                                    loss, blocks));
+      return;
+    }
+    pending[{gi, angles.front()}].push_back(std::move(t));
+  }
+  void AddPendingTerms(std::vector<GyroState>& gyros) {
+    for (auto& [key, terms] : pending) {
+      const auto& [gi, angles] = key;
+      residual_order.push_back(problem->AddResidualBlock(
+          new GyroBlockResidual(std::move(terms), gyros[gi].LayoutOf(fit_wh), 1), nullptr,
+          gyros[gi].block.data(), angles));
+    }
+    pending.clear();
+  }
+  // The rows of one gyro at one position (over its starts and base azimuths), stacked: they share
+  // their angle block, so the stacked Jacobian has no zero angle rows for the Schur solver to
+  // carry.
+  std::map<std::pair<int, double*>, std::vector<GyroTerm>> pending;
 };
+
+// Whether every gyro is small enough to be one parameter block (JointOptions::
+// max_starts_per_gyro_block); only worth it when the passport angles are estimated (else each
+// gyro is a problem of its own and the per-start layout is as fast).
+bool UsePerGyroBlocks(const Layout& L, const JointOptions& o) {
+  if (!o.estimate_passport || L.positions.empty() || o.max_starts_per_gyro_block <= 0) return false;
+  for (const GyroState& g : L.gyros)
+    if (static_cast<int>(g.starts.size()) > o.max_starts_per_gyro_block) return false;
+  return true;
+}
 
 // The starts whose rows are fitted with their walk covariance (JointOptions::drift_walk_deg_h_rth):
 // one StartGlsResidual each, added to B; returns which rows they took. Every other row keeps its
@@ -184,20 +273,21 @@ std::vector<bool> AddStartGlsBlocks(const MeasurementSet& set, Layout& L, const 
       std::vector<Eigen::Vector2d> J;
       std::vector<int> position_of_row;
       std::map<int, int> local;  // layout position -> the start's position index
-      std::vector<double*> blocks = {g.scale.data(), g.gdrift.data(), g.wh.data(), g.w0[s].data()};
+      std::vector<double*> angle_blocks;
       for (int r : rows) {
         const RowIndex& ri = L.rows[r];
         auto [it, added] = local.emplace(ri.position, static_cast<int>(local.size()));
-        if (added) blocks.push_back(L.positions[ri.position].angles_rad.data());
+        if (added) angle_blocks.push_back(L.positions[ri.position].angles_rad.data());
         position_of_row.push_back(it->second);
         nominal.push_back(NominalRowOf(ri.set_position_R_c_g, w_g));
         J.push_back(set.rows[r].J_mA);
         taken[r] = true;
       }
-      B->residual_order.push_back(B->problem->AddResidualBlock(
+      B->AddMeasurement(
+          L.gyros, static_cast<int>(&g - L.gyros.data()), static_cast<int>(s),
           new StartGlsResidual(std::move(nominal), std::move(J), std::move(position_of_row),
                                static_cast<int>(local.size()), L_inv),
-          nullptr, blocks));
+          nullptr, angle_blocks);
       B->data_residuals += 2 * static_cast<int>(rows.size());
       ++B->gls_starts;
     }
@@ -214,6 +304,10 @@ BuiltProblem Build(const MeasurementSet& set, Layout* L, const Site& site, const
   ceres::Problem& P = *B.problem;
   const Eigen::Vector3d w_g = site.EarthRate_g_deg_h();
   const bool many_gyros = L->gyros.size() > 1;
+  B.fit_wh = o.fit_wh;
+  B.per_gyro = UsePerGyroBlocks(*L, o);
+  if (B.per_gyro)
+    for (GyroState& g : L->gyros) g.Pack(o.fit_wh);
   const std::vector<bool> in_gls = AddStartGlsBlocks(set, *L, site, o, &B);
   for (size_t r = 0; r < L->rows.size(); ++r) {
     if (in_gls[r]) continue;
@@ -222,42 +316,45 @@ BuiltProblem Build(const MeasurementSet& set, Layout* L, const Site& site, const
     const Eigen::Vector2d inv_sigma = row.sigma_J_mA
                                           ? Eigen::Vector2d(row.sigma_J_mA->cwiseInverse())
                                           : Eigen::Vector2d::Constant(1.0 / noise_level_mA);
-    GyroState& g = L->gyros[ri.gyro];
     ceres::LossFunction* loss = nullptr;
     if (o.loss == JointLoss::kHuber) loss = new ceres::HuberLoss(o.loss_scale);
     if (o.loss == JointLoss::kCauchy) loss = new ceres::CauchyLoss(o.loss_scale);
-    B.residual_order.push_back(P.AddResidualBlock(
+    B.AddMeasurement(
+        L->gyros, ri.gyro, ri.start,
         WhitenedCurrentResidual::Create(ri.set_position_R_c_g, w_g, row.J_mA, inv_sigma), loss,
-        g.scale.data(), g.gdrift.data(), g.wh.data(), g.w0[ri.start].data(),
-        L->positions[ri.position].angles_rad.data()));
+        {L->positions[ri.position].angles_rad.data()});
     B.data_residuals += 2;
   }
+  B.AddPendingTerms(L->gyros);
   int col = 0;
   for (GyroState& g : L->gyros) {
     const std::string tag = many_gyros ? "[" + g.id + "]" : "";
     const int begin = col;
-    auto add = [&](double* block, const std::vector<std::string>& names) {
-      B.variable_blocks.push_back(block);
+    // Columns in the same order in both layouts: scale, gdrift, wh if fitted, each start's w0.
+    auto add = [&](double* block, const std::vector<std::string>& names, bool eliminated) {
+      if (!B.per_gyro) {
+        B.variable_blocks.push_back(block);
+        (eliminated ? B.eliminated_blocks : B.reduced_blocks).push_back(block);
+      }
       for (const std::string& n : names) B.column_names.push_back(n);
       col += static_cast<int>(names.size());
     };
-    add(g.scale.data(), BlockColumnNames(Block::kScale, kScaleSize, tag));
-    add(g.gdrift.data(), BlockColumnNames(Block::kGDrift, kGDriftSize, tag));
-    B.other_blocks.push_back(g.scale.data());
-    B.other_blocks.push_back(g.gdrift.data());
-    if (o.fit_wh) {
-      add(g.wh.data(), BlockColumnNames(Block::kAniso, 1, tag));
-      B.other_blocks.push_back(g.wh.data());
-    } else {
-      P.SetParameterBlockConstant(g.wh.data());
+    if (B.per_gyro) {
+      B.variable_blocks.push_back(g.block.data());
+      B.eliminated_blocks.push_back(g.block.data());
     }
+    add(g.scale.data(), BlockColumnNames(Block::kScale, kScaleSize, tag), false);
+    add(g.gdrift.data(), BlockColumnNames(Block::kGDrift, kGDriftSize, tag), false);
+    if (o.fit_wh)
+      add(g.wh.data(), BlockColumnNames(Block::kAniso, 1, tag), false);
+    else if (!B.per_gyro)
+      P.SetParameterBlockConstant(g.wh.data());
     B.partition.sub_blocks.emplace_back();
     for (size_t s = 0; s < g.starts.size(); ++s) {
       B.partition.sub_blocks.back().push_back({col, col + 2});
       const std::string st =
           many_gyros ? "[" + g.id + ":" + g.starts[s] + "]" : "[" + g.starts[s] + "]";
-      add(g.w0[s].data(), BlockColumnNames(Block::kStartDrift, kStartDriftSize, st));
-      B.w0_blocks.push_back(g.w0[s].data());
+      add(g.w0[s].data(), BlockColumnNames(Block::kStartDrift, kStartDriftSize, st), true);
     }
     B.partition.local_columns.push_back({begin, col});
   }
@@ -270,7 +367,7 @@ BuiltProblem Build(const MeasurementSet& set, Layout* L, const Site& site, const
       continue;
     }
     B.variable_blocks.push_back(p.angles_rad.data());
-    B.other_blocks.push_back(p.angles_rad.data());
+    B.reduced_blocks.push_back(p.angles_rad.data());
     angle_blocks.push_back(p.angles_rad.data());
     for (const std::string& n : BlockColumnNames(Block::kAngles, kAngleSize, "[" + p.label + "]"))
       B.column_names.push_back(n);
@@ -309,13 +406,13 @@ ceres::Solver::Summary Solve(BuiltProblem* B, const JointOptions& o) {
   so.gradient_tolerance = 1e-14;
   so.parameter_tolerance = 1e-11;
   // Eliminate the per-start drifts first (every residual has exactly one w0 block, so they form
-  // an independent set); the reduced system over the gyro blocks and the shared angles is an
-  // arrow, factored sparsely: linear in the number of gyros. Small reduced systems are cheaper
-  // dense.
+  // an independent set) or, with one block per gyro, each gyro whole; the reduced system over
+  // what is left (the gyro blocks, if not eliminated, and the shared angles) is an arrow,
+  // factored sparsely: linear in the number of gyros. Small reduced systems are cheaper dense.
   auto* ordering = new ceres::ParameterBlockOrdering;
-  for (double* b : B->w0_blocks) ordering->AddElementToGroup(b, 0);
+  for (double* b : B->eliminated_blocks) ordering->AddElementToGroup(b, 0);
   int reduced = 0;
-  for (double* b : B->other_blocks) {
+  for (double* b : B->reduced_blocks) {
     ordering->AddElementToGroup(b, 1);
     reduced += B->problem->ParameterBlockSize(b);
   }
@@ -361,6 +458,26 @@ std::string DescribeDirections(const std::vector<UnobservableDirection>& dirs,
     }
   }
   return out;
+}
+
+// Ceres stores each (residual, parameter block) Jacobian densely, so with one block per gyro a
+// row carries explicit zeros for the other starts' w0; the analysis reads the sparsity as the
+// structure (which sub-block a row touches), so they are dropped.
+void DropExactZeros(ceres::CRSMatrix* J) {
+  int out = 0;
+  for (int r = 0; r < J->num_rows; ++r) {
+    const int begin = J->rows[r], end = J->rows[r + 1];
+    J->rows[r] = out;
+    for (int k = begin; k < end; ++k) {
+      if (J->values[k] == 0.0) continue;
+      J->cols[out] = J->cols[k];
+      J->values[out] = J->values[k];
+      ++out;
+    }
+  }
+  J->rows[J->num_rows] = out;
+  J->cols.resize(out);
+  J->values.resize(out);
 }
 
 // Current (mA) and rate (deg/h) residuals of every row at the layout's values.
@@ -414,6 +531,8 @@ CalibrationResult JointCalibration(const MeasurementSet& set, const StandPasspor
   for (int pass = 0; pass < passes; ++pass) {
     B = Build(set, &L, site, o, noise_used_mA);
     summary = Solve(&B, o);
+    if (B.per_gyro)
+      for (GyroState& g : L.gyros) g.Unpack(o.fit_wh);
     iterations += static_cast<int>(summary.iterations.size()) - 1;
     dof = B.data_residuals + B.priors + B.gauge - static_cast<int>(B.column_names.size());
     if (L.has_sigmas || dof <= 0) break;
@@ -433,16 +552,19 @@ CalibrationResult JointCalibration(const MeasurementSet& set, const StandPasspor
   eo.num_threads = o.num_threads;
   double cost = 0.0;
   ceres::CRSMatrix jacobian;
-  // The Jacobian with the robust loss's reweighting (what the fit saw), the cost without it
-  // (chi2 is of the whitened residuals themselves); without a loss one evaluation gives both.
-  B.problem->Evaluate(eo, &cost, nullptr, nullptr, &jacobian);
-  if (o.loss != JointLoss::kNone) {
+  // Without a loss, one pass over the residual blocks gives the Jacobian and the cost. With one,
+  // Ceres' Evaluate: the Jacobian with the loss's reweighting (what the fit saw), the cost
+  // without it (chi2 is of the whitened residuals themselves).
+  if (!EvaluateSparseJacobian(*B.problem, B.residual_order, B.variable_blocks, &cost, &jacobian)) {
+    B.problem->Evaluate(eo, &cost, nullptr, nullptr, &jacobian);
     eo.apply_loss_function = false;
     B.problem->Evaluate(eo, &cost, nullptr, nullptr, nullptr);
+    DropExactZeros(&jacobian);
   }
   ArrowAnalysisOptions ao;
   ao.null_threshold = o.null_threshold;
   ao.near_threshold = o.near_threshold;
+  ao.num_threads = o.num_threads;
   std::vector<int> constraint_rows;
   if (B.gauge) constraint_rows.push_back(jacobian.num_rows - 1);
   const JacobianAnalysis an = AnalyzeArrowJacobian(jacobian, B.partition, ao, constraint_rows);

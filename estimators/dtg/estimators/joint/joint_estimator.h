@@ -65,6 +65,11 @@ struct JointOptions {
   std::map<std::string, Eigen::Matrix2d> walk_K_deg_h_mA;
   int max_iterations = 200;
   int num_threads = 1;
+  // With the passport estimated, a gyro with at most this many starts is one parameter block
+  // (its parameters and drifts, gyro_block_residual.h), eliminated whole by the Schur solver;
+  // more starts (a dense block of 8 + 2 x starts) or 0 keep one block per start. The answer is
+  // the same either way; the per-gyro block is what makes a fit over thousands of gyros fast.
+  int max_starts_per_gyro_block = 32;
   // Refinements of the common noise level when the file has no sigma columns.
   int noise_level_passes = 3;
   bool Validate(std::string* why) const;

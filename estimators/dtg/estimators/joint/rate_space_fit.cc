@@ -3,6 +3,7 @@
 #include <Eigen/QR>
 #include <cmath>
 #include <map>
+#include <unordered_map>
 
 #include "dtg/units.h"
 
@@ -23,7 +24,7 @@ RateSpaceFit FitOneGyro(const MeasurementSet& set, const std::vector<int>& rows,
   RateSpaceFit fit;
   fit.gyro = set.rows[rows.front()].gyro;
   fit.unknowns = fit_wh ? kUnknowns : kUnknowns - 1;
-  std::map<std::string, int> start_index;
+  std::unordered_map<std::string, int> start_index;
   std::vector<int> start_of_row(rows.size());
   const int m = 2 * static_cast<int>(rows.size());
   Eigen::MatrixXd G(m, kUnknowns);
@@ -32,7 +33,8 @@ RateSpaceFit FitOneGyro(const MeasurementSet& set, const std::vector<int>& rows,
   const double zero_w0[2] = {0.0, 0.0};
   for (size_t i = 0; i < rows.size(); ++i) {
     const MeasurementRow& row = set.rows[rows[i]];
-    const auto [it, is_new] = start_index.emplace(row.start, static_cast<int>(fit.starts.size()));
+    const auto [it, is_new] =
+        start_index.try_emplace(row.start, static_cast<int>(fit.starts.size()));
     if (is_new) fit.starts.push_back(row.start);
     start_of_row[i] = it->second;
     const std::array<double, 3> a = passport.AnglesRad(row.position);
@@ -89,11 +91,11 @@ bool RateSpaceFit::ScaleInvertible() const {
 
 std::vector<RateSpaceFit> FitRateSpace(const MeasurementSet& set, const StandPassport& passport,
                                        const Site& site, bool fit_wh) {
-  std::map<std::string, int> gyro_index;
+  std::unordered_map<std::string, int> gyro_index;
   std::vector<std::vector<int>> rows_of;
   for (size_t r = 0; r < set.rows.size(); ++r) {
     const auto [it, is_new] =
-        gyro_index.emplace(set.rows[r].gyro, static_cast<int>(rows_of.size()));
+        gyro_index.try_emplace(set.rows[r].gyro, static_cast<int>(rows_of.size()));
     if (is_new) rows_of.emplace_back();
     rows_of[it->second].push_back(static_cast<int>(r));
   }

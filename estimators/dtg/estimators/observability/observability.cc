@@ -1,9 +1,12 @@
 #include "dtg/estimators/observability/observability.h"
 
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_arena.h>
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <Eigen/QR>
 #include <Eigen/SVD>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -202,21 +205,35 @@ JacobianAnalysis AnalyzeArrowJacobian(const ceres::CRSMatrix& J, const ArrowPart
 
   // The reference: the largest singular value of the scaled Jacobian (constraint rows left out),
   // by power iteration on Js^T Js, stopped when a step changes it by less than 1e-4 relative
-  // (the thresholds need it to a few percent at most).
+  // (the thresholds need it to a few percent at most). The rows are split into a fixed number of
+  // chunks whose partial products are summed in order, so the threads do not change the result.
+  oneapi::tbb::task_arena arena(std::max(1, opt.num_threads));
   double s_ref = 0.0;
   {
+    constexpr int kChunks = 8;
     VectorXd x = VectorXd::Constant(n_cols, 1.0 / std::sqrt(std::max(1, n_cols)));
-    VectorXd y(n_cols);
+    VectorXd xs(n_cols), y(n_cols);
+    std::vector<VectorXd> partial(kChunks, VectorXd(n_cols));
+    const VectorXd inv_scale = scale.cwiseInverse();
     for (int it = 0; it < 100 && n_cols > 0; ++it) {
-      y.setZero();
-      for (int r = 0; r < J.num_rows; ++r) {
-        if (is_constraint[r]) continue;
-        double row_dot = 0.0;
-        for (int k = J.rows[r]; k < J.rows[r + 1]; ++k)
-          row_dot += J.values[k] / scale(J.cols[k]) * x(J.cols[k]);
-        for (int k = J.rows[r]; k < J.rows[r + 1]; ++k)
-          y(J.cols[k]) += J.values[k] / scale(J.cols[k]) * row_dot;
-      }
+      xs = x.cwiseProduct(inv_scale);
+      arena.execute([&] {
+        oneapi::tbb::parallel_for(0, kChunks, [&](int chunk) {
+          VectorXd& yc = partial[chunk];
+          yc.setZero();
+          const int r_begin = static_cast<int>(static_cast<long>(J.num_rows) * chunk / kChunks);
+          const int r_end = static_cast<int>(static_cast<long>(J.num_rows) * (chunk + 1) / kChunks);
+          for (int r = r_begin; r < r_end; ++r) {
+            if (is_constraint[r]) continue;
+            double row_dot = 0.0;
+            for (int k = J.rows[r]; k < J.rows[r + 1]; ++k) row_dot += J.values[k] * xs(J.cols[k]);
+            for (int k = J.rows[r]; k < J.rows[r + 1]; ++k) yc(J.cols[k]) += J.values[k] * row_dot;
+          }
+        });
+      });
+      y = partial[0];
+      for (int chunk = 1; chunk < kChunks; ++chunk) y += partial[chunk];
+      y = y.cwiseProduct(inv_scale);
       const double lambda = y.norm();
       if (!(lambda > 0.0)) break;
       const double previous = s_ref;
@@ -248,33 +265,47 @@ JacobianAnalysis AnalyzeArrowJacobian(const ceres::CRSMatrix& J, const ArrowPart
   };
 
   // Level 1 (sub-blocks) and level 2 (each group's core): eliminate, handing the rest upwards.
+  // Groups are independent: a batch is eliminated in parallel, then its rests are appended in
+  // group order (the same compressed matrix for any number of threads; a batch bounds the rests
+  // held at once).
   RowCompressor Z(n_p);
-  for (int g = 0; g < n_groups; ++g) {
-    Group& G = groups[g];
-    const int n_core = static_cast<int>(G.core.size());
-    std::vector<MatrixXd> pieces;
-    int up_rows = 0;
-    for (size_t s = 0; s < G.sub.size(); ++s) {
-      const int n_own = G.sub[s].second - G.sub[s].first;
-      MatrixXd up;
-      G.sub_factor.push_back(Eliminate(fill(G.rows_of_sub[s], g, n_own, static_cast<int>(s)), n_own,
-                                       s_ref, opt.null_threshold, &up));
-      out.rank += G.sub_factor.back().rank;
-      up_rows += static_cast<int>(up.rows());
-      pieces.push_back(std::move(up));
+  std::vector<int> group_rank(n_groups, 0);
+  constexpr int kBatch = 256;
+  std::vector<MatrixXd> ups(kBatch);
+  for (int batch = 0; batch < n_groups; batch += kBatch) {
+    const int batch_end = std::min(n_groups, batch + kBatch);
+    arena.execute([&] {
+      oneapi::tbb::parallel_for(batch, batch_end, [&](int g) {
+        Group& G = groups[g];
+        const int n_core = static_cast<int>(G.core.size());
+        std::vector<MatrixXd> pieces;
+        int up_rows = 0;
+        for (size_t s = 0; s < G.sub.size(); ++s) {
+          const int n_own = G.sub[s].second - G.sub[s].first;
+          MatrixXd up;
+          G.sub_factor.push_back(Eliminate(fill(G.rows_of_sub[s], g, n_own, static_cast<int>(s)),
+                                           n_own, s_ref, opt.null_threshold, &up));
+          group_rank[g] += G.sub_factor.back().rank;
+          up_rows += static_cast<int>(up.rows());
+          pieces.push_back(std::move(up));
+        }
+        pieces.push_back(fill(G.core_rows, g, 0, -1));
+        up_rows += static_cast<int>(pieces.back().rows());
+        MatrixXd core_rows(up_rows, n_core + n_p);
+        int at = 0;
+        for (const MatrixXd& p : pieces) {
+          core_rows.middleRows(at, p.rows()) = p;
+          at += static_cast<int>(p.rows());
+        }
+        G.core_factor = Eliminate(core_rows, n_core, s_ref, opt.null_threshold, &ups[g - batch]);
+        group_rank[g] += G.core_factor.rank;
+      });
+    });
+    for (int g = batch; g < batch_end; ++g) {
+      out.rank += group_rank[g];
+      Z.Append(ups[g - batch]);
+      ups[g - batch].resize(0, 0);
     }
-    pieces.push_back(fill(G.core_rows, g, 0, -1));
-    up_rows += static_cast<int>(pieces.back().rows());
-    MatrixXd core_rows(up_rows, n_core + n_p);
-    int at = 0;
-    for (const MatrixXd& p : pieces) {
-      core_rows.middleRows(at, p.rows()) = p;
-      at += static_cast<int>(p.rows());
-    }
-    MatrixXd up;
-    G.core_factor = Eliminate(core_rows, n_core, s_ref, opt.null_threshold, &up);
-    out.rank += G.core_factor.rank;
-    Z.Append(up);
   }
   Z.Append(fill(shared_rows, -1, 0, -1));
   Z.Append(fill(shared_constraint_rows, -1, 0, -1));
@@ -401,25 +432,28 @@ JacobianAnalysis AnalyzeArrowJacobian(const ceres::CRSMatrix& J, const ArrowPart
   for (int i = 0; i < n_p; ++i) set_sigma(part.shared_begin + i, cov_p(i, i));
   const VectorXd shared_scale = scale.segment(part.shared_begin, n_p).cwiseInverse();
   out.shared_covariance = shared_scale.asDiagonal() * cov_p * shared_scale.asDiagonal();
-  for (const Group& G : groups) {
-    const int n_core = static_cast<int>(G.core.size());
-    // Covariance of [core; shared] for this group.
-    MatrixXd cov_rest(n_core + n_p, n_core + n_p);
-    cov_rest.topLeftCorner(n_core, n_core) = OwnCovariance(G.core_factor, cov_p);
-    if (n_p > 0) {
-      const MatrixXd cross = -G.core_factor.X * cov_p;
-      cov_rest.topRightCorner(n_core, n_p) = cross;
-      cov_rest.bottomLeftCorner(n_p, n_core) = cross.transpose();
-      cov_rest.bottomRightCorner(n_p, n_p) = cov_p;
-    }
-    for (int i = 0; i < n_core; ++i) set_sigma(G.core[i], cov_rest(i, i));
-    for (size_t s = 0; s < G.sub.size(); ++s) {
-      const Factor& f = G.sub_factor[s];
-      const VectorXd var =
-          OwnCovariance(f, cov_rest).diagonal();  // 2 x 2: as cheap as the diagonal
-      for (int i = 0; i < f.n; ++i) set_sigma(G.sub[s].first + i, var(i));
-    }
-  }
+  arena.execute([&] {
+    oneapi::tbb::parallel_for(0, n_groups, [&](int g) {
+      const Group& G = groups[g];
+      const int n_core = static_cast<int>(G.core.size());
+      // Covariance of [core; shared] for this group.
+      MatrixXd cov_rest(n_core + n_p, n_core + n_p);
+      cov_rest.topLeftCorner(n_core, n_core) = OwnCovariance(G.core_factor, cov_p);
+      if (n_p > 0) {
+        const MatrixXd cross = -G.core_factor.X * cov_p;
+        cov_rest.topRightCorner(n_core, n_p) = cross;
+        cov_rest.bottomLeftCorner(n_p, n_core) = cross.transpose();
+        cov_rest.bottomRightCorner(n_p, n_p) = cov_p;
+      }
+      for (int i = 0; i < n_core; ++i) set_sigma(G.core[i], cov_rest(i, i));
+      for (size_t s = 0; s < G.sub.size(); ++s) {
+        const Factor& f = G.sub_factor[s];
+        const VectorXd var =
+            OwnCovariance(f, cov_rest).diagonal();  // 2 x 2: as cheap as the diagonal
+        for (int i = 0; i < f.n; ++i) set_sigma(G.sub[s].first + i, var(i));
+      }
+    });
+  });
   return out;
 }
 

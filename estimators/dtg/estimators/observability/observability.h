@@ -62,6 +62,9 @@ struct ArrowAnalysisOptions {
   double null_threshold = 1e-8;     // relative singular value: unobservable below this
   double near_threshold = 1e-5;     // near-unobservable below this
   double significant_weight = 0.1;  // a column is named in a direction when |w| >= this * max|w|
+  // Threads for the per-group eliminations and the power iteration; the result does not depend
+  // on it (fixed work split, results combined in a fixed order).
+  int num_threads = 1;
 };
 
 // `constraint_rows` (rows that touch only the shared group, e.g. a gauge fixed by a soft
