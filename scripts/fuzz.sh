@@ -79,12 +79,19 @@ run_one() {
   local execs rate
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
-  if [ "$rc" -ne 0 ] || ls "$crashes" | grep -q .; then
+  # slow-unit-* files are libFuzzer's note of an input that took over 10 s once (on a loaded or
+  # paused machine too); they are kept for a look but are not findings. -timeout makes a real hang
+  # a timeout-* finding.
+  local slow
+  slow=$(find "$crashes" -name 'slow-unit-*' | wc -l)
+  if [ "$rc" -ne 0 ] || find "$crashes" -type f ! -name 'slow-unit-*' | grep -q .; then
     echo "fuzz: $t: FOUND A CRASH (exit $rc) after ${execs:-?} executions; see $log, $crashes/"
     grep -m5 -E 'ERROR|runtime error|terminate called|what\(\)' "$log" || true
     return 1
   fi
-  echo "fuzz: $t: ok, ${execs:-?} executions, ${rate:-?} exec/s, $((SECONDS - start)) s"
+  local note=""
+  [ "$slow" -gt 0 ] && note=", $slow slow units noted in $crashes/"
+  echo "fuzz: $t: ok, ${execs:-?} executions, ${rate:-?} exec/s, $((SECONDS - start)) s$note"
 }
 
 failed=0

@@ -80,8 +80,7 @@ int RunSolve(const SolveOptions& o) {
     choice.source = o.passport;
   }
   StandPassport passport = choice.passport;
-  if (!o.joint.estimate_passport || passport.kinematic)
-    passport = PassportAtPositions(passport, StandStopsOf(set), choice.source);
+  passport = PassportForFit(passport, StandStopsOf(set), o.joint.estimate_passport, choice.source);
   if (o.fit.HasPriors()) passport = o.fit.Priors(passport, set);
   CalibrationOptions options;
   const std::optional<Method> method = MethodFromName(o.method);

@@ -248,6 +248,12 @@ ExtendedSet Extend(const KinematicPassportModel& m, const std::vector<StandStop>
 
 }  // namespace
 
+StandPassport PassportForFit(const StandPassport& passport, const std::vector<StandStop>& stops,
+                             bool angles_estimated, const std::string& source) {
+  if (angles_estimated && !passport.kinematic) return passport;
+  return PassportAtPositions(passport, stops, source);
+}
+
 StandPassport PassportAtPositions(const StandPassport& passport,
                                   const std::vector<StandStop>& stops, const std::string& source) {
   if (!passport.kinematic) {

@@ -80,6 +80,12 @@ StandPassport PassportAtPositions(const StandPassport& passport,
                                   const std::vector<StandStop>& stops,
                                   const std::string& passport_source);
 
+// The passport a fit of these positions starts from: PassportAtPositions, except that a free
+// passport whose angles the fit estimates need not list every position (those it lacks start
+// at zero). One rule for every caller (solve on the command line and in Python).
+StandPassport PassportForFit(const StandPassport& passport, const std::vector<StandStop>& stops,
+                             bool angles_estimated, const std::string& passport_source);
+
 // A passport file: dtg-stand-passport/1 JSON, or (by the extension .yaml/.yml) a kinematic stand
 // truth dtg-stand-kinematic/1, read as a kinematic passport without uncertainty.
 StandPassport ReadStandFile(const std::string& path);

@@ -32,7 +32,9 @@ py::dict Simulate(const py::object& plan_arg, const py::object& gyro_arg, const 
   const Site site = SiteArg(lat_deg, height_m, site_arg);
   const TestPlan plan = PlanArg(plan_arg);
   const sim::GyroDescription gyro = GyroArg(gyro_arg);
-  const StandPassport passport = PassportArg(passport_arg);
+  std::string passport_source;
+  const StandPassport passport = PassportAtPositions(PassportArg(passport_arg, &passport_source),
+                                                     StandStopsOf(plan), passport_source);
   sim::StaticSimulationOptions options;
   options.level = level == "means" ? sim::StaticSimulationOptions::Level::kMeans
                                    : sim::StaticSimulationOptions::Level::kSamples;

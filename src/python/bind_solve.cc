@@ -53,7 +53,9 @@ py::object Solve(const py::object& measurements, const py::object& lat_deg,
   if (!(consistency_alpha > 0.0 && consistency_alpha < 1.0))
     ThrowBadInput("cli.consistency-alpha", "consistency_alpha must lie in (0, 1), e.g. 1e-3");
   const MeasurementSet set = MeasurementsArg(measurements);
-  StandPassport passport = PassportArg(passport_arg);
+  std::string passport_source;
+  StandPassport passport = PassportArg(passport_arg, &passport_source);
+  passport = PassportForFit(passport, StandStopsOf(set), estimate_passport, passport_source);
   if (priors) {
     std::vector<std::string> labels;
     for (const MeasurementRow& r : set.rows) labels.push_back(r.position);

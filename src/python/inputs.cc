@@ -29,10 +29,15 @@ Site SiteArg(const py::handle& lat_deg, double height_m, const py::handle& site)
   return spec.Resolve();  // neither given: cli.site, as on the command line
 }
 
-StandPassport PassportArg(const py::handle& passport) {
+StandPassport PassportArg(const py::handle& passport, std::string* source) {
+  if (source) *source = "passport";
   if (passport.is_none()) return {};
   std::string text;
-  if (const auto path = PathOrText(passport, "passport", &text)) return ReadPassportJson(*path);
+  if (const auto path = PathOrText(passport, "passport", &text)) {
+    if (source) *source = *path;
+    return ReadStandFile(*path);  // as on the command line: a .yaml is a kinematic stand truth
+  }
+  if (source) *source = "<passport dict>";
   return ParsePassportJson(text, "<passport dict>");
 }
 

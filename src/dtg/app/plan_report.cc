@@ -28,10 +28,9 @@ PlanReport MakePlanReport(const std::string& path, const TestPlan& plan,
   PlanReport r;
   r.path = path;
   r.plan = plan;
-  // A kinematic passport gives the angles of this plan's positions (every caller: plan, plan
-  // optimize, Python); a free one is used as it is.
-  const StandPassport at =
-      passport.kinematic ? PassportAtPositions(passport, StandStopsOf(plan), "passport") : passport;
+  // A kinematic passport gives the angles of this plan's positions, a free one must list them
+  // (every caller: plan, plan optimize, Python).
+  const StandPassport at = PassportAtPositions(passport, StandStopsOf(plan), "passport");
   study::PlanPrediction p = study::PredictPlan(r.plan, gyro, at, site, options);
   r.prediction = std::move(p.result);
   r.row_sigma_mA = p.row_sigma_mA;
