@@ -1,6 +1,8 @@
 #include "dtg/plan_optimize/information.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -69,6 +71,17 @@ InformationModel::InformationModel(const sim::GyroDescription& gyro, const Stand
         c.G.block(0, ng, 2, 2) = H.w0;
         c.G.block(0, ng + 2, 2, 3) = H.angles;
       }
+  if (options.estimate_passport && options.stand_model == StandModel::kKinematic) {
+    // d(angles)/d(minimal set) of every position of the grid, once (kinematic_stand.h).
+    std::vector<StandStop> stops;
+    for (int xi = hw::kXiIndexMin; xi <= hw::kXiIndexMax; ++xi)
+      for (int z = 0; z < kZ; ++z) stops.push_back({PositionLabel(xi, z), 45.0 * xi, 45.0 * z});
+    kinematic_ = MinimalKinematicSet(stops);
+    const Eigen::MatrixXd H = kinematic_.Jacobian(stops);
+    label_jacobian_.resize(stops.size());
+    for (std::size_t i = 0; i < stops.size(); ++i)
+      label_jacobian_[i] = H.middleRows<3>(3 * static_cast<int>(i));
+  }
 }
 
 const InformationModel::Candidate& InformationModel::CandidateAt(int xi, int z, int azimuth) const {
@@ -87,8 +100,7 @@ std::optional<Evaluation> InformationModel::Evaluate(const Design& d, bool with_
                         with_gain);
 }
 
-std::optional<Evaluation> InformationModel::EvaluatePlan(const TestPlan& plan,
-                                                         bool with_gain) const {
+std::vector<InformationModel::Visit> InformationModel::VisitsOf(const TestPlan& plan) const {
   std::vector<Visit> visits;
   for (std::size_t s = 0; s < plan.starts.size(); ++s) {
     const PlannedStart& st = plan.starts[s];
@@ -104,103 +116,206 @@ std::optional<Evaluation> InformationModel::EvaluatePlan(const TestPlan& plan,
       visits.push_back({static_cast<int>(s), hw::XiIndexOfTheta(p.theta_deg),
                         hw::ZIndexOfPhi(p.phi_deg), azimuth, p.dwell_s, p.settle_s});
   }
-  return EvaluateVisits(visits, static_cast<int>(plan.starts.size()), plan.sample_rate_hz,
+  return visits;
+}
+
+std::optional<Evaluation> InformationModel::EvaluatePlan(const TestPlan& plan,
+                                                         bool with_gain) const {
+  return EvaluateVisits(VisitsOf(plan), static_cast<int>(plan.starts.size()), plan.sample_rate_hz,
                         with_gain);
+}
+
+InformationModel::StandMap InformationModel::StandOf(const std::vector<Visit>& visits,
+                                                     int first_column) const {
+  StandMap m;
+  if (!options_.estimate_passport) return m;
+  for (const Visit& v : visits) m.labels.emplace(LabelId(v.xi, v.z), LabelMap{});
+  if (options_.stand_model == StandModel::kFree) {
+    // The identity: each label its own alpha, beta, gamma, in order of the stand index.
+    int col = first_column;
+    for (auto& [id, map] : m.labels) {
+      const std::string label = PositionLabel(id / kZ + hw::kXiIndexMin, id % kZ);
+      for (const ParameterInfo& a : kAngleTable)
+        m.names.push_back(std::string(a.name) + "[" + label + "]");
+      map.columns = {col, col + 1, col + 2};
+      map.A = Eigen::Matrix3d::Identity();
+      col += 3;
+    }
+    return m;
+  }
+  // Kinematic: the minimal set of the visited stops, a subset (in the same order) of the grid's
+  // whole set, whose columns of d(angles)/d(set) do not depend on which other stops are in it.
+  std::vector<StandStop> stops;
+  for (const auto& [id, map] : m.labels) {
+    const int xi = id / kZ + hw::kXiIndexMin, z = id % kZ;
+    stops.push_back({PositionLabel(xi, z), 45.0 * xi, 45.0 * z});
+  }
+  const KinematicParameterization set = MinimalKinematicSet(stops);
+  std::vector<int> subset;  // columns of the grid's set
+  for (const std::string& name : set.names) {
+    const auto it = std::find(kinematic_.names.begin(), kinematic_.names.end(), name);
+    subset.push_back(static_cast<int>(it - kinematic_.names.begin()));
+  }
+  m.names = set.names;
+  std::vector<int> columns(subset.size());
+  for (std::size_t k = 0; k < subset.size(); ++k) columns[k] = first_column + static_cast<int>(k);
+  for (auto& [id, map] : m.labels) {
+    map.columns = columns;
+    map.A = label_jacobian_[static_cast<std::size_t>(id)](Eigen::all, subset);
+  }
+  return m;
+}
+
+std::vector<std::string> InformationModel::StandNames(const std::vector<Visit>& visits) const {
+  return StandOf(visits, 0).names;
+}
+
+std::vector<InformationModel::VisitColumns> InformationModel::MappedColumns(
+    const std::vector<Visit>& visits, int starts) const {
+  const int ng = GyroCount();
+  const StandMap stand = StandOf(visits, ng + 2 * starts);
+  std::vector<VisitColumns> out;
+  for (const Visit& v : visits) {
+    const Candidate& c = CandidateAt(v.xi, v.z, v.azimuth);
+    VisitColumns vc;
+    const LabelMap* map =
+        options_.estimate_passport ? &stand.labels.at(LabelId(v.xi, v.z)) : nullptr;
+    const int k = map ? static_cast<int>(map->columns.size()) : 0;
+    vc.G.resize(2, ng + 2 + k);
+    vc.G.leftCols(ng + 2) = c.G.leftCols(ng + 2);
+    for (int i = 0; i < ng; ++i) vc.columns.push_back(i);
+    vc.columns.push_back(ng + 2 * v.start);
+    vc.columns.push_back(ng + 2 * v.start + 1);
+    if (map) {
+      vc.G.rightCols(k) = c.G.rightCols(3) * map->A;
+      vc.columns.insert(vc.columns.end(), map->columns.begin(), map->columns.end());
+    }
+    out.push_back(std::move(vc));
+  }
+  return out;
+}
+
+InformationModel::Assembled InformationModel::Assemble(const std::vector<Visit>& visits, int starts,
+                                                       double sample_rate_hz, bool with_gain,
+                                                       Evaluation* out) const {
+  const int ng = GyroCount();
+  const int S = starts;
+  Assembled a;
+  for (const std::string& n : names_) a.names.push_back(n);
+  for (int s = 0; s < S; ++s)
+    for (const ParameterInfo& w : kStartDriftTable)
+      a.names.push_back(std::string(w.name) + "[" + std::to_string(s) + "]");
+  a.stand_first = ng + 2 * S;
+  const StandMap stand = StandOf(visits, a.stand_first);
+  for (const std::string& n : stand.names) a.names.push_back(n);
+  const int P = static_cast<int>(a.names.size());
+  Eigen::MatrixXd F = Eigen::MatrixXd::Zero(P, P);
+  const std::vector<VisitColumns> mapped = MappedColumns(visits, S);
+  const int V = static_cast<int>(visits.size());
+  out->t_mid_s.reserve(static_cast<std::size_t>(V));
+  out->start_of.reserve(static_cast<std::size_t>(V));
+  double t_s = 0.0;  // the simulator's time line of a start: settle, then dwell, per position
+  for (std::size_t i = 0; i < visits.size(); ++i) {
+    const Visit& v = visits[i];
+    const int s = v.start;
+    if (i == 0 || visits[i - 1].start != s) t_s = 0.0;
+    const Candidate& c = CandidateAt(v.xi, v.z, v.azimuth);
+    const double dwell_s = v.dwell_s;
+    t_s += v.settle_s;
+    const long n = std::max(1L, std::lround(dwell_s * sample_rate_hz));
+    const Eigen::Vector2d var = sim::RowVarianceOfMean(gyro_, site_, c.theta_rad, c.phi_rad,
+                                                       c.psi_rad, c.passport_rad, {n, t_s, dwell_s})
+                                    .Total_mA2();
+    out->t_mid_s.push_back(t_s + dwell_s / 2.0);
+    out->start_of.push_back(s);
+    out->dwell_s.push_back(dwell_s);
+    t_s += dwell_s;
+    const std::vector<int>& idx = mapped[i].columns;
+    Eigen::Matrix<double, 2, Eigen::Dynamic> Gw = mapped[i].G;
+    Gw.row(0) /= std::sqrt(var(0));
+    Gw.row(1) /= std::sqrt(var(1));
+    const Eigen::MatrixXd info = Gw.transpose() * Gw;
+    const int m = static_cast<int>(idx.size());
+    for (int r = 0; r < m; ++r)
+      for (int q = 0; q < m; ++q) F(idx[r], idx[q]) += info(r, q);
+    if (with_gain) {
+      a.whitened.push_back(Gw);
+      a.row_scale.push_back(var.cwiseSqrt().cwiseInverse());
+      a.cols_of.push_back(idx);
+    }
+  }
+  // Passport priors on each label's angles, A^T diag(1/sigma^2) A, and the gauge's c.
+  bool any_gamma_prior = false;
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(P);
+  for (const auto& [id, map] : stand.labels) {
+    const int xi = id / kZ + hw::kXiIndexMin, z = id % kZ;
+    const auto it = passport_.positions.find(PositionLabel(xi, z));
+    Eigen::Vector3d w = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) {
+      std::optional<double> sigma_rad;
+      if (it != passport_.positions.end()) sigma_rad = it->second.sigma_rad[k];
+      if (!sigma_rad && k < 2 && options_.level_prior_arcsec)
+        sigma_rad = *options_.level_prior_arcsec * kArcsecToRad;
+      if (sigma_rad && *sigma_rad > 0) w(k) = 1.0 / (*sigma_rad * *sigma_rad);
+      if (k == 2 && sigma_rad) any_gamma_prior = true;
+    }
+    const Eigen::MatrixXd prior = map.A.transpose() * w.asDiagonal() * map.A;
+    const int m = static_cast<int>(map.columns.size());
+    for (int r = 0; r < m; ++r) {
+      c(map.columns[r]) += map.A(2, r);
+      for (int q = 0; q < m; ++q) F(map.columns[r], map.columns[q]) += prior(r, q);
+    }
+  }
+  // The gauge as an exact constraint c^T x = 0: the parameter j with the largest |c_j| (the last
+  // of equals: for the free model the last label's gamma) is -(e^T the others), e = c / c_j.
+  // With the others first and x = T x_r, T = [I; -e^T], the information is
+  // T^T F T = F_rr - f e^T - e f^T + F_jj e e^T, f = F_rj: formed in O(P^2).
+  const bool gauge = options_.estimate_passport && !stand.labels.empty() && !any_gamma_prior;
+  if (gauge) {
+    int j = a.stand_first;
+    for (int k = a.stand_first; k < P; ++k)
+      if (std::fabs(c(k)) >= std::fabs(c(j))) j = k;
+    a.eliminated = j;
+    for (int k = 0; k < P; ++k)
+      if (k != j) a.order.push_back(k);
+    const int r = P - 1;
+    a.e.resize(r);
+    Eigen::VectorXd f(r);
+    for (int k = 0; k < r; ++k) {
+      a.e(k) = c(a.order[k]) / c(j);
+      f(k) = F(a.order[k], j);
+    }
+    const double d = F(j, j);
+    Eigen::MatrixXd Fr =
+        j == r ? Eigen::MatrixXd(F.topLeftCorner(r, r)) : Eigen::MatrixXd(F(a.order, a.order));
+    Fr -= f * a.e.transpose() + a.e * f.transpose();
+    Fr += d * a.e * a.e.transpose();
+    a.F = std::move(Fr);
+  } else {
+    for (int k = 0; k < P; ++k) a.order.push_back(k);
+    a.F = std::move(F);
+  }
+  return a;
+}
+
+Eigen::MatrixXd InformationModel::Restore(const Assembled& a, const Eigen::MatrixXd& Cr) const {
+  // Rows of the full parameters from the reduced ones: x = T x_r.
+  const int P = static_cast<int>(a.names.size());
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(P, static_cast<int>(a.order.size()));
+  for (std::size_t k = 0; k < a.order.size(); ++k) T(a.order[k], static_cast<int>(k)) = 1.0;
+  if (a.eliminated >= 0) T.row(a.eliminated) = -a.e.transpose();
+  return T * Cr * T.transpose();
 }
 
 std::optional<Evaluation> InformationModel::EvaluateVisits(const std::vector<Visit>& visits,
                                                            int starts, double sample_rate_hz,
                                                            bool with_gain) const {
   const int ng = GyroCount();
-  const int S = starts;
-  // Estimated labels, in order of their stand index.
-  std::map<int, int> label_col;
-  if (options_.estimate_passport)
-    for (const Visit& v : visits) label_col.emplace(LabelId(v.xi, v.z), 0);
-  int P = ng + 2 * S;
-  for (auto& [id, col] : label_col) col = P, P += 3;
-  Eigen::MatrixXd F = Eigen::MatrixXd::Zero(P, P);
-  const int V = static_cast<int>(visits.size());
   Evaluation out;
-  out.t_mid_s.reserve(static_cast<std::size_t>(V));
-  out.start_of.reserve(static_cast<std::size_t>(V));
-  std::vector<Eigen::Matrix<double, 2, Eigen::Dynamic>> whitened;  // W^(1/2) G_v (with_gain)
-  std::vector<std::array<int, 14>> cols_of;
-  std::vector<Eigen::Vector2d> row_scale;  // W^(1/2) of each visit (with_gain)
-  int idx[14];
-  double t_s = 0.0;  // the simulator's time line of a start: settle, then dwell, per position
-  for (std::size_t i = 0; i < visits.size(); ++i) {
-    const Visit& v = visits[i];
-    const int s = v.start;
-    if (i == 0 || visits[i - 1].start != s) t_s = 0.0;
-    {
-      const Candidate& c = CandidateAt(v.xi, v.z, v.azimuth);
-      const double dwell_s = v.dwell_s;
-      t_s += v.settle_s;
-      const long n = std::max(1L, std::lround(dwell_s * sample_rate_hz));
-      const Eigen::Vector2d var =
-          sim::RowVarianceOfMean(gyro_, site_, c.theta_rad, c.phi_rad, c.psi_rad, c.passport_rad,
-                                 {n, t_s, dwell_s})
-              .Total_mA2();
-      out.t_mid_s.push_back(t_s + dwell_s / 2.0);
-      out.start_of.push_back(s);
-      out.dwell_s.push_back(dwell_s);
-      t_s += dwell_s;
-      const int m = options_.estimate_passport ? ng + 5 : ng + 2;
-      for (int k = 0; k < ng; ++k) idx[k] = k;
-      idx[ng] = ng + 2 * s;
-      idx[ng + 1] = ng + 2 * s + 1;
-      if (options_.estimate_passport) {
-        const int a0 = label_col.at(LabelId(v.xi, v.z));
-        for (int k = 0; k < 3; ++k) idx[ng + 2 + k] = a0 + k;
-      }
-      Eigen::Matrix<double, 2, Eigen::Dynamic> Gw = c.G.leftCols(m);
-      Gw.row(0) /= std::sqrt(var(0));
-      Gw.row(1) /= std::sqrt(var(1));
-      const Eigen::MatrixXd info = Gw.transpose() * Gw;
-      for (int i = 0; i < m; ++i)
-        for (int j = 0; j < m; ++j) F(idx[i], idx[j]) += info(i, j);
-      if (with_gain) {
-        whitened.push_back(Gw);
-        row_scale.push_back(var.cwiseSqrt().cwiseInverse());
-        std::array<int, 14> a{};
-        for (int i = 0; i < m; ++i) a[static_cast<std::size_t>(i)] = idx[i];
-        cols_of.push_back(a);
-      }
-    }
-  }
-  // Passport priors and the gauge.
-  bool any_gamma_prior = false;
-  for (const auto& [id, col] : label_col) {
-    const int xi = id / kZ + hw::kXiIndexMin, z = id % kZ;
-    const auto it = passport_.positions.find(PositionLabel(xi, z));
-    for (int k = 0; k < 3; ++k) {
-      std::optional<double> sigma_rad;
-      if (it != passport_.positions.end()) sigma_rad = it->second.sigma_rad[k];
-      if (!sigma_rad && k < 2 && options_.level_prior_arcsec)
-        sigma_rad = *options_.level_prior_arcsec * kArcsecToRad;
-      if (sigma_rad && *sigma_rad > 0) F(col + k, col + k) += 1.0 / (*sigma_rad * *sigma_rad);
-      if (k == 2 && sigma_rad) any_gamma_prior = true;
-    }
-  }
-  // The gauge as an exact constraint: gamma of the last label (the last parameter) = -(sum of
-  // the other gammas), e. With x = T x_r, T = [I; -e^T], the information is
-  // T^T F T = F_rr - c e^T - e c^T + F_ll e e^T, c = F_rl: formed in O(P^2).
-  const bool gauge = options_.estimate_passport && !label_col.empty() && !any_gamma_prior;
-  Eigen::VectorXd e;
-  if (gauge) {
-    const int r = P - 1;  // the last label's gamma
-    e = Eigen::VectorXd::Zero(r);
-    for (const auto& [id, col] : label_col)
-      if (col + 2 != r) e(col + 2) = 1.0;
-    const Eigen::VectorXd c = F.col(r).head(r);
-    const double d = F(r, r);
-    Eigen::MatrixXd Fr = F.topLeftCorner(r, r);
-    Fr -= c * e.transpose() + e * c.transpose();
-    Fr += d * e * e.transpose();
-    F = std::move(Fr);
-  }
+  const Assembled a = Assemble(visits, starts, sample_rate_hz, with_gain, &out);
+  const Eigen::MatrixXd& F = a.F;
   const int Pr = static_cast<int>(F.rows());
+  const int P = static_cast<int>(a.names.size());
   // Jacobi scaling, then a Cholesky factorisation; a tiny pivot is a singular design.
   Eigen::VectorXd D(Pr);
   for (int i = 0; i < Pr; ++i) {
@@ -217,24 +332,93 @@ std::optional<Evaluation> InformationModel::EvaluateVisits(const std::vector<Vis
   const Eigen::MatrixXd Y = D.asDiagonal() * ldlt.solve(E);  // columns of F^-1 for the gyro
   out.cov = Y.topRows(ng);
   out.cov = (0.5 * (out.cov + out.cov.transpose())).eval();
+  if (options_.stand_covariance && options_.estimate_passport) {
+    const Eigen::MatrixXd Cr = D.asDiagonal() * ldlt.solve(Eigen::MatrixXd(D.asDiagonal()));
+    const Eigen::MatrixXd C = Restore(a, Cr);
+    const int n = P - a.stand_first;
+    out.stand_names.assign(a.names.begin() + a.stand_first, a.names.end());
+    out.stand_cov = C.bottomRightCorner(n, n);
+    out.stand_cov = (0.5 * (out.stand_cov + out.stand_cov.transpose())).eval();
+  }
   if (with_gain) {
     // gain = [F^-1 G^T W]_gyro: rows of F^-1 (Y^T, in the full parameters through T).
-    Eigen::MatrixXd Yfull = Y;
-    if (gauge) {
-      Yfull.conservativeResize(P, ng);
-      Yfull.row(P - 1) = -(e.transpose() * Y);
-    }
+    Eigen::MatrixXd Yfull = Eigen::MatrixXd::Zero(P, ng);
+    for (int k = 0; k < Pr; ++k) Yfull.row(a.order[static_cast<std::size_t>(k)]) = Y.row(k);
+    if (a.eliminated >= 0) Yfull.row(a.eliminated) = -(a.e.transpose() * Y);
+    const int V = static_cast<int>(visits.size());
     out.gain.resize(ng, 2 * V);
     for (int v = 0; v < V; ++v) {
-      const auto& Gw = whitened[static_cast<std::size_t>(v)];
+      const auto& Gw = a.whitened[static_cast<std::size_t>(v)];
       Eigen::MatrixXd Yv(static_cast<int>(Gw.cols()), ng);
       for (int i = 0; i < Gw.cols(); ++i)
-        Yv.row(i) = Yfull.row(cols_of[v][static_cast<std::size_t>(i)]);
+        Yv.row(i) = Yfull.row(a.cols_of[static_cast<std::size_t>(v)][static_cast<std::size_t>(i)]);
       // G^T W = (W^(1/2) G)^T W^(1/2): Gw^T times the row scales.
       const Eigen::Matrix<double, Eigen::Dynamic, 2> GtW =
-          Gw.transpose() * row_scale[static_cast<std::size_t>(v)].asDiagonal();
+          Gw.transpose() * a.row_scale[static_cast<std::size_t>(v)].asDiagonal();
       out.gain.block(0, 2 * v, ng, 2) = Yv.transpose() * GtW;
     }
+  }
+  return out;
+}
+
+Analysis InformationModel::AnalysePlan(const TestPlan& plan) const {
+  Evaluation timing;
+  const Assembled a = Assemble(VisitsOf(plan), static_cast<int>(plan.starts.size()),
+                               plan.sample_rate_hz, false, &timing);
+  const int Pr = static_cast<int>(a.F.rows());
+  Analysis out;
+  out.names = a.names;
+  out.parameter_count = Pr;
+  // Jacobi scaling (a parameter no visit touches has no information: scale 1), then the
+  // eigen-decomposition; 1e-12 of the largest eigenvalue is the null space (as Evaluate's
+  // pivot test).
+  Eigen::VectorXd D(Pr);
+  for (int i = 0; i < Pr; ++i) D(i) = a.F(i, i) > 0 ? 1.0 / std::sqrt(a.F(i, i)) : 1.0;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(D.asDiagonal() * a.F * D.asDiagonal());
+  const double top = std::max(eig.eigenvalues().maxCoeff(), 1e-300);
+  Eigen::MatrixXd pinv = Eigen::MatrixXd::Zero(Pr, Pr);
+  Eigen::MatrixXd null(Pr, 0);
+  for (int i = 0; i < Pr; ++i) {
+    const double ev = eig.eigenvalues()(i);
+    const Eigen::VectorXd u = eig.eigenvectors().col(i);
+    if (ev > 1e-12 * top) {
+      pinv += u * u.transpose() / ev;
+      ++out.rank;
+      continue;
+    }
+    null.conservativeResize(Pr, null.cols() + 1);
+    null.col(null.cols() - 1) = u;
+    // The direction in the parameters, x = D u, with the gauge restored.
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(static_cast<int>(a.names.size()));
+    for (int k = 0; k < Pr; ++k) x(a.order[static_cast<std::size_t>(k)]) = D(k) * u(k);
+    if (a.eliminated >= 0) x(a.eliminated) = -a.e.dot((D.asDiagonal() * u).eval());
+    x /= x.norm();
+    UnobservableDirection d;
+    d.relative_singular_value = std::sqrt(std::max(ev, 0.0) / top);
+    const double xmax = x.cwiseAbs().maxCoeff();
+    for (int k = 0; k < x.size(); ++k)
+      if (std::fabs(x(k)) >= 0.1 * xmax) {
+        d.parameters.push_back(a.names[static_cast<std::size_t>(k)]);
+        d.weights.push_back(x(k));
+      }
+    out.unobservable.push_back(std::move(d));
+  }
+  out.cov = Restore(a, D.asDiagonal() * pinv * D.asDiagonal());
+  // A parameter is determined when its unit vector has no component along a null direction of
+  // the scaled information (in the reduced parameters; the eliminated one through T).
+  const int P = static_cast<int>(a.names.size());
+  out.determined.assign(static_cast<std::size_t>(P), true);
+  for (int k = 0; k < P; ++k) {
+    Eigen::VectorXd t = Eigen::VectorXd::Zero(Pr);  // row k of T, in scaled reduced parameters
+    if (k == a.eliminated) {
+      t = -a.e;
+    } else {
+      const auto it = std::find(a.order.begin(), a.order.end(), k);
+      t(static_cast<int>(it - a.order.begin())) = 1.0;
+    }
+    t = D.asDiagonal() * t;  // x_k = t^T u in scaled coordinates u
+    if (null.cols() > 0 && (null.transpose() * t).norm() > 1e-6 * t.norm())
+      out.determined[static_cast<std::size_t>(k)] = false;
   }
   return out;
 }
