@@ -31,7 +31,7 @@ using app::PlanReport;
 struct PlanOptions {
   std::vector<std::string> plans;
   SiteOptions site;
-  std::string passport, gyro, json_out, allan;
+  std::string passport, gyro, json_out, allan, stand_model = "free";
   double sigma_current_mA = -1, level_prior_arcsec = -1;
   bool estimate_passport = false, fit_wh = false;
 };
@@ -81,6 +81,9 @@ int RunPlan(const PlanOptions& o) {
       hw::LoadSimGyro(o.gyro.empty() ? app::FindShippedData("gyros/table2.yaml") : o.gyro);
   study::PlanDesignOptions po;
   po.estimate_passport = o.estimate_passport;
+  po.stand_model = ParseStandModel(o.stand_model, "--stand-model");
+  if (po.stand_model == StandModel::kKinematic && !o.estimate_passport)
+    ThrowBadInput("cli.stand-model", "--stand-model kinematic needs --estimate-passport");
   po.fit_wh = o.fit_wh;
   if (o.sigma_current_mA >= 0) {
     if (!(o.sigma_current_mA > 0))
@@ -122,6 +125,8 @@ int RunPlan(const PlanOptions& o) {
   };
   line("positions", [](const PlanReport& r) { return std::to_string(r.plan.PositionCount()); });
   line("starts", [](const PlanReport& r) { return std::to_string(r.plan.starts.size()); });
+  if (o.estimate_passport)
+    line("stand params", [](const PlanReport& r) { return std::to_string(r.stand_names.size()); });
   line("rank", [](const PlanReport& r) {
     return fmt::format("{}/{}", r.prediction.rank, r.prediction.parameter_count);
   });
@@ -188,6 +193,11 @@ void RegisterPlan(CLI::App& app, Action* action) {
                 "the stand's angles are parameters too (passport sigmas are priors)");
   sub->add_option("--level-prior-arcsec", o->level_prior_arcsec,
                   "inclinometer prior on alpha and beta of every position, arcsec (1-sigma)");
+  sub->add_option("--stand-model", o->stand_model,
+                  "with --estimate-passport, what is estimated: free (default; alpha, beta, gamma "
+                  "per position label, the joint fit's bound) or kinematic (the stand's error "
+                  "sources, the minimal set of the stops the plan visits, docs/physics.md 9a; "
+                  "the closed-form bound, the level prior on the angles they predict)");
   sub->add_flag("--fit-wh", o->fit_wh, "include the anisoelastic term wh (deg/h/g^2)");
   sub->add_option("--json", o->json_out,
                   "write dtg-plan-report/1 JSON (an array for several plans)");

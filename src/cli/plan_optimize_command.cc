@@ -40,6 +40,7 @@ struct OptimizeOptions {
   int max_starts = 6, max_positions = 8, restarts = 40;
   std::uint64_t seed = 1;
   bool fit_wh = false, estimate_passport = false, no_drift_order = false;
+  std::string stand_model = "free";
 };
 
 std::map<std::string, double> NamedValues(const std::vector<std::string>& items,
@@ -104,6 +105,9 @@ int RunOptimize(const OptimizeOptions& o) {
   rq.reference = ParseTestPlanYaml(app::LoadPlanText(o.reference, &reference_path), reference_path);
   rq.information.fit_wh = o.fit_wh;
   rq.information.estimate_passport = o.estimate_passport;
+  rq.information.stand_model = ParseStandModel(o.stand_model, "--stand-model");
+  if (rq.information.stand_model == StandModel::kKinematic && !o.estimate_passport)
+    ThrowBadInput("cli.stand-model", "--stand-model kinematic needs --estimate-passport");
   if (o.sigma_current_mA >= 0) {
     Positive(o.sigma_current_mA, "--sigma-current-mA");
     rq.information.sigma_current_mA = o.sigma_current_mA;
@@ -232,6 +236,11 @@ void RegisterPlanOptimize(CLI::App* plan, Action* action) {
   sub->add_flag("--fit-wh", o->fit_wh, "include the anisoelastic term wh (deg/h/g^2)");
   sub->add_flag("--estimate-passport", o->estimate_passport,
                 "the stand's angles are parameters too (passport sigmas are priors)");
+  sub->add_option("--stand-model", o->stand_model,
+                  "with --estimate-passport: free (default; angles per position label) or "
+                  "kinematic (the minimal set of the stand's error sources of the stops a plan "
+                  "visits, docs/physics.md 9a: the search may then choose stops no session "
+                  "visited)");
   sub->add_option("--level-prior-arcsec", o->level_prior_arcsec,
                   "inclinometer prior on alpha and beta of every position, arcsec (1-sigma)");
   sub->add_option("--sigma-current-mA", o->sigma_current_mA,

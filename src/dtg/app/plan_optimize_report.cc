@@ -47,6 +47,7 @@ PlanOptimizeReport MakePlanOptimizeReport(const plan_opt::OptimizeRequest& rq,
                                           const std::string& reference_path) {
   study::PlanDesignOptions po;
   po.estimate_passport = rq.information.estimate_passport;
+  po.stand_model = rq.information.stand_model;
   po.fit_wh = rq.information.fit_wh;
   po.sigma_current_mA = rq.information.sigma_current_mA;
   po.level_prior_arcsec = rq.information.level_prior_arcsec;

@@ -21,8 +21,17 @@ struct PlanReport {
   Eigen::Vector2d row_sigma_mA = Eigen::Vector2d::Zero();
   double duration_s = 0;    // planned stand time from the home position, default rig timing
   hw::StandTimeSplit time;  // its split (hw/sequencer/stand_time.h)
+  // With the passport estimated: the stand model, its parameters' names and 1-sigma (rad; free:
+  // alpha/beta/gamma per label, also in prediction.passport_deg; kinematic: the minimal set,
+  // nullopt where not determined).
+  StandModel stand_model = StandModel::kFree;
+  std::vector<std::string> stand_names;
+  std::vector<std::optional<double>> stand_sigma_rad;
 };
 
+// With options.estimate_passport and the kinematic stand model the prediction is the closed-form
+// information (plan_opt::InformationModel::AnalysePlan: the same bound, which the joint fit
+// cannot give for a kinematic stand), else plan design's joint fit.
 PlanReport MakePlanReport(const std::string& path, const TestPlan& plan,
                           const sim::GyroDescription& gyro, const StandPassport& passport,
                           const Site& site, const study::PlanDesignOptions& options);

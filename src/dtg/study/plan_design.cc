@@ -1,5 +1,6 @@
 #include "dtg/study/plan_design.h"
 
+#include "dtg/error.h"
 #include "dtg/estimators/calibrate.h"
 #include "dtg/passport_priors.h"
 #include "dtg/sim/static_simulator.h"
@@ -10,6 +11,10 @@ namespace dtg::study {
 PlanPrediction PredictPlan(const TestPlan& plan, const sim::GyroDescription& gyro_in,
                            const StandPassport& passport_in, const Site& site,
                            const PlanDesignOptions& options) {
+  if (options.estimate_passport && options.stand_model != StandModel::kFree)
+    ThrowBadInput("plan.stand-model",
+                  "plan design by the joint fit estimates a free passport only; the kinematic "
+                  "stand model's bound is dtg_app's MakePlanReport (closed-form information)");
   sim::GyroDescription gyro = gyro_in;
   if (options.sigma_current_mA) {
     gyro.noise = sim::GyroNoise{};

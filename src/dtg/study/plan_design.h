@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "dtg/calibration.h"
+#include "dtg/kinematic_stand.h"
 #include "dtg/passport.h"
 #include "dtg/plan.h"
 #include "dtg/sim/gyro_description.h"
@@ -21,6 +22,10 @@ namespace dtg::study {
 
 struct PlanDesignOptions {
   bool estimate_passport = false;  // the passport is a parameter (with passport sigmas as priors)
+  // With estimate_passport: free (the joint fit, angles per label) or kinematic (the minimal set
+  // of the stand's error sources; dtg_app's MakePlanReport then takes the closed-form
+  // information of dtg/plan_optimize/information.h, the joint fit has no kinematic stand).
+  StandModel stand_model = StandModel::kFree;
   bool fit_wh = false;
   // White current noise of one sample, mA (1-sigma per axis). When given it is the only noise:
   // the ADC, the random walk and the lock repeatability of the gyro description are switched
