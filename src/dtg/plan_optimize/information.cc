@@ -368,7 +368,10 @@ Analysis InformationModel::AnalysePlan(const TestPlan& plan) const {
   const int Pr = static_cast<int>(a.F.rows());
   Analysis out;
   out.names = a.names;
-  out.parameter_count = Pr;
+  // As the joint fit counts them: every parameter, the gauge's constraint determining the one
+  // direction it fixes.
+  out.parameter_count = static_cast<int>(a.names.size());
+  if (a.eliminated >= 0) out.rank = 1;
   // Jacobi scaling (a parameter no visit touches has no information: scale 1), then the
   // eigen-decomposition; 1e-12 of the largest eigenvalue is the null space (as Evaluate's
   // pivot test).

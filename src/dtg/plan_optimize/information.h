@@ -65,7 +65,8 @@ struct Evaluation {
 // (dtgcal plan --stand-model kinematic): every parameter's name (gyro, w0x[s]/w0y[s] per start
 // by its index in the plan, the stand's), the pseudo-inverse over the determined directions
 // (gauge restored), which parameters are determined (orthogonal to every null direction) and
-// the null directions. Rank and parameter count are those of the gauge-reduced information.
+// the null directions. Rank and parameter count as the joint fit reports them: every parameter,
+// the gauge's constraint counted as determining the direction it fixes.
 struct Analysis {
   std::vector<std::string> names;
   Eigen::MatrixXd cov;
