@@ -100,9 +100,9 @@ int RunPlan(const PlanOptions& o) {
   std::vector<PlanReport> reports;
   for (const std::string& path : o.plans) {
     const TestPlan plan = ReadTestPlanYaml(path);
-    // A free passport must describe the plan's positions; a kinematic one predicts them (in
-    // MakePlanReport, for every caller).
-    if (!passport.kinematic) PassportAtPositions(passport, StandStopsOf(plan), o.passport);
+    // MakePlanReport applies the passport rule for every caller (PassportForFit); checked here
+    // first so that a refusal names the file.
+    PassportForFit(passport, StandStopsOf(plan), o.estimate_passport, o.passport);
     reports.push_back(app::MakePlanReport(path, plan, gyro, passport, site, po));
   }
   // Table: one column per plan.

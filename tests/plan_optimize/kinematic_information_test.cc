@@ -31,8 +31,8 @@ InformationModel Model(StandModel m, std::optional<double> level_arcsec = 900.0,
   io.stand_model = m;
   io.level_prior_arcsec = level_arcsec;
   io.stand_covariance = true;
-  return InformationModel(Gyro(), passport, kSite, FullStandSpace({0, 90, 180, 270}),
-                          VisitRules{}, io);
+  return InformationModel(Gyro(), passport, kSite, FullStandSpace({0, 90, 180, 270}), VisitRules{},
+                          io);
 }
 
 // The plan's stops in the information model's label order (by frame, then platform stop).
@@ -137,8 +137,8 @@ TEST(KinematicInformation, MappedColumnsMatchFiniteDifferencesOfTheComposition) 
     for (const PlannedPosition& p : plan.starts[s].positions)
       visits.push_back({static_cast<int>(s), static_cast<int>(std::lround(p.theta_deg / 45.0)),
                         static_cast<int>(std::lround(p.phi_deg / 45.0)) % 8,
-                        static_cast<int>(std::lround(plan.starts[s].base_azimuth_deg / 90.0)),
-                        60.0, 30.0});
+                        static_cast<int>(std::lround(plan.starts[s].base_azimuth_deg / 90.0)), 60.0,
+                        30.0});
   const std::vector<InformationModel::VisitColumns> cols =
       model.MappedColumns(visits, static_cast<int>(plan.starts.size()));
   const KinematicParameterization set = MinimalKinematicSet(StopsOf(plan));
@@ -158,10 +158,9 @@ TEST(KinematicInformation, MappedColumnsMatchFiniteDifferencesOfTheComposition) 
         Eigen::VectorXd p = Eigen::VectorXd::Zero(set.size());
         p[k] = sgn ? -h : h;
         const Eigen::Vector3d a = set.StandOf(p).AnglesAt(theta_deg, phi_deg);
-        J[sgn] = sim::SteadyStateCurrents_mA(gyro.parameters, gyro.w0_mean_deg_h,
-                                             theta_deg * kDegToRad, phi_deg * kDegToRad,
-                                             azimuths_deg[vi.azimuth] * kDegToRad,
-                                             {a(0), a(1), a(2)}, kSite);
+        J[sgn] = sim::SteadyStateCurrents_mA(
+            gyro.parameters, gyro.w0_mean_deg_h, theta_deg * kDegToRad, phi_deg * kDegToRad,
+            azimuths_deg[vi.azimuth] * kDegToRad, {a(0), a(1), a(2)}, kSite);
       }
       const Eigen::Vector2d fd = (J[0] - J[1]) / (2 * h);
       const Eigen::Vector2d col = cols[v].G.col(ng + 2 + k);
