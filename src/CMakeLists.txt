@@ -42,7 +42,7 @@ target_link_libraries(dtg_allan PUBLIC dtg_core PRIVATE ${DTG_FMT} Boost::header
 file(GLOB DTG_PLAN_OPTIMIZE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/dtg/plan_optimize/*.cc)
 add_library(dtg_plan_optimize ${DTG_PLAN_OPTIMIZE_SOURCES})
-target_link_libraries(dtg_plan_optimize PUBLIC dtg_core dtg_sim dtg_hw PRIVATE ${DTG_FMT})
+target_link_libraries(dtg_plan_optimize PUBLIC dtg_core dtg_sim dtg_hw PRIVATE ${DTG_FMT} TBB::tbb)
 
 # dtg_app: the application's workflow (backend spec -> rig, session run and resume, export,
 # certify, shipped data), below the CLI and above every other library. Never prints.

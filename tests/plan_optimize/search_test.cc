@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "dtg/hw/sim_backend/sim_backend.h"
@@ -86,6 +88,41 @@ TEST(PlanSearch, FreeDwellAndOrderDoNoWorseThanTheEnumeratedOptimum) {
 // docs/physics.md section 13: one 45 deg Geneva step is one crank turn at 22 deg/s; the
 // simulated drive spins up in 20 s. The seed plan as the sequencer orders it: 1A 1B 1C 1D (6
 // platform steps), 2 frame steps, 2D 2A 2B 2C (6 platform steps).
+// The restarts descend in parallel from starting designs drawn first, in order: any number of
+// threads finds the design a sequential search does, with the same count of evaluations, and the
+// progress reports arrive one at a time, each restart once.
+TEST(PlanSearch, ExchangeSearchIsTheSameOnAnyNumberOfThreads) {
+  StandSpace space = SmallSpace();
+  space.xi = {0, 1, 2};
+  space.azimuths_deg = {0.0, 90.0};
+  Fixture f(space);
+  SearchOptions o;
+  o.restarts = 12;
+  o.threads = 1;
+  const SearchResult one = ExchangeSearch(f.problem, o);
+  for (int threads : {2, 3}) {
+    o.threads = threads;
+    std::vector<int> seen;
+    o.progress = [&](int done, int of, double) {
+      seen.push_back(done);
+      EXPECT_EQ(of, 12);
+    };
+    const SearchResult many = ExchangeSearch(f.problem, o);
+    EXPECT_EQ(many.value, one.value) << threads;
+    EXPECT_EQ(many.evaluations, one.evaluations) << threads;
+    ASSERT_EQ(many.design.starts.size(), one.design.starts.size()) << threads;
+    for (std::size_t s = 0; s < one.design.starts.size(); ++s) {
+      EXPECT_EQ(many.design.starts[s].xi, one.design.starts[s].xi);
+      EXPECT_EQ(many.design.starts[s].azimuth, one.design.starts[s].azimuth);
+      EXPECT_TRUE(many.design.starts[s].visits == one.design.starts[s].visits);
+    }
+    std::sort(seen.begin(), seen.end());
+    std::vector<int> expected(12);
+    for (int i = 0; i < 12; ++i) expected[i] = i + 1;
+    EXPECT_EQ(seen, expected);
+  }
+}
+
 TEST(StandTime, SeedPlanByHand) {
   const TestPlan plan = ReadTestPlanYaml(kData + "plans/eight-position.yaml");
   const hw::StandTimeSplit t = hw::PlanStandTime(plan);

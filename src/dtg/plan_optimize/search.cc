@@ -3,8 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <random>
+#include <thread>
 #include <tuple>
+
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_arena.h>
 
 #include "dtg/error.h"
 
@@ -203,35 +208,59 @@ SearchResult ExchangeSearch(const Problem& p, const SearchOptions& o) {
   SearchResult best;
   best.value = kInf;
   best.method = "exchange";
-  std::mt19937_64 rng(o.seed);
-  for (int r = 0; r < o.restarts; ++r) {
+  // Every restart's starting design first, in order: that is the only use of the random stream,
+  // so the restarts can then descend in parallel and the answer (the first best in restart
+  // order) is the one a sequential search finds, for any number of threads.
+  struct Restart {
     Design cur;
     double val = kInf;
-    for (int tries = 0; tries < 50 && !std::isfinite(val); ++tries) {
-      cur = RandomDesign(p, o, rng);
-      val = Refill(p, cur, o.canonical);
-      ++best.evaluations;
+    long evaluations = 0;
+  };
+  std::vector<Restart> runs(static_cast<std::size_t>(std::max(0, o.restarts)));
+  std::mt19937_64 rng(o.seed);
+  for (Restart& r : runs)
+    for (int tries = 0; tries < 50 && !std::isfinite(r.val); ++tries) {
+      r.cur = RandomDesign(p, o, rng);
+      r.val = Refill(p, r.cur, o.canonical);
+      ++r.evaluations;
     }
-    while (std::isfinite(val)) {
-      double next_val = val;
+  std::mutex progress_mutex;
+  int done = 0;
+  double best_so_far = kInf;
+  auto descend = [&](Restart& r) {
+    while (std::isfinite(r.val)) {
+      double next_val = r.val;
       Design next;
-      for (Design& n : Neighbours(p, o, cur)) {
+      for (Design& n : Neighbours(p, o, r.cur)) {
         const double v = Refill(p, n, o.canonical);
-        ++best.evaluations;
+        ++r.evaluations;
         if (v < next_val * (1.0 - 1e-12)) {
           next_val = v;
           next = std::move(n);
         }
       }
-      if (!(next_val < val)) break;
-      cur = std::move(next);
-      val = next_val;
+      if (!(next_val < r.val)) break;
+      r.cur = std::move(next);
+      r.val = next_val;
     }
-    if (val < best.value) {
-      best.value = val;
-      best.design = cur;
+    if (!o.progress) return;
+    const std::lock_guard<std::mutex> lock(progress_mutex);
+    best_so_far = std::min(best_so_far, r.val);
+    o.progress(++done, o.restarts, best_so_far);
+  };
+  const int threads =
+      o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
+  oneapi::tbb::task_arena arena(std::max(1, threads));
+  arena.execute([&] {
+    oneapi::tbb::parallel_for(std::size_t{0}, runs.size(),
+                              [&](std::size_t i) { descend(runs[i]); });
+  });
+  for (const Restart& r : runs) {
+    best.evaluations += r.evaluations;
+    if (r.val < best.value) {
+      best.value = r.val;
+      best.design = r.cur;
     }
-    if (o.progress) o.progress(r + 1, o.restarts, best.value);
   }
   return best;
 }

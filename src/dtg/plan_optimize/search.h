@@ -50,7 +50,11 @@ struct SearchOptions {
   std::uint64_t seed = 1;
   // The enumeration's space: equal dwell, visits and starts in canonical order.
   bool canonical = false;
-  // Called after each restart (done, of, best criterion value so far).
+  // Restarts descend in parallel on this many threads (0: every core); the answer does not
+  // depend on it (their starting designs are drawn first, in order).
+  int threads = 0;
+  // Called after each restart (done, of, best criterion value so far), one call at a time, from
+  // the thread that finished it.
   std::function<void(int, int, double)> progress;
 };
 
