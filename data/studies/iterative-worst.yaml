@@ -1,6 +1,6 @@
 # Study 2b (issue 6): as iterative-convergence.yaml with the worst +-m sign pattern.
 # the seed's claim that it works up to 15 deg. Random misalignment: every angle uniform in
-# [-m, m]; the spectral-radius criterion rho(T) < 1 of model.md section 4 is plotted beside the
+# [-m, m]; the spectral-radius criterion rho(T) < 1 of docs/physics.md section 10 is plotted beside the
 # observed convergence. iterative-worst.yaml is the same with the worst sign pattern.
 format: dtg-study/1
 name: iterative-convergence-worst

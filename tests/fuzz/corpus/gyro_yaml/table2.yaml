@@ -1,4 +1,4 @@
-# The GVK-6 of the seed's Table 2 (one start, means; model.md section 7), as a simulator input.
+# The GVK-6 of the seed's Table 2 (one start, means; docs/physics.md section 14), as a simulator input.
 # Noise levels are chosen so that an 8-position session in one start scatters like the seed's
 # "4 measurements in one start" standard deviations (Table 2, second column): see
 # docs/simulator.md for the calculation.

@@ -1,4 +1,4 @@
-# The seed's 8-position plan (model.md section 4): frame angle theta = 0 (spin axis up) and
+# The seed's 8-position plan (docs/physics.md section 8): frame angle theta = 0 (spin axis up) and
 # theta = 90 deg (spin axis horizontal), platform angle phi = 0, 90, 180, 270 deg in each.
 # The gyro is switched off to turn the frame (xi), so each theta group is its own start.
 format: dtg-test-plan/1

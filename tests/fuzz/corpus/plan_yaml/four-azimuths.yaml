@@ -1,5 +1,5 @@
 # The seed's plan repeated at four base azimuths (0/90/180/270 deg): with a level prior this
-# makes the stand passport observable (model.md section 5).
+# makes the stand passport observable (docs/physics.md sections 8 and 12).
 format: dtg-test-plan/1
 name: four-azimuths
 sample_rate_hz: 100
