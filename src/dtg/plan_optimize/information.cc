@@ -172,8 +172,12 @@ std::vector<std::string> InformationModel::StandNames(const std::vector<Visit>& 
 
 std::vector<InformationModel::VisitColumns> InformationModel::MappedColumns(
     const std::vector<Visit>& visits, int starts) const {
+  return MappedColumns(visits, StandOf(visits, GyroCount() + 2 * starts));
+}
+
+std::vector<InformationModel::VisitColumns> InformationModel::MappedColumns(
+    const std::vector<Visit>& visits, const StandMap& stand) const {
   const int ng = GyroCount();
-  const StandMap stand = StandOf(visits, ng + 2 * starts);
   std::vector<VisitColumns> out;
   for (const Visit& v : visits) {
     const Candidate& c = CandidateAt(v.xi, v.z, v.azimuth);
@@ -210,7 +214,7 @@ InformationModel::Assembled InformationModel::Assemble(const std::vector<Visit>&
   for (const std::string& n : stand.names) a.names.push_back(n);
   const int P = static_cast<int>(a.names.size());
   Eigen::MatrixXd F = Eigen::MatrixXd::Zero(P, P);
-  const std::vector<VisitColumns> mapped = MappedColumns(visits, S);
+  const std::vector<VisitColumns> mapped = MappedColumns(visits, stand);
   const int V = static_cast<int>(visits.size());
   out->t_mid_s.reserve(static_cast<std::size_t>(V));
   out->start_of.reserve(static_cast<std::size_t>(V));

@@ -123,6 +123,9 @@ class InformationModel {
     std::map<int, LabelMap> labels;  // by label id
   };
   StandMap StandOf(const std::vector<Visit>& visits, int first_column) const;
+  // MappedColumns with the stand map at hand (Assemble has it: computed once per evaluation).
+  std::vector<VisitColumns> MappedColumns(const std::vector<Visit>& visits,
+                                          const StandMap& stand) const;
   // F over (gyro, w0 per start, stand), priors added, the gauge eliminated (the parameter
   // `eliminated` = -e^T (the others), `order` the others' full indices).
   struct Assembled {

@@ -11,6 +11,17 @@
 namespace dtg {
 namespace {
 
+// One gyro's session on `plan` over the stand `truth`: random start drifts, current noise
+// 3e-4 mA (the draws in this order, so that a seed gives the same set).
+MeasurementSet NoisyGyroSession(const std::vector<test::SyntheticPosition>& plan,
+                                const GyroParameters& gyro, const StandPassport& truth,
+                                const Site& site, const std::string& id, std::mt19937_64& rng) {
+  MeasurementSet one =
+      test::SyntheticMeasurements(plan, gyro, test::RandomStartDrifts(plan, rng), truth, site, id);
+  test::AddCurrentNoise(&one, 3e-4, rng);
+  return one;
+}
+
 TEST(JointMultiGyro, HundredGyrosShareOnePassport) {
   const Site site = MakeSite(55.75, 150.0);
   const auto plan = test::AzimuthPlan({0, 90, 180, 270});
@@ -22,11 +33,8 @@ TEST(JointMultiGyro, HundredGyrosShareOnePassport) {
   std::vector<GyroParameters> gyros;
   for (int g = 0; g < 100; ++g) {
     gyros.push_back(test::RandomGyro(rng));
-    MeasurementSet one =
-        test::SyntheticMeasurements(plan, gyros.back(), test::RandomStartDrifts(plan, rng), truth,
-                                    site, "g" + std::to_string(g));
-    test::AddCurrentNoise(&one, 3e-4, rng);
-    test::Append(&set, one);
+    test::Append(&set,
+                 NoisyGyroSession(plan, gyros.back(), truth, site, "g" + std::to_string(g), rng));
   }
   JointOptions o;
   o.estimate_passport = true;
@@ -85,9 +93,7 @@ TEST(JointMultiGyro, OneBlockPerGyroIsTheSameFitAsOneBlockPerStart) {
     GyroParameters p = test::RandomGyro(rng);
     p.wh_deg_h_g2 = 0.02 * g;
     const std::string id = "g" + std::to_string(g);
-    MeasurementSet one =
-        test::SyntheticMeasurements(plan, p, test::RandomStartDrifts(plan, rng), truth, site, id);
-    test::AddCurrentNoise(&one, 3e-4, rng);
+    MeasurementSet one = NoisyGyroSession(plan, p, truth, site, id, rng);
     std::map<std::string, int> index_in_start;
     for (MeasurementRow& r : one.rows) {
       r.t_start_s = 30.0 + 100.0 * index_in_start[r.start]++;
