@@ -82,7 +82,14 @@ TEST(JointMultiGyro, HundredGyrosShareOnePassport) {
 // or stacking moves values by sigmas and changes the sigmas themselves.
 TEST(JointMultiGyro, OneBlockPerGyroIsTheSameFitAsOneBlockPerStart) {
   const Site site = MakeSite(55.75, 150.0);
-  const auto plan = test::AzimuthPlan({0, 90, 180, 270});
+  // The seed plan at four azimuths and a start at theta = 45 deg at each (3A..3D): the tilted
+  // start determines wh, which the seed's positions leave nearly free (sigma ~1e5 deg/h/g^2,
+  // where round-off alone moves the sigmas near it by a few 1e-7).
+  auto plan = test::AzimuthPlan({0, 90, 180, 270});
+  for (int a = 0; a < 4; ++a)
+    for (int k = 0; k < 4; ++k)
+      plan.push_back(
+          {std::string("3") + "ABCD"[k], "t45a" + std::to_string(a), 45.0, 90.0 * k, 90.0 * a});
   std::mt19937_64 rng(77);
   const StandPassport truth =
       test::GaugedRandomPassport(plan, 10.0 * kArcsecToRad, 0.05 * kDegToRad, rng);
@@ -129,7 +136,7 @@ TEST(JointMultiGyro, OneBlockPerGyroIsTheSameFitAsOneBlockPerStart) {
       EXPECT_EQ(a.rank, b.rank) << c.name;
       EXPECT_EQ(a.parameter_count, b.parameter_count) << c.name;
       EXPECT_EQ(a.dof, b.dof) << c.name;
-      if (c.walk > 0) EXPECT_EQ(b.method_details.value("walk_covariance_starts", 0), 12 * 8);
+      if (c.walk > 0) EXPECT_EQ(b.method_details.value("walk_covariance_starts", 0), 12 * 12);
       if (a.chi2) EXPECT_NEAR(*a.chi2, *b.chi2, 1e-9 * *a.chi2) << c.name;
       ASSERT_EQ(a.gyros.size(), b.gyros.size());
       for (size_t g = 0; g < a.gyros.size(); ++g) {
