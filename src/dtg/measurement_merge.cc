@@ -1,9 +1,11 @@
 #include "dtg/measurement_merge.h"
 
 #include <filesystem>
+#include <map>
 #include <set>
 
 #include "dtg/error.h"
+#include "dtg/text_number.h"
 
 namespace dtg {
 
@@ -15,22 +17,48 @@ MeasurementSet MergeMeasurementSets(const std::vector<NamedSet>& sets) {
   if (sets.size() == 1) return sets.front().set;
   MeasurementSet out;
   std::set<std::string> names;
-  for (const NamedSet& s : sets) {
+  std::size_t rows = 0;
+  for (const NamedSet& s : sets) rows += s.set.rows.size();
+  out.rows.reserve(rows);
+  // Each set was validated alone; across sets a label must still be one stand position, and the
+  // sigma columns all present or all absent. Checked here, where each row's own file is known
+  // (the merged set's line numbers belong to different files).
+  struct Seen {
+    double theta, phi;
+    int line;
+    std::size_t set;
+  };
+  std::map<std::string, Seen> labels;
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    const NamedSet& s = sets[k];
     if (!names.insert(s.name).second)
       ThrowBadInput("cli.duplicate-source",
                     "two inputs are both called '" + s.name +
                         "': rename one (each names its starts and, without a gyro column, its "
                         "gyro in the joint fit)");
+    if (s.set.rows.empty()) ThrowBadInput("csv.empty", s.set.source + ": no measurement rows");
+    if (s.set.rows.front().sigma_J_mA.has_value() !=
+        sets.front().set.rows.front().sigma_J_mA.has_value())
+      ThrowBadInput("csv.sigma", s.set.source + " and " + sets.front().set.source +
+                                     ": one gives sigma_Jx_mA/sigma_Jy_mA, the other does not");
     bool default_gyro = true;
     for (const MeasurementRow& r : s.set.rows) default_gyro = default_gyro && r.gyro == "gyro";
     for (MeasurementRow r : s.set.rows) {
+      auto [it, inserted] = labels.try_emplace(r.position, Seen{r.theta_deg, r.phi_deg, r.line, k});
+      if (!inserted && (it->second.theta != r.theta_deg || it->second.phi != r.phi_deg))
+        ThrowBadInput("csv.label-angles",
+                      Where(s.set.source, r.line, 0) + ": position '" + r.position +
+                          "' has theta_deg=" + FormatDouble(r.theta_deg) +
+                          ", phi_deg=" + FormatDouble(r.phi_deg) + " but " +
+                          Where(sets[it->second.set].set.source, it->second.line, 0) +
+                          " gave it theta_deg=" + FormatDouble(it->second.theta) + ", phi_deg=" +
+                          FormatDouble(it->second.phi) + " (one label is one stand position)");
       r.start = s.name + "/" + r.start;
       if (default_gyro) r.gyro = s.name;
       out.rows.push_back(std::move(r));
     }
     out.source += (out.source.empty() ? "" : ", ") + s.set.source;
   }
-  ValidateMeasurementSet(out);
   return out;
 }
 

@@ -56,12 +56,13 @@ void ValidateMeasurementSet(const MeasurementSet& set) {
   std::map<std::string, Seen> labels;
   const bool sigmas = set.rows.front().sigma_J_mA.has_value();
   for (const MeasurementRow& r : set.rows) {
-    const std::string at = Where(set.source, r.line, 0);
+    // Only on error: with many merged sources set.source is long.
+    const auto where = [&] { return Where(set.source, r.line, 0); };
     if (r.sigma_J_mA.has_value() != sigmas)
-      ThrowBadInput("csv.sigma", at + ": sigma_Jx_mA/sigma_Jy_mA given on some rows only");
+      ThrowBadInput("csv.sigma", where() + ": sigma_Jx_mA/sigma_Jy_mA given on some rows only");
     auto [it, inserted] = labels.emplace(r.position, Seen{r.theta_deg, r.phi_deg, r.line});
     if (!inserted && (it->second.theta != r.theta_deg || it->second.phi != r.phi_deg))
-      ThrowBadInput("csv.label-angles", at + ": position '" + r.position +
+      ThrowBadInput("csv.label-angles", where() + ": position '" + r.position +
                                             "' has theta_deg=" + FormatDouble(r.theta_deg) +
                                             ", phi_deg=" + FormatDouble(r.phi_deg) + " but line " +
                                             std::to_string(it->second.line) +

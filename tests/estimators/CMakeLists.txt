@@ -8,7 +8,8 @@ dtg_add_test(estimators_joint_test
 dtg_add_test(estimators_calibrate_test SOURCES calibrate_test.cc stand_uncertainty_test.cc
                                                 kinematic_fit_test.cc
              LIBS dtg_estimators)
-dtg_add_test(estimators_consistency_test SOURCES consistency/gate_test.cc LIBS dtg_estimators)
+dtg_add_test(estimators_consistency_test SOURCES consistency/gate_test.cc
+             consistency/many_gyros_test.cc LIBS dtg_estimators)
 dtg_add_test(estimators_noise_terms_test SOURCES noise_terms_test.cc LIBS dtg_estimators dtg_sim)
 dtg_add_test(estimators_budget_test SOURCES uncertainty_budget_test.cc LIBS dtg_estimators dtg_sim)
 dtg_add_test(estimators_observability_test SOURCES observability/observability_test.cc

@@ -1,6 +1,7 @@
 #include "dtg/estimators/calibrate.h"
 
 #include <cmath>
+#include <unordered_map>
 #include <vector>
 
 #include "dtg/error.h"
@@ -54,14 +55,16 @@ CalibrationResult CalibrateOnce(const MeasurementSet& set, const StandPassport& 
   }
   // The seed's methods: one 8-position problem per gyro of the set.
   std::vector<EightPositionProblem> problems;
-  for (const std::string& gyro : GyroIds(set)) {
+  std::unordered_map<std::string, const GyroCalibration*> previous_of;
+  if (previous)
+    for (const GyroCalibration& g : previous->gyros) previous_of.emplace(g.id, &g);
+  for (const GyroRows& gyro : RowsByGyro(set)) {
     problems.push_back(BuildEightPositionProblem(set, gyro, passport, site));
     if (!options.seed_sigmas) problems.back().has_sigmas = false;
-    if (previous && problems.back().has_sigmas)
-      for (const GyroCalibration& g : previous->gyros)
-        if (g.id == gyro)
-          problems.back().start_covariance_mA2 = SeedInputCovariance(
-              problems.back(), set, g.Values().K(), options.drift_walk_deg_h_rth);
+    const auto it = previous_of.find(gyro.gyro);
+    if (it != previous_of.end() && problems.back().has_sigmas)
+      problems.back().start_covariance_mA2 = SeedInputCovariance(
+          problems.back(), set, it->second->Values().K(), options.drift_walk_deg_h_rth);
   }
   return options.method == Method::kAnalytic ? AnalyticCalibration(problems)
                                              : IterativeCalibration(problems, options.iterative);

@@ -32,13 +32,10 @@ NoisePooling PoolEstimatedNoise(MeasurementSet* set, double homogeneity_alpha) {
   NoisePooling out;
   bool all_pooled = true;
   double common = std::numeric_limits<double>::infinity();
-  for (const std::string& gyro : GyroIds(*set)) {
-    std::vector<int> rows;
+  for (const auto& [gyro, rows] : RowsByGyro(*set)) {
     bool estimated = true;
-    for (size_t i = 0; i < set->rows.size(); ++i) {
+    for (const int i : rows) {
       const MeasurementRow& r = set->rows[i];
-      if (r.gyro != gyro) continue;
-      rows.push_back(static_cast<int>(i));
       estimated = estimated && r.sigma_J_mA && r.sigma_dof;
     }
     if (!estimated || rows.empty()) continue;

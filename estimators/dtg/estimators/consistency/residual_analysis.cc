@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <unordered_map>
 
 #include "dtg/current_model.h"
 #include "dtg/estimators/consistency/drift_walk.h"
@@ -22,21 +23,22 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-// Global columns of one group: per gyro K (4), Wn (4), wh when fitted; per estimated position
-// label its three angles (rad).
+// Columns: per gyro its own K (4), Wn (4), wh when fitted; shared by every gyro, per estimated
+// position label its three angles (rad). A row touches its gyro's columns and the angles only, so
+// each block's Jacobian is kept compact: [its gyro's columns | the angles].
 struct Columns {
-  std::map<std::string, int> gyro_first;
-  std::map<std::string, bool> gyro_wh;
-  std::map<std::string, int> label_first;
-  int count = 0;
+  std::unordered_map<std::string, int> gyro_index;  // into gyro_size
+  std::vector<int> gyro_size;
+  std::map<std::string, int> label_first;  // first angle column, from 0
+  int angles = 0;
 };
 
 // One (gyro, start): the rows whose drift w0 is shared, eliminated as local columns.
+// Its Jacobians are not kept (at ten thousand gyros they would be hundreds of MB): each pass
+// evaluates them again from the rows.
 struct StartBlock {
+  int gyro = 0;           // index into Columns::gyro_size
   std::vector<int> rows;  // indices into the set, kept rows only
-  MatrixXd G;             // 2n x P, dJ^/d(globals), mA per unit
-  MatrixXd L;             // 2n x 2, dJ^/dw0
-  VectorXd r;             // 2n, measured - predicted, mA
   // Covariance: diagonal (sd) unless the walk makes it dense (llt).
   VectorXd sd;
   bool dense = false;
@@ -60,16 +62,21 @@ double LossWeight(JointLoss loss, double a, double s) {
   return 1.0;
 }
 
-// Pseudo-inverse of a symmetric positive semi-definite matrix after scaling to unit diagonal, and
-// its rank (eigenvalues above 1e-12 of the largest).
-MatrixXd PseudoInverse(const MatrixXd& N, int* rank) {
+// Pseudo-inverse of a symmetric positive semi-definite matrix after scaling by the diagonal of
+// `scale_from` (N itself unless given) to unit diagonal, and its rank (eigenvalues above 1e-12 of
+// the largest). A Schur complement is scaled by the diagonal it had before the elimination:
+// scaled by its own, a direction the elimination cancelled would blow round-off up to order one.
+MatrixXd PseudoInverse(const MatrixXd& N, int* rank, const VectorXd* scale_from = nullptr) {
   const int n = static_cast<int>(N.rows());
+  const VectorXd diag = scale_from ? *scale_from : VectorXd(N.diagonal());
   VectorXd d(n);
-  for (int i = 0; i < n; ++i) d(i) = N(i, i) > 0 ? 1.0 / std::sqrt(N(i, i)) : 1.0;
+  for (int i = 0; i < n; ++i) d(i) = diag(i) > 0 ? 1.0 / std::sqrt(diag(i)) : 1.0;
   const MatrixXd Ns = d.asDiagonal() * N * d.asDiagonal();
   const Eigen::SelfAdjointEigenSolver<MatrixXd> es(Ns);
   const VectorXd ev = es.eigenvalues();
-  const double top = n ? std::max(ev.maxCoeff(), 0.0) : 0.0;
+  // Relative to the scaled matrix before elimination too (unit diagonal, top eigenvalue >= 1): a
+  // complement that lost almost everything keeps round-off out of its rank.
+  const double top = n ? std::max(ev.maxCoeff(), scale_from ? 1.0 : 0.0) : 0.0;
   VectorXd inv = VectorXd::Zero(n);
   *rank = 0;
   for (int i = 0; i < n; ++i)
@@ -115,40 +122,44 @@ class Analyser {
     }
   }
 
+  // One system over every gyro: each gyro's columns are its own, the angles (when estimated) are
+  // shared. The starts' w0 are eliminated block by block, then each gyro's columns, so the cost is
+  // linear in the gyros and the only dense matrix is the angles' (an arrow, as the observability
+  // analysis has it). Without estimated angles the gyros are independent systems.
   void Run() {
-    // Groups: one per gyro unless the stand angles were estimated (they tie the gyros together).
-    std::vector<std::vector<std::string>> groups;
-    const std::vector<std::string> ids = GyroIds(*in_.effective);
-    if (in_.estimated_passport)
-      groups.push_back(ids);
-    else
-      for (const std::string& g : ids) groups.push_back({g});
-    for (const auto& g : groups) RunGroup(g);
+    const Columns c = LayoutOf(GyroIds(*in_.effective));
+    if (c.angles > kMaxGlobalColumns) {
+      out_->diagnostics = false;
+      Note(fmt::format("{} stand angles: per-row diagnostics skipped", c.angles));
+    }
+    std::vector<StartBlock> blocks = BlocksOf(c);
+    const Constraints cons = ConstraintsOf(c);
+    Solve(c, blocks, cons);
   }
 
  private:
   Columns LayoutOf(const std::vector<std::string>& gyros) const {
     Columns c;
     for (const std::string& id : gyros) {
-      c.gyro_first[id] = c.count;
+      c.gyro_index[id] = static_cast<int>(c.gyro_size.size());
+      const auto fitted = gyros_.find(id);
       bool wh = false;
-      for (const GyroCalibration& g : in_.result->gyros)
-        if (g.id == id) {
-          const auto it = g.parameters.find(GyroParameterAt(Block::kAniso, 0).name);
-          wh = it != g.parameters.end() && it->second.fitted;
-        }
-      c.gyro_wh[id] = wh;
-      c.count += kScaleSize + kGDriftSize + (wh ? 1 : 0);
+      if (fitted != gyros_.end()) {
+        const auto& params = fitted->second.result->parameters;
+        const auto it = params.find(GyroParameterAt(Block::kAniso, 0).name);
+        wh = it != params.end() && it->second.fitted;
+      }
+      c.gyro_size.push_back(kScaleSize + kGDriftSize + (wh ? 1 : 0));
     }
     if (in_.estimated_passport && in_.result->passport_deg)
       for (const auto& [label, a] : *in_.result->passport_deg) {
-        c.label_first[label] = c.count;
-        c.count += kAngleSize;
+        c.label_first[label] = c.angles;
+        c.angles += kAngleSize;
       }
     return c;
   }
 
-  // The model of row i: residual and Jacobians.
+  // The model of row i: residual and Jacobians (G: its gyro's columns, then the angles).
   void RowModel(int i, const Columns& c, Eigen::Ref<MatrixXd> G, Eigen::Ref<MatrixXd> L,
                 Eigen::Ref<VectorXd> r) const {
     const MeasurementRow& row = in_.effective->rows[i];
@@ -168,11 +179,11 @@ class Analyser {
         &H, {1.0, 1.0}, lit != c.label_first.end());
     r = row.J_mA - J;
     G.setZero();
-    const int g0 = c.gyro_first.at(row.gyro);
-    G.block<2, kScaleSize>(0, g0) = H.scale;
-    G.block<2, kGDriftSize>(0, g0 + kScaleSize) = H.gdrift;
-    if (c.gyro_wh.at(row.gyro)) G.col(g0 + kScaleSize + kGDriftSize) = H.wh;
-    if (lit != c.label_first.end()) G.block<2, kAngleSize>(0, lit->second) = H.angles;
+    const int pg = c.gyro_size[c.gyro_index.at(row.gyro)];
+    G.block<2, kScaleSize>(0, 0) = H.scale;
+    G.block<2, kGDriftSize>(0, kScaleSize) = H.gdrift;
+    if (pg > kScaleSize + kGDriftSize) G.col(kScaleSize + kGDriftSize) = H.wh;
+    if (lit != c.label_first.end()) G.block<2, kAngleSize>(0, pg + lit->second) = H.angles;
     L = H.w0;
   }
 
@@ -182,26 +193,27 @@ class Analyser {
     return row.sigma_J_mA->cwiseMax(1e-300);
   }
 
-  // Rows of the group by (gyro, start), robust-rejected rows left out.
-  std::vector<StartBlock> BlocksOf(const std::vector<std::string>& gyros, const Columns& c) {
+  // Rows by (gyro, start), robust-rejected rows left out.
+  std::vector<StartBlock> BlocksOf(const Columns& c) {
     std::map<std::pair<std::string, std::string>, std::vector<int>> by_start;
     std::vector<std::pair<std::string, std::string>> order;
     const MeasurementSet& set = *in_.effective;
     for (size_t i = 0; i < set.rows.size(); ++i) {
       const MeasurementRow& row = set.rows[i];
-      if (std::find(gyros.begin(), gyros.end(), row.gyro) == gyros.end()) continue;
       const auto key = std::make_pair(row.gyro, row.start);
-      if (!by_start.count(key)) order.push_back(key);
-      by_start[key].push_back(static_cast<int>(i));
+      auto [it, added] = by_start.try_emplace(key);
+      if (added) order.push_back(key);
+      it->second.push_back(static_cast<int>(i));
     }
     std::vector<StartBlock> blocks;
     for (const auto& key : order) {
       StartBlock b;
+      b.gyro = c.gyro_index.at(key.first);
+      const int cols = c.gyro_size[b.gyro] + c.angles;
       const std::vector<int>& rows = by_start[key];
       const int all = static_cast<int>(rows.size());
-      MatrixXd G(2 * all, c.count), L(2 * all, 2);
+      MatrixXd G(2 * all, cols), L(2 * all, 2);  // for the residuals; not kept
       VectorXd r(2 * all);
-      std::vector<int> kept;  // local indices of the rows the fit kept
       for (int k = 0; k < all; ++k) {
         const int i = rows[k];
         RowModel(i, c, G.middleRows(2 * k, 2), L.middleRows(2 * k, 2), r.segment(2 * k, 2));
@@ -216,22 +228,12 @@ class Analyser {
             continue;
           }
         }
-        kept.push_back(k);
+        b.rows.push_back(i);
       }
-      if (kept.empty()) continue;
-      const int n = static_cast<int>(kept.size());
-      b.G.resize(2 * n, c.count);
-      b.L.resize(2 * n, 2);
-      b.r.resize(2 * n);
-      b.sd.resize(2 * n);
-      for (int m = 0; m < n; ++m) {
-        const int k = kept[m];
-        b.rows.push_back(rows[k]);
-        b.G.middleRows(2 * m, 2) = G.middleRows(2 * k, 2);
-        b.L.middleRows(2 * m, 2) = L.middleRows(2 * k, 2);
-        b.r.segment<2>(2 * m) = r.segment<2>(2 * k);
-        b.sd.segment<2>(2 * m) = SigmaOf(rows[k]);
-      }
+      if (b.rows.empty()) continue;
+      b.sd.resize(2 * static_cast<int>(b.rows.size()));
+      for (std::size_t m = 0; m < b.rows.size(); ++m)
+        b.sd.segment<2>(2 * static_cast<int>(m)) = SigmaOf(b.rows[m]);
       AddWalk(key.first, &b);
       blocks.push_back(std::move(b));
     }
@@ -268,10 +270,10 @@ class Analyser {
   }
 
   // Passport priors (one whitened row each) and the mean-gamma gauge (one row over every gamma),
-  // as the joint fit has them.
+  // as the joint fit has them; both on the angle columns only.
   struct Constraints {
     std::vector<Prior> priors;
-    VectorXd gauge_row;  // empty: no gauge
+    VectorXd gauge_row;  // over the angles; empty: no gauge
     double gauge_b = 0.0;
   };
   Constraints ConstraintsOf(const Columns& c) const {
@@ -292,7 +294,7 @@ class Analyser {
     }
     if (!gamma_prior && !c.label_first.empty()) {
       const double nl = static_cast<double>(c.label_first.size());
-      out.gauge_row = VectorXd::Zero(c.count);
+      out.gauge_row = VectorXd::Zero(c.angles);
       double mean = 0.0;
       for (const auto& [label, first] : c.label_first) {
         mean += in_.angles.AnglesRad(label)[kGamma] / nl;
@@ -303,62 +305,134 @@ class Analyser {
     return out;
   }
 
-  void RunGroup(const std::vector<std::string>& gyros) {
-    const Columns c = LayoutOf(gyros);
-    if (c.count > kMaxGlobalColumns) {
-      out_->diagnostics = false;
-      Note(fmt::format("{} global parameters: per-row diagnostics skipped", c.count));
-    }
-    std::vector<StartBlock> blocks = BlocksOf(gyros, c);
-    const Constraints cons = ConstraintsOf(c);
+  // A start block whitened, its w0 eliminated: the normal matrix over [gyro | angles] is
+  // Ag^T Ag - (Al^T Ag)^T Ml_inv (Al^T Ag).
+  struct Whitened {
+    MatrixXd Ag, Al;
+    VectorXd b;
+    Eigen::Matrix2d Ml_inv;
+  };
+  Whitened WhitenBlock(const StartBlock& b, const Columns& c) const {
+    const int n = static_cast<int>(b.rows.size());
+    MatrixXd G(2 * n, c.gyro_size[b.gyro] + c.angles), L(2 * n, 2);
+    VectorXd r(2 * n);
+    for (int m = 0; m < n; ++m)
+      RowModel(b.rows[m], c, G.middleRows(2 * m, 2), L.middleRows(2 * m, 2), r.segment(2 * m, 2));
+    Whitened w;
+    w.Ag = b.Whiten(G);
+    w.Al = b.Whiten(L);
+    w.b = b.Whiten(r);
+    w.Ml_inv = (w.Al.transpose() * w.Al).inverse();
+    return w;
+  }
+  // A gyro after its blocks: its normal equations [Ngg Nga; Nag Naa] x = [rg; ra], and the
+  // pseudo-inverse of Ngg that eliminates it.
+  struct GyroSystem {
+    MatrixXd Ngg, Nga, Ngg_pinv;
+    VectorXd rg;
+    int rank = 0;
+  };
+
+  // The generalised least-squares solution by elimination, chi2, dof and the row diagnostics.
+  // For a positive semi-definite N = [A B; B^T D], range(B) lies in range(A), so
+  // rank(N) = rank(A) + rank(D - B^T A^+ B), and the blocks below form a generalised inverse of
+  // N, under which the hat matrix (leverages, residual covariances) does not depend on the choice.
+  void Solve(const Columns& c, const std::vector<StartBlock>& blocks, const Constraints& cons) {
+    const int A = c.angles;
     const int gauge = cons.gauge_row.size() ? 1 : 0;
-    const int P = c.count;
-    MatrixXd N = MatrixXd::Zero(P, P);
-    VectorXd rhs = VectorXd::Zero(P);
-    struct Whitened {
-      MatrixXd Ag, Al;
-      VectorXd b;
-      Eigen::Matrix2d Ml_inv;
-    };
-    std::vector<Whitened> wb(blocks.size());
+    std::vector<GyroSystem> gyro(c.gyro_size.size());
+    for (size_t g = 0; g < gyro.size(); ++g) {
+      const int p = c.gyro_size[g];
+      gyro[g].Ngg = MatrixXd::Zero(p, p);
+      gyro[g].Nga = MatrixXd::Zero(p, A);
+      gyro[g].rg = VectorXd::Zero(p);
+    }
+    MatrixXd Saa = MatrixXd::Zero(A, A);
+    VectorXd ra = VectorXd::Zero(A);
+    VectorXd diag_a = VectorXd::Zero(A);  // Saa's diagonal before the gyros are eliminated
     int comps = 0;
     for (size_t k = 0; k < blocks.size(); ++k) {
-      Whitened& w = wb[k];
-      w.Ag = blocks[k].Whiten(blocks[k].G);
-      w.Al = blocks[k].Whiten(blocks[k].L);
-      w.b = blocks[k].Whiten(blocks[k].r);
-      w.Ml_inv = (w.Al.transpose() * w.Al).inverse();
-      const MatrixXd AlAg = w.Al.transpose() * w.Ag;  // 2 x P
-      N += w.Ag.transpose() * w.Ag - AlAg.transpose() * w.Ml_inv * AlAg;
-      rhs += w.Ag.transpose() * w.b - AlAg.transpose() * (w.Ml_inv * (w.Al.transpose() * w.b));
+      const Whitened w = WhitenBlock(blocks[k], c);
+      const MatrixXd AlAg = w.Al.transpose() * w.Ag;  // 2 x (p + A)
+      const MatrixXd N = w.Ag.transpose() * w.Ag - AlAg.transpose() * w.Ml_inv * AlAg;
+      const VectorXd rhs =
+          w.Ag.transpose() * w.b - AlAg.transpose() * (w.Ml_inv * (w.Al.transpose() * w.b));
+      GyroSystem& s = gyro[blocks[k].gyro];
+      const int p = static_cast<int>(s.rg.size());
+      s.Ngg += N.topLeftCorner(p, p);
+      s.Nga += N.topRightCorner(p, A);
+      s.rg += rhs.head(p);
+      Saa += N.bottomRightCorner(A, A);
+      ra += rhs.tail(A);
+      if (A) diag_a += N.bottomRightCorner(A, A).diagonal();
       comps += static_cast<int>(w.b.size());
     }
-    for (const Prior& p : cons.priors) {
-      N(p.column, p.column) += p.a * p.a;
-      rhs(p.column) += p.a * p.b;
-    }
-    const int prior_rows = static_cast<int>(cons.priors.size());
-    if (gauge) {
-      N += cons.gauge_row * cons.gauge_row.transpose();
-      rhs += cons.gauge_row * cons.gauge_b;
-    }
     int rank = 0;
-    const MatrixXd Sigma = P ? PseudoInverse(N, &rank) : MatrixXd();
-    const VectorXd delta = P ? VectorXd(Sigma * rhs) : VectorXd();
+    for (GyroSystem& s : gyro) {
+      s.Ngg_pinv = PseudoInverse(s.Ngg, &s.rank);
+      rank += s.rank;
+      if (A == 0) continue;
+      const MatrixXd PN = s.Ngg_pinv * s.Nga;  // p x A
+      Saa -= s.Nga.transpose() * PN;
+      ra -= PN.transpose() * s.rg;
+    }
+    for (const Prior& p : cons.priors) {
+      Saa(p.column, p.column) += p.a * p.a;
+      ra(p.column) += p.a * p.b;
+      diag_a(p.column) += p.a * p.a;
+    }
+    if (gauge) {
+      Saa += cons.gauge_row * cons.gauge_row.transpose();
+      ra += cons.gauge_row * cons.gauge_b;
+      diag_a += cons.gauge_row.cwiseAbs2();
+    }
+    Saa = 0.5 * (Saa + Saa.transpose());  // the subtractions' round-off
+    int rank_a = 0;
+    const MatrixXd Sigma_aa = A ? PseudoInverse(Saa, &rank_a, &diag_a) : MatrixXd();
+    rank += rank_a;
+    const VectorXd delta_a = A ? VectorXd(Sigma_aa * ra) : VectorXd();
+    std::vector<VectorXd> delta_g(gyro.size());
+    for (size_t g = 0; g < gyro.size(); ++g)
+      delta_g[g] =
+          gyro[g].Ngg_pinv * (A ? VectorXd(gyro[g].rg - gyro[g].Nga * delta_a) : gyro[g].rg);
 
     double chi2 = 0.0;
-    for (const Prior& p : cons.priors) chi2 += std::pow(p.b - p.a * delta(p.column), 2);
-    if (gauge) chi2 += std::pow(cons.gauge_b - cons.gauge_row.dot(delta), 2);
+    for (const Prior& p : cons.priors) chi2 += std::pow(p.b - p.a * delta_a(p.column), 2);
+    if (gauge) chi2 += std::pow(cons.gauge_b - cons.gauge_row.dot(delta_a), 2);
+    // Each gyro's covariance of [its columns | angles], built when its first block needs it.
+    std::vector<MatrixXd> local(gyro.size());
     for (size_t k = 0; k < blocks.size(); ++k) {
-      const Whitened& w = wb[k];
+      const Whitened w = WhitenBlock(blocks[k], c);
+      const int g = blocks[k].gyro;
+      VectorXd delta(w.Ag.cols());
+      delta << delta_g[g], delta_a;
       const VectorXd rest = w.b - w.Ag * delta;
       const Eigen::Vector2d dl = w.Ml_inv * (w.Al.transpose() * rest);
       const VectorXd e = rest - w.Al * dl;
       chi2 += e.squaredNorm();
-      if (out_->diagnostics) RowDiagnostics(blocks[k], w.Ag, w.Al, w.Ml_inv, Sigma, e);
+      if (!out_->diagnostics) continue;
+      if (!local[g].size()) local[g] = LocalCovariance(gyro[g], Sigma_aa);
+      RowDiagnostics(blocks[k], w.Ag, w.Al, w.Ml_inv, local[g], e);
     }
     out_->chi2 += chi2;
-    out_->dof += comps + prior_rows + gauge - rank - 2 * static_cast<int>(blocks.size());
+    out_->dof += comps + static_cast<int>(cons.priors.size()) + gauge - rank -
+                 2 * static_cast<int>(blocks.size());
+  }
+
+  // The covariance of [gyro | angles] from the elimination:
+  //   S_aa = Sigma_aa, S_ga = -Ngg^+ Nga S_aa, S_gg = Ngg^+ + Ngg^+ Nga S_aa Nag Ngg^+.
+  static MatrixXd LocalCovariance(const GyroSystem& s, const MatrixXd& Sigma_aa) {
+    const int p = static_cast<int>(s.rg.size());
+    const int A = static_cast<int>(Sigma_aa.rows());
+    MatrixXd S(p + A, p + A);
+    if (A == 0) return s.Ngg_pinv;
+    const MatrixXd PN = s.Ngg_pinv * s.Nga;
+    const MatrixXd Sga = -PN * Sigma_aa;
+    S.topLeftCorner(p, p) = s.Ngg_pinv - Sga * PN.transpose();
+    S.topRightCorner(p, A) = Sga;
+    S.bottomLeftCorner(A, p) = Sga.transpose();
+    S.bottomRightCorner(A, A) = Sigma_aa;
+    return S;
   }
 
   // Per row: v = C^-1 e (the dual residual), its covariance C^-1 - C^-1 G Sigma G^T C^-1 with
@@ -378,7 +452,8 @@ class Analyser {
     MatrixXd A(Ag.rows(), P + 2);
     A << Ag, Al;
     const MatrixXd Ac = b.Dual(A);  // C^-1 G (whitened columns brought back: L^-T L^-1 G)
-    const VectorXd v = b.Dual(e);   // C^-1 (r - G delta)
+    const MatrixXd AcS = Ac * S;
+    const VectorXd v = b.Dual(e);  // C^-1 (r - G delta)
     // diag blocks of C^-1.
     const int n = static_cast<int>(b.rows.size());
     MatrixXd Cinv_rows;
@@ -389,8 +464,7 @@ class Analyser {
         Ci = Cinv_rows.block<2, 2>(2 * k, 2 * k);
       else
         Ci = b.sd.segment<2>(2 * k).cwiseAbs2().cwiseInverse().asDiagonal();
-      const MatrixXd ak = Ac.middleRows(2 * k, 2);
-      const Eigen::Matrix2d V = Ci - ak * S * ak.transpose();
+      const Eigen::Matrix2d V = Ci - AcS.middleRows(2 * k, 2) * Ac.middleRows(2 * k, 2).transpose();
       const Eigen::Vector2d vk = v.segment<2>(2 * k);
       RowResidual& rr = out_->rows[b.rows[k]];
       Eigen::Vector2d z, lev;

@@ -9,9 +9,10 @@
 // Per row: the standardized residual, the leverage, and the outlier-shift statistic (the fall of
 // chi2 when the row gets a free offset, with the deleted residual as the offset).
 //
-// The starts' drifts w0 are eliminated block by block (Schur complement), so the cost is linear
-// in the rows and starts; the global part (gyro parameters and stand angles) is dense and capped
-// at kMaxGlobalColumns columns, beyond which only chi2 and dof are given.
+// The starts' drifts w0 are eliminated block by block (Schur complement), then each gyro's own
+// parameters, so the cost is linear in the rows, starts and gyros: the only dense matrix is the
+// estimated stand angles' (shared by every gyro), capped at kMaxGlobalColumns columns, beyond
+// which only chi2 and dof are given.
 #pragma once
 
 #include <optional>

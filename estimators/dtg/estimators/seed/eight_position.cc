@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 #include <tuple>
+#include <unordered_map>
 
 #include "dtg/dtg_model.h"
 #include "dtg/error.h"
@@ -39,19 +40,37 @@ std::vector<std::string> GyroIds(const MeasurementSet& set) {
   return ids;
 }
 
+std::vector<GyroRows> RowsByGyro(const MeasurementSet& set) {
+  std::vector<GyroRows> out;
+  std::unordered_map<std::string, std::size_t> index;
+  for (std::size_t i = 0; i < set.rows.size(); ++i) {
+    const auto [it, fresh] = index.try_emplace(set.rows[i].gyro, out.size());
+    if (fresh) out.push_back({set.rows[i].gyro, {}});
+    out[it->second].rows.push_back(static_cast<int>(i));
+  }
+  return out;
+}
+
 EightPositionProblem BuildEightPositionProblem(const MeasurementSet& set, const std::string& gyro,
                                                const StandPassport& passport, const Site& site) {
+  GyroRows rows{gyro, {}};
+  for (std::size_t i = 0; i < set.rows.size(); ++i)
+    if (set.rows[i].gyro == gyro) rows.rows.push_back(static_cast<int>(i));
+  return BuildEightPositionProblem(set, rows, passport, site);
+}
+
+EightPositionProblem BuildEightPositionProblem(const MeasurementSet& set, const GyroRows& gyro,
+                                               const StandPassport& passport, const Site& site) {
   EightPositionProblem p;
-  p.gyro = gyro;
+  p.gyro = gyro.gyro;
   const Eigen::Vector3d w_g_deg_h = site.EarthRate_g_deg_h();
 
   // Average repeated rows of one (start, position, base azimuth).
   std::map<std::tuple<std::string, std::string, double>, int> index;
   std::map<std::string, int> start_index;
   std::vector<Eigen::Vector2d> var_sum;
-  for (size_t row_index = 0; row_index < set.rows.size(); ++row_index) {
+  for (const int row_index : gyro.rows) {
     const MeasurementRow& r = set.rows[row_index];
-    if (r.gyro != gyro) continue;
     const auto key = std::make_tuple(r.start, r.position, Wrap360(r.base_azimuth_deg));
     auto it = index.find(key);
     if (it == index.end()) {
@@ -75,7 +94,7 @@ EightPositionProblem BuildEightPositionProblem(const MeasurementSet& set, const 
     o.set_rows.push_back(static_cast<int>(row_index));
   }
   if (p.observations.empty())
-    ThrowBadInput("seed.gyro", set.source + ": no rows for gyro '" + gyro + "'");
+    ThrowBadInput("seed.gyro", set.source + ": no rows for gyro '" + gyro.gyro + "'");
   p.has_sigmas = set.rows.front().sigma_J_mA.has_value();
   for (size_t i = 0; i < p.observations.size(); ++i) {
     PositionObservation& o = p.observations[i];
@@ -104,7 +123,7 @@ EightPositionProblem BuildEightPositionProblem(const MeasurementSet& set, const 
                       fmt::format("gyro '{}': the analytic and iterative methods need exactly two "
                                   "theta groups (e.g. 0 and 90 deg); the file has theta = {} deg. "
                                   "Use --method joint for other plans.",
-                                  gyro, list));
+                                  gyro.gyro, list));
   }
   if (std::fabs(std::cos(thetas[1] * kDegToRad)) > std::fabs(std::cos(thetas[0] * kDegToRad)))
     std::swap(thetas[0], thetas[1]);
@@ -144,7 +163,8 @@ EightPositionProblem BuildEightPositionProblem(const MeasurementSet& set, const 
           fmt::format("gyro '{}': theta = {:g} deg group has {} opposite-position pair(s) in one "
                       "start (found:{}); the seed's method needs two (phi and phi+180, e.g. "
                       "A/C and B/D){}",
-                      gyro, thetas[g], p.pairs[g].size(), have.empty() ? " none" : have, missing));
+                      gyro.gyro, thetas[g], p.pairs[g].size(), have.empty() ? " none" : have,
+                      missing));
     }
   }
   return p;

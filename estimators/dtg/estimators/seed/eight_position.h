@@ -58,10 +58,21 @@ struct EightPositionProblem {
 // Gyro ids in order of first appearance.
 std::vector<std::string> GyroIds(const MeasurementSet& set);
 
+// Each gyro's row indices into the set, gyros in order of first appearance: one pass over the
+// rows, so that work per gyro stays linear in the set however many gyros it holds.
+struct GyroRows {
+  std::string gyro;
+  std::vector<int> rows;
+};
+std::vector<GyroRows> RowsByGyro(const MeasurementSet& set);
+
 // Throws dtg::Error (unanswerable, exit 3) naming the positions when the structure is missing:
 // not exactly two theta groups, a position without its opposite in the same start, fewer than
 // two pairs in a group.
 EightPositionProblem BuildEightPositionProblem(const MeasurementSet& set, const std::string& gyro,
+                                               const StandPassport& passport, const Site& site);
+// The same from the gyro's rows (RowsByGyro).
+EightPositionProblem BuildEightPositionProblem(const MeasurementSet& set, const GyroRows& gyro,
                                                const StandPassport& passport, const Site& site);
 
 }  // namespace dtg
