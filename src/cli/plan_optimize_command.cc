@@ -99,7 +99,8 @@ int RunOptimize(const OptimizeOptions& o) {
                         {{"--out", o.out}, {"--json", o.json_out}, {"--svg", o.svg_out}});
   plan_opt::OptimizeRequest rq;
   rq.site = o.site.Resolve();
-  rq.passport = o.passport.empty() ? StandPassport{} : ReadPassportJson(o.passport);
+  rq.passport = o.passport.empty() ? StandPassport{} : ReadStandFile(o.passport);
+  rq.passport_source = o.passport;
   rq.gyro = hw::LoadSimGyro(o.gyro.empty() ? app::FindShippedData("gyros/table2.yaml") : o.gyro);
   std::string reference_path;
   rq.reference = ParseTestPlanYaml(app::LoadPlanText(o.reference, &reference_path), reference_path);
@@ -232,7 +233,9 @@ void RegisterPlanOptimize(CLI::App* plan, Action* action) {
   sub->add_option("--gyro", o->gyro,
                   "gyro description (dtg-gyro/1) with its noise; default data/gyros/table2.yaml");
   sub->add_option("--passport", o->passport,
-                  "stand passport JSON: nominal angles (deg) and, with sigmas, priors");
+                  "stand passport (dtg-stand-passport/1 JSON, or a kinematic stand truth .yaml): "
+                  "nominal angles (deg) and, with sigmas, priors. A free passport's unlisted "
+                  "positions count as ideal; a kinematic one predicts every reachable position");
   sub->add_flag("--fit-wh", o->fit_wh, "include the anisoelastic term wh (deg/h/g^2)");
   sub->add_flag("--estimate-passport", o->estimate_passport,
                 "the stand's angles are parameters too (passport sigmas are priors)");

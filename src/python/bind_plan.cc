@@ -89,7 +89,7 @@ py::dict OptimizePlan(const py::object& lat_deg, const py::object& max_stand_tim
                       double height_m) {
   plan_opt::OptimizeRequest rq;
   rq.site = SiteArg(lat_deg, height_m, site_arg);
-  rq.passport = PassportArg(passport_arg);
+  rq.passport = PassportArg(passport_arg, &rq.passport_source);
   rq.gyro = gyro_arg.is_none() ? hw::LoadSimGyro(app::FindShippedData("gyros/table2.yaml"))
                                : GyroArg(gyro_arg);
   std::string reference_path;

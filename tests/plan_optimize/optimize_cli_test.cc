@@ -40,6 +40,42 @@ TEST(PlanOptimizeCli, WritesAPlanThatPlanAndSimulateTake) {
   EXPECT_EQ(sim.exit_code, 0) << sim.err;
 }
 
+// A kinematic passport predicts every position of the search: the search's own evaluation of the
+// reference plan is then what `dtgcal plan` gives for it with that passport (plan design from the
+// joint fit's covariance, another path), and not what it gives on an ideal stand.
+TEST(PlanOptimizeCli, KinematicPassportPredictsTheSearchPositions) {
+  ScratchDir dir;
+  const std::string stand = kData + "examples/kinematic-stand.yaml";
+  auto optimize = [&](const std::vector<std::string>& extra, const std::string& json) {
+    std::vector<std::string> args = {"plan",         "optimize",
+                                     "--lat",        "55.75",
+                                     "--theta-deg",  "0,90",
+                                     "--phi-deg",    "0,90,180,270",
+                                     "--max-starts", "2",
+                                     "--restarts",   "2",
+                                     "--out",        dir.File(json + ".yaml"),
+                                     "--json",       dir.File(json)};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CommandResult r = RunDtgcal(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(ReadFile(dir.File(json)))["reference"]["parameters"];
+  };
+  const nlohmann::json with = optimize({"--passport", stand}, "k.json");
+  const nlohmann::json ideal = optimize({}, "i.json");
+  const CommandResult plan =
+      RunDtgcal({"plan", kData + "plans/eight-position.yaml", "--lat", "55.75", "--passport", stand,
+                 "--json", dir.File("p.json")});
+  ASSERT_EQ(plan.exit_code, 0) << plan.err;
+  const nlohmann::json p = nlohmann::json::parse(ReadFile(dir.File("p.json")))["parameters"];
+  for (const char* n : {"Kx", "Ky", "Kxy", "Kyx", "wgx", "wgy", "wkvx", "wkvy"}) {
+    const double a = with[n]["sigma"].get<double>(), b = p[n]["sigma"].get<double>();
+    EXPECT_NEAR(a, b, 1e-9 * b) << n;
+  }
+  // The stand's arcminutes move wgx's sigma by about 3e-4 of itself.
+  EXPECT_GT(std::abs(with["wgx"]["sigma"].get<double>() / ideal["wgx"]["sigma"].get<double>() - 1),
+            1e-4);
+}
+
 TEST(PlanOptimizeCli, BadInputExitsTwoWithNoOutput) {
   ScratchDir dir;
   const std::string out = dir.File("o.yaml");

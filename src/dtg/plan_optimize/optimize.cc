@@ -41,6 +41,15 @@ PlanScore ScoreOf(const InformationModel& model, const TestPlan& plan, const Pro
 
 }  // namespace
 
+StandPassport SearchPassport(const StandPassport& passport, const StandSpace& space,
+                             const std::string& source) {
+  if (!passport.kinematic) return passport;
+  std::vector<StandStop> stops;
+  for (const int xi : space.xi)
+    for (const int z : space.z) stops.push_back({PositionLabel(xi, z), 45.0 * xi, 45.0 * z});
+  return PassportAtPositions(passport, stops, source);
+}
+
 OptimizeOutcome OptimizePlan(const OptimizeRequest& rq) {
   if (rq.space.xi.empty() || rq.space.z.empty() || rq.space.azimuths_deg.empty())
     ThrowBadInput("cli.space", "the search space is empty (frame stops, platform stops, azimuths)");
@@ -50,8 +59,8 @@ OptimizeOutcome OptimizePlan(const OptimizeRequest& rq) {
     if (std::none_of(model_space.azimuths_deg.begin(), model_space.azimuths_deg.end(),
                      [&](double a) { return std::abs(a - s.base_azimuth_deg) < 1e-9; }))
       model_space.azimuths_deg.push_back(s.base_azimuth_deg);
-  const InformationModel model(rq.gyro, rq.passport, rq.site, model_space, rq.rules,
-                               rq.information);
+  const StandPassport passport = SearchPassport(rq.passport, model_space, rq.passport_source);
+  const InformationModel model(rq.gyro, passport, rq.site, model_space, rq.rules, rq.information);
   OptimizeOutcome out;
   out.names = model.GyroParameterNames();
   const int ng = model.GyroCount();
@@ -85,7 +94,7 @@ OptimizeOutcome OptimizePlan(const OptimizeRequest& rq) {
     if (!e && rq.information.fit_wh) {
       InformationOptions without_wh = rq.information;
       without_wh.fit_wh = false;
-      const InformationModel seed_model(rq.gyro, rq.passport, rq.site, model_space, rq.rules,
+      const InformationModel seed_model(rq.gyro, passport, rq.site, model_space, rq.rules,
                                         without_wh);
       e = seed_model.EvaluatePlan(rq.reference);
       if (e) {

@@ -16,7 +16,11 @@ namespace dtg::plan_opt {
 
 struct OptimizeRequest {
   sim::GyroDescription gyro;
+  // A free passport gives the angles (and, with sigmas, priors) of the positions it lists; the
+  // others are taken as ideal (no prior but --level-prior-arcsec). A kinematic one predicts every
+  // reachable position, its sigmas as priors (SearchPassport).
   StandPassport passport;
+  std::string passport_source;  // names the passport in messages
   Site site;
   InformationOptions information;
   StandSpace space;
@@ -59,6 +63,11 @@ struct OptimizeOutcome {
 // Throws dtg::Error (bad input) for a parameter name that is not a gyro parameter of the model,
 // a non-positive scale, target or budget, an empty space; (unanswerable) when no plan within
 // the budget determines every parameter or reaches the targets.
+// The passport of every reachable position of the search: a kinematic passport's prediction
+// (PassportAtPositions) at each grid stop, with its per-position sigmas; a free one as it is.
+StandPassport SearchPassport(const StandPassport& passport, const StandSpace& space,
+                             const std::string& source);
+
 OptimizeOutcome OptimizePlan(const OptimizeRequest& request);
 
 }  // namespace dtg::plan_opt
