@@ -133,6 +133,14 @@ TEST(PassportCli, RefusalsNameWhatIsWrong) {
                  "--out", dir.File("k.json")});
   EXPECT_EQ(prior.exit_code, 2);
   EXPECT_FALSE(FileExists(dir.File("k.json")));
+  // One azimuth without priors determines no stand: exit 3, no output, and the way out named is
+  // this command's own (priors or the kinematic model), not solve's --allow-unobservable.
+  const CommandResult free =
+      RunDtgcal({"passport", "estimate", g1, "--lat", "55.75", "--out", dir.File("k.json")});
+  EXPECT_EQ(free.exit_code, 3) << free.err;
+  EXPECT_NE(free.err.find("--level-prior-arcsec"), std::string::npos) << free.err;
+  EXPECT_EQ(free.err.find("--allow-unobservable"), std::string::npos) << free.err;
+  EXPECT_FALSE(FileExists(dir.File("k.json")));
   // A covariance that is not symmetric is refused when read.
   nlohmann::json bad = nlohmann::json::parse(R"({"format": "dtg-stand-passport/1",
       "positions": {"1A": {"alpha_deg": 0, "beta_deg": 0, "gamma_deg": 0}},

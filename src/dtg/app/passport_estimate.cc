@@ -133,6 +133,9 @@ PassportEstimate EstimatePassport(const PassportEstimateOptions& o) {
   // The kinematic model may determine what the free angles alone cannot (e.g. the common tilt
   // of each start): its own analysis (FitKinematicStand) decides, on the free fit's information.
   if (o.model == "kinematic") c.joint.allow_unobservable = true;
+  c.joint.unobservable_remedy =
+      "e.g. --level-prior-arcsec and --azimuth-prior-arcsec, or try --model kinematic; the "
+      "directions";
   out.fit = Calibrate(set, priors, *site, c);
   out.fit.site = SiteJson(*site);
 

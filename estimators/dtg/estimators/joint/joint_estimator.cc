@@ -453,7 +453,8 @@ std::string DescribeDirections(const std::vector<UnobservableDirection>& dirs,
     for (size_t i = 0; i < d.parameters.size() && i < 16; ++i) out += " " + d.parameters[i];
     if (d.parameters.size() > 16) out += fmt::format(" ... ({} parameters)", d.parameters.size());
     if (++shown >= 12) {
-      out += fmt::format("\n  ... {} direction(s) in all", dirs.size());
+      out += fmt::format("\n  ... {} direction(s) in all, {} of them {}, the others weak",
+                         dirs.size(), nulls, kind);
       break;
     }
   }
@@ -586,10 +587,9 @@ CalibrationResult JointCalibration(const MeasurementSet& set, const StandPasspor
     ThrowUnanswerable(
         "joint.unobservable",
         fmt::format("{}: the data cannot determine every requested parameter (Jacobian rank {} "
-                    "of {}); add positions, base azimuths or passport priors, hold the passport, "
-                    "or pass --allow-unobservable to get the result with this list:{}",
+                    "of {}); add positions, base azimuths or passport priors, {}:{}",
                     set.source.empty() ? "joint fit" : set.source, an.rank, an.columns,
-                    DescribeDirections(res.unobservable, o.null_threshold)),
+                    o.unobservable_remedy, DescribeDirections(res.unobservable, o.null_threshold)),
         Reason::kUnobservable);
   }
 

@@ -43,6 +43,10 @@ struct JointOptions {
   double loss_scale = 3.0;
   // Return a result (list in observability.unobservable, null sigmas) instead of exit 3.
   bool allow_unobservable = false;
+  // What the exit-3 message on unobservable directions suggests, after the data remedies: the
+  // command's own way out (solve: --allow-unobservable; passport estimate has none).
+  std::string unobservable_remedy =
+      "hold the passport, or pass --allow-unobservable to get the result with this list";
   // Relative singular value of the column-scaled Jacobian below which a direction is
   // unobservable (exit 3) / near-unobservable (listed only). Round-off sits near 1e-15; 1e-8
   // leaves seven orders of margin. 1e-3 flags directions whose sigma is inflated > 1000 times
