@@ -67,6 +67,7 @@ find_package(fmt REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
 include(StaticNumerics)
+include(Allocator)
 include(DtgPython)
 
 if(DTG_FUZZ OR DTG_TSAN)

@@ -14,5 +14,5 @@ foreach(src ${DTG_BENCHMARKS})
   # Synthetic scenarios come from the tests' support library (tests/support/test_support.h).
   target_link_libraries(${name} PRIVATE dtg_core dtg_sim dtg_estimators dtg_study dtg_hw dtg_allan
     dtg_plan_optimize dtg_test_support
-    benchmark::benchmark)
+    benchmark::benchmark dtg_allocator)  # the CLI's allocator (cmake/Allocator.cmake)
 endforeach()

@@ -12,6 +12,7 @@ PACKAGES=(
   libeigen3-dev libceres-dev libboost-dev libgeographiclib-dev
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libfmt-dev libspdlog-dev
   libsqlite3-dev libasio-dev libtbb-dev libgfortran-12-dev
+  libjemalloc-dev   # the dtgcal executable's allocator, with huge pages (cmake/Allocator.cmake)
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
   gnuplot-nox python3 python3-numpy python3-scipy clang-format
   python3-dev pybind11-dev python3-pybind11 python3-pytest python3-matplotlib   # src/python, tests/python
