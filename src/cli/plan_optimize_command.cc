@@ -6,6 +6,8 @@
 // within the stand time (issue 15): dtg/plan_optimize/. Registered under `plan`.
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -187,13 +189,22 @@ int RunOptimize(const OptimizeOptions& o) {
                    std::to_string(out.plan.PositionCount()));
   t += fmt::format("{:<10} {:>14} {:>14}\n", "starts", report.reference.plan.starts.size(),
                    out.plan.starts.size());
+  const double gain = report.json["optimize"]["gain"].get<double>();
   t += fmt::format(
-      "worst scaled sigma {:.4g} against {:.4g} for '{}': {:.1f} % lower ({} search, "
+      "worst scaled sigma {:.4g} against {:.4g} for '{}': {:.1f} % {} ({} search, "
       "{} evaluations)\n",
       report.json["optimize"]["worst_scaled_sigma"].get<double>(),
       report.json["optimize"]["reference_worst_scaled_sigma"].get<double>(), rq.reference.name,
-      100.0 * report.json["optimize"]["gain"].get<double>(), out.search.method,
+      100.0 * std::abs(gain), gain >= 0 ? "lower" : "higher", out.search.method,
       out.search.evaluations);
+  // The reference need not lie in the search space (its own order, dwells or stops): say so
+  // rather than call a worse plan optimised.
+  if (gain < 0)
+    t += fmt::format(
+        "note: no plan of this search space beats '{}' within the stand time (the reference's "
+        "order, dwells or stops are outside it, e.g. its travel); widen the space or keep the "
+        "reference\n",
+        rq.reference.name);
   t += fmt::format(
       "linear drift: worst scaled bias {:.4g} per deg/h/h (search order {:.4g}, "
       "reference {:.4g})\n",

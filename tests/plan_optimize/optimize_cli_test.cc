@@ -27,6 +27,14 @@ TEST(PlanOptimizeCli, WritesAPlanThatPlanAndSimulateTake) {
   EXPECT_LE(j["duration_s"].get<double>(), j["optimize"]["budget_s"].get<double>());
   EXPECT_NEAR(j["reference"]["worst_scaled_sigma"].get<double>(), 1.0, 1e-3);
   EXPECT_TRUE(ReadFile(dir.File("o.svg")).rfind("<svg", 0) == 0);
+  // In this small space the drift order costs two more index steps than the seed plan's, so at
+  // its stand time the dwells are shorter and the plan is worse: said as such, not as "lower".
+  const double gain = j["optimize"]["gain"].get<double>();
+  EXPECT_LT(gain, 0.0);
+  EXPECT_NE(r.out.find(" % higher"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("note: no plan of this search space beats 'eight-position'"),
+            std::string::npos)
+      << r.out;
   const CommandResult plan =
       RunDtgcal({"plan", dir.File("o.yaml"), "--lat", "55.75", "--json", dir.File("p.json")});
   ASSERT_EQ(plan.exit_code, 0) << plan.err;
