@@ -20,7 +20,7 @@ namespace dtg::cli {
 namespace {
 
 struct SimulateOptions {
-  std::string plan, gyro, passport, csv_out, truth_out, samples_out;
+  std::string plan, gyro, passport, csv_out, truth_out, samples_out, gyro_id;
   SiteOptions site;
   std::uint64_t seed = 1;
   std::string level = "samples";
@@ -35,7 +35,14 @@ int RunSimulate(const SimulateOptions& o) {
       {{"--csv", o.csv_out}, {"--truth-json", o.truth_out}, {"--samples-out", o.samples_out}});
   const Site site = o.site.Resolve();
   const TestPlan plan = ReadTestPlanYaml(o.plan);
-  const sim::GyroDescription gyro = sim::ReadGyroDescriptionYaml(o.gyro);
+  sim::GyroDescription gyro = sim::ReadGyroDescriptionYaml(o.gyro);
+  if (!o.gyro_id.empty()) {
+    // One gyro file for many simulated gyros (a production history for passport estimate).
+    if (o.gyro_id.find_first_of(",\"\r\n") != std::string::npos)
+      ThrowBadInput("cli.gyro-id", "--gyro-id '" + o.gyro_id +
+                                       "': an id is one CSV field (no comma, quote or line break)");
+    gyro.id = o.gyro_id;
+  }
   const StandPassport passport =
       o.passport.empty()
           ? StandPassport{}
@@ -87,6 +94,9 @@ void RegisterSimulate(CLI::App& app, Action* action) {
                   "stand passport JSON (dtg-stand-passport/1): orientation errors of each "
                   "position, deg; ideal stand when absent");
   o->site.Register(sub);
+  sub->add_option("--gyro-id", o->gyro_id,
+                  "the gyro's id in the CSV and the truth instead of the description's own (one "
+                  "description, many simulated gyros)");
   sub->add_option("--seed", o->seed, "seed of the random draws (unsigned 64-bit)")->default_val(1);
   sub->add_option("--csv", o->csv_out, "write the measurements CSV here")->required();
   sub->add_option("--truth-json", o->truth_out,

@@ -127,6 +127,34 @@ TEST(SimulateCli, PassportAndBaseAzimuthRoundTripThroughSolve) {
   EXPECT_FALSE(FileExists(d.File("x.csv")));
 }
 
+// One description, many gyros: --gyro-id names the simulated gyro, so that two sessions made
+// from one file are two gyros in one joint fit; an id that is not one CSV field is refused.
+TEST(SimulateCli, GyroIdNamesTheSimulatedGyro) {
+  ScratchDir d;
+  for (const char* id : {"SN-1", "SN-2"}) {
+    std::vector<std::string> a = Args(d, id, id[3] == '1' ? "1" : "2");
+    a.insert(a.end(), {"--gyro-id", id});
+    ASSERT_EQ(RunDtgcal(a).exit_code, 0) << id;
+    EXPECT_NE(ReadFile(d.File(std::string(id) + ".csv")).find("\n" + std::string(id) + ","),
+              std::string::npos)
+        << id;
+  }
+  const test::CommandResult r =
+      RunDtgcal({"solve", d.File("SN-1.csv"), d.File("SN-2.csv"), "--lat", "55.75", "--method",
+                 "joint", "--json", d.File("r.json")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(d.File("r.json")));
+  ASSERT_EQ(j["gyros"].size(), 2u);
+  EXPECT_EQ(j["gyros"][0]["id"], "SN-1");
+  EXPECT_EQ(j["gyros"][1]["id"], "SN-2");
+  std::vector<std::string> bad = Args(d, "bad", "3");
+  bad.insert(bad.end(), {"--gyro-id", "a,b"});
+  const test::CommandResult b = RunDtgcal(bad);
+  EXPECT_EQ(b.exit_code, 2);
+  EXPECT_NE(b.err.find("[cli.gyro-id]"), std::string::npos) << b.err;
+  EXPECT_FALSE(FileExists(d.File("bad.csv")));
+}
+
 TEST(SimulateCli, MissingLatitudeIsBadUsage) {
   ScratchDir d;
   const auto r =
