@@ -1,11 +1,9 @@
 #include "dtg/measurement_merge.h"
 
 #include <filesystem>
-#include <map>
 #include <set>
 
 #include "dtg/error.h"
-#include "dtg/text_number.h"
 
 namespace dtg {
 
@@ -23,14 +21,8 @@ MeasurementSet MergeMeasurementSets(const std::vector<NamedSet>& sets) {
   // Each set was validated alone; across sets a label must still be one stand position, and the
   // sigma columns all present or all absent. Checked here, where each row's own file is known
   // (the merged set's line numbers belong to different files).
-  struct Seen {
-    double theta, phi;
-    int line;
-    std::size_t set;
-  };
-  std::map<std::string, Seen> labels;
-  for (std::size_t k = 0; k < sets.size(); ++k) {
-    const NamedSet& s = sets[k];
+  LabelAngleCheck labels;
+  for (const NamedSet& s : sets) {
     if (!names.insert(s.name).second)
       ThrowBadInput("cli.duplicate-source",
                     "two inputs are both called '" + s.name +
@@ -44,15 +36,7 @@ MeasurementSet MergeMeasurementSets(const std::vector<NamedSet>& sets) {
     bool default_gyro = true;
     for (const MeasurementRow& r : s.set.rows) default_gyro = default_gyro && r.gyro == "gyro";
     for (MeasurementRow r : s.set.rows) {
-      auto [it, inserted] = labels.try_emplace(r.position, Seen{r.theta_deg, r.phi_deg, r.line, k});
-      if (!inserted && (it->second.theta != r.theta_deg || it->second.phi != r.phi_deg))
-        ThrowBadInput("csv.label-angles",
-                      Where(s.set.source, r.line, 0) + ": position '" + r.position +
-                          "' has theta_deg=" + FormatDouble(r.theta_deg) +
-                          ", phi_deg=" + FormatDouble(r.phi_deg) + " but " +
-                          Where(sets[it->second.set].set.source, it->second.line, 0) +
-                          " gave it theta_deg=" + FormatDouble(it->second.theta) + ", phi_deg=" +
-                          FormatDouble(it->second.phi) + " (one label is one stand position)");
+      labels.Add(r, s.set.source);
       r.start = s.name + "/" + r.start;
       if (default_gyro) r.gyro = s.name;
       out.rows.push_back(std::move(r));

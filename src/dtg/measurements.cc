@@ -49,27 +49,28 @@ const std::vector<const char*> kRequired = {"start",   "position", "theta_deg",
 
 void ValidateMeasurementSet(const MeasurementSet& set) {
   if (set.rows.empty()) ThrowBadInput("csv.empty", set.source + ": no measurement rows");
-  struct Seen {
-    double theta, phi;
-    int line;
-  };
-  std::map<std::string, Seen> labels;
+  LabelAngleCheck labels;
   const bool sigmas = set.rows.front().sigma_J_mA.has_value();
   for (const MeasurementRow& r : set.rows) {
-    // Only on error: with many merged sources set.source is long.
-    const auto where = [&] { return Where(set.source, r.line, 0); };
     if (r.sigma_J_mA.has_value() != sigmas)
-      ThrowBadInput("csv.sigma", where() + ": sigma_Jx_mA/sigma_Jy_mA given on some rows only");
-    auto [it, inserted] = labels.emplace(r.position, Seen{r.theta_deg, r.phi_deg, r.line});
-    if (!inserted && (it->second.theta != r.theta_deg || it->second.phi != r.phi_deg))
-      ThrowBadInput("csv.label-angles", where() + ": position '" + r.position +
-                                            "' has theta_deg=" + FormatDouble(r.theta_deg) +
-                                            ", phi_deg=" + FormatDouble(r.phi_deg) + " but line " +
-                                            std::to_string(it->second.line) +
-                                            " gave it theta_deg=" + FormatDouble(it->second.theta) +
-                                            ", phi_deg=" + FormatDouble(it->second.phi) +
-                                            " (one label is one stand position)");
+      ThrowBadInput("csv.sigma", Where(set.source, r.line, 0) +
+                                     ": sigma_Jx_mA/sigma_Jy_mA given on some rows only");
+    labels.Add(r, set.source);
   }
+}
+
+void LabelAngleCheck::Add(const MeasurementRow& r, const std::string& source) {
+  const auto [it, inserted] =
+      seen_.try_emplace(r.position, Seen{r.theta_deg, r.phi_deg, r.line, &source});
+  const Seen& s = it->second;
+  if (inserted || (s.theta_deg == r.theta_deg && s.phi_deg == r.phi_deg)) return;
+  const std::string other =
+      s.source == &source ? "line " + std::to_string(s.line) : Where(*s.source, s.line, 0);
+  ThrowBadInput("csv.label-angles",
+                Where(source, r.line, 0) + ": position '" + r.position + "' has theta_deg=" +
+                    FormatDouble(r.theta_deg) + ", phi_deg=" + FormatDouble(r.phi_deg) + " but " +
+                    other + " gave it theta_deg=" + FormatDouble(s.theta_deg) +
+                    ", phi_deg=" + FormatDouble(s.phi_deg) + " (one label is one stand position)");
 }
 
 MeasurementSet ParseMeasurementsCsv(const std::string& text, const std::string& source) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -62,5 +63,22 @@ std::vector<StandStop> StandStopsOf(const MeasurementSet& set);
 // Checks the cross-row rules (labels with one (theta, phi), sigmas on all rows or none) of a set
 // made in memory; the reader applies it too.
 void ValidateMeasurementSet(const MeasurementSet& set);
+
+// One label, one stand position, over the rows added so far (of one set or of several): throws
+// dtg::Error csv.label-angles (bad input) naming the row and where the label got other angles,
+// "line N" within one source, "FILE:N" across sources. Sources are kept by pointer: they must
+// outlive the check.
+class LabelAngleCheck {
+ public:
+  void Add(const MeasurementRow& row, const std::string& source);
+
+ private:
+  struct Seen {
+    double theta_deg, phi_deg;
+    int line;
+    const std::string* source;
+  };
+  std::map<std::string, Seen> seen_;
+};
 
 }  // namespace dtg
