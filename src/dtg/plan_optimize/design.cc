@@ -19,6 +19,8 @@ StandSpace FullStandSpace(std::vector<double> azimuths_deg) {
   return s;
 }
 
+StandStop GridStop(int xi, int z) { return {PositionLabel(xi, z), 45.0 * xi, 45.0 * z}; }
+
 std::string PositionLabel(int xi, int z) {
   if ((xi == 0 || xi == 2) && z % 2 == 0)
     return std::string(1, xi == 0 ? '1' : '2') + static_cast<char>('A' + z / 2);

@@ -52,6 +52,8 @@ struct Design {
 // "1A".."2D" for the seed's positions (theta 0 / 90 deg, phi 0/90/180/270 deg), else
 // "t45p135" ("tm45p0" for theta = -45 deg): one label per angle pair.
 std::string PositionLabel(int xi, int z);
+// The grid position (xi, z) as a stop of the drives: its label, theta = 45 xi, phi = 45 z deg.
+StandStop GridStop(int xi, int z);
 
 TestPlan ToTestPlan(const Design& d, const StandSpace& space, const VisitRules& rules,
                     const std::string& name);

@@ -75,7 +75,7 @@ InformationModel::InformationModel(const sim::GyroDescription& gyro, const Stand
     // d(angles)/d(minimal set) of every position of the grid, once (kinematic_stand.h).
     std::vector<StandStop> stops;
     for (int xi = hw::kXiIndexMin; xi <= hw::kXiIndexMax; ++xi)
-      for (int z = 0; z < kZ; ++z) stops.push_back({PositionLabel(xi, z), 45.0 * xi, 45.0 * z});
+      for (int z = 0; z < kZ; ++z) stops.push_back(GridStop(xi, z));
     kinematic_ = MinimalKinematicSet(stops);
     const Eigen::MatrixXd H = kinematic_.Jacobian(stops);
     label_jacobian_.resize(stops.size());
@@ -148,7 +148,7 @@ InformationModel::StandMap InformationModel::StandOf(const std::vector<Visit>& v
   std::vector<StandStop> stops;
   for (const auto& [id, map] : m.labels) {
     const int xi = id / kZ + hw::kXiIndexMin, z = id % kZ;
-    stops.push_back({PositionLabel(xi, z), 45.0 * xi, 45.0 * z});
+    stops.push_back(GridStop(xi, z));
   }
   const KinematicParameterization set = MinimalKinematicSet(stops);
   std::vector<int> subset;  // columns of the grid's set

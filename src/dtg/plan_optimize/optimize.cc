@@ -46,7 +46,7 @@ StandPassport SearchPassport(const StandPassport& passport, const StandSpace& sp
   if (!passport.kinematic) return passport;
   std::vector<StandStop> stops;
   for (const int xi : space.xi)
-    for (const int z : space.z) stops.push_back({PositionLabel(xi, z), 45.0 * xi, 45.0 * z});
+    for (const int z : space.z) stops.push_back(GridStop(xi, z));
   return PassportAtPositions(passport, stops, source);
 }
 

@@ -60,14 +60,14 @@ struct OptimizeOutcome {
   DriftScore drift_before_order;  // the search's own order
 };
 
-// Throws dtg::Error (bad input) for a parameter name that is not a gyro parameter of the model,
-// a non-positive scale, target or budget, an empty space; (unanswerable) when no plan within
-// the budget determines every parameter or reaches the targets.
 // The passport of every reachable position of the search: a kinematic passport's prediction
 // (PassportAtPositions) at each grid stop, with its per-position sigmas; a free one as it is.
 StandPassport SearchPassport(const StandPassport& passport, const StandSpace& space,
                              const std::string& source);
 
+// Throws dtg::Error (bad input) for a parameter name that is not a gyro parameter of the model,
+// a non-positive scale, target or budget, an empty space; (unanswerable) when no plan within
+// the budget determines every parameter or reaches the targets.
 OptimizeOutcome OptimizePlan(const OptimizeRequest& request);
 
 }  // namespace dtg::plan_opt
