@@ -4,7 +4,7 @@
 # for the first time, and on this class of VM each 4 KiB page fault costs 10-25 us; with glibc's
 # malloc (which only madvises huge pages under GLIBC_TUNABLES=glibc.malloc.hugetlb=1, read at
 # start-up, so a process cannot set it for itself) 10,000 gyros take 3.3 s, with jemalloc's huge
-# pages 2.1-2.5 s (docs/benchmarks.md). Libraries and the Python module keep the host's malloc:
+# pages 1.9-2.4 s on 2 threads (docs/benchmarks.md). Libraries and the Python module keep the host's malloc:
 # an allocator is the executable's choice. Off under the sanitizers and the fuzzers, which bring
 # their own allocator.
 include_guard(GLOBAL)
@@ -24,7 +24,6 @@ if(NOT DTG_JEMALLOC_ARCHIVE)
   message(STATUS "dtgcal: libjemalloc_pic.a not found (libjemalloc-dev): glibc's malloc")
   return()
 endif()
-find_package(Threads REQUIRED)
 target_sources(dtg_allocator INTERFACE ${CMAKE_SOURCE_DIR}/src/allocator/jemalloc_conf.cc)
+# Threads::Threads: found by the top-level CMakeLists.txt.
 target_link_libraries(dtg_allocator INTERFACE ${DTG_JEMALLOC_ARCHIVE} Threads::Threads ${CMAKE_DL_LIBS})
-target_compile_definitions(dtg_allocator INTERFACE DTG_JEMALLOC=1)

@@ -424,8 +424,8 @@ class Analyser {
   static MatrixXd LocalCovariance(const GyroSystem& s, const MatrixXd& Sigma_aa) {
     const int p = static_cast<int>(s.rg.size());
     const int A = static_cast<int>(Sigma_aa.rows());
-    MatrixXd S(p + A, p + A);
     if (A == 0) return s.Ngg_pinv;
+    MatrixXd S(p + A, p + A);
     const MatrixXd PN = s.Ngg_pinv * s.Nga;
     const MatrixXd Sga = -PN * Sigma_aa;
     S.topLeftCorner(p, p) = s.Ngg_pinv - Sga * PN.transpose();
