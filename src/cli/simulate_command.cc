@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "cli_common.h"
 #include "dtg/app/output_paths.h"
@@ -20,7 +21,8 @@ namespace dtg::cli {
 namespace {
 
 struct SimulateOptions {
-  std::string plan, gyro, passport, csv_out, truth_out, samples_out, gyro_id;
+  std::string plan, gyro, passport, csv_out, truth_out, samples_out;
+  std::optional<std::string> gyro_id;
   SiteOptions site;
   std::uint64_t seed = 1;
   std::string level = "samples";
@@ -36,12 +38,13 @@ int RunSimulate(const SimulateOptions& o) {
   const Site site = o.site.Resolve();
   const TestPlan plan = ReadTestPlanYaml(o.plan);
   sim::GyroDescription gyro = sim::ReadGyroDescriptionYaml(o.gyro);
-  if (!o.gyro_id.empty()) {
+  if (o.gyro_id) {
     // One gyro file for many simulated gyros (a production history for passport estimate).
-    if (o.gyro_id.find_first_of(",\"\r\n") != std::string::npos)
-      ThrowBadInput("cli.gyro-id", "--gyro-id '" + o.gyro_id +
-                                       "': an id is one CSV field (no comma, quote or line break)");
-    gyro.id = o.gyro_id;
+    if (o.gyro_id->empty() || o.gyro_id->find_first_of(",\"\r\n") != std::string::npos)
+      ThrowBadInput("cli.gyro-id",
+                    "--gyro-id '" + *o.gyro_id +
+                        "': an id is one non-empty CSV field (no comma, quote or line break)");
+    gyro.id = *o.gyro_id;
   }
   const StandPassport passport =
       o.passport.empty()

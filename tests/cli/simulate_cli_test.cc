@@ -153,6 +153,11 @@ TEST(SimulateCli, GyroIdNamesTheSimulatedGyro) {
   EXPECT_EQ(b.exit_code, 2);
   EXPECT_NE(b.err.find("[cli.gyro-id]"), std::string::npos) << b.err;
   EXPECT_FALSE(FileExists(d.File("bad.csv")));
+  bad.back() = "";  // given empty: refused, not taken as absent
+  const test::CommandResult e = RunDtgcal(bad);
+  EXPECT_EQ(e.exit_code, 2);
+  EXPECT_NE(e.err.find("[cli.gyro-id]"), std::string::npos) << e.err;
+  EXPECT_FALSE(FileExists(d.File("bad.csv")));
 }
 
 TEST(SimulateCli, MissingLatitudeIsBadUsage) {
