@@ -36,10 +36,15 @@ void PrintReportFiles(const report::ReportFiles& f);  // report_command.cc
 namespace {
 
 int RunCertify(const CertifyOptions& o) {
-  std::vector<app::NamedPath> inputs = RunInputs(o.run);
-  inputs.push_back({"--passport", o.passport});
-  app::CheckOutputPaths(inputs,
-                        {{"--archive", o.run.archive}, {"--csv", o.csv}, {"--json", o.json}});
+  app::CertifyRequest c;
+  c.run = o.run;
+  c.csv_file = o.csv;
+  c.json_file = o.json;
+  c.passport_file = o.passport;
+  c.ideal_stand = o.ideal_stand;
+  c.method = o.method;
+  c.fit = o.fit.Request();
+  c.Validate();
   // The certificate's targets are checked before the run, so a session measured for an hour does
   // not end in a refused report. The session is known once the run has named it.
   report::ReportRequest report;
@@ -50,16 +55,6 @@ int RunCertify(const CertifyOptions& o) {
   if ((!o.spec.empty() || o.no_pdf) && o.report_dir.empty())
     ThrowBadInput("cli.usage", "--spec and --no-pdf go with --report DIR");
   if (!o.report_dir.empty()) report::CheckReportTargets(report);
-  app::CertifyOptions c;
-  c.run = o.run;
-  c.csv_file = o.csv;
-  c.json_file = o.json;
-  c.passport_file = o.passport;
-  c.ideal_stand = o.ideal_stand;
-  if (o.ideal_stand && !o.passport.empty())
-    ThrowBadInput("cli.usage", "--ideal-stand and --passport exclude each other");
-  o.fit.ApplyTo(&c.calibration);
-  c.calibration.method = *MethodFromName(o.method);
   TerminalPrompt prompt;
   app::CertifyHooks hooks;
   hooks.run = TerminalRunHooks(&prompt);

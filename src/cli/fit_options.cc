@@ -1,13 +1,6 @@
 #include "fit_options.h"
 
-#include <algorithm>
-#include <string>
-#include <thread>
-#include <vector>
-
-#include "dtg/error.h"
-#include "dtg/passport_priors.h"
-#include "dtg/units.h"
+#include <optional>
 
 namespace dtg::cli {
 
@@ -36,31 +29,16 @@ void FitOptions::Register(CLI::App* app, bool priors) {
                   "without a passport sigma (it also fixes the gauge)");
 }
 
-void FitOptions::ApplyTo(CalibrationOptions* options) const {
-  if (!(consistency_alpha > 0.0 && consistency_alpha < 1.0))
-    ThrowBadInput("cli.consistency-alpha", "--consistency-alpha must lie in (0, 1), e.g. 1e-3");
-  options->gate.alpha = consistency_alpha;
-  options->gate.accept_inconsistent = accept_inconsistent;
-  if (drift_walk_deg_h_rth != -1.0) {  // given
-    if (!(drift_walk_deg_h_rth >= 0.0 && drift_walk_deg_h_rth < 100.0))
-      ThrowBadInput("cli.drift-walk", "--drift-walk-deg-h-rth must lie in [0, 100) deg/h/rt(h)");
-    options->drift_walk_deg_h_rth = drift_walk_deg_h_rth;
-  }
-  if (threads < 0 || threads > 1024)
-    ThrowBadInput("cli.threads", "--threads must lie in [0, 1024] (0: every core)");
-  options->joint.num_threads =
-      threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-}
-
-StandPassport FitOptions::Priors(const StandPassport& passport, const MeasurementSet& set) const {
-  auto sigma = [](double arcsec, const char* name) -> std::optional<double> {
-    if (arcsec == -1.0) return std::nullopt;
-    return CheckedPriorArcsec(arcsec, name) * kArcsecToRad;
-  };
-  std::vector<std::string> labels;
-  for (const MeasurementRow& r : set.rows) labels.push_back(r.position);
-  return WithAnglePriors(passport, labels, sigma(level_prior_arcsec, "--level-prior-arcsec"),
-                         sigma(azimuth_prior_arcsec, "--azimuth-prior-arcsec"));
+app::FitRequest FitOptions::Request() const {
+  auto given = [](double v) { return v == kNotGiven ? std::nullopt : std::optional<double>(v); };
+  app::FitRequest r;
+  r.consistency_alpha = consistency_alpha;
+  r.accept_inconsistent = accept_inconsistent;
+  r.drift_walk_deg_h_rth = given(drift_walk_deg_h_rth);
+  r.level_prior_arcsec = given(level_prior_arcsec);
+  r.azimuth_prior_arcsec = given(azimuth_prior_arcsec);
+  r.threads = threads;
+  return r;
 }
 
 }  // namespace dtg::cli

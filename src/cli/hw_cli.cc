@@ -1,5 +1,7 @@
 #include "hw_cli.h"
 
+#include "field_flags.h"
+
 #include <unistd.h>
 
 #include <chrono>
@@ -59,8 +61,7 @@ void RunOptions::Register(CLI::App* app, bool certify) {
                   "the stand's locking repeatability, arcsec, 1-sigma per angle per lock; recorded "
                   "with the session, exported in the lock_repeatability_arcsec column and added to "
                   "sigma_J by the estimators (docs/hardware.md); "
-                  "default: sim, the gyro description's value; a real stand, 30 (docs/physics.md)")
-      ->check(CLI::Range(0.0, 3600.0));
+                  "default: sim, the gyro description's value; a real stand, 30 (docs/physics.md)");
   RegisterSiteOptions(app, &site);
 }
 
@@ -139,7 +140,10 @@ app::RunHooks TerminalRunHooks(hw::OperatorPrompt* prompt) {
   hooks.begin_sequence = [] { return InstallStopHandler(); };
   hooks.end_sequence = [] { RemoveStopHandler(); };
   hooks.prompt = prompt;
-  hooks.log = [](const std::string& line) { std::cerr << "dtgcal: " << line << "\n"; };
+  hooks.log = [](const std::string& line) {
+    std::cerr << "dtgcal: "
+              << SpellFields(line, [](const FieldRef& ref) { return FlagOf("", ref); }) << "\n";
+  };
   return hooks;
 }
 
@@ -166,15 +170,7 @@ int ReportRun(const app::RunStatus& status, const std::string& archive) {
   return 0;
 }
 
-std::vector<app::NamedPath> RunInputs(const app::RunOptions& o) {
-  return {{"--plan", o.plan_file},
-          {"--gyro", o.gyro_file},
-          {"--stand-passport", o.passport_file},
-          {"--site", o.site.site_file}};
-}
-
 int ExecuteRun(const RunOptions& o) {
-  app::CheckOutputPaths(RunInputs(o), {{"--archive", o.archive}});
   TerminalPrompt prompt;
   // Held for the whole command: a signal while the session is being created (a long plan is
   // ordered first) or while the report is printed still ends in `interrupted` and its message.

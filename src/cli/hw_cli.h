@@ -31,7 +31,6 @@ app::RunHooks TerminalRunHooks(hw::OperatorPrompt* prompt);
 int ReportRun(const app::RunStatus& status, const std::string& archive);
 
 // The input files of a run (plan, gyro, stand passport, site), for app::CheckOutputPaths.
-std::vector<app::NamedPath> RunInputs(const app::RunOptions& o);
 
 // Runs a new session or resumes one (app::RunSession) on the terminal; returns ReportRun's
 // status and throws dtg::Error otherwise.

@@ -12,6 +12,7 @@
 #include "dtg/app/version.h"
 #include "dtg/error.h"
 #include "dtg/input_file.h"
+#include "field_flags.h"
 #include "hw_cli.h"
 
 namespace {
@@ -23,11 +24,12 @@ int Fail(const std::string& message, const std::string& id, int code = 2) {
 
 // The action, with every exception mapped to an exit status of the contract. Readers throw
 // dtg::Error with file:line:column; what reaches the other handlers has no place to give.
-int RunAction(const dtg::cli::Action& action) {
+// The libraries' errors name request fields; they are worded here with `command`'s options.
+int RunAction(const std::string& command, const dtg::cli::Action& action) {
   try {
     return action ? action() : 2;
   } catch (const dtg::Error& e) {
-    return Fail(e.what(), e.id(), e.exit_code());
+    return Fail(dtg::cli::CliMessage(command, e), e.id(), e.exit_code());
   } catch (const std::bad_alloc&) {
     return Fail("out of memory (is an input far larger than a measurement needs?)",
                 "cli.out-of-memory");
@@ -74,5 +76,5 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
-  return RunAction(action);
+  return RunAction(wanted, action);
 }

@@ -5,17 +5,13 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "cli_common.h"
-#include "dtg/app/output_paths.h"
 #include "dtg/app/passport_estimate.h"
-#include "dtg/error.h"
 #include "dtg/hw/archive/archive.h"
-#include "dtg/passport_priors.h"
 #include "fit_options.h"
 
 namespace dtg::cli {
@@ -23,15 +19,9 @@ namespace dtg::cli {
 namespace {
 
 struct PassportEstimateCli {
-  std::vector<std::string> files;
-  std::string archive;
-  std::vector<std::string> sessions;
+  app::PassportEstimateRequest request;
   SiteOptions site;
-  std::string model = "free";
-  double unvisited_index_sigma_arcsec = -1.0;  // -1: not given
-  std::string stand;
-  std::string out;
-  bool store = false;
+  double unvisited_index_sigma_arcsec = FitOptions::kNotGiven;
   FitOptions fit;
 };
 
@@ -40,61 +30,22 @@ struct PassportListCli {
   std::string stand;
 };
 
-std::optional<double> PriorArcsec(double arcsec, const char* name) {
-  if (arcsec == -1.0) return std::nullopt;
-  return CheckedPriorArcsec(arcsec, name);
-}
-
-int RunEstimate(const PassportEstimateCli& o) {
-  std::vector<app::NamedPath> inputs;
-  for (const std::string& f : o.files) inputs.push_back({"measurements", f});
-  inputs.push_back({"--archive", o.archive});
-  inputs.push_back({"--site", o.site.site_file});
-  app::CheckOutputPaths(inputs, {{"--out", o.out}});  // --store writes into the archive: meant
-  if (o.model != "free" && o.model != "kinematic")
-    ThrowBadInput("cli.model", "--model " + o.model + ": expected free or kinematic");
-  if (o.unvisited_index_sigma_arcsec != -1.0 &&
-      !(o.unvisited_index_sigma_arcsec >= 0.0 && o.unvisited_index_sigma_arcsec <= 3600.0))
-    ThrowBadInput("cli.unvisited-index-sigma",
-                  "--unvisited-index-sigma-arcsec must lie in [0, 3600] arcsec");
-  if (o.unvisited_index_sigma_arcsec != -1.0 && o.model != "kinematic")
-    ThrowBadInput("cli.model", "--unvisited-index-sigma-arcsec needs --model kinematic");
-  app::PassportEstimateOptions p;
-  p.files = o.files;
-  p.archive = o.archive;
-  p.sessions = o.sessions;
-  if (!o.site.latitude_text.empty() || !o.site.site_file.empty()) p.site = o.site.Resolve();
-  p.level_prior_arcsec = PriorArcsec(o.fit.level_prior_arcsec, "--level-prior-arcsec");
-  p.azimuth_prior_arcsec = PriorArcsec(o.fit.azimuth_prior_arcsec, "--azimuth-prior-arcsec");
-  p.stand = o.stand;
-  p.model = o.model;
-  if (o.unvisited_index_sigma_arcsec != -1.0)
+int RunEstimate(PassportEstimateCli o) {
+  app::PassportEstimateRequest& p = o.request;
+  p.site_spec = o.site;
+  p.fit = o.fit.Request();
+  if (o.unvisited_index_sigma_arcsec != FitOptions::kNotGiven)
     p.unvisited_index_sigma_arcsec = o.unvisited_index_sigma_arcsec;
-  o.fit.ApplyTo(&p.calibration);
-  if (o.store && o.archive.empty())
-    ThrowBadInput("cli.usage",
-                  "--store needs --archive A.db (the archive that keeps the stand's "
-                  "passports)");
-  if (o.store && !std::filesystem::exists(o.archive))
-    ThrowBadInput("archive.missing", o.archive + ": no such archive");
-  if (o.out.empty() && !o.store)
-    ThrowBadInput("cli.usage", "give --out P.json, --store (into --archive), or both");
+  p.require_output = true;
   const app::PassportEstimate e = app::EstimatePassport(p);
   std::cout << app::FormatPassportReport(e);
-  if (!o.out.empty()) {
-    WritePassportJson(o.out, e.passport);
-    std::cout << "wrote " << o.out
+  if (!p.out.empty())
+    std::cout << "wrote " << p.out
               << " (dtg-stand-passport/1; --passport of solve, certify, plan)\n";
-  }
-  if (o.store) {
-    hw::Archive archive(o.archive, false);
-    const int version =
-        archive.AppendPassport(e.passport.stand, e.passport.model, nlohmann::json(e.sources).dump(),
-                               FormatPassportJson(e.passport));
-    std::cout << "stored as version " << version << " of stand '" << e.passport.stand << "' in "
-              << o.archive << " (certify on this stand applies it unless --passport says "
-              << "otherwise)\n";
-  }
+  if (p.store)
+    std::cout << "stored as version " << e.stored_version << " of stand '" << e.passport.stand
+              << "' in " << p.archive << " (certify on this stand applies it unless --passport "
+              << "says otherwise)\n";
   return 0;
 }
 
@@ -144,11 +95,12 @@ void RegisterPassport(CLI::App& app, Action* action) {
       "fit's chi2 and p-value. Angles in deg in the file, arcsec in the report. With several "
       "inputs every start is named SOURCE/START, and an input without a gyro column is its own "
       "gyro named after it.");
-  sub->add_option("measurements", o->files, "measurements CSVs (dtg-measurements/1)");
-  sub->add_option("--archive", o->archive, "session archive holding the --session sessions");
-  sub->add_option("--session", o->sessions, "archive session(s) to include (repeatable)");
+  sub->add_option("measurements", o->request.files, "measurements CSVs (dtg-measurements/1)");
+  sub->add_option("--archive", o->request.archive,
+                  "session archive holding the --session sessions");
+  sub->add_option("--session", o->request.sessions, "archive session(s) to include (repeatable)");
   o->site.Register(sub);
-  sub->add_option("--model", o->model,
+  sub->add_option("--model", o->request.model,
                   "stand model: free (angles per position label) or kinematic (the stand's error "
                   "sources, which predict positions no session visited; docs/physics.md 9a)")
       ->default_val("free");
@@ -156,11 +108,12 @@ void RegisterPassport(CLI::App& app, Action* action) {
                   "kinematic: 1-sigma (arcsec) of the index error of a drive stop no session "
                   "visited, assumed 0; default: the RMS of the estimated index errors, at least "
                   "their largest sigma");
-  sub->add_option("--stand", o->stand,
+  sub->add_option("--stand", o->request.stand,
                   "the stand's id in the passport; default: the sessions' stand serial, else "
                   "'stand'");
-  sub->add_option("--out", o->out, "the passport file to write (dtg-stand-passport/1 JSON)");
-  sub->add_flag("--store", o->store,
+  sub->add_option("--out", o->request.out,
+                  "the passport file to write (dtg-stand-passport/1 JSON)");
+  sub->add_flag("--store", o->request.store,
                 "also store it in --archive as the stand's next passport version (certify on "
                 "that stand then applies it)");
   o->fit.Register(sub, true);

@@ -2,12 +2,12 @@
 
 #include "dtg/error.h"
 #include "dtg/parameters.h"
+#include "dtg/request_checks.h"
 
 namespace dtg {
 
 double CheckedPriorArcsec(double arcsec, const std::string& name) {
-  if (!(arcsec > 0.0 && arcsec <= 36000.0))
-    ThrowBadInput("cli.prior", name + " must lie in (0, 36000] arcsec");
+  CheckInRange("request.prior", name, arcsec, kAnglePriorRange_arcsec, "arcsec");
   return arcsec;
 }
 

@@ -12,6 +12,7 @@
 
 #include "dtg/error.h"
 #include "dtg/input_file.h"
+#include "dtg/request_checks.h"
 #include "dtg/text_number.h"
 #include "dtg/units.h"
 #include "dtg/yaml_util.h"
@@ -83,20 +84,13 @@ double NormalGravity_mps2(double latitude_deg, double height_m) {
 }
 
 Site MakeSite(double latitude_deg, double height_m, std::optional<double> g_mps2) {
-  if (!std::isfinite(latitude_deg) || std::fabs(latitude_deg) > 90.0)
-    ThrowBadInput("site.latitude", "latitude " + std::to_string(latitude_deg) +
-                                       " deg is outside [-90, 90] or not finite");
-  // The stand is on the ground: a few km below sea level to a high-mountain lab.
-  if (!std::isfinite(height_m) || height_m < -12000.0 || height_m > 10000.0)
-    ThrowBadInput("site.height", "height " + std::to_string(height_m) +
-                                     " m is outside [-12000, 10000] or not finite");
+  CheckInRange("site.latitude", "lat_deg", latitude_deg, kLatitudeRange_deg, "deg");
+  CheckInRange("site.height", "height_m", height_m, kHeightRange_m, "m");
   Site s;
   s.latitude_rad = latitude_deg * kDegToRad;
   s.height_m = height_m;
   if (g_mps2) {
-    if (!std::isfinite(*g_mps2) || *g_mps2 < 1.0 || *g_mps2 > 30.0)
-      ThrowBadInput("site.g", "g " + std::to_string(*g_mps2) +
-                                  " m/s^2 is outside [1, 30] or not finite (is it in m/s^2?)");
+    CheckInRange("site.g", "g_mps2", *g_mps2, kGravityRange_mps2, "m/s^2");
     s.g_mps2 = *g_mps2;
     s.g_from_user = true;
   } else {
@@ -132,7 +126,10 @@ Site ReadSiteRoot(const YAML::Node& root, const std::string& path) {
   try {
     return MakeSite(lat_deg, number("height_m").value_or(0.0), number("g_mps2"));
   } catch (const Error& e) {
-    ThrowBadInput(e.id(), path + ": " + e.what());
+    // The file's key, not the request field, names the latitude here.
+    ThrowBadInput(e.id(), path + ": " + SpellFields(e.message_template(), [](const FieldRef& r) {
+                            return r.field == "lat_deg" ? "latitude_deg" : r.field;
+                          }));
   }
 }
 

@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 
+#include "dtg/request_checks.h"
+
 namespace dtg {
 
 struct Site {
@@ -24,6 +26,12 @@ struct Site {
 // Parses a latitude given as decimal degrees ("55.75") or as DMS text ("55d45'30\"N",
 // "55:45:30", GeographicLib's DMS syntax). Throws dtg::Error (bad input) naming `what`.
 double ParseLatitudeDeg(const std::string& text, const std::string& what);
+
+// The ranges MakeSite accepts. The stand is on the ground: a few km below sea level to a
+// high-mountain lab; g in [1, 30] m/s^2 catches a value given in the wrong unit.
+inline constexpr Range kLatitudeRange_deg{-90.0, 90.0};
+inline constexpr Range kHeightRange_m{-12000.0, 10000.0};
+inline constexpr Range kGravityRange_mps2{1.0, 30.0};
 
 // Builds a site; validates |lat| <= 90, height in [-12 km, 10 km], finite values; computes g
 // from GeographicLib's WGS84 NormalGravity unless `g_mps2` is given (then it must lie in

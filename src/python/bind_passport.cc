@@ -18,35 +18,33 @@ namespace dtg::python {
 
 namespace {
 
+Keywords PassportKeywords(app::PassportEstimateRequest* r, py::object* site, double* height_m) {
+  Keywords k;
+  k.Custom("site", [site](const py::handle& v) { *site = py::reinterpret_borrow<py::object>(v); })
+      .Number("height_m", height_m)
+      .Text("archive", &r->archive)
+      .Texts("sessions", &r->sessions)
+      .Text("stand", &r->stand)
+      .Text("model", &r->model)
+      .OptionalNumber("unvisited_index_sigma_arcsec", &r->unvisited_index_sigma_arcsec)
+      .Path("out", &r->out)
+      .Flag("store", &r->store);
+  AddFitKeywords(&k, &r->fit);
+  return k;
+}
+
 py::dict EstimatePassport(const std::vector<std::string>& measurements, const py::object& lat_deg,
-                          const py::object& archive, const std::vector<std::string>& sessions,
-                          const py::object& level_prior_arcsec,
-                          const py::object& azimuth_prior_arcsec, const py::object& stand,
-                          const py::object& out, const py::object& site, double height_m,
-                          double consistency_alpha, bool accept_inconsistent) {
-  app::PassportEstimateOptions o;
-  o.files = measurements;
-  o.sessions = sessions;
-  if (!archive.is_none()) o.archive = archive.cast<std::string>();
-  if (!lat_deg.is_none() || !site.is_none()) o.site = SiteArg(lat_deg, height_m, site);
-  auto prior = [](const py::object& v, const char* name) -> std::optional<double> {
-    if (v.is_none()) return std::nullopt;
-    return CheckedPriorArcsec(v.cast<double>(), name);
-  };
-  o.level_prior_arcsec = prior(level_prior_arcsec, "level_prior_arcsec");
-  o.azimuth_prior_arcsec = prior(azimuth_prior_arcsec, "azimuth_prior_arcsec");
-  if (!stand.is_none()) o.stand = stand.cast<std::string>();
-  if (!(consistency_alpha > 0.0 && consistency_alpha < 1.0))
-    ThrowBadInput("cli.consistency-alpha", "consistency_alpha must lie in (0, 1)");
-  o.calibration.gate.alpha = consistency_alpha;
-  o.calibration.gate.accept_inconsistent = accept_inconsistent;
-  const std::string out_path = out.is_none() ? std::string() : out.cast<std::string>();
+                          const py::kwargs& kwargs) {
+  app::PassportEstimateRequest r;
+  py::object site = py::none();
+  double height_m = 0.0;
+  PassportKeywords(&r, &site, &height_m).Apply(kwargs);
+  r.files = measurements;
+  SetSite(lat_deg, height_m, site, &r.site_spec, &r.site);
   std::string text;
   {
     py::gil_scoped_release release;
-    const app::PassportEstimate e = app::EstimatePassport(o);
-    if (!out_path.empty()) WritePassportJson(out_path, e.passport);
-    text = FormatPassportJson(e.passport);
+    text = FormatPassportJson(app::EstimatePassport(r).passport);
   }
   return ToPython(nlohmann::ordered_json::parse(text));
 }
@@ -54,17 +52,18 @@ py::dict EstimatePassport(const std::vector<std::string>& measurements, const py
 }  // namespace
 
 void BindPassport(py::module_& m) {
-  m.def(
-      "estimate_passport", &EstimatePassport, py::arg("measurements") = std::vector<std::string>{},
-      py::arg("lat_deg") = py::none(), py::kw_only(), py::arg("archive") = py::none(),
-      py::arg("sessions") = std::vector<std::string>{}, py::arg("level_prior_arcsec") = py::none(),
-      py::arg("azimuth_prior_arcsec") = py::none(), py::arg("stand") = py::none(),
-      py::arg("out") = py::none(), py::arg("site") = py::none(), py::arg("height_m") = 0.0,
-      py::arg("consistency_alpha") = 1e-3, py::arg("accept_inconsistent") = false,
-      "dtgcal passport estimate: the stand's passport (free model) from one joint fit over "
-      "measurement files (paths) and archive sessions (archive=, sessions=), as the "
-      "dtg-stand-passport/1 dict (angles deg, covariance deg^2); written to `out` when given. "
-      "Priors in arcsec.");
+  app::PassportEstimateRequest r;
+  py::object site;
+  double height_m = 0;
+  const std::string doc =
+      "dtgcal passport estimate: the stand's passport from one joint fit over measurement files "
+      "(paths) and archive sessions (archive=, sessions=), as the dtg-stand-passport/1 dict "
+      "(angles deg, covariance deg^2); written to `out` and/or stored (store=True) when given. "
+      "Priors in arcsec. Keywords: " +
+      PassportKeywords(&r, &site, &height_m).Names() + ".";
+  m.def("estimate_passport", &EstimatePassport,
+        py::arg("measurements") = std::vector<std::string>{}, py::arg("lat_deg") = py::none(),
+        doc.c_str());
 }
 
 }  // namespace dtg::python

@@ -5,11 +5,19 @@
 
 #include <pybind11/pybind11.h>
 
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dtg/app/fit_request.h"
+#include "dtg/app/site_spec.h"
+#include "dtg/measurement_merge.h"
 #include "dtg/measurements.h"
 #include "dtg/passport.h"
 #include "dtg/plan.h"
 #include "dtg/sim/gyro_description.h"
 #include "dtg/site.h"
+#include "keywords.h"
 
 namespace dtg::python {
 
@@ -22,5 +30,19 @@ StandPassport PassportArg(const pybind11::handle& passport, std::string* source 
 TestPlan PlanArg(const pybind11::handle& plan);
 sim::GyroDescription GyroArg(const pybind11::handle& gyro);
 MeasurementSet MeasurementsArg(const pybind11::handle& measurements);
+
+// The same inputs into a workflow's request (dtg/app/*.h): a path stays a path (the workflow
+// reads it, and checks outputs against it), a dict is read here into a value.
+//   measurements: a path, a dict of columns, or a list of them (one joint fit)
+void AddMeasurements(const pybind11::handle& measurements, std::vector<std::string>* files,
+                     std::vector<NamedSet>* sets);
+//   lat_deg (number or DMS text) with height_m, or site (a path or a dict)
+void SetSite(const pybind11::handle& lat_deg, double height_m, const pybind11::handle& site,
+             app::SiteSpec* spec, std::optional<Site>* value);
+//   passport: a path, a dict, or None (the workflow's default)
+void SetPassport(const pybind11::handle& passport, std::string* path,
+                 std::optional<StandPassport>* value, std::string* source);
+// The keywords of the fit every fitting workflow shares (dtg/app/fit_request.h).
+void AddFitKeywords(Keywords* keywords, app::FitRequest* fit);
 
 }  // namespace dtg::python

@@ -34,6 +34,16 @@ std::optional<Method> MethodFromName(std::string_view name) {
   return std::nullopt;
 }
 
+void CalibrationOptions::Validate() const {
+  CheckInRange("request.drift_walk_deg_h_rth", "drift_walk_deg_h_rth", drift_walk_deg_h_rth,
+               kDriftWalkRange_deg_h_rth, "deg/h/rt(h)");
+  CheckInRange("request.noise_term_passes", "noise_term_passes", noise_term_passes, {0.0, 100.0},
+               "");
+  gate.Validate();
+  if (method == Method::kIterative) iterative.Validate();
+  if (method == Method::kJoint) joint.Validate();
+}
+
 namespace {
 
 // `previous`: a result whose K puts the drift walk into current space: for the seed's sigmas
@@ -43,8 +53,6 @@ CalibrationResult CalibrateOnce(const MeasurementSet& set, const StandPassport& 
                                 const Site& site, const CalibrationOptions& options,
                                 const CalibrationResult* previous = nullptr) {
   if (options.method == Method::kJoint) {
-    std::string why;
-    if (!options.joint.Validate(&why)) ThrowBadInput("cli.joint", "--method joint: " + why);
     if (!previous) return JointCalibration(set, passport, site, options.joint);
     // Unlike the seed's methods, the joint estimate itself moves with the weights (generalised
     // least squares per start); the previous K only scales the walk into current space.
@@ -114,10 +122,7 @@ nlohmann::ordered_json NoiseJson(const NoisePooling& pooling, const CalibrationO
 
 CalibrationResult Calibrate(const MeasurementSet& set, const StandPassport& passport,
                             const Site& site, const CalibrationOptions& options) {
-  if (!(options.drift_walk_deg_h_rth >= 0.0) || !std::isfinite(options.drift_walk_deg_h_rth))
-    ThrowBadInput("cli.drift-walk", "the drift random walk must be a finite number >= 0");
-  if (!(options.gate.alpha > 0.0 && options.gate.alpha < 1.0))
-    ThrowBadInput("cli.consistency-alpha", "--consistency-alpha must lie in (0, 1)");
+  options.Validate();
   MeasurementSet pooled = set;
   NoisePooling pooling;
   if (options.pool_noise) pooling = PoolEstimatedNoise(&pooled);

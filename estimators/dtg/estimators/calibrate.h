@@ -55,6 +55,9 @@ struct CalibrationOptions {
   // every sigma (dtg/estimators/stand_uncertainty.h; 6 re-solves per position); studies that
   // score values only turn it off.
   bool propagate_passport = true;
+  // Every field's range (the method's own options only for that method); throws dtg::Error (bad
+  // input, request.<field>). Calibrate calls it first.
+  void Validate() const;
 };
 
 CalibrationResult Calibrate(const MeasurementSet& set, const StandPassport& passport,

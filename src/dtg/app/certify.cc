@@ -3,6 +3,7 @@
 #include <optional>
 #include <vector>
 
+#include "dtg/app/output_paths.h"
 #include "dtg/app/session_passport.h"
 #include "dtg/app/session_site.h"
 #include "dtg/error.h"
@@ -13,7 +14,19 @@
 
 namespace dtg::app {
 
-CertifyResult Certify(CertifyOptions o, const CertifyHooks& hooks) {
+void CertifyRequest::Validate() const {
+  std::vector<NamedPath> inputs = run.Inputs();
+  inputs.push_back({"passport", passport_file});
+  CheckOutputPaths(inputs, {{"archive", run.archive}, {"csv", csv_file}, {"json", json_file}});
+  run.Validate();
+  CheckExclusive("request.passport", "ideal_stand", ideal_stand, "passport",
+                 !passport_file.empty());
+  CheckOneOf("request.method", "method", method, {"analytic", "iterative", "joint"});
+  fit.Validate();
+}
+
+CertifyResult Certify(CertifyRequest o, const CertifyHooks& hooks) {
+  o.Validate();
   o.run.default_session_prefix = "certify";
   CertifyResult out;
   out.run = RunSession(o.run, hooks.run);
@@ -38,20 +51,24 @@ CertifyResult Certify(CertifyOptions o, const CertifyHooks& hooks) {
   const nlohmann::ordered_json& passport_used = choice.used;
   const StandPassport passport =
       PassportAtPositions(choice.passport, StandStopsOf(e.set), choice.source);
-  CalibrationOptions calibration = o.calibration;
-  if (calibration.drift_walk_deg_h_rth < 0.0)
-    calibration.drift_walk_deg_h_rth = SimulatedDriftWalk(*session);
+  CalibrationOptions calibration;
+  calibration.method = *MethodFromName(o.method);
+  o.fit.ApplyTo(&calibration);
+  if (!o.fit.drift_walk_deg_h_rth) calibration.drift_walk_deg_h_rth = SimulatedDriftWalk(*session);
   try {
     out.result = Calibrate(e.set, passport, site, calibration);
   } catch (const Error& err) {
     if (err.reason() != Reason::kInconsistent) throw;
     // Nothing is stored, but nothing measured is lost: say how to get at it.
+    const std::vector<Remedy> resume = {
+        {"resume", name}, {"archive", o.run.archive}, {"accept_inconsistent", "true"}};
+    std::string how;
+    for (const Remedy& r : resume) how += (how.empty() ? "" : " ") + RequestField(r.field, r.value);
     ThrowUnanswerable(err.id(),
-                      std::string(err.what()) + "\n  The session's measurements stay in " +
-                          o.run.archive + " (session " + name + "): 'dtgcal certify --resume " +
-                          name + " --archive " + o.run.archive +
-                          " --accept-inconsistent' stores the result flagged.",
-                      err.reason());
+                      err.message_template() + "\n  The session's measurements stay in " +
+                          o.run.archive + " (session " + name + "): certify again with " + how +
+                          " to store the result flagged.",
+                      err.reason(), {}, resume);
   }
   out.result.site = SiteJson(site);
   out.result.method_details["session"] = name;

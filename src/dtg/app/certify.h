@@ -6,6 +6,7 @@
 #include <functional>
 #include <string>
 
+#include "dtg/app/fit_request.h"
 #include "dtg/app/session_run.h"
 #include "dtg/calibration.h"
 #include "dtg/estimators/calibrate.h"
@@ -15,23 +16,23 @@
 
 namespace dtg::app {
 
-struct CertifyOptions {
+// Request fields (dtg/error.h): the run's (session_run.h), csv, json, passport, ideal_stand,
+// method and the fit's (fit_request.h).
+struct CertifyRequest {
   RunOptions run;         // default_session_prefix is set to "certify"
-  std::string csv_file;   // also write the exported measurements here (empty: no)
-  std::string json_file;  // also write the result (dtg-calibration/1) here (empty: no)
-  // solve: the stand passport to take the angles from; empty: the stand's current passport in the
-  // archive (passport estimate --store), else the ideal stand; ideal_stand: the ideal stand.
+  std::string csv_file;   // csv: also write the exported measurements here (empty: no)
+  std::string json_file;  // json: also write the result (dtg-calibration/1) here (empty: no)
+  // passport: the stand passport to take the angles from; empty: the stand's current passport
+  // in the archive (a stored passport estimate), else the ideal stand; ideal_stand: the ideal
+  // stand.
   std::string passport_file;
   bool ideal_stand = false;
-  // The solve: the seed's analytic method unless calibration.method says otherwise, with the
-  // consistency gate. A negative
-  // drift_walk_deg_h_rth means "not given": the simulator's gyro description's value on the sim
-  // backend, else 0.
-  CalibrationOptions calibration = [] {
-    CalibrationOptions c;
-    c.drift_walk_deg_h_rth = -1.0;
-    return c;
-  }();
+  std::string method = "analytic";  // analytic | iterative | joint
+  // The consistency gate and the walk; the walk not given: the simulator's gyro description's
+  // value on the sim backend, else 0.
+  FitRequest fit;
+  // Throws dtg::Error (bad input, request.<field>); Certify calls it first.
+  void Validate() const;
 };
 
 struct CertifyHooks {
@@ -51,6 +52,6 @@ struct CertifyResult {
 // and the solver do; an inconsistent fit (fit.inconsistent, exit 3) stores no result unless
 // calibration.gate.accept_inconsistent (then it is stored flagged fit.consistent: false). The
 // session's measurements stay in the archive either way.
-CertifyResult Certify(CertifyOptions options, const CertifyHooks& hooks = {});
+CertifyResult Certify(CertifyRequest request, const CertifyHooks& hooks = {});
 
 }  // namespace dtg::app

@@ -44,9 +44,9 @@ void CheckOutputPaths(const std::vector<NamedPath>& inputs, const std::vector<Na
     for (std::size_t k = 0; k < seen.size(); ++k)
       if (Same(id, seen[k].second)) {
         const NamedPath& other = *seen[k].first;
-        ThrowBadInput("cli.output-clash",
-                      out.option + " " + out.path + " is the same file as " + other.option + " " +
-                          other.path +
+        ThrowBadInput("request.output-clash",
+                      RequestField(out.option) + " " + out.path + " is the same file as " +
+                          RequestField(other.option) + " " + other.path +
                           (k < n_inputs ? ": writing it would destroy the input"
                                         : ": two outputs cannot share one file"));
       }

@@ -8,14 +8,14 @@
 
 namespace dtg::app {
 
-// A path and the option that gave it ("--csv", "archive"), for the message. Empty paths (an
-// option not given) are skipped.
+// A path and the request field that gave it ("csv", "archive"), for the message. Empty paths
+// (a field not given) are skipped.
 struct NamedPath {
   std::string option;
   std::string path;
 };
 
-// Throws dtg::Error (bad input, id `cli.output-clash`, naming both options and the path) when an
+// Throws dtg::Error (bad input, id `request.output-clash`, naming both fields and the path) when an
 // output is the same file as an input or as another output: the same st_dev and st_ino when both
 // exist (hard links, symlinks, `./a` and `a`), else the same canonical path (an output that does
 // not exist yet).

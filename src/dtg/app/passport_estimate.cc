@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <filesystem>
 
+#include "dtg/app/output_paths.h"
 #include "dtg/app/session_export.h"
 #include "dtg/app/session_sets.h"
 #include "dtg/app/session_site.h"
@@ -30,7 +32,7 @@ bool IsGyroParameter(const std::string& column) {
 
 // The free estimate reduced to the kinematic model (FitKinematicStand): its minimal set with
 // covariance, the angles it predicts at the source positions, the reduction's chi2 in the record.
-void ReduceToKinematic(const MeasurementSet& set, const PassportEstimateOptions& o,
+void ReduceToKinematic(const MeasurementSet& set, const PassportEstimateRequest& o,
                        PassportEstimate* out) {
   StandPassport& p = out->passport;
   const std::vector<StandStop> all = StandStopsOf(set);
@@ -89,21 +91,53 @@ void ReduceToKinematic(const MeasurementSet& set, const PassportEstimateOptions&
 
 }  // namespace
 
-PassportEstimate EstimatePassport(const PassportEstimateOptions& o) {
-  if (o.files.empty() && o.sessions.empty())
-    ThrowBadInput("cli.usage", "passport estimate needs measurement files or --session S");
-  if (!o.sessions.empty() && o.archive.empty())
-    ThrowBadInput("cli.usage", "--session needs --archive A.db");
+void PassportEstimateRequest::Validate() const {
+  std::vector<NamedPath> inputs;
+  for (const std::string& f : files) inputs.push_back({"measurements", f});
+  inputs.push_back({"archive", archive});
+  inputs.push_back({"site", site_spec.site_file});
+  CheckOutputPaths(inputs, {{"out", out}});  // store writes into the archive: meant
+  if (files.empty() && sessions.empty())
+    ThrowBadField("request.inputs",
+                  "passport estimate needs " + RequestField("measurements") + " or " +
+                      RequestField("sessions"),
+                  {"measurements", "", "", "", {}});
+  CheckNeeds("request.archive", "sessions", !sessions.empty(), {{"archive", ""}}, !archive.empty());
+  CheckNeeds("request.archive", "store", store, {{"archive", ""}}, !archive.empty());
+  CheckOneOf("request.model", "model", model, {"free", "kinematic"});
+  if (unvisited_index_sigma_arcsec) {
+    CheckInRange("request.unvisited_index_sigma_arcsec", "unvisited_index_sigma_arcsec",
+                 *unvisited_index_sigma_arcsec, kUnvisitedIndexSigmaRange_arcsec, "arcsec");
+    CheckNeeds("request.model", "unvisited_index_sigma_arcsec", true, {{"model", "kinematic"}},
+               model == "kinematic");
+  }
+  if (require_output && out.empty() && !store)
+    ThrowBadField("request.output",
+                  "give " + RequestField("out") + ", " + RequestField("store", "true") + " (into " +
+                      RequestField("archive") + "), or both",
+                  {"out", "", "", "", {{"out", ""}, {"store", "true"}}});
+  if (store && !std::filesystem::exists(archive))
+    ThrowBadInput("archive.missing", archive + ": no such archive");
+  fit.Validate();
+}
+
+PassportEstimate EstimatePassport(const PassportEstimateRequest& o) {
+  o.Validate();
+  const bool spec_given = !o.site_spec.latitude_text.empty() || !o.site_spec.site_file.empty();
+  const std::optional<Site> site_given = o.site       ? o.site
+                                         : spec_given ? std::optional<Site>(o.site_spec.Resolve())
+                                                      : std::nullopt;
   PassportEstimate out;
   std::vector<NamedSet> sets;
-  std::optional<Site> site = o.site;
+  std::optional<Site> site = site_given;
   std::string stand = o.stand;
   double walk_of_sessions = 0.0;
   for (const std::string& f : o.files) {
-    if (!o.site)
-      ThrowBadInput("cli.site",
-                    "measurement files need the site: --lat DEG [--height M] or "
-                    "--site FILE.yaml");
+    if (!site)
+      ThrowBadField("request.site",
+                    "measurement files need the site: " + RequestField("lat_deg") + " (and " +
+                        RequestField("height_m") + ") or " + RequestField("site"),
+                    {"lat_deg", "", "", "", {}});
     sets.push_back({SourceStem(f), ReadMeasurementsCsv(f)});
     out.sources.push_back(f);
   }
@@ -116,26 +150,18 @@ PassportEstimate EstimatePassport(const PassportEstimateOptions& o) {
     for (const std::string& s : a.sources) out.sources.push_back(s);
   }
   const MeasurementSet set = MergeMeasurementSets(sets);
-  const std::vector<std::string> labels = PositionLabels(set);
-  auto rad = [](std::optional<double> arcsec) -> std::optional<double> {
-    if (!arcsec) return std::nullopt;
-    return *arcsec * kArcsecToRad;
-  };
-  const StandPassport priors = WithAnglePriors(StandPassport{}, labels, rad(o.level_prior_arcsec),
-                                               rad(o.azimuth_prior_arcsec));
-  CalibrationOptions c = o.calibration;
+  const StandPassport priors = o.fit.WithPriors(StandPassport{}, set);
+  CalibrationOptions c;
+  o.fit.ApplyTo(&c);
   // The walk not given: the simulated gyro's for sim sessions (as certify takes it), else 0.
-  if (c.drift_walk_deg_h_rth < 0.0) c.drift_walk_deg_h_rth = walk_of_sessions;
+  if (!o.fit.drift_walk_deg_h_rth) c.drift_walk_deg_h_rth = walk_of_sessions;
   c.method = Method::kJoint;
   c.joint.estimate_passport = true;
-  if (o.model != "free" && o.model != "kinematic")
-    ThrowBadInput("cli.model", "--model " + o.model + ": expected free or kinematic");
   // The kinematic model may determine what the free angles alone cannot (e.g. the common tilt
   // of each start): its own analysis (FitKinematicStand) decides, on the free fit's information.
   if (o.model == "kinematic") c.joint.allow_unobservable = true;
-  c.joint.unobservable_remedy =
-      "e.g. --level-prior-arcsec and --azimuth-prior-arcsec, or try --model kinematic; the "
-      "directions";
+  c.joint.unobservable_remedies = {
+      {"level_prior_arcsec", ""}, {"azimuth_prior_arcsec", ""}, {"model", "kinematic"}};
   out.fit = Calibrate(set, priors, *site, c);
   out.fit.site = SiteJson(*site);
 
@@ -172,8 +198,8 @@ PassportEstimate EstimatePassport(const PassportEstimateOptions& o) {
   est["site"] = out.fit.site;
   est["model"] = "free";
   est["gauge"] = out.fit.method_details.value("gauge", std::string("priors"));
-  if (o.level_prior_arcsec) est["level_prior_arcsec"] = *o.level_prior_arcsec;
-  if (o.azimuth_prior_arcsec) est["azimuth_prior_arcsec"] = *o.azimuth_prior_arcsec;
+  if (o.fit.level_prior_arcsec) est["level_prior_arcsec"] = *o.fit.level_prior_arcsec;
+  if (o.fit.azimuth_prior_arcsec) est["azimuth_prior_arcsec"] = *o.fit.azimuth_prior_arcsec;
   est["rows"] = static_cast<int>(set.rows.size());
   est["chi2"] = out.fit.chi2 ? nlohmann::ordered_json(*out.fit.chi2) : nlohmann::ordered_json();
   est["dof"] = out.fit.dof;
@@ -191,6 +217,13 @@ PassportEstimate EstimatePassport(const PassportEstimateOptions& o) {
   est["weak_directions"] = dirs;
   p.estimation = est;
   if (o.model == "kinematic") ReduceToKinematic(set, o, &out);
+  if (!o.out.empty()) WritePassportJson(o.out, out.passport);
+  if (o.store) {
+    hw::Archive archive(o.archive, false);
+    out.stored_version = archive.AppendPassport(out.passport.stand, out.passport.model,
+                                                nlohmann::json(out.sources).dump(),
+                                                FormatPassportJson(out.passport));
+  }
   return out;
 }
 

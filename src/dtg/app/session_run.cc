@@ -19,6 +19,7 @@
 #include "dtg/hw/sequencer/session_setup.h"
 #include "dtg/hw/sim_backend/sim_backend.h"
 #include "dtg/plan.h"
+#include "dtg/request_checks.h"
 #include "dtg/units.h"
 
 namespace dtg::app {
@@ -67,14 +68,34 @@ std::string CompactUtc() {
   return out;
 }
 
+std::vector<NamedPath> RunOptions::Inputs() const {
+  return {{"plan", plan_file},
+          {"gyro", gyro_file},
+          {"stand_passport", passport_file},
+          {"site", site.site_file}};
+}
+
+void RunOptions::Validate() const {
+  CheckOutputPaths(Inputs(), {{"archive", archive}});
+  CheckExclusive("request.site", "lat_deg", !site.latitude_text.empty(), "site",
+                 !site.site_file.empty());
+  CheckInRange("request.reply_timeout_s", "reply_timeout_s", reply_timeout_s, kTimeoutRange_s, "s");
+  CheckInRange("request.link_timeout_s", "link_timeout_s", link_timeout_s, kTimeoutRange_s, "s");
+  if (lock_repeatability_arcsec >= 0.0 || std::isnan(lock_repeatability_arcsec))
+    CheckInRange("request.lock_repeatability_arcsec", "lock_repeatability_arcsec",
+                 lock_repeatability_arcsec, kLockRepeatabilityRange_arcsec, "arcsec");
+}
+
 static std::string NoSiteMessage(const RunOptions& o, const std::string& why) {
-  return "--backend " + o.backend +
-         " needs the stand's site: --lat DEG [--height M] or --site FILE.yaml, or a site stored "
-         "with the stand (its last session in the archive), but " +
-         why + " (only the simulator defaults to " + std::string(kDefaultLatitude) + " deg)";
+  return RequestField("backend", o.backend) +
+         " needs the stand's site: " + RequestField("lat_deg") + " (and " +
+         RequestField("height_m") + ") or " + RequestField("site") +
+         ", or a site stored with the stand (its last session in the archive), but " + why +
+         " (only the simulator defaults to " + std::string(kDefaultLatitude) + " deg)";
 }
 
 RunStatus RunSession(const RunOptions& o, const RunHooks& hooks) {
+  o.Validate();
   RunStatus status;
   TestPlan plan;
   Site site;
@@ -111,14 +132,15 @@ RunStatus RunSession(const RunOptions& o, const RunHooks& hooks) {
       // stand has said who it is.
       if (o.backend != "sim") {
         if (!std::filesystem::exists(o.archive))
-          ThrowBadInput("cli.site", NoSiteMessage(o, "there is no archive " + o.archive +
-                                                         " holding an earlier session of it"));
+          ThrowBadInput("request.site", NoSiteMessage(o, "there is no archive " + o.archive +
+                                                             " holding an earlier session of it"));
         site_from_stand = true;
       } else {
         site_spec.latitude_text = kDefaultLatitude;
         if (hooks.log)
           hooks.log("site: simulator default latitude " + std::string(kDefaultLatitude) +
-                    " deg, height 0 m (pass --lat or --site for another)");
+                    " deg, height 0 m (give " + RequestField("lat_deg") + " or " +
+                    RequestField("site") + " for another)");
       }
     }
     if (!site_from_stand) site = site_spec.Resolve();
@@ -146,7 +168,7 @@ RunStatus RunSession(const RunOptions& o, const RunHooks& hooks) {
   if (site_from_stand) {
     const std::optional<hw::SessionRecord> last = LatestSessionOfStand(*archive, id.stand_serial);
     if (!last)
-      ThrowBadInput("cli.site",
+      ThrowBadInput("request.site",
                     NoSiteMessage(o, o.archive + " holds no earlier session of stand '" +
                                          id.stand_serial + "' to take it from"));
     site = SessionSite(*last);
@@ -154,8 +176,9 @@ RunStatus RunSession(const RunOptions& o, const RunHooks& hooks) {
     if (hooks.log)
       hooks.log(
           fmt::format("site: latitude {:.6g} deg, height {:g} m, stored with stand '{}' "
-                      "(its session {}); pass --lat or --site if the stand has moved",
-                      site.latitude_rad * kRadToDeg, site.height_m, id.stand_serial, last->name));
+                      "(its session {}); give {} or {} if the stand has moved",
+                      site.latitude_rad * kRadToDeg, site.height_m, id.stand_serial, last->name,
+                      RequestField("lat_deg"), RequestField("site")));
   }
   // planned_samples = dwell x the plan's rate: the device must sample at that rate.
   if (std::abs(rig->gyro().SampleRate_hz() - plan.sample_rate_hz) > 1e-9 * plan.sample_rate_hz)

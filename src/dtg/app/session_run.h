@@ -5,17 +5,27 @@
 #include <atomic>
 #include <functional>
 #include <string>
+#include <vector>
 
+#include "dtg/app/output_paths.h"
 #include "dtg/app/site_spec.h"
 #include "dtg/hw/operator_prompt.h"
 #include "dtg/hw/sequencer/sequencer.h"
+#include "dtg/request_checks.h"
 
 namespace dtg::app {
 
 constexpr const char* kDefaultArchive = "dtgcal.db";
 constexpr const char* kDefaultLatitude = "55.75";  // the seed's site, Moscow
 
-// Everything a run of `dtgcal run` or `dtgcal certify` takes.
+// A reply or link timeout: (0, 1 day] s.
+inline constexpr Range kTimeoutRange_s{0.0, 86400.0, true, false};
+// The stand's locking repeatability, arcsec 1-sigma: [0, 3600].
+inline constexpr Range kLockRepeatabilityRange_arcsec{0.0, 3600.0};
+
+// Everything a run or a certification takes. Request fields: plan, backend, archive, session,
+// resume, gyro, stand_passport, time_scale, faults, sim_model, operator, seed, reply_timeout_s,
+// link_timeout_s, lock_repeatability_arcsec and the site's (lat_deg, height_m, site).
 struct RunOptions {
   std::string plan_file;                  // empty: the shipped eight-position plan (plan_source.h)
   std::string backend = "sim";            // sim | serial:DEV | tcp:HOST:PORT (backend.h)
@@ -36,7 +46,12 @@ struct RunOptions {
   // The stand's locking repeatability, arcsec 1-sigma per angle per lock; < 0: the default
   // (sim: the simulated gyro description's value; otherwise kStandLockRepeatability_arcsec).
   double lock_repeatability_arcsec = -1.0;
-  SiteSpec site;  // a new session's site; neither --lat nor --site: kDefaultLatitude, height 0
+  SiteSpec site;  // a new session's site; neither given: kDefaultLatitude, height 0 (sim only)
+  // The files the run reads, by request field (plan, gyro, stand_passport, site).
+  std::vector<NamedPath> Inputs() const;
+  // Throws dtg::Error (bad input, request.<field>): no input file is the archive, timeouts and
+  // the lock repeatability in range. RunSession calls it first.
+  void Validate() const;
 };
 
 // What the run reports to and asks of its caller; every member may be empty.

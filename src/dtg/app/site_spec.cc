@@ -1,16 +1,19 @@
 #include "dtg/app/site_spec.h"
 
 #include "dtg/error.h"
+#include "dtg/request_checks.h"
 
 namespace dtg::app {
 
 Site SiteSpec::Resolve() const {
-  if (!site_file.empty() && !latitude_text.empty())
-    ThrowBadInput("cli.site", "give either --lat or --site, not both");
+  CheckExclusive("request.site", "lat_deg", !latitude_text.empty(), "site", !site_file.empty());
   if (!site_file.empty()) return ReadSiteYaml(site_file);
   if (latitude_text.empty())
-    ThrowBadInput("cli.site", "the site is required: --lat DEG (and --height M) or --site FILE");
-  return MakeSite(ParseLatitudeDeg(latitude_text, "--lat"), height_m);
+    ThrowBadField("request.site",
+                  "the site is required: " + RequestField("lat_deg") + " (and " +
+                      RequestField("height_m") + ") or " + RequestField("site"),
+                  {"lat_deg", "", "", "", {}});
+  return MakeSite(ParseLatitudeDeg(latitude_text, RequestField("lat_deg")), height_m);
 }
 
 }  // namespace dtg::app

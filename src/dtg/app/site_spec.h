@@ -7,12 +7,13 @@
 
 namespace dtg::app {
 
-// --lat DEG [--height M] | --site FILE.yaml (the CLI binds its options to these fields).
+// A latitude with a height, or a site file. Request fields (dtg/error.h): lat_deg, height_m,
+// site.
 struct SiteSpec {
-  std::string latitude_text;  // decimal deg (55.75) or DMS (55d45'00"N), North positive
-  double height_m = 0.0;      // above the WGS84 ellipsoid
-  std::string site_file;      // YAML: latitude_deg, height_m, optional g_mps2
-  // Throws dtg::Error (bad input, "cli.site") when neither or both are given.
+  std::string latitude_text;  // lat_deg: decimal deg (55.75) or DMS (55d45'00"N), North positive
+  double height_m = 0.0;      // height_m: above the WGS84 ellipsoid
+  std::string site_file;      // site: YAML: latitude_deg, height_m, optional g_mps2
+  // Throws dtg::Error (bad input, "request.site") when neither or both are given.
   Site Resolve() const;
 };
 

@@ -14,12 +14,19 @@
 
 #include "dtg/calibration.h"
 #include "dtg/estimators/consistency/residual_analysis.h"
+#include "dtg/request_checks.h"
 
 namespace dtg {
 
+// The significance level: (0, 1).
+inline constexpr Range kConsistencyAlphaRange{0.0, 1.0, true, true};
+
+// Request fields: consistency_alpha (alpha), accept_inconsistent.
 struct GateOptions {
   double alpha = 1e-3;
   bool accept_inconsistent = false;
+  // Throws dtg::Error (bad input, request.consistency_alpha).
+  void Validate() const;
 };
 
 // Fills the result's chi2, dof, p_value, consistent, consistency_test, rows and culprit from the

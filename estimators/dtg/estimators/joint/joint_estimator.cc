@@ -28,21 +28,20 @@
 
 namespace dtg {
 
-bool JointOptions::Validate(std::string* why) const {
-  auto fail = [&](const std::string& m) {
-    if (why) *why = m;
-    return false;
-  };
-  if (!(loss_scale > 0) || !std::isfinite(loss_scale))
-    return fail(fmt::format("loss scale must be a positive number of sigmas, got {}", loss_scale));
-  if (!(null_threshold > 0) || !(near_threshold >= null_threshold) || !(near_threshold < 1))
-    return fail("thresholds must satisfy 0 < null_threshold <= near_threshold < 1");
-  if (!(gauge_sigma_rad > 0) || !std::isfinite(gauge_sigma_rad))
-    return fail("gauge sigma must be positive");
-  if (max_iterations < 1) return fail("max iterations must be >= 1");
-  if (num_threads < 1) return fail("threads must be >= 1");
-  if (noise_level_passes < 1) return fail("noise level passes must be >= 1");
-  return true;
+void JointOptions::Validate() const {
+  CheckInRange("request.loss_scale", "loss_scale", loss_scale, kLossScaleRange, "sigma");
+  CheckInRange("request.null_threshold", "null_threshold", null_threshold, kThresholdRange, "");
+  CheckInRange("request.near_threshold", "near_threshold", near_threshold,
+               {null_threshold, 1.0, false, true}, "");
+  CheckInRange("request.gauge_sigma_rad", "gauge_sigma_rad", gauge_sigma_rad, kGaugeSigmaRange_rad,
+               "rad");
+  CheckInRange("request.joint_max_iterations", "joint_max_iterations", max_iterations, kCountRange,
+               "");
+  CheckInRange("request.threads", "threads", num_threads, kThreadCountRange, "");
+  CheckInRange("request.noise_level_passes", "noise_level_passes", noise_level_passes, kCountRange,
+               "");
+  CheckInRange("request.drift_walk_deg_h_rth", "drift_walk_deg_h_rth", drift_walk_deg_h_rth,
+               kDriftWalkRange_deg_h_rth, "deg/h/rt(h)");
 }
 
 namespace {
@@ -510,8 +509,7 @@ RowResiduals ComputeRowResiduals(const MeasurementSet& set, const Layout& L, con
 
 CalibrationResult JointCalibration(const MeasurementSet& set, const StandPassport& passport,
                                    const Site& site, const JointOptions& o) {
-  std::string why;
-  if (!o.Validate(&why)) ThrowBadInput("joint.options", "joint options: " + why);
+  o.Validate();
   if (set.rows.empty()) ThrowBadInput("joint.empty", set.source + ": no measurement rows");
   ValidateMeasurementSet(set);
   Layout L = MakeLayout(set, passport);
@@ -584,13 +582,16 @@ CalibrationResult JointCalibration(const MeasurementSet& set, const StandPasspor
     any_null = any_null || d.null;
   }
   if (any_null && !o.allow_unobservable) {
+    std::string remedies;
+    for (const Remedy& r : o.unobservable_remedies)
+      remedies += ", or " + RequestField(r.field, r.value);
     ThrowUnanswerable(
         "joint.unobservable",
         fmt::format("{}: the data cannot determine every requested parameter (Jacobian rank {} "
-                    "of {}); add positions, base azimuths or passport priors, {}:{}",
-                    set.source.empty() ? "joint fit" : set.source, an.rank, an.columns,
-                    o.unobservable_remedy, DescribeDirections(res.unobservable, o.null_threshold)),
-        Reason::kUnobservable);
+                    "of {}); add positions, base azimuths or passport priors{}; the directions:{}",
+                    set.source.empty() ? "joint fit" : set.source, an.rank, an.columns, remedies,
+                    DescribeDirections(res.unobservable, o.null_threshold)),
+        Reason::kUnobservable, {}, o.unobservable_remedies);
   }
 
   // A fit that ran out of iterations is not an answer (docs/formats.md: divergence is exit 3),
@@ -607,13 +608,15 @@ CalibrationResult JointCalibration(const MeasurementSet& set, const StandPasspor
                     set.source.empty() ? "joint fit" : set.source,
                     ceres::TerminationTypeToString(summary.termination_type), iterations, an.rank,
                     an.columns,
-                    weak ? "the cost is nearly flat along weak directions; add priors "
-                           "(--level-prior-arcsec), positions or base azimuths:" +
+                    weak ? "the cost is nearly flat along weak directions; add priors (" +
+                               RequestField("level_prior_arcsec") +
+                               "), positions or base azimuths:" +
                                DescribeDirections(res.unobservable, o.near_threshold, "weak")
                          : std::string("every direction is determined, so look for gross errors "
                                        "in the rows (a robust loss on them, a wrong sign or "
                                        "label) or a starting point far from the answer")),
-        Reason::kDiverged);
+        Reason::kDiverged, {},
+        weak ? std::vector<Remedy>{{"level_prior_arcsec", ""}} : std::vector<Remedy>{});
   }
 
   const bool sigmas_known = L.has_sigmas || dof > 0;

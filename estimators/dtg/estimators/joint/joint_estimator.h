@@ -21,15 +21,26 @@
 
 #include <map>
 #include <string>
+#include <vector>
 
 #include "dtg/calibration.h"
 #include "dtg/measurements.h"
 #include "dtg/passport.h"
+#include "dtg/request_checks.h"
 #include "dtg/site.h"
 
 namespace dtg {
 
 enum class JointLoss { kNone, kHuber, kCauchy };
+
+// The ranges JointOptions::Validate checks, each written once (dtg/request_checks.h).
+inline constexpr Range kLossScaleRange{0.0, 1e6, true, false};       // sigmas of the residual
+inline constexpr Range kThresholdRange{0.0, 1.0, true, true};        // relative singular value
+inline constexpr Range kGaugeSigmaRange_rad{0.0, 1.0, true, false};  // the mean-gamma gauge
+inline constexpr Range kThreadCountRange{1.0, 1024.0};               // threads of one fit
+// The drift's random walk inside a start, deg/h per root hour: [0, 100) (beyond it the drift is
+// no longer a turn-on constant over a dwell of minutes).
+inline constexpr Range kDriftWalkRange_deg_h_rth{0.0, 100.0, false, true};
 
 struct JointOptions {
   // Fit (alpha, beta, gamma) of every position label in the file; passport sigmas are priors,
@@ -43,10 +54,11 @@ struct JointOptions {
   double loss_scale = 3.0;
   // Return a result (list in observability.unobservable, null sigmas) instead of exit 3.
   bool allow_unobservable = false;
-  // What the exit-3 message on unobservable directions suggests, after the data remedies: the
-  // command's own way out (solve: --allow-unobservable; passport estimate has none).
-  std::string unobservable_remedy =
-      "hold the passport, or pass --allow-unobservable to get the result with this list";
+  // The request fields the exit-3 error on unobservable directions names as remedies, after the
+  // data's own (priors, positions, base azimuths): the workflow's way out. solve: the passport
+  // held (estimate_passport off) or allow_unobservable; passport estimate: the kinematic model.
+  std::vector<Remedy> unobservable_remedies = {{"estimate_passport", "false"},
+                                               {"allow_unobservable", "true"}};
   // Relative singular value of the column-scaled Jacobian below which a direction is
   // unobservable (exit 3) / near-unobservable (listed only). Round-off sits near 1e-15; 1e-8
   // leaves seven orders of margin. 1e-3 flags directions whose sigma is inflated > 1000 times
@@ -76,7 +88,8 @@ struct JointOptions {
   int max_starts_per_gyro_block = 32;
   // Refinements of the common noise level when the file has no sigma columns.
   int noise_level_passes = 3;
-  bool Validate(std::string* why) const;
+  // Throws dtg::Error (bad input, request.<field>) naming the field out of range.
+  void Validate() const;
 };
 
 // Throws dtg::Error: bad input (invalid options, empty set, mixed sigmas), unanswerable

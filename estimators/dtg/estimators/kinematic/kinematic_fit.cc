@@ -99,12 +99,13 @@ KinematicFit FitKinematicStand(const std::vector<StandStop>& stops,
         names += fmt::format("{}{} {:+.2f}", j ? ", " : "", dir.parameters[j], dir.weights[j]);
       what += "\n  " + names;
     }
-    ThrowUnanswerable("passport.kinematic-unobservable",
-                      fmt::format("the data do not determine {} combination(s) of the kinematic "
-                                  "stand model:{}\nadd sessions at other base azimuths or frame "
-                                  "stops, or priors (--level-prior-arcsec)",
-                                  fit.unobservable.size(), what),
-                      Reason::kUnobservable);
+    ThrowUnanswerable(
+        "passport.kinematic-unobservable",
+        fmt::format("the data do not determine {} combination(s) of the kinematic "
+                    "stand model:{}\nadd sessions at other base azimuths or frame "
+                    "stops, or priors ({})",
+                    fit.unobservable.size(), what, RequestField("level_prior_arcsec")),
+        Reason::kUnobservable, {}, {{"level_prior_arcsec", ""}});
   }
   const Eigen::MatrixXd A_pinv = d.asDiagonal() * As_pinv * d.asDiagonal();
   const Eigen::VectorXd z = A_pinv * (HN.transpose() * S * angles_rad);

@@ -122,8 +122,9 @@ EightPositionProblem BuildEightPositionProblem(const MeasurementSet& set, const 
     ThrowUnanswerable("seed.structure",
                       fmt::format("gyro '{}': the analytic and iterative methods need exactly two "
                                   "theta groups (e.g. 0 and 90 deg); the file has theta = {} deg. "
-                                  "Use --method joint for other plans.",
-                                  gyro.gyro, list));
+                                  "Use {} for other plans.",
+                                  gyro.gyro, list, RequestField("method", "joint")),
+                      Reason::kUnspecified, {}, {{"method", "joint"}});
   }
   if (std::fabs(std::cos(thetas[1] * kDegToRad)) > std::fabs(std::cos(thetas[0] * kDegToRad)))
     std::swap(thetas[0], thetas[1]);

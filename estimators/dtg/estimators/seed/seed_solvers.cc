@@ -440,16 +440,9 @@ CalibrationResult Calibrate(const std::vector<EightPositionProblem>& gyros, cons
 
 }  // namespace
 
-bool IterativeOptions::Validate(std::string* why) const {
-  if (!(tolerance > 0 && tolerance < 1)) {
-    *why = "tolerance must lie in (0, 1)";
-    return false;
-  }
-  if (max_iterations < 1) {
-    *why = "max_iterations must be at least 1";
-    return false;
-  }
-  return true;
+void IterativeOptions::Validate() const {
+  CheckInRange("request.tolerance", "tolerance", tolerance, kIterativeToleranceRange, "");
+  CheckInRange("request.max_iterations", "max_iterations", max_iterations, kCountRange, "");
 }
 
 double IterationSpectralRadius(const EightPositionProblem& p) {
@@ -506,8 +499,7 @@ CalibrationResult AnalyticCalibration(const std::vector<EightPositionProblem>& g
 
 CalibrationResult IterativeCalibration(const std::vector<EightPositionProblem>& gyros,
                                        const IterativeOptions& options) {
-  std::string why;
-  if (!options.Validate(&why)) ThrowBadInput("iterative.options", why);
+  options.Validate();
   int max_iterations = 0;
   double max_rho = 0;
   for (const EightPositionProblem& p : gyros) {
@@ -518,12 +510,17 @@ CalibrationResult IterativeCalibration(const std::vector<EightPositionProblem>& 
       ThrowUnanswerable(
           "iterative.diverged",
           fmt::format("gyro '{}': the iterative solution {} after {} iterations: the spectral "
-                      "radius of its iteration matrix is {:.4g}{}. Use --method analytic.",
+                      "radius of its iteration matrix is {:.4g}{}. Use {}.",
                       p.gyro, s.spectral_radius >= 1 ? "diverges" : "did not converge",
                       s.iterations, s.spectral_radius,
-                      s.spectral_radius >= 1 ? " (>= 1: the misalignment is too large for it)"
-                                             : " (close to 1: raise --max-iterations)"),
-          Reason::kDiverged, IterationState{s.iterations, s.spectral_radius});
+                      s.spectral_radius >= 1
+                          ? " (>= 1: the misalignment is too large for it)"
+                          : " (close to 1: raise " + RequestField("max_iterations") + ")",
+                      RequestField("method", "analytic")),
+          Reason::kDiverged, IterationState{s.iterations, s.spectral_radius},
+          s.spectral_radius >= 1
+              ? std::vector<Remedy>{{"method", "analytic"}}
+              : std::vector<Remedy>{{"max_iterations", ""}, {"method", "analytic"}});
   }
   CalibrationResult r = Calibrate(
       gyros, "iterative",

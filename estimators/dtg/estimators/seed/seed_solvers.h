@@ -19,6 +19,8 @@
 // O(1) per input); with the covariance of the mean currents that gives the parameters'.
 #pragma once
 
+#include "dtg/request_checks.h"
+
 #include <Eigen/Core>
 #include <vector>
 
@@ -36,10 +38,14 @@ struct SeedSolution {
   bool converged = true;
 };
 
+// Request fields: tolerance, max_iterations (dtg/error.h).
+inline constexpr Range kIterativeToleranceRange{0.0, 1.0, true, true};
+
 struct IterativeOptions {
   double tolerance = 1e-13;  // stop when max |change| / max |value| of K and Wn falls below
   int max_iterations = 1000;
-  bool Validate(std::string* why) const;
+  // Throws dtg::Error (bad input, request.tolerance, request.max_iterations).
+  void Validate() const;
 };
 
 // Throws dtg::Error (unanswerable) when M is singular, naming the group's positions.

@@ -1,0 +1,55 @@
+#include "field_flags.h"
+
+#include <map>
+#include <utility>
+
+namespace dtg::cli {
+
+namespace {
+
+// (command or "" for every command, field) -> how the command line spells it. Only the fields
+// whose option is not "--" + the field's name with '-' for '_'.
+const std::map<std::pair<std::string, std::string>, std::string>& Exceptions() {
+  static const std::map<std::pair<std::string, std::string>, std::string> table = {
+      {{"", "lat_deg"}, "--lat"},
+      {{"", "height_m"}, "--height"},
+      {{"", "measurements"}, "MEASUREMENTS.csv"},
+      {{"", "sessions"}, "--session"},
+      {{"", "out"}, "--out"},
+      {{"", "plans"}, "PLAN.yaml"},
+      {{"", "samples"}, "SAMPLES"},
+      {{"", "reply_timeout_s"}, "--reply-timeout"},
+      {{"", "link_timeout_s"}, "--link-timeout"},
+      {{"report", "archive"}, "ARCHIVE"},
+      {{"history", "archive"}, "ARCHIVE"},
+      {{"export", "archive"}, "ARCHIVE"},
+      {{"sessions", "archive"}, "ARCHIVE"},
+      {{"emulator", "address"}, "--tcp"},
+  };
+  return table;
+}
+
+}  // namespace
+
+std::string FlagOf(const std::string& command, const FieldRef& ref) {
+  const auto& table = Exceptions();
+  std::string flag;
+  if (auto it = table.find({command, ref.field}); it != table.end()) {
+    flag = it->second;
+  } else if (auto any = table.find({"", ref.field}); any != table.end()) {
+    flag = any->second;
+  } else {
+    flag = "--" + ref.field;
+    for (char& c : flag)
+      if (c == '_') c = '-';
+  }
+  if (ref.value.empty() || ref.value == "true") return flag;
+  if (ref.value == "false") return "without " + flag;  // a switch left off
+  return flag + " " + ref.value;
+}
+
+std::string CliMessage(const std::string& command, const Error& error) {
+  return error.Render([&](const FieldRef& ref) { return FlagOf(command, ref); });
+}
+
+}  // namespace dtg::cli

@@ -1,0 +1,100 @@
+#include "keywords.h"
+
+#include "convert.h"
+#include "dtg/error.h"
+
+namespace py = pybind11;
+
+namespace dtg::python {
+
+namespace {
+
+// The value as T, or dtgcal.Error naming the keyword and the type it needs.
+template <typename T>
+T As(const py::handle& value, const std::string& name, const char* type) {
+  try {
+    return value.cast<T>();
+  } catch (const py::cast_error&) {
+    const std::string given = py::str(py::type::of(value).attr("__name__")).cast<std::string>();
+    ThrowBadField("request.type", RequestField(name) + " must be " + type + ", not " + given,
+                  {name, given, type, "", {}});
+  }
+}
+
+}  // namespace
+
+Keywords& Keywords::Number(const char* name, double* target) {
+  return Custom(name, [=](const py::handle& v) { *target = As<double>(v, name, "a number"); });
+}
+
+Keywords& Keywords::OptionalNumber(const char* name, std::optional<double>* target) {
+  return Custom(name, [=](const py::handle& v) { *target = As<double>(v, name, "a number"); });
+}
+
+Keywords& Keywords::Integer(const char* name, int* target) {
+  return Custom(name, [=](const py::handle& v) {
+    if (py::isinstance<py::bool_>(v) || !py::isinstance<py::int_>(v))
+      As<std::string>(py::none(), name, "an integer");  // throws, naming the keyword
+    *target = As<int>(v, name, "an integer");
+  });
+}
+
+Keywords& Keywords::Integer(const char* name, long* target) {
+  return Custom(name, [=](const py::handle& v) {
+    if (py::isinstance<py::bool_>(v) || !py::isinstance<py::int_>(v))
+      As<std::string>(py::none(), name, "an integer");
+    *target = As<long>(v, name, "an integer");
+  });
+}
+
+Keywords& Keywords::Flag(const char* name, bool* target) {
+  return Custom(name, [=](const py::handle& v) {
+    if (!py::isinstance<py::bool_>(v)) As<std::string>(py::none(), name, "True or False");
+    *target = v.cast<bool>();
+  });
+}
+
+Keywords& Keywords::Text(const char* name, std::string* target) {
+  return Custom(name, [=](const py::handle& v) {
+    if (!py::isinstance<py::str>(v)) As<int>(py::none(), name, "a str");
+    *target = v.cast<std::string>();
+  });
+}
+
+Keywords& Keywords::Path(const char* name, std::string* target) {
+  return Custom(name, [=](const py::handle& v) { *target = OptionalPath(v, name); });
+}
+
+Keywords& Keywords::Texts(const char* name, std::vector<std::string>* target) {
+  return Custom(name, [=](const py::handle& v) {
+    if (py::isinstance<py::str>(v)) {  // one name where a list is expected
+      *target = {v.cast<std::string>()};
+      return;
+    }
+    *target = As<std::vector<std::string>>(v, name, "a list of str");
+  });
+}
+
+Keywords& Keywords::Custom(const char* name, std::function<void(const py::handle&)> set) {
+  entries_.emplace_back(name, std::move(set));
+  return *this;
+}
+
+void Keywords::Apply(const py::kwargs& kwargs) const {
+  for (const auto& item : kwargs) {
+    const std::string key = item.first.cast<std::string>();
+    const auto it = std::find_if(entries_.begin(), entries_.end(),
+                                 [&](const auto& e) { return e.first == key; });
+    if (it == entries_.end())
+      throw py::type_error("unexpected keyword argument '" + key + "' (expected " + Names() + ")");
+    if (!item.second.is_none()) it->second(item.second);
+  }
+}
+
+std::string Keywords::Names() const {
+  std::string out;
+  for (const auto& e : entries_) out += (out.empty() ? "" : ", ") + e.first;
+  return out;
+}
+
+}  // namespace dtg::python
