@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # One command for a fresh Debian 12 machine (as root): install every package the project
 # needs, configure and build into build/. Safe to run again; it only does what is missing.
-#   scripts/setup.sh            install + Release build in build/
+#   scripts/setup.sh            install + Release build of the dtgcal executable in build/ (what
+#                               the main job needs, first: the tests, benchmarks, fuzzers and the
+#                               Python module are built by scripts/test.sh)
+#   scripts/setup.sh --all      install + build everything (scripts/test.sh calls this)
 #   scripts/setup.sh --deps     install packages only
 #   BUILD_DIR=build-asan CMAKE_ARGS="-DDTG_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo" scripts/setup.sh
 set -euo pipefail
@@ -36,4 +39,8 @@ fi
 BUILD_DIR=${BUILD_DIR:-build}
 # shellcheck disable=SC2086
 cmake -S . -B "$BUILD_DIR" ${CMAKE_ARGS:-} >/dev/null
-cmake --build "$BUILD_DIR" -j"${JOBS:-2}"
+if [ "${1:-}" = "--all" ]; then
+  cmake --build "$BUILD_DIR" -j"${JOBS:-2}"
+else
+  cmake --build "$BUILD_DIR" -j"${JOBS:-2}" --target dtgcal
+fi

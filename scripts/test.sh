@@ -32,5 +32,5 @@ elif [ "$sanitize" = tsan ]; then
 else
   export BUILD_DIR=${BUILD_DIR:-build}
 fi
-scripts/setup.sh
+scripts/setup.sh --all
 ctest --test-dir "$BUILD_DIR" --output-on-failure -j2 --timeout 900 "${ctest_args[@]}"

@@ -40,29 +40,44 @@ struct ParameterInfo {
   // and what studies score.
   bool seed = true;
   const char* description = "";
+  // The term IEEE Std 813-1988 (specification format guide and test procedure for two-degree-
+  // of-freedom dynamically tuned gyros) gives it, in the inertial-sensor terminology of IEEE Std
+  // 528: a rate-rebalance loop measures rate through the torquer current, so K is the torquer
+  // scale factor matrix and its off-diagonal terms the torquer axis misalignment; the drifts are
+  // drift rates, g-insensitive (bias), g-sensitive (mass unbalance, and the DTG's quadrature
+  // term) and g^2-sensitive (anisoelastic). The standard's symbols and signs differ from ours:
+  // this maps meaning (docs/report.md keeps the same table). "": the standard has none.
+  const char* ieee813 = "";
 };
 
 // Gyro parameters that do not change between starts, in contract order.
 inline constexpr std::array<ParameterInfo, 9> kGyroParameterTable = {{
-    {"Kx", "deg/h/mA", Block::kScale, kKx, 0, 0, 1.0, true, "scale factor, x axis"},
-    {"Ky", "deg/h/mA", Block::kScale, kKy, 1, 1, 1.0, true, "scale factor, y axis"},
-    {"Kxy", "deg/h/mA", Block::kScale, kKxy, 0, 1, 1.0, true, "cross-coupling of Jy into x"},
-    {"Kyx", "deg/h/mA", Block::kScale, kKyx, 1, 0, 1.0, true, "cross-coupling of Jx into y"},
+    {"Kx", "deg/h/mA", Block::kScale, kKx, 0, 0, 1.0, true, "scale factor, x axis",
+     "torquer scale factor, X"},
+    {"Ky", "deg/h/mA", Block::kScale, kKy, 1, 1, 1.0, true, "scale factor, y axis",
+     "torquer scale factor, Y"},
+    {"Kxy", "deg/h/mA", Block::kScale, kKxy, 0, 1, 1.0, true, "cross-coupling of Jy into x",
+     "torquer axis misalignment (cross-coupling), Y torquer into X rate"},
+    {"Kyx", "deg/h/mA", Block::kScale, kKyx, 1, 0, 1.0, true, "cross-coupling of Jx into y",
+     "torquer axis misalignment (cross-coupling), X torquer into Y rate"},
     {"wgx", "deg/h/g", Block::kGDrift, kWgx, 0, 0, 1.0, true,
-     "mass-unbalance drift, x, per g along x"},
+     "mass-unbalance drift, x, per g along x", "g-sensitive drift rate (mass unbalance), X"},
     {"wgy", "deg/h/g", Block::kGDrift, kWgy, 1, 1, 1.0, true,
-     "mass-unbalance drift, y, per g along y"},
+     "mass-unbalance drift, y, per g along y", "g-sensitive drift rate (mass unbalance), Y"},
     // The quadrature drift of x enters with a minus sign: w_x gets -wkvx * ny (seed eq. 2).
     {"wkvx", "deg/h/g", Block::kGDrift, kWkvx, 0, 1, -1.0, true,
-     "quadrature drift, x, per g along y"},
+     "quadrature drift, x, per g along y", "g-sensitive drift rate, quadrature, X"},
     {"wkvy", "deg/h/g", Block::kGDrift, kWkvy, 1, 0, 1.0, true,
-     "quadrature drift, y, per g along x"},
-    {"wh", "deg/h/g^2", Block::kAniso, 0, 0, 0, 1.0, false, "anisoelastic drift, per g^2 (nz n)"},
+     "quadrature drift, y, per g along x", "g-sensitive drift rate, quadrature, Y"},
+    {"wh", "deg/h/g^2", Block::kAniso, 0, 0, 0, 1.0, false, "anisoelastic drift, per g^2 (nz n)",
+     "g^2-sensitive (anisoelastic) drift rate"},
 }};
 // Per-start turn-on drift, block w0.
 inline constexpr std::array<ParameterInfo, 2> kStartDriftTable = {{
-    {"w0x", "deg/h", Block::kStartDrift, kW0x, 0, 0, 1.0, true, "turn-on drift, x"},
-    {"w0y", "deg/h", Block::kStartDrift, kW0y, 1, 0, 1.0, true, "turn-on drift, y"},
+    {"w0x", "deg/h", Block::kStartDrift, kW0x, 0, 0, 1.0, true, "turn-on drift, x",
+     "g-insensitive drift rate (bias) of this turn-on, X"},
+    {"w0y", "deg/h", Block::kStartDrift, kW0y, 1, 0, 1.0, true, "turn-on drift, y",
+     "g-insensitive drift rate (bias) of this turn-on, Y"},
 }};
 // Per-position orientation error of the stand, block angles (E = R1(alpha) R2(beta) R3(gamma)).
 inline constexpr std::array<ParameterInfo, 3> kAngleTable = {{
@@ -84,6 +99,14 @@ constexpr const ParameterInfo* FindGyroParameter(std::string_view name) {
   for (const ParameterInfo& p : kGyroParameterTable)
     if (name == p.name) return &p;
   return nullptr;
+}
+// The IEEE Std 813 term of a gyro or start-drift parameter by contract name; "" when none.
+constexpr std::string_view Ieee813Name(std::string_view name) {
+  for (const ParameterInfo& p : kGyroParameterTable)
+    if (name == p.name) return p.ieee813;
+  for (const ParameterInfo& p : kStartDriftTable)
+    if (name == p.name) return p.ieee813;
+  return "";
 }
 // Position of an entry in kGyroParameterTable.
 constexpr std::size_t TablePosition(const ParameterInfo& p) {

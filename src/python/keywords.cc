@@ -1,5 +1,7 @@
 #include "keywords.h"
 
+#include <algorithm>
+
 #include "convert.h"
 #include "dtg/error.h"
 
@@ -9,15 +11,20 @@ namespace dtg::python {
 
 namespace {
 
-// The value as T, or dtgcal.Error naming the keyword and the type it needs.
+// dtgcal.Error naming the keyword, the type it needs and the type it was given.
+[[noreturn]] void WrongType(const py::handle& value, const std::string& name, const char* type) {
+  const std::string given = py::str(py::type::of(value).attr("__name__")).cast<std::string>();
+  ThrowBadField("request.type", RequestField(name) + " must be " + type + ", not " + given,
+                {name, given, type, "", {}});
+}
+
+// The value as T, or WrongType.
 template <typename T>
 T As(const py::handle& value, const std::string& name, const char* type) {
   try {
     return value.cast<T>();
   } catch (const py::cast_error&) {
-    const std::string given = py::str(py::type::of(value).attr("__name__")).cast<std::string>();
-    ThrowBadField("request.type", RequestField(name) + " must be " + type + ", not " + given,
-                  {name, given, type, "", {}});
+    WrongType(value, name, type);
   }
 }
 
@@ -34,7 +41,7 @@ Keywords& Keywords::OptionalNumber(const char* name, std::optional<double>* targ
 Keywords& Keywords::Integer(const char* name, int* target) {
   return Custom(name, [=](const py::handle& v) {
     if (py::isinstance<py::bool_>(v) || !py::isinstance<py::int_>(v))
-      As<std::string>(py::none(), name, "an integer");  // throws, naming the keyword
+      WrongType(v, name, "an integer");
     *target = As<int>(v, name, "an integer");
   });
 }
@@ -42,21 +49,21 @@ Keywords& Keywords::Integer(const char* name, int* target) {
 Keywords& Keywords::Integer(const char* name, long* target) {
   return Custom(name, [=](const py::handle& v) {
     if (py::isinstance<py::bool_>(v) || !py::isinstance<py::int_>(v))
-      As<std::string>(py::none(), name, "an integer");
+      WrongType(v, name, "an integer");
     *target = As<long>(v, name, "an integer");
   });
 }
 
 Keywords& Keywords::Flag(const char* name, bool* target) {
   return Custom(name, [=](const py::handle& v) {
-    if (!py::isinstance<py::bool_>(v)) As<std::string>(py::none(), name, "True or False");
+    if (!py::isinstance<py::bool_>(v)) WrongType(v, name, "True or False");
     *target = v.cast<bool>();
   });
 }
 
 Keywords& Keywords::Text(const char* name, std::string* target) {
   return Custom(name, [=](const py::handle& v) {
-    if (!py::isinstance<py::str>(v)) As<int>(py::none(), name, "a str");
+    if (!py::isinstance<py::str>(v)) WrongType(v, name, "a str");
     *target = v.cast<std::string>();
   });
 }

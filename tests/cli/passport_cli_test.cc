@@ -124,10 +124,10 @@ TEST(PassportCli, RefusalsNameWhatIsWrong) {
   const CommandResult kin = RunDtgcal({"passport", "estimate", g1, "--lat", "55.75", "--model",
                                        "physical", "--out", dir.File("k.json")});
   EXPECT_EQ(kin.exit_code, 2);
-  EXPECT_NE(kin.err.find("[cli.model]"), std::string::npos) << kin.err;
+  EXPECT_NE(kin.err.find("[request.model]"), std::string::npos) << kin.err;
   const CommandResult site = RunDtgcal({"passport", "estimate", g1, "--out", dir.File("k.json")});
   EXPECT_EQ(site.exit_code, 2);
-  EXPECT_NE(site.err.find("[cli.site]"), std::string::npos) << site.err;
+  EXPECT_NE(site.err.find("[request.site]"), std::string::npos) << site.err;
   const CommandResult prior =
       RunDtgcal({"passport", "estimate", g1, "--lat", "55.75", "--level-prior-arcsec", "-3",
                  "--out", dir.File("k.json")});
@@ -314,7 +314,7 @@ TEST(PassportCli, KinematicPassportServesAFrameStopNoSessionVisited) {
       RunDtgcal({"passport", "estimate", dir.File("g1.csv"), "--lat", "55.75",
                  "--unvisited-index-sigma-arcsec", "30", "--out", dir.File("x.json")});
   EXPECT_EQ(u.exit_code, 2);
-  EXPECT_NE(u.err.find("[cli.model]"), std::string::npos) << u.err;
+  EXPECT_NE(u.err.find("[request.model]"), std::string::npos) << u.err;
   dir.Write("bad.yaml", "format: dtg-stand-kinematic/1\nframe_index_arcsec: {30: 5}\n");
   const CommandResult b =
       RunDtgcal({"simulate", "--plan", Data() + "plans/eight-position.yaml", "--gyro",

@@ -104,7 +104,7 @@ TEST(PlanOptimizeCli, BadInputExitsTwoWithNoOutput) {
                                          {{"--max-stand-time-h", "0"}, "cli.usage"},
                                          {{"--max-stand-time-h", "1e9"}, "cli.usage"},
                                          {{"--dwell-step-s", "1e-9"}, "cli.usage"},
-                                         {{"--gyro", out}, "cli.output-clash"},
+                                         {{"--gyro", out}, "request.output-clash"},
                                          {{"--reference", "/no/such.yaml"}, "plan.open"}}) {
     const CommandResult r = run(c.args);
     EXPECT_EQ(r.exit_code, 2) << c.id << ": " << r.err;

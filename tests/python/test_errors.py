@@ -47,20 +47,57 @@ def test_ragged_columns():
 def test_site_is_required_and_latitude_checked():
     with pytest.raises(dtgcal.Error) as e:
         dtgcal.solve(IDEAL)
-    assert (e.value.kind, e.value.id) == (2, "cli.site")
+    assert (e.value.kind, e.value.id) == (2, "request.site")
     code, _ = cli_error("solve", IDEAL, "--lat", "95")
     with pytest.raises(dtgcal.Error) as e:
         dtgcal.solve(IDEAL, lat_deg=95)
     assert e.value.kind == code == 2
 
 
+def test_errors_speak_python_keywords_and_the_cli_its_flags():
+    # One library check, worded by each front end: the keyword here, the flag on the command line
+    # (dtg/error.h's field tokens), with the facts as attributes.
+    with pytest.raises(dtgcal.Error) as e:
+        dtgcal.solve(IDEAL, lat_deg=200)
+    assert str(e.value) == "lat_deg=200 is outside [-90, 90] deg"
+    assert (e.value.field, e.value.value, e.value.allowed, e.value.unit) == (
+        "lat_deg", "200", "[-90, 90]", "deg")
+    code, err = cli_error("solve", IDEAL, "--lat", "200")
+    assert code == 2 and "--lat=200 is outside [-90, 90] deg [site.latitude]" in err
+    with pytest.raises(dtgcal.Error) as e:
+        dtgcal.solve(IDEAL, lat_deg=LAT, consistency_alpha=1.5)
+    assert str(e.value) == "consistency_alpha=1.5 is outside (0, 1)"
+    assert e.value.id == "request.consistency_alpha"
+    code, err = cli_error("solve", IDEAL, "--lat", LAT, "--consistency-alpha", "1.5")
+    assert "--consistency-alpha=1.5 is outside (0, 1)" in err
+    # A remedy is a keyword with its value in Python, a flag with its value on the command line.
+    with pytest.raises(dtgcal.Error) as e:
+        dtgcal.solve(IDEAL, lat_deg=LAT, fit_wh=True)
+    assert str(e.value) == "fit_wh needs method='joint'"
+    assert e.value.remedies == ["method='joint'"]
+    code, err = cli_error("solve", IDEAL, "--lat", LAT, "--fit-wh")
+    assert "--fit-wh needs --method joint" in err
+    for text in (str(e.value), err):
+        assert "cli." not in text
+
+
+def test_bad_keywords_are_named():
+    with pytest.raises(TypeError) as e:
+        dtgcal.solve(IDEAL, lat_deg=LAT, consistency=0.1)
+    assert "'consistency'" in str(e.value) and "consistency_alpha" in str(e.value)
+    with pytest.raises(dtgcal.Error) as e:
+        dtgcal.solve(IDEAL, lat_deg=LAT, max_iterations="many")
+    assert (e.value.id, e.value.field) == ("request.type", "max_iterations")
+    assert "max_iterations must be an integer, not str" in str(e.value)
+
+
 def test_joint_only_options():
     with pytest.raises(dtgcal.Error) as e:
         dtgcal.solve(IDEAL, lat_deg=LAT, method="analytic", fit_wh=True)
-    assert (e.value.kind, e.value.id) == (2, "cli.joint-only")
+    assert (e.value.kind, e.value.id) == (2, "request.joint-only")
     with pytest.raises(dtgcal.Error) as e:
         dtgcal.solve(IDEAL, lat_deg=LAT, method="simplex")
-    assert (e.value.kind, e.value.id) == (2, "cli.method")
+    assert (e.value.kind, e.value.id) == (2, "request.method")
 
 
 def test_inconsistent_data_is_unanswerable(tmp_path):

@@ -16,7 +16,6 @@
 #include "dtg/report/expanded_uncertainty.h"
 #include "dtg/report/gyro_history.h"
 #include "dtg/report/gyro_spec.h"
-#include "dtg/report/ieee813_names.h"
 #include "dtg/report/passport_used.h"
 #include "dtg/report/sha256.h"
 
@@ -39,7 +38,7 @@ ordered_json ParameterLine(const std::string& name, const std::string& unit,
                            const nlohmann::json& estimate, const GyroSpec* spec) {
   ordered_json line;
   line["name"] = name;
-  line["ieee813"] = Ieee813Name(name);
+  line["ieee813"] = std::string(Ieee813Name(name));  // the parameter table's column
   line["unit"] = unit;
   const std::optional<double> value = Number(estimate, "value");
   const std::optional<double> u = Number(estimate, "sigma");

@@ -9,9 +9,8 @@
 #include <string>
 
 #include "dtg/parameters.h"
-#include "dtg/report/ieee813_names.h"
 
-namespace dtg::report {
+namespace dtg {
 namespace {
 
 std::map<std::string, std::string> DocumentedTerms() {
@@ -33,8 +32,8 @@ TEST(Ieee813Names, EveryParameterHasTheDocumentedTerm) {
   auto check = [&](const ParameterInfo& p) {
     ++rows;
     ASSERT_TRUE(documented.count(p.name)) << p.name << " missing from docs/report.md";
-    EXPECT_FALSE(Ieee813Name(p.name).empty()) << p.name;
-    EXPECT_EQ(Ieee813Name(p.name), documented.at(p.name)) << p.name;
+    EXPECT_FALSE(std::string(Ieee813Name(p.name)).empty()) << p.name;
+    EXPECT_EQ(std::string(Ieee813Name(p.name)), documented.at(p.name)) << p.name;
   };
   for (const ParameterInfo& p : kGyroParameterTable) check(p);
   for (const ParameterInfo& p : kStartDriftTable) check(p);
@@ -43,4 +42,4 @@ TEST(Ieee813Names, EveryParameterHasTheDocumentedTerm) {
 }
 
 }  // namespace
-}  // namespace dtg::report
+}  // namespace dtg
