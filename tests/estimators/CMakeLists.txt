@@ -14,3 +14,16 @@ dtg_add_test(estimators_noise_terms_test SOURCES noise_terms_test.cc LIBS dtg_es
 dtg_add_test(estimators_budget_test SOURCES uncertainty_budget_test.cc LIBS dtg_estimators dtg_sim)
 dtg_add_test(estimators_observability_test SOURCES observability/observability_test.cc
              LIBS dtg_estimators)
+# Unit tests of the numerical rooms, one per room, each through the room's header alone.
+dtg_add_test(estimators_gate_unit_test SOURCES consistency/gate_unit_test.cc
+             LIBS dtg_estimators Boost::headers)
+dtg_add_test(estimators_residual_analysis_unit_test
+             SOURCES consistency/residual_analysis_unit_test.cc LIBS dtg_estimators)
+dtg_add_test(estimators_rate_space_fit_unit_test SOURCES joint/rate_space_fit_unit_test.cc
+             LIBS dtg_estimators)
+dtg_add_test(estimators_gyro_block_residual_unit_test
+             SOURCES joint/gyro_block_residual_unit_test.cc LIBS dtg_estimators)
+dtg_add_test(estimators_problem_jacobian_unit_test SOURCES joint/problem_jacobian_unit_test.cc
+             LIBS dtg_estimators)
+dtg_add_test(estimators_joint_linear_map_unit_test SOURCES joint_linear_map_unit_test.cc
+             LIBS dtg_estimators)
