@@ -18,8 +18,8 @@ install(TARGETS ${DTG_EXPORTED_LIBRARIES} EXPORT dtgcalTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
 install(TARGETS dtgcal RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# Headers: each library's root holds dtg/...; the three roots merge into include/dtg.
-foreach(root src estimators hw)
+# Headers: each library's root holds dtg/...; the four roots merge into include/dtg.
+foreach(root src estimators hw src/workflows)
   install(DIRECTORY ${CMAKE_SOURCE_DIR}/${root}/dtg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
           COMPONENT dev FILES_MATCHING PATTERN "*.h")
 endforeach()

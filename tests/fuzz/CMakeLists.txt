@@ -14,9 +14,10 @@ if(DTG_FUZZ)
   # The study reader, the session metadata reader and the gyro specification reader, compiled
   # in: their libraries (dtg_study, dtg_app, dtg_report) link the estimators and Ceres, which the
   # fuzz build does not build.
-  target_sources(dtg_fuzz_targets PRIVATE ${CMAKE_SOURCE_DIR}/src/dtg/study/study_spec.cc
-                                          ${CMAKE_SOURCE_DIR}/src/dtg/app/session_site.cc
-                                          ${CMAKE_SOURCE_DIR}/src/dtg/report/gyro_spec.cc)
+  target_sources(dtg_fuzz_targets PRIVATE ${CMAKE_SOURCE_DIR}/src/workflows/dtg/study/study_spec.cc
+                                          ${CMAKE_SOURCE_DIR}/src/workflows/dtg/app/session_site.cc
+                                          ${CMAKE_SOURCE_DIR}/src/workflows/dtg/report/gyro_spec.cc)
+  target_include_directories(dtg_fuzz_targets PRIVATE ${CMAKE_SOURCE_DIR}/src/workflows)
   target_link_libraries(dtg_fuzz_targets PRIVATE ${DTG_YAML_CPP})
   foreach(t ${DTG_FUZZ_TARGETS})
     add_executable(fuzz_${t} fuzz_main.cc)

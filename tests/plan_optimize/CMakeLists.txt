@@ -1,4 +1,4 @@
-# Plan search (src/dtg/plan_optimize): its closed-form information against plan design (the
+# Plan search (src/workflows/dtg/plan_optimize): its closed-form information against plan design (the
 # joint fit's covariance), the exchange search against exact enumeration, the order against
 # drift by simulation, the plan writer's round trip, the command.
 dtg_add_test(plan_optimize_test
