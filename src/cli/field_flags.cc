@@ -25,6 +25,13 @@ const std::map<std::pair<std::string, std::string>, std::string>& Exceptions() {
       {{"export", "archive"}, "ARCHIVE"},
       {{"sessions", "archive"}, "ARCHIVE"},
       {{"emulator", "address"}, "--tcp"},
+      {{"plan", "scale"}, "--spec"},  // plan optimize: a specification's tolerances
+      {{"study", "study"}, "STUDY.yaml"},
+      {{"study", "dirs"}, "DIR"},
+      {{"study", "shard_k"}, "--shard"},
+      {{"study", "shard_n"}, "--shard"},
+      {{"study", "plan"}, "the study's plan"},
+      {{"study", "gyro"}, "the study's gyro"},
   };
   return table;
 }

@@ -40,10 +40,7 @@ double TestPlan::MeasuringTime_s() const {
 
 namespace {
 
-// Physical limits (docs/formats.md, test plan): a stand samples at most at 100 kHz and dwells
-// at most ~11 days at one position; below 0.01 s (or one sample) a position measures nothing.
-constexpr double kMinRate_hz = 0.01, kMaxRate_hz = 1e5;
-constexpr double kMinDwell_s = 0.01, kMaxTime_s = 1e6;
+// Beside the limits of plan.h (kPlan*Range):
 constexpr double kMaxSamplesPerPosition = 1e7;  // the simulator holds a position's samples
 constexpr double kMaxVisits = 1e5;              // years of stand time
 
@@ -81,26 +78,26 @@ class PlanReader {
 
   double Angle(const YAML::Node& map, const char* key, double fallback, bool required) {
     const double v = Number(map, key, fallback, required);
-    if (std::fabs(v) > 360.0)
+    if (!kPlanAngleRange_deg.Contains(v))
       ThrowBadInput("plan.range", At(map[key]) + ": " + key + " outside [-360, 360] deg");
     return v;
   }
 
-  // A value in [lo, hi] (unit for the message).
-  double Bounded(const YAML::Node& map, const char* key, double fallback, double lo, double hi,
+  // A value in the closed `range` (unit for the message).
+  double Bounded(const YAML::Node& map, const char* key, double fallback, const Range& range,
                  const char* unit) {
     const double v = Number(map, key, fallback);
-    if (!(v >= lo && v <= hi))
+    if (!range.Contains(v))
       ThrowBadInput("plan.range", At(map[key] ? map[key] : map) + ": " + key + " = " +
-                                      FormatDouble(v) + " is outside [" + FormatDouble(lo) + ", " +
-                                      FormatDouble(hi) + "] " + unit);
+                                      FormatDouble(v) + " is outside [" + FormatDouble(range.lo) +
+                                      ", " + FormatDouble(range.hi) + "] " + unit);
     return v;
   }
   double Dwell(const YAML::Node& map, double fallback) {
-    return Bounded(map, "dwell_s", fallback, kMinDwell_s, kMaxTime_s, "s");
+    return Bounded(map, "dwell_s", fallback, kPlanDwellRange_s, "s");
   }
   double Settle(const YAML::Node& map, double fallback) {
-    return Bounded(map, "settle_s", fallback, 0.0, kMaxTime_s, "s");
+    return Bounded(map, "settle_s", fallback, kPlanSettleRange_s, "s");
   }
 
   std::string Text(const YAML::Node& map, const char* key) {
@@ -127,7 +124,7 @@ class PlanReader {
         ThrowBadInput("plan.schema", At(order) + ": order must be 'as-written' or 'nearest'");
       plan.keep_order = v == "as-written";
     }
-    plan.sample_rate_hz = Bounded(root, "sample_rate_hz", 100.0, kMinRate_hz, kMaxRate_hz, "Hz");
+    plan.sample_rate_hz = Bounded(root, "sample_rate_hz", 100.0, kPlanSampleRateRange_hz, "Hz");
     const double dwell = Dwell(root, 60.0);
     const double settle = Settle(root, 30.0);
 
@@ -138,7 +135,7 @@ class PlanReader {
       azimuths.clear();
       for (const YAML::Node& a : az) {
         const std::optional<double> v = a.IsScalar() ? ParseFiniteDouble(a.Scalar()) : std::nullopt;
-        if (!v || std::fabs(*v) > 360.0)
+        if (!v || !kPlanAngleRange_deg.Contains(*v))
           ThrowBadInput("plan.range", At(a) + ": base azimuth must be a number in [-360, 360] deg");
         azimuths.push_back(*v);
       }

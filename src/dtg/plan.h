@@ -11,8 +11,17 @@
 #include <vector>
 
 #include "dtg/kinematic_stand.h"
+#include "dtg/request_checks.h"
 
 namespace dtg {
+
+// Physical limits of a plan (docs/formats.md, test plan), which the reader and every request that
+// makes plans (plan search's visit rules) check: a stand samples at most at 100 kHz and dwells
+// at most ~11 days at one position; below 0.01 s (or one sample) a position measures nothing.
+inline constexpr Range kPlanSampleRateRange_hz{0.01, 1e5};
+inline constexpr Range kPlanDwellRange_s{0.01, 1e6};
+inline constexpr Range kPlanSettleRange_s{0.0, 1e6};
+inline constexpr Range kPlanAngleRange_deg{-360.0, 360.0};  // theta, phi and base azimuths
 
 struct PlannedPosition {
   std::string label;  // stand position label, e.g. "1A"

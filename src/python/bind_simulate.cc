@@ -1,18 +1,17 @@
-// dtgcal.simulate: `dtgcal simulate` (the static generator, dtg/sim/static_simulator.h): the
+// dtgcal.simulate: the simulate workflow (dtg/app/simulate.h, the static generator): the
 // measurements as a dict of numpy columns, the truth (dtg-sim-truth/1) and, on request, every
-// current sample; the same seed gives the same numbers as the command.
+// current sample; the same seed gives the same numbers as `dtgcal simulate`. The request's
+// fields are the keywords.
 #include <pybind11/pybind11.h>
 
 #include <cstdint>
+#include <string>
 
 #include "bindings.h"
 #include "convert.h"
-#include "dtg/app/session_site.h"
-#include "dtg/atomic_file.h"
-#include "dtg/error.h"
-#include "dtg/sim/static_simulator.h"
-#include "dtg/sim/truth_json.h"
+#include "dtg/app/simulate.h"
 #include "inputs.h"
+#include "keywords.h"
 
 namespace py = pybind11;
 
@@ -20,62 +19,61 @@ namespace dtg::python {
 
 namespace {
 
-py::dict Simulate(const py::object& plan_arg, const py::object& gyro_arg, const py::object& lat_deg,
-                  const py::object& passport_arg, std::uint64_t seed, const std::string& level,
-                  bool samples, const py::object& site_arg, double height_m, const py::object& csv,
-                  const py::object& truth_json, const py::object& samples_out) {
-  const std::string csv_out = OptionalPath(csv, "csv");
-  const std::string truth_out = OptionalPath(truth_json, "truth_json");
-  const std::string samples_file = OptionalPath(samples_out, "samples_out");
-  if (level != "samples" && level != "means")
-    ThrowBadInput("cli.level", "level must be samples or means, not " + level);
-  const Site site = SiteArg(lat_deg, height_m, site_arg);
-  const TestPlan plan = PlanArg(plan_arg);
-  const sim::GyroDescription gyro = GyroArg(gyro_arg);
-  std::string passport_source;
-  const StandPassport passport = PassportAtPositions(PassportArg(passport_arg, &passport_source),
-                                                     StandStopsOf(plan), passport_source);
-  sim::StaticSimulationOptions options;
-  options.level = level == "means" ? sim::StaticSimulationOptions::Level::kMeans
-                                   : sim::StaticSimulationOptions::Level::kSamples;
-  options.keep_samples = samples || !samples_file.empty();
-  if (options.keep_samples && options.level == sim::StaticSimulationOptions::Level::kMeans)
-    ThrowBadInput("cli.level", "samples need level='samples' (means are drawn directly)");
-  std::string measurements_csv, samples_csv;
-  nlohmann::ordered_json truth;
+// The keywords of dtgcal.simulate beside its positional arguments.
+Keywords SimulateKeywords(app::SimulateRequest* r, py::object* site, double* height_m) {
+  Keywords k;
+  k.Custom("site", [site](const py::handle& v) { *site = py::reinterpret_borrow<py::object>(v); })
+      .Number("height_m", height_m)
+      .OptionalText("gyro_id", &r->gyro_id)
+      .Path("csv", &r->csv)
+      .Path("truth_json", &r->truth_json)
+      .Path("samples_out", &r->samples_out);
+  return k;
+}
+
+py::dict Simulate(const py::object& plan, const py::object& gyro, const py::object& lat_deg,
+                  const py::object& passport, std::uint64_t seed, const std::string& level,
+                  bool samples, const py::kwargs& kwargs) {
+  app::SimulateRequest r;
+  py::object site = py::none();
+  double height_m = 0.0;
+  SimulateKeywords(&r, &site, &height_m).Apply(kwargs);
+  r.seed = seed;
+  r.level = level;
+  r.samples = samples;
+  r.made_by = "dtgcal.simulate";
+  SetPlan(plan, "plan", &r.plan, &r.plan_value);
+  SetGyro(gyro, &r.gyro, &r.gyro_value);
+  SetSite(lat_deg, height_m, site, &r.site, &r.site_value);
+  SetPassport(passport, &r.passport, &r.passport_value, &r.passport_source);
+  app::SimulateOutcome out;
   {
     py::gil_scoped_release release;
-    sim::NormalSource rng(seed);
-    const sim::StaticSimulation s = sim::SimulateStatic(plan, gyro, passport, site, rng, options);
-    measurements_csv = FormatMeasurementsCsv(
-        s.measurements, "simulated by dtgcal.simulate: plan " + plan.name + ", gyro " + gyro.id +
-                            ", seed " + std::to_string(seed) + ", level " + level);
-    truth = sim::StaticTruthJson(s, seed, app::SiteJson(site));
-    if (options.keep_samples) samples_csv = sim::FormatSamplesCsv(s);
-    if (!csv_out.empty()) WriteFileAtomically(csv_out, measurements_csv);
-    if (!truth_out.empty()) WriteFileAtomically(truth_out, truth.dump(2) + "\n");
-    if (!samples_file.empty()) WriteFileAtomically(samples_file, samples_csv);
+    out = app::Simulate(r);
   }
-  py::dict out;
-  out["measurements"] = CsvColumns(measurements_csv);
-  out["truth"] = ToPython(truth);
-  if (options.keep_samples) out["samples"] = CsvColumns(samples_csv);
-  return out;
+  py::dict d;
+  d["measurements"] = CsvColumns(out.measurements_csv);
+  d["truth"] = ToPython(out.truth);
+  if (r.samples || !r.samples_out.empty()) d["samples"] = CsvColumns(out.samples_csv);
+  return d;
 }
 
 }  // namespace
 
 void BindSimulate(py::module_& m) {
+  app::SimulateRequest r;
+  py::object site;
+  double height_m = 0;
+  const std::string doc =
+      "dtgcal simulate: synthetic measurements of a simulated gyro (plan: dtg-test-plan/1 "
+      "file or dict; gyro: gyro description file or dict) on a stand (passport). Returns "
+      "{'measurements': dict of numpy columns, 'truth': dtg-sim-truth/1 dict, and with "
+      "samples=True 'samples': columns start, position, t_s, Jx_mA, Jy_mA}; csv, truth_json "
+      "and samples_out also write the files. Keywords: " +
+      SimulateKeywords(&r, &site, &height_m).Names() + ".";
   m.def("simulate", &Simulate, py::arg("plan"), py::arg("gyro"), py::arg("lat_deg") = py::none(),
         py::arg("passport") = py::none(), py::arg("seed") = 1, py::arg("level") = "samples",
-        py::arg("samples") = false, py::kw_only(), py::arg("site") = py::none(),
-        py::arg("height_m") = 0.0, py::arg("csv") = py::none(), py::arg("truth_json") = py::none(),
-        py::arg("samples_out") = py::none(),
-        "dtgcal simulate: synthetic measurements of a simulated gyro (plan: dtg-test-plan/1 "
-        "file or dict; gyro: gyro description file or dict) on a stand (passport). Returns "
-        "{'measurements': dict of numpy columns, 'truth': dtg-sim-truth/1 dict, and with "
-        "samples=True 'samples': columns start, position, t_s, Jx_mA, Jy_mA}; csv, truth_json "
-        "and samples_out also write the files.");
+        py::arg("samples") = false, doc.c_str());
 }
 
 }  // namespace dtg::python

@@ -1,6 +1,7 @@
-// dtgcal.run_study / merge_studies: `dtgcal study run` and `study merge` (dtg/study): the trials
-// as a dict of numpy columns (trials.csv) and the dtg-study-summary/1 summary, computed from the
-// same CSV text as the command's, so that both give the same numbers.
+// dtgcal.run_study / merge_studies: the study workflows (dtg/app/study.h), `dtgcal study run` and
+// `study merge`: the trials as a dict of numpy columns (trials.csv) and the dtg-study-summary/1
+// summary, computed from the same CSV text as the command's, so that both give the same
+// numbers. The requests' fields are the keywords.
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
@@ -10,9 +11,8 @@
 
 #include "bindings.h"
 #include "convert.h"
-#include "dtg/error.h"
-#include "dtg/study/study_output.h"
-#include "dtg/study/study_runner.h"
+#include "dtg/app/study.h"
+#include "keywords.h"
 
 namespace py = pybind11;
 
@@ -20,53 +20,66 @@ namespace dtg::python {
 
 namespace {
 
-py::dict RunStudy(const py::object& study, const py::object& out, int shard_k, int shard_n,
-                  int threads, bool sigmas, bool plots) {
-  const std::string study_file = OptionalPath(study, "study");
-  const std::string out_dir = OptionalPath(out, "out");
-  if (threads < 0) ThrowBadInput("cli.threads", "threads must be >= 0");
-  if (shard_n < 1 || shard_k < 1 || shard_k > shard_n)
-    ThrowBadInput("cli.shard", "shard: expected 1 <= shard_k <= shard_n");
-  std::string csv, summary;
-  py::dict result;
+Keywords RunKeywords(app::StudyRunRequest* r) {
+  Keywords k;
+  k.Integer("shard_k", &r->shard_k)
+      .Integer("shard_n", &r->shard_n)
+      .Integer("threads", &r->threads)
+      .Flag("sigmas", &r->sigmas)
+      .Flag("plots", &r->plots);
+  return k;
+}
+
+Keywords MergeKeywords(app::StudyMergeRequest* r) {
+  Keywords k;
+  k.Flag("plots", &r->plots);
+  return k;
+}
+
+py::dict RunStudy(const py::object& study, const py::object& out, const py::kwargs& kwargs) {
+  app::StudyRunRequest r;
+  r.plots = false;  // Python's default: no gnuplot unless asked
+  RunKeywords(&r).Apply(kwargs);
+  r.study = OptionalPath(study, "study");
+  r.out = OptionalPath(out, "out");
+  app::StudyRunOutcome outcome;
   {
     py::gil_scoped_release release;  // trials run on TBB's threads
-    const study::StudySpec spec = study::ReadStudySpec(study_file);
-    const auto [first, last] = study::ShardRange(spec.TotalTrials(), shard_k, shard_n);
-    study::RunOptions run;
-    run.first_trial = first;
-    run.last_trial = last;
-    run.threads = threads;
-    run.sigmas = sigmas;
-    csv = study::TrialsCsvHeader(spec) +
-          study::FormatTrialsCsvRows(spec, study::RunTrials(spec, run));
-    summary = study::SummarizeTrialsCsv(spec, csv);
-    if (!out_dir.empty()) study::WriteStudyOutput(out_dir, spec, first, last, csv, plots);
+    outcome = app::RunStudy(r);
   }
-  result["trials"] = CsvColumns(csv);
-  result["summary"] = ToPython(nlohmann::ordered_json::parse(summary));
+  py::dict result;
+  result["trials"] = CsvColumns(outcome.csv);
+  result["summary"] = ToPython(nlohmann::ordered_json::parse(outcome.summary));
   return result;
 }
 
-void MergeStudies(const std::vector<std::string>& dirs, const py::object& out, bool plots) {
-  const std::string out_dir = OptionalPath(out, "out");
+void MergeStudies(const std::vector<std::string>& dirs, const py::object& out,
+                  const py::kwargs& kwargs) {
+  app::StudyMergeRequest r;
+  r.plots = false;
+  MergeKeywords(&r).Apply(kwargs);
+  r.dirs = dirs;
+  r.out = OptionalPath(out, "out");
   py::gil_scoped_release release;
-  study::MergeStudyOutputs(dirs, out_dir, plots);
+  app::MergeStudies(r);
 }
 
 }  // namespace
 
 void BindStudy(py::module_& m) {
-  m.def("run_study", &RunStudy, py::arg("study"), py::arg("out") = py::none(), py::kw_only(),
-        py::arg("shard_k") = 1, py::arg("shard_n") = 1, py::arg("threads") = 0,
-        py::arg("sigmas") = true, py::arg("plots") = false,
-        "dtgcal study run: a sensitivity study (dtg-study/1 file), or its shard_k-th of shard_n "
-        "blocks of trials. Returns {'trials': dict of numpy columns as trials.csv, 'summary': "
-        "the dtg-study-summary/1 dict}; with out, also writes the output directory (plots "
-        "through gnuplot when plots=True).");
-  m.def("merge_studies", &MergeStudies, py::arg("dirs"), py::arg("out"), py::kw_only(),
-        py::arg("plots") = false,
-        "dtgcal study merge: merges shard directories of one study into out.");
+  app::StudyRunRequest run;
+  app::StudyMergeRequest merge;
+  const std::string run_doc =
+      "dtgcal study run: a sensitivity study (dtg-study/1 file), or its shard_k-th of shard_n "
+      "blocks of trials. Returns {'trials': dict of numpy columns as trials.csv, 'summary': "
+      "the dtg-study-summary/1 dict}; with out, also writes the output directory (plots "
+      "through gnuplot when plots=True). Keywords: " +
+      RunKeywords(&run).Names() + ".";
+  m.def("run_study", &RunStudy, py::arg("study"), py::arg("out") = py::none(), run_doc.c_str());
+  const std::string merge_doc =
+      "dtgcal study merge: merges shard directories of one study into out. Keywords: " +
+      MergeKeywords(&merge).Names() + ".";
+  m.def("merge_studies", &MergeStudies, py::arg("dirs"), py::arg("out"), merge_doc.c_str());
 }
 
 }  // namespace dtg::python

@@ -49,6 +49,26 @@ void SetPassport(const py::handle& passport, std::string* path, std::optional<St
   *value = ParsePassportJson(text, "<passport dict>");
 }
 
+void SetPlan(const py::handle& plan, const char* what, std::string* path,
+             std::optional<TestPlan>* value) {
+  if (plan.is_none()) return;
+  std::string text;
+  if (const auto p = PathOrText(plan, what, &text))
+    *path = *p;
+  else
+    *value = ParseTestPlanYaml(BlockYaml(text), "<plan dict>");
+}
+
+void SetGyro(const py::handle& gyro, std::string* path,
+             std::optional<sim::GyroDescription>* value) {
+  if (gyro.is_none()) return;
+  std::string text;
+  if (const auto p = PathOrText(gyro, "gyro", &text))
+    *path = *p;
+  else
+    *value = sim::ParseGyroDescriptionYaml(BlockYaml(text), "<gyro dict>");
+}
+
 void AddMeasurements(const py::handle& measurements, std::vector<std::string>* files,
                      std::vector<NamedSet>* sets) {
   if (py::isinstance<py::list>(measurements) || py::isinstance<py::tuple>(measurements)) {

@@ -42,6 +42,12 @@ void SetSite(const pybind11::handle& lat_deg, double height_m, const pybind11::h
 //   passport: a path, a dict, or None (the workflow's default)
 void SetPassport(const pybind11::handle& passport, std::string* path,
                  std::optional<StandPassport>* value, std::string* source);
+//   plan, gyro: a path or a dict (None: left as they are, the workflow's default)
+//   (`what` names the keyword in errors)
+void SetPlan(const pybind11::handle& plan, const char* what, std::string* path,
+             std::optional<TestPlan>* value);
+void SetGyro(const pybind11::handle& gyro, std::string* path,
+             std::optional<sim::GyroDescription>* value);
 // The keywords of the fit every fitting workflow shares (dtg/app/fit_request.h).
 void AddFitKeywords(Keywords* keywords, app::FitRequest* fit);
 

@@ -1,5 +1,7 @@
 #include "keywords.h"
 
+#include <pybind11/stl.h>
+
 #include "convert.h"
 #include "dtg/error.h"
 
@@ -9,15 +11,20 @@ namespace dtg::python {
 
 namespace {
 
+// dtgcal.Error naming the keyword, the type it needs and the type it was given.
+[[noreturn]] void WrongType(const py::handle& value, const std::string& name, const char* type) {
+  const std::string given = py::str(py::type::of(value).attr("__name__")).cast<std::string>();
+  ThrowBadField("request.type", RequestField(name) + " must be " + type + ", not " + given,
+                {name, given, type, "", {}});
+}
+
 // The value as T, or dtgcal.Error naming the keyword and the type it needs.
 template <typename T>
 T As(const py::handle& value, const std::string& name, const char* type) {
   try {
     return value.cast<T>();
   } catch (const py::cast_error&) {
-    const std::string given = py::str(py::type::of(value).attr("__name__")).cast<std::string>();
-    ThrowBadField("request.type", RequestField(name) + " must be " + type + ", not " + given,
-                  {name, given, type, "", {}});
+    WrongType(value, name, type);
   }
 }
 
@@ -61,6 +68,13 @@ Keywords& Keywords::Text(const char* name, std::string* target) {
   });
 }
 
+Keywords& Keywords::OptionalText(const char* name, std::optional<std::string>* target) {
+  return Custom(name, [=](const py::handle& v) {
+    if (!py::isinstance<py::str>(v)) WrongType(v, name, "a str");
+    *target = v.cast<std::string>();
+  });
+}
+
 Keywords& Keywords::Path(const char* name, std::string* target) {
   return Custom(name, [=](const py::handle& v) { *target = OptionalPath(v, name); });
 }
@@ -72,6 +86,27 @@ Keywords& Keywords::Texts(const char* name, std::vector<std::string>* target) {
       return;
     }
     *target = As<std::vector<std::string>>(v, name, "a list of str");
+  });
+}
+
+Keywords& Keywords::Numbers(const char* name, std::vector<double>* target) {
+  return Custom(name, [=](const py::handle& v) {
+    if (py::isinstance<py::str>(v)) WrongType(v, name, "a list of numbers");
+    *target = As<std::vector<double>>(v, name, "a list of numbers");
+  });
+}
+
+Keywords& Keywords::NamedNumbers(const char* name, std::map<std::string, double>* target) {
+  return Custom(name, [=](const py::handle& v) {
+    *target = As<std::map<std::string, double>>(v, name, "a dict of numbers by name");
+  });
+}
+
+Keywords& Keywords::Unsigned(const char* name, std::uint64_t* target) {
+  return Custom(name, [=](const py::handle& v) {
+    if (py::isinstance<py::bool_>(v) || !py::isinstance<py::int_>(v))
+      WrongType(v, name, "an integer >= 0");
+    *target = As<std::uint64_t>(v, name, "an integer >= 0");
   });
 }
 

@@ -7,7 +7,9 @@
 
 #include <pybind11/pybind11.h>
 
+#include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -23,8 +25,13 @@ class Keywords {
   Keywords& Integer(const char* name, long* target);
   Keywords& Flag(const char* name, bool* target);
   Keywords& Text(const char* name, std::string* target);
+  Keywords& OptionalText(const char* name, std::optional<std::string>* target);
   Keywords& Path(const char* name, std::string* target);  // str or os.PathLike; None: ""
   Keywords& Texts(const char* name, std::vector<std::string>* target);
+  Keywords& Numbers(const char* name, std::vector<double>* target);  // a list of numbers
+  // A dict of numbers by name ({"Kx": 0.01}).
+  Keywords& NamedNumbers(const char* name, std::map<std::string, double>* target);
+  Keywords& Unsigned(const char* name, std::uint64_t* target);  // a seed
   // A keyword whose value the binding converts itself (a file or a dict, ...).
   Keywords& Custom(const char* name, std::function<void(const pybind11::handle&)> set);
 

@@ -1,5 +1,5 @@
 // An output path that names an input, the archive or another output is refused with exit 2
-// (cli.output-clash) before anything is written, and the input is left byte for byte (issue 14:
+// (request.output-clash) before anything is written, and the input is left byte for byte (issue 14:
 // `export a.db --session S --csv a.db` used to turn the archive into a CSV, exit 0).
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -31,7 +31,7 @@ void ExpectClash(const std::vector<std::string>& args, const std::string& victim
   std::string line;
   for (const std::string& a : args) line += a + " ";
   EXPECT_EQ(r.exit_code, 2) << line << "\n" << r.err;
-  EXPECT_NE(r.err.find("[cli.output-clash]"), std::string::npos) << line << "\n" << r.err;
+  EXPECT_NE(r.err.find("[request.output-clash]"), std::string::npos) << line << "\n" << r.err;
   EXPECT_NE(r.err.find(option_a), std::string::npos) << line << "\n" << r.err;
   EXPECT_NE(r.err.find(option_b), std::string::npos) << line << "\n" << r.err;
   if (!before.empty()) {
@@ -65,11 +65,11 @@ TEST(OutputClash, AnOutputThatIsAnInputIsRefusedAndTheInputKept) {
   ExpectClash({"certify", "--archive", d.File("c.db"), "--json", pp, "--passport", pp}, pp,
               "--json", "--passport");
   ExpectClash({"run", "--plan", p, "--archive", p}, p, "--archive", "--plan");
-  ExpectClash({"plan", p, "--lat", "55.75", "--json", p}, p, "--json", "plan");
+  ExpectClash({"plan", p, "--lat", "55.75", "--json", p}, p, "--json", "PLAN.yaml");
   // The study file where the study writes its trials.
   d.Write("trials.csv", "format: dtg-study/1\n");
   ExpectClash({"study", "run", d.File("trials.csv"), "--out", d.path()}, d.File("trials.csv"),
-              "--out", "study");
+              "--out", "STUDY.yaml");
 }
 
 TEST(OutputClash, TwoOutputsInOneFileAreRefusedAndNothingWritten) {

@@ -151,13 +151,27 @@ TEST(SimulateCli, GyroIdNamesTheSimulatedGyro) {
   bad.insert(bad.end(), {"--gyro-id", "a,b"});
   const test::CommandResult b = RunDtgcal(bad);
   EXPECT_EQ(b.exit_code, 2);
-  EXPECT_NE(b.err.find("[cli.gyro-id]"), std::string::npos) << b.err;
+  EXPECT_NE(b.err.find("[request.gyro_id]"), std::string::npos) << b.err;
+  EXPECT_NE(b.err.find("--gyro-id 'a,b'"), std::string::npos) << b.err;  // the option, the value
   EXPECT_FALSE(FileExists(d.File("bad.csv")));
   bad.back() = "";  // given empty: refused, not taken as absent
   const test::CommandResult e = RunDtgcal(bad);
   EXPECT_EQ(e.exit_code, 2);
-  EXPECT_NE(e.err.find("[cli.gyro-id]"), std::string::npos) << e.err;
+  EXPECT_NE(e.err.find("[request.gyro_id]"), std::string::npos) << e.err;
   EXPECT_FALSE(FileExists(d.File("bad.csv")));
+}
+
+// The simulate request's checks, worded with the options that fill the fields.
+TEST(SimulateCli, ABadRequestNamesTheOption) {
+  ScratchDir d;
+  std::vector<std::string> a = Args(d, "m", "1");
+  a.insert(a.end(), {"--level", "means", "--samples-out", d.File("raw.csv")});
+  const test::CommandResult r = RunDtgcal(a);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("[request.level]"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--samples-out needs --level samples"), std::string::npos) << r.err;
+  EXPECT_FALSE(FileExists(d.File("m.csv")));
+  EXPECT_FALSE(FileExists(d.File("raw.csv")));
 }
 
 TEST(SimulateCli, MissingLatitudeIsBadUsage) {

@@ -92,23 +92,43 @@ TEST(PlanOptimizeCli, BadInputExitsTwoWithNoOutput) {
     args.insert(args.end(), extra.begin(), extra.end());
     return RunDtgcal(args);
   };
+  // Each refusal names the request field by its option (the library's neutral error, worded by
+  // the command line) and the value at fault.
   struct Case {
     std::vector<std::string> args;
     const char* id;
+    const char* words;
   };
-  for (const Case& c : std::vector<Case>{{{"--criterion", "E"}, "cli.criterion"},
-                                         {{"--target-sigma", "Kz=0.01"}, "cli.parameter"},
-                                         {{"--weight", "Kx"}, "cli.usage"},
-                                         {{"--theta-deg", "30"}, "cli.usage"},
-                                         {{"--theta-deg", "180"}, "cli.usage"},
-                                         {{"--max-stand-time-h", "0"}, "cli.usage"},
-                                         {{"--max-stand-time-h", "1e9"}, "cli.usage"},
-                                         {{"--dwell-step-s", "1e-9"}, "cli.usage"},
-                                         {{"--gyro", out}, "cli.output-clash"},
-                                         {{"--reference", "/no/such.yaml"}, "plan.open"}}) {
+  for (const Case& c : std::vector<Case>{
+           {{"--criterion", "E"}, "request.criterion", "--criterion='E'"},
+           {{"--target-sigma", "Kz=0.01"}, "request.target_sigma", "--target-sigma: 'Kz'"},
+           {{"--target-sigma", "Kx=-1"}, "request.target_sigma", "--target-sigma Kx=-1"},
+           {{"--target-sigma", "wh=0.01"}, "request.target_sigma", "wh needs --fit-wh"},
+           {{"--weight", "Kx"}, "cli.usage", "--weight takes NAME=VALUE"},
+           {{"--weight", "Kx=-1"}, "request.weight", "--weight Kx=-1"},
+           {{"--theta-deg", "30"}, "request.theta_deg", "--theta-deg 30 deg"},
+           {{"--theta-deg", "180"}, "request.theta_deg", "--theta-deg=180 is outside [-135, 135]"},
+           {{"--phi-deg", "400"}, "request.phi_deg", "--phi-deg=400 is outside [-360, 360]"},
+           {{"--max-stand-time-h", "0"}, "request.max_stand_time_h", "--max-stand-time-h=0"},
+           {{"--max-stand-time-h", "1e9"}, "request.max_stand_time_h", "--max-stand-time-h=1000000000"},
+           {{"--dwell-step-s", "1e-9"}, "request.dwell_step_s", "--dwell-step-s=1e-09"},
+           {{"--min-dwell-s", "0"}, "request.min_dwell_s", "--min-dwell-s=0"},
+           {{"--sample-rate-hz", "1e6"}, "request.sample_rate_hz", "--sample-rate-hz=1000000"},
+           {{"--settle-s", "-1"}, "request.settle_s", "--settle-s=-1"},
+           {{"--base-turn-s", "-1"}, "request.base_turn_s", "--base-turn-s=-1"},
+           {{"--max-starts", "0"}, "request.max_starts", "--max-starts=0 is outside [1, 50]"},
+           {{"--max-positions-per-start", "9"}, "request.max_positions_per_start",
+            "--max-positions-per-start=9 is outside [1, 8]"},
+           {{"--restarts", "1001"}, "request.restarts", "--restarts=1001"},
+           {{"--sigma-current-mA", "0"}, "request.sigma_current_mA", "--sigma-current-mA=0"},
+           {{"--stand-model", "kinematic"}, "request.stand_model",
+            "--stand-model needs --estimate-passport"},
+           {{"--gyro", out}, "request.output-clash", "--out"},
+           {{"--reference", "/no/such.yaml"}, "plan.open", "/no/such.yaml"}}) {
     const CommandResult r = run(c.args);
     EXPECT_EQ(r.exit_code, 2) << c.id << ": " << r.err;
-    EXPECT_NE(r.err.find(c.id), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("[" + std::string(c.id) + "]"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.words), std::string::npos) << c.words << "\n" << r.err;
     EXPECT_FALSE(FileExists(out)) << c.id;
   }
   EXPECT_EQ(RunDtgcal({"plan", "optimize", "--out", out}).exit_code, 2);  // no site

@@ -30,10 +30,13 @@ def test_optimize_plan_matches_the_cli(tmp_path):
 def test_optimize_plan_bad_input_raises_the_commands_id():
     with pytest.raises(dtgcal.Error) as e:
         dtgcal.optimize_plan(LAT, criterion="E")
-    assert e.value.id == "cli.criterion"
+    assert e.value.id == "request.criterion"
+    assert run_cli("plan", "optimize", "--lat", LAT, "--criterion", "E",
+                   check=False).stderr.count("[request.criterion]") == 1
     with pytest.raises(dtgcal.Error) as e:
         dtgcal.optimize_plan(LAT, target_sigma={"Kz": 0.01})
-    assert e.value.id == "cli.parameter"
+    assert e.value.id == "request.target_sigma"
+    assert "target_sigma: 'Kz'" in str(e.value) and "wh needs fit_wh=True" in str(e.value)
 
 
 def test_optimize_plan_lets_other_threads_run():

@@ -160,10 +160,26 @@ TEST(Plan, OptimisedPlanBeatsTheSeedPlanByAQuarterInTheMonteCarloScatter) {
 TEST(Plan, BadInputRefused) {
   EXPECT_EQ(RunDtgcal({"plan", kData + "plans/eight-position.yaml"}).exit_code, 2);  // no site
   EXPECT_EQ(RunDtgcal({"plan", "/nonexistent.yaml", "--lat", "55"}).exit_code, 2);
-  EXPECT_EQ(RunDtgcal({"plan", kData + "plans/eight-position.yaml", "--lat", "55",
-                       "--sigma-current-mA", "0"})
-                .exit_code,
-            2);
+  // The plan request's checks: the field's id, worded with the option that fills it.
+  struct Case {
+    std::vector<std::string> args;
+    const char* id;
+    const char* words;
+  };
+  for (const Case& c : std::vector<Case>{
+           {{"--sigma-current-mA", "0"}, "request.sigma_current_mA",
+            "--sigma-current-mA=0 is outside (0, 1000] mA"},
+           {{"--level-prior-arcsec", "-5"}, "request.prior", "--level-prior-arcsec=-5"},
+           {{"--stand-model", "rigid"}, "request.stand_model", "--stand-model='rigid'"},
+           {{"--stand-model", "kinematic"}, "request.stand_model",
+            "--stand-model needs --estimate-passport"}}) {
+    std::vector<std::string> args = {"plan", kData + "plans/eight-position.yaml", "--lat", "55"};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const CommandResult r = RunDtgcal(args);
+    EXPECT_EQ(r.exit_code, 2) << c.id << ": " << r.err;
+    EXPECT_NE(r.err.find("[" + std::string(c.id) + "]"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.words), std::string::npos) << c.words << "\n" << r.err;
+  }
 }
 
 }  // namespace

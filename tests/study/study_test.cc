@@ -125,6 +125,13 @@ TEST(Study, BadStudyFilesRefused) {
       RunDtgcal({"study", "run", dir.File("s.yaml"), "--out", dir.File("o"), "--shard", "4/3"})
           .exit_code,
       2);
+  // The run request's check: the field's id, worded with the option that fills it.
+  const CommandResult t =
+      RunDtgcal({"study", "run", dir.File("s.yaml"), "--out", dir.File("o"), "--threads", "-1"});
+  EXPECT_EQ(t.exit_code, 2);
+  EXPECT_NE(t.err.find("[request.threads]"), std::string::npos) << t.err;
+  EXPECT_NE(t.err.find("--threads=-1 is outside [0, 1024]"), std::string::npos) << t.err;
+  EXPECT_FALSE(FileExists(dir.File("o")));
 }
 
 }  // namespace

@@ -96,14 +96,15 @@ nlohmann::ordered_json StandTimeJson(const hw::StandTimeSplit& t) {
 
 PlanReport MakePlanReport(const std::string& path, const TestPlan& plan,
                           const sim::GyroDescription& gyro, const StandPassport& passport,
-                          const Site& site, const study::PlanDesignOptions& options) {
+                          const Site& site, const study::PlanDesignOptions& options,
+                          const std::string& passport_source) {
   PlanReport r;
   r.path = path;
   r.plan = plan;
   // A kinematic passport gives the angles of this plan's positions, a free one must list them
   // unless the plan estimates them (PassportForFit; every caller: plan, plan optimize, Python).
   const StandPassport at =
-      PassportForFit(passport, StandStopsOf(plan), options.estimate_passport, "passport");
+      PassportForFit(passport, StandStopsOf(plan), options.estimate_passport, passport_source);
   if (options.estimate_passport && options.stand_model == StandModel::kKinematic) {
     KinematicPrediction(gyro, at, site, options, &r);
   } else {

@@ -1,4 +1,4 @@
-// What `dtgcal plan` (and dtgcal.evaluate_plan) reports for one test plan: the Cramér–Rao
+// What the plan workflow (dtg/app/plan_evaluate.h) reports for one test plan: the Cramér–Rao
 // prediction of plan design (dtg/study/plan_design.h) with the stand time of the plan as the
 // sequencer would run it, and its dtg-plan-report/1 JSON (docs/formats.md).
 #pragma once
@@ -31,10 +31,12 @@ struct PlanReport {
 
 // With options.estimate_passport and the kinematic stand model the prediction is the closed-form
 // information (plan_opt::InformationModel::AnalysePlan: the same bound, which the joint fit
-// cannot give for a kinematic stand), else plan design's joint fit.
+// cannot give for a kinematic stand), else plan design's joint fit. `passport_source` names the
+// passport in a refusal (PassportForFit: a free one that lacks a position of the plan).
 PlanReport MakePlanReport(const std::string& path, const TestPlan& plan,
                           const sim::GyroDescription& gyro, const StandPassport& passport,
-                          const Site& site, const study::PlanDesignOptions& options);
+                          const Site& site, const study::PlanDesignOptions& options,
+                          const std::string& passport_source = "passport");
 
 nlohmann::ordered_json PlanReportJson(const PlanReport& report);
 

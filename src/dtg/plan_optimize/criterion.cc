@@ -5,15 +5,13 @@
 #include <limits>
 #include <vector>
 
-#include "dtg/error.h"
+#include "dtg/request_checks.h"
 
 namespace dtg::plan_opt {
 
 Criterion ParseCriterion(const std::string& text) {
-  if (text == "A") return Criterion::kA;
-  if (text == "D") return Criterion::kD;
-  if (text == "minimax") return Criterion::kMinimax;
-  ThrowBadInput("cli.criterion", "--criterion must be A, D or minimax, not '" + text + "'");
+  CheckOneOf("request.criterion", "criterion", text, {"A", "D", "minimax"});
+  return text == "A" ? Criterion::kA : text == "D" ? Criterion::kD : Criterion::kMinimax;
 }
 
 const char* CriterionName(Criterion c) {

@@ -14,7 +14,8 @@ namespace dtg::plan_opt {
 
 enum class Criterion { kA, kD, kMinimax };
 
-// "A", "D", "minimax"; anything else throws dtg::Error (bad input, id `cli.criterion`).
+// "A", "D", "minimax"; anything else throws dtg::Error (bad input, `request.criterion`, naming
+// the request field `criterion`).
 Criterion ParseCriterion(const std::string& text);
 const char* CriterionName(Criterion c);
 

@@ -3,7 +3,59 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "dtg/error.h"
+#include "dtg/request_checks.h"
+
 namespace dtg::plan_opt {
+
+namespace {
+
+// The frame's travel (+-165 deg: index steps -3..3) and the platform's 8 stops, in deg.
+constexpr Range kFrameStopRange_deg{45.0 * hw::kXiIndexMin, 45.0 * hw::kXiIndexMax};
+constexpr Range kPlatformStopRange_deg{0.0, 45.0 * (hw::kZIndexCount - 1)};
+
+void CheckStops(const std::vector<int>& stops, const char* field, const Range& range) {
+  if (stops.empty())
+    ThrowBadField("request." + std::string(field),
+                  RequestField(field) + " lists no stop: the search space is empty",
+                  {field, "", range.Text(), "deg", {}});
+  for (const int k : stops)
+    CheckInRange("request." + std::string(field), field, 45.0 * k, range, "deg");
+}
+
+}  // namespace
+
+void StandSpace::Validate() const {
+  CheckStops(xi, "theta_deg", kFrameStopRange_deg);
+  CheckStops(z, "phi_deg", kPlatformStopRange_deg);
+  if (azimuths_deg.empty())
+    ThrowBadField("request.azimuths_deg",
+                  RequestField("azimuths_deg") + " lists no azimuth: the search space is empty",
+                  {"azimuths_deg", "", kPlanAngleRange_deg.Text(), "deg", {}});
+  for (const double a : azimuths_deg)
+    CheckInRange("request.azimuths_deg", "azimuths_deg", a, kPlanAngleRange_deg, "deg");
+}
+
+void VisitRules::Validate() const {
+  CheckInRange("request.settle_s", "settle_s", settle_s, kPlanSettleRange_s, "s");
+  CheckInRange("request.dwell_step_s", "dwell_step_s", dwell_unit_s, kPlanDwellRange_s, "s");
+  CheckInRange("request.min_dwell_units", "min_dwell_units", min_dwell_units, kCountRange, "");
+  CheckInRange("request.sample_rate_hz", "sample_rate_hz", sample_rate_hz, kPlanSampleRateRange_hz,
+               "Hz");
+  // The plan reader's rule: at least one sample per position.
+  const double samples = dwell_unit_s * min_dwell_units * sample_rate_hz;
+  if (samples < 1.0)
+    ThrowBadField("request.min_dwell_s",
+                  "the shortest dwell (" + RequestField("min_dwell_s") + ", " +
+                      ValueText(dwell_unit_s * min_dwell_units) + " s) holds " +
+                      ValueText(samples) + " samples at " + RequestField("sample_rate_hz") +
+                      ": it must hold at least one",
+                  {"min_dwell_s",
+                   ValueText(dwell_unit_s * min_dwell_units),
+                   "",
+                   "s",
+                   {{"min_dwell_s", ""}, {"sample_rate_hz", ""}}});
+}
 
 int Design::VisitCount() const {
   int n = 0;

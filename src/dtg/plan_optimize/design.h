@@ -14,22 +14,33 @@
 
 namespace dtg::plan_opt {
 
+// The messages of plan search name the fields of the workflow's request (dtg/app/plan_optimize.h:
+// theta_deg, phi_deg, azimuths_deg, settle_s, dwell_step_s, ...) where a member here means the
+// same in the same unit, so that the front ends word them as their options and keywords.
+
 // What the stand can reach and what the user allows.
 struct StandSpace {
   std::vector<int> xi;               // frame stops, index steps of 45 deg (|theta| <= 165 deg)
   std::vector<int> z;                // platform stops 0..7
-  std::vector<double> azimuths_deg;  // base azimuths allowed
+  std::vector<double> azimuths_deg;  // base azimuths allowed, kPlanAngleRange_deg
+  // Throws dtg::Error (bad input: request.theta_deg, request.phi_deg, request.azimuths_deg) for
+  // an empty list or a stop the drives cannot reach.
+  void Validate() const;
 };
 
 // Every frame stop within +-165 deg (-3..3), all 8 platform stops, the given azimuths.
 StandSpace FullStandSpace(std::vector<double> azimuths_deg = {0.0});
 
-// Timing of one visit and of the plan: settle per position, dwell in units, the sample rate.
+// Timing of one visit and of the plan: settle per position, dwell in units, the sample rate; each
+// within a plan's limits (dtg/plan.h).
 struct VisitRules {
-  double settle_s = 30.0;
-  double dwell_unit_s = 10.0;  // dwell_s = units x dwell_unit_s
-  int min_dwell_units = 3;     // shortest dwell of a visit
-  double sample_rate_hz = 100.0;
+  double settle_s = 30.0;         // kPlanSettleRange_s
+  double dwell_unit_s = 10.0;     // dwell_s = units x dwell_unit_s; kPlanDwellRange_s
+  int min_dwell_units = 3;        // shortest dwell of a visit, >= 1
+  double sample_rate_hz = 100.0;  // kPlanSampleRateRange_hz
+  // Throws dtg::Error (bad input, request.<field>; dwell_unit_s is the request's dwell_step_s)
+  // for a value out of range or a shortest dwell without one sample.
+  void Validate() const;
 };
 
 struct DesignVisit {

@@ -10,6 +10,8 @@
 #include "dtg/error.h"
 #include "dtg/hw/stand.h"
 #include "dtg/parameters.h"
+#include "dtg/passport_priors.h"
+#include "dtg/request_checks.h"
 #include "dtg/rotations.h"
 #include "dtg/sim/row_sigma.h"
 #include "dtg/units.h"
@@ -25,6 +27,22 @@ int LabelId(int xi, int z) { return (xi - hw::kXiIndexMin) * kZ + z; }
 
 }  // namespace
 
+void InformationOptions::Validate() const {
+  CheckNeeds("request.stand_model", "stand_model", stand_model == StandModel::kKinematic,
+             {{"estimate_passport", "true"}}, estimate_passport);
+  if (level_prior_arcsec) CheckedPriorArcsec(*level_prior_arcsec, "level_prior_arcsec");
+  if (sigma_current_mA)
+    CheckInRange("request.sigma_current_mA", "sigma_current_mA", *sigma_current_mA,
+                 sim::kSigmaCurrentRange_mA, "mA");
+}
+
+std::vector<std::string> GyroParameterNames(bool fit_wh) {
+  std::vector<std::string> names;
+  for (const ParameterInfo& p : kGyroParameterTable)
+    if (p.seed || fit_wh) names.push_back(p.name);
+  return names;
+}
+
 InformationModel::InformationModel(const sim::GyroDescription& gyro, const StandPassport& passport,
                                    const Site& site, const StandSpace& space,
                                    const VisitRules& rules, const InformationOptions& options)
@@ -39,8 +57,7 @@ InformationModel::InformationModel(const sim::GyroDescription& gyro, const Stand
     gyro_.noise.noise_current_sigma_mA = *options.sigma_current_mA;
     gyro_.noise.lock_repeatability_arcsec = 0.0;
   }
-  for (const ParameterInfo& p : kGyroParameterTable)
-    if (p.seed || options.fit_wh) names_.push_back(p.name);
+  names_ = plan_opt::GyroParameterNames(options.fit_wh);
   const int ng = GyroCount();
   const std::size_t n_az = space.azimuths_deg.size();
   candidates_.resize(static_cast<std::size_t>(kXiSpan * kZ) * n_az);

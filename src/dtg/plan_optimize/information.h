@@ -41,10 +41,19 @@ struct InformationOptions {
   bool fit_wh = false;
   bool estimate_passport = false;              // the stand's parameters are estimated too
   StandModel stand_model = StandModel::kFree;  // with estimate_passport: which parameters
-  std::optional<double> level_prior_arcsec;    // prior on alpha, beta of labels without sigmas
-  std::optional<double> sigma_current_mA;      // as PlanDesignOptions: the only noise
-  bool stand_covariance = false;               // Evaluation::stand_cov too (one more solve)
+  // Prior on alpha, beta of labels without sigmas, kAnglePriorRange_arcsec (passport_priors.h).
+  std::optional<double> level_prior_arcsec;
+  // As PlanDesignOptions: the only noise, sim::kSigmaCurrentRange_mA.
+  std::optional<double> sigma_current_mA;
+  bool stand_covariance = false;  // Evaluation::stand_cov too (one more solve)
+  // Throws dtg::Error (bad input, request.<field>): a value out of range, the kinematic stand
+  // model without estimate_passport.
+  void Validate() const;
 };
+
+// The gyro parameters a model with these options estimates, in parameter-table order: the
+// seed's, and wh with fit_wh (InformationModel::GyroParameterNames).
+std::vector<std::string> GyroParameterNames(bool fit_wh);
 
 // What one evaluation gives: the gyro parameters' covariance and, when asked, the gain of the
 // estimate with respect to each visit's mean currents (for the drift's bias).

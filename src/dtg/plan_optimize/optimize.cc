@@ -1,25 +1,46 @@
 #include "dtg/plan_optimize/optimize.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 
 #include "dtg/error.h"
+#include "dtg/parameters.h"
+#include "dtg/request_checks.h"
 
 namespace dtg::plan_opt {
 
 namespace {
 
-int IndexOf(const std::vector<std::string>& names, const std::string& name, const char* option) {
+// The index of `name` among the model's gyro parameters (OptimizeRequest::Validate checked it).
+int IndexOf(const std::vector<std::string>& names, const std::string& name) {
   const auto it = std::find(names.begin(), names.end(), name);
-  if (it == names.end()) {
-    std::string list;
-    for (const std::string& n : names) list += (list.empty() ? "" : " ") + n;
-    ThrowBadInput("cli.parameter", std::string(option) + ": '" + name +
-                                       "' is not a gyro parameter of this search (" + list +
-                                       "; wh needs --fit-wh)");
-  }
+  assert(it != names.end());
   return static_cast<int>(it - names.begin());
+}
+
+// Every name of `values` is a gyro parameter of the search (`names`), every value in `range`
+// (in the parameter's unit for a target).
+void CheckNamedValues(const std::map<std::string, double>& values, const std::string& field,
+                      const Range& range, bool in_unit, const std::vector<std::string>& names,
+                      bool fit_wh) {
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : " ") + n;
+  for (const auto& [name, v] : values) {
+    if (std::find(names.begin(), names.end(), name) == names.end())
+      ThrowBadField("request." + field,
+                    RequestField(field) + ": '" + name +
+                        "' is not a gyro parameter of this search (" + list +
+                        (fit_wh ? "" : "; wh needs " + RequestField("fit_wh", "true")) + ")",
+                    {field, name, list, "", {}});
+    const std::string unit = in_unit ? FindGyroParameter(name)->unit : "";
+    if (!range.Contains(v))
+      ThrowBadField("request." + field,
+                    RequestField(field) + " " + name + "=" + ValueText(v) + " is outside " +
+                        range.Text() + (unit.empty() ? "" : " " + unit),
+                    {field, name + "=" + ValueText(v), range.Text(), unit, {}});
+  }
 }
 
 PlanScore ScoreOf(const InformationModel& model, const TestPlan& plan, const Problem& p,
@@ -50,9 +71,25 @@ StandPassport SearchPassport(const StandPassport& passport, const StandSpace& sp
   return PassportAtPositions(passport, stops, source);
 }
 
+void OptimizeRequest::Validate() const {
+  information.Validate();
+  space.Validate();
+  rules.Validate();
+  search.Validate();
+  if (budget_s) CheckInRange("request.budget_s", "budget_s", *budget_s, kBudgetRange_s, "s");
+  const std::vector<std::string> names = GyroParameterNames(information.fit_wh);
+  CheckNamedValues(target_sigma, "target_sigma", kTargetSigmaRange, true, names,
+                   information.fit_wh);
+  CheckNamedValues(weight, "weight", kWeightRange, false, names, information.fit_wh);
+  CheckInRange("request.enumeration_limit", "enumeration_limit",
+               static_cast<double>(enumeration_limit), kCountRange, "");
+  if (name.empty())
+    ThrowBadField("request.name", RequestField("name") + " is empty: the plan made needs a name",
+                  {"name", "", "", "", {}});
+}
+
 OptimizeOutcome OptimizePlan(const OptimizeRequest& rq) {
-  if (rq.space.xi.empty() || rq.space.z.empty() || rq.space.azimuths_deg.empty())
-    ThrowBadInput("cli.space", "the search space is empty (frame stops, platform stops, azimuths)");
+  rq.Validate();
   // The model knows the allowed azimuths first, then any other azimuth of the reference plan.
   StandSpace model_space = rq.space;
   for (const PlannedStart& s : rq.reference.starts)
@@ -76,10 +113,7 @@ OptimizeOutcome OptimizePlan(const OptimizeRequest& rq) {
   const bool min_time = !rq.target_sigma.empty();
   if (min_time) {
     p.criterion = Criterion::kMinimax;
-    for (const auto& [name, v] : rq.target_sigma) {
-      if (!(v > 0)) ThrowBadInput("cli.target", "--target-sigma " + name + " must be positive");
-      scale(IndexOf(out.names, name, "--target-sigma")) = v;
-    }
+    for (const auto& [name, v] : rq.target_sigma) scale(IndexOf(out.names, name)) = v;
   } else if (!rq.scale.empty()) {
     for (const auto& [name, v] : rq.scale) {
       const auto it = std::find(out.names.begin(), out.names.end(), name);
@@ -98,8 +132,8 @@ OptimizeOutcome OptimizePlan(const OptimizeRequest& rq) {
                                         without_wh);
       e = seed_model.EvaluatePlan(rq.reference);
       if (e) {
-        const int wh = IndexOf(out.names, "wh", "--fit-wh");
-        const int wgx = IndexOf(out.names, "wgx", "--fit-wh");
+        const int wh = IndexOf(out.names, "wh");
+        const int wgx = IndexOf(out.names, "wgx");
         for (int k = 0, j = 0; k < ng; ++k)
           if (k != wh) scale(k) = std::sqrt(e->cov(j, j)), ++j;
         scale(wh) = scale(wgx);
@@ -111,35 +145,33 @@ OptimizeOutcome OptimizePlan(const OptimizeRequest& rq) {
       ThrowUnanswerable("optimize.reference",
                         "the reference plan '" + rq.reference.name +
                             "' cannot determine every gyro parameter, so it cannot scale them: "
-                            "give --spec, --target-sigma or another --reference",
-                        Reason::kUnobservable);
+                            "give a specification's tolerances (" +
+                            RequestField("scale") + "), " + RequestField("target_sigma") +
+                            " or another " + RequestField("reference"),
+                        Reason::kUnobservable, {},
+                        {{"scale", ""}, {"target_sigma", ""}, {"reference", ""}});
   }
   out.factor = Eigen::VectorXd::Zero(ng);
   for (int k = 0; k < ng; ++k)
     if (scale(k) > 0) out.factor(k) = 1.0 / scale(k);
-  for (const auto& [name, w] : rq.weight) {
-    if (!(w >= 0)) ThrowBadInput("cli.weight", "--weight " + name + " must be >= 0");
-    out.factor(IndexOf(out.names, name, "--weight")) *= w;
-  }
+  for (const auto& [name, w] : rq.weight) out.factor(IndexOf(out.names, name)) *= w;
   if (!(out.factor.maxCoeff() > 0))
-    ThrowBadInput("cli.weight", "no gyro parameter is scored (every weight or tolerance is 0)");
+    ThrowBadField(
+        "request.weight",
+        "no gyro parameter is scored (every " + RequestField("weight") + " or tolerance is 0)",
+        {"weight", "", "", "", {}});
   p.factor = out.factor;
 
   const hw::StandTimeSplit reference_time = hw::PlanStandTime(rq.reference, rq.timing);
-  if (rq.budget_s && !(*rq.budget_s > 0 && *rq.budget_s <= 1e6))
-    ThrowBadInput("cli.usage", "--max-stand-time-h must be positive and at most 277 h");
-  // The plan reader's limits (docs/formats.md): at least one sample per position; and whole
-  // dwell units that an int counts.
+  // Whole dwell units that an int counts.
   const double unit_s = rq.rules.dwell_unit_s;
-  if (!(unit_s >= 0.01) || !(rq.rules.sample_rate_hz >= 0.01 && rq.rules.sample_rate_hz <= 1e5) ||
-      unit_s * rq.rules.min_dwell_units * rq.rules.sample_rate_hz < 1.0)
-    ThrowBadInput("cli.usage",
-                  "--dwell-step-s must be at least 0.01 s, --sample-rate-hz in [0.01, 1e5] Hz, "
-                  "and the shortest dwell must hold at least one sample");
-  if (rq.budget_s.value_or(std::max(reference_time.Total_s(), 24.0 * 3600.0)) / unit_s > 1e6)
-    ThrowBadInput("cli.usage",
-                  "--dwell-step-s is too fine for the stand-time budget (more than "
-                  "1e6 dwell steps)");
+  const double longest_s = rq.budget_s.value_or(std::max(reference_time.Total_s(), 24.0 * 3600.0));
+  if (longest_s / unit_s > kMaxDwellUnits)
+    ThrowBadField("request.dwell_step_s",
+                  RequestField("dwell_step_s") + "=" + ValueText(unit_s) +
+                      " s is too fine for a stand time of " + ValueText(longest_s) +
+                      " s (more than " + ValueText(kMaxDwellUnits) + " dwell steps)",
+                  {"dwell_step_s", ValueText(unit_s), "", "s", {{"max_stand_time_h", ""}}});
   if (min_time) {
     const double hi = rq.budget_s.value_or(24.0 * 3600.0);
     out.search = MinimumTimeSearch(p, rq.search, 1.0, std::min(reference_time.Total_s(), hi), hi,

@@ -15,6 +15,14 @@
 
 namespace dtg::plan_opt {
 
+void SearchOptions::Validate() const {
+  CheckInRange("request.restarts", "restarts", restarts, kRestartsRange, "");
+  CheckInRange("request.max_starts", "max_starts", max_starts, kMaxStartsRange, "");
+  CheckInRange("request.max_positions_per_start", "max_positions_per_start", max_visits_per_start,
+               kVisitsPerStartRange, "");
+  CheckInRange("request.threads", "threads", threads, kSearchThreadsRange, "");
+}
+
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -364,10 +372,10 @@ SearchResult MinimumTimeSearch(Problem p, const SearchOptions& o, double target,
       if (hi >= max_s)
         ThrowUnanswerable("optimize.target",
                           "no plan within " + std::to_string(max_s / 3600.0) +
-                              " h of stand time reaches the --target-sigma values (best: " +
-                              std::to_string(std::sqrt(best.value)) +
-                              " times the target); raise --max-stand-time-h",
-                          Reason::kUnobservable);
+                              " h of stand time reaches the " + RequestField("target_sigma") +
+                              " values (best: " + std::to_string(std::sqrt(best.value)) +
+                              " times the target); raise " + RequestField("max_stand_time_h"),
+                          Reason::kUnobservable, {}, {{"max_stand_time_h", ""}});
       lo = hi;
       hi = std::min(2 * hi, max_s);
       best = at(hi);

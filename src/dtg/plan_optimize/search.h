@@ -30,6 +30,7 @@
 #include "dtg/plan_optimize/criterion.h"
 #include "dtg/plan_optimize/design.h"
 #include "dtg/plan_optimize/information.h"
+#include "dtg/request_checks.h"
 
 namespace dtg::plan_opt {
 
@@ -43,10 +44,17 @@ struct Problem {
   double budget_s = 0.0;
 };
 
+// The search's limits: restarts, starts of a plan, visits of one start (a start visits each of
+// the 8 platform stops at most once in a canonical design), threads (0: every core).
+inline constexpr Range kRestartsRange{1.0, 1000.0};
+inline constexpr Range kMaxStartsRange{1.0, 50.0};
+inline constexpr Range kVisitsPerStartRange{1.0, 8.0};
+inline constexpr Range kSearchThreadsRange{0.0, 1024.0};
+
 struct SearchOptions {
-  int restarts = 40;
-  int max_starts = 6;
-  int max_visits_per_start = 8;
+  int restarts = 40;             // kRestartsRange
+  int max_starts = 6;            // kMaxStartsRange
+  int max_visits_per_start = 8;  // kVisitsPerStartRange (the request's max_positions_per_start)
   std::uint64_t seed = 1;
   // The enumeration's space: equal dwell, visits and starts in canonical order.
   bool canonical = false;
@@ -56,6 +64,8 @@ struct SearchOptions {
   // Called after each restart (done, of, best criterion value so far), one call at a time, from
   // the thread that finished it.
   std::function<void(int, int, double)> progress;
+  // Throws dtg::Error (bad input, request.<field>) for a value out of range.
+  void Validate() const;
 };
 
 struct SearchResult {

@@ -21,10 +21,10 @@ namespace {
 
 std::string At(const std::string& source, const YAML::Node& n) { return YamlAt(source, n); }
 
-constexpr double kMaxModelValue = 1e4;       // deg/h/mA, deg/h/g, deg/h/g^2, deg/h
-constexpr double kMaxCurrentSigma_mA = 1e3;  // white noise of one sample
-constexpr double kMaxCurrent_mA = 1e4;       // ADC full scale
-constexpr double kMaxLock_arcsec = 3600;     // as --lock-repeatability-arcsec
+constexpr double kMaxModelValue = 1e4;  // deg/h/mA, deg/h/g, deg/h/g^2, deg/h
+constexpr double kMaxCurrentSigma_mA = kSigmaCurrentRange_mA.hi;  // white noise of one sample
+constexpr double kMaxCurrent_mA = 1e4;                            // ADC full scale
+constexpr double kMaxLock_arcsec = 3600;                          // as --lock-repeatability-arcsec
 
 // Where each numeric key goes; one table so that the reader, the error message listing the
 // allowed keys and the documentation cannot drift apart.

@@ -28,8 +28,14 @@
 #include <string>
 
 #include "dtg/dtg_model.h"
+#include "dtg/request_checks.h"
 
 namespace dtg::sim {
+
+// The white noise of one current sample, mA, when a request makes it the only noise of a
+// prediction (plan design, plan search: sigma_current_mA): above 0, at most what a description
+// may give (noise_current_sigma_mA).
+inline constexpr Range kSigmaCurrentRange_mA{0.0, 1e3, true, false};
 
 // How the simulated gyro's output departs from the model: every effect has a unit in its name.
 struct GyroNoise {

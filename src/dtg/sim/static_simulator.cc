@@ -1,5 +1,7 @@
 #include "dtg/sim/static_simulator.h"
 
+#include "dtg/request_checks.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -184,9 +186,15 @@ class Generator {
 
 }  // namespace
 
+void StaticSimulationOptions::Validate() const {
+  CheckNeeds("request.level", "samples", keep_samples, {{"level", "samples"}},
+             level == Level::kSamples);
+}
+
 StaticSimulation SimulateStatic(const TestPlan& plan, const GyroDescription& gyro,
                                 const StandPassport& passport, const Site& site, NormalSource& rng,
                                 const StaticSimulationOptions& options) {
+  options.Validate();
   ValidateGyroDescription(gyro, "gyro '" + gyro.id + "'");
   return Generator(plan, gyro, passport, site, rng, options).Run();
 }

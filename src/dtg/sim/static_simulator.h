@@ -51,7 +51,11 @@ struct StaticSimulationOptions {
   // the same draws.
   enum class Level { kSamples, kMeans };
   Level level = Level::kSamples;
-  bool keep_samples = false;  // fill StaticSimulation::samples (forces kSamples)
+  // Fill StaticSimulation::samples: needs kSamples (the request's field `samples`).
+  bool keep_samples = false;
+  // Throws dtg::Error (bad input, request.level) for samples kept with kMeans: means drawn
+  // directly have no samples.
+  void Validate() const;
 };
 
 // One visit of a stand position, as simulated.

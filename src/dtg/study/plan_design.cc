@@ -3,14 +3,25 @@
 #include "dtg/error.h"
 #include "dtg/estimators/calibrate.h"
 #include "dtg/passport_priors.h"
+#include "dtg/request_checks.h"
 #include "dtg/sim/static_simulator.h"
 #include "dtg/units.h"
 
 namespace dtg::study {
 
+void PlanDesignOptions::Validate() const {
+  CheckNeeds("request.stand_model", "stand_model", stand_model == StandModel::kKinematic,
+             {{"estimate_passport", "true"}}, estimate_passport);
+  if (level_prior_arcsec) CheckedPriorArcsec(*level_prior_arcsec, "level_prior_arcsec");
+  if (sigma_current_mA)
+    CheckInRange("request.sigma_current_mA", "sigma_current_mA", *sigma_current_mA,
+                 sim::kSigmaCurrentRange_mA, "mA");
+}
+
 PlanPrediction PredictPlan(const TestPlan& plan, const sim::GyroDescription& gyro_in,
                            const StandPassport& passport_in, const Site& site,
                            const PlanDesignOptions& options) {
+  options.Validate();
   if (options.estimate_passport && options.stand_model != StandModel::kFree)
     ThrowBadInput("plan.stand-model",
                   "plan design by the joint fit estimates a free passport only; the kinematic "

@@ -27,12 +27,18 @@ struct PlanDesignOptions {
   // information of dtg/plan_optimize/information.h, the joint fit has no kinematic stand).
   StandModel stand_model = StandModel::kFree;
   bool fit_wh = false;
-  // White current noise of one sample, mA (1-sigma per axis). When given it is the only noise:
+  // White current noise of one sample, mA (1-sigma per axis), sim::kSigmaCurrentRange_mA. When
+  // given it is the only noise:
   // the ADC, the random walk and the lock repeatability of the gyro description are switched
   // off, so the result is the plain Cramér–Rao bound for row sigmas S / sqrt(dwell x rate).
   std::optional<double> sigma_current_mA;
-  // A level prior (inclinometer) on alpha and beta of every position without passport sigmas.
+  // A level prior (inclinometer) on alpha and beta of every position without passport sigmas,
+  // kAnglePriorRange_arcsec (dtg/passport_priors.h).
   std::optional<double> level_prior_arcsec;
+  // Throws dtg::Error (bad input, request.<field>): sigma_current_mA outside
+  // sim::kSigmaCurrentRange_mA, the prior out of range, the kinematic model without
+  // estimate_passport.
+  void Validate() const;
 };
 
 struct PlanPrediction {

@@ -192,11 +192,18 @@ TrialRow RunTrial(const StudySpec& spec, const std::vector<PointSetup>& points, 
   return row;
 }
 
+void RunOptions::Validate() const {
+  CheckInRange("request.threads", "threads", threads, kStudyThreadsRange, "");
+  if (first_trial < 0 || (last_trial >= 0 && first_trial > last_trial))
+    ThrowBadInput("study.range", "empty or invalid trial range");
+}
+
 std::vector<TrialRow> RunTrials(const StudySpec& spec, const RunOptions& options) {
+  options.Validate();
   const long total = spec.TotalTrials();
   const long first = options.first_trial;
   const long last = options.last_trial < 0 ? total : std::min(options.last_trial, total);
-  if (first < 0 || first > last) ThrowBadInput("study.range", "empty or invalid trial range");
+  if (first > last) ThrowBadInput("study.range", "empty or invalid trial range");
   if (spec.worst_pattern) WorstPatternOf(spec);  // once, before the workers start
   const std::vector<PointSetup> points = PreparePoints(spec);
   std::vector<TrialRow> rows(static_cast<size_t>(last - first));

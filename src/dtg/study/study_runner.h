@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "dtg/parameters.h"
+#include "dtg/request_checks.h"
 #include "dtg/site.h"
 #include "dtg/study/study_spec.h"
 
@@ -41,13 +42,18 @@ struct TrialRow {
   std::vector<MethodOutcome> methods;  // in StudySpec::methods order
 };
 
+// Worker threads of a study: 0 (every core) to 1024.
+inline constexpr Range kStudyThreadsRange{0.0, 1024.0};
+
 struct RunOptions {
-  long first_trial = 0;  // [first, last) of the global trial index
-  long last_trial = -1;  // -1: all
-  int threads = 0;       // 0: all cores
+  long first_trial = 0;  // [first, last) of the global trial index; >= 0
+  long last_trial = -1;  // -1: all; else >= first_trial
+  int threads = 0;       // 0: all cores; kStudyThreadsRange
   bool sigmas = true;    // propagate sigmas for the seed's methods (joint always has them)
   // Called from worker threads with the number of trials finished so far.
   std::function<void(long done)> progress;
+  // Throws dtg::Error (bad input: request.threads; study.range for the trial range).
+  void Validate() const;
 };
 
 // The global trial range of shard k of n (1-based k): contiguous blocks.

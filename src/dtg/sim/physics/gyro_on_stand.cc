@@ -35,6 +35,14 @@ PassportByIndex MakePassportByIndex(const TestPlan& plan, const StandPassport& p
   return out;
 }
 
+void GyroOnStandConfig::Validate() const {
+  constants.Validate();
+  sim::ValidateGyroDescription(gyro, "gyro '" + gyro.id + "'");
+  if (!kPlanAngleRange_deg.Contains(base_azimuth_deg))
+    ThrowBadInput("physics.azimuth", "base_azimuth_deg = " + ValueText(base_azimuth_deg) +
+                                         " is outside " + kPlanAngleRange_deg.Text() + " deg");
+}
+
 GyroOnStand::GyroOnStand(const GyroOnStandConfig& config)
     : config_(config),
       dt_s_(1.0 / config.constants.loop_rate_hz),
@@ -47,9 +55,7 @@ GyroOnStand::GyroOnStand(const GyroOnStandConfig& config)
       reading_rng_(config.seed ^ kReadingStream),
       psi_rad_(config.base_azimuth_deg * kDegToRad),
       w_earth_g_rad_s_(config.site.EarthRate_g_deg_h() * kDegHToRadS) {
-  std::string why;
-  if (!config.constants.Validate(&why)) ThrowBadInput("physics.constants", why);
-  sim::ValidateGyroDescription(config.gyro, "gyro '" + config.gyro.id + "'");
+  config.Validate();
   walk_step_deg_h_ = config.gyro.noise.drift_random_walk_deg_h_per_rth * std::sqrt(dt_s_ / 3600.0);
   RenewOrientationError();
   xi_locks_ = xi_.LockEvents();

@@ -53,6 +53,9 @@ struct GyroOnStandConfig {
   PassportByIndex passport;
   std::uint64_t seed = 1;
   int initial_xi_index = 0, initial_z_index = 0;
+  // Throws dtg::Error (bad input): the constants' (PhysicsConstants::Validate), the gyro's
+  // (sim::ValidateGyroDescription), a base azimuth outside kPlanAngleRange_deg (physics.azimuth).
+  void Validate() const;
 };
 
 class GyroOnStand {

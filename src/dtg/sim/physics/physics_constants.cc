@@ -1,50 +1,66 @@
 #include "dtg/sim/physics/physics_constants.h"
 
 #include <cmath>
+#include <string>
+
+#include "dtg/error.h"
 
 namespace dtg::hw::physics {
 
 namespace {
-bool Fail(std::string* why, const char* text) {
-  if (why) *why = text;
-  return false;
+
+void Positive(const char* id, const char* name, double v) {
+  if (!(std::isfinite(v) && v > 0))
+    ThrowBadInput(id, std::string(name) + " = " + ValueText(v) + ": must be finite and positive");
 }
-bool Positive(double v) { return std::isfinite(v) && v > 0; }
+
+void InRange(const char* id, const char* name, double v, const Range& range) {
+  if (!range.Contains(v))
+    ThrowBadInput(id, std::string(name) + " = " + ValueText(v) + " is outside " + range.Text());
+}
+
 }  // namespace
 
-bool LoopConstants::Validate(std::string* why) const {
-  if (!Positive(kinetic_moment_Nms) || !Positive(nutation_frequency_hz) ||
-      !Positive(nutation_damping_time_s) || !Positive(loop_gain_per_s) || !Positive(T1_s) ||
-      !Positive(T2_s) || !Positive(design_scale_deg_h_mA) || !Positive(max_precession_rate_deg_s) ||
-      !Positive(rotor_stop_deg))
-    return Fail(why, "loop constants must be finite and positive");
-  return true;
+void LoopConstants::Validate() const {
+  const char* id = "physics.loop";
+  Positive(id, "kinetic_moment_Nms", kinetic_moment_Nms);
+  Positive(id, "nutation_frequency_hz", nutation_frequency_hz);
+  Positive(id, "nutation_damping_time_s", nutation_damping_time_s);
+  Positive(id, "loop_gain_per_s", loop_gain_per_s);
+  Positive(id, "T1_s", T1_s);
+  Positive(id, "T2_s", T2_s);
+  Positive(id, "design_scale_deg_h_mA", design_scale_deg_h_mA);
+  Positive(id, "max_precession_rate_deg_s", max_precession_rate_deg_s);
+  Positive(id, "rotor_stop_deg", rotor_stop_deg);
 }
 
-bool DriveConstants::Validate(std::string* why) const {
-  if (!Positive(spin_frequency_hz) || !Positive(spin_up_s) || !Positive(run_down_time_constant_s))
-    return Fail(why, "drive constants must be finite and positive");
-  if (!(caged_spin_fraction > 0 && caged_spin_fraction < 1))
-    return Fail(why, "caged_spin_fraction must lie in (0, 1)");
-  return true;
+void DriveConstants::Validate() const {
+  const char* id = "physics.drive";
+  Positive(id, "spin_frequency_hz", spin_frequency_hz);
+  Positive(id, "spin_up_s", spin_up_s);
+  Positive(id, "run_down_time_constant_s", run_down_time_constant_s);
+  InRange(id, "caged_spin_fraction", caged_spin_fraction, kCagedSpinFractionRange);
 }
 
-bool StandConstants::Validate(std::string* why) const {
-  if (geneva_slots < 3) return Fail(why, "a Geneva drive needs at least 3 slots");
-  if (!Positive(crank_rate_deg_s) || !Positive(gear_ratio) || !Positive(motor_time_constant_s) ||
-      !Positive(brake_time_constant_s))
-    return Fail(why, "stand constants must be finite and positive");
-  return true;
+void StandConstants::Validate() const {
+  const char* id = "physics.stand";
+  InRange(id, "geneva_slots", geneva_slots, kGenevaSlotsRange);
+  Positive(id, "crank_rate_deg_s", crank_rate_deg_s);
+  Positive(id, "gear_ratio", gear_ratio);
+  Positive(id, "motor_time_constant_s", motor_time_constant_s);
+  Positive(id, "brake_time_constant_s", brake_time_constant_s);
 }
 
-bool PhysicsConstants::Validate(std::string* why) const {
-  if (!(loop_rate_hz >= 1000.0 && loop_rate_hz <= 1e6))
-    return Fail(why, "loop_rate_hz must lie in [1 kHz, 1 MHz]");
+void PhysicsConstants::Validate() const {
+  InRange("physics.constants", "loop_rate_hz", loop_rate_hz, kLoopRateRange_hz);
   // The feedback electronics sample the pickoff at the loop rate; a nutation above the Nyquist
   // frequency aliases onto the loop's band and destabilises it.
   if (loop.nutation_frequency_hz >= 0.45 * loop_rate_hz)
-    return Fail(why, "nutation frequency must stay below 0.45 x loop rate (aliasing)");
-  return loop.Validate(why) && drive.Validate(why) && stand.Validate(why);
+    ThrowBadInput("physics.constants",
+                  "nutation frequency must stay below 0.45 x loop rate (aliasing)");
+  loop.Validate();
+  drive.Validate();
+  stand.Validate();
 }
 
 }  // namespace dtg::hw::physics

@@ -5,9 +5,20 @@
 // gearbox, 8-slot Geneva drive). data/gvk6_constants.md gives the reasoning for each.
 #pragma once
 
-#include <string>
+#include "dtg/request_checks.h"
 
 namespace dtg::hw::physics {
+
+// The limits of the constants beside the rule that each is finite and above 0: the rotor speed
+// below which the flexure holds the rotor, as a fraction of nominal; the slots of a Geneva drive;
+// the rate of the loop's integration and electronics, Hz (a nutation above 0.45 of it aliases).
+inline constexpr Range kCagedSpinFractionRange{0.0, 1.0, true, true};
+inline constexpr Range kGenevaSlotsRange{3.0, 1000.0};
+inline constexpr Range kLoopRateRange_hz{1e3, 1e6};
+
+// Each Validate() throws dtg::Error (bad input: physics.loop, physics.drive, physics.stand,
+// physics.constants) naming the constant out of range. Constants are the model's, not a
+// request's: the messages name them as members.
 
 // Rotor and feedback loop, seed (after eq. 1):
 //   A (s - j w_n)(theta_dot + w) = M + M_torquer,   w_n = H / A
@@ -22,7 +33,7 @@ struct LoopConstants {
   double design_scale_deg_h_mA = 75.0;     // scale factor the electronics' gain is set for
   double max_precession_rate_deg_s = 6.0;  // torquer amplifier limit (seed: 6 deg/s)
   double rotor_stop_deg = 0.5;             // mechanical stop of the rotor (seed)
-  bool Validate(std::string* why) const;
+  void Validate() const;
 };
 
 // Drive (hysteresis synchronous motor of the rotor) and its electronics.
@@ -31,7 +42,7 @@ struct DriveConstants {
   double spin_up_s = 20.0;                // constant-torque run-up, 0 -> synchronous speed
   double run_down_time_constant_s = 5.0;  // braked run-down: speed ~ exp(-t / tau)
   double caged_spin_fraction = 0.1;       // below: the flexure holds the rotor to the case
-  bool Validate(std::string* why) const;
+  void Validate() const;
 };
 
 // One stand axis: DC motor + 250:1 gearbox driving the Geneva crank.
@@ -41,7 +52,7 @@ struct StandConstants {
   double gear_ratio = 250.0;            // motor turns per crank turn (seed: 250)
   double motor_time_constant_s = 0.05;  // mechanical time constant, reflected load included
   double brake_time_constant_s = 0.03;  // motor shorted when switched off (dynamic braking)
-  bool Validate(std::string* why) const;
+  void Validate() const;
 };
 
 struct PhysicsConstants {
@@ -49,7 +60,7 @@ struct PhysicsConstants {
   DriveConstants drive;
   StandConstants stand;
   double loop_rate_hz = 1000.0;  // integration and feedback-electronics rate, >= 1 kHz
-  bool Validate(std::string* why) const;
+  void Validate() const;
 };
 
 }  // namespace dtg::hw::physics

@@ -15,8 +15,7 @@ constexpr double kDegHToRadS = 1.0 / kRadPerSToDegPerH;
 
 RateSensorLoop::RateSensorLoop(const LoopConstants& c, const GyroParameters& gyro, double dt_s)
     : c_(c), dt_s_(dt_s) {
-  std::string why;
-  if (!c.Validate(&why)) ThrowBadInput("physics.loop", why);
+  c.Validate();
   K_rad_s_mA_ = gyro.K() * kDegHToRadS;
   Kc_mA_rad_ = c.loop_gain_per_s / (c.design_scale_deg_h_mA * kDegHToRadS);
   const double max_rate_deg_h = c.max_precession_rate_deg_s * 3600.0;

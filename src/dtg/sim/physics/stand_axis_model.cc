@@ -12,8 +12,7 @@ StandAxisModel::StandAxisModel(const StandConstants& c, int initial_index)
       geneva_(c.geneva_slots),
       crank_rad_(GenevaDrive::DwellCentre_rad(initial_index)),
       angle_rad_(geneva_.CrossAngle_rad(crank_rad_)) {
-  std::string why;
-  if (!c.Validate(&why)) ThrowBadInput("physics.stand", why);
+  c.Validate();
 }
 
 void StandAxisModel::SetMotor(int direction) {
