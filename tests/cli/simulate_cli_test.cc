@@ -164,14 +164,14 @@ TEST(SimulateCli, GyroIdNamesTheSimulatedGyro) {
 // The simulate request's checks, worded with the options that fill the fields.
 TEST(SimulateCli, ABadRequestNamesTheOption) {
   ScratchDir d;
-  std::vector<std::string> a = Args(d, "m", "1");
-  a.insert(a.end(), {"--level", "means", "--samples-out", d.File("raw.csv")});
+  std::vector<std::string> a = Args(d, "m", "1");  // with --samples-out
+  a.insert(a.end(), {"--level", "means"});
   const test::CommandResult r = RunDtgcal(a);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("[request.level]"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("--samples-out needs --level samples"), std::string::npos) << r.err;
   EXPECT_FALSE(FileExists(d.File("m.csv")));
-  EXPECT_FALSE(FileExists(d.File("raw.csv")));
+  EXPECT_FALSE(FileExists(d.File("m.raw.csv")));
 }
 
 TEST(SimulateCli, MissingLatitudeIsBadUsage) {

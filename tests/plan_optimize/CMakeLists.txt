@@ -3,4 +3,5 @@
 # drift by simulation, the plan writer's round trip, the command.
 dtg_add_test(plan_optimize_test
   SOURCES information_test.cc kinematic_information_test.cc search_test.cc drift_test.cc optimize_cli_test.cc
+          options_test.cc
   LIBS dtg_app)

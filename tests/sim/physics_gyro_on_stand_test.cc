@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "dtg/error.h"
 #include "dtg/sim/physics/gyro_on_stand.h"
 #include "dtg/sim/static_simulator.h"
 #include "dtg/units.h"
@@ -150,6 +151,36 @@ TEST(GyroOnStand, ReadingsAreQuantisedAndDeterministic) {
   EXPECT_NE(a.StartDrift_deg_h(), a.config().gyro.w0_mean_deg_h);  // drawn with the spread
   // The mean of the readings is the steady state within the noise of the mean (0.01 / sqrt(n)).
   EXPECT_NEAR(sum / n, a.SteadyStateCurrents_mA()(0), 5 * 0.01 / std::sqrt(n));
+}
+
+// The model's constants and configuration validate themselves (void Validate, Range constants):
+// the defaults pass, a value out of range is refused with the physics area's id.
+TEST(GyroOnStandConfig, ValidateRefusesConstantsOutOfRange) {
+  GyroOnStandConfig c = Config(0, 0);
+  EXPECT_NO_THROW(c.Validate());
+  auto id_of = [](const GyroOnStandConfig& config) {
+    try {
+      config.Validate();
+    } catch (const Error& e) {
+      return e.id();
+    }
+    return std::string("accepted");
+  };
+  GyroOnStandConfig bad = c;
+  bad.constants.loop_rate_hz = 10.0;  // below 1 kHz
+  EXPECT_EQ(id_of(bad), "physics.constants");
+  bad = c;
+  bad.constants.loop.T1_s = 0.0;
+  EXPECT_EQ(id_of(bad), "physics.loop");
+  bad = c;
+  bad.constants.drive.caged_spin_fraction = 1.0;  // (0, 1)
+  EXPECT_EQ(id_of(bad), "physics.drive");
+  bad = c;
+  bad.constants.stand.geneva_slots = 2;
+  EXPECT_EQ(id_of(bad), "physics.stand");
+  bad = c;
+  bad.base_azimuth_deg = 400.0;
+  EXPECT_EQ(id_of(bad), "physics.azimuth");
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 
+#include "dtg/error.h"
 #include "dtg/measurements.h"
 #include "dtg/sim/current_adc.h"
 #include "dtg/units.h"
@@ -315,6 +316,23 @@ TEST(NormalSource, MomentsAndDeterminism) {
   EXPECT_NEAR(s / n, 0.0, 5 * std::sqrt(1.0 / n));
   EXPECT_NEAR(s2 / n, 1.0, 5 * std::sqrt(2.0 / n));
   EXPECT_NEAR(s4 / n, 3.0, 5 * std::sqrt(96.0 / n));  // Gaussian kurtosis
+}
+
+// Samples kept with means drawn directly: refused, naming the request fields (samples,
+// level=samples) and no command-line option.
+TEST(StaticSimulator, OptionsRefuseSamplesWithMeans) {
+  StaticSimulationOptions o;
+  o.keep_samples = true;
+  EXPECT_NO_THROW(o.Validate());
+  o.level = StaticSimulationOptions::Level::kMeans;
+  try {
+    o.Validate();
+    ADD_FAILURE() << "kept samples with kMeans accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "request.level");
+    EXPECT_EQ(e.facts().field, "samples");
+    EXPECT_EQ(std::string(e.what()), "samples needs level=samples");
+  }
 }
 
 }  // namespace

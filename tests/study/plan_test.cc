@@ -167,11 +167,13 @@ TEST(Plan, BadInputRefused) {
     const char* words;
   };
   for (const Case& c : std::vector<Case>{
-           {{"--sigma-current-mA", "0"}, "request.sigma_current_mA",
+           {{"--sigma-current-mA", "0"},
+            "request.sigma_current_mA",
             "--sigma-current-mA=0 is outside (0, 1000] mA"},
            {{"--level-prior-arcsec", "-5"}, "request.prior", "--level-prior-arcsec=-5"},
            {{"--stand-model", "rigid"}, "request.stand_model", "--stand-model='rigid'"},
-           {{"--stand-model", "kinematic"}, "request.stand_model",
+           {{"--stand-model", "kinematic"},
+            "request.stand_model",
             "--stand-model needs --estimate-passport"}}) {
     std::vector<std::string> args = {"plan", kData + "plans/eight-position.yaml", "--lat", "55"};
     args.insert(args.end(), c.args.begin(), c.args.end());

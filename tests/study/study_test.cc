@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dtg/error.h"
+#include "dtg/study/plan_design.h"
 #include "dtg/study/study_output.h"
 #include "dtg/study/study_runner.h"
 #include "dtg/study/study_spec.h"
@@ -132,6 +133,41 @@ TEST(Study, BadStudyFilesRefused) {
   EXPECT_NE(t.err.find("[request.threads]"), std::string::npos) << t.err;
   EXPECT_NE(t.err.find("--threads=-1 is outside [0, 1024]"), std::string::npos) << t.err;
   EXPECT_FALSE(FileExists(dir.File("o")));
+}
+
+// The study's and plan design's options refuse a value out of range with the request field's id
+// and facts, naming no command-line option; the defaults are valid.
+TEST(StudyOptions, RunOptionsAndPlanDesignOptionsValidate) {
+  EXPECT_NO_THROW(study::RunOptions{}.Validate());
+  EXPECT_NO_THROW(study::PlanDesignOptions{}.Validate());
+  auto refused = [](const auto& options, const std::string& id, const std::string& field) {
+    try {
+      options.Validate();
+      ADD_FAILURE() << "no error, expected " << id;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.id(), id) << e.what();
+      EXPECT_EQ(e.facts().field, field) << e.what();
+      EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << e.what();
+    }
+  };
+  study::RunOptions run;
+  run.threads = 2000;
+  refused(run, "request.threads", "threads");
+  run = study::RunOptions{};
+  run.first_trial = 5;
+  run.last_trial = 4;
+  refused(run, "study.range", "");
+  study::PlanDesignOptions design;
+  design.sigma_current_mA = -1.0;
+  refused(design, "request.sigma_current_mA", "sigma_current_mA");
+  design = study::PlanDesignOptions{};
+  design.level_prior_arcsec = 0.0;
+  refused(design, "request.prior", "level_prior_arcsec");
+  design = study::PlanDesignOptions{};
+  design.stand_model = StandModel::kKinematic;
+  refused(design, "request.stand_model", "stand_model");
+  design.estimate_passport = true;  // the kinematic bound is the closed form's (dtg_app)
+  EXPECT_NO_THROW(design.Validate());
 }
 
 }  // namespace
