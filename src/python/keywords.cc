@@ -1,5 +1,7 @@
 #include "keywords.h"
 
+#include <pybind11/stl.h>
+
 #include <algorithm>
 
 #include "convert.h"
@@ -68,6 +70,13 @@ Keywords& Keywords::Text(const char* name, std::string* target) {
   });
 }
 
+Keywords& Keywords::OptionalText(const char* name, std::optional<std::string>* target) {
+  return Custom(name, [=](const py::handle& v) {
+    if (!py::isinstance<py::str>(v)) WrongType(v, name, "a str");
+    *target = v.cast<std::string>();
+  });
+}
+
 Keywords& Keywords::Path(const char* name, std::string* target) {
   return Custom(name, [=](const py::handle& v) { *target = OptionalPath(v, name); });
 }
@@ -79,6 +88,27 @@ Keywords& Keywords::Texts(const char* name, std::vector<std::string>* target) {
       return;
     }
     *target = As<std::vector<std::string>>(v, name, "a list of str");
+  });
+}
+
+Keywords& Keywords::Numbers(const char* name, std::vector<double>* target) {
+  return Custom(name, [=](const py::handle& v) {
+    if (py::isinstance<py::str>(v)) WrongType(v, name, "a list of numbers");
+    *target = As<std::vector<double>>(v, name, "a list of numbers");
+  });
+}
+
+Keywords& Keywords::NamedNumbers(const char* name, std::map<std::string, double>* target) {
+  return Custom(name, [=](const py::handle& v) {
+    *target = As<std::map<std::string, double>>(v, name, "a dict of numbers by name");
+  });
+}
+
+Keywords& Keywords::Unsigned(const char* name, std::uint64_t* target) {
+  return Custom(name, [=](const py::handle& v) {
+    if (py::isinstance<py::bool_>(v) || !py::isinstance<py::int_>(v))
+      WrongType(v, name, "an integer >= 0");
+    *target = As<std::uint64_t>(v, name, "an integer >= 0");
   });
 }
 

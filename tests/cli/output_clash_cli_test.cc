@@ -65,11 +65,11 @@ TEST(OutputClash, AnOutputThatIsAnInputIsRefusedAndTheInputKept) {
   ExpectClash({"certify", "--archive", d.File("c.db"), "--json", pp, "--passport", pp}, pp,
               "--json", "--passport");
   ExpectClash({"run", "--plan", p, "--archive", p}, p, "--archive", "--plan");
-  ExpectClash({"plan", p, "--lat", "55.75", "--json", p}, p, "--json", "plan");
+  ExpectClash({"plan", p, "--lat", "55.75", "--json", p}, p, "--json", "PLAN.yaml");
   // The study file where the study writes its trials.
   d.Write("trials.csv", "format: dtg-study/1\n");
   ExpectClash({"study", "run", d.File("trials.csv"), "--out", d.path()}, d.File("trials.csv"),
-              "--out", "study");
+              "--out", "STUDY.yaml");
 }
 
 TEST(OutputClash, TwoOutputsInOneFileAreRefusedAndNothingWritten) {
