@@ -18,13 +18,13 @@ std::string SourceDir() {
 
 void BM_DynamicEightPositionSession(benchmark::State& state) {
   const dtg::TestPlan plan = dtg::ReadTestPlanYaml(SourceDir() + "/data/plans/eight-position.yaml");
-  dtg::hw::physics::GyroOnStandConfig config;
+  dtg::sim::physics::GyroOnStandConfig config;
   config.gyro = dtg::sim::ReadGyroDescriptionYaml(SourceDir() + "/data/gyros/table2.yaml");
   config.site = dtg::MakeSite(55.75, 150);
   config.constants.loop_rate_hz = 1000.0;
   double simulated_s = 0;
   for (auto _ : state) {
-    dtg::hw::physics::GyroOnStand gyro(config);
+    dtg::sim::physics::GyroOnStand gyro(config);
     const dtg::sim::test::DynamicSession s = dtg::sim::test::RunDynamicSession(plan, gyro);
     simulated_s += s.simulated_s;
     benchmark::DoNotOptimize(s.set.rows.data());

@@ -13,7 +13,7 @@ const std::map<std::pair<std::string, std::string>, std::string>& Exceptions() {
   static const std::map<std::pair<std::string, std::string>, std::string> table = {
       {{"", "lat_deg"}, "--lat"},
       {{"", "height_m"}, "--height"},
-      {{"", "measurements"}, "MEASUREMENTS.csv"},
+      {{"", "measurements"}, "measurements"},  // the positional argument
       {{"", "sessions"}, "--session"},
       {{"", "out"}, "--out"},
       {{"", "plans"}, "PLAN.yaml"},

@@ -31,14 +31,6 @@ int StopOf(double angle_deg, double lowest_deg, const char* axis, const std::str
 
 }  // namespace
 
-StandModel ParseStandModel(const std::string& text, const std::string& option) {
-  if (text == "free") return StandModel::kFree;
-  if (text == "kinematic") return StandModel::kKinematic;
-  ThrowBadInput("cli.stand-model", option + " " + text +
-                                       ": expected free (angles per position label) or "
-                                       "kinematic (the stand's error sources)");
-}
-
 const char* StandModelName(StandModel m) { return m == StandModel::kFree ? "free" : "kinematic"; }
 
 int FrameStop_deg(double theta_deg, const std::string& where) {

@@ -23,9 +23,7 @@ namespace dtg {
 // How a passport describes the stand (docs/physics.md, 9 and 9a): free, three angles per
 // position label; kinematic, the minimal identifiable set of the stand's error sources.
 enum class StandModel { kFree, kKinematic };
-// "free" or "kinematic"; anything else throws dtg::Error (bad input, cli.stand-model) naming
-// `option`.
-StandModel ParseStandModel(const std::string& text, const std::string& option);
+// "free" or "kinematic".
 const char* StandModelName(StandModel m);
 
 // A stand position by its drives' stops: the label and the set angles (multiples of 45 deg).

@@ -245,4 +245,23 @@ TestPlan ReadTestPlanYaml(const std::string& path) {
   return ParseTestPlanYaml(ReadInputFile(path, kPlanInput), path);
 }
 
+StandVisit VisitOf(const PlannedStart& start, const PlannedPosition& position) {
+  StandVisit v;
+  v.start_id = start.id;
+  v.label = position.label;
+  v.theta_deg = position.theta_deg;
+  v.phi_deg = position.phi_deg;
+  v.base_azimuth_deg = start.base_azimuth_deg;
+  v.dwell_s = position.dwell_s;
+  v.settle_s = position.settle_s;
+  return v;
+}
+
+std::vector<StandVisit> VisitsOf(const TestPlan& plan) {
+  std::vector<StandVisit> out;
+  for (const PlannedStart& s : plan.starts)
+    for (const PlannedPosition& p : s.positions) out.push_back(VisitOf(s, p));
+  return out;
+}
+
 }  // namespace dtg

@@ -12,6 +12,7 @@
 
 #include "dtg/kinematic_stand.h"
 #include "dtg/request_checks.h"
+#include "dtg/stand_visit.h"
 
 namespace dtg {
 
@@ -42,12 +43,17 @@ struct TestPlan {
   double sample_rate_hz = 100.0;
   std::vector<PlannedStart> starts;  // expanded over base azimuths and repeats, in order
   // `order: as-written`: a stand runs the starts and positions in this order (else the sequencer
-  // orders them to save travel, hw/sequencer/execution_plan.h).
+  // orders them to save travel, dtg/execution_plan.h).
   bool keep_order = false;
   int PositionCount() const;
   // Total dwell + settle over the plan, s (transitions and spin-ups are the sequencer's).
   double MeasuringTime_s() const;
 };
+
+// A planned position of a start as the stand visits it.
+StandVisit VisitOf(const PlannedStart& start, const PlannedPosition& position);
+// Every visit of the plan, in the plan's order.
+std::vector<StandVisit> VisitsOf(const TestPlan& plan);
 
 // Rejects with file:line:column: bad YAML, unknown keys, missing keys, non-numbers, angles
 // outside [-360, 360] deg, non-positive dwell or rate, duplicate start ids, one label with two

@@ -16,11 +16,12 @@ target_link_libraries(dtg_study PUBLIC dtg_core dtg_sim dtg_estimators TBB::tbb
 
 # dtg_plan_optimize: plan search (issue 15): the closed-form Fisher information of candidate
 # plans, the criteria, the exchange search and the enumeration, the order against drift, the
-# plan's YAML and picture. No Ceres: it sits on core, sim and hw (the stand-time model).
+# plan's YAML and picture. No Ceres, no hw: it sits on core (the stand geometry and the
+# stand-time model, dtg/stand_time.h, shared with the sequencer) and sim.
 file(GLOB DTG_PLAN_OPTIMIZE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/dtg/plan_optimize/*.cc)
 add_library(dtg_plan_optimize ${DTG_PLAN_OPTIMIZE_SOURCES})
-target_link_libraries(dtg_plan_optimize PUBLIC dtg_core dtg_sim dtg_hw PRIVATE ${DTG_FMT} TBB::tbb)
+target_link_libraries(dtg_plan_optimize PUBLIC dtg_core dtg_sim PRIVATE ${DTG_FMT} TBB::tbb)
 
 # dtg_app: the application's workflow (backend spec -> rig, session run and resume, export,
 # certify, shipped data), below the CLI and above every other library. Never prints.

@@ -16,8 +16,8 @@
 namespace dtg::app {
 namespace {
 
-CertifyOptions FirstOrderCertify(const test::ScratchDir& dir) {
-  CertifyOptions o;
+CertifyRequest FirstOrderCertify(const test::ScratchDir& dir) {
+  CertifyRequest o;
   o.run.backend = "sim";
   o.run.sim_model = "first-order";
   o.run.archive = dir.File("archive.db");
@@ -26,7 +26,7 @@ CertifyOptions FirstOrderCertify(const test::ScratchDir& dir) {
 
 TEST(Certify, SimFirstOrderStoresOneResultWithinFiveSigmaOfTheTable2Gyro) {
   test::ScratchDir dir;
-  const CertifyOptions o = FirstOrderCertify(dir);
+  const CertifyRequest o = FirstOrderCertify(dir);
   int finished = 0;
   CertifyHooks hooks;
   hooks.run_finished = [&](const RunStatus& s) {
@@ -62,7 +62,7 @@ TEST(Certify, SimFirstOrderStoresOneResultWithinFiveSigmaOfTheTable2Gyro) {
 
 TEST(Certify, ResumeOfACompletedSessionRunsNothingAndSolvesAgain) {
   test::ScratchDir dir;
-  CertifyOptions o = FirstOrderCertify(dir);
+  CertifyRequest o = FirstOrderCertify(dir);
   const CertifyResult first = Certify(o);
   ASSERT_EQ(first.run.outcome, RunOutcome::kComplete);
 
@@ -89,7 +89,7 @@ TEST(Certify, ResumeOfACompletedSessionRunsNothingAndSolvesAgain) {
 
 TEST(Certify, ResumeOfAnUnknownSessionIsBadInput) {
   test::ScratchDir dir;
-  CertifyOptions o = FirstOrderCertify(dir);
+  CertifyRequest o = FirstOrderCertify(dir);
   Certify(o);
   RunOptions resume;
   resume.archive = o.run.archive;

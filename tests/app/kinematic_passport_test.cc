@@ -83,14 +83,14 @@ TEST(KinematicPassport, EstimatedOnFourAzimuthsCertifiesAFrameStopItNeverVisited
   const KinematicStand truth = TruthStand(StandStopsOf(four));
   WriteMeasurementsCsv(dir.File("four.csv"), Simulate(four, truth, 5), "four azimuths");
 
-  PassportEstimateOptions o;
+  PassportEstimateRequest o;
   o.files = {dir.File("four.csv")};
   o.site = MakeSite(55.75, 0.0);
   o.model = "kinematic";
   // The free fit the reduction starts from needs a level prior to converge on four azimuths (the
   // common tilt of each start is otherwise nearly flat); 900 arcsec is far wider than the stand.
-  o.level_prior_arcsec = 900.0;
-  o.calibration.drift_walk_deg_h_rth = 0.0;
+  o.fit.level_prior_arcsec = 900.0;
+  o.fit.drift_walk_deg_h_rth = 0.0;
   const PassportEstimate e = EstimatePassport(o);
   ASSERT_TRUE(e.passport.kinematic);
   const KinematicPassportModel& m = *e.passport.kinematic;

@@ -1,4 +1,4 @@
-// The one stand-time model (hw/sequencer/stand_time.h) against what the sequencer spends on the
+// The one stand-time model (dtg/stand_time.h) against what the sequencer spends on the
 // simulated stand's device clock, for the seed plan and the shipped optimised plan (its own
 // order, a base turn between its starts): `dtgcal plan`, `plan optimize`, the session's planned
 // duration and certify's figure are all that one number.
@@ -7,7 +7,7 @@
 #include "dtg/app/plan_report.h"
 #include "dtg/app/session_run.h"
 #include "dtg/hw/archive/archive.h"
-#include "dtg/hw/sequencer/stand_time.h"
+#include "dtg/stand_time.h"
 #include "dtg/hw/sim_backend/sim_backend.h"
 #include "support/test_support.h"
 
@@ -30,7 +30,7 @@ void ExpectSequencerSpendsThePlannedTime(const std::string& plan_file, const std
   o.session = "t";
   const RunStatus s = RunSession(o);
   ASSERT_EQ(s.outcome, RunOutcome::kComplete);
-  const double model_s = hw::PlanStandTime(ReadTestPlanYaml(o.plan_file)).Total_s();
+  const double model_s = PlanStandTime(ReadTestPlanYaml(o.plan_file)).Total_s();
   EXPECT_NEAR(s.report.planned_s, model_s, 1e-9) << plan_file;
   hw::Archive archive(o.archive, false);
   EXPECT_NEAR(archive.FindSession("t")->planned_duration_s, model_s, 1e-9);

@@ -6,7 +6,7 @@
 
 #include "commit_counter.h"
 #include "dtg/error.h"
-#include "dtg/hw/sequencer/execution_plan.h"
+#include "dtg/execution_plan.h"
 #include "dtg/hw/sequencer/sequencer.h"
 #include "dtg/hw/sequencer/session_setup.h"
 #include "fake_rig.h"

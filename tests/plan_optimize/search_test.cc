@@ -82,7 +82,7 @@ TEST(PlanSearch, FreeDwellAndOrderDoNoWorseThanTheEnumeratedOptimum) {
   o.restarts = 10;
   const SearchResult free = ExchangeSearch(f.problem, o);
   EXPECT_LE(free.value, exact * (1 + 1e-12));
-  EXPECT_LE(StandTime(free.design, f.space, VisitRules{}, hw::RigTiming{}).Total_s(), 989.0);
+  EXPECT_LE(StandTime(free.design, f.space, VisitRules{}, StandTiming{}).Total_s(), 989.0);
 }
 
 // docs/physics.md section 13: one 45 deg Geneva step is one crank turn at 22 deg/s; the
@@ -125,7 +125,7 @@ TEST(PlanSearch, ExchangeSearchIsTheSameOnAnyNumberOfThreads) {
 
 TEST(StandTime, SeedPlanByHand) {
   const TestPlan plan = ReadTestPlanYaml(kData + "plans/eight-position.yaml");
-  const hw::StandTimeSplit t = hw::PlanStandTime(plan);
+  const StandTimeSplit t = PlanStandTime(plan);
   EXPECT_EQ(t.index_steps, 14);
   EXPECT_EQ(t.starts, 2);
   EXPECT_NEAR(t.Total_s(), 8 * (60.0 + 30.0) + 2 * 20.0 + 14 * 360.0 / 22.0, 1e-9);
@@ -138,11 +138,11 @@ TEST(StandTime, DesignTimeIsThePlanTimeAndThePlanRoundTrips) {
   d.starts.push_back({-1, 0, {{4, 5}, {1, 12}}});
   StandSpace space = FullStandSpace({0, 90});
   VisitRules rules;
-  hw::RigTiming timing;
+  StandTiming timing;
   timing.base_turn_s = 100;
   const TestPlan plan = ToTestPlan(d, space, rules, "round trip");
-  const hw::StandTimeSplit a = StandTime(d, space, rules, timing);
-  const hw::StandTimeSplit b = hw::PlanStandTime(plan, timing);
+  const StandTimeSplit a = StandTime(d, space, rules, timing);
+  const StandTimeSplit b = PlanStandTime(plan, timing);
   EXPECT_DOUBLE_EQ(a.Total_s(), b.Total_s());
   // By hand: from home (xi 0, z 0) at azimuth 90: xi 0 -> 2 (2 steps), z 0 -> 6 (2), z 6 -> 3
   // (3); base turn to 0; xi 2 -> -1 (3), z 3 -> 4 (1), z 4 -> 1 (3): 14 steps; dwell
@@ -163,7 +163,7 @@ TEST(StandTime, DesignTimeIsThePlanTimeAndThePlanRoundTrips) {
       EXPECT_EQ(back.starts[s].positions[i].phi_deg, plan.starts[s].positions[i].phi_deg);
     }
   }
-  EXPECT_DOUBLE_EQ(hw::PlanStandTime(back, timing).Total_s(), b.Total_s());
+  EXPECT_DOUBLE_EQ(PlanStandTime(back, timing).Total_s(), b.Total_s());
 }
 
 }  // namespace

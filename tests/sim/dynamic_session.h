@@ -28,12 +28,12 @@ struct DynamicSession {
   int stop_hits = 0;
 };
 
-inline void WaitMoveDone(hw::physics::GyroOnStand& g, hw::physics::Axis axis) {
+inline void WaitMoveDone(sim::physics::GyroOnStand& g, sim::physics::Axis axis) {
   while (!g.AxisMoveDone(axis)) g.Step();
 }
 
-inline DynamicSession RunDynamicSession(const TestPlan& plan, hw::physics::GyroOnStand& g) {
-  using hw::physics::Axis;
+inline DynamicSession RunDynamicSession(const TestPlan& plan, sim::physics::GyroOnStand& g) {
+  using sim::physics::Axis;
   DynamicSession out;
   const int steps_per_sample = std::max(
       1, static_cast<int>(std::lround(g.config().constants.loop_rate_hz / plan.sample_rate_hz)));

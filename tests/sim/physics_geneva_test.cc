@@ -7,7 +7,7 @@
 #include "dtg/sim/physics/stand_axis_model.h"
 #include "dtg/units.h"
 
-namespace dtg::hw::physics {
+namespace dtg::sim::physics {
 namespace {
 
 TEST(GenevaDrive, PeakRateIsSeedsThirteenPointSix) {
@@ -83,4 +83,4 @@ TEST(StandAxisModel, JammedMotorDoesNotMove) {
 }
 
 }  // namespace
-}  // namespace dtg::hw::physics
+}  // namespace dtg::sim::physics

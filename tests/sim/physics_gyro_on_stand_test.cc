@@ -10,7 +10,7 @@
 #include "dtg/units.h"
 #include "support/test_support.h"
 
-namespace dtg::hw::physics {
+namespace dtg::sim::physics {
 namespace {
 
 sim::GyroDescription Table2(bool noisy) {
@@ -184,4 +184,4 @@ TEST(GyroOnStandConfig, ValidateRefusesConstantsOutOfRange) {
 }
 
 }  // namespace
-}  // namespace dtg::hw::physics
+}  // namespace dtg::sim::physics

@@ -8,7 +8,7 @@
 #include "dtg/units.h"
 #include "support/test_support.h"
 
-namespace dtg::hw::physics {
+namespace dtg::sim::physics {
 namespace {
 
 constexpr double kDegSToRadS = kDegToRad;
@@ -61,4 +61,4 @@ TEST(RateSensorLoop, OpenLoopRotorStaysInInertialSpace) {
 }
 
 }  // namespace
-}  // namespace dtg::hw::physics
+}  // namespace dtg::sim::physics

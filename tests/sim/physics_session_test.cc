@@ -10,12 +10,12 @@
 namespace dtg::sim {
 namespace {
 
-hw::physics::GyroOnStandConfig SessionConfig(const GyroDescription& gyro, const TestPlan& plan,
+sim::physics::GyroOnStandConfig SessionConfig(const GyroDescription& gyro, const TestPlan& plan,
                                              const StandPassport& passport) {
-  hw::physics::GyroOnStandConfig c;
+  sim::physics::GyroOnStandConfig c;
   c.gyro = gyro;
   c.site = MakeSite(55.75, 150);
-  c.passport = hw::physics::MakePassportByIndex(plan, passport);
+  c.passport = sim::physics::MakePassportByIndex(plan, passport);
   c.seed = 2024;
   return c;
 }
@@ -25,7 +25,7 @@ TEST(DynamicSession, NoiseFreeSessionSolvesBackExactly) {
   const TestPlan plan = test::ShippedEightPositionPlan();
   StandPassport passport;
   passport.positions["2B"].angles_rad = {0.002, -0.001, 0.003};
-  hw::physics::GyroOnStand gyro(SessionConfig(g, plan, passport));
+  sim::physics::GyroOnStand gyro(SessionConfig(g, plan, passport));
   const test::DynamicSession s = test::RunDynamicSession(plan, gyro);
   EXPECT_EQ(s.stop_hits, 0);
   EXPECT_GT(s.simulated_s, 8 * 90.0);
@@ -42,7 +42,7 @@ TEST(DynamicSession, NoisySessionSolvesBackWithinReportedSigmas) {
   g.noise.drift_random_walk_deg_h_per_rth = 0;  // the session's sigmas count white noise only
   g.noise.lock_repeatability_arcsec = 0;
   const TestPlan plan = test::ShippedEightPositionPlan();
-  hw::physics::GyroOnStand gyro(SessionConfig(g, plan, {}));
+  sim::physics::GyroOnStand gyro(SessionConfig(g, plan, {}));
   const test::DynamicSession s = test::RunDynamicSession(plan, gyro);
   const CalibrationResult r =
       AnalyticCalibration({BuildEightPositionProblem(s.set, g.id, {}, MakeSite(55.75, 150))});

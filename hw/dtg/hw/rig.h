@@ -8,7 +8,7 @@
 #include "dtg/hw/gyro_electronics.h"
 #include "dtg/hw/safety_guard.h"
 #include "dtg/hw/stand.h"
-#include "dtg/sim/physics/physics_constants.h"
+#include "dtg/stand_timing.h"
 
 namespace dtg::hw {
 
@@ -18,16 +18,8 @@ struct RigIdentity {
   std::string description;  // *IDN? reply or the sim's description
 };
 
-// Durations the planner uses to predict a session's length, device seconds (the one stand-time
-// model: sequencer/stand_time.h). The defaults are the simulated stand's (the dynamic model's
-// constants, sim/physics/physics_constants.h), which `run` and `certify` use by default, so that
-// `dtgcal plan` predicts the time they spend; a real stand reports its own.
-struct RigTiming {
-  // One 45 deg Geneva step: one crank turn at the crank rate (22 deg/s).
-  double index_step_s = 360.0 / physics::StandConstants{}.crank_rate_deg_s;
-  double spin_up_s = physics::DriveConstants{}.spin_up_s;  // drive on -> spun up
-  double base_turn_s = 0.0;  // one turn of the base about the vertical (an operator's step)
-};
+// The durations the planner uses (the one stand-time model, dtg/stand_time.h).
+using RigTiming = StandTiming;
 
 class Rig {
  public:

@@ -1,16 +1,8 @@
 #include "dtg/hw/stand.h"
 
-#include <cmath>
-
-#include "dtg/error.h"
-
 namespace dtg::hw {
 
 const char* AxisName(StandAxis axis) { return axis == StandAxis::kXi ? "XI" : "Z"; }
-
-std::string ToString(const PositionCode& code) {
-  return "xi=" + std::to_string(code.xi_index) + " z=" + std::to_string(code.z_index);
-}
 
 const char* MotorStateName(MotorState state) {
   switch (state) {
@@ -22,32 +14,6 @@ const char* MotorStateName(MotorState state) {
       return "STALLED";
   }
   return "?";
-}
-
-namespace {
-// Nearest index, refusing angles off the 45 deg grid (the Geneva drive cannot stop there).
-int IndexOf(double angle_deg, const char* what) {
-  const double steps = angle_deg / kIndexStep_deg;
-  const double nearest = std::round(steps);
-  if (!std::isfinite(angle_deg) || std::abs(steps - nearest) > 1e-9)
-    ThrowBadInput("plan.angle-off-grid", std::string(what) + " = " + std::to_string(angle_deg) +
-                                             " deg is not a multiple of 45 deg: the stand's "
-                                             "Geneva drive only stops every 45 deg");
-  return static_cast<int>(nearest);
-}
-}  // namespace
-
-int XiIndexOfTheta(double theta_deg) {
-  const int index = IndexOf(theta_deg, "theta_deg");
-  if (index < kXiIndexMin || index > kXiIndexMax)
-    ThrowBadInput("plan.theta-range", "theta_deg = " + std::to_string(theta_deg) +
-                                          " deg lies outside the frame's range of +-165 deg");
-  return index;
-}
-
-int ZIndexOfPhi(double phi_deg) {
-  const int index = IndexOf(phi_deg, "phi_deg");
-  return ((index % kZIndexCount) + kZIndexCount) % kZIndexCount;
 }
 
 }  // namespace dtg::hw

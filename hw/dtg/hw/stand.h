@@ -3,8 +3,8 @@
 // phi), each indexed and locked by a Geneva drive in steps of 45 deg and read back by microswitches
 // as a position code.
 //
-// Index convention: angle_deg = 45 * index. The frame index lies in [-3, 3] (range +-165 deg);
-// the platform index in [0, 7] (phi = 0, 45, ..., 315 deg; the platform turns without a stop).
+// The indices and the position code are the core's (dtg/stand_geometry.h), shared with plans and
+// plan search.
 //
 // Moving is protected: only SafetyGuard (hw/safety_guard.h) may command a motion, so the
 // safety rule (no xi motion with the loop closed or the drive on) has one place that no code path
@@ -13,33 +13,15 @@
 
 #include <string>
 
+#include "dtg/stand_geometry.h"  // indices, PositionCode: the geometry plans share
+
 namespace dtg::hw {
 
 enum class StandAxis { kXi, kZ };      // xi: frame (theta); z: platform (phi)
 const char* AxisName(StandAxis axis);  // "XI", "Z"
 
-constexpr double kIndexStep_deg = 45.0;
-constexpr int kXiIndexMin = -3, kXiIndexMax = 3;
-constexpr int kZIndexCount = 8;
-
-// Microswitch reading of both axes.
-struct PositionCode {
-  int xi_index = 0;
-  int z_index = 0;
-  bool operator==(const PositionCode& o) const {
-    return xi_index == o.xi_index && z_index == o.z_index;
-  }
-  bool operator!=(const PositionCode& o) const { return !(*this == o); }
-};
-std::string ToString(const PositionCode& code);  // "xi=2 z=4"
-
 enum class MotorState { kIdle, kMoving, kStalled };
 const char* MotorStateName(MotorState state);
-
-// Index of a plan angle; throws dtg::Error (bad input) when the angle is not a multiple of 45 deg
-// or lies outside the axis range.
-int XiIndexOfTheta(double theta_deg);
-int ZIndexOfPhi(double phi_deg);
 
 class Stand {
  public:

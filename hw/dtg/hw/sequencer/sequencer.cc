@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "dtg/hw/hw_error.h"
-#include "dtg/hw/sequencer/execution_plan.h"
+#include "dtg/execution_plan.h"
 #include "dtg/hw/sequencer/steady_state.h"
 
 namespace dtg::hw {

@@ -1,6 +1,6 @@
 #include "dtg/hw/sequencer/session_setup.h"
 
-#include "dtg/hw/sequencer/execution_plan.h"
+#include "dtg/execution_plan.h"
 
 namespace dtg::hw {
 

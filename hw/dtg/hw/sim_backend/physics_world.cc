@@ -3,12 +3,12 @@
 namespace dtg::hw {
 
 namespace {
-physics::Axis ToPhysics(StandAxis axis) {
-  return axis == StandAxis::kXi ? physics::Axis::kXi : physics::Axis::kZ;
+sim::physics::Axis ToPhysics(StandAxis axis) {
+  return axis == StandAxis::kXi ? sim::physics::Axis::kXi : sim::physics::Axis::kZ;
 }
 }  // namespace
 
-PhysicsWorld::PhysicsWorld(const physics::GyroOnStandConfig& config) : model_(config) {}
+PhysicsWorld::PhysicsWorld(const sim::physics::GyroOnStandConfig& config) : model_(config) {}
 
 std::string PhysicsWorld::Description() const {
   return "dynamic sim (hw/physics: rate-sensor loop, drive, Geneva stand), gyro " +
@@ -19,7 +19,7 @@ void PhysicsWorld::Step(double dt_s) {
   const double end_s = model_.time_s() + dt_s - 0.5 * model_.dt_s();
   while (model_.time_s() < end_s) {
     model_.Step();
-    if (model_.AxisMoving(physics::Axis::kXi) && (model_.LoopClosed() || model_.DriveOn()))
+    if (model_.AxisMoving(sim::physics::Axis::kXi) && (model_.LoopClosed() || model_.DriveOn()))
       ++unsafe_steps_;
   }
 }
@@ -28,7 +28,7 @@ void PhysicsWorld::CommandMove(StandAxis axis, int index) {
   int target = index;
   if (axis == StandAxis::kZ) {
     // The platform turns without a stop: go the short way round the 8 slots.
-    const int now = model_.AxisIndex(physics::Axis::kZ);
+    const int now = model_.AxisIndex(sim::physics::Axis::kZ);
     int d = ((index - now) % kZIndexCount + kZIndexCount) % kZIndexCount;
     if (d > kZIndexCount / 2) d -= kZIndexCount;
     target = now + d;
@@ -39,16 +39,16 @@ void PhysicsWorld::CommandMove(StandAxis axis, int index) {
 PositionCode PhysicsWorld::Code() const {
   // The microswitches give the index modulo 8 (kNoCode between positions); the frame's range is
   // +-165 deg, so codes 5..7 are the negative indices -3..-1.
-  const int xi = model_.PositionCode(physics::Axis::kXi);
-  const int z = model_.PositionCode(physics::Axis::kZ);
+  const int xi = model_.PositionCode(sim::physics::Axis::kXi);
+  const int z = model_.PositionCode(sim::physics::Axis::kZ);
   PositionCode code;
-  code.xi_index = xi == physics::StandAxisModel::kNoCode ? 99 : (xi > 4 ? xi - 8 : xi);
-  code.z_index = z == physics::StandAxisModel::kNoCode ? 99 : z;
+  code.xi_index = xi == sim::physics::StandAxisModel::kNoCode ? 99 : (xi > 4 ? xi - 8 : xi);
+  code.z_index = z == sim::physics::StandAxisModel::kNoCode ? 99 : z;
   return code;
 }
 
 bool PhysicsWorld::Locked() const {
-  return model_.Locked(physics::Axis::kXi) && model_.Locked(physics::Axis::kZ);
+  return model_.Locked(sim::physics::Axis::kXi) && model_.Locked(sim::physics::Axis::kZ);
 }
 
 MotorState PhysicsWorld::Motor(StandAxis axis) const {

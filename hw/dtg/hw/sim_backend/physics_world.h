@@ -12,7 +12,7 @@ namespace dtg::hw {
 
 class PhysicsWorld : public SimWorld {
  public:
-  explicit PhysicsWorld(const physics::GyroOnStandConfig& config);
+  explicit PhysicsWorld(const sim::physics::GyroOnStandConfig& config);
 
   std::string Description() const override;
   void Step(double dt_s) override;
@@ -30,10 +30,10 @@ class PhysicsWorld : public SimWorld {
   double IndexStep_s() const override;
   double SpinUp_s() const override;
 
-  const physics::GyroOnStand& model() const { return model_; }
+  const sim::physics::GyroOnStand& model() const { return model_; }
 
  private:
-  physics::GyroOnStand model_;
+  sim::physics::GyroOnStand model_;
   long unsafe_steps_ = 0;
 };
 

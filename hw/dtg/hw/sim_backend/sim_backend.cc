@@ -21,14 +21,14 @@ std::unique_ptr<SimRig> MakeSimRig(const SimBackendOptions& options, const TestP
   const sim::GyroDescription gyro = LoadSimGyro(options.gyro_file);
   FirstOrderWorld::StandAngles angles;
   if (!options.passport_file.empty())
-    angles = physics::MakePassportByIndex(
+    angles = sim::physics::MakePassportByIndex(
         plan, PassportAtPositions(ReadStandFile(options.passport_file), StandStopsOf(plan),
                                   options.passport_file));
   SimRigOptions rig = options.rig;
   rig.sample_rate_hz = plan.sample_rate_hz;
   std::unique_ptr<SimWorld> world;
   if (options.model == "physics") {
-    physics::GyroOnStandConfig config;
+    sim::physics::GyroOnStandConfig config;
     config.gyro = gyro;
     config.site = options.site;
     config.passport = angles;

@@ -5,7 +5,7 @@
 #include "dtg/error.h"
 #include "dtg/units.h"
 
-namespace dtg::hw::physics {
+namespace dtg::sim::physics {
 
 GenevaDrive::GenevaDrive(int slots)
     : slots_(slots),
@@ -51,4 +51,4 @@ bool GenevaDrive::Locked(double crank_rad) const {
   return std::fabs(Local(crank_rad, &k)) > a_max_rad_;
 }
 
-}  // namespace dtg::hw::physics
+}  // namespace dtg::sim::physics

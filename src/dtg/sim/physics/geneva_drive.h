@@ -18,7 +18,7 @@
 // angle is a continuous, monotonic function of c and one crank turn is one index.
 #pragma once
 
-namespace dtg::hw::physics {
+namespace dtg::sim::physics {
 
 class GenevaDrive {
  public:
@@ -54,4 +54,4 @@ class GenevaDrive {
   double a_max_rad_;
 };
 
-}  // namespace dtg::hw::physics
+}  // namespace dtg::sim::physics

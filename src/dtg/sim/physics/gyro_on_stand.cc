@@ -6,7 +6,7 @@
 #include "dtg/error.h"
 #include "dtg/units.h"
 
-namespace dtg::hw::physics {
+namespace dtg::sim::physics {
 
 namespace {
 
@@ -149,4 +149,4 @@ Eigen::Vector2d GyroOnStand::SteadyStateCurrents_mA() const {
                             w0.data(), in);
 }
 
-}  // namespace dtg::hw::physics
+}  // namespace dtg::sim::physics

@@ -35,7 +35,7 @@
 #include "dtg/sim/random_normal.h"
 #include "dtg/site.h"
 
-namespace dtg::hw::physics {
+namespace dtg::sim::physics {
 
 enum class Axis { kXi = 0, kZ = 1 };
 
@@ -138,4 +138,4 @@ class GyroOnStand {
   int xi_locks_ = 0, z_locks_ = 0;
 };
 
-}  // namespace dtg::hw::physics
+}  // namespace dtg::sim::physics

@@ -5,7 +5,7 @@
 
 #include "dtg/error.h"
 
-namespace dtg::hw::physics {
+namespace dtg::sim::physics {
 
 namespace {
 
@@ -63,4 +63,4 @@ void PhysicsConstants::Validate() const {
   stand.Validate();
 }
 
-}  // namespace dtg::hw::physics
+}  // namespace dtg::sim::physics

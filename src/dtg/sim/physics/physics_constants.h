@@ -7,7 +7,7 @@
 
 #include "dtg/request_checks.h"
 
-namespace dtg::hw::physics {
+namespace dtg::sim::physics {
 
 // The limits of the constants beside the rule that each is finite and above 0: the rotor speed
 // below which the flexure holds the rotor, as a fraction of nominal; the slots of a Geneva drive;
@@ -63,4 +63,4 @@ struct PhysicsConstants {
   void Validate() const;
 };
 
-}  // namespace dtg::hw::physics
+}  // namespace dtg::sim::physics

@@ -7,7 +7,7 @@
 #include "dtg/error.h"
 #include "dtg/units.h"
 
-namespace dtg::hw::physics {
+namespace dtg::sim::physics {
 
 namespace {
 constexpr double kDegHToRadS = 1.0 / kRadPerSToDegPerH;
@@ -93,4 +93,4 @@ void RateSensorLoop::Step(const Eigen::Vector2d& w_case_rad_s, const Eigen::Vect
   }
 }
 
-}  // namespace dtg::hw::physics
+}  // namespace dtg::sim::physics

@@ -30,7 +30,7 @@
 #include "dtg/dtg_model.h"
 #include "dtg/sim/physics/physics_constants.h"
 
-namespace dtg::hw::physics {
+namespace dtg::sim::physics {
 
 class RateSensorLoop {
  public:
@@ -77,4 +77,4 @@ class RateSensorLoop {
   int stop_hits_ = 0;
 };
 
-}  // namespace dtg::hw::physics
+}  // namespace dtg::sim::physics

@@ -8,7 +8,7 @@
 
 #include "dtg/sim/physics/physics_constants.h"
 
-namespace dtg::hw::physics {
+namespace dtg::sim::physics {
 
 class SpinDrive {
  public:
@@ -34,4 +34,4 @@ class SpinDrive {
   double fraction_ = 0.0;
 };
 
-}  // namespace dtg::hw::physics
+}  // namespace dtg::sim::physics

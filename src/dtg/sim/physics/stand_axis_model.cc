@@ -5,7 +5,7 @@
 #include "dtg/error.h"
 #include "dtg/units.h"
 
-namespace dtg::hw::physics {
+namespace dtg::sim::physics {
 
 StandAxisModel::StandAxisModel(const StandConstants& c, int initial_index)
     : c_(c),
@@ -61,4 +61,4 @@ void StandAxisModel::Step(double dt_s) {
   if (!was_locked && Locked()) ++lock_events_;
 }
 
-}  // namespace dtg::hw::physics
+}  // namespace dtg::sim::physics

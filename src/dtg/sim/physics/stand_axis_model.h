@@ -15,7 +15,7 @@
 #include "dtg/sim/physics/geneva_drive.h"
 #include "dtg/sim/physics/physics_constants.h"
 
-namespace dtg::hw::physics {
+namespace dtg::sim::physics {
 
 class StandAxisModel {
  public:
@@ -60,4 +60,4 @@ class StandAxisModel {
   int lock_events_ = 0;
 };
 
-}  // namespace dtg::hw::physics
+}  // namespace dtg::sim::physics

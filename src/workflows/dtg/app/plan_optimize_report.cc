@@ -55,9 +55,9 @@ PlanOptimizeReport MakePlanOptimizeReport(const plan_opt::OptimizeRequest& rq,
   r.optimized = MakePlanReport(plan_path, out.plan, rq.gyro, rq.passport, rq.site, po);
   r.reference = MakePlanReport(reference_path, rq.reference, rq.gyro, rq.passport, rq.site, po);
   // The stand time of the rig the search used (MakePlanReport: the default rig's).
-  r.optimized.time = hw::PlanStandTime(out.plan, rq.timing);
+  r.optimized.time = PlanStandTime(out.plan, rq.timing);
   r.optimized.duration_s = r.optimized.time.Total_s();
-  r.reference.time = hw::PlanStandTime(rq.reference, rq.timing);
+  r.reference.time = PlanStandTime(rq.reference, rq.timing);
   r.reference.duration_s = r.reference.time.Total_s();
 
   // Worst scaled sigma of a plan-design report under the search's scaling.

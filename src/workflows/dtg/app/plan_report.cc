@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include <algorithm>
-#include "dtg/hw/sequencer/stand_time.h"
+#include "dtg/stand_time.h"
 #include "dtg/parameters.h"
 #include "dtg/plan_optimize/information.h"
 #include "dtg/sim/row_sigma.h"
@@ -88,7 +88,7 @@ void KinematicPrediction(const sim::GyroDescription& gyro, const StandPassport& 
 
 }  // namespace
 
-nlohmann::ordered_json StandTimeJson(const hw::StandTimeSplit& t) {
+nlohmann::ordered_json StandTimeJson(const StandTimeSplit& t) {
   return {{"travel", t.travel_s},      {"spin_up", t.spin_up_s},   {"settle", t.settle_s},
           {"dwell", t.dwell_s},        {"operator", t.operator_s}, {"index_steps", t.index_steps},
           {"base_turns", t.base_turns}};
@@ -119,7 +119,7 @@ PlanReport MakePlanReport(const std::string& path, const TestPlan& plan,
           r.stand_sigma_rad.push_back(s ? std::optional<double>(*s * kDegToRad) : std::nullopt);
         }
   }
-  r.time = hw::PlanStandTime(r.plan);
+  r.time = PlanStandTime(r.plan);
   r.duration_s = r.time.Total_s();
   return r;
 }

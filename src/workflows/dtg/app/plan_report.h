@@ -8,7 +8,7 @@
 #include <string>
 
 #include "dtg/calibration.h"
-#include "dtg/hw/sequencer/stand_time.h"
+#include "dtg/stand_time.h"
 #include "dtg/plan.h"
 #include "dtg/study/plan_design.h"
 
@@ -20,7 +20,7 @@ struct PlanReport {
   CalibrationResult prediction;
   Eigen::Vector2d row_sigma_mA = Eigen::Vector2d::Zero();
   double duration_s = 0;    // planned stand time from the home position, default rig timing
-  hw::StandTimeSplit time;  // its split (hw/sequencer/stand_time.h)
+  StandTimeSplit time;  // its split (dtg/stand_time.h)
   // With the passport estimated: the stand model, its parameters' names and 1-sigma (rad; free:
   // alpha/beta/gamma per label, also in prediction.passport_deg; kinematic: the minimal set,
   // nullopt where not determined).
@@ -41,6 +41,6 @@ PlanReport MakePlanReport(const std::string& path, const TestPlan& plan,
 nlohmann::ordered_json PlanReportJson(const PlanReport& report);
 
 // {"travel", "spin_up", "settle", "dwell", "operator" (s), "index_steps", "base_turns"}.
-nlohmann::ordered_json StandTimeJson(const hw::StandTimeSplit& t);
+nlohmann::ordered_json StandTimeJson(const StandTimeSplit& t);
 
 }  // namespace dtg::app

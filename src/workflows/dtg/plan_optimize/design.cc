@@ -11,8 +11,8 @@ namespace dtg::plan_opt {
 namespace {
 
 // The frame's travel (+-165 deg: index steps -3..3) and the platform's 8 stops, in deg.
-constexpr Range kFrameStopRange_deg{45.0 * hw::kXiIndexMin, 45.0 * hw::kXiIndexMax};
-constexpr Range kPlatformStopRange_deg{0.0, 45.0 * (hw::kZIndexCount - 1)};
+constexpr Range kFrameStopRange_deg{45.0 * kXiIndexMin, 45.0 * kXiIndexMax};
+constexpr Range kPlatformStopRange_deg{0.0, 45.0 * (kZIndexCount - 1)};
 
 void CheckStops(const std::vector<int>& stops, const char* field, const Range& range) {
   if (stops.empty())
@@ -65,8 +65,8 @@ int Design::VisitCount() const {
 
 StandSpace FullStandSpace(std::vector<double> azimuths_deg) {
   StandSpace s;
-  for (int xi = hw::kXiIndexMin; xi <= hw::kXiIndexMax; ++xi) s.xi.push_back(xi);
-  for (int z = 0; z < hw::kZIndexCount; ++z) s.z.push_back(z);
+  for (int xi = kXiIndexMin; xi <= kXiIndexMax; ++xi) s.xi.push_back(xi);
+  for (int z = 0; z < kZIndexCount; ++z) s.z.push_back(z);
   s.azimuths_deg = std::move(azimuths_deg);
   return s;
 }
@@ -106,15 +106,15 @@ TestPlan ToTestPlan(const Design& d, const StandSpace& space, const VisitRules& 
   return plan;
 }
 
-hw::StandTimeSplit StandTime(const Design& d, const StandSpace& space, const VisitRules& rules,
-                             const hw::RigTiming& timing) {
+StandTimeSplit StandTime(const Design& d, const StandSpace& space, const VisitRules& rules,
+                             const StandTiming& timing) {
   // The steps of ToTestPlan(d) in its written order, without building the plan's strings (the
   // search times many designs); the same StandTimeOfSteps that PlanStandTime calls.
-  std::vector<hw::ExecutionStep> steps;
+  std::vector<ExecutionStep> steps;
   steps.reserve(static_cast<std::size_t>(d.VisitCount()));
   for (std::size_t i = 0; i < d.starts.size(); ++i)
     for (const DesignVisit& v : d.starts[i].visits) {
-      hw::ExecutionStep e;
+      ExecutionStep e;
       e.start_id = std::to_string(i);
       e.base_azimuth_deg = space.azimuths_deg.at(static_cast<std::size_t>(d.starts[i].azimuth));
       e.dwell_s = rules.dwell_unit_s * v.units;
@@ -123,7 +123,7 @@ hw::StandTimeSplit StandTime(const Design& d, const StandSpace& space, const Vis
       steps.push_back(e);
     }
   const double az0 = d.starts.empty() ? 0.0 : steps.empty() ? 0.0 : steps.front().base_azimuth_deg;
-  return hw::StandTimeOfSteps(steps, hw::PositionCode{}, az0, timing);
+  return StandTimeOfSteps(steps, PositionCode{}, az0, timing);
 }
 
 }  // namespace dtg::plan_opt

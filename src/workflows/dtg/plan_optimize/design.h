@@ -2,14 +2,14 @@
 // (xi index: theta = 45 deg x xi) and one base azimuth, visiting platform stops (z index:
 // phi = 45 deg x z) in a fixed order, each for a whole number of dwell units. ToTestPlan makes
 // the dtg-test-plan/1 plan the sequencer runs as it is (`order: as-written`), and StandTime
-// times it with the one stand-time model (hw/sequencer/stand_time.h).
+// times it with the one stand-time model (dtg/stand_time.h).
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "dtg/hw/rig.h"
-#include "dtg/hw/sequencer/stand_time.h"
+#include "dtg/stand_time.h"
+#include "dtg/stand_time.h"
 #include "dtg/plan.h"
 
 namespace dtg::plan_opt {
@@ -69,8 +69,8 @@ StandStop GridStop(int xi, int z);
 TestPlan ToTestPlan(const Design& d, const StandSpace& space, const VisitRules& rules,
                     const std::string& name);
 
-// The stand time of `d` as the sequencer runs ToTestPlan(d): hw::PlanStandTime.
-hw::StandTimeSplit StandTime(const Design& d, const StandSpace& space, const VisitRules& rules,
-                             const hw::RigTiming& timing);
+// The stand time of `d` as the sequencer runs ToTestPlan(d): PlanStandTime.
+StandTimeSplit StandTime(const Design& d, const StandSpace& space, const VisitRules& rules,
+                             const StandTiming& timing);
 
 }  // namespace dtg::plan_opt

@@ -8,7 +8,7 @@
 
 #include "dtg/current_model.h"
 #include "dtg/error.h"
-#include "dtg/hw/stand.h"
+#include "dtg/stand_geometry.h"
 #include "dtg/parameters.h"
 #include "dtg/passport_priors.h"
 #include "dtg/request_checks.h"
@@ -20,10 +20,10 @@ namespace dtg::plan_opt {
 
 namespace {
 
-constexpr int kZ = hw::kZIndexCount;
-constexpr int kXiSpan = hw::kXiIndexMax - hw::kXiIndexMin + 1;
+constexpr int kZ = kZIndexCount;
+constexpr int kXiSpan = kXiIndexMax - kXiIndexMin + 1;
 
-int LabelId(int xi, int z) { return (xi - hw::kXiIndexMin) * kZ + z; }
+int LabelId(int xi, int z) { return (xi - kXiIndexMin) * kZ + z; }
 
 }  // namespace
 
@@ -63,7 +63,7 @@ InformationModel::InformationModel(const sim::GyroDescription& gyro, const Stand
   candidates_.resize(static_cast<std::size_t>(kXiSpan * kZ) * n_az);
   const Eigen::Vector3d w_g = site.EarthRate_g_deg_h();
   const GyroParameters& g = gyro_.parameters;
-  for (int xi = hw::kXiIndexMin; xi <= hw::kXiIndexMax; ++xi)
+  for (int xi = kXiIndexMin; xi <= kXiIndexMax; ++xi)
     for (int z = 0; z < kZ; ++z)
       for (std::size_t a = 0; a < n_az; ++a) {
         Candidate& c = candidates_[static_cast<std::size_t>(LabelId(xi, z)) * n_az + a];
@@ -91,7 +91,7 @@ InformationModel::InformationModel(const sim::GyroDescription& gyro, const Stand
   if (options.estimate_passport && options.stand_model == StandModel::kKinematic) {
     // d(angles)/d(minimal set) of every position of the grid, once (kinematic_stand.h).
     std::vector<StandStop> stops;
-    for (int xi = hw::kXiIndexMin; xi <= hw::kXiIndexMax; ++xi)
+    for (int xi = kXiIndexMin; xi <= kXiIndexMax; ++xi)
       for (int z = 0; z < kZ; ++z) stops.push_back(GridStop(xi, z));
     kinematic_ = MinimalKinematicSet(stops);
     const Eigen::MatrixXd H = kinematic_.Jacobian(stops);
@@ -130,8 +130,8 @@ std::vector<InformationModel::Visit> InformationModel::VisitsOf(const TestPlan& 
                                         std::to_string(st.base_azimuth_deg) +
                                         " deg is not among the azimuths of the search");
     for (const PlannedPosition& p : st.positions)
-      visits.push_back({static_cast<int>(s), hw::XiIndexOfTheta(p.theta_deg),
-                        hw::ZIndexOfPhi(p.phi_deg), azimuth, p.dwell_s, p.settle_s});
+      visits.push_back({static_cast<int>(s), XiIndexOfTheta(p.theta_deg),
+                        ZIndexOfPhi(p.phi_deg), azimuth, p.dwell_s, p.settle_s});
   }
   return visits;
 }
@@ -151,7 +151,7 @@ InformationModel::StandMap InformationModel::StandOf(const std::vector<Visit>& v
     // The identity: each label its own alpha, beta, gamma, in order of the stand index.
     int col = first_column;
     for (auto& [id, map] : m.labels) {
-      const std::string label = PositionLabel(id / kZ + hw::kXiIndexMin, id % kZ);
+      const std::string label = PositionLabel(id / kZ + kXiIndexMin, id % kZ);
       for (const ParameterInfo& a : kAngleTable)
         m.names.push_back(std::string(a.name) + "[" + label + "]");
       map.columns = {col, col + 1, col + 2};
@@ -164,7 +164,7 @@ InformationModel::StandMap InformationModel::StandOf(const std::vector<Visit>& v
   // whole set, whose columns of d(angles)/d(set) do not depend on which other stops are in it.
   std::vector<StandStop> stops;
   for (const auto& [id, map] : m.labels) {
-    const int xi = id / kZ + hw::kXiIndexMin, z = id % kZ;
+    const int xi = id / kZ + kXiIndexMin, z = id % kZ;
     stops.push_back(GridStop(xi, z));
   }
   const KinematicParameterization set = MinimalKinematicSet(stops);
@@ -269,7 +269,7 @@ InformationModel::Assembled InformationModel::Assemble(const std::vector<Visit>&
   bool any_gamma_prior = false;
   Eigen::VectorXd c = Eigen::VectorXd::Zero(P);
   for (const auto& [id, map] : stand.labels) {
-    const int xi = id / kZ + hw::kXiIndexMin, z = id % kZ;
+    const int xi = id / kZ + kXiIndexMin, z = id % kZ;
     const auto it = passport_.positions.find(PositionLabel(xi, z));
     Eigen::Vector3d w = Eigen::Vector3d::Zero();
     for (int k = 0; k < 3; ++k) {

@@ -44,9 +44,9 @@ void CheckNamedValues(const std::map<std::string, double>& values, const std::st
 }
 
 PlanScore ScoreOf(const InformationModel& model, const TestPlan& plan, const Problem& p,
-                  const hw::RigTiming& timing) {
+                  const StandTiming& timing) {
   PlanScore s;
-  s.time = hw::PlanStandTime(plan, timing);
+  s.time = PlanStandTime(plan, timing);
   const std::optional<Evaluation> e = model.EvaluatePlan(plan, true);
   if (!e) {  // the reference without tilted positions, with --fit-wh: wh undetermined
     s.criterion = s.worst_scaled_sigma = std::numeric_limits<double>::infinity();
@@ -162,7 +162,7 @@ OptimizeOutcome OptimizePlan(const OptimizeRequest& rq) {
         {"weight", "", "", "", {}});
   p.factor = out.factor;
 
-  const hw::StandTimeSplit reference_time = hw::PlanStandTime(rq.reference, rq.timing);
+  const StandTimeSplit reference_time = PlanStandTime(rq.reference, rq.timing);
   // Whole dwell units that an int counts.
   const double unit_s = rq.rules.dwell_unit_s;
   const double longest_s = rq.budget_s.value_or(std::max(reference_time.Total_s(), 24.0 * 3600.0));

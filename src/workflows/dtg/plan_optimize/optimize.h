@@ -32,7 +32,7 @@ struct OptimizeRequest {
   InformationOptions information;
   StandSpace space;
   VisitRules rules;
-  hw::RigTiming timing;
+  StandTiming timing;
   Criterion criterion = Criterion::kMinimax;
   // s_p per parameter (a gyro specification's tolerances); parameters it lacks, and those
   // without a positive s_p, are not scored. Empty: the reference plan's own sigmas, so that the
@@ -58,7 +58,7 @@ struct OptimizeRequest {
 
 struct PlanScore {
   Evaluation evaluation;  // with the gain; empty (criterion +inf) when the plan is singular
-  hw::StandTimeSplit time;
+  StandTimeSplit time;
   double criterion = 0.0, worst_scaled_sigma = 0.0;
   DriftScore drift;
 };

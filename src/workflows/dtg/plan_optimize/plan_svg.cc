@@ -4,7 +4,7 @@
 
 #include <map>
 
-#include "dtg/hw/sequencer/stand_time.h"
+#include "dtg/stand_time.h"
 
 namespace dtg::plan_opt {
 
@@ -29,15 +29,15 @@ std::string Escaped(const std::string& s) {
 
 }  // namespace
 
-std::string PlanTimelineSvg(const TestPlan& plan, const hw::RigTiming& timing) {
-  using Kind = hw::TimeSegment::Kind;
-  const hw::PositionCode home{};
+std::string PlanTimelineSvg(const TestPlan& plan, const StandTiming& timing) {
+  using Kind = TimeSegment::Kind;
+  const PositionCode home{};
   const double az0 = plan.starts.empty() ? 0.0 : plan.starts.front().base_azimuth_deg;
-  const std::vector<hw::ExecutionStep> steps = hw::OrderPlan(plan, home, az0);
-  std::vector<hw::TimeSegment> segments;
-  const hw::StandTimeSplit t = hw::StandTimeOfSteps(steps, home, az0, timing, &segments);
+  const std::vector<ExecutionStep> steps = OrderPlan(plan, home, az0);
+  std::vector<TimeSegment> segments;
+  const StandTimeSplit t = StandTimeOfSteps(steps, home, az0, timing, &segments);
   std::map<std::string, int> lane;
-  for (const hw::ExecutionStep& s : steps) lane.emplace(s.start_id, static_cast<int>(lane.size()));
+  for (const ExecutionStep& s : steps) lane.emplace(s.start_id, static_cast<int>(lane.size()));
   const double total_s = std::max(1.0, t.Total_s());
   const double left = 90, width = 900, lane_h = 34, top = 40;
   const int lanes = static_cast<int>(lane.size());
@@ -61,13 +61,13 @@ std::string PlanTimelineSvg(const TestPlan& plan, const hw::RigTiming& timing) {
   for (const auto& [id, k] : lane) {
     const double y = top + k * lane_h;
     std::string az;
-    for (const hw::ExecutionStep& s : steps)
+    for (const ExecutionStep& s : steps)
       if (s.start_id == id) az = fmt::format("{:g}", s.base_azimuth_deg);
     svg += fmt::format("<text x=\"4\" y=\"{:.1f}\">{} (az {})</text>\n", y + lane_h / 2 + 4,
                        Escaped(id), az);
   }
-  for (const hw::TimeSegment& s : segments) {
-    const hw::ExecutionStep& step = steps[s.step];
+  for (const TimeSegment& s : segments) {
+    const ExecutionStep& step = steps[s.step];
     const double y = top + lane.at(step.start_id) * lane_h + 6;
     svg += fmt::format(
         "<rect x=\"{:.2f}\" y=\"{:.1f}\" width=\"{:.2f}\" height=\"{:.1f}\" fill=\"{}\"><title>{} "

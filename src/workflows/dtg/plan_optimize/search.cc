@@ -170,7 +170,7 @@ double Refill(const Problem& p, Design& d, bool equal_dwell) {
   const double unit = p.rules.dwell_unit_s;
   const int min_units = std::max(1, p.rules.min_dwell_units);
   const int V = d.VisitCount();
-  const hw::StandTimeSplit t = StandTime(d, p.space, p.rules, p.timing);
+  const StandTimeSplit t = StandTime(d, p.space, p.rules, p.timing);
   const double overhead = t.Total_s() - t.dwell_s;
   if (equal_dwell) {
     const double u = std::floor((p.budget_s - overhead) / (V * unit) + 1e-9);

@@ -13,7 +13,7 @@
 //   - two visits of a start, or two starts, swapped in order (travel),
 //   - a quarter of one visit's dwell moved to another.
 // After each exchange the dwell is refilled so that the design uses the budget: the time left
-// (budget minus the stand time of hw::StandTimeOfSteps) is spread over the visits in proportion
+// (budget minus the stand time of StandTimeOfSteps) is spread over the visits in proportion
 // to their dwell, in whole dwell units; a design over the budget loses units from its longest
 // dwells. Every restart ends in a local optimum; the best of them is the answer.
 //
@@ -38,7 +38,7 @@ struct Problem {
   const InformationModel* model = nullptr;
   StandSpace space;
   VisitRules rules;
-  hw::RigTiming timing;
+  StandTiming timing;
   Criterion criterion = Criterion::kMinimax;
   Eigen::VectorXd factor;  // per gyro parameter of the model: w_p / s_p (0: not scored)
   double budget_s = 0.0;

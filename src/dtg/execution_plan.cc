@@ -1,17 +1,12 @@
-#include "dtg/hw/sequencer/execution_plan.h"
+#include "dtg/execution_plan.h"
 
-#include "dtg/hw/sequencer/stand_time.h"
+#include "dtg/stand_time.h"
 
 #include <cmath>
 #include <cstdlib>
 #include <limits>
 
-namespace dtg::hw {
-
-int ZSteps(int from, int to) {
-  const int d = ((to - from) % kZIndexCount + kZIndexCount) % kZIndexCount;
-  return std::min(d, kZIndexCount - d);
-}
+namespace dtg {
 
 std::vector<ExecutionStep> OrderPlan(const TestPlan& plan, const PositionCode& from,
                                      double from_base_azimuth_deg) {
@@ -28,13 +23,7 @@ std::vector<ExecutionStep> OrderPlan(const TestPlan& plan, const PositionCode& f
   std::vector<ExecutionStep> out;
   auto step_of = [&](const PlannedStart& start, const PlannedPosition& p) {
     ExecutionStep step;
-    step.start_id = start.id;
-    step.label = p.label;
-    step.theta_deg = p.theta_deg;
-    step.phi_deg = p.phi_deg;
-    step.base_azimuth_deg = start.base_azimuth_deg;
-    step.dwell_s = p.dwell_s;
-    step.settle_s = p.settle_s;
+    static_cast<StandVisit&>(step) = VisitOf(start, p);
     step.code = {XiIndexOfTheta(p.theta_deg), ZIndexOfPhi(p.phi_deg)};
     step.planned_samples = std::lround(p.dwell_s * plan.sample_rate_hz);
     return step;
@@ -82,9 +71,9 @@ std::vector<ExecutionStep> OrderPlan(const TestPlan& plan, const PositionCode& f
 }
 
 double PlannedDuration_s(const std::vector<ExecutionStep>& steps, const PositionCode& from,
-                         const RigTiming& timing) {
+                         const StandTiming& timing) {
   const double azimuth_deg = steps.empty() ? 0.0 : steps.front().base_azimuth_deg;
   return StandTimeOfSteps(steps, from, azimuth_deg, timing).Total_s();
 }
 
-}  // namespace dtg::hw
+}  // namespace dtg

@@ -1,7 +1,7 @@
 // The stand time of a plan, computed once (issue 15, item 2): `dtgcal plan`, `plan optimize`,
 // the sequencer's planned duration (session set-up, progress) and `certify` all call this.
 //
-// A plan is executed in the order of OrderPlan (execution_plan.h). Walking those steps from the
+// A plan is executed in the order of OrderPlan (dtg/execution_plan.h). Walking those steps from the
 // stand's position code `from`:
 //   travel   = index_step_s x (xi steps + platform steps), one 45 deg Geneva step per slot; the
 //              platform takes the shorter way round its 8-slot circle (ZSteps)
@@ -18,11 +18,12 @@
 
 #include <vector>
 
-#include "dtg/hw/rig.h"
-#include "dtg/hw/sequencer/execution_plan.h"
+#include "dtg/execution_plan.h"
 #include "dtg/plan.h"
+#include "dtg/stand_geometry.h"
+#include "dtg/stand_timing.h"
 
-namespace dtg::hw {
+namespace dtg {
 
 struct StandTimeSplit {
   double travel_s = 0.0, spin_up_s = 0.0, settle_s = 0.0, dwell_s = 0.0, operator_s = 0.0;
@@ -40,12 +41,12 @@ struct TimeSegment {
 // The time of executing `steps` (in that order) from `from` with base azimuth `from_azimuth_deg`;
 // with `segments`, also its time line (base turn, travel, spin-up, settle, dwell per step).
 StandTimeSplit StandTimeOfSteps(const std::vector<ExecutionStep>& steps, const PositionCode& from,
-                                double from_azimuth_deg, const RigTiming& timing,
+                                double from_azimuth_deg, const StandTiming& timing,
                                 std::vector<TimeSegment>* segments = nullptr);
 
 // A whole plan as the sequencer orders it, from the home position (xi = 0, z = 0) at the plan's
 // first base azimuth. Throws dtg::Error (bad input) for angles off the 45 deg grid or theta out
 // of the frame's travel, as OrderPlan does.
-StandTimeSplit PlanStandTime(const TestPlan& plan, const RigTiming& timing = RigTiming{});
+StandTimeSplit PlanStandTime(const TestPlan& plan, const StandTiming& timing = StandTiming{});
 
-}  // namespace dtg::hw
+}  // namespace dtg

@@ -1,12 +1,14 @@
-#include "dtg/hw/sequencer/stand_time.h"
+#include "dtg/stand_time.h"
+
+#include "dtg/execution_plan.h"
 
 #include <cmath>
 #include <cstdlib>
 
-namespace dtg::hw {
+namespace dtg {
 
 StandTimeSplit StandTimeOfSteps(const std::vector<ExecutionStep>& steps, const PositionCode& from,
-                                double from_azimuth_deg, const RigTiming& timing,
+                                double from_azimuth_deg, const StandTiming& timing,
                                 std::vector<TimeSegment>* segments) {
   StandTimeSplit t;
   PositionCode at = from;
@@ -43,10 +45,10 @@ StandTimeSplit StandTimeOfSteps(const std::vector<ExecutionStep>& steps, const P
   return t;
 }
 
-StandTimeSplit PlanStandTime(const TestPlan& plan, const RigTiming& timing) {
+StandTimeSplit PlanStandTime(const TestPlan& plan, const StandTiming& timing) {
   const PositionCode home{};
   const double azimuth_deg = plan.starts.empty() ? 0.0 : plan.starts.front().base_azimuth_deg;
   return StandTimeOfSteps(OrderPlan(plan, home, azimuth_deg), home, azimuth_deg, timing);
 }
 
-}  // namespace dtg::hw
+}  // namespace dtg

@@ -14,17 +14,16 @@
 #include <string>
 #include <vector>
 
-#include "dtg/hw/rig.h"
-#include "dtg/hw/stand.h"
 #include "dtg/plan.h"
+#include "dtg/stand_geometry.h"
+#include "dtg/stand_timing.h"
+#include "dtg/stand_visit.h"
 
-namespace dtg::hw {
+namespace dtg {
 
-struct ExecutionStep {
-  std::string start_id;
-  std::string label;
-  double theta_deg = 0.0, phi_deg = 0.0, base_azimuth_deg = 0.0;
-  double dwell_s = 0.0, settle_s = 0.0;
+// A visit as the sequencer executes it: with the position code it must read and the samples it
+// plans there (dwell x the plan's rate).
+struct ExecutionStep : StandVisit {
   PositionCode code;  // target position code
   long planned_samples = 0;
 };
@@ -33,12 +32,9 @@ struct ExecutionStep {
 std::vector<ExecutionStep> OrderPlan(const TestPlan& plan, const PositionCode& from,
                                      double from_base_azimuth_deg);
 
-// Platform steps between two z indices on the 8-slot circle (0..4).
-int ZSteps(int from, int to);
-
 // Predicted device time of executing `steps` from `from`, s: StandTimeOfSteps (stand_time.h) from
 // the first step's base azimuth.
 double PlannedDuration_s(const std::vector<ExecutionStep>& steps, const PositionCode& from,
-                         const RigTiming& timing);
+                         const StandTiming& timing);
 
-}  // namespace dtg::hw
+}  // namespace dtg

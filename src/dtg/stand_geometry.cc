@@ -1,0 +1,45 @@
+#include "dtg/stand_geometry.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "dtg/error.h"
+
+namespace dtg {
+
+std::string ToString(const PositionCode& code) {
+  return "xi=" + std::to_string(code.xi_index) + " z=" + std::to_string(code.z_index);
+}
+
+namespace {
+// Nearest index, refusing angles off the 45 deg grid (the Geneva drive cannot stop there).
+int IndexOf(double angle_deg, const char* what) {
+  const double steps = angle_deg / kIndexStep_deg;
+  const double nearest = std::round(steps);
+  if (!std::isfinite(angle_deg) || std::abs(steps - nearest) > 1e-9)
+    ThrowBadInput("plan.angle-off-grid", std::string(what) + " = " + std::to_string(angle_deg) +
+                                             " deg is not a multiple of 45 deg: the stand's "
+                                             "Geneva drive only stops every 45 deg");
+  return static_cast<int>(nearest);
+}
+}  // namespace
+
+int XiIndexOfTheta(double theta_deg) {
+  const int index = IndexOf(theta_deg, "theta_deg");
+  if (index < kXiIndexMin || index > kXiIndexMax)
+    ThrowBadInput("plan.theta-range", "theta_deg = " + std::to_string(theta_deg) +
+                                          " deg lies outside the frame's range of +-165 deg");
+  return index;
+}
+
+int ZIndexOfPhi(double phi_deg) {
+  const int index = IndexOf(phi_deg, "phi_deg");
+  return ((index % kZIndexCount) + kZIndexCount) % kZIndexCount;
+}
+
+int ZSteps(int from, int to) {
+  const int d = ((to - from) % kZIndexCount + kZIndexCount) % kZIndexCount;
+  return std::min(d, kZIndexCount - d);
+}
+
+}  // namespace dtg
