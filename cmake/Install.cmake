@@ -1,7 +1,8 @@
 # `cmake --install`: the public headers (include/dtg/..., the same "dtg/..." paths as in the
 # tree), the libraries, the dtgcal executable, data/ and docs/, and the CMake package
 # dtgcalConfig.cmake with one exported target per library (dtgcal::core, dtgcal::sim,
-# dtgcal::estimators, dtgcal::hw, dtgcal::study, dtgcal::plan_optimize, dtgcal::app). The libraries are static; their
+# dtgcal::estimators, dtgcal::hw, dtgcal::study, dtgcal::plan_optimize, dtgcal::allan,
+# dtgcal::app). The libraries are static; their
 # exported interfaces name the dependencies' own targets (Ceres::ceres, yaml-cpp,
 # SQLite::SQLite3...), which dtgcalConfig.cmake finds with find_dependency, so a consumer links
 # what its own machine provides (docs/install.md).
@@ -9,7 +10,7 @@ include_guard(GLOBAL)
 include(CMakePackageConfigHelpers)
 
 set(DTG_EXPORTED_LIBRARIES dtg_core dtg_sim dtg_estimators dtg_hw dtg_study dtg_plan_optimize
-  dtg_app)
+  dtg_allan dtg_app)
 foreach(lib ${DTG_EXPORTED_LIBRARIES})
   string(REPLACE "dtg_" "" _name ${lib})
   set_target_properties(${lib} PROPERTIES EXPORT_NAME ${_name})

@@ -57,8 +57,9 @@ add_library(dtg_app ${DTG_APP_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/embedded_plan
 target_compile_definitions(dtg_app PRIVATE
   DTG_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/dtgcal/data"
   DTG_VERSION="${PROJECT_VERSION}")
+# dtg_allan: the allan workflow's entry reads a session's samples (dtg/app/allan.h).
 target_link_libraries(dtg_app PUBLIC dtg_core dtg_sim dtg_estimators dtg_study dtg_hw
-  dtg_plan_optimize)
+  dtg_plan_optimize dtg_allan)
 
 # dtg_report: the calibration certificate (HTML with inline SVG, its JSON twin, the PDF printed by
 # headless Chromium) of a stored session: the application's result plus the session's Allan

@@ -1,48 +1,41 @@
-// dtgcal export A.db --session NAME [--csv OUT.csv] [--samples RAW.csv] (dtg/app/session_export.h,
-// dtg/app/session_samples.h)
+// dtgcal export A.db --session NAME [--csv OUT.csv] [--samples RAW.csv]: the export workflow
+// (dtg/app/session_export.h); this file fills the request and reports what was written.
 #include <iostream>
 #include <memory>
 
-#include "dtg/app/output_paths.h"
 #include "dtg/app/session_export.h"
-#include "dtg/app/session_samples.h"
-#include "dtg/atomic_file.h"
 #include "dtg/error.h"
-#include "dtg/samples_csv.h"
 #include "hw_cli.h"
 
 namespace dtg::cli {
 
 namespace {
 
-int RunExport(const app::SessionExportRequest& o, const std::string& csv,
-              const std::string& samples_out) {
-  app::CheckOutputPaths({{"archive", o.archive}}, {{"--csv", csv}, {"--samples", samples_out}});
-  if (csv.empty() && samples_out.empty())
+struct ExportOptions {
+  app::SessionExportRequest request;
+  // CLI11 binds plain numbers: not given until set (the request keeps "not given" apart).
+  static constexpr double kNotGiven = -1e300;
+  double lock_repeatability_arcsec = kNotGiven;
+};
+
+int RunExport(ExportOptions o) {
+  app::SessionExportRequest& r = o.request;
+  if (o.lock_repeatability_arcsec != ExportOptions::kNotGiven)
+    r.lock_repeatability_arcsec = o.lock_repeatability_arcsec;
+  // The library exports without writing (Python reads the columns); a command must write.
+  if (r.csv.empty() && r.samples.empty())
     ThrowBadInput("cli.export-output", "give --csv OUT.csv, --samples RAW.csv or both");
-  // Both outputs are formatted before either is written.
-  std::string samples_text;
-  if (!samples_out.empty()) {
-    const app::SessionSamples s = app::ReadSessionSamples(o.archive, o.session);
-    samples_text = FormatSamplesCsv(
-        s.blocks, "raw samples exported from " + o.archive + ", session " + o.session +
-                      "\nstart = the turn-on each visit was measured in; t_s = device time, s");
+  const app::SessionExportOutcome out = app::Export(r);
+  if (!out.missing.empty() && !r.csv.empty()) {
+    std::string labels;
+    for (const std::string& l : out.missing) labels += " " + l;
+    std::cerr << "dtgcal: warning: session '" << r.session
+              << "' is not complete; positions without a complete measurement:" << labels << "\n";
   }
-  if (!csv.empty()) {
-    const hw::ExportResult e = app::ExportStoredSession(o);
-    if (!e.missing.empty()) {
-      std::string labels;
-      for (const std::string& l : e.missing) labels += " " + l;
-      std::cerr << "dtgcal: warning: session '" << o.session
-                << "' is not complete; positions without a complete measurement:" << labels << "\n";
-    }
-    app::WriteExportedCsv(csv, e, o);
-    std::cerr << "dtgcal: wrote " << e.set.rows.size() << " row(s) to " << csv << "\n";
-  }
-  if (!samples_out.empty()) {
-    WriteFileAtomically(samples_out, samples_text);
-    std::cerr << "dtgcal: wrote the raw samples to " << samples_out << "\n";
-  }
+  if (!r.csv.empty())
+    std::cerr << "dtgcal: wrote " << out.exported->set.rows.size() << " row(s) to " << r.csv
+              << "\n";
+  if (!r.samples.empty()) std::cerr << "dtgcal: wrote the raw samples to " << r.samples << "\n";
   return 0;
 }
 
@@ -52,10 +45,8 @@ void RegisterExport(CLI::App& app, Action* action);
 const CommandRegistration kRegistration("export", &RegisterExport);
 
 void RegisterExport(CLI::App& app, Action* action) {
-  struct ExportOptions : app::SessionExportRequest {
-    std::string csv, samples;
-  };
   auto o = std::make_shared<ExportOptions>();
+  app::SessionExportRequest& r = o->request;
   CLI::App* sub = app.add_subcommand(
       "export",
       "Write a session's measurements (dtg-measurements/1 CSV): one row per position with a "
@@ -63,24 +54,24 @@ void RegisterExport(CLI::App& app, Action* action) {
       "sigma_J*_mA: batch means of the samples (honest for correlated noise); samples; "
       "duration_s; t_start_s; lock_repeatability_arcsec (see --lock-repeatability-arcsec), "
       "which the estimators add to sigma_J from their own gyro model.");
-  sub->add_option("archive", o->archive, "session archive (SQLite)")->required();
-  sub->add_option("--session", o->session, "session name")->required();
-  sub->add_option("--csv", o->csv, "output measurements file");
-  sub->add_option("--samples", o->samples,
+  sub->add_option("archive", r.archive, "session archive (SQLite)")->required();
+  sub->add_option("--session", r.session, "session name")->required();
+  sub->add_option("--csv", r.csv, "output measurements file");
+  sub->add_option("--samples", r.samples,
                   "also (or only) write every raw sample of the positions with a complete "
                   "measurement: start,position,t_s,Jx_mA,Jy_mA (the format of simulate "
                   "--samples-out; dtgcal allan reads it)");
-  sub->add_option("--batches", o->batches,
-                  "batches for the standard uncertainty of each mean (>= 2)")
-      ->default_val(16)
-      ->check(CLI::Range(2, 1000));
+  sub->add_option("--batches", r.batches,
+                  "batches for the standard uncertainty of each mean, " + hw::kBatchesRange.Text())
+      ->default_val(r.batches);
   sub->add_option(
-         "--lock-repeatability-arcsec", o->lock_repeatability_arcsec,
-         "the stand's locking repeatability, arcsec 1-sigma per angle per lock, written in "
-         "the lock_repeatability_arcsec column (the estimators add its term to sigma_J); "
-         "0: no column; default: the value recorded with the session (30 when none was)")
-      ->check(CLI::Range(0.0, 3600.0));
-  sub->callback([o, action] { *action = [o] { return RunExport(*o, o->csv, o->samples); }; });
+      "--lock-repeatability-arcsec", o->lock_repeatability_arcsec,
+      "the stand's locking repeatability, arcsec 1-sigma per angle per lock, " +
+          hw::kLockRepeatabilityRange_arcsec.Text() +
+          ", written in the lock_repeatability_arcsec column (the estimators add its term to "
+          "sigma_J); 0: no column; default: the value recorded with the session (30 when none "
+          "was)");
+  sub->callback([o, action] { *action = [o] { return RunExport(*o); }; });
 }
 
 }  // namespace dtg::cli

@@ -8,7 +8,8 @@ namespace dtg::cli {
 namespace {
 
 // (command or "" for every command, field) -> how the command line spells it. Only the fields
-// whose option is not "--" + the field's name with '-' for '_'.
+// whose option is not "--" + the field's name with '-' for '_'; "field=value" where one value
+// has an option of its own (a switch that turns a default off).
 const std::map<std::pair<std::string, std::string>, std::string>& Exceptions() {
   static const std::map<std::pair<std::string, std::string>, std::string> table = {
       {{"", "lat_deg"}, "--lat"},
@@ -25,6 +26,13 @@ const std::map<std::pair<std::string, std::string>, std::string>& Exceptions() {
       {{"export", "archive"}, "ARCHIVE"},
       {{"sessions", "archive"}, "ARCHIVE"},
       {{"emulator", "address"}, "--tcp"},
+      {{"emulator", "sample_rate_hz"}, "--sample-rate"},
+      {{"allan", "positions"}, "--position"},
+      {{"export", "samples"}, "--samples"},
+      {{"", "spec_file"}, "--spec"},
+      {{"", "pdf=false"}, "--no-pdf"},
+      {{"report", "out_dir"}, "--out"},
+      {{"certify", "out_dir"}, "--report"},
   };
   return table;
 }
@@ -33,6 +41,11 @@ const std::map<std::pair<std::string, std::string>, std::string>& Exceptions() {
 
 std::string FlagOf(const std::string& command, const FieldRef& ref) {
   const auto& table = Exceptions();
+  if (!ref.value.empty()) {
+    const std::string with_value = ref.field + "=" + ref.value;
+    if (auto it = table.find({command, with_value}); it != table.end()) return it->second;
+    if (auto any = table.find({"", with_value}); any != table.end()) return any->second;
+  }
   std::string flag;
   if (auto it = table.find({command, ref.field}); it != table.end()) {
     flag = it->second;

@@ -3,28 +3,20 @@
 // move from certification to certification; changes larger than twice the combined standard
 // uncertainty of two consecutive results are flagged, and the turn-on to turn-on repeatability
 // (mean and standard deviation over the starts, as the seed's Table 2) is given
-// (dtg/report/gyro_history.h); --plot draws it (dtg/report/history_plot.h).
+// (dtg/report/gyro_history.h); --plot draws it (dtg/report/history_plot.h). The workflow is
+// dtg_report's (dtg/report/history.h); this file fills the request and prints the table.
 #include <fmt/format.h>
 
-#include <cstdio>
 #include <iostream>
 #include <memory>
 
-#include "dtg/app/output_paths.h"
-#include "dtg/atomic_file.h"
-#include "dtg/error.h"
 #include "dtg/parameters.h"
-#include "dtg/report/gyro_history.h"
-#include "dtg/report/history_plot.h"
+#include "dtg/report/history.h"
 #include "hw_cli.h"
 
 namespace dtg::cli {
 
 namespace {
-
-struct HistoryOptions {
-  std::string archive, gyro, json, plot;
-};
 
 std::string SpreadCell(const report::SpreadLine& l) {
   return l.sd ? fmt::format("{:.4f} +- {:.2g} (n {})", l.mean, *l.sd, l.n)
@@ -56,9 +48,9 @@ std::string Cell(const nlohmann::json& params, const char* name) {
                        : fmt::format(" {:>10.4f} {:<9}", v, "");
 }
 
-int RunHistory(const HistoryOptions& o) {
-  app::CheckOutputPaths({{"archive", o.archive}}, {{"--json", o.json}, {"--plot", o.plot}});
-  const report::GyroHistory h = report::ReadGyroHistory(o.archive, o.gyro);
+int RunHistory(const report::HistoryRequest& r) {
+  const report::HistoryOutcome outcome = report::History(r);
+  const report::GyroHistory& h = outcome.history;
   std::string out =
       fmt::format("{:<7} {:<20} {:<32} {:<9}", "result", "result time (UTC)", "session", "method");
   for (const ParameterInfo& p : kGyroParameterTable)
@@ -86,17 +78,6 @@ int RunHistory(const HistoryOptions& o) {
           f.parameter, f.change, f.from_result, f.to_result, f.limit);
   }
   out += RepeatabilityText(h.repeatability);
-  // Every output is made before the first is written: a failing plot leaves no JSON either.
-  const nlohmann::ordered_json json = report::HistoryJson(h, o.gyro);
-  std::string svg;
-  if (!o.plot.empty()) svg = report::HistorySvg(json, "history of gyro " + o.gyro);
-  if (!o.json.empty()) WriteFileAtomically(o.json, json.dump(2) + "\n");
-  try {
-    if (!o.plot.empty()) WriteFileAtomically(o.plot, svg);
-  } catch (const Error&) {
-    if (!o.json.empty()) std::remove(o.json.c_str());  // both or neither
-    throw;
-  }
   std::cout << out;
   return 0;
 }
@@ -107,7 +88,7 @@ void RegisterHistory(CLI::App& app, Action* action);
 const CommandRegistration kRegistration("history", &RegisterHistory);
 
 void RegisterHistory(CLI::App& app, Action* action) {
-  auto o = std::make_shared<HistoryOptions>();
+  auto o = std::make_shared<report::HistoryRequest>();
   CLI::App* sub = app.add_subcommand(
       "history",
       "Every calibration result of one gyro in an archive, oldest first, value +- standard "

@@ -204,8 +204,8 @@ std::string FormatCalibrationTable(const CalibrationResult& r) {
     if (r.p_value) out += fmt::format(", p = {:.3g}", *r.p_value);
     if (r.consistent)
       out += *r.consistent ? ": consistent\n"
-                           : ": INCONSISTENT (kept by --accept-inconsistent; not a valid "
-                             "calibration)\n";
+                           : ": INCONSISTENT (kept as asked although the gate refused it; not "
+                             "a valid calibration)\n";
     else
       out += "\n";
     if (!r.culprit.empty()) out += "  " + r.culprit + "\n";

@@ -10,7 +10,7 @@ Eigen::Matrix2d ScaleMatrixFromCalibration(const nlohmann::json& j, const std::s
                                            const std::string& gyro_id) {
   if (!j.is_object() || !j.contains("format") || j["format"] != "dtg-calibration/1")
     ThrowBadInput("calibration.format",
-                  source + ": not a dtg-calibration/1 result (dtgcal solve --json writes one)");
+                  source + ": not a dtg-calibration/1 result (the one solve and certify write)");
   const auto gyros = j.find("gyros");
   if (gyros == j.end() || !gyros->is_array() || gyros->empty())
     ThrowBadInput("calibration.format", source + ": no `gyros` in the result");

@@ -16,6 +16,7 @@
 #include "dtg/app/session_export.h"
 #include "dtg/error.h"
 #include "dtg/hw/archive/archive.h"
+#include "keywords.h"
 
 namespace py = pybind11;
 
@@ -126,18 +127,31 @@ class ArchiveReader {
     return out;
   }
 
-  // `dtgcal export`: the session's means as measurements columns (batches for sigma_J; the lock
-  // repeatability recorded with the session unless given).
-  py::dict Export(const std::string& session, int batches,
-                  const std::optional<double>& lock_repeatability_arcsec) {
+  // The export workflow (dtg/app/session_export.h): the session's means as measurements columns
+  // (batches for sigma_J; the lock repeatability recorded with the session unless given), and
+  // the files asked for (csv, samples). None when only samples is written.
+  py::object Export(const std::string& session, const py::kwargs& kwargs) {
     app::SessionExportRequest request;
+    ExportKeywords(&request).Apply(kwargs);
     request.archive = path_;
     request.session = session;
-    request.batches = batches;
-    if (lock_repeatability_arcsec) request.lock_repeatability_arcsec = *lock_repeatability_arcsec;
-    const hw::ExportResult exported = app::ExportStoredSession(request);
-    py::dict d = CsvColumns(FormatMeasurementsCsv(exported.set));
-    return d;
+    app::SessionExportOutcome out;
+    {
+      py::gil_scoped_release release;  // the export runs in C++ only
+      out = app::Export(request);
+    }
+    if (!out.exported) return py::none();
+    return CsvColumns(FormatMeasurementsCsv(out.exported->set));
+  }
+
+  // The keywords of Archive.export beside the session, each filling one request field.
+  static Keywords ExportKeywords(app::SessionExportRequest* r) {
+    Keywords k;
+    k.Integer("batches", &r->batches)
+        .OptionalNumber("lock_repeatability_arcsec", &r->lock_repeatability_arcsec)
+        .Path("csv", &r->csv)
+        .Path("samples", &r->samples);
+    return k;
   }
 
  private:
@@ -165,6 +179,14 @@ class ArchiveReader {
   std::unique_ptr<hw::Archive> archive_;
 };
 
+std::string ExportDoc() {
+  app::SessionExportRequest r;
+  return "dtgcal export: the session's means as measurements columns (solve takes them), and the "
+         "files asked for; None when only samples is written. Keywords, as `dtgcal export "
+         "--help` with - written _: " +
+         ArchiveReader::ExportKeywords(&r).Names() + ".";
+}
+
 }  // namespace
 
 void BindArchive(py::module_& m) {
@@ -183,9 +205,7 @@ void BindArchive(py::module_& m) {
       .def("results", &ArchiveReader::Results, py::arg("session"),
            "Stored calibration results: id, created_utc, method, result (dtg-calibration/1)")
       .def("events", &ArchiveReader::Events, py::arg("session"))
-      .def("export", &ArchiveReader::Export, py::arg("session"), py::kw_only(),
-           py::arg("batches") = 16, py::arg("lock_repeatability_arcsec") = py::none(),
-           "dtgcal export: the session's means as measurements columns (solve takes them)");
+      .def("export", &ArchiveReader::Export, py::arg("session"), ExportDoc().c_str());
 }
 
 }  // namespace dtg::python

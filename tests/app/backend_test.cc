@@ -1,4 +1,5 @@
-// Backend specs (dtg/app/backend.h): what `--backend` accepts, and the ids of what it rejects.
+// Backend specs (dtg/app/backend.h): what the request field `backend` accepts, and the ids of what
+// it rejects.
 #include "dtg/app/backend.h"
 
 #include <gtest/gtest.h>
@@ -37,19 +38,25 @@ Error RejectionOf(const std::string& spec) {
   return Error(ErrorKind::kBadInput, "", "");
 }
 
-TEST(BackendSpec, BadSpecsAreBadInputWithTheCliBackendId) {
+// The request field `backend` is named (its facts: the value and what is allowed), in no front
+// end's words.
+TEST(BackendSpec, BadSpecsAreBadInputNamingTheBackendField) {
   for (const std::string spec : {"", "simulator", "serial:", "serial", "usb:/dev/x", "SIM"}) {
     const Error e = RejectionOf(spec);
-    EXPECT_EQ(e.id(), "cli.backend") << spec;
+    EXPECT_EQ(e.id(), "request.backend") << spec;
     EXPECT_EQ(e.kind(), ErrorKind::kBadInput) << spec;
     EXPECT_EQ(std::string(e.what()),
-              "--backend must be sim, serial:DEV or tcp:HOST:PORT, not '" + spec + "'");
+              "backend '" + spec + "' is not one of sim, serial:DEV, tcp:HOST:PORT");
+    EXPECT_EQ(e.facts().field, "backend");
+    EXPECT_EQ(e.facts().value, spec);
   }
-  for (const std::string spec : {"tcp:", "tcp:host", "tcp::5025"}) {
+  for (const std::string spec : {"tcp:", "tcp:host", "tcp::5025", "tcp:host:"}) {
     const Error e = RejectionOf(spec);
-    EXPECT_EQ(e.id(), "cli.backend") << spec;
+    EXPECT_EQ(e.id(), "request.backend") << spec;
     EXPECT_EQ(e.kind(), ErrorKind::kBadInput) << spec;
-    EXPECT_EQ(std::string(e.what()), "--backend tcp:HOST:PORT, not '" + spec + "'");
+    EXPECT_NE(std::string(e.what()).find("tcp:HOST:PORT needs a host and a port"),
+              std::string::npos)
+        << e.what();
   }
 }
 
@@ -58,7 +65,7 @@ TEST(BackendSpec, MakeRigRejectsABadSpecBeforeConnecting) {
     MakeRig("tcp:nohost", BackendOptions{}, TestPlan{}, MakeSite(55.75, 0.0));
     FAIL() << "accepted";
   } catch (const Error& e) {
-    EXPECT_EQ(e.id(), "cli.backend");
+    EXPECT_EQ(e.id(), "request.backend");
   }
 }
 

@@ -190,7 +190,7 @@ TEST(AllanCli, BadSamplesNameFileAndLineAndWriteNothing) {
 
   const auto clash = RunDtgcal({"allan", dir.File("raw.csv"), "--json", dir.File("raw.csv")});
   EXPECT_EQ(clash.exit_code, 2);
-  EXPECT_NE(clash.err.find("cli.output-clash"), std::string::npos) << clash.err;
+  EXPECT_NE(clash.err.find("request.output-clash"), std::string::npos) << clash.err;
 }
 
 TEST(AllanCli, PlanPrintsTheDwellWhereTheCurvesBottomOut) {

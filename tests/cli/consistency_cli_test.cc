@@ -132,7 +132,7 @@ TEST(ConsistencyCli, RealBackendNeedsTheSite) {
   const CommandResult r =
       RunDtgcal({"certify", "--backend", "tcp:127.0.0.1:1", "--archive", dir.File("a.db")});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("[cli.site]"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("[request.site]"), std::string::npos) << r.err;
   EXPECT_FALSE(FileExists(dir.File("a.db")));
 }
 

@@ -36,6 +36,8 @@ TEST(HistoryCli, ListsEveryResultOfTheGyroWithItsValues) {
   const CommandResult none = RunDtgcal({"history", db, "--gyro", "no-such-gyro"});
   EXPECT_EQ(none.exit_code, 2);
   EXPECT_NE(none.err.find("no calibration result for gyro 'no-such-gyro'"), std::string::npos);
+  // The serials that have results are listed (the archive's sessions measured `gyro`).
+  EXPECT_NE(none.err.find("(gyros with results: " + gyro + ")"), std::string::npos) << none.err;
   EXPECT_EQ(RunDtgcal({"history", dir.File("missing.db"), "--gyro", gyro}).exit_code, 2);
   // --json: both results with value and sigma, and the trend flags of the text.
   ASSERT_EQ(RunDtgcal({"history", db, "--gyro", gyro, "--json", dir.File("h.json")}).exit_code, 0);

@@ -147,7 +147,7 @@ TEST(EndToEnd, SiteStoredWithTheStand) {
       {"run", "--plan", Plan(), "--backend", backend, "--archive", db, "--session", "nosite"});
   EXPECT_EQ(none.exit_code, 2) << none.err;
   EXPECT_NE(none.err.find("holds no earlier session of stand"), std::string::npos) << none.err;
-  EXPECT_NE(none.err.find("[cli.site]"), std::string::npos) << none.err;
+  EXPECT_NE(none.err.find("[request.site]"), std::string::npos) << none.err;
   EXPECT_FALSE(
       RunDtgcal({"export", db, "--session", "nosite", "--csv", dir.File("x.csv")}).exit_code == 0);
   ASSERT_EQ(RunDtgcal({"run", "--plan", Plan(), "--backend", backend, "--archive", db, "--session",

@@ -1,5 +1,5 @@
 // An output path that names an input, the archive or another output is refused with exit 2
-// (cli.output-clash) before anything is written, and the input is left byte for byte (issue 14:
+// (request.output-clash) before anything is written, and the input is left byte for byte (issue 14:
 // `export a.db --session S --csv a.db` used to turn the archive into a CSV, exit 0).
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -31,7 +31,7 @@ void ExpectClash(const std::vector<std::string>& args, const std::string& victim
   std::string line;
   for (const std::string& a : args) line += a + " ";
   EXPECT_EQ(r.exit_code, 2) << line << "\n" << r.err;
-  EXPECT_NE(r.err.find("[cli.output-clash]"), std::string::npos) << line << "\n" << r.err;
+  EXPECT_NE(r.err.find("[request.output-clash]"), std::string::npos) << line << "\n" << r.err;
   EXPECT_NE(r.err.find(option_a), std::string::npos) << line << "\n" << r.err;
   EXPECT_NE(r.err.find(option_b), std::string::npos) << line << "\n" << r.err;
   if (!before.empty()) {
@@ -55,7 +55,13 @@ TEST(OutputClash, AnOutputThatIsAnInputIsRefusedAndTheInputKept) {
   ExpectClash({"solve", m, "--lat", "55.75", "--passport", pp, "--json", pp}, pp, "--json",
               "--passport");
   ExpectClash({"solve", m, "--site", site, "--json", site}, site, "--json", "--site");
-  ExpectClash({"export", a, "--session", "S", "--csv", a}, a, "--csv", "archive");
+  ExpectClash({"export", a, "--session", "S", "--csv", a}, a, "--csv", "ARCHIVE");
+  ExpectClash({"export", a, "--session", "S", "--samples", a}, a, "--samples", "ARCHIVE");
+  ExpectClash({"allan", m, "--json", m}, m, "--json", "SAMPLES");
+  ExpectClash({"history", a, "--gyro", "G", "--plot", a}, a, "--plot", "ARCHIVE");
+  ExpectClash({"report", a, "--session", "S", "--out", d.path(), "--no-pdf", "--spec",
+               d.File("certificate.html")},
+              d.File("certificate.html"), "--out", "--spec");
   ExpectClash({"simulate", "--plan", p, "--gyro", g, "--lat", "55.75", "--csv", p}, p, "--csv",
               "--plan");
   ExpectClash({"simulate", "--plan", p, "--gyro", g, "--lat", "55.75", "--csv", d.File("o.csv"),

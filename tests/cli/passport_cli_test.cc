@@ -127,7 +127,7 @@ TEST(PassportCli, RefusalsNameWhatIsWrong) {
   EXPECT_NE(kin.err.find("[cli.model]"), std::string::npos) << kin.err;
   const CommandResult site = RunDtgcal({"passport", "estimate", g1, "--out", dir.File("k.json")});
   EXPECT_EQ(site.exit_code, 2);
-  EXPECT_NE(site.err.find("[cli.site]"), std::string::npos) << site.err;
+  EXPECT_NE(site.err.find("[request.site]"), std::string::npos) << site.err;
   const CommandResult prior =
       RunDtgcal({"passport", "estimate", g1, "--lat", "55.75", "--level-prior-arcsec", "-3",
                  "--out", dir.File("k.json")});

@@ -4,6 +4,7 @@ dtg_add_test(hw_archive_test SOURCES archive_test.cc LIBS dtg_hw)
 dtg_add_test(hw_sequencer_test SOURCES sequencer_test.cc LIBS dtg_hw)
 dtg_add_test(hw_protocol_test SOURCES protocol_test.cc LIBS dtg_hw)
 dtg_add_test(hw_sim_gyro_test SOURCES sim_gyro_test.cc LIBS dtg_hw)
+dtg_add_test(hw_options_test SOURCES options_test.cc LIBS dtg_hw)
 # Not in the TSan build (DTG_TSAN: the tests above, which run the acquisition's code): the
 # property test (long under TSan, its sequencer runs above too), the one that links Ceres, and
 # those that run the dtgcal executable (not built there).

@@ -101,16 +101,31 @@ def test_deg_h_through_a_calibration_dict(white):
 def test_bad_input_raises_the_contract_errors(white, tmp_path):
     with pytest.raises(dtgcal.Error) as e:
         dtgcal.allan(white)  # no rate
-    assert e.value.kind == 2 and e.value.id == "cli.rate"
+    assert e.value.kind == 2 and e.value.id == "request.rate_hz"
+    assert e.value.field == "rate_hz" and "rate_hz" in str(e.value)
     with pytest.raises(dtgcal.Error) as e:
         dtgcal.allan(white, RATE_HZ, taus="weekly")
-    assert e.value.id == "cli.taus"
+    assert e.value.id == "request.taus"
+    assert (e.value.field, e.value.value) == ("taus", "weekly")
+    assert "taus='weekly' is not one of all, octave, decade" in str(e.value)
+    with pytest.raises(dtgcal.Error) as e:
+        dtgcal.allan(white, -1.0)
+    assert e.value.id == "request.rate_hz" and "rate_hz=-1 is outside (0, inf) Hz" in str(e.value)
     with pytest.raises(dtgcal.Error) as e:
         dtgcal.allan(np.zeros((10, 3)), RATE_HZ)
-    assert e.value.id == "cli.samples"
+    assert e.value.id == "request.samples" and e.value.field == "samples"
+    with pytest.raises(dtgcal.Error) as e:
+        dtgcal.allan(white, RATE_HZ, positions=["1A"])
+    assert e.value.id == "request.positions" and "positions" in str(e.value)
+    with pytest.raises(dtgcal.Error) as e:
+        dtgcal.allan(white, RATE_HZ, session="s1")
+    assert e.value.id == "request.session" and "--" not in str(e.value)
     with pytest.raises(dtgcal.Error) as e:
         dtgcal.allan(white, RATE_HZ, unit="deg/h")
     assert e.value.id == "allan.no-calibration"
+    assert "unit='deg/h'" in str(e.value) and e.value.remedies == ["calibration"]
+    with pytest.raises(TypeError):
+        dtgcal.allan(white, RATE_HZ, tau="octave")  # not a keyword: the known ones are listed
     assert not list(tmp_path.iterdir())
 
 

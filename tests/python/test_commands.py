@@ -131,6 +131,25 @@ def test_archive_read_access(tmp_path):
     with pytest.raises(dtgcal.Error) as e:
         a.positions("nope")
     assert (e.value.kind, e.value.id) == (2, "archive.no-session")
+    # export's keywords are its request's fields: the files written are the CLI's, byte for byte;
+    # a bad value names the keyword.
+    assert a.export("c1", batches=8, csv=tmp_path / "py.csv", samples=tmp_path / "py-raw.csv")
+    run_cli("export", db, "--session", "c1", "--batches", "8", "--csv", tmp_path / "cli.csv",
+            "--samples", tmp_path / "cli-raw.csv")
+    assert (tmp_path / "py.csv").read_text() == (tmp_path / "cli.csv").read_text()
+    assert (tmp_path / "py-raw.csv").read_text() == (tmp_path / "cli-raw.csv").read_text()
+    assert a.export("c1", samples=tmp_path / "only-raw.csv") is None
+    for kwargs, field in (({"batches": 1}, "batches"),
+                          ({"lock_repeatability_arcsec": -2.0}, "lock_repeatability_arcsec")):
+        with pytest.raises(dtgcal.Error) as e:
+            a.export("c1", **kwargs)
+        assert (e.value.kind, e.value.id, e.value.field) == (2, "request." + field, field)
+        assert str(e.value).startswith(field + "=") and "--" not in str(e.value)
+    with pytest.raises(dtgcal.Error) as e:
+        a.export("c1", csv=db)
+    assert e.value.id == "request.output-clash" and "csv" in str(e.value)
+    with pytest.raises(TypeError):
+        a.export("c1", batch=8)
 
 
 def test_estimate_passport_matches_the_cli(tmp_path):

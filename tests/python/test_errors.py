@@ -47,7 +47,7 @@ def test_ragged_columns():
 def test_site_is_required_and_latitude_checked():
     with pytest.raises(dtgcal.Error) as e:
         dtgcal.solve(IDEAL)
-    assert (e.value.kind, e.value.id) == (2, "cli.site")
+    assert (e.value.kind, e.value.id) == (2, "request.site")
     code, _ = cli_error("solve", IDEAL, "--lat", "95")
     with pytest.raises(dtgcal.Error) as e:
         dtgcal.solve(IDEAL, lat_deg=95)
@@ -57,10 +57,10 @@ def test_site_is_required_and_latitude_checked():
 def test_joint_only_options():
     with pytest.raises(dtgcal.Error) as e:
         dtgcal.solve(IDEAL, lat_deg=LAT, method="analytic", fit_wh=True)
-    assert (e.value.kind, e.value.id) == (2, "cli.joint-only")
+    assert (e.value.kind, e.value.id) == (2, "request.joint-only")
     with pytest.raises(dtgcal.Error) as e:
         dtgcal.solve(IDEAL, lat_deg=LAT, method="simplex")
-    assert (e.value.kind, e.value.id) == (2, "cli.method")
+    assert (e.value.kind, e.value.id) == (2, "request.method")
 
 
 def test_inconsistent_data_is_unanswerable(tmp_path):

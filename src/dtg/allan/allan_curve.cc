@@ -9,6 +9,12 @@
 
 namespace dtg::allan {
 
+void AllanOptions::Validate() const {
+  if (taus != TauSelection::kAll && taus != TauSelection::kOctave && taus != TauSelection::kDecade)
+    ThrowBadField("request.taus", RequestField("taus") + " is not one of all, octave, decade",
+                  {"taus", std::to_string(static_cast<int>(taus)), "all, octave, decade", "", {}});
+}
+
 std::vector<AllanPoint> AllanCurve(const std::vector<double>& y, double rate_hz,
                                    const AllanOptions& options, const std::string& what) {
   if (y.size() < kMinSamples)

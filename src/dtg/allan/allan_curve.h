@@ -22,6 +22,8 @@ constexpr std::size_t kMinSamples = 16;
 
 struct AllanOptions {
   TauSelection taus = TauSelection::kOctave;
+  // Throws dtg::Error (bad input, request.taus) for a value outside the enumeration.
+  void Validate() const;
 };
 
 struct AllanPoint {

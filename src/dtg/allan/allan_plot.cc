@@ -81,7 +81,7 @@ PlotImages RenderAllanPlot(const std::vector<AllanSeries>& series, const std::st
                             k + 1, s.Label(), t.info.name, t.info.slope);
   }
   body += "\n";
-  std::string gp = "# gnuplot script written by dtgcal allan\n";
+  std::string gp = "# gnuplot script of the Allan figure (dtgcal)\n";
   gp +=
       "set logscale xy\nset grid xtics ytics mxtics mytics\nset key outside right top font ',8'\n";
   gp += "set format x '%g'\nset format y '%g'\n";

@@ -36,7 +36,7 @@ DwellRecommendation ReadAllanDwell(const std::string& path) {
   const nlohmann::json j = ReadJsonFile(path, "allan");
   if (!j.is_object() || !j.contains("format") || j["format"] != "dtg-allan/1")
     ThrowBadInput("allan.format",
-                  path + ": not a dtg-allan/1 file (dtgcal allan --json writes one)");
+                  path + ": not a dtg-allan/1 file (the allan analysis writes one)");
   const auto dwell = j.find("dwell");
   if (dwell == j.end() || !dwell->is_object())
     ThrowBadInput("allan.dwell", path + ": no `dwell` object");

@@ -54,4 +54,10 @@ void CheckOutputPaths(const std::vector<NamedPath>& inputs, const std::vector<Na
   }
 }
 
+void RequireField(const std::string& field, bool given) {
+  if (!given)
+    ThrowBadField("request." + field, RequestField(field) + " is required",
+                  {field, "", "", "", {}});
+}
+
 }  // namespace dtg::app

@@ -21,4 +21,8 @@ struct NamedPath {
 // not exist yet).
 void CheckOutputPaths(const std::vector<NamedPath>& inputs, const std::vector<NamedPath>& outputs);
 
+// Throws dtg::Error (bad input, id `request.<field>`: "{@field} is required") unless `given`: a
+// request's path or name that has no default (an archive, a session).
+void RequireField(const std::string& field, bool given);
+
 }  // namespace dtg::app

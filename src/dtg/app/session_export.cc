@@ -2,12 +2,48 @@
 
 #include <optional>
 
+#include "dtg/app/output_paths.h"
+#include "dtg/app/session_samples.h"
 #include "dtg/app/session_site.h"
 #include "dtg/atomic_file.h"
 #include "dtg/error.h"
 #include "dtg/measurements.h"
+#include "dtg/request_checks.h"
+#include "dtg/samples_csv.h"
 
 namespace dtg::app {
+
+void SessionExportRequest::Validate() const {
+  RequireField("archive", !archive.empty());
+  RequireField("session", !session.empty());
+  CheckOutputPaths({{"archive", archive}}, {{"csv", csv}, {"samples", samples}});
+  hw::ExportOptions options;
+  options.batches = batches;
+  if (lock_repeatability_arcsec) options.lock_repeatability_arcsec = *lock_repeatability_arcsec;
+  options.Validate();
+}
+
+SessionExportOutcome Export(const SessionExportRequest& r) {
+  r.Validate();
+  SessionExportOutcome out;
+  // Every output is formatted before either is written.
+  std::string samples_text, csv_text;
+  if (!r.samples.empty()) {
+    const SessionSamples s = ReadSessionSamples(r.archive, r.session);
+    samples_text = FormatSamplesCsv(
+        s.blocks, "raw samples exported from " + r.archive + ", session " + r.session +
+                      "\nstart = the turn-on each visit was measured in; t_s = device time, s");
+    out.missing = s.missing;
+  }
+  if (!r.csv.empty() || r.samples.empty()) {
+    out.exported = ExportStoredSession(r);
+    out.missing = out.exported->missing;
+    if (!r.csv.empty()) csv_text = FormatExportedCsv(*out.exported, r);
+  }
+  if (!r.csv.empty()) WriteFileAtomically(r.csv, csv_text);
+  if (!r.samples.empty()) WriteFileAtomically(r.samples, samples_text);
+  return out;
+}
 
 hw::SessionRecord RequireStoredSession(hw::Archive& archive, const std::string& archive_path,
                                        const std::string& name) {
@@ -26,8 +62,9 @@ hw::SessionRecord RequireStoredSession(hw::Archive& archive, const std::string& 
 hw::ExportResult ExportStoredSession(const SessionExportRequest& r) {
   hw::Archive archive(r.archive, hw::OpenMode::kReadOnly);
   const hw::SessionRecord session = RequireStoredSession(archive, r.archive, r.session);
-  return hw::ExportSession(archive, session,
-                           SessionExportOptions(session, r.batches, r.lock_repeatability_arcsec));
+  return hw::ExportSession(
+      archive, session,
+      SessionExportOptions(session, r.batches, r.lock_repeatability_arcsec.value_or(-1.0)));
 }
 
 std::string FormatExportedCsv(const hw::ExportResult& e, const SessionExportRequest& r) {

@@ -77,10 +77,15 @@ std::vector<NamedPath> RunOptions::Inputs() const {
 
 void RunOptions::Validate() const {
   CheckOutputPaths(Inputs(), {{"archive", archive}});
-  CheckExclusive("request.site", "lat_deg", !site.latitude_text.empty(), "site",
-                 !site.site_file.empty());
-  CheckInRange("request.reply_timeout_s", "reply_timeout_s", reply_timeout_s, kTimeoutRange_s, "s");
-  CheckInRange("request.link_timeout_s", "link_timeout_s", link_timeout_s, kTimeoutRange_s, "s");
+  site.Validate();
+  ParseBackendSpec(backend);
+  BackendOptions b;
+  b.sim_model = sim_model;
+  b.time_scale = time_scale;
+  b.faults = faults;
+  b.reply_timeout_s = reply_timeout_s;
+  b.link_timeout_s = link_timeout_s;
+  b.Validate();
   if (lock_repeatability_arcsec >= 0.0 || std::isnan(lock_repeatability_arcsec))
     CheckInRange("request.lock_repeatability_arcsec", "lock_repeatability_arcsec",
                  lock_repeatability_arcsec, kLockRepeatabilityRange_arcsec, "arcsec");
@@ -145,8 +150,6 @@ RunStatus RunSession(const RunOptions& o, const RunHooks& hooks) {
     }
     if (!site_from_stand) site = site_spec.Resolve();
     stored = BackendOptionsJson(o);
-    hw::FaultSpec unused = hw::ParseFaultSpec(o.faults);  // reject a bad spec before any file
-    (void)unused;
     archive = std::make_unique<hw::Archive>(o.archive, true);
     session = hw::SessionRecord{};
     const std::string prefix =
@@ -163,7 +166,9 @@ RunStatus RunSession(const RunOptions& o, const RunHooks& hooks) {
     session->state = "new";
   }
 
-  std::unique_ptr<hw::Rig> rig = MakeRig(backend, RigOptions(o, stored, run_number), plan, site);
+  BackendOptions rig_options = RigOptions(o, stored, run_number);
+  if (hooks.log) rig_options.note = [log = hooks.log](const std::string& m) { log("note: " + m); };
+  std::unique_ptr<hw::Rig> rig = MakeRig(backend, rig_options, plan, site);
   const hw::RigIdentity id = rig->Identity();
   if (site_from_stand) {
     const std::optional<hw::SessionRecord> last = LatestSessionOfStand(*archive, id.stand_serial);

@@ -9,7 +9,9 @@
 
 #include "dtg/app/output_paths.h"
 #include "dtg/app/site_spec.h"
+#include "dtg/hw/archive/export.h"
 #include "dtg/hw/operator_prompt.h"
+#include "dtg/hw/protocol/protocol_rig.h"
 #include "dtg/hw/sequencer/sequencer.h"
 #include "dtg/request_checks.h"
 
@@ -18,10 +20,9 @@ namespace dtg::app {
 constexpr const char* kDefaultArchive = "dtgcal.db";
 constexpr const char* kDefaultLatitude = "55.75";  // the seed's site, Moscow
 
-// A reply or link timeout: (0, 1 day] s.
-inline constexpr Range kTimeoutRange_s{0.0, 86400.0, true, false};
-// The stand's locking repeatability, arcsec 1-sigma: [0, 3600].
-inline constexpr Range kLockRepeatabilityRange_arcsec{0.0, 3600.0};
+// A reply or link timeout (the protocol's), and the stand's locking repeatability (the export's).
+using hw::kLockRepeatabilityRange_arcsec;
+using hw::kTimeoutRange_s;
 
 // Everything a run or a certification takes. Request fields: plan, backend, archive, session,
 // resume, gyro, stand_passport, time_scale, faults, sim_model, operator, seed, reply_timeout_s,
@@ -49,8 +50,9 @@ struct RunOptions {
   SiteSpec site;  // a new session's site; neither given: kDefaultLatitude, height 0 (sim only)
   // The files the run reads, by request field (plan, gyro, stand_passport, site).
   std::vector<NamedPath> Inputs() const;
-  // Throws dtg::Error (bad input, request.<field>): no input file is the archive, timeouts and
-  // the lock repeatability in range. RunSession calls it first.
+  // Throws dtg::Error (bad input, request.<field>): no input file is the archive, the backend
+  // spec and options (backend.h: sim model, time scale, faults, timeouts) and the lock
+  // repeatability. RunSession calls it first.
   void Validate() const;
 };
 

@@ -32,11 +32,12 @@ ArchivedSets LoadArchivedSessions(const std::string& archive_path,
     const Site session_site = SessionSite(*s);
     if (!out.site) out.site = session_site;
     if (!SameSite(*out.site, session_site))
-      ThrowBadInput("cli.site", fmt::format("session '{}' was measured at latitude {:.6g} deg, "
-                                            "height {:g} m, not at the fit's site: one fit, one "
-                                            "site",
-                                            name, session_site.latitude_rad * kRadToDeg,
-                                            session_site.height_m));
+      ThrowBadInput(
+          "request.site",
+          fmt::format("session '{}' was measured at latitude {:.6g} deg, "
+                      "height {:g} m, not at the fit's site: one fit, one "
+                      "site",
+                      name, session_site.latitude_rad * kRadToDeg, session_site.height_m));
     if (out.stand.empty()) out.stand = s->stand_serial;
     if (out.stand != s->stand_serial)
       ThrowBadInput("passport.stands", "session '" + name + "' was measured on stand '" +

@@ -22,7 +22,7 @@ struct ArchivedSets {
 };
 
 // Throws dtg::Error (bad input): a session the archive lacks (archive.no-session), sessions
-// measured at different sites than `site` or each other (cli.site), on different stands
+// measured at different sites than `site` or each other (request.site), on different stands
 // (passport.stands); and what the archive and the export throw.
 ArchivedSets LoadArchivedSessions(const std::string& archive_path,
                                   const std::vector<std::string>& sessions,

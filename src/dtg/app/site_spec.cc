@@ -5,8 +5,12 @@
 
 namespace dtg::app {
 
-Site SiteSpec::Resolve() const {
+void SiteSpec::Validate() const {
   CheckExclusive("request.site", "lat_deg", !latitude_text.empty(), "site", !site_file.empty());
+}
+
+Site SiteSpec::Resolve() const {
+  Validate();
   if (!site_file.empty()) return ReadSiteYaml(site_file);
   if (latitude_text.empty())
     ThrowBadField("request.site",

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "dtg/allan/rate_series.h"
+#include "dtg/app/output_paths.h"
 #include "dtg/app/session_export.h"
 #include "dtg/app/session_samples.h"
 #include "dtg/app/version.h"
@@ -174,7 +175,13 @@ std::vector<allan::AllanSeries> SessionAllan(const CertificateRequest& rq,
 
 }  // namespace
 
+void CertificateRequest::Validate() const {
+  app::RequireField("archive", !archive.empty());
+  app::RequireField("session", !session.empty());
+}
+
 Certificate BuildCertificate(const CertificateRequest& rq) {
+  rq.Validate();
   // The specification is read first: a bad file is refused before the archive is touched.
   std::optional<GyroSpec> spec;
   if (!rq.spec_file.empty()) spec = ReadGyroSpec(rq.spec_file);
@@ -183,11 +190,11 @@ Certificate BuildCertificate(const CertificateRequest& rq) {
   const hw::SessionRecord session = app::RequireStoredSession(archive, rq.archive, rq.session);
   const std::vector<hw::ResultRecord> results = archive.Results(session.id);
   if (results.empty())
-    ThrowBadInput("report.no-result",
+    ThrowBadField("report.no-result",
                   rq.archive + ": session '" + rq.session +
-                      "' has no stored calibration result (certify it first: 'dtgcal certify "
-                      "--resume " +
-                      rq.session + " --archive " + rq.archive + "')");
+                      "' has no stored calibration result (certify it first, with " +
+                      RequestField("resume", rq.session) + ")",
+                  {"session", rq.session, "", "", {{"resume", rq.session}}});
   const hw::ResultRecord& stored = results.back();
   const nlohmann::json result = nlohmann::json::parse(stored.json, nullptr, false);
   if (result.is_discarded() || !result.contains("gyros") || !result["gyros"].is_array() ||
@@ -219,8 +226,10 @@ Certificate BuildCertificate(const CertificateRequest& rq) {
   j["measurements"] = {{"sha256", Sha256Hex(csv)},
                        {"rows", exported.set.rows.size()},
                        {"bytes", csv.size()},
-                       {"how", "SHA-256 of the file 'dtgcal export " + rq.archive + " --session " +
-                                   rq.session + " --csv FILE' writes"}};
+                       {"how",
+                        "SHA-256 of the measurements file (dtg-measurements/1) that the "
+                        "export of session " +
+                            rq.session + " of " + rq.archive + " writes"}};
   j["coverage_factor"] = kCoverageFactor;
   const GyroSpec* spec_ptr = spec ? &*spec : nullptr;
   ordered_json params = ordered_json::array();

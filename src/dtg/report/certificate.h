@@ -16,10 +16,14 @@
 
 namespace dtg::report {
 
+// Request fields (dtg/error.h): archive, session, spec_file.
 struct CertificateRequest {
   std::string archive;    // session archive (read-only)
   std::string session;    // session name; its latest stored result is certified
   std::string spec_file;  // dtg-gyro-spec/1 YAML; empty: no conformity decision
+  // Throws dtg::Error (bad input, request.<field>) when the archive or the session is not named;
+  // BuildCertificate calls it.
+  void Validate() const;
 };
 
 struct Certificate {
@@ -27,8 +31,9 @@ struct Certificate {
   std::vector<allan::AllanSeries> allan;  // the curves the figure draws (also in json.allan)
 };
 
-// Throws dtg::Error (bad input): `archive.no-session` as export does, `report.no-result` when
-// the session has no stored calibration result, `report.result` when the stored result is not
+// Throws dtg::Error (bad input): the request's, `archive.no-session` as export does,
+// `report.no-result` when the session has no stored calibration result (its remedy: certify it,
+// resume = the session), `report.result` when the stored result is not
 // readable dtg-calibration/1, `spec.*` for the specification; and as the export and the Allan
 // analysis do.
 Certificate BuildCertificate(const CertificateRequest& request);

@@ -122,8 +122,15 @@ std::vector<TrendFlag> TrendTest(const std::vector<HistoryEntry>& entries) {
 GyroHistory ReadGyroHistory(const std::string& path, const std::string& gyro) {
   hw::Archive archive(path, hw::OpenMode::kReadOnly);
   GyroHistory h;
+  std::string calibrated;  // the serials with a result, for the message when `gyro` has none
   for (const hw::SessionRecord& s : archive.Sessions()) {
-    if (s.gyro_serial != gyro) continue;
+    if (s.gyro_serial != gyro) {
+      const std::string listed = " " + s.gyro_serial + ",";
+      if (!s.gyro_serial.empty() && !archive.Results(s.id).empty() &&
+          (" " + calibrated + ",").find(listed) == std::string::npos)
+        calibrated += (calibrated.empty() ? "" : ", ") + s.gyro_serial;
+      continue;
+    }
     for (const hw::ResultRecord& r : archive.Results(s.id)) {
       const nlohmann::json j = nlohmann::json::parse(r.json, nullptr, false);
       if (j.is_discarded() || !j.contains("gyros") || !j["gyros"].is_array() || j["gyros"].empty())
@@ -144,8 +151,12 @@ GyroHistory ReadGyroHistory(const std::string& path, const std::string& gyro) {
     }
   }
   if (h.entries.empty())
-    ThrowBadInput("history.gyro", path + ": no calibration result for gyro '" + gyro +
-                                      "' (see 'dtgcal sessions " + path + "' for the serials)");
+    ThrowBadField("history.gyro",
+                  path + ": no calibration result for gyro '" + gyro + "' (" +
+                      (calibrated.empty() ? std::string("the archive holds none")
+                                          : "gyros with results: " + calibrated) +
+                      ")",
+                  {"gyro", gyro, calibrated, "", {}});
   h.trend = TrendTest(h.entries);
   h.repeatability = RepeatabilityOf(h.entries);
   return h;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "dtg/error.h"
 #include "dtg/report/render_dir.h"
@@ -17,6 +18,13 @@ namespace {
 
 bool Executable(const std::filesystem::path& p) {
   return std::filesystem::is_regular_file(p) && access(p.c_str(), X_OK) == 0;
+}
+
+// One word for the shell: 'text', with each ' written '\''.
+std::string ShellQuoted(const std::string& text) {
+  std::string out = "'";
+  for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
 }
 
 }  // namespace
@@ -37,23 +45,31 @@ std::optional<std::string> FindChromium() {
 std::string PrintPdf(const std::string& html) {
   const std::optional<std::string> chromium = FindChromium();
   if (!chromium)
-    ThrowBadInput("report.chromium",
+    ThrowBadField("report.chromium",
                   "no Chromium to print the PDF (install the Debian package chromium, set "
-                  "DTGCAL_CHROMIUM, or give --no-pdf for HTML and JSON only)");
+                  "DTGCAL_CHROMIUM, or " +
+                      RequestField("pdf", "false") + " for HTML and JSON only)",
+                  {"pdf", "true", "", "", {{"pdf", "false"}}});
   const RenderDir dir("dtgcal-pdf", "report.pdf");
   std::ofstream(dir.path() / "certificate.html", std::ios::binary) << html;
-  // --no-pdf-header-footer is today's name of the switch, --print-to-pdf-no-header the one
-  // older Chromium reads; each ignores the other.
-  const std::string cmd =
-      "timeout 120 '" + *chromium +
-      "' --headless --disable-gpu --no-sandbox --no-first-run --disable-extensions "
-      "--disable-dev-shm-usage "
-      "--user-data-dir='" +
-      (dir.path() / "profile").string() +
-      "' --no-pdf-header-footer --print-to-pdf-no-header --print-to-pdf='" +
-      (dir.path() / "certificate.pdf").string() + "' 'file://" +
-      (dir.path() / "certificate.html").string() + "' > '" +
-      (dir.path() / "chromium.log").string() + "' 2>&1";
+  // Chromium's own command line (its switches, not dtgcal's options), one argument each, run
+  // under a time limit. --no-pdf-header-footer is today's name of the switch,
+  // --print-to-pdf-no-header the one older Chromium reads; each ignores the other.
+  const std::vector<std::string> chromium_args = {
+      "--headless",
+      "--disable-gpu",
+      "--no-sandbox",
+      "--no-first-run",
+      "--disable-extensions",
+      "--disable-dev-shm-usage",
+      "--user-data-dir=" + (dir.path() / "profile").string(),
+      "--no-pdf-header-footer",
+      "--print-to-pdf-no-header",
+      "--print-to-pdf=" + (dir.path() / "certificate.pdf").string(),
+      "file://" + (dir.path() / "certificate.html").string()};
+  std::string cmd = "timeout 120 " + ShellQuoted(*chromium);
+  for (const std::string& a : chromium_args) cmd += " " + ShellQuoted(a);
+  cmd += " > " + ShellQuoted((dir.path() / "chromium.log").string()) + " 2>&1";
   const int rc = std::system(cmd.c_str());
   const std::string pdf = dir.Read("certificate.pdf");
   if (rc != 0 || pdf.compare(0, 5, "%PDF-") != 0)

@@ -43,7 +43,7 @@ std::string ResidualSvg(const nlohmann::ordered_json& rows, const std::string& t
         Quoted(r["start"].get<std::string>() + "/" + r["position"].get<std::string>()), k);
   }
   std::ofstream(dir.path() / "res.dat") << dat;
-  std::string gp = "# gnuplot script written by dtgcal report\n";
+  std::string gp = "# gnuplot script of the certificate's figures (dtgcal)\n";
   gp += "set terminal svg size 900,420 noenhanced font 'sans,11'\nset output 'res.svg'\n";
   gp += "set title " + Quoted(title) + "\n";
   gp += "set xlabel 'start/position'\nset ylabel 'residual, measured - predicted (mA)'\n";

@@ -17,24 +17,42 @@ std::string CertificatePath(const std::string& out_dir, const std::string& exten
   return (std::filesystem::path(out_dir) / ("certificate." + extension)).string();
 }
 
+namespace {
+
+std::vector<std::string> Targets(const ReportRequest& rq) {
+  return {CertificatePath(rq.out_dir, "html"), CertificatePath(rq.out_dir, "json"),
+          rq.pdf ? CertificatePath(rq.out_dir, "pdf") : std::string()};
+}
+
+}  // namespace
+
+void ReportRequest::Validate() const {
+  certificate.Validate();
+  app::RequireField("out_dir", !out_dir.empty());
+  const std::vector<std::string> targets = Targets(*this);
+  app::CheckOutputPaths(
+      {{"archive", certificate.archive}, {"spec_file", certificate.spec_file}},
+      {{"out_dir", targets[0]}, {"out_dir", targets[1]}, {"out_dir", targets[2]}});
+}
+
 void CheckReportTargets(const ReportRequest& rq) {
-  const std::string pdf = rq.pdf ? CertificatePath(rq.out_dir, "pdf") : std::string();
-  const std::vector<std::string> targets = {CertificatePath(rq.out_dir, "html"),
-                                            CertificatePath(rq.out_dir, "json"), pdf};
-  app::CheckOutputPaths({{"archive", rq.certificate.archive}, {"--spec", rq.certificate.spec_file}},
-                        {{"--out", targets[0]}, {"--out", targets[1]}, {"--out", targets[2]}});
-  for (const std::string& p : targets) {
+  rq.Validate();
+  for (const std::string& p : Targets(rq)) {
     std::error_code ec;
     if (!p.empty() && std::filesystem::exists(std::filesystem::symlink_status(p, ec)))
-      ThrowBadInput("report.exists",
-                    p + " exists: a certificate is never overwritten (choose another --out)");
+      ThrowBadField("report.exists",
+                    p + " exists: a certificate is never overwritten (choose another " +
+                        RequestField("out_dir") + ")",
+                    {"out_dir", rq.out_dir, "", "", {{"out_dir", ""}}});
   }
   // A bad specification is refused before the work (certify: before the run), not after it.
   if (!rq.certificate.spec_file.empty()) ReadGyroSpec(rq.certificate.spec_file);
   if (rq.pdf && !FindChromium())
-    ThrowBadInput("report.chromium",
+    ThrowBadField("report.chromium",
                   "no Chromium to print the PDF (install the Debian package chromium, set "
-                  "DTGCAL_CHROMIUM, or give --no-pdf for HTML and JSON only); nothing written");
+                  "DTGCAL_CHROMIUM, or " +
+                      RequestField("pdf", "false") + " for HTML and JSON only); nothing written",
+                  {"pdf", "true", "", "", {{"pdf", "false"}}});
 }
 
 ReportFiles WriteReport(const ReportRequest& rq) {

@@ -1,4 +1,4 @@
-// `dtgcal report` and `certify --report`: the certificate of a stored session written into a
+// The `report` workflow (and certify's report): the certificate of a stored session written into a
 // directory as certificate.html (self-contained), certificate.json (dtg-certificate/1) and
 // certificate.pdf (headless Chromium). Everything is built and printed in memory first, so a
 // failure leaves no file; existing files are never replaced (a certificate once issued is not
@@ -11,10 +11,14 @@
 
 namespace dtg::report {
 
+// Request fields (dtg/error.h): the certificate's (archive, session, spec_file), out_dir, pdf.
 struct ReportRequest {
   CertificateRequest certificate;
   std::string out_dir;  // created when missing
   bool pdf = true;      // false: HTML and JSON only (no Chromium needed)
+  // Throws dtg::Error (bad input, request.<field>): the certificate's fields, out_dir given, no
+  // target file is an input. CheckReportTargets and WriteReport call it first.
+  void Validate() const;
 };
 
 struct ReportFiles {
@@ -29,12 +33,13 @@ struct ReportFiles {
 std::string CertificatePath(const std::string& out_dir, const std::string& extension);
 
 // What can be known before any work (certify checks it before it runs the session): throws
-// dtg::Error (bad input) `cli.output-clash` when a target is an input, `report.exists` when a
-// target file exists, `spec.*` for a bad specification, `report.chromium` when the PDF is asked
-// for and no Chromium is found.
+// dtg::Error (bad input) as Validate does (`request.output-clash` when a target is an input),
+// `report.exists` when a target file exists, `spec.*` for a bad specification, `report.chromium`
+// when the PDF is asked for and no Chromium is found (its remedy: pdf=false).
 void CheckReportTargets(const ReportRequest& request);
 
-// Throws as CheckReportTargets (first), BuildCertificate, the figures and PrintPdf do.
+// The workflow's entry. Throws as CheckReportTargets (first), BuildCertificate, the figures and
+// PrintPdf do.
 ReportFiles WriteReport(const ReportRequest& request);
 
 }  // namespace dtg::report

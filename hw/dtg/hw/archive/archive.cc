@@ -140,7 +140,8 @@ Archive::Archive(const std::string& path, OpenMode mode) : db_(path, mode) {
     const bool has_meta = count("SELECT count(*) FROM sqlite_master WHERE name = 'meta'") > 0;
     if (!has_meta) {
       if (count("SELECT count(*) FROM sqlite_master") > 0 || mode != OpenMode::kCreate)
-        ThrowBadInput("archive.not-an-archive", path + ": not a dtgcal archive (no meta table)");
+        ThrowBadInput("archive.not-an-archive",
+                      path + ": not an archive of dtgcal (no meta table)");
       db_.EnableWal();
       SqliteTransaction tx(db_);
       db_.Exec(kSchema);
@@ -173,7 +174,7 @@ Archive::Archive(const std::string& path, OpenMode mode) : db_(path, mode) {
         count("SELECT count(*) FROM sqlite_master WHERE name = 'stand_passports'") > 0;
   } catch (const dtg::Error& e) {
     if (e.id() != "archive.not-sqlite") throw;
-    ThrowBadInput("archive.not-an-archive", path + ": not a dtgcal archive: " + e.what());
+    ThrowBadInput("archive.not-an-archive", path + ": not an archive of dtgcal: " + e.what());
   }
 }
 
@@ -196,9 +197,11 @@ std::int64_t Archive::CreateSession(const SessionRecord& s,
   std::string name = s.name;
   for (int n = 2; FindSession(name); ++n) {
     if (clash == NameClash::kRefuse)
-      ThrowBadInput("archive.session-exists",
-                    db_.path() + ": session '" + s.name +
-                        "' already exists; resume it with --resume or choose another name");
+      ThrowBadField("archive.session-exists",
+                    db_.path() + ": session '" + s.name + "' already exists; resume it (" +
+                        RequestField("resume", s.name) + ") or choose another " +
+                        RequestField("session"),
+                    {"session", s.name, "", "", {{"resume", s.name}, {"session", ""}}});
     name = s.name + "-" + std::to_string(n);
   }
   const std::int64_t stand_id = EnsureSerial("stands", s.stand_serial);

@@ -10,6 +10,12 @@
 
 namespace dtg::hw {
 
+void ExportOptions::Validate() const {
+  CheckInRange("request.batches", "batches", batches, kBatchesRange, "");
+  CheckInRange("request.lock_repeatability_arcsec", "lock_repeatability_arcsec",
+               lock_repeatability_arcsec, kLockRepeatabilityRange_arcsec, "arcsec");
+}
+
 ExportResult ExportSession(Archive& archive, const std::string& session_name,
                            const ExportOptions& options) {
   const std::optional<SessionRecord> session = archive.FindSession(session_name);
@@ -21,6 +27,7 @@ ExportResult ExportSession(Archive& archive, const std::string& session_name,
 
 ExportResult ExportSession(Archive& archive, const SessionRecord& session,
                            const ExportOptions& options) {
+  options.Validate();
   const int batches = options.batches;
   const std::string& session_name = session.name;
   ExportResult out;

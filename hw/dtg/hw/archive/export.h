@@ -17,13 +17,22 @@
 
 #include "dtg/hw/archive/archive.h"
 #include "dtg/measurements.h"
+#include "dtg/request_checks.h"
 #include "dtg/site.h"
 
 namespace dtg::hw {
 
+// Batches for the standard uncertainty of each mean: [2, 1000].
+inline constexpr Range kBatchesRange{2.0, 1000.0};
+// The stand's locking repeatability, arcsec 1-sigma: [0, 3600].
+inline constexpr Range kLockRepeatabilityRange_arcsec{0.0, 3600.0};
+
 struct ExportOptions {
   int batches = 16;
   double lock_repeatability_arcsec = 0.0;  // 1-sigma per angle per lock; 0: no lock column
+  // Throws dtg::Error (bad input, request.<field>) for a field outside its range; ExportSession
+  // calls it.
+  void Validate() const;
 };
 
 struct ExportResult {

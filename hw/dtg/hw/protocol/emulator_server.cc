@@ -59,26 +59,35 @@ EmulatorServer::~EmulatorServer() {
   if (impl_->pty_slave >= 0) close(impl_->pty_slave);
 }
 
+namespace {
+
+// The request field `address` (HOST:PORT) at fault.
+[[noreturn]] void BadAddress(const std::string& address, const std::string& why) {
+  ThrowBadField("emulator.address", RequestField("address") + " '" + address + "'" + why,
+                {"address", address, "127.0.0.1:PORT", "", {}});
+}
+
+}  // namespace
+
 std::string EmulatorServer::ListenTcp(const std::string& address) {
   const std::size_t colon = address.rfind(':');
-  if (colon == std::string::npos)
-    ThrowBadInput("emulator.address", "--tcp HOST:PORT, not '" + address + "'");
+  if (colon == std::string::npos) BadAddress(address, " is not HOST:PORT");
   const std::string host = address.substr(0, colon);
   const std::string port = address.substr(colon + 1);
   asio::error_code ec;
   const asio::ip::address ip = asio::ip::make_address(host == "localhost" ? "127.0.0.1" : host, ec);
   if (ec || !ip.is_loopback())
-    ThrowBadInput("emulator.address",
-                  "--tcp: the emulator only listens on a loopback address "
-                  "(127.0.0.1 or ::1), not '" +
-                      host + "'");
+    BadAddress(address,
+               ": the emulator only listens on a loopback address (127.0.0.1 or ::1), "
+               "not '" +
+                   host + "'");
   unsigned long port_number = 0;
   try {
     port_number = std::stoul(port);
   } catch (...) {
     port_number = 70000;
   }
-  if (port_number > 65535) ThrowBadInput("emulator.address", "--tcp: bad port '" + port + "'");
+  if (port_number > 65535) BadAddress(address, ": bad port '" + port + "'");
   const asio::ip::tcp::endpoint endpoint(ip, static_cast<unsigned short>(port_number));
   impl_->acceptor = std::make_unique<asio::ip::tcp::acceptor>(impl_->io);
   impl_->acceptor->open(endpoint.protocol(), ec);

@@ -1,4 +1,4 @@
-// `dtgcal emulator`: serves the stand protocol (docs/protocol.md) of a simulated stand and gyro
+// The emulator: serves the stand protocol (docs/protocol.md) of a simulated stand and gyro
 // over TCP on the loopback interface or over a pseudo-terminal, with the link faults of the fault
 // spec (drop for N s, garbled replies). The device keeps its state across client connections, as
 // real hardware would when the host program dies.
@@ -17,17 +17,20 @@
 #include "dtg/hw/protocol/device_firmware.h"
 #include "dtg/hw/sim_backend/fault_spec.h"
 #include "dtg/hw/sim_backend/sim_rig.h"
+#include "dtg/request_checks.h"
 
 namespace dtg::hw::protocol {
 
 class EmulatorServer {
  public:
   // `base_command` as in DeviceFirmware (false: a real stand's base, turned by hand).
-  // `idle_timeout_s` (TCP only; 0: never): below the host's default --link-timeout of 30 s, so a
+  // `idle_timeout_s` (TCP only; 0: never): below the host's default link timeout of 30 s, so a
   // host that reconnects after a half-open connection still gets in.
   EmulatorServer(std::unique_ptr<SimRig> rig, FaultSpec faults, bool base_command = true,
                  double idle_timeout_s = kDefaultIdleTimeout_s);
   static constexpr double kDefaultIdleTimeout_s = 20.0;
+  // The idle timeout's range, s: [0, 1 day] (0: never).
+  static constexpr Range kIdleTimeoutRange_s{0.0, 86400.0};
   ~EmulatorServer();
 
   // Binds "HOST:PORT" (HOST must be a loopback address; port 0 picks a free one) and returns the

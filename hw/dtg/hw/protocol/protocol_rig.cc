@@ -276,7 +276,24 @@ class ProtocolRig : public Rig, private Stand, private GyroElectronics {
 
 }  // namespace
 
+void ProtocolRigOptions::Validate() const {
+  if (serial_device.empty() == tcp_host.empty())
+    ThrowBadField("request.backend",
+                  RequestField("backend") +
+                      " names one link: a TCP host and port, or a serial "
+                      "device",
+                  {"backend", "", "tcp:HOST:PORT, serial:DEV", "", {}});
+  CheckInRange("request.baud", "baud", baud, kBaudRange, "");
+  CheckInRange("request.reply_timeout_s", "reply_timeout_s", reply_timeout_s, kTimeoutRange_s, "s");
+  CheckInRange("request.operation_timeout_s", "operation_timeout_s", operation_timeout_s,
+               kTimeoutRange_s, "s");
+  CheckInRange("request.link_timeout_s", "link_timeout_s", link_timeout_s, kTimeoutRange_s, "s");
+  CheckInRange("request.garbled_retries", "garbled_retries", garbled_retries, kGarbledRetriesRange,
+               "");
+}
+
 std::unique_ptr<Rig> MakeProtocolRig(const ProtocolRigOptions& options) {
+  options.Validate();
   return std::make_unique<ProtocolRig>(options);
 }
 

@@ -1,4 +1,4 @@
-// The protocol backend (`--backend tcp:HOST:PORT | serial:DEV`): the Rig interfaces over the stand
+// The protocol backend (backend tcp:HOST:PORT | serial:DEV): the Rig interfaces over the stand
 // protocol of docs/protocol.md.
 //
 // Robustness: every command has a reply timeout; a garbled reply (bad CRC) is retried; a lost link
@@ -14,8 +14,16 @@
 #include <string>
 
 #include "dtg/hw/rig.h"
+#include "dtg/request_checks.h"
 
 namespace dtg::hw {
+
+// A reply, operation or link timeout, s: (0, 1 day].
+inline constexpr Range kTimeoutRange_s{0.0, 86400.0, true, false};
+// A serial line's rate, baud: [1, 1e7].
+inline constexpr Range kBaudRange{1.0, 1e7};
+// Retries of one command after garbled replies: [0, 1000].
+inline constexpr Range kGarbledRetriesRange{0.0, 1000.0};
 
 struct ProtocolRigOptions {
   std::string tcp_host, tcp_port;  // tcp backend
@@ -25,9 +33,12 @@ struct ProtocolRigOptions {
   double operation_timeout_s = 900.0;  // *OPC? after a move or a spin-up, wall s
   double link_timeout_s = 30.0;        // keep reconnecting this long
   int garbled_retries = 10;            // per command
+  // Throws dtg::Error (bad input, request.<field>) for a field outside its range and for a
+  // backend that is neither (or both) tcp and serial; MakeProtocolRig calls it.
+  void Validate() const;
 };
 
-// Connects (bounded by link_timeout_s) and reads the identity.
+// Validates `options`, connects (bounded by link_timeout_s) and reads the identity.
 std::unique_ptr<Rig> MakeProtocolRig(const ProtocolRigOptions& options);
 
 }  // namespace dtg::hw

@@ -37,12 +37,22 @@ ExecutionStep StepOf(const PositionRecord& p) {
 
 }  // namespace
 
+void SequencerOptions::Validate() const {
+  CheckInRange("request.settle_timeout_factor", "settle_timeout_factor", settle_timeout_factor,
+               kSettleTimeoutFactorRange, "");
+  CheckInRange("request.settle_timeout_extra_s", "settle_timeout_extra_s", settle_timeout_extra_s,
+               kSettleTimeoutExtraRange_s, "s");
+  CheckInRange("request.chunk_s", "chunk_s", chunk_s, kChunkRange_s, "s");
+  CheckInRange("request.max_chunks_per_commit", "max_chunks_per_commit",
+               static_cast<double>(max_chunks_per_commit), kCountRange, "");
+}
+
 Sequencer::Sequencer(Rig& rig, Archive& archive, std::int64_t session_id, SequencerOptions options,
                      ProgressSink progress, const std::atomic<bool>* stop, OperatorPrompt* prompt)
     : rig_(rig),
       archive_(archive),
       session_id_(session_id),
-      options_(options),
+      options_((options.Validate(), options)),
       progress_(std::move(progress)),
       stop_(stop),
       prompt_(prompt),

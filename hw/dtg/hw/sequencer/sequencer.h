@@ -25,6 +25,7 @@
 #include "dtg/hw/operator_prompt.h"
 #include "dtg/hw/rig.h"
 #include "dtg/hw/safety_guard.h"
+#include "dtg/request_checks.h"
 
 namespace dtg::hw {
 
@@ -39,13 +40,23 @@ struct SequencerProgress {
 };
 using ProgressSink = std::function<void(const SequencerProgress&)>;
 
+// The settle bound's factor on the plan's settle time: [1, 1000] (never below the settle time).
+inline constexpr Range kSettleTimeoutFactorRange{1.0, 1000.0};
+// The settle bound's allowance beyond it, s: [0, 1 day].
+inline constexpr Range kSettleTimeoutExtraRange_s{0.0, 86400.0};
+// The data of one sample_chunks row, s: (0, 1 h].
+inline constexpr Range kChunkRange_s{0.0, 3600.0, true, false};
+
 struct SequencerOptions {
   double settle_timeout_factor = 4.0;  // settle bound = factor * settle_s + settle_timeout_extra_s
   double settle_timeout_extra_s = 60.0;
   double chunk_s = 1.0;  // samples per sample_chunks row, s of data
   // When the device is ahead, up to this many chunks are fetched and committed in one
-  // transaction (bounds the size of one fetch and of one transaction).
+  // transaction (bounds the size of one fetch and of one transaction; kCountRange).
   std::size_t max_chunks_per_commit = 60;
+  // Throws dtg::Error (bad input, request.<field>) for a field outside its range; the Sequencer
+  // calls it.
+  void Validate() const;
 };
 
 enum class SequencerOutcome { kComplete, kInterrupted };

@@ -5,9 +5,17 @@
 
 namespace dtg::hw {
 
+void SteadyStateOptions::Validate() const {
+  CheckInRange("request.min_settle_s", "min_settle_s", min_settle_s, kSettleRange_s, "s");
+  CheckInRange("request.block_s", "block_s", block_s, kSteadyBlockRange_s, "s");
+  CheckInRange("request.window_blocks", "window_blocks", window_blocks, kCountRange, "");
+  CheckInRange("request.threshold_sigmas", "threshold_sigmas", threshold_sigmas,
+               kSteadyThresholdRange_sigmas, "sigma");
+}
+
 SteadyStateDetector::SteadyStateDetector(double sample_rate_hz, const SteadyStateOptions& options)
     : rate_hz_(sample_rate_hz),
-      options_(options),
+      options_((options.Validate(), options)),
       block_size_(std::max(1L, std::lround(options.block_s * sample_rate_hz))) {}
 
 void SteadyStateDetector::Add(const CurrentSample& s) {

@@ -10,14 +10,25 @@
 #include <vector>
 
 #include "dtg/hw/gyro_electronics.h"
+#include "dtg/request_checks.h"
 
 namespace dtg::hw {
+
+// A settle time, s: [0, 1e6], as a plan bounds it.
+inline constexpr Range kSettleRange_s{0.0, 1e6};
+// A block of the detector, s: (0, 1 h].
+inline constexpr Range kSteadyBlockRange_s{0.0, 3600.0, true, false};
+// The test's threshold, standard errors: (0, 100].
+inline constexpr Range kSteadyThresholdRange_sigmas{0.0, 100.0, true, false};
 
 struct SteadyStateOptions {
   double min_settle_s = 30.0;  // the plan's settle time, s
   double block_s = 1.0;        // block length, s
-  int window_blocks = 5;       // W
+  int window_blocks = 5;       // W (kCountRange; two windows of W blocks are compared)
   double threshold_sigmas = 3.0;
+  // Throws dtg::Error (bad input, request.<field>) for a field outside its range; the detector
+  // calls it.
+  void Validate() const;
 };
 
 class SteadyStateDetector {

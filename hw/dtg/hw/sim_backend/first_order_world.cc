@@ -7,12 +7,19 @@
 
 namespace dtg::hw {
 
+void FirstOrderWorldOptions::Validate() const {
+  CheckInRange("request.spin_up_s", "spin_up_s", spin_up_s, kModelTimeRange_s, "s");
+  CheckInRange("request.loop_tau_s", "loop_tau_s", loop_tau_s, kModelTimeRange_s, "s");
+  CheckInRange("request.crank_rate_deg_s", "crank_rate_deg_s", crank_rate_deg_s,
+               kCrankRateRange_deg_s, "deg/s");
+}
+
 FirstOrderWorld::FirstOrderWorld(const sim::GyroDescription& gyro, const Site& site,
                                  StandAngles angles_rad, const FirstOrderWorldOptions& options)
     : gyro_(gyro),
       site_(site),
       angles_rad_(std::move(angles_rad)),
-      options_(options),
+      options_((options.Validate(), options)),
       rng_(options.seed),
       adc_(gyro.noise.adc_bits, gyro.noise.adc_range_mA) {}
 

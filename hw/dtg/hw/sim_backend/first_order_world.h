@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "dtg/hw/sim_backend/sim_world.h"
+#include "dtg/request_checks.h"
 #include "dtg/sim/current_adc.h"
 #include "dtg/sim/gyro_description.h"
 #include "dtg/sim/random_normal.h"
@@ -24,11 +25,19 @@
 
 namespace dtg::hw {
 
+// A time constant of the model (spin-up, loop lag), s: (0, 1 h].
+inline constexpr Range kModelTimeRange_s{0.0, 3600.0, true, false};
+// The Geneva drive's crank rate, deg/s: (0, 3600].
+inline constexpr Range kCrankRateRange_deg_s{0.0, 3600.0, true, false};
+
 struct FirstOrderWorldOptions {
   double spin_up_s = 20.0;
   double loop_tau_s = 1.5;  // first-order lag of the closed loop
   double crank_rate_deg_s = 22.0;
   std::uint64_t seed = 1;
+  // Throws dtg::Error (bad input, request.<field>) for a field outside its range; the world's
+  // constructor calls it.
+  void Validate() const;
 };
 
 class FirstOrderWorld : public SimWorld {

@@ -3,6 +3,7 @@
 #include "dtg/error.h"
 #include "dtg/hw/sim_backend/first_order_world.h"
 #include "dtg/hw/sim_backend/physics_world.h"
+#include "dtg/request_checks.h"
 
 namespace dtg::hw {
 
@@ -17,7 +18,13 @@ sim::GyroDescription LoadSimGyro(const std::string& gyro_file) {
   return gyro_file.empty() ? Table2SimGyro() : sim::ReadGyroDescriptionYaml(gyro_file);
 }
 
+void SimBackendOptions::Validate() const {
+  CheckOneOf("sim.model", "sim_model", model, {"physics", "first-order"});
+  rig.Validate();
+}
+
 std::unique_ptr<SimRig> MakeSimRig(const SimBackendOptions& options, const TestPlan& plan) {
+  options.Validate();
   const sim::GyroDescription gyro = LoadSimGyro(options.gyro_file);
   FirstOrderWorld::StandAngles angles;
   if (!options.passport_file.empty())
@@ -34,13 +41,10 @@ std::unique_ptr<SimRig> MakeSimRig(const SimBackendOptions& options, const TestP
     config.passport = angles;
     config.seed = options.seed;
     world = std::make_unique<PhysicsWorld>(config);
-  } else if (options.model == "first-order") {
+  } else {  // first-order (Validate)
     FirstOrderWorldOptions first_order;
     first_order.seed = options.seed;
     world = std::make_unique<FirstOrderWorld>(gyro, options.site, angles, first_order);
-  } else {
-    ThrowBadInput("sim.model",
-                  "sim model must be physics or first-order, not '" + options.model + "'");
   }
   return std::make_unique<SimRig>(std::move(world), gyro.id, rig);
 }

@@ -1,4 +1,4 @@
-// Builds the sim backend (`dtgcal run --backend sim`, and the emulator's device) from a gyro
+// Builds the sim backend (the run's backend `sim`, and the emulator's device) from a gyro
 // description, a site, an optional stand passport and a seed.
 #pragma once
 
@@ -23,7 +23,10 @@ struct SimBackendOptions {
   // with a first-order loop (hw/dtg/hw/sim_backend/first_order_world.h), 10x faster, for long
   // studies.
   std::string model = "physics";
-  SimRigOptions rig;
+  SimRigOptions rig;  // its sample rate is the plan's (MakeSimRig)
+  // Throws dtg::Error (bad input): `sim.model` naming the request field sim_model, and as
+  // SimRigOptions::Validate does. MakeSimRig calls it.
+  void Validate() const;
 };
 
 // The seed's Table 2 gyro: data/gyros/table2.yaml, compiled in at build time (hw/CMakeLists.txt),

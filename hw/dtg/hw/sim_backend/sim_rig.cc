@@ -1,7 +1,6 @@
 #include "dtg/hw/sim_backend/sim_rig.h"
 
 #include <cmath>
-#include <cstdio>
 #include <thread>
 
 #include "dtg/error.h"
@@ -10,26 +9,28 @@
 
 namespace dtg::hw {
 
-bool SimRigOptions::Validate(std::string* why) const {
-  if (!(time_scale >= 0.0) || !std::isfinite(time_scale)) {
-    *why = "time scale must be positive or max";
-    return false;
-  }
-  if (!(sample_rate_hz > 0.0 && sample_rate_hz <= 10000.0)) {
-    *why = "sample rate must lie in (0, 10000] Hz";
-    return false;
-  }
-  return true;
+void SimRigOptions::Validate() const {
+  CheckInRange("request.time_scale", "time_scale", time_scale, kTimeScaleRange, "");
+  CheckInRange("request.sample_rate_hz", "sample_rate_hz", sample_rate_hz, kSampleRateRange_hz,
+               "Hz");
+  CheckInRange("request.buffer_s", "buffer_s", buffer_s, kDeviceTimeRange_s, "s");
+  CheckInRange("request.move_timeout_s", "move_timeout_s", move_timeout_s, kDeviceTimeRange_s, "s");
+  CheckInRange("request.spin_up_timeout_s", "spin_up_timeout_s", spin_up_timeout_s,
+               kDeviceTimeRange_s, "s");
+  CheckInRange("request.stall_detect_s", "stall_detect_s", stall_detect_s, kDeviceTimeRange_s, "s");
+  faults.Validate();
 }
 
 double ParseTimeScale(const std::string& text) {
   if (text == "max") return 0.0;
   const std::optional<double> v = ParseFiniteDouble(text);
   if (!v || *v <= 0.0)
-    ThrowBadInput("cli.time-scale",
-                  "--time-scale must be 'max' or a positive number of simulated "
-                  "seconds per wall second, not '" +
-                      text + "'");
+    ThrowBadField("request.time_scale",
+                  RequestField("time_scale") +
+                      " must be 'max' or a positive number of simulated seconds per wall second, "
+                      "not '" +
+                      text + "'",
+                  {"time_scale", text, "max or (0, inf)", "", {}});
   return *v;
 }
 
@@ -39,8 +40,7 @@ SimRig::SimRig(std::unique_ptr<SimWorld> world, std::string gyro_serial, SimRigO
       options_(std::move(options)),
       wall0_(std::chrono::steady_clock::now()),
       device0_s_(world_->Time_s()) {
-  std::string why;
-  if (!options_.Validate(&why)) ThrowBadInput("sim.options", why);
+  options_.Validate();
 }
 
 RigIdentity SimRig::Identity() {
@@ -94,12 +94,11 @@ void SimRig::CatchUp() {
         (steps % 256 == 0 && std::chrono::steady_clock::now() - now > kMaxCatchUp)) {
       wall0_ = std::chrono::steady_clock::now();
       device0_s_ = world_->Time_s();
-      if (!slipped_)
-        std::fprintf(stderr,
-                     "dtgcal: note: the simulated device cannot keep --time-scale %g (one catch-up "
-                     "would exceed 0.2 s of computing or fill its sample buffer); its "
-                     "clock slips and it runs as fast as it can\n",
-                     options_.time_scale);
+      if (!slipped_ && options_.note)
+        options_.note("the simulated device cannot keep " +
+                      RequestField("time_scale", ValueText(options_.time_scale)) +
+                      " (one catch-up would exceed 0.2 s of computing or fill its sample buffer); "
+                      "its clock slips and it runs as fast as it can");
       slipped_ = true;
       return;
     }

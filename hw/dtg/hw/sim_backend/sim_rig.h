@@ -14,13 +14,24 @@
 
 #include <chrono>
 #include <deque>
+#include <functional>
+#include <limits>
 #include <memory>
+#include <string>
 
 #include "dtg/hw/rig.h"
 #include "dtg/hw/sim_backend/fault_spec.h"
 #include "dtg/hw/sim_backend/sim_world.h"
+#include "dtg/request_checks.h"
 
 namespace dtg::hw {
+
+// Simulated seconds per wall second; 0: as fast as possible ("max").
+inline constexpr Range kTimeScaleRange{0.0, std::numeric_limits<double>::infinity(), false, true};
+// The device's sample rate, Hz: (0, 10000].
+inline constexpr Range kSampleRateRange_hz{0.0, 10000.0, true, false};
+// The device's buffer and its time limits, s: (0, 1 day].
+inline constexpr Range kDeviceTimeRange_s{0.0, 86400.0, true, false};
 
 struct SimRigOptions {
   double time_scale = 0.0;  // simulated s per wall s; 0: as fast as possible ("max")
@@ -31,10 +42,15 @@ struct SimRigOptions {
   double stall_detect_s = 5.0;  // a stuck motor is reported after this long
   FaultSpec faults;
   std::string stand_serial = "SIM-STAND-1";
-  bool Validate(std::string* why) const;
+  // What the device tells its operator (its clock slipped: the time scale is more than the model
+  // can compute), as a message whose request fields are tokens (dtg/error.h); empty: nobody.
+  std::function<void(const std::string&)> note;
+  // Throws dtg::Error (bad input, request.<field>) for a field outside its range and as
+  // FaultSpec::Validate does; the SimRig calls it.
+  void Validate() const;
 };
 
-// Parses "max" or a positive number; throws dtg::Error (bad input).
+// Parses "max" (0) or a positive number; throws dtg::Error (bad input, request.time_scale).
 double ParseTimeScale(const std::string& text);
 
 class SimRig : public Rig, private Stand, private GyroElectronics {
