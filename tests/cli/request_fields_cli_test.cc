@@ -48,7 +48,7 @@ TEST(RequestFieldsCli, Emulator) {
   ExpectRefused({"emulator", "--tcp", "127.0.0.1:0", "--time-scale", "fast"}, "request.time_scale",
                 {"--time-scale must be 'max'", "'fast'"});
   ExpectRefused({"emulator", "--tcp", "127.0.0.1:0", "--faults", "garble:p=2"}, "faults.bad-number",
-                {"--faults: garble p=2 is outside [0, 1]"});
+                {"--faults: 'garble:p=2': p must lie in [0, 1]"});
   ExpectRefused({"emulator", "--tcp", "127.0.0.1:0", "--sim-model", "quantum"}, "sim.model",
                 {"--sim-model='quantum' is not one of physics, first-order"});
   ExpectRefused({"emulator", "--tcp", "10.0.0.1:5025"}, "emulator.address",

@@ -51,7 +51,11 @@ TEST(ReportRequest, EachBadFieldIsNamed) {
     return ErrorOf([&] { r.Validate(); });
   };
   ExpectField(with([](auto& r) { r.certificate.archive.clear(); }), "request.archive", "archive");
-  ExpectField(with([](auto& r) { r.certificate.session.clear(); }), "request.session", "session");
+  // The session is the certificate's to check (certify names it after its run).
+  ReportRequest no_session = GoodReport(dir);
+  no_session.certificate.session.clear();
+  EXPECT_NO_THROW(no_session.Validate());
+  ExpectField(ErrorOf([&] { WriteReport(no_session); }), "request.session", "session");
   ExpectField(with([](auto& r) { r.out_dir.clear(); }), "request.out_dir", "out_dir");
   const Error clash =
       with([&](auto& r) { r.certificate.spec_file = r.out_dir + "/certificate.json"; });

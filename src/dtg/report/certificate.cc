@@ -203,7 +203,9 @@ Certificate BuildCertificate(const CertificateRequest& rq) {
                                        " is not dtg-calibration/1 JSON");
   const nlohmann::json& gyro = result["gyros"][0];
 
-  const app::SessionExportRequest export_request{rq.archive, rq.session};
+  app::SessionExportRequest export_request;
+  export_request.archive = rq.archive;
+  export_request.session = rq.session;
   const hw::ExportResult exported = app::ExportStoredSession(export_request);
   const std::string csv = app::FormatExportedCsv(exported, export_request);
 

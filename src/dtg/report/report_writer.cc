@@ -27,7 +27,8 @@ std::vector<std::string> Targets(const ReportRequest& rq) {
 }  // namespace
 
 void ReportRequest::Validate() const {
-  certificate.Validate();
+  // The session is BuildCertificate's to check: certify knows it only once the run has named it.
+  app::RequireField("archive", !certificate.archive.empty());
   app::RequireField("out_dir", !out_dir.empty());
   const std::vector<std::string> targets = Targets(*this);
   app::CheckOutputPaths(

@@ -16,8 +16,9 @@ struct ReportRequest {
   CertificateRequest certificate;
   std::string out_dir;  // created when missing
   bool pdf = true;      // false: HTML and JSON only (no Chromium needed)
-  // Throws dtg::Error (bad input, request.<field>): the certificate's fields, out_dir given, no
-  // target file is an input. CheckReportTargets and WriteReport call it first.
+  // Throws dtg::Error (bad input, request.<field>): archive and out_dir given, no target file is
+  // an input (the session is checked by BuildCertificate: certify names it after its run).
+  // CheckReportTargets and WriteReport call it first.
   void Validate() const;
 };
 

@@ -279,7 +279,8 @@ void Sequencer::MeasurePosition(const PositionRecord& p, const std::string& turn
               (samples.empty() ? std::string("none") : std::to_string(samples.front().seq)) +
               ".. when " + std::to_string(next_seq_) +
               " was due: its buffer overflowed because the host fell behind (with the "
-              "simulator: a time scale faster than it can simulate and store; use max)");
+              "simulator: a time scale faster than it can simulate and store; use " +
+              RequestField("time_scale", "max") + ")");
     // Whole chunks only, except the last of the dwell; the rest is fetched again next time
     // (the device discards only samples older than the first one asked for).
     if (samples.size() > remaining) samples.resize(remaining);

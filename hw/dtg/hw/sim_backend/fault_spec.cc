@@ -27,12 +27,15 @@ std::vector<std::string> Split(const std::string& text, char sep) {
 }
 
 double Number(const std::map<std::string, std::string>& keys, const std::string& key,
-              const std::string& item) {
+              const std::string& item, const Range& range = kFaultNumberRange) {
   const auto it = keys.find(key);
   if (it == keys.end()) BadItem("faults.missing-key", item, " needs " + key + "=VALUE");
   const std::optional<double> v = ParseFiniteDouble(it->second);
-  if (!v || !kFaultNumberRange.Contains(*v))
-    BadItem("faults.bad-number", item, ": " + key + " must be a non-negative number");
+  if (!v || !range.Contains(*v))
+    BadItem("faults.bad-number", item,
+            ": " + key +
+                (&range == &kFaultNumberRange ? std::string(" must be a non-negative number")
+                                              : " must lie in " + range.Text()));
   return *v;
 }
 
@@ -73,7 +76,7 @@ FaultSpec ParseFaultSpec(const std::string& text) {
       spec.link_drop_after_requests = static_cast<long>(Number(keys, "after", item));
       spec.link_drop_for_s = Number(keys, "for", item);
     } else if (kind == "garble") {
-      spec.garble_probability = Number(keys, "p", item);
+      spec.garble_probability = Number(keys, "p", item, kGarbleProbabilityRange);
       if (keys.count("seed"))
         spec.garble_seed = static_cast<std::uint64_t>(Number(keys, "seed", item));
     } else if (kind == "wrong-code") {
