@@ -1,5 +1,7 @@
 #include "keywords.h"
 
+#include <pybind11/stl.h>  // Texts: a list of str into std::vector<std::string>
+
 #include "convert.h"
 #include "dtg/error.h"
 

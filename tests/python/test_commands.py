@@ -169,4 +169,4 @@ def test_estimate_passport_matches_the_cli(tmp_path):
     assert len(p["covariance"]["matrix"]) == 3 * len(p["positions"])
     with pytest.raises(dtgcal.Error) as e:
         dtgcal.estimate_passport([str(m)], lat_deg=LAT, level_prior_arcsec=-1)
-    assert e.value.kind == 2 and e.value.id == "cli.prior"
+    assert e.value.kind == 2 and e.value.id == "request.prior"
