@@ -1,6 +1,6 @@
 #include "keywords.h"
 
-#include <pybind11/stl.h>
+#include <pybind11/stl.h>  // Texts: a list of str into std::vector<std::string>
 
 #include <algorithm>
 

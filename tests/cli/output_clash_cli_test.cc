@@ -51,11 +51,17 @@ TEST(OutputClash, AnOutputThatIsAnInputIsRefusedAndTheInputKept) {
   d.Write("site.yaml", "latitude_deg: 55.75\n");
   const std::string m = d.File("m.csv"), pp = d.File("pp.json"), p = d.File("p.yaml");
   const std::string g = d.File("g.yaml"), a = d.File("a.db"), site = d.File("site.yaml");
-  ExpectClash({"solve", m, "--lat", "55.75", "--json", m}, m, "--json", "measurements");
+  ExpectClash({"solve", m, "--lat", "55.75", "--json", m}, m, "--json", "MEASUREMENTS.csv");
   ExpectClash({"solve", m, "--lat", "55.75", "--passport", pp, "--json", pp}, pp, "--json",
               "--passport");
   ExpectClash({"solve", m, "--site", site, "--json", site}, site, "--json", "--site");
-  ExpectClash({"export", a, "--session", "S", "--csv", a}, a, "--csv", "archive");
+  ExpectClash({"export", a, "--session", "S", "--csv", a}, a, "--csv", "ARCHIVE");
+  ExpectClash({"export", a, "--session", "S", "--samples", a}, a, "--samples", "ARCHIVE");
+  ExpectClash({"allan", m, "--json", m}, m, "--json", "SAMPLES");
+  ExpectClash({"history", a, "--gyro", "G", "--plot", a}, a, "--plot", "ARCHIVE");
+  ExpectClash({"report", a, "--session", "S", "--out", d.path(), "--no-pdf", "--spec",
+               d.File("certificate.html")},
+              d.File("certificate.html"), "--out", "--spec");
   ExpectClash({"simulate", "--plan", p, "--gyro", g, "--lat", "55.75", "--csv", p}, p, "--csv",
               "--plan");
   ExpectClash({"simulate", "--plan", p, "--gyro", g, "--lat", "55.75", "--csv", d.File("o.csv"),
@@ -90,11 +96,11 @@ TEST(OutputClash, TheSameFileUnderAnotherNameIsFoundByItsIdentity) {
   ASSERT_EQ(::link(m.c_str(), d.File("hard.csv").c_str()), 0);
   ASSERT_EQ(::symlink(m.c_str(), d.File("soft.csv").c_str()), 0);
   ExpectClash({"solve", m, "--lat", "55.75", "--json", d.File("hard.csv")}, m, "--json",
-              "measurements");
+              "MEASUREMENTS.csv");
   ExpectClash({"solve", m, "--lat", "55.75", "--json", d.File("soft.csv")}, m, "--json",
-              "measurements");
+              "MEASUREMENTS.csv");
   ExpectClash({"solve", d.path() + "/./m.csv", "--lat", "55.75", "--json", m}, m, "--json",
-              "measurements");
+              "MEASUREMENTS.csv");
   // Different files are not a clash.
   EXPECT_EQ(RunDtgcal({"solve", m, "--lat", "55.75", "--json", d.File("r.json")}).exit_code, 0);
 }

@@ -37,12 +37,22 @@ ExecutionStep StepOf(const PositionRecord& p) {
 
 }  // namespace
 
+void SequencerOptions::Validate() const {
+  CheckInRange("request.settle_timeout_factor", "settle_timeout_factor", settle_timeout_factor,
+               kSettleTimeoutFactorRange, "");
+  CheckInRange("request.settle_timeout_extra_s", "settle_timeout_extra_s", settle_timeout_extra_s,
+               kSettleTimeoutExtraRange_s, "s");
+  CheckInRange("request.chunk_s", "chunk_s", chunk_s, kChunkRange_s, "s");
+  CheckInRange("request.max_chunks_per_commit", "max_chunks_per_commit",
+               static_cast<double>(max_chunks_per_commit), kCountRange, "");
+}
+
 Sequencer::Sequencer(Rig& rig, Archive& archive, std::int64_t session_id, SequencerOptions options,
                      ProgressSink progress, const std::atomic<bool>* stop, OperatorPrompt* prompt)
     : rig_(rig),
       archive_(archive),
       session_id_(session_id),
-      options_(options),
+      options_((options.Validate(), options)),
       progress_(std::move(progress)),
       stop_(stop),
       prompt_(prompt),
@@ -269,7 +279,8 @@ void Sequencer::MeasurePosition(const PositionRecord& p, const std::string& turn
               (samples.empty() ? std::string("none") : std::to_string(samples.front().seq)) +
               ".. when " + std::to_string(next_seq_) +
               " was due: its buffer overflowed because the host fell behind (with the "
-              "simulator: a time scale faster than it can simulate and store; use max)");
+              "simulator: a time scale faster than it can simulate and store; use " +
+              RequestField("time_scale", "max") + ")");
     // Whole chunks only, except the last of the dwell; the rest is fetched again next time
     // (the device discards only samples older than the first one asked for).
     if (samples.size() > remaining) samples.resize(remaining);
