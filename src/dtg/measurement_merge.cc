@@ -24,7 +24,7 @@ MeasurementSet MergeMeasurementSets(const std::vector<NamedSet>& sets) {
   LabelAngleCheck labels;
   for (const NamedSet& s : sets) {
     if (!names.insert(s.name).second)
-      ThrowBadInput("cli.duplicate-source",
+      ThrowBadInput("request.duplicate-source",
                     "two inputs are both called '" + s.name +
                         "': rename one (each names its starts and, without a gyro column, its "
                         "gyro in the joint fit)");

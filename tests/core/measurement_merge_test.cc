@@ -56,7 +56,7 @@ TEST(MeasurementMerge, SigmasInOneFileOnlyAreRefused) {
 TEST(MeasurementMerge, DuplicateNamesAreRefused) {
   std::string what;
   EXPECT_EQ(IdOf({Set("a", "s1,1A,0,0,0.1,0.2\n"), Set("a", "s1,1A,0,0,0.1,0.2\n")}, &what),
-            "cli.duplicate-source");
+            "request.duplicate-source");
 }
 
 }  // namespace
