@@ -11,6 +11,8 @@ dtg_add_test(cli_output_clash_test SOURCES output_clash_cli_test.cc)
 dtg_add_test(cli_input_friction_test SOURCES input_friction_cli_test.cc)
 dtg_add_test(cli_consistency_test SOURCES consistency_cli_test.cc)
 dtg_add_test(cli_passport_test SOURCES passport_cli_test.cc)
+# The joint fit's JSON byte for byte across --threads and repeated runs (issue 24, item 8).
+dtg_add_test(cli_determinism_test SOURCES determinism_cli_test.cc)
 # Every command of the README's "Using it" block, run as a newcomer would (issue 11, item 4).
 add_test(NAME cli_readme_commands
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands_test.py

@@ -138,11 +138,11 @@ void ApplyConsistencyGate(const ResidualAnalysis& a, const std::string& source,
   result->culprit = Culprit(a, order, options.alpha);
   if (options.accept_inconsistent) return;
   std::string msg = fmt::format(
-      "{}: the measurements do not fit the model ({}): {}p = {:.3g} below " +
-          RequestField("consistency_alpha") + " {:g}.\n  Rows that contribute most:",
+      "{}: the measurements do not fit the model ({}): {}p = {:.3g} below {} {:g}.\n  Rows that "
+      "contribute most:",
       source.empty() ? "fit" : source, result->consistency_test,
       a.has_sigmas ? fmt::format("chi2 {:.5g} for {} degrees of freedom, ", a.chi2, a.dof) : "", p,
-      options.alpha);
+      RequestField("consistency_alpha"), options.alpha);
   for (size_t k = 0; k < order.size() && k < 3; ++k) msg += "\n" + RowLine(a.rows[order[k]]);
   if (!result->culprit.empty()) msg += "\n  " + result->culprit;
   msg += "\n  No result was written. Check the data; " +

@@ -14,10 +14,12 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "dtg/error.h"
 #include "dtg/estimators/consistency/drift_walk.h"
+#include "dtg/estimators/joint/column_layout.h"
 #include "dtg/estimators/joint/current_residual.h"
 #include "dtg/estimators/joint/gyro_block_residual.h"
 #include "dtg/estimators/joint/problem_jacobian.h"
@@ -46,19 +48,6 @@ void JointOptions::Validate() const {
 
 namespace {
 
-// The column names of a parameter block in its layout order, from the parameter table, with a
-// suffix such as "[s1]" or "[1A]".
-std::vector<std::string> BlockColumnNames(Block block, int size, const std::string& suffix) {
-  std::vector<std::string> names;
-  for (int i = 0; i < size; ++i) {
-    const char* name = block == Block::kStartDrift ? kStartDriftTable[i].name
-                       : block == Block::kAngles   ? kAngleTable[i].name
-                                                   : GyroParameterAt(block, i).name;
-    names.push_back(name + suffix);
-  }
-  return names;
-}
-
 struct GyroState {
   std::string id;
   std::array<double, kScaleSize> scale{};
@@ -68,34 +57,6 @@ struct GyroState {
   std::unordered_map<std::string, int> start_index;
   std::vector<std::array<double, kStartDriftSize>> w0;
   std::vector<int> rows;
-  // The per-gyro parameter block when the layout has one (BuiltProblem::per_gyro): scale,
-  // gdrift, wh if fitted, then every start's w0; copied from and back to the fields above.
-  std::vector<double> block;
-  GyroBlockLayout LayoutOf(bool fit_wh) const {
-    GyroBlockLayout l;
-    l.wh_offset = fit_wh ? kScaleSize + kGDriftSize : -1;
-    l.w0_begin = kScaleSize + kGDriftSize + (fit_wh ? 1 : 0);
-    l.size = l.w0_begin + kStartDriftSize * static_cast<int>(starts.size());
-    l.held_wh = wh.data();
-    return l;
-  }
-  void Pack(bool fit_wh) {
-    const GyroBlockLayout l = LayoutOf(fit_wh);
-    block.assign(l.size, 0.0);
-    std::copy(scale.begin(), scale.end(), block.begin());
-    std::copy(gdrift.begin(), gdrift.end(), block.begin() + kScaleSize);
-    if (fit_wh) block[l.wh_offset] = wh[0];
-    for (size_t s = 0; s < starts.size(); ++s)
-      std::copy(w0[s].begin(), w0[s].end(), block.begin() + l.w0_begin + kStartDriftSize * s);
-  }
-  void Unpack(bool fit_wh) {
-    const GyroBlockLayout l = LayoutOf(fit_wh);
-    std::copy(block.begin(), block.begin() + kScaleSize, scale.begin());
-    std::copy(block.begin() + kScaleSize, block.begin() + kScaleSize + kGDriftSize, gdrift.begin());
-    if (fit_wh) wh[0] = block[l.wh_offset];
-    for (size_t s = 0; s < starts.size(); ++s)
-      std::copy_n(block.begin() + l.w0_begin + kStartDriftSize * s, kStartDriftSize, w0[s].begin());
-  }
 };
 
 struct PositionState {
@@ -110,6 +71,8 @@ struct RowIndex {
   Eigen::Matrix3d set_position_R_c_g;  // A(theta, phi) R3(psi)
 };
 
+// The fit's state: gyros, starts and positions in the order the rows first name them (the
+// order of the columns and of the result).
 struct Layout {
   std::vector<GyroState> gyros;
   std::vector<PositionState> positions;
@@ -156,6 +119,14 @@ Layout MakeLayout(const MeasurementSet& set, const StandPassport& passport) {
   return L;
 }
 
+ColumnLayout ColumnsOf(const Layout& L, const JointOptions& o) {
+  std::vector<GyroStarts> gyros;
+  for (const GyroState& g : L.gyros) gyros.push_back({g.id, g.starts});
+  std::vector<std::string> labels;
+  for (const PositionState& p : L.positions) labels.push_back(p.label);
+  return MakeColumnLayout(gyros, labels, o.fit_wh, o.estimate_passport);
+}
+
 // Starting values: seed eq. 2 is linear in (K, Wn, wh, w0) once the angles are fixed, so the
 // rate-space linear solution (dtg/rate_space_fit.h, angles at their starting values) gives them;
 // on noise-free data with the true passport it is already the answer.
@@ -173,11 +144,92 @@ void InitialiseGyro(const RateSpaceFit& fit, bool fit_wh, GyroState* g) {
                       Reason::kSingular);
 }
 
+// The layout of the rows with every gyro at its starting values.
+Layout StartingLayout(const MeasurementSet& set, const StandPassport& passport, const Site& site,
+                      const JointOptions& o) {
+  Layout L = MakeLayout(set, passport);
+  const std::vector<RateSpaceFit> start = FitRateSpace(set, passport, site, o.fit_wh);
+  for (size_t i = 0; i < L.gyros.size(); ++i) InitialiseGyro(start[i], o.fit_wh, &L.gyros[i]);
+  return L;
+}
+
+// Every parameter block of one Ceres problem in one array: the columns in their ColumnLayout
+// order, then the held blocks (each gyro's wh when it is not fitted, the angles when the passport
+// is held). Why one array: Ceres orders the blocks of an elimination group by address (its
+// ParameterBlockOrdering is a std::set<double*>), and that order is the order in which the Schur
+// eliminator sums the gyros' contributions to the reduced system. Blocks in separate allocations
+// were summed in whatever order malloc had placed them, so two identical calls in one process
+// (a Python session, a study) differed in their last digits; here the order is the columns'.
+// With one block per gyro the gyro's columns are its block (GyroColumns::BlockLayout).
+class ParameterStore {
+ public:
+  ParameterStore(const ColumnLayout& columns, const Layout& L) : columns_(&columns) {
+    int held = columns.size();
+    for (const GyroColumns& g : columns.gyros) held_wh_.push_back(g.wh >= 0 ? -1 : held++);
+    for (size_t p = 0; p < L.positions.size(); ++p) {
+      held_angles_.push_back(columns.angles.empty() ? held : -1);
+      if (columns.angles.empty()) held += kAngleSize;
+    }
+    values_.assign(held, 0.0);
+    Pack(L);
+  }
+  double* Scale(int g) { return &values_[columns_->gyros[g].scale]; }
+  double* GDrift(int g) { return &values_[columns_->gyros[g].gdrift]; }
+  double* Wh(int g) {
+    const int wh = columns_->gyros[g].wh;
+    return &values_[wh >= 0 ? wh : held_wh_[g]];
+  }
+  double* W0(int g, int s) { return &values_[columns_->gyros[g].w0[s]]; }
+  double* GyroBlock(int g) { return &values_[columns_->gyros[g].begin]; }
+  double* Angles(int p) {
+    return &values_[columns_->angles.empty() ? held_angles_[p] : columns_->angles[p]];
+  }
+  // The solution back into the fit's state.
+  void Unpack(Layout* L) {
+    for (size_t g = 0; g < L->gyros.size(); ++g) {
+      GyroState& G = L->gyros[g];
+      const int gi = static_cast<int>(g);
+      std::copy_n(Scale(gi), kScaleSize, G.scale.begin());
+      std::copy_n(GDrift(gi), kGDriftSize, G.gdrift.begin());
+      G.wh[0] = *Wh(gi);
+      for (size_t s = 0; s < G.starts.size(); ++s)
+        std::copy_n(W0(gi, static_cast<int>(s)), kStartDriftSize, G.w0[s].begin());
+    }
+    for (size_t p = 0; p < L->positions.size(); ++p)
+      std::copy_n(Angles(static_cast<int>(p)), kAngleSize, L->positions[p].angles_rad.begin());
+  }
+
+ private:
+  void Pack(const Layout& L) {
+    for (size_t g = 0; g < L.gyros.size(); ++g) {
+      const GyroState& G = L.gyros[g];
+      const int gi = static_cast<int>(g);
+      std::copy(G.scale.begin(), G.scale.end(), Scale(gi));
+      std::copy(G.gdrift.begin(), G.gdrift.end(), GDrift(gi));
+      *Wh(gi) = G.wh[0];
+      for (size_t s = 0; s < G.starts.size(); ++s)
+        std::copy(G.w0[s].begin(), G.w0[s].end(), W0(gi, static_cast<int>(s)));
+    }
+    for (size_t p = 0; p < L.positions.size(); ++p)
+      std::copy(L.positions[p].angles_rad.begin(), L.positions[p].angles_rad.end(),
+                Angles(static_cast<int>(p)));
+  }
+  const ColumnLayout* columns_;
+  std::vector<double> values_;
+  std::vector<int> held_wh_, held_angles_;  // offsets of the held blocks; -1: fitted
+};
+
 struct BuiltProblem {
+  BuiltProblem(const ColumnLayout& c, const Layout& L) : columns(&c), store(c, L) {
+    ceres::Problem::Options po;
+    po.enable_fast_removal = false;
+    problem = std::make_unique<ceres::Problem>(po);
+  }
+  const ColumnLayout* columns;
+  ParameterStore store;
   std::unique_ptr<ceres::Problem> problem;
   std::vector<double*> variable_blocks;  // in column order of the analysis
-  ArrowPartition partition;
-  std::vector<std::string> column_names;
+  int next_column = 0;                   // the column the next variable block must start at
   int priors = 0, gauge = 0, data_residuals = 0;
   int gls_starts = 0;                                  // starts fitted with their walk covariance
   std::vector<ceres::ResidualBlockId> residual_order;  // the gauge, when present, last
@@ -186,17 +238,27 @@ struct BuiltProblem {
   std::vector<double*> eliminated_blocks;
   std::vector<double*> reduced_blocks;
   bool per_gyro = false;
-  bool fit_wh = false;
+  // Adds a variable block whose columns start at `first_column`: the Jacobian's columns follow
+  // variable_blocks, so each block must begin where the previous one ended (a std::logic_error
+  // otherwise, a bug in the caller: the columns would be read back under the wrong names).
+  void AddVariableBlock(double* block, int first_column, bool eliminated) {
+    const int size = problem->ParameterBlockSize(block);
+    if (first_column != next_column || first_column + size > columns->size())
+      throw std::logic_error("joint fit: a parameter block out of its column order");
+    variable_blocks.push_back(block);
+    (eliminated ? eliminated_blocks : reduced_blocks).push_back(block);
+    next_column += size;
+  }
   // A measurement term of gyro gi's start s over `angles`; `inner` takes (scale, gdrift, wh, w0,
   // angles...). Per start: one residual block. Per gyro: the terms of a gyro over one angle block
   // wait in `pending` to become one residual block (AddPendingTerms), unless the term has a loss
   // (which acts on a residual block's whole norm) or several angle blocks (a start's GLS term),
   // then it is a block of its own.
-  void AddMeasurement(std::vector<GyroState>& gyros, int gi, int s, ceres::CostFunction* inner,
-                      ceres::LossFunction* loss, const std::vector<double*>& angles) {
-    GyroState& g = gyros[gi];
+  void AddMeasurement(int gi, int s, ceres::CostFunction* inner, ceres::LossFunction* loss,
+                      const std::vector<double*>& angles) {
     if (!per_gyro) {
-      std::vector<double*> blocks = {g.scale.data(), g.gdrift.data(), g.wh.data(), g.w0[s].data()};
+      std::vector<double*> blocks = {store.Scale(gi), store.GDrift(gi), store.Wh(gi),
+                                     store.W0(gi, s)};
       blocks.insert(blocks.end(), angles.begin(), angles.end());
       residual_order.push_back(problem->AddResidualBlock(inner, loss, blocks));
       return;
@@ -207,28 +269,28 @@ struct BuiltProblem {
     if (loss || angles.size() != 1) {
       std::vector<GyroTerm> one;
       one.push_back(std::move(t));
-      std::vector<double*> blocks = {g.block.data()};
+      std::vector<double*> blocks = {store.GyroBlock(gi)};
       blocks.insert(blocks.end(), angles.begin(), angles.end());
-      residual_order.push_back(
-          problem->AddResidualBlock(new GyroBlockResidual(std::move(one), g.LayoutOf(fit_wh),
-                                                          static_cast<int>(angles.size())),
-                                    loss, blocks));
+      residual_order.push_back(problem->AddResidualBlock(
+          new GyroBlockResidual(std::move(one), BlockLayout(gi), static_cast<int>(angles.size())),
+          loss, blocks));
       return;
     }
     pending[{gi, angles.front()}].push_back(std::move(t));
   }
-  void AddPendingTerms(std::vector<GyroState>& gyros) {
+  void AddPendingTerms() {
     for (auto& [key, terms] : pending) {
       const auto& [gi, angles] = key;
-      residual_order.push_back(problem->AddResidualBlock(
-          new GyroBlockResidual(std::move(terms), gyros[gi].LayoutOf(fit_wh), 1), nullptr,
-          gyros[gi].block.data(), angles));
+      residual_order.push_back(
+          problem->AddResidualBlock(new GyroBlockResidual(std::move(terms), BlockLayout(gi), 1),
+                                    nullptr, store.GyroBlock(gi), angles));
     }
     pending.clear();
   }
+  GyroBlockLayout BlockLayout(int gi) { return columns->gyros[gi].BlockLayout(store.Wh(gi)); }
   // The rows of one gyro at one position (over its starts and base azimuths), stacked: they share
   // their angle block, so the stacked Jacobian has no zero angle rows for the Schur solver to
-  // carry.
+  // carry. Keyed by the angle block's address, which follows the position order (one array).
   std::map<std::pair<int, double*>, std::vector<GyroTerm>> pending;
 };
 
@@ -246,14 +308,15 @@ bool UsePerGyroBlocks(const Layout& L, const JointOptions& o) {
 // one StartGlsResidual each, added to B; returns which rows they took. Every other row keeps its
 // own WhitenedCurrentResidual (no walk, no K for its gyro, a robust loss, no sigmas or times, a
 // start longer than kMaxWalkBlockRows).
-std::vector<bool> AddStartGlsBlocks(const MeasurementSet& set, Layout& L, const Site& site,
+std::vector<bool> AddStartGlsBlocks(const MeasurementSet& set, const Layout& L, const Site& site,
                                     const JointOptions& o, BuiltProblem* B) {
   std::vector<bool> taken(L.rows.size(), false);
   if (!(o.drift_walk_deg_h_rth > 0.0) || o.loss != JointLoss::kNone || !L.has_sigmas ||
       !HasDwellTimes(set))
     return taken;
   const Eigen::Vector3d w_g = site.EarthRate_g_deg_h();
-  for (GyroState& g : L.gyros) {
+  for (size_t gi = 0; gi < L.gyros.size(); ++gi) {
+    const GyroState& g = L.gyros[gi];
     const auto K = o.walk_K_deg_h_mA.find(g.id);
     if (K == o.walk_K_deg_h_mA.end()) continue;
     std::vector<std::vector<int>> rows_of_start(g.starts.size());
@@ -276,14 +339,14 @@ std::vector<bool> AddStartGlsBlocks(const MeasurementSet& set, Layout& L, const 
       for (int r : rows) {
         const RowIndex& ri = L.rows[r];
         auto [it, added] = local.emplace(ri.position, static_cast<int>(local.size()));
-        if (added) angle_blocks.push_back(L.positions[ri.position].angles_rad.data());
+        if (added) angle_blocks.push_back(B->store.Angles(ri.position));
         position_of_row.push_back(it->second);
         nominal.push_back(NominalRowOf(ri.set_position_R_c_g, w_g));
         J.push_back(set.rows[r].J_mA);
         taken[r] = true;
       }
       B->AddMeasurement(
-          L.gyros, static_cast<int>(&g - L.gyros.data()), static_cast<int>(s),
+          static_cast<int>(gi), static_cast<int>(s),
           new StartGlsResidual(std::move(nominal), std::move(J), std::move(position_of_row),
                                static_cast<int>(local.size()), L_inv),
           nullptr, angle_blocks);
@@ -294,23 +357,15 @@ std::vector<bool> AddStartGlsBlocks(const MeasurementSet& set, Layout& L, const 
   return taken;
 }
 
-BuiltProblem Build(const MeasurementSet& set, Layout* L, const Site& site, const JointOptions& o,
-                   double noise_level_mA) {
-  BuiltProblem B;
-  ceres::Problem::Options po;
-  po.enable_fast_removal = false;
-  B.problem = std::make_unique<ceres::Problem>(po);
-  ceres::Problem& P = *B.problem;
+// Every row not in a GLS block: its own whitened current residual, weighted by its sigma
+// columns or, without them, by the common noise level.
+void AddRowResiduals(const MeasurementSet& set, const Layout& L, const Site& site,
+                     const JointOptions& o, double noise_level_mA, const std::vector<bool>& in_gls,
+                     BuiltProblem* B) {
   const Eigen::Vector3d w_g = site.EarthRate_g_deg_h();
-  const bool many_gyros = L->gyros.size() > 1;
-  B.fit_wh = o.fit_wh;
-  B.per_gyro = UsePerGyroBlocks(*L, o);
-  if (B.per_gyro)
-    for (GyroState& g : L->gyros) g.Pack(o.fit_wh);
-  const std::vector<bool> in_gls = AddStartGlsBlocks(set, *L, site, o, &B);
-  for (size_t r = 0; r < L->rows.size(); ++r) {
+  for (size_t r = 0; r < L.rows.size(); ++r) {
     if (in_gls[r]) continue;
-    const RowIndex& ri = L->rows[r];
+    const RowIndex& ri = L.rows[r];
     const MeasurementRow& row = set.rows[r];
     const Eigen::Vector2d inv_sigma = row.sigma_J_mA
                                           ? Eigen::Vector2d(row.sigma_J_mA->cwiseInverse())
@@ -318,82 +373,95 @@ BuiltProblem Build(const MeasurementSet& set, Layout* L, const Site& site, const
     ceres::LossFunction* loss = nullptr;
     if (o.loss == JointLoss::kHuber) loss = new ceres::HuberLoss(o.loss_scale);
     if (o.loss == JointLoss::kCauchy) loss = new ceres::CauchyLoss(o.loss_scale);
-    B.AddMeasurement(
-        L->gyros, ri.gyro, ri.start,
+    B->AddMeasurement(
+        ri.gyro, ri.start,
         WhitenedCurrentResidual::Create(ri.set_position_R_c_g, w_g, row.J_mA, inv_sigma), loss,
-        {L->positions[ri.position].angles_rad.data()});
-    B.data_residuals += 2;
+        {B->store.Angles(ri.position)});
+    B->data_residuals += 2;
   }
-  B.AddPendingTerms(L->gyros);
-  int col = 0;
-  for (GyroState& g : L->gyros) {
-    const std::string tag = many_gyros ? "[" + g.id + "]" : "";
-    const int begin = col;
-    // Columns in the same order in both layouts: scale, gdrift, wh if fitted, each start's w0.
-    auto add = [&](double* block, const std::vector<std::string>& names, bool eliminated) {
-      if (!B.per_gyro) {
-        B.variable_blocks.push_back(block);
-        (eliminated ? B.eliminated_blocks : B.reduced_blocks).push_back(block);
-      }
-      for (const std::string& n : names) B.column_names.push_back(n);
-      col += static_cast<int>(names.size());
-    };
-    if (B.per_gyro) {
-      B.variable_blocks.push_back(g.block.data());
-      B.eliminated_blocks.push_back(g.block.data());
-    }
-    add(g.scale.data(), BlockColumnNames(Block::kScale, kScaleSize, tag), false);
-    add(g.gdrift.data(), BlockColumnNames(Block::kGDrift, kGDriftSize, tag), false);
-    if (o.fit_wh)
-      add(g.wh.data(), BlockColumnNames(Block::kAniso, 1, tag), false);
-    else if (!B.per_gyro)
-      P.SetParameterBlockConstant(g.wh.data());
-    B.partition.sub_blocks.emplace_back();
-    for (size_t s = 0; s < g.starts.size(); ++s) {
-      B.partition.sub_blocks.back().push_back({col, col + 2});
-      const std::string st =
-          many_gyros ? "[" + g.id + ":" + g.starts[s] + "]" : "[" + g.starts[s] + "]";
-      add(g.w0[s].data(), BlockColumnNames(Block::kStartDrift, kStartDriftSize, st), true);
-    }
-    B.partition.local_columns.push_back({begin, col});
-  }
-  B.partition.shared_begin = col;
-  bool gamma_prior = false;
-  std::vector<double*> angle_blocks;
-  for (PositionState& p : L->positions) {
-    if (!o.estimate_passport) {
-      P.SetParameterBlockConstant(p.angles_rad.data());
+}
+
+// The variable blocks in column order (ColumnLayout): each gyro's one block, or its scale,
+// gdrift, wh and every start's w0; then the angles. Held blocks are made constant.
+void AddVariableBlocks(const Layout& L, BuiltProblem* B) {
+  const ColumnLayout& columns = *B->columns;
+  for (size_t g = 0; g < L.gyros.size(); ++g) {
+    const GyroColumns& c = columns.gyros[g];
+    const int gi = static_cast<int>(g);
+    if (B->per_gyro) {
+      B->AddVariableBlock(B->store.GyroBlock(gi), c.begin, true);
       continue;
     }
-    B.variable_blocks.push_back(p.angles_rad.data());
-    B.reduced_blocks.push_back(p.angles_rad.data());
-    angle_blocks.push_back(p.angles_rad.data());
-    for (const std::string& n : BlockColumnNames(Block::kAngles, kAngleSize, "[" + p.label + "]"))
-      B.column_names.push_back(n);
-    col += kAngleSize;
+    B->AddVariableBlock(B->store.Scale(gi), c.scale, false);
+    B->AddVariableBlock(B->store.GDrift(gi), c.gdrift, false);
+    if (c.wh >= 0)
+      B->AddVariableBlock(B->store.Wh(gi), c.wh, false);
+    else
+      B->problem->SetParameterBlockConstant(B->store.Wh(gi));
+    for (size_t s = 0; s < c.w0.size(); ++s)
+      B->AddVariableBlock(B->store.W0(gi, static_cast<int>(s)), c.w0[s], true);
+  }
+  for (size_t p = 0; p < L.positions.size(); ++p) {
+    double* angles = B->store.Angles(static_cast<int>(p));
+    if (columns.angles.empty())
+      B->problem->SetParameterBlockConstant(angles);
+    else
+      B->AddVariableBlock(angles, columns.angles[p], false);
+  }
+  if (B->next_column != columns.size())
+    throw std::logic_error("joint fit: the parameter blocks do not cover every column");
+}
+
+// With the passport estimated: a prior residual per angle with a passport sigma, and, when no
+// gamma has a prior, the soft mean-gamma gauge (last, so that it is the Jacobian's last row).
+void AddPassportTerms(const Layout& L, const JointOptions& o, BuiltProblem* B) {
+  if (!o.estimate_passport) return;
+  bool gamma_prior = false;
+  std::vector<double*> angle_blocks;
+  for (size_t p = 0; p < L.positions.size(); ++p) {
+    const PositionState& P = L.positions[p];
+    double* angles = B->store.Angles(static_cast<int>(p));
+    angle_blocks.push_back(angles);
     for (int k = 0; k < kAngleSize; ++k) {
-      if (!p.prior_sigma_rad[k]) continue;
-      B.residual_order.push_back(
-          P.AddResidualBlock(new AnglePriorResidual(k, p.prior_rad[k], *p.prior_sigma_rad[k]),
-                             nullptr, p.angles_rad.data()));
-      ++B.priors;
+      if (!P.prior_sigma_rad[k]) continue;
+      B->residual_order.push_back(B->problem->AddResidualBlock(
+          new AnglePriorResidual(k, P.prior_rad[k], *P.prior_sigma_rad[k]), nullptr, angles));
+      ++B->priors;
       if (k == kGamma) gamma_prior = true;
     }
   }
-  B.partition.shared_end = col;
-  if (o.estimate_passport && !gamma_prior && !angle_blocks.empty()) {
-    B.residual_order.push_back(P.AddResidualBlock(
+  if (!gamma_prior && !angle_blocks.empty()) {
+    B->residual_order.push_back(B->problem->AddResidualBlock(
         new MeanGammaGaugeResidual(static_cast<int>(angle_blocks.size()), o.gauge_sigma_rad),
         nullptr, angle_blocks));
-    B.gauge = 1;
+    B->gauge = 1;
   }
+}
+
+// One Ceres problem over every row at the layout's current values; rows without sigma columns
+// weighted by `noise_level_mA`.
+std::unique_ptr<BuiltProblem> Build(const MeasurementSet& set, const Layout& L,
+                                    const ColumnLayout& columns, const Site& site,
+                                    const JointOptions& o, double noise_level_mA) {
+  auto B = std::make_unique<BuiltProblem>(columns, L);
+  B->per_gyro = UsePerGyroBlocks(L, o);
+  const std::vector<bool> in_gls = AddStartGlsBlocks(set, L, site, o, B.get());
+  AddRowResiduals(set, L, site, o, noise_level_mA, in_gls, B.get());
+  B->AddPendingTerms();
+  AddVariableBlocks(L, B.get());
+  AddPassportTerms(L, o, B.get());
   return B;
 }
 
 ceres::Solver::Summary Solve(BuiltProblem* B, const JointOptions& o) {
   ceres::Solver::Options so;
   so.max_num_iterations = o.max_iterations;
-  so.num_threads = o.num_threads;
+  // One thread, whatever JointOptions::num_threads says: with more, Ceres sums in an order that
+  // depends on scheduling (the evaluator adds each thread's share of the cost and gradient, the
+  // Schur eliminator adds every gyro's contribution to the reduced system under a lock as the
+  // threads arrive), so the last digits of the answer would change from run to run and with the
+  // thread count (docs/joint.md, "Deterministic results").
+  so.num_threads = 1;
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
   // The problem is nearly linear from the rate-space starting values, so Gauss-Newton steps are
@@ -505,6 +573,204 @@ RowResiduals ComputeRowResiduals(const MeasurementSet& set, const Layout& L, con
   return out;
 }
 
+// The solved problem and what the passes learnt about the noise level.
+struct Fit {
+  std::unique_ptr<BuiltProblem> problem;
+  ceres::Solver::Summary summary;
+  int iterations = 0, dof = 0;
+  double noise_mA = 0.0;      // the estimated common noise level (no sigma columns), mA
+  double sigma_factor = 1.0;  // the analysis' sigmas times this are the reported ones
+};
+
+// Solve. Without sigma columns the rows are weighted by one noise level s estimated from the
+// residuals, s^2 = sum |J^ - J|^2 / dof; with priors the weight moves the solution, so solve
+// again until s settles (without priors the first pass is final and only the scale changes).
+// Leaves the solution in L.
+Fit SolveWithNoiseLevel(const MeasurementSet& set, const ColumnLayout& columns, const Site& site,
+                        const JointOptions& o, Layout* L) {
+  double j_size_mA = 0.0;
+  for (const MeasurementRow& row : set.rows)
+    j_size_mA = std::max(j_size_mA, row.J_mA.cwiseAbs().maxCoeff());
+  Fit fit;
+  double noise_used_mA = 1.0;
+  const int passes = L->has_sigmas ? 1 : o.noise_level_passes;
+  for (int pass = 0; pass < passes; ++pass) {
+    fit.problem = Build(set, *L, columns, site, o, noise_used_mA);
+    BuiltProblem& B = *fit.problem;
+    fit.summary = Solve(&B, o);
+    B.store.Unpack(L);
+    fit.iterations += static_cast<int>(fit.summary.iterations.size()) - 1;
+    fit.dof = B.data_residuals + B.priors + B.gauge - columns.size();
+    if (L->has_sigmas || fit.dof <= 0) break;
+    fit.noise_mA = std::sqrt(ComputeRowResiduals(set, *L, site).current_sq_mA2 / fit.dof);
+    const double next = std::max(fit.noise_mA, 1e-12 * j_size_mA + 1e-300);
+    if (B.priors == 0 || std::abs(next / noise_used_mA - 1.0) < 1e-3 || pass + 1 == passes) {
+      fit.sigma_factor = fit.noise_mA / noise_used_mA;
+      break;
+    }
+    noise_used_mA = next;
+  }
+  return fit;
+}
+
+// The Jacobian at the solution (columns in ColumnLayout order, rows in B.residual_order) and the
+// cost. Without a loss, one pass over the residual blocks gives both. With one, Ceres' Evaluate:
+// the Jacobian with the loss's reweighting (what the fit saw), the cost without it (chi2 is of
+// the whitened residuals themselves).
+ceres::CRSMatrix JacobianAtSolution(BuiltProblem* B, double* cost) {
+  ceres::CRSMatrix jacobian;
+  if (EvaluateSparseJacobian(*B->problem, B->residual_order, B->variable_blocks, cost, &jacobian))
+    return jacobian;
+  ceres::Problem::EvaluateOptions eo;
+  eo.parameter_blocks = B->variable_blocks;
+  eo.residual_blocks = B->residual_order;
+  eo.num_threads = 1;  // the cost summed in a fixed order, as in Solve
+  B->problem->Evaluate(eo, cost, nullptr, nullptr, &jacobian);
+  eo.apply_loss_function = false;
+  B->problem->Evaluate(eo, cost, nullptr, nullptr, nullptr);
+  DropExactZeros(&jacobian);
+  return jacobian;
+}
+
+// Sigmas and directions from the Jacobian (observability.h); the gauge row, when present, is a
+// constraint row: it takes part in the factorisation but not in the column norms.
+JacobianAnalysis Analyse(const ceres::CRSMatrix& jacobian, const ColumnLayout& columns, bool gauge,
+                         const JointOptions& o) {
+  ArrowAnalysisOptions ao;
+  ao.null_threshold = o.null_threshold;
+  ao.near_threshold = o.near_threshold;
+  ao.num_threads = o.num_threads;
+  std::vector<int> constraint_rows;
+  if (gauge) constraint_rows.push_back(jacobian.num_rows - 1);
+  return AnalyzeArrowJacobian(jacobian, columns.Partition(), ao, constraint_rows);
+}
+
+// The analysis' directions in parameter names.
+std::vector<UnobservableDirection> NamedDirections(const JacobianAnalysis& an,
+                                                   const ColumnLayout& columns) {
+  std::vector<UnobservableDirection> out;
+  for (const JacobianDirection& d : an.directions) {
+    UnobservableDirection u;
+    for (int c : d.columns) u.parameters.push_back(columns.names[c]);
+    u.weights = d.weights;
+    u.relative_singular_value = d.relative_singular_value;
+    out.push_back(u);
+  }
+  return out;
+}
+
+std::string SourceName(const MeasurementSet& set) {
+  return set.source.empty() ? "joint fit" : set.source;
+}
+
+// A null direction is not an answer unless JointOptions::allow_unobservable: exit 3 naming the
+// directions and the request fields that would help.
+void ThrowIfUnobservable(const MeasurementSet& set, const JacobianAnalysis& an,
+                         const std::vector<UnobservableDirection>& named, const JointOptions& o) {
+  bool any_null = false;
+  for (const JacobianDirection& d : an.directions) any_null = any_null || d.null;
+  if (!any_null || o.allow_unobservable) return;
+  std::string remedies;
+  for (const Remedy& r : o.unobservable_remedies)
+    remedies += ", or " + RequestField(r.field, r.value);
+  ThrowUnanswerable(
+      "joint.unobservable",
+      fmt::format("{}: the data cannot determine every requested parameter (Jacobian rank {} "
+                  "of {}); add positions, base azimuths or passport priors{}; the directions:{}",
+                  SourceName(set), an.rank, an.columns, remedies,
+                  DescribeDirections(named, o.null_threshold)),
+      Reason::kUnobservable, {}, o.unobservable_remedies);
+}
+
+// A fit that ran out of iterations is not an answer (docs/formats.md: divergence is exit 3),
+// with or without allow_unobservable (which admits unobservable directions in a converged fit
+// only). It happens where weak directions make the cost nearly flat; they are named.
+void ThrowIfNotConverged(const MeasurementSet& set, const Fit& fit, const JacobianAnalysis& an,
+                         const std::vector<UnobservableDirection>& named, const JointOptions& o) {
+  if (fit.summary.termination_type == ceres::CONVERGENCE) return;
+  bool weak = false;
+  for (const UnobservableDirection& d : named)
+    weak = weak || d.relative_singular_value < o.near_threshold;
+  ThrowUnanswerable(
+      "joint.no-convergence",
+      fmt::format("{}: the joint fit did not converge ({} after {} iterations; Jacobian rank {} "
+                  "of {}): {}",
+                  SourceName(set), ceres::TerminationTypeToString(fit.summary.termination_type),
+                  fit.iterations, an.rank, an.columns,
+                  weak ? "the cost is nearly flat along weak directions; add priors (" +
+                             RequestField("level_prior_arcsec") + "), positions or base azimuths:" +
+                             DescribeDirections(named, o.near_threshold, "weak")
+                       : std::string("every direction is determined, so look for gross errors "
+                                     "in the rows (a robust loss on them, a wrong sign or "
+                                     "label) or a starting point far from the answer")),
+      Reason::kDiverged, {},
+      weak ? std::vector<Remedy>{{"level_prior_arcsec", ""}} : std::vector<Remedy>{});
+}
+
+// Every estimate with its sigma, read from the columns the layout gave it. Sigmas are known with
+// sigma columns, or when the residuals leave degrees of freedom for the noise level.
+void FillEstimates(const Layout& L, const ColumnLayout& columns, const JacobianAnalysis& an,
+                   const Fit& fit, CalibrationResult* res) {
+  const bool sigmas_known = L.has_sigmas || fit.dof > 0;
+  auto estimate = [&](double value, int column, double unit_scale) {
+    Estimate e;
+    e.value = value * unit_scale;
+    if (sigmas_known && an.sigma[column])
+      e.sigma = *an.sigma[column] * fit.sigma_factor * unit_scale;
+    return e;
+  };
+  for (size_t gi = 0; gi < L.gyros.size(); ++gi) {
+    const GyroState& g = L.gyros[gi];
+    const GyroColumns& c = columns.gyros[gi];
+    GyroCalibration gc;
+    gc.id = g.id;
+    for (int k = 0; k < kScaleSize; ++k)
+      gc.parameters[GyroParameterAt(Block::kScale, k).name] =
+          estimate(g.scale[k], c.scale + k, 1.0);
+    for (int k = 0; k < kGDriftSize; ++k)
+      gc.parameters[GyroParameterAt(Block::kGDrift, k).name] =
+          estimate(g.gdrift[k], c.gdrift + k, 1.0);
+    Estimate wh;
+    wh.fitted = false;
+    gc.parameters[GyroParameterAt(Block::kAniso, 0).name] =
+        c.wh >= 0 ? estimate(g.wh[0], c.wh, 1.0) : wh;
+    for (size_t s = 0; s < g.starts.size(); ++s) {
+      std::array<Estimate, kStartDriftSize>& w0 = gc.drift_deg_h[g.starts[s]];
+      for (int k = 0; k < kStartDriftSize; ++k) w0[k] = estimate(g.w0[s][k], c.w0[s] + k, 1.0);
+    }
+    res->gyros.push_back(gc);
+  }
+  if (columns.angles.empty()) return;
+  std::map<std::string, std::array<Estimate, kAngleSize>> angles;
+  for (size_t p = 0; p < L.positions.size(); ++p) {
+    const PositionState& P = L.positions[p];
+    for (int k = 0; k < kAngleSize; ++k)
+      angles[P.label][k] = estimate(P.angles_rad[k], columns.angles[p] + k, kRadToDeg);
+    res->passport_labels.push_back(P.label);
+  }
+  res->passport_deg = angles;
+  if (sigmas_known)
+    res->passport_covariance_rad2 = an.shared_covariance * (fit.sigma_factor * fit.sigma_factor);
+}
+
+// The fit's figures and how it was computed.
+void FillFitSummary(const MeasurementSet& set, const Layout& L, const Site& site, const Fit& fit,
+                    double cost, const JointOptions& o, CalibrationResult* res) {
+  const RowResiduals rr = ComputeRowResiduals(set, L, site);
+  res->residual_rms_deg_h = std::sqrt(rr.rate_sq_deg2_h2 / rr.components);
+  res->dof = fit.dof;
+  if (L.has_sigmas) res->chi2 = 2.0 * cost;
+  const BuiltProblem& B = *fit.problem;
+  nlohmann::ordered_json& d = res->method_details;
+  d["iterations"] = fit.iterations;
+  d["linear_solver"] = ceres::LinearSolverTypeToString(fit.summary.linear_solver_type_used);
+  d["termination"] = ceres::TerminationTypeToString(fit.summary.termination_type);
+  if (!L.has_sigmas) d["noise_level_mA"] = fit.noise_mA;
+  if (o.estimate_passport) d["gauge"] = B.gauge ? "mean gamma = 0" : "priors";
+  if (B.gls_starts) d["walk_covariance_starts"] = B.gls_starts;
+  if (o.loss != JointLoss::kNone) d["loss"] = o.loss == JointLoss::kHuber ? "huber" : "cauchy";
+}
+
 }  // namespace
 
 CalibrationResult JointCalibration(const MeasurementSet& set, const StandPassport& passport,
@@ -512,168 +778,22 @@ CalibrationResult JointCalibration(const MeasurementSet& set, const StandPasspor
   o.Validate();
   if (set.rows.empty()) ThrowBadInput("joint.empty", set.source + ": no measurement rows");
   ValidateMeasurementSet(set);
-  Layout L = MakeLayout(set, passport);
-  const std::vector<RateSpaceFit> start = FitRateSpace(set, passport, site, o.fit_wh);
-  for (size_t i = 0; i < L.gyros.size(); ++i) InitialiseGyro(start[i], o.fit_wh, &L.gyros[i]);
-  double j_size_mA = 0.0;
-  for (const MeasurementRow& row : set.rows)
-    j_size_mA = std::max(j_size_mA, row.J_mA.cwiseAbs().maxCoeff());
-
-  // Solve. Without sigma columns the rows are weighted by one noise level s estimated from the
-  // residuals, s^2 = sum |J^ - J|^2 / dof; with priors the weight moves the solution, so solve
-  // again until s settles (without priors the first pass is final and only the scale changes).
-  double noise_used_mA = 1.0, noise_mA = 0.0, sigma_factor = 1.0;
-  BuiltProblem B;
-  ceres::Solver::Summary summary;
-  int iterations = 0, dof = 0;
-  const int passes = L.has_sigmas ? 1 : o.noise_level_passes;
-  for (int pass = 0; pass < passes; ++pass) {
-    B = Build(set, &L, site, o, noise_used_mA);
-    summary = Solve(&B, o);
-    if (B.per_gyro)
-      for (GyroState& g : L.gyros) g.Unpack(o.fit_wh);
-    iterations += static_cast<int>(summary.iterations.size()) - 1;
-    dof = B.data_residuals + B.priors + B.gauge - static_cast<int>(B.column_names.size());
-    if (L.has_sigmas || dof <= 0) break;
-    noise_mA = std::sqrt(ComputeRowResiduals(set, L, site).current_sq_mA2 / dof);
-    const double next = std::max(noise_mA, 1e-12 * j_size_mA + 1e-300);
-    if (B.priors == 0 || std::abs(next / noise_used_mA - 1.0) < 1e-3 || pass + 1 == passes) {
-      sigma_factor = noise_mA / noise_used_mA;
-      break;
-    }
-    noise_used_mA = next;
-  }
-
-  // The Jacobian at the solution, columns in the order of B.column_names.
-  ceres::Problem::EvaluateOptions eo;
-  eo.parameter_blocks = B.variable_blocks;
-  eo.residual_blocks = B.residual_order;
-  eo.num_threads = o.num_threads;
+  Layout L = StartingLayout(set, passport, site, o);
+  const ColumnLayout columns = ColumnsOf(L, o);
+  Fit fit = SolveWithNoiseLevel(set, columns, site, o, &L);
   double cost = 0.0;
-  ceres::CRSMatrix jacobian;
-  // Without a loss, one pass over the residual blocks gives the Jacobian and the cost. With one,
-  // Ceres' Evaluate: the Jacobian with the loss's reweighting (what the fit saw), the cost
-  // without it (chi2 is of the whitened residuals themselves).
-  if (!EvaluateSparseJacobian(*B.problem, B.residual_order, B.variable_blocks, &cost, &jacobian)) {
-    B.problem->Evaluate(eo, &cost, nullptr, nullptr, &jacobian);
-    eo.apply_loss_function = false;
-    B.problem->Evaluate(eo, &cost, nullptr, nullptr, nullptr);
-    DropExactZeros(&jacobian);
-  }
-  ArrowAnalysisOptions ao;
-  ao.null_threshold = o.null_threshold;
-  ao.near_threshold = o.near_threshold;
-  ao.num_threads = o.num_threads;
-  std::vector<int> constraint_rows;
-  if (B.gauge) constraint_rows.push_back(jacobian.num_rows - 1);
-  const JacobianAnalysis an = AnalyzeArrowJacobian(jacobian, B.partition, ao, constraint_rows);
+  const ceres::CRSMatrix jacobian = JacobianAtSolution(fit.problem.get(), &cost);
+  const JacobianAnalysis an = Analyse(jacobian, columns, fit.problem->gauge != 0, o);
 
   CalibrationResult res;
   res.method = "joint";
   res.rank = an.rank;
   res.parameter_count = an.columns;
-  bool any_null = false;
-  for (const JacobianDirection& d : an.directions) {
-    UnobservableDirection u;
-    for (int c : d.columns) u.parameters.push_back(B.column_names[c]);
-    u.weights = d.weights;
-    u.relative_singular_value = d.relative_singular_value;
-    res.unobservable.push_back(u);
-    any_null = any_null || d.null;
-  }
-  if (any_null && !o.allow_unobservable) {
-    std::string remedies;
-    for (const Remedy& r : o.unobservable_remedies)
-      remedies += ", or " + RequestField(r.field, r.value);
-    ThrowUnanswerable(
-        "joint.unobservable",
-        fmt::format("{}: the data cannot determine every requested parameter (Jacobian rank {} "
-                    "of {}); add positions, base azimuths or passport priors{}; the directions:{}",
-                    set.source.empty() ? "joint fit" : set.source, an.rank, an.columns, remedies,
-                    DescribeDirections(res.unobservable, o.null_threshold)),
-        Reason::kUnobservable, {}, o.unobservable_remedies);
-  }
-
-  // A fit that ran out of iterations is not an answer (docs/formats.md: divergence is exit 3),
-  // with or without --allow-unobservable (which admits unobservable directions in a converged
-  // fit only). It happens where weak directions make the cost nearly flat; they are named.
-  if (summary.termination_type != ceres::CONVERGENCE) {
-    bool weak = false;
-    for (const UnobservableDirection& d : res.unobservable)
-      weak = weak || d.relative_singular_value < o.near_threshold;
-    ThrowUnanswerable(
-        "joint.no-convergence",
-        fmt::format("{}: the joint fit did not converge ({} after {} iterations; Jacobian rank {} "
-                    "of {}): {}",
-                    set.source.empty() ? "joint fit" : set.source,
-                    ceres::TerminationTypeToString(summary.termination_type), iterations, an.rank,
-                    an.columns,
-                    weak ? "the cost is nearly flat along weak directions; add priors (" +
-                               RequestField("level_prior_arcsec") +
-                               "), positions or base azimuths:" +
-                               DescribeDirections(res.unobservable, o.near_threshold, "weak")
-                         : std::string("every direction is determined, so look for gross errors "
-                                       "in the rows (a robust loss on them, a wrong sign or "
-                                       "label) or a starting point far from the answer")),
-        Reason::kDiverged, {},
-        weak ? std::vector<Remedy>{{"level_prior_arcsec", ""}} : std::vector<Remedy>{});
-  }
-
-  const bool sigmas_known = L.has_sigmas || dof > 0;
-  auto estimate = [&](double value, int column, double unit_scale) {
-    Estimate e;
-    e.value = value * unit_scale;
-    if (sigmas_known && an.sigma[column]) e.sigma = *an.sigma[column] * sigma_factor * unit_scale;
-    return e;
-  };
-  int col = 0;
-  for (const GyroState& g : L.gyros) {
-    GyroCalibration gc;
-    gc.id = g.id;
-    // Columns follow the blocks' layouts, as BlockColumnNames named them.
-    for (int k = 0; k < kScaleSize; ++k)
-      gc.parameters[GyroParameterAt(Block::kScale, k).name] = estimate(g.scale[k], col++, 1.0);
-    for (int k = 0; k < kGDriftSize; ++k)
-      gc.parameters[GyroParameterAt(Block::kGDrift, k).name] = estimate(g.gdrift[k], col++, 1.0);
-    const char* wh_name = GyroParameterAt(Block::kAniso, 0).name;
-    if (o.fit_wh) {
-      gc.parameters[wh_name] = estimate(g.wh[0], col++, 1.0);
-    } else {
-      Estimate wh;
-      wh.fitted = false;
-      gc.parameters[wh_name] = wh;
-    }
-    for (size_t s = 0; s < g.starts.size(); ++s) {
-      std::array<Estimate, 2>& w0 = gc.drift_deg_h[g.starts[s]];
-      w0[0] = estimate(g.w0[s][0], col++, 1.0);
-      w0[1] = estimate(g.w0[s][1], col++, 1.0);
-    }
-    res.gyros.push_back(gc);
-  }
-  if (o.estimate_passport) {
-    std::map<std::string, std::array<Estimate, 3>> angles;
-    for (const PositionState& p : L.positions) {
-      for (int k = 0; k < kAngleSize; ++k)
-        angles[p.label][k] = estimate(p.angles_rad[k], col++, kRadToDeg);
-      res.passport_labels.push_back(p.label);
-    }
-    res.passport_deg = angles;
-    if (sigmas_known)
-      res.passport_covariance_rad2 = an.shared_covariance * (sigma_factor * sigma_factor);
-  }
-  const RowResiduals rr = ComputeRowResiduals(set, L, site);
-  res.residual_rms_deg_h = std::sqrt(rr.rate_sq_deg2_h2 / rr.components);
-  res.dof = dof;
-  if (L.has_sigmas) res.chi2 = 2.0 * cost;
-  res.method_details["iterations"] = iterations;
-  res.method_details["linear_solver"] =
-      ceres::LinearSolverTypeToString(summary.linear_solver_type_used);
-  res.method_details["termination"] = ceres::TerminationTypeToString(summary.termination_type);
-  if (!L.has_sigmas) res.method_details["noise_level_mA"] = noise_mA;
-  if (o.estimate_passport) res.method_details["gauge"] = B.gauge ? "mean gamma = 0" : "priors";
-  if (B.gls_starts) res.method_details["walk_covariance_starts"] = B.gls_starts;
-  if (o.loss != JointLoss::kNone)
-    res.method_details["loss"] = o.loss == JointLoss::kHuber ? "huber" : "cauchy";
+  res.unobservable = NamedDirections(an, columns);
+  ThrowIfUnobservable(set, an, res.unobservable, o);
+  ThrowIfNotConverged(set, fit, an, res.unobservable, o);
+  FillEstimates(L, columns, an, fit, &res);
+  FillFitSummary(set, L, site, fit, cost, o, &res);
   return res;
 }
 
