@@ -83,5 +83,36 @@ TEST(NestedArrowAnalysis, RowTouchingTwoSubBlocksIsALayoutBug) {
   EXPECT_THROW(AnalyzeArrowJacobian(ToCrs(D), part, ArrowAnalysisOptions{}), std::logic_error);
 }
 
+// Every output bit is independent of the thread count: the work is split in fixed pieces (8 row
+// chunks for the reference singular value, groups in batches of 256) whose results are combined
+// in index order. 260 groups make two batches; two planted null directions (a start's equal w0
+// columns in group 0, a core column repeated in group 258) exercise the direction basis.
+TEST(NestedArrowAnalysis, SameBitsForAnyThreadCount) {
+  std::mt19937_64 rng(14);
+  ArrowPartition part;
+  Eigen::MatrixXd D = RandomNestedArrow(260, 2, 1, 3, 2, 3, rng, &part);
+  D.col(part.sub_blocks[0][1].first + 1) = D.col(part.sub_blocks[0][1].first);
+  D.col(part.local_columns[258].first + 1) = D.col(part.local_columns[258].first);
+  const ceres::CRSMatrix J = ToCrs(D);
+  ArrowAnalysisOptions opt;
+  const JacobianAnalysis one = AnalyzeArrowJacobian(J, part, opt);
+  EXPECT_EQ(one.rank, D.cols() - 2);
+  for (int threads : {2, 3, 2}) {
+    opt.num_threads = threads;
+    const JacobianAnalysis a = AnalyzeArrowJacobian(J, part, opt);
+    EXPECT_EQ(a.rank, one.rank);
+    EXPECT_EQ(a.largest_singular_value, one.largest_singular_value) << threads;
+    EXPECT_TRUE(a.sigma == one.sigma) << threads << " threads";
+    EXPECT_TRUE(a.shared_covariance == one.shared_covariance) << threads << " threads";
+    ASSERT_EQ(a.directions.size(), one.directions.size());
+    for (size_t i = 0; i < a.directions.size(); ++i) {
+      EXPECT_EQ(a.directions[i].columns, one.directions[i].columns) << i;
+      EXPECT_EQ(a.directions[i].weights, one.directions[i].weights) << i;
+      EXPECT_EQ(a.directions[i].relative_singular_value, one.directions[i].relative_singular_value)
+          << i;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace dtg
