@@ -1,5 +1,7 @@
 // The joint fit gives the same bits for any JointOptions::num_threads and on every run (issue 24,
-// item 8): compared as the dtg-calibration/1 JSON text, which carries every value, sigma, the
+// item 8), a second call in the same process included (Ceres orders a group's parameter blocks
+// by address, so blocks in separate allocations changed the sums between calls): compared as
+// the dtg-calibration/1 JSON text, which carries every value, sigma, the
 // passport covariance and the observability report at full precision. Each configuration that
 // takes another path through Ceres or the analysis is covered: one block per gyro (DENSE_SCHUR),
 // one block per start (SPARSE_SCHUR, the reduced system above 200 parameters), wh fitted, a
@@ -81,6 +83,9 @@ TEST(JointDeterminism, SameBitsForEveryThreadCountAndRun) {
       o.num_threads = threads;
       const CalibrationResult r = JointCalibration(s.set, s.priors, site, o);
       EXPECT_EQ(r.rank, r.parameter_count) << c.name;
+      EXPECT_EQ(r.method_details.value("linear_solver", ""),
+                c.max_starts_per_gyro_block == 0 ? "SPARSE_SCHUR" : "DENSE_SCHUR")
+          << c.name;
       if (c.walk > 0) {
         EXPECT_EQ(r.method_details.value("walk_covariance_starts", 0), 24 * 12) << c.name;
       }

@@ -80,6 +80,9 @@ struct JointOptions {
   double drift_walk_deg_h_rth = 0.0;
   std::map<std::string, Eigen::Matrix2d> walk_K_deg_h_mA;
   int max_iterations = 200;
+  // Threads of the observability analysis, whose result does not depend on them; Ceres' solver
+  // runs on one whatever this says (its multi-threaded sums follow the scheduling), so the
+  // result is the same bits for any value (docs/joint.md, "Deterministic results").
   int num_threads = 1;
   // With the passport estimated, a gyro with at most this many starts is one parameter block
   // (its parameters and drifts, gyro_block_residual.h), eliminated whole by the Schur solver;
