@@ -16,8 +16,8 @@ void FitOptions::Register(CLI::App* app, bool priors) {
                   "correlates the rows of one start (needs the t_start_s and duration_s "
                   "columns); default 0, certify on the simulator: the gyro description's value");
   app->add_option("--threads", threads,
-                  "joint fit: threads for the solver and the observability analysis (0: every "
-                  "core); any number gives the same answer to solver precision")
+                  "joint fit: threads of the observability analysis (0: every core; the solver "
+                  "runs on one); the result is the same bytes for any number")
       ->default_val(threads);
   if (!priors) return;
   app->add_option("--level-prior-arcsec", level_prior_arcsec,
