@@ -9,6 +9,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 # The executable lives at build/dtgcal (docs/formats.md), not in a sub-folder.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# build/compile_commands.json: what scripts/clang_tidy.sh reads (costs nothing at build time).
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(DTG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DTG_BUILD_TESTS "Build the test suite" ON)

@@ -5,7 +5,10 @@
 #include <cctype>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "dtg/atomic_file.h"
 #include "dtg/csv_line.h"
@@ -45,6 +48,188 @@ using Field = CsvField;
 const std::vector<const char*> kRequired = {"start",   "position", "theta_deg",
                                             "phi_deg", "Jx_mA",    "Jy_mA"};
 
+// ParseMeasurementsCsv's phases: the whole text's bytes, the header, each row's shape, then its
+// fields (RowReader: one field by name, with file:line:column in every message).
+
+void RejectControlBytes(const std::string& text, const std::string& source) {
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c == 0 || (c < 0x20 && c != '\n' && c != '\r' && c != '\t') || c == 0x7f)
+      ThrowBadInput("csv.binary", WhereInText(source, text, i) +
+                                      ": control byte in the file: not a text CSV file");
+  }
+}
+
+// The header row: its fields, the column of each name and its line (for the ragged-row message).
+struct CsvHeader {
+  std::vector<Field> fields;
+  std::map<std::string, std::size_t> col;
+  int line = 0;
+};
+
+CsvHeader ReadHeader(const std::string& line, std::vector<Field> fields, const std::string& source,
+                     int line_no) {
+  for (const char* d : {";", "\t"})
+    if (fields.size() == 1 && line.find(d[0]) != std::string::npos)
+      ThrowBadInput("csv.delimiter",
+                    Where(source, line_no, static_cast<int>(line.find(d[0])) + 1) +
+                        ": the header is separated by " +
+                        (d[0] == ';' ? std::string("';'") : std::string("tabs")) +
+                        "; dtg-measurements/1 separates fields by ',' and writes decimals "
+                        "with a point");
+  CsvHeader header;
+  header.col = CsvHeaderColumns(fields, source, line_no, "csv", kRequired,
+                                "(required: start, position, theta_deg, phi_deg, Jx_mA, Jy_mA)");
+  if (header.col.count("sigma_Jx_mA") != header.col.count("sigma_Jy_mA"))
+    ThrowBadInput("csv.missing-column", Where(source, line_no, 1) +
+                                            ": give both sigma_Jx_mA and sigma_Jy_mA, or neither");
+  header.fields = std::move(fields);
+  header.line = line_no;
+  return header;
+}
+
+// A row has as many fields as the header. Extra fields made of digits: a decimal comma split a
+// number. The rightmost pair is reported, since angles (left) are mostly whole and currents
+// (right) never are.
+void CheckRowShape(const std::vector<Field>& fields, const CsvHeader& header,
+                   const std::string& source, int line_no) {
+  const std::size_t n = header.fields.size();
+  if (fields.size() > n)
+    for (std::size_t k = fields.size() - 1; k-- > 0;)
+      if (LooksLikeDecimalComma(fields[k].text, fields[k + 1].text))
+        ThrowBadInput("csv.decimal-comma",
+                      Where(source, line_no, fields[k].column) + ": '" + fields[k].text + "," +
+                          fields[k + 1].text + "' looks like a decimal comma (the row has " +
+                          std::to_string(fields.size()) + " fields, the header " +
+                          std::to_string(n) + "); write decimals with a point: " + fields[k].text +
+                          "." + fields[k + 1].text);
+  if (fields.size() != n)
+    ThrowBadInput("csv.ragged", Where(source, line_no, fields.back().column) + ": " +
+                                    std::to_string(fields.size()) +
+                                    " fields, but the header (line " + std::to_string(header.line) +
+                                    ") has " + std::to_string(n));
+}
+
+// The fields of one row of the right shape, read by column name.
+class RowReader {
+ public:
+  RowReader(const std::vector<Field>& fields, const CsvHeader& header, const std::string& source,
+            int line_no)
+      : fields_(fields), header_(header), source_(source), line_no_(line_no) {}
+
+  bool Has(const char* name) const { return header_.col.count(name) > 0; }
+  const Field& At(const char* name) const { return fields_[header_.col.at(name)]; }
+  std::string WhereIs(const char* name) const { return Where(source_, line_no_, At(name).column); }
+
+  std::string Text(const char* name) const {
+    const Field& f = At(name);
+    if (f.text.empty()) ThrowBadInput("csv.empty-field", WhereIs(name) + ": empty " + name);
+    return f.text;
+  }
+
+  double Number(const char* name) const {
+    const Field& f = At(name);
+    const std::optional<double> v = ParseFiniteDouble(f.text);
+    if (!v) {
+      const std::size_t comma = f.text.find(',');
+      const bool decimal_comma =
+          comma != std::string::npos &&
+          LooksLikeDecimalComma(f.text.substr(0, comma), f.text.substr(comma + 1));
+      ThrowBadInput(decimal_comma ? "csv.decimal-comma" : "csv.number",
+                    WhereIs(name) + ": " + name + " = '" + f.text +
+                        (decimal_comma ? "' has a decimal comma; write decimals with a point"
+                                       : "' is not a finite number"));
+    }
+    return *v;
+  }
+
+  double Bounded(const char* name, double lo, double hi, const char* unit) const {
+    const double v = Number(name);
+    if (!(v >= lo && v <= hi))
+      ThrowBadInput("csv.range", WhereIs(name) + ": " + name + " = " + At(name).text +
+                                     " is outside [" + FormatDouble(lo) + ", " + FormatDouble(hi) +
+                                     "] " + unit);
+    return v;
+  }
+
+  double Angle(const char* name) const {
+    const double v = Number(name);
+    if (std::fabs(v) > kMaxAngle_deg)
+      ThrowBadInput("csv.range", WhereIs(name) + ": " + name + " = " + At(name).text +
+                                     " is outside [-360, 360] deg");
+    return v;
+  }
+
+  long Samples() const {
+    const Field& f = At("samples");
+    const std::optional<long> n = ParseLong(f.text);
+    if (!n || *n < 1 || *n > kMaxSamples)
+      ThrowBadInput("csv.number", WhereIs("samples") + ": samples = '" + f.text +
+                                      "' is not a positive whole number");
+    return *n;
+  }
+
+ private:
+  const std::vector<Field>& fields_;
+  const CsvHeader& header_;
+  const std::string& source_;
+  int line_no_;
+};
+
+// sigma_Jx_mA, sigma_Jy_mA of a row whose lock repeatability (if any) is already read.
+Eigen::Vector2d ReadSigmas(const RowReader& row, const MeasurementRow& r) {
+  const Eigen::Vector2d s(row.Number("sigma_Jx_mA"), row.Number("sigma_Jy_mA"));
+  // A row whose samples did not scatter (sigma 0) still has the lock term to come.
+  const bool lock = r.lock_repeatability_arcsec && *r.lock_repeatability_arcsec > 0.0;
+  for (int k = 0; k < 2; ++k) {
+    const std::string at = row.WhereIs(k ? "sigma_Jy_mA" : "sigma_Jx_mA");
+    if (!(s(k) > 0.0) && !(lock && s(k) == 0.0))
+      ThrowBadInput("csv.range", at + (lock ? ": sigma must not be negative (mA)"
+                                            : ": sigma must be positive (mA)"));
+    // On a lock row the lock term comes on top, so a sigma of (nearly) 0 is what an export of
+    // noise-free samples writes; elsewhere 1 pA is the smallest a weight may come from.
+    if (!(s(k) <= kMaxSigma_mA) || (!lock && s(k) < kMinSigma_mA))
+      ThrowBadInput("csv.range", at + ": sigma = " + FormatDouble(s(k)) + " mA is outside [" +
+                                     (lock ? "0" : "1e-9") + ", 1000] mA (a unit error?)");
+  }
+  return s;
+}
+
+// sigma_dof of a row whose sigmas (if any) are already read.
+double ReadSigmaDof(const RowReader& row, const MeasurementRow& r) {
+  if (!r.sigma_J_mA)
+    ThrowBadInput("csv.missing-column",
+                  row.WhereIs("sigma_dof") + ": sigma_dof needs the sigma_J columns");
+  const double nu = row.Number("sigma_dof");
+  if (!(nu >= 1.0))
+    ThrowBadInput("csv.range",
+                  row.WhereIs("sigma_dof") + ": sigma_dof must be at least 1 (degrees of freedom)");
+  return nu;
+}
+
+// One row, field by field in the order the checks report them.
+MeasurementRow ReadRow(const RowReader& row, int line_no) {
+  MeasurementRow r;
+  r.line = line_no;
+  r.start = row.Text("start");
+  r.position = row.Text("position");
+  if (row.Has("gyro")) r.gyro = row.Text("gyro");
+  r.theta_deg = row.Angle("theta_deg");
+  r.phi_deg = row.Angle("phi_deg");
+  if (row.Has("base_azimuth_deg")) r.base_azimuth_deg = row.Angle("base_azimuth_deg");
+  r.J_mA = {row.Bounded("Jx_mA", -kMaxCurrent_mA, kMaxCurrent_mA, "mA"),
+            row.Bounded("Jy_mA", -kMaxCurrent_mA, kMaxCurrent_mA, "mA")};
+  if (row.Has("lock_repeatability_arcsec"))
+    r.lock_repeatability_arcsec =
+        row.Bounded("lock_repeatability_arcsec", 0.0, kMaxLock_arcsec, "arcsec");
+  if (row.Has("sigma_Jx_mA")) r.sigma_J_mA = ReadSigmas(row, r);
+  if (row.Has("sigma_dof")) r.sigma_dof = ReadSigmaDof(row, r);
+  if (row.Has("samples")) r.samples = row.Samples();
+  if (row.Has("duration_s")) r.duration_s = row.Bounded("duration_s", 0.0, kMaxTime_s, "s");
+  if (row.Has("t_start_s")) r.t_start_s = row.Bounded("t_start_s", -kMaxTime_s, kMaxTime_s, "s");
+  return r;
+}
+
 }  // namespace
 
 void ValidateMeasurementSet(const MeasurementSet& set) {
@@ -77,160 +262,24 @@ MeasurementSet ParseMeasurementsCsv(const std::string& text, const std::string& 
   MeasurementSet set;
   set.source = source;
   if (text.empty()) ThrowBadInput("csv.empty", source + ": empty file");
-  for (size_t i = 0; i < text.size(); ++i) {
-    const unsigned char c = static_cast<unsigned char>(text[i]);
-    if (c == 0 || (c < 0x20 && c != '\n' && c != '\r' && c != '\t') || c == 0x7f) {
-      int line = 1, col = 1;
-      for (size_t k = 0; k < i; ++k) {
-        if (text[k] == '\n') {
-          ++line;
-          col = 1;
-        } else {
-          ++col;
-        }
-      }
-      ThrowBadInput("csv.binary",
-                    Where(source, line, col) + ": control byte in the file: not a text CSV file");
-    }
-  }
-
+  RejectControlBytes(text, source);
   std::istringstream in(text);
   std::string line;
   int line_no = 0;
-  std::vector<Field> header;
-  std::map<std::string, size_t> col;
-  int header_line = 0;
+  std::optional<CsvHeader> header;
   while (std::getline(in, line)) {
     ++line_no;
     if (line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 BOM
     if (IsBlankCsvLine(line) || line[line.find_first_not_of(" \t")] == '#') continue;
     std::vector<Field> fields = SplitCsvLine(line, source, line_no);
-    if (header.empty()) {
-      for (const char* d : {";", "\t"})
-        if (fields.size() == 1 && line.find(d[0]) != std::string::npos)
-          ThrowBadInput("csv.delimiter",
-                        Where(source, line_no, static_cast<int>(line.find(d[0])) + 1) +
-                            ": the header is separated by " +
-                            (d[0] == ';' ? std::string("';'") : std::string("tabs")) +
-                            "; dtg-measurements/1 separates fields by ',' and writes decimals "
-                            "with a point");
-      header = fields;
-      header_line = line_no;
-      col = CsvHeaderColumns(header, source, line_no, "csv", kRequired,
-                             "(required: start, position, theta_deg, phi_deg, Jx_mA, Jy_mA)");
-      if (col.count("sigma_Jx_mA") != col.count("sigma_Jy_mA"))
-        ThrowBadInput(
-            "csv.missing-column",
-            Where(source, line_no, 1) + ": give both sigma_Jx_mA and sigma_Jy_mA, or neither");
+    if (!header) {
+      header = ReadHeader(line, std::move(fields), source, line_no);
       continue;
     }
-    // Extra fields made of digits: a decimal comma split a number. The rightmost pair is
-    // reported, since angles (left) are mostly whole and currents (right) never are.
-    if (fields.size() > header.size())
-      for (std::size_t k = fields.size() - 1; k-- > 0;)
-        if (LooksLikeDecimalComma(fields[k].text, fields[k + 1].text))
-          ThrowBadInput("csv.decimal-comma",
-                        Where(source, line_no, fields[k].column) + ": '" + fields[k].text + "," +
-                            fields[k + 1].text + "' looks like a decimal comma (the row has " +
-                            std::to_string(fields.size()) + " fields, the header " +
-                            std::to_string(header.size()) + "); write decimals with a point: " +
-                            fields[k].text + "." + fields[k + 1].text);
-    if (fields.size() != header.size())
-      ThrowBadInput("csv.ragged",
-                    Where(source, line_no, fields.back().column) + ": " +
-                        std::to_string(fields.size()) + " fields, but the header (line " +
-                        std::to_string(header_line) + ") has " + std::to_string(header.size()));
-    auto field = [&](const char* name) -> const Field& { return fields[col.at(name)]; };
-    auto text_of = [&](const char* name) {
-      const Field& f = field(name);
-      if (f.text.empty())
-        ThrowBadInput("csv.empty-field", Where(source, line_no, f.column) + ": empty " + name);
-      return f.text;
-    };
-    auto number = [&](const char* name) {
-      const Field& f = field(name);
-      const std::optional<double> v = ParseFiniteDouble(f.text);
-      if (!v) {
-        const std::size_t comma = f.text.find(',');
-        const bool decimal_comma =
-            comma != std::string::npos &&
-            LooksLikeDecimalComma(f.text.substr(0, comma), f.text.substr(comma + 1));
-        ThrowBadInput(decimal_comma ? "csv.decimal-comma" : "csv.number",
-                      Where(source, line_no, f.column) + ": " + name + " = '" + f.text +
-                          (decimal_comma ? "' has a decimal comma; write decimals with a point"
-                                         : "' is not a finite number"));
-      }
-      return *v;
-    };
-    auto bounded = [&](const char* name, double lo, double hi, const char* unit) {
-      const double v = number(name);
-      if (!(v >= lo && v <= hi))
-        ThrowBadInput("csv.range", Where(source, line_no, field(name).column) + ": " + name +
-                                       " = " + field(name).text + " is outside [" +
-                                       FormatDouble(lo) + ", " + FormatDouble(hi) + "] " + unit);
-      return v;
-    };
-    auto angle = [&](const char* name) {
-      const double v = number(name);
-      if (std::fabs(v) > kMaxAngle_deg)
-        ThrowBadInput("csv.range", Where(source, line_no, field(name).column) + ": " + name +
-                                       " = " + field(name).text + " is outside [-360, 360] deg");
-      return v;
-    };
-    MeasurementRow r;
-    r.line = line_no;
-    r.start = text_of("start");
-    r.position = text_of("position");
-    if (col.count("gyro")) r.gyro = text_of("gyro");
-    r.theta_deg = angle("theta_deg");
-    r.phi_deg = angle("phi_deg");
-    if (col.count("base_azimuth_deg")) r.base_azimuth_deg = angle("base_azimuth_deg");
-    r.J_mA = {bounded("Jx_mA", -kMaxCurrent_mA, kMaxCurrent_mA, "mA"),
-              bounded("Jy_mA", -kMaxCurrent_mA, kMaxCurrent_mA, "mA")};
-    if (col.count("lock_repeatability_arcsec"))
-      r.lock_repeatability_arcsec =
-          bounded("lock_repeatability_arcsec", 0.0, kMaxLock_arcsec, "arcsec");
-    if (col.count("sigma_Jx_mA")) {
-      const Eigen::Vector2d s(number("sigma_Jx_mA"), number("sigma_Jy_mA"));
-      // A row whose samples did not scatter (sigma 0) still has the lock term to come.
-      const bool lock = r.lock_repeatability_arcsec && *r.lock_repeatability_arcsec > 0.0;
-      for (int k = 0; k < 2; ++k) {
-        const std::string at =
-            Where(source, line_no, field(k ? "sigma_Jy_mA" : "sigma_Jx_mA").column);
-        if (!(s(k) > 0.0) && !(lock && s(k) == 0.0))
-          ThrowBadInput("csv.range", at + (lock ? ": sigma must not be negative (mA)"
-                                                : ": sigma must be positive (mA)"));
-        // On a lock row the lock term comes on top, so a sigma of (nearly) 0 is what an export
-        // of noise-free samples writes; elsewhere 1 pA is the smallest a weight may come from.
-        if (!(s(k) <= kMaxSigma_mA) || (!lock && s(k) < kMinSigma_mA))
-          ThrowBadInput("csv.range", at + ": sigma = " + FormatDouble(s(k)) + " mA is outside [" +
-                                         (lock ? "0" : "1e-9") + ", 1000] mA (a unit error?)");
-      }
-      r.sigma_J_mA = s;
-    }
-    if (col.count("sigma_dof")) {
-      if (!r.sigma_J_mA)
-        ThrowBadInput("csv.missing-column", Where(source, line_no, field("sigma_dof").column) +
-                                                ": sigma_dof needs the sigma_J columns");
-      const double nu = number("sigma_dof");
-      if (!(nu >= 1.0))
-        ThrowBadInput("csv.range", Where(source, line_no, field("sigma_dof").column) +
-                                       ": sigma_dof must be at least 1 (degrees of freedom)");
-      r.sigma_dof = nu;
-    }
-    if (col.count("samples")) {
-      const Field& f = field("samples");
-      const std::optional<long> n = ParseLong(f.text);
-      if (!n || *n < 1 || *n > kMaxSamples)
-        ThrowBadInput("csv.number", Where(source, line_no, f.column) + ": samples = '" + f.text +
-                                        "' is not a positive whole number");
-      r.samples = *n;
-    }
-    if (col.count("duration_s")) r.duration_s = bounded("duration_s", 0.0, kMaxTime_s, "s");
-    if (col.count("t_start_s")) r.t_start_s = bounded("t_start_s", -kMaxTime_s, kMaxTime_s, "s");
-    set.rows.push_back(r);
+    CheckRowShape(fields, *header, source, line_no);
+    set.rows.push_back(ReadRow(RowReader(fields, *header, source, line_no), line_no));
   }
-  if (header.empty()) ThrowBadInput("csv.empty", source + ": no header row (only comments?)");
+  if (!header) ThrowBadInput("csv.empty", source + ": no header row (only comments?)");
   if (set.rows.empty()) ThrowBadInput("csv.empty", source + ": header but no measurement rows");
   ValidateMeasurementSet(set);
   return set;

@@ -76,7 +76,9 @@ Repeatability RepeatabilityOf(const std::vector<HistoryEntry>& entries) {
     if (!e.drift.is_object()) continue;
     for (const auto& [start, terms] : e.drift.items()) {
       auto it = std::find_if(starts.begin(), starts.end(),
-                             [&](const auto& s) { return s.first == start; });
+                             // Not [&]: C++17 lambdas cannot capture a structured binding
+                             // (clang refuses it).
+                             [&name = start](const auto& s) { return s.first == name; });
       if (it == starts.end()) it = starts.insert(starts.end(), {start, {}});
       for (const ParameterInfo& p : kStartDriftTable)
         if (const auto v = Field(terms, p.name, "value")) {
