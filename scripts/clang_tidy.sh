@@ -54,4 +54,4 @@ if [ "$rc" -ne 0 ]; then
   echo "clang_tidy: findings above (${#files[@]} files checked, $((SECONDS - start)) s)" >&2
   exit 1
 fi
-echo "clang_tidy: ${#files[@]} files clean ($((SECONDS - start)) s)"
+echo "clang_tidy: ${#files[@]} sources, no findings ($((SECONDS - start)) s)"

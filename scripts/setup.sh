@@ -18,6 +18,7 @@ PACKAGES=(
   python3-dev pybind11-dev python3-pybind11 python3-pytest python3-matplotlib   # src/python, tests/python
   dpkg-dev   # cpack -G DEB: dpkg-shlibdeps (tests/package)
   clang-14 libclang-rt-14-dev   # scripts/fuzz.sh: clang++-14 and its libFuzzer/ASan runtimes
+  clang-tidy-14   # scripts/clang_tidy.sh (.clang-tidy)
   chromium poppler-utils fonts-dejavu-core   # dtgcal report: the PDF (headless Chromium); its test reads it (pdftotext)
 )
 

@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <utility>
 
 #include "dtg/error.h"
 #include "dtg/input_file.h"
@@ -130,104 +131,138 @@ class PlanReader {
     plan.sample_rate_hz = Bounded(root, "sample_rate_hz", 100.0, kMinRate_hz, kMaxRate_hz, "Hz");
     const double dwell = Dwell(root, 60.0);
     const double settle = Settle(root, 30.0);
-
-    std::vector<double> azimuths = {0.0};
-    if (const YAML::Node az = root["base_azimuths_deg"]) {
-      if (!az.IsSequence() || az.size() == 0)
-        ThrowBadInput("plan.schema", At(az) + ": base_azimuths_deg must be a non-empty list");
-      azimuths.clear();
-      for (const YAML::Node& a : az) {
-        const std::optional<double> v = a.IsScalar() ? ParseFiniteDouble(a.Scalar()) : std::nullopt;
-        if (!v || std::fabs(*v) > 360.0)
-          ThrowBadInput("plan.range", At(a) + ": base azimuth must be a number in [-360, 360] deg");
-        azimuths.push_back(*v);
-      }
-    }
-    const double repeats_d = Number(root, "repeats", 1.0);
-    if (repeats_d < 1 || repeats_d != std::floor(repeats_d) || repeats_d > 10000)
-      ThrowBadInput("plan.range", At(root["repeats"]) + ": repeats must be a whole number >= 1");
-    const int repeats = static_cast<int>(repeats_d);
+    const std::vector<double> azimuths = Azimuths(root);
+    const int repeats = Repeats(root);
 
     const YAML::Node starts = root["starts"];
     if (!starts || !starts.IsSequence() || starts.size() == 0)
       ThrowBadInput("plan.schema", At(root) + ": 'starts' must be a non-empty list of starts");
-    std::vector<PlannedStart> base;
-    std::vector<std::optional<double>> own_azimuth;
-    std::set<std::string> ids;
-    std::map<std::string, std::pair<double, double>> label_angles;
-    for (const YAML::Node& s : starts) {
-      Keys(s, {"id", "positions", "dwell_s", "settle_s", "base_azimuth_deg"}, "a start");
-      PlannedStart ps;
-      ps.id = Text(s, "id");
-      if (!ids.insert(ps.id).second)
-        ThrowBadInput("plan.duplicate", At(s["id"]) + ": start id '" + ps.id + "' used twice");
-      // A start's own base azimuth: run there only, not at each of the plan's list.
-      own_azimuth.push_back(s["base_azimuth_deg"]
-                                ? std::optional<double>(Angle(s, "base_azimuth_deg", 0, true))
-                                : std::nullopt);
-      const double s_dwell = Dwell(s, dwell);
-      const double s_settle = Settle(s, settle);
-      const YAML::Node positions = s["positions"];
-      if (!positions || !positions.IsSequence() || positions.size() == 0)
-        ThrowBadInput("plan.schema", At(s) + ": 'positions' must be a non-empty list");
-      for (const YAML::Node& p : positions) {
-        Keys(p, {"label", "theta_deg", "phi_deg", "dwell_s", "settle_s"}, "a position");
-        PlannedPosition pp;
-        pp.label = Text(p, "label");
-        pp.theta_deg = Angle(p, "theta_deg", 0, true);
-        pp.phi_deg = Angle(p, "phi_deg", 0, true);
-        pp.dwell_s = Dwell(p, s_dwell);
-        pp.settle_s = Settle(p, s_settle);
-        const double samples = pp.dwell_s * plan.sample_rate_hz;
-        if (samples < 1.0 || samples > kMaxSamplesPerPosition)
-          ThrowBadInput("plan.range", At(p) +
-                                          ": dwell_s x sample_rate_hz = " + FormatDouble(samples) +
-                                          " samples at this position, outside [1, 1e7]");
-        auto [it, inserted] =
-            label_angles.emplace(pp.label, std::make_pair(pp.theta_deg, pp.phi_deg));
-        if (!inserted && it->second != std::make_pair(pp.theta_deg, pp.phi_deg))
-          ThrowBadInput("plan.label-angles", At(p) + ": position '" + pp.label +
-                                                 "' was given other angles before: one label "
-                                                 "is one stand position");
-        if (!ps.positions.empty() && ps.positions.front().theta_deg != pp.theta_deg)
-          ThrowBadInput("plan.safety",
-                        At(p) + ": theta changes inside start '" + ps.id +
-                            "': the gyro must be switched off before the frame (xi) turns, so "
-                            "positions with another theta belong to another start");
-        ps.positions.push_back(pp);
-      }
-      base.push_back(ps);
+    std::vector<WrittenStart> written;
+    for (const YAML::Node& s : starts)
+      written.push_back(Start(s, dwell, settle, plan.sample_rate_hz));
+    CheckVisitCount(root, written, azimuths.size(), repeats);
+    plan.starts = Expand(written, azimuths, repeats);
+    return plan;
+  }
+
+ private:
+  // A start as the file writes it, before the expansion over base azimuths and repeats; a start
+  // with its own base azimuth runs there only, not at each of the plan's list.
+  struct WrittenStart {
+    PlannedStart start;
+    std::optional<double> own_azimuth_deg;
+  };
+
+  std::vector<double> Azimuths(const YAML::Node& root) {
+    const YAML::Node az = root["base_azimuths_deg"];
+    if (!az) return {0.0};
+    if (!az.IsSequence() || az.size() == 0)
+      ThrowBadInput("plan.schema", At(az) + ": base_azimuths_deg must be a non-empty list");
+    std::vector<double> azimuths;
+    for (const YAML::Node& a : az) {
+      const std::optional<double> v = a.IsScalar() ? ParseFiniteDouble(a.Scalar()) : std::nullopt;
+      if (!v || std::fabs(*v) > 360.0)
+        ThrowBadInput("plan.range", At(a) + ": base azimuth must be a number in [-360, 360] deg");
+      azimuths.push_back(*v);
     }
+    return azimuths;
+  }
+
+  int Repeats(const YAML::Node& root) {
+    const double repeats_d = Number(root, "repeats", 1.0);
+    if (repeats_d < 1 || repeats_d != std::floor(repeats_d) || repeats_d > 10000)
+      ThrowBadInput("plan.range", At(root["repeats"]) + ": repeats must be a whole number >= 1");
+    return static_cast<int>(repeats_d);
+  }
+
+  WrittenStart Start(const YAML::Node& s, double dwell, double settle, double rate_hz) {
+    Keys(s, {"id", "positions", "dwell_s", "settle_s", "base_azimuth_deg"}, "a start");
+    WrittenStart w;
+    PlannedStart& ps = w.start;
+    ps.id = Text(s, "id");
+    if (!ids_.insert(ps.id).second)
+      ThrowBadInput("plan.duplicate", At(s["id"]) + ": start id '" + ps.id + "' used twice");
+    if (s["base_azimuth_deg"]) w.own_azimuth_deg = Angle(s, "base_azimuth_deg", 0, true);
+    const double s_dwell = Dwell(s, dwell);
+    const double s_settle = Settle(s, settle);
+    const YAML::Node positions = s["positions"];
+    if (!positions || !positions.IsSequence() || positions.size() == 0)
+      ThrowBadInput("plan.schema", At(s) + ": 'positions' must be a non-empty list");
+    for (const YAML::Node& p : positions)
+      ps.positions.push_back(Position(p, ps, s_dwell, s_settle, rate_hz));
+    return w;
+  }
+
+  // A position of start `ps` (its positions so far), dwell and settle defaulting to the start's.
+  PlannedPosition Position(const YAML::Node& p, const PlannedStart& ps, double dwell, double settle,
+                           double rate_hz) {
+    Keys(p, {"label", "theta_deg", "phi_deg", "dwell_s", "settle_s"}, "a position");
+    PlannedPosition pp;
+    pp.label = Text(p, "label");
+    pp.theta_deg = Angle(p, "theta_deg", 0, true);
+    pp.phi_deg = Angle(p, "phi_deg", 0, true);
+    pp.dwell_s = Dwell(p, dwell);
+    pp.settle_s = Settle(p, settle);
+    const double samples = pp.dwell_s * rate_hz;
+    if (samples < 1.0 || samples > kMaxSamplesPerPosition)
+      ThrowBadInput("plan.range", At(p) + ": dwell_s x sample_rate_hz = " + FormatDouble(samples) +
+                                      " samples at this position, outside [1, 1e7]");
+    auto [it, inserted] = label_angles_.emplace(pp.label, std::make_pair(pp.theta_deg, pp.phi_deg));
+    if (!inserted && it->second != std::make_pair(pp.theta_deg, pp.phi_deg))
+      ThrowBadInput("plan.label-angles", At(p) + ": position '" + pp.label +
+                                             "' was given other angles before: one label "
+                                             "is one stand position");
+    if (!ps.positions.empty() && ps.positions.front().theta_deg != pp.theta_deg)
+      ThrowBadInput("plan.safety",
+                    At(p) + ": theta changes inside start '" + ps.id +
+                        "': the gyro must be switched off before the frame (xi) turns, so "
+                        "positions with another theta belong to another start");
+    return pp;
+  }
+
+  // Refused before expanding: positions x base azimuths x repeats beyond kMaxVisits.
+  void CheckVisitCount(const YAML::Node& root, const std::vector<WrittenStart>& written,
+                       std::size_t azimuth_count, int repeats) {
     double visits = 0;
-    for (std::size_t i = 0; i < base.size(); ++i)
-      visits += static_cast<double>(base[i].positions.size()) *
-                (own_azimuth[i] ? 1.0 : static_cast<double>(azimuths.size()));
+    for (const WrittenStart& w : written)
+      visits += static_cast<double>(w.start.positions.size()) *
+                (w.own_azimuth_deg ? 1.0 : static_cast<double>(azimuth_count));
     visits *= repeats;
     if (visits > kMaxVisits)
       ThrowBadInput("plan.range", At(root) + ": the plan expands to " + FormatDouble(visits) +
                                       " position visits (positions x base azimuths x repeats), "
                                       "more than " +
                                       FormatDouble(kMaxVisits));
+  }
+
+  // Every repeat, at every base azimuth, every start; ids get _az<deg> and _r<n> when the plan
+  // has several of either.
+  static std::vector<PlannedStart> Expand(const std::vector<WrittenStart>& written,
+                                          const std::vector<double>& azimuths, int repeats) {
+    std::vector<PlannedStart> out;
     const bool many = azimuths.size() > 1 || repeats > 1;
     for (int r = 1; r <= repeats; ++r)
       for (std::size_t a = 0; a < azimuths.size(); ++a)
-        for (std::size_t i = 0; i < base.size(); ++i) {
-          if (own_azimuth[i] && a > 0) continue;  // once per repeat, at its own azimuth
-          const PlannedStart& s = base[i];
+        for (const WrittenStart& w : written) {
+          if (w.own_azimuth_deg && a > 0) continue;  // once per repeat, at its own azimuth
+          const PlannedStart& s = w.start;
           PlannedStart e = s;
-          e.base_azimuth_deg = own_azimuth[i] ? *own_azimuth[i] : azimuths[a];
+          e.base_azimuth_deg = w.own_azimuth_deg ? *w.own_azimuth_deg : azimuths[a];
           if (many) {
             e.id = s.id;
-            if (azimuths.size() > 1 && !own_azimuth[i]) e.id += "_az" + FormatDouble(azimuths[a]);
+            if (azimuths.size() > 1 && !w.own_azimuth_deg)
+              e.id += "_az" + FormatDouble(azimuths[a]);
             if (repeats > 1) e.id += "_r" + std::to_string(r);
           }
-          plan.starts.push_back(e);
+          out.push_back(e);
         }
-    return plan;
+    return out;
   }
 
- private:
   std::string source_;
+  std::set<std::string> ids_;  // start ids so far
+  // Label -> (theta, phi) of its first position so far: one label is one stand position.
+  std::map<std::string, std::pair<double, double>> label_angles_;
 };
 
 }  // namespace

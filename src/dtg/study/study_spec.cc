@@ -103,6 +103,86 @@ std::string Resolve(const std::string& study_path, const std::string& rel) {
   return (fs::path(study_path).parent_path() / p).lexically_normal().string();
 }
 
+// ParseStudySpecText's phases: the methods list, the varied axes and the plot section.
+
+std::vector<Method> ReadMethods(const std::string& path, const YAML::Node& methods) {
+  std::vector<Method> out;
+  for (const YAML::Node& m : methods) {
+    const std::string name = m.as<std::string>();
+    bool found = false;
+    for (Method k : {Method::kAnalyticIdeal, Method::kAnalyticPassport, Method::kIterative,
+                     Method::kJoint, Method::kJointPassport})
+      if (name == MethodName(k)) {
+        out.push_back(k);
+        found = true;
+      }
+    if (!found)
+      ThrowBadInput("study.method", At(path, m) + ": unknown method '" + name +
+                                        "' (analytic-ideal, analytic-passport, iterative, joint, "
+                                        "joint-passport)");
+  }
+  return out;
+}
+
+// vary: axis -> a value or a list of values, each within the axis's limits.
+void ReadVary(const std::string& path, const YAML::Node& vary, StudySpec& s) {
+  if (!vary.IsMap()) ThrowBadInput("study.schema", At(path, vary) + ": vary must be a mapping");
+  for (const auto& kv : vary) {
+    const std::string axis = kv.first.as<std::string>();
+    if (std::find(kAxisNames.begin(), kAxisNames.end(), axis) == kAxisNames.end()) {
+      std::string list;
+      for (const std::string& a : kAxisNames) list += (list.empty() ? "" : ", ") + a;
+      ThrowBadInput("study.axis",
+                    At(path, kv.first) + ": unknown axis '" + axis + "' (" + list + ")");
+    }
+    std::vector<double> values;
+    if (kv.second.IsSequence()) {
+      for (const YAML::Node& v : kv.second) values.push_back(Number(path, v, axis));
+    } else {
+      values.push_back(Number(path, kv.second, axis));
+    }
+    if (values.empty()) ThrowBadInput("study.schema", At(path, kv.second) + ": empty list");
+    for (size_t i = 0; i < values.size(); ++i)
+      CheckAxisValue(path, kv.second.IsSequence() ? kv.second[i] : kv.second, axis, values[i]);
+    s.axes.push_back(axis);
+    s.axis_values.push_back(values);
+  }
+}
+
+// plot: x (one of the varied axes), parameters, metrics, log_x and a reference line.
+void ReadPlot(const std::string& path, const YAML::Node& plot, StudySpec& s) {
+  if (plot["x"]) s.plot_x = plot["x"].as<std::string>();
+  if (plot["parameters"]) s.plot_parameters = plot["parameters"].as<std::vector<std::string>>();
+  if (plot["metric"]) s.plot_metrics = {plot["metric"].as<std::string>()};
+  if (plot["metrics"]) s.plot_metrics = plot["metrics"].as<std::vector<std::string>>();
+  if (plot["log_x"]) s.plot_log_x = plot["log_x"].as<bool>();
+  if (const YAML::Node ref = plot["reference"]) {
+    s.reference_title = ref["title"] ? ref["title"].as<std::string>() : "reference";
+    if (ref["values"])
+      for (const auto& kv : ref["values"])
+        s.reference[kv.first.as<std::string>()] = Number(path, kv.second, "reference value");
+  }
+  if (!s.plot_x.empty() && std::find(s.axes.begin(), s.axes.end(), s.plot_x) == s.axes.end())
+    ThrowBadInput("study.plot", At(path, plot["x"]) + ": plot x '" + s.plot_x +
+                                    "' is not one of the varied axes");
+  const std::set<std::string> metrics = {"rms",
+                                         "scatter",
+                                         "bias",
+                                         "mean_sigma",
+                                         "z2",
+                                         "failure_rate",
+                                         "convergence_rate",
+                                         "predicted_convergence_rate",
+                                         "mean_iterations",
+                                         "mean_spectral_radius"};
+  for (const std::string& m : s.plot_metrics)
+    if (!metrics.count(m))
+      ThrowBadInput("study.plot", At(path, plot) + ": unknown metric '" + m +
+                                      "' (rms, scatter, bias, mean_sigma, z2, failure_rate, "
+                                      "convergence_rate, predicted_convergence_rate, "
+                                      "mean_iterations, mean_spectral_radius)");
+}
+
 }  // namespace
 
 StudySpec ParseStudySpecText(const std::string& text, const std::string& path);
@@ -172,20 +252,7 @@ StudySpec ParseStudySpecText(const std::string& text, const std::string& path) {
   const YAML::Node methods = need("methods");
   if (!methods.IsSequence() || methods.size() == 0)
     ThrowBadInput("study.schema", At(path, methods) + ": methods must be a non-empty list");
-  for (const YAML::Node& m : methods) {
-    const std::string name = m.as<std::string>();
-    bool found = false;
-    for (Method k : {Method::kAnalyticIdeal, Method::kAnalyticPassport, Method::kIterative,
-                     Method::kJoint, Method::kJointPassport})
-      if (name == MethodName(k)) {
-        s.methods.push_back(k);
-        found = true;
-      }
-    if (!found)
-      ThrowBadInput("study.method", At(path, m) + ": unknown method '" + name +
-                                        "' (analytic-ideal, analytic-passport, iterative, joint, "
-                                        "joint-passport)");
-  }
+  s.methods = ReadMethods(path, methods);
   if (root["misalignment_pattern"]) {
     const std::string p = root["misalignment_pattern"].as<std::string>();
     if (p != "random" && p != "worst")
@@ -193,61 +260,8 @@ StudySpec ParseStudySpecText(const std::string& text, const std::string& path) {
                                        ": misalignment_pattern is random or worst");
     s.worst_pattern = p == "worst";
   }
-  if (const YAML::Node vary = root["vary"]) {
-    if (!vary.IsMap()) ThrowBadInput("study.schema", At(path, vary) + ": vary must be a mapping");
-    for (const auto& kv : vary) {
-      const std::string axis = kv.first.as<std::string>();
-      if (std::find(kAxisNames.begin(), kAxisNames.end(), axis) == kAxisNames.end()) {
-        std::string list;
-        for (const std::string& a : kAxisNames) list += (list.empty() ? "" : ", ") + a;
-        ThrowBadInput("study.axis",
-                      At(path, kv.first) + ": unknown axis '" + axis + "' (" + list + ")");
-      }
-      std::vector<double> values;
-      if (kv.second.IsSequence()) {
-        for (const YAML::Node& v : kv.second) values.push_back(Number(path, v, axis));
-      } else {
-        values.push_back(Number(path, kv.second, axis));
-      }
-      if (values.empty()) ThrowBadInput("study.schema", At(path, kv.second) + ": empty list");
-      for (size_t i = 0; i < values.size(); ++i)
-        CheckAxisValue(path, kv.second.IsSequence() ? kv.second[i] : kv.second, axis, values[i]);
-      s.axes.push_back(axis);
-      s.axis_values.push_back(values);
-    }
-  }
-  if (const YAML::Node plot = root["plot"]) {
-    if (plot["x"]) s.plot_x = plot["x"].as<std::string>();
-    if (plot["parameters"]) s.plot_parameters = plot["parameters"].as<std::vector<std::string>>();
-    if (plot["metric"]) s.plot_metrics = {plot["metric"].as<std::string>()};
-    if (plot["metrics"]) s.plot_metrics = plot["metrics"].as<std::vector<std::string>>();
-    if (plot["log_x"]) s.plot_log_x = plot["log_x"].as<bool>();
-    if (const YAML::Node ref = plot["reference"]) {
-      s.reference_title = ref["title"] ? ref["title"].as<std::string>() : "reference";
-      if (ref["values"])
-        for (const auto& kv : ref["values"])
-          s.reference[kv.first.as<std::string>()] = Number(path, kv.second, "reference value");
-    }
-    if (!s.plot_x.empty() && std::find(s.axes.begin(), s.axes.end(), s.plot_x) == s.axes.end())
-      ThrowBadInput("study.plot", At(path, plot["x"]) + ": plot x '" + s.plot_x +
-                                      "' is not one of the varied axes");
-    const std::set<std::string> metrics = {"rms",
-                                           "scatter",
-                                           "bias",
-                                           "mean_sigma",
-                                           "z2",
-                                           "failure_rate",
-                                           "convergence_rate",
-                                           "predicted_convergence_rate",
-                                           "mean_iterations",
-                                           "mean_spectral_radius"};
-    for (const std::string& m : s.plot_metrics)
-      if (!metrics.count(m))
-        ThrowBadInput("study.plot", At(path, plot) + ": unknown metric '" + m +
-                                        "' (rms, scatter, bias, mean_sigma, z2, failure_rate, "
-                                        "convergence_rate, predicted_convergence_rate, "
-                                        "mean_iterations, mean_spectral_radius)");
-  }
+  if (const YAML::Node vary = root["vary"]) ReadVary(path, vary, s);
+  if (const YAML::Node plot = root["plot"]) ReadPlot(path, plot, s);
   if (s.plot_x.empty() && !s.axes.empty()) s.plot_x = s.axes.front();
   return s;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -80,6 +81,125 @@ std::string DeviceFirmware::RunPending() {
   return "";
 }
 
+// *IDN?, *RST, *CLS and SYST:*.
+std::optional<std::string> DeviceFirmware::SystemCommand(const std::string& header) {
+  if (header == "*IDN?") {
+    const RigIdentity id = rig_.Identity();
+    return FrameLine("DTGLAB,DTG-STAND-EMU," + id.stand_serial + "," + id.gyro_serial);
+  }
+  if (header == "*RST") {
+    Reset();
+    return FrameLine("OK");
+  }
+  if (header == "*CLS") {
+    errors_.clear();
+    return FrameLine("OK");
+  }
+  if (header == "SYST:ERR?") {
+    if (errors_.empty()) return FrameLine("0,\"No error\"");
+    const std::string e = errors_.front();
+    errors_.pop_front();
+    return FrameLine(e);
+  }
+  if (header == "SYST:TIME?") return FrameLine(Number(rig_.DeviceTime_s()));
+  if (header == "SYST:TIMING?") {
+    const RigTiming t = rig_.Timing();
+    return FrameLine(Number(t.index_step_s) + "," + Number(t.spin_up_s));
+  }
+  return std::nullopt;
+}
+
+// STAND:*: position, lock, motors, moves (pending until *OPC?) and the base.
+std::optional<std::string> DeviceFirmware::StandCommand(const std::string& header,
+                                                        const std::vector<std::string>& args) {
+  if (header == "STAND:POS?") {
+    const PositionCode c = rig_.ReadPositionCode();
+    return FrameLine(std::to_string(c.xi_index) + "," + std::to_string(c.z_index));
+  }
+  if (header == "STAND:LOCK?") return FrameLine(rig_.Locked() ? "1" : "0");
+  if (header == "STAND:MOT?") {
+    if (args.size() != 1 || (Upper(args[0]) != "XI" && Upper(args[0]) != "Z"))
+      return Error(-109, "Missing parameter; STAND:MOT? XI|Z");
+    return FrameLine(
+        MotorStateName(rig_.Motor(Upper(args[0]) == "XI" ? StandAxis::kXi : StandAxis::kZ)));
+  }
+  if (header == "STAND:MOVE") {
+    if (args.size() != 2) return Error(-109, "Missing parameter; STAND:MOVE XI|Z,INDEX");
+    const std::string axis_name = Upper(args[0]);
+    const std::optional<long> index = Integer(args[1]);
+    if ((axis_name != "XI" && axis_name != "Z") || !index)
+      return Error(-104, "Data type error; STAND:MOVE XI|Z,INDEX");
+    const StandAxis axis = axis_name == "XI" ? StandAxis::kXi : StandAxis::kZ;
+    if ((axis == StandAxis::kXi && (*index < kXiIndexMin || *index > kXiIndexMax)) ||
+        (axis == StandAxis::kZ && (*index < 0 || *index >= kZIndexCount)))
+      return Error(-222, "Data out of range; index");
+    const GyroStatus s = rig_.Status();
+    if (axis == StandAxis::kXi && (s.drive_on || s.loop_closed))
+      return Error(-221, "Settings conflict; xi move refused with the drive on or loop closed");
+    const int target = static_cast<int>(*index);
+    pending_ = [this, axis, target] { rig_.DeviceMove(axis, target); };
+    return FrameLine("OK");
+  }
+  if (header == "STAND:BASE" && base_command_) {
+    const std::optional<double> deg = args.size() == 1 ? ParseFiniteDouble(args[0]) : std::nullopt;
+    if (!deg) return Error(-104, "Data type error; STAND:BASE DEG");
+    rig_.SetBaseAzimuth(*deg);
+    return FrameLine("OK");
+  }
+  return std::nullopt;
+}
+
+// GYRO:*: drive (spin-up pending until *OPC?), loop, status.
+std::optional<std::string> DeviceFirmware::GyroCommand(const std::string& header,
+                                                       const std::vector<std::string>& args) {
+  if (header == "GYRO:DRIVE") {
+    const std::string v = args.size() == 1 ? Upper(args[0]) : "";
+    if (v != "ON" && v != "OFF") return Error(-104, "Data type error; GYRO:DRIVE ON|OFF");
+    rig_.DeviceSetDrive(v == "ON");
+    if (v == "ON") pending_ = [this] { rig_.DeviceWaitSpunUp(); };
+    return FrameLine("OK");
+  }
+  if (header == "GYRO:LOOP") {
+    const std::string v = args.size() == 1 ? Upper(args[0]) : "";
+    if (v != "CLOSED" && v != "OPEN") return Error(-104, "Data type error; GYRO:LOOP CLOSED|OPEN");
+    rig_.DeviceSetLoop(v == "CLOSED");
+    return FrameLine("OK");
+  }
+  if (header == "GYRO:STAT?") {
+    const GyroStatus s = rig_.Status();
+    auto b = [](bool v) { return v ? std::string("1") : std::string("0"); };
+    return FrameLine(b(s.drive_on) + "," + b(s.spun_up) + "," + b(s.loop_closed) + "," +
+                     b(s.rotor_at_stop) + "," + b(s.loop_saturated));
+  }
+  return std::nullopt;
+}
+
+// DATA:*: sample rate, next sequence number, sample blocks.
+std::optional<std::string> DeviceFirmware::DataCommand(const std::string& header,
+                                                       const std::vector<std::string>& args) {
+  if (header == "DATA:RATE?") return FrameLine(Number(rig_.SampleRate_hz()));
+  if (header == "DATA:NEXT?") return FrameLine(std::to_string(rig_.NextSeq()));
+  if (header == "DATA:FETCH?") {
+    std::optional<long> first, min_count, max_count;
+    if (args.size() == 3) {
+      first = Integer(args[0]);
+      min_count = Integer(args[1]);
+      max_count = Integer(args[2]);
+    }
+    if (!first || !min_count || !max_count || *first < 0 || *min_count < 0 ||
+        *max_count < *min_count || *max_count > 100000)
+      return Error(-222, "Data out of range; DATA:FETCH? FIRST,MIN,MAX (MAX <= 100000)");
+    // A FIRST far beyond the next sample would have the device produce (and the emulator
+    // simulate) everything up to it before replying: at most one MAX ahead.
+    if (static_cast<std::uint64_t>(*first) > rig_.NextSeq() + 100000)
+      return Error(-222, "Data out of range; DATA:FETCH? FIRST beyond NEXT + 100000");
+    return FrameBlock(EncodeSamples(rig_.Read(static_cast<std::uint64_t>(*first),
+                                              static_cast<std::size_t>(*min_count),
+                                              static_cast<std::size_t>(*max_count))));
+  }
+  return std::nullopt;
+}
+
 std::string DeviceFirmware::Handle(const std::string& raw) {
   std::string line = raw;
   while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
@@ -97,104 +217,11 @@ std::string DeviceFirmware::Handle(const std::string& raw) {
   if (!failure.empty() && header != "SYST:ERR?") return failure;
 
   try {
-    if (header == "*IDN?") {
-      const RigIdentity id = rig_.Identity();
-      return FrameLine("DTGLAB,DTG-STAND-EMU," + id.stand_serial + "," + id.gyro_serial);
-    }
-    if (header == "*RST") {
-      Reset();
-      return FrameLine("OK");
-    }
-    if (header == "*CLS") {
-      errors_.clear();
-      return FrameLine("OK");
-    }
-    if (header == "SYST:ERR?") {
-      if (errors_.empty()) return FrameLine("0,\"No error\"");
-      const std::string e = errors_.front();
-      errors_.pop_front();
-      return FrameLine(e);
-    }
-    if (header == "SYST:TIME?") return FrameLine(Number(rig_.DeviceTime_s()));
-    if (header == "SYST:TIMING?") {
-      const RigTiming t = rig_.Timing();
-      return FrameLine(Number(t.index_step_s) + "," + Number(t.spin_up_s));
-    }
-    if (header == "STAND:POS?") {
-      const PositionCode c = rig_.ReadPositionCode();
-      return FrameLine(std::to_string(c.xi_index) + "," + std::to_string(c.z_index));
-    }
-    if (header == "STAND:LOCK?") return FrameLine(rig_.Locked() ? "1" : "0");
-    if (header == "STAND:MOT?") {
-      if (args.size() != 1 || (Upper(args[0]) != "XI" && Upper(args[0]) != "Z"))
-        return Error(-109, "Missing parameter; STAND:MOT? XI|Z");
-      return FrameLine(
-          MotorStateName(rig_.Motor(Upper(args[0]) == "XI" ? StandAxis::kXi : StandAxis::kZ)));
-    }
-    if (header == "STAND:MOVE") {
-      if (args.size() != 2) return Error(-109, "Missing parameter; STAND:MOVE XI|Z,INDEX");
-      const std::string axis_name = Upper(args[0]);
-      const std::optional<long> index = Integer(args[1]);
-      if ((axis_name != "XI" && axis_name != "Z") || !index)
-        return Error(-104, "Data type error; STAND:MOVE XI|Z,INDEX");
-      const StandAxis axis = axis_name == "XI" ? StandAxis::kXi : StandAxis::kZ;
-      if ((axis == StandAxis::kXi && (*index < kXiIndexMin || *index > kXiIndexMax)) ||
-          (axis == StandAxis::kZ && (*index < 0 || *index >= kZIndexCount)))
-        return Error(-222, "Data out of range; index");
-      const GyroStatus s = rig_.Status();
-      if (axis == StandAxis::kXi && (s.drive_on || s.loop_closed))
-        return Error(-221, "Settings conflict; xi move refused with the drive on or loop closed");
-      const int target = static_cast<int>(*index);
-      pending_ = [this, axis, target] { rig_.DeviceMove(axis, target); };
-      return FrameLine("OK");
-    }
-    if (header == "STAND:BASE" && base_command_) {
-      const std::optional<double> deg =
-          args.size() == 1 ? ParseFiniteDouble(args[0]) : std::nullopt;
-      if (!deg) return Error(-104, "Data type error; STAND:BASE DEG");
-      rig_.SetBaseAzimuth(*deg);
-      return FrameLine("OK");
-    }
-    if (header == "GYRO:DRIVE") {
-      const std::string v = args.size() == 1 ? Upper(args[0]) : "";
-      if (v != "ON" && v != "OFF") return Error(-104, "Data type error; GYRO:DRIVE ON|OFF");
-      rig_.DeviceSetDrive(v == "ON");
-      if (v == "ON") pending_ = [this] { rig_.DeviceWaitSpunUp(); };
-      return FrameLine("OK");
-    }
-    if (header == "GYRO:LOOP") {
-      const std::string v = args.size() == 1 ? Upper(args[0]) : "";
-      if (v != "CLOSED" && v != "OPEN")
-        return Error(-104, "Data type error; GYRO:LOOP CLOSED|OPEN");
-      rig_.DeviceSetLoop(v == "CLOSED");
-      return FrameLine("OK");
-    }
-    if (header == "GYRO:STAT?") {
-      const GyroStatus s = rig_.Status();
-      auto b = [](bool v) { return v ? std::string("1") : std::string("0"); };
-      return FrameLine(b(s.drive_on) + "," + b(s.spun_up) + "," + b(s.loop_closed) + "," +
-                       b(s.rotor_at_stop) + "," + b(s.loop_saturated));
-    }
-    if (header == "DATA:RATE?") return FrameLine(Number(rig_.SampleRate_hz()));
-    if (header == "DATA:NEXT?") return FrameLine(std::to_string(rig_.NextSeq()));
-    if (header == "DATA:FETCH?") {
-      std::optional<long> first, min_count, max_count;
-      if (args.size() == 3) {
-        first = Integer(args[0]);
-        min_count = Integer(args[1]);
-        max_count = Integer(args[2]);
-      }
-      if (!first || !min_count || !max_count || *first < 0 || *min_count < 0 ||
-          *max_count < *min_count || *max_count > 100000)
-        return Error(-222, "Data out of range; DATA:FETCH? FIRST,MIN,MAX (MAX <= 100000)");
-      // A FIRST far beyond the next sample would have the device produce (and the emulator
-      // simulate) everything up to it before replying: at most one MAX ahead.
-      if (static_cast<std::uint64_t>(*first) > rig_.NextSeq() + 100000)
-        return Error(-222, "Data out of range; DATA:FETCH? FIRST beyond NEXT + 100000");
-      return FrameBlock(EncodeSamples(rig_.Read(static_cast<std::uint64_t>(*first),
-                                                static_cast<std::size_t>(*min_count),
-                                                static_cast<std::size_t>(*max_count))));
-    }
+    // Each family of headers in its own function; nullopt: not one of its headers.
+    if (std::optional<std::string> reply = SystemCommand(header)) return *reply;
+    if (std::optional<std::string> reply = StandCommand(header, args)) return *reply;
+    if (std::optional<std::string> reply = GyroCommand(header, args)) return *reply;
+    if (std::optional<std::string> reply = DataCommand(header, args)) return *reply;
   } catch (const dtg::Error& e) {
     return Error(-240, std::string("Hardware error; ") + e.what());
   }

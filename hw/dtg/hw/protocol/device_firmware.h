@@ -10,7 +10,9 @@
 
 #include <deque>
 #include <functional>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "dtg/hw/sim_backend/sim_rig.h"
 
@@ -33,6 +35,14 @@ class DeviceFirmware {
  private:
   std::string Error(int code, const std::string& message);
   std::string RunPending();
+  // Handle's command families: the reply, or nullopt when `header` is not one of theirs.
+  std::optional<std::string> SystemCommand(const std::string& header);
+  std::optional<std::string> StandCommand(const std::string& header,
+                                          const std::vector<std::string>& args);
+  std::optional<std::string> GyroCommand(const std::string& header,
+                                         const std::vector<std::string>& args);
+  std::optional<std::string> DataCommand(const std::string& header,
+                                         const std::vector<std::string>& args);
 
   SimRig& rig_;
   bool base_command_;
