@@ -49,6 +49,7 @@ export -f check_one
 export TIDY=$tidy BUILD_DIR_TIDY=$build_dir
 start=$SECONDS
 rc=0
+# shellcheck disable=SC2016  # $0 is expanded by the inner bash, not here
 printf '%s\0' "${files[@]}" | xargs -0 -n1 -P"${JOBS:-2}" bash -c 'check_one "$0"' || rc=$?
 if [ "$rc" -ne 0 ]; then
   echo "clang_tidy: findings above (${#files[@]} files checked, $((SECONDS - start)) s)" >&2
