@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# clang-tidy (the checks of .clang-tidy) on every library source: src/dtg, estimators and hw .cc
+# clang-tidy (the checks of .clang-tidy) on every library source: src/dtg, src/workflows,
+# estimators and hw .cc
 # files (not the tests, the CLI or the Python module), two at a time. Prints the findings of each
 # file that has any and exits 1; every check is an error (docs/developing.md, section 4).
 #   scripts/clang_tidy.sh                    every library source
@@ -20,7 +21,7 @@ fi
 if [ $# -gt 0 ]; then
   files=("$@")
 else
-  mapfile -t files < <(git ls-files 'src/dtg/*.cc' 'estimators/*.cc' 'hw/*.cc')
+  mapfile -t files < <(git ls-files 'src/dtg/*.cc' 'src/workflows/*.cc' 'estimators/*.cc' 'hw/*.cc')
 fi
 # A source that the compile database does not know would be checked with guessed flags (or not
 # at all): refuse instead, so that no file is silently skipped.
