@@ -7,8 +7,8 @@
 #include "dtg/app/plan_report.h"
 #include "dtg/app/session_run.h"
 #include "dtg/hw/archive/archive.h"
-#include "dtg/stand_time.h"
 #include "dtg/hw/sim_backend/sim_backend.h"
+#include "dtg/stand_time.h"
 #include "support/test_support.h"
 
 namespace dtg::app {

@@ -51,7 +51,7 @@ TEST(OutputClash, AnOutputThatIsAnInputIsRefusedAndTheInputKept) {
   d.Write("site.yaml", "latitude_deg: 55.75\n");
   const std::string m = d.File("m.csv"), pp = d.File("pp.json"), p = d.File("p.yaml");
   const std::string g = d.File("g.yaml"), a = d.File("a.db"), site = d.File("site.yaml");
-  ExpectClash({"solve", m, "--lat", "55.75", "--json", m}, m, "--json", "MEASUREMENTS.csv");
+  ExpectClash({"solve", m, "--lat", "55.75", "--json", m}, m, "--json", "measurements");
   ExpectClash({"solve", m, "--lat", "55.75", "--passport", pp, "--json", pp}, pp, "--json",
               "--passport");
   ExpectClash({"solve", m, "--site", site, "--json", site}, site, "--json", "--site");
@@ -96,11 +96,11 @@ TEST(OutputClash, TheSameFileUnderAnotherNameIsFoundByItsIdentity) {
   ASSERT_EQ(::link(m.c_str(), d.File("hard.csv").c_str()), 0);
   ASSERT_EQ(::symlink(m.c_str(), d.File("soft.csv").c_str()), 0);
   ExpectClash({"solve", m, "--lat", "55.75", "--json", d.File("hard.csv")}, m, "--json",
-              "MEASUREMENTS.csv");
+              "measurements");
   ExpectClash({"solve", m, "--lat", "55.75", "--json", d.File("soft.csv")}, m, "--json",
-              "MEASUREMENTS.csv");
+              "measurements");
   ExpectClash({"solve", d.path() + "/./m.csv", "--lat", "55.75", "--json", m}, m, "--json",
-              "MEASUREMENTS.csv");
+              "measurements");
   // Different files are not a clash.
   EXPECT_EQ(RunDtgcal({"solve", m, "--lat", "55.75", "--json", d.File("r.json")}).exit_code, 0);
 }

@@ -99,9 +99,9 @@ void ProtocolReply(const std::string& in) {
   }
 }
 
-// What a resume reads back from a session's archived text (src/workflows/dtg/app/session_run.cc): the first
-// byte picks the column, the rest is its text: '0' site_json, '1' backend_options_json, '2'
-// plan_yaml.
+// What a resume reads back from a session's archived text (src/workflows/dtg/app/session_run.cc):
+// the first byte picks the column, the rest is its text: '0' site_json, '1' backend_options_json,
+// '2' plan_yaml.
 void SessionMetadata(const std::string& in) {
   if (in.empty()) return;
   hw::SessionRecord s;

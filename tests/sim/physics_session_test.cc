@@ -11,7 +11,7 @@ namespace dtg::sim {
 namespace {
 
 sim::physics::GyroOnStandConfig SessionConfig(const GyroDescription& gyro, const TestPlan& plan,
-                                             const StandPassport& passport) {
+                                              const StandPassport& passport) {
   sim::physics::GyroOnStandConfig c;
   c.gyro = gyro;
   c.site = MakeSite(55.75, 150);

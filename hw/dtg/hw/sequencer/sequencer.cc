@@ -6,8 +6,8 @@
 #include <set>
 #include <sstream>
 
-#include "dtg/hw/hw_error.h"
 #include "dtg/execution_plan.h"
+#include "dtg/hw/hw_error.h"
 #include "dtg/hw/sequencer/steady_state.h"
 
 namespace dtg::hw {

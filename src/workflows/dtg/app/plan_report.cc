@@ -3,10 +3,10 @@
 #include <cmath>
 
 #include <algorithm>
-#include "dtg/stand_time.h"
 #include "dtg/parameters.h"
 #include "dtg/plan_optimize/information.h"
 #include "dtg/sim/row_sigma.h"
+#include "dtg/stand_time.h"
 #include "dtg/units.h"
 
 namespace dtg::app {

@@ -8,8 +8,8 @@
 #include <string>
 
 #include "dtg/calibration.h"
-#include "dtg/stand_time.h"
 #include "dtg/plan.h"
+#include "dtg/stand_time.h"
 #include "dtg/study/plan_design.h"
 
 namespace dtg::app {
@@ -19,8 +19,8 @@ struct PlanReport {
   TestPlan plan;
   CalibrationResult prediction;
   Eigen::Vector2d row_sigma_mA = Eigen::Vector2d::Zero();
-  double duration_s = 0;    // planned stand time from the home position, default rig timing
-  StandTimeSplit time;  // its split (dtg/stand_time.h)
+  double duration_s = 0;  // planned stand time from the home position, default rig timing
+  StandTimeSplit time;    // its split (dtg/stand_time.h)
   // With the passport estimated: the stand model, its parameters' names and 1-sigma (rad; free:
   // alpha/beta/gamma per label, also in prediction.passport_deg; kinematic: the minimal set,
   // nullopt where not determined).

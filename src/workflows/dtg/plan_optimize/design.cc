@@ -107,7 +107,7 @@ TestPlan ToTestPlan(const Design& d, const StandSpace& space, const VisitRules& 
 }
 
 StandTimeSplit StandTime(const Design& d, const StandSpace& space, const VisitRules& rules,
-                             const StandTiming& timing) {
+                         const StandTiming& timing) {
   // The steps of ToTestPlan(d) in its written order, without building the plan's strings (the
   // search times many designs); the same StandTimeOfSteps that PlanStandTime calls.
   std::vector<ExecutionStep> steps;

@@ -8,9 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "dtg/stand_time.h"
-#include "dtg/stand_time.h"
 #include "dtg/plan.h"
+#include "dtg/stand_time.h"
 
 namespace dtg::plan_opt {
 
@@ -71,6 +70,6 @@ TestPlan ToTestPlan(const Design& d, const StandSpace& space, const VisitRules& 
 
 // The stand time of `d` as the sequencer runs ToTestPlan(d): PlanStandTime.
 StandTimeSplit StandTime(const Design& d, const StandSpace& space, const VisitRules& rules,
-                             const StandTiming& timing);
+                         const StandTiming& timing);
 
 }  // namespace dtg::plan_opt

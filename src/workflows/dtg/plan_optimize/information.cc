@@ -8,12 +8,12 @@
 
 #include "dtg/current_model.h"
 #include "dtg/error.h"
-#include "dtg/stand_geometry.h"
 #include "dtg/parameters.h"
 #include "dtg/passport_priors.h"
 #include "dtg/request_checks.h"
 #include "dtg/rotations.h"
 #include "dtg/sim/row_sigma.h"
+#include "dtg/stand_geometry.h"
 #include "dtg/units.h"
 
 namespace dtg::plan_opt {
@@ -130,8 +130,8 @@ std::vector<InformationModel::Visit> InformationModel::VisitsOf(const TestPlan& 
                                         std::to_string(st.base_azimuth_deg) +
                                         " deg is not among the azimuths of the search");
     for (const PlannedPosition& p : st.positions)
-      visits.push_back({static_cast<int>(s), XiIndexOfTheta(p.theta_deg),
-                        ZIndexOfPhi(p.phi_deg), azimuth, p.dwell_s, p.settle_s});
+      visits.push_back({static_cast<int>(s), XiIndexOfTheta(p.theta_deg), ZIndexOfPhi(p.phi_deg),
+                        azimuth, p.dwell_s, p.settle_s});
   }
   return visits;
 }

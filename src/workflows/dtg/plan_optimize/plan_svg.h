@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include "dtg/stand_time.h"
 #include "dtg/plan.h"
+#include "dtg/stand_time.h"
 
 namespace dtg::plan_opt {
 
