@@ -19,10 +19,29 @@ install(TARGETS ${DTG_EXPORTED_LIBRARIES} EXPORT dtgcalTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
 install(TARGETS dtgcal RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# Headers: each library's root holds dtg/...; the four roots merge into include/dtg.
+# Headers: each library's root holds dtg/...; the four roots merge into include/dtg. Only the
+# public ones (Ceres' include/ against internal/): the internal headers below are one library's
+# implementation (its residuals and Jacobian plumbing, line parsers, the simulated worlds, the
+# certificate's HTML and PDF steps), included by its own sources and tests and by no installed
+# header (tests/package/install_test.sh checks that every installed header's dtg/ includes are
+# installed, and that these are not).
+set(DTG_INTERNAL_HEADERS
+  dtg/csv_line.h dtg/yaml_util.h dtg/json_util.h
+  dtg/estimators/joint/current_residual.h dtg/estimators/joint/gyro_block_residual.h
+  dtg/estimators/joint/problem_jacobian.h dtg/estimators/joint/rate_space_fit.h
+  dtg/estimators/joint/start_gls_residual.h dtg/estimators/joint/column_layout.h
+  dtg/hw/protocol/link.h dtg/hw/protocol/line_assembler.h
+  dtg/hw/sim_backend/first_order_world.h dtg/hw/sim_backend/physics_world.h
+  dtg/report/certificate_html.h dtg/report/pdf_print.h dtg/report/passport_used.h
+  dtg/study/study_plots.h)
+set(_dtg_exclude)
+foreach(h ${DTG_INTERNAL_HEADERS})
+  string(REPLACE "." "\\." _h "${h}")
+  list(APPEND _dtg_exclude REGEX "/${_h}$" EXCLUDE)
+endforeach()
 foreach(root src estimators hw src/workflows)
   install(DIRECTORY ${CMAKE_SOURCE_DIR}/${root}/dtg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-          COMPONENT dev FILES_MATCHING PATTERN "*.h")
+          COMPONENT dev FILES_MATCHING PATTERN "*.h" ${_dtg_exclude})
 endforeach()
 
 # Shipped data where FindShippedData looks for it (dtg/app/shipped_data.h), and the docs.
