@@ -91,7 +91,7 @@ TEST(NestedArrowAnalysis, SameBitsForAnyThreadCount) {
   std::mt19937_64 rng(14);
   ArrowPartition part;
   Eigen::MatrixXd D = RandomNestedArrow(260, 2, 1, 3, 2, 3, rng, &part);
-  D.col(part.sub_blocks[0][1].first + 1) = D.col(part.sub_blocks[0][1].first);
+  D.col(part.sub_blocks[0][0].first + 1) = D.col(part.sub_blocks[0][0].first);
   D.col(part.local_columns[258].first + 1) = D.col(part.local_columns[258].first);
   const ceres::CRSMatrix J = ToCrs(D);
   ArrowAnalysisOptions opt;
