@@ -56,8 +56,9 @@ struct ErrorFacts {
   std::vector<Remedy> remedies;
 };
 
-// How a front end words a field reference: the CLI "--lat", "--model kinematic",
-// "--allow-unobservable"; Python "lat_deg", "model='kinematic'", "allow_unobservable=True".
+// How a front end words a field reference: the CLI as the option that fills the field, with its
+// value or as a switch (src/cli/field_flags.cc); Python as the keyword, with its value in Python's
+// syntax (src/python/bind_errors.cc).
 using FieldSpeller = std::function<std::string(const FieldRef& ref)>;
 
 class Error : public std::runtime_error {
