@@ -8,6 +8,14 @@
 
 namespace dtg {
 
+ExecutionStep ExecutionStepAt(const StandVisit& visit, long planned_samples) {
+  ExecutionStep step;
+  static_cast<StandVisit&>(step) = visit;
+  step.code = {XiIndexOfTheta(visit.theta_deg), ZIndexOfPhi(visit.phi_deg)};
+  step.planned_samples = planned_samples;
+  return step;
+}
+
 std::vector<ExecutionStep> OrderPlan(const TestPlan& plan, const PositionCode& from,
                                      double from_base_azimuth_deg) {
   struct Group {
@@ -22,11 +30,7 @@ std::vector<ExecutionStep> OrderPlan(const TestPlan& plan, const PositionCode& f
   }
   std::vector<ExecutionStep> out;
   auto step_of = [&](const PlannedStart& start, const PlannedPosition& p) {
-    ExecutionStep step;
-    static_cast<StandVisit&>(step) = VisitOf(start, p);
-    step.code = {XiIndexOfTheta(p.theta_deg), ZIndexOfPhi(p.phi_deg)};
-    step.planned_samples = std::lround(p.dwell_s * plan.sample_rate_hz);
-    return step;
+    return ExecutionStepAt(VisitOf(start, p), std::lround(p.dwell_s * plan.sample_rate_hz));
   };
   if (plan.keep_order) {  // `order: as-written`: the plan's order is part of its design
     for (const Group& g : groups)

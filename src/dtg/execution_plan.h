@@ -28,6 +28,10 @@ struct ExecutionStep : StandVisit {
   long planned_samples = 0;
 };
 
+// The step of a visit: its target position code from its angles (throws dtg::Error, bad input,
+// when an angle is off the 45 deg grid or out of range) and the samples planned there.
+ExecutionStep ExecutionStepAt(const StandVisit& visit, long planned_samples);
+
 // Throws dtg::Error (bad input) when an angle is off the 45 deg grid or out of range.
 std::vector<ExecutionStep> OrderPlan(const TestPlan& plan, const PositionCode& from,
                                      double from_base_azimuth_deg);

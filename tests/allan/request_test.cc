@@ -9,9 +9,18 @@
 
 #include "dtg/allan/allan_run.h"
 #include "dtg/error.h"
+#include "support/request_errors.h"
 
 namespace dtg::allan {
 namespace {
+
+using test::ExpectField;
+
+// The request `edit` makes of `r`, validated: the error, or a failure when none.
+Error ErrorOf(AllanRequest r, const std::function<void(AllanRequest&)>& edit) {
+  edit(r);
+  return test::ErrorOf([&] { r.Validate(); });
+}
 
 AllanRequest FileRequest() {
   AllanRequest r;
@@ -24,25 +33,6 @@ AllanRequest SeriesRequest() {
   r.series = SampleSeries{{1.0, 2.0, 3.0}, {4.0, 5.0, 6.0}};
   r.rate_hz = 100.0;
   return r;
-}
-
-Error ErrorOf(AllanRequest r, const std::function<void(AllanRequest&)>& edit) {
-  edit(r);
-  try {
-    r.Validate();
-  } catch (const Error& e) {
-    return e;
-  }
-  ADD_FAILURE() << "accepted";
-  return Error(ErrorKind::kBadInput, "", "");
-}
-
-void ExpectField(const Error& e, const std::string& id, const std::string& field) {
-  EXPECT_EQ(e.kind(), ErrorKind::kBadInput) << e.what();
-  EXPECT_EQ(e.id(), id) << e.what();
-  EXPECT_EQ(e.facts().field, field) << e.what();
-  EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-  EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << e.what();
 }
 
 TEST(AllanRequest, GoodRequestsPass) {

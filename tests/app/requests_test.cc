@@ -15,30 +15,14 @@
 #include "dtg/app/session_list.h"
 #include "dtg/app/session_run.h"
 #include "dtg/error.h"
+#include "support/request_errors.h"
 #include "support/test_support.h"
 
 namespace dtg::app {
 namespace {
 
-// The error `check` throws; a failure when it throws none.
-Error ErrorOf(const std::function<void()>& check) {
-  try {
-    check();
-  } catch (const Error& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no error";
-  return Error(ErrorKind::kBadInput, "", "");
-}
-
-// Bad input with `id` about `field`, whose neutral message names the field.
-void ExpectField(const Error& e, const std::string& id, const std::string& field) {
-  EXPECT_EQ(e.kind(), ErrorKind::kBadInput) << e.what();
-  EXPECT_EQ(e.id(), id) << e.what();
-  EXPECT_EQ(e.facts().field, field) << e.what();
-  EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-  EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << e.what();
-}
+using test::ErrorOf;
+using test::ExpectField;
 
 SessionExportRequest GoodExport(const test::ScratchDir& dir) {
   SessionExportRequest r;

@@ -16,6 +16,7 @@
 #include "dtg/hw/sim_backend/first_order_world.h"
 #include "dtg/hw/sim_backend/sim_backend.h"
 #include "dtg/hw/sim_backend/sim_rig.h"
+#include "support/request_errors.h"
 
 namespace dtg::hw {
 namespace {
@@ -25,22 +26,13 @@ template <typename Options>
 Error ErrorOf(const std::function<void(Options&)>& edit) {
   Options o;
   edit(o);
-  try {
-    o.Validate();
-  } catch (const Error& e) {
-    return e;
-  }
-  ADD_FAILURE() << "accepted";
-  return Error(ErrorKind::kBadInput, "", "");
+  return test::ErrorOf([&] { o.Validate(); });
 }
 
+// As test::ExpectField, and the message starts with the field.
 void ExpectField(const Error& e, const std::string& id, const std::string& field) {
-  EXPECT_EQ(e.kind(), ErrorKind::kBadInput) << e.what();
-  EXPECT_EQ(e.id(), id) << e.what();
-  EXPECT_EQ(e.facts().field, field) << e.what();
-  const std::string what = e.what();
-  EXPECT_EQ(what.rfind(field, 0), 0u) << what;  // the message starts with the field
-  EXPECT_EQ(what.find("--"), std::string::npos) << what;
+  test::ExpectField(e, id, field);
+  EXPECT_EQ(std::string(e.what()).rfind(field, 0), 0u) << e.what();
 }
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();

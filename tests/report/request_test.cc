@@ -10,28 +10,14 @@
 #include "dtg/error.h"
 #include "dtg/report/history.h"
 #include "dtg/report/report_writer.h"
+#include "support/request_errors.h"
 #include "support/test_support.h"
 
 namespace dtg::report {
 namespace {
 
-Error ErrorOf(const std::function<void()>& check) {
-  try {
-    check();
-  } catch (const Error& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no error";
-  return Error(ErrorKind::kBadInput, "", "");
-}
-
-void ExpectField(const Error& e, const std::string& id, const std::string& field) {
-  EXPECT_EQ(e.kind(), ErrorKind::kBadInput) << e.what();
-  EXPECT_EQ(e.id(), id) << e.what();
-  EXPECT_EQ(e.facts().field, field) << e.what();
-  EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-  EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << e.what();
-}
+using test::ErrorOf;
+using test::ExpectField;
 
 ReportRequest GoodReport(const test::ScratchDir& dir) {
   ReportRequest r;

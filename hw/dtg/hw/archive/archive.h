@@ -36,6 +36,7 @@
 #include "dtg/hw/archive/process_identity.h"
 #include "dtg/hw/archive/sqlite_db.h"
 #include "dtg/hw/gyro_electronics.h"
+#include "dtg/stand_visit.h"
 
 namespace dtg::hw {
 
@@ -60,13 +61,10 @@ struct SessionRecord {
   double actual_duration_s = 0.0;  // device time spent, summed over every run of the session
 };
 
-struct PositionRecord {
+// A planned visit as stored (start_id: the plan's start), with its row id and execution order.
+struct PositionRecord : StandVisit {
   std::int64_t id = 0;
-  int seq = 0;           // execution order, 0-based
-  std::string start_id;  // the plan's start
-  std::string label;
-  double theta_deg = 0.0, phi_deg = 0.0, base_azimuth_deg = 0.0;
-  double dwell_s = 0.0, settle_s = 0.0;
+  int seq = 0;  // execution order, 0-based
   std::int64_t planned_samples = 0;
 };
 

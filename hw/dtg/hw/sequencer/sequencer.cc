@@ -21,20 +21,6 @@ bool SameStartOpposite(const PositionRecord& a, const PositionRecord& b) {
   return std::abs(d - 180.0) < 1e-9;
 }
 
-ExecutionStep StepOf(const PositionRecord& p) {
-  ExecutionStep s;
-  s.start_id = p.start_id;
-  s.label = p.label;
-  s.theta_deg = p.theta_deg;
-  s.phi_deg = p.phi_deg;
-  s.base_azimuth_deg = p.base_azimuth_deg;
-  s.dwell_s = p.dwell_s;
-  s.settle_s = p.settle_s;
-  s.code = {XiIndexOfTheta(p.theta_deg), ZIndexOfPhi(p.phi_deg)};
-  s.planned_samples = p.planned_samples;
-  return s;
-}
-
 }  // namespace
 
 void SequencerOptions::Validate() const {
@@ -124,7 +110,7 @@ SequencerReport Sequencer::Run() {
   }
 
   std::vector<ExecutionStep> steps;
-  for (const PositionRecord& p : run) steps.push_back(StepOf(p));
+  for (const PositionRecord& p : run) steps.push_back(ExecutionStepAt(p, p.planned_samples));
   archive_.SetSessionState(session_id_, "running");
   LogEvent("run", "measuring " + std::to_string(run.size()) + " of " +
                       std::to_string(positions.size()) + " position(s)");
@@ -156,7 +142,7 @@ SequencerReport Sequencer::Run() {
           base_deg = p.base_azimuth_deg;
           if (StopRequested()) break;  // asked while the operator turned the base
         }
-        guard_.MoveTo(StepOf(p).code);
+        guard_.MoveTo(ExecutionStepAt(p, p.planned_samples).code);
         if (turn_on.empty()) {
           Report("spinning up", 0.0);
           guard_.SpinUp();

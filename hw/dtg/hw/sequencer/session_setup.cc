@@ -15,14 +15,8 @@ std::int64_t CreatePlannedSession(Archive& archive, SessionRecord session, const
   std::vector<PositionRecord> records;
   for (std::size_t i = 0; i < steps.size(); ++i) {
     PositionRecord r;
+    static_cast<StandVisit&>(r) = steps[i];
     r.seq = static_cast<int>(i);
-    r.start_id = steps[i].start_id;
-    r.label = steps[i].label;
-    r.theta_deg = steps[i].theta_deg;
-    r.phi_deg = steps[i].phi_deg;
-    r.base_azimuth_deg = steps[i].base_azimuth_deg;
-    r.dwell_s = steps[i].dwell_s;
-    r.settle_s = steps[i].settle_s;
     r.planned_samples = steps[i].planned_samples;
     records.push_back(r);
   }
