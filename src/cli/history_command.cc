@@ -38,14 +38,10 @@ std::string RepeatabilityText(const report::Repeatability& r) {
   return out;
 }
 
-std::string Cell(const nlohmann::json& params, const char* name) {
-  if (!params.contains(name) || !params[name].contains("value") ||
-      !params[name]["value"].is_number())
-    return fmt::format(" {:>20}", "-");
-  const double v = params[name]["value"].get<double>();
-  const nlohmann::json& s = params[name].value("sigma", nlohmann::json());
-  return s.is_number() ? fmt::format(" {:>10.4f} +-{:<8.2g}", v, s.get<double>())
-                       : fmt::format(" {:>10.4f} {:<9}", v, "");
+std::string Cell(const Estimate* e) {
+  if (!e) return fmt::format(" {:>20}", "-");
+  return e->sigma ? fmt::format(" {:>10.4f} +-{:<8.2g}", e->value, *e->sigma)
+                  : fmt::format(" {:>10.4f} {:<9}", e->value, "");
 }
 
 int RunHistory(const report::HistoryRequest& r) {
@@ -59,7 +55,7 @@ int RunHistory(const report::HistoryRequest& r) {
   for (const report::HistoryEntry& e : h.entries) {
     out +=
         fmt::format("{:<7} {:<20} {:<32} {:<9}", e.result_id, e.created_utc, e.session, e.method);
-    for (const ParameterInfo& p : kGyroParameterTable) out += Cell(e.parameters, p.name);
+    for (const ParameterInfo& p : kGyroParameterTable) out += Cell(e.parameters.Find(p));
     // A result stored by --accept-inconsistent is not a calibration: flagged on every line.
     out += fmt::format(" {:>12} {}\n",
                        !e.consistent   ? "untested"

@@ -46,7 +46,7 @@ std::string PlanTable(const app::PlanRequest& request, const app::PlanOutcome& o
   for (const ParameterInfo& info : kGyroParameterTable) {
     const char* name = info.name;
     const auto& p0 = reports.front().prediction.gyros.front().parameters;
-    if (!p0.count(name) || !p0.at(name).fitted) continue;
+    if (!p0.contains(name) || !p0.at(name).fitted) continue;
     out += fmt::format("{:<18}", name);
     for (const PlanReport& r : reports)
       out += " " + Cell(r.prediction.gyros.front().parameters.at(name));

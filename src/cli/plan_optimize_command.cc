@@ -77,11 +77,10 @@ std::string ResultTable(const app::PlanOptimizeOutcome& o) {
   const auto& po = report.optimized.prediction.gyros.front().parameters;
   const auto& pr = report.reference.prediction.gyros.front().parameters;
   for (const std::string& name : out.names) {
-    const auto a = pr.find(name), b = po.find(name);
-    if (a == pr.end() || b == po.end() || !a->second.sigma || !b->second.sigma) continue;
-    t += fmt::format("{:<10} {:>14.6g} {:>14.6g} {:>9.3f}  {}\n", name, *a->second.sigma,
-                     *b->second.sigma, *b->second.sigma / *a->second.sigma,
-                     FindGyroParameter(name)->unit);
+    const Estimate *a = pr.Find(name), *b = po.Find(name);
+    if (!a || !b || !a->sigma || !b->sigma) continue;
+    t += fmt::format("{:<10} {:>14.6g} {:>14.6g} {:>9.3f}  {}\n", name, *a->sigma, *b->sigma,
+                     *b->sigma / *a->sigma, FindGyroParameter(name)->unit);
   }
   t += fmt::format("{:<10} {:>14.0f} {:>14.0f}  s\n", "stand time", report.reference.duration_s,
                    report.optimized.duration_s);

@@ -4,14 +4,27 @@
 #include <Eigen/Core>
 #include <array>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "dtg/dtg_model.h"
+#include "dtg/method.h"
+#include "dtg/parameters.h"
+#include "dtg/site.h"
 
 namespace dtg {
+
+// The standard uncertainty of one estimate by source (dtg/estimators/uncertainty_budget.h), in
+// the estimate's unit. noise (sigma_J of the samples), lock (the stand's lock repeatability),
+// drift (the turn-on drift's random walk) and stand (the passport's covariance) add in
+// quadrature to sigma; measurement is the fit's own (the quadrature sum of the first three).
+// A line is absent where the sources were not separated.
+struct UncertaintyBudget {
+  std::optional<double> noise, lock, drift, stand, measurement;
+  bool empty() const { return !noise && !lock && !drift && !stand && !measurement; }
+};
 
 struct Estimate {
   double value = 0.0;
@@ -21,19 +34,51 @@ struct Estimate {
   // (every noise level known). The expanded uncertainty at 95 % is CoverageFactor(0.95, dof) sigma.
   std::optional<double> dof;
   std::optional<double> k95;  // coverage factor t_0.975(dof): U95 = k95 sigma
-  // The standard uncertainty by source (dtg/estimators/uncertainty_budget.h): the lines "noise"
-  // (sigma_J of the samples), "lock" (the stand's lock repeatability), "drift" (the turn-on
-  // drift's random walk) and "stand" (the passport's covariance), which add in quadrature to
-  // sigma, and "measurement", the fit's own (the quadrature sum of the first three).
-  std::map<std::string, double> budget;
+  UncertaintyBudget budget;
 };
 
 // The unit of a gyro or start-drift parameter named as in dtg/parameters.h.
 const char* UnitOfParameter(const std::string& name);
 
+// One gyro's estimates indexed by the parameter table (dtg/parameters.h): one slot per row of
+// kGyroParameterTable, empty where the method does not estimate that parameter. Iteration gives
+// the present entries in the table's (the contract's) order.
+class ParameterEstimates {
+ public:
+  struct Entry {
+    const ParameterInfo& info;
+    Estimate& estimate;
+  };
+  struct ConstEntry {
+    const ParameterInfo& info;
+    const Estimate& estimate;
+  };
+
+  // The slot of a table row, created empty-valued when absent.
+  Estimate& operator[](const ParameterInfo& p);
+  // By contract name; a name outside the table is a programming error (std::out_of_range).
+  Estimate& operator[](std::string_view name);
+  // nullptr: absent, or no such parameter.
+  const Estimate* Find(const ParameterInfo& p) const;
+  const Estimate* Find(std::string_view name) const;
+  Estimate* Find(const ParameterInfo& p);
+  Estimate* Find(std::string_view name);
+  // The present estimate; std::out_of_range when absent.
+  const Estimate& at(std::string_view name) const;
+  bool contains(std::string_view name) const { return Find(name) != nullptr; }
+  std::size_t size() const;
+  bool empty() const { return size() == 0; }
+
+  std::vector<Entry> Entries();
+  std::vector<ConstEntry> Entries() const;
+
+ private:
+  std::array<std::optional<Estimate>, kGyroParameterCount> slots_;
+};
+
 struct GyroCalibration {
   std::string id = "gyro";
-  std::map<std::string, Estimate> parameters;                  // names of kGyroParameterTable
+  ParameterEstimates parameters;
   std::map<std::string, std::array<Estimate, 2>> drift_deg_h;  // start -> (w0x, w0y)
   // Covariance of the fitted parameters (dtg/estimators/uncertainty_budget.h), labelled "Kx", ...,
   // "w0x[s1]" in the order of dtg/estimators/fitted_outputs.h, each entry in the product of its
@@ -76,8 +121,75 @@ struct RowResidual {
   }
 };
 
+// The site the Earth rate and g came from, as the fit used it (a wrong latitude is a wrong
+// calibration): the record the result states, not a recomputation.
+struct ResultSite {
+  double latitude_deg = 0.0, height_m = 0.0, g_mps2 = 0.0;
+  std::string g_source;  // "site file" or "WGS84 normal gravity"
+  double earth_rate_horizontal_deg_h = 0.0, earth_rate_vertical_deg_h = 0.0;
+};
+ResultSite ResultSiteOf(const Site& site);
+
+// How the method computed its answer; each figure is present where the method has it.
+struct FitDetails {
+  std::optional<int> opposite_pairs;          // analytic: pairs of opposite positions used
+  std::optional<int> iterations;              // iterative, joint
+  std::optional<double> spectral_radius;      // iterative: of its iteration matrix
+  std::string linear_solver, termination;     // joint: Ceres' words
+  std::optional<double> noise_level_mA;       // joint without sigmas: the estimated level
+  std::string gauge;                          // joint with estimated angles: "priors", ...
+  std::optional<int> walk_covariance_starts;  // joint: starts with a walk covariance
+  std::string loss;                           // joint: "huber", "cauchy"; "": none
+};
+
+// The stand passport a fit used (dtg/passport.h): a file, or a version stored in an archive.
+struct PassportReference {
+  std::string file;  // or
+  std::string archive, stand;
+  std::optional<int> version;
+};
+
+// Where the data came from, stated by the workflow that ran the fit.
+struct ResultProvenance {
+  std::string session;                        // certify: the archived session
+  std::optional<PassportReference> passport;  // absent: the ideal stand
+  std::string archive;                        // the archive the rows came from
+  std::vector<std::string> sessions;          // solve --archive: the sessions pooled
+};
+
+// How the noise levels were obtained and which parts of the uncertainty were propagated.
+struct PooledNoiseNote {
+  std::string gyro;
+  int axis = 0;  // 0: x, 1: y
+  int rows = 0;
+  double dof = 0.0, bartlett_p = 1.0;
+  bool pooled = false;
+};
+struct StandUncertaintyNote {
+  std::string passport;    // the stand the angles' uncertainty came from
+  std::string covariance;  // "full" or "diagonal (passport sigmas)"
+  int angles = 0;          // angles with an uncertainty
+};
+struct BudgetNote {
+  std::string not_computed;  // why the budget lines are missing; empty: computed
+  std::string method;        // closed form or central differences
+  int rows = 0;
+  double closure = 0.0;  // of the propagation against the method's sigmas
+};
+struct NoiseNotes {
+  std::vector<PooledNoiseNote> estimated_sigmas;
+  std::optional<double> drift_walk_deg_h_rth;
+  std::string analysis;  // the residual analysis' note
+  std::optional<StandUncertaintyNote> stand;
+  std::optional<BudgetNote> budget;
+  bool empty() const {
+    return estimated_sigmas.empty() && !drift_walk_deg_h_rth && analysis.empty() && !stand &&
+           !budget;
+  }
+};
+
 struct CalibrationResult {
-  std::string method;  // analytic, iterative, joint
+  Method method = Method::kAnalytic;
   std::vector<GyroCalibration> gyros;
   // Estimated angles (deg) per position; absent when the angles were held.
   std::optional<std::map<std::string, std::array<Estimate, 3>>> passport_deg;
@@ -96,16 +208,15 @@ struct CalibrationResult {
   std::string consistency_test;
   std::vector<RowResidual> rows;
   std::string culprit;  // the most likely culprit row, or why none can be named
-  nlohmann::ordered_json noise = nlohmann::ordered_json::object();  // pooling, walk, lock terms
+  NoiseNotes noise;
   int rank = 0;
   int parameter_count = 0;
   std::vector<UnobservableDirection> unobservable;
-  nlohmann::ordered_json method_details = nlohmann::ordered_json::object();  // e.g. iterations
-  nlohmann::ordered_json site = nlohmann::ordered_json::object();
+  FitDetails details;
+  ResultProvenance provenance;
+  std::optional<ResultSite> site;
 };
 
-nlohmann::ordered_json ToJson(const CalibrationResult& r);
-void WriteCalibrationJson(const std::string& path, const CalibrationResult& r);
 // The human-readable table for standard output.
 std::string FormatCalibrationTable(const CalibrationResult& r);
 // Its parts: the per-row residual table (all rows up to 16, else the 8 largest) and the

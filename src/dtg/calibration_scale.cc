@@ -1,10 +1,36 @@
 #include "dtg/calibration_scale.h"
 
+#include <cmath>
+
+#include "dtg/calibration_json.h"
 #include "dtg/dtg_model.h"
 #include "dtg/error.h"
-#include "dtg/json_util.h"
 
 namespace dtg {
+
+Eigen::Matrix2d ScaleMatrixOf(const CalibrationResult& r, const std::string& source,
+                              const std::string& gyro_id) {
+  const GyroCalibration* gyro = nullptr;
+  std::string ids;
+  for (const GyroCalibration& g : r.gyros) {
+    ids += (ids.empty() ? "" : ", ") + g.id;
+    if (!gyro_id.empty() && g.id == gyro_id) gyro = &g;
+  }
+  if (!gyro) {
+    if (r.gyros.size() != 1)
+      ThrowBadInput("calibration.gyro", source + ": the result holds several gyros (" + ids +
+                                            ") and none is '" + gyro_id + "'");
+    gyro = &r.gyros.front();
+  }
+  for (const ParameterInfo& info : kGyroParameterTable)
+    if (info.block == Block::kScale && !gyro->parameters.Find(info))
+      ThrowBadInput("calibration.parameter",
+                    source + ": gyro parameter " + info.name + " is missing");
+  const Eigen::Matrix2d K = gyro->Values().K();
+  if (!(std::abs(K.determinant()) > 0))
+    ThrowBadInput("calibration.parameter", source + ": the scale-factor matrix K is singular");
+  return K;
+}
 
 Eigen::Matrix2d ScaleMatrixFromCalibration(const nlohmann::json& j, const std::string& source,
                                            const std::string& gyro_id) {
@@ -14,37 +40,7 @@ Eigen::Matrix2d ScaleMatrixFromCalibration(const nlohmann::json& j, const std::s
   const auto gyros = j.find("gyros");
   if (gyros == j.end() || !gyros->is_array() || gyros->empty())
     ThrowBadInput("calibration.format", source + ": no `gyros` in the result");
-  const nlohmann::json* gyro = nullptr;
-  std::string ids;
-  for (const nlohmann::json& g : *gyros) {
-    const std::string id = g.is_object() && g.contains("id") && g["id"].is_string()
-                               ? g["id"].get<std::string>()
-                               : std::string();
-    ids += (ids.empty() ? "" : ", ") + id;
-    if (!gyro_id.empty() && id == gyro_id) gyro = &g;
-  }
-  if (!gyro) {
-    if (gyros->size() != 1)
-      ThrowBadInput("calibration.gyro", source + ": the result holds several gyros (" + ids +
-                                            ") and none is '" + gyro_id + "'");
-    gyro = &gyros->front();
-  }
-  const auto params = gyro->find("parameters");
-  if (params == gyro->end() || !params->is_object())
-    ThrowBadInput("calibration.format", source + ": gyro without `parameters`");
-  GyroParameters p;
-  for (const ParameterInfo& info : kGyroParameterTable) {
-    if (info.block != Block::kScale) continue;
-    const auto e = params->find(info.name);
-    if (e == params->end() || !e->is_object())
-      ThrowBadInput("calibration.parameter",
-                    source + ": gyro parameter " + info.name + " is missing");
-    p.Value(info) = JsonNumber(*e, "value", source + ": " + info.name, "calibration.parameter");
-  }
-  const Eigen::Matrix2d K = p.K();
-  if (!(std::abs(K.determinant()) > 0))
-    ThrowBadInput("calibration.parameter", source + ": the scale-factor matrix K is singular");
-  return K;
+  return ScaleMatrixOf(CalibrationFromJson(j, source), source, gyro_id);
 }
 
 }  // namespace dtg

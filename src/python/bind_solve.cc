@@ -7,7 +7,7 @@
 #include "bindings.h"
 #include "convert.h"
 #include "dtg/app/solve.h"
-#include "dtg/calibration.h"
+#include "dtg/calibration_json.h"
 #include "inputs.h"
 #include "keywords.h"
 

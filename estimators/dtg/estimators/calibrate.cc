@@ -16,24 +16,6 @@
 
 namespace dtg {
 
-const char* MethodName(Method method) {
-  switch (method) {
-    case Method::kAnalytic:
-      return "analytic";
-    case Method::kIterative:
-      return "iterative";
-    case Method::kJoint:
-      return "joint";
-  }
-  return "analytic";
-}
-
-std::optional<Method> MethodFromName(std::string_view name) {
-  for (Method m : {Method::kAnalytic, Method::kIterative, Method::kJoint})
-    if (name == MethodName(m)) return m;
-  return std::nullopt;
-}
-
 void CalibrationOptions::Validate() const {
   CheckInRange("request.drift_walk_deg_h_rth", "drift_walk_deg_h_rth", drift_walk_deg_h_rth,
                kDriftWalkRange_deg_h_rth, "deg/h/rt(h)");
@@ -99,23 +81,13 @@ MeasurementSet FirstPassRows(const MeasurementSet& set) {
 }
 
 // What the noise model was, for the result's "noise" object.
-nlohmann::ordered_json NoiseJson(const NoisePooling& pooling, const CalibrationOptions& o) {
-  nlohmann::ordered_json j = nlohmann::ordered_json::object();
-  if (pooling.AnyEstimated()) {
-    j["estimated_sigmas"] = nlohmann::ordered_json::array();
-    for (const PooledNoise& g : pooling.groups) {
-      nlohmann::ordered_json e;
-      e["gyro"] = g.gyro;
-      e["axis"] = g.axis ? "y" : "x";
-      e["rows"] = g.rows;
-      e["dof"] = g.dof;
-      e["bartlett_p"] = g.bartlett_p;
-      e["pooled"] = g.pooled;
-      j["estimated_sigmas"].push_back(e);
-    }
-  }
-  if (o.drift_walk_deg_h_rth > 0) j["drift_walk_deg_h_rth"] = o.drift_walk_deg_h_rth;
-  return j;
+NoiseNotes NoiseNotesOf(const NoisePooling& pooling, const CalibrationOptions& o) {
+  NoiseNotes n;
+  if (pooling.AnyEstimated())
+    for (const PooledNoise& g : pooling.groups)
+      n.estimated_sigmas.push_back({g.gyro, g.axis, g.rows, g.dof, g.bartlett_p, g.pooled});
+  if (o.drift_walk_deg_h_rth > 0) n.drift_walk_deg_h_rth = o.drift_walk_deg_h_rth;
+  return n;
 }
 
 }  // namespace
@@ -163,7 +135,7 @@ CalibrationResult Calibrate(const MeasurementSet& set, const StandPassport& pass
     add_stand();
     return result;
   }
-  result.noise = NoiseJson(pooling, options);
+  result.noise = NoiseNotesOf(pooling, options);
   ResidualAnalysisInput in;
   in.effective = &effective;
   in.raw = &set;
@@ -180,7 +152,7 @@ CalibrationResult Calibrate(const MeasurementSet& set, const StandPassport& pass
   }
   in.common_noise_dof = pooling.common_dof;
   const ResidualAnalysis analysis = AnalyseResiduals(in);
-  if (analysis.walk_applied) result.noise["drift_walk_deg_h_rth"] = options.drift_walk_deg_h_rth;
+  if (analysis.walk_applied) result.noise.drift_walk_deg_h_rth = options.drift_walk_deg_h_rth;
   ApplyConsistencyGate(analysis, set.source, options.gate, &result);
   add_stand();
   // Budget lines and the covariance (uncertainty_budget.h): the final solve as a function of the

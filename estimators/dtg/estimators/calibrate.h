@@ -19,16 +19,11 @@
 #include "dtg/estimators/joint/joint_estimator.h"
 #include "dtg/estimators/seed/seed_solvers.h"
 #include "dtg/measurements.h"
+#include "dtg/method.h"
 #include "dtg/passport.h"
 #include "dtg/site.h"
 
 namespace dtg {
-
-enum class Method { kAnalytic, kIterative, kJoint };
-
-// The contract's method names: "analytic", "iterative", "joint".
-const char* MethodName(Method method);
-std::optional<Method> MethodFromName(std::string_view name);
 
 struct CalibrationOptions {
   Method method = Method::kAnalytic;

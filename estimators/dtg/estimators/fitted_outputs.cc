@@ -7,9 +7,8 @@ std::vector<FittedOutput> FittedOutputs(CalibrationResult* r) {
   for (size_t gi = 0; gi < r->gyros.size(); ++gi) {
     GyroCalibration& g = r->gyros[gi];
     for (const ParameterInfo& info : kGyroParameterTable) {
-      const auto it = g.parameters.find(info.name);
-      if (it != g.parameters.end() && it->second.fitted)
-        out.push_back({static_cast<int>(gi), info.name, &it->second});
+      Estimate* e = g.parameters.Find(info);
+      if (e && e->fitted) out.push_back({static_cast<int>(gi), info.name, e});
     }
     for (auto& [start, w0] : g.drift_deg_h)
       for (const ParameterInfo& info : kStartDriftTable)
@@ -23,8 +22,8 @@ std::vector<double> FittedValues(const CalibrationResult& r) {
   std::vector<double> v;  // the order of FittedOutputs, without a copy of the result
   for (const GyroCalibration& g : r.gyros) {
     for (const ParameterInfo& info : kGyroParameterTable) {
-      const auto it = g.parameters.find(info.name);
-      if (it != g.parameters.end() && it->second.fitted) v.push_back(it->second.value);
+      const Estimate* e = g.parameters.Find(info);
+      if (e && e->fitted) v.push_back(e->value);
     }
     for (const auto& [start, w0] : g.drift_deg_h)
       for (const ParameterInfo& info : kStartDriftTable) v.push_back(w0[info.index].value);

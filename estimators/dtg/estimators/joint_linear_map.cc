@@ -24,8 +24,8 @@ std::optional<Eigen::MatrixXd> JointLinearMap(const MeasurementSet& set,
   for (const GyroCalibration& g : result.gyros) {
     gyros[g.id] = &g;
     for (const ParameterInfo& info : kGyroParameterTable) {
-      const auto it = g.parameters.find(info.name);
-      if (it != g.parameters.end() && it->second.fitted) param_col[{g.id, info.name}] = n_par++;
+      const Estimate* e = g.parameters.Find(info);
+      if (e && e->fitted) param_col[{g.id, info.name}] = n_par++;
     }
     for (const auto& [start, w0] : g.drift_deg_h) {
       w0_col[{g.id, start}] = n_par;

@@ -65,8 +65,8 @@ Eigen::MatrixXd AddStandUncertainty(
     if (!e.sigma) continue;
     const double u_stand = std::sqrt(std::max(var(i), 0.0));
     const double u_meas = *e.sigma;
-    e.budget["measurement"] = u_meas;
-    e.budget["stand"] = u_stand;
+    e.budget.measurement = u_meas;
+    e.budget.stand = u_stand;
     e.sigma = std::hypot(u_meas, u_stand);
     if (e.dof && u_meas > 0.0) {
       // Welch-Satterthwaite (GUM G.4) with the stand term's degrees of freedom infinite.
@@ -75,10 +75,9 @@ Eigen::MatrixXd AddStandUncertainty(
     }
     if (e.k95) e.k95 = CoverageFactor(0.95, e.dof ? *e.dof : INFINITY);
   }
-  result->noise["stand"] = {
-      {"passport", passport.stand},
-      {"covariance", passport.HasCovariance() ? "full" : "diagonal (passport sigmas)"},
-      {"angles", n_uncertain}};
+  result->noise.stand = StandUncertaintyNote{
+      passport.stand, passport.HasCovariance() ? "full" : "diagonal (passport sigmas)",
+      n_uncertain};
   return cov;
 }
 

@@ -43,6 +43,13 @@ Eigen::MatrixXd WalkCovariance(const BudgetInput& in) {
   return C;
 }
 
+// The budget's note when its lines are missing, with the reason.
+BudgetNote NotComputed(const std::string& why) {
+  BudgetNote note;
+  note.not_computed = why;
+  return note;
+}
+
 }  // namespace
 
 void AddUncertaintyBudget(const std::function<CalibrationResult(const MeasurementSet&)>& solve,
@@ -51,8 +58,8 @@ void AddUncertaintyBudget(const std::function<CalibrationResult(const Measuremen
   const int n_rows = static_cast<int>(eff.rows.size());
   if (n_rows == 0 || in.noise_rows->rows.size() != eff.rows.size()) return;
   if (n_rows > in.max_rows) {
-    result->noise["budget"] = fmt::format(
-        "not computed: {} rows (above {}, at two re-solves per current)", n_rows, in.max_rows);
+    result->noise.budget = NotComputed(fmt::format(
+        "not computed: {} rows (above {}, at two re-solves per current)", n_rows, in.max_rows));
     return;
   }
   std::vector<FittedOutput> out = FittedOutputs(result);
@@ -89,9 +96,9 @@ void AddUncertaintyBudget(const std::function<CalibrationResult(const Measuremen
   }
   if (in.linear_map && !closed && n_rows > kMaxJointBudgetRows) {
     // No closed form (an unobservable direction): the differences would be Ceres solves.
-    result->noise["budget"] = fmt::format(
+    result->noise.budget = NotComputed(fmt::format(
         "not computed: no closed form and {} rows (above {} for differences of the joint fit)",
-        n_rows, kMaxJointBudgetRows);
+        n_rows, kMaxJointBudgetRows));
     return;
   }
   Eigen::MatrixXd D(n_out, n_in);
@@ -112,7 +119,7 @@ void AddUncertaintyBudget(const std::function<CalibrationResult(const Measuremen
           for (int k = 0; k < n_out; ++k) D(k, 2 * i + a) = (vp[k] - vm[k]) / (2.0 * h);
         }
     } catch (const Error&) {
-      result->noise["budget"] = "not computed: a re-solve with moved currents failed";
+      result->noise.budget = NotComputed("not computed: a re-solve with moved currents failed");
       return;
     }
 
@@ -125,8 +132,7 @@ void AddUncertaintyBudget(const std::function<CalibrationResult(const Measuremen
   // The method's own (measurement) sigma of each estimate.
   auto method_u = [&](int k) {
     const Estimate& e = *out[k].estimate;
-    const auto m = e.budget.find("measurement");
-    if (m != e.budget.end()) return m->second;
+    if (e.budget.measurement) return *e.budget.measurement;
     if (in.stand_in_method) return std::sqrt(std::max(Sq(*e.sigma) - M_stand(k, k), 0.0));
     return *e.sigma;
   };
@@ -147,11 +153,11 @@ void AddUncertaintyBudget(const std::function<CalibrationResult(const Measuremen
     const double u_lock = std::sqrt(std::max(M_lock(k, k), 0.0));
     const double u_drift = std::sqrt(std::max(M_drift(k, k), 0.0));
     const double u_stand = std::sqrt(std::max(M_stand(k, k), 0.0));
-    e.budget["noise"] = u_noise;
-    e.budget["lock"] = u_lock;
-    e.budget["drift"] = u_drift;
-    e.budget["stand"] = u_stand;
-    if (!e.budget.count("measurement")) e.budget["measurement"] = method_u(k);
+    e.budget.noise = u_noise;
+    e.budget.lock = u_lock;
+    e.budget.drift = u_drift;
+    e.budget.stand = u_stand;
+    if (!e.budget.measurement) e.budget.measurement = method_u(k);
     if (*e.sigma > 0.0) closure = std::max(closure, std::abs(std::sqrt(M(k, k)) / *e.sigma - 1.0));
   }
 
@@ -179,10 +185,12 @@ void AddUncertaintyBudget(const std::function<CalibrationResult(const Measuremen
       }
     }
   }
-  result->noise["budget"] = {{"method", closed ? "closed form (G^T W G)^-1 G^T W"
-                                               : "central differences over every row's currents"},
-                             {"rows", n_rows},
-                             {"closure", closure}};
+  BudgetNote note;
+  note.method =
+      closed ? "closed form (G^T W G)^-1 G^T W" : "central differences over every row's currents";
+  note.rows = n_rows;
+  note.closure = closure;
+  result->noise.budget = note;
 }
 
 }  // namespace dtg

@@ -8,7 +8,7 @@
 // robust loss (Problem::Evaluate instead of the sparse Jacobian), the drift walk's GLS blocks.
 #include <gtest/gtest.h>
 
-#include "dtg/calibration.h"
+#include "dtg/calibration_json.h"
 #include "dtg/estimators/joint/joint_estimator.h"
 #include "estimators/joint/joint_scenarios.h"
 

@@ -79,7 +79,7 @@ void SetCoverage(double noise_dof, CalibrationResult* result) {
     e.k95 = CoverageFactor(0.95, noise_dof);
   };
   for (GyroCalibration& g : result->gyros) {
-    for (auto& [name, e] : g.parameters) set(e);
+    for (const ParameterEstimates::Entry& p : g.parameters.Entries()) set(p.estimate);
     for (auto& [start, w0] : g.drift_deg_h)
       for (Estimate& e : w0) set(e);
   }
@@ -94,7 +94,7 @@ void ApplyConsistencyGate(const ResidualAnalysis& a, const std::string& source,
                           const GateOptions& options, CalibrationResult* result) {
   result->rows = a.rows;
   result->dof = a.dof;
-  if (!a.note.empty()) result->noise["analysis"] = a.note;
+  if (!a.note.empty()) result->noise.analysis = a.note;
   SetCoverage(a.has_sigmas ? a.noise_dof : std::max(a.dof, 1), result);
   std::vector<int> order(a.rows.size());
   std::iota(order.begin(), order.end(), 0);

@@ -146,8 +146,8 @@ class Analyser {
       bool wh = false;
       if (fitted != gyros_.end()) {
         const auto& params = fitted->second.result->parameters;
-        const auto it = params.find(GyroParameterAt(Block::kAniso, 0).name);
-        wh = it != params.end() && it->second.fitted;
+        const Estimate* e = params.Find(GyroParameterAt(Block::kAniso, 0));
+        wh = e && e->fitted;
       }
       c.gyro_size.push_back(kScaleSize + kGDriftSize + (wh ? 1 : 0));
     }

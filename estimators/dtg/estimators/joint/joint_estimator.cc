@@ -761,14 +761,14 @@ void FillFitSummary(const MeasurementSet& set, const Layout& L, const Site& site
   res->dof = fit.dof;
   if (L.has_sigmas) res->chi2 = 2.0 * cost;
   const BuiltProblem& B = *fit.problem;
-  nlohmann::ordered_json& d = res->method_details;
-  d["iterations"] = fit.iterations;
-  d["linear_solver"] = ceres::LinearSolverTypeToString(fit.summary.linear_solver_type_used);
-  d["termination"] = ceres::TerminationTypeToString(fit.summary.termination_type);
-  if (!L.has_sigmas) d["noise_level_mA"] = fit.noise_mA;
-  if (o.estimate_passport) d["gauge"] = B.gauge ? "mean gamma = 0" : "priors";
-  if (B.gls_starts) d["walk_covariance_starts"] = B.gls_starts;
-  if (o.loss != JointLoss::kNone) d["loss"] = o.loss == JointLoss::kHuber ? "huber" : "cauchy";
+  FitDetails& d = res->details;
+  d.iterations = fit.iterations;
+  d.linear_solver = ceres::LinearSolverTypeToString(fit.summary.linear_solver_type_used);
+  d.termination = ceres::TerminationTypeToString(fit.summary.termination_type);
+  if (!L.has_sigmas) d.noise_level_mA = fit.noise_mA;
+  if (o.estimate_passport) d.gauge = B.gauge ? "mean gamma = 0" : "priors";
+  if (B.gls_starts) d.walk_covariance_starts = B.gls_starts;
+  if (o.loss != JointLoss::kNone) d.loss = o.loss == JointLoss::kHuber ? "huber" : "cauchy";
 }
 
 }  // namespace
@@ -786,7 +786,7 @@ CalibrationResult JointCalibration(const MeasurementSet& set, const StandPasspor
   const JacobianAnalysis an = Analyse(jacobian, columns, fit.problem->gauge != 0, o);
 
   CalibrationResult res;
-  res.method = "joint";
+  res.method = Method::kJoint;
   res.rank = an.rank;
   res.parameter_count = an.columns;
   res.unobservable = NamedDirections(an, columns);

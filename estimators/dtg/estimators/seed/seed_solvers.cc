@@ -413,7 +413,7 @@ void Fill(const EightPositionProblem& p, const Solution<double>& s,
 
 // `sensitivity(p, solution)` gives DX, the sensitivities of [K Wn] to the input currents.
 template <typename SolveDouble, typename Sensitivity>
-CalibrationResult Calibrate(const std::vector<EightPositionProblem>& gyros, const char* method,
+CalibrationResult Calibrate(const std::vector<EightPositionProblem>& gyros, Method method,
                             SolveDouble solve_double, Sensitivity sensitivity) {
   CalibrationResult r;
   r.method = method;
@@ -486,14 +486,14 @@ SeedSolution SolveIterative(const EightPositionProblem& problem, const Iterative
 CalibrationResult AnalyticCalibration(const std::vector<EightPositionProblem>& gyros) {
   for (const EightPositionProblem& p : gyros) CheckSolvable(p);
   CalibrationResult r = Calibrate(
-      gyros, "analytic",
+      gyros, Method::kAnalytic,
       [](const EightPositionProblem& p) { return Analytic(p, Currents<double>{p}); },
       [](const EightPositionProblem& p, const Solution<double>& s) {
         return XJacobian(p, s, /*iterative=*/false);
       });
   int pairs = 0;
   for (const EightPositionProblem& p : gyros) pairs += p.pairs[0].size() + p.pairs[1].size();
-  r.method_details["opposite_pairs"] = pairs;
+  r.details.opposite_pairs = pairs;
   return r;
 }
 
@@ -523,13 +523,13 @@ CalibrationResult IterativeCalibration(const std::vector<EightPositionProblem>& 
               : std::vector<Remedy>{{"max_iterations", ""}, {"method", "analytic"}});
   }
   CalibrationResult r = Calibrate(
-      gyros, "iterative",
+      gyros, Method::kIterative,
       [&](const EightPositionProblem& p) { return Iterative(p, Currents<double>{p}, options); },
       [](const EightPositionProblem& p, const Solution<double>& s) {
         return XJacobian(p, s, /*iterative=*/true);
       });
-  r.method_details["iterations"] = max_iterations;
-  r.method_details["spectral_radius"] = max_rho;
+  r.details.iterations = max_iterations;
+  r.details.spectral_radius = max_rho;
   return r;
 }
 

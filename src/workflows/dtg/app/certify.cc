@@ -6,6 +6,7 @@
 #include "dtg/app/output_paths.h"
 #include "dtg/app/session_passport.h"
 #include "dtg/app/session_site.h"
+#include "dtg/calibration_json.h"
 #include "dtg/error.h"
 #include "dtg/estimators/calibrate.h"
 #include "dtg/hw/archive/archive.h"
@@ -47,8 +48,8 @@ CertifyResult Certify(CertifyRequest o, const CertifyHooks& hooks) {
   // The passport: the file given, else the stand's current version in the archive.
   const PassportChoice choice =
       ChoosePassport(archive, o.run.archive, session->stand_serial, o.passport_file, o.ideal_stand);
-  if (choice.used.contains("version") && hooks.run.log) hooks.run.log("solve: " + choice.source);
-  const nlohmann::ordered_json& passport_used = choice.used;
+  if (choice.used && choice.used->version && hooks.run.log)
+    hooks.run.log("solve: " + choice.source);
   const StandPassport passport =
       PassportAtPositions(choice.passport, StandStopsOf(e.set), choice.source);
   CalibrationOptions calibration;
@@ -70,11 +71,12 @@ CertifyResult Certify(CertifyRequest o, const CertifyHooks& hooks) {
                           " to store the result flagged.",
                       err.reason(), {}, resume);
   }
-  out.result.site = SiteJson(site);
-  out.result.method_details["session"] = name;
-  if (!passport_used.empty()) out.result.method_details["passport"] = passport_used;
-  out.result.method_details["archive"] = o.run.archive;
-  out.result_id = archive.AppendResult(session->id, out.result.method, ToJson(out.result).dump());
+  out.result.site = ResultSiteOf(site);
+  out.result.provenance.session = name;
+  out.result.provenance.passport = choice.used;
+  out.result.provenance.archive = o.run.archive;
+  out.result_id =
+      archive.AppendResult(session->id, MethodName(out.result.method), ToJson(out.result).dump());
   archive.LogEvent(session->id, "result",
                    "calibration result " + std::to_string(out.result_id) + " stored");
   if (!o.json_file.empty()) WriteCalibrationJson(o.json_file, out.result);

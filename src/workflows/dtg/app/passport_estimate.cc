@@ -10,6 +10,7 @@
 #include "dtg/app/session_sets.h"
 #include "dtg/app/session_site.h"
 #include "dtg/app/version.h"
+#include "dtg/calibration_json.h"
 #include "dtg/error.h"
 #include "dtg/estimators/consistency/statistics.h"
 #include "dtg/hw/archive/archive.h"
@@ -163,7 +164,7 @@ PassportEstimate EstimatePassport(const PassportEstimateRequest& o) {
   c.joint.unobservable_remedies = {
       {"level_prior_arcsec", ""}, {"azimuth_prior_arcsec", ""}, {"model", "kinematic"}};
   out.fit = Calibrate(set, priors, *site, c);
-  out.fit.site = SiteJson(*site);
+  out.fit.site = ResultSiteOf(*site);
 
   StandPassport& p = out.passport;
   p.stand = stand.empty() ? "stand" : stand;
@@ -195,9 +196,9 @@ PassportEstimate EstimatePassport(const PassportEstimateRequest& o) {
   nlohmann::ordered_json gyros = nlohmann::ordered_json::array();
   for (const GyroCalibration& g : out.fit.gyros) gyros.push_back(g.id);
   est["gyros"] = gyros;
-  est["site"] = out.fit.site;
+  est["site"] = ResultSiteJson(*out.fit.site);
   est["model"] = "free";
-  est["gauge"] = out.fit.method_details.value("gauge", std::string("priors"));
+  est["gauge"] = out.fit.details.gauge.empty() ? "priors" : out.fit.details.gauge;
   if (o.fit.level_prior_arcsec) est["level_prior_arcsec"] = *o.fit.level_prior_arcsec;
   if (o.fit.azimuth_prior_arcsec) est["azimuth_prior_arcsec"] = *o.fit.azimuth_prior_arcsec;
   est["rows"] = static_cast<int>(set.rows.size());

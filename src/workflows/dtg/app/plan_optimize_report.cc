@@ -34,9 +34,9 @@ nlohmann::ordered_json InformationPerStandHour(const PlanReport& r) {
   const double hours = r.duration_s / kSecondsPerHour;
   for (const GyroCalibration& g : r.prediction.gyros)
     for (const ParameterInfo& info : kGyroParameterTable) {
-      const auto it = g.parameters.find(info.name);
-      if (it != g.parameters.end() && it->second.fitted && it->second.sigma && hours > 0)
-        j[info.name] = 1.0 / (*it->second.sigma * *it->second.sigma * hours);
+      const Estimate* e = g.parameters.Find(info);
+      if (e && e->fitted && e->sigma && hours > 0)
+        j[info.name] = 1.0 / (*e->sigma * *e->sigma * hours);
     }
   return j;
 }
@@ -67,9 +67,9 @@ PlanOptimizeReport MakePlanOptimizeReport(const plan_opt::OptimizeRequest& rq,
     for (std::size_t k = 0; k < out.names.size(); ++k) {
       const double f = out.factor(static_cast<int>(k));
       if (!(f > 0)) continue;
-      const auto it = params.find(out.names[k]);
-      if (it == params.end() || !it->second.sigma) continue;  // listed as undetermined
-      w = std::max(w, f * *it->second.sigma);
+      const Estimate* e = params.Find(out.names[k]);
+      if (!e || !e->sigma) continue;  // listed as undetermined
+      w = std::max(w, f * *e->sigma);
     }
     return w;
   };
@@ -80,8 +80,8 @@ PlanOptimizeReport MakePlanOptimizeReport(const plan_opt::OptimizeRequest& rq,
     nlohmann::ordered_json undetermined = nlohmann::ordered_json::array();
     for (const std::string& name : out.names) {
       const auto& params = p.prediction.gyros.front().parameters;
-      const auto it = params.find(name);
-      if (it == params.end() || !it->second.sigma) undetermined.push_back(name);
+      const Estimate* e = params.Find(name);
+      if (!e || !e->sigma) undetermined.push_back(name);
     }
     j["undetermined"] = undetermined;
     nlohmann::ordered_json starts = nlohmann::ordered_json::array();

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <algorithm>
+#include "dtg/calibration_json.h"
 #include "dtg/parameters.h"
 #include "dtg/plan_optimize/information.h"
 #include "dtg/sim/row_sigma.h"
@@ -45,7 +46,7 @@ void KinematicPrediction(const sim::GyroDescription& gyro, const StandPassport& 
     return e;
   };
   CalibrationResult& p = r->prediction;
-  p.method = "information";
+  p.method = Method::kJoint;  // the joint model's information, no fit
   GyroCalibration g;
   const GyroParameters values = model.gyro().parameters;
   int k = 0;
@@ -132,9 +133,8 @@ nlohmann::ordered_json PlanReportJson(const PlanReport& r) {
   const nlohmann::ordered_json full = ToJson(r.prediction);
   for (const GyroCalibration& g : r.prediction.gyros) {
     for (const ParameterInfo& info : kGyroParameterTable) {
-      const auto it = g.parameters.find(info.name);
-      if (it != g.parameters.end() && it->second.fitted)
-        j["parameters"][info.name] = SigmaJson(it->second, info.unit);
+      const Estimate* e = g.parameters.Find(info);
+      if (e && e->fitted) j["parameters"][info.name] = SigmaJson(*e, info.unit);
     }
     for (const auto& [start, w0] : g.drift_deg_h)
       for (const ParameterInfo& info : kStartDriftTable)

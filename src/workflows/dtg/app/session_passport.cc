@@ -11,7 +11,7 @@ PassportChoice ChoosePassport(hw::Archive& archive, const std::string& archive_p
   c.source = passport_file;
   if (!passport_file.empty()) {
     c.passport = ReadStandFile(passport_file);
-    c.used = {{"file", passport_file}, {"stand", c.passport.stand}};
+    c.used = PassportReference{passport_file, "", c.passport.stand, std::nullopt};
     return c;
   }
   if (ideal_stand) return c;
@@ -19,8 +19,7 @@ PassportChoice ChoosePassport(hw::Archive& archive, const std::string& archive_p
     c.source = archive_path + ": passport version " + std::to_string(current->version) +
                " of stand '" + current->stand_serial + "'";
     c.passport = ParsePassportJson(current->json, c.source);
-    c.used = {
-        {"archive", archive_path}, {"stand", current->stand_serial}, {"version", current->version}};
+    c.used = PassportReference{"", archive_path, current->stand_serial, current->version};
   }
   return c;
 }

@@ -1,12 +1,13 @@
 // The stand passport a calibration of archived sessions uses (certify, solve --archive): the file
 // given, else the stand's current passport version in the archive (passport estimate --store),
 // else the ideal stand; `ideal_stand` forces the last. What was chosen is recorded in the result
-// (method_details.passport, shown by history).
+// (its provenance, shown by history).
 #pragma once
 
-#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
+#include "dtg/calibration.h"
 #include "dtg/hw/archive/archive.h"
 #include "dtg/passport.h"
 
@@ -14,8 +15,7 @@ namespace dtg::app {
 
 struct PassportChoice {
   StandPassport passport;
-  nlohmann::ordered_json
-      used;            // {"file", "stand"} or {"archive", "stand", "version"}; empty: ideal
+  std::optional<PassportReference> used;  // absent: the ideal stand
   std::string source;  // for messages: the file, or "A.db: passport version N of ..."
 };
 

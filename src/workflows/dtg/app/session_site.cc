@@ -4,22 +4,14 @@
 
 #include <optional>
 
+#include "dtg/calibration_json.h"
 #include "dtg/error.h"
 #include "dtg/json_util.h"
 #include "dtg/units.h"
 
 namespace dtg::app {
 
-nlohmann::ordered_json SiteJson(const Site& site) {
-  nlohmann::ordered_json j;
-  j["latitude_deg"] = site.latitude_rad * kRadToDeg;
-  j["height_m"] = site.height_m;
-  j["g_mps2"] = site.g_mps2;
-  j["g_source"] = site.g_from_user ? "site file" : "WGS84 normal gravity";
-  j["earth_rate_horizontal_deg_h"] = site.EarthRateHorizontal_deg_h();
-  j["earth_rate_vertical_deg_h"] = site.EarthRateVertical_deg_h();
-  return j;
-}
+nlohmann::ordered_json SiteJson(const Site& site) { return ResultSiteJson(ResultSiteOf(site)); }
 
 namespace {
 

@@ -4,6 +4,7 @@
 #include "dtg/app/session_passport.h"
 #include "dtg/app/session_sets.h"
 #include "dtg/app/session_site.h"
+#include "dtg/calibration_json.h"
 #include "dtg/error.h"
 #include "dtg/estimators/calibrate.h"
 #include "dtg/hw/archive/archive.h"
@@ -90,7 +91,7 @@ SolveOutcome Solve(const SolveRequest& r) {
   if (!r.sessions.empty()) {
     hw::Archive archive(r.archive, hw::OpenMode::kReadOnly);
     choice = ChoosePassport(archive, r.archive, archived.stand, r.passport, r.ideal_stand);
-    if (choice.used.contains("version")) out.notes.push_back(choice.source);
+    if (choice.used && choice.used->version) out.notes.push_back(choice.source);
   } else if (!r.passport.empty()) {
     choice.passport = ReadStandFile(r.passport);
     choice.source = r.passport;
@@ -117,12 +118,12 @@ SolveOutcome Solve(const SolveRequest& r) {
   if (!r.fit.drift_walk_deg_h_rth)
     options.drift_walk_deg_h_rth = archived.simulated_drift_walk_deg_h_rth;
   out.result = Calibrate(set, passport, site, options);
-  out.result.site = SiteJson(site);
+  out.result.site = ResultSiteOf(site);
   if (!r.sessions.empty()) {
-    out.result.method_details["archive"] = r.archive;
-    out.result.method_details["sessions"] = r.sessions;
+    out.result.provenance.archive = r.archive;
+    out.result.provenance.sessions = r.sessions;
   }
-  if (!choice.used.empty()) out.result.method_details["passport"] = choice.used;
+  out.result.provenance.passport = choice.used;
   if (!r.json.empty()) WriteCalibrationJson(r.json, out.result);
   return out;
 }

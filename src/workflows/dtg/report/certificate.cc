@@ -9,6 +9,7 @@
 #include "dtg/app/session_export.h"
 #include "dtg/app/session_samples.h"
 #include "dtg/app/version.h"
+#include "dtg/calibration_json.h"
 #include "dtg/calibration_scale.h"
 #include "dtg/error.h"
 #include "dtg/hw/archive/archive.h"
@@ -26,44 +27,41 @@ namespace {
 
 using ordered_json = nlohmann::ordered_json;
 
-std::optional<double> Number(const nlohmann::json& j, const char* key) {
-  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return std::nullopt;
-  return j[key].get<double>();
-}
-
 ordered_json OrNull(const std::optional<double>& v) { return v ? ordered_json(*v) : nullptr; }
 
 // One line of the parameter table: the stored estimate, its rounded value and U, the budget
 // lines (each as u and U), the standard's name and, with a spec, the decision.
-ordered_json ParameterLine(const std::string& name, const std::string& unit,
-                           const nlohmann::json& estimate, const GyroSpec* spec) {
+ordered_json ParameterLine(const std::string& name, const std::string& unit, const Estimate& e,
+                           const GyroSpec* spec) {
   ordered_json line;
   line["name"] = name;
   line["ieee813"] = std::string(Ieee813Name(name));  // the parameter table's column
   line["unit"] = unit;
-  const std::optional<double> value = Number(estimate, "value");
-  const std::optional<double> u = Number(estimate, "sigma");
-  const RoundedResult rounded = RoundWithUncertainty(value.value_or(0.0), u);
-  line["value"] = OrNull(value);
-  line["u"] = OrNull(u);
+  const RoundedResult rounded = RoundWithUncertainty(e.value, e.sigma);
+  line["value"] = e.value;
+  line["u"] = OrNull(e.sigma);
   line["U"] = OrNull(rounded.U);
   line["value_text"] = rounded.value_text;
   line["U_text"] = rounded.U_text ? ordered_json(*rounded.U_text) : nullptr;
-  line["fitted"] = estimate.value("fitted", true);
-  if (estimate.contains("budget") && estimate["budget"].is_object()) {
+  line["fitted"] = e.fitted;
+  if (!e.budget.empty()) {
     // The lines that add in quadrature to u, in the certificate's order; a result stored before
     // the sources were separated has "measurement" and "stand" only, shown as they are.
-    const nlohmann::json& stored = estimate["budget"];
-    std::vector<std::string> sources = {"noise", "stand", "lock", "drift"};
-    if (!stored.contains("noise")) sources = {"measurement", "stand"};
+    const UncertaintyBudget& b = e.budget;
+    using Line = std::pair<const char*, std::optional<double>>;
+    const std::vector<Line> lines =
+        b.noise ? std::vector<Line>{{"noise", b.noise},
+                                    {"stand", b.stand},
+                                    {"lock", b.lock},
+                                    {"drift", b.drift}}
+                : std::vector<Line>{{"measurement", b.measurement}, {"stand", b.stand}};
     ordered_json budget = ordered_json::array();
-    for (const std::string& source : sources) {
-      if (!stored.contains(source) || !stored[source].is_number()) continue;
-      const double u_line = stored[source].get<double>();
-      const RoundedResult b = RoundWithUncertainty(0.0, u_line);
+    for (const auto& [source, u_line] : lines) {
+      if (!u_line) continue;
+      const RoundedResult r = RoundWithUncertainty(0.0, *u_line);
       budget.push_back({{"source", source},
-                        {"u", u_line},
-                        {"U_text", b.U_text ? ordered_json(*b.U_text) : nullptr}});
+                        {"u", *u_line},
+                        {"U_text", r.U_text ? ordered_json(*r.U_text) : nullptr}});
     }
     line["budget"] = budget;
   }
@@ -71,8 +69,7 @@ ordered_json ParameterLine(const std::string& name, const std::string& unit,
     const auto it = spec->limits.find(name);
     if (it != spec->limits.end()) {
       const SpecLimit& l = it->second;
-      const Decision d =
-          value ? Decide(rounded.value, rounded.U, l.low(), l.high()) : Decision::kIndeterminate;
+      const Decision d = Decide(rounded.value, rounded.U, l.low(), l.high());
       line["spec"] = {{"nominal", l.nominal},
                       {"tolerance", l.tolerance},
                       {"low", l.low()},
@@ -84,7 +81,7 @@ ordered_json ParameterLine(const std::string& name, const std::string& unit,
 }
 
 ordered_json SessionPart(const hw::SessionRecord& s, const std::string& archive,
-                         const nlohmann::json& result) {
+                         const CalibrationResult& result) {
   ordered_json j;
   j["name"] = s.name;
   j["archive"] = archive;
@@ -96,40 +93,37 @@ ordered_json SessionPart(const hw::SessionRecord& s, const std::string& archive,
   j["state"] = s.state;
   j["created_utc"] = s.created_utc;
   j["acquisition_software"] = s.software_version;
-  j["site"] = result.contains("site")
-                  ? ordered_json(result["site"])
-                  : ordered_json(nlohmann::json::parse(s.site_json, nullptr, false));
+  j["site"] = result.site ? ResultSiteJson(*result.site)
+                          : ordered_json(nlohmann::json::parse(s.site_json, nullptr, false));
   return j;
 }
 
-ordered_json ConsistencyPart(const nlohmann::json& fit) {
+ordered_json ConsistencyPart(const CalibrationResult& r) {
   ordered_json j;
-  j["test"] = fit.contains("test") && fit["test"].is_string() ? ordered_json(fit["test"]) : nullptr;
-  j["chi2"] = OrNull(Number(fit, "chi2"));
-  j["dof"] = OrNull(Number(fit, "dof"));
-  j["p_value"] = OrNull(Number(fit, "p_value"));
-  j["consistent"] = fit.contains("consistent") && fit["consistent"].is_boolean()
-                        ? ordered_json(fit["consistent"])
-                        : nullptr;
+  j["test"] = r.consistency_test.empty() ? ordered_json(nullptr) : ordered_json(r.consistency_test);
+  j["chi2"] = OrNull(r.chi2);
+  j["dof"] = static_cast<double>(r.dof);
+  j["p_value"] = OrNull(r.p_value);
+  j["consistent"] = r.consistent ? ordered_json(*r.consistent) : ordered_json(nullptr);
   return j;
 }
+
+ordered_json Pair(const Eigen::Vector2d& v) { return {v(0), v(1)}; }
 
 // The residual of each row with the sigma of its measured means (the exported rows), matched
 // by (start, position).
-ordered_json ResidualsPart(const nlohmann::json& result, const MeasurementSet& set) {
+ordered_json ResidualsPart(const CalibrationResult& result, const MeasurementSet& set) {
   ordered_json rows = ordered_json::array();
-  if (!result.contains("rows") || !result["rows"].is_array()) return rows;
-  for (const nlohmann::json& r : result["rows"]) {
+  for (const RowResidual& r : result.rows) {
     ordered_json line;
-    line["start"] = r.value("start", std::string());
-    line["position"] = r.value("position", std::string());
-    line["residual_mA"] = r.contains("residual_mA") ? ordered_json(r["residual_mA"]) : nullptr;
-    line["residual_sigma"] =
-        r.contains("residual_sigma") ? ordered_json(r["residual_sigma"]) : nullptr;
+    line["start"] = r.start;
+    line["position"] = r.position;
+    line["residual_mA"] = Pair(r.residual_mA);
+    line["residual_sigma"] = r.residual_sigma ? Pair(*r.residual_sigma) : ordered_json(nullptr);
     line["sigma_J_mA"] = nullptr;
     for (const MeasurementRow& m : set.rows)
-      if (m.start == line["start"] && m.position == line["position"] && m.sigma_J_mA)
-        line["sigma_J_mA"] = {(*m.sigma_J_mA)[0], (*m.sigma_J_mA)[1]};
+      if (m.start == r.start && m.position == r.position && m.sigma_J_mA)
+        line["sigma_J_mA"] = Pair(*m.sigma_J_mA);
     rows.push_back(line);
   }
   return rows;
@@ -154,12 +148,12 @@ ordered_json AllanPart(const std::vector<allan::AllanSeries>& series) {
 // The session's raw samples through dtg_allan, in deg/h through the certified K (the rates the
 // certificate is about), in mA when the result gives no K.
 std::vector<allan::AllanSeries> SessionAllan(const CertificateRequest& rq,
-                                             const nlohmann::json& result,
+                                             const CalibrationResult& result,
                                              const std::string& gyro) {
   app::SessionSamples samples = app::ReadSessionSamples(rq.archive, rq.session);
   std::optional<Eigen::Matrix2d> K;
   try {
-    K = ScaleMatrixFromCalibration(result, rq.archive + ":" + rq.session, gyro);
+    K = ScaleMatrixOf(result, rq.archive + ":" + rq.session, gyro);
   } catch (const Error&) {
     K.reset();
   }
@@ -195,12 +189,9 @@ Certificate BuildCertificate(const CertificateRequest& rq) {
                       RequestField("resume", rq.session) + ")",
                   {"session", rq.session, "", "", {{"resume", rq.session}}});
   const hw::ResultRecord& stored = results.back();
-  const nlohmann::json result = nlohmann::json::parse(stored.json, nullptr, false);
-  if (result.is_discarded() || !result.contains("gyros") || !result["gyros"].is_array() ||
-      result["gyros"].empty() || !result["gyros"][0].contains("parameters"))
-    ThrowBadInput("report.result", rq.archive + ": result " + std::to_string(stored.id) +
-                                       " is not dtg-calibration/1 JSON");
-  const nlohmann::json& gyro = result["gyros"][0];
+  const CalibrationResult result =
+      CalibrationFromJsonText(stored.json, rq.archive + ": result " + std::to_string(stored.id));
+  const GyroCalibration& gyro = result.gyros.front();
 
   app::SessionExportRequest export_request;
   export_request.archive = rq.archive;
@@ -218,12 +209,12 @@ Certificate BuildCertificate(const CertificateRequest& rq) {
   ordered_json& r = j["result"];
   r["id"] = stored.id;
   r["created_utc"] = stored.created_utc;
-  r["method"] = result.value("method", stored.method);
-  r["gyro_id"] = gyro.value("id", std::string());
+  r["method"] = MethodName(result.method);
+  r["gyro_id"] = gyro.id;
   r["passport"] = PassportUsed(result);
-  r["passport_record"] = result.contains("fit") && result["fit"].contains("passport")
-                             ? ordered_json(result["fit"]["passport"])
-                             : nullptr;
+  r["passport_record"] = result.provenance.passport
+                             ? PassportReferenceJson(*result.provenance.passport)
+                             : ordered_json(nullptr);
   j["measurements"] = {{"sha256", Sha256Hex(csv)},
                        {"rows", exported.set.rows.size()},
                        {"bytes", csv.size()},
@@ -234,25 +225,21 @@ Certificate BuildCertificate(const CertificateRequest& rq) {
   j["coverage_factor"] = kCoverageFactor;
   const GyroSpec* spec_ptr = spec ? &*spec : nullptr;
   ordered_json params = ordered_json::array();
-  for (const ParameterInfo& p : kGyroParameterTable)
-    if (gyro["parameters"].contains(p.name))
-      params.push_back(ParameterLine(p.name, p.unit, gyro["parameters"][p.name], spec_ptr));
+  for (const ParameterEstimates::ConstEntry& p : gyro.parameters.Entries())
+    params.push_back(ParameterLine(p.info.name, p.info.unit, p.estimate, spec_ptr));
   j["parameters"] = params;
   ordered_json drift = ordered_json::array();
-  if (gyro.contains("drift") && gyro["drift"].is_object())
-    for (const auto& [start, terms] : gyro["drift"].items())
-      for (const ParameterInfo& p : kStartDriftTable)
-        if (terms.contains(p.name)) {
-          ordered_json line = ParameterLine(p.name, p.unit, terms[p.name], spec_ptr);
-          line["start"] = start;
-          drift.push_back(line);
-        }
+  for (const auto& [start, w0] : gyro.drift_deg_h)
+    for (const ParameterInfo& p : kStartDriftTable) {
+      ordered_json line = ParameterLine(p.name, p.unit, w0[p.index], spec_ptr);
+      line["start"] = start;
+      drift.push_back(line);
+    }
   j["drift"] = drift;
   // The parameters' covariance as the result states it (labels, units, matrix): what a
   // navigation filter takes the calibration with.
-  j["covariance"] = gyro.contains("covariance") ? ordered_json(gyro["covariance"]) : nullptr;
-  const nlohmann::json fit = result.contains("fit") ? result["fit"] : nlohmann::json::object();
-  j["consistency"] = ConsistencyPart(fit);
+  j["covariance"] = gyro.covariance.size() > 0 ? GyroCovarianceJson(gyro) : ordered_json(nullptr);
+  j["consistency"] = ConsistencyPart(result);
   const bool inconsistent = j["consistency"]["consistent"] == false;
   j["valid_calibration"] = !inconsistent;
   j["banner"] = inconsistent ? ordered_json("NOT A VALID CALIBRATION: inconsistent data") : nullptr;
@@ -267,7 +254,7 @@ Certificate BuildCertificate(const CertificateRequest& rq) {
   } catch (const Error&) {
     j["history"] = nullptr;  // another result of the gyro unreadable: no history, the rest holds
   }
-  c.allan = SessionAllan(rq, result, gyro.value("id", std::string()));
+  c.allan = SessionAllan(rq, result, gyro.id);
   j["allan"] = AllanPart(c.allan);
   if (spec) {
     std::string overall = "PASS";

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include "dtg/calibration_json.h"
 #include "dtg/error.h"
 #include "dtg/hw/archive/archive.h"
 #include "dtg/parameters.h"
@@ -13,31 +14,18 @@ namespace dtg::report {
 
 namespace {
 
-std::optional<double> Field(const nlohmann::json& params, const char* name, const char* key) {
-  if (!params.contains(name) || !params[name].is_object()) return std::nullopt;
-  const nlohmann::json& e = params[name];
-  if (!e.contains(key) || !e[key].is_number()) return std::nullopt;
-  return e[key].get<double>();
-}
-
-// A parameter held at its value (wh without --fit-wh) is no measurement of the gyro.
-bool Fitted(const nlohmann::json& params, const char* name) {
-  return !(params.contains(name) && params[name].is_object() &&
-           params[name].value("fitted", true) == false);
+nlohmann::ordered_json ValueSigmaJson(const Estimate& e, const char* unit) {
+  return {{"value", e.value},
+          {"sigma", e.sigma ? nlohmann::ordered_json(*e.sigma) : nullptr},
+          {"unit", unit}};
 }
 
 // Each start's w0x, w0y as value, sigma, unit.
-nlohmann::ordered_json DriftJson(const nlohmann::json& drift) {
+nlohmann::ordered_json DriftJson(const std::map<std::string, std::array<Estimate, 2>>& drift) {
   nlohmann::ordered_json out = nlohmann::ordered_json::object();
-  if (!drift.is_object()) return out;
-  for (const auto& [start, terms] : drift.items())
-    for (const ParameterInfo& p : kStartDriftTable) {
-      const auto v = Field(terms, p.name, "value");
-      const auto u = Field(terms, p.name, "sigma");
-      if (v)
-        out[start][p.name] = {
-            {"value", *v}, {"sigma", u ? nlohmann::ordered_json(*u) : nullptr}, {"unit", p.unit}};
-    }
+  for (const auto& [start, w0] : drift)
+    for (const ParameterInfo& p : kStartDriftTable)
+      out[start][p.name] = ValueSigmaJson(w0[p.index], p.unit);
   return out;
 }
 
@@ -73,18 +61,16 @@ Repeatability RepeatabilityOf(const std::vector<HistoryEntry>& entries) {
   std::vector<double> all[kStartDriftSize];
   std::vector<std::pair<std::string, std::array<std::vector<double>, kStartDriftSize>>> starts;
   for (const HistoryEntry& e : entries) {
-    if (!e.drift.is_object()) continue;
-    for (const auto& [start, terms] : e.drift.items()) {
+    for (const auto& [start, w0] : e.drift) {
       auto it = std::find_if(starts.begin(), starts.end(),
                              // Not [&]: C++17 lambdas cannot capture a structured binding
                              // (clang refuses it).
                              [&name = start](const auto& s) { return s.first == name; });
       if (it == starts.end()) it = starts.insert(starts.end(), {start, {}});
-      for (const ParameterInfo& p : kStartDriftTable)
-        if (const auto v = Field(terms, p.name, "value")) {
-          all[p.index].push_back(*v);
-          it->second[p.index].push_back(*v);
-        }
+      for (const ParameterInfo& p : kStartDriftTable) {
+        all[p.index].push_back(w0[p.index].value);
+        it->second[p.index].push_back(w0[p.index].value);
+      }
     }
   }
   for (const ParameterInfo& p : kStartDriftTable)
@@ -98,8 +84,8 @@ Repeatability RepeatabilityOf(const std::vector<HistoryEntry>& entries) {
   for (const ParameterInfo& p : kGyroParameterTable) {
     std::vector<double> v;
     for (const HistoryEntry& e : entries)
-      if (const auto x = Field(e.parameters, p.name, "value"); x && Fitted(e.parameters, p.name))
-        v.push_back(*x);
+      // A parameter held at its value (wh without fit_wh) is no measurement of the gyro.
+      if (const Estimate* x = e.parameters.Find(p); x && x->fitted) v.push_back(x->value);
     if (!v.empty()) r.parameters.push_back(Spread(p.name, p.unit, v));
   }
   return r;
@@ -109,14 +95,13 @@ std::vector<TrendFlag> TrendTest(const std::vector<HistoryEntry>& entries) {
   std::vector<TrendFlag> flags;
   for (std::size_t i = 1; i < entries.size(); ++i)
     for (const ParameterInfo& p : kGyroParameterTable) {
-      const auto x1 = Field(entries[i - 1].parameters, p.name, "value");
-      const auto x2 = Field(entries[i].parameters, p.name, "value");
-      const auto u1 = Field(entries[i - 1].parameters, p.name, "sigma");
-      const auto u2 = Field(entries[i].parameters, p.name, "sigma");
-      if (!x1 || !x2 || !u1 || !u2) continue;
-      const double limit = 2.0 * std::sqrt(*u1 * *u1 + *u2 * *u2);
-      if (std::abs(*x2 - *x1) > limit)
-        flags.push_back({p.name, entries[i - 1].result_id, entries[i].result_id, *x2 - *x1, limit});
+      const Estimate* e1 = entries[i - 1].parameters.Find(p);
+      const Estimate* e2 = entries[i].parameters.Find(p);
+      if (!e1 || !e2 || !e1->sigma || !e2->sigma) continue;
+      const double u1 = *e1->sigma, u2 = *e2->sigma, change = e2->value - e1->value;
+      const double limit = 2.0 * std::sqrt(u1 * u1 + u2 * u2);
+      if (std::abs(change) > limit)
+        flags.push_back({p.name, entries[i - 1].result_id, entries[i].result_id, change, limit});
     }
   return flags;
 }
@@ -134,21 +119,17 @@ GyroHistory ReadGyroHistory(const std::string& path, const std::string& gyro) {
       continue;
     }
     for (const hw::ResultRecord& r : archive.Results(s.id)) {
-      const nlohmann::json j = nlohmann::json::parse(r.json, nullptr, false);
-      if (j.is_discarded() || !j.contains("gyros") || !j["gyros"].is_array() || j["gyros"].empty())
-        ThrowBadInput("history.result",
-                      path + ": result " + std::to_string(r.id) + " is not dtg-calibration/1 JSON");
+      const CalibrationResult result =
+          CalibrationFromJsonText(r.json, path + ": result " + std::to_string(r.id));
       HistoryEntry e;
       e.created_utc = r.created_utc;
       e.session = s.name;
       e.method = r.method;
       e.result_id = r.id;
-      e.passport = PassportUsed(j);
-      e.parameters = j["gyros"][0].value("parameters", nlohmann::json::object());
-      e.drift = j["gyros"][0].value("drift", nlohmann::json::object());
-      if (j.contains("fit") && j["fit"].contains("consistent") &&
-          j["fit"]["consistent"].is_boolean())
-        e.consistent = j["fit"]["consistent"].get<bool>();
+      e.passport = PassportUsed(result);
+      e.parameters = result.gyros.front().parameters;
+      e.drift = result.gyros.front().drift_deg_h;
+      e.consistent = result.consistent;
       h.entries.push_back(std::move(e));
     }
   }
@@ -171,13 +152,9 @@ nlohmann::ordered_json HistoryJson(const GyroHistory& h, const std::string& gyro
   nlohmann::ordered_json results = nlohmann::ordered_json::array();
   for (const HistoryEntry& e : h.entries) {
     nlohmann::ordered_json params = nlohmann::ordered_json::object();
-    for (const ParameterInfo& p : kGyroParameterTable) {
-      const auto v = Field(e.parameters, p.name, "value");
-      const auto u = Field(e.parameters, p.name, "sigma");
-      if (!v) continue;
-      params[p.name] = {
-          {"value", *v}, {"sigma", u ? nlohmann::ordered_json(*u) : nullptr}, {"unit", p.unit}};
-      if (!Fitted(e.parameters, p.name)) params[p.name]["fitted"] = false;
+    for (const ParameterEstimates::ConstEntry& p : e.parameters.Entries()) {
+      params[p.info.name] = ValueSigmaJson(p.estimate, p.info.unit);
+      if (!p.estimate.fitted) params[p.info.name]["fitted"] = false;
     }
     results.push_back(
         {{"result", e.result_id},

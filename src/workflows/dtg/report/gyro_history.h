@@ -11,20 +11,24 @@
 // the results the mean and standard deviation of each gyro parameter (Table 2's K, Wn columns).
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "dtg/calibration.h"
 
 namespace dtg::report {
 
 struct HistoryEntry {
   std::string created_utc, session, method, passport;
   std::int64_t result_id = 0;
-  std::optional<bool> consistent;  // nullopt: untested
-  nlohmann::json parameters;       // the stored result's gyros[0].parameters
-  nlohmann::json drift;            // its gyros[0].drift: start -> {w0x, w0y}
+  std::optional<bool> consistent;                        // nullopt: untested
+  ParameterEstimates parameters;                         // the stored result's first gyro's
+  std::map<std::string, std::array<Estimate, 2>> drift;  // its start -> (w0x, w0y)
 };
 
 // Mean and sample standard deviation of one quantity over n values (sd: nullopt when n < 2).

@@ -4,13 +4,11 @@
 
 namespace dtg::report {
 
-std::string PassportUsed(const nlohmann::json& result) {
-  if (!result.contains("fit") || !result["fit"].contains("passport")) return "ideal";
-  const nlohmann::json& p = result["fit"]["passport"];
-  if (!p.is_object()) return "?";
-  if (p.contains("version") && p["version"].is_number())
-    return fmt::format("{} v{}", p.value("stand", std::string("?")), p["version"].get<int>());
-  return p.value("file", std::string("?"));
+std::string PassportUsed(const CalibrationResult& result) {
+  const std::optional<PassportReference>& p = result.provenance.passport;
+  if (!p) return "ideal";
+  if (p->version) return fmt::format("{} v{}", p->stand.empty() ? "?" : p->stand, *p->version);
+  return p->file.empty() ? "?" : p->file;
 }
 
 }  // namespace dtg::report

@@ -1,13 +1,14 @@
-// Which stand passport a stored calibration result used, from its `fit.passport`
-// (docs/formats.md): "SN-001 v3" for the stand's passport taken from the archive, the file for
-// --passport, "ideal" when the result names none (the ideal stand).
+// Which stand passport a stored calibration result used, from its provenance (`fit.passport` in
+// docs/formats.md): "SN-001 v3" for the stand's passport taken from the archive, the file for a
+// passport file, "ideal" when the result names none (the ideal stand).
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <string>
+
+#include "dtg/calibration.h"
 
 namespace dtg::report {
 
-std::string PassportUsed(const nlohmann::json& result);
+std::string PassportUsed(const CalibrationResult& result);
 
 }  // namespace dtg::report

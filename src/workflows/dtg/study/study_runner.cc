@@ -176,8 +176,8 @@ TrialRow RunTrial(const StudySpec& spec, const std::vector<PointSetup>& points, 
       const CalibrationResult c = Calibrate(set, passport, site_told, options);
       Score(c, truth_vector, &out);
       if (options.method == dtg::Method::kIterative) {
-        out.iterations = c.method_details.at("iterations").get<int>();
-        out.spectral_radius = c.method_details.at("spectral_radius").get<double>();
+        out.iterations = c.details.iterations.value_or(0);
+        out.spectral_radius = c.details.spectral_radius.value_or(0.0);
       }
       if (!c.unobservable.empty()) out.status = "unobservable";
     } catch (const Error& e) {
