@@ -37,7 +37,7 @@ TEST(Certify, SimFirstOrderStoresOneResultWithinFiveSigmaOfTheTable2Gyro) {
   EXPECT_EQ(finished, 1);
   EXPECT_EQ(r.run.outcome, RunOutcome::kComplete);
   EXPECT_EQ(r.session_name.rfind("certify-", 0), 0u) << r.session_name;
-  EXPECT_EQ(r.result.method, "analytic");
+  EXPECT_EQ(r.result.method, Method::kAnalytic);
 
   hw::Archive archive(o.run.archive, false);
   const std::optional<hw::SessionRecord> session = archive.FindSession(r.session_name);

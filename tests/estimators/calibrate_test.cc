@@ -32,7 +32,7 @@ TEST(Calibrate, EveryMethodRecoversTable2) {
     CalibrationOptions o;
     o.method = m;
     const CalibrationResult r = Calibrate(set, StandPassport{}, kMoscow, o);
-    EXPECT_EQ(r.method, MethodName(m));
+    EXPECT_EQ(r.method, m);
     ASSERT_EQ(r.gyros.size(), 1u);
     for (const ParameterInfo& p : kGyroParameterTable)
       EXPECT_NEAR(r.gyros[0].parameters.at(p.name).value, truth.Value(p), 1e-9)

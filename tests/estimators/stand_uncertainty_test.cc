@@ -75,15 +75,19 @@ TEST(StandUncertainty, MatchesMonteCarloAndFullCovarianceAbsorbsCommonTilts) {
   }
   for (const auto& [name, var] : ss) {
     const Estimate& e = stated.gyros[0].parameters.at(name);
-    ASSERT_TRUE(e.budget.count("stand")) << name;
+    ASSERT_TRUE(e.budget.stand.has_value()) << name;
     // 2000 trials: a sigma estimate's relative standard error is 1/sqrt(4000) = 1.6 %.
-    EXPECT_NEAR(std::sqrt(var) / e.budget.at("stand"), 1.0, 0.08) << name;
-    EXPECT_NEAR(*e.sigma, std::hypot(e.budget.at("measurement"), e.budget.at("stand")), 1e-15);
+    EXPECT_NEAR(std::sqrt(var) / test::BudgetLine(e.budget, "stand"), 1.0, 0.08) << name;
+    EXPECT_NEAR(
+        *e.sigma,
+        std::hypot(test::BudgetLine(e.budget, "measurement"), test::BudgetLine(e.budget, "stand")),
+        1e-15);
   }
   double worst_ratio = 0.0;  // diagonal / full over the gyro parameters
   for (const auto& [name, var] : ss)
-    worst_ratio = std::max(worst_ratio, diag.gyros[0].parameters.at(name).budget.at("stand") /
-                                            stated.gyros[0].parameters.at(name).budget.at("stand"));
+    worst_ratio = std::max(
+        worst_ratio, test::BudgetLine(diag.gyros[0].parameters.at(name).budget, "stand") /
+                         test::BudgetLine(stated.gyros[0].parameters.at(name).budget, "stand"));
   std::printf("diagonal / full stand term, worst gyro parameter: %.1f\n", worst_ratio);
   EXPECT_GT(worst_ratio, 3.0) << "the diagonal should overcharge the gyro parameters";
 }

@@ -18,6 +18,7 @@
 #include "dtg/sim/gyro_description.h"
 #include "dtg/sim/static_simulator.h"
 #include "dtg/units.h"
+#include "support/test_support.h"
 
 namespace dtg {
 namespace {
@@ -161,20 +162,24 @@ TEST(UncertaintyBudget, CovarianceDiagonalIsTheSigmasAndTheLinesAddUpToU) {
     // The propagation D C D^T + S C S^T reproduces the method's own sigmas: the joint fit's
     // closed form to round-off, the seed's differences to the curvature of their solve.
     const double closure_max = m == Method::kJoint ? 1e-12 : 1e-7;
-    EXPECT_LT(r.noise["budget"]["closure"].get<double>(), closure_max);
-    if (m == Method::kJoint)
-      EXPECT_EQ(r.noise["budget"]["method"], "closed form (G^T W G)^-1 G^T W");
+    ASSERT_TRUE(r.noise.budget.has_value());
+    EXPECT_LT(r.noise.budget->closure, closure_max);
+    if (m == Method::kJoint) EXPECT_EQ(r.noise.budget->method, "closed form (G^T W G)^-1 G^T W");
     for (size_t i = 0; i < est.size(); ++i) {
       const Estimate& e = *est[i];
       const double u = *e.sigma;
       EXPECT_NEAR(g.covariance(i, i), u * u, 1e-12 * u * u) << g.covariance_labels[i];
-      const double sum = std::pow(e.budget.at("noise"), 2) + std::pow(e.budget.at("lock"), 2) +
-                         std::pow(e.budget.at("drift"), 2) + std::pow(e.budget.at("stand"), 2);
+      const double sum = std::pow(test::BudgetLine(e.budget, "noise"), 2) +
+                         std::pow(test::BudgetLine(e.budget, "lock"), 2) +
+                         std::pow(test::BudgetLine(e.budget, "drift"), 2) +
+                         std::pow(test::BudgetLine(e.budget, "stand"), 2);
       EXPECT_NEAR(std::sqrt(sum) / u, 1.0, closure_max)
           << MethodName(m) << " " << g.covariance_labels[i];
       for (const char* line : {"noise", "lock", "drift"})
-        EXPECT_GT(e.budget.at(line), 0.0) << g.covariance_labels[i] << " " << line;
-      EXPECT_NEAR(std::hypot(e.budget.at("measurement"), e.budget.at("stand")), u, 1e-12 * u);
+        EXPECT_GT(test::BudgetLine(e.budget, line), 0.0) << g.covariance_labels[i] << " " << line;
+      EXPECT_NEAR(std::hypot(test::BudgetLine(e.budget, "measurement"),
+                             test::BudgetLine(e.budget, "stand")),
+                  u, 1e-12 * u);
     }
     EXPECT_TRUE((g.covariance - g.covariance.transpose()).cwiseAbs().maxCoeff() <=
                 1e-15 * g.covariance.cwiseAbs().maxCoeff());
@@ -197,7 +202,7 @@ TEST(UncertaintyBudget, EachLineMatchesMonteCarloWithOnlyThatSourceOn) {
     const Eigen::MatrixXd C = mc.Scatter(on, Method::kAnalytic, 1000, ++seed);
     double lo = 1e9, hi = 0.0;
     for (size_t i = 0; i < est.size(); ++i) {
-      const double want = est[i]->budget.at(line);
+      const double want = test::BudgetLine(est[i]->budget, line);
       if (want < 1e-9 * *est[i]->sigma) continue;  // a source the estimate does not feel
       const double ratio = std::sqrt(C(i, i)) / want;
       lo = std::min(lo, ratio);

@@ -7,14 +7,19 @@
 namespace dtg::report {
 namespace {
 
-nlohmann::json W0(double x, double y) {
-  return {{"w0x", {{"value", x}, {"sigma", 0.003}}}, {"w0y", {{"value", y}, {"sigma", 0.003}}}};
+std::array<Estimate, 2> W0(double x, double y) {
+  std::array<Estimate, 2> w0;
+  w0[0].value = x;
+  w0[1].value = y;
+  w0[0].sigma = w0[1].sigma = 0.003;
+  return w0;
 }
 
-HistoryEntry Entry(double kx, const nlohmann::json& drift) {
+HistoryEntry Entry(double kx, const std::map<std::string, std::array<Estimate, 2>>& drift) {
   HistoryEntry e;
-  e.parameters = {{"Kx", {{"value", kx}, {"sigma", 0.02}}},
-                  {"wh", {{"value", 0.0}, {"sigma", nullptr}, {"fitted", false}}}};
+  e.parameters["Kx"].value = kx;
+  e.parameters["Kx"].sigma = 0.02;
+  e.parameters["wh"].fitted = false;  // held: no measurement of the gyro
   e.drift = drift;
   return e;
 }

@@ -9,8 +9,9 @@ namespace {
 HistoryEntry Entry(int id, double kx, double u) {
   HistoryEntry e;
   e.result_id = id;
-  e.parameters = {{"Kx", {{"value", kx}, {"sigma", u}}},
-                  {"wh", {{"value", 0.0}, {"sigma", nullptr}}}};
+  e.parameters["Kx"].value = kx;
+  e.parameters["Kx"].sigma = u;
+  e.parameters["wh"].value = 0.0;  // no sigma
   return e;
 }
 

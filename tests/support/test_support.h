@@ -3,10 +3,13 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "dtg/calibration.h"
 #include "dtg/dtg_model.h"
 #include "dtg/measurements.h"
 #include "dtg/passport.h"
@@ -14,6 +17,19 @@
 #include "dtg/site.h"
 
 namespace dtg::test {
+
+// A budget line by its name in the result file ("noise", "lock", "drift", "stand",
+// "measurement"); fails the test (throws) when the line is absent.
+inline double BudgetLine(const UncertaintyBudget& b, const std::string& line) {
+  const std::optional<double>* v = line == "noise"         ? &b.noise
+                                   : line == "lock"        ? &b.lock
+                                   : line == "drift"       ? &b.drift
+                                   : line == "stand"       ? &b.stand
+                                   : line == "measurement" ? &b.measurement
+                                                           : nullptr;
+  if (!v || !*v) throw std::out_of_range("no budget line '" + line + "'");
+  return **v;
+}
 
 struct CommandResult {
   int exit_code = -1;

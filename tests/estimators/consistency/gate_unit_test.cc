@@ -345,10 +345,10 @@ TEST(GateUnit, TheAnalysisNoteIsKept) {
   a.note = "a start with more than 400 rows: its walk covariance not applied";
   CalibrationResult r = SomeResult();
   ApplyConsistencyGate(a, "", GateOptions{}, &r);
-  EXPECT_EQ(r.noise["analysis"], a.note);
+  EXPECT_EQ(r.noise.analysis, a.note);
   CalibrationResult without = SomeResult();
   ApplyConsistencyGate(SigmaAnalysis(2.0, 4, kInf), "", GateOptions{}, &without);
-  EXPECT_FALSE(without.noise.contains("analysis"));
+  EXPECT_TRUE(without.noise.analysis.empty());
 }
 
 }  // namespace

@@ -83,11 +83,11 @@ TEST(JointDeterminism, SameBitsForEveryThreadCountAndRun) {
       o.num_threads = threads;
       const CalibrationResult r = JointCalibration(s.set, s.priors, site, o);
       EXPECT_EQ(r.rank, r.parameter_count) << c.name;
-      EXPECT_EQ(r.method_details.value("linear_solver", ""),
+      EXPECT_EQ(r.details.linear_solver,
                 c.max_starts_per_gyro_block == 0 ? "SPARSE_SCHUR" : "DENSE_SCHUR")
           << c.name;
       if (c.walk > 0) {
-        EXPECT_EQ(r.method_details.value("walk_covariance_starts", 0), 24 * 12) << c.name;
+        EXPECT_EQ(r.details.walk_covariance_starts.value_or(0), 24 * 12) << c.name;
       }
       const std::string text = ToJson(r).dump();
       if (first.empty()) {

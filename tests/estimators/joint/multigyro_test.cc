@@ -136,11 +136,13 @@ TEST(JointMultiGyro, OneBlockPerGyroIsTheSameFitAsOneBlockPerStart) {
       EXPECT_EQ(a.rank, b.rank) << c.name;
       EXPECT_EQ(a.parameter_count, b.parameter_count) << c.name;
       EXPECT_EQ(a.dof, b.dof) << c.name;
-      if (c.walk > 0) EXPECT_EQ(b.method_details.value("walk_covariance_starts", 0), 12 * 12);
+      if (c.walk > 0) EXPECT_EQ(b.details.walk_covariance_starts.value_or(0), 12 * 12);
       if (a.chi2) EXPECT_NEAR(*a.chi2, *b.chi2, 1e-9 * *a.chi2) << c.name;
       ASSERT_EQ(a.gyros.size(), b.gyros.size());
       for (size_t g = 0; g < a.gyros.size(); ++g) {
-        for (const auto& [name, e] : a.gyros[g].parameters) {
+        for (const ParameterEstimates::ConstEntry& entry : a.gyros[g].parameters.Entries()) {
+          const std::string name = entry.info.name;
+          const Estimate& e = entry.estimate;
           const Estimate& f = b.gyros[g].parameters.at(name);
           ASSERT_EQ(e.fitted, f.fitted) << c.name << " " << name;
           if (!e.fitted) continue;

@@ -73,8 +73,7 @@ Coverage RunCoverage(bool walk_in_fit, int trials) {
       out.mean_z2[p.name] += z * z / trials;
     }
     out.mean_chi2_per_dof += *c.chi2 / c.dof / trials;
-    if (c.method_details.contains("walk_covariance_starts"))
-      out.gls_starts = c.method_details["walk_covariance_starts"].get<int>();
+    if (c.details.walk_covariance_starts) out.gls_starts = *c.details.walk_covariance_starts;
   }
   std::printf("walk %s: chi2/dof %.3f, z^2", walk_in_fit ? "in the fit" : "ignored",
               out.mean_chi2_per_dof);
