@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "dtg/calibration_json.h"
 #include "dtg/error.h"
 #include "dtg/estimators/calibrate.h"
 #include "dtg/estimators/seed/eight_position.h"
@@ -40,6 +41,56 @@ TEST(Calibrate, EveryMethodRecoversTable2) {
     for (const auto& [start, w0] : kDrifts)
       for (int c = 0; c < 2; ++c)
         EXPECT_NEAR(r.gyros[0].drift_deg_h.at(start)[c].value, w0(c), 1e-9) << start;
+  }
+}
+
+// Two documents equal up to the last bits of their numbers (U95 is read back as a coverage
+// factor U95 / sigma, and written again as its product with sigma).
+void ExpectSameDocument(const nlohmann::ordered_json& a, const nlohmann::ordered_json& b,
+                        const std::string& path) {
+  ASSERT_EQ(a.type(), b.type()) << path;
+  if (a.is_number_float() || a.is_number()) {
+    const double x = a.get<double>(), y = b.get<double>();
+    EXPECT_NEAR(x, y, 4e-16 * std::abs(x)) << path;
+  } else if (a.is_object()) {
+    ASSERT_EQ(a.size(), b.size()) << path;
+    auto ib = b.begin();
+    for (auto ia = a.begin(); ia != a.end(); ++ia, ++ib) {
+      ASSERT_EQ(ia.key(), ib.key()) << path;  // the same keys in the same order
+      ExpectSameDocument(ia.value(), ib.value(), path + "/" + ia.key());
+    }
+  } else if (a.is_array()) {
+    ASSERT_EQ(a.size(), b.size()) << path;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      ExpectSameDocument(a[i], b[i], path + "/" + std::to_string(i));
+  } else {
+    EXPECT_EQ(a, b) << path;
+  }
+}
+
+// What every method writes is what the reader gives back: noisy rows with sigmas fill the
+// sigmas, coverage, budget lines, covariance, row diagnostics and noise notes.
+TEST(Calibrate, EveryMethodsResultReadsBackAsWritten) {
+  MeasurementSet set = test::SyntheticMeasurements(test::EightPositionPlan(), test::Table2Gyro(),
+                                                   kDrifts, StandPassport{}, kMoscow);
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.002);
+  for (MeasurementRow& row : set.rows) {
+    row.J_mA += Eigen::Vector2d(noise(rng), noise(rng));
+    row.sigma_J_mA = Eigen::Vector2d(0.002, 0.002);
+  }
+  for (Method m : {Method::kAnalytic, Method::kIterative, Method::kJoint}) {
+    CalibrationOptions o;
+    o.method = m;
+    const CalibrationResult r = Calibrate(set, StandPassport{}, kMoscow, o);
+    ASSERT_TRUE(r.gyros[0].parameters.at("Kx").budget.noise) << MethodName(m);
+    ASSERT_TRUE(r.noise.budget) << MethodName(m);
+    const nlohmann::ordered_json written = ToJson(r);
+    const CalibrationResult back = CalibrationFromJson(written, MethodName(m));
+    ExpectSameDocument(written, ToJson(back), MethodName(m));
+    EXPECT_EQ(back.method, m);
+    EXPECT_EQ(back.rows.size(), set.rows.size());
+    EXPECT_EQ(back.gyros[0].covariance, r.gyros[0].covariance);
   }
 }
 

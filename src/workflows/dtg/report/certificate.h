@@ -33,9 +33,9 @@ struct Certificate {
 
 // Throws dtg::Error (bad input): the request's, `archive.no-session` as export does,
 // `report.no-result` when the session has no stored calibration result (its remedy: certify it,
-// resume = the session), `report.result` when the stored result is not
-// readable dtg-calibration/1, `spec.*` for the specification; and as the export and the Allan
-// analysis do.
+// resume = the session), `calibration.format` (dtg/calibration_json.h)
+// when the stored result is not readable dtg-calibration/1, `spec.*` for the specification; and as
+// the export and the Allan analysis do.
 Certificate BuildCertificate(const CertificateRequest& request);
 
 }  // namespace dtg::report

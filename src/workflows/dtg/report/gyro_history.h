@@ -57,11 +57,12 @@ struct GyroHistory {
   Repeatability repeatability;
 };
 
-// Over the entries' values (the estimates' "value"; a value without one is left out).
+// Over the entries' values (a parameter held at its value, not fitted, is left out).
 Repeatability RepeatabilityOf(const std::vector<HistoryEntry>& entries);
 
-// Throws dtg::Error (bad input): `history.result` for a stored result that is not
-// dtg-calibration/1, `history.gyro` when the gyro has no result in the archive.
+// Throws dtg::Error (bad input): `calibration.format` for a stored result that is
+// not dtg-calibration/1 (dtg/calibration_json.h), `history.gyro` when the gyro has no result in the
+// archive.
 GyroHistory ReadGyroHistory(const std::string& archive, const std::string& gyro);
 
 // The trend test over consecutive entries, for every gyro parameter with a sigma in both.
