@@ -1,5 +1,6 @@
 dtg_add_test(core_model_test SOURCES model_test.cc)
-dtg_add_test(core_io_test SOURCES io_test.cc input_file_test.cc measurement_merge_test.cc)
+dtg_add_test(core_io_test SOURCES io_test.cc input_file_test.cc measurement_merge_test.cc
+  measurement_visit_test.cc)
 dtg_add_test(core_parameters_test SOURCES parameters_test.cc ieee813_names_test.cc)
 dtg_add_test(core_current_model_test SOURCES current_model_test.cc)
 dtg_add_test(core_kinematic_stand_test SOURCES kinematic_stand_test.cc)
