@@ -7,6 +7,7 @@
 
 #include "dtg/current_model.h"
 #include "dtg/dtg_model.h"
+#include "dtg/measurement_visit.h"
 #include "dtg/rotations.h"
 #include "dtg/sim/current_adc.h"
 #include "dtg/sim/row_sigma.h"
@@ -49,6 +50,12 @@ struct DriftWalk {
   }
 };
 
+// What runs on through the visits of one start: the drift walk and the time since turn-on.
+struct StartClock {
+  DriftWalk walk;
+  double t_s = 0.0;
+};
+
 class Generator {
  public:
   Generator(const TestPlan& plan, const GyroDescription& gyro, const StandPassport& passport,
@@ -89,87 +96,92 @@ class Generator {
     st.w0_deg_h(1) += rng_.Gaussian(noise.turn_on_spread_deg_h);
     out.truth.starts.push_back(st);
 
-    DriftWalk walk;
-    walk.q_deg_h_rts = noise.drift_random_walk_deg_h_per_rth / std::sqrt(kSecondsPerHour);
-    const double psi_rad = start.base_azimuth_deg * kDegToRad;
-    double t_s = 0.0;
-    for (const PlannedPosition& pos : start.positions) {
-      VisitTruth visit;
-      visit.row = static_cast<int>(out.measurements.rows.size());
-      const std::array<double, 3> passport_rad = passport_.AnglesRad(pos.label);
-      const double lock_sigma_rad = noise.lock_repeatability_arcsec * kArcsecToRad;
-      for (int k = 0; k < 3; ++k) {
-        visit.lock_extra_rad[k] = rng_.Gaussian(lock_sigma_rad);
-        visit.angles_rad[k] = passport_rad[k] + visit.lock_extra_rad[k];
-      }
-      const double theta_rad = pos.theta_deg * kDegToRad, phi_rad = pos.phi_deg * kDegToRad;
-      visit.J_steady_mA = SteadyStateCurrents_mA(gyro_.parameters, st.w0_deg_h, theta_rad, phi_rad,
-                                                 psi_rad, visit.angles_rad, site_);
+    StartClock clock;
+    clock.walk.q_deg_h_rts = noise.drift_random_walk_deg_h_per_rth / std::sqrt(kSecondsPerHour);
+    for (const PlannedPosition& pos : start.positions)
+      RunVisit(VisitOf(start, pos), st.w0_deg_h, clock, out);
+  }
 
-      walk.Advance(pos.settle_s, rng_);
-      t_s += pos.settle_s;
-      visit.dwell_start_s = t_s;
-      const long n = std::max(1L, std::lround(pos.dwell_s * plan_.sample_rate_hz));
-      const double interval_s = pos.dwell_s / static_cast<double>(n);
-
-      const bool sample_level = options_.keep_samples ||
-                                options_.level == StaticSimulationOptions::Level::kSamples ||
-                                !adc_.Dithered(noise.noise_current_sigma_mA);
-      Eigen::Vector2d mean_mA;
-      if (sample_level) {
-        RowSamples raw{visit.row, t_s + interval_s, interval_s, {}};
-        if (options_.keep_samples) raw.J_mA.reserve(static_cast<size_t>(n));
-        Eigen::Vector2d sum_mA = Eigen::Vector2d::Zero(), walk_sum = Eigen::Vector2d::Zero();
-        for (long i = 0; i < n; ++i) {
-          walk.Advance(interval_s, rng_);
-          walk_sum += walk.b_deg_h;
-          // The model is linear in the drift: a drift b shifts the currents by -K^-1 b.
-          const Eigen::Vector2d J = visit.J_steady_mA - Kinv_ * walk.b_deg_h;
-          Eigen::Vector2d reading;
-          for (int a = 0; a < 2; ++a)
-            reading(a) = adc_.Convert(J(a) + rng_.Gaussian(noise.noise_current_sigma_mA));
-          sum_mA += reading;
-          if (options_.keep_samples) raw.J_mA.push_back(reading);
-        }
-        mean_mA = sum_mA / static_cast<double>(n);
-        visit.walk_mean_deg_h = walk_sum / static_cast<double>(n);
-        if (options_.keep_samples) out.samples.push_back(std::move(raw));
-      } else {
-        visit.walk_mean_deg_h = walk.AdvanceReturningMean(pos.dwell_s, rng_);
-        const double sigma_mean_mA =
-            std::sqrt((noise.noise_current_sigma_mA * noise.noise_current_sigma_mA +
-                       adc_.step_mA() * adc_.step_mA() / 12.0) /
-                      static_cast<double>(n));
-        mean_mA = visit.J_steady_mA - Kinv_ * visit.walk_mean_deg_h;
-        mean_mA(0) += rng_.Gaussian(sigma_mean_mA);
-        mean_mA(1) += rng_.Gaussian(sigma_mean_mA);
-      }
-      t_s += pos.dwell_s;
-
-      MeasurementRow row;
-      row.gyro = gyro_.id;
-      row.start = start.id;
-      row.position = pos.label;
-      row.theta_deg = pos.theta_deg;
-      row.phi_deg = pos.phi_deg;
-      row.base_azimuth_deg = start.base_azimuth_deg;
-      row.J_mA = mean_mA;
-      row.sigma_J_mA = SigmaOfMean_mA(theta_rad, phi_rad, psi_rad, passport_rad, st.w0_deg_h, n,
-                                      visit.dwell_start_s, pos.dwell_s);
-      row.samples = n;
-      row.duration_s = pos.dwell_s;
-      out.measurements.rows.push_back(row);
-      out.truth.visits.push_back(visit);
+  // One visit: its lock angles, the settle, the dwell's mean currents, its row and its truth.
+  void RunVisit(const StandVisit& v, const Eigen::Vector2d& w0_deg_h, StartClock& clock,
+                StaticSimulation& out) {
+    const GyroNoise& noise = gyro_.noise;
+    VisitTruth visit;
+    visit.row = static_cast<int>(out.measurements.rows.size());
+    const std::array<double, 3> passport_rad = passport_.AnglesRad(v.label);
+    const double lock_sigma_rad = noise.lock_repeatability_arcsec * kArcsecToRad;
+    for (int k = 0; k < 3; ++k) {
+      visit.lock_extra_rad[k] = rng_.Gaussian(lock_sigma_rad);
+      visit.angles_rad[k] = passport_rad[k] + visit.lock_extra_rad[k];
     }
+    visit.J_steady_mA = SteadyStateCurrents_mA(
+        gyro_.parameters, w0_deg_h, v.theta_deg * kDegToRad, v.phi_deg * kDegToRad,
+        v.base_azimuth_deg * kDegToRad, visit.angles_rad, site_);
+
+    clock.walk.Advance(v.settle_s, rng_);
+    clock.t_s += v.settle_s;
+    visit.dwell_start_s = clock.t_s;
+    const long n = std::max(1L, std::lround(v.dwell_s * plan_.sample_rate_hz));
+    const bool sample_level = options_.keep_samples ||
+                              options_.level == StaticSimulationOptions::Level::kSamples ||
+                              !adc_.Dithered(noise.noise_current_sigma_mA);
+    const Eigen::Vector2d mean_mA = sample_level ? SampledMean_mA(v, n, clock, visit, out)
+                                                 : DrawnMean_mA(v, n, clock.walk, visit);
+    clock.t_s += v.dwell_s;
+
+    MeasurementRow row = RowAt(v, gyro_.id);
+    row.J_mA = mean_mA;
+    row.sigma_J_mA = SigmaOfMean_mA(v, passport_rad, n, visit.dwell_start_s);
+    row.samples = n;
+    row.duration_s = v.dwell_s;
+    out.measurements.rows.push_back(row);
+    out.truth.visits.push_back(visit);
+  }
+
+  // The mean of the dwell's n samples, each drawn through the ADC (kept in `out` when asked).
+  Eigen::Vector2d SampledMean_mA(const StandVisit& v, long n, StartClock& clock, VisitTruth& visit,
+                                 StaticSimulation& out) {
+    const GyroNoise& noise = gyro_.noise;
+    const double interval_s = v.dwell_s / static_cast<double>(n);
+    RowSamples raw{visit.row, clock.t_s + interval_s, interval_s, {}};
+    if (options_.keep_samples) raw.J_mA.reserve(static_cast<size_t>(n));
+    Eigen::Vector2d sum_mA = Eigen::Vector2d::Zero(), walk_sum = Eigen::Vector2d::Zero();
+    for (long i = 0; i < n; ++i) {
+      clock.walk.Advance(interval_s, rng_);
+      walk_sum += clock.walk.b_deg_h;
+      // The model is linear in the drift: a drift b shifts the currents by -K^-1 b.
+      const Eigen::Vector2d J = visit.J_steady_mA - Kinv_ * clock.walk.b_deg_h;
+      Eigen::Vector2d reading;
+      for (int a = 0; a < 2; ++a)
+        reading(a) = adc_.Convert(J(a) + rng_.Gaussian(noise.noise_current_sigma_mA));
+      sum_mA += reading;
+      if (options_.keep_samples) raw.J_mA.push_back(reading);
+    }
+    visit.walk_mean_deg_h = walk_sum / static_cast<double>(n);
+    if (options_.keep_samples) out.samples.push_back(std::move(raw));
+    return sum_mA / static_cast<double>(n);
+  }
+
+  // The dwell's mean drawn from its exact law (a dithered ADC: header, kMeans).
+  Eigen::Vector2d DrawnMean_mA(const StandVisit& v, long n, DriftWalk& walk, VisitTruth& visit) {
+    const GyroNoise& noise = gyro_.noise;
+    visit.walk_mean_deg_h = walk.AdvanceReturningMean(v.dwell_s, rng_);
+    const double sigma_mean_mA =
+        std::sqrt((noise.noise_current_sigma_mA * noise.noise_current_sigma_mA +
+                   adc_.step_mA() * adc_.step_mA() / 12.0) /
+                  static_cast<double>(n));
+    Eigen::Vector2d mean_mA = visit.J_steady_mA - Kinv_ * visit.walk_mean_deg_h;
+    mean_mA(0) += rng_.Gaussian(sigma_mean_mA);
+    mean_mA(1) += rng_.Gaussian(sigma_mean_mA);
+    return mean_mA;
   }
 
   // The exact sigma of a row's mean (header: three independent contributions).
-  Eigen::Vector2d SigmaOfMean_mA(double theta_rad, double phi_rad, double psi_rad,
-                                 const std::array<double, 3>& passport_rad,
-                                 const Eigen::Vector2d& /*w0_deg_h*/, long n, double dwell_start_s,
-                                 double dwell_s) const {
-    return RowVarianceOfMean(gyro_, site_, theta_rad, phi_rad, psi_rad, passport_rad,
-                             {n, dwell_start_s, dwell_s})
+  Eigen::Vector2d SigmaOfMean_mA(const StandVisit& v, const std::array<double, 3>& passport_rad,
+                                 long n, double dwell_start_s) const {
+    return RowVarianceOfMean(gyro_, site_, v.theta_deg * kDegToRad, v.phi_deg * kDegToRad,
+                             v.base_azimuth_deg * kDegToRad, passport_rad,
+                             {n, dwell_start_s, v.dwell_s})
         .Total_mA2()
         .cwiseSqrt();
   }

@@ -26,12 +26,11 @@ int IndexOf(double angle_deg, const std::string& what) {
 
 PassportByIndex MakePassportByIndex(const TestPlan& plan, const StandPassport& passport) {
   PassportByIndex out;
-  for (const PlannedStart& s : plan.starts)
-    for (const PlannedPosition& p : s.positions) {
-      const int xi = IndexOf(p.theta_deg, "theta of " + p.label);
-      const int z = ((IndexOf(p.phi_deg, "phi of " + p.label) % 8) + 8) % 8;
-      out[{xi, z}] = passport.AnglesRad(p.label);
-    }
+  for (const StandVisit& v : VisitsOf(plan)) {
+    const int xi = IndexOf(v.theta_deg, "theta of " + v.label);
+    const int z = ((IndexOf(v.phi_deg, "phi of " + v.label) % 8) + 8) % 8;
+    out[{xi, z}] = passport.AnglesRad(v.label);
+  }
   return out;
 }
 
