@@ -238,6 +238,31 @@ TEST(Structure, PairsSplitAcrossStartsAreNotPairs) {
   EXPECT_THROW(BuildEightPositionProblem(set, "gyro", StandPassport{}, kMoscow), Error);
 }
 
+// An observation is the visit of its rows (start, label, angles, base azimuth), dwelling their
+// total duration; a measurements file records no settle time.
+TEST(Structure, ObservationIsTheVisitOfItsRows) {
+  MeasurementSet set = SyntheticMeasurements(EightPositionPlan(90.0), test::Table2Gyro(),
+                                             Table2Drifts(), StandPassport{}, kMoscow);
+  const EightPositionProblem bare =
+      BuildEightPositionProblem(set, "gyro", StandPassport{}, kMoscow);
+  EXPECT_EQ(bare.observations[0].dwell_s, 0.0);  // no duration column
+  for (MeasurementRow& r : set.rows) r.duration_s = 60.0;
+  set.rows.push_back(set.rows[0]);  // 1A again in s1, for 30 s
+  set.rows.back().duration_s = 30.0;
+  const EightPositionProblem p = BuildEightPositionProblem(set, "gyro", StandPassport{}, kMoscow);
+  ASSERT_EQ(p.observations.size(), 8u);
+  const PositionObservation& o = p.observations[0];
+  EXPECT_EQ(o.start_id, "s1");
+  EXPECT_EQ(o.label, "1A");
+  EXPECT_EQ(o.theta_deg, 0.0);
+  EXPECT_EQ(o.phi_deg, 0.0);
+  EXPECT_EQ(o.base_azimuth_deg, 90.0);
+  EXPECT_EQ(o.rows, 2);
+  EXPECT_EQ(o.dwell_s, 90.0);
+  EXPECT_EQ(o.settle_s, 0.0);
+  EXPECT_EQ(p.observations[1].dwell_s, 60.0);
+}
+
 TEST(Structure, CollinearDifferencesAreSingularAndNamed) {
   // Group 1 at phi 0/180 twice (labels differ) gives two parallel differences.
   std::vector<test::SyntheticPosition> plan = EightPositionPlan();

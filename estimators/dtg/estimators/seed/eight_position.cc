@@ -10,6 +10,7 @@
 
 #include "dtg/dtg_model.h"
 #include "dtg/error.h"
+#include "dtg/measurement_visit.h"
 #include "dtg/units.h"
 
 namespace dtg {
@@ -76,11 +77,8 @@ EightPositionProblem BuildEightPositionProblem(const MeasurementSet& set, const 
     if (it == index.end()) {
       it = index.emplace(key, static_cast<int>(p.observations.size())).first;
       PositionObservation o;
-      o.start = r.start;
-      o.position = r.position;
-      o.theta_deg = r.theta_deg;
-      o.phi_deg = r.phi_deg;
-      o.base_azimuth_deg = r.base_azimuth_deg;
+      static_cast<StandVisit&>(o) = VisitOf(r);
+      o.dwell_s = 0.0;  // the sum over its rows, below
       auto [s, fresh] = start_index.emplace(r.start, static_cast<int>(p.starts.size()));
       if (fresh) p.starts.push_back(r.start);
       o.start_index = s->second;
@@ -89,6 +87,7 @@ EightPositionProblem BuildEightPositionProblem(const MeasurementSet& set, const 
     }
     PositionObservation& o = p.observations[it->second];
     o.J_mA += r.J_mA;
+    o.dwell_s += r.duration_s.value_or(0.0);
     if (r.sigma_J_mA) var_sum[it->second] += r.sigma_J_mA->cwiseAbs2();
     ++o.rows;
     o.set_rows.push_back(static_cast<int>(row_index));
@@ -101,7 +100,7 @@ EightPositionProblem BuildEightPositionProblem(const MeasurementSet& set, const 
     o.J_mA /= o.rows;
     // The mean of k rows with variances s_i^2 has variance sum(s_i^2) / k^2.
     if (p.has_sigmas) o.sigma_J_mA = var_sum[i].cwiseSqrt() / o.rows;
-    const std::array<double, 3> e = passport.AnglesRad(o.position);
+    const std::array<double, 3> e = passport.AnglesRad(o.label);
     const Mat3<double> At = CaseFromGeo(o.theta_deg * kDegToRad, o.phi_deg * kDegToRad,
                                         o.base_azimuth_deg * kDegToRad, e[0], e[1], e[2]);
     const CaseInputs<double> in = CaseInputsOf(At, w_g_deg_h);
@@ -149,14 +148,14 @@ EightPositionProblem BuildEightPositionProblem(const MeasurementSet& set, const 
       }
       if (!used[i])
         unpaired.push_back(fmt::format("{} (start {}, phi {:g} deg: no phi {:g} deg in that start)",
-                                       a.position, a.start, a.phi_deg, Wrap360(a.phi_deg + 180.0)));
+                                       a.label, a.start_id, a.phi_deg, Wrap360(a.phi_deg + 180.0)));
     }
   }
   for (int g = 0; g < 2; ++g) {
     if (p.pairs[g].size() < 2) {
       std::string have;
       for (const OppositePair& pr : p.pairs[g])
-        have += fmt::format(" {}/{}", p.observations[pr.a].position, p.observations[pr.c].position);
+        have += fmt::format(" {}/{}", p.observations[pr.a].label, p.observations[pr.c].label);
       std::string missing;
       for (const std::string& u : unpaired) missing += "\n  unpaired: " + u;
       ThrowUnanswerable(

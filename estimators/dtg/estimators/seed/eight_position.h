@@ -16,14 +16,15 @@
 #include "dtg/measurements.h"
 #include "dtg/passport.h"
 #include "dtg/site.h"
+#include "dtg/stand_visit.h"
 
 namespace dtg {
 
-// One (start, position, base azimuth) of one gyro; repeated rows are averaged into it.
-struct PositionObservation {
-  std::string start;
-  std::string position;
-  double theta_deg = 0, phi_deg = 0, base_azimuth_deg = 0;
+// One (start, position, base azimuth) of one gyro: that visit of the stand (its rows' start,
+// label, angles and base azimuth; dwell_s the total duration_s of its rows, 0 when the file gives
+// none; settle_s 0, which a measurements file does not record) with the rows' currents; repeated
+// rows are averaged into it.
+struct PositionObservation : StandVisit {
   Eigen::Vector2d J_mA = Eigen::Vector2d::Zero();     // mean currents
   std::optional<Eigen::Vector2d> sigma_J_mA;          // of the mean
   Eigen::Vector2d w_deg_h = Eigen::Vector2d::Zero();  // case rate (x, y) from At

@@ -173,8 +173,8 @@ SeedSolution ToSeedSolution(const Solution<double>& s) {
 std::string GroupPositions(const EightPositionProblem& p, int g) {
   std::string s;
   for (const OppositePair& pr : p.pairs[g])
-    s += fmt::format("{}{}/{}", s.empty() ? "" : ", ", p.observations[pr.a].position,
-                     p.observations[pr.c].position);
+    s += fmt::format("{}{}/{}", s.empty() ? "" : ", ", p.observations[pr.a].label,
+                     p.observations[pr.c].label);
   return s;
 }
 
