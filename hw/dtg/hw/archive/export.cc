@@ -6,6 +6,7 @@
 
 #include "dtg/error.h"
 #include "dtg/hw/archive/batch_means.h"
+#include "dtg/measurement_visit.h"
 #include "dtg/units.h"
 
 namespace dtg::hw {
@@ -48,13 +49,10 @@ ExportResult ExportSession(Archive& archive, const SessionRecord& session,
     }
     const BatchMeanResult bx = BatchMean(jx, batches);
     const BatchMeanResult by = BatchMean(jy, batches);
-    MeasurementRow row;
-    row.gyro = session.gyro_serial.empty() ? "gyro" : session.gyro_serial;
+    MeasurementRow row = RowAt(p, session.gyro_serial.empty() ? "gyro" : session.gyro_serial);
+    // The turn-on it was measured in, not the planned start: a start measured across an
+    // interruption has two turn-ons, each with its own w0.
     row.start = m->turn_on;
-    row.position = p.label;
-    row.theta_deg = p.theta_deg;
-    row.phi_deg = p.phi_deg;
-    row.base_azimuth_deg = p.base_azimuth_deg;
     row.J_mA = Eigen::Vector2d(bx.mean, by.mean);
     row.sigma_J_mA = Eigen::Vector2d(bx.sigma, by.sigma);
     row.sigma_dof = bx.batches - 1;  // B batch means: B - 1 degrees of freedom
