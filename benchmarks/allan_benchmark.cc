@@ -12,7 +12,9 @@ namespace {
 
 dtg::allan::RateSeries WhiteSeries(std::size_t n) {
   dtg::sim::NormalSource rng(1);
-  dtg::allan::RateSeries s{"s1", "1A", "x", "mA", 100.0, std::vector<double>(n)};
+  dtg::allan::RateSeries s;
+  static_cast<dtg::allan::SeriesInfo&>(s) = {"s1", "1A", "x", "mA", 100.0};
+  s.y.resize(n);
   for (double& v : s.y) v = 12.0 + rng.Gaussian(0.01);
   return s;
 }

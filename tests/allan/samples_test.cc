@@ -91,7 +91,9 @@ TEST(RateSeries, AGapIsRefusedAtItsLine) {
 }
 
 TEST(AllanSeries, TooShortIsUnanswerableAndSaysHowManyAreNeeded) {
-  allan::RateSeries s{"s1", "1A", "x", "mA", 100.0, std::vector<double>(15, 1.0)};
+  allan::RateSeries s;
+  static_cast<allan::SeriesInfo&>(s) = {"s1", "1A", "x", "mA", 100.0};
+  s.y.assign(15, 1.0);
   try {
     allan::AnalyseSeries(s, {}, "raw.csv");
     FAIL() << "15 samples were analysed";

@@ -5,11 +5,7 @@ namespace dtg::allan {
 AllanSeries AnalyseSeries(const RateSeries& s, const AllanOptions& options,
                           const std::string& source) {
   AllanSeries a;
-  a.start = s.start;
-  a.position = s.position;
-  a.axis = s.axis;
-  a.unit = s.unit;
-  a.rate_hz = s.rate_hz;
+  static_cast<SeriesInfo&>(a) = s;
   a.samples = s.y.size();
   a.points = AllanCurve(
       s.y, s.rate_hz, options,

@@ -12,9 +12,7 @@
 
 namespace dtg::allan {
 
-struct AllanSeries {
-  std::string start, position, axis, unit;
-  double rate_hz = 0.0;
+struct AllanSeries : SeriesInfo {
   std::size_t samples = 0;
   std::vector<AllanPoint> points;
   std::vector<NoiseTerm> terms;

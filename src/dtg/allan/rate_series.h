@@ -13,10 +13,16 @@
 
 namespace dtg::allan {
 
-struct RateSeries {
+// What a series is: of which visit (its start and position label: all a raw-samples file says of
+// the visit), which axis, in which unit, at which rate. The series and its analysis (AllanSeries)
+// share it rather than copy it field by field.
+struct SeriesInfo {
   std::string start, position, axis;  // axis "x" or "y"
   std::string unit;                   // "mA" or "deg/h"
   double rate_hz = 0.0;               // from the block's first and last sample times
+};
+
+struct RateSeries : SeriesInfo {
   std::vector<double> y;
 };
 
