@@ -1,7 +1,7 @@
 // One visit of the stand in a test plan: which start (turn-on) it belongs to, the position's
 // label and angles, the base azimuth, and how long the stand settles and dwells there. The one
-// value type that plans, the sequencer's execution plan, the simulators, the estimators' problem
-// set-up and the Allan analysis pass around instead of copying the fields one by one.
+// value type that plans, the sequencer's execution plan, the simulators and the estimators pass
+// around instead of copying the fields one by one (a measurements row's: measurement_visit.h).
 #pragma once
 
 #include <string>
