@@ -6,6 +6,7 @@
 
 #include "dtg/allan/allan_series.h"
 #include "dtg/allan/rate_series.h"
+#include "dtg/app/gyro_spec.h"
 #include "dtg/app/session_site.h"
 #include "dtg/error.h"
 #include "dtg/hw/protocol/codec.h"
@@ -14,7 +15,6 @@
 #include "dtg/measurements.h"
 #include "dtg/passport.h"
 #include "dtg/plan.h"
-#include "dtg/report/gyro_spec.h"
 #include "dtg/samples_csv.h"
 #include "dtg/sim/gyro_description.h"
 #include "dtg/site.h"
@@ -30,7 +30,7 @@ void PassportJson(const std::string& in) { ParsePassportJson(in, "fuzz.json"); }
 void PlanYaml(const std::string& in) { ParseTestPlanYaml(in, "fuzz.yaml"); }
 void GyroYaml(const std::string& in) { sim::ParseGyroDescriptionYaml(in, "fuzz.yaml"); }
 void SiteYaml(const std::string& in) { ParseSiteYaml(in, "fuzz.yaml"); }
-void GyroSpecYaml(const std::string& in) { report::ParseGyroSpec(in, "fuzz.yaml"); }
+void GyroSpecYaml(const std::string& in) { app::ParseGyroSpec(in, "fuzz.yaml"); }
 
 // The raw-samples reader and what `dtgcal allan` does with what it accepts: the rate series (the
 // spacing check) and the whole analysis of each, in mA and through a K.

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "dtg/allan/rate_series.h"
+#include "dtg/app/gyro_spec.h"
 #include "dtg/app/output_paths.h"
 #include "dtg/app/session_export.h"
 #include "dtg/app/session_samples.h"
@@ -16,7 +17,6 @@
 #include "dtg/report/decision_rule.h"
 #include "dtg/report/expanded_uncertainty.h"
 #include "dtg/report/gyro_history.h"
-#include "dtg/report/gyro_spec.h"
 #include "dtg/report/passport_used.h"
 #include "dtg/report/sha256.h"
 
@@ -36,7 +36,7 @@ ordered_json OrNull(const std::optional<double>& v) { return v ? ordered_json(*v
 // One line of the parameter table: the stored estimate, its rounded value and U, the budget
 // lines (each as u and U), the standard's name and, with a spec, the decision.
 ordered_json ParameterLine(const std::string& name, const std::string& unit,
-                           const nlohmann::json& estimate, const GyroSpec* spec) {
+                           const nlohmann::json& estimate, const app::GyroSpec* spec) {
   ordered_json line;
   line["name"] = name;
   line["ieee813"] = std::string(Ieee813Name(name));  // the parameter table's column
@@ -70,7 +70,7 @@ ordered_json ParameterLine(const std::string& name, const std::string& unit,
   if (spec) {
     const auto it = spec->limits.find(name);
     if (it != spec->limits.end()) {
-      const SpecLimit& l = it->second;
+      const app::SpecLimit& l = it->second;
       const Decision d =
           value ? Decide(rounded.value, rounded.U, l.low(), l.high()) : Decision::kIndeterminate;
       line["spec"] = {{"nominal", l.nominal},
@@ -182,8 +182,8 @@ void CertificateRequest::Validate() const {
 Certificate BuildCertificate(const CertificateRequest& rq) {
   rq.Validate();
   // The specification is read first: a bad file is refused before the archive is touched.
-  std::optional<GyroSpec> spec;
-  if (!rq.spec_file.empty()) spec = ReadGyroSpec(rq.spec_file);
+  std::optional<app::GyroSpec> spec;
+  if (!rq.spec_file.empty()) spec = app::ReadGyroSpec(rq.spec_file);
 
   hw::Archive archive(rq.archive, hw::OpenMode::kReadOnly);
   const hw::SessionRecord session = app::RequireStoredSession(archive, rq.archive, rq.session);
@@ -232,7 +232,7 @@ Certificate BuildCertificate(const CertificateRequest& rq) {
                         "export of session " +
                             rq.session + " of " + rq.archive + " writes"}};
   j["coverage_factor"] = kCoverageFactor;
-  const GyroSpec* spec_ptr = spec ? &*spec : nullptr;
+  const app::GyroSpec* spec_ptr = spec ? &*spec : nullptr;
   ordered_json params = ordered_json::array();
   for (const ParameterInfo& p : kGyroParameterTable)
     if (gyro["parameters"].contains(p.name))

@@ -3,11 +3,11 @@
 #include <filesystem>
 #include <vector>
 
+#include "dtg/app/gyro_spec.h"
 #include "dtg/app/output_paths.h"
 #include "dtg/atomic_file.h"
 #include "dtg/error.h"
 #include "dtg/report/certificate_html.h"
-#include "dtg/report/gyro_spec.h"
 #include "dtg/report/pdf_print.h"
 #include "dtg/report/report_plots.h"
 
@@ -47,7 +47,7 @@ void CheckReportTargets(const ReportRequest& rq) {
                     {"out_dir", rq.out_dir, "", "", {{"out_dir", ""}}});
   }
   // A bad specification is refused before the work (certify: before the run), not after it.
-  if (!rq.certificate.spec_file.empty()) ReadGyroSpec(rq.certificate.spec_file);
+  if (!rq.certificate.spec_file.empty()) app::ReadGyroSpec(rq.certificate.spec_file);
   if (rq.pdf && !FindChromium())
     ThrowBadField("report.chromium",
                   "no Chromium to print the PDF (install the Debian package chromium, set "

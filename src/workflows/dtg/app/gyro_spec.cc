@@ -1,4 +1,4 @@
-#include "dtg/report/gyro_spec.h"
+#include "dtg/app/gyro_spec.h"
 
 #include <cmath>
 
@@ -7,7 +7,7 @@
 #include "dtg/parameters.h"
 #include "dtg/yaml_util.h"
 
-namespace dtg::report {
+namespace dtg::app {
 
 namespace {
 
@@ -90,4 +90,4 @@ GyroSpec ParseGyroSpec(const std::string& text, const std::string& source) {
   return spec;
 }
 
-}  // namespace dtg::report
+}  // namespace dtg::app

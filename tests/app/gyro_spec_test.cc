@@ -1,11 +1,11 @@
 // dtg-gyro-spec/1: what is accepted and how each kind of mistake is refused.
-#include "dtg/report/gyro_spec.h"
+#include "dtg/app/gyro_spec.h"
 
 #include <gtest/gtest.h>
 
 #include "dtg/error.h"
 
-namespace dtg::report {
+namespace dtg::app {
 namespace {
 
 std::string IdOf(const std::string& text) {
@@ -44,4 +44,4 @@ TEST(GyroSpec, RefusesMistakesWithTheirIds) {
 }
 
 }  // namespace
-}  // namespace dtg::report
+}  // namespace dtg::app

@@ -1,8 +1,9 @@
 // A gyro specification (`dtg-gyro-spec/1` YAML, docs/formats.md): per parameter its nominal
 // value and a symmetric tolerance, in the parameter's unit, giving the limits
 // [nominal - tolerance, nominal + tolerance] the certificate decides against
-// (decision_rule.h). Parameters are the gyro parameters of the parameter table and the turn-on
-// drifts w0x, w0y (checked for every start).
+// (dtg/report/decision_rule.h) and whose tolerances plan optimize scales its sigmas by
+// (plan_optimize.h): here, below both. Parameters are the gyro parameters of the parameter table
+// and the turn-on drifts w0x, w0y (checked for every start).
 //
 //   format: dtg-gyro-spec/1
 //   name: GVK6 acceptance          # optional, shown on the certificate
@@ -14,7 +15,7 @@
 #include <map>
 #include <string>
 
-namespace dtg::report {
+namespace dtg::app {
 
 struct SpecLimit {
   double nominal = 0.0, tolerance = 0.0;
@@ -35,4 +36,4 @@ struct GyroSpec {
 GyroSpec ReadGyroSpec(const std::string& path);
 GyroSpec ParseGyroSpec(const std::string& text, const std::string& source);
 
-}  // namespace dtg::report
+}  // namespace dtg::app
