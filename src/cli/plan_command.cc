@@ -99,8 +99,6 @@ int RunPlan(PlanOptions o) {
   r.site = o.site;
   r.sigma_current_mA = Given(o.sigma_current_mA);
   r.level_prior_arcsec = Given(o.level_prior_arcsec);
-  // dtg-allan/1 is dtg_allan's format, beside dtg_app: read here, handed over as a value.
-  if (!r.allan.empty()) r.allan_dwell = allan::ReadAllanDwell(r.allan);
   const app::PlanOutcome out = app::EvaluatePlans(r);
   std::cout << PlanTable(r, out);
   return 0;

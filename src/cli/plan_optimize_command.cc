@@ -15,7 +15,6 @@
 #include "dtg/app/plan_optimize.h"
 #include "dtg/error.h"
 #include "dtg/parameters.h"
-#include "dtg/app/gyro_spec.h"
 #include "dtg/text_number.h"
 #include "fit_options.h"
 #include "plan_optimize_command.h"
@@ -125,10 +124,6 @@ int RunOptimize(OptimizeOptions o) {
   if (!o.thetas.empty()) r.theta_deg = NumberList(o.thetas, "--theta-deg");
   if (!o.phis.empty()) r.phi_deg = NumberList(o.phis, "--phi-deg");
   r.drift_order = !o.no_drift_order;
-  // dtg-gyro-spec/1 (dtg/app/gyro_spec.h): its tolerances are read here.
-  if (!r.spec.empty())
-    for (const auto& [name, limit] : app::ReadGyroSpec(r.spec).limits)
-      r.scale[name] = limit.tolerance;
   r.progress = [](int done, int of, double best) {
     if (done % std::max(1, of / 10) != 0 && done != of) return;  // every 10 %
     std::cerr << fmt::format("plan optimize: restart {}/{}, best criterion {:.6g}\n", done, of,

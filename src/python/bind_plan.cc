@@ -38,6 +38,7 @@ Keywords PlanKeywords(app::PlanRequest* r, py::object* site, double* height_m) {
       .OptionalNumber("level_prior_arcsec", &r->level_prior_arcsec)
       .Text("stand_model", &r->stand_model)
       .Flag("fit_wh", &r->fit_wh)
+      .Path("allan", &r->allan)
       .Path("json", &r->json);
   return k;
 }
@@ -76,6 +77,7 @@ Keywords OptimizeKeywords(app::PlanOptimizeRequest* r, OptimizeInputs* in) {
   k.OptionalNumber("max_stand_time_h", &r->max_stand_time_h)
       .NamedNumbers("target_sigma", &r->target_sigma)
       .Text("criterion", &r->criterion)
+      .Path("spec", &r->spec)
       .NamedNumbers("scale", &r->scale)
       .NamedNumbers("weight", &r->weight);
   Keep(k, "reference", &in->reference);
@@ -136,8 +138,9 @@ void BindPlan(py::module_& m) {
   const std::string optimize_doc =
       "dtgcal plan optimize: the best plan the stand can run within max_stand_time_h (default: "
       "the reference plan's stand time) or reaching target_sigma {name: sigma} in the least "
-      "time; criterion A, D or minimax on sigmas scaled by `scale` {name: tolerance} (default: "
-      "the reference plan's sigmas) and `weight` {name: w}. Returns {'plan': dtg-test-plan/1 "
+      "time; criterion A, D or minimax on sigmas scaled by the tolerances of `spec` (a "
+      "dtg-gyro-spec/1 file) or `scale` {name: tolerance} (default: the reference plan's "
+      "sigmas) and `weight` {name: w}. Returns {'plan': dtg-test-plan/1 "
       "YAML text, 'report': the dtg-plan-report/1 dict of --json, 'svg': the time line}. The "
       "search runs without the GIL. Keywords, as `dtgcal plan optimize --help` with - written "
       "_: " +
@@ -150,7 +153,8 @@ void BindPlan(py::module_& m) {
       "dtgcal plan: what a test plan (file or dict) can determine, as the dtg-plan-report/1 "
       "dict of `dtgcal plan --json`: Cramér–Rao 1-sigma of every joint-model parameter, "
       "rank, unobservable directions, stand time (s). gyro: its description (file or dict), "
-      "default the shipped Table 2 gyro. Keywords: " +
+      "default the shipped Table 2 gyro. allan: a dtg-allan/1 file whose recommended dwell goes "
+      "into the report's `dwell`. Keywords: " +
       PlanKeywords(&plan, &site, &height_m).Names() + ".";
   m.def("evaluate_plan", &EvaluatePlan, py::arg("plan"), py::arg("lat_deg") = py::none(),
         py::arg("passport") = py::none(), py::arg("gyro") = py::none(), plan_doc.c_str());

@@ -3,5 +3,6 @@
 dtg_add_test(app_test SOURCES backend_test.cc certify_test.cc session_run_test.cc shipped_data_test.cc
   kinematic_passport_test.cc stand_time_test.cc gyro_spec_test.cc
   LIBS dtg_app)
-# The workflow requests' Validate and entries (export, sessions, emulator, backend, allan).
-dtg_add_test(app_requests_test SOURCES requests_test.cc LIBS dtg_app)
+# The workflow requests' Validate and entries (export, sessions, emulator, backend, allan, the
+# plan workflows' file inputs).
+dtg_add_test(app_requests_test SOURCES requests_test.cc plan_requests_test.cc LIBS dtg_app)

@@ -5,7 +5,7 @@ import os
 
 import pytest
 
-from conftest import GYROS, LAT, PLANS, SOURCE, dtgcal, run_cli
+from conftest import GYROS, LAT, PLANS, SOURCE, dtgcal, read_json, run_cli
 
 PLAN = os.path.join(PLANS, "eight-position.yaml")
 GYRO = os.path.join(GYROS, "table2.yaml")
@@ -36,6 +36,20 @@ def test_evaluate_plan_names_the_keyword():
     assert e.id == "request.stand_model"
     assert "stand_model needs estimate_passport=True" in str(e)
     assert e.remedies == ["estimate_passport=True"]
+
+
+def test_evaluate_plan_reads_the_allan_file_as_the_cli(tmp_path):
+    allan = tmp_path / "a.json"
+    allan.write_text('{"format": "dtg-allan/1", "dwell": {"recommended_s": 120, '
+                     '"bottom_reached": true, "series": "1/1A/x"}}')
+    run_cli("plan", PLAN, "--lat", LAT, "--allan", allan, "--json", tmp_path / "p.json")
+    got = dtgcal.evaluate_plan(PLAN, LAT, allan=allan)
+    assert got["dwell"]["recommended_s"] == 120
+    assert got["dwell"] == read_json(tmp_path / "p.json")["dwell"]
+    allan.write_text('{"format": "dtg-plan-report/1"}')
+    e = raised(lambda **k: dtgcal.evaluate_plan(PLAN, LAT, **k), allan=str(allan))
+    assert e.id == "allan.format" and str(allan) in str(e)
+    assert "[allan.format]" in cli_refusal("plan", PLAN, "--lat", LAT, "--allan", allan)
 
 
 def test_optimize_plan_names_the_keyword():

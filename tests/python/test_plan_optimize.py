@@ -27,6 +27,29 @@ def test_optimize_plan_matches_the_cli(tmp_path):
     run_cli("plan", tmp_path / "p.yaml", "--lat", LAT)
 
 
+def test_optimize_plan_reads_the_specification_as_the_cli(tmp_path):
+    spec = tmp_path / "spec.yaml"
+    spec.write_text("format: dtg-gyro-spec/1\nparameters:\n  Kx: {nominal: 75, tolerance: 0.5}\n"
+                    "  wgx: {nominal: 2, tolerance: 0.1}\n")
+    run_cli("plan", "optimize", "--lat", LAT, "--theta-deg", "0,90", "--phi-deg", "0,90,180,270",
+            "--max-starts", 2, "--restarts", 4, "--spec", spec, "--json", tmp_path / "o.json")
+    got = dtgcal.optimize_plan(LAT, spec=str(spec), **SMALL)
+    factor = got["report"]["optimize"]["scale_factor"]
+    assert factor["Kx"] == 1 / 0.5 and factor["Ky"] == 0.0
+    assert factor == read_json(tmp_path / "o.json")["optimize"]["scale_factor"]
+    # The same tolerances by name give the same search.
+    by_name = dtgcal.optimize_plan(LAT, scale={"Kx": 0.5, "wgx": 0.1}, **SMALL)
+    assert by_name["plan"] == got["plan"]
+    # A mistake in the file is named with its line, as on the command line.
+    spec.write_text("format: dtg-gyro-spec/1\nparameters:\n  Kz: {nominal: 1, tolerance: 1}\n")
+    with pytest.raises(dtgcal.Error) as e:
+        dtgcal.optimize_plan(LAT, spec=spec, **SMALL)
+    assert e.value.id == "spec.parameter" and "%s:3:3: 'Kz'" % spec in str(e.value)
+    with pytest.raises(dtgcal.Error) as e:
+        dtgcal.optimize_plan(LAT, spec=spec, scale={"Kx": 0.5})
+    assert (e.value.id, e.value.field) == ("request.spec", "spec")
+
+
 def test_optimize_plan_bad_input_raises_the_commands_id():
     with pytest.raises(dtgcal.Error) as e:
         dtgcal.optimize_plan(LAT, criterion="E")

@@ -64,12 +64,16 @@ void PlanRequest::Validate() const {
                   {"plans", "", "", "", {}});
   CheckExclusive("request.site", "lat_deg", !site.latitude_text.empty(), "site",
                  !site.site_file.empty() || site_value.has_value());
+  CheckExclusive("request.allan", "allan", !allan.empty(), "allan_dwell", allan_dwell.has_value());
   CheckOneOf("request.stand_model", "stand_model", stand_model, {"free", "kinematic"});
   DesignOptions(*this).Validate();
 }
 
 PlanOutcome EvaluatePlans(const PlanRequest& r) {
   r.Validate();
+  // The Allan file first: its dwell is what the plans are compared with.
+  const std::optional<allan::DwellRecommendation> dwell =
+      r.allan.empty() ? r.allan_dwell : allan::ReadAllanDwell(r.allan);
   const Site site = r.site_value ? *r.site_value : r.site.Resolve();
   StandPassport passport;
   std::string source = r.passport_source;
@@ -86,7 +90,7 @@ PlanOutcome EvaluatePlans(const PlanRequest& r) {
           : hw::LoadSimGyro(r.gyro.empty() ? FindShippedData("gyros/table2.yaml") : r.gyro);
   const study::PlanDesignOptions options = DesignOptions(r);
   PlanOutcome out;
-  out.dwell = r.allan_dwell;
+  out.dwell = dwell;
   for (const std::string& path : r.plans)
     out.reports.push_back(
         MakePlanReport(path, ReadTestPlanYaml(path), gyro, passport, site, options, source));

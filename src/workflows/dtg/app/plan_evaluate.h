@@ -43,11 +43,11 @@ struct PlanRequest {
   std::optional<double> level_prior_arcsec;  // kAnglePriorRange_arcsec
   std::string stand_model = "free";          // free | kinematic (needs estimate_passport)
   bool fit_wh = false;
-  // The dwell recommendation of a session's Allan analysis, read by the front end
-  // (allan::ReadAllanDwell: dtg_allan sits beside dtg_app, not below it), goes beside the plans'
-  // dwells; `allan` is its file, for the output check and the messages.
-  std::optional<allan::DwellRecommendation> allan_dwell;
+  // The dwell recommendation of a session's Allan analysis goes beside the plans' dwells: a
+  // dtg-allan/1 file (`dtgcal allan --json`; EvaluatePlans reads its `dwell`) or a
+  // recommendation read already; neither: no recommendation.
   std::string allan;
+  std::optional<allan::DwellRecommendation> allan_dwell;
   // Write the dtg-plan-report/1 JSON here (an array for several plans); empty: not written.
   std::string json;
 
@@ -58,14 +58,14 @@ struct PlanRequest {
 
 struct PlanOutcome {
   std::vector<PlanReport> reports;
-  std::optional<allan::DwellRecommendation> dwell;  // allan_dwell
+  std::optional<allan::DwellRecommendation> dwell;  // allan's, or allan_dwell
   // dtg-plan-report/1: one plan's object, or an array for several, each with `dwell` when
-  // allan_dwell was given.
+  // allan or allan_dwell was given.
   nlohmann::ordered_json json;
 };
 
-// Throws dtg::Error: bad input (the request, the files, a passport lacking a position of a plan
-// whose angles are not estimated).
+// Throws dtg::Error: bad input (the request, the files: `allan.*` for the Allan file, naming it,
+// a passport lacking a position of a plan whose angles are not estimated).
 PlanOutcome EvaluatePlans(const PlanRequest& request);
 
 // The shortest and longest dwell of the plan's positions, s.

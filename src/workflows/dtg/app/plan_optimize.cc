@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dtg/app/gyro_spec.h"
 #include "dtg/app/output_paths.h"
 #include "dtg/app/plan_source.h"
 #include "dtg/app/shipped_data.h"
@@ -81,6 +82,7 @@ void PlanOptimizeRequest::Validate() const {
                    {{"out", out}, {"json", json}, {"svg", svg}});
   CheckExclusive("request.site", "lat_deg", !site.latitude_text.empty(), "site",
                  !site.site_file.empty() || site_value.has_value());
+  CheckExclusive("request.spec", "spec", !spec.empty(), "scale", !scale.empty());
   CheckOneOf("request.stand_model", "stand_model", stand_model, {"free", "kinematic"});
   if (max_stand_time_h)
     CheckInRange("request.max_stand_time_h", "max_stand_time_h", *max_stand_time_h,
@@ -97,6 +99,9 @@ PlanOptimizeOutcome OptimizePlan(const PlanOptimizeRequest& r) {
   PlanOptimizeOutcome out;
   plan_opt::OptimizeRequest& rq = out.search;
   rq = SearchRequest(r);
+  // The specification first, as a bad one is the request's mistake, not the search's.
+  if (!r.spec.empty())
+    for (const auto& [name, limit] : ReadGyroSpec(r.spec).limits) rq.scale[name] = limit.tolerance;
   rq.site = r.site_value ? *r.site_value : r.site.Resolve();
   if (r.passport_value) {
     rq.passport = *r.passport_value;

@@ -52,12 +52,11 @@ struct PlanOptimizeRequest {
   // NAME -> sigma in the parameter's unit: the shortest plan reaching every target (minimax).
   std::map<std::string, double> target_sigma;
   std::string criterion = "minimax";  // A | D | minimax
-  // NAME -> tolerance: each sigma scaled by it (a gyro specification's; parameters it lacks are
-  // not scored); empty: the reference plan's own sigmas. `spec` is the file it was read from
-  // when a front end read one (dtg-gyro-spec/1 is dtg_report's, above dtg_app), for the output
-  // check.
-  std::map<std::string, double> scale;
+  // Each sigma scaled by a tolerance (parameters without one are not scored): a gyro
+  // specification (dtg-gyro-spec/1, gyro_spec.h; OptimizePlan reads its tolerances) or
+  // NAME -> tolerance; neither: the reference plan's own sigmas.
   std::string spec;
+  std::map<std::string, double> scale;
   std::map<std::string, double> weight;  // NAME -> W multiplying its scaled sigma (0: unscored)
   bool fit_wh = false;
   bool estimate_passport = false;
@@ -101,7 +100,8 @@ struct PlanOptimizeOutcome {
   std::string svg;            // its time line
 };
 
-// Throws dtg::Error: bad input (the request, the files), unanswerable (plan search's: no plan
+// Throws dtg::Error: bad input (the request, the files: `spec.*` for the specification, with
+// file:line:column), unanswerable (plan search's: no plan
 // within the budget, targets out of reach, a reference that cannot scale the criterion). Writes
 // the outputs only after everything is formatted.
 PlanOptimizeOutcome OptimizePlan(const PlanOptimizeRequest& request);
