@@ -79,7 +79,7 @@ endif()
 add_subdirectory(src ${_dtg_libs})         # dtg_core, dtg_sim, dtg_allan
 add_subdirectory(estimators ${_dtg_libs})  # dtg_estimators
 add_subdirectory(hw ${_dtg_libs})          # dtg_hw
-add_subdirectory(src/workflows ${_dtg_libs})  # dtg_study, dtg_plan_optimize, dtg_app, dtg_report
+add_subdirectory(src/workflows ${_dtg_libs})  # dtg_study, dtg_plan_optimize, dtg_app, dtg_report, dtg_jobs
 add_subdirectory(src/cli ${_dtg_libs})     # the dtgcal executable
 if(DTG_PYTHON)
   add_subdirectory(src/python)             # the Python module dtgcal

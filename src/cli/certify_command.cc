@@ -1,13 +1,14 @@
 // dtgcal certify --backend sim|serial:DEV|tcp:HOST:PORT [--plan P] [--lat DEG] [--archive A.db]
-// The main job (dtg/app/certify.h): run (or resume) a session, export it, solve with the seed's
-// analytic method and append the result to the archive.
+//   [--report DIR [--spec SPEC.yaml] [--no-pdf]]
+// The main job (dtg/jobs/certify_job.h): run (or resume) a session, export it, solve with the
+// seed's analytic method, append the result to the archive and, with --report, write its
+// certificate.
 #include <iostream>
 #include <memory>
 
-#include "dtg/app/certify.h"
 #include "dtg/calibration.h"
 #include "dtg/error.h"
-#include "dtg/report/report_writer.h"
+#include "dtg/jobs/certify_job.h"
 #include "fit_options.h"
 #include "hw_cli.h"
 #include "terminal_prompt.h"
@@ -36,7 +37,10 @@ void PrintReportFiles(const report::ReportFiles& f);  // report_command.cc
 namespace {
 
 int RunCertify(const CertifyOptions& o) {
-  app::CertifyRequest c;
+  if ((!o.spec.empty() || o.no_pdf) && o.report_dir.empty())
+    ThrowBadInput("cli.usage", "--spec and --no-pdf go with --report DIR");
+  jobs::CertifyJobRequest job;
+  app::CertifyRequest& c = job.certify;
   c.run = o.run;
   c.csv_file = o.csv;
   c.json_file = o.json;
@@ -44,31 +48,25 @@ int RunCertify(const CertifyOptions& o) {
   c.ideal_stand = o.ideal_stand;
   c.method = o.method;
   c.fit = o.fit.Request();
-  c.Validate();
-  // The certificate's targets are checked before the run, so a session measured for an hour does
-  // not end in a refused report. The session is known once the run has named it.
-  report::ReportRequest report;
-  report.certificate.archive = o.run.archive;
-  report.certificate.spec_file = o.spec;
-  report.out_dir = o.report_dir;
-  report.pdf = !o.no_pdf;
-  if ((!o.spec.empty() || o.no_pdf) && o.report_dir.empty())
-    ThrowBadInput("cli.usage", "--spec and --no-pdf go with --report DIR");
-  if (!o.report_dir.empty()) report::CheckReportTargets(report);
+  job.out_dir = o.report_dir;
+  job.spec_file = o.spec;
+  job.pdf = !o.no_pdf;
   TerminalPrompt prompt;
-  app::CertifyHooks hooks;
-  hooks.run = TerminalRunHooks(&prompt);
+  jobs::CertifyJobHooks hooks;
+  hooks.certify.run = TerminalRunHooks(&prompt);
   int run_status = 0;
-  hooks.run_finished = [&](const app::RunStatus& s) { run_status = ReportRun(s, o.run.archive); };
-  const app::CertifyResult r = app::Certify(c, hooks);
+  hooks.certify.run_finished = [&](const app::RunStatus& s) {
+    run_status = ReportRun(s, o.run.archive);
+  };
+  // The stored result is said before its certificate is written.
+  hooks.certified = [&](const app::CertifyResult& r) {
+    std::cout << "session " << r.session_name << " (archive " << o.run.archive << ", result "
+              << r.result_id << ")\n";
+    std::cout << FormatCalibrationTable(r.result);
+  };
+  const jobs::CertifyJobOutcome out = jobs::Certify(job, hooks);
   if (run_status != 0) return run_status;
-  std::cout << "session " << r.session_name << " (archive " << o.run.archive << ", result "
-            << r.result_id << ")\n";
-  std::cout << FormatCalibrationTable(r.result);
-  if (!o.report_dir.empty()) {
-    report.certificate.session = r.session_name;
-    PrintReportFiles(report::WriteReport(report));
-  }
+  if (out.report) PrintReportFiles(*out.report);
   return 0;
 }
 

@@ -1,10 +1,11 @@
 # The workflow libraries, above the core (src/dtg), the estimators and the hardware module: plan
 # design and studies (dtg_study), plan search (dtg_plan_optimize), the application's workflows
 # with one request and one entry each (dtg_app: solve, certify, passport estimate, plan, ...) and
-# the certificate (dtg_report). The front ends (src/cli, src/python) sit on them and only
-# translate. Every header is included as "dtg/..." from this folder's root, as the core's are.
+# the certificate (dtg_report) and the jobs that chain workflows of both (dtg_jobs: certify, then
+# the certificate). The front ends (src/cli, src/python) sit on them and only translate. Every
+# header is included as "dtg/..." from this folder's root, as the core's are.
 # Link direction: (core, sim, estimators) <- study; (core, sim) <- plan_optimize;
-# everything <- app <- report.
+# everything <- app <- report <- jobs.
 
 # dtg_study: sensitivity studies and plan design (core <- estimators <- studies); parallel with
 # oneTBB; plots through gnuplot.
@@ -47,9 +48,17 @@ file(GLOB DTG_REPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dtg/r
 add_library(dtg_report ${DTG_REPORT_SOURCES})
 target_link_libraries(dtg_report PUBLIC dtg_app dtg_allan PRIVATE ${DTG_FMT} ${DTG_YAML_CPP})
 
+# dtg_jobs: what a front end asks for at once and two workflow libraries answer together, one
+# request and one entry each (dtg/jobs/certify_job.h: certify, then the certificate of the stored
+# result). Above dtg_app and dtg_report, so neither front end chains their entries itself.
+# Never prints.
+file(GLOB DTG_JOBS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dtg/jobs/*.cc)
+add_library(dtg_jobs ${DTG_JOBS_SOURCES})
+target_link_libraries(dtg_jobs PUBLIC dtg_app dtg_report)
 
-# This folder's root holds dtg/app, dtg/report, ...: included as "dtg/..." like the core's headers.
-foreach(lib dtg_study dtg_plan_optimize dtg_app dtg_report)
+# This folder's root holds dtg/app, dtg/report, dtg/jobs, ...: included as "dtg/..." like the
+# core's headers.
+foreach(lib dtg_study dtg_plan_optimize dtg_app dtg_report dtg_jobs)
   target_include_directories(${lib} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 endforeach()

@@ -86,6 +86,11 @@ TEST(OutputClash, TwoOutputsInOneFileAreRefusedAndNothingWritten) {
               o, "--truth-json", "--csv");
   ExpectClash({"certify", "--archive", d.File("c.db"), "--csv", o, "--json", o}, o, "--json",
               "--csv");
+  // Certify's result JSON where its certificate's JSON goes (it would be refused as an existing
+  // certificate after the run).
+  ExpectClash({"certify", "--archive", d.File("c.db"), "--json", d.File("cert/certificate.json"),
+               "--report", d.File("cert"), "--no-pdf"},
+              d.File("cert/certificate.json"), "--json", "--report");
   EXPECT_FALSE(FileExists(d.File("c.db")));  // refused before the archive was created
 }
 

@@ -1,5 +1,6 @@
 // The main job: run (or resume) a session, export its measurements, solve them and append the
-// calibration result to the archive.
+// calibration result to the archive. With the certificate of that result written next:
+// jobs::Certify (dtg/jobs/certify_job.h), above dtg_report.
 #pragma once
 
 #include <cstdint>

@@ -1,0 +1,52 @@
+#include "dtg/jobs/certify_job.h"
+
+#include <vector>
+
+#include "dtg/app/output_paths.h"
+#include "dtg/request_checks.h"
+
+namespace dtg::jobs {
+
+namespace {
+
+// The certificate's request; the session is known once the run has named it.
+report::ReportRequest ReportOf(const CertifyJobRequest& r, const std::string& session) {
+  report::ReportRequest rq;
+  rq.certificate.archive = r.certify.run.archive;
+  rq.certificate.session = session;
+  rq.certificate.spec_file = r.spec_file;
+  rq.out_dir = r.out_dir;
+  rq.pdf = r.pdf;
+  return rq;
+}
+
+}  // namespace
+
+void CertifyJobRequest::Validate() const {
+  certify.Validate();
+  CheckNeeds("request.spec_file", "spec_file", !spec_file.empty(), {{"out_dir", ""}},
+             !out_dir.empty());
+  if (out_dir.empty()) return;
+  ReportOf(*this, "").Validate();
+  // Certify writes its csv and json after the run: over the specification the certificate reads
+  // next, or over a certificate file, they would spoil the certificate after an hour's session.
+  app::CheckOutputPaths({{"spec_file", spec_file}},
+                        {{"csv", certify.csv_file},
+                         {"json", certify.json_file},
+                         {"out_dir", report::CertificatePath(out_dir, "html")},
+                         {"out_dir", report::CertificatePath(out_dir, "json")},
+                         {"out_dir", pdf ? report::CertificatePath(out_dir, "pdf") : ""}});
+}
+
+CertifyJobOutcome Certify(const CertifyJobRequest& r, const CertifyJobHooks& hooks) {
+  r.Validate();
+  if (!r.out_dir.empty()) report::CheckReportTargets(ReportOf(r, ""));
+  CertifyJobOutcome out;
+  out.certify = app::Certify(r.certify, hooks.certify);
+  if (out.certify.run.outcome == app::RunOutcome::kInterrupted) return out;
+  if (hooks.certified) hooks.certified(out.certify);
+  if (!r.out_dir.empty()) out.report = report::WriteReport(ReportOf(r, out.certify.session_name));
+  return out;
+}
+
+}  // namespace dtg::jobs
