@@ -1,17 +1,17 @@
 // dtgcal passport estimate FILE... [--archive A.db --session S...] --lat DEG
 //     [--level-prior-arcsec S] [--azimuth-prior-arcsec S] [--model free|kinematic]
 //     [--unvisited-index-sigma-arcsec S] --out P.json
-// The stand's passport from one joint fit over every given session (dtg/app/passport_estimate.h).
+// dtgcal passport list A.db [--stand S]
+// The stand's passport from one joint fit over every given session (dtg/app/passport_estimate.h);
+// the versions an archive keeps (dtg/app/passport_list.h).
 #include <fmt/format.h>
 
-#include <cmath>
 #include <iostream>
 #include <memory>
-#include <nlohmann/json.hpp>
 
 #include "cli_common.h"
 #include "dtg/app/passport_estimate.h"
-#include "dtg/hw/archive/archive.h"
+#include "dtg/app/passport_list.h"
 #include "fit_options.h"
 
 namespace dtg::cli {
@@ -23,11 +23,6 @@ struct PassportEstimateCli {
   SiteOptions site;
   double unvisited_index_sigma_arcsec = FitOptions::kNotGiven;
   FitOptions fit;
-};
-
-struct PassportListCli {
-  std::string archive;
-  std::string stand;
 };
 
 int RunEstimate(PassportEstimateCli o) {
@@ -49,30 +44,22 @@ int RunEstimate(PassportEstimateCli o) {
   return 0;
 }
 
-int RunList(const PassportListCli& o) {
-  hw::Archive archive(o.archive, hw::OpenMode::kReadOnly);
-  const std::vector<hw::PassportRecord> all = archive.Passports(o.stand);
+int RunList(const app::PassportListRequest& r) {
+  const std::vector<app::PassportListing> all = app::ListPassports(r);
   if (all.empty()) {
-    std::cout << o.archive << ": no stand passports"
-              << (o.stand.empty() ? std::string() : " of stand '" + o.stand + "'") << "\n";
+    std::cout << r.archive << ": no stand passports"
+              << (r.stand.empty() ? std::string() : " of stand '" + r.stand + "'") << "\n";
     return 0;
   }
   std::cout << fmt::format("{:<14} {:>7} {:<21} {:<6} {:>5} {:>9} {:>8}  {}\n", "stand", "version",
                            "created (UTC)", "model", "rows", "chi2/dof", "p", "sources");
-  for (const hw::PassportRecord& r : all) {
-    const nlohmann::json j = nlohmann::json::parse(r.json, nullptr, false);
-    const nlohmann::json est =
-        j.is_object() && j.contains("estimation") ? j["estimation"] : nlohmann::json::object();
-    auto num = [&](const char* key) {
-      return est.contains(key) && est[key].is_number() ? est[key].get<double>() : NAN;
-    };
-    const nlohmann::json sources = nlohmann::json::parse(r.sources_json, nullptr, false);
+  for (const app::PassportListing& l : all) {
+    const hw::PassportRecord& p = l.record;
     std::string names;
-    if (sources.is_array())
-      for (const auto& s : sources) names += (names.empty() ? "" : ", ") + s.get<std::string>();
+    for (const std::string& s : l.sources) names += (names.empty() ? "" : ", ") + s;
     std::cout << fmt::format("{:<14} {:>7} {:<21} {:<6} {:>5} {:>9.3g} {:>8.3g}  {}\n",
-                             r.stand_serial, r.version, r.created_utc, r.model, num("rows"),
-                             num("chi2") / num("dof"), num("p_value"), names);
+                             p.stand_serial, p.version, p.created_utc, p.model, l.rows,
+                             l.chi2 / l.dof, l.p_value, names);
   }
   return 0;
 }
@@ -119,7 +106,7 @@ void RegisterPassport(CLI::App& app, Action* action) {
   o->fit.Register(sub, true);
   sub->callback([o, action] { *action = [o] { return RunEstimate(*o); }; });
 
-  auto l = std::make_shared<PassportListCli>();
+  auto l = std::make_shared<app::PassportListRequest>();
   CLI::App* list = group->add_subcommand(
       "list",
       "The stand passports an archive keeps: every version with its date, model, fit "

@@ -1,6 +1,6 @@
-// The workflow requests of dtg_app (export, sessions, emulator, run's backend, allan's entry): a
-// bad value of a field is bad input with the id request.<field> (or the area's established id)
-// and the facts naming the field, before any file is read or written.
+// The workflow requests of dtg_app (export, sessions, passports, emulator, run's backend, allan's
+// entry): a bad value of a field is bad input with the id request.<field> (or the area's
+// established id) and the facts naming the field, before any file is read or written.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +11,7 @@
 #include "dtg/app/allan.h"
 #include "dtg/app/backend.h"
 #include "dtg/app/emulator.h"
+#include "dtg/app/passport_list.h"
 #include "dtg/app/session_export.h"
 #include "dtg/app/session_list.h"
 #include "dtg/app/session_run.h"
@@ -65,6 +66,34 @@ TEST(ExportRequest, EachBadFieldIsNamed) {
 
 TEST(SessionListRequest, TheArchiveIsRequired) {
   ExpectField(ErrorOf([] { ListSessions(SessionListRequest{}); }), "request.archive", "archive");
+}
+
+TEST(PassportListRequest, TheArchiveIsRequiredAndTheFitIsReadFromEachVersion) {
+  ExpectField(ErrorOf([] { ListPassports(PassportListRequest{}); }), "request.archive", "archive");
+  test::ScratchDir dir;
+  PassportListRequest r;
+  r.archive = dir.File("a.db");
+  {
+    hw::Archive archive(r.archive, true);
+    archive.AppendPassport(
+        "S1", "free", R"(["run1", "run2"])",
+        R"({"estimation": {"rows": 48, "chi2": 30.5, "dof": 25, "p_value": 0.2}})");
+    archive.AppendPassport("S2", "kinematic", "[]", R"({"stand": "S2"})");  // no estimation
+  }
+  const std::vector<PassportListing> all = ListPassports(r);
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_EQ(all[0].record.stand_serial, "S1");
+  EXPECT_EQ(all[0].record.version, 1);
+  EXPECT_EQ(all[0].rows, 48.0);
+  EXPECT_EQ(all[0].chi2, 30.5);
+  EXPECT_EQ(all[0].dof, 25.0);
+  EXPECT_EQ(all[0].p_value, 0.2);
+  EXPECT_EQ(all[0].sources, (std::vector<std::string>{"run1", "run2"}));
+  EXPECT_TRUE(std::isnan(all[1].chi2));
+  EXPECT_TRUE(all[1].sources.empty());
+  r.stand = "S2";
+  ASSERT_EQ(ListPassports(r).size(), 1u);
+  EXPECT_EQ(ListPassports(r)[0].record.model, "kinematic");
 }
 
 EmulatorRequest GoodEmulator() {
