@@ -95,30 +95,6 @@ void AddFitKeywords(Keywords* k, app::FitRequest* fit) {
       .Integer("threads", &fit->threads);
 }
 
-StandPassport PassportArg(const py::handle& passport, std::string* source) {
-  if (source) *source = "passport";
-  if (passport.is_none()) return {};
-  std::string text;
-  if (const auto path = PathOrText(passport, "passport", &text)) {
-    if (source) *source = *path;
-    return ReadStandFile(*path);  // as on the command line: a .yaml is a kinematic stand truth
-  }
-  if (source) *source = "<passport dict>";
-  return ParsePassportJson(text, "<passport dict>");
-}
-
-TestPlan PlanArg(const py::handle& plan) {
-  std::string text;
-  if (const auto path = PathOrText(plan, "plan", &text)) return ReadTestPlanYaml(*path);
-  return ParseTestPlanYaml(BlockYaml(text), "<plan dict>");
-}
-
-sim::GyroDescription GyroArg(const py::handle& gyro) {
-  std::string text;
-  if (const auto path = PathOrText(gyro, "gyro", &text)) return sim::ReadGyroDescriptionYaml(*path);
-  return sim::ParseGyroDescriptionYaml(BlockYaml(text), "<gyro dict>");
-}
-
 MeasurementSet MeasurementsArg(const py::handle& measurements) {
   if (py::isinstance<py::dict>(measurements))
     return ParseMeasurementsCsv(ColumnsCsv(measurements.cast<py::dict>(), "measurements"),

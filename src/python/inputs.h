@@ -24,11 +24,8 @@ namespace dtg::python {
 // lat_deg (a number, or DMS text) with height_m, or site (a site file or a dict with
 // latitude_deg, height_m, g_mps2): exactly one of lat_deg and site.
 Site SiteArg(const pybind11::handle& lat_deg, double height_m, const pybind11::handle& site);
-// A passport file (JSON, or a kinematic stand truth .yaml) or a dict of the JSON's keys; None: the
-// ideal stand. `source` gets the name messages use (the path, or "<passport dict>").
-StandPassport PassportArg(const pybind11::handle& passport, std::string* source = nullptr);
-TestPlan PlanArg(const pybind11::handle& plan);
-sim::GyroDescription GyroArg(const pybind11::handle& gyro);
+// Measurements (a path or a dict of columns) read into a set: read_measurements and
+// write_measurements, which convert a file and are no workflow.
 MeasurementSet MeasurementsArg(const pybind11::handle& measurements);
 
 // The same inputs into a workflow's request (dtg/app/*.h): a path stays a path (the workflow
