@@ -12,11 +12,11 @@ target_link_libraries(dtg_fuzz_targets PUBLIC dtg_core dtg_sim dtg_hw dtg_allan)
 
 if(DTG_FUZZ)
   # The study reader, the session metadata reader and the gyro specification reader, compiled
-  # in: their libraries (dtg_study, dtg_app, dtg_report) link the estimators and Ceres, which the
+  # in: their libraries (dtg_study, dtg_app) link the estimators and Ceres, which the
   # fuzz build does not build.
   target_sources(dtg_fuzz_targets PRIVATE ${CMAKE_SOURCE_DIR}/src/workflows/dtg/study/study_spec.cc
                                           ${CMAKE_SOURCE_DIR}/src/workflows/dtg/app/session_site.cc
-                                          ${CMAKE_SOURCE_DIR}/src/workflows/dtg/report/gyro_spec.cc)
+                                          ${CMAKE_SOURCE_DIR}/src/workflows/dtg/app/gyro_spec.cc)
   target_include_directories(dtg_fuzz_targets PRIVATE ${CMAKE_SOURCE_DIR}/src/workflows)
   target_link_libraries(dtg_fuzz_targets PRIVATE ${DTG_YAML_CPP})
   foreach(t ${DTG_FUZZ_TARGETS})
@@ -27,7 +27,7 @@ if(DTG_FUZZ)
     set_target_properties(fuzz_${t} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
   endforeach()
 else()
-  target_link_libraries(dtg_fuzz_targets PUBLIC dtg_study dtg_app dtg_report)
+  target_link_libraries(dtg_fuzz_targets PUBLIC dtg_study dtg_app)
   dtg_add_test(fuzz_regression_test SOURCES regression_test.cc LIBS dtg_fuzz_targets)
   list(JOIN DTG_FUZZ_TARGETS "," _dtg_fuzz_names)
   target_compile_definitions(fuzz_regression_test PRIVATE
