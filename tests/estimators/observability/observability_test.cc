@@ -7,6 +7,7 @@
 #include <Eigen/SVD>
 #include <random>
 
+#include "dtg/error.h"
 #include "dtg/estimators/observability/observability.h"
 #include "estimators/observability/observability_fixtures.h"
 
@@ -81,6 +82,33 @@ TEST(NestedArrowAnalysis, RowTouchingTwoSubBlocksIsALayoutBug) {
   Eigen::MatrixXd D = RandomNestedArrow(1, 2, 2, 3, 0, 1, rng, &part);
   D(0, part.sub_blocks[0][1].first) = 1.0;  // row 0 belongs to start 0
   EXPECT_THROW(AnalyzeArrowJacobian(ToCrs(D), part, ArrowAnalysisOptions{}), std::logic_error);
+}
+
+TEST(NestedArrowAnalysis, OptionsOutsideTheirRangesAreRefusedByField) {
+  std::mt19937_64 rng(5);
+  ArrowPartition part;
+  const ceres::CRSMatrix J = ToCrs(RandomNestedArrow(1, 1, 2, 3, 0, 0, rng, &part));
+  auto field_of = [&](const ArrowAnalysisOptions& o) {
+    try {
+      AnalyzeArrowJacobian(J, part, o);
+    } catch (const Error& e) {
+      return e.facts().field;
+    }
+    return std::string("accepted");
+  };
+  ArrowAnalysisOptions o;
+  EXPECT_EQ(field_of(o), "accepted");
+  o.null_threshold = 0.0;  // open at 0: every direction would be observable
+  EXPECT_EQ(field_of(o), "null_threshold");
+  o = {};
+  o.near_threshold = 0.5 * o.null_threshold;  // below the null threshold
+  EXPECT_EQ(field_of(o), "near_threshold");
+  o = {};
+  o.significant_weight = 1.5;
+  EXPECT_EQ(field_of(o), "significant_weight");
+  o = {};
+  o.num_threads = 0;
+  EXPECT_EQ(field_of(o), "num_threads");
 }
 
 // Every output bit is independent of the thread count: the work is split in fixed pieces (8 row

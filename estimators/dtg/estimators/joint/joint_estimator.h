@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "dtg/calibration.h"
+#include "dtg/estimators/observability/thresholds.h"
 #include "dtg/measurements.h"
 #include "dtg/passport.h"
 #include "dtg/request_checks.h"
@@ -35,7 +36,6 @@ enum class JointLoss { kNone, kHuber, kCauchy };
 
 // The ranges JointOptions::Validate checks, each written once (dtg/request_checks.h).
 inline constexpr Range kLossScaleRange{0.0, 1e6, true, false};       // sigmas of the residual
-inline constexpr Range kThresholdRange{0.0, 1.0, true, true};        // relative singular value
 inline constexpr Range kGaugeSigmaRange_rad{0.0, 1.0, true, false};  // the mean-gamma gauge
 inline constexpr Range kThreadCountRange{1.0, 1024.0};               // threads of one fit
 // The drift's random walk inside a start, deg/h per root hour: [0, 100) (beyond it the drift is

@@ -12,6 +12,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "dtg/estimators/observability/thresholds.h"
+#include "dtg/request_checks.h"
+
 namespace dtg {
 
 namespace {
@@ -541,9 +544,19 @@ void Sigmas(const ArrowStructure& S, const SharedLevel& shared, const std::vecto
 
 }  // namespace
 
+void ArrowAnalysisOptions::Validate() const {
+  CheckInRange("request.null_threshold", "null_threshold", null_threshold, kThresholdRange, "");
+  CheckInRange("request.near_threshold", "near_threshold", near_threshold,
+               {null_threshold, 1.0, false, true}, "");
+  CheckInRange("request.significant_weight", "significant_weight", significant_weight,
+               {0.0, 1.0, true, false}, "");
+  CheckInRange("request.num_threads", "num_threads", num_threads, kCountRange, "");
+}
+
 JacobianAnalysis AnalyzeArrowJacobian(const ceres::CRSMatrix& J, const ArrowPartition& part,
                                       const ArrowAnalysisOptions& opt,
                                       const std::vector<int>& constraint_rows) {
+  opt.Validate();
   JacobianAnalysis out;
   out.columns = J.num_cols;
   out.sigma.assign(J.num_cols, std::nullopt);

@@ -65,6 +65,10 @@ struct ArrowAnalysisOptions {
   // Threads for the per-group eliminations and the power iteration; the result does not depend
   // on it (fixed work split, results combined in a fixed order).
   int num_threads = 1;
+
+  // Throws dtg::Error (bad input, request.<field>): thresholds in (0, 1) with null_threshold <=
+  // near_threshold, significant_weight in (0, 1], num_threads >= 1.
+  void Validate() const;
 };
 
 // `constraint_rows` (rows that touch only the shared group, e.g. a gauge fixed by a soft
