@@ -549,7 +549,7 @@ void ArrowAnalysisOptions::Validate() const {
   CheckInRange("request.near_threshold", "near_threshold", near_threshold,
                {null_threshold, 1.0, false, true}, "");
   CheckInRange("request.significant_weight", "significant_weight", significant_weight,
-               {0.0, 1.0, true, false}, "");
+               {0.0, 1.0, false, false}, "");
   CheckInRange("request.num_threads", "num_threads", num_threads, kCountRange, "");
 }
 

@@ -67,7 +67,7 @@ struct ArrowAnalysisOptions {
   int num_threads = 1;
 
   // Throws dtg::Error (bad input, request.<field>): thresholds in (0, 1) with null_threshold <=
-  // near_threshold, significant_weight in (0, 1], num_threads >= 1.
+  // near_threshold, significant_weight in [0, 1] (0: name every column), num_threads >= 1.
   void Validate() const;
 };
 
