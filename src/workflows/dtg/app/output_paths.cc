@@ -1,48 +1,39 @@
 #include "dtg/app/output_paths.h"
 
-#include <sys/stat.h>
-
-#include <filesystem>
-#include <optional>
-
 #include "dtg/error.h"
+#include "dtg/output_target.h"
 
 namespace dtg::app {
 
 namespace {
 
-struct Identity {
-  std::optional<std::pair<dev_t, ino_t>> inode;  // when the file exists
-  std::string canonical;                         // symlinks of the existing prefix resolved
-};
-
-Identity IdentityOf(const std::string& path) {
-  Identity id;
-  struct stat st {};
-  if (::stat(path.c_str(), &st) == 0) id.inode = std::make_pair(st.st_dev, st.st_ino);
-  std::error_code ec;
-  const std::filesystem::path c = std::filesystem::weakly_canonical(path, ec);
-  id.canonical = ec ? std::filesystem::absolute(path, ec).lexically_normal().string() : c.string();
-  return id;
-}
-
-bool Same(const Identity& a, const Identity& b) {
-  if (a.inode && b.inode) return *a.inode == *b.inode;
-  return a.canonical == b.canonical;
+// Refused before anything runs: an output that cannot be a file, or whose directory is missing or
+// not writable (a certification would otherwise spend the stand time and fail at the end).
+void CheckWritable(const NamedPath& out, const OutputTarget& t) {
+  if (t.kind == OutputKind::kOther)
+    ThrowBadField("request.output-kind",
+                  RequestField(out.option) + " " + out.path + " is a " + t.kind_text +
+                      ": an output is a regular file, a character device or a FIFO",
+                  {out.option, out.path, "", "", {}});
+  if (t.kind == OutputKind::kStream) return;
+  if (!t.directory) ThrowBadInput("output.open", out.path + ": cannot write: no such directory");
+  if (!t.directory_writable)
+    ThrowBadInput("output.open", out.path + ": cannot write: its directory is not writable");
 }
 
 }  // namespace
 
 void CheckOutputPaths(const std::vector<NamedPath>& inputs, const std::vector<NamedPath>& outputs) {
-  std::vector<std::pair<const NamedPath*, Identity>> seen;  // inputs, then the outputs so far
+  // Inputs, then the outputs so far, each as the file the kernel would open.
+  std::vector<std::pair<const NamedPath*, OutputTarget>> seen;
   for (const NamedPath& in : inputs)
-    if (!in.path.empty()) seen.emplace_back(&in, IdentityOf(in.path));
+    if (!in.path.empty()) seen.emplace_back(&in, ResolveOutput(in.path));
   const std::size_t n_inputs = seen.size();
   for (const NamedPath& out : outputs) {
     if (out.path.empty()) continue;
-    const Identity id = IdentityOf(out.path);
+    const OutputTarget id = ResolveOutput(out.path);
     for (std::size_t k = 0; k < seen.size(); ++k)
-      if (Same(id, seen[k].second)) {
+      if (id.SameFileAs(seen[k].second) && id.kind != OutputKind::kStream) {
         const NamedPath& other = *seen[k].first;
         ThrowBadInput("request.output-clash",
                       RequestField(out.option) + " " + out.path + " is the same file as " +
@@ -50,6 +41,7 @@ void CheckOutputPaths(const std::vector<NamedPath>& inputs, const std::vector<Na
                           (k < n_inputs ? ": writing it would destroy the input"
                                         : ": two outputs cannot share one file"));
       }
+    if (!out.in_made_directory) CheckWritable(out, id);
     seen.emplace_back(&out, id);
   }
 }

@@ -13,12 +13,18 @@ namespace dtg::app {
 struct NamedPath {
   std::string option;
   std::string path;
+  // The path is, or lies in, a directory the workflow creates (a study's or a report's): only the
+  // clash is checked here; its kind and directory are that workflow's to check.
+  bool in_made_directory = false;
 };
 
 // Throws dtg::Error (bad input, id `request.output-clash`, naming both fields and the path) when an
-// output is the same file as an input or as another output: the same st_dev and st_ino when both
-// exist (hard links, symlinks, `./a` and `a`), else the same canonical path (an output that does
-// not exist yet).
+// output is the same file as an input or as another output, however spelled (dtg/output_target.h:
+// the same st_dev and st_ino when it exists, hard links and symlinks included; else the same
+// directory and name, `./a`, `sub/../a`, a symlinked directory). Two outputs onto one stream
+// (/dev/null) do not clash. Also refused before anything runs: `request.output-kind` for an
+// output that is a directory, a block device or a socket; `output.open` for an output whose
+// directory is missing or not writable.
 void CheckOutputPaths(const std::vector<NamedPath>& inputs, const std::vector<NamedPath>& outputs);
 
 // Throws dtg::Error (bad input, id `request.<field>`: "{@field} is required") unless `given`: a

@@ -33,9 +33,9 @@ void CertifyJobRequest::Validate() const {
   app::CheckOutputPaths({{"spec_file", spec_file}},
                         {{"csv", certify.csv_file},
                          {"json", certify.json_file},
-                         {"out_dir", report::CertificatePath(out_dir, "html")},
-                         {"out_dir", report::CertificatePath(out_dir, "json")},
-                         {"out_dir", pdf ? report::CertificatePath(out_dir, "pdf") : ""}});
+                         {"out_dir", report::CertificatePath(out_dir, "html"), true},
+                         {"out_dir", report::CertificatePath(out_dir, "json"), true},
+                         {"out_dir", pdf ? report::CertificatePath(out_dir, "pdf") : "", true}});
 }
 
 CertifyJobOutcome Certify(const CertifyJobRequest& r, const CertifyJobHooks& hooks) {

@@ -31,9 +31,10 @@ void ReportRequest::Validate() const {
   app::RequireField("archive", !certificate.archive.empty());
   app::RequireField("out_dir", !out_dir.empty());
   const std::vector<std::string> targets = Targets(*this);
-  app::CheckOutputPaths(
-      {{"archive", certificate.archive}, {"spec_file", certificate.spec_file}},
-      {{"out_dir", targets[0]}, {"out_dir", targets[1]}, {"out_dir", targets[2]}});
+  app::CheckOutputPaths({{"archive", certificate.archive}, {"spec_file", certificate.spec_file}},
+                        {{"out_dir", targets[0], true},
+                         {"out_dir", targets[1], true},
+                         {"out_dir", targets[2], true}});
 }
 
 void CheckReportTargets(const ReportRequest& rq) {

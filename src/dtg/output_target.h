@@ -1,0 +1,38 @@
+// Where an output path really writes, resolved as the kernel would open it: symlinks of the
+// directories and of the file itself followed. Two spellings of one file (`x.csv`, `./x.csv`,
+// `sub/../x.csv`, a symlinked directory, an absolute path) resolve to one target; an output that
+// is a device or a FIFO is written in place, never replaced by a regular file.
+#pragma once
+
+#include <sys/types.h>
+
+#include <optional>
+#include <string>
+#include <utility>
+
+namespace dtg {
+
+enum class OutputKind {
+  kAbsent,   // nothing there yet: written as a new regular file
+  kRegular,  // replaced atomically (a temporary in its directory, then a rename)
+  kStream,   // a character device or a FIFO: written in place (/dev/null, a pipe's reader)
+  kOther,    // a directory, a block device, a socket: refused
+};
+
+struct OutputTarget {
+  std::string path;  // the file the kernel would write: every symlink followed
+  OutputKind kind = OutputKind::kAbsent;
+  std::string kind_text;  // "directory", "block device", "socket" for kOther
+  // The identity that two spellings share: the file's (st_dev, st_ino) when it exists, else its
+  // directory's with the file's name.
+  std::optional<std::pair<dev_t, ino_t>> inode;
+  std::optional<std::pair<dev_t, ino_t>> directory;
+  std::string name;
+  bool directory_writable = false;
+
+  bool SameFileAs(const OutputTarget& other) const;
+};
+
+OutputTarget ResolveOutput(const std::string& path);
+
+}  // namespace dtg
