@@ -2,7 +2,11 @@
 // (request.output-clash) before anything is written, and the input is left byte for byte (issue 14:
 // `export a.db --session S --csv a.db` used to turn the archive into a CSV, exit 0).
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
+
+#include <cstdlib>
+#include <thread>
 
 #include <string>
 #include <vector>
@@ -108,6 +112,76 @@ TEST(OutputClash, TheSameFileUnderAnotherNameIsFoundByItsIdentity) {
               "measurements");
   // Different files are not a clash.
   EXPECT_EQ(RunDtgcal({"solve", m, "--lat", "55.75", "--json", d.File("r.json")}).exit_code, 0);
+}
+
+// Two outputs that do not exist yet, spelled differently (issue 29: `--csv x.csv --samples-out
+// ./x.csv` wrote the samples over the measurements): the same directory and name is one file.
+TEST(OutputClash, NewOutputsSpelledDifferentlyAreOneFile) {
+  ScratchDir d;
+  ASSERT_EQ(::mkdir(d.File("sub").c_str(), 0755), 0);
+  ASSERT_EQ(::symlink(d.path().c_str(), d.File("link").c_str()), 0);
+  const std::string x = d.File("x.csv");
+  for (const std::string& other :
+       {d.path() + "/./x.csv", d.path() + "/sub/../x.csv", d.File("link") + "/x.csv"})
+    ExpectClash({"simulate", "--plan", kPlan, "--gyro", kGyro, "--lat", "55.75", "--csv", x,
+                 "--samples-out", other},
+                x, "--samples-out", "--csv");
+  // Relative spellings, from the directory itself (the child inherits the working directory).
+  char* here = ::getcwd(nullptr, 0);
+  ASSERT_EQ(::chdir(d.path().c_str()), 0);
+  const test::CommandResult r = RunDtgcal({"simulate", "--plan", kPlan, "--gyro", kGyro, "--lat",
+                                           "55.75", "--csv", "x.csv", "--samples-out", "./x.csv"});
+  ASSERT_EQ(::chdir(here), 0);
+  std::free(here);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("[request.output-clash]"), std::string::npos) << r.err;
+  EXPECT_TRUE(d.Files() == std::vector<std::string>({"link", "sub"}));
+}
+
+// A device or a FIFO is written in place and stays what it is; a symlink's target is written and
+// the link kept; a directory is refused before anything runs, as is a missing directory.
+TEST(OutputKind, StreamsStayStreamsLinksStayLinksDirectoriesAreRefused) {
+  ScratchDir d;
+  const std::vector<std::string> sim = {"simulate", "--plan", kPlan,  "--gyro",
+                                        kGyro,      "--lat",  "55.75"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = sim;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return RunDtgcal(args);
+  };
+  ASSERT_EQ(::symlink("/dev/null", d.File("null-link").c_str()), 0);
+  EXPECT_EQ(with({"--csv", "/dev/null", "--truth-json", "/dev/null"}).exit_code, 0);
+  struct stat st {};
+  ASSERT_EQ(::stat("/dev/null", &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode));
+  EXPECT_EQ(with({"--csv", d.File("null-link")}).exit_code, 0);
+  ASSERT_EQ(::lstat(d.File("null-link").c_str(), &st), 0);
+  EXPECT_TRUE(S_ISLNK(st.st_mode));
+
+  ASSERT_EQ(::symlink("target.csv", d.File("link.csv").c_str()), 0);
+  EXPECT_EQ(with({"--csv", d.File("link.csv")}).exit_code, 0);
+  ASSERT_EQ(::lstat(d.File("link.csv").c_str(), &st), 0);
+  EXPECT_TRUE(S_ISLNK(st.st_mode));
+  EXPECT_NE(ReadFile(d.File("target.csv")).find("GVK6-T2"), std::string::npos);
+
+  ASSERT_EQ(::mkfifo(d.File("fifo").c_str(), 0644), 0);
+  std::string from_fifo;
+  std::thread reader([&] { from_fifo = ReadFile(d.File("fifo")); });
+  EXPECT_EQ(with({"--csv", d.File("fifo")}).exit_code, 0);
+  reader.join();
+  EXPECT_NE(from_fifo.find("GVK6-T2"), std::string::npos);
+  ASSERT_EQ(::lstat(d.File("fifo").c_str(), &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode));
+
+  ASSERT_EQ(::mkdir(d.File("dir").c_str(), 0755), 0);
+  test::CommandResult r = with({"--csv", d.File("dir")});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("[request.output-kind]"), std::string::npos) << r.err;
+  r = RunDtgcal({"certify", "--backend", "sim", "--archive", d.File("a.db"), "--json",
+                 d.File("nodir/r.json")});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("[output.open]"), std::string::npos) << r.err;
+  EXPECT_FALSE(FileExists(d.File("a.db")));  // refused before the archive was made
 }
 
 }  // namespace
