@@ -41,9 +41,12 @@ void CheckOutputPaths(const std::vector<NamedPath>& inputs, const std::vector<Na
                           (k < n_inputs ? ": writing it would destroy the input"
                                         : ": two outputs cannot share one file"));
       }
-    if (!out.in_made_directory) CheckWritable(out, id);
     seen.emplace_back(&out, id);
   }
+  // Then each output's own writability: a clash is the better message where both apply (a file
+  // meant for a directory that another output creates).
+  for (std::size_t k = n_inputs; k < seen.size(); ++k)
+    if (!seen[k].first->in_made_directory) CheckWritable(*seen[k].first, seen[k].second);
 }
 
 void RequireField(const std::string& field, bool given) {

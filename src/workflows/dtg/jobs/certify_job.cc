@@ -23,19 +23,21 @@ report::ReportRequest ReportOf(const CertifyJobRequest& r, const std::string& se
 }  // namespace
 
 void CertifyJobRequest::Validate() const {
-  certify.Validate();
   CheckNeeds("request.spec_file", "spec_file", !spec_file.empty(), {{"out_dir", ""}},
              !out_dir.empty());
-  if (out_dir.empty()) return;
-  ReportOf(*this, "").Validate();
   // Certify writes its csv and json after the run: over the specification the certificate reads
   // next, or over a certificate file, they would spoil the certificate after an hour's session.
-  app::CheckOutputPaths({{"spec_file", spec_file}},
-                        {{"csv", certify.csv_file},
-                         {"json", certify.json_file},
-                         {"out_dir", report::CertificatePath(out_dir, "html"), true},
-                         {"out_dir", report::CertificatePath(out_dir, "json"), true},
-                         {"out_dir", pdf ? report::CertificatePath(out_dir, "pdf") : "", true}});
+  // Checked first: a clash is the better message than certify's own "no such directory" for a
+  // file meant for the report's directory.
+  if (!out_dir.empty())
+    app::CheckOutputPaths({{"spec_file", spec_file}},
+                          {{"csv", certify.csv_file},
+                           {"json", certify.json_file},
+                           {"out_dir", report::CertificatePath(out_dir, "html"), true},
+                           {"out_dir", report::CertificatePath(out_dir, "json"), true},
+                           {"out_dir", pdf ? report::CertificatePath(out_dir, "pdf") : "", true}});
+  certify.Validate();
+  if (!out_dir.empty()) ReportOf(*this, "").Validate();
 }
 
 CertifyJobOutcome Certify(const CertifyJobRequest& r, const CertifyJobHooks& hooks) {
