@@ -42,7 +42,9 @@ const char* KindText(mode_t mode) {
 
 bool OutputTarget::SameFileAs(const OutputTarget& other) const {
   if (inode || other.inode) return inode && other.inode && *inode == *other.inode;
-  return directory && other.directory && *directory == *other.directory && name == other.name;
+  if (directory || other.directory)
+    return directory && other.directory && *directory == *other.directory && name == other.name;
+  return normal == other.normal;
 }
 
 OutputTarget ResolveOutput(const std::string& path) {
@@ -65,6 +67,10 @@ OutputTarget ResolveOutput(const std::string& path) {
   struct stat dst {};
   t.directory = InodeOf(dir.string(), &dst);
   t.name = p.filename().string();
+  if (!t.directory) {
+    std::error_code ec;
+    t.normal = fs::weakly_canonical(fs::absolute(p, ec), ec).string();
+  }
   t.directory_writable =
       t.directory && S_ISDIR(dst.st_mode) && ::access(dir.c_str(), W_OK | X_OK) == 0;
   return t;

@@ -28,6 +28,9 @@ struct OutputTarget {
   std::optional<std::pair<dev_t, ino_t>> inode;
   std::optional<std::pair<dev_t, ino_t>> directory;
   std::string name;
+  // Neither exists (a file in a directory still to be made): the absolute path, the symlinks of
+  // its existing part resolved and `.`/`..` folded.
+  std::string normal;
   bool directory_writable = false;
 
   bool SameFileAs(const OutputTarget& other) const;
