@@ -143,15 +143,19 @@ Archive::Archive(const std::string& path, OpenMode mode) : db_(path, mode) {
         ThrowBadInput("archive.not-an-archive",
                       path + ": not an archive of dtgcal (no meta table)");
       db_.EnableWal();
+      // Two processes creating one archive at once: the first to take the write lock makes the
+      // schema; the other waits for it (busy timeout) and finds it made.
       SqliteTransaction tx(db_);
-      db_.Exec(kSchema);
-      db_.Exec(kOwnerTable);
-      db_.Exec(kPassportTable);
-      SqliteStatement(db_,
-                      "INSERT INTO meta (key, value) VALUES ('format', 'dtg-archive'), "
-                      "('schema_version', ?1)")
-          .Bind(1, std::to_string(kSchemaVersion))
-          .Run();
+      if (count("SELECT count(*) FROM sqlite_master WHERE name = 'meta'") == 0) {
+        db_.Exec(kSchema);
+        db_.Exec(kOwnerTable);
+        db_.Exec(kPassportTable);
+        SqliteStatement(db_,
+                        "INSERT INTO meta (key, value) VALUES ('format', 'dtg-archive'), "
+                        "('schema_version', ?1)")
+            .Bind(1, std::to_string(kSchemaVersion))
+            .Run();
+      }
       tx.Commit();
     } else {
       {
