@@ -365,12 +365,19 @@ std::vector<PositionRecord> Archive::Positions(std::int64_t session_id) {
 }
 
 std::string Archive::NewTurnOn(std::int64_t session_id, const std::string& start_id) {
-  SqliteStatement count(db_,
-                        "SELECT count(*) FROM turn_ons WHERE session_id = ?1 AND "
-                        "start_id = ?2");
-  count.Bind(1, session_id).Bind(2, start_id);
-  count.Step();
-  const std::int64_t n = count.Int(0);
+  // The write lock first (BEGIN IMMEDIATE waits for it): a read left open while writing would be
+  // refused at once when another process writes (SQLite cannot promote it without a deadlock),
+  // and no other process may take the same turn-on number between the count and the insert.
+  SqliteTransaction tx(db_);
+  std::int64_t n = 0;
+  {
+    SqliteStatement count(db_,
+                          "SELECT count(*) FROM turn_ons WHERE session_id = ?1 AND "
+                          "start_id = ?2");
+    count.Bind(1, session_id).Bind(2, start_id);
+    count.Step();
+    n = count.Int(0);
+  }
   const std::string name = n == 0 ? start_id : start_id + "." + std::to_string(n + 1);
   SqliteStatement(db_,
                   "INSERT INTO turn_ons (session_id, start_id, name, created_utc) "
@@ -380,6 +387,7 @@ std::string Archive::NewTurnOn(std::int64_t session_id, const std::string& start
       .Bind(3, name)
       .Bind(4, UtcNow())
       .Run();
+  tx.Commit();
   return name;
 }
 

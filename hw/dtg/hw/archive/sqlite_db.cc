@@ -15,6 +15,9 @@ namespace {
 // names it as not an archive) and other bad input; a full disk or an I/O error is the machine's
 // failure, not the input's: exit 4, like the stand's, and the session stays resumable once
 // there is room (tests/faults/campaign.py, disk-full).
+// How long a statement waits for another process's write lock before archive.busy.
+constexpr int kBusyTimeout_ms = 10000;
+
 [[noreturn]] void ThrowSqlite(int code, const std::string& message) {
   switch (code & 0xff) {
     case SQLITE_NOTADB:
@@ -23,6 +26,14 @@ namespace {
       ThrowHardware("archive.disk-full", message + " (free space, then resume the session)");
     case SQLITE_IOERR:
       ThrowHardware("archive.io", message);
+    case SQLITE_BUSY:
+    case SQLITE_LOCKED:
+      // A temporary condition, not bad input: after the busy timeout, say so and how to go on.
+      ThrowHardware("archive.busy", message +
+                                        " (another process held the archive's write lock for "
+                                        "more than " +
+                                        std::to_string(kBusyTimeout_ms / 1000) +
+                                        " s; resume the session when it is done)");
     default:
       ThrowBadInput("archive.sqlite", message);
   }
@@ -78,7 +89,7 @@ void SqliteDb::Open(const std::string& uri, int flags) {
     Close();
     ThrowBadInput("archive.open", path_ + ": cannot open the archive: " + message);
   }
-  sqlite3_busy_timeout(db_, 10000);
+  sqlite3_busy_timeout(db_, kBusyTimeout_ms);
   sqlite3_extended_result_codes(db_, 1);
 }
 
