@@ -11,13 +11,13 @@ namespace dtg::hw {
 
 namespace {
 
+// How long a statement waits for another process's write lock before archive.busy.
+constexpr int kBusyTimeout_ms = 10000;
+
 // SQLite's failure as our error. The file's content decides between "not SQLite" (the caller
 // names it as not an archive) and other bad input; a full disk or an I/O error is the machine's
 // failure, not the input's: exit 4, like the stand's, and the session stays resumable once
 // there is room (tests/faults/campaign.py, disk-full).
-// How long a statement waits for another process's write lock before archive.busy.
-constexpr int kBusyTimeout_ms = 10000;
-
 [[noreturn]] void ThrowSqlite(int code, const std::string& message) {
   switch (code & 0xff) {
     case SQLITE_NOTADB:
