@@ -139,7 +139,10 @@ Archive::Archive(const std::string& path, OpenMode mode) : db_(path, mode) {
   try {
     const bool has_meta = count("SELECT count(*) FROM sqlite_master WHERE name = 'meta'") > 0;
     if (!has_meta) {
-      if (count("SELECT count(*) FROM sqlite_master") > 0 || mode != OpenMode::kCreate)
+      // Only a new, empty file is adopted: a SQLite file without tables but with a version or an
+      // application id of its own is someone else's (it is left untouched).
+      if (count("SELECT count(*) FROM sqlite_master") > 0 || mode != OpenMode::kCreate ||
+          count("PRAGMA user_version") != 0 || count("PRAGMA application_id") != 0)
         ThrowBadInput("archive.not-an-archive",
                       path + ": not an archive of dtgcal (no meta table)");
       db_.EnableWal();
@@ -167,6 +170,13 @@ Archive::Archive(const std::string& path, OpenMode mode) : db_(path, mode) {
                                                std::to_string(kSchemaVersion) + ")");
       }
       if (mode != OpenMode::kReadOnly) {
+        // A writer never appends to a damaged file: it would bury good data under new pages.
+        {
+          SqliteStatement check(db_, "PRAGMA quick_check(1)");
+          if (check.Step() && check.Text(0) != "ok")
+            ThrowBadInput("archive.damaged",
+                          DamagedArchiveMessage(path + ": quick_check: " + check.Text(0)));
+        }
         db_.EnableWal();
         db_.Exec(kOwnerTable);
         db_.Exec(kPassportTable);

@@ -22,6 +22,8 @@ constexpr int kBusyTimeout_ms = 10000;
   switch (code & 0xff) {
     case SQLITE_NOTADB:
       ThrowBadInput("archive.not-sqlite", message);
+    case SQLITE_CORRUPT:
+      ThrowBadInput("archive.damaged", DamagedArchiveMessage(message));
     case SQLITE_FULL:
       ThrowHardware("archive.disk-full", message + " (free space, then resume the session)");
     case SQLITE_IOERR:
@@ -56,6 +58,13 @@ std::string FileUri(const std::string& path, const char* query) {
 }
 
 }  // namespace
+
+std::string DamagedArchiveMessage(const std::string& what) {
+  return what +
+         ": the archive file is damaged (a disk or copy fault); nothing was written to it. "
+         "Keep it aside and recover what is readable into a new archive with SQLite's own "
+         "tool: sqlite3 DAMAGED.db .recover | sqlite3 NEW.db";
+}
 
 SqliteDb::SqliteDb(const std::string& path, OpenMode mode) : path_(path), mode_(mode) {
   if (mode == OpenMode::kReadOnly) {

@@ -14,6 +14,10 @@ struct sqlite3_stmt;
 
 namespace dtg::hw {
 
+// The message of a damaged archive file (SQLite's corruption report, or a failed quick_check):
+// `what` with what it means and the way back to the data that are still readable.
+std::string DamagedArchiveMessage(const std::string& what);
+
 class SqliteDb;
 
 class SqliteStatement {
