@@ -6,6 +6,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <fstream>
+
 #include "dtg/error.h"
 #include "dtg/hw/archive/archive.h"
 #include "dtg/hw/archive/sqlite_db.h"
@@ -72,6 +75,54 @@ TEST(ArchiveReadOnly, EveryReaderCommandRefusesAForeignFileWithExit2AndLeavesIt)
     ExpectNoSideFiles(path);
   }
   EXPECT_FALSE(FileExists(dir.File("out.csv")));
+}
+
+// A SQLite file without tables but with a version of its own (issue 29: `certify` took it over)
+// is somebody else's, and stays as it was.
+TEST(ArchiveReadOnly, TablelessFileWithItsOwnVersionIsNotAdopted) {
+  test::ScratchDir dir;
+  const std::string path = dir.File("versioned.sqlite");
+  { SqliteDb(path, OpenMode::kCreate).Exec("PRAGMA user_version = 7"); }
+  const std::string before = ReadFile(path);
+  try {
+    Archive archive(path, OpenMode::kCreate);
+    ADD_FAILURE() << "a foreign file was adopted";
+  } catch (const dtg::Error& e) {
+    EXPECT_EQ(e.id(), "archive.not-an-archive");
+  }
+  EXPECT_EQ(ReadFile(path), before);
+  // A new, empty file is ours to make.
+  EXPECT_NO_THROW(Archive(dir.File("new.db"), OpenMode::kCreate));
+}
+
+// Zeroed pages (a disk or copy fault): a writer refuses the file before writing anything
+// (issue 29: certify appended a session and a result), with the recovery route.
+TEST(ArchiveReadOnly, AWriterRefusesADamagedArchiveAndLeavesIt) {
+  test::ScratchDir dir;
+  const std::string path = dir.File("a.db");
+  { SqliteDb db(path, OpenMode::kCreate); }
+  {
+    Archive archive(path, OpenMode::kCreate);
+    SqliteDb raw(path, OpenMode::kReadWrite);
+    // Enough rows to spread one table over many pages.
+    raw.Exec(
+        "CREATE TABLE filler (x TEXT); WITH RECURSIVE n(i) AS (SELECT 1 UNION ALL SELECT i + 1 "
+        "FROM n WHERE i < 2000) INSERT INTO filler SELECT hex(randomblob(100)) FROM n;");
+    raw.Exec("PRAGMA wal_checkpoint(TRUNCATE)");
+  }
+  std::string bytes = ReadFile(path);
+  ASSERT_GT(bytes.size(), 40u * 4096u);
+  std::fill(bytes.begin() + 20 * 4096, bytes.begin() + 22 * 4096, '\0');
+  { std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes; }
+  try {
+    Archive archive(path, OpenMode::kReadWrite);
+    ADD_FAILURE() << "a damaged archive was opened for writing";
+  } catch (const dtg::Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kBadInput);
+    EXPECT_EQ(e.id(), "archive.damaged");
+    EXPECT_NE(std::string(e.what()).find(".recover"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(ReadFile(path), bytes);
 }
 
 TEST(ArchiveReadOnly, ReadersDoNotConvertOurArchiveWritersDo) {
