@@ -47,10 +47,12 @@ GyroDescription ReadRoot(const YAML::Node& root, const std::string& source) {
   std::map<std::string, double*> numeric = NumericKeys(g);
   bool has_kx = false, has_ky = false;
   std::set<std::string> seen;
+  std::map<std::string, std::string> locations;  // key -> file:line:column of its value
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     const YAML::Node& value = kv.second;
     const std::string where = At(source, value);
+    locations[key] = where;
     if (!seen.insert(key).second)
       ThrowBadInput("gyro.duplicate", At(source, kv.first) + ": key '" + key + "' given twice");
     if (auto it = numeric.find(key); it != numeric.end()) {
@@ -84,17 +86,23 @@ GyroDescription ReadRoot(const YAML::Node& root, const std::string& source) {
   }
   if (!has_kx || !has_ky)
     ThrowBadInput("gyro.key", At(source, root) + ": Kx and Ky (deg/h/mA) are required");
-  ValidateGyroDescription(g, At(source, root));
+  ValidateGyroDescription(g, At(source, root), locations);
   return g;
 }
 
 }  // namespace
 
-void ValidateGyroDescription(const GyroDescription& g, const std::string& where) {
+void ValidateGyroDescription(const GyroDescription& g, const std::string& where,
+                             const std::map<std::string, std::string>& key_locations) {
+  // The key's own line and column where the file gave it, else the description's.
+  auto at = [&](const std::string& key) {
+    const auto it = key_locations.find(key);
+    return it == key_locations.end() ? where : it->second;
+  };
   const GyroParameters& p = g.parameters;
   const Eigen::Matrix2d K = p.K();
   if (!(K(0, 0) > 0 && K(1, 1) > 0 && K.determinant() > 0))
-    ThrowBadInput("gyro.scale", where +
+    ThrowBadInput("gyro.scale", at("Kx") +
                                     ": the scale matrix K = [[Kx, Kxy], [Kyx, Ky]] must have "
                                     "Kx > 0, Ky > 0 and det K > 0 (a torquer that works)");
   // Physical limits (docs/formats.md, gyro description): a DTG's scale factors are ~10-1000
@@ -102,11 +110,12 @@ void ValidateGyroDescription(const GyroDescription& g, const std::string& where)
   // overflow the simulator's sums of squares instead of simulating anything.
   for (const ParameterInfo& info : kGyroParameterTable)
     if (!(std::fabs(p.Value(info)) <= kMaxModelValue))
-      ThrowBadInput("gyro.range", where + ": " + info.name + " = " + FormatDouble(p.Value(info)) +
-                                      " " + info.unit + " is beyond +-1e4");
+      ThrowBadInput("gyro.range", at(info.name) + ": " + info.name + " = " +
+                                      FormatDouble(p.Value(info)) + " " + info.unit +
+                                      " is beyond +-1e4");
   for (const ParameterInfo& info : kStartDriftTable)
     if (!(std::fabs(g.w0_mean_deg_h(info.index)) <= kMaxModelValue))
-      ThrowBadInput("gyro.range", where + ": " + info.name + " is beyond +-1e4 deg/h");
+      ThrowBadInput("gyro.range", at(info.name) + ": " + info.name + " is beyond +-1e4 deg/h");
   const GyroNoise& n = g.noise;
   const struct {
     const char* key;
@@ -119,12 +128,12 @@ void ValidateGyroDescription(const GyroDescription& g, const std::string& where)
       {"adc_range_mA", n.adc_range_mA, kMaxCurrent_mA}};
   for (const auto& k : noise)
     if (!(k.value >= 0 && k.value <= k.max))
-      ThrowBadInput("gyro.range", where + ": " + k.key + " = " + FormatDouble(k.value) +
+      ThrowBadInput("gyro.range", at(k.key) + ": " + k.key + " = " + FormatDouble(k.value) +
                                       ": must be >= 0 and at most " + FormatDouble(k.max));
   if (n.adc_bits < 0 || n.adc_bits > 32)
     ThrowBadInput("gyro.range", where + ": adc_bits must be in 0..32 (0: ideal)");
   if (n.adc_bits > 0 && !(n.adc_range_mA > 0))
-    ThrowBadInput("gyro.range", where +
+    ThrowBadInput("gyro.range", at("adc_range_mA") +
                                     ": adc_bits > 0 needs a positive adc_range_mA (full scale "
                                     "+-range, mA)");
 }

@@ -25,6 +25,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <map>
 #include <string>
 
 #include "dtg/dtg_model.h"
@@ -65,6 +66,9 @@ GyroDescription ReadGyroDescriptionYaml(const std::string& path);
 GyroDescription ParseGyroDescriptionYaml(const std::string& text, const std::string& source);
 
 // Throws dtg::Error (bad input) naming `where` on the same rules, for descriptions made in code.
-void ValidateGyroDescription(const GyroDescription& gyro, const std::string& where);
+// `key_locations` (key -> "file:line:column" of its value, as the reader saw them) puts each
+// range error at its key's line; a key without one is reported at `where`.
+void ValidateGyroDescription(const GyroDescription& gyro, const std::string& where,
+                             const std::map<std::string, std::string>& key_locations = {});
 
 }  // namespace dtg::sim
