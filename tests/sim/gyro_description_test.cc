@@ -38,6 +38,17 @@ TEST(GyroDescription, DefaultsAndMinimalFile) {
   EXPECT_DOUBLE_EQ(g.parameters.wh_deg_h_g2, 0.0);
 }
 
+// Range errors at their key's line and column, not at the mapping's first line (issue 29).
+TEST(GyroDescription, RangeErrorsNameTheirKeysLine) {
+  EXPECT_EQ(Message("id: G\n# comment\nKy: 74\nKx: 1e9\n"),
+            "g.yaml:4:5: Kx = 1e+09 deg/h/mA is beyond +-1e4");
+  EXPECT_EQ(Message("Kx: 75\nKy: 74\n\n\nlock_repeatability_arcsec: 1e308\n")
+                .rfind("g.yaml:5:28: lock_repeatability_arcsec", 0),
+            0u);
+  EXPECT_EQ(Message("Kx: 75\nKy: 74\nwgy: 2\nw0x: -2e4\n").rfind("g.yaml:4:6: w0x", 0), 0u);
+  EXPECT_EQ(Message("id: G\nKy: 74\nKx: -75\n").rfind("g.yaml:3:5: the scale matrix", 0), 0u);
+}
+
 TEST(GyroDescription, BadInputNamesFileLineColumn) {
   EXPECT_NE(Message("Kx: 75\nKy: 74\nKz: 3\n").find("g.yaml:3:1: unknown key 'Kz'"),
             std::string::npos);
