@@ -11,6 +11,7 @@
 
 #include "dtg/error.h"
 #include "dtg/input_file.h"
+#include "dtg/stand_geometry.h"
 #include "dtg/text_number.h"
 #include "dtg/yaml_util.h"
 
@@ -81,6 +82,18 @@ class PlanReader {
     const double v = Number(map, key, fallback, required);
     if (!kPlanAngleRange_deg.Contains(v))
       ThrowBadInput("plan.range", At(map[key]) + ": " + key + " outside [-360, 360] deg");
+    return v;
+  }
+
+  // A frame or platform angle: the Geneva drives stop every 45 deg only, so a plan with any other
+  // angle is refused here, at its line, by every command that reads plans (the simulator too:
+  // it would simulate a session no stand can run).
+  double StandAngle(const YAML::Node& map, const char* key) {
+    const double v = Angle(map, key, 0, true);
+    if (!OnStandGrid(v))
+      ThrowBadInput("plan.angle-off-grid", At(map[key]) + ": " + key + " = " + FormatDouble(v) +
+                                               " deg is not a multiple of 45 deg: the stand's "
+                                               "Geneva drive only stops every 45 deg");
     return v;
   }
 
@@ -196,8 +209,8 @@ class PlanReader {
     Keys(p, {"label", "theta_deg", "phi_deg", "dwell_s", "settle_s"}, "a position");
     PlannedPosition pp;
     pp.label = Text(p, "label");
-    pp.theta_deg = Angle(p, "theta_deg", 0, true);
-    pp.phi_deg = Angle(p, "phi_deg", 0, true);
+    pp.theta_deg = StandAngle(p, "theta_deg");
+    pp.phi_deg = StandAngle(p, "phi_deg");
     pp.dwell_s = Dwell(p, dwell);
     pp.settle_s = Settle(p, settle);
     const double samples = pp.dwell_s * rate_hz;

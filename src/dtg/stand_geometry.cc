@@ -11,12 +11,16 @@ std::string ToString(const PositionCode& code) {
   return "xi=" + std::to_string(code.xi_index) + " z=" + std::to_string(code.z_index);
 }
 
+bool OnStandGrid(double angle_deg) {
+  const double steps = angle_deg / kIndexStep_deg;
+  return std::isfinite(angle_deg) && std::abs(steps - std::round(steps)) <= 1e-9;
+}
+
 namespace {
 // Nearest index, refusing angles off the 45 deg grid (the Geneva drive cannot stop there).
 int IndexOf(double angle_deg, const char* what) {
-  const double steps = angle_deg / kIndexStep_deg;
-  const double nearest = std::round(steps);
-  if (!std::isfinite(angle_deg) || std::abs(steps - nearest) > 1e-9)
+  const double nearest = std::round(angle_deg / kIndexStep_deg);
+  if (!OnStandGrid(angle_deg))
     ThrowBadInput("plan.angle-off-grid", std::string(what) + " = " + std::to_string(angle_deg) +
                                              " deg is not a multiple of 45 deg: the stand's "
                                              "Geneva drive only stops every 45 deg");

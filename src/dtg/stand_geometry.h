@@ -27,6 +27,9 @@ struct PositionCode {
 };
 std::string ToString(const PositionCode& code);  // "xi=2 z=4"
 
+// True when the Geneva drive can stop at `angle_deg` (a finite multiple of 45 deg).
+bool OnStandGrid(double angle_deg);
+
 // Index of a plan angle; throws dtg::Error (bad input, plan.angle-off-grid, plan.theta-range)
 // when the angle is not a multiple of 45 deg or lies outside the axis range.
 int XiIndexOfTheta(double theta_deg);
