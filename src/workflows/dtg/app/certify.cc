@@ -28,6 +28,9 @@ void CertifyRequest::Validate() const {
 
 CertifyResult Certify(CertifyRequest o, const CertifyHooks& hooks) {
   o.Validate();
+  // The passport file is read before the stand time is spent: a file that does not parse would
+  // otherwise be found after the whole session.
+  if (!o.passport_file.empty()) (void)ReadStandFile(o.passport_file);
   o.run.default_session_prefix = "certify";
   CertifyResult out;
   out.run = RunSession(o.run, hooks.run);
