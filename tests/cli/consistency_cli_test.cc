@@ -114,6 +114,43 @@ TEST(ConsistencyCli, OptionsAreChecked) {
   EXPECT_NE(r.err.find("--estimate-passport"), std::string::npos) << r.err;
 }
 
+// An exact fit with thousands of degrees of freedom (issue 29): the example's eight rows over
+// 300 starts give 3,592 dof and chi2 ~ 1e-24, whose p-value overflowed Boost's tgamma (Gamma of
+// dof / 2 beyond 1755) and ended in cli.unexpected; the same with estimated sigmas (the F-test
+// and Bartlett's test over 2,400 rows) and without sigmas (the studentized residual's t). The
+// data fit exactly, so each test must say p = 1.
+TEST(ConsistencyCli, ExactFitWithThousandsOfDegreesOfFreedom) {
+  ScratchDir dir;
+  const MeasurementSet one = ReadMeasurementsCsv(Data() + "examples/table2-turned-base.csv");
+  struct Case {
+    const char* name;
+    const char* test;
+  };
+  for (const Case c : {Case{"known", "chi2("}, Case{"estimated", "F("},
+                       Case{"none", "max studentized residual"}}) {
+    MeasurementSet set = one;
+    set.rows.clear();
+    for (int s = 0; s < 300; ++s)
+      for (MeasurementRow r : one.rows) {
+        r.start += "_" + std::to_string(s);
+        if (std::string(c.name) == "estimated") r.sigma_dof = 15;
+        if (std::string(c.name) == "none") r.sigma_J_mA.reset();
+        set.rows.push_back(r);
+      }
+    const std::string csv = dir.File(std::string(c.name) + ".csv");
+    WriteMeasurementsCsv(csv, set);
+    const std::string json = dir.File(std::string(c.name) + ".json");
+    const CommandResult r = RunDtgcal({"solve", csv, "--lat", "55.75", "--json", json});
+    ASSERT_EQ(r.exit_code, 0) << c.name << r.err;
+    EXPECT_EQ(r.err.find("unexpected"), std::string::npos) << r.err;
+    EXPECT_NE(r.out.find(std::string("consistency: ") + c.test), std::string::npos) << r.out;
+    const auto j = nlohmann::json::parse(ReadFile(json));
+    EXPECT_GT(j["fit"]["dof"].get<int>(), 3510) << c.name;  // Gamma(dof / 2) overflows above 3,510
+    EXPECT_EQ(j["fit"]["p_value"].get<double>(), 1.0) << c.name;
+    EXPECT_TRUE(j["fit"]["consistent"].get<bool>()) << c.name;
+  }
+}
+
 // The latitude in DMS with spaces is read; a bad one lists the accepted forms.
 TEST(ConsistencyCli, LatitudeForms) {
   ScratchDir dir;

@@ -17,6 +17,8 @@ dtg_add_test(estimators_observability_test SOURCES observability/observability_t
 # Unit tests of the numerical rooms, one per room, each through the room's header alone.
 dtg_add_test(estimators_gate_unit_test SOURCES consistency/gate_unit_test.cc
              LIBS dtg_estimators Boost::headers)
+dtg_add_test(estimators_statistics_unit_test SOURCES consistency/statistics_unit_test.cc
+             LIBS dtg_estimators)
 dtg_add_test(estimators_residual_analysis_unit_test
              SOURCES consistency/residual_analysis_unit_test.cc LIBS dtg_estimators)
 dtg_add_test(estimators_rate_space_fit_unit_test SOURCES joint/rate_space_fit_unit_test.cc
