@@ -27,10 +27,11 @@ std::optional<double> ParseFiniteDouble(const std::string& text) {
     if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+' ||
           c == 'e' || c == 'E'))
       return std::nullopt;
-  errno = 0;
+  // strtod sets ERANGE on underflow too: a subnormal (1e-310, 4.9e-324) or a value below them,
+  // rounded to the nearest double (0) as JSON and YAML readers do. Only overflow (inf) is out.
   char* end = nullptr;
   const double v = std::strtod(t.c_str(), &end);
-  if (end != t.c_str() + t.size() || errno == ERANGE || !std::isfinite(v)) return std::nullopt;
+  if (end != t.c_str() + t.size() || !std::isfinite(v)) return std::nullopt;
   return v;
 }
 

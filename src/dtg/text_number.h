@@ -7,7 +7,8 @@
 namespace dtg {
 
 // Returns the value of `text` (surrounding blanks allowed) or nullopt when it is not entirely a
-// finite decimal number. "nan", "inf", "1.5x", "" are all rejected.
+// finite decimal number. "nan", "inf", "1.5x", "", "1e400" are all rejected; subnormals
+// ("4.9e-324") are numbers like any other, and a value below them reads as 0.
 std::optional<double> ParseFiniteDouble(const std::string& text);
 std::optional<long> ParseLong(const std::string& text);
 

@@ -1,7 +1,9 @@
 // Readers and writers of the contract formats: round trips are exact, errors name the place.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
+#include <limits>
 
 #include "dtg/error.h"
 #include "dtg/measurements.h"
@@ -33,6 +35,29 @@ TEST(TextNumber, StrictFiniteNumbers) {
   for (double v : {74.932, 0.1 + 0.2, 1e-300, -123456789.123456789})
     EXPECT_EQ(std::strtod(FormatDouble(v).c_str(), nullptr), v);
   EXPECT_EQ(FormatDouble(74.932), "74.932");
+}
+
+// Subnormals are finite numbers (issue 29: "1e-310" was refused, strtod's ERANGE on underflow
+// taken for overflow). The smallest subnormal is 2^-1074; below half of it a decimal rounds to 0.
+TEST(TextNumber, SubnormalsAreFiniteNumbers) {
+  EXPECT_EQ(ParseFiniteDouble("4.9e-324"), std::ldexp(1.0, -1074));
+  EXPECT_EQ(ParseFiniteDouble("-4.9e-324"), -std::ldexp(1.0, -1074));
+  const std::optional<double> v = ParseFiniteDouble("1e-310");
+  ASSERT_TRUE(v.has_value());
+  EXPECT_GT(*v, 0.0);
+  EXPECT_LT(*v, std::numeric_limits<double>::min());  // subnormal indeed
+  EXPECT_NEAR(*v / 1e-310, 1.0, 1e-9);
+  EXPECT_EQ(ParseFiniteDouble("2.2250738585072014e-308"), std::numeric_limits<double>::min());
+  EXPECT_EQ(ParseFiniteDouble("1e-400"), 0.0);
+  EXPECT_EQ(ParseFiniteDouble("1.7976931348623157e308"), std::numeric_limits<double>::max());
+  for (const char* bad : {"1e309", "-1e309", "1.8e308"})
+    EXPECT_FALSE(ParseFiniteDouble(bad).has_value()) << bad;
+  // And so the measurements reader takes them.
+  const MeasurementSet m = ParseMeasurementsCsv(
+      "start,position,theta_deg,phi_deg,Jx_mA,Jy_mA\ns1,1A,0,0,1e-310,4.9e-324\n", "sub.csv");
+  ASSERT_EQ(m.rows.size(), 1u);
+  EXPECT_EQ(m.rows[0].J_mA(1), std::ldexp(1.0, -1074));
+  EXPECT_NEAR(m.rows[0].J_mA(0) / 1e-310, 1.0, 1e-9);
 }
 
 TEST(MeasurementsCsv, ColumnOrderFreeCommentsAndUnknownColumnsKept) {
