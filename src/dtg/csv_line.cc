@@ -62,13 +62,13 @@ std::map<std::string, std::size_t> CsvHeaderColumns(const std::vector<CsvField>&
       ThrowBadInput(id_prefix + ".header",
                     Where(source, line_no, h.column) + ": empty column name");
     if (!col.emplace(h.text, k).second)
-      ThrowBadInput(id_prefix + ".header",
-                    Where(source, line_no, h.column) + ": column '" + h.text + "' appears twice");
+      ThrowBadInput(id_prefix + ".header", Where(source, line_no, h.column) + ": column '" +
+                                               Excerpt(h.text) + "' appears twice");
   }
   for (const char* name : required)
     if (!col.count(name))
       ThrowBadInput(id_prefix + ".missing-column", Where(source, line_no, 1) +
-                                                       ": required column '" + name +
+                                                       ": required column '" + Excerpt(name) +
                                                        "' is missing " + required_note);
   return col;
 }

@@ -2,12 +2,55 @@
 
 namespace dtg {
 
+namespace {
+
+// The largest cut <= `at` that is not inside a UTF-8 sequence.
+std::size_t CharBoundary(std::string_view text, std::size_t at) {
+  while (at > 0 && at < text.size() && (static_cast<unsigned char>(text[at]) & 0xC0) == 0x80) --at;
+  return at;
+}
+
+std::string BoundLine(std::string_view line) {
+  if (line.size() <= kMaxErrorLineBytes) return std::string(line);
+  std::size_t head = CharBoundary(line, kMaxErrorLineBytes / 2);
+  std::size_t tail = CharBoundary(line, line.size() - kMaxErrorLineBytes / 4);
+  // Never split a field reference "{@...}": the front ends spell it whole.
+  const std::size_t open = line.rfind("{@", head);
+  if (open != std::string_view::npos && line.find('}', open) >= head) head = open;
+  const std::size_t tail_open = line.rfind("{@", tail);
+  if (tail_open != std::string_view::npos && line.find('}', tail_open) >= tail) tail = tail_open;
+  return std::string(line.substr(0, head)) + " ... (" + std::to_string(tail - head) +
+         " bytes left out) ... " + std::string(line.substr(tail));
+}
+
+std::string BoundLines(const std::string& message) {
+  if (message.size() <= kMaxErrorLineBytes) return message;
+  std::string out;
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t end = message.find('\n', begin);
+    out += BoundLine(std::string_view(message).substr(
+        begin, end == std::string::npos ? std::string::npos : end - begin));
+    if (end == std::string::npos) break;
+    out += '\n';
+    begin = end + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string Excerpt(std::string_view text, std::size_t max_chars) {
+  if (text.size() <= max_chars) return std::string(text);
+  return std::string(text.substr(0, CharBoundary(text, max_chars - 3))) + "...";
+}
+
 Error::Error(ErrorKind kind, std::string id, const std::string& message, Reason reason,
              IterationState state, ErrorFacts facts)
     : std::runtime_error(""),
       kind_(kind),
       id_(std::move(id)),
-      template_(message),
+      template_(BoundLines(message)),
       reason_(reason),
       state_(state),
       facts_(std::move(facts)) {

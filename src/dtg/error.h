@@ -96,6 +96,14 @@ std::string SpellFields(const std::string& message, const FieldSpeller& spell);
 // The neutral words of what(): "lat_deg", "model=kinematic".
 std::string NeutralField(const FieldRef& ref);
 
+// An input's text as quoted in a message: at most kExcerptChars bytes, cut at a UTF-8 character
+// boundary and ended with "..." when longer (a 2 MB field must not make a 2 MB message).
+inline constexpr std::size_t kExcerptChars = 80;
+std::string Excerpt(std::string_view text, std::size_t max_chars = kExcerptChars);
+// Every message line is at most this long: a longer one (input quoted without Excerpt) keeps its
+// head and tail around "... (N bytes left out) ...".
+inline constexpr std::size_t kMaxErrorLineBytes = 1024;
+
 // "file:line:column: message", the form compilers use, so editors can jump to it.
 std::string Where(const std::string& file, int line, int column);
 

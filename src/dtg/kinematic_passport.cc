@@ -72,7 +72,7 @@ KinematicPassportModel KinematicModelFromJson(const nlohmann::json& k, const std
       ThrowBadInput("passport.schema", at + ": expected {\"name\", \"value_arcsec\", ...}");
     const std::string name = ps[i]["name"].get<std::string>();
     if (!seen.insert(name).second)
-      ThrowBadInput("passport.schema", at + ": parameter '" + name + "' given twice");
+      ThrowBadInput("passport.schema", at + ": parameter '" + Excerpt(name) + "' given twice");
     int stop = 0;
     if (i < 3) {
       if (name != kFixedNames[i])
@@ -84,7 +84,7 @@ KinematicPassportModel KinematicModelFromJson(const nlohmann::json& k, const std
       m.parameterization.platform_stops_deg.push_back(PlatformStop_deg(stop, at));
     } else {
       ThrowBadInput("passport.schema",
-                    at + ": unknown parameter '" + name +
+                    at + ": unknown parameter '" + Excerpt(name) +
                         "' (expected frame_index[STOP] or platform_index[STOP] after the first "
                         "three)");
     }

@@ -184,7 +184,7 @@ KinematicStand ReadRoot(const YAML::Node& root, const std::string& path) {
     bool known = false;
     for (const char* k : kKeys) known = known || key == k;
     if (!known)
-      ThrowBadInput("stand.key", YamlAt(path, kv.first) + ": unknown key '" + key +
+      ThrowBadInput("stand.key", YamlAt(path, kv.first) + ": unknown key '" + Excerpt(key) +
                                      "' (expected stand, base_level_arcsec, frame_axis_arcsec, "
                                      "platform_axis_arcsec, frame_index_arcsec, "
                                      "platform_index_arcsec, mounting_arcsec)");

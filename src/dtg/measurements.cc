@@ -97,12 +97,13 @@ void CheckRowShape(const std::vector<Field>& fields, const CsvHeader& header,
   if (fields.size() > n)
     for (std::size_t k = fields.size() - 1; k-- > 0;)
       if (LooksLikeDecimalComma(fields[k].text, fields[k + 1].text))
-        ThrowBadInput("csv.decimal-comma",
-                      Where(source, line_no, fields[k].column) + ": '" + fields[k].text + "," +
-                          fields[k + 1].text + "' looks like a decimal comma (the row has " +
-                          std::to_string(fields.size()) + " fields, the header " +
-                          std::to_string(n) + "); write decimals with a point: " + fields[k].text +
-                          "." + fields[k + 1].text);
+        ThrowBadInput("csv.decimal-comma", Where(source, line_no, fields[k].column) + ": '" +
+                                               Excerpt(fields[k].text + "," + fields[k + 1].text) +
+                                               "' looks like a decimal comma (the row has " +
+                                               std::to_string(fields.size()) +
+                                               " fields, the header " + std::to_string(n) +
+                                               "); write decimals with a point: " + fields[k].text +
+                                               "." + fields[k + 1].text);
   if (fields.size() != n)
     ThrowBadInput("csv.ragged", Where(source, line_no, fields.back().column) + ": " +
                                     std::to_string(fields.size()) +
@@ -136,7 +137,7 @@ class RowReader {
           comma != std::string::npos &&
           LooksLikeDecimalComma(f.text.substr(0, comma), f.text.substr(comma + 1));
       ThrowBadInput(decimal_comma ? "csv.decimal-comma" : "csv.number",
-                    WhereIs(name) + ": " + name + " = '" + f.text +
+                    WhereIs(name) + ": " + name + " = '" + Excerpt(f.text) +
                         (decimal_comma ? "' has a decimal comma; write decimals with a point"
                                        : "' is not a finite number"));
     }
@@ -146,7 +147,7 @@ class RowReader {
   double Bounded(const char* name, double lo, double hi, const char* unit) const {
     const double v = Number(name);
     if (!(v >= lo && v <= hi))
-      ThrowBadInput("csv.range", WhereIs(name) + ": " + name + " = " + At(name).text +
+      ThrowBadInput("csv.range", WhereIs(name) + ": " + name + " = " + Excerpt(At(name).text) +
                                      " is outside [" + FormatDouble(lo) + ", " + FormatDouble(hi) +
                                      "] " + unit);
     return v;
@@ -155,7 +156,7 @@ class RowReader {
   double Angle(const char* name) const {
     const double v = Number(name);
     if (std::fabs(v) > kMaxAngle_deg)
-      ThrowBadInput("csv.range", WhereIs(name) + ": " + name + " = " + At(name).text +
+      ThrowBadInput("csv.range", WhereIs(name) + ": " + name + " = " + Excerpt(At(name).text) +
                                      " is outside [-360, 360] deg");
     return v;
   }
@@ -164,7 +165,7 @@ class RowReader {
     const Field& f = At("samples");
     const std::optional<long> n = ParseLong(f.text);
     if (!n || *n < 1 || *n > kMaxSamples)
-      ThrowBadInput("csv.number", WhereIs("samples") + ": samples = '" + f.text +
+      ThrowBadInput("csv.number", WhereIs("samples") + ": samples = '" + Excerpt(f.text) +
                                       "' is not a positive whole number");
     return *n;
   }
@@ -252,9 +253,10 @@ void LabelAngleCheck::Add(const MeasurementRow& r, const std::string& source) {
   const std::string other =
       s.source == &source ? "line " + std::to_string(s.line) : Where(*s.source, s.line, 0);
   ThrowBadInput("csv.label-angles",
-                Where(source, r.line, 0) + ": position '" + r.position + "' has theta_deg=" +
-                    FormatDouble(r.theta_deg) + ", phi_deg=" + FormatDouble(r.phi_deg) + " but " +
-                    other + " gave it theta_deg=" + FormatDouble(s.theta_deg) +
+                Where(source, r.line, 0) + ": position '" + Excerpt(r.position) +
+                    "' has theta_deg=" + FormatDouble(r.theta_deg) +
+                    ", phi_deg=" + FormatDouble(r.phi_deg) + " but " + other +
+                    " gave it theta_deg=" + FormatDouble(s.theta_deg) +
                     ", phi_deg=" + FormatDouble(s.phi_deg) + " (one label is one stand position)");
 }
 

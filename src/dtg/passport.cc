@@ -7,6 +7,7 @@
 #include "dtg/error.h"
 #include "dtg/json_util.h"
 #include "dtg/kinematic_passport.h"
+#include "dtg/text_number.h"
 #include "dtg/units.h"
 
 namespace dtg {
@@ -55,7 +56,7 @@ void CheckPassportCovers(const StandPassport& passport, const std::vector<std::s
       std::string listed;
       for (const auto& [l, e] : passport.positions) listed += (listed.empty() ? "" : ", ") + l;
       ThrowBadInput("passport.missing-position",
-                    source + ": the passport does not describe position '" + label +
+                    source + ": the passport does not describe position '" + Excerpt(label) +
                         "' of the measurements (it lists " + listed +
                         "); a free passport must list every position it is used for (an ideal "
                         "one with zeros)");
@@ -164,7 +165,7 @@ StandPassport PassportFromJson(const nlohmann::json& j, const std::string& path)
     for (int k = 0; k < 3; ++k) {
       const double a = JsonNumber(e, kAngleKeys[k], where, "passport.value");
       if (std::fabs(a) > kMaxPassportAngle_deg)
-        ThrowBadInput("passport.range", where + "/" + kAngleKeys[k] + ": " + std::to_string(a) +
+        ThrowBadInput("passport.range", where + "/" + kAngleKeys[k] + ": " + FormatDouble(a) +
                                             " deg is beyond +-30 deg");
       entry.angles_rad[k] = a * kDegToRad;
       if (e.contains(kSigmaKeys[k])) {

@@ -60,7 +60,7 @@ class PlanReader {
       if (!allowed.count(k)) {
         std::string list;
         for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        ThrowBadInput("plan.key", At(kv.first) + ": unknown key '" + k + "' in " + what +
+        ThrowBadInput("plan.key", At(kv.first) + ": unknown key '" + Excerpt(k) + "' in " + what +
                                       " (allowed: " + list + ")");
       }
     }
@@ -69,7 +69,7 @@ class PlanReader {
   double Number(const YAML::Node& map, const char* key, double fallback, bool required = false) {
     const YAML::Node n = map[key];
     if (!n) {
-      if (required) ThrowBadInput("plan.key", At(map) + ": '" + key + "' is required");
+      if (required) ThrowBadInput("plan.key", At(map) + ": '" + Excerpt(key) + "' is required");
       return fallback;
     }
     const std::optional<double> v = n.IsScalar() ? ParseFiniteDouble(n.Scalar()) : std::nullopt;
@@ -103,7 +103,7 @@ class PlanReader {
 
   std::string Text(const YAML::Node& map, const char* key) {
     const YAML::Node n = map[key];
-    if (!n) ThrowBadInput("plan.key", At(map) + ": '" + key + "' is required");
+    if (!n) ThrowBadInput("plan.key", At(map) + ": '" + Excerpt(key) + "' is required");
     if (!n.IsScalar() || n.Scalar().empty())
       ThrowBadInput("plan.schema", At(n) + ": " + key + " must be a non-empty text");
     return n.Scalar();
@@ -178,7 +178,8 @@ class PlanReader {
     PlannedStart& ps = w.start;
     ps.id = Text(s, "id");
     if (!ids_.insert(ps.id).second)
-      ThrowBadInput("plan.duplicate", At(s["id"]) + ": start id '" + ps.id + "' used twice");
+      ThrowBadInput("plan.duplicate",
+                    At(s["id"]) + ": start id '" + Excerpt(ps.id) + "' used twice");
     if (s["base_azimuth_deg"]) w.own_azimuth_deg = Angle(s, "base_azimuth_deg", 0, true);
     const double s_dwell = Dwell(s, dwell);
     const double s_settle = Settle(s, settle);
@@ -206,12 +207,12 @@ class PlanReader {
                                       " samples at this position, outside [1, 1e7]");
     auto [it, inserted] = label_angles_.emplace(pp.label, std::make_pair(pp.theta_deg, pp.phi_deg));
     if (!inserted && it->second != std::make_pair(pp.theta_deg, pp.phi_deg))
-      ThrowBadInput("plan.label-angles", At(p) + ": position '" + pp.label +
+      ThrowBadInput("plan.label-angles", At(p) + ": position '" + Excerpt(pp.label) +
                                              "' was given other angles before: one label "
                                              "is one stand position");
     if (!ps.positions.empty() && ps.positions.front().theta_deg != pp.theta_deg)
       ThrowBadInput("plan.safety",
-                    At(p) + ": theta changes inside start '" + ps.id +
+                    At(p) + ": theta changes inside start '" + Excerpt(ps.id) +
                         "': the gyro must be switched off before the frame (xi) turns, so "
                         "positions with another theta belong to another start");
     return pp;

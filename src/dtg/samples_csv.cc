@@ -71,7 +71,7 @@ std::vector<SampleBlock> ParseSamplesCsv(const std::string& text, const std::str
       const std::optional<double> v = ParseFiniteDouble(f.text);
       if (!v)
         ThrowBadInput("samples.number", Where(source, line_no, f.column) + ": " + name + " = '" +
-                                            f.text + "' is not a finite number");
+                                            Excerpt(f.text) + "' is not a finite number");
       return *v;
     };
     for (const char* name : {"start", "position"})
@@ -97,9 +97,10 @@ std::vector<SampleBlock> ParseSamplesCsv(const std::string& text, const std::str
     if (!b.t_s.empty() && !(t_s > b.t_s.back()))
       ThrowBadInput("samples.time-order",
                     Where(source, line_no, field("t_s").column) + ": t_s = " + field("t_s").text +
-                        " s does not follow line " + std::to_string(b.line.back()) + " (t_s = " +
-                        FormatDouble(b.t_s.back()) + " s) of start '" + b.start + "', position '" +
-                        b.position + "': the samples of a visit must be in increasing time");
+                        " s does not follow line " + std::to_string(b.line.back()) +
+                        " (t_s = " + FormatDouble(b.t_s.back()) + " s) of start '" +
+                        Excerpt(b.start) + "', position '" + Excerpt(b.position) +
+                        "': the samples of a visit must be in increasing time");
     b.t_s.push_back(t_s);
     b.Jx_mA.push_back(jx);
     b.Jy_mA.push_back(jy);

@@ -66,10 +66,10 @@ double ParseLatitudeDeg(const std::string& text, const std::string& what) {
     value = GeographicLib::DMS::Decode(SpacedDmsToDms(text), ind);
     if (ind == GeographicLib::DMS::LONGITUDE)
       ThrowBadInput("site.latitude",
-                    what + ": '" + text + "' is a longitude (E/W), not a latitude");
+                    what + ": '" + Excerpt(text) + "' is a longitude (E/W), not a latitude");
   } catch (const GeographicLib::GeographicErr& e) {
-    ThrowBadInput("site.latitude", what + ": cannot read latitude '" + text + "': " + e.what() +
-                                       "; " + kLatitudeForms);
+    ThrowBadInput("site.latitude", what + ": cannot read latitude '" + Excerpt(text) +
+                                       "': " + e.what() + "; " + kLatitudeForms);
   }
   return value;
 }
@@ -120,7 +120,7 @@ Site ReadSiteRoot(const YAML::Node& root, const std::string& path) {
     const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "(not a scalar)";
     if (key != "latitude_deg" && key != "height_m" && key != "g_mps2" && key != "name")
       ThrowBadInput("site.key", Where(path, kv.first.Mark().line + 1, kv.first.Mark().column + 1) +
-                                    ": unknown key '" + key +
+                                    ": unknown key '" + Excerpt(key) +
                                     "' (expected latitude_deg, height_m, g_mps2, name)");
   }
   try {

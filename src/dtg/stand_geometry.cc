@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "dtg/error.h"
+#include "dtg/text_number.h"
 
 namespace dtg {
 
@@ -17,7 +18,7 @@ int IndexOf(double angle_deg, const char* what) {
   const double steps = angle_deg / kIndexStep_deg;
   const double nearest = std::round(steps);
   if (!std::isfinite(angle_deg) || std::abs(steps - nearest) > 1e-9)
-    ThrowBadInput("plan.angle-off-grid", std::string(what) + " = " + std::to_string(angle_deg) +
+    ThrowBadInput("plan.angle-off-grid", std::string(what) + " = " + FormatDouble(angle_deg) +
                                              " deg is not a multiple of 45 deg: the stand's "
                                              "Geneva drive only stops every 45 deg");
   return static_cast<int>(nearest);
@@ -27,7 +28,7 @@ int IndexOf(double angle_deg, const char* what) {
 int XiIndexOfTheta(double theta_deg) {
   const int index = IndexOf(theta_deg, "theta_deg");
   if (index < kXiIndexMin || index > kXiIndexMax)
-    ThrowBadInput("plan.theta-range", "theta_deg = " + std::to_string(theta_deg) +
+    ThrowBadInput("plan.theta-range", "theta_deg = " + FormatDouble(theta_deg) +
                                           " deg lies outside the frame's range of +-165 deg");
   return index;
 }

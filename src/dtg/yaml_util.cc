@@ -94,7 +94,7 @@ void CheckTree(const YAML::Node& root, const std::string& source, const std::str
           const auto [it, inserted] = seen.emplace(kv.first.Scalar(), kv.first.Mark().line + 1);
           if (!inserted)
             ThrowBadInput(id_prefix + ".duplicate",
-                          YamlAt(source, kv.first) + ": key '" + kv.first.Scalar() +
+                          YamlAt(source, kv.first) + ": key '" + Excerpt(kv.first.Scalar()) +
                               "' given twice in one mapping (first on line " +
                               std::to_string(it->second) + ")");
         }

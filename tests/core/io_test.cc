@@ -9,6 +9,7 @@
 #include "dtg/measurements.h"
 #include "dtg/passport.h"
 #include "dtg/plan.h"
+#include "dtg/stand_geometry.h"
 #include "dtg/text_number.h"
 #include "dtg/units.h"
 #include "support/test_support.h"
@@ -58,6 +59,74 @@ TEST(TextNumber, SubnormalsAreFiniteNumbers) {
   ASSERT_EQ(m.rows.size(), 1u);
   EXPECT_EQ(m.rows[0].J_mA(1), std::ldexp(1.0, -1074));
   EXPECT_NEAR(m.rows[0].J_mA(0) / 1e-310, 1.0, 1e-9);
+}
+
+// Quoted input is an excerpt (issue 29: a 2 MB field made a 2,000,102-byte message): 80 bytes
+// at most, cut at a character boundary, "..." at the end.
+TEST(ErrorExcerpt, LongInputIsCutWithAnEllipsis) {
+  EXPECT_EQ(Excerpt("1.5x"), "1.5x");
+  EXPECT_EQ(Excerpt(std::string(80, 'a')), std::string(80, 'a'));
+  EXPECT_EQ(Excerpt(std::string(81, 'a')), std::string(77, 'a') + "...");
+  // "\u00e9" is two bytes: a cut between them backs up to the character before.
+  std::string accents;
+  for (int i = 0; i < 60; ++i) accents += "\u00e9";
+  const std::string e = Excerpt(accents);
+  EXPECT_EQ(e, accents.substr(0, 76) + "...");
+}
+
+TEST(ErrorExcerpt, MeasurementsFieldOfTwoMegabytes) {
+  const std::string field(2'000'000, '7');
+  try {
+    ParseMeasurementsCsv(
+        "start,position,theta_deg,phi_deg,Jx_mA,Jy_mA\ns1,1A,0,0," + field + "x,0\n", "big.csv");
+    FAIL() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "csv.number");
+    const std::string what = e.what();
+    EXPECT_LT(what.size(), 200u) << what.size();
+    EXPECT_NE(what.find("big.csv:2:"), std::string::npos) << what;
+    EXPECT_NE(what.find("Jx_mA = '" + std::string(77, '7') + "...' is not a finite number"),
+              std::string::npos)
+        << what;
+  }
+}
+
+// The backstop for text quoted without Excerpt: every line at most 1 KiB plus the marker, head
+// and tail kept, field references whole, other lines untouched.
+TEST(ErrorExcerpt, EveryMessageLineIsBounded) {
+  const std::string long_line = "start " + std::string(5000, 'x') + " end";
+  const Error e(ErrorKind::kBadInput, "t.id",
+                "first line\n" + long_line + "\nlast " + RequestField("lat_deg"));
+  const std::string what = e.what();
+  EXPECT_LT(what.size(), 1200u);
+  EXPECT_EQ(what.substr(0, 17), "first line\nstart ");
+  EXPECT_NE(what.find(" bytes left out) ... "), std::string::npos) << what;
+  EXPECT_NE(what.find("x end\nlast lat_deg"), std::string::npos) << what;
+  // A reference straddling the cut is left out whole, never split.
+  const std::string around =
+      std::string(500, 'a') + RequestField("consistency_alpha") + std::string(3000, 'b');
+  const std::string t = Error(ErrorKind::kBadInput, "t.id", around).message_template();
+  EXPECT_EQ(t.substr(0, 506), std::string(500, 'a') + " ... (") << t.substr(0, 600);
+}
+
+// Numbers in messages in their shortest form (issue 29: std::to_string printed 1e152 in 160
+// fixed-point digits).
+TEST(ErrorNumbers, HugeAnglesInShortestForm) {
+  try {
+    XiIndexOfTheta(1e152);  // a multiple of 45 in double, outside +-165
+    FAIL() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "plan.theta-range");
+    EXPECT_EQ(std::string(e.what()).rfind("theta_deg = 1e+152 deg lies outside", 0), 0u)
+        << e.what();
+  }
+  try {
+    XiIndexOfTheta(22.5);
+    FAIL() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("theta_deg = 22.5 deg is not a multiple", 0), 0u)
+        << e.what();
+  }
 }
 
 TEST(MeasurementsCsv, ColumnOrderFreeCommentsAndUnknownColumnsKept) {

@@ -52,7 +52,8 @@ GyroDescription ReadRoot(const YAML::Node& root, const std::string& source) {
     const YAML::Node& value = kv.second;
     const std::string where = At(source, value);
     if (!seen.insert(key).second)
-      ThrowBadInput("gyro.duplicate", At(source, kv.first) + ": key '" + key + "' given twice");
+      ThrowBadInput("gyro.duplicate",
+                    At(source, kv.first) + ": key '" + Excerpt(key) + "' given twice");
     if (auto it = numeric.find(key); it != numeric.end()) {
       const std::optional<double> v =
           value.IsScalar() ? ParseFiniteDouble(value.Scalar()) : std::nullopt;
@@ -78,7 +79,7 @@ GyroDescription ReadRoot(const YAML::Node& root, const std::string& source) {
     } else {
       std::string list = "id, description, format, adc_bits";
       for (const auto& n : numeric) list += ", " + n.first;
-      ThrowBadInput("gyro.key", At(source, kv.first) + ": unknown key '" + key +
+      ThrowBadInput("gyro.key", At(source, kv.first) + ": unknown key '" + Excerpt(key) +
                                     "' in the gyro description (allowed: " + list + ")");
     }
   }

@@ -4,6 +4,7 @@
 
 #include "dtg/dtg_model.h"
 #include "dtg/error.h"
+#include "dtg/text_number.h"
 #include "dtg/units.h"
 
 namespace dtg::sim::physics {
@@ -17,7 +18,7 @@ constexpr std::uint64_t kReadingStream = 0x9E3779B97F4A7C15ULL;
 int IndexOf(double angle_deg, const std::string& what) {
   const double k = angle_deg / 45.0;
   if (std::fabs(k - std::nearbyint(k)) > 1e-9)
-    ThrowBadInput("physics.angle", what + " = " + std::to_string(angle_deg) +
+    ThrowBadInput("physics.angle", what + " = " + FormatDouble(angle_deg) +
                                        " deg is not a stand position (multiples of 45 deg)");
   return static_cast<int>(std::nearbyint(k));
 }

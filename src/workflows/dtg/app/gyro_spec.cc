@@ -51,7 +51,7 @@ GyroSpec ParseGyroSpec(const std::string& text, const std::string& source) {
     for (const auto& kv : root) {
       const std::string key = kv.first.as<std::string>();
       if (key != "format" && key != "name" && key != "parameters")
-        ThrowBadInput("spec.schema", YamlAt(source, kv.first) + ": unknown key '" + key +
+        ThrowBadInput("spec.schema", YamlAt(source, kv.first) + ": unknown key '" + Excerpt(key) +
                                          "' (expected format, name, parameters)");
     }
     if (root["name"]) spec.name = root["name"].as<std::string>();
@@ -63,7 +63,7 @@ GyroSpec ParseGyroSpec(const std::string& text, const std::string& source) {
     for (const auto& kv : params) {
       const std::string name = kv.first.as<std::string>();
       if (!KnownParameter(name))
-        ThrowBadInput("spec.parameter", YamlAt(source, kv.first) + ": '" + name +
+        ThrowBadInput("spec.parameter", YamlAt(source, kv.first) + ": '" + Excerpt(name) +
                                             "' is not a gyro parameter (Kx Ky Kxy Kyx wgx wgy "
                                             "wkvx wkvy wh w0x w0y)");
       const YAML::Node& entry = kv.second;
@@ -73,7 +73,7 @@ GyroSpec ParseGyroSpec(const std::string& text, const std::string& source) {
       for (const auto& f : entry) {
         const std::string k = f.first.as<std::string>();
         if (k != "nominal" && k != "tolerance")
-          ThrowBadInput("spec.schema", YamlAt(source, f.first) + ": unknown key '" + k +
+          ThrowBadInput("spec.schema", YamlAt(source, f.first) + ": unknown key '" + Excerpt(k) +
                                            "' (expected nominal, tolerance)");
       }
       SpecLimit limit;

@@ -20,6 +20,7 @@
 #include "dtg/hw/sim_backend/sim_backend.h"
 #include "dtg/plan.h"
 #include "dtg/request_checks.h"
+#include "dtg/text_number.h"
 #include "dtg/units.h"
 
 namespace dtg::app {
@@ -187,9 +188,9 @@ RunStatus RunSession(const RunOptions& o, const RunHooks& hooks) {
   }
   // planned_samples = dwell x the plan's rate: the device must sample at that rate.
   if (std::abs(rig->gyro().SampleRate_hz() - plan.sample_rate_hz) > 1e-9 * plan.sample_rate_hz)
-    ThrowBadInput("run.sample-rate", "the plan samples at " + std::to_string(plan.sample_rate_hz) +
+    ThrowBadInput("run.sample-rate", "the plan samples at " + FormatDouble(plan.sample_rate_hz) +
                                          " Hz but the device at " +
-                                         std::to_string(rig->gyro().SampleRate_hz()) + " Hz");
+                                         FormatDouble(rig->gyro().SampleRate_hz()) + " Hz");
   if (session->id == 0) {
     // A default name is only unique to the second: two runs within one get NAME-2.
     session->id = hw::CreatePlannedSession(

@@ -14,6 +14,7 @@
 #include "dtg/rotations.h"
 #include "dtg/sim/row_sigma.h"
 #include "dtg/stand_geometry.h"
+#include "dtg/text_number.h"
 #include "dtg/units.h"
 
 namespace dtg::plan_opt {
@@ -127,7 +128,7 @@ std::vector<InformationModel::Visit> InformationModel::VisitsOf(const TestPlan& 
         azimuth = static_cast<int>(a);
     if (azimuth < 0)
       ThrowBadInput("plan.azimuth", "plan '" + plan.name + "': base azimuth " +
-                                        std::to_string(st.base_azimuth_deg) +
+                                        FormatDouble(st.base_azimuth_deg) +
                                         " deg is not among the azimuths of the search");
     for (const PlannedPosition& p : st.positions)
       visits.push_back({static_cast<int>(s), XiIndexOfTheta(p.theta_deg), ZIndexOfPhi(p.phi_deg),

@@ -8,6 +8,7 @@
 #include "dtg/error.h"
 #include "dtg/parameters.h"
 #include "dtg/request_checks.h"
+#include "dtg/text_number.h"
 
 namespace dtg::plan_opt {
 
@@ -188,7 +189,7 @@ OptimizeOutcome OptimizePlan(const OptimizeRequest& rq) {
   }
   if (!std::isfinite(out.search.value))
     ThrowUnanswerable("optimize.infeasible",
-                      "no plan the stand can run within " + std::to_string(p.budget_s) +
+                      "no plan the stand can run within " + FormatDouble(p.budget_s) +
                           " s determines every gyro parameter",
                       Reason::kUnobservable);
   out.design = out.search.design;

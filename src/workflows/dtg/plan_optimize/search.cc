@@ -8,10 +8,12 @@
 #include <thread>
 #include <tuple>
 
+#include <fmt/format.h>
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_arena.h>
 
 #include "dtg/error.h"
+#include "dtg/text_number.h"
 
 namespace dtg::plan_opt {
 
@@ -371,9 +373,9 @@ SearchResult MinimumTimeSearch(Problem p, const SearchOptions& o, double target,
     while (!(best.value <= target)) {
       if (hi >= max_s)
         ThrowUnanswerable("optimize.target",
-                          "no plan within " + std::to_string(max_s / 3600.0) +
+                          "no plan within " + FormatDouble(max_s / 3600.0) +
                               " h of stand time reaches the " + RequestField("target_sigma") +
-                              " values (best: " + std::to_string(std::sqrt(best.value)) +
+                              " values (best: " + fmt::format("{:.3g}", std::sqrt(best.value)) +
                               " times the target); raise " + RequestField("max_stand_time_h"),
                           Reason::kUnobservable, {}, {{"max_stand_time_h", ""}});
       lo = hi;

@@ -117,7 +117,7 @@ std::vector<Method> ReadMethods(const std::string& path, const YAML::Node& metho
         found = true;
       }
     if (!found)
-      ThrowBadInput("study.method", At(path, m) + ": unknown method '" + name +
+      ThrowBadInput("study.method", At(path, m) + ": unknown method '" + Excerpt(name) +
                                         "' (analytic-ideal, analytic-passport, iterative, joint, "
                                         "joint-passport)");
   }
@@ -133,7 +133,7 @@ void ReadVary(const std::string& path, const YAML::Node& vary, StudySpec& s) {
       std::string list;
       for (const std::string& a : kAxisNames) list += (list.empty() ? "" : ", ") + a;
       ThrowBadInput("study.axis",
-                    At(path, kv.first) + ": unknown axis '" + axis + "' (" + list + ")");
+                    At(path, kv.first) + ": unknown axis '" + Excerpt(axis) + "' (" + list + ")");
     }
     std::vector<double> values;
     if (kv.second.IsSequence()) {
@@ -163,7 +163,7 @@ void ReadPlot(const std::string& path, const YAML::Node& plot, StudySpec& s) {
         s.reference[kv.first.as<std::string>()] = Number(path, kv.second, "reference value");
   }
   if (!s.plot_x.empty() && std::find(s.axes.begin(), s.axes.end(), s.plot_x) == s.axes.end())
-    ThrowBadInput("study.plot", At(path, plot["x"]) + ": plot x '" + s.plot_x +
+    ThrowBadInput("study.plot", At(path, plot["x"]) + ": plot x '" + Excerpt(s.plot_x) +
                                     "' is not one of the varied axes");
   const std::set<std::string> metrics = {"rms",
                                          "scatter",
@@ -177,7 +177,7 @@ void ReadPlot(const std::string& path, const YAML::Node& plot, StudySpec& s) {
                                          "mean_spectral_radius"};
   for (const std::string& m : s.plot_metrics)
     if (!metrics.count(m))
-      ThrowBadInput("study.plot", At(path, plot) + ": unknown metric '" + m +
+      ThrowBadInput("study.plot", At(path, plot) + ": unknown metric '" + Excerpt(m) +
                                       "' (rms, scatter, bias, mean_sigma, z2, failure_rate, "
                                       "convergence_rate, predicted_convergence_rate, "
                                       "mean_iterations, mean_spectral_radius)");
@@ -220,12 +220,12 @@ StudySpec ParseStudySpecText(const std::string& text, const std::string& path) {
                                       "plot"};
   for (const auto& kv : root)
     if (!keys.count(kv.first.as<std::string>()))
-      ThrowBadInput("study.key",
-                    At(path, kv.first) + ": unknown key '" + kv.first.as<std::string>() + "'");
+      ThrowBadInput("study.key", At(path, kv.first) + ": unknown key '" +
+                                     Excerpt(kv.first.as<std::string>()) + "'");
   if (!root["format"] || root["format"].as<std::string>() != "dtg-study/1")
     ThrowBadInput("study.format", path + ": format must be dtg-study/1");
   auto need = [&](const char* key) {
-    if (!root[key]) ThrowBadInput("study.key", path + ": '" + key + "' is required");
+    if (!root[key]) ThrowBadInput("study.key", path + ": '" + Excerpt(key) + "' is required");
     return root[key];
   };
   s.name = root["name"] ? root["name"].as<std::string>() : "study";
