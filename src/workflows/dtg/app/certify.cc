@@ -30,7 +30,8 @@ CertifyResult Certify(CertifyRequest o, const CertifyHooks& hooks) {
   o.Validate();
   // The passport file is read before the stand time is spent: a file that does not parse would
   // otherwise be found after the whole session.
-  if (!o.passport_file.empty()) (void)ReadStandFile(o.passport_file);
+  std::optional<PassportChoice> given;
+  if (!o.passport_file.empty()) given = PassportFileChoice(o.passport_file);
   o.run.default_session_prefix = "certify";
   CertifyResult out;
   out.run = RunSession(o.run, hooks.run);
@@ -48,9 +49,10 @@ CertifyResult Certify(CertifyRequest o, const CertifyHooks& hooks) {
         o.csv_file, e.set,
         "dtg-measurements/1 from " + o.run.archive + ", session " + name + "\n" + e.sigma_note);
   const Site site = SessionSite(*session);
-  // The passport: the file given, else the stand's current version in the archive.
+  // The passport: the file given (read above), else the stand's current version in the archive.
   const PassportChoice choice =
-      ChoosePassport(archive, o.run.archive, session->stand_serial, o.passport_file, o.ideal_stand);
+      given ? *given
+            : ChoosePassport(archive, o.run.archive, session->stand_serial, "", o.ideal_stand);
   if (choice.used && choice.used->version && hooks.run.log)
     hooks.run.log("solve: " + choice.source);
   const StandPassport passport =

@@ -19,6 +19,10 @@ struct PassportChoice {
   std::string source;  // for messages: the file, or "A.db: passport version N of ..."
 };
 
+// The passport of a file given: read, and recorded as {file, stand}. Throws dtg::Error (bad
+// input) from reading it.
+PassportChoice PassportFileChoice(const std::string& passport_file);
+
 // Throws dtg::Error (bad input) from reading the file or the stored passport.
 PassportChoice ChoosePassport(hw::Archive& archive, const std::string& archive_path,
                               const std::string& stand_serial, const std::string& passport_file,
