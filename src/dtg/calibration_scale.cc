@@ -34,12 +34,6 @@ Eigen::Matrix2d ScaleMatrixOf(const CalibrationResult& r, const std::string& sou
 
 Eigen::Matrix2d ScaleMatrixFromCalibration(const nlohmann::json& j, const std::string& source,
                                            const std::string& gyro_id) {
-  if (!j.is_object() || !j.contains("format") || j["format"] != "dtg-calibration/1")
-    ThrowBadInput("calibration.format",
-                  source + ": not a dtg-calibration/1 result (the one solve and certify write)");
-  const auto gyros = j.find("gyros");
-  if (gyros == j.end() || !gyros->is_array() || gyros->empty())
-    ThrowBadInput("calibration.format", source + ": no `gyros` in the result");
   return ScaleMatrixOf(CalibrationFromJson(j, source), source, gyro_id);
 }
 
