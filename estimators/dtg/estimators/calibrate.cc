@@ -145,6 +145,11 @@ CalibrationResult Calibrate(const MeasurementSet& set, const StandPassport& pass
   in.estimated_passport = options.method == Method::kJoint && options.joint.estimate_passport;
   in.priors = passport;
   in.gauge_sigma_rad = options.joint.gauge_sigma_rad;
+  if (!in.estimated_passport && options.propagate_passport && !passport.positions.empty()) {
+    // The gate's residual covariance carries the held passport's, as the budget's stand line.
+    in.held_labels = PositionLabels(effective);
+    in.held_covariance_rad2 = passport.CovarianceOf(in.held_labels);
+  }
   in.drift_walk_deg_h_rth = options.drift_walk_deg_h_rth;
   if (options.method == Method::kJoint) {
     in.loss = options.joint.loss;

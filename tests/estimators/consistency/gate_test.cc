@@ -121,6 +121,57 @@ TEST(Gate, CleanDataPassWithUniformPValues) {
   EXPECT_LT(below_tenth, 36);
 }
 
+// Angles held at a passport known to about 400 arcsec (correlated, as one four-azimuth session
+// leaves a free passport): the stand's true angles are a draw from the passport's covariance.
+// With the covariance in the gate's residual covariance, clean sessions are refused at the
+// alpha rate (1e-3: none of 60 expected) with p-values spread over (0, 1); with the same
+// passport stripped of its covariance the gate sees the stand's error as a misfit.
+TEST(Gate, HeldPassportCovarianceKeepsCleanTransfersConsistent) {
+  const std::vector<test::SyntheticPosition> plan = test::EightPositionPlan();
+  std::mt19937_64 rng(31);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  int refused_with = 0, refused_without = 0, below_tenth = 0;
+  const int n = 60;
+  for (int seed = 0; seed < n; ++seed) {
+    StandPassport held;
+    for (const test::SyntheticPosition& p : plan) held.positions[p.label];
+    for (const auto& [label, e] : held.positions) held.covariance_labels.push_back(label);
+    const int m = 3 * static_cast<int>(held.covariance_labels.size());
+    Eigen::MatrixXd B(m, m);
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j < m; ++j) B(i, j) = unit(rng) * 2e-3 / std::sqrt(double(m));
+    held.covariance_rad2 = B * B.transpose();
+    const Eigen::VectorXd error = B * Eigen::VectorXd::NullaryExpr(m, [&] { return unit(rng); });
+    StandPassport truth = held;
+    for (int l = 0; l < m / 3; ++l) {
+      PassportEntry& e = held.positions[held.covariance_labels[l]];
+      for (int k = 0; k < 3; ++k) {
+        e.sigma_rad[k] = std::sqrt(held.covariance_rad2(3 * l + k, 3 * l + k));
+        truth.positions[held.covariance_labels[l]].angles_rad[k] = error(3 * l + k);
+      }
+    }
+    std::mt19937_64 drift_rng(seed);
+    MeasurementSet set = test::SyntheticMeasurements(
+        plan, test::Table2Gyro(), test::RandomStartDrifts(plan, drift_rng), truth, kSite);
+    test::AddCurrentNoise(&set, kSigma_mA, rng);
+    CalibrationOptions o = Options(Method::kAnalytic);
+    o.gate.accept_inconsistent = true;
+    const CalibrationResult with = Calibrate(set, held, kSite, o);
+    refused_with += !*with.consistent;
+    below_tenth += *with.p_value < 0.1;
+    StandPassport stripped = held;
+    stripped.covariance_labels.clear();
+    stripped.covariance_rad2.resize(0, 0);
+    for (auto& [label, e] : stripped.positions) e.sigma_rad = {};
+    refused_without += !*Calibrate(set, stripped, kSite, o).consistent;
+  }
+  EXPECT_LE(refused_with, 1);
+  // Binomial(60, 0.1): mean 6, sd 2.3.
+  EXPECT_GE(below_tenth, 1);
+  EXPECT_LE(below_tenth, 14);
+  EXPECT_GE(refused_without, 6);  // 12 of 60 measured
+}
+
 // Where the plan has redundancy (four base azimuths, joint), the culprit is named and its
 // deleted residual recovers the injected offset.
 TEST(Gate, RedundantPlanLocalisesTheCulprit) {

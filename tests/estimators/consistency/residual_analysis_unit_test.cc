@@ -43,6 +43,9 @@ struct Scenario {
   JointLoss loss = JointLoss::kNone;
   double loss_scale = 3.0;
   double common_noise_dof = 0.0;
+  // Angles held at an uncertain passport: its covariance over held_labels.
+  std::vector<std::string> held_labels;
+  MatrixXd held_cov_rad2;
 
   ResidualAnalysisInput Input() const {
     ResidualAnalysisInput in;
@@ -58,6 +61,8 @@ struct Scenario {
     in.loss = loss;
     in.loss_scale = loss_scale;
     in.common_noise_dof = common_noise_dof;
+    in.held_labels = held_labels;
+    in.held_covariance_rad2 = held_cov_rad2;
     return in;
   }
 };
@@ -162,6 +167,7 @@ class DenseGls {
       C_.block<2, 2>(2 * m, 2 * m) = Sigma(row).cwiseAbs2().asDiagonal();
     }
     if (s.walk_deg_h_rth > 0 && sigmas) AddWalk();
+    if (s.held_cov_rad2.size()) AddHeldPassport();
     // Priors (angle - prior) / sigma and the mean-gamma gauge, linearised at the estimate.
     for (const auto& [label, first] : label_col_) {
       const auto e = s.priors.positions.find(label);
@@ -282,6 +288,22 @@ class DenseGls {
         const Eigen::Matrix2d Kinv = gyros_.at(a.gyro)->Values().K().inverse();
         C_.block<2, 2>(2 * m, 2 * k) += c * Kinv * Kinv.transpose();
       }
+  }
+
+  // The held angles' error a - a_true moves the rows by Ga (a - a_true): C += Ga C_a Ga^T, the
+  // rows' covariance made dense across every start (no angle columns, no prior rows).
+  void AddHeldPassport() {
+    std::map<std::string, int> first;
+    for (size_t k = 0; k < s_.held_labels.size(); ++k)
+      first[s_.held_labels[k]] = 3 * static_cast<int>(k);
+    MatrixXd Ga = MatrixXd::Zero(G_.rows(), s_.held_cov_rad2.cols());
+    for (int m = 0; m < static_cast<int>(rows_.size()); ++m) {
+      const MeasurementRow& row = s_.set.rows[rows_[m]];
+      const auto f = first.find(row.position);
+      if (f != first.end())
+        Ga.block<2, 3>(2 * m, f->second) = Linearise(row).dJ.middleCols<3>(test::kLocAngles);
+    }
+    C_ += Ga * s_.held_cov_rad2 * Ga.transpose();
   }
 
   // The whitened stack [L^-1 G; priors; gauge] (extra columns of G beyond the model's get zero
@@ -488,6 +510,45 @@ TEST(ResidualAnalysisUnit, ArrowEliminationEqualsTheDenseSystem) {
     EXPECT_GT(LeverageSum(a), 96.0 - 17.0);
     ASSERT_EQ(a.rows.size(), s.set.rows.size());
     EXPECT_EQ(a.rows[4].gyro, "g1");
+  }
+}
+
+// Angles held at a passport with a covariance (its sigmas about 200 arcsec, correlated): the
+// analysis (angle columns with the covariance as a prior) equals the dense GLS with
+// C + Ga C_a Ga^T; the degrees of freedom stay those of the held fit, and chi2 falls.
+MatrixXd RandomCovariance(int n, int rank, double sigma_rad, std::mt19937_64& rng) {
+  std::normal_distribution<double> unit(0.0, 1.0);
+  MatrixXd B(n, rank);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < rank; ++j) B(i, j) = unit(rng) * sigma_rad / std::sqrt(double(rank));
+  return B * B.transpose();
+}
+
+TEST(ResidualAnalysisUnit, HeldPassportCovarianceEqualsTheDenseGls) {
+  std::mt19937_64 rng(8);
+  for (int rank : {24, 10}) {  // full, and singular (exact along 14 directions)
+    Scenario s = SeedPlan(9);
+    // An offset on one row that the rows' own sigmas call inconsistent.
+    s.set.rows[2].J_mA(0) += 3e-3;
+    s.raw = s.set;
+    const ResidualAnalysis exact = AnalyseResiduals(s.Input());
+    s.held_labels = {"1A", "1B", "1C", "1D", "2A", "2B", "2C", "2D"};
+    s.held_cov_rad2 = RandomCovariance(24, rank, 1e-3, rng);
+    const ResidualAnalysis a = AnalyseResiduals(s.Input());
+    const DenseGls dense(s);
+    const DenseAnalysis d = dense.Analyse();
+    EXPECT_TRUE(a.stand_applied);
+    EXPECT_FALSE(exact.stand_applied);
+    EXPECT_EQ(a.dof, 4);
+    EXPECT_EQ(d.dof, 4);
+    EXPECT_NEAR(a.chi2, d.chi2, 1e-7 * d.chi2) << rank;
+    EXPECT_LT(a.chi2, 0.9 * exact.chi2) << rank;
+    for (size_t i = 0; i < a.rows.size(); ++i) {
+      const DenseRow& e = d.rows.at(static_cast<int>(i));
+      for (int k = 0; k < 2; ++k)
+        EXPECT_NEAR((*a.rows[i].residual_sigma)(k), e.z(k), 1e-5) << i;
+      EXPECT_NEAR(*a.rows[i].chi2_drop, e.drop, 1e-5 * e.drop + 1e-8) << i;
+    }
   }
 }
 

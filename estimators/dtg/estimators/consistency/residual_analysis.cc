@@ -156,6 +156,11 @@ class Analyser {
         c.label_first[label] = c.angles;
         c.angles += kAngleSize;
       }
+    if (!in_.estimated_passport && HeldWithCovariance())
+      for (const std::string& label : in_.held_labels) {
+        c.label_first[label] = c.angles;
+        c.angles += kAngleSize;
+      }
     return c;
   }
 
@@ -269,16 +274,44 @@ class Analyser {
     out_->walk_applied = true;
   }
 
+  bool HeldWithCovariance() const {
+    const auto n = static_cast<Eigen::Index>(kAngleSize * in_.held_labels.size());
+    return n > 0 && in_.held_covariance_rad2.rows() == n && in_.held_covariance_rad2.cols() == n &&
+           in_.held_covariance_rad2.diagonal().maxCoeff() > 0.0;
+  }
+
   // Passport priors (one whitened row each) and the mean-gamma gauge (one row over every gamma),
-  // as the joint fit has them; both on the angle columns only.
+  // as the joint fit has them; or, with the angles held at an uncertain passport, its covariance
+  // as whitened rows (held). All on the angle columns only.
   struct Constraints {
     std::vector<Prior> priors;
     VectorXd gauge_row;  // over the angles; empty: no gauge
     double gauge_b = 0.0;
+    MatrixXd held;  // rows W with W^T W = C_a^-1 over the angle columns, centred at 0
   };
-  Constraints ConstraintsOf(const Columns& c) const {
+  // C_a = V diag(lambda) V^T: a row v / sqrt(lambda) per direction. A direction the passport
+  // knows exactly (lambda ~ 0, e.g. an angle without a sigma) gets lambda = 1e-8 of the largest
+  // (sigma 1e-4 of the largest sigma: as good as exact), so that the scaled pseudo-inverse keeps
+  // the system's rank (information ratios within 1e8 of each other, far above its 1e-12).
+  static constexpr double kExactVarianceRatio = 1e-8;
+  MatrixXd HeldRows() const {
+    const Eigen::SelfAdjointEigenSolver<MatrixXd> es(in_.held_covariance_rad2);
+    const VectorXd& ev = es.eigenvalues();
+    const double floor = ev.maxCoeff() * kExactVarianceRatio;
+    MatrixXd W(ev.size(), ev.size());
+    for (Eigen::Index k = 0; k < ev.size(); ++k)
+      W.row(k) = es.eigenvectors().col(k).transpose() / std::sqrt(std::max(ev(k), floor));
+    return W;
+  }
+  Constraints ConstraintsOf(const Columns& c) {
     Constraints out;
-    if (!in_.estimated_passport) return out;
+    if (!in_.estimated_passport) {
+      if (HeldWithCovariance()) {
+        out.held = HeldRows();
+        out_->stand_applied = true;
+      }
+      return out;
+    }
     bool gamma_prior = false;
     for (const auto& [label, first] : c.label_first) {
       const std::array<double, 3> est = in_.angles.AnglesRad(label);
@@ -381,6 +414,10 @@ class Analyser {
       ra(p.column) += p.a * p.b;
       diag_a(p.column) += p.a * p.a;
     }
+    if (cons.held.size()) {
+      Saa += cons.held.transpose() * cons.held;
+      diag_a += cons.held.cwiseAbs2().colwise().sum().transpose();
+    }
     if (gauge) {
       Saa += cons.gauge_row * cons.gauge_row.transpose();
       ra += cons.gauge_row * cons.gauge_b;
@@ -399,6 +436,7 @@ class Analyser {
     double chi2 = 0.0;
     for (const Prior& p : cons.priors) chi2 += std::pow(p.b - p.a * delta_a(p.column), 2);
     if (gauge) chi2 += std::pow(cons.gauge_b - cons.gauge_row.dot(delta_a), 2);
+    if (cons.held.size()) chi2 += (cons.held * delta_a).squaredNorm();
     // Each gyro's covariance of [its columns | angles], built when its first block needs it.
     std::vector<MatrixXd> local(gyro.size());
     for (size_t k = 0; k < blocks.size(); ++k) {
@@ -415,7 +453,7 @@ class Analyser {
       RowDiagnostics(blocks[k], w.Ag, w.Al, w.Ml_inv, local[g], e);
     }
     out_->chi2 += chi2;
-    out_->dof += comps + static_cast<int>(cons.priors.size()) + gauge - rank -
+    out_->dof += comps + static_cast<int>(cons.priors.size() + cons.held.rows()) + gauge - rank -
                  2 * static_cast<int>(blocks.size());
   }
 

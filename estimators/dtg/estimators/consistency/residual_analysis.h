@@ -41,6 +41,13 @@ struct ResidualAnalysisInput {
   bool estimated_passport = false;
   StandPassport priors;
   double gauge_sigma_rad = 1e-7;
+  // Angles held at a passport with an uncertainty: its covariance over held_labels (alpha, beta,
+  // gamma of each, rad^2; StandPassport::CovarianceOf). The angles then enter as columns with
+  // that covariance as their prior, centred where they were held, which is the same as adding
+  // G_a C_a G_a^T to the rows' covariance: the gate sees the stand term the budget charges
+  // (dtg/estimators/stand_uncertainty.h). Empty: the held angles are exact.
+  std::vector<std::string> held_labels;
+  Eigen::MatrixXd held_covariance_rad2;
   double drift_walk_deg_h_rth = 0.0;  // random walk of w0 within a start, deg/h per root hour
   JointLoss loss = JointLoss::kNone;  // the joint fit's robust loss, whose weights are reported
   double loss_scale = 3.0;
@@ -59,6 +66,7 @@ struct ResidualAnalysis {
   // when the sigmas are known.
   double noise_dof = 0.0;
   bool walk_applied = false;
+  bool stand_applied = false;  // the held passport's covariance was in the residual covariance
   std::string note;  // what was simplified, e.g. a start too long for its walk covariance
 };
 
