@@ -129,11 +129,16 @@ def one_chain(args, kind, model, seed, gyro2, work):
         return {"seed": seed, "refused": "certify", "rc": rc, "why": why}
     g = json.load(open(out))["gyros"][0]["parameters"]
     z = {p: (g[p]["value"] - GYRO2[p]) / g[p]["sigma"] for p in PARAMS}
+    res = {"seed": seed, "z": z}
+    if truth.endswith(".json"):  # the stand's common rotation (the passport's gauge), arcsec
+        pos = json.load(open(truth))["positions"].values()
+        res["mean_arcsec"] = [3600.0 * sum(e[k] for e in pos) / len(pos)
+                              for k in ("alpha_deg", "beta_deg", "gamma_deg")]
     if not args.keep:
         for f in os.listdir(d):
             os.remove(os.path.join(d, f))
         os.rmdir(d)
-    return {"seed": seed, "z": z}
+    return res
 
 
 def summary(results):

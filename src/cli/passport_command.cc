@@ -22,6 +22,7 @@ struct PassportEstimateCli {
   app::PassportEstimateRequest request;
   SiteOptions site;
   double unvisited_index_sigma_arcsec = FitOptions::kNotGiven;
+  double gauge_prior_arcsec = FitOptions::kNotGiven;
   FitOptions fit;
 };
 
@@ -31,6 +32,7 @@ int RunEstimate(PassportEstimateCli o) {
   p.fit = o.fit.Request();
   if (o.unvisited_index_sigma_arcsec != FitOptions::kNotGiven)
     p.unvisited_index_sigma_arcsec = o.unvisited_index_sigma_arcsec;
+  if (o.gauge_prior_arcsec != FitOptions::kNotGiven) p.gauge_prior_arcsec = o.gauge_prior_arcsec;
   p.require_output = true;
   const app::PassportEstimate e = app::EstimatePassport(p);
   std::cout << app::FormatPassportReport(e);
@@ -95,6 +97,12 @@ void RegisterPassport(CLI::App& app, Action* action) {
                   "kinematic: 1-sigma (arcsec) of the index error of a drive stop no session "
                   "visited, assumed 0; default: the RMS of the estimated index errors, at least "
                   "their largest sigma");
+  sub->add_option("--gauge-prior-arcsec", o->gauge_prior_arcsec,
+                  "1-sigma (arcsec) of the stand along the directions no Earth-rate and gravity "
+                  "data give (its common rotation about the case's z axis, which is the same as "
+                  "turning the gyro in its mount; tilts common to a start's positions), which "
+                  "the fit holds at 0 and later certifications inherit; default: the positions' "
+                  "own scatter (docs/uncertainty.md)");
   sub->add_option("--stand", o->request.stand,
                   "the stand's id in the passport; default: the sessions' stand serial, else "
                   "'stand'");

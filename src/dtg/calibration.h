@@ -131,6 +131,13 @@ struct ResultSite {
 ResultSite ResultSiteOf(const Site& site);
 
 // How the method computed its answer; each figure is present where the method has it.
+// One linear constraint on the estimated angles (joint fit, estimate_passport): unit weights over
+// the labels' (alpha, beta, gamma), and the value their weighted sum is held at, rad.
+struct InnerConstraint {
+  std::map<std::string, std::array<double, 3>> weights;
+  double value_rad = 0.0;
+};
+
 struct FitDetails {
   std::optional<int> opposite_pairs;          // analytic: pairs of opposite positions used
   std::optional<int> iterations;              // iterative, joint
@@ -138,6 +145,10 @@ struct FitDetails {
   std::string linear_solver, termination;     // joint: Ceres' words
   std::optional<double> noise_level_mA;       // joint without sigmas: the estimated level
   std::string gauge;                          // joint with estimated angles: "priors", ...
+  // With estimated angles: the inner constraints that fixed what the data do not give (the
+  // stand's common rotation about case z; tilts common to a start's positions that the turn-on
+  // drifts absorb), sum over labels of weights . (alpha, beta, gamma) = value_rad.
+  std::vector<InnerConstraint> inner_constraints;
   std::optional<int> walk_covariance_starts;  // joint: starts with a walk covariance
   std::string loss;                           // joint: "huber", "cauchy"; "": none
 };

@@ -182,6 +182,15 @@ ordered_json FitDetailsJson(const CalibrationResult& r) {
   if (!d.termination.empty()) j["termination"] = d.termination;
   if (d.noise_level_mA) j["noise_level_mA"] = *d.noise_level_mA;
   if (!d.gauge.empty()) j["gauge"] = d.gauge;
+  if (!d.inner_constraints.empty()) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const InnerConstraint& c : d.inner_constraints) {
+      nlohmann::ordered_json w = nlohmann::ordered_json::object();
+      for (const auto& [label, a] : c.weights) w[label] = {a[0], a[1], a[2]};
+      list.push_back({{"weights", w}, {"value_rad", c.value_rad}});
+    }
+    j["inner_constraints"] = list;
+  }
   if (d.walk_covariance_starts) j["walk_covariance_starts"] = *d.walk_covariance_starts;
   if (!d.loss.empty()) j["loss"] = d.loss;
   const ResultProvenance& p = r.provenance;
@@ -433,6 +442,25 @@ void ReadFit(const Node& f, CalibrationResult* r) {
   d.termination = f.OptString("termination");
   d.noise_level_mA = f.OptNumber("noise_level_mA");
   d.gauge = f.OptString("gauge");
+  if (f.HasValue("inner_constraints")) {
+    const Node list = f["inner_constraints"];
+    list.Array();
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const Node c = list.At(i);
+      InnerConstraint ic;
+      ic.value_rad = c["value_rad"].Number();
+      const Node w = c["weights"];
+      w.Object();
+      for (const auto& item : w.json().items()) {
+        const Node a = w.Member(item.key());
+        const std::string& label = item.key();
+        a.Array();
+        if (a.size() != 3) a.Fail("three numbers (alpha, beta, gamma)");
+        ic.weights[label] = {a.At(0).Number(), a.At(1).Number(), a.At(2).Number()};
+      }
+      d.inner_constraints.push_back(ic);
+    }
+  }
   d.walk_covariance_starts = f.OptInteger("walk_covariance_starts");
   d.loss = f.OptString("loss");
   ResultProvenance& p = r->provenance;

@@ -27,6 +27,7 @@ Keywords PassportKeywords(app::PassportEstimateRequest* r, py::object* site, dou
       .Text("stand", &r->stand)
       .Text("model", &r->model)
       .OptionalNumber("unvisited_index_sigma_arcsec", &r->unvisited_index_sigma_arcsec)
+      .OptionalNumber("gauge_prior_arcsec", &r->gauge_prior_arcsec)
       .Path("out", &r->out)
       .Flag("store", &r->store);
   AddFitKeywords(&k, &r->fit);

@@ -145,6 +145,7 @@ CalibrationResult Calibrate(const MeasurementSet& set, const StandPassport& pass
   in.estimated_passport = options.method == Method::kJoint && options.joint.estimate_passport;
   in.priors = passport;
   in.gauge_sigma_rad = options.joint.gauge_sigma_rad;
+  if (in.estimated_passport) in.gauges = result.details.inner_constraints;
   if (!in.estimated_passport && options.propagate_passport && !passport.positions.empty()) {
     // The gate's residual covariance carries the held passport's, as the budget's stand line.
     in.held_labels = PositionLabels(effective);

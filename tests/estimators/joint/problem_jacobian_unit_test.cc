@@ -78,7 +78,7 @@ struct SmallProblem {
         ids.push_back(problem.AddResidualBlock(new AnglePriorResidual(k, 0.0, 1e-4), nullptr,
                                                angles[p].data()));
     ids.push_back(problem.AddResidualBlock(
-        new MeanGammaGaugeResidual(4, 1e-6), nullptr,
+        AngleGaugeResidual::Mean(4, kGamma, 1e-6), nullptr,
         {angles[0].data(), angles[1].data(), angles[2].data(), angles[3].data()}));
   }
 

@@ -280,13 +280,14 @@ class Analyser {
            in_.held_covariance_rad2.diagonal().maxCoeff() > 0.0;
   }
 
-  // Passport priors (one whitened row each) and the mean-gamma gauge (one row over every gamma),
+  // Passport priors (one whitened row each) and the inner constraints (one row per gauged
+  // component over its angles),
   // as the joint fit has them; or, with the angles held at an uncertain passport, its covariance
   // as whitened rows (held). All on the angle columns only.
   struct Constraints {
     std::vector<Prior> priors;
-    VectorXd gauge_row;  // over the angles; empty: no gauge
-    double gauge_b = 0.0;
+    std::vector<VectorXd> gauge_rows;  // over the angles, one per gauged component
+    std::vector<double> gauge_b;
     MatrixXd held;  // rows W with W^T W = C_a^-1 over the angle columns, centred at 0
   };
   // C_a = V diag(lambda) V^T: a row v / sqrt(lambda) per direction. A direction the passport
@@ -325,15 +326,30 @@ class Analyser {
         if (k == kGamma) gamma_prior = true;
       }
     }
-    if (!gamma_prior && !c.label_first.empty()) {
-      const double nl = static_cast<double>(c.label_first.size());
-      out.gauge_row = VectorXd::Zero(c.angles);
-      double mean = 0.0;
-      for (const auto& [label, first] : c.label_first) {
-        mean += in_.angles.AnglesRad(label)[kGamma] / nl;
-        out.gauge_row(first + kGamma) = 1.0 / (nl * in_.gauge_sigma_rad);
+    if (c.label_first.empty()) return out;
+    std::vector<InnerConstraint> gauges;
+    if (in_.gauges) {
+      gauges = *in_.gauges;
+    } else if (!gamma_prior) {
+      InnerConstraint mean;
+      for (const auto& [label, first] : c.label_first)
+        mean.weights[label] = {0.0, 0.0, 1.0 / static_cast<double>(c.label_first.size())};
+      gauges.push_back(mean);
+    }
+    for (const InnerConstraint& g : gauges) {
+      VectorXd row = VectorXd::Zero(c.angles);
+      double at = 0.0;  // the constrained combination at the estimate
+      for (const auto& [label, w] : g.weights) {
+        const auto first = c.label_first.find(label);
+        if (first == c.label_first.end()) continue;
+        const std::array<double, 3> a = in_.angles.AnglesRad(label);
+        for (int k = 0; k < kAngleSize; ++k) {
+          row(first->second + k) = w[k] / in_.gauge_sigma_rad;
+          at += w[k] * a[k];
+        }
       }
-      out.gauge_b = -mean / in_.gauge_sigma_rad;
+      out.gauge_rows.push_back(row);
+      out.gauge_b.push_back((g.value_rad - at) / in_.gauge_sigma_rad);
     }
     return out;
   }
@@ -372,7 +388,7 @@ class Analyser {
   // N, under which the hat matrix (leverages, residual covariances) does not depend on the choice.
   void Solve(const Columns& c, const std::vector<StartBlock>& blocks, const Constraints& cons) {
     const int A = c.angles;
-    const int gauge = cons.gauge_row.size() ? 1 : 0;
+    const int gauge = static_cast<int>(cons.gauge_rows.size());
     std::vector<GyroSystem> gyro(c.gyro_size.size());
     for (size_t g = 0; g < gyro.size(); ++g) {
       const int p = c.gyro_size[g];
@@ -418,10 +434,10 @@ class Analyser {
       Saa += cons.held.transpose() * cons.held;
       diag_a += cons.held.cwiseAbs2().colwise().sum().transpose();
     }
-    if (gauge) {
-      Saa += cons.gauge_row * cons.gauge_row.transpose();
-      ra += cons.gauge_row * cons.gauge_b;
-      diag_a += cons.gauge_row.cwiseAbs2();
+    for (int k = 0; k < gauge; ++k) {
+      Saa += cons.gauge_rows[k] * cons.gauge_rows[k].transpose();
+      ra += cons.gauge_rows[k] * cons.gauge_b[k];
+      diag_a += cons.gauge_rows[k].cwiseAbs2();
     }
     Saa = 0.5 * (Saa + Saa.transpose());  // the subtractions' round-off
     int rank_a = 0;
@@ -435,7 +451,8 @@ class Analyser {
 
     double chi2 = 0.0;
     for (const Prior& p : cons.priors) chi2 += std::pow(p.b - p.a * delta_a(p.column), 2);
-    if (gauge) chi2 += std::pow(cons.gauge_b - cons.gauge_row.dot(delta_a), 2);
+    for (int k = 0; k < gauge; ++k)
+      chi2 += std::pow(cons.gauge_b[k] - cons.gauge_rows[k].dot(delta_a), 2);
     if (cons.held.size()) chi2 += (cons.held * delta_a).squaredNorm();
     // Each gyro's covariance of [its columns | angles], built when its first block needs it.
     std::vector<MatrixXd> local(gyro.size());

@@ -15,6 +15,7 @@
 // which only chi2 and dof are given.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,6 +42,9 @@ struct ResidualAnalysisInput {
   bool estimated_passport = false;
   StandPassport priors;
   double gauge_sigma_rad = 1e-7;
+  // The fit's inner constraints (FitDetails::inner_constraints); not given: the mean gamma, when
+  // no gamma has a prior.
+  std::optional<std::vector<InnerConstraint>> gauges;
   // Angles held at a passport with an uncertainty: its covariance over held_labels (alpha, beta,
   // gamma of each, rad^2; StandPassport::CovarianceOf). The angles then enter as columns with
   // that covariance as their prior, centred where they were held, which is the same as adding

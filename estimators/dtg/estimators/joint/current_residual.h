@@ -22,6 +22,9 @@
 #include <ceres/sized_cost_function.h>
 
 #include <Eigen/Core>
+#include <array>
+#include <utility>
+#include <vector>
 
 #include "dtg/current_model.h"
 #include "dtg/dtg_model.h"
@@ -118,34 +121,45 @@ class AnglePriorResidual : public ceres::SizedCostFunction<1, kAngleSize> {
   double prior_rad_, inv_sigma_1_rad_;
 };
 
-// Gauge of the common rotation about the case z axis (docs/physics.md section 11: rotating every E
-// by R3(g) is the same as rotating K, Wn and every w0, so the data cannot see it):
-//   r = (1/N) sum_i gamma_i / sigma_gauge.
-// Ceres 2.1 has no equality constraints; a soft constraint on an exactly unobservable direction
+// An inner constraint on the estimated angles (the gauge of a free network): a linear
+// combination of them held at a value, r = (sum_i w_i . angles_i - value) / sigma_gauge. The
+// stand's common rotation about case z, the mean gamma, is one the data cannot see at all
+// (docs/physics.md section 11: rotating every E by R3(g) is the same as rotating K, Wn and every
+// w0); tilts common to the positions of a start are others that a plan may see only at second
+// order, the start's turn-on drift absorbing them at first.
+// Ceres 2.1 has no equality constraints; a soft constraint on an (almost) unobservable direction
 // changes nothing else at the optimum (the data cost is flat along it), and leaves that direction
 // a variance sigma_gauge^2, negligible and well conditioned, instead of a singular Hessian.
-class MeanGammaGaugeResidual : public ceres::CostFunction {
+class AngleGaugeResidual : public ceres::CostFunction {
  public:
-  MeanGammaGaugeResidual(int positions, double sigma_rad)
-      : positions_(positions), weight_(1.0 / (positions * sigma_rad)) {
+  // weights: per position block (alpha, beta, gamma); r = (sum w . angles - value) / sigma.
+  AngleGaugeResidual(std::vector<std::array<double, kAngleSize>> weights, double value_rad,
+                     double sigma_rad)
+      : weights_(std::move(weights)), value_rad_(value_rad), inv_sigma_(1.0 / sigma_rad) {
     set_num_residuals(1);
-    for (int i = 0; i < positions; ++i) mutable_parameter_block_sizes()->push_back(kAngleSize);
+    for (size_t i = 0; i < weights_.size(); ++i)
+      mutable_parameter_block_sizes()->push_back(kAngleSize);
+  }
+  // The mean of one component (alpha 0, beta 1, gamma 2) over `positions` blocks.
+  static AngleGaugeResidual* Mean(int positions, int component, double sigma_rad) {
+    std::vector<std::array<double, kAngleSize>> w(positions, {0.0, 0.0, 0.0});
+    for (auto& a : w) a[component] = 1.0 / positions;
+    return new AngleGaugeResidual(std::move(w), 0.0, sigma_rad);
   }
   bool Evaluate(double const* const* p, double* r, double** jac) const override {
-    r[0] = 0.0;
-    for (int i = 0; i < positions_; ++i) r[0] += p[i][kGamma] * weight_;
-    if (jac) {
-      for (int i = 0; i < positions_; ++i) {
-        if (!jac[i]) continue;
-        for (int k = 0; k < kAngleSize; ++k) jac[i][k] = k == kGamma ? weight_ : 0.0;
-      }
-    }
+    r[0] = -value_rad_ * inv_sigma_;
+    for (size_t i = 0; i < weights_.size(); ++i)
+      for (int k = 0; k < kAngleSize; ++k) r[0] += p[i][k] * weights_[i][k] * inv_sigma_;
+    if (jac)
+      for (size_t i = 0; i < weights_.size(); ++i)
+        if (jac[i])
+          for (int k = 0; k < kAngleSize; ++k) jac[i][k] = weights_[i][k] * inv_sigma_;
     return true;
   }
 
  private:
-  int positions_;
-  double weight_;
+  std::vector<std::array<double, kAngleSize>> weights_;
+  double value_rad_, inv_sigma_;
 };
 
 }  // namespace dtg

@@ -78,6 +78,13 @@ struct Layout {
   std::vector<PositionState> positions;
   std::vector<RowIndex> rows;
   bool has_sigmas = false;
+  // With the passport estimated: the inner constraints (AngleGaugeResidual), weights per
+  // position in the order of `positions`.
+  struct Gauge {
+    std::vector<std::array<double, kAngleSize>> weights;
+    double value_rad = 0.0;
+  };
+  std::vector<Gauge> gauges;
 };
 
 Layout MakeLayout(const MeasurementSet& set, const StandPassport& passport) {
@@ -412,11 +419,10 @@ void AddVariableBlocks(const Layout& L, BuiltProblem* B) {
     throw std::logic_error("joint fit: the parameter blocks do not cover every column");
 }
 
-// With the passport estimated: a prior residual per angle with a passport sigma, and, when no
-// gamma has a prior, the soft mean-gamma gauge (last, so that it is the Jacobian's last row).
+// With the passport estimated: a prior residual per angle with a passport sigma, and the inner
+// constraints of L.gauges (last, so that they are the Jacobian's last rows).
 void AddPassportTerms(const Layout& L, const JointOptions& o, BuiltProblem* B) {
   if (!o.estimate_passport) return;
-  bool gamma_prior = false;
   std::vector<double*> angle_blocks;
   for (size_t p = 0; p < L.positions.size(); ++p) {
     const PositionState& P = L.positions[p];
@@ -427,14 +433,14 @@ void AddPassportTerms(const Layout& L, const JointOptions& o, BuiltProblem* B) {
       B->residual_order.push_back(B->problem->AddResidualBlock(
           new AnglePriorResidual(k, P.prior_rad[k], *P.prior_sigma_rad[k]), nullptr, angles));
       ++B->priors;
-      if (k == kGamma) gamma_prior = true;
     }
   }
-  if (!gamma_prior && !angle_blocks.empty()) {
+  if (angle_blocks.empty()) return;
+  for (const Layout::Gauge& g : L.gauges) {
     B->residual_order.push_back(B->problem->AddResidualBlock(
-        new MeanGammaGaugeResidual(static_cast<int>(angle_blocks.size()), o.gauge_sigma_rad),
-        nullptr, angle_blocks));
-    B->gauge = 1;
+        new AngleGaugeResidual(g.weights, g.value_rad, o.gauge_sigma_rad), nullptr,
+        angle_blocks));
+    ++B->gauge;
   }
 }
 
@@ -634,15 +640,90 @@ ceres::CRSMatrix JacobianAtSolution(BuiltProblem* B, double* cost) {
 
 // Sigmas and directions from the Jacobian (observability.h); the gauge row, when present, is a
 // constraint row: it takes part in the factorisation but not in the column norms.
-JacobianAnalysis Analyse(const ceres::CRSMatrix& jacobian, const ColumnLayout& columns, bool gauge,
+JacobianAnalysis Analyse(const ceres::CRSMatrix& jacobian, const ColumnLayout& columns, int gauges,
                          const JointOptions& o) {
   ArrowAnalysisOptions ao;
   ao.null_threshold = o.null_threshold;
   ao.near_threshold = o.near_threshold;
   ao.num_threads = o.num_threads;
   std::vector<int> constraint_rows;
-  if (gauge) constraint_rows.push_back(jacobian.num_rows - 1);
+  for (int k = 0; k < gauges; ++k) constraint_rows.push_back(jacobian.num_rows - gauges + k);
   return AnalyzeArrowJacobian(jacobian, columns.Partition(), ao, constraint_rows);
+}
+
+// Inner constraints fix what the data do not give, so that priors are physics and not a
+// numerical crutch. The stand's common rotation about case z is never seen: mean gamma = 0 when
+// no gamma has a prior. Tilts common to the positions of a start are seen only at second order
+// where the start's w0 absorbs them (four azimuths: relative singular values ~2e-4): without a
+// prior the cost is flat along them out to large angles and Levenberg-Marquardt crawls. Every
+// direction of the Jacobian at the starting values below JointOptions::near_threshold whose
+// angle part is not already constrained (by priors or an earlier gauge) is held at its starting
+// value: its angle part, unscaled and orthonormalised, is the constraint's weights.
+void ChooseGauges(const MeasurementSet& set, const ColumnLayout& columns, const Site& site,
+                  const JointOptions& o, Layout* L) {
+  const int P = static_cast<int>(L->positions.size());
+  if (P == 0) return;
+  bool gamma_prior = false;
+  bool every_tilt_prior = true;
+  for (const PositionState& Q : L->positions) {
+    gamma_prior = gamma_prior || Q.prior_sigma_rad[kGamma].has_value();
+    every_tilt_prior = every_tilt_prior && Q.prior_sigma_rad[kAlpha] && Q.prior_sigma_rad[kBeta];
+  }
+  const int A = kAngleSize * P;
+  std::vector<Eigen::VectorXd> basis;  // the constrained angle directions, orthonormal
+  auto add = [&](const Eigen::VectorXd& w) {
+    Eigen::VectorXd u = w / w.norm();
+    for (const Eigen::VectorXd& b : basis) u -= b.dot(u) * b;
+    // Mostly inside what is already held: nothing new to fix.
+    if (u.norm() < 0.5) return;
+    u.normalize();
+    basis.push_back(u);
+    Layout::Gauge g;
+    g.weights.assign(P, {0.0, 0.0, 0.0});
+    for (int p = 0; p < P; ++p)
+      for (int k = 0; k < kAngleSize; ++k) {
+        g.weights[p][k] = u[kAngleSize * p + k];
+        g.value_rad += u[kAngleSize * p + k] * L->positions[p].angles_rad[k];
+      }
+    L->gauges.push_back(g);
+  };
+  if (!gamma_prior) {
+    Eigen::VectorXd mean_gamma = Eigen::VectorXd::Zero(A);
+    for (int p = 0; p < P; ++p) mean_gamma[kAngleSize * p + kGamma] = 1.0;
+    add(mean_gamma);
+    // The mean gamma's weights as the mean itself (1/N each, value 0): the gauge's sigma is
+    // that of the mean, as documented for gauge_sigma_rad.
+    for (auto& w : L->gauges.back().weights) w[kGamma] = 1.0 / P;
+    L->gauges.back().value_rad = 0.0;
+  }
+  if (every_tilt_prior) return;
+  const std::unique_ptr<BuiltProblem> B = Build(set, *L, columns, site, o, 1.0);
+  double cost = 0.0;
+  const ceres::CRSMatrix J = JacobianAtSolution(B.get(), &cost);
+  // Column norms of the data rows (the analysis' scaling), to bring its directions back.
+  Eigen::VectorXd norm2 = Eigen::VectorXd::Zero(J.num_cols);
+  for (int r = 0; r < J.num_rows - B->gauge; ++r)
+    for (int k = J.rows[r]; k < J.rows[r + 1]; ++k) norm2[J.cols[k]] += J.values[k] * J.values[k];
+  ArrowAnalysisOptions ao;
+  ao.null_threshold = o.null_threshold;
+  ao.near_threshold = o.near_threshold;
+  ao.significant_weight = 0.0;  // every column, for the full angle part
+  ao.num_threads = o.num_threads;
+  std::vector<int> constraint_rows;
+  for (int k = 0; k < B->gauge; ++k) constraint_rows.push_back(J.num_rows - B->gauge + k);
+  const JacobianAnalysis an = AnalyzeArrowJacobian(J, columns.Partition(), ao, constraint_rows);
+  for (const JacobianDirection& d : an.directions) {
+    if (d.relative_singular_value >= o.near_threshold) continue;
+    Eigen::VectorXd w = Eigen::VectorXd::Zero(A);
+    for (size_t i = 0; i < d.columns.size(); ++i)
+      for (int p = 0; p < P; ++p) {
+        const int first = columns.angles[p];
+        const int c = d.columns[i];
+        if (c >= first && c < first + kAngleSize && norm2[c] > 0)
+          w[kAngleSize * p + (c - first)] = d.weights[i] / std::sqrt(norm2[c]);
+      }
+    if (w.norm() > 0) add(w);
+  }
 }
 
 // The analysis' directions in parameter names.
@@ -753,6 +834,14 @@ void FillEstimates(const Layout& L, const ColumnLayout& columns, const JacobianA
     res->passport_covariance_rad2 = an.shared_covariance * (fit.sigma_factor * fit.sigma_factor);
 }
 
+// The first inner constraint is the mean gamma (ChooseGauges adds it first, 1/N on each gamma).
+bool IsMeanGamma(const Layout& L) {
+  if (L.gauges.empty()) return false;
+  for (const auto& w : L.gauges.front().weights)
+    if (w[kAlpha] != 0.0 || w[kBeta] != 0.0 || w[kGamma] == 0.0) return false;
+  return true;
+}
+
 // The fit's figures and how it was computed.
 void FillFitSummary(const MeasurementSet& set, const Layout& L, const Site& site, const Fit& fit,
                     double cost, const JointOptions& o, CalibrationResult* res) {
@@ -766,7 +855,20 @@ void FillFitSummary(const MeasurementSet& set, const Layout& L, const Site& site
   d.linear_solver = ceres::LinearSolverTypeToString(fit.summary.linear_solver_type_used);
   d.termination = ceres::TerminationTypeToString(fit.summary.termination_type);
   if (!L.has_sigmas) d.noise_level_mA = fit.noise_mA;
-  if (o.estimate_passport) d.gauge = B.gauge ? "mean gamma = 0" : "priors";
+  if (o.estimate_passport) {
+    for (const Layout::Gauge& g : L.gauges) {
+      InnerConstraint c;
+      c.value_rad = g.value_rad;
+      for (size_t p = 0; p < L.positions.size(); ++p) c.weights[L.positions[p].label] = g.weights[p];
+      d.inner_constraints.push_back(c);
+    }
+    const size_t tilts = L.gauges.size() - (B.gauge && L.gauges.size() && IsMeanGamma(L) ? 1 : 0);
+    std::string text = IsMeanGamma(L) ? "mean gamma = 0" : "";
+    if (tilts)
+      text += fmt::format("{}{} weak tilt direction(s) held at their starting values",
+                          text.empty() ? "" : ", ", tilts);
+    d.gauge = text.empty() ? "priors" : text;
+  }
   if (B.gls_starts) d.walk_covariance_starts = B.gls_starts;
   if (o.loss != JointLoss::kNone) d.loss = o.loss == JointLoss::kHuber ? "huber" : "cauchy";
 }
@@ -780,10 +882,11 @@ CalibrationResult JointCalibration(const MeasurementSet& set, const StandPasspor
   ValidateMeasurementSet(set);
   Layout L = StartingLayout(set, passport, site, o);
   const ColumnLayout columns = ColumnsOf(L, o);
+  if (o.estimate_passport) ChooseGauges(set, columns, site, o, &L);
   Fit fit = SolveWithNoiseLevel(set, columns, site, o, &L);
   double cost = 0.0;
   const ceres::CRSMatrix jacobian = JacobianAtSolution(fit.problem.get(), &cost);
-  const JacobianAnalysis an = Analyse(jacobian, columns, fit.problem->gauge != 0, o);
+  const JacobianAnalysis an = Analyse(jacobian, columns, fit.problem->gauge, o);
 
   CalibrationResult res;
   res.method = Method::kJoint;

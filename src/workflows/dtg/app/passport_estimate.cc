@@ -13,6 +13,7 @@
 #include "dtg/calibration_json.h"
 #include "dtg/error.h"
 #include "dtg/estimators/consistency/statistics.h"
+#include "dtg/estimators/joint/gauge_variance.h"
 #include "dtg/hw/archive/archive.h"
 #include "dtg/measurement_merge.h"
 #include "dtg/parameters.h"
@@ -90,6 +91,28 @@ void ReduceToKinematic(const MeasurementSet& set, const PassportEstimateRequest&
   p.estimation["weak_directions"] = nlohmann::ordered_json::array();
 }
 
+// The directions the fit's inner constraints held get their variance (gauge_variance.h), and the
+// entries' sigmas follow the covariance.
+GaugeVariance StateGauge(const CalibrationResult& fit, const PassportEstimateRequest& o,
+                         StandPassport* p) {
+  std::vector<std::array<double, 3>> angles;
+  for (const std::string& label : p->covariance_labels)
+    angles.push_back(p->positions.at(label).angles_rad);
+  const std::optional<double> given =
+      o.gauge_prior_arcsec ? std::optional<double>(*o.gauge_prior_arcsec * kArcsecToRad)
+                           : std::nullopt;
+  const GaugeVariance g = AddGaugeVariance(fit.details.inner_constraints, p->covariance_labels,
+                                           angles, given, &p->covariance_rad2);
+  for (size_t i = 0; i < p->covariance_labels.size(); ++i) {
+    PassportEntry& e = p->positions.at(p->covariance_labels[i]);
+    for (int k = 0; k < 3; ++k) {
+      const double v = p->covariance_rad2(3 * int(i) + k, 3 * int(i) + k);
+      if (e.sigma_rad[k] && v > 0) e.sigma_rad[k] = std::sqrt(v);
+    }
+  }
+  return g;
+}
+
 }  // namespace
 
 void PassportEstimateRequest::Validate() const {
@@ -112,6 +135,9 @@ void PassportEstimateRequest::Validate() const {
     CheckNeeds("request.model", "unvisited_index_sigma_arcsec", true, {{"model", "kinematic"}},
                model == "kinematic");
   }
+  if (gauge_prior_arcsec)
+    CheckInRange("request.gauge_prior_arcsec", "gauge_prior_arcsec", *gauge_prior_arcsec,
+                 kGaugePriorRange_arcsec, "arcsec");
   if (require_output && out.empty() && !store)
     ThrowBadField("request.output",
                   "give " + RequestField("out") + ", " + RequestField("store", "true") + " (into " +
@@ -179,6 +205,7 @@ PassportEstimate EstimatePassport(const PassportEstimateRequest& o) {
   }
   p.covariance_labels = out.fit.passport_labels;
   p.covariance_rad2 = out.fit.passport_covariance_rad2;
+  const GaugeVariance gauge = StateGauge(out.fit, o, &p);
   for (const UnobservableDirection& d : out.fit.unobservable) {
     PassportDirection pd;
     pd.parameters = d.parameters;
@@ -199,6 +226,18 @@ PassportEstimate EstimatePassport(const PassportEstimateRequest& o) {
   est["site"] = ResultSiteJson(*out.fit.site);
   est["model"] = "free";
   est["gauge"] = out.fit.details.gauge.empty() ? "priors" : out.fit.details.gauge;
+  if (!gauge.sigma_rad.empty()) {
+    nlohmann::ordered_json g;
+    g["source"] = gauge.given ? "gauge_prior_arcsec" : "scatter of the positions' angles";
+    nlohmann::ordered_json sig = nlohmann::ordered_json::array();
+    for (double s : gauge.sigma_rad) sig.push_back(s / kArcsecToRad);
+    g["sigma_arcsec"] = sig;
+    if (!gauge.given)
+      g["scatter_arcsec"] = {gauge.scatter_rad[0] / kArcsecToRad,
+                             gauge.scatter_rad[1] / kArcsecToRad,
+                             gauge.scatter_rad[2] / kArcsecToRad};
+    est["held_directions"] = g;
+  }
   if (o.fit.level_prior_arcsec) est["level_prior_arcsec"] = *o.fit.level_prior_arcsec;
   if (o.fit.azimuth_prior_arcsec) est["azimuth_prior_arcsec"] = *o.fit.azimuth_prior_arcsec;
   est["rows"] = static_cast<int>(set.rows.size());

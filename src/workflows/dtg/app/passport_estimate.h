@@ -19,11 +19,13 @@ namespace dtg::app {
 
 // The range of unvisited_index_sigma_arcsec: [0, 3600] arcsec.
 inline constexpr Range kUnvisitedIndexSigmaRange_arcsec{0.0, 3600.0};
+// The range of gauge_prior_arcsec: [0, 36000] arcsec (10 degrees).
+inline constexpr Range kGaugePriorRange_arcsec{0.0, 36000.0};
 
 // Request fields (dtg/error.h): measurements, archive, sessions, the site's (lat_deg, height_m,
 // site), the fit's (consistency_alpha, accept_inconsistent, drift_walk_deg_h_rth,
 // level_prior_arcsec, azimuth_prior_arcsec, threads), stand, model,
-// unvisited_index_sigma_arcsec, out, store.
+// unvisited_index_sigma_arcsec, gauge_prior_arcsec, out, store.
 struct PassportEstimateRequest {
   std::vector<std::string> files;     // measurements: CSVs
   std::string archive;                // with sessions: the archive they are in
@@ -42,6 +44,10 @@ struct PassportEstimateRequest {
   // (assumed 0 beside its drive's mean); not given: the spread of the estimated index errors
   // about their drive's mean, at least their largest sigma.
   std::optional<double> unvisited_index_sigma_arcsec;
+  // The stand's 1-sigma along the directions the fit's inner constraints hold (the common
+  // rotation about case z; tilts common to a start's positions): the lab's knowledge, arcsec;
+  // not given: the positions' own scatter (dtg/estimators/joint/gauge_variance.h).
+  std::optional<double> gauge_prior_arcsec;
   // Where the passport goes: a dtg-stand-passport/1 file (out), a new passport version of the
   // stand in `archive` (store), or both; neither: nothing is written (a caller that only wants
   // the value, as Python may).
