@@ -1,5 +1,5 @@
 // dtgcal certify --backend sim|serial:DEV|tcp:HOST:PORT [--plan P] [--lat DEG] [--archive A.db]
-//   [--report DIR [--spec SPEC.yaml] [--no-pdf]]
+//   [--spec SPEC.yaml] [--report DIR [--no-pdf]]
 // The main job (dtg/jobs/certify_job.h): run (or resume) a session, export it, solve with the
 // seed's analytic method, append the result to the archive and, with --report, write its
 // certificate.
@@ -37,8 +37,8 @@ void PrintReportFiles(const report::ReportFiles& f);  // report_command.cc
 namespace {
 
 int RunCertify(const CertifyOptions& o) {
-  if ((!o.spec.empty() || o.no_pdf) && o.report_dir.empty())
-    ThrowBadInput("cli.usage", "--spec and --no-pdf go with --report DIR");
+  if (o.no_pdf && o.report_dir.empty())
+    ThrowBadInput("cli.usage", "--no-pdf goes with --report DIR");
   jobs::CertifyJobRequest job;
   app::CertifyRequest& c = job.certify;
   c.run = o.run;
@@ -48,8 +48,8 @@ int RunCertify(const CertifyOptions& o) {
   c.ideal_stand = o.ideal_stand;
   c.method = o.method;
   c.fit = o.fit.Request();
+  c.spec_file = o.spec;
   job.out_dir = o.report_dir;
-  job.spec_file = o.spec;
   job.pdf = !o.no_pdf;
   TerminalPrompt prompt;
   jobs::CertifyJobHooks hooks;
@@ -103,8 +103,9 @@ void RegisterCertify(CLI::App& app, Action* action) {
                   "after storing the result, write its certificate into this directory "
                   "(certificate.html, .json, .pdf; as `dtgcal report`)");
   sub->add_option("--spec", o->spec,
-                  "with --report: gyro specification (dtg-gyro-spec/1 YAML) for the "
-                  "PASS/FAIL/INDETERMINATE decision");
+                  "gyro specification (dtg-gyro-spec/1 YAML): a result with a value outside a "
+                  "plausible range is not stored (exit 3, fit.implausible); with --report also "
+                  "the PASS/FAIL/INDETERMINATE decision");
   sub->add_flag("--no-pdf", o->no_pdf, "with --report: HTML and JSON only (no Chromium)");
   sub->callback([o, action] { *action = [o] { return RunCertify(*o); }; });
 }

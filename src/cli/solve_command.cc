@@ -32,6 +32,7 @@ void RegisterSolve(CLI::App& app, Action* action);
 const CommandRegistration kRegistration("solve", &RegisterSolve);
 
 // dtgcal solve MEAS.csv --lat DEG --method analytic|iterative|joint [--passport P] [--json OUT]
+//   [--spec SPEC.yaml]
 void RegisterSolve(CLI::App& app, Action* action) {
   auto o = std::make_shared<SolveOptions>();
   CLI::App* sub = app.add_subcommand(
@@ -61,6 +62,9 @@ void RegisterSolve(CLI::App& app, Action* action) {
                   "stand passport JSON (dtg-stand-passport/1): orientation errors of each "
                   "position, deg (a kinematic one: of any stop); ideal stand when absent");
   sub->add_option("--json", r.json, "write the result as dtg-calibration/1 JSON to this file");
+  sub->add_option("--spec", r.spec,
+                  "gyro specification (dtg-gyro-spec/1 YAML): a result with a value outside a "
+                  "plausible range is refused (exit 3, fit.implausible), nothing written");
   sub->add_option("--tolerance", r.tolerance,
                   "iterative: stop when the relative change of K and Wn is below this")
       ->default_val(r.tolerance);

@@ -31,7 +31,8 @@ Keywords SolveKeywords(app::SolveRequest* r, py::object* site, double* height_m)
       .Flag("fit_wh", &r->fit_wh)
       .Text("loss", &r->loss)
       .Number("loss_scale", &r->loss_scale)
-      .Flag("allow_unobservable", &r->allow_unobservable);
+      .Flag("allow_unobservable", &r->allow_unobservable)
+      .Path("spec", &r->spec);
   AddFitKeywords(&k, &r->fit);
   return k;
 }
@@ -67,7 +68,9 @@ void BindSolve(py::module_& m) {
       "file, a dict of numpy columns named as its columns, or a list of them: one joint fit) at "
       "lat_deg (or site); method analytic, iterative or joint; passport: a dtg-stand-passport/1 "
       "file or dict. Returns the dtg-calibration/1 result as a dict (and writes it to json when "
-      "given). Keywords, as `dtgcal solve --help` with - written _: " +
+      "given); with spec (a dtg-gyro-spec/1 file) a value outside a plausible range raises "
+      "dtgcal.Error fit.implausible instead. Keywords, as `dtgcal solve --help` with - written "
+      "_: " +
       SolveKeywords(&r, &site, &height_m).Names() + ".";
   m.def("solve", &Solve, py::arg("measurements") = py::none(), py::arg("lat_deg") = py::none(),
         py::arg("method") = "analytic", py::arg("passport") = py::none(),

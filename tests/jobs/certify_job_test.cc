@@ -43,14 +43,13 @@ TEST(CertifyJobRequest, EachBadFieldIsRefusedBeforeTheRun) {
     EXPECT_FALSE(test::FileExists(r.certify.run.archive)) << e.what();
     return e;
   };
-  // A specification without a certificate to decide on.
-  const Error spec = refused([&](auto& r) {
+  // A specification without a certificate: certify's plausibility check alone, no refusal.
+  {
+    CertifyJobRequest r = FirstOrderJob(dir);
     r.out_dir.clear();
-    r.spec_file = dir.File("spec.yaml");
-  });
-  ExpectField(spec, "request.spec_file", "spec_file");
-  ASSERT_EQ(spec.facts().remedies.size(), 1u);
-  EXPECT_EQ(spec.facts().remedies[0].field, "out_dir");
+    r.certify.spec_file = dir.File("spec.yaml");
+    EXPECT_NO_THROW(r.Validate());
+  }
   // Certify's own fields and the certificate's are the job's too.
   ExpectField(refused([](auto& r) { r.certify.method = "quantum"; }), "request.method", "method");
   ExpectField(refused([](auto& r) { r.certify.fit.consistency_alpha = 2.0; }),
@@ -62,8 +61,8 @@ TEST(CertifyJobRequest, EachBadFieldIsRefusedBeforeTheRun) {
   EXPECT_NE(std::string(json.what()).find("json"), std::string::npos) << json.what();
   EXPECT_NE(std::string(json.what()).find("out_dir"), std::string::npos) << json.what();
   const Error csv = refused([&](auto& r) {
-    r.spec_file = dir.File("spec.yaml");
-    r.certify.csv_file = r.spec_file;
+    r.certify.spec_file = dir.File("spec.yaml");
+    r.certify.csv_file = r.certify.spec_file;
   });
   EXPECT_EQ(csv.id(), "request.output-clash");
   EXPECT_NE(std::string(csv.what()).find("spec_file"), std::string::npos) << csv.what();
@@ -72,7 +71,13 @@ TEST(CertifyJobRequest, EachBadFieldIsRefusedBeforeTheRun) {
   dir.Write("old/certificate.html", "");
   ExpectField(refused([&](auto& r) { r.out_dir = dir.File("old"); }), "report.exists", "out_dir");
   dir.Write("bad.yaml", "format: dtg-gyro-spec/1\nparameters:\n  Kz: {nominal: 1, tolerance: 1}\n");
-  EXPECT_EQ(refused([&](auto& r) { r.spec_file = dir.File("bad.yaml"); }).id(), "spec.parameter");
+  EXPECT_EQ(refused([&](auto& r) { r.certify.spec_file = dir.File("bad.yaml"); }).id(),
+            "spec.parameter");
+  // A specification with plausible ranges only has nothing for the certificate to decide on.
+  dir.Write("plausible.yaml",
+            "format: dtg-gyro-spec/1\nparameters:\n  Kx: {plausible: [50, 100]}\n");
+  EXPECT_EQ(refused([&](auto& r) { r.certify.spec_file = dir.File("plausible.yaml"); }).id(),
+            "spec.no-limits");
 }
 
 TEST(CertifyJob, StoresTheResultThenWritesTheCertificateOfItsSession) {

@@ -3,7 +3,9 @@
 #include <optional>
 #include <vector>
 
+#include "dtg/app/gyro_spec.h"
 #include "dtg/app/output_paths.h"
+#include "dtg/app/plausibility.h"
 #include "dtg/app/session_passport.h"
 #include "dtg/app/session_site.h"
 #include "dtg/calibration_json.h"
@@ -18,6 +20,7 @@ namespace dtg::app {
 void CertifyRequest::Validate() const {
   std::vector<NamedPath> inputs = run.Inputs();
   inputs.push_back({"passport", passport_file});
+  inputs.push_back({"spec_file", spec_file});
   CheckOutputPaths(inputs, {{"archive", run.archive}, {"csv", csv_file}, {"json", json_file}});
   run.Validate();
   CheckExclusive("request.passport", "ideal_stand", ideal_stand, "passport",
@@ -32,6 +35,8 @@ CertifyResult Certify(CertifyRequest o, const CertifyHooks& hooks) {
   // otherwise be found after the whole session.
   std::optional<PassportChoice> given;
   if (!o.passport_file.empty()) given = PassportFileChoice(o.passport_file);
+  std::optional<GyroSpec> spec;
+  if (!o.spec_file.empty()) spec = ReadGyroSpec(o.spec_file);
   o.run.default_session_prefix = "certify";
   CertifyResult out;
   out.run = RunSession(o.run, hooks.run);
@@ -63,20 +68,29 @@ CertifyResult Certify(CertifyRequest o, const CertifyHooks& hooks) {
   if (!o.fit.drift_walk_deg_h_rth) calibration.drift_walk_deg_h_rth = SimulatedDriftWalk(*session);
   try {
     out.result = Calibrate(e.set, passport, site, calibration);
+    out.result.site = ResultSiteOf(site);  // the plausibility's causes read its Earth rate
+    if (spec) CheckPlausible(out.result, *spec, "spec_file");
   } catch (const Error& err) {
-    if (err.reason() != Reason::kInconsistent) throw;
-    // Nothing is stored, but nothing measured is lost: say how to get at it.
-    const std::vector<Remedy> resume = {
-        {"resume", name}, {"archive", o.run.archive}, {"accept_inconsistent", "true"}};
+    const bool inconsistent = err.reason() == Reason::kInconsistent;
+    if (!inconsistent && err.id() != "fit.implausible") throw;
+    // Nothing is stored, but nothing measured is lost: say how to get at it. An inconsistent
+    // result can be stored flagged; an implausible one only after the set-up's mistake is found.
+    std::vector<Remedy> resume = {{"resume", name}, {"archive", o.run.archive}};
+    if (inconsistent) resume.push_back({"accept_inconsistent", "true"});
     std::string how;
     for (const Remedy& r : resume) how += (how.empty() ? "" : " ") + RequestField(r.field, r.value);
-    ThrowUnanswerable(err.id(),
-                      err.message_template() + "\n  The session's measurements stay in " +
-                          o.run.archive + " (session " + name + "): certify again with " + how +
-                          " to store the result flagged.",
-                      err.reason(), {}, resume);
+    const std::string then =
+        inconsistent ? "certify again with " + how + " to store the result flagged."
+                     : "certify again with " + how +
+                           " once the specification or the passport is put right; a polarity "
+                           "or positions swapped on the stand need a new session.";
+    ErrorFacts facts = err.facts();
+    facts.remedies = resume;
+    throw Error(ErrorKind::kUnanswerable, err.id(),
+                err.message_template() + "\n  The session's measurements stay in " + o.run.archive +
+                    " (session " + name + "): " + then,
+                err.reason(), {}, facts);
   }
-  out.result.site = ResultSiteOf(site);
   out.result.provenance.session = name;
   out.result.provenance.passport = choice.used;
   out.result.provenance.archive = o.run.archive;

@@ -18,7 +18,7 @@
 namespace dtg::app {
 
 // Request fields (dtg/error.h): the run's (session_run.h), csv, json, passport, ideal_stand,
-// method and the fit's (fit_request.h).
+// method, spec_file and the fit's (fit_request.h).
 struct CertifyRequest {
   RunOptions run;         // default_session_prefix is set to "certify"
   std::string csv_file;   // csv: also write the exported measurements here (empty: no)
@@ -32,6 +32,10 @@ struct CertifyRequest {
   // The consistency gate and the walk; the walk not given: the simulator's gyro description's
   // value on the sim backend, else 0.
   FitRequest fit;
+  // spec_file: a gyro specification (dtg-gyro-spec/1), read before the run; a result with a
+  // value outside one of its plausible ranges is not stored (fit.implausible,
+  // dtg/app/plausibility.h). Empty: no check. (The certificate's decision: jobs::Certify.)
+  std::string spec_file;
   // Throws dtg::Error (bad input, request.<field>); Certify calls it first.
   void Validate() const;
 };
@@ -51,8 +55,9 @@ struct CertifyResult {
 
 // Throws dtg::Error as the run, the export (no complete position: unanswerable), the passport
 // and the solver do; an inconsistent fit (fit.inconsistent, exit 3) stores no result unless
-// calibration.gate.accept_inconsistent (then it is stored flagged fit.consistent: false). The
-// session's measurements stay in the archive either way.
+// calibration.gate.accept_inconsistent (then it is stored flagged fit.consistent: false); an
+// implausible one (fit.implausible, exit 3) stores no result. The session's measurements stay in
+// the archive either way.
 CertifyResult Certify(CertifyRequest request, const CertifyHooks& hooks = {});
 
 }  // namespace dtg::app

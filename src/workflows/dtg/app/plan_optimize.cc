@@ -101,7 +101,8 @@ PlanOptimizeOutcome OptimizePlan(const PlanOptimizeRequest& r) {
   rq = SearchRequest(r);
   // The specification first, as a bad one is the request's mistake, not the search's.
   if (!r.spec.empty())
-    for (const auto& [name, limit] : ReadGyroSpec(r.spec).limits) rq.scale[name] = limit.tolerance;
+    for (const auto& [name, limit] : ReadGyroSpecWithLimits(r.spec).limits)
+      rq.scale[name] = limit.tolerance;
   rq.site = r.site_value ? *r.site_value : r.site.Resolve();
   if (r.passport_value) {
     rq.passport = *r.passport_value;

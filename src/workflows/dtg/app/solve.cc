@@ -1,6 +1,8 @@
 #include "dtg/app/solve.h"
 
+#include "dtg/app/gyro_spec.h"
 #include "dtg/app/output_paths.h"
+#include "dtg/app/plausibility.h"
 #include "dtg/app/session_passport.h"
 #include "dtg/app/session_sets.h"
 #include "dtg/app/session_site.h"
@@ -30,7 +32,7 @@ JointLoss LossOf(const std::string& name) {
 
 void SolveRequest::Validate() const {
   std::vector<NamedPath> inputs = {
-      {"passport", passport}, {"site", site.site_file}, {"archive", archive}};
+      {"passport", passport}, {"site", site.site_file}, {"archive", archive}, {"spec", spec}};
   for (const std::string& m : measurements) inputs.push_back({"measurements", m});
   CheckOutputPaths(inputs, {{"json", json}});
   if (measurements.empty() && measurement_sets.empty() && sessions.empty())
@@ -73,6 +75,9 @@ void SolveRequest::Validate() const {
 
 SolveOutcome Solve(const SolveRequest& r) {
   r.Validate();
+  // The specification first: a bad one is the request's mistake, found before the fit's work.
+  std::optional<GyroSpec> spec;
+  if (!r.spec.empty()) spec = ReadGyroSpec(r.spec);
   SolveOutcome out;
   ArchivedSets archived;
   if (!r.sessions.empty())
@@ -124,6 +129,7 @@ SolveOutcome Solve(const SolveRequest& r) {
     out.result.provenance.sessions = r.sessions;
   }
   out.result.provenance.passport = choice.used;
+  if (spec) CheckPlausible(out.result, *spec, "spec");
   if (!r.json.empty()) WriteCalibrationJson(r.json, out.result);
   return out;
 }

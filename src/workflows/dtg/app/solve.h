@@ -48,6 +48,10 @@ struct SolveRequest {
   double loss_scale = JointOptions{}.loss_scale;
   bool allow_unobservable = false;
   FitRequest fit;
+  // A gyro specification (dtg-gyro-spec/1): a result with a value outside one of its plausible
+  // ranges is refused (fit.implausible, dtg/app/plausibility.h) before it is written; empty: no
+  // check. Its tolerances play no part here (the certificate decides against them).
+  std::string spec;
   // Write the result (dtg-calibration/1) here; empty: not written.
   std::string json;
 
@@ -62,7 +66,8 @@ struct SolveOutcome {
   std::vector<std::string> notes;
 };
 
-// Throws dtg::Error: bad input (the request, the files), unanswerable (the estimator's).
+// Throws dtg::Error: bad input (the request, the files), unanswerable (the estimator's, and
+// fit.implausible against the spec's plausible ranges: nothing written).
 SolveOutcome Solve(const SolveRequest& request);
 
 }  // namespace dtg::app

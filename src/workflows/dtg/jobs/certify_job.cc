@@ -14,7 +14,7 @@ report::ReportRequest ReportOf(const CertifyJobRequest& r, const std::string& se
   report::ReportRequest rq;
   rq.certificate.archive = r.certify.run.archive;
   rq.certificate.session = session;
-  rq.certificate.spec_file = r.spec_file;
+  rq.certificate.spec_file = r.certify.spec_file;
   rq.out_dir = r.out_dir;
   rq.pdf = r.pdf;
   return rq;
@@ -23,14 +23,12 @@ report::ReportRequest ReportOf(const CertifyJobRequest& r, const std::string& se
 }  // namespace
 
 void CertifyJobRequest::Validate() const {
-  CheckNeeds("request.spec_file", "spec_file", !spec_file.empty(), {{"out_dir", ""}},
-             !out_dir.empty());
   // Certify writes its csv and json after the run: over the specification the certificate reads
   // next, or over a certificate file, they would spoil the certificate after an hour's session.
   // Checked first: a clash is the better message than certify's own "no such directory" for a
   // file meant for the report's directory.
   if (!out_dir.empty())
-    app::CheckOutputPaths({{"spec_file", spec_file}},
+    app::CheckOutputPaths({{"spec_file", certify.spec_file}},
                           {{"csv", certify.csv_file},
                            {"json", certify.json_file},
                            {"out_dir", report::CertificatePath(out_dir, "html"), true},

@@ -14,15 +14,15 @@
 
 namespace dtg::jobs {
 
-// Request fields (dtg/error.h): certify's (certify.h), out_dir, spec_file, pdf.
+// Request fields (dtg/error.h): certify's (certify.h, spec_file among them), out_dir, pdf.
 struct CertifyJobRequest {
   app::CertifyRequest certify;
   // The certificate of the stored result written into this directory (certificate.html, .json
   // and .pdf; created when missing); empty: no certificate. Its archive is certify's, its session
-  // the one the run names.
+  // the one the run names, its specification to decide on certify's spec_file (whose plausible
+  // ranges certify checks with or without a certificate).
   std::string out_dir;
-  std::string spec_file;  // with out_dir: the gyro specification (dtg-gyro-spec/1) to decide on
-  bool pdf = true;        // with out_dir; false: HTML and JSON only (no Chromium needed)
+  bool pdf = true;  // with out_dir; false: HTML and JSON only (no Chromium needed)
 
   // Certify's fields, then the certificate's (report::ReportRequest::Validate) and that no
   // output of certify (csv, json) is the specification or a certificate file. Throws dtg::Error

@@ -177,7 +177,7 @@ Certificate BuildCertificate(const CertificateRequest& rq) {
   rq.Validate();
   // The specification is read first: a bad file is refused before the archive is touched.
   std::optional<app::GyroSpec> spec;
-  if (!rq.spec_file.empty()) spec = app::ReadGyroSpec(rq.spec_file);
+  if (!rq.spec_file.empty()) spec = app::ReadGyroSpecWithLimits(rq.spec_file);
 
   hw::Archive archive(rq.archive, hw::OpenMode::kReadOnly);
   const hw::SessionRecord session = app::RequireStoredSession(archive, rq.archive, rq.session);

@@ -48,7 +48,7 @@ void CheckReportTargets(const ReportRequest& rq) {
                     {"out_dir", rq.out_dir, "", "", {{"out_dir", ""}}});
   }
   // A bad specification is refused before the work (certify: before the run), not after it.
-  if (!rq.certificate.spec_file.empty()) app::ReadGyroSpec(rq.certificate.spec_file);
+  if (!rq.certificate.spec_file.empty()) app::ReadGyroSpecWithLimits(rq.certificate.spec_file);
   if (rq.pdf && !FindChromium())
     ThrowBadField("report.chromium",
                   "no Chromium to print the PDF (install the Debian package chromium, set "
