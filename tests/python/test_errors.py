@@ -146,3 +146,26 @@ def test_archive_that_is_not_one(tmp_path):
         dtgcal.Archive(path)
     assert e.value.kind == code == 2
     assert path.read_text() == "hello\n"  # refused without a change
+
+
+def test_spec_refuses_a_label_swap_worded_with_the_keyword(tmp_path):
+    # The currents of 1B recorded as 1D's and the reverse: seed eq. 2 fits them exactly with
+    # Kx' = -Kx and wgx' = 2 w_b - wgx (docs/physics.md section 12a), which the shipped
+    # specification's plausible ranges refuse (Kx in [50, 100], wgx in [-10, 10]).
+    cols = dtgcal.read_measurements(IDEAL)
+    labels = list(cols["position"])
+    b, d = labels.index("1B"), labels.index("1D")
+    for name in ("Jx_mA", "Jy_mA", "sigma_Jx_mA", "sigma_Jy_mA"):
+        cols[name][[b, d]] = cols[name][[d, b]]
+    spec = os.path.join(os.environ["DTG_SOURCE_DIR"], "data", "specs", "gvk6.yaml")
+    out = tmp_path / "r.json"
+    with pytest.raises(dtgcal.Error) as e:
+        dtgcal.solve(cols, lat_deg=LAT, spec=spec, json=out)
+    assert (e.value.kind, e.value.id, e.value.field) == (3, "fit.implausible", "spec")
+    text = str(e.value)
+    assert "the gyro of spec (" in text and "--spec" not in text
+    assert "Kx = -74.932" in text and "1B and 1D" in text
+    assert not out.exists()
+    # Without the specification the swap is a result: no test of the residuals sees it.
+    kx = dtgcal.solve(cols, lat_deg=LAT)["gyros"][0]["parameters"]["Kx"]["value"]
+    assert kx == pytest.approx(-74.932, abs=1e-3)  # table2-truth.json: Kx 74.932
