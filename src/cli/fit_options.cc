@@ -24,6 +24,10 @@ void FitOptions::Register(CLI::App* app, bool priors) {
                   "joint --estimate-passport: prior (1-sigma, arcsec) on alpha and beta of every "
                   "position without a passport sigma, centred on the passport (0 where none), "
                   "e.g. an inclinometer's");
+  app->add_flag("--accept-prior-conflict", accept_prior_conflict,
+                "joint --estimate-passport: keep a passport whose priors the data contradict "
+                "(passport.prior-conflict), flagged prior_conflict in it and in every result "
+                "that uses it");
   app->add_option("--azimuth-prior-arcsec", azimuth_prior_arcsec,
                   "joint --estimate-passport: prior (1-sigma, arcsec) on gamma of every position "
                   "without a passport sigma (it also fixes the gauge)");
@@ -34,6 +38,7 @@ app::FitRequest FitOptions::Request() const {
   app::FitRequest r;
   r.consistency_alpha = consistency_alpha;
   r.accept_inconsistent = accept_inconsistent;
+  r.accept_prior_conflict = accept_prior_conflict;
   r.drift_walk_deg_h_rth = given(drift_walk_deg_h_rth);
   r.level_prior_arcsec = given(level_prior_arcsec);
   r.azimuth_prior_arcsec = given(azimuth_prior_arcsec);

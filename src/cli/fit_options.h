@@ -12,6 +12,7 @@ struct FitOptions {
   static constexpr double kNotGiven = -1e300;
   double consistency_alpha = 1e-3;
   bool accept_inconsistent = false;
+  bool accept_prior_conflict = false;
   // Not given: unset. (CLI11 binds plain numbers; the request keeps "not given" apart.)
   double drift_walk_deg_h_rth = kNotGiven;
   double level_prior_arcsec = kNotGiven;

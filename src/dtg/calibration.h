@@ -131,6 +131,25 @@ struct ResultSite {
 ResultSite ResultSiteOf(const Site& site);
 
 // How the method computed its answer; each figure is present where the method has it.
+// The passport priors' test against the data (dtg/estimators/consistency/prior_conflict.h).
+struct PriorCheck {
+  double chi2 = 0.0;  // the joint statistic
+  int dof = 0;
+  double p_value = 1.0;  // the smaller of the two tests' p-values, times 2 (at most 1)
+  struct Angle {
+    std::string label;
+    int component = 0;  // 0 alpha, 1 beta, 2 gamma
+    double prior_rad = 0.0, prior_sigma_rad = 0.0, estimate_rad = 0.0;
+    double z = 0.0;  // r / sqrt(V)
+  };
+  std::vector<Angle> worst;  // largest |z| first, at most 5
+  // Per component with priors (alpha/beta together: the level prior; gamma: the azimuth prior):
+  // a sigma the data would fit, rad; absent where the data cannot say.
+  std::optional<double> fitting_level_sigma_rad, fitting_azimuth_sigma_rad;
+  bool conflict = false;  // p_value < alpha
+  bool accepted = false;  // kept anyway (accept_prior_conflict): flagged wherever it is used
+};
+
 // One linear constraint on the estimated angles (joint fit, estimate_passport): unit weights over
 // the labels' (alpha, beta, gamma), and the value their weighted sum is held at, rad.
 struct InnerConstraint {
@@ -158,6 +177,8 @@ struct PassportReference {
   std::string file;  // or
   std::string archive, stand;
   std::optional<int> version;
+  // The passport was kept although the data contradict its priors (accept_prior_conflict).
+  bool prior_conflict = false;
 };
 
 // Where the data came from, stated by the workflow that ran the fit.
@@ -207,6 +228,7 @@ struct CalibrationResult {
   // Their full covariance, rad^2, 3 rows (alpha, beta, gamma) per label of `passport_labels`
   // (estimated angles only; what `passport estimate` writes into the passport file).
   std::vector<std::string> passport_labels;
+  std::optional<PriorCheck> prior_check;  // with estimated angles and priors
   Eigen::MatrixXd passport_covariance_rad2;
   double residual_rms_deg_h = 0.0;
   int dof = 0;

@@ -168,8 +168,31 @@ ordered_json GyroCovarianceJson(const GyroCalibration& g) {
 }
 
 ordered_json PassportReferenceJson(const PassportReference& p) {
-  if (!p.version) return {{"file", p.file}, {"stand", p.stand}};
-  return {{"archive", p.archive}, {"stand", p.stand}, {"version", *p.version}};
+  ordered_json j = p.version ? ordered_json{{"archive", p.archive},
+                                            {"stand", p.stand},
+                                            {"version", *p.version}}
+                             : ordered_json{{"file", p.file}, {"stand", p.stand}};
+  if (p.prior_conflict) j["prior_conflict"] = true;
+  return j;
+}
+
+ordered_json PriorCheckJson(const PriorCheck& c) {
+  static const char* const kAngle[3] = {"alpha", "beta", "gamma"};
+  ordered_json j{{"chi2", c.chi2}, {"dof", c.dof}, {"p_value", c.p_value},
+                 {"conflict", c.conflict}, {"accepted", c.accepted}};
+  ordered_json worst = ordered_json::array();
+  for (const PriorCheck::Angle& a : c.worst)
+    worst.push_back({{"angle", std::string(kAngle[a.component]) + "[" + a.label + "]"},
+                     {"prior_arcsec", a.prior_rad / kArcsecToRad},
+                     {"prior_sigma_arcsec", a.prior_sigma_rad / kArcsecToRad},
+                     {"estimate_arcsec", a.estimate_rad / kArcsecToRad},
+                     {"z", a.z}});
+  j["worst"] = worst;
+  if (c.fitting_level_sigma_rad)
+    j["fitting_level_prior_arcsec"] = *c.fitting_level_sigma_rad / kArcsecToRad;
+  if (c.fitting_azimuth_sigma_rad)
+    j["fitting_azimuth_prior_arcsec"] = *c.fitting_azimuth_sigma_rad / kArcsecToRad;
+  return j;
 }
 
 ordered_json FitDetailsJson(const CalibrationResult& r) {
@@ -217,6 +240,7 @@ ordered_json ToJson(const CalibrationResult& r) {
     if (r.passport_covariance_rad2.size() > 0)
       j["passport_covariance"] = AngleCovarianceJson(r.passport_labels, r.passport_covariance_rad2);
   }
+  if (r.prior_check) j["prior_check"] = PriorCheckJson(*r.prior_check);
   j["fit"] = FitJson(r);
   if (!r.noise.empty()) j["noise"] = NoiseJson(r.noise);
   if (!r.rows.empty()) {
@@ -401,7 +425,43 @@ ResultSite ReadSite(const Node& n) {
   return s;
 }
 
+PriorCheck ReadPriorCheck(const Node& c) {
+  c.Object();
+  PriorCheck out;
+  out.chi2 = c["chi2"].Number();
+  out.dof = c["dof"].Integer();
+  out.p_value = c["p_value"].Number();
+  out.conflict = c["conflict"].Bool();
+  out.accepted = c.HasValue("accepted") && c["accepted"].Bool();
+  if (c.HasValue("worst")) {
+    const Node list = c["worst"];
+    list.Array();
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const Node w = list.At(i);
+      PriorCheck::Angle a;
+      const std::string name = w["angle"].String();  // alpha[1A]
+      const std::size_t open = name.find('['), close = name.rfind(']');
+      const std::string component = name.substr(0, open);
+      a.component = component == "alpha" ? 0 : component == "beta" ? 1 : component == "gamma" ? 2 : -1;
+      if (open == std::string::npos || close != name.size() - 1 || a.component < 0)
+        w["angle"].Fail("an angle such as alpha[1A]");
+      a.label = name.substr(open + 1, close - open - 1);
+      a.prior_rad = w["prior_arcsec"].Number() * kArcsecToRad;
+      a.prior_sigma_rad = w["prior_sigma_arcsec"].Number() * kArcsecToRad;
+      a.estimate_rad = w["estimate_arcsec"].Number() * kArcsecToRad;
+      a.z = w["z"].Number();
+      out.worst.push_back(a);
+    }
+  }
+  if (c.HasValue("fitting_level_prior_arcsec"))
+    out.fitting_level_sigma_rad = c["fitting_level_prior_arcsec"].Number() * kArcsecToRad;
+  if (c.HasValue("fitting_azimuth_prior_arcsec"))
+    out.fitting_azimuth_sigma_rad = c["fitting_azimuth_prior_arcsec"].Number() * kArcsecToRad;
+  return out;
+}
+
 void ReadPassport(const Node& root, CalibrationResult* r) {
+  if (root.HasValue("prior_check")) r->prior_check = ReadPriorCheck(root["prior_check"]);
   const Node p = root["passport"];
   p.Object();
   std::map<std::string, std::array<Estimate, 3>> angles;
@@ -475,6 +535,7 @@ void ReadFit(const Node& f, CalibrationResult* r) {
     ref.archive = n.OptString("archive");
     ref.stand = n.OptString("stand");
     ref.version = n.OptInteger("version");
+    if (n.HasValue("prior_conflict")) ref.prior_conflict = n["prior_conflict"].Bool();
     p.passport = ref;
   }
 }

@@ -32,5 +32,7 @@ nlohmann::ordered_json GyroCovarianceJson(const GyroCalibration& g);
 // The passport reference as the result states it: {"file", "stand"} or {"archive", "stand",
 // "version"}.
 nlohmann::ordered_json PassportReferenceJson(const PassportReference& p);
+// The priors' test (PriorCheck), angles in arcsec.
+nlohmann::ordered_json PriorCheckJson(const PriorCheck& c);
 
 }  // namespace dtg

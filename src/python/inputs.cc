@@ -89,6 +89,7 @@ void AddMeasurements(const py::handle& measurements, std::vector<std::string>* f
 void AddFitKeywords(Keywords* k, app::FitRequest* fit) {
   k->Number("consistency_alpha", &fit->consistency_alpha)
       .Flag("accept_inconsistent", &fit->accept_inconsistent)
+      .Flag("accept_prior_conflict", &fit->accept_prior_conflict)
       .OptionalNumber("drift_walk_deg_h_rth", &fit->drift_walk_deg_h_rth)
       .OptionalNumber("level_prior_arcsec", &fit->level_prior_arcsec)
       .OptionalNumber("azimuth_prior_arcsec", &fit->azimuth_prior_arcsec)

@@ -3,7 +3,7 @@
 dtg_add_test(cli_solve_test SOURCES solve_cli_test.cc LIBS dtg_estimators dtg_study)
 dtg_add_test(cli_history_test SOURCES history_cli_test.cc)
 dtg_add_test(cli_joint_test SOURCES joint_cli_test.cc LIBS dtg_estimators)
-dtg_add_test(cli_joint_no_convergence_test SOURCES joint_no_convergence_test.cc)
+dtg_add_test(cli_joint_no_priors_test SOURCES joint_no_priors_test.cc)
 dtg_add_test(cli_simulate_test SOURCES simulate_cli_test.cc)
 dtg_add_test(cli_hw_end_to_end_test SOURCES hw_end_to_end_test.cc LIBS dtg_hw)
 dtg_add_test(cli_bad_input_test SOURCES bad_input_cli_test.cc)

@@ -135,9 +135,20 @@ CalibrationResult EveryField() {
   r.parameter_count = 21;
   r.unobservable.push_back({{"alpha[1A]", "w0y[s1]"}, {0.6, -0.8}, 1e-12});
   r.details = {std::nullopt, 5,        std::nullopt, "DENSE_SCHUR", "CONVERGENCE",
-               0.004,        "priors", 12,           "huber"};
+               0.004,        "priors", {},           12,           "huber"};
+  r.details.inner_constraints.push_back({{{"1A", {0.0, 0.0, 0.5}}, {"1B", {0.0, 0.0, 0.5}}}, 0.0});
+  r.details.inner_constraints.push_back({{{"1A", {0.6, 0.0, 0.0}}, {"1B", {-0.8, 0.0, 0.0}}}, 1e-4});
+  PriorCheck check;
+  check.chi2 = 40.5;
+  check.dof = 12;
+  check.p_value = 1e-4;
+  check.conflict = true;
+  check.accepted = true;
+  check.worst.push_back({"2C", 1, 0.0, 30 * kArcsecToRad, 21 * kArcsecToRad, 3.5});
+  check.fitting_level_sigma_rad = 180 * kArcsecToRad;
+  r.prior_check = check;
   r.provenance.session = "S-1";
-  r.provenance.passport = PassportReference{"stand.json", "", "SN-001", std::nullopt};
+  r.provenance.passport = PassportReference{"stand.json", "", "SN-001", std::nullopt, true};
   r.provenance.archive = "lab.db";
   r.provenance.sessions = {"S-1", "S-2"};
   r.site = ResultSiteOf(MakeSite(55.75, 150.0));
@@ -154,6 +165,9 @@ TEST(CalibrationJson, EveryFieldSurvivesAWriteAndARead) {
   EXPECT_DOUBLE_EQ(*back.gyros[0].parameters.at("Ky").budget.lock, 0.0625);
   EXPECT_EQ(back.noise.estimated_sigmas[0].axis, 1);
   EXPECT_EQ(back.details.loss, "huber");
+  EXPECT_EQ(back.details.inner_constraints[1].weights.at("1B")[0], -0.8);
+  EXPECT_EQ(back.prior_check->worst[0].label, "2C");
+  EXPECT_EQ(back.prior_check->worst[0].component, 1);
   EXPECT_EQ(back.provenance.sessions.size(), 2u);
   EXPECT_NEAR(back.passport_covariance_rad2(2, 2), 1e-10, 1e-24);
   EXPECT_NEAR(back.site->earth_rate_horizontal_deg_h,

@@ -136,5 +136,33 @@ TEST(Calibrate, UnobservablePassportComesBackAsReason) {
   }
 }
 
+// A joint fit that runs out of iterations is not an answer, with or without allow_unobservable
+// (which admits unobservable directions in a converged fit only).
+TEST(Calibrate, FitOutOfIterationsIsNeverAnAnswer) {
+  std::mt19937_64 rng(4);
+  MeasurementSet set = test::SyntheticMeasurements(test::EightPositionPlan(), test::Table2Gyro(),
+                                                   kDrifts, StandPassport{}, kMoscow);
+  std::normal_distribution<double> noise(0.0, 2e-4);
+  for (MeasurementRow& r : set.rows) {
+    r.J_mA += Eigen::Vector2d(noise(rng), noise(rng));
+    r.J_mA(0) += r.position == "1B" ? 0.05 : 0.0;  // a gross error: the rate-space start is off
+  }
+  for (bool allow : {false, true}) {
+    CalibrationOptions o;
+    o.method = Method::kJoint;
+    o.joint.max_iterations = 1;
+    o.joint.allow_unobservable = allow;
+    o.gate.accept_inconsistent = true;
+    try {
+      Calibrate(set, StandPassport{}, kMoscow, o);
+      FAIL() << "expected no convergence";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.reason(), Reason::kDiverged);
+      EXPECT_EQ(e.id(), "joint.no-convergence");
+      EXPECT_EQ(e.exit_code(), 3);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace dtg

@@ -1,5 +1,7 @@
 #include "dtg/estimators/calibrate.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <unordered_map>
 #include <vector>
@@ -7,12 +9,14 @@
 #include "dtg/error.h"
 #include "dtg/estimators/consistency/drift_walk.h"
 #include "dtg/estimators/consistency/noise_pooling.h"
+#include "dtg/estimators/consistency/prior_conflict.h"
 #include "dtg/estimators/consistency/residual_analysis.h"
 #include "dtg/estimators/joint_linear_map.h"
 #include "dtg/estimators/noise_terms.h"
 #include "dtg/estimators/seed/eight_position.h"
 #include "dtg/estimators/stand_uncertainty.h"
 #include "dtg/estimators/uncertainty_budget.h"
+#include "dtg/units.h"
 
 namespace dtg {
 
@@ -78,6 +82,44 @@ MeasurementSet FirstPassRows(const MeasurementSet& set) {
       for (int k = 0; k < 2; ++k)
         if (!((*r.sigma_J_mA)(k) > 0.0)) (*r.sigma_J_mA)(k) = floor_mA;
   return out;
+}
+
+// The priors against the data (prior_conflict.h): a conflict is unanswerable unless
+// accept_prior_conflict, which keeps the result with the check flagged.
+void CheckPassportPriors(const std::string& source, const StandPassport& priors,
+                         const GateOptions& gate, CalibrationResult* result) {
+  PriorCheck check = CheckPriors(*result, priors, gate.alpha);
+  if (check.dof == 0) return;
+  check.accepted = check.conflict && gate.accept_prior_conflict;
+  result->prior_check = check;
+  if (!check.conflict || check.accepted) return;
+  static const char* const kAngle[3] = {"alpha", "beta", "gamma"};
+  std::string worst;
+  for (const PriorCheck::Angle& a : check.worst)
+    worst += fmt::format("\n    {}[{}]: prior {:.4g} +- {:.4g} arcsec, estimate {:.4g} arcsec, "
+                         "normalised innovation {:+.3g}",
+                         kAngle[a.component], a.label, a.prior_rad / kArcsecToRad,
+                         a.prior_sigma_rad / kArcsecToRad, a.estimate_rad / kArcsecToRad, a.z);
+  std::string fits;
+  if (check.fitting_level_sigma_rad)
+    fits += fmt::format(" {} about {:.0f}", RequestField("level_prior_arcsec"),
+                        *check.fitting_level_sigma_rad / kArcsecToRad);
+  if (check.fitting_azimuth_sigma_rad)
+    fits += fmt::format("{} {} about {:.0f}", fits.empty() ? "" : ",",
+                        RequestField("azimuth_prior_arcsec"),
+                        *check.fitting_azimuth_sigma_rad / kArcsecToRad);
+  ThrowUnanswerable(
+      "passport.prior-conflict",
+      fmt::format("{}: the data contradict the passport's priors (chi2 {:.4g} for {} degrees of "
+                  "freedom, p = {:.3g} below {} {:g}): the stand's angles are not as the priors "
+                  "say. The priors that disagree most:{}\n  A prior the data would fit:{}, or "
+                  "none (the fit holds what the data do not give by itself). No passport was "
+                  "written. {} keeps it, flagged prior_conflict.",
+                  source.empty() ? "passport" : source, check.chi2, check.dof, check.p_value,
+                  RequestField("consistency_alpha"), gate.alpha, worst,
+                  fits.empty() ? " wider ones" : fits,
+                  RequestField("accept_prior_conflict", "true")),
+      Reason::kInconsistent, {}, {{"level_prior_arcsec", ""}, {"accept_prior_conflict", "true"}});
 }
 
 // What the noise model was, for the result's "noise" object.
@@ -160,6 +202,7 @@ CalibrationResult Calibrate(const MeasurementSet& set, const StandPassport& pass
   const ResidualAnalysis analysis = AnalyseResiduals(in);
   if (analysis.walk_applied) result.noise.drift_walk_deg_h_rth = options.drift_walk_deg_h_rth;
   ApplyConsistencyGate(analysis, set.source, options.gate, &result);
+  if (estimated) CheckPassportPriors(set.source, passport, options.gate, &result);
   add_stand();
   // Budget lines and the covariance (uncertainty_budget.h): the final solve as a function of the
   // rows' currents; with --estimate-passport the priors' part is the same differences over their

@@ -104,8 +104,12 @@ TEST(WhitenedCurrentResidual, JacobianMatchesCentralDifferences) {
 TEST(PriorAndGauge, JacobiansMatchCentralDifferences) {
   const AnglePriorResidual prior(kBeta, 1e-4, 4.8e-5);
   CheckAgainstCentralDifferences(prior, {{1e-4, 3e-4, -2e-3}}, 1e-7);
-  const const std::unique_ptr<AngleGaugeResidual> gauge(AngleGaugeResidual::Mean(3, kGamma, 1e-3));
+  const std::unique_ptr<AngleGaugeResidual> gauge(AngleGaugeResidual::Mean(3, kGamma, 1e-3));
   CheckAgainstCentralDifferences(*gauge, {{0.1, 0.2, 0.3}, {0.0, 0.1, -0.2}, {0.3, 0.0, 0.05}},
+                                 1e-7);
+  // A general inner constraint (weights on every component, a value).
+  const AngleGaugeResidual tilt({{0.3, -0.1, 0.0}, {-0.5, 0.2, 0.1}, {0.4, 0.0, -0.6}}, 2e-4, 1e-6);
+  CheckAgainstCentralDifferences(tilt, {{0.1, 0.2, 0.3}, {0.0, 0.1, -0.2}, {0.3, 0.0, 0.05}},
                                  1e-7);
 }
 

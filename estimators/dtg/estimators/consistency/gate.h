@@ -25,6 +25,8 @@ inline constexpr Range kConsistencyAlphaRange{0.0, 1.0, true, true};
 struct GateOptions {
   double alpha = 1e-3;
   bool accept_inconsistent = false;
+  // Keep a passport whose priors the data contradict (passport.prior-conflict), flagged.
+  bool accept_prior_conflict = false;
   // Throws dtg::Error (bad input, request.consistency_alpha).
   void Validate() const;
 };

@@ -12,7 +12,9 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <Eigen/QR>
 #include <map>
+#include <set>
 #include <memory>
 #include <stdexcept>
 #include <unordered_map>
@@ -652,51 +654,62 @@ JacobianAnalysis Analyse(const ceres::CRSMatrix& jacobian, const ColumnLayout& c
 }
 
 // Inner constraints fix what the data do not give, so that priors are physics and not a
-// numerical crutch. The stand's common rotation about case z is never seen: mean gamma = 0 when
-// no gamma has a prior. Tilts common to the positions of a start are seen only at second order
-// where the start's w0 absorbs them (four azimuths: relative singular values ~2e-4): without a
-// prior the cost is flat along them out to large angles and Levenberg-Marquardt crawls. Every
-// direction of the Jacobian at the starting values below JointOptions::near_threshold whose
-// angle part is not already constrained (by priors or an earlier gauge) is held at its starting
-// value: its angle part, unscaled and orthonormalised, is the constraint's weights.
+// numerical crutch (docs/physics.md section 11, "Gauge"):
+//   the stand's common rotation about case z, never seen: mean gamma = 0 when no gamma has a
+//   prior;
+//   the tilt common to the positions of one start (mean alpha, mean beta over the labels the
+//   start visits), which the start's w0 absorbs exactly at the ideal stand and almost exactly
+//   near it (four azimuths: relative singular values ~2e-4 at the answer). Without a prior the
+//   cost is flat along them out to large angles and Levenberg-Marquardt crawls.
+// The tilts are held at their starting values only when the Jacobian at the starting values
+// says that they, and nothing else, are what the data lack: every direction below
+// JointOptions::near_threshold lies in their span (a plan that leaves more undetermined is
+// reported unobservable as it is), and each held tilt lies in the span of those directions (a
+// tilt the plan does see stays free).
 void ChooseGauges(const MeasurementSet& set, const ColumnLayout& columns, const Site& site,
                   const JointOptions& o, Layout* L) {
   const int P = static_cast<int>(L->positions.size());
   if (P == 0) return;
-  bool gamma_prior = false;
-  bool every_tilt_prior = true;
-  for (const PositionState& Q : L->positions) {
-    gamma_prior = gamma_prior || Q.prior_sigma_rad[kGamma].has_value();
-    every_tilt_prior = every_tilt_prior && Q.prior_sigma_rad[kAlpha] && Q.prior_sigma_rad[kBeta];
-  }
   const int A = kAngleSize * P;
-  std::vector<Eigen::VectorXd> basis;  // the constrained angle directions, orthonormal
-  auto add = [&](const Eigen::VectorXd& w) {
-    Eigen::VectorXd u = w / w.norm();
-    for (const Eigen::VectorXd& b : basis) u -= b.dot(u) * b;
-    // Mostly inside what is already held: nothing new to fix.
-    if (u.norm() < 0.5) return;
-    u.normalize();
-    basis.push_back(u);
+  bool gamma_prior = false;
+  for (const PositionState& Q : L->positions)
+    gamma_prior = gamma_prior || Q.prior_sigma_rad[kGamma].has_value();
+  auto gauge_of = [&](const Eigen::VectorXd& w, double scale) {
     Layout::Gauge g;
     g.weights.assign(P, {0.0, 0.0, 0.0});
     for (int p = 0; p < P; ++p)
       for (int k = 0; k < kAngleSize; ++k) {
-        g.weights[p][k] = u[kAngleSize * p + k];
-        g.value_rad += u[kAngleSize * p + k] * L->positions[p].angles_rad[k];
+        g.weights[p][k] = w[kAngleSize * p + k] * scale;
+        g.value_rad += g.weights[p][k] * L->positions[p].angles_rad[k];
       }
-    L->gauges.push_back(g);
+    return g;
   };
   if (!gamma_prior) {
+    // As the mean itself (1/N each): the gauge's sigma is that of the mean (gauge_sigma_rad).
     Eigen::VectorXd mean_gamma = Eigen::VectorXd::Zero(A);
-    for (int p = 0; p < P; ++p) mean_gamma[kAngleSize * p + kGamma] = 1.0;
-    add(mean_gamma);
-    // The mean gamma's weights as the mean itself (1/N each, value 0): the gauge's sigma is
-    // that of the mean, as documented for gauge_sigma_rad.
-    for (auto& w : L->gauges.back().weights) w[kGamma] = 1.0 / P;
-    L->gauges.back().value_rad = 0.0;
+    for (int p = 0; p < P; ++p) mean_gamma[kAngleSize * p + kGamma] = 1.0 / P;
+    L->gauges.push_back(gauge_of(mean_gamma, 1.0));
   }
-  if (every_tilt_prior) return;
+  // The candidates: per distinct set of labels a start visits, its mean alpha and mean beta,
+  // where no label of the set has a prior on that component.
+  std::set<std::set<int>> groups;
+  {
+    std::map<std::pair<int, int>, std::set<int>> by_start;
+    for (const RowIndex& r : L->rows) by_start[{r.gyro, r.start}].insert(r.position);
+    for (const auto& [key, labels] : by_start) groups.insert(labels);
+  }
+  std::vector<Eigen::VectorXd> candidates;
+  for (const std::set<int>& g : groups)
+    for (int k : {kAlpha, kBeta}) {
+      bool prior = false;
+      Eigen::VectorXd c = Eigen::VectorXd::Zero(A);
+      for (int p : g) {
+        prior = prior || L->positions[p].prior_sigma_rad[k].has_value();
+        c[kAngleSize * p + k] = 1.0;
+      }
+      if (!prior) candidates.push_back(c.normalized());
+    }
+  if (candidates.empty()) return;
   const std::unique_ptr<BuiltProblem> B = Build(set, *L, columns, site, o, 1.0);
   double cost = 0.0;
   const ceres::CRSMatrix J = JacobianAtSolution(B.get(), &cost);
@@ -712,18 +725,35 @@ void ChooseGauges(const MeasurementSet& set, const ColumnLayout& columns, const 
   std::vector<int> constraint_rows;
   for (int k = 0; k < B->gauge; ++k) constraint_rows.push_back(J.num_rows - B->gauge + k);
   const JacobianAnalysis an = AnalyzeArrowJacobian(J, columns.Partition(), ao, constraint_rows);
+  std::vector<Eigen::VectorXd> lacking;  // angle parts of the directions below near_threshold
   for (const JacobianDirection& d : an.directions) {
     if (d.relative_singular_value >= o.near_threshold) continue;
     Eigen::VectorXd w = Eigen::VectorXd::Zero(A);
-    for (size_t i = 0; i < d.columns.size(); ++i)
-      for (int p = 0; p < P; ++p) {
-        const int first = columns.angles[p];
-        const int c = d.columns[i];
-        if (c >= first && c < first + kAngleSize && norm2[c] > 0)
-          w[kAngleSize * p + (c - first)] = d.weights[i] / std::sqrt(norm2[c]);
-      }
-    if (w.norm() > 0) add(w);
+    for (size_t i = 0; i < d.columns.size(); ++i) {
+      const int c = d.columns[i];
+      const double v = norm2[c] > 0 ? d.weights[i] / std::sqrt(norm2[c]) : 0.0;
+      for (int p = 0; p < P; ++p)
+        if (c >= columns.angles[p] && c < columns.angles[p] + kAngleSize)
+          w[kAngleSize * p + (c - columns.angles[p])] = v;
+    }
+    // A direction without an angle part (a gyro parameter the plan cannot see) is not a tilt.
+    if (w.norm() == 0.0) return;
+    lacking.push_back(w.normalized());
   }
+  if (lacking.empty()) return;
+  auto span_residual = [](const std::vector<Eigen::VectorXd>& basis, const Eigen::VectorXd& v) {
+    Eigen::MatrixXd M(v.size(), basis.size());
+    for (size_t j = 0; j < basis.size(); ++j) M.col(j) = basis[j];
+    const Eigen::VectorXd x = M.colPivHouseholderQr().solve(v);
+    return (v - M * x).norm() / v.norm();
+  };
+  std::vector<Eigen::VectorXd> held;
+  for (const Eigen::VectorXd& c : candidates)
+    if (span_residual(lacking, c) < 0.1) held.push_back(c);
+  if (held.empty()) return;
+  for (const Eigen::VectorXd& d : lacking)
+    if (span_residual(held, d) >= 0.1) return;
+  for (const Eigen::VectorXd& c : held) L->gauges.push_back(gauge_of(c, 1.0));
 }
 
 // The analysis' directions in parameter names.
@@ -865,7 +895,7 @@ void FillFitSummary(const MeasurementSet& set, const Layout& L, const Site& site
     const size_t tilts = L.gauges.size() - (B.gauge && L.gauges.size() && IsMeanGamma(L) ? 1 : 0);
     std::string text = IsMeanGamma(L) ? "mean gamma = 0" : "";
     if (tilts)
-      text += fmt::format("{}{} weak tilt direction(s) held at their starting values",
+      text += fmt::format("{}{} tilt(s) common to a start's positions held at their start",
                           text.empty() ? "" : ", ", tilts);
     d.gauge = text.empty() ? "priors" : text;
   }

@@ -26,6 +26,7 @@ void FitRequest::Validate() const {
 void FitRequest::ApplyTo(CalibrationOptions* options) const {
   options->gate.alpha = consistency_alpha;
   options->gate.accept_inconsistent = accept_inconsistent;
+  options->gate.accept_prior_conflict = accept_prior_conflict;
   if (drift_walk_deg_h_rth) options->drift_walk_deg_h_rth = *drift_walk_deg_h_rth;
   options->joint.num_threads =
       threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));

@@ -18,6 +18,7 @@ inline constexpr Range kRequestThreadsRange{0.0, 1024.0};
 struct FitRequest {
   double consistency_alpha = 1e-3;   // the gate's significance level, (0, 1)
   bool accept_inconsistent = false;  // keep an inconsistent result, flagged
+  bool accept_prior_conflict = false;  // keep a passport whose priors the data contradict, flagged
   // deg/h per root hour, [0, 100); not given: the workflow's default (0, or the simulated gyro's
   // on sim sessions).
   std::optional<double> drift_walk_deg_h_rth;

@@ -248,6 +248,7 @@ PassportEstimate EstimatePassport(const PassportEstimateRequest& o) {
   est["consistent"] =
       out.fit.consistent ? nlohmann::ordered_json(*out.fit.consistent) : nlohmann::ordered_json();
   est["test"] = out.fit.consistency_test;
+  if (out.fit.prior_check) est["prior_check"] = PriorCheckJson(*out.fit.prior_check);
   nlohmann::ordered_json dirs = nlohmann::ordered_json::array();
   for (const PassportDirection& d : out.directions)
     dirs.push_back({{"parameters", d.parameters},
@@ -290,6 +291,21 @@ std::string FormatPassportReport(const PassportEstimate& e) {
                          ? fmt::format("p = {:.3g} ({})", *e.fit.p_value, e.fit.consistency_test)
                          : std::string("untested"),
                      p.estimation.value("gauge", std::string("priors")));
+  if (const auto h = p.estimation.find("held_directions"); h != p.estimation.end()) {
+    std::string sig;
+    for (const auto& v : (*h)["sigma_arcsec"])
+      sig += fmt::format("{}{:.0f}", sig.empty() ? "" : ", ", v.get<double>());
+    out += fmt::format(
+        "held by the fit (not given by the data): {} direction(s), stated with sigma {} arcsec "
+        "({})\n",
+        (*h)["sigma_arcsec"].size(), sig, (*h)["source"].get<std::string>());
+  }
+  if (const std::optional<PriorCheck>& c = e.fit.prior_check)
+    out += fmt::format("priors against the data: chi2 {:.4g} for {} dof, p = {:.3g}{}\n", c->chi2,
+                       c->dof, c->p_value,
+                       c->accepted ? ": CONFLICT, kept as asked (flagged prior_conflict in the "
+                                     "passport and every result that uses it)"
+                                   : "");
   if (e.kinematic) {
     const KinematicPassportModel& m = *p.kinematic;
     out += "kinematic model: the stand's error sources (arcsec), from the free angles above\n";

@@ -4,11 +4,23 @@
 
 namespace dtg::app {
 
+namespace {
+
+// Kept by `passport estimate --accept-prior-conflict`: every result that uses it says so.
+bool KeptDespitePriorConflict(const StandPassport& p) {
+  const auto check = p.estimation.find("prior_check");
+  return check != p.estimation.end() && check->is_object() &&
+         check->value("accepted", false) == true;
+}
+
+}  // namespace
+
 PassportChoice PassportFileChoice(const std::string& passport_file) {
   PassportChoice c;
   c.source = passport_file;
   c.passport = ReadStandFile(passport_file);
   c.used = PassportReference{passport_file, "", c.passport.stand, std::nullopt};
+  c.used->prior_conflict = KeptDespitePriorConflict(c.passport);
   return c;
 }
 
@@ -23,6 +35,7 @@ PassportChoice ChoosePassport(hw::Archive& archive, const std::string& archive_p
                " of stand '" + current->stand_serial + "'";
     c.passport = ParsePassportJson(current->json, c.source);
     c.used = PassportReference{"", archive_path, current->stand_serial, current->version};
+    c.used->prior_conflict = KeptDespitePriorConflict(c.passport);
   }
   return c;
 }
