@@ -6,6 +6,7 @@
 
 #include "dtg/error.h"
 #include "dtg/estimators/consistency/drift_walk.h"
+#include "dtg/estimators/consistency/geometry_diagnosis.h"
 #include "dtg/estimators/consistency/noise_pooling.h"
 #include "dtg/estimators/consistency/residual_analysis.h"
 #include "dtg/estimators/joint_linear_map.h"
@@ -153,7 +154,17 @@ CalibrationResult Calibrate(const MeasurementSet& set, const StandPassport& pass
   in.common_noise_dof = pooling.common_dof;
   const ResidualAnalysis analysis = AnalyseResiduals(in);
   if (analysis.walk_applied) result.noise.drift_walk_deg_h_rth = options.drift_walk_deg_h_rth;
-  ApplyConsistencyGate(analysis, set.source, options.gate, &result);
+  // A misfit of no single row: the stand's geometry faults re-fitted (geometry_diagnosis.h), in
+  // the joint fit's configuration, or with the angles held for the seed's methods.
+  const auto diagnose = [&] {
+    GeometryDiagnosisInput d(effective, passport, site,
+                             options.method == Method::kJoint ? options.joint : JointOptions{});
+    d.alpha = options.gate.alpha;
+    d.noise_dof = analysis.noise_dof;
+    d.original = Misfit{analysis.chi2, analysis.dof};  // what the gate refused
+    return DiagnoseGeometry(d).summary;
+  };
+  ApplyConsistencyGate(analysis, set.source, options.gate, &result, diagnose);
   add_stand();
   // Budget lines and the covariance (uncertainty_budget.h): the final solve as a function of the
   // rows' currents; with --estimate-passport the priors' part is the same differences over their

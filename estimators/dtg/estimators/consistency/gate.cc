@@ -40,11 +40,27 @@ double PValue(double chi2, int dof, double noise_dof) {
   return FisherUpperTail(chi2 / dof, dof, noise_dof);
 }
 
-// The most likely single culprit, or why none can be named.
-std::string Culprit(const ResidualAnalysis& a, const std::vector<int>& order, double alpha) {
+// The most likely single culprit, or why none can be named. A misfit that survives setting the
+// top row free is no single row, tied or not: `explain` then names a likely systematic cause.
+std::string Culprit(const ResidualAnalysis& a, const std::vector<int>& order, double alpha,
+                    const std::function<std::string()>& explain) {
   if (order.empty() || !a.rows[order[0]].chi2_drop) return "";
   const RowResidual& top = a.rows[order[0]];
   const double drop = *top.chi2_drop;
+  const int rest_dof = a.dof - 2;
+  if (rest_dof > 0 && a.has_sigmas) {
+    const double p_rest = PValue(std::max(a.chi2 - drop, 0.0), rest_dof, a.noise_dof);
+    if (p_rest < alpha) {
+      std::string out = fmt::format(
+          "the misfit is not one row: with {} {} set free, chi2 is still {:.4g} for {} degrees of "
+          "freedom (p = {:.2g}): look for a systematic error (base or frame not turned, positions "
+          "swapped or mislabelled, a wrong latitude or passport, a drift jump)",
+          top.start, top.position, a.chi2 - drop, rest_dof, p_rest);
+      const std::string cause = explain ? explain() : std::string();
+      if (!cause.empty()) out += "\n  " + cause;
+      return out;
+    }
+  }
   std::vector<std::string> ties;
   for (size_t k = 1; k < order.size(); ++k) {
     const RowResidual& r = a.rows[order[k]];
@@ -56,16 +72,6 @@ std::string Culprit(const ResidualAnalysis& a, const std::vector<int>& order, do
         "no single culprit can be named: an offset in {} {} or in {} fits equally well (the plan "
         "lacks the redundancy to localise one bad row)",
         top.start, top.position, fmt::join(ties, ", "));
-  const int rest_dof = a.dof - 2;
-  if (rest_dof > 0 && a.has_sigmas) {
-    const double p_rest = PValue(std::max(a.chi2 - drop, 0.0), rest_dof, a.noise_dof);
-    if (p_rest < alpha)
-      return fmt::format(
-          "the misfit is not one row: with {} {} set free, chi2 is still {:.4g} for {} degrees of "
-          "freedom (p = {:.2g}): look for a systematic error (base or frame not turned, positions "
-          "swapped or mislabelled, a wrong latitude or passport, a drift jump)",
-          top.start, top.position, a.chi2 - drop, rest_dof, p_rest);
-  }
   return fmt::format(
       "most likely culprit: {}, deleted residual {:+.4g} mA (x), {:+.4g} mA (y); without it the "
       "rest is consistent",
@@ -91,7 +97,8 @@ void SetCoverage(double noise_dof, CalibrationResult* result) {
 }  // namespace
 
 void ApplyConsistencyGate(const ResidualAnalysis& a, const std::string& source,
-                          const GateOptions& options, CalibrationResult* result) {
+                          const GateOptions& options, CalibrationResult* result,
+                          const std::function<std::string()>& explain_systematic) {
   result->rows = a.rows;
   result->dof = a.dof;
   if (!a.note.empty()) result->noise.analysis = a.note;
@@ -135,7 +142,7 @@ void ApplyConsistencyGate(const ResidualAnalysis& a, const std::string& source,
   result->p_value = p;
   result->consistent = p >= options.alpha;
   if (*result->consistent) return;
-  result->culprit = Culprit(a, order, options.alpha);
+  result->culprit = Culprit(a, order, options.alpha, explain_systematic);
   if (options.accept_inconsistent) return;
   std::string msg = fmt::format(
       "{}: the measurements do not fit the model ({}): {}p = {:.3g} below {} {:g}.\n  Rows that "

@@ -10,6 +10,7 @@
 // false instead.
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "dtg/calibration.h"
@@ -31,8 +32,11 @@ struct GateOptions {
 
 // Fills the result's chi2, dof, p_value, consistent, consistency_test, rows and culprit from the
 // analysis, sets every fitted estimate's degrees of freedom and coverage factor, and throws as
-// above. `source` names the data in the message.
+// above. `source` names the data in the message. `explain_systematic`, when given, is asked for a
+// likely cause where the misfit is no single row (e.g. the geometry diagnosis,
+// geometry_diagnosis.h); its text ("" for none) follows the verdict.
 void ApplyConsistencyGate(const ResidualAnalysis& analysis, const std::string& source,
-                          const GateOptions& options, CalibrationResult* result);
+                          const GateOptions& options, CalibrationResult* result,
+                          const std::function<std::string()>& explain_systematic = {});
 
 }  // namespace dtg

@@ -19,6 +19,7 @@
 
 #include "dtg/error.h"
 #include "dtg/estimators/consistency/drift_walk.h"
+#include "dtg/estimators/consistency/geometry_diagnosis.h"
 #include "dtg/estimators/joint/column_layout.h"
 #include "dtg/estimators/joint/current_residual.h"
 #include "dtg/estimators/joint/gyro_block_residual.h"
@@ -790,8 +791,16 @@ CalibrationResult JointCalibration(const MeasurementSet& set, const StandPasspor
   res.rank = an.rank;
   res.parameter_count = an.columns;
   res.unobservable = NamedDirections(an, columns);
-  ThrowIfUnobservable(set, an, res.unobservable, o);
-  ThrowIfNotConverged(set, fit, an, res.unobservable, o);
+  try {
+    ThrowIfUnobservable(set, an, res.unobservable, o);
+    ThrowIfNotConverged(set, fit, an, res.unobservable, o);
+  } catch (const Error& e) {
+    // The likely cause when the rows do not fit as labelled: a fault of the stand's geometry.
+    if (!L.has_sigmas) throw;
+    GeometryDiagnosisInput diagnosis(set, passport, site, o);
+    diagnosis.original = Misfit{2.0 * cost, fit.dof + an.columns - an.rank};
+    throw WithGeometryDiagnosis(e, diagnosis);
+  }
   FillEstimates(L, columns, an, fit, &res);
   FillFitSummary(set, L, site, fit, cost, o, &res);
   return res;
