@@ -10,6 +10,9 @@ dtg_add_test(estimators_calibrate_test SOURCES calibrate_test.cc stand_uncertain
              LIBS dtg_estimators)
 dtg_add_test(estimators_consistency_test SOURCES consistency/gate_test.cc
              consistency/many_gyros_test.cc LIBS dtg_estimators)
+# The geometry diagnosis on rows built with each fault (base, frame, swapped positions).
+dtg_add_test(estimators_geometry_diagnosis_test SOURCES consistency/geometry_diagnosis_test.cc
+             LIBS dtg_estimators)
 dtg_add_test(estimators_noise_terms_test SOURCES noise_terms_test.cc LIBS dtg_estimators dtg_sim)
 dtg_add_test(estimators_budget_test SOURCES uncertainty_budget_test.cc LIBS dtg_estimators dtg_sim)
 dtg_add_test(estimators_observability_test SOURCES observability/observability_test.cc

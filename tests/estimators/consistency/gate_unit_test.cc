@@ -306,6 +306,48 @@ TEST(GateUnit, CulpritVerdicts) {
   EXPECT_TRUE(r5.culprit.empty()) << r5.culprit;
 }
 
+// A misfit of no single row asks the explanation hook (the geometry diagnosis) for a cause and
+// appends it; a single culprit or a consistent rest does not ask. A tie of the top rows does not
+// hide a rest that is still inconsistent: no single row explains it either way.
+TEST(GateUnit, SystematicMisfitAsksForACause) {
+  int asked = 0;
+  const auto explain = [&] {
+    ++asked;
+    return std::string("diagnosis: likely cause: the base was not turned");
+  };
+  // chi2 60: without 1B still 32 for 2 dof (p = 1.1e-7); 2A ties with 1B (27 >= 0.95 x 28).
+  ResidualAnalysis a = SigmaAnalysis(60.0, 4, kInf);
+  a.rows[2].chi2_drop = 27.0;
+  CalibrationResult r = SomeResult();
+  ApplyConsistencyGate(a, "", Accepting(), &r, explain);
+  EXPECT_EQ(asked, 1);
+  EXPECT_EQ(r.culprit.rfind("the misfit is not one row: with s1 1B set free", 0), 0u) << r.culprit;
+  EXPECT_NE(r.culprit.find("\n  diagnosis: likely cause: the base was not turned"),
+            std::string::npos)
+      << r.culprit;
+  // The refusal carries it too.
+  try {
+    CalibrationResult refused = SomeResult();
+    ApplyConsistencyGate(a, "m.csv", GateOptions{}, &refused, explain);
+    FAIL() << "expected fit.inconsistent";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("likely cause: the base was not turned"),
+              std::string::npos)
+        << e.what();
+  }
+  // chi2 30: the rest is chi2 2 for 2 dof, consistent: 1B is the culprit, no cause asked for.
+  asked = 0;
+  CalibrationResult one = SomeResult();
+  ApplyConsistencyGate(SigmaAnalysis(30.0, 4, kInf), "", Accepting(), &one, explain);
+  EXPECT_EQ(asked, 0);
+  EXPECT_EQ(one.culprit.rfind("most likely culprit: line 41", 0), 0u) << one.culprit;
+  // An empty explanation leaves the verdict as it was.
+  CalibrationResult none = SomeResult();
+  ApplyConsistencyGate(SigmaAnalysis(60.0, 4, kInf), "", Accepting(), &none,
+                       [] { return std::string(); });
+  EXPECT_EQ(none.culprit.find('\n'), std::string::npos) << none.culprit;
+}
+
 // Every fitted estimate with a sigma gets the noise level's dof and t_0.975(dof): table values
 // 1.959964 (normal), 2.228139 (t 10), 3.182446 (t 3), 12.706205 (t 1).
 TEST(GateUnit, CoverageFactorsFromTheNoiseDegreesOfFreedom) {

@@ -1,9 +1,11 @@
 #include "dtg/estimators/consistency/geometry_diagnosis.h"
 
 #include <fmt/format.h>
+#include <glog/logging.h>
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <set>
 
 #include "dtg/calibration.h"
@@ -22,6 +24,32 @@ struct ActiveDiagnosis {
   ~ActiveDiagnosis() { --active_diagnoses; }
   ActiveDiagnosis(const ActiveDiagnosis&) = delete;
   ActiveDiagnosis& operator=(const ActiveDiagnosis&) = delete;
+};
+
+// Ceres reports every failed Levenberg-Marquardt step (a Cholesky of a nearly singular system)
+// as a glog warning on stderr. A hypothesis' re-fit may well fail so (that is its verdict), and a
+// library prints nothing (docs/developing.md rule 7): warnings are muted while any diagnosis
+// runs, on any thread, and the level restored when the last one ends.
+class QuietSolver {
+ public:
+  QuietSolver() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (depth_++ == 0) {
+      saved_ = FLAGS_minloglevel;
+      FLAGS_minloglevel = std::max(saved_, static_cast<int>(google::GLOG_ERROR));
+    }
+  }
+  ~QuietSolver() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (--depth_ == 0) FLAGS_minloglevel = saved_;
+  }
+  QuietSolver(const QuietSolver&) = delete;
+  QuietSolver& operator=(const QuietSolver&) = delete;
+
+ private:
+  static inline std::mutex mutex_;
+  static inline int depth_ = 0;
+  static inline int saved_ = 0;
 };
 
 // Angles of a file are written with 17 digits: equal stops are equal to far below a degree's
@@ -180,18 +208,23 @@ void SwapHypotheses(const MeasurementSet& set, HypothesisList* out) {
     for (size_t j = i + 1; j < stops.size(); ++j) {
       const StandStop &x = stops[i], &y = stops[j];
       if (SameAngle(x.theta_deg, y.theta_deg) && SameAngle(x.phi_deg, y.phi_deg)) continue;
+      // Two stops are confused where one start visits both (a platform turned to the wrong
+      // stop, a code read one slot off); stops of different starts never share a visit.
+      std::vector<std::string> shared;
+      const std::vector<std::string> sx = starts_of(x.label), sy = starts_of(y.label);
+      for (const std::string& s : sx)
+        if (std::find(sy.begin(), sy.end(), s) != sy.end()) shared.push_back(s);
+      if (shared.empty()) continue;
       out->Add(GeometryFault::kPositionsSwapped,
                fmt::format("positions {} and {} swapped", x.label, y.label),
                Swapped(set, x, y, [](const MeasurementRow&) { return true; }));
       // One start's swap (a mislabelled visit) differs from the plan's only where the labels
       // are visited in more than one start.
-      const std::vector<std::string> sx = starts_of(x.label), sy = starts_of(y.label);
       if (sx.size() < 2 && sy.size() < 2) continue;
-      for (const std::string& s : sx)
-        if (std::find(sy.begin(), sy.end(), s) != sy.end())
-          out->Add(GeometryFault::kPositionsSwapped,
-                   fmt::format("positions {} and {} swapped in start {}", x.label, y.label, s),
-                   Swapped(set, x, y, [&](const MeasurementRow& r) { return r.start == s; }));
+      for (const std::string& s : shared)
+        out->Add(GeometryFault::kPositionsSwapped,
+                 fmt::format("positions {} and {} swapped in start {}", x.label, y.label, s),
+                 Swapped(set, x, y, [&](const MeasurementRow& r) { return r.start == s; }));
     }
 }
 
@@ -330,6 +363,7 @@ GeometryDiagnosis DiagnoseGeometry(const GeometryDiagnosisInput& in) {
   }
   std::vector<GeometryHypothesis> hypotheses = GeometryHypotheses(set, in.max_hypotheses);
   if (hypotheses.empty()) return d;
+  const QuietSolver quiet;
   if (!in.original) {
     d.original = Refit(set, in, noise_dof);
     if (d.original.consistent) {
