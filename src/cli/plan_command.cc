@@ -86,8 +86,10 @@ std::string PlanTable(const app::PlanRequest& request, const app::PlanOutcome& o
   }
   for (const PlanReport& r : reports)
     for (const UnobservableDirection& d : r.prediction.unobservable) {
-      out += fmt::format("{}: {} direction mixes", r.plan.name,
-                         d.relative_singular_value < 1e-8 ? "unobservable" : "weak");
+      // The joint fit lists weak directions too (null below its default 1e-8); the kinematic
+      // bound, from the information matrix, lists its null space only.
+      const bool null = r.stand_model == StandModel::kKinematic || d.relative_singular_value < 1e-8;
+      out += fmt::format("{}: {} direction mixes", r.plan.name, null ? "unobservable" : "weak");
       for (const std::string& p : d.parameters) out += " " + p;
       out += "\n";
     }

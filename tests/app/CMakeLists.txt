@@ -6,3 +6,5 @@ dtg_add_test(app_test SOURCES backend_test.cc certify_test.cc session_run_test.c
 # The workflow requests' Validate and entries (export, sessions, emulator, backend, allan, the
 # plan workflows' file inputs).
 dtg_add_test(app_requests_test SOURCES requests_test.cc plan_requests_test.cc LIBS dtg_app)
+# The plan report's unobservable parameters are its null directions' (issue 25).
+dtg_add_test(app_plan_unobservable_test SOURCES plan_unobservable_test.cc LIBS dtg_app)

@@ -2,6 +2,12 @@
 // stands with the truth known.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <string>
+#include <vector>
+
 #include "dtg/error.h"
 #include "dtg/estimators/joint/joint_estimator.h"
 #include "estimators/joint/joint_scenarios.h"
@@ -113,8 +119,10 @@ TEST(JointPassport, SeedPlanIsReportedUnobservable) {
 
 // The null space of the seed's plan is reported in a readable basis: docs/physics.md section 11
 // says a tilt common to all positions of one start is absorbed by that start's w0, so among the
-// null directions there must be, for each start and each tilt angle, one that moves exactly the
-// four positions' angle and one w0 of that start, and nothing else.
+// null directions there must be, for each start and each tilt angle, one that moves the four
+// positions' angle and one w0 of that start, and nothing else significantly (a direction also
+// names the parameters it moves by less than a tenth, which then have no sigma either: with K's
+// cross terms the other tilt of the start comes along at ~1 %).
 TEST(JointPassport, SeedPlanNullDirectionsNameTheCommonTiltOfEachStart) {
   const auto plan = test::EightPositionPlan();
   std::mt19937_64 rng(5);
@@ -128,9 +136,15 @@ TEST(JointPassport, SeedPlanNullDirectionsNameTheCommonTiltOfEachStart) {
       const std::string start = std::string("s") + group;
       bool found = false;
       for (const UnobservableDirection& d : r.unobservable) {
-        if (d.relative_singular_value >= 1e-8 || d.parameters.size() != 5) continue;
+        if (d.relative_singular_value >= 1e-8) continue;
+        double largest = 0.0;
+        for (double w : d.weights) largest = std::max(largest, std::abs(w));
+        std::vector<std::string> significant;
+        for (size_t k = 0; k < d.parameters.size(); ++k)
+          if (std::abs(d.weights[k]) >= 0.1 * largest) significant.push_back(d.parameters[k]);
+        if (significant.size() != 5) continue;
         int angles = 0, w0 = 0;
-        for (const std::string& p : d.parameters) {
+        for (const std::string& p : significant) {
           for (const char* letter : {"A", "B", "C", "D"})
             angles += p == std::string(angle) + "[" + group + letter + "]";
           w0 += p == "w0x[" + start + "]" || p == "w0y[" + start + "]";
@@ -140,6 +154,42 @@ TEST(JointPassport, SeedPlanNullDirectionsNameTheCommonTiltOfEachStart) {
       EXPECT_TRUE(found) << "no null direction of " << angle << " over group " << group
                          << " with a w0 of " << start;
     }
+}
+
+// A parameter the data do not determine has no sigma, and a null direction names it: the
+// seed's plan with 10-arcsec tilt priors leaves the gammas' directions, which drag K, Wn and w0
+// along by a few per cent (the plan report's "unobservable" parameters, issue 25). Conversely a
+// parameter named in a null direction has no sigma.
+TEST(JointPassport, EveryParameterWithoutSigmaIsNamedInANullDirection) {
+  const auto plan = test::EightPositionPlan();
+  std::mt19937_64 rng(6);
+  const StandPassport truth = test::GaugedRandomPassport(plan, 10.0 * kArcsecToRad, 0.0, rng);
+  MeasurementSet set = test::SyntheticMeasurements(
+      plan, test::Table2Gyro(), test::RandomStartDrifts(plan, rng), truth, kSite);
+  test::AddCurrentNoise(&set, kNoise_mA, rng);
+  JointOptions o = EstimatePassport();
+  o.allow_unobservable = true;
+  const CalibrationResult r =
+      JointCalibration(set, test::TiltPriorPassport(truth, 10.0 * kArcsecToRad), kSite, o);
+  std::set<std::string> named;
+  for (const UnobservableDirection& d : r.unobservable)
+    if (d.relative_singular_value < o.null_threshold)
+      named.insert(d.parameters.begin(), d.parameters.end());
+  ASSERT_FALSE(named.empty());
+  std::set<std::string> without_sigma;
+  const GyroCalibration& g = r.gyros[0];
+  for (const ParameterEstimates::ConstEntry& e : g.parameters.Entries())
+    if (e.estimate.fitted && !e.estimate.sigma) without_sigma.insert(e.info.name);
+  for (const auto& [start, w0] : g.drift_deg_h)
+    for (const ParameterInfo& info : kStartDriftTable)
+      if (!w0[info.index].sigma) without_sigma.insert(std::string(info.name) + "[" + start + "]");
+  ASSERT_TRUE(r.passport_deg.has_value());
+  for (const auto& [label, a] : *r.passport_deg)
+    for (const ParameterInfo& info : kAngleTable)
+      if (!a[info.index].sigma) without_sigma.insert(std::string(info.name) + "[" + label + "]");
+  EXPECT_EQ(named, without_sigma);
+  // Among them Kx, whose weight is below a tenth of every direction's largest.
+  EXPECT_TRUE(named.count("Kx"));
 }
 
 // wh needs tilted positions: on the seed's plan nx*nz = ny*nz = 0 everywhere, so --fit-wh is

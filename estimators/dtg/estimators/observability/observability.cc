@@ -381,6 +381,10 @@ SharedLevel EliminateShared(RowCompressor* Z, int n_p, double s_ref, double null
   return p;
 }
 
+// Weight (relative to a direction's largest) below which a column's part in a null direction is
+// round-off of the factorisations (~1e-15 relative), not a dependence on the column.
+constexpr double kNullWeightFloor = 1e-6;
+
 // Gathers the weak directions of every level. Null directions are gathered first and reported
 // in one readable basis (ReadableNullBasis): any basis of the null space is as true as another.
 // Near directions keep their own singular values.
@@ -427,9 +431,13 @@ class DirectionCollector {
     d.relative_singular_value = rel;
     d.null = rel < opt_.null_threshold;
     std::vector<int> idx;
+    // A column with weight in a null direction gets no sigma, so a null direction names every
+    // such column, however small its weight (a plan report must not call a parameter
+    // unobservable that no direction names); a near one only its significant columns.
     for (int c = 0; c < n_cols_; ++c) {
-      if (std::abs(v(c)) >= opt_.significant_weight * vmax) idx.push_back(c);
-      if (d.null && std::abs(v(c)) > 1e-6 * vmax) in_null_[c] = 1;
+      const bool in_null = d.null && std::abs(v(c)) > kNullWeightFloor * vmax;
+      if (in_null || std::abs(v(c)) >= opt_.significant_weight * vmax) idx.push_back(c);
+      if (in_null) in_null_[c] = 1;
     }
     std::sort(idx.begin(), idx.end(),
               [&](int a, int b) { return std::abs(v(a)) > std::abs(v(b)); });

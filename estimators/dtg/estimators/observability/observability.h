@@ -20,7 +20,7 @@
 // A direction is unobservable when its singular value relative to the reference is below
 // `null_threshold`, near-unobservable below `near_threshold`. A direction of a level also moves
 // the levels below it (-X v, reported with it). The pseudo-inverse leaves out only the null
-// directions; columns with weight in a null direction get no sigma.
+// directions; columns with weight in a null direction get no sigma, and each is named in one.
 #pragma once
 
 #include <ceres/crs_matrix.h>
@@ -59,9 +59,11 @@ struct JacobianAnalysis {
 };
 
 struct ArrowAnalysisOptions {
-  double null_threshold = 1e-8;     // relative singular value: unobservable below this
-  double near_threshold = 1e-5;     // near-unobservable below this
-  double significant_weight = 0.1;  // a column is named in a direction when |w| >= this * max|w|
+  double null_threshold = 1e-8;  // relative singular value: unobservable below this
+  double near_threshold = 1e-5;  // near-unobservable below this
+  // A column is named in a near-unobservable direction when |w| >= this * max|w|; a null
+  // direction names every column with weight in it (above round-off), as those get no sigma.
+  double significant_weight = 0.1;
   // Threads for the per-group eliminations and the power iteration; the result does not depend
   // on it (fixed work split, results combined in a fixed order).
   int num_threads = 1;

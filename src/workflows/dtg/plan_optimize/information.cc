@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
+#include <vector>
 
 #include "dtg/current_model.h"
 #include "dtg/error.h"
@@ -22,6 +24,9 @@ namespace dtg::plan_opt {
 namespace {
 
 constexpr int kZ = kZIndexCount;
+// A parameter's component in a unit null direction of the scaled information below which it is
+// round-off of the eigen-decomposition, not a dependence.
+constexpr double kNullWeightFloor = 1e-6;
 constexpr int kXiSpan = kXiIndexMax - kXiIndexMin + 1;
 
 int LabelId(int xi, int z) { return (xi - kXiIndexMin) * kZ + z; }
@@ -402,7 +407,7 @@ Analysis InformationModel::AnalysePlan(const TestPlan& plan) const {
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(D.asDiagonal() * a.F * D.asDiagonal());
   const double top = std::max(eig.eigenvalues().maxCoeff(), 1e-300);
   Eigen::MatrixXd pinv = Eigen::MatrixXd::Zero(Pr, Pr);
-  Eigen::MatrixXd null(Pr, 0);
+  std::set<int> undetermined;
   for (int i = 0; i < Pr; ++i) {
     const double ev = eig.eigenvalues()(i);
     const Eigen::VectorXd u = eig.eigenvectors().col(i);
@@ -411,8 +416,6 @@ Analysis InformationModel::AnalysePlan(const TestPlan& plan) const {
       ++out.rank;
       continue;
     }
-    null.conservativeResize(Pr, null.cols() + 1);
-    null.col(null.cols() - 1) = u;
     // The direction in the parameters, x = D u, with the gauge restored.
     Eigen::VectorXd x = Eigen::VectorXd::Zero(static_cast<int>(a.names.size()));
     for (int k = 0; k < Pr; ++k) x(a.order[static_cast<std::size_t>(k)]) = D(k) * u(k);
@@ -420,31 +423,33 @@ Analysis InformationModel::AnalysePlan(const TestPlan& plan) const {
     x /= x.norm();
     UnobservableDirection d;
     d.relative_singular_value = std::sqrt(std::max(ev, 0.0) / top);
-    const double xmax = x.cwiseAbs().maxCoeff();
-    for (int k = 0; k < x.size(); ++k)
-      if (std::fabs(x(k)) >= 0.1 * xmax) {
-        d.parameters.push_back(a.names[static_cast<std::size_t>(k)]);
-        d.weights.push_back(x(k));
-      }
+    // Every parameter with weight in the direction, largest first: the parameter's component in
+    // the scaled unit direction u (x_k / |D e_k|, for the eliminated one through T), above
+    // round-off. A parameter is undetermined exactly when a direction names it (as in the joint
+    // fit's report, observability.h), so the report's unobservable parameters are the
+    // directions' ones.
+    Eigen::VectorXd w = Eigen::VectorXd::Zero(static_cast<int>(a.names.size()));
+    for (int k = 0; k < Pr; ++k) w(a.order[static_cast<std::size_t>(k)]) = u(k);
+    if (a.eliminated >= 0) {
+      const double scale = (D.asDiagonal() * a.e).norm();
+      w(a.eliminated) = scale > 0 ? -a.e.dot((D.asDiagonal() * u).eval()) / scale : 0.0;
+    }
+    std::vector<int> named;
+    for (int k = 0; k < w.size(); ++k)
+      if (std::fabs(w(k)) > kNullWeightFloor) named.push_back(k);
+    std::stable_sort(named.begin(), named.end(),
+                     [&](int i, int j) { return std::fabs(w(i)) > std::fabs(w(j)); });
+    for (int k : named) {
+      d.parameters.push_back(a.names[static_cast<std::size_t>(k)]);
+      d.weights.push_back(x(k));
+      undetermined.insert(k);
+    }
     out.unobservable.push_back(std::move(d));
   }
   out.cov = Restore(a, D.asDiagonal() * pinv * D.asDiagonal());
-  // A parameter is determined when its unit vector has no component along a null direction of
-  // the scaled information (in the reduced parameters; the eliminated one through T).
   const int P = static_cast<int>(a.names.size());
   out.determined.assign(static_cast<std::size_t>(P), true);
-  for (int k = 0; k < P; ++k) {
-    Eigen::VectorXd t = Eigen::VectorXd::Zero(Pr);  // row k of T, in scaled reduced parameters
-    if (k == a.eliminated) {
-      t = -a.e;
-    } else {
-      const auto it = std::find(a.order.begin(), a.order.end(), k);
-      t(static_cast<int>(it - a.order.begin())) = 1.0;
-    }
-    t = D.asDiagonal() * t;  // x_k = t^T u in scaled coordinates u
-    if (null.cols() > 0 && (null.transpose() * t).norm() > 1e-6 * t.norm())
-      out.determined[static_cast<std::size_t>(k)] = false;
-  }
+  for (int k : undetermined) out.determined[static_cast<std::size_t>(k)] = false;
   return out;
 }
 
