@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """Runs every command of the README's "Using it" block as a newcomer would, in a fresh
-directory, and checks each: exit 0, and for every solve or certify a converged, consistent
-result (no NO_CONVERGENCE, no INCONSISTENT, a consistency line). Placeholders are filled from
-earlier output: PORT from the emulator's "listening on" line, NAME from the first certify's
-"session NAME" line.
+directory, and checks each one's exit status: 0, or the status its comment announces ("# exit 3:
+why", a refusal shown on purpose, which must then print "dtgcal: error:" and an id); for every
+solve or certify that succeeds, a converged, consistent result (no NO_CONVERGENCE, no
+INCONSISTENT, a consistency line). A command left running in the background (the emulator, "&")
+must still be running when the block ends. Placeholders are filled from earlier output: PORT
+from the emulator's "listening on" line, NAME from the first certify's "session NAME" line.
 
 Usage: readme_commands_test.py --dtgcal BUILD/dtgcal --root SOURCE_DIR
 """
@@ -18,21 +20,26 @@ import tempfile
 
 
 def readme_commands(readme):
+    """The block's commands as (command, expected exit status), continuation lines joined."""
     text = open(readme).read()
     block = re.search(r"## Using it\s+```sh\n(.*?)```", text, re.S)
     if not block:
         sys.exit("README.md: no ```sh block under '## Using it'")
-    lines, current = [], ""
+    commands, current, expected = [], "", 0
     for raw in block.group(1).splitlines():
-        line = raw.split("  #")[0].rstrip() if "  #" in raw else raw.rstrip()
+        line, comment = (raw.split("  #", 1) if "  #" in raw else (raw, ""))
+        line = line.rstrip()
+        m = re.match(r"\s*exit (\d+)\b", comment)
+        if m:
+            expected = int(m.group(1))
         if line.endswith("\\"):
             current += line[:-1] + " "
             continue
         current += line
         if current.strip():
-            lines.append(current.strip())
-        current = ""
-    return lines
+            commands.append((current.strip(), expected))
+        current, expected = "", 0
+    return commands
 
 
 def check_result(cmd, out):
@@ -60,7 +67,7 @@ def main():
     with tempfile.TemporaryDirectory() as work:
         os.symlink(os.path.join(args.root, "data"), os.path.join(work, "data"))
         try:
-            for cmd in commands:
+            for cmd, expected in commands:
                 if port:
                     cmd = cmd.replace("PORT", port)
                 if name:
@@ -79,8 +86,17 @@ def main():
                     continue
                 p = subprocess.run(argv, cwd=work, capture_output=True, text=True, timeout=600)
                 out = p.stdout + p.stderr
-                if p.returncode != 0:
-                    failures.append("%s: exit %d\n%s" % (cmd, p.returncode, out[-1500:]))
+                if p.returncode != expected:
+                    failures.append("%s: exit %d, the README says %d\n%s"
+                                    % (cmd, p.returncode, expected, out[-1500:]))
+                    continue
+                if expected != 0:
+                    # A refusal shown on purpose must be one: an error line with its id.
+                    if not re.search(r"^dtgcal: error: .*\[[a-z-]+\.[a-z-]+\]\s*$", p.stderr,
+                                     re.M | re.S):
+                        failures.append("%s: exit %d without an error line and id\n%s"
+                                        % (cmd, p.returncode, p.stderr[-1500:]))
+                    print("ok   %s  (exit %d, as the README says)" % (cmd, expected))
                     continue
                 if argv[1] in ("solve", "certify") and "--help" not in argv:
                     for problem in check_result(cmd, out):
@@ -91,11 +107,15 @@ def main():
                 print("ok   %s" % cmd)
         finally:
             if emulator:
+                # The background command must have lasted the whole block.
+                if emulator.poll() is not None:
+                    failures.append("the emulator exited early, status %d" % emulator.returncode)
                 emulator.terminate()
                 emulator.wait(timeout=10)
     for f in failures:
         print("FAIL " + f)
-    print("%d of %d README commands passed" % (len(commands) - 1 - len(failures), len(commands) - 1))
+    run = len(commands) - (1 if emulator else 0)
+    print("%d of %d README commands passed" % (run - len(failures), run))
     return 1 if failures else 0
 
 

@@ -278,6 +278,12 @@ TEST(GeometryDiagnosis, SaysSoWhereTheDataCannotTell) {
   const GeometryDiagnosis consistent = DiagnoseGeometry(in);
   EXPECT_TRUE(consistent.summary.empty()) << consistent.summary;
   EXPECT_FALSE(consistent.ran);
+  // No redundancy at all (the seed's plan with the passport estimated): nothing can be
+  // inconsistent, so nothing is tested.
+  in.original = Misfit{5e4, 0};
+  const GeometryDiagnosis unfalsifiable = DiagnoseGeometry(in);
+  EXPECT_TRUE(unfalsifiable.summary.empty()) << unfalsifiable.summary;
+  EXPECT_FALSE(unfalsifiable.ran);
 }
 
 }  // namespace

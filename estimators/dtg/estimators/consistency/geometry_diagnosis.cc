@@ -228,10 +228,12 @@ void SwapHypotheses(const MeasurementSet& set, HypothesisList* out) {
     }
 }
 
+constexpr const char* kNoRedundancy = "no degrees of freedom";
+
 FitVerdict Judge(const Misfit& m, double noise_dof, double alpha) {
   FitVerdict v;
   if (m.dof <= 0) {
-    v.failure = "no degrees of freedom";
+    v.failure = kNoRedundancy;
     return v;
   }
   v.fitted = true;
@@ -350,9 +352,9 @@ GeometryDiagnosis DiagnoseGeometry(const GeometryDiagnosisInput& in) {
   }
   if (in.original) {
     d.original = Judge(*in.original, noise_dof, in.alpha);
-    // A consistent stopping point or unobservable fit: the rows fit as labelled, so the failure
-    // is the plan's or the solver's, not a fault of the geometry.
-    if (d.original.consistent) return d;
+    // A consistent stopping point or unobservable fit, or rows with no redundancy to be
+    // inconsistent: the failure is the plan's or the solver's, not a fault of the geometry.
+    if (d.original.consistent || in.original->dof <= 0) return d;
   }
   if (static_cast<int>(set.rows.size()) > in.max_rows) {
     d.summary = fmt::format(
@@ -366,7 +368,7 @@ GeometryDiagnosis DiagnoseGeometry(const GeometryDiagnosisInput& in) {
   const QuietSolver quiet;
   if (!in.original) {
     d.original = Refit(set, in, noise_dof);
-    if (d.original.consistent) {
+    if (d.original.consistent || d.original.failure == kNoRedundancy) {
       d.summary = fmt::format(
           "diagnosis: a joint re-fit of the rows as labelled gives {}, so no geometry fault can "
           "be told from them",
