@@ -52,8 +52,7 @@ class QuietSolver {
   static inline int saved_ = 0;
 };
 
-// Angles of a file are written with 17 digits: equal stops are equal to far below a degree's
-// 1e-9.
+// One stop's angles, read from files written with 17 digits, agree to far better than 1e-9 deg.
 bool SameAngle(double a_deg, double b_deg) { return std::abs(a_deg - b_deg) < 1e-9; }
 
 // Items in order of first appearance.
@@ -249,6 +248,7 @@ FitVerdict Refit(const MeasurementSet& rows, const GeometryDiagnosisInput& in, d
   o.loss = JointLoss::kNone;
   o.drift_walk_deg_h_rth = 0.0;
   o.walk_K_deg_h_mA.clear();
+  o.max_iterations = std::min(o.max_iterations, in.max_iterations);
   FitVerdict v;
   try {
     const CalibrationResult r = JointCalibration(rows, in.passport, in.site, o);

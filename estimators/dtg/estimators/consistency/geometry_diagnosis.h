@@ -95,8 +95,15 @@ struct GeometryDiagnosisInput {
   // (joint.no-convergence: the stopping point; joint.unobservable: the converged fit); not given:
   // the rows as labelled are re-fitted like the hypotheses.
   std::optional<Misfit> original;
-  int max_rows = 4000;       // larger sets are not diagnosed (each hypothesis is a full re-fit)
-  int max_hypotheses = 160;  // ~90 for 4 azimuths x 8 positions
+  // The cost is one joint fit per hypothesis (72 for one session of 4 azimuths x 8 positions,
+  // more with more starts): larger sets are not diagnosed, and a re-fit that has not converged
+  // within max_iterations counts as not consistent. The rows of the true hypothesis fit within
+  // their noise and converge in a few iterations from the linear starting values; a wrong one
+  // iterates on (measured on 128 rows with the passport estimated: 24 s with 200 iterations,
+  // 3 s with 20, the same verdict; one session: 0.2 s).
+  int max_rows = 256;
+  int max_hypotheses = 160;
+  int max_iterations = 20;
 };
 
 struct GeometryDiagnosis {
