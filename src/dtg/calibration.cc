@@ -18,6 +18,56 @@ const char* UnitOfParameter(const std::string& name) {
   return kStartDriftTable[0].unit;  // w0x[...], w0y[...]
 }
 
+namespace {
+
+constexpr std::pair<DriftWalkSource, const char*> kDriftWalkSourceNames[] = {
+    {DriftWalkSource::kGiven, "given"},
+    {DriftWalkSource::kGyroDescription, "gyro description"},
+    {DriftWalkSource::kEstimated, "estimated"},
+    {DriftWalkSource::kNone, "none"}};
+
+}  // namespace
+
+const char* DriftWalkSourceName(DriftWalkSource s) {
+  for (const auto& [source, name] : kDriftWalkSourceNames)
+    if (source == s) return name;
+  return "none";
+}
+
+std::optional<DriftWalkSource> DriftWalkSourceFromName(std::string_view name) {
+  for (const auto& [source, text] : kDriftWalkSourceNames)
+    if (name == text) return source;
+  return std::nullopt;
+}
+
+std::string FormatDriftWalkNote(const DriftWalkNote& n) {
+  std::string out;
+  switch (n.source) {
+    case DriftWalkSource::kGiven:
+      out = fmt::format("{:.3g} deg/h/rt(h), given", n.value_deg_h_rth);
+      break;
+    case DriftWalkSource::kGyroDescription:
+      out = fmt::format("{:.3g} deg/h/rt(h), the simulated gyro's description",
+                        n.value_deg_h_rth);
+      break;
+    case DriftWalkSource::kEstimated:
+      out = fmt::format("{:.3g} deg/h/rt(h), estimated from the session's samples",
+                        n.value_deg_h_rth);
+      break;
+    case DriftWalkSource::kNone:
+      out = "none";
+      break;
+  }
+  if (const auto& e = n.estimate) {
+    out += fmt::format(" (estimate {:.3g}", e->value_deg_h_rth);
+    if (e->u_deg_h_rth) out += fmt::format(", u {:.2g}, {:.3g} dof", *e->u_deg_h_rth, e->dof);
+    out += fmt::format(", 95 % bounds [{:.2g}, {:.2g}], p(no walk) {:.2g}, {} contrasts)",
+                       e->lower95_deg_h_rth, e->upper95_deg_h_rth, e->p_value, e->contrasts);
+  }
+  if (!n.note.empty()) out += ": " + n.note;
+  return out;
+}
+
 Estimate& ParameterEstimates::operator[](const ParameterInfo& p) {
   std::optional<Estimate>& slot = slots_.at(TablePosition(p));
   if (!slot) slot.emplace();
@@ -144,6 +194,7 @@ std::string FormatCalibrationTable(const CalibrationResult& r) {
   const nlohmann::ordered_json details = FitDetailsJson(r);
   for (const auto& [k, v] : details.items()) out += fmt::format(", {} {}", k, v.dump());
   out += "\n";
+  if (r.noise.drift_walk) out += "drift walk: " + FormatDriftWalkNote(*r.noise.drift_walk) + "\n";
   if (!r.consistency_test.empty()) {
     out += fmt::format("consistency: {}", r.consistency_test);
     if (r.p_value) out += fmt::format(", p = {:.3g}", *r.p_value);

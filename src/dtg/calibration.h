@@ -176,15 +176,43 @@ struct BudgetNote {
   int rows = 0;
   double closure = 0.0;  // of the propagation against the method's sigmas
 };
+// Where the drift's random walk of a fit came from (docs/formats.md, noise.drift_walk):
+// given (the request), the simulator's gyro description, estimated from the session's rows
+// (dtg/estimators/consistency/drift_walk_estimate.h), or none: the data show no walk (their
+// estimate does not exclude 0 at 95 %) or it could not be estimated (`note` says which).
+enum class DriftWalkSource { kGiven, kGyroDescription, kEstimated, kNone };
+const char* DriftWalkSourceName(DriftWalkSource s);  // "given", "gyro description", ...
+std::optional<DriftWalkSource> DriftWalkSourceFromName(std::string_view name);
+// The estimate from the data, deg/h per root hour: the restricted maximum-likelihood value, its
+// standard uncertainty (absent at 0) and degrees of freedom (0 at 0), the one-sided 95 % bounds
+// (lower 0 when the data do not exclude 0), the p-value of "no walk" and the residual contrasts
+// it came from.
+struct DriftWalkEstimateNote {
+  double value_deg_h_rth = 0.0;
+  std::optional<double> u_deg_h_rth;
+  double dof = 0.0;
+  double lower95_deg_h_rth = 0.0, upper95_deg_h_rth = 0.0;
+  double p_value = 1.0;
+  int contrasts = 0;
+};
+struct DriftWalkNote {
+  DriftWalkSource source = DriftWalkSource::kGiven;
+  double value_deg_h_rth = 0.0;  // the walk the fit used
+  std::optional<DriftWalkEstimateNote> estimate;
+  std::string note;  // what the value means, in words (why none, how well the data tell it)
+};
+// One line: the value, where it came from, its uncertainty and bound, the note.
+std::string FormatDriftWalkNote(const DriftWalkNote& note);
 struct NoiseNotes {
   std::vector<PooledNoiseNote> estimated_sigmas;
-  std::optional<double> drift_walk_deg_h_rth;
+  std::optional<double> drift_walk_deg_h_rth;  // the walk the consistency gate applied
+  std::optional<DriftWalkNote> drift_walk;     // where the fit's walk came from
   std::string analysis;  // the residual analysis' note
   std::optional<StandUncertaintyNote> stand;
   std::optional<BudgetNote> budget;
   bool empty() const {
-    return estimated_sigmas.empty() && !drift_walk_deg_h_rth && analysis.empty() && !stand &&
-           !budget;
+    return estimated_sigmas.empty() && !drift_walk_deg_h_rth && !drift_walk && analysis.empty() &&
+           !stand && !budget;
   }
 };
 

@@ -90,6 +90,25 @@ ordered_json ResultSiteJson(const ResultSite& s) {
   return j;
 }
 
+ordered_json DriftWalkNoteJson(const DriftWalkNote& w) {
+  ordered_json d;
+  d["source"] = DriftWalkSourceName(w.source);
+  d["value_deg_h_rth"] = w.value_deg_h_rth;
+  if (const auto& e = w.estimate) {
+    ordered_json est;
+    est["value_deg_h_rth"] = e->value_deg_h_rth;
+    est["u_deg_h_rth"] = OrNull(e->u_deg_h_rth);
+    est["dof"] = e->dof;
+    est["lower95_deg_h_rth"] = e->lower95_deg_h_rth;
+    est["upper95_deg_h_rth"] = e->upper95_deg_h_rth;
+    est["p_value"] = e->p_value;
+    est["contrasts"] = e->contrasts;
+    d["estimate"] = est;
+  }
+  if (!w.note.empty()) d["note"] = w.note;
+  return d;
+}
+
 namespace {
 
 ordered_json NoiseJson(const NoiseNotes& n) {
@@ -105,6 +124,7 @@ ordered_json NoiseJson(const NoiseNotes& n) {
                                        {"pooled", g.pooled}});
   }
   if (n.drift_walk_deg_h_rth) j["drift_walk_deg_h_rth"] = *n.drift_walk_deg_h_rth;
+  if (n.drift_walk) j["drift_walk"] = DriftWalkNoteJson(*n.drift_walk);
   if (!n.analysis.empty()) j["analysis"] = n.analysis;
   if (n.stand)
     j["stand"] = {{"passport", n.stand->passport},
@@ -471,6 +491,32 @@ NoiseNotes ReadNoise(const Node& n) {
     }
   }
   out.drift_walk_deg_h_rth = n.OptNumber("drift_walk_deg_h_rth");
+  // Absent in results written before the walk's source was recorded.
+  if (n.HasValue("drift_walk")) {
+    const Node d = n["drift_walk"];
+    d.Object();
+    DriftWalkNote w;
+    const std::optional<DriftWalkSource> source = DriftWalkSourceFromName(d["source"].String());
+    if (!source)
+      d["source"].Fail("\"given\", \"gyro description\", \"estimated\" or \"none\"");
+    w.source = *source;
+    w.value_deg_h_rth = d["value_deg_h_rth"].Number();
+    if (d.HasValue("estimate")) {
+      const Node e = d["estimate"];
+      e.Object();
+      DriftWalkEstimateNote est;
+      est.value_deg_h_rth = e["value_deg_h_rth"].Number();
+      est.u_deg_h_rth = e.OptNumber("u_deg_h_rth");
+      est.dof = e.OptNumber("dof").value_or(0.0);
+      est.lower95_deg_h_rth = e.OptNumber("lower95_deg_h_rth").value_or(0.0);
+      est.upper95_deg_h_rth = e["upper95_deg_h_rth"].Number();
+      est.p_value = e.OptNumber("p_value").value_or(1.0);
+      est.contrasts = e.OptInteger("contrasts").value_or(0);
+      w.estimate = est;
+    }
+    w.note = d.OptString("note");
+    out.drift_walk = w;
+  }
   out.analysis = n.OptString("analysis");
   if (n.HasValue("stand")) {
     const Node s = n["stand"];

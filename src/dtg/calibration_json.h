@@ -32,5 +32,7 @@ nlohmann::ordered_json GyroCovarianceJson(const GyroCalibration& g);
 // The passport reference as the result states it: {"file", "stand"} or {"archive", "stand",
 // "version"}.
 nlohmann::ordered_json PassportReferenceJson(const PassportReference& p);
+// The result's noise.drift_walk object: source, value_deg_h_rth, estimate, note.
+nlohmann::ordered_json DriftWalkNoteJson(const DriftWalkNote& note);
 
 }  // namespace dtg

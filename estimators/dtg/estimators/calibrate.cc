@@ -1,12 +1,17 @@
 #include "dtg/estimators/calibrate.h"
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cmath>
 #include <unordered_map>
 #include <vector>
 
 #include "dtg/error.h"
 #include "dtg/estimators/consistency/drift_walk.h"
+#include "dtg/estimators/consistency/drift_walk_estimate.h"
 #include "dtg/estimators/consistency/noise_pooling.h"
+#include "dtg/estimators/consistency/statistics.h"
 #include "dtg/estimators/consistency/residual_analysis.h"
 #include "dtg/estimators/joint_linear_map.h"
 #include "dtg/estimators/noise_terms.h"
@@ -90,11 +95,73 @@ NoiseNotes NoiseNotesOf(const NoisePooling& pooling, const CalibrationOptions& o
   return n;
 }
 
+// The walk the request states, or the estimate from the rows and the fit without a walk; sets
+// `options->drift_walk_deg_h_rth` to the value the fit is to use.
+std::optional<DriftWalkNote> DriftWalkOf(const MeasurementSet& effective,
+                                         const CalibrationResult& fit, const StandPassport& angles,
+                                         const Site& site, CalibrationOptions* options) {
+  if (!options->drift_walk_source) return std::nullopt;
+  DriftWalkNote n;
+  n.source = *options->drift_walk_source;
+  if (n.source != DriftWalkSource::kEstimated) {
+    n.value_deg_h_rth = options->drift_walk_deg_h_rth;
+    return n;
+  }
+  const DriftWalkEstimate e = EstimateDriftWalk(effective, fit, angles, site);
+  options->drift_walk_deg_h_rth = 0.0;
+  if (!e.not_estimated.empty()) {
+    n.source = DriftWalkSource::kNone;
+    n.note = "not estimated: " + e.not_estimated;
+    return n;
+  }
+  n.estimate = DriftWalkEstimateNote{e.walk_deg_h_rth,     e.u_deg_h_rth,
+                                     e.dof,                e.lower95_deg_h_rth,
+                                     e.upper95_deg_h_rth, e.p_value,
+                                     e.contrasts};
+  if (!e.Shows()) {
+    // The estimate is kept out of the fit: where a session cannot tell a walk from none, its
+    // value is mostly noise (on the seed's plan anything from 0 to 0.1 deg/h/rt(h) for a true
+    // 0.01), and a walk of that size would swamp the budget.
+    n.source = DriftWalkSource::kNone;
+    n.note = fmt::format(
+        "the data show no walk (they do not exclude 0 at 95 %); one below {:.2g} deg/h/rt(h) is "
+        "not excluded either and is not in the budget",
+        e.upper95_deg_h_rth);
+    return n;
+  }
+  // Below the range's open upper end: a walk that large is beyond every fit's model anyway.
+  n.value_deg_h_rth = std::min(e.walk_deg_h_rth, std::nextafter(kDriftWalkRange_deg_h_rth.hi, 0.0));
+  n.note = "the data show a walk; its degrees of freedom enter the parameters'";
+  options->drift_walk_deg_h_rth = n.value_deg_h_rth;
+  return n;
+}
+
+// Welch-Satterthwaite (GUM G.4) with the walk's own degrees of freedom: each estimate's dof
+// was formed with the walk as a type-B term (infinite); its line u_drift adds u_drift^4 / nu to
+// u^4 / dof.
+void AddWalkDof(double walk_dof, CalibrationResult* result) {
+  auto fold = [&](Estimate& e) {
+    if (!e.sigma || !e.budget.drift || !(*e.sigma > 0.0)) return;
+    const double u4 = std::pow(*e.sigma, 4.0);
+    const double inv = (e.dof ? u4 / *e.dof : 0.0) + std::pow(*e.budget.drift, 4.0) / walk_dof;
+    if (!(inv > 0.0)) return;
+    e.dof = u4 / inv;
+    e.k95 = CoverageFactor(0.95, *e.dof);
+  };
+  for (GyroCalibration& g : result->gyros) {
+    for (const ParameterEstimates::Entry& p : g.parameters.Entries()) fold(p.estimate);
+    for (auto& [start, w0] : g.drift_deg_h)
+      for (Estimate& e : w0) fold(e);
+  }
+}
+
 }  // namespace
 
 CalibrationResult Calibrate(const MeasurementSet& set, const StandPassport& passport,
-                            const Site& site, const CalibrationOptions& options) {
-  options.Validate();
+                            const Site& site, const CalibrationOptions& requested) {
+  requested.Validate();
+  // The walk may be estimated below, after the fits that do not use it.
+  CalibrationOptions options = requested;
   MeasurementSet pooled = set;
   NoisePooling pooling;
   if (options.pool_noise) pooling = PoolEstimatedNoise(&pooled);
@@ -111,6 +178,8 @@ CalibrationResult Calibrate(const MeasurementSet& set, const StandPassport& pass
       result = CalibrateOnce(effective, passport, site, options);
     }
   }
+  const std::optional<DriftWalkNote> walk_note =
+      DriftWalkOf(effective, result, AnglesOfResult(result, passport), site, &options);
   const bool walk = options.drift_walk_deg_h_rth > 0.0 && HasDwellTimes(effective) &&
                     effective.rows.front().sigma_J_mA.has_value();
   std::optional<CalibrationResult> first;
@@ -136,6 +205,7 @@ CalibrationResult Calibrate(const MeasurementSet& set, const StandPassport& pass
     return result;
   }
   result.noise = NoiseNotesOf(pooling, options);
+  result.noise.drift_walk = walk_note;
   ResidualAnalysisInput in;
   in.effective = &effective;
   in.raw = &set;
@@ -188,6 +258,8 @@ CalibrationResult Calibrate(const MeasurementSet& set, const StandPassport& pass
   }
   AddUncertaintyBudget([&](const MeasurementSet& rows) { return solve_with(rows, passport); },
                        budget, &result);
+  if (walk && walk_note && walk_note->source == DriftWalkSource::kEstimated)
+    AddWalkDof(walk_note->estimate->dof, &result);
   return result;
 }
 

@@ -39,6 +39,11 @@ struct CalibrationOptions {
   // description's drift_random_walk_deg_h_per_rth): correlates the rows of one start
   // (dtg/estimators/consistency/residual_analysis.h, seed sigmas); 0: none.
   double drift_walk_deg_h_rth = 0.0;
+  // Where that walk comes from, said in the result (NoiseNotes::drift_walk); absent: not said.
+  // kEstimated: estimated from the rows after the fit without a walk
+  // (dtg/estimators/consistency/drift_walk_estimate.h; drift_walk_deg_h_rth is not used), and
+  // the result says the estimate, or none when it is 0 or cannot be made.
+  std::optional<DriftWalkSource> drift_walk_source;
   // Pool sigmas estimated from the samples (sigma_dof column) across the rows of a gyro where
   // they are one noise level (dtg/estimators/consistency/noise_pooling.h).
   bool pool_noise = true;

@@ -60,7 +60,17 @@ CertifyResult Certify(CertifyRequest o, const CertifyHooks& hooks) {
   CalibrationOptions calibration;
   calibration.method = *MethodFromName(o.method);
   o.fit.ApplyTo(&calibration);
-  if (!o.fit.drift_walk_deg_h_rth) calibration.drift_walk_deg_h_rth = SimulatedDriftWalk(*session);
+  // The walk not given: the simulated gyro's own on the simulator; on a real backend (and the
+  // emulator) nobody knows it, so it is estimated from the session's rows, and the result says
+  // which (never a silent 0).
+  if (!o.fit.drift_walk_deg_h_rth) {
+    if (session->backend == "sim") {
+      calibration.drift_walk_deg_h_rth = SimulatedDriftWalk(*session);
+      calibration.drift_walk_source = DriftWalkSource::kGyroDescription;
+    } else {
+      calibration.drift_walk_source = DriftWalkSource::kEstimated;
+    }
+  }
   try {
     out.result = Calibrate(e.set, passport, site, calibration);
   } catch (const Error& err) {

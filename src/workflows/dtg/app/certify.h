@@ -30,7 +30,8 @@ struct CertifyRequest {
   bool ideal_stand = false;
   std::string method = "analytic";  // analytic | iterative | joint
   // The consistency gate and the walk; the walk not given: the simulator's gyro description's
-  // value on the sim backend, else 0.
+  // value on the sim backend, else estimated from the session's rows
+  // (dtg/estimators/consistency/drift_walk_estimate.h); the result says which (noise.drift_walk).
   FitRequest fit;
   // Throws dtg::Error (bad input, request.<field>); Certify calls it first.
   void Validate() const;

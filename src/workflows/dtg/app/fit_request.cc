@@ -26,7 +26,10 @@ void FitRequest::Validate() const {
 void FitRequest::ApplyTo(CalibrationOptions* options) const {
   options->gate.alpha = consistency_alpha;
   options->gate.accept_inconsistent = accept_inconsistent;
-  if (drift_walk_deg_h_rth) options->drift_walk_deg_h_rth = *drift_walk_deg_h_rth;
+  if (drift_walk_deg_h_rth) {
+    options->drift_walk_deg_h_rth = *drift_walk_deg_h_rth;
+    options->drift_walk_source = DriftWalkSource::kGiven;
+  }
   options->joint.num_threads =
       threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }

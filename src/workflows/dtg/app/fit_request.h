@@ -18,8 +18,9 @@ inline constexpr Range kRequestThreadsRange{0.0, 1024.0};
 struct FitRequest {
   double consistency_alpha = 1e-3;   // the gate's significance level, (0, 1)
   bool accept_inconsistent = false;  // keep an inconsistent result, flagged
-  // deg/h per root hour, [0, 100); not given: the workflow's default (0, or the simulated gyro's
-  // on sim sessions).
+  // deg/h per root hour, [0, 100); not given: the workflow's default (certify: the simulated
+  // gyro's on the simulator, else estimated from the session; solve and passport estimate: the
+  // simulated gyro's on sim sessions, else 0).
   std::optional<double> drift_walk_deg_h_rth;
   // 1-sigma priors on alpha, beta (level) and gamma (azimuth) of every position without a
   // passport sigma, arcsec, (0, 36000]; joint with the passport estimated only.
@@ -30,7 +31,7 @@ struct FitRequest {
   // Throws dtg::Error (bad input, request.<field>).
   void Validate() const;
   bool HasPriors() const { return level_prior_arcsec || azimuth_prior_arcsec; }
-  // Sets the gate, the walk (when given) and the threads of `options`.
+  // Sets the gate, the walk (when given, with its source: given) and the threads of `options`.
   void ApplyTo(CalibrationOptions* options) const;
   // The passport with the priors on every position of the set.
   StandPassport WithPriors(const StandPassport& passport, const MeasurementSet& set) const;

@@ -35,7 +35,8 @@ nlohmann::json SessionBackendOptions(const hw::SessionRecord& session);
 double SessionLockRepeatability_arcsec(const hw::SessionRecord& session);
 // The drift walk the simulated gyro of a sim session has (its description's
 // drift_random_walk_deg_h_per_rth, deg/h per root hour): the estimators' row covariance for a
-// sim session; 0 for a real stand (the gyro's own value is then the user's to give).
+// sim session; 0 for a real stand (certify then estimates it from the session's rows; solve and
+// passport estimate take it as given).
 double SimulatedDriftWalk(const hw::SessionRecord& session);
 // The export options of a session: its site and lock repeatability (override >= 0 wins).
 hw::ExportOptions SessionExportOptions(const hw::SessionRecord& session, int batches,

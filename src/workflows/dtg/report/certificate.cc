@@ -108,6 +108,25 @@ ordered_json ConsistencyPart(const CalibrationResult& r) {
   return j;
 }
 
+// The drift walk the budget's drift line is of, and where it came from (the result's
+// noise.drift_walk, with its sentence); a result stored before the source was recorded gives the
+// value its gate applied, source unknown.
+ordered_json DriftWalkPart(const CalibrationResult& r) {
+  if (r.noise.drift_walk) {
+    ordered_json j = DriftWalkNoteJson(*r.noise.drift_walk);
+    j["text"] = FormatDriftWalkNote(*r.noise.drift_walk);
+    return j;
+  }
+  ordered_json j;
+  j["source"] = nullptr;
+  j["value_deg_h_rth"] = OrNull(r.noise.drift_walk_deg_h_rth);
+  j["text"] = r.noise.drift_walk_deg_h_rth
+                  ? fmt::format("{:.3g} deg/h/rt(h); its source was not recorded with the result",
+                                *r.noise.drift_walk_deg_h_rth)
+                  : std::string("not recorded with the result");
+  return j;
+}
+
 ordered_json Pair(const Eigen::Vector2d& v) { return {v(0), v(1)}; }
 
 // The residual of each row with the sigma of its measured means (the exported rows), matched
@@ -236,6 +255,7 @@ Certificate BuildCertificate(const CertificateRequest& rq) {
       drift.push_back(line);
     }
   j["drift"] = drift;
+  j["drift_walk"] = DriftWalkPart(result);
   // The parameters' covariance as the result states it (labels, units, matrix): what a
   // navigation filter takes the calibration with.
   j["covariance"] = gyro.covariance.size() > 0 ? GyroCovarianceJson(gyro) : ordered_json(nullptr);

@@ -227,6 +227,9 @@ std::string CertificateHtml(const ordered_json& c, const ReportFigures& figures)
        "is rounded to the last digit of its U. Decision (ILAC-G8): PASS when value &plusmn; U "
        "lies within nominal &plusmn; tolerance, FAIL when it lies wholly outside, INDETERMINATE "
        "when it straddles a limit or has no uncertainty.</p>\n";
+  if (c.contains("drift_walk"))
+    h += "<p class=\"note\" id=\"drift-walk\">Drift random walk (the budget's drift line): " +
+         Text(c["drift_walk"]["text"]) + ".</p>\n";
   h += CorrelationSection(c["covariance"]);
   h += "<h2>Consistency test</h2>\n<table class=\"meta\">\n";
   h += MetaRow("test", Text(k["test"]));
