@@ -6,6 +6,8 @@ dtg_add_test(cli_joint_test SOURCES joint_cli_test.cc LIBS dtg_estimators)
 dtg_add_test(cli_joint_no_convergence_test SOURCES joint_no_convergence_test.cc)
 dtg_add_test(cli_simulate_test SOURCES simulate_cli_test.cc)
 dtg_add_test(cli_hw_end_to_end_test SOURCES hw_end_to_end_test.cc LIBS dtg_hw)
+# certify's drift walk over the emulator, estimated from the session (issue 25, item 5).
+dtg_add_test(cli_drift_walk_test SOURCES drift_walk_cli_test.cc)
 dtg_add_test(cli_bad_input_test SOURCES bad_input_cli_test.cc)
 dtg_add_test(cli_output_clash_test SOURCES output_clash_cli_test.cc)
 dtg_add_test(cli_refused_early_test SOURCES refused_early_cli_test.cc)
