@@ -14,7 +14,8 @@ void FitOptions::Register(CLI::App* app, bool priors) {
   app->add_option("--drift-walk-deg-h-rth", drift_walk_deg_h_rth,
                   "random walk of the gyro's drift inside a start, deg/h per root hour: "
                   "correlates the rows of one start (needs the t_start_s and duration_s "
-                  "columns); default 0, certify on the simulator: the gyro description's value");
+                  "columns); default 0; certify: the gyro description's value on the "
+                  "simulator, else estimated from the session (the result says which)");
   app->add_option("--threads", threads,
                   "joint fit: threads of the observability analysis (0: every core; the solver "
                   "runs on one); the result is the same bytes for any number")

@@ -47,8 +47,7 @@ std::string FormatDriftWalkNote(const DriftWalkNote& n) {
       out = fmt::format("{:.3g} deg/h/rt(h), given", n.value_deg_h_rth);
       break;
     case DriftWalkSource::kGyroDescription:
-      out = fmt::format("{:.3g} deg/h/rt(h), the simulated gyro's description",
-                        n.value_deg_h_rth);
+      out = fmt::format("{:.3g} deg/h/rt(h), the simulated gyro's description", n.value_deg_h_rth);
       break;
     case DriftWalkSource::kEstimated:
       out = fmt::format("{:.3g} deg/h/rt(h), estimated from the session's samples",

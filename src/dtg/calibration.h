@@ -207,7 +207,7 @@ struct NoiseNotes {
   std::vector<PooledNoiseNote> estimated_sigmas;
   std::optional<double> drift_walk_deg_h_rth;  // the walk the consistency gate applied
   std::optional<DriftWalkNote> drift_walk;     // where the fit's walk came from
-  std::string analysis;  // the residual analysis' note
+  std::string analysis;                        // the residual analysis' note
   std::optional<StandUncertaintyNote> stand;
   std::optional<BudgetNote> budget;
   bool empty() const {

@@ -497,8 +497,7 @@ NoiseNotes ReadNoise(const Node& n) {
     d.Object();
     DriftWalkNote w;
     const std::optional<DriftWalkSource> source = DriftWalkSourceFromName(d["source"].String());
-    if (!source)
-      d["source"].Fail("\"given\", \"gyro description\", \"estimated\" or \"none\"");
+    if (!source) d["source"].Fail("\"given\", \"gyro description\", \"estimated\" or \"none\"");
     w.source = *source;
     w.value_deg_h_rth = d["value_deg_h_rth"].Number();
     if (d.HasValue("estimate")) {

@@ -52,9 +52,17 @@ std::string LongStartsPlan() {
 nlohmann::json Certify(const ScratchDir& dir, const std::string& backend,
                        const std::vector<std::string>& more, const std::string& name,
                        std::string* out = nullptr) {
-  std::vector<std::string> args = {"certify", "--backend", backend, "--lat", "55.75",
-                                   "--archive", dir.File(name + ".db"), "--session", name,
-                                   "--json", dir.File(name + ".json")};
+  std::vector<std::string> args = {"certify",
+                                   "--backend",
+                                   backend,
+                                   "--lat",
+                                   "55.75",
+                                   "--archive",
+                                   dir.File(name + ".db"),
+                                   "--session",
+                                   name,
+                                   "--json",
+                                   dir.File(name + ".json")};
   args.insert(args.end(), more.begin(), more.end());
   const auto r = RunDtgcal(args);
   EXPECT_EQ(r.exit_code, 0) << r.err;
@@ -103,16 +111,16 @@ TEST(DriftWalkCli, EstimatedOverTheEmulatorAsTheSimulatorStatesIt) {
     // The walk's line scales with the walk (the budget is linear in q^2): the emulator's sigma is
     // the simulator's with its drift line rescaled by value / walk, and so within a few % of it.
     const double us = Sigma(s, p), ds = DriftLine(s, p), ut = Sigma(t, p);
-    const double expected = std::sqrt(us * us - ds * ds + ds * ds * (value / walk) * (value / walk));
+    const double expected =
+        std::sqrt(us * us - ds * ds + ds * ds * (value / walk) * (value / walk));
     EXPECT_NEAR(ut / expected, 1.0, 0.02) << p;
     EXPECT_NEAR(ut / us, 1.0, 0.08) << p << ": " << ut << " against " << us;
     EXPECT_NEAR(DriftLine(t, p) / ds, value / walk, 0.03) << p;
   }
 
   // The certificate says it too.
-  const auto report =
-      RunDtgcal({"report", dir.File("tcp.db"), "--session", "tcp", "--out", dir.File("cert"),
-                 "--no-pdf"});
+  const auto report = RunDtgcal(
+      {"report", dir.File("tcp.db"), "--session", "tcp", "--out", dir.File("cert"), "--no-pdf"});
   ASSERT_EQ(report.exit_code, 0) << report.err;
   const nlohmann::json c = nlohmann::json::parse(ReadFile(dir.File("cert/certificate.json")));
   EXPECT_EQ(c["drift_walk"]["source"], "estimated");

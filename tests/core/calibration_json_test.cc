@@ -128,6 +128,9 @@ CalibrationResult EveryField() {
   r.rows.push_back(row);
   r.noise.estimated_sigmas.push_back({"G1", 1, 16, 15.0, 0.25, true});
   r.noise.drift_walk_deg_h_rth = 0.002;
+  r.noise.drift_walk = DriftWalkNote{
+      DriftWalkSource::kEstimated, 0.002,
+      DriftWalkEstimateNote{0.002, 0.0005, 8.0, 0.0012, 0.0031, 0.003, 84}, "the data show a walk"};
   r.noise.analysis = "a note";
   r.noise.stand = StandUncertaintyNote{"SN-001", "full", 24};
   r.noise.budget = BudgetNote{"", "closed form", 32, 1e-13};
@@ -154,6 +157,9 @@ TEST(CalibrationJson, EveryFieldSurvivesAWriteAndARead) {
   EXPECT_DOUBLE_EQ(*back.gyros[0].parameters.at("Ky").budget.lock, 0.0625);
   EXPECT_EQ(back.noise.estimated_sigmas[0].axis, 1);
   EXPECT_EQ(back.details.loss, "huber");
+  EXPECT_EQ(back.noise.drift_walk->source, DriftWalkSource::kEstimated);
+  EXPECT_EQ(back.noise.drift_walk->estimate->contrasts, 84);
+  EXPECT_DOUBLE_EQ(*back.noise.drift_walk->estimate->u_deg_h_rth, 0.0005);
   EXPECT_EQ(back.provenance.sessions.size(), 2u);
   EXPECT_NEAR(back.passport_covariance_rad2(2, 2), 1e-10, 1e-24);
   EXPECT_NEAR(back.site->earth_rate_horizontal_deg_h,
@@ -163,6 +169,26 @@ TEST(CalibrationJson, EveryFieldSurvivesAWriteAndARead) {
   skipped.noise.budget = BudgetNote{"not computed: 900 rows", "", 0, 0.0};
   const CalibrationResult skipped_back = CalibrationFromJson(ToJson(skipped), "test");
   EXPECT_EQ(skipped_back.noise.budget->not_computed, "not computed: 900 rows");
+}
+
+// A result written before the walk's source was recorded reads without it (and without a
+// source invented for it); one at 0 (none) keeps its estimate without a standard uncertainty.
+TEST(CalibrationJson, TheDriftWalkNoteIsOptionalAndTyped) {
+  const std::string head =
+      R"({"format": "dtg-calibration/1", "method": "analytic", "gyros": [{}], "noise": )";
+  const CalibrationResult old =
+      CalibrationFromJsonText(head + R"({"drift_walk_deg_h_rth": 0.01}})", "old.json");
+  EXPECT_EQ(*old.noise.drift_walk_deg_h_rth, 0.01);
+  EXPECT_FALSE(old.noise.drift_walk);
+  const CalibrationResult none = CalibrationFromJsonText(
+      head + R"({"drift_walk": {"source": "none", "value_deg_h_rth": 0, "estimate":
+          {"value_deg_h_rth": 0, "u_deg_h_rth": null, "dof": 0, "lower95_deg_h_rth": 0,
+           "upper95_deg_h_rth": 0.09, "p_value": 1, "contrasts": 4}}}})",
+      "none.json");
+  EXPECT_EQ(none.noise.drift_walk->source, DriftWalkSource::kNone);
+  EXPECT_FALSE(none.noise.drift_walk->estimate->u_deg_h_rth);
+  EXPECT_EQ(none.noise.drift_walk->estimate->upper95_deg_h_rth, 0.09);
+  EXPECT_EQ(ToJson(none)["noise"]["drift_walk"]["source"], "none");
 }
 
 // The message of reading `text`, which must be refused as calibration.format.
@@ -191,6 +217,11 @@ TEST(CalibrationJson, ValuesOfTheWrongKindAreRefusedNamingTheirPath) {
             "r.json: /rows/0/residual_mA: expected two numbers");
   EXPECT_EQ(Refusal(R"({"format": "dtg-calibration/1", "method": "best", "gyros": [{}]})"),
             "r.json: /method: expected analytic, iterative or joint");
+  EXPECT_EQ(
+      Refusal(head +
+              R"([{}], "noise": {"drift_walk": {"source": "guessed", "value_deg_h_rth": 0}}})"),
+      "r.json: /noise/drift_walk/source: expected \"given\", \"gyro description\", "
+      "\"estimated\" or \"none\"");
   EXPECT_EQ(Refusal(R"({"format": "dtg-plan/1"})"),
             "r.json: /format: expected \"dtg-calibration/1\" (the result solve and certify "
             "write)");

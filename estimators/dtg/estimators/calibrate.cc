@@ -11,8 +11,8 @@
 #include "dtg/estimators/consistency/drift_walk.h"
 #include "dtg/estimators/consistency/drift_walk_estimate.h"
 #include "dtg/estimators/consistency/noise_pooling.h"
-#include "dtg/estimators/consistency/statistics.h"
 #include "dtg/estimators/consistency/residual_analysis.h"
+#include "dtg/estimators/consistency/statistics.h"
 #include "dtg/estimators/joint_linear_map.h"
 #include "dtg/estimators/noise_terms.h"
 #include "dtg/estimators/seed/eight_position.h"
@@ -114,10 +114,9 @@ std::optional<DriftWalkNote> DriftWalkOf(const MeasurementSet& effective,
     n.note = "not estimated: " + e.not_estimated;
     return n;
   }
-  n.estimate = DriftWalkEstimateNote{e.walk_deg_h_rth,     e.u_deg_h_rth,
-                                     e.dof,                e.lower95_deg_h_rth,
-                                     e.upper95_deg_h_rth, e.p_value,
-                                     e.contrasts};
+  n.estimate =
+      DriftWalkEstimateNote{e.walk_deg_h_rth,    e.u_deg_h_rth, e.dof,      e.lower95_deg_h_rth,
+                            e.upper95_deg_h_rth, e.p_value,     e.contrasts};
   if (!e.Shows()) {
     // The estimate is kept out of the fit: where a session cannot tell a walk from none, its
     // value is mostly noise (on the seed's plan anything from 0 to 0.1 deg/h/rt(h) for a true

@@ -147,8 +147,7 @@ TEST(DriftWalkEstimate, LikelihoodIsTheContrastsGaussianDensity) {
   for (double q2 : {0.0, 0.3, 2.0, 17.0}) {
     EXPECT_NEAR(l.LogLikelihood(q2) + at0, direct(q2), 1e-10) << q2;
     const double h = 1e-6 * (1.0 + q2);
-    EXPECT_NEAR(l.Score(q2), (l.LogLikelihood(q2 + h) - l.LogLikelihood(q2 - h)) / (2 * h),
-                1e-6)
+    EXPECT_NEAR(l.Score(q2), (l.LogLikelihood(q2 + h) - l.LogLikelihood(q2 - h)) / (2 * h), 1e-6)
         << q2;
     // Fisher information: 1/2 tr((V^-1 B)^2).
     const Eigen::MatrixXd VB = (A + q2 * B).llt().solve(B);

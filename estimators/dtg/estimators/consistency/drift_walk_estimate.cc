@@ -166,8 +166,8 @@ DriftWalkEstimate EstimateDriftWalk(const MeasurementSet& rows, const Calibratio
     return out;
   }
   if (n > kMaxWalkEstimateRows) {
-    out.not_estimated = fmt::format("{} rows, more than the estimator's {}", n,
-                                    kMaxWalkEstimateRows);
+    out.not_estimated =
+        fmt::format("{} rows, more than the estimator's {}", n, kMaxWalkEstimateRows);
     return out;
   }
   for (const MeasurementRow& r : rows.rows) {
@@ -206,10 +206,9 @@ DriftWalkEstimate EstimateDriftWalk(const MeasurementSet& rows, const Calibratio
                      w_g);
     const auto label = c.label_first.find(row.position);
     CurrentJacobians H;
-    const Eigen::Vector2d J =
-        PredictCurrentsWithJacobians_mA(p.scale_deg_h_mA.data(), p.gdrift_deg_h_g.data(),
-                                        p.wh_deg_h_g2, w0, a.data(), nominal, &H, {1.0, 1.0},
-                                        label != c.label_first.end());
+    const Eigen::Vector2d J = PredictCurrentsWithJacobians_mA(
+        p.scale_deg_h_mA.data(), p.gdrift_deg_h_g.data(), p.wh_deg_h_g2, w0, a.data(), nominal, &H,
+        {1.0, 1.0}, label != c.label_first.end());
     s.segment<2>(2 * i) = *row.sigma_J_mA;
     y.segment<2>(2 * i) = row.J_mA - J;
     const int gc = c.gyro_first.at(row.gyro);

@@ -6,8 +6,10 @@
 // one dwell of T seconds it competes with the white current noise sigma (per sample at rate f):
 // at averaging time tau its Allan variance q^2 tau / 3 against sigma^2 / (f tau), equal only at
 // tau = sqrt(3 / f) sigma / q (in current units), about 13 minutes for the shipped gyro, so a
-// dwell of a minute sees the walk at 1e-3 of the white noise and its samples carry essentially
-// no information about q. What the walk does visibly is move the dwell means of one start apart
+// dwell of a minute sees the walk at 1e-3 of the white noise: on the seed's plan the samples of
+// all 16 dwell-axes hold a seventh of the residuals' (already small) information about q^2, and
+// on longer starts a vanishing part, read where non-white electronics noise would sit; they are
+// left out. What the walk does visibly is move the dwell means of one start apart
 // over the minutes between them; the fit absorbs what its parameters and each start's w0 can
 // explain, and the rest is in the residuals. So q^2 is a variance component of the residual
 // contrasts y_c = N^T y (N an orthonormal basis of the left null space of the model Jacobian G at
@@ -22,9 +24,9 @@
 // chi-square variance estimate with that relative spread) and the one-sided 95 % bounds where
 // l has fallen by chi2(1, 0.90) / 2 = 1.353 from its maximum (likelihood bounds, valid at the
 // boundary q = 0 too; the lower is 0 when l(0) is within that of the maximum, which is the
-// likelihood-ratio test of q = 0 at 5 %). The information sum_k lambda_k^2 / 2 says in advance how much a
-// plan can tell: on the seed's 8-position plan the walk is about 2 % of each residual contrast's
-// variance, so one session bounds q only loosely (docs/physics.md gives the numbers).
+// likelihood-ratio test of q = 0 at 5 %). The information sum_k lambda_k^2 / 2 says in advance how
+// much a plan can tell: on the seed's 8-position plan the walk is about 1 % of each residual
+// contrast's variance, so one session bounds q only loosely (docs/physics.md gives the numbers).
 #pragma once
 
 #include <optional>
@@ -52,7 +54,7 @@ struct DriftWalkEstimate {
   std::string not_estimated;
   double walk_deg_h_rth = 0.0;  // sqrt of the estimate of q^2, >= 0
   double q2_deg2_h2_per_h = 0.0;
-  double u_q2_deg2_h2_per_h = 0.0;   // standard uncertainty of q^2 (inverse Fisher information)
+  double u_q2_deg2_h2_per_h = 0.0;    // standard uncertainty of q^2 (inverse Fisher information)
   std::optional<double> u_deg_h_rth;  // of q: u(q^2) / (2 q); absent at q = 0
   double dof = 0.0;                   // 2 (q^2)^2 / u(q^2)^2; 0 at q = 0
   // One-sided 95 % bounds on q from the likelihood; the lower is 0 unless the data exclude 0.
