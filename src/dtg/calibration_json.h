@@ -34,5 +34,7 @@ nlohmann::ordered_json GyroCovarianceJson(const GyroCalibration& g);
 nlohmann::ordered_json PassportReferenceJson(const PassportReference& p);
 // The priors' test (PriorCheck), angles in arcsec.
 nlohmann::ordered_json PriorCheckJson(const PriorCheck& c);
+// The result's noise.drift_walk object: source, value_deg_h_rth, estimate, note.
+nlohmann::ordered_json DriftWalkNoteJson(const DriftWalkNote& note);
 
 }  // namespace dtg

@@ -30,7 +30,8 @@ struct CertifyRequest {
   bool ideal_stand = false;
   std::string method = "analytic";  // analytic | iterative | joint
   // The consistency gate and the walk; the walk not given: the simulator's gyro description's
-  // value on the sim backend, else 0.
+  // value on the sim backend, else estimated from the session's rows
+  // (dtg/estimators/consistency/drift_walk_estimate.h); the result says which (noise.drift_walk).
   FitRequest fit;
   // spec_file: a gyro specification (dtg-gyro-spec/1), read before the run; a result with a
   // value outside one of its plausible ranges is not stored (fit.implausible,
