@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -65,30 +66,46 @@ TEST(JointPassport, FourAzimuthsWithTiltPriorsRecoversEveryAngle) {
                  std::to_string(worst_z) + " in trial " + std::to_string(worst_trial));
 }
 
-// Without priors the same plan loses 4 directions after the gauge: the common tilts (alpha, beta)
-// of each theta group are absorbed by the w0 of the starts at first order (docs/physics.md section
-// 11). At the second order they are barely seen (relative singular value ~2e-5), so they are listed
-// as near-unobservable rather than exactly null.
-TEST(JointPassport, FourAzimuthsWithoutPriorsLacksFourDirections) {
+// Without priors the same plan lacks 4 directions besides the mean gamma: the common tilts
+// (alpha, beta) of each theta group are absorbed by the w0 of the starts at first order
+// (docs/physics.md section 11) and barely seen at the second (relative singular value ~2e-5). The
+// fit holds them by inner constraints: the passport's angles are relative to each group's mean.
+TEST(JointPassport, FourAzimuthsWithoutPriorsHoldsTheFourGroupTilts) {
   const auto plan = test::AzimuthPlan({0, 90, 180, 270});
   std::mt19937_64 rng(9);
   const StandPassport truth = test::GaugedRandomPassport(plan, 10.0 * kArcsecToRad, 0.0, rng);
   const MeasurementSet set = test::SyntheticMeasurements(
       plan, test::Table2Gyro(), test::RandomStartDrifts(plan, rng), truth, kSite);
   const CalibrationResult r = JointCalibration(set, StandPassport{}, kSite, EstimatePassport());
-  int nulls = 0;
-  for (const UnobservableDirection& d : r.unobservable) {
-    EXPECT_LT(d.relative_singular_value, 1e-4);
-    ++nulls;
-    bool has_tilt = false, has_w0 = false;
-    for (const std::string& p : d.parameters) {
-      has_tilt = has_tilt || p.rfind("alpha[", 0) == 0 || p.rfind("beta[", 0) == 0;
-      has_w0 = has_w0 || p.rfind("w0", 0) == 0;
-      EXPECT_TRUE(p.rfind("gamma[", 0) != 0) << "the gauge should have fixed gamma: " << p;
-    }
-    EXPECT_TRUE(has_tilt && has_w0);
+  // The four weak directions (the alpha and beta common to each start's positions, which w0
+  // absorbs) are held by inner constraints, with the mean gamma: nothing is left weak.
+  EXPECT_TRUE(r.unobservable.empty());
+  ASSERT_EQ(r.details.inner_constraints.size(), 5u);
+  // Each held tilt: one component over the four labels of one start, weights 1/2 (unit norm).
+  std::map<std::string, std::vector<std::string>> groups;  // by theta group (the label's digit)
+  for (const auto& [label, e] : truth.positions) groups[label.substr(0, 1)].push_back(label);
+  for (size_t i = 1; i < 5; ++i) {
+    int nonzero = 0;
+    for (const auto& [label, w] : r.details.inner_constraints[i].weights)
+      for (int k = 0; k < 3; ++k)
+        if (std::fabs(w[k]) > 1e-9) {
+          EXPECT_NEAR(std::fabs(w[k]), 0.5, 1e-9) << label;
+          EXPECT_NE(k, kGamma);
+          ++nonzero;
+        }
+    EXPECT_EQ(nonzero, 4) << i;
   }
-  EXPECT_EQ(nulls, 4);
+  // Noise-free rows: the estimate is the truth less its group means of alpha and beta (and its
+  // mean gamma, 0 by construction), to second order in the 10-arcsec angles.
+  for (const auto& [group, labels] : groups)
+    for (int k : {kAlpha, kBeta}) {
+      double mean = 0.0;
+      for (const std::string& l : labels) mean += truth.positions.at(l).angles_rad[k] / 4;
+      for (const std::string& l : labels)
+        EXPECT_NEAR(r.passport_deg->at(l)[k].value * kDegToRad,
+                    truth.positions.at(l).angles_rad[k] - mean, 0.01 * kArcsecToRad)
+            << l << " " << k;
+    }
 }
 
 // The seed's plan (one azimuth, one mounting): 36 unknowns from 16 equations. Asked to estimate

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/QR>
 #include <cmath>
 #include <filesystem>
 
@@ -34,8 +35,20 @@ bool IsGyroParameter(const std::string& column) {
 
 // The free estimate reduced to the kinematic model (FitKinematicStand): its minimal set with
 // covariance, the angles it predicts at the source positions, the reduction's chi2 in the record.
+// The free fit's stated sigma of the stand's common rotation about case z (its mean-gamma
+// inner constraint, gauge_variance.h), 0 when it had none.
+double CommonGammaSigma(const CalibrationResult& fit, const GaugeVariance& gauge) {
+  const std::vector<InnerConstraint>& c = fit.details.inner_constraints;
+  for (size_t i = 0; i < c.size() && i < gauge.sigma_rad.size(); ++i) {
+    bool gamma_only = true;
+    for (const auto& [label, w] : c[i].weights) gamma_only = gamma_only && !w[0] && !w[1];
+    if (gamma_only) return gauge.sigma_rad[i];
+  }
+  return 0.0;
+}
+
 void ReduceToKinematic(const MeasurementSet& set, const PassportEstimateRequest& o,
-                       PassportEstimate* out) {
+                       double common_gamma_sigma_rad, PassportEstimate* out) {
   StandPassport& p = out->passport;
   const std::vector<StandStop> all = StandStopsOf(set);
   std::vector<StandStop> stops;
@@ -52,6 +65,17 @@ void ReduceToKinematic(const MeasurementSet& set, const PassportEstimateRequest&
   m.values_rad = kf.values_rad;
   m.covariance_rad2 = kf.covariance_rad2;
   m.stand = kf.parameterization.StandOf(kf.values_rad);
+  if (common_gamma_sigma_rad > 0) {
+    // The kinematic set's gauge is the same common rotation (mean gamma of H p = 0, which the
+    // reduction fixes): the free passport's stated variance along it carries over, along the
+    // p that turns every position's gamma alike.
+    const Eigen::MatrixXd H = kf.parameterization.Jacobian(stops);
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(H.rows());
+    for (Eigen::Index i = kGamma; i < g.size(); i += 3) g[i] = 1.0;
+    const Eigen::VectorXd v = H.colPivHouseholderQr().solve(g);
+    if ((H * v - g).norm() < 1e-6 * g.norm())
+      m.covariance_rad2 += common_gamma_sigma_rad * common_gamma_sigma_rad * v * v.transpose();
+  }
   if (o.unvisited_index_sigma_arcsec) {
     m.unvisited_index_sigma_rad = *o.unvisited_index_sigma_arcsec * kArcsecToRad;
   } else {
@@ -257,7 +281,7 @@ PassportEstimate EstimatePassport(const PassportEstimateRequest& o) {
                     {"harmless", d.harmless}});
   est["weak_directions"] = dirs;
   p.estimation = est;
-  if (o.model == "kinematic") ReduceToKinematic(set, o, &out);
+  if (o.model == "kinematic") ReduceToKinematic(set, o, CommonGammaSigma(out.fit, gauge), &out);
   if (!o.out.empty()) WritePassportJson(o.out, out.passport);
   if (o.store) {
     hw::Archive archive(o.archive, false);
