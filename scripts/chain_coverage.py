@@ -22,7 +22,8 @@ Stand truths (--stand, repeatable; each chain draws its own stand from the kind)
 
 Usage: scripts/chain_coverage.py [--dtgcal build/dtgcal] [--chains 1000] [--jobs 2]
          [--model free] [--model kinematic] [--stand passport:100-400] [--stand ...]
-         [--level-prior-arcsec P] [--first-seed 1] [--markdown] [--json OUT]
+         [--level-prior-arcsec P] [--gauge-prior-arcsec G] [--first-seed 1] [--markdown]
+         [--json OUT]
 The chains of every (stand, model) pair run in parallel (--jobs processes); at about 1 s per
 chain on one core, 1,000 chains take 8-9 minutes on two.
 """
@@ -118,6 +119,8 @@ def one_chain(args, kind, model, seed, gyro2, work):
            "55.75", "--model", model, "--store"]
     if args.level_prior_arcsec is not None:
         cmd += ["--level-prior-arcsec", str(args.level_prior_arcsec)]
+    if args.gauge_prior_arcsec is not None:
+        cmd += ["--gauge-prior-arcsec", str(args.gauge_prior_arcsec)]
     rc, why = step(cmd)
     if rc:
         return {"seed": seed, "refused": "passport", "rc": rc, "why": why}
@@ -172,6 +175,9 @@ def main():
     ap.add_argument("--stand", action="append", help="stand truth kind (see above)")
     ap.add_argument("--level-prior-arcsec", type=float, default=None,
                     help="passport estimate's level prior, arcsec (default: none)")
+    ap.add_argument("--gauge-prior-arcsec", type=float, default=None,
+                    help="passport estimate's gauge prior: the lab's 1-sigma of the stand's "
+                         "common rotation, arcsec (default: none, the positions' scatter)")
     ap.add_argument("--first-seed", type=int, default=1)
     ap.add_argument("--markdown", action="store_true", help="print the docs table")
     ap.add_argument("--json", help="write every chain's z and refusal here")

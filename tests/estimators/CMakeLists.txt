@@ -22,6 +22,8 @@ dtg_add_test(estimators_gate_unit_test SOURCES consistency/gate_unit_test.cc
              LIBS dtg_estimators Boost::headers)
 dtg_add_test(estimators_statistics_unit_test SOURCES consistency/statistics_unit_test.cc
              LIBS dtg_estimators)
+dtg_add_test(estimators_prior_conflict_test SOURCES consistency/prior_conflict_test.cc
+             LIBS dtg_estimators)
 dtg_add_test(estimators_drift_walk_estimate_test SOURCES consistency/drift_walk_estimate_test.cc
              LIBS dtg_estimators dtg_sim)
 dtg_add_test(estimators_residual_analysis_unit_test

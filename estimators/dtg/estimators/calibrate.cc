@@ -267,7 +267,17 @@ CalibrationResult Calibrate(const MeasurementSet& set, const StandPassport& pass
     in.loss_scale = options.joint.loss_scale;
   }
   in.common_noise_dof = pooling.common_dof;
-  const ResidualAnalysis analysis = AnalyseResiduals(in);
+  ResidualAnalysis analysis = AnalyseResiduals(in);
+  // The priors are tested on their own (prior_conflict.h); the gate then tests the data alone:
+  // the priors' innovation statistic is exactly the part of chi2 they add (to first order), so
+  // chi2 less it, on dof less its, is the rows' misfit as if fitted without them.
+  if (estimated) {
+    CheckPassportPriors(set.source, passport, options.gate, &result);
+    if (result.prior_check && result.prior_check->dof > 0 && analysis.has_sigmas) {
+      analysis.chi2 = std::max(analysis.chi2 - result.prior_check->chi2, 0.0);
+      analysis.dof -= result.prior_check->dof;
+    }
+  }
   if (analysis.walk_applied) result.noise.drift_walk_deg_h_rth = options.drift_walk_deg_h_rth;
   // A misfit of no single row: the stand's geometry faults re-fitted (geometry_diagnosis.h), in
   // the joint fit's configuration, or with the angles held for the seed's methods.
@@ -280,7 +290,6 @@ CalibrationResult Calibrate(const MeasurementSet& set, const StandPassport& pass
     return DiagnoseGeometry(d).summary;
   };
   ApplyConsistencyGate(analysis, set.source, options.gate, &result, diagnose);
-  if (estimated) CheckPassportPriors(set.source, passport, options.gate, &result);
   add_stand();
   // Budget lines and the covariance (uncertainty_budget.h): the final solve as a function of the
   // rows' currents; with --estimate-passport the priors' part is the same differences over their

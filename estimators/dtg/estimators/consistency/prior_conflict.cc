@@ -42,10 +42,14 @@ PriorCheck CheckPriors(const CalibrationResult& result, const StandPassport& pri
                 result.passport_covariance_rad2(index[i], index[j]);
   }
   V = 0.5 * (V + V.transpose());
-  // Pseudo-inverse on the directions the data inform: eigenvalues of V below 1e-9 of the
-  // largest prior variance are the prior alone (nothing to test).
+  // Pseudo-inverse on the directions the data inform: where the data take less than 1e-4 of
+  // the prior's variance away (V below 1e-4 of the largest prior variance), the posterior is the
+  // prior alone and there is nothing to test (the tilts a plan sees only at second order).
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(V);
-  const double floor = 1e-9 * V.diagonal().cwiseAbs().maxCoeff() + 1e-300;
+  double largest_prior = 0.0;
+  for (const PriorCheck::Angle& a : angles)
+    largest_prior = std::max(largest_prior, a.prior_sigma_rad * a.prior_sigma_rad);
+  const double floor = 1e-4 * largest_prior;
   for (int k = 0; k < m; ++k) {
     const double ev = es.eigenvalues()[k];
     if (ev <= floor) continue;
