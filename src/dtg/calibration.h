@@ -158,12 +158,12 @@ struct InnerConstraint {
 };
 
 struct FitDetails {
-  std::optional<int> opposite_pairs;          // analytic: pairs of opposite positions used
-  std::optional<int> iterations;              // iterative, joint
-  std::optional<double> spectral_radius;      // iterative: of its iteration matrix
-  std::string linear_solver, termination;     // joint: Ceres' words
-  std::optional<double> noise_level_mA;       // joint without sigmas: the estimated level
-  std::string gauge;                          // joint with estimated angles: "priors", ...
+  std::optional<int> opposite_pairs;       // analytic: pairs of opposite positions used
+  std::optional<int> iterations;           // iterative, joint
+  std::optional<double> spectral_radius;   // iterative: of its iteration matrix
+  std::string linear_solver, termination;  // joint: Ceres' words
+  std::optional<double> noise_level_mA;    // joint without sigmas: the estimated level
+  std::string gauge;                       // joint with estimated angles: "priors", ...
   // With estimated angles: the inner constraints that fixed what the data do not give (the
   // stand's common rotation about case z; tilts common to a start's positions that the turn-on
   // drifts absorb), sum over labels of weights . (alpha, beta, gamma) = value_rad.

@@ -188,18 +188,20 @@ ordered_json GyroCovarianceJson(const GyroCalibration& g) {
 }
 
 ordered_json PassportReferenceJson(const PassportReference& p) {
-  ordered_json j = p.version ? ordered_json{{"archive", p.archive},
-                                            {"stand", p.stand},
-                                            {"version", *p.version}}
-                             : ordered_json{{"file", p.file}, {"stand", p.stand}};
+  ordered_json j =
+      p.version ? ordered_json{{"archive", p.archive}, {"stand", p.stand}, {"version", *p.version}}
+                : ordered_json{{"file", p.file}, {"stand", p.stand}};
   if (p.prior_conflict) j["prior_conflict"] = true;
   return j;
 }
 
 ordered_json PriorCheckJson(const PriorCheck& c) {
   static const char* const kAngle[3] = {"alpha", "beta", "gamma"};
-  ordered_json j{{"chi2", c.chi2}, {"dof", c.dof}, {"p_value", c.p_value},
-                 {"conflict", c.conflict}, {"accepted", c.accepted}};
+  ordered_json j{{"chi2", c.chi2},
+                 {"dof", c.dof},
+                 {"p_value", c.p_value},
+                 {"conflict", c.conflict},
+                 {"accepted", c.accepted}};
   ordered_json worst = ordered_json::array();
   for (const PriorCheck::Angle& a : c.worst)
     worst.push_back({{"angle", std::string(kAngle[a.component]) + "[" + a.label + "]"},
@@ -462,7 +464,10 @@ PriorCheck ReadPriorCheck(const Node& c) {
       const std::string name = w["angle"].String();  // alpha[1A]
       const std::size_t open = name.find('['), close = name.rfind(']');
       const std::string component = name.substr(0, open);
-      a.component = component == "alpha" ? 0 : component == "beta" ? 1 : component == "gamma" ? 2 : -1;
+      a.component = component == "alpha"   ? 0
+                    : component == "beta"  ? 1
+                    : component == "gamma" ? 2
+                                           : -1;
       if (open == std::string::npos || close != name.size() - 1 || a.component < 0)
         w["angle"].Fail("an angle such as alpha[1A]");
       a.label = name.substr(open + 1, close - open - 1);

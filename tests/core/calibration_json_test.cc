@@ -137,10 +137,11 @@ CalibrationResult EveryField() {
   r.rank = 20;
   r.parameter_count = 21;
   r.unobservable.push_back({{"alpha[1A]", "w0y[s1]"}, {0.6, -0.8}, 1e-12});
-  r.details = {std::nullopt, 5,        std::nullopt, "DENSE_SCHUR", "CONVERGENCE",
-               0.004,        "priors", {},           12,           "huber"};
+  r.details = {std::nullopt, 5,  std::nullopt, "DENSE_SCHUR", "CONVERGENCE", 0.004,
+               "priors",     {}, 12,           "huber"};
   r.details.inner_constraints.push_back({{{"1A", {0.0, 0.0, 0.5}}, {"1B", {0.0, 0.0, 0.5}}}, 0.0});
-  r.details.inner_constraints.push_back({{{"1A", {0.6, 0.0, 0.0}}, {"1B", {-0.8, 0.0, 0.0}}}, 1e-4});
+  r.details.inner_constraints.push_back(
+      {{{"1A", {0.6, 0.0, 0.0}}, {"1B", {-0.8, 0.0, 0.0}}}, 1e-4});
   PriorCheck check;
   check.chi2 = 40.5;
   check.dof = 12;

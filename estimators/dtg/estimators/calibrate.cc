@@ -9,8 +9,8 @@
 
 #include "dtg/error.h"
 #include "dtg/estimators/consistency/drift_walk.h"
-#include "dtg/estimators/consistency/geometry_diagnosis.h"
 #include "dtg/estimators/consistency/drift_walk_estimate.h"
+#include "dtg/estimators/consistency/geometry_diagnosis.h"
 #include "dtg/estimators/consistency/noise_pooling.h"
 #include "dtg/estimators/consistency/prior_conflict.h"
 #include "dtg/estimators/consistency/residual_analysis.h"
@@ -100,10 +100,11 @@ void CheckPassportPriors(const std::string& source, const StandPassport& priors,
   static const char* const kAngle[3] = {"alpha", "beta", "gamma"};
   std::string worst;
   for (const PriorCheck::Angle& a : check.worst)
-    worst += fmt::format("\n    {}[{}]: prior {:.4g} +- {:.4g} arcsec, estimate {:.4g} arcsec, "
-                         "normalised innovation {:+.3g}",
-                         kAngle[a.component], a.label, a.prior_rad / kArcsecToRad,
-                         a.prior_sigma_rad / kArcsecToRad, a.estimate_rad / kArcsecToRad, a.z);
+    worst += fmt::format(
+        "\n    {}[{}]: prior {:.4g} +- {:.4g} arcsec, estimate {:.4g} arcsec, "
+        "normalised innovation {:+.3g}",
+        kAngle[a.component], a.label, a.prior_rad / kArcsecToRad, a.prior_sigma_rad / kArcsecToRad,
+        a.estimate_rad / kArcsecToRad, a.z);
   std::string fits;
   if (check.fitting_level_sigma_rad)
     fits += fmt::format(" {} about {:.0f}", RequestField("level_prior_arcsec"),

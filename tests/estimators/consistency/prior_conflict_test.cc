@@ -76,9 +76,9 @@ TEST(PriorConflict, PriorsThatFitPassAtTheAlphaRate) {
   int refused = 0, below_half = 0;
   for (uint64_t seed = 0; seed < 40; ++seed) {
     const StandPassport truth = Stand(60 * kArcsecToRad, 100 + seed);
-    const CalibrationResult r = Calibrate(
-        Session(truth, 200 + seed), test::TiltPriorPassport(truth, 60 * kArcsecToRad), kSite,
-        Joint(true));
+    const CalibrationResult r =
+        Calibrate(Session(truth, 200 + seed), test::TiltPriorPassport(truth, 60 * kArcsecToRad),
+                  kSite, Joint(true));
     refused += r.prior_check->conflict;
     below_half += r.prior_check->p_value < 0.5;
   }
@@ -102,8 +102,7 @@ TEST(PriorConflict, APriorFarTighterThanTheStandIsRefused) {
     const std::string m = e.what();
     EXPECT_NE(m.find("four.csv"), std::string::npos) << m;
     EXPECT_NE(m.find("level_prior_arcsec about"), std::string::npos) << m;
-    EXPECT_TRUE(m.find("alpha[") != std::string::npos || m.find("beta[") != std::string::npos)
-        << m;
+    EXPECT_TRUE(m.find("alpha[") != std::string::npos || m.find("beta[") != std::string::npos) << m;
   }
   const CalibrationResult kept = Calibrate(set, priors, kSite, Joint(true));
   ASSERT_TRUE(kept.prior_check.has_value());

@@ -545,8 +545,7 @@ TEST(ResidualAnalysisUnit, HeldPassportCovarianceEqualsTheDenseGls) {
     EXPECT_LT(a.chi2, 0.9 * exact.chi2) << rank;
     for (size_t i = 0; i < a.rows.size(); ++i) {
       const DenseRow& e = d.rows.at(static_cast<int>(i));
-      for (int k = 0; k < 2; ++k)
-        EXPECT_NEAR((*a.rows[i].residual_sigma)(k), e.z(k), 1e-5) << i;
+      for (int k = 0; k < 2; ++k) EXPECT_NEAR((*a.rows[i].residual_sigma)(k), e.z(k), 1e-5) << i;
       EXPECT_NEAR(*a.rows[i].chi2_drop, e.drop, 1e-5 * e.drop + 1e-8) << i;
     }
   }

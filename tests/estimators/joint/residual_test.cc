@@ -109,8 +109,7 @@ TEST(PriorAndGauge, JacobiansMatchCentralDifferences) {
                                  1e-7);
   // A general inner constraint (weights on every component, a value).
   const AngleGaugeResidual tilt({{0.3, -0.1, 0.0}, {-0.5, 0.2, 0.1}, {0.4, 0.0, -0.6}}, 2e-4, 1e-6);
-  CheckAgainstCentralDifferences(tilt, {{0.1, 0.2, 0.3}, {0.0, 0.1, -0.2}, {0.3, 0.0, 0.05}},
-                                 1e-7);
+  CheckAgainstCentralDifferences(tilt, {{0.1, 0.2, 0.3}, {0.0, 0.1, -0.2}, {0.3, 0.0, 0.05}}, 1e-7);
 }
 
 TEST(ArrowAnalysis, FullRankSigmasEqualDenseInverse) {

@@ -9,8 +9,7 @@
 
 namespace dtg {
 
-PriorCheck CheckPriors(const CalibrationResult& result, const StandPassport& priors,
-                       double alpha) {
+PriorCheck CheckPriors(const CalibrationResult& result, const StandPassport& priors, double alpha) {
   PriorCheck out;
   if (!result.passport_deg || result.passport_covariance_rad2.size() == 0) return out;
   const std::vector<std::string>& labels = result.passport_labels;

@@ -22,7 +22,6 @@
 namespace dtg {
 
 // Nothing (dof 0) when `priors` has no sigma or the result has no estimated angles.
-PriorCheck CheckPriors(const CalibrationResult& result, const StandPassport& priors,
-                       double alpha);
+PriorCheck CheckPriors(const CalibrationResult& result, const StandPassport& priors, double alpha);
 
 }  // namespace dtg

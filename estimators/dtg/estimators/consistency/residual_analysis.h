@@ -71,7 +71,7 @@ struct ResidualAnalysis {
   double noise_dof = 0.0;
   bool walk_applied = false;
   bool stand_applied = false;  // the held passport's covariance was in the residual covariance
-  std::string note;  // what was simplified, e.g. a start too long for its walk covariance
+  std::string note;            // what was simplified, e.g. a start too long for its walk covariance
 };
 
 constexpr int kMaxGlobalColumns = 1500;

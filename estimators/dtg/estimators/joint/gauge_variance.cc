@@ -44,7 +44,8 @@ GaugeVariance AddGaugeVariance(const std::vector<InnerConstraint>& constraints,
       var = *given_sigma_rad * *given_sigma_rad;
     } else {
       for (int p = 0; p < n; ++p)
-        for (int k = 0; k < 3; ++k) var += u[3 * p + k] * u[3 * p + k] * std::pow(out.scatter_rad[k], 2);
+        for (int k = 0; k < 3; ++k)
+          var += u[3 * p + k] * u[3 * p + k] * std::pow(out.scatter_rad[k], 2);
     }
     out.sigma_rad.push_back(std::sqrt(var));
     // The fit left (almost) nothing along u (the constraint's width): the direction's variance

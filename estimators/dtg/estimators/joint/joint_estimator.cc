@@ -10,12 +10,12 @@
 #include <fmt/format.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
-#include <Eigen/QR>
 #include <map>
-#include <set>
 #include <memory>
+#include <set>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -441,8 +441,7 @@ void AddPassportTerms(const Layout& L, const JointOptions& o, BuiltProblem* B) {
   if (angle_blocks.empty()) return;
   for (const Layout::Gauge& g : L.gauges) {
     B->residual_order.push_back(B->problem->AddResidualBlock(
-        new AngleGaugeResidual(g.weights, g.value_rad, o.gauge_sigma_rad), nullptr,
-        angle_blocks));
+        new AngleGaugeResidual(g.weights, g.value_rad, o.gauge_sigma_rad), nullptr, angle_blocks));
     ++B->gauge;
   }
 }
@@ -890,7 +889,8 @@ void FillFitSummary(const MeasurementSet& set, const Layout& L, const Site& site
     for (const Layout::Gauge& g : L.gauges) {
       InnerConstraint c;
       c.value_rad = g.value_rad;
-      for (size_t p = 0; p < L.positions.size(); ++p) c.weights[L.positions[p].label] = g.weights[p];
+      for (size_t p = 0; p < L.positions.size(); ++p)
+        c.weights[L.positions[p].label] = g.weights[p];
       d.inner_constraints.push_back(c);
     }
     const size_t tilts = L.gauges.size() - (B.gauge && L.gauges.size() && IsMeanGamma(L) ? 1 : 0);

@@ -16,8 +16,8 @@ namespace dtg::app {
 inline constexpr Range kRequestThreadsRange{0.0, 1024.0};
 
 struct FitRequest {
-  double consistency_alpha = 1e-3;   // the gate's significance level, (0, 1)
-  bool accept_inconsistent = false;  // keep an inconsistent result, flagged
+  double consistency_alpha = 1e-3;     // the gate's significance level, (0, 1)
+  bool accept_inconsistent = false;    // keep an inconsistent result, flagged
   bool accept_prior_conflict = false;  // keep a passport whose priors the data contradict, flagged
   // deg/h per root hour, [0, 100); not given: the workflow's default (certify: the simulated
   // gyro's on the simulator, else estimated from the session; solve and passport estimate: the
