@@ -90,12 +90,19 @@ MeasurementSet FirstPassRows(const MeasurementSet& set) {
 
 // The priors against the data (prior_conflict.h): a conflict is unanswerable unless
 // accept_prior_conflict, which keeps the result with the check flagged.
-void CheckPassportPriors(const std::string& source, const StandPassport& priors,
-                         const GateOptions& gate, CalibrationResult* result) {
+void TestPassportPriors(const StandPassport& priors, const GateOptions& gate,
+                        CalibrationResult* result) {
   PriorCheck check = CheckPriors(*result, priors, gate.alpha);
   if (check.dof == 0) return;
   check.accepted = check.conflict && gate.accept_prior_conflict;
   result->prior_check = check;
+}
+
+// After the gate (a geometry fault in the rows is the more basic refusal, with its diagnosis).
+void RefusePriorConflict(const std::string& source, const GateOptions& gate,
+                         const CalibrationResult& result) {
+  if (!result.prior_check) return;
+  const PriorCheck& check = *result.prior_check;
   if (!check.conflict || check.accepted) return;
   static const char* const kAngle[3] = {"alpha", "beta", "gamma"};
   std::string worst;
@@ -273,7 +280,7 @@ CalibrationResult Calibrate(const MeasurementSet& set, const StandPassport& pass
   // the priors' innovation statistic is exactly the part of chi2 they add (to first order), so
   // chi2 less it, on dof less its, is the rows' misfit as if fitted without them.
   if (estimated) {
-    CheckPassportPriors(set.source, passport, options.gate, &result);
+    TestPassportPriors(passport, options.gate, &result);
     if (result.prior_check && result.prior_check->dof > 0 && analysis.has_sigmas) {
       analysis.chi2 = std::max(analysis.chi2 - result.prior_check->chi2, 0.0);
       analysis.dof -= result.prior_check->dof;
@@ -291,6 +298,7 @@ CalibrationResult Calibrate(const MeasurementSet& set, const StandPassport& pass
     return DiagnoseGeometry(d).summary;
   };
   ApplyConsistencyGate(analysis, set.source, options.gate, &result, diagnose);
+  RefusePriorConflict(set.source, options.gate, result);
   add_stand();
   // Budget lines and the covariance (uncertainty_budget.h): the final solve as a function of the
   // rows' currents; with --estimate-passport the priors' part is the same differences over their

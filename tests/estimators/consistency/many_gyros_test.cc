@@ -53,8 +53,12 @@ void CheckAgainstTheFit(const std::vector<test::SyntheticPosition>& plan, int gy
   const CalibrationResult fit = Calibrate(set, priors, site, JointPassport(false));
   const CalibrationResult gate = Calibrate(set, priors, site, JointPassport(true));
   ASSERT_TRUE(fit.chi2 && gate.chi2);
-  EXPECT_NEAR(*gate.chi2, *fit.chi2, 1e-5 * *fit.chi2);
-  EXPECT_EQ(gate.dof, fit.dof);
+  // The gate tests the rows alone: with the priors' own test (prior_conflict.h) they make up the
+  // fit's chi2 and dof (to first order: the priors' statistic is linearised).
+  const double priors_chi2 = gate.prior_check ? gate.prior_check->chi2 : 0.0;
+  const int priors_dof = gate.prior_check ? gate.prior_check->dof : 0;
+  EXPECT_NEAR(*gate.chi2 + priors_chi2, *fit.chi2, 1e-3 * *fit.chi2);
+  EXPECT_EQ(gate.dof + priors_dof, fit.dof);
   ASSERT_EQ(gate.rows.size(), set.rows.size());
   // Rows of the first, a middle and the last gyro.
   for (size_t i : {size_t{3}, set.rows.size() / 2 + 1, set.rows.size() - 2}) {
