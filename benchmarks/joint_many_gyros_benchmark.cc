@@ -1,6 +1,7 @@
 // Joint fit of N gyros sharing one stand (issue 3): each gyro measured on 8 positions x 4 base
-// azimuths (0/90/180/270 deg, two starts per azimuth), passport estimated with 10-arcsec tilt
-// priors; 24 parameters per gyro + 24 angles. Times the whole JointCalibration (solve, Jacobian,
+// azimuths (0/90/180/270 deg, two starts per azimuth), passport estimated with 10- or 900-arcsec
+// tilt priors or none (the third argument; 0: the fit holds the start tilts by inner
+// constraints); 24 parameters per gyro + 24 angles. Times the whole JointCalibration (solve, Jacobian,
 // covariance and observability); reports peak resident memory of the process (getrusage), so run
 // one size per process for a clean figure (the second argument: JointOptions::num_threads):
 //   build/benchmarks/joint_many_gyros_benchmark --benchmark_filter='gyros:1000/threads:2'
@@ -23,7 +24,7 @@ struct Scenario {
   StandPassport priors;
 };
 
-Scenario MakeScenario(int gyros, const Site& site) {
+Scenario MakeScenario(int gyros, double prior_arcsec, const Site& site) {
   std::mt19937_64 rng(42);
   std::normal_distribution<double> tilt(0.0, 10.0 * kArcsecToRad), noise(0.0, 3e-4);
   std::uniform_real_distribution<double> gamma(-0.05 * kDegToRad, 0.05 * kDegToRad), scale(60, 90),
@@ -36,7 +37,8 @@ Scenario MakeScenario(int gyros, const Site& site) {
       const std::string label = std::to_string(group) + letters[k];
       truth[label] = {tilt(rng), tilt(rng), gamma(rng)};
       PassportEntry& e = s.priors.positions[label];
-      e.sigma_rad[0] = e.sigma_rad[1] = 10.0 * kArcsecToRad;
+      // 0: no prior, the fit holds the tilts the data do not give by inner constraints.
+      if (prior_arcsec > 0) e.sigma_rad[0] = e.sigma_rad[1] = prior_arcsec * kArcsecToRad;
     }
   for (int g = 0; g < gyros; ++g) {
     GyroParameters p;
@@ -70,7 +72,8 @@ Scenario MakeScenario(int gyros, const Site& site) {
 
 void BM_JointManyGyros(benchmark::State& state) {
   const Site site = MakeSite(55.75, 150.0);
-  const Scenario s = MakeScenario(static_cast<int>(state.range(0)), site);
+  const Scenario s =
+      MakeScenario(static_cast<int>(state.range(0)), static_cast<double>(state.range(2)), site);
   JointOptions o;
   o.estimate_passport = true;
   o.num_threads = static_cast<int>(state.range(1));
@@ -87,8 +90,8 @@ void BM_JointManyGyros(benchmark::State& state) {
   state.counters["peak_rss_MB"] = u.ru_maxrss / 1024.0;
 }
 BENCHMARK(BM_JointManyGyros)
-    ->ArgNames({"gyros", "threads"})
-    ->ArgsProduct({{10, 100, 1000, 10000}, {1, 2}})
+    ->ArgNames({"gyros", "threads", "prior_arcsec"})
+    ->ArgsProduct({{10, 100, 1000, 10000}, {1, 2}, {10, 900, 0}})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
