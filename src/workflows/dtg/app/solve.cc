@@ -119,9 +119,16 @@ SolveOutcome Solve(const SolveRequest& r) {
   options.joint.loss_scale = r.loss_scale;
   options.joint.allow_unobservable = r.allow_unobservable;
   r.fit.ApplyTo(&options);
-  // The walk not given: the sim sessions' gyro's, as certify takes it (0 without sessions).
-  if (!r.fit.drift_walk_deg_h_rth)
+  // The walk not given: the sim sessions' gyro's, as certify takes it; archive sessions of a
+  // real stand (or the emulator) have no gyro description, so the walk is estimated from their
+  // rows and the result says so (never a silent 0); files: 0, as given.
+  if (!r.fit.drift_walk_deg_h_rth) {
     options.drift_walk_deg_h_rth = archived.simulated_drift_walk_deg_h_rth;
+    if (!r.sessions.empty())
+      options.drift_walk_source = archived.simulated_drift_walk_deg_h_rth > 0
+                                      ? DriftWalkSource::kGyroDescription
+                                      : DriftWalkSource::kEstimated;
+  }
   out.result = Calibrate(set, passport, site, options);
   out.result.site = ResultSiteOf(site);
   if (!r.sessions.empty()) {
