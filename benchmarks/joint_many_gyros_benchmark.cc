@@ -1,9 +1,9 @@
 // Joint fit of N gyros sharing one stand (issue 3): each gyro measured on 8 positions x 4 base
 // azimuths (0/90/180/270 deg, two starts per azimuth), passport estimated with 10- or 900-arcsec
 // tilt priors or none (the third argument; 0: the fit holds the start tilts by inner
-// constraints); 24 parameters per gyro + 24 angles. Times the whole JointCalibration (solve, Jacobian,
-// covariance and observability); reports peak resident memory of the process (getrusage), so run
-// one size per process for a clean figure (the second argument: JointOptions::num_threads):
+// constraints); 24 parameters per gyro + 24 angles. Times the whole JointCalibration (solve,
+// Jacobian, covariance and observability); reports peak resident memory of the process (getrusage),
+// so run one size per process for a clean figure (the second argument: JointOptions::num_threads):
 //   build/benchmarks/joint_many_gyros_benchmark --benchmark_filter='gyros:1000/threads:2'
 // The data are generated here with the shared model (PredictCurrents_mA) and a fixed seed.
 #include <benchmark/benchmark.h>
