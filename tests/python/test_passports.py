@@ -63,3 +63,21 @@ def test_a_free_passport_must_list_the_positions(tmp_path):
     got = dtgcal.solve(TURNED, lat_deg=LAT, method="joint", passport=short,
                        estimate_passport=True, allow_unobservable=True, accept_inconsistent=True)
     assert_documents_close(got, read_json(tmp_path / "cli.json"))
+
+
+def test_a_passport_without_priors_states_the_held_directions_with_the_gauge_prior(tmp_path):
+    # Four azimuths, no prior: the fit holds the mean gamma and the tilt common to each start's
+    # positions (physics.md 12); gauge_prior_arcsec is the sigma the passport states them with,
+    # as --gauge-prior-arcsec on the command line.
+    run_cli("simulate", "--plan", PLAN, "--gyro", GYRO, "--passport", STAND, "--lat", LAT,
+            "--seed", 5, "--csv", tmp_path / "m.csv")
+    run_cli("passport", "estimate", tmp_path / "m.csv", "--lat", LAT, "--gauge-prior-arcsec",
+            300, "--out", tmp_path / "cli.json")
+    p = dtgcal.estimate_passport([str(tmp_path / "m.csv")], lat_deg=LAT, gauge_prior_arcsec=300)
+    held = p["estimation"]["held_directions"]
+    assert held == read_json(tmp_path / "cli.json")["estimation"]["held_directions"]
+    assert held["source"] == "gauge_prior_arcsec"
+    assert held["sigma_arcsec"] == [300.0] * 5
+    # The mean gamma's held variance: each gamma's own variance grows by 300^2 / 8 at least.
+    g = [e["sigma_gamma_deg"] * 3600 for e in p["positions"].values()]
+    assert min(g) > 300 / 8 ** 0.5
