@@ -18,6 +18,7 @@ dtg_add_test(cli_consistency_test SOURCES consistency_cli_test.cc)
 # Plausible ranges of a gyro specification: a label swap, a reversed axis (issue 25, item 6).
 dtg_add_test(cli_plausibility_test SOURCES plausibility_cli_test.cc)
 dtg_add_test(cli_passport_test SOURCES passport_cli_test.cc)
+dtg_add_test(cli_prior_conflict_test SOURCES prior_conflict_cli_test.cc)
 dtg_add_test(cli_request_fields_test SOURCES request_fields_cli_test.cc)
 # The joint fit's JSON byte for byte across --threads and repeated runs (issue 24, item 8).
 dtg_add_test(cli_determinism_test SOURCES determinism_cli_test.cc)

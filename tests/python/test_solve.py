@@ -77,8 +77,11 @@ def test_solve_matches_the_cli(tmp_path, path, passport, method, options, cli_op
 @pytest.mark.parametrize("method", ["analytic", "iterative", "joint"])
 def test_dict_of_columns_solves_as_the_file(tmp_path, method):
     expected = without_lines(cli_solve(tmp_path, TURNED, PASSPORT, method, []))
+    # The file's result names the passport file it held; a dict has no file to name.
+    assert expected["fit"].pop("passport")["file"] == str(PASSPORT)
     passport = read_json(PASSPORT)  # and the passport as a dict
     got = dtgcal.solve(columns_of(TURNED), lat_deg=LAT, method=method, passport=passport)
+    assert "passport" not in got["fit"]
     assert_documents_close(without_lines(got), expected)
 
 

@@ -98,8 +98,7 @@ SolveOutcome Solve(const SolveRequest& r) {
     choice = ChoosePassport(archive, r.archive, archived.stand, r.passport, r.ideal_stand);
     if (choice.used && choice.used->version) out.notes.push_back(choice.source);
   } else if (!r.passport.empty()) {
-    choice.passport = ReadStandFile(r.passport);
-    choice.source = r.passport;
+    choice = PassportFileChoice(r.passport);  // the result names it (and any prior conflict)
   }
   if (r.passport_value) {
     choice.passport = *r.passport_value;
