@@ -642,11 +642,14 @@ ceres::CRSMatrix JacobianAtSolution(BuiltProblem* B, double* cost) {
 
 // Sigmas and directions from the Jacobian (observability.h); the gauge row, when present, is a
 // constraint row: it takes part in the factorisation but not in the column norms.
+// `significant_weight`: which columns a direction names (ArrowAnalysisOptions; 0: every one).
 JacobianAnalysis Analyse(const ceres::CRSMatrix& jacobian, const ColumnLayout& columns, int gauges,
-                         const JointOptions& o) {
+                         const JointOptions& o,
+                         double significant_weight = ArrowAnalysisOptions{}.significant_weight) {
   ArrowAnalysisOptions ao;
   ao.null_threshold = o.null_threshold;
   ao.near_threshold = o.near_threshold;
+  ao.significant_weight = significant_weight;
   ao.num_threads = o.num_threads;
   std::vector<int> constraint_rows;
   for (int k = 0; k < gauges; ++k) constraint_rows.push_back(jacobian.num_rows - gauges + k);
@@ -674,12 +677,12 @@ void ChooseGauges(const MeasurementSet& set, const ColumnLayout& columns, const 
   bool gamma_prior = false;
   for (const PositionState& Q : L->positions)
     gamma_prior = gamma_prior || Q.prior_sigma_rad[kGamma].has_value();
-  auto gauge_of = [&](const Eigen::VectorXd& w, double scale) {
+  auto gauge_of = [&](const Eigen::VectorXd& w) {
     Layout::Gauge g;
     g.weights.assign(P, {0.0, 0.0, 0.0});
     for (int p = 0; p < P; ++p)
       for (int k = 0; k < kAngleSize; ++k) {
-        g.weights[p][k] = w[kAngleSize * p + k] * scale;
+        g.weights[p][k] = w[kAngleSize * p + k];
         g.value_rad += g.weights[p][k] * L->positions[p].angles_rad[k];
       }
     return g;
@@ -688,7 +691,7 @@ void ChooseGauges(const MeasurementSet& set, const ColumnLayout& columns, const 
     // As the mean itself (1/N each): the gauge's sigma is that of the mean (gauge_sigma_rad).
     Eigen::VectorXd mean_gamma = Eigen::VectorXd::Zero(A);
     for (int p = 0; p < P; ++p) mean_gamma[kAngleSize * p + kGamma] = 1.0 / P;
-    L->gauges.push_back(gauge_of(mean_gamma, 1.0));
+    L->gauges.push_back(gauge_of(mean_gamma));
   }
   // The candidates: per distinct set of labels a start visits, its mean alpha and mean beta,
   // where no label of the set has a prior on that component.
@@ -717,14 +720,8 @@ void ChooseGauges(const MeasurementSet& set, const ColumnLayout& columns, const 
   Eigen::VectorXd norm2 = Eigen::VectorXd::Zero(J.num_cols);
   for (int r = 0; r < J.num_rows - B->gauge; ++r)
     for (int k = J.rows[r]; k < J.rows[r + 1]; ++k) norm2[J.cols[k]] += J.values[k] * J.values[k];
-  ArrowAnalysisOptions ao;
-  ao.null_threshold = o.null_threshold;
-  ao.near_threshold = o.near_threshold;
-  ao.significant_weight = 0.0;  // every column, for the full angle part
-  ao.num_threads = o.num_threads;
-  std::vector<int> constraint_rows;
-  for (int k = 0; k < B->gauge; ++k) constraint_rows.push_back(J.num_rows - B->gauge + k);
-  const JacobianAnalysis an = AnalyzeArrowJacobian(J, columns.Partition(), ao, constraint_rows);
+  // Every column of each direction, for its full angle part.
+  const JacobianAnalysis an = Analyse(J, columns, B->gauge, o, /*significant_weight=*/0.0);
   std::vector<Eigen::VectorXd> lacking;  // angle parts of the directions below near_threshold
   for (const JacobianDirection& d : an.directions) {
     if (d.relative_singular_value >= o.near_threshold) continue;
@@ -753,7 +750,7 @@ void ChooseGauges(const MeasurementSet& set, const ColumnLayout& columns, const 
   if (held.empty()) return;
   for (const Eigen::VectorXd& d : lacking)
     if (span_residual(held, d) >= 0.1) return;
-  for (const Eigen::VectorXd& c : held) L->gauges.push_back(gauge_of(c, 1.0));
+  for (const Eigen::VectorXd& c : held) L->gauges.push_back(gauge_of(c));
 }
 
 // The analysis' directions in parameter names.
@@ -893,8 +890,9 @@ void FillFitSummary(const MeasurementSet& set, const Layout& L, const Site& site
         c.weights[L.positions[p].label] = g.weights[p];
       d.inner_constraints.push_back(c);
     }
-    const size_t tilts = L.gauges.size() - (B.gauge && L.gauges.size() && IsMeanGamma(L) ? 1 : 0);
-    std::string text = IsMeanGamma(L) ? "mean gamma = 0" : "";
+    const bool mean_gamma = IsMeanGamma(L);
+    const size_t tilts = L.gauges.size() - (mean_gamma ? 1 : 0);
+    std::string text = mean_gamma ? "mean gamma = 0" : "";
     if (tilts)
       text += fmt::format("{}{} tilt(s) common to a start's positions held at their start",
                           text.empty() ? "" : ", ", tilts);
