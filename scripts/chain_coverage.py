@@ -65,12 +65,26 @@ def sized(rng, lo, hi):
     return rng.choice((-1.0, 1.0)) * rng.uniform(lo, hi)
 
 
-def stand_truth(kind, rng, directory):
-    """The chain's stand truth file."""
+def stand_kind(kind):
+    """(name, lo, hi) of a random kind, or ("file", path); SystemExit naming the option."""
     name, _, arg = kind.partition(":")
     if name == "file":
-        return os.path.abspath(arg)
-    lo, hi = (float(x) for x in arg.split("-"))
+        if not os.path.isfile(arg):
+            raise SystemExit("--stand %s: no such file" % kind)
+        return name, os.path.abspath(arg)
+    m = re.fullmatch(r"([0-9.]+)-([0-9.]+)", arg)
+    if name not in ("passport", "kinematic") or not m or float(m.group(1)) > float(m.group(2)):
+        raise SystemExit("--stand %s: expected passport:LO-HI, kinematic:LO-HI (arcsec, LO <= HI) "
+                         "or file:PATH" % kind)
+    return name, float(m.group(1)), float(m.group(2))
+
+
+def stand_truth(kind, rng, directory):
+    """The chain's stand truth file."""
+    parsed = stand_kind(kind)
+    if parsed[0] == "file":
+        return parsed[1]
+    name, lo, hi = parsed
     if name == "passport":
         stand = {"format": "dtg-stand-passport/1", "stand": "CHAIN-STAND",
                  "positions": {l: {k: sized(rng, lo, hi) / 3600.0
@@ -93,7 +107,6 @@ def stand_truth(kind, rng, directory):
         path = os.path.join(directory, "stand.yaml")
         open(path, "w").write(text)
         return path
-    raise SystemExit("--stand %s: expected passport:LO-HI, kinematic:LO-HI or file:PATH" % kind)
 
 
 def step(cmd):
@@ -186,6 +199,8 @@ def main():
     args.dtgcal = os.path.abspath(args.dtgcal)
     models = args.model or ["free", "kinematic"]
     stands = args.stand or ["passport:100-400", "kinematic:100-400"]
+    for kind in stands:  # refuse a bad --stand before any chain runs
+        stand_kind(kind)
     work = tempfile.mkdtemp(prefix="dtg-chains-")
     gyro2 = gyro2_file(work)
     everything = {}
