@@ -196,7 +196,6 @@ ordered_json PassportReferenceJson(const PassportReference& p) {
 }
 
 ordered_json PriorCheckJson(const PriorCheck& c) {
-  static const char* const kAngle[3] = {"alpha", "beta", "gamma"};
   ordered_json j{{"chi2", c.chi2},
                  {"dof", c.dof},
                  {"p_value", c.p_value},
@@ -204,7 +203,7 @@ ordered_json PriorCheckJson(const PriorCheck& c) {
                  {"accepted", c.accepted}};
   ordered_json worst = ordered_json::array();
   for (const PriorCheck::Angle& a : c.worst)
-    worst.push_back({{"angle", std::string(kAngle[a.component]) + "[" + a.label + "]"},
+    worst.push_back({{"angle", std::string(kAngleTable[a.component].name) + "[" + a.label + "]"},
                      {"prior_arcsec", a.prior_rad / kArcsecToRad},
                      {"prior_sigma_arcsec", a.prior_sigma_rad / kArcsecToRad},
                      {"estimate_arcsec", a.estimate_rad / kArcsecToRad},
@@ -464,10 +463,9 @@ PriorCheck ReadPriorCheck(const Node& c) {
       const std::string name = w["angle"].String();  // alpha[1A]
       const std::size_t open = name.find('['), close = name.rfind(']');
       const std::string component = name.substr(0, open);
-      a.component = component == "alpha"   ? 0
-                    : component == "beta"  ? 1
-                    : component == "gamma" ? 2
-                                           : -1;
+      a.component = -1;
+      for (const ParameterInfo& info : kAngleTable)
+        if (component == info.name) a.component = info.index;
       if (open == std::string::npos || close != name.size() - 1 || a.component < 0)
         w["angle"].Fail("an angle such as alpha[1A]");
       a.label = name.substr(open + 1, close - open - 1);

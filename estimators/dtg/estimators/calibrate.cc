@@ -104,14 +104,13 @@ void RefusePriorConflict(const std::string& source, const GateOptions& gate,
   if (!result.prior_check) return;
   const PriorCheck& check = *result.prior_check;
   if (!check.conflict || check.accepted) return;
-  static const char* const kAngle[3] = {"alpha", "beta", "gamma"};
   std::string worst;
   for (const PriorCheck::Angle& a : check.worst)
     worst += fmt::format(
         "\n    {}[{}]: prior {:.4g} +- {:.4g} arcsec, estimate {:.4g} arcsec, "
         "normalised innovation {:+.3g}",
-        kAngle[a.component], a.label, a.prior_rad / kArcsecToRad, a.prior_sigma_rad / kArcsecToRad,
-        a.estimate_rad / kArcsecToRad, a.z);
+        kAngleTable[a.component].name, a.label, a.prior_rad / kArcsecToRad,
+        a.prior_sigma_rad / kArcsecToRad, a.estimate_rad / kArcsecToRad, a.z);
   std::string fits;
   if (check.fitting_level_sigma_rad)
     fits += fmt::format(" {} about {:.0f}", RequestField("level_prior_arcsec"),
