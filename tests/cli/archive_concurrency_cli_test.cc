@@ -4,8 +4,16 @@
 // left open while numbering a turn-on was refused at once ("database is locked") instead of
 // waiting for the other writer.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -57,6 +65,132 @@ TEST(ArchiveConcurrency, EightCertifiesAtOnceAllCompleteAndNothingIsMeasuredTwic
       ASSERT_EQ(m.size(), 1u) << s.name << " " << p.label << ": measured more than once";
       EXPECT_EQ(m[0].state, "complete");
     }
+  }
+  EXPECT_EQ(IntegrityCheck(db), "ok");
+}
+
+// A child process that takes the archive's write lock (BEGIN IMMEDIATE) and holds it until
+// killed, as another program writing the file would; returns its pid once it holds it.
+pid_t HoldTheWriteLock(const std::string& path) {
+  int ready[2];
+  if (pipe(ready) != 0) return -1;
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(ready[0]);
+    sqlite3* db = nullptr;
+    // The run commits every chunk of samples: wait for its short transactions like any writer.
+    if (sqlite3_open(path.c_str(), &db) != SQLITE_OK || sqlite3_busy_timeout(db, 5000) ||
+        sqlite3_exec(db, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr) != SQLITE_OK)
+      _exit(1);
+    const char byte = 1;
+    if (write(ready[1], &byte, 1) != 1) _exit(1);
+    for (;;) pause();
+  }
+  close(ready[1]);
+  char byte = 0;
+  const bool held = read(ready[0], &byte, 1) == 1;
+  close(ready[0]);
+  if (!held) waitpid(pid, nullptr, 0);
+  return held ? pid : -1;
+}
+
+// Two starts of four positions (phi 0, 90, 180, 270): each position has an opposite partner.
+constexpr const char* kShortPlan = R"(format: dtg-test-plan/1
+name: contention
+sample_rate_hz: 20
+dwell_s: 4
+settle_s: 2
+base_azimuths_deg: [0]
+repeats: 1
+starts:
+  - id: s1
+    positions:
+      - {label: 1A, theta_deg: 0, phi_deg: 0}
+      - {label: 1B, theta_deg: 0, phi_deg: 90}
+      - {label: 1C, theta_deg: 0, phi_deg: 180}
+      - {label: 1D, theta_deg: 0, phi_deg: 270}
+  - id: s2
+    positions:
+      - {label: 2A, theta_deg: 90, phi_deg: 0}
+      - {label: 2B, theta_deg: 90, phi_deg: 90}
+      - {label: 2C, theta_deg: 90, phi_deg: 180}
+      - {label: 2D, theta_deg: 90, phi_deg: 270}
+)";
+
+bool Opposite(const hw::PositionRecord& a, const hw::PositionRecord& b) {
+  return a.start_id == b.start_id && a.id != b.id && a.theta_deg == b.theta_deg &&
+         std::fmod(std::abs(a.phi_deg - b.phi_deg), 360.0) == 180.0;
+}
+
+// Another program holds the write lock for longer than the 10 s every writer waits: the run
+// stops with archive.busy (exit 4, a temporary condition) naming that program's process, and
+// the resume measures only what was not committed complete, plus, by the resume rule
+// (docs/cli.md, run), the complete opposite partner of a position measured again, which must
+// share its turn-on. Nothing else is measured twice; every position ends with one complete
+// measurement and the file passes SQLite's integrity check.
+TEST(ArchiveConcurrency, ALockHeldMidSessionStopsItAsBusyAndTheResumeRemeasuresNothingComplete) {
+  test::ScratchDir d;
+  const std::string db = d.File("a.db");
+  const std::string plan = d.File("plan.yaml");
+  std::ofstream(plan) << kShortPlan;
+  // About 6 device minutes at 50x: 7-8 s of wall time, so the lock lands mid-run.
+  test::CommandResult first;
+  std::thread run([&] {
+    first = test::RunDtgcal({"run", "--backend", "sim", "--plan", plan, "--archive", db,
+                             "--session", "c", "--seed", "5", "--time-scale", "50"});
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  const pid_t holder = HoldTheWriteLock(db);
+  run.join();
+  ASSERT_GT(holder, 0);
+
+  std::map<std::int64_t, std::int64_t> complete_before;  // position -> its measurement
+  std::vector<hw::PositionRecord> positions;
+  {
+    hw::Archive archive(db, hw::OpenMode::kReadOnly);
+    const std::int64_t session = archive.Sessions().at(0).id;
+    positions = archive.Positions(session);
+    for (const hw::PositionRecord& p : positions)
+      for (const hw::MeasurementRecord& m : archive.Measurements(p.id))
+        if (m.state == "complete") complete_before[p.id] = m.id;
+  }
+  kill(holder, SIGKILL);
+  waitpid(holder, nullptr, 0);
+
+  EXPECT_EQ(first.exit_code, 4) << first.err;
+  EXPECT_NE(first.err.find("[archive.busy]"), std::string::npos) << first.err;
+  EXPECT_NE(first.err.find("by process " + std::to_string(holder)), std::string::npos) << first.err;
+  ASSERT_GT(complete_before.size(), 0u) << "the lock came before any position was complete";
+  ASSERT_LT(complete_before.size(), positions.size()) << "the lock came after the run";
+
+  const test::CommandResult resume =
+      test::RunDtgcal({"run", "--resume", "c", "--archive", db, "--backend", "sim"});
+  ASSERT_EQ(resume.exit_code, 0) << resume.err;
+
+  hw::Archive archive(db, hw::OpenMode::kReadOnly);
+  std::set<std::int64_t> measured_in_resume;
+  for (const hw::PositionRecord& p : positions) {
+    int complete = 0;
+    for (const hw::MeasurementRecord& m : archive.Measurements(p.id)) {
+      if (m.state == "complete") {
+        ++complete;
+        if (!complete_before.count(p.id) || complete_before.at(p.id) != m.id)
+          measured_in_resume.insert(p.id);
+      }
+    }
+    EXPECT_EQ(complete, 1) << p.label;
+  }
+  for (const hw::PositionRecord& p : positions) {
+    if (!complete_before.count(p.id)) {
+      EXPECT_TRUE(measured_in_resume.count(p.id)) << p.label << " was never measured";
+      continue;
+    }
+    if (!measured_in_resume.count(p.id)) continue;
+    // Measured again although complete: only as the partner of one that was not complete.
+    bool partner_incomplete = false;
+    for (const hw::PositionRecord& q : positions)
+      if (Opposite(p, q) && !complete_before.count(q.id)) partner_incomplete = true;
+    EXPECT_TRUE(partner_incomplete) << p.label << " was complete and measured again";
   }
   EXPECT_EQ(IntegrityCheck(db), "ok");
 }

@@ -7,10 +7,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <fstream>
+#include <thread>
 
 #include "dtg/error.h"
 #include "dtg/hw/archive/archive.h"
+#include "dtg/hw/archive/integrity_memo.h"
 #include "dtg/hw/archive/sqlite_db.h"
 #include "fake_rig.h"
 #include "support/test_support.h"
@@ -123,6 +126,39 @@ TEST(ArchiveReadOnly, AWriterRefusesADamagedArchiveAndLeavesIt) {
     EXPECT_NE(std::string(e.what()).find(".recover"), std::string::npos) << e.what();
   }
   EXPECT_EQ(ReadFile(path), bytes);
+}
+
+// A writer checks once per process (`run` then `certify` open the file twice): the second open
+// of an untouched file skips the check, but a file changed since this process closed it, here
+// zeroed pages of the same size, is checked again and refused.
+TEST(ArchiveReadOnly, AFileDamagedAfterThisProcessCheckedItIsCheckedAgain) {
+  test::ScratchDir dir;
+  const std::string path = dir.File("a.db");
+  {
+    Archive archive(path, OpenMode::kCreate);
+    SqliteDb raw(path, OpenMode::kReadWrite);
+    raw.Exec(
+        "CREATE TABLE filler (x TEXT); WITH RECURSIVE n(i) AS (SELECT 1 UNION ALL SELECT i + 1 "
+        "FROM n WHERE i < 2000) INSERT INTO filler SELECT hex(randomblob(100)) FROM n;");
+    raw.Exec("PRAGMA wal_checkpoint(TRUNCATE)");
+  }
+  EXPECT_NO_THROW(Archive(path, OpenMode::kReadWrite));  // checked, and left as it was
+  EXPECT_TRUE(KnownUndamaged(path));
+  EXPECT_NO_THROW(Archive(path, OpenMode::kReadWrite));  // not checked again
+  // File times come from the kernel's coarse clock (a few ms): a change within one tick of the
+  // close could keep the time. Another program's damage comes later than that.
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::string bytes = ReadFile(path);
+  ASSERT_GT(bytes.size(), 40u * 4096u);
+  std::fill(bytes.begin() + 20 * 4096, bytes.begin() + 22 * 4096, '\0');
+  { std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes; }
+  EXPECT_FALSE(KnownUndamaged(path));
+  try {
+    Archive archive(path, OpenMode::kReadWrite);
+    ADD_FAILURE() << "a file damaged since the last check was opened for writing";
+  } catch (const dtg::Error& e) {
+    EXPECT_EQ(e.id(), "archive.damaged");
+  }
 }
 
 TEST(ArchiveReadOnly, ReadersDoNotConvertOurArchiveWritersDo) {

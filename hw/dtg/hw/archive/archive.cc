@@ -5,6 +5,7 @@
 #include <ctime>
 
 #include "dtg/error.h"
+#include "dtg/hw/archive/integrity_memo.h"
 
 namespace dtg::hw {
 
@@ -171,12 +172,13 @@ Archive::Archive(const std::string& path, OpenMode mode) : db_(path, mode) {
       }
       if (mode != OpenMode::kReadOnly) {
         // A writer never appends to a damaged file: it would bury good data under new pages.
-        {
+        if (!KnownUndamaged(path)) {
           SqliteStatement check(db_, "PRAGMA quick_check(1)");
           if (check.Step() && check.Text(0) != "ok")
             ThrowBadInput("archive.damaged",
                           DamagedArchiveMessage(path + ": quick_check: " + check.Text(0)));
         }
+        undamaged_.Arm(path);
         db_.EnableWal();
         db_.Exec(kOwnerTable);
         db_.Exec(kPassportTable);

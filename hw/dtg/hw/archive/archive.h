@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "dtg/hw/archive/integrity_memo.h"
 #include "dtg/hw/archive/process_identity.h"
 #include "dtg/hw/archive/sqlite_db.h"
 #include "dtg/hw/gyro_electronics.h"
@@ -169,6 +170,7 @@ class Archive {
   std::int64_t EnsureSerial(const std::string& table, const std::string& serial);
   void WriteOwner(std::int64_t session_id, const ProcessIdentity& owner);
   SessionRecord Resolved(SessionRecord session);  // state of an orphaned session: interrupted
+  UndamagedMark undamaged_;  // before db_: destroyed after the connection closed
   SqliteDb db_;
   bool has_owner_table_ = false;  // false in a version 1 archive read before any write
   bool has_passport_table_ = false;

@@ -3,8 +3,10 @@
 #include <sqlite3.h>
 
 #include <cctype>
+#include <optional>
 
 #include "dtg/error.h"
+#include "dtg/hw/archive/lock_holder.h"
 #include "dtg/hw/hw_error.h"
 
 namespace dtg::hw {
@@ -18,7 +20,15 @@ constexpr int kBusyTimeout_ms = 10000;
 // names it as not an archive) and other bad input; a full disk or an I/O error is the machine's
 // failure, not the input's: exit 4, like the stand's, and the session stays resumable once
 // there is room (tests/faults/campaign.py, disk-full).
-[[noreturn]] void ThrowSqlite(int code, const std::string& message) {
+// Who holds the lock, when the kernel can tell: " by process 1234 (dtgcal certify ...)".
+std::string HolderText(const std::string& db_path) {
+  const std::optional<LockHolder> holder = WriteLockHolder(db_path);
+  if (!holder) return "";
+  return " by process " + std::to_string(holder->pid) +
+         (holder->command.empty() ? "" : " (" + holder->command + ")");
+}
+
+[[noreturn]] void ThrowSqlite(int code, const std::string& db_path, const std::string& message) {
   switch (code & 0xff) {
     case SQLITE_NOTADB:
       ThrowBadInput("archive.not-sqlite", message);
@@ -30,12 +40,19 @@ constexpr int kBusyTimeout_ms = 10000;
       ThrowHardware("archive.io", message);
     case SQLITE_BUSY:
     case SQLITE_LOCKED:
-      // A temporary condition, not bad input: after the busy timeout, say so and how to go on.
-      ThrowHardware("archive.busy", message +
-                                        " (another process held the archive's write lock for "
-                                        "more than " +
+      // A temporary condition, not bad input: after the busy timeout, say so, who, and how to
+      // go on.
+      ThrowHardware("archive.busy", message + " (the archive's write lock was held" +
+                                        HolderText(db_path) + " for more than " +
                                         std::to_string(kBusyTimeout_ms / 1000) +
-                                        " s; resume the session when it is done)");
+                                        " s; try again, or resume the session, when it is done)");
+    case SQLITE_ERROR:
+      // A statement of this version's schema that the file cannot run ("no such table",
+      // "no such column"): the file passed the version check, so its tables were changed since.
+      ThrowBadInput("archive.sqlite",
+                    message +
+                        " (the archive's tables are not those dtgcal made: altered by "
+                        "another program? Keep the file aside and use a backup)");
     default:
       ThrowBadInput("archive.sqlite", message);
   }
@@ -114,7 +131,8 @@ void SqliteDb::EnableWal() {
 SqliteDb::~SqliteDb() { Close(); }
 
 void SqliteDb::Fail(const std::string& what) const {
-  ThrowSqlite(sqlite3_extended_errcode(db_), path_ + ": " + what + ": " + sqlite3_errmsg(db_));
+  ThrowSqlite(sqlite3_extended_errcode(db_), path_,
+              path_ + ": " + what + ": " + sqlite3_errmsg(db_));
 }
 
 void SqliteDb::Exec(const std::string& sql) {
@@ -123,7 +141,7 @@ void SqliteDb::Exec(const std::string& sql) {
   if (rc != SQLITE_OK) {
     const std::string message = error ? error : "unknown error";
     sqlite3_free(error);
-    ThrowSqlite(rc, path_ + ": " + message);
+    ThrowSqlite(rc, path_, path_ + ": " + message);
   }
 }
 
@@ -132,32 +150,35 @@ int SqliteDb::Changes() const { return sqlite3_changes(db_); }
 
 SqliteStatement::SqliteStatement(SqliteDb& db, const std::string& sql) : db_(db) {
   if (sqlite3_prepare_v2(db.handle(), sql.c_str(), -1, &stmt_, nullptr) != SQLITE_OK)
-    db.Fail("cannot prepare '" + sql.substr(0, 60) + "'");
+    db.Fail("a query of the archive cannot be run");
 }
 
 SqliteStatement::~SqliteStatement() { sqlite3_finalize(stmt_); }
 
 SqliteStatement& SqliteStatement::Bind(int index, std::int64_t value) {
-  if (sqlite3_bind_int64(stmt_, index, value) != SQLITE_OK) db_.Fail("bind");
+  if (sqlite3_bind_int64(stmt_, index, value) != SQLITE_OK)
+    db_.Fail("a value cannot be given to a query of the archive");
   return *this;
 }
 SqliteStatement& SqliteStatement::Bind(int index, double value) {
-  if (sqlite3_bind_double(stmt_, index, value) != SQLITE_OK) db_.Fail("bind");
+  if (sqlite3_bind_double(stmt_, index, value) != SQLITE_OK)
+    db_.Fail("a value cannot be given to a query of the archive");
   return *this;
 }
 SqliteStatement& SqliteStatement::Bind(int index, const std::string& value) {
   if (sqlite3_bind_text(stmt_, index, value.data(), static_cast<int>(value.size()),
                         SQLITE_TRANSIENT) != SQLITE_OK)
-    db_.Fail("bind");
+    db_.Fail("a value cannot be given to a query of the archive");
   return *this;
 }
 SqliteStatement& SqliteStatement::BindBlob(int index, const void* data, std::size_t bytes) {
   if (sqlite3_bind_blob64(stmt_, index, data, bytes, SQLITE_TRANSIENT) != SQLITE_OK)
-    db_.Fail("bind");
+    db_.Fail("a value cannot be given to a query of the archive");
   return *this;
 }
 SqliteStatement& SqliteStatement::BindNull(int index) {
-  if (sqlite3_bind_null(stmt_, index) != SQLITE_OK) db_.Fail("bind");
+  if (sqlite3_bind_null(stmt_, index) != SQLITE_OK)
+    db_.Fail("a value cannot be given to a query of the archive");
   return *this;
 }
 
@@ -165,7 +186,7 @@ bool SqliteStatement::Step() {
   const int rc = sqlite3_step(stmt_);
   if (rc == SQLITE_ROW) return true;
   if (rc == SQLITE_DONE) return false;
-  db_.Fail("step");
+  db_.Fail("a query of the archive failed");
 }
 
 void SqliteStatement::Run() {

@@ -181,6 +181,10 @@ SequencerReport Sequencer::Run() {
   } catch (const dtg::Error& e) {
     // Safe first, then the record: a fault must never leave the loop closed.
     guard_.TryMakeSafe();
+    // The archive was busy for the whole wait: recording the fault would wait as long again. The
+    // session's owner is this process, so once it exits the session reads interrupted, and the
+    // resume aborts the open measurement itself.
+    if (e.id() == "archive.busy") throw;
     try {
       LogEvent("fault", std::string(e.what()) + " [" + e.id() + "]");
       archive_.AbortOpenMeasurements(session_id_);
