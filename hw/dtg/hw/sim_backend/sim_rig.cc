@@ -1,5 +1,6 @@
 #include "dtg/hw/sim_backend/sim_rig.h"
 
+#include <algorithm>
 #include <cmath>
 #include <thread>
 
@@ -190,7 +191,7 @@ void SimRig::Move(StandAxis axis, int index) {
   }
   world_->CommandMove(axis, index);
   const double deadline_s = world_->Time_s() + options_.move_timeout_s;
-  const double poll_s = 0.1;
+  const double poll_s = PollInterval_s();
   while (world_->Motor(axis) != MotorState::kIdle) {
     if (world_->Time_s() > deadline_s)
       ThrowHardware("hw.move-timeout", std::string("the ") + AxisName(axis) +
@@ -215,8 +216,14 @@ void SimRig::WaitSpunUp() {
     if (world_->Time_s() > deadline_s)
       ThrowHardware("hw.spin-up-timeout", "the rotor did not spin up within " +
                                               std::to_string(options_.spin_up_timeout_s) + " s");
-    AdvanceTo(world_->Time_s() + 0.1);
+    AdvanceTo(world_->Time_s() + PollInterval_s());
   }
+}
+
+double SimRig::PollInterval_s() const {
+  // At least one sample period: AdvanceTo moves the device by whole samples, so a shorter step
+  // at a slow rate (5 Hz and below) would never move it and the wait would never end.
+  return std::max(0.1, 1.0 / options_.sample_rate_hz);
 }
 
 void SimRig::SetLoop(bool closed) {

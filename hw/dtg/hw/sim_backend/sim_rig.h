@@ -95,6 +95,8 @@ class SimRig : public Rig, private Stand, private GyroElectronics {
 
   void CatchUp();
   // Advances device time to t_s (sleeping first with a finite time scale).
+  // How far a wait for the motors or the rotor advances the device per look.
+  double PollInterval_s() const;
   void AdvanceTo(double t_s);
   void StepOnce();
   std::size_t BufferCapacity() const;  // samples
