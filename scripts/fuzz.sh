@@ -28,7 +28,7 @@ while [ $# -gt 0 ]; do
   shift
 done
 ALL=(measurements_csv passport_json plan_yaml gyro_yaml study_yaml site_yaml samples_csv
-     gyro_spec_yaml protocol_command protocol_reply session_metadata)
+     gyro_spec_yaml protocol_command protocol_reply session_metadata archive_file)
 [ ${#targets[@]} -eq 0 ] && targets=("${ALL[@]}")
 
 BUILD_DIR=${BUILD_DIR:-build-fuzz}
@@ -41,6 +41,7 @@ max_len() {
   case "$1" in
     protocol_command|protocol_reply) echo 1024 ;;
     session_metadata|site_yaml|passport_json) echo 2048 ;;
+    archive_file) echo 131072 ;;  # the seeds are small archives of ~100 KB
     *) echo 4096 ;;
   esac
 }
@@ -48,6 +49,7 @@ max_len() {
 timeout_s() {
   case "$1" in
     protocol_command) echo 60 ;;
+    archive_file) echo 10 ;;
     *) echo 5 ;;
   esac
 }
@@ -57,6 +59,7 @@ dict() {
     passport_json|session_metadata) echo tests/fuzz/dict/json.dict ;;
     protocol_command) echo tests/fuzz/dict/protocol_command.dict ;;
     protocol_reply) echo tests/fuzz/dict/protocol_reply.dict ;;
+    archive_file) echo tests/fuzz/dict/sqlite.dict ;;
     *) echo tests/fuzz/dict/yaml.dict ;;
   esac
 }

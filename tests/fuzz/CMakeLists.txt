@@ -3,7 +3,7 @@
 # in every other build, the GoogleTest that replays tests/fuzz/regressions/ and corpus/ through the
 # same parse functions.
 set(DTG_FUZZ_TARGETS measurements_csv passport_json plan_yaml gyro_yaml study_yaml site_yaml
-    samples_csv protocol_command protocol_reply session_metadata gyro_spec_yaml)
+    samples_csv protocol_command protocol_reply session_metadata gyro_spec_yaml archive_file)
 
 add_library(dtg_fuzz_targets STATIC fuzz_targets.cc)
 target_include_directories(dtg_fuzz_targets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,5 +1,9 @@
 #include "fuzz_targets.h"
 
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -9,6 +13,7 @@
 #include "dtg/app/gyro_spec.h"
 #include "dtg/app/session_site.h"
 #include "dtg/error.h"
+#include "dtg/hw/archive/archive.h"
 #include "dtg/hw/protocol/codec.h"
 #include "dtg/hw/protocol/device_firmware.h"
 #include "dtg/hw/sim_backend/sim_backend.h"
@@ -124,6 +129,30 @@ void SessionMetadata(const std::string& in) {
   }
 }
 
+// An archive file as found on disk, damaged or foreign in any way: every reader's query, then a
+// writer's open (the damage check), must end in dtg::Error, never a crash or another exception.
+// The bytes go to one file per process (SQLite reads files, not memory), with no WAL beside it.
+void ArchiveFile(const std::string& in) {
+  static const std::string path =
+      (std::getenv("TMPDIR") ? std::string(std::getenv("TMPDIR")) : std::string("/tmp")) +
+      "/dtg-fuzz-archive-" + std::to_string(getpid()) + ".db";
+  for (const char* suffix : {"", "-wal", "-shm", "-journal"}) std::remove((path + suffix).c_str());
+  { std::ofstream(path, std::ios::binary) << in; }
+  {
+    hw::Archive reader(path, hw::OpenMode::kReadOnly);
+    for (const hw::SessionRecord& s : reader.Sessions()) {
+      reader.Events(s.id);
+      reader.Results(s.id);
+      reader.Owner(s.id);
+      for (const hw::PositionRecord& p : reader.Positions(s.id))
+        for (const hw::MeasurementRecord& m : reader.Measurements(p.id)) reader.Samples(m.id);
+    }
+    reader.Passports("");
+  }
+  hw::Archive writer(path, hw::OpenMode::kReadWrite);
+  writer.Sessions();
+}
+
 }  // namespace
 
 const std::vector<FuzzTarget>& FuzzTargets() {
@@ -139,6 +168,7 @@ const std::vector<FuzzTarget>& FuzzTargets() {
       {"protocol_reply", &ProtocolReply},
       {"session_metadata", &SessionMetadata},
       {"gyro_spec_yaml", &GyroSpecYaml},
+      {"archive_file", &ArchiveFile},
   };
   return targets;
 }
