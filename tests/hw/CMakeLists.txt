@@ -15,3 +15,5 @@ if(NOT DTG_TSAN)
   dtg_add_test(hw_session_owner_test SOURCES session_owner_test.cc LIBS dtg_hw)
   dtg_add_test(hw_emulator_hardening_test SOURCES emulator_hardening_test.cc LIBS dtg_hw)
 endif()
+# The emulator's sessions and DATA:FETCH? contract, server in-process (issue 29, item 8).
+dtg_add_test(hw_emulator_session_test SOURCES emulator_session_test.cc LIBS dtg_hw)

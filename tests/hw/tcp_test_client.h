@@ -33,6 +33,8 @@ class TcpTestClient {
     if (fd_ >= 0) close(fd_);
     fd_ = -1;
   }
+  // Shuts down the sending side only (a FIN; replies can still be read), as `printf ... | nc`.
+  void ShutdownSending() { shutdown(fd_, SHUT_WR); }
   // Sends all bytes; false when the peer closed.
   bool Send(const std::string& bytes) {
     std::size_t sent = 0;

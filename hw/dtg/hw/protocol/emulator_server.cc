@@ -10,6 +10,7 @@
 #include <chrono>
 #include <deque>
 #include <thread>
+#include <utility>
 
 #include "dtg/error.h"
 #include "dtg/hw/hw_error.h"
@@ -38,6 +39,9 @@ struct EmulatorServer::Impl {
   asio::io_context io;
   std::unique_ptr<tcp::acceptor> acceptor;
   std::shared_ptr<Client> active;  // the client that drives the stand
+  // A client that connected after `active` had hung up (its end of stream received, not yet
+  // read): it is served as soon as `active`'s last replies are written and its session ends.
+  std::shared_ptr<Client> next;
   int pty_master = -1;
   int pty_slave = -1;  // kept open so the master never sees a hang-up between clients
   std::chrono::steady_clock::time_point drop_until{};
@@ -65,6 +69,15 @@ namespace {
 [[noreturn]] void BadAddress(const std::string& address, const std::string& why) {
   ThrowBadField("emulator.address", RequestField("address") + " '" + address + "'" + why,
                 {"address", address, "127.0.0.1:PORT", "", {}});
+}
+
+// True when the peer of `socket` has closed or shut down its sending side (its FIN or a reset
+// has arrived), whether or not this server has read up to it yet. On loopback a client's close()
+// delivers its FIN before its next connect() can complete, so a client that closed and
+// reconnected is always seen as gone here.
+bool PeerHungUp(tcp::socket& socket) {
+  pollfd p{socket.native_handle(), POLLRDHUP, 0};
+  return poll(&p, 1, 0) > 0 && (p.revents & (POLLRDHUP | POLLHUP | POLLERR)) != 0;
 }
 
 }  // namespace
@@ -165,19 +178,33 @@ void EmulatorServer::AcceptNext() {
       return;
     }
     auto client = std::make_shared<Client>(impl_->io, std::move(socket));
+    // A waiting client that has itself gone meanwhile gives up its place.
+    if (impl_->next && PeerHungUp(impl_->next->socket)) {
+      const std::shared_ptr<Client> gone = impl_->next;  // Close resets impl_->next
+      Close(gone);
+    }
     if (std::chrono::steady_clock::now() < impl_->drop_until) {
       Close(client);  // link down: refuse
-    } else if (impl_->active && impl_->active->open) {
-      Refuse(client);
+    } else if (!impl_->active) {
+      Activate(client);
+    } else if (!impl_->next && PeerHungUp(impl_->active->socket)) {
+      // The session's client has hung up, but its end of stream (and maybe some commands before
+      // it) is still to be read: the busy reply is for a client that is still connected, so this
+      // one waits until that session is released (Close) instead.
+      impl_->next = client;
     } else {
-      asio::error_code ignored;
-      client->socket.set_option(tcp::no_delay(true), ignored);
-      impl_->active = client;
-      ArmIdle(client);
-      ReadMore(client);
+      Refuse(client);
     }
     AcceptNext();
   });
+}
+
+void EmulatorServer::Activate(const std::shared_ptr<Client>& client) {
+  asio::error_code ignored;
+  client->socket.set_option(tcp::no_delay(true), ignored);
+  impl_->active = client;
+  ArmIdle(client);
+  ReadMore(client);
 }
 
 void EmulatorServer::Refuse(std::shared_ptr<Client> client) {
@@ -231,7 +258,10 @@ void EmulatorServer::Close(const std::shared_ptr<Client>& client) {
   client->idle.cancel();
   client->socket.shutdown(tcp::socket::shutdown_both, ignored);
   client->socket.close(ignored);
-  if (impl_->active == client) impl_->active.reset();
+  if (impl_->next == client) impl_->next.reset();
+  if (impl_->active != client) return;
+  impl_->active.reset();
+  if (impl_->next) Activate(std::exchange(impl_->next, nullptr));
 }
 
 void EmulatorServer::ServePty() {

@@ -8,6 +8,8 @@
 // client that sends nothing and reads nothing for the idle timeout is dropped, so a dead or idle
 // host cannot block the stand; a command line longer than kMaxCommandLine is answered with -223
 // and discarded (line_assembler.h), so memory stays bounded whatever a client sends.
+// Issue 29: a client that connects after the previous one hung up is not a second client: it
+// waits until that session's last replies are written and is served then, never told busy.
 #pragma once
 
 #include <memory>
@@ -49,6 +51,7 @@ class EmulatorServer {
 
   struct Client;
   void AcceptNext();
+  void Activate(const std::shared_ptr<Client>& client);  // the client that drives the stand now
   void Refuse(std::shared_ptr<Client> client);
   void ArmIdle(const std::shared_ptr<Client>& client);
   void ReadMore(const std::shared_ptr<Client>& client);
