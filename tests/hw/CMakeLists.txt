@@ -17,3 +17,4 @@ if(NOT DTG_TSAN)
 endif()
 # The emulator's sessions and DATA:FETCH? contract, server in-process (issue 29, item 8).
 dtg_add_test(hw_emulator_session_test SOURCES emulator_session_test.cc LIBS dtg_hw)
+dtg_add_test(hw_fetch_contract_test SOURCES fetch_contract_test.cc LIBS dtg_hw)

@@ -193,11 +193,38 @@ std::optional<std::string> DeviceFirmware::DataCommand(const std::string& header
     // simulate) everything up to it before replying: at most one MAX ahead.
     if (static_cast<std::uint64_t>(*first) > rig_.NextSeq() + 100000)
       return Error(-222, "Data out of range; DATA:FETCH? FIRST beyond NEXT + 100000");
-    return FrameBlock(EncodeSamples(rig_.Read(static_cast<std::uint64_t>(*first),
-                                              static_cast<std::size_t>(*min_count),
-                                              static_cast<std::size_t>(*max_count))));
+    return Fetch(static_cast<std::uint64_t>(*first), static_cast<std::size_t>(*min_count),
+                 static_cast<std::size_t>(*max_count));
   }
   return std::nullopt;
+}
+
+// DATA:FETCH?'s contract (docs/protocol.md): a block holds FIRST, FIRST+1, ... without a gap, at
+// least MIN and at most MAX records, or the reply is an error that says why not. Refused before
+// anything is produced or discarded: a MIN the buffer can never hold at once (the device would
+// overwrite FIRST while waiting for the last), and a FIRST the buffer no longer holds.
+std::string DeviceFirmware::Fetch(std::uint64_t first, std::size_t min_count,
+                                  std::size_t max_count) {
+  const std::size_t capacity = rig_.BufferCapacity();
+  if (min_count > capacity)
+    return Error(-222, "Data out of range; DATA:FETCH? MIN above the buffer of " +
+                           std::to_string(capacity) + " samples");
+  const std::uint64_t oldest = rig_.OldestHeldSeq();
+  if (first < oldest) return Stale(first, oldest);
+  const std::vector<CurrentSample> samples = rig_.Read(first, min_count, max_count);
+  // The buffer may have moved on while the device waited for MIN (a host asking for the oldest
+  // sample held): still a gap, said as one.
+  if (!samples.empty() && samples.front().seq != first) return Stale(first, samples.front().seq);
+  if (samples.size() < min_count)
+    return Error(-240, "Hardware error; " + std::to_string(samples.size()) + " samples of MIN " +
+                           std::to_string(min_count) + " produced");
+  return FrameBlock(EncodeSamples(samples));
+}
+
+std::string DeviceFirmware::Stale(std::uint64_t first, std::uint64_t oldest) {
+  return Error(-230, "Data corrupt or stale; samples " + std::to_string(first) + ".." +
+                         std::to_string(oldest - 1) + " no longer held, oldest held " +
+                         std::to_string(oldest));
 }
 
 std::string DeviceFirmware::Handle(const std::string& raw) {

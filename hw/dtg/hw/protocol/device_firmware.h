@@ -8,6 +8,7 @@
 // drive is on or the loop closed.
 #pragma once
 
+#include <cstdint>
 #include <deque>
 #include <functional>
 #include <optional>
@@ -43,6 +44,9 @@ class DeviceFirmware {
                                          const std::vector<std::string>& args);
   std::optional<std::string> DataCommand(const std::string& header,
                                          const std::vector<std::string>& args);
+  // DATA:FETCH? once its arguments are checked; the -230 reply for samples first..oldest-1 lost.
+  std::string Fetch(std::uint64_t first, std::size_t min_count, std::size_t max_count);
+  std::string Stale(std::uint64_t first, std::uint64_t oldest);
 
   SimRig& rig_;
   bool base_command_;

@@ -20,6 +20,11 @@ using Clock = std::chrono::steady_clock;
 
 using protocol::ReplyFields;
 
+// Why samples are lost, for hw.samples-lost: the exit-4 error leaves the session resumable, and
+// the resume measures the incomplete position again.
+constexpr const char* kFellBehind =
+    ": the device's sample buffer moved past them because the host fell behind";
+
 class ProtocolRig : public Rig, private Stand, private GyroElectronics {
  public:
   explicit ProtocolRig(const ProtocolRigOptions& o) : o_(o) {
@@ -83,6 +88,13 @@ class ProtocolRig : public Rig, private Stand, private GyroElectronics {
       if (samples.size() < min_count)
         ThrowHardware("hw.samples-short", "the device returned " + std::to_string(samples.size()) +
                                               " samples, " + std::to_string(min_count) + " due");
+      // The block starts at FIRST and has no gap (docs/protocol.md, DATA:FETCH?): a device that
+      // sends what it has from a later seq instead of -230 loses samples all the same.
+      for (std::size_t i = 0; i < samples.size(); ++i)
+        if (samples[i].seq != first_seq + i)
+          ThrowHardware("hw.samples-lost",
+                        "the device returned seq " + std::to_string(samples[i].seq) + " where " +
+                            std::to_string(first_seq + i) + " was due" + kFellBehind);
       return samples;
     });
   }
@@ -164,13 +176,17 @@ class ProtocolRig : public Rig, private Stand, private GyroElectronics {
   }
 
   // One exchange, no retry: send, read one reply; device errors become hw.device-error, or
-  // hw.device-undefined-header (-113) when the device does not know the command.
+  // hw.device-undefined-header (-113) when the device does not know the command, or
+  // hw.samples-lost (-230) when it no longer holds the samples asked for.
   std::string Exchange(const std::string& command, double timeout_s, bool block) {
     link_->Write(command + "\n", o_.reply_timeout_s);
     bool is_block = false;
     const std::string reply = link_->ReadReply(timeout_s, &is_block);
     if (!is_block && reply == protocol::kBusyPayload)
       ThrowHardware("link.busy", link_->Name() + " serves another client");
+    if (!is_block && reply.rfind("ERR -230,", 0) == 0)  // DATA:FETCH?: FIRST no longer held
+      ThrowHardware("hw.samples-lost",
+                    "the device refused '" + command + "': " + reply.substr(4) + kFellBehind);
     if (!is_block && reply.rfind("ERR ", 0) == 0)
       ThrowHardware(
           reply.rfind("ERR -113,", 0) == 0 ? "hw.device-undefined-header" : "hw.device-error",

@@ -148,6 +148,11 @@ std::uint64_t SimRig::NextSeq() {
   return next_seq_;
 }
 
+std::uint64_t SimRig::OldestHeldSeq() {
+  CatchUp();
+  return buffer_.empty() ? next_seq_ : buffer_.front().seq;
+}
+
 std::vector<CurrentSample> SimRig::Read(std::uint64_t first_seq, std::size_t min_count,
                                         std::size_t max_count) {
   CatchUp();

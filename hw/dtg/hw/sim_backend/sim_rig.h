@@ -75,6 +75,10 @@ class SimRig : public Rig, private Stand, private GyroElectronics {
                                   std::size_t max_count) override;
   std::uint64_t NextSeq() override;
   double SampleRate_hz() override { return options_.sample_rate_hz; }
+  // The device's buffer as the emulator's DATA:FETCH? states it (docs/protocol.md): how many
+  // samples it holds at most, and the seq of the oldest one it still holds (NextSeq() when none).
+  std::size_t BufferCapacity() const;
+  std::uint64_t OldestHeldSeq();
 
   // The emulator's firmware serves commands through these. Like a real controller's interlock,
   // the device itself refuses an xi move with the drive on or the loop closed (dtg::Error,
@@ -97,7 +101,6 @@ class SimRig : public Rig, private Stand, private GyroElectronics {
   // Advances device time to t_s (sleeping first with a finite time scale).
   void AdvanceTo(double t_s);
   void StepOnce();
-  std::size_t BufferCapacity() const;  // samples
 
   std::unique_ptr<SimWorld> world_;
   std::string gyro_serial_;
