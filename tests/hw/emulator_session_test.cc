@@ -96,5 +96,24 @@ TEST(EmulatorSession, AHalfClosedClientGetsItsRepliesAndTheNextOneIsServedAfter)
   EXPECT_TRUE(IsIdentity(second.ReadLine(10)));
 }
 
+// A session held open by replies its half-closed client has not read yet (32 MB of sample
+// blocks, more than the sockets buffer): a client that connects meanwhile waits for it, and if
+// that one leaves without a command, the next one takes its place instead of hearing busy.
+TEST(EmulatorSession, AWaitingClientThatLeavesGivesUpItsPlace) {
+  const std::string address = StartServer();
+  TcpTestClient first(address);
+  ASSERT_TRUE(first.Send("*IDN?\n"));
+  ASSERT_TRUE(IsIdentity(first.ReadLine(10)));
+  std::string fetches;
+  for (int i = 0; i < 1000; ++i) fetches += "DATA:FETCH? 0,1000,1000\n";  // 32 kB each
+  ASSERT_TRUE(first.Send(fetches));
+  first.ShutdownSending();
+  { TcpTestClient left(address); }  // connects, waits, leaves without a command
+  TcpTestClient next(address);
+  ASSERT_TRUE(next.Send("*IDN?\n"));
+  while (!first.eof()) first.ReadLine(10);  // the first session's replies, to the end
+  EXPECT_TRUE(IsIdentity(next.ReadLine(10)));
+}
+
 }  // namespace
 }  // namespace dtg::hw

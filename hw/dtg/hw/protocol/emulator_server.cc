@@ -178,8 +178,11 @@ void EmulatorServer::AcceptNext() {
       return;
     }
     auto client = std::make_shared<Client>(impl_->io, std::move(socket));
-    // A waiting client that has itself gone meanwhile gives up its place.
-    if (impl_->next && PeerHungUp(impl_->next->socket)) {
+    // A waiting client that has left meanwhile without a command gives up its place (one that
+    // sent commands before hanging up is still owed their replies: it keeps it).
+    asio::error_code unread_ec;
+    if (impl_->next && PeerHungUp(impl_->next->socket) &&
+        impl_->next->socket.available(unread_ec) == 0) {
       const std::shared_ptr<Client> gone = impl_->next;  // Close resets impl_->next
       Close(gone);
     }
