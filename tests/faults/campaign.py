@@ -4,13 +4,20 @@ built dtgcal for minutes.
 
 Each session runs a short plan with one random fault (sim faults: wrong position code, stuck
 motor, rotor at its stop; emulator faults: link drops, garbled replies; kill -9 of the client,
-SIGINT, SIGTERM at random moments; a full disk, via a small tmpfs when run as root), then resumes
-it until it is complete, and checks the archive from outside with Python's own sqlite3 (opened
+SIGINT, SIGTERM at random moments; a full disk, via a small tmpfs when run as root; another
+program holding the archive's write lock for 3-25 s mid-run; a second writer, a `certify` on the
+same archive at once; pages of the archive zeroed after the run), then resumes it until it is
+complete, and checks the archive from outside with Python's own sqlite3 (opened
 read-only): every planned sample stored exactly once (lost = gaps and missing samples,
 duplicated = overlaps and extra samples), PRAGMA integrity_check, the gyro left safe after every
 stop that was not a kill (read back over the protocol), no firmware interlock refusal (-221, the
 host tried to turn the frame with the drive on or the loop closed) and no exit status outside
-0, 2, 4, 130. The fault and its moment come from --seed and the session number, so a session's
+0, 2, 4, 130. Also counted: complete positions measured again without cause (a complete
+measurement superseded although its opposite partner had its own complete measurement in the
+same turn-on: the resume rule re-measures a complete position only with a partner that must share
+its turn-on), archive.busy stops that do not name the holder's process, and damaged archives a
+writer did not refuse (SQLite's own integrity_check fails, yet the writer ran or changed the
+file). The fault and its moment come from --seed and the session number, so a session's
 fault is reproducible; the moment a signal lands in the run is wall-clock timing.
 
   tests/faults/campaign.py --dtgcal build/dtgcal --sessions 200 --seed 1 --out /tmp/campaign.md
@@ -27,6 +34,7 @@ import sqlite3
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 
 # The seed's eight positions (data/plans/eight-position.yaml) with short dwell and settle.
@@ -48,7 +56,7 @@ starts:
 # Weighted scenario list: (name, weight). Disk-full only as root (it mounts a tmpfs).
 SCENARIOS = [("kill-9", 4), ("sigint", 2), ("sigterm", 2), ("wrong-code", 1), ("stuck", 1),
              ("rotor-stop", 1), ("link-drop", 2), ("garble", 2), ("emulator-kill-9", 2),
-             ("disk-full", 1)]
+             ("disk-full", 1), ("lock-held", 2), ("second-writer", 2), ("damaged", 2)]
 ALLOWED_EXITS = {0, 2, 4, 130}
 MAX_RESUMES = 6
 
@@ -208,6 +216,78 @@ def mount_tmpfs(path, size):
                           capture_output=True).returncode == 0
 
 
+def hold_write_lock(db, after_s, for_s, held):
+    """Another program's write transaction: waits for the archive to exist, then holds
+    BEGIN IMMEDIATE for `for_s` seconds. Sets held["t"] when the lock is taken."""
+    deadline = time.monotonic() + after_s + 10
+    time.sleep(after_s)
+    while not os.path.exists(db) and time.monotonic() < deadline:
+        time.sleep(0.02)
+    try:
+        # mode=rw: never create the file; a wait for the run's own short transactions.
+        con = sqlite3.connect("file:%s?mode=rw" % db, uri=True, timeout=8,
+                              isolation_level=None)
+        con.execute("BEGIN IMMEDIATE")
+        held["t"] = time.monotonic()
+        time.sleep(for_s)
+        con.execute("ROLLBACK")
+        con.close()
+    except sqlite3.Error as e:
+        held["error"] = str(e)
+
+
+def unexplained_remeasures(db, session):
+    """Complete measurements superseded although the position's opposite partner (same start,
+    theta, phi + 180) had its own complete (or later superseded) measurement in the same turn-on:
+    those were measured again for nothing."""
+    con = sqlite3.connect("file:%s?mode=ro" % db, uri=True)
+    try:
+        rows = con.execute(
+            "SELECT m.id, m.turn_on_id, p.id, p.start_id, p.theta_deg, p.phi_deg FROM measurements"
+            " m JOIN positions p ON p.id = m.position_id JOIN sessions s ON s.id = p.session_id"
+            " WHERE s.name = ? AND m.state = 'superseded'", (session,)).fetchall()
+        bad = 0
+        for mid, turn_on, pid, start, theta, phi in rows:
+            partner_done = con.execute(
+                "SELECT count(*) FROM measurements m JOIN positions q ON q.id = m.position_id"
+                " WHERE m.turn_on_id = ? AND q.session_id = (SELECT session_id FROM positions"
+                " WHERE id = ?) AND q.start_id = ? AND q.theta_deg = ? AND q.id != ? AND"
+                " abs(abs(q.phi_deg - ?) - 180) < 1e-9 AND m.state IN ('complete', 'superseded')",
+                (turn_on, pid, start, theta, pid, phi)).fetchone()[0]
+            bad += partner_done > 0
+        return len(rows), bad
+    finally:
+        con.close()
+
+
+def zero_pages(db, rng):
+    """Zeroes 8 KiB at a random page-aligned offset past the header page, after folding the WAL
+    into the file. Returns whether SQLite's own integrity_check then fails."""
+    con = sqlite3.connect(db)
+    con.execute("PRAGMA wal_checkpoint(TRUNCATE)")
+    con.close()
+    size = os.path.getsize(db)
+    pages = size // 4096
+    if pages < 4:
+        return False
+    offset = 4096 * rng.randrange(1, pages - 1)
+    with open(db, "r+b") as f:
+        f.seek(offset)
+        f.write(b"\0" * min(8192, size - offset))
+    con = sqlite3.connect("file:%s?mode=ro" % db, uri=True)
+    try:
+        return con.execute("PRAGMA integrity_check").fetchone()[0] != "ok"
+    except sqlite3.DatabaseError:
+        return True
+    finally:
+        con.close()
+
+
+def file_bytes(path):
+    with open(path, "rb") as f:
+        return f.read()
+
+
 def one_session(index, opts, can_mount):
     rng = random.Random(opts.seed * 1000003 + index)
     names = [n for n, w in SCENARIOS for _ in range(w) if n != "disk-full" or can_mount]
@@ -240,6 +320,9 @@ def one_session(index, opts, can_mount):
         # At 300x the plan's ~6 device minutes take ~1.5 wall s: time for a kill to land mid-run.
         emulator = Emulator(opts.dtgcal, faults, int(seed), work,
                             "300" if scenario == "emulator-kill-9" else "max")
+        # A real backend has no default site: the first run names it, resumes take the
+        # archive's.
+        first += ["--lat", "55.75"]
         backend = ["--backend", "tcp:" + emulator.address, "--link-timeout",
                    "%.1f" % rng.uniform(1.0, 5.0), "--reply-timeout", "5"]
         if scenario == "emulator-kill-9":
@@ -250,6 +333,8 @@ def one_session(index, opts, can_mount):
         first += ["--faults", "stuck:move=%d" % rng.randrange(1, 12)]
     elif scenario == "rotor-stop":
         first += ["--faults", "rotor-stop:at=%.1f" % rng.uniform(5.0, 250.0)]
+    elif scenario in ("lock-held", "second-writer"):
+        first += ["--time-scale", "300"]
     elif scenario in ("kill-9", "sigint", "sigterm"):
         sig = {"kill-9": signal.SIGKILL, "sigint": signal.SIGINT,
                "sigterm": signal.SIGTERM}[scenario]
@@ -259,12 +344,39 @@ def one_session(index, opts, can_mount):
     result = {"index": index, "scenario": scenario, "faults": faults, "exits": [],
               "violations": 0, "bad_exits": 0, "message_missing": 0, "recovery_s": 0.0,
               "disk_full_hit": False, "skipped": "", "unsafe_after_link_loss": 0,
-              "running_after_kill": 0}
+              "running_after_kill": 0, "superseded": 0, "remeasured_for_nothing": 0,
+              "holder_unnamed": 0, "damaged_taken": 0, "damage_seen": 0}
     if scenario == "disk-full" and not mounted:
         result["skipped"] = "tmpfs mount failed"
     try:
+        helper = None
+        held = {}
+        second = {}
+        if scenario == "lock-held":
+            helper = threading.Thread(target=hold_write_lock, args=(
+                db, rng.uniform(0.1, 1.2), rng.uniform(3.0, 25.0), held))
+        elif scenario == "second-writer":
+            def second_writer():
+                second["result"] = run_dtgcal(opts.dtgcal, [
+                    "certify", "--backend", "sim", "--archive", db, "--seed",
+                    str(rng.randrange(1, 1 << 30))], os.path.join(work, "second"))
+            helper = threading.Thread(target=second_writer)
+        if helper:
+            helper.start()
         code, err, _ = run_dtgcal(opts.dtgcal, first + backend, os.path.join(work, "run0"),
                                   signal_after, sig)
+        if helper:
+            helper.join()
+        if scenario == "lock-held" and "[archive.busy]" in err and \
+                "by process %d" % os.getpid() not in err:
+            result["holder_unnamed"] += 1
+        if scenario == "second-writer":
+            second_code, second_err, _ = second["result"]
+            result["exits"].append(second_code)
+            if second_code != 0:
+                result["violations"] += 1
+                print("second writer: exit %d: %s" % (second_code, second_err.strip()[-300:]),
+                      file=sys.stderr)
         t_fault = time.monotonic()
         result["exits"].append(code)
         logs = [err]
@@ -312,14 +424,37 @@ def one_session(index, opts, can_mount):
         for text in logs:
             if "device.interlock" in text or "ERR -221" in text or "-221," in text:
                 result["violations"] += 1
-        if os.path.exists(db):
+        if scenario == "damaged" and complete:
+            # The archive is damaged after the run; a writer (a new session) must refuse it
+            # whenever SQLite's own check fails, and leave the file as it was.
+            damaged = zero_pages(db, rng)
+            before = file_bytes(db)
+            rc, err, _ = run_dtgcal(opts.dtgcal, ["run", "--plan", plan, "--archive", db,
+                                                  "--session", name + "-after", "--seed", seed,
+                                                  "--sim-model", "first-order"] + backend,
+                                    os.path.join(work, "after-damage"))
+            result["exits"].append(rc)
+            if damaged:
+                result["damage_seen"] += 1
+                if rc != 2 or "[archive.damaged]" not in err or file_bytes(db) != before:
+                    result["damaged_taken"] += 1
+                    print("damaged archive: exit %d: %s" % (rc, err.strip()[-300:]),
+                          file=sys.stderr)
+            # The damaged file is not the session's: its check below would read garbage.
+            result.update({"integrity": "ok", "state": "complete", "lost": 0, "dup": 0,
+                           "incomplete": 0, "rode_out": 0, "listed_state": "complete"})
+            result["completed"] = True
+        elif os.path.exists(db):
+            result["superseded"], result["remeasured_for_nothing"] = \
+                unexplained_remeasures(db, name)
             result.update(check_archive(db, name))
             result["listed_state"] = listed_state(opts.dtgcal, db, name)
         else:
             result.update({"integrity": "no archive", "state": "none", "lost": 0, "dup": 0,
                            "incomplete": 8, "listed_state": "?", "rode_out": 0})
-        result["completed"] = complete and result["state"] == "complete" and \
-            result["incomplete"] == 0
+        if scenario != "damaged" or not complete:
+            result["completed"] = complete and result["state"] == "complete" and \
+                result["incomplete"] == 0
     finally:
         if emulator:
             emulator.close()
@@ -355,7 +490,9 @@ def main():
         for f in concurrent.futures.as_completed(futures):
             r = f.result()
             results.append(r)
-            if not r["completed"] or r["lost"] or r["dup"] or r["violations"] or r["bad_exits"]:
+            if not r["completed"] or r["lost"] or r["dup"] or r["violations"] or \
+                    r["bad_exits"] or r["remeasured_for_nothing"] or r["holder_unnamed"] or \
+                    r["damaged_taken"]:
                 print("session %d (%s %s): completed=%s lost=%d dup=%d violations=%d exits=%s "
                       "integrity=%s" % (r["index"], r["scenario"], r["faults"], r["completed"],
                                         r["lost"], r["dup"], r["violations"], r["exits"],
@@ -373,6 +510,10 @@ def main():
                      sum(r["dup"] for r in rs), sum(r["violations"] for r in rs),
                      sum(r["bad_exits"] for r in rs), sum(r["message_missing"] for r in rs),
                      sum(r["integrity"] == "ok" for r in rs),
+                     sum(r["superseded"] for r in rs), sum(r["remeasured_for_nothing"] for r in rs),
+                     sum(r["holder_unnamed"] for r in rs),
+                     "%d/%d" % (sum(r["damaged_taken"] for r in rs),
+                                sum(r["damage_seen"] for r in rs)),
                      max(r["recovery_s"] for r in rs)))
     total = ("all", len(results), sum(r["completed"] for r in results),
              sum(r["exits"][0] != 0 for r in results), sum(r["rode_out"] > 0 for r in results),
@@ -380,11 +521,17 @@ def main():
              sum(r["dup"] for r in results), sum(r["violations"] for r in results),
              sum(r["bad_exits"] for r in results), sum(r["message_missing"] for r in results),
              sum(r["integrity"] == "ok" for r in results),
+             sum(r["superseded"] for r in results),
+             sum(r["remeasured_for_nothing"] for r in results),
+             sum(r["holder_unnamed"] for r in results),
+             "%d/%d" % (sum(r["damaged_taken"] for r in results),
+                        sum(r["damage_seen"] for r in results)),
              max(r["recovery_s"] for r in results) if results else 0.0)
     head = ("scenario", "sessions", "completed", "first run stopped", "rode out in run",
             "samples lost", "duplicated",
             "safety violations", "bad exits", "no interrupt msg", "integrity ok",
-            "worst recovery s")
+            "complete re-measured (partner rule)", "re-measured for nothing",
+            "busy without holder", "damaged taken/seen", "worst recovery s")
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for row in rows + [total]:
         lines.append("| " + " | ".join(("%.2f" % v) if isinstance(v, float) else str(v)
@@ -416,7 +563,8 @@ def main():
     if opts.out:
         with open(opts.out, "w") as f:
             f.write(text)
-    bad = total[1] - total[2] + sum(total[5:10]) + orphan + (total[1] - total[10])
+    bad = total[1] - total[2] + sum(total[5:10]) + orphan + (total[1] - total[10]) + \
+        total[12] + total[13] + sum(r["damaged_taken"] for r in results)
     return 1 if bad else 0
 
 
