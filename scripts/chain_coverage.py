@@ -146,10 +146,21 @@ def one_chain(args, kind, model, seed, gyro2, work):
     g = json.load(open(out))["gyros"][0]["parameters"]
     z = {p: (g[p]["value"] - GYRO2[p]) / g[p]["sigma"] for p in PARAMS}
     res = {"seed": seed, "z": z}
-    if truth.endswith(".json"):  # the stand's common rotation (the passport's gauge), arcsec
-        pos = json.load(open(truth))["positions"].values()
-        res["mean_arcsec"] = [3600.0 * sum(e[k] for e in pos) / len(pos)
-                              for k in ("alpha_deg", "beta_deg", "gamma_deg")]
+    res["stand_sigma"] = {p: g[p].get("budget", {}).get("stand") for p in ("Kxy", "Kyx")}
+    # The stand's common rotation (the passport's gauge), arcsec: the truth's mean angles over
+    # the plan's positions (a kinematic truth's, as the simulator places them).
+    if truth.endswith(".json"):
+        pos = list(json.load(open(truth))["positions"].values())
+    else:
+        tj = os.path.join(d, "truth.json")
+        subprocess.run([args.dtgcal, "simulate", "--plan",
+                        os.path.join(ROOT, "data", "plans", "four-azimuths.yaml"), "--gyro",
+                        gyro2, "--passport", truth, "--lat", "55.75", "--csv",
+                        os.path.join(d, "t.csv"), "--truth-json", tj], check=True,
+                       capture_output=True)
+        pos = list(json.load(open(tj))["passport"]["positions"].values())
+    res["mean_arcsec"] = [3600.0 * sum(e[k] for e in pos) / len(pos)
+                          for k in ("alpha_deg", "beta_deg", "gamma_deg")]
     if not args.keep:
         for f in os.listdir(d):
             os.remove(os.path.join(d, f))

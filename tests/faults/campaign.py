@@ -149,8 +149,12 @@ def check_archive(db, session):
     try:
         integrity = con.execute("PRAGMA integrity_check").fetchone()[0]
         fk = con.execute("PRAGMA foreign_key_check").fetchall()
-        sid, state = con.execute("SELECT id, state FROM sessions WHERE name = ?",
-                                 (session,)).fetchone()
+        row = con.execute("SELECT id, state FROM sessions WHERE name = ?",
+                          (session,)).fetchone()
+        if row is None:  # never created: every run stopped before its session existed
+            return {"integrity": integrity, "state": "none", "lost": 0, "dup": 0,
+                    "incomplete": 8, "rode_out": 0}
+        sid, state = row
         lost = dup = 0
         incomplete = 0
         for pid, planned in con.execute(
@@ -322,7 +326,7 @@ def one_session(index, opts, can_mount):
                             "300" if scenario == "emulator-kill-9" else "max")
         # A real backend has no default site: the first run names it, resumes take the
         # archive's.
-        first += ["--lat", "55.75"]
+        first[1:1] = ["--lat", "55.75"]  # before --sim-model: kept by the fresh rerun below
         backend = ["--backend", "tcp:" + emulator.address, "--link-timeout",
                    "%.1f" % rng.uniform(1.0, 5.0), "--reply-timeout", "5"]
         if scenario == "emulator-kill-9":
