@@ -41,6 +41,7 @@ const char* KindText(mode_t mode) {
 }  // namespace
 
 bool OutputTarget::SameFileAs(const OutputTarget& other) const {
+  if (standard_output && other.standard_output) return true;
   if (inode || other.inode) return inode && other.inode && *inode == *other.inode;
   if (directory || other.directory)
     return directory && other.directory && *directory == *other.directory && name == other.name;
@@ -49,7 +50,19 @@ bool OutputTarget::SameFileAs(const OutputTarget& other) const {
 
 OutputTarget ResolveOutput(const std::string& path) {
   OutputTarget t;
-  const fs::path p = FollowFinalLinks(fs::path(path));
+  if (path == kStandardOutputPath) {
+    t.path = path;
+    t.kind = OutputKind::kStream;
+    t.standard_output = true;
+    struct stat st {};
+    if (::fstat(STDOUT_FILENO, &st) == 0) t.inode = std::make_pair(st.st_dev, st.st_ino);
+    return t;
+  }
+  // Something that is no regular file is written in place through the path as given: the
+  // kernel's own links (/dev/stdout -> /proc/self/fd/1 -> "pipe:[N]") do not read as paths.
+  struct stat given {};
+  const bool in_place = ::stat(path.c_str(), &given) == 0 && !S_ISREG(given.st_mode);
+  const fs::path p = in_place ? fs::path(path) : FollowFinalLinks(fs::path(path));
   t.path = p.string();
   struct stat st {};
   t.inode = InodeOf(t.path, &st);

@@ -1,7 +1,8 @@
 // Where an output path really writes, resolved as the kernel would open it: symlinks of the
 // directories and of the file itself followed. Two spellings of one file (`x.csv`, `./x.csv`,
 // `sub/../x.csv`, a symlinked directory, an absolute path) resolve to one target; an output that
-// is a device or a FIFO is written in place, never replaced by a regular file.
+// is a device or a FIFO is written in place, never replaced by a regular file. `-` is the
+// process's standard output, a stream whose identity is that of file descriptor 1.
 #pragma once
 
 #include <sys/types.h>
@@ -22,7 +23,8 @@ enum class OutputKind {
 struct OutputTarget {
   std::string path;  // the file the kernel would write: every symlink followed
   OutputKind kind = OutputKind::kAbsent;
-  std::string kind_text;  // "directory", "block device", "socket" for kOther
+  bool standard_output = false;  // `-`: kind kStream, inode that of fd 1 (none when it is closed)
+  std::string kind_text;         // "directory", "block device", "socket" for kOther
   // The identity that two spellings share: the file's (st_dev, st_ino) when it exists, else its
   // directory's with the file's name.
   std::optional<std::pair<dev_t, ino_t>> inode;
@@ -35,6 +37,9 @@ struct OutputTarget {
 
   bool SameFileAs(const OutputTarget& other) const;
 };
+
+// The spelling of standard output as an output path.
+inline constexpr const char* kStandardOutputPath = "-";
 
 OutputTarget ResolveOutput(const std::string& path);
 

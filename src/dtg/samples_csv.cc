@@ -6,6 +6,7 @@
 
 #include "dtg/csv_line.h"
 #include "dtg/error.h"
+#include "dtg/samples_csv_writer.h"
 #include "dtg/text_number.h"
 
 namespace dtg {
@@ -18,17 +19,11 @@ const std::vector<const char*> kColumns = {"start", "position", "t_s", "Jx_mA", 
 }  // namespace
 
 std::string FormatSamplesCsv(const std::vector<SampleBlock>& blocks, const std::string& comment) {
-  std::ostringstream out;
-  if (!comment.empty()) {
-    std::istringstream c(comment);
-    for (std::string l; std::getline(c, l);) out << "# " << l << "\n";
-  }
-  out << "start,position,t_s,Jx_mA,Jy_mA\n";
-  for (const SampleBlock& b : blocks)
-    for (std::size_t i = 0; i < b.t_s.size(); ++i)
-      out << b.start << ',' << b.position << ',' << FormatDouble(b.t_s[i]) << ','
-          << FormatDouble(b.Jx_mA[i]) << ',' << FormatDouble(b.Jy_mA[i]) << '\n';
-  return out.str();
+  std::string text;
+  SamplesCsvWriter out([&text](std::string_view piece) { text.append(piece); }, comment);
+  for (const SampleBlock& b : blocks) out.Block(b);
+  out.Finish();
+  return text;
 }
 
 std::vector<SampleBlock> ReadSamplesCsv(const std::string& path,

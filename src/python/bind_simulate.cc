@@ -40,7 +40,7 @@ py::dict Simulate(const py::object& plan, const py::object& gyro, const py::obje
   SimulateKeywords(&r, &site, &height_m).Apply(kwargs);
   r.seed = seed;
   r.level = level;
-  r.samples = samples;
+  r.samples = samples || !r.samples_out.empty();  // returned too, as before
   r.made_by = "dtgcal.simulate";
   SetPlan(plan, "plan", &r.plan, &r.plan_value);
   SetGyro(gyro, &r.gyro, &r.gyro_value);
@@ -54,7 +54,7 @@ py::dict Simulate(const py::object& plan, const py::object& gyro, const py::obje
   py::dict d;
   d["measurements"] = CsvColumns(out.measurements_csv);
   d["truth"] = ToPython(out.truth);
-  if (r.samples || !r.samples_out.empty()) d["samples"] = CsvColumns(out.samples_csv);
+  if (r.samples) d["samples"] = CsvColumns(out.samples_csv);
   return d;
 }
 

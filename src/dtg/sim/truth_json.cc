@@ -61,21 +61,20 @@ nlohmann::ordered_json StaticTruthJson(const StaticSimulation& sim, std::uint64_
 }
 
 std::string FormatSamplesCsv(const StaticSimulation& sim) {
-  std::vector<SampleBlock> blocks;
-  blocks.reserve(sim.samples.size());
+  std::string text;
+  WriteSamplesCsv(sim, [&text](std::string_view piece) { text.append(piece); });
+  return text;
+}
+
+void WriteSamplesCsv(const StaticSimulation& sim, const SamplesCsvWriter::Sink& sink) {
+  SamplesCsvWriter out(sink);
   for (const RowSamples& r : sim.samples) {
     const MeasurementRow& row = sim.measurements.rows[static_cast<size_t>(r.row)];
-    SampleBlock b;
-    b.start = row.start;
-    b.position = row.position;
-    for (size_t i = 0; i < r.J_mA.size(); ++i) {
-      b.t_s.push_back(r.first_s + r.interval_s * static_cast<double>(i));
-      b.Jx_mA.push_back(r.J_mA[i](0));
-      b.Jy_mA.push_back(r.J_mA[i](1));
-    }
-    blocks.push_back(std::move(b));
+    for (size_t i = 0; i < r.J_mA.size(); ++i)
+      out.Row(row.start, row.position, r.first_s + r.interval_s * static_cast<double>(i),
+              r.J_mA[i](0), r.J_mA[i](1));
   }
-  return dtg::FormatSamplesCsv(blocks);
+  out.Finish();
 }
 
 }  // namespace dtg::sim

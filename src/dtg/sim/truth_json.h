@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "dtg/samples_csv_writer.h"
 #include "dtg/sim/static_simulator.h"
 
 namespace dtg::sim {
@@ -23,5 +24,7 @@ nlohmann::ordered_json StaticTruthJson(const StaticSimulation& sim, std::uint64_
                                        const nlohmann::ordered_json& site_json);
 // Columns start, position, t_s (since the start's turn-on), Jx_mA, Jy_mA; one line per sample.
 std::string FormatSamplesCsv(const StaticSimulation& sim);
+// The same text handed to `sink` in pieces (a file written as it is formatted).
+void WriteSamplesCsv(const StaticSimulation& sim, const SamplesCsvWriter::Sink& sink);
 
 }  // namespace dtg::sim

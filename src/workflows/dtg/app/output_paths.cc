@@ -15,6 +15,8 @@ void CheckWritable(const NamedPath& out, const OutputTarget& t) {
                   RequestField(out.option) + " " + out.path + " is a " + t.kind_text +
                       ": an output is a regular file, a character device or a FIFO",
                   {out.option, out.path, "", "", {}});
+  if (t.standard_output && !t.inode)
+    ThrowBadInput("output.open", RequestField(out.option) + " -: standard output is closed");
   if (t.kind == OutputKind::kStream) return;
   if (!t.directory) ThrowBadInput("output.open", out.path + ": cannot write: no such directory");
   if (!t.directory_writable)
@@ -26,27 +28,43 @@ void CheckWritable(const NamedPath& out, const OutputTarget& t) {
 void CheckOutputPaths(const std::vector<NamedPath>& inputs, const std::vector<NamedPath>& outputs) {
   // Inputs, then the outputs so far, each as the file the kernel would open.
   std::vector<std::pair<const NamedPath*, OutputTarget>> seen;
+  // An input spelled `-` is a file of that name; only an output `-` is standard output.
   for (const NamedPath& in : inputs)
-    if (!in.path.empty()) seen.emplace_back(&in, ResolveOutput(in.path));
+    if (!in.path.empty())
+      seen.emplace_back(&in, ResolveOutput(in.path == kStandardOutputPath ? "./-" : in.path));
   const std::size_t n_inputs = seen.size();
   for (const NamedPath& out : outputs) {
     if (out.path.empty()) continue;
     const OutputTarget id = ResolveOutput(out.path);
-    for (std::size_t k = 0; k < seen.size(); ++k)
-      if (id.SameFileAs(seen[k].second) && id.kind != OutputKind::kStream) {
-        const NamedPath& other = *seen[k].first;
-        ThrowBadInput("request.output-clash",
-                      RequestField(out.option) + " " + out.path + " is the same file as " +
-                          RequestField(other.option) + " " + other.path +
-                          (k < n_inputs ? ": writing it would destroy the input"
-                                        : ": two outputs cannot share one file"));
-      }
+    for (std::size_t k = 0; k < seen.size(); ++k) {
+      const OutputTarget& other_id = seen[k].second;
+      // Many outputs may go to one stream (/dev/null), but standard output carries one file.
+      const bool stdout_shared = id.standard_output || other_id.standard_output;
+      if (!id.SameFileAs(other_id) || (id.kind == OutputKind::kStream && !stdout_shared)) continue;
+      const NamedPath& other = *seen[k].first;
+      ThrowBadInput("request.output-clash",
+                    RequestField(out.option) + " " + out.path + " is the same file as " +
+                        RequestField(other.option) + " " + other.path +
+                        (k < n_inputs    ? ": writing it would destroy the input"
+                         : stdout_shared ? ": standard output carries one output only"
+                                         : ": two outputs cannot share one file"));
+    }
     seen.emplace_back(&out, id);
   }
   // Then each output's own writability: a clash is the better message where both apply (a file
   // meant for a directory that another output creates).
   for (std::size_t k = n_inputs; k < seen.size(); ++k)
     if (!seen[k].first->in_made_directory) CheckWritable(*seen[k].first, seen[k].second);
+}
+
+void RefuseStandardOutput(const std::string& field, const std::string& path,
+                          const std::string& what) {
+  if (path != kStandardOutputPath) return;
+  ThrowBadField("request." + field,
+                RequestField(field) + " -: standard output cannot be " + what +
+                    " (give a path; `-` means standard output only for an output that is one "
+                    "file)",
+                {field, path, "", "", {}});
 }
 
 void RequireField(const std::string& field, bool given) {

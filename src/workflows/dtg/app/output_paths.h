@@ -22,10 +22,17 @@ struct NamedPath {
 // output is the same file as an input or as another output, however spelled (dtg/output_target.h:
 // the same st_dev and st_ino when it exists, hard links and symlinks included; else the same
 // directory and name, `./a`, `sub/../a`, a symlinked directory). Two outputs onto one stream
-// (/dev/null) do not clash. Also refused before anything runs: `request.output-kind` for an
-// output that is a directory, a block device or a socket; `output.open` for an output whose
-// directory is missing or not writable.
+// (/dev/null) do not clash, but `-` (standard output) carries one output only: two outputs `-`, or
+// `-` and a file that standard output is redirected to, clash. Also refused before anything runs:
+// `request.output-kind` for an output that is a directory, a block device or a socket;
+// `output.open` for an output whose directory is missing or not writable.
 void CheckOutputPaths(const std::vector<NamedPath>& inputs, const std::vector<NamedPath>& outputs);
+
+// Throws dtg::Error (bad input, id `request.<field>`) when `path` is `-` for an output that is no
+// single file (`what`: "a directory", "an archive", "two image files"): standard output can only
+// carry one file's bytes.
+void RefuseStandardOutput(const std::string& field, const std::string& path,
+                          const std::string& what);
 
 // Throws dtg::Error (bad input, id `request.<field>`: "{@field} is required") unless `given`: a
 // request's path or name that has no default (an archive, a session).

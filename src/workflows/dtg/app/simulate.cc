@@ -2,9 +2,9 @@
 
 #include "dtg/app/output_paths.h"
 #include "dtg/app/session_site.h"
-#include "dtg/atomic_file.h"
 #include "dtg/error.h"
 #include "dtg/measurements.h"
+#include "dtg/output_set.h"
 #include "dtg/request_checks.h"
 #include "dtg/sim/truth_json.h"
 
@@ -62,16 +62,24 @@ SimulateOutcome Simulate(const SimulateRequest& r) {
   sim::NormalSource rng(r.seed);
   out.simulation = sim::SimulateStatic(plan, gyro, passport, site, rng, options);
 
-  // Everything is formatted before anything is written, so that a failure leaves no output.
+  // The outputs are one set: all written to their temporary files, then renamed together, so that
+  // a failure or a signal leaves none (dtg/output_set.h).
   const std::string comment = "simulated by " + r.made_by + ": plan " + plan.name + ", gyro " +
                               gyro.id + ", seed " + std::to_string(r.seed) + ", level " + r.level;
   out.measurements_csv = FormatMeasurementsCsv(out.simulation.measurements, comment);
   out.truth = sim::StaticTruthJson(out.simulation, r.seed, SiteJson(site));
-  if (options.keep_samples) out.samples_csv = sim::FormatSamplesCsv(out.simulation);
-  const std::string truth = r.truth_json.empty() ? "" : out.truth.dump(2) + "\n";
-  if (!r.csv.empty()) WriteFileAtomically(r.csv, out.measurements_csv);
-  if (!r.truth_json.empty()) WriteFileAtomically(r.truth_json, truth);
-  if (!r.samples_out.empty()) WriteFileAtomically(r.samples_out, out.samples_csv);
+  if (r.samples) out.samples_csv = sim::FormatSamplesCsv(out.simulation);
+  OutputSet files;
+  if (!r.csv.empty()) files.Add(r.csv, out.measurements_csv);
+  if (!r.truth_json.empty()) files.Add(r.truth_json, out.truth.dump(2) + "\n");
+  if (!r.samples_out.empty() && r.samples) files.Add(r.samples_out, out.samples_csv);
+  if (!r.samples_out.empty() && !r.samples) {
+    // Not kept in the outcome: formatted straight into its file, never held whole.
+    OutputWriter& samples = files.Open(r.samples_out);
+    sim::WriteSamplesCsv(out.simulation,
+                         [&samples](std::string_view piece) { samples.Write(piece); });
+  }
+  files.Commit();
   return out;
 }
 

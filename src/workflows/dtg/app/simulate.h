@@ -39,7 +39,9 @@ struct SimulateRequest {
   std::uint64_t seed = 1;  // of the random draws: the same seed gives the same bytes
   // samples: simulate every sample; means: draw each mean from its exact distribution.
   std::string level = "samples";
-  bool samples = false;  // keep every current sample in the outcome (samples_out implies it)
+  // Keep every current sample in the outcome's samples_csv. samples_out alone writes the file
+  // as it is formatted (a large file never held whole) and leaves samples_csv empty.
+  bool samples = false;
   // Write the measurements (dtg-measurements/1), the truth and the samples here; empty: not
   // written.
   std::string csv, truth_json, samples_out;
@@ -55,11 +57,12 @@ struct SimulateOutcome {
   sim::StaticSimulation simulation;
   std::string measurements_csv;  // dtg-measurements/1 text
   nlohmann::ordered_json truth;  // dtg-sim-truth/1
-  std::string samples_csv;       // with samples (or samples_out): every current sample
+  std::string samples_csv;       // with samples: every current sample
 };
 
-// Throws dtg::Error: bad input (the request, the files). Writes the outputs only after every
-// one is formatted, so that a failure leaves none.
+// Throws dtg::Error: bad input (the request, the files). The outputs are one set
+// (dtg/output_set.h): renamed over their targets together once all are written, so that a
+// failure, SIGINT or SIGTERM leaves none of them changed.
 SimulateOutcome Simulate(const SimulateRequest& request);
 
 }  // namespace dtg::app
