@@ -51,7 +51,7 @@ int RunAllanCommand(allan::AllanRequest r) {
     std::cerr << "dtgcal: warning: session '" << r.session
               << "': positions without a complete measurement (left out):" << labels << "\n";
   }
-  std::cout << allan::FormatAllanTable(out.run.series);
+  TextOut() << allan::FormatAllanTable(out.run.series);
   if (!r.json.empty()) std::cerr << "dtgcal: wrote " << r.json << "\n";
   if (!r.plot.empty())
     std::cerr << "dtgcal: wrote " << r.PlotSvg() << " and " << r.PlotPng() << "\n";

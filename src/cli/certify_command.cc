@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cli_common.h"
 #include "dtg/calibration.h"
 #include "dtg/error.h"
 #include "dtg/jobs/certify_job.h"
@@ -60,9 +61,9 @@ int RunCertify(const CertifyOptions& o) {
   };
   // The stored result is said before its certificate is written.
   hooks.certified = [&](const app::CertifyResult& r) {
-    std::cout << "session " << r.session_name << " (archive " << o.run.archive << ", result "
+    TextOut() << "session " << r.session_name << " (archive " << o.run.archive << ", result "
               << r.result_id << ")\n";
-    std::cout << FormatCalibrationTable(r.result);
+    TextOut() << FormatCalibrationTable(r.result);
   };
   const jobs::CertifyJobOutcome out = jobs::Certify(job, hooks);
   if (run_status != 0) return run_status;

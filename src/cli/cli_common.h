@@ -3,12 +3,14 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "dtg/app/session_site.h"
 #include "dtg/app/site_spec.h"
+#include "dtg/output_set.h"
 #include "dtg/site.h"
 
 namespace dtg::cli {
@@ -46,5 +48,10 @@ struct SiteOptions : app::SiteSpec {
 };
 
 using app::SiteJson;
+
+// Where a command's own text (a result table, "wrote ...") goes: standard output, unless an output
+// file was given as `-` and standard output carries its bytes; then standard error, so that
+// `dtgcal solve M.csv --json - | jq` reads nothing but the JSON.
+inline std::ostream& TextOut() { return StandardOutputIsData() ? std::cerr : std::cout; }
 
 }  // namespace dtg::cli

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cli_common.h"
 #include "dtg/parameters.h"
 #include "dtg/report/history.h"
 #include "hw_cli.h"
@@ -74,7 +75,7 @@ int RunHistory(const report::HistoryRequest& r) {
           f.parameter, f.change, f.from_result, f.to_result, f.limit);
   }
   out += RepeatabilityText(h.repeatability);
-  std::cout << out;
+  TextOut() << out;
   return 0;
 }
 

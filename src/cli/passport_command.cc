@@ -35,12 +35,12 @@ int RunEstimate(PassportEstimateCli o) {
   if (o.gauge_prior_arcsec != FitOptions::kNotGiven) p.gauge_prior_arcsec = o.gauge_prior_arcsec;
   p.require_output = true;
   const app::PassportEstimate e = app::EstimatePassport(p);
-  std::cout << app::FormatPassportReport(e);
+  TextOut() << app::FormatPassportReport(e);
   if (!p.out.empty())
-    std::cout << "wrote " << p.out
+    TextOut() << "wrote " << p.out
               << " (dtg-stand-passport/1; --passport of solve, certify, plan)\n";
   if (p.store)
-    std::cout << "stored as version " << e.stored_version << " of stand '" << e.passport.stand
+    TextOut() << "stored as version " << e.stored_version << " of stand '" << e.passport.stand
               << "' in " << p.archive << " (certify on this stand applies it unless --passport "
               << "says otherwise)\n";
   return 0;

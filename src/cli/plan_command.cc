@@ -102,7 +102,7 @@ int RunPlan(PlanOptions o) {
   r.sigma_current_mA = Given(o.sigma_current_mA);
   r.level_prior_arcsec = Given(o.level_prior_arcsec);
   const app::PlanOutcome out = app::EvaluatePlans(r);
-  std::cout << PlanTable(r, out);
+  TextOut() << PlanTable(r, out);
   return 0;
 }
 

@@ -129,7 +129,7 @@ int RunOptimize(OptimizeOptions o) {
                              best);
   };
   const app::PlanOptimizeOutcome out = app::OptimizePlan(r);
-  std::cout << ResultTable(out);
+  TextOut() << ResultTable(out);
   return 0;
 }
 

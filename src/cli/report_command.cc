@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cli_common.h"
 #include "dtg/report/report_writer.h"
 #include "hw_cli.h"
 
@@ -12,10 +13,10 @@ namespace dtg::cli {
 
 // Prints what WriteReport wrote (stdout: the paths; stderr: an invalid calibration).
 void PrintReportFiles(const report::ReportFiles& f) {
-  std::cout << "certificate " << f.certificate_number << "\n  " << f.html << "\n  " << f.json
+  TextOut() << "certificate " << f.certificate_number << "\n  " << f.html << "\n  " << f.json
             << "\n";
-  if (!f.pdf.empty()) std::cout << "  " << f.pdf << " (" << f.pdf_bytes << " bytes)\n";
-  if (!f.decision.empty()) std::cout << "specification: " << f.decision << "\n";
+  if (!f.pdf.empty()) TextOut() << "  " << f.pdf << " (" << f.pdf_bytes << " bytes)\n";
+  if (!f.decision.empty()) TextOut() << "specification: " << f.decision << "\n";
   if (!f.valid_calibration)
     std::cerr << "dtgcal: warning: NOT A VALID CALIBRATION: inconsistent data (the certificate "
                  "says so)\n";

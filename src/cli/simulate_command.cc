@@ -20,7 +20,7 @@ int RunSimulate(SimulateOptions o) {
   r.site = o.site;
   r.made_by = "dtgcal simulate";
   const app::SimulateOutcome out = app::Simulate(r);
-  std::cout << "simulated " << out.simulation.measurements.rows.size() << " positions in "
+  TextOut() << "simulated " << out.simulation.measurements.rows.size() << " positions in "
             << out.simulation.truth.starts.size() << " starts -> " << r.csv << "\n";
   return 0;
 }

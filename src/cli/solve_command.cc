@@ -22,7 +22,7 @@ int RunSolve(SolveOptions o) {
   o.request.fit = o.fit.Request();
   const app::SolveOutcome out = app::Solve(o.request);
   for (const std::string& note : out.notes) std::cerr << "solve: " << note << "\n";
-  std::cout << FormatCalibrationTable(out.result);
+  TextOut() << FormatCalibrationTable(out.result);
   return 0;
 }
 

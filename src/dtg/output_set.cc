@@ -111,9 +111,11 @@ void OutputWriter::Finish() {
 }
 
 void OutputWriter::CopyOut() {
-  int out = STDOUT_FILENO;
-  if (t_->where.standard_output) {
-    std::fflush(stdout);  // the process's own text so far comes first
+  int out = t_->where.descriptor;
+  if (out >= 0) {
+    // The process's own text so far comes first.
+    if (out == STDOUT_FILENO) std::fflush(stdout);
+    if (out == STDERR_FILENO) std::fflush(stderr);
   } else {
     out = ::open(t_->where.path.c_str(), O_WRONLY | O_CLOEXEC);
     if (out < 0)
@@ -131,7 +133,7 @@ void OutputWriter::CopyOut() {
     ok = WriteAll(out, chunk.data(), static_cast<std::size_t>(n));
   }
   const std::string why = std::strerror(errno);
-  if (out != STDOUT_FILENO) ::close(out);
+  if (t_->where.descriptor < 0) ::close(out);
   if (!ok) ThrowBadInput("output.write", t_->given + ": write failed: " + why);
 }
 
@@ -178,12 +180,13 @@ OutputWriter& OutputSet::Open(const std::string& path) {
   for (const auto& w : writers_) {
     const OutputTarget& other = w->t_->where;
     const bool streams = where.kind == OutputKind::kStream && other.kind == OutputKind::kStream;
-    if (where.SameFileAs(other) && (!streams || where.standard_output || other.standard_output))
+    const bool descriptor = where.descriptor >= 0 || other.descriptor >= 0;
+    if (where.SameFileAs(other) && (!streams || descriptor))
       ThrowBadInput("output.clash", path + " and " + w->t_->given + " are one file");
   }
   if (where.kind == OutputKind::kStream) {
     t->fd = OpenSpool(path);
-    if (where.standard_output) g_stdout_is_data.store(true);
+    if (where.descriptor == STDOUT_FILENO) g_stdout_is_data.store(true);
   } else {
     SweepStaleTempFiles(where.path);
     t->temp = TempNameFor(where.path);

@@ -2,7 +2,8 @@
 // directories and of the file itself followed. Two spellings of one file (`x.csv`, `./x.csv`,
 // `sub/../x.csv`, a symlinked directory, an absolute path) resolve to one target; an output that
 // is a device or a FIFO is written in place, never replaced by a regular file. `-` is the
-// process's standard output, a stream whose identity is that of file descriptor 1.
+// process's standard output, and a path that names one of its descriptors (/dev/stdout,
+// /dev/fd/N) is that descriptor: written in place, whatever it is open on.
 #pragma once
 
 #include <sys/types.h>
@@ -23,8 +24,10 @@ enum class OutputKind {
 struct OutputTarget {
   std::string path;  // the file the kernel would write: every symlink followed
   OutputKind kind = OutputKind::kAbsent;
-  bool standard_output = false;  // `-`: kind kStream, inode that of fd 1 (none when it is closed)
-  std::string kind_text;         // "directory", "block device", "socket" for kOther
+  // `-` (1), /dev/stdout, /dev/fd/N, /proc/self/fd/N: the process's open descriptor N, written in
+  // place at its offset (kind kStream; inode that of the descriptor, none when it is closed).
+  int descriptor = -1;
+  std::string kind_text;  // "directory", "block device", "socket" for kOther
   // The identity that two spellings share: the file's (st_dev, st_ino) when it exists, else its
   // directory's with the file's name.
   std::optional<std::pair<dev_t, ino_t>> inode;

@@ -11,6 +11,8 @@ dtg_add_test(cli_drift_walk_test SOURCES drift_walk_cli_test.cc)
 dtg_add_test(cli_bad_input_test SOURCES bad_input_cli_test.cc)
 dtg_add_test(cli_output_clash_test SOURCES output_clash_cli_test.cc)
 dtg_add_test(cli_refused_early_test SOURCES refused_early_cli_test.cc)
+# Outputs as one set under SIGTERM, SIGINT and kill -9; `-` as standard output (issue 29, item 9).
+dtg_add_test(cli_interrupted_output_test SOURCES interrupted_output_cli_test.cc)
 dtg_add_test(cli_archive_concurrency_test SOURCES archive_concurrency_cli_test.cc
              LIBS dtg_hw SQLite::SQLite3)
 dtg_add_test(cli_input_friction_test SOURCES input_friction_cli_test.cc)

@@ -3,7 +3,7 @@
 #include "dtg/allan/allan_plot.h"
 #include "dtg/app/output_paths.h"
 #include "dtg/app/session_samples.h"
-#include "dtg/atomic_file.h"
+#include "dtg/output_set.h"
 
 namespace dtg::app {
 
@@ -23,6 +23,8 @@ allan::AllanInput ReadInput(const allan::AllanRequest& r, const AllanHooks& hook
 
 AllanOutcome Allan(const allan::AllanRequest& r, const AllanHooks& hooks) {
   r.Validate();
+  RefuseStandardOutput("plot", r.plot,
+                       "a plot (its name is the prefix of two files, .svg and .png)");
   CheckOutputPaths({{"samples", r.samples}, {"calibration", r.calibration}},
                    {{"json", r.json}, {"plot", r.PlotSvg()}, {"plot", r.PlotPng()}});
   AllanOutcome out;
@@ -41,11 +43,13 @@ AllanOutcome Allan(const allan::AllanRequest& r, const AllanHooks& hooks) {
     images = allan::RenderAllanPlot(out.run.series, r.plot_title.empty()
                                                         ? out.run.source
                                                         : r.plot_title + " " + out.run.source);
-  if (!r.json.empty()) WriteFileAtomically(r.json, json);
+  OutputSet files;  // renamed together: a failure or a signal leaves none of them
+  if (!r.json.empty()) files.Add(r.json, json);
   if (!r.plot.empty()) {
-    WriteFileAtomically(r.PlotSvg(), images.svg);
-    WriteFileAtomically(r.PlotPng(), images.png);
+    files.Add(r.PlotSvg(), images.svg);
+    files.Add(r.PlotPng(), images.png);
   }
+  files.Commit();
   return out;
 }
 

@@ -14,6 +14,8 @@
 #include "dtg/hw/archive/archive.h"
 #include "dtg/hw/archive/export.h"
 #include "dtg/hw/sim_backend/sim_backend.h"
+#include "dtg/measurements.h"
+#include "dtg/output_set.h"
 
 namespace dtg::app {
 
@@ -21,6 +23,7 @@ void CertifyRequest::Validate() const {
   std::vector<NamedPath> inputs = run.Inputs();
   inputs.push_back({"passport", passport_file});
   inputs.push_back({"spec_file", spec_file});
+  RefuseStandardOutput("archive", run.archive, kArchiveIsNoStream);
   CheckOutputPaths(inputs, {{"archive", run.archive}, {"csv", csv_file}, {"json", json_file}});
   run.Validate();
   CheckExclusive("request.passport", "ideal_stand", ideal_stand, "passport",
@@ -29,7 +32,7 @@ void CertifyRequest::Validate() const {
   fit.Validate();
 }
 
-CertifyResult Certify(CertifyRequest o, const CertifyHooks& hooks) {
+CertifyResult Certify(CertifyRequest o, const CertifyHooks& hooks, OutputSet* outputs) {
   o.Validate();
   // The passport file is read before the stand time is spent: a file that does not parse would
   // otherwise be found after the whole session.
@@ -49,10 +52,14 @@ CertifyResult Certify(CertifyRequest o, const CertifyHooks& hooks) {
   const std::optional<hw::SessionRecord> session = archive.FindSession(name);
   const hw::ExportOptions export_options = SessionExportOptions(*session, 16, -1.0);
   const hw::ExportResult e = hw::ExportSession(archive, *session, export_options);
+  // The csv and the json are one set, renamed once the result is stored: a refused solve (exit 3)
+  // or a signal leaves neither (the measurements stay in the archive).
+  OutputSet own_files;
+  OutputSet& files = outputs ? *outputs : own_files;
   if (!o.csv_file.empty())
-    WriteMeasurementsCsv(
-        o.csv_file, e.set,
-        "dtg-measurements/1 from " + o.run.archive + ", session " + name + "\n" + e.sigma_note);
+    files.Add(o.csv_file,
+              FormatMeasurementsCsv(e.set, "dtg-measurements/1 from " + o.run.archive +
+                                               ", session " + name + "\n" + e.sigma_note));
   const Site site = SessionSite(*session);
   // The passport: the file given (read above), else the stand's current version in the archive.
   const PassportChoice choice =
@@ -108,7 +115,8 @@ CertifyResult Certify(CertifyRequest o, const CertifyHooks& hooks) {
       archive.AppendResult(session->id, MethodName(out.result.method), ToJson(out.result).dump());
   archive.LogEvent(session->id, "result",
                    "calibration result " + std::to_string(out.result_id) + " stored");
-  if (!o.json_file.empty()) WriteCalibrationJson(o.json_file, out.result);
+  if (!o.json_file.empty()) files.Add(o.json_file, ToJson(out.result).dump(2) + "\n");
+  if (!outputs) files.Commit();
   return out;
 }
 

@@ -12,6 +12,7 @@
 #include "dtg/calibration.h"
 #include "dtg/estimators/calibrate.h"
 #include "dtg/measurements.h"
+#include "dtg/output_set.h"
 #include "dtg/passport.h"
 #include "dtg/site.h"
 
@@ -58,7 +59,10 @@ struct CertifyResult {
 // and the solver do; an inconsistent fit (fit.inconsistent, exit 3) stores no result unless
 // calibration.gate.accept_inconsistent (then it is stored flagged fit.consistent: false); an
 // implausible one (fit.implausible, exit 3) stores no result. The session's measurements stay in
-// the archive either way.
-CertifyResult Certify(CertifyRequest request, const CertifyHooks& hooks = {});
+// the archive either way. The csv and json files are staged in `outputs` when given (the caller
+// commits it, with its own files: jobs::Certify's certificate), else in a set of their own renamed
+// once the result is stored; a failure leaves neither.
+CertifyResult Certify(CertifyRequest request, const CertifyHooks& hooks = {},
+                      OutputSet* outputs = nullptr);
 
 }  // namespace dtg::app

@@ -1,11 +1,17 @@
 #include "dtg/app/output_paths.h"
 
+#include <algorithm>
+
 #include "dtg/error.h"
 #include "dtg/output_target.h"
 
 namespace dtg::app {
 
 namespace {
+
+std::string DescriptorName(int descriptor) {
+  return descriptor == 1 ? "standard output" : "descriptor " + std::to_string(descriptor);
+}
 
 // Refused before anything runs: an output that cannot be a file, or whose directory is missing or
 // not writable (a certification would otherwise spend the stand time and fail at the end).
@@ -15,8 +21,9 @@ void CheckWritable(const NamedPath& out, const OutputTarget& t) {
                   RequestField(out.option) + " " + out.path + " is a " + t.kind_text +
                       ": an output is a regular file, a character device or a FIFO",
                   {out.option, out.path, "", "", {}});
-  if (t.standard_output && !t.inode)
-    ThrowBadInput("output.open", RequestField(out.option) + " -: standard output is closed");
+  if (t.descriptor >= 0 && !t.inode)
+    ThrowBadInput("output.open", RequestField(out.option) + " " + out.path + ": " +
+                                     DescriptorName(t.descriptor) + " is closed");
   if (t.kind == OutputKind::kStream) return;
   if (!t.directory) ThrowBadInput("output.open", out.path + ": cannot write: no such directory");
   if (!t.directory_writable)
@@ -38,16 +45,19 @@ void CheckOutputPaths(const std::vector<NamedPath>& inputs, const std::vector<Na
     const OutputTarget id = ResolveOutput(out.path);
     for (std::size_t k = 0; k < seen.size(); ++k) {
       const OutputTarget& other_id = seen[k].second;
-      // Many outputs may go to one stream (/dev/null), but standard output carries one file.
-      const bool stdout_shared = id.standard_output || other_id.standard_output;
-      if (!id.SameFileAs(other_id) || (id.kind == OutputKind::kStream && !stdout_shared)) continue;
+      // A stream destroys no input, and many outputs may go to one (/dev/null); but a descriptor
+      // (`-`) carries one output's bytes.
+      const int descriptor = std::max(id.descriptor, other_id.descriptor);
+      const bool may_share = k < n_inputs || descriptor < 0;
+      if (!id.SameFileAs(other_id) || (id.kind == OutputKind::kStream && may_share)) continue;
       const NamedPath& other = *seen[k].first;
-      ThrowBadInput("request.output-clash",
-                    RequestField(out.option) + " " + out.path + " is the same file as " +
-                        RequestField(other.option) + " " + other.path +
-                        (k < n_inputs    ? ": writing it would destroy the input"
-                         : stdout_shared ? ": standard output carries one output only"
-                                         : ": two outputs cannot share one file"));
+      ThrowBadInput(
+          "request.output-clash",
+          RequestField(out.option) + " " + out.path + " is the same file as " +
+              RequestField(other.option) + " " + other.path +
+              (k < n_inputs      ? ": writing it would destroy the input"
+               : descriptor >= 0 ? ": " + DescriptorName(descriptor) + " carries one output only"
+                                 : std::string(": two outputs cannot share one file")));
     }
     seen.emplace_back(&out, id);
   }
@@ -62,8 +72,7 @@ void RefuseStandardOutput(const std::string& field, const std::string& path,
   if (path != kStandardOutputPath) return;
   ThrowBadField("request." + field,
                 RequestField(field) + " -: standard output cannot be " + what +
-                    " (give a path; `-` means standard output only for an output that is one "
-                    "file)",
+                    "; give a path (`-` is standard output only for an output that is one file)",
                 {field, path, "", "", {}});
 }
 

@@ -33,6 +33,9 @@ void CheckOutputPaths(const std::vector<NamedPath>& inputs, const std::vector<Na
 // carry one file's bytes.
 void RefuseStandardOutput(const std::string& field, const std::string& path,
                           const std::string& what);
+// `what` for an archive: a database is read back and written in place, never streamed.
+inline constexpr const char* kArchiveIsNoStream =
+    "an archive, an SQLite database read and written in place";
 
 // Throws dtg::Error (bad input, id `request.<field>`: "{@field} is required") unless `given`: a
 // request's path or name that has no default (an archive, a session).

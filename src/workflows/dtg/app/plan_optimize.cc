@@ -7,9 +7,9 @@
 #include "dtg/app/output_paths.h"
 #include "dtg/app/plan_source.h"
 #include "dtg/app/shipped_data.h"
-#include "dtg/atomic_file.h"
 #include "dtg/error.h"
 #include "dtg/hw/sim_backend/sim_backend.h"
+#include "dtg/output_set.h"
 #include "dtg/plan_optimize/plan_svg.h"
 #include "dtg/request_checks.h"
 
@@ -127,9 +127,11 @@ PlanOptimizeOutcome OptimizePlan(const PlanOptimizeRequest& r) {
   out.yaml = OptimizedPlanYaml(rq, out.result, out.report);
   out.svg = plan_opt::PlanTimelineSvg(out.result.plan, rq.timing);
   const std::string json = out.report.json.dump(2) + "\n";
-  if (!r.out.empty()) WriteFileAtomically(r.out, out.yaml);
-  if (!r.json.empty()) WriteFileAtomically(r.json, json);
-  if (!r.svg.empty()) WriteFileAtomically(r.svg, out.svg);
+  OutputSet files;  // renamed together: a failure or a signal leaves none of them
+  if (!r.out.empty()) files.Add(r.out, out.yaml);
+  if (!r.json.empty()) files.Add(r.json, json);
+  if (!r.svg.empty()) files.Add(r.svg, out.svg);
+  files.Commit();
   return out;
 }
 

@@ -8,8 +8,9 @@
 #include "dtg/atomic_file.h"
 #include "dtg/error.h"
 #include "dtg/measurements.h"
+#include "dtg/output_set.h"
 #include "dtg/request_checks.h"
-#include "dtg/samples_csv.h"
+#include "dtg/samples_csv_writer.h"
 
 namespace dtg::app {
 
@@ -26,22 +27,26 @@ void SessionExportRequest::Validate() const {
 SessionExportOutcome Export(const SessionExportRequest& r) {
   r.Validate();
   SessionExportOutcome out;
-  // Every output is formatted before either is written.
-  std::string samples_text, csv_text;
+  // Both outputs are one set (dtg/output_set.h): renamed together once both are written, so that
+  // a failure or a signal leaves neither.
+  OutputSet files;
   if (!r.samples.empty()) {
     const SessionSamples s = ReadSessionSamples(r.archive, r.session);
-    samples_text = FormatSamplesCsv(
-        s.blocks, "raw samples exported from " + r.archive + ", session " + r.session +
-                      "\nstart = the turn-on each visit was measured in; t_s = device time, s");
+    OutputWriter& samples = files.Open(r.samples);
+    SamplesCsvWriter text(
+        [&samples](std::string_view piece) { samples.Write(piece); },
+        "raw samples exported from " + r.archive + ", session " + r.session +
+            "\nstart = the turn-on each visit was measured in; t_s = device time, s");
+    for (const SampleBlock& b : s.blocks) text.Block(b);
+    text.Finish();
     out.missing = s.missing;
   }
   if (!r.csv.empty() || r.samples.empty()) {
     out.exported = ExportStoredSession(r);
     out.missing = out.exported->missing;
-    if (!r.csv.empty()) csv_text = FormatExportedCsv(*out.exported, r);
+    if (!r.csv.empty()) files.Add(r.csv, FormatExportedCsv(*out.exported, r));
   }
-  if (!r.csv.empty()) WriteFileAtomically(r.csv, csv_text);
-  if (!r.samples.empty()) WriteFileAtomically(r.samples, samples_text);
+  files.Commit();
   return out;
 }
 

@@ -77,6 +77,7 @@ std::vector<NamedPath> RunOptions::Inputs() const {
 }
 
 void RunOptions::Validate() const {
+  RefuseStandardOutput("archive", archive, kArchiveIsNoStream);
   CheckOutputPaths(Inputs(), {{"archive", archive}});
   site.Validate();
   ParseBackendSpec(backend);

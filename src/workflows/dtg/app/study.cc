@@ -12,6 +12,7 @@ namespace {
 // The files a study writes into `out`, and `out` itself, against its inputs.
 void CheckStudyOutputs(const std::vector<NamedPath>& inputs, const std::string& out_dir) {
   if (out_dir.empty()) return;
+  RefuseStandardOutput("out", out_dir, "a directory");
   std::vector<NamedPath> outputs = {{"out", out_dir, true}};
   for (const char* name :
        {"trials.csv", "summary.json", "shard.json", "plot.svg", "plot.png", "plot.gp", "plot.dat"})

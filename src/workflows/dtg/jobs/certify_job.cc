@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "dtg/app/output_paths.h"
+#include "dtg/output_set.h"
 #include "dtg/request_checks.h"
 
 namespace dtg::jobs {
@@ -27,6 +28,7 @@ void CertifyJobRequest::Validate() const {
   // next, or over a certificate file, they would spoil the certificate after an hour's session.
   // Checked first: a clash is the better message than certify's own "no such directory" for a
   // file meant for the report's directory.
+  app::RefuseStandardOutput("out_dir", out_dir, "a directory");
   if (!out_dir.empty())
     app::CheckOutputPaths({{"spec_file", certify.spec_file}},
                           {{"csv", certify.csv_file},
@@ -42,10 +44,15 @@ CertifyJobOutcome Certify(const CertifyJobRequest& r, const CertifyJobHooks& hoo
   r.Validate();
   if (!r.out_dir.empty()) report::CheckReportTargets(ReportOf(r, ""));
   CertifyJobOutcome out;
-  out.certify = app::Certify(r.certify, hooks.certify);
+  // Certify's csv and json and the certificate's files are one set, renamed together at the end:
+  // a certificate that fails (or a signal) leaves none of them.
+  OutputSet files;
+  out.certify = app::Certify(r.certify, hooks.certify, &files);
   if (out.certify.run.outcome == app::RunOutcome::kInterrupted) return out;
   if (hooks.certified) hooks.certified(out.certify);
-  if (!r.out_dir.empty()) out.report = report::WriteReport(ReportOf(r, out.certify.session_name));
+  if (!r.out_dir.empty())
+    out.report = report::WriteReport(ReportOf(r, out.certify.session_name), &files);
+  files.Commit();
   return out;
 }
 

@@ -32,8 +32,8 @@ struct CertifyJobRequest {
 
 struct CertifyJobHooks {
   app::CertifyHooks certify;
-  // Called once the result is stored, before the certificate is written (so a certificate that
-  // fails still leaves the stored result said).
+  // Called once the result is stored, before the certificate is made and before any output file
+  // is renamed into place (so a certificate that fails still leaves the stored result said).
   std::function<void(const app::CertifyResult&)> certified;
 };
 
@@ -45,7 +45,8 @@ struct CertifyJobOutcome {
 // The job's entry. Before the run: Validate and, with out_dir, what the certificate's targets
 // allow to know (report::CheckReportTargets: existing files, the specification, Chromium), so a
 // session measured for an hour does not end in a refused certificate. Throws dtg::Error as those
-// checks, app::Certify and report::WriteReport do.
+// checks, app::Certify and report::WriteReport do. Certify's csv and json and the certificate's
+// files are one set (dtg/output_set.h), renamed together at the end: a failure leaves none.
 CertifyJobOutcome Certify(const CertifyJobRequest& request, const CertifyJobHooks& hooks = {});
 
 }  // namespace dtg::jobs

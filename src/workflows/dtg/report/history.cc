@@ -1,10 +1,8 @@
 #include "dtg/report/history.h"
 
-#include <cstdio>
-
 #include "dtg/app/output_paths.h"
-#include "dtg/atomic_file.h"
 #include "dtg/error.h"
+#include "dtg/output_set.h"
 #include "dtg/report/history_plot.h"
 
 namespace dtg::report {
@@ -20,16 +18,11 @@ HistoryOutcome History(const HistoryRequest& r) {
   HistoryOutcome out;
   out.history = ReadGyroHistory(r.archive, r.gyro);
   out.json = HistoryJson(out.history, r.gyro);
-  // Every output is made before the first is written: a failing plot leaves no JSON either.
-  std::string svg;
-  if (!r.plot.empty()) svg = HistorySvg(out.json, "history of gyro " + r.gyro);
-  if (!r.json.empty()) WriteFileAtomically(r.json, out.json.dump(2) + "\n");
-  try {
-    if (!r.plot.empty()) WriteFileAtomically(r.plot, svg);
-  } catch (const Error&) {
-    if (!r.json.empty()) std::remove(r.json.c_str());  // both or neither
-    throw;
-  }
+  // Both outputs are one set: a failing plot, or a signal, leaves no JSON either.
+  OutputSet files;
+  if (!r.json.empty()) files.Add(r.json, out.json.dump(2) + "\n");
+  if (!r.plot.empty()) files.Add(r.plot, HistorySvg(out.json, "history of gyro " + r.gyro));
+  files.Commit();
   return out;
 }
 

@@ -5,7 +5,6 @@
 
 #include "dtg/app/gyro_spec.h"
 #include "dtg/app/output_paths.h"
-#include "dtg/atomic_file.h"
 #include "dtg/error.h"
 #include "dtg/report/certificate_html.h"
 #include "dtg/report/pdf_print.h"
@@ -30,6 +29,7 @@ void ReportRequest::Validate() const {
   // The session is BuildCertificate's to check: certify knows it only once the run has named it.
   app::RequireField("archive", !certificate.archive.empty());
   app::RequireField("out_dir", !out_dir.empty());
+  app::RefuseStandardOutput("out_dir", out_dir, "a directory");
   const std::vector<std::string> targets = Targets(*this);
   app::CheckOutputPaths({{"archive", certificate.archive}, {"spec_file", certificate.spec_file}},
                         {{"out_dir", targets[0], true},
@@ -57,7 +57,7 @@ void CheckReportTargets(const ReportRequest& rq) {
                   {"pdf", "true", "", "", {{"pdf", "false"}}});
 }
 
-ReportFiles WriteReport(const ReportRequest& rq) {
+ReportFiles WriteReport(const ReportRequest& rq, OutputSet* outputs) {
   CheckReportTargets(rq);
   ReportFiles files;
   files.html = CertificatePath(rq.out_dir, "html");
@@ -76,18 +76,12 @@ ReportFiles WriteReport(const ReportRequest& rq) {
   std::error_code ec;
   std::filesystem::create_directories(rq.out_dir, ec);
   if (ec) ThrowBadInput("report.out", "cannot create " + rq.out_dir + ": " + ec.message());
-  // Each file is atomic; should a later one fail, the earlier ones are removed again.
-  std::vector<std::string> written;
-  try {
-    WriteFileAtomically(files.json, json);
-    written.push_back(files.json);
-    WriteFileAtomically(files.html, html);
-    written.push_back(files.html);
-    if (rq.pdf) WriteFileAtomically(files.pdf, pdf);
-  } catch (...) {
-    for (const std::string& p : written) std::filesystem::remove(p, ec);
-    throw;
-  }
+  OutputSet own_files;
+  OutputSet& staged = outputs ? *outputs : own_files;
+  staged.Add(files.json, json);
+  staged.Add(files.html, html);
+  if (rq.pdf) staged.Add(files.pdf, pdf);
+  if (!outputs) staged.Commit();
   files.certificate_number = c.json["certificate_number"].get<std::string>();
   files.valid_calibration = c.json["valid_calibration"].get<bool>();
   if (!c.json["specification"].is_null())

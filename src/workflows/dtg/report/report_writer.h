@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include "dtg/output_set.h"
 #include "dtg/report/certificate.h"
 
 namespace dtg::report {
@@ -40,7 +41,9 @@ std::string CertificatePath(const std::string& out_dir, const std::string& exten
 void CheckReportTargets(const ReportRequest& request);
 
 // The workflow's entry. Throws as CheckReportTargets (first), BuildCertificate, the figures and
-// PrintPdf do.
-ReportFiles WriteReport(const ReportRequest& request);
+// PrintPdf do. The certificate's files are staged in `outputs` when given (the caller commits it
+// with its own files: certify's csv and json), else in a set of their own; either way they are
+// renamed together, so that a failure or a signal leaves none of them.
+ReportFiles WriteReport(const ReportRequest& request, OutputSet* outputs = nullptr);
 
 }  // namespace dtg::report

@@ -10,9 +10,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "dtg/atomic_file.h"
 #include "dtg/error.h"
 #include "dtg/json_util.h"
+#include "dtg/output_set.h"
 #include "dtg/study/study_plots.h"
 #include "dtg/text_number.h"
 
@@ -180,11 +180,16 @@ PlotStatus WriteStudyOutput(const std::string& dir, const StudySpec& spec, long 
   shard["first_trial"] = first;
   shard["last_trial"] = last;
   shard["total_trials"] = spec.TotalTrials();
-  WriteFileAtomically(dir + "/trials.csv", csv_text);
-  WriteFileAtomically(dir + "/summary.json", summary);
-  WriteFileAtomically(dir + "/shard.json", shard.dump(2) + "\n");
-  if (!plots) return {false, "plots not requested"};
-  return RenderStudyPlot(dir, spec, nlohmann::json::parse(summary));
+  // One set: the files are renamed together, so that a failure or a signal leaves a directory
+  // with all of them or none (a shard.json never beside a stale trials.csv).
+  OutputSet files;
+  files.Add(dir + "/trials.csv", csv_text);
+  files.Add(dir + "/summary.json", summary);
+  files.Add(dir + "/shard.json", shard.dump(2) + "\n");
+  const PlotStatus staged = plots ? StageStudyPlot(dir, spec, nlohmann::json::parse(summary), files)
+                                  : PlotStatus{false, "plots not requested"};
+  files.Commit();
+  return staged.rendered ? RunStudyGnuplot(dir) : staged;
 }
 
 PlotStatus MergeStudyOutputs(const std::vector<std::string>& dirs, const std::string& out_dir,

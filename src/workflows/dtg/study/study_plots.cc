@@ -6,7 +6,6 @@
 #include <cstdlib>
 #include <map>
 
-#include "dtg/atomic_file.h"
 #include "dtg/calibration.h"
 #include "dtg/text_number.h"
 
@@ -52,8 +51,8 @@ struct Panel {
 
 }  // namespace
 
-PlotStatus RenderStudyPlot(const std::string& dir, const StudySpec& spec,
-                           const nlohmann::json& summary) {
+PlotStatus StageStudyPlot(const std::string& dir, const StudySpec& spec,
+                          const nlohmann::json& summary, OutputSet& files) {
   if (spec.plot_x.empty()) return {false, "no varied axis to plot against"};
   std::vector<Panel> panels;
   for (const std::string& metric : spec.plot_metrics) {
@@ -97,7 +96,7 @@ PlotStatus RenderStudyPlot(const std::string& dir, const StudySpec& spec,
     for (const std::string& l : lines) dat += l + "\n";
     dat += "\n\n";
   }
-  WriteFileAtomically(dir + "/plot.dat", dat);
+  files.Add(dir + "/plot.dat", dat);
   const int cols = panels.size() > 1 ? 2 : 1;
   const int rows = static_cast<int>((panels.size() + cols - 1) / cols);
   std::string body;
@@ -130,7 +129,11 @@ PlotStatus RenderStudyPlot(const std::string& dir, const StudySpec& spec,
                       term, file, rows, cols, title);
     gp += body + "unset multiplot\nset output\n";
   }
-  WriteFileAtomically(dir + "/plot.gp", gp);
+  files.Add(dir + "/plot.gp", gp);
+  return {true, ""};
+}
+
+PlotStatus RunStudyGnuplot(const std::string& dir) {
   const std::string cmd = "cd '" + dir + "' && gnuplot plot.gp > plot.log 2>&1";
   const int rc = std::system(cmd.c_str());
   if (rc != 0)

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "dtg/output_set.h"
 #include "dtg/study/study_output.h"
 
 namespace dtg::study {
@@ -13,7 +14,12 @@ namespace dtg::study {
 // The unit of an axis from its name's suffix ("misalignment_deg" -> "deg").
 std::string AxisUnit(const std::string& axis);
 
-PlotStatus RenderStudyPlot(const std::string& dir, const StudySpec& spec,
-                           const nlohmann::json& summary);
+// Stages the figure's data and gnuplot script (DIR/plot.dat, DIR/plot.gp) in `files`, with the
+// study's other files; {true, ""} when staged, else {false, why there is nothing to plot}.
+PlotStatus StageStudyPlot(const std::string& dir, const StudySpec& spec,
+                          const nlohmann::json& summary, OutputSet& files);
+
+// Once the set is committed: gnuplot renders DIR/plot.gp to plot.svg and plot.png.
+PlotStatus RunStudyGnuplot(const std::string& dir);
 
 }  // namespace dtg::study
