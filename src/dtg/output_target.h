@@ -1,7 +1,9 @@
 // Where an output path really writes, resolved as the kernel would open it: symlinks of the
 // directories and of the file itself followed. Two spellings of one file (`x.csv`, `./x.csv`,
 // `sub/../x.csv`, a symlinked directory, an absolute path) resolve to one target; an output that
-// is a device or a FIFO is written in place, never replaced by a regular file.
+// is a device or a FIFO is written in place, never replaced by a regular file. `-` is the
+// process's standard output, and a path that names one of its descriptors (/dev/stdout,
+// /dev/fd/N) is that descriptor: written in place, whatever it is open on.
 #pragma once
 
 #include <sys/types.h>
@@ -22,6 +24,9 @@ enum class OutputKind {
 struct OutputTarget {
   std::string path;  // the file the kernel would write: every symlink followed
   OutputKind kind = OutputKind::kAbsent;
+  // `-` (1), /dev/stdout, /dev/fd/N, /proc/self/fd/N: the process's open descriptor N, written in
+  // place at its offset (kind kStream; inode that of the descriptor, none when it is closed).
+  int descriptor = -1;
   std::string kind_text;  // "directory", "block device", "socket" for kOther
   // The identity that two spellings share: the file's (st_dev, st_ino) when it exists, else its
   // directory's with the file's name.
@@ -35,6 +40,9 @@ struct OutputTarget {
 
   bool SameFileAs(const OutputTarget& other) const;
 };
+
+// The spelling of standard output as an output path.
+inline constexpr const char* kStandardOutputPath = "-";
 
 OutputTarget ResolveOutput(const std::string& path);
 
