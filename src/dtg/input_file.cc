@@ -99,6 +99,9 @@ std::string ReadInputFile(const std::string& path, const InputKind& kind) {
   const int flags = ::fcntl(in.fd, F_GETFL);
   if (flags >= 0) ::fcntl(in.fd, F_SETFL, flags & ~O_NONBLOCK);
   std::string text;
+  // A regular file's size is known: one allocation of it, instead of doubling (whose last copy
+  // holds the old and the new buffer at once, up to three times the file).
+  if (S_ISREG(st.st_mode)) text.reserve(static_cast<std::size_t>(st.st_size) + 1);
   char buffer[64 * 1024];
   while (true) {
     const ssize_t n = ::read(in.fd, buffer, sizeof buffer);

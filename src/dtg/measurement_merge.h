@@ -19,6 +19,9 @@ struct NamedSet {
 // "gyro") has its gyro named NAME, so that different gyros are not merged; rows keep their line
 // numbers and the merged source lists every source. Duplicate names are refused (bad input).
 MeasurementSet MergeMeasurementSets(const std::vector<NamedSet>& sets);
+// The same, taking the rows out of `sets` instead of copying them (no second copy of a large
+// file's rows).
+MeasurementSet MergeMeasurementSets(std::vector<NamedSet>&& sets);
 
 // The stem of a path ("runs/gvk-17.csv" -> "gvk-17").
 std::string SourceStem(const std::string& path);

@@ -231,6 +231,18 @@ MeasurementRow ReadRow(const RowReader& row, int line_no) {
   return r;
 }
 
+// Lines that are neither blank nor comments: the header and the rows at most.
+std::size_t ContentLines(const std::string& text) {
+  std::size_t lines = 0;
+  for (std::size_t pos = 0; pos < text.size();) {
+    const std::size_t end = std::min(text.find('\n', pos), text.size());
+    const std::size_t first = text.find_first_not_of(" \t\r", pos);
+    if (first < end && text[first] != '#') ++lines;
+    pos = end + 1;
+  }
+  return lines;
+}
+
 }  // namespace
 
 void ValidateMeasurementSet(const MeasurementSet& set) {
@@ -265,11 +277,17 @@ MeasurementSet ParseMeasurementsCsv(const std::string& text, const std::string& 
   set.source = source;
   if (text.empty()) ThrowBadInput("csv.empty", source + ": empty file");
   RejectControlBytes(text, source);
-  std::istringstream in(text);
+  // The rows at once: a vector grown by doubling holds up to twice the rows, and its last
+  // reallocation both copies.
+  set.rows.reserve(ContentLines(text));
   std::string line;
   int line_no = 0;
   std::optional<CsvHeader> header;
-  while (std::getline(in, line)) {
+  // Line by line over the text itself (as std::getline splits it), not over a stream's copy.
+  for (std::size_t pos = 0; pos < text.size();) {
+    const std::size_t end = std::min(text.find('\n', pos), text.size());
+    line.assign(text, pos, end - pos);
+    pos = end + 1;
     ++line_no;
     if (line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 BOM
     if (IsBlankCsvLine(line) || line[line.find_first_not_of(" \t")] == '#') continue;

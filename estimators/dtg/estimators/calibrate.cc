@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "dtg/error.h"
@@ -86,6 +87,13 @@ MeasurementSet FirstPassRows(const MeasurementSet& set) {
       for (int k = 0; k < 2; ++k)
         if (!((*r.sigma_J_mA)(k) > 0.0)) (*r.sigma_J_mA)(k) = floor_mA;
   return out;
+}
+
+// Rows whose sigmas were estimated from their samples: what noise pooling may replace.
+bool HasEstimatedSigmas(const MeasurementSet& set) {
+  return std::any_of(set.rows.begin(), set.rows.end(), [](const MeasurementRow& r) {
+    return r.sigma_J_mA.has_value() && r.sigma_dof.has_value();
+  });
 }
 
 // The priors against the data (prior_conflict.h): a conflict is unanswerable unless
@@ -209,10 +217,15 @@ CalibrationResult Calibrate(const MeasurementSet& set, const StandPassport& pass
   requested.Validate();
   // The walk may be estimated below, after the fits that do not use it.
   CalibrationOptions options = requested;
-  MeasurementSet pooled = set;
+  // The rows are copied only where a step changes them (pooled sigmas, the lock term): a large
+  // set is held once, not once per step.
+  std::optional<MeasurementSet> pooled_rows, lock_rows;
   NoisePooling pooling;
-  if (options.pool_noise) pooling = PoolEstimatedNoise(&pooled);
-  MeasurementSet effective = pooled;
+  if (options.pool_noise && HasEstimatedSigmas(set)) {
+    pooled_rows = set;
+    pooling = PoolEstimatedNoise(&*pooled_rows);
+  }
+  const MeasurementSet& pooled = pooled_rows ? *pooled_rows : set;
   CalibrationResult result;
   if (!HasLockTerm(pooled)) {
     result = CalibrateOnce(pooled, passport, site, options);
@@ -221,10 +234,12 @@ CalibrationResult Calibrate(const MeasurementSet& set, const StandPassport& pass
     for (int pass = 0; pass < options.noise_term_passes; ++pass) {
       std::map<std::string, GyroParameters> gyros;
       for (const GyroCalibration& g : result.gyros) gyros[g.id] = g.Values();
-      effective = WithLockTerm(pooled, gyros, AnglesOfResult(result, passport), site);
-      result = CalibrateOnce(effective, passport, site, options);
+      lock_rows.reset();  // the previous pass's rows, before the next are made
+      lock_rows = WithLockTerm(pooled, gyros, AnglesOfResult(result, passport), site);
+      result = CalibrateOnce(*lock_rows, passport, site, options);
     }
   }
+  const MeasurementSet& effective = lock_rows ? *lock_rows : pooled;
   const std::optional<DriftWalkNote> walk_note =
       DriftWalkOf(effective, result, AnglesOfResult(result, passport), site, &options);
   const bool walk = options.drift_walk_deg_h_rth > 0.0 && HasDwellTimes(effective) &&
@@ -296,7 +311,7 @@ CalibrationResult Calibrate(const MeasurementSet& set, const StandPassport& pass
     d.original = Misfit{analysis.chi2, analysis.dof};  // what the gate refused
     return DiagnoseGeometry(d).summary;
   };
-  ApplyConsistencyGate(analysis, set.source, options.gate, &result, diagnose);
+  ApplyConsistencyGate(std::move(analysis), set.source, options.gate, &result, diagnose);
   RefusePriorConflict(set.source, options.gate, result);
   add_stand();
   // Budget lines and the covariance (uncertainty_budget.h): the final solve as a function of the

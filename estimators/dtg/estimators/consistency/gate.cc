@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <utility>
 
 #include "dtg/error.h"
 #include "dtg/estimators/consistency/statistics.h"
@@ -42,10 +43,11 @@ double PValue(double chi2, int dof, double noise_dof) {
 
 // The most likely single culprit, or why none can be named. A misfit that survives setting the
 // top row free is no single row, tied or not: `explain` then names a likely systematic cause.
-std::string Culprit(const ResidualAnalysis& a, const std::vector<int>& order, double alpha,
+std::string Culprit(const ResidualAnalysis& a, const std::vector<RowResidual>& rows,
+                    const std::vector<int>& order, double alpha,
                     const std::function<std::string()>& explain) {
-  if (order.empty() || !a.rows[order[0]].chi2_drop) return "";
-  const RowResidual& top = a.rows[order[0]];
+  if (order.empty() || !rows[order[0]].chi2_drop) return "";
+  const RowResidual& top = rows[order[0]];
   const double drop = *top.chi2_drop;
   const int rest_dof = a.dof - 2;
   if (rest_dof > 0 && a.has_sigmas) {
@@ -63,7 +65,7 @@ std::string Culprit(const ResidualAnalysis& a, const std::vector<int>& order, do
   }
   std::vector<std::string> ties;
   for (size_t k = 1; k < order.size(); ++k) {
-    const RowResidual& r = a.rows[order[k]];
+    const RowResidual& r = rows[order[k]];
     if (r.chi2_drop && *r.chi2_drop >= 0.95 * drop)
       ties.push_back(fmt::format("{} {}", r.start, r.position));
   }
@@ -99,14 +101,23 @@ void SetCoverage(double noise_dof, CalibrationResult* result) {
 void ApplyConsistencyGate(const ResidualAnalysis& a, const std::string& source,
                           const GateOptions& options, CalibrationResult* result,
                           const std::function<std::string()>& explain_systematic) {
-  result->rows = a.rows;
+  ResidualAnalysis copy = a;
+  ApplyConsistencyGate(std::move(copy), source, options, result, explain_systematic);
+}
+
+void ApplyConsistencyGate(ResidualAnalysis&& a, const std::string& source,
+                          const GateOptions& options, CalibrationResult* result,
+                          const std::function<std::string()>& explain_systematic) {
+  // The rows move into the result: one copy of the per-row figures, not two.
+  result->rows = std::move(a.rows);
+  const std::vector<RowResidual>& rows = result->rows;
   result->dof = a.dof;
   if (!a.note.empty()) result->noise.analysis = a.note;
   SetCoverage(a.has_sigmas ? a.noise_dof : std::max(a.dof, 1), result);
-  std::vector<int> order(a.rows.size());
+  std::vector<int> order(rows.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),
-                   [&](int i, int j) { return a.rows[i].MisfitShare() > a.rows[j].MisfitShare(); });
+                   [&](int i, int j) { return rows[i].MisfitShare() > rows[j].MisfitShare(); });
   if (a.dof <= 0) {
     result->consistency_test = "none (no redundancy: the data cannot test themselves)";
     return;
@@ -122,7 +133,7 @@ void ApplyConsistencyGate(const ResidualAnalysis& a, const std::string& source,
     // Externally studentized from the internal t: t sqrt((dof - 1) / (dof - t^2)).
     double t_max = 0.0;
     int components = 0;
-    for (const RowResidual& r : a.rows) {
+    for (const RowResidual& r : rows) {
       if (!r.residual_sigma) continue;
       for (int k = 0; k < 2; ++k) {
         const double t = std::fabs((*r.residual_sigma)(k));
@@ -142,7 +153,7 @@ void ApplyConsistencyGate(const ResidualAnalysis& a, const std::string& source,
   result->p_value = p;
   result->consistent = p >= options.alpha;
   if (*result->consistent) return;
-  result->culprit = Culprit(a, order, options.alpha, explain_systematic);
+  result->culprit = Culprit(a, rows, order, options.alpha, explain_systematic);
   if (options.accept_inconsistent) return;
   std::string msg = fmt::format(
       "{}: the measurements do not fit the model ({}): {}p = {:.3g} below {} {:g}.\n  Rows that "
@@ -150,7 +161,7 @@ void ApplyConsistencyGate(const ResidualAnalysis& a, const std::string& source,
       source.empty() ? "fit" : source, result->consistency_test,
       a.has_sigmas ? fmt::format("chi2 {:.5g} for {} degrees of freedom, ", a.chi2, a.dof) : "", p,
       RequestField("consistency_alpha"), options.alpha);
-  for (size_t k = 0; k < order.size() && k < 3; ++k) msg += "\n" + RowLine(a.rows[order[k]]);
+  for (size_t k = 0; k < order.size() && k < 3; ++k) msg += "\n" + RowLine(rows[order[k]]);
   if (!result->culprit.empty()) msg += "\n  " + result->culprit;
   msg += "\n  No result was written. Check the data; " +
          RequestField("accept_inconsistent", "true") +

@@ -40,5 +40,9 @@ struct GateOptions {
 void ApplyConsistencyGate(const ResidualAnalysis& analysis, const std::string& source,
                           const GateOptions& options, CalibrationResult* result,
                           const std::function<std::string()>& explain_systematic = {});
+// The same, moving the analysis' rows into the result instead of copying them.
+void ApplyConsistencyGate(ResidualAnalysis&& analysis, const std::string& source,
+                          const GateOptions& options, CalibrationResult* result,
+                          const std::function<std::string()>& explain_systematic = {});
 
 }  // namespace dtg

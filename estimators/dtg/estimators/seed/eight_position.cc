@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <set>
 #include <tuple>
 #include <unordered_map>
@@ -29,6 +31,25 @@ double Wrap360(double a_deg) {
 bool SameAngle(double a_deg, double b_deg) {
   const double d = std::fabs(Wrap360(a_deg - b_deg));
   return d < kAngleMatch_deg || std::fabs(d - 360.0) < kAngleMatch_deg;
+}
+
+// For each position k of `rows`, the position of the first row with the same (start, position,
+// base azimuth modulo 360).
+std::vector<int> FirstOfKey(const MeasurementSet& set, const std::vector<int>& rows) {
+  auto key = [&](int k) {
+    const MeasurementRow& r = set.rows[rows[k]];
+    return std::tuple<const std::string&, const std::string&, double>(r.start, r.position,
+                                                                      Wrap360(r.base_azimuth_deg));
+  };
+  std::vector<int> order(rows.size());
+  std::iota(order.begin(), order.end(), 0);
+  // Stable: within a key the positions keep their order, so the first is the key's first row.
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key(a) < key(b); });
+  std::vector<int> first(rows.size());
+  for (std::size_t i = 0; i < order.size(); ++i)
+    first[order[i]] =
+        i > 0 && !(key(order[i - 1]) < key(order[i])) ? first[order[i - 1]] : order[i];
+  return first;
 }
 
 }  // namespace
@@ -66,16 +87,20 @@ EightPositionProblem BuildEightPositionProblem(const MeasurementSet& set, const 
   p.gyro = gyro.gyro;
   const Eigen::Vector3d w_g_deg_h = site.EarthRate_g_deg_h();
 
-  // Average repeated rows of one (start, position, base azimuth).
-  std::map<std::tuple<std::string, std::string, double>, int> index;
+  // Average repeated rows of one (start, position, base azimuth): the rows' first of each key,
+  // found by sorting row positions by key (no copy of the names per row, as a map of keys would
+  // hold).
+  const std::vector<int> first = FirstOfKey(set, gyro.rows);
+  std::vector<int> observation_of(gyro.rows.size(), -1);  // by position in gyro.rows
   std::map<std::string, int> start_index;
   std::vector<Eigen::Vector2d> var_sum;
-  for (const int row_index : gyro.rows) {
+  p.observations.reserve(gyro.rows.size());
+  for (std::size_t k = 0; k < gyro.rows.size(); ++k) {
+    const int row_index = gyro.rows[k];
     const MeasurementRow& r = set.rows[row_index];
-    const auto key = std::make_tuple(r.start, r.position, Wrap360(r.base_azimuth_deg));
-    auto it = index.find(key);
-    if (it == index.end()) {
-      it = index.emplace(key, static_cast<int>(p.observations.size())).first;
+    int& slot = observation_of[first[k]];
+    if (slot < 0) {
+      slot = static_cast<int>(p.observations.size());
       PositionObservation o;
       static_cast<StandVisit&>(o) = VisitOf(r);
       o.dwell_s = 0.0;  // the sum over its rows, below
@@ -85,10 +110,10 @@ EightPositionProblem BuildEightPositionProblem(const MeasurementSet& set, const 
       p.observations.push_back(o);
       var_sum.push_back(Eigen::Vector2d::Zero());
     }
-    PositionObservation& o = p.observations[it->second];
+    PositionObservation& o = p.observations[slot];
     o.J_mA += r.J_mA;
     o.dwell_s += r.duration_s.value_or(0.0);
-    if (r.sigma_J_mA) var_sum[it->second] += r.sigma_J_mA->cwiseAbs2();
+    if (r.sigma_J_mA) var_sum[slot] += r.sigma_J_mA->cwiseAbs2();
     ++o.rows;
     o.set_rows.push_back(static_cast<int>(row_index));
   }

@@ -336,14 +336,18 @@ Eigen::VectorXd SeedSigmaVector(const EightPositionProblem& p, const Solution<do
           p.observations[obs_of[st][k]].sigma_J_mA->cwiseAbs2().asDiagonal();
     return C;
   };
-  std::vector<Eigen::MatrixXd> C(n_starts), DXs(n_starts);
+  auto columns = [&](int st) {  // the start's columns of DX
+    Eigen::MatrixXd D(8, 2 * obs_of[st].size());
+    for (size_t k = 0; k < obs_of[st].size(); ++k)
+      D.middleCols<2>(2 * k) = DX.middleCols<2>(2 * obs_of[st][k]);
+    return D;
+  };
+  // Each start's blocks are made again in the second pass instead of kept from the first: kept,
+  // they would be three more copies of DX's size.
   Eigen::Matrix<double, 8, 8> SigmaX = Eigen::Matrix<double, 8, 8>::Zero();
   for (int st = 0; st < n_starts; ++st) {
-    C[st] = block(st);
-    DXs[st].resize(8, 2 * obs_of[st].size());
-    for (size_t k = 0; k < obs_of[st].size(); ++k)
-      DXs[st].middleCols<2>(2 * k) = DX.middleCols<2>(2 * obs_of[st][k]);
-    SigmaX += DXs[st] * C[st] * DXs[st].transpose();
+    const Eigen::MatrixXd C = block(st), DXs = columns(st);
+    SigmaX += DXs * C * DXs.transpose();
   }
   Eigen::VectorXd out(kSeedParameterCount + kStartDriftSize * n_starts);
   for (std::size_t i = 0; i < kSeedParameterCount; ++i) {
@@ -362,8 +366,9 @@ Eigen::VectorXd SeedSigmaVector(const EightPositionProblem& p, const Solution<do
     for (int c = 0; c < 4; ++c) Y.middleCols<2>(2 * c) = y(c) * Eigen::Matrix2d::Identity();
     Eigen::MatrixXd S = Eigen::MatrixXd::Zero(2, 2 * n);
     for (int k = 0; k < n; ++k) S.middleCols<2>(2 * k) = Eigen::Matrix2d::Identity();
-    const Eigen::Matrix2d KS_C_SK = sol.K * (S * C[st] * S.transpose()) * sol.K.transpose();
-    const Eigen::Matrix2d cross = sol.K * (S * C[st] * DXs[st].transpose()) * Y.transpose();
+    const Eigen::MatrixXd C = block(st), DXs = columns(st);
+    const Eigen::Matrix2d KS_C_SK = sol.K * (S * C * S.transpose()) * sol.K.transpose();
+    const Eigen::Matrix2d cross = sol.K * (S * C * DXs.transpose()) * Y.transpose();
     const Eigen::Matrix2d V =
         (KS_C_SK + Y * SigmaX * Y.transpose() + cross + cross.transpose()) / double(n * n);
     for (int c = 0; c < kStartDriftSize; ++c)

@@ -200,7 +200,7 @@ PassportEstimate EstimatePassport(const PassportEstimateRequest& o) {
     for (NamedSet& s : a.sets) sets.push_back(std::move(s));
     for (const std::string& s : a.sources) out.sources.push_back(s);
   }
-  const MeasurementSet set = MergeMeasurementSets(sets);
+  const MeasurementSet set = MergeMeasurementSets(std::move(sets));
   const StandPassport priors = o.fit.WithPriors(StandPassport{}, set);
   CalibrationOptions c;
   o.fit.ApplyTo(&c);

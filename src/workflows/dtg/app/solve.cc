@@ -1,5 +1,7 @@
 #include "dtg/app/solve.h"
 
+#include <utility>
+
 #include "dtg/app/gyro_spec.h"
 #include "dtg/app/output_paths.h"
 #include "dtg/app/plausibility.h"
@@ -89,7 +91,7 @@ SolveOutcome Solve(const SolveRequest& r) {
     sets.push_back({SourceStem(m), ReadMeasurementsCsv(m)});
   for (const NamedSet& s : r.measurement_sets) sets.push_back(s);
   for (NamedSet& s : archived.sets) sets.push_back(std::move(s));
-  const MeasurementSet set = MergeMeasurementSets(sets);
+  const MeasurementSet set = MergeMeasurementSets(std::move(sets));
 
   // Archived sessions: the passport given, else the stand's current one in the archive.
   PassportChoice choice;
