@@ -7,7 +7,9 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <optional>
+#include <tuple>
 #include <unordered_map>
 
 #include "dtg/current_model.h"
@@ -95,6 +97,32 @@ Eigen::Matrix2d PseudoInverse2(const Eigen::Matrix2d& m) {
   for (int i = 0; i < 2; ++i)
     if (es.eigenvalues()(i) > 1e-9 * top) inv(i) = 1.0 / es.eigenvalues()(i);
   return es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
+}
+
+// The rows of each (gyro, start), ascending, the starts in the order of their first row: the
+// row indices sorted by their names' references, so that no name is copied per row (a map keyed
+// by the names would hold a copy of both for every start).
+struct RowsByStart {
+  std::vector<int> rows;                  // grouped by (gyro, start)
+  std::vector<std::pair<int, int>> runs;  // [first, last) of each group in `rows`
+};
+RowsByStart GroupByStart(const MeasurementSet& set) {
+  auto key = [&](int i) {
+    return std::tuple<const std::string&, const std::string&>(set.rows[i].gyro, set.rows[i].start);
+  };
+  RowsByStart out;
+  out.rows.resize(set.rows.size());
+  std::iota(out.rows.begin(), out.rows.end(), 0);
+  std::stable_sort(out.rows.begin(), out.rows.end(), [&](int a, int b) { return key(a) < key(b); });
+  for (int k = 0, n = static_cast<int>(out.rows.size()); k < n;) {
+    int end = k + 1;
+    while (end < n && !(key(out.rows[k]) < key(out.rows[end]))) ++end;
+    out.runs.push_back({k, end});
+    k = end;
+  }
+  std::sort(out.runs.begin(), out.runs.end(),
+            [&](const auto& a, const auto& b) { return out.rows[a.first] < out.rows[b.first]; });
+  return out;
 }
 
 struct Prior {
@@ -200,22 +228,14 @@ class Analyser {
 
   // Rows by (gyro, start), robust-rejected rows left out.
   std::vector<StartBlock> BlocksOf(const Columns& c) {
-    std::map<std::pair<std::string, std::string>, std::vector<int>> by_start;
-    std::vector<std::pair<std::string, std::string>> order;
     const MeasurementSet& set = *in_.effective;
-    for (size_t i = 0; i < set.rows.size(); ++i) {
-      const MeasurementRow& row = set.rows[i];
-      const auto key = std::make_pair(row.gyro, row.start);
-      auto [it, added] = by_start.try_emplace(key);
-      if (added) order.push_back(key);
-      it->second.push_back(static_cast<int>(i));
-    }
+    const RowsByStart by_start = GroupByStart(set);
     std::vector<StartBlock> blocks;
-    for (const auto& key : order) {
+    for (const auto& [first, last] : by_start.runs) {
       StartBlock b;
-      b.gyro = c.gyro_index.at(key.first);
+      b.gyro = c.gyro_index.at(set.rows[by_start.rows[first]].gyro);
       const int cols = c.gyro_size[b.gyro] + c.angles;
-      const std::vector<int>& rows = by_start[key];
+      const std::vector<int> rows(by_start.rows.begin() + first, by_start.rows.begin() + last);
       const int all = static_cast<int>(rows.size());
       MatrixXd G(2 * all, cols), L(2 * all, 2);  // for the residuals; not kept
       VectorXd r(2 * all);
@@ -239,7 +259,7 @@ class Analyser {
       b.sd.resize(2 * static_cast<int>(b.rows.size()));
       for (std::size_t m = 0; m < b.rows.size(); ++m)
         b.sd.segment<2>(2 * static_cast<int>(m)) = SigmaOf(b.rows[m]);
-      AddWalk(key.first, &b);
+      AddWalk(set.rows[rows.front()].gyro, &b);
       blocks.push_back(std::move(b));
     }
     return blocks;

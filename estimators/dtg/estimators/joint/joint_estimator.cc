@@ -94,6 +94,7 @@ Layout MakeLayout(const MeasurementSet& set, const StandPassport& passport) {
   Layout L;
   std::unordered_map<std::string, int> gyro_index, position_index;
   L.has_sigmas = !set.rows.empty() && set.rows.front().sigma_J_mA.has_value();
+  L.rows.reserve(set.rows.size());
   for (const MeasurementRow& row : set.rows) {
     auto [git, gnew] = gyro_index.try_emplace(row.gyro, static_cast<int>(L.gyros.size()));
     if (gnew) {
