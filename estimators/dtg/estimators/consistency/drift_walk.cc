@@ -54,10 +54,11 @@ std::vector<Eigen::MatrixXd> SeedInputCovariance(const EightPositionProblem& p,
   const Eigen::Matrix2d Kinv = K.inverse();
   const Eigen::Matrix2d S = Kinv * Kinv.transpose();
   std::vector<Eigen::MatrixXd> out;
+  std::vector<std::vector<int>> of_start(p.starts.size());  // each start's observations, in order
+  for (size_t i = 0; i < p.observations.size(); ++i)
+    of_start[p.observations[i].start_index].push_back(static_cast<int>(i));
   for (size_t st = 0; st < p.starts.size(); ++st) {
-    std::vector<int> obs;  // the start's observations, in order
-    for (size_t i = 0; i < p.observations.size(); ++i)
-      if (p.observations[i].start_index == static_cast<int>(st)) obs.push_back(static_cast<int>(i));
+    const std::vector<int>& obs = of_start[st];
     const int n = static_cast<int>(obs.size());
     Eigen::MatrixXd C = Eigen::MatrixXd::Zero(2 * n, 2 * n);
     // Its rows, and which observation (local index) each averages into.
@@ -71,6 +72,11 @@ std::vector<Eigen::MatrixXd> SeedInputCovariance(const EightPositionProblem& p,
         d.push_back(*set.rows[r].duration_s);
         local.push_back(k);
       }
+    }
+    if (static_cast<int>(local.size()) > kMaxWalkBlockRows) {
+      // As the gate and the joint fit: a longer start keeps the diagonal.
+      out.push_back(std::move(C));
+      continue;
     }
     const Eigen::MatrixXd c = DriftWalkCovariance(t, d, walk_deg_h_rth);
     for (size_t a = 0; a < local.size(); ++a)

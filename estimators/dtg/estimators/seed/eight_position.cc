@@ -52,6 +52,92 @@ std::vector<int> FirstOfKey(const MeasurementSet& set, const std::vector<int>& r
   return first;
 }
 
+// A message lists this many items at most (a file of 10^6 rows must not make a 10^6-line error).
+constexpr std::size_t kListed = 10;
+
+// The two theta groups: the one whose spin axis is nearest the vertical first. Throws
+// seed.structure (unanswerable) when there are not exactly two.
+std::array<double, 2> ThetaGroups(const EightPositionProblem& p, const std::string& gyro) {
+  std::vector<double> thetas;
+  for (const PositionObservation& o : p.observations) {
+    bool known = false;
+    for (double t : thetas) known = known || SameAngle(t, o.theta_deg);
+    if (!known) thetas.push_back(o.theta_deg);
+    if (thetas.size() > kListed) break;  // enough to refuse, and to name
+  }
+  if (thetas.size() != 2) {
+    std::string list;
+    for (std::size_t k = 0; k < thetas.size() && k < kListed; ++k)
+      list += fmt::format("{}{:g}", list.empty() ? "" : ", ", thetas[k]);
+    if (thetas.size() > kListed) list += ", ...";
+    ThrowUnanswerable("seed.structure",
+                      fmt::format("gyro '{}': the analytic and iterative methods need exactly two "
+                                  "theta groups (e.g. 0 and 90 deg); the file has theta = {} deg. "
+                                  "Use {} for other plans.",
+                                  gyro, list, RequestField("method", "joint")),
+                      Reason::kUnspecified, {}, {{"method", "joint"}});
+  }
+  if (std::fabs(std::cos(thetas[1] * kDegToRad)) > std::fabs(std::cos(thetas[0] * kDegToRad)))
+    std::swap(thetas[0], thetas[1]);
+  return {thetas[0], thetas[1]};
+}
+
+// Opposite pairs within one start and one base azimuth: for each observation in turn, the first
+// later one of its start that is its opposite. Searched among the start's observations only, so
+// that a file of many starts costs time linear in its rows. Throws seed.structure when a group
+// has fewer than two pairs, naming the first unpaired observations.
+void FindOppositePairs(const std::string& gyro, EightPositionProblem* problem) {
+  EightPositionProblem& p = *problem;
+  std::vector<std::vector<int>> of_start(p.starts.size());  // ascending
+  for (std::size_t i = 0; i < p.observations.size(); ++i)
+    of_start[p.observations[i].start_index].push_back(static_cast<int>(i));
+  std::vector<std::string> unpaired;
+  std::size_t unpaired_count = 0;
+  for (int g = 0; g < 2; ++g) {
+    std::vector<bool> used(p.observations.size(), false);
+    for (size_t i = 0; i < p.observations.size(); ++i) {
+      const PositionObservation& a = p.observations[i];
+      if (used[i] || !SameAngle(a.theta_deg, p.group_theta_deg[g])) continue;
+      const std::vector<int>& same_start = of_start[a.start_index];
+      for (auto it = std::upper_bound(same_start.begin(), same_start.end(), static_cast<int>(i));
+           it != same_start.end(); ++it) {
+        const std::size_t k = static_cast<std::size_t>(*it);
+        const PositionObservation& c = p.observations[k];
+        if (used[k] || !SameAngle(c.theta_deg, a.theta_deg) ||
+            !SameAngle(c.base_azimuth_deg, a.base_azimuth_deg) ||
+            !SameAngle(c.phi_deg, a.phi_deg + 180.0))
+          continue;
+        used[i] = used[k] = true;
+        p.pairs[g].push_back({static_cast<int>(i), static_cast<int>(k)});
+        break;
+      }
+      if (used[i]) continue;
+      if (unpaired.size() < kListed)
+        unpaired.push_back(fmt::format("{} (start {}, phi {:g} deg: no phi {:g} deg in that start)",
+                                       a.label, a.start_id, a.phi_deg, Wrap360(a.phi_deg + 180.0)));
+      ++unpaired_count;
+    }
+  }
+  for (int g = 0; g < 2; ++g) {
+    if (p.pairs[g].size() < 2) {
+      std::string have;
+      for (const OppositePair& pr : p.pairs[g])
+        have += fmt::format(" {}/{}", p.observations[pr.a].label, p.observations[pr.c].label);
+      std::string missing;
+      for (const std::string& u : unpaired) missing += "\n  unpaired: " + u;
+      if (unpaired_count > unpaired.size())
+        missing += fmt::format("\n  ... and {} more unpaired", unpaired_count - unpaired.size());
+      ThrowUnanswerable(
+          "seed.structure",
+          fmt::format("gyro '{}': theta = {:g} deg group has {} opposite-position pair(s) in one "
+                      "start (found:{}); the seed's method needs two (phi and phi+180, e.g. "
+                      "A/C and B/D){}",
+                      gyro, p.group_theta_deg[g], p.pairs[g].size(), have.empty() ? " none" : have,
+                      missing));
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> GyroIds(const MeasurementSet& set) {
@@ -133,65 +219,8 @@ EightPositionProblem BuildEightPositionProblem(const MeasurementSet& set, const 
     o.n_g = in.n_c_g;
   }
 
-  // Two theta groups.
-  std::vector<double> thetas;
-  for (const PositionObservation& o : p.observations) {
-    bool known = false;
-    for (double t : thetas) known = known || SameAngle(t, o.theta_deg);
-    if (!known) thetas.push_back(o.theta_deg);
-  }
-  if (thetas.size() != 2) {
-    std::string list;
-    for (double t : thetas) list += fmt::format("{}{:g}", list.empty() ? "" : ", ", t);
-    ThrowUnanswerable("seed.structure",
-                      fmt::format("gyro '{}': the analytic and iterative methods need exactly two "
-                                  "theta groups (e.g. 0 and 90 deg); the file has theta = {} deg. "
-                                  "Use {} for other plans.",
-                                  gyro.gyro, list, RequestField("method", "joint")),
-                      Reason::kUnspecified, {}, {{"method", "joint"}});
-  }
-  if (std::fabs(std::cos(thetas[1] * kDegToRad)) > std::fabs(std::cos(thetas[0] * kDegToRad)))
-    std::swap(thetas[0], thetas[1]);
-  p.group_theta_deg = {thetas[0], thetas[1]};
-
-  // Opposite pairs within one start and one base azimuth.
-  std::vector<std::string> unpaired;
-  for (int g = 0; g < 2; ++g) {
-    std::vector<bool> used(p.observations.size(), false);
-    for (size_t i = 0; i < p.observations.size(); ++i) {
-      const PositionObservation& a = p.observations[i];
-      if (used[i] || !SameAngle(a.theta_deg, thetas[g])) continue;
-      for (size_t k = i + 1; k < p.observations.size(); ++k) {
-        const PositionObservation& c = p.observations[k];
-        if (used[k] || c.start_index != a.start_index || !SameAngle(c.theta_deg, a.theta_deg) ||
-            !SameAngle(c.base_azimuth_deg, a.base_azimuth_deg) ||
-            !SameAngle(c.phi_deg, a.phi_deg + 180.0))
-          continue;
-        used[i] = used[k] = true;
-        p.pairs[g].push_back({static_cast<int>(i), static_cast<int>(k)});
-        break;
-      }
-      if (!used[i])
-        unpaired.push_back(fmt::format("{} (start {}, phi {:g} deg: no phi {:g} deg in that start)",
-                                       a.label, a.start_id, a.phi_deg, Wrap360(a.phi_deg + 180.0)));
-    }
-  }
-  for (int g = 0; g < 2; ++g) {
-    if (p.pairs[g].size() < 2) {
-      std::string have;
-      for (const OppositePair& pr : p.pairs[g])
-        have += fmt::format(" {}/{}", p.observations[pr.a].label, p.observations[pr.c].label);
-      std::string missing;
-      for (const std::string& u : unpaired) missing += "\n  unpaired: " + u;
-      ThrowUnanswerable(
-          "seed.structure",
-          fmt::format("gyro '{}': theta = {:g} deg group has {} opposite-position pair(s) in one "
-                      "start (found:{}); the seed's method needs two (phi and phi+180, e.g. "
-                      "A/C and B/D){}",
-                      gyro.gyro, thetas[g], p.pairs[g].size(), have.empty() ? " none" : have,
-                      missing));
-    }
-  }
+  p.group_theta_deg = ThetaGroups(p, gyro.gyro);
+  FindOppositePairs(gyro.gyro, &p);
   return p;
 }
 

@@ -327,14 +327,16 @@ Eigen::VectorXd SeedSigmaVector(const EightPositionProblem& p, const Solution<do
   std::vector<std::vector<int>> obs_of(n_starts);
   for (size_t o = 0; o < p.observations.size(); ++o)
     obs_of[p.observations[o].start_index].push_back(static_cast<int>(o));
-  auto block = [&](int st) {  // the start's input covariance, 2 n_s square
-    if (p.start_covariance_mA2) return (*p.start_covariance_mA2)[st];
+  // M C for the start's input covariance C: the start's block of start_covariance_mA2 (the walk),
+  // else the observations' variances, applied as the diagonal they are (a dense 2 n_s square
+  // would be quadratic in a start of many observations; the products are the same numbers).
+  auto times_C = [&](const Eigen::MatrixXd& M, int st) -> Eigen::MatrixXd {
+    if (p.start_covariance_mA2) return M * (*p.start_covariance_mA2)[st];
     const int n = static_cast<int>(obs_of[st].size());
-    Eigen::MatrixXd C = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+    Eigen::VectorXd v(2 * n);
     for (int k = 0; k < n; ++k)
-      C.block<2, 2>(2 * k, 2 * k) =
-          p.observations[obs_of[st][k]].sigma_J_mA->cwiseAbs2().asDiagonal();
-    return C;
+      v.segment<2>(2 * k) = p.observations[obs_of[st][k]].sigma_J_mA->cwiseAbs2();
+    return M * v.asDiagonal();
   };
   auto columns = [&](int st) {  // the start's columns of DX
     Eigen::MatrixXd D(8, 2 * obs_of[st].size());
@@ -346,8 +348,8 @@ Eigen::VectorXd SeedSigmaVector(const EightPositionProblem& p, const Solution<do
   // they would be three more copies of DX's size.
   Eigen::Matrix<double, 8, 8> SigmaX = Eigen::Matrix<double, 8, 8>::Zero();
   for (int st = 0; st < n_starts; ++st) {
-    const Eigen::MatrixXd C = block(st), DXs = columns(st);
-    SigmaX += DXs * C * DXs.transpose();
+    const Eigen::MatrixXd DXs = columns(st);
+    SigmaX += times_C(DXs, st) * DXs.transpose();
   }
   Eigen::VectorXd out(kSeedParameterCount + kStartDriftSize * n_starts);
   for (std::size_t i = 0; i < kSeedParameterCount; ++i) {
@@ -366,9 +368,9 @@ Eigen::VectorXd SeedSigmaVector(const EightPositionProblem& p, const Solution<do
     for (int c = 0; c < 4; ++c) Y.middleCols<2>(2 * c) = y(c) * Eigen::Matrix2d::Identity();
     Eigen::MatrixXd S = Eigen::MatrixXd::Zero(2, 2 * n);
     for (int k = 0; k < n; ++k) S.middleCols<2>(2 * k) = Eigen::Matrix2d::Identity();
-    const Eigen::MatrixXd C = block(st), DXs = columns(st);
-    const Eigen::Matrix2d KS_C_SK = sol.K * (S * C * S.transpose()) * sol.K.transpose();
-    const Eigen::Matrix2d cross = sol.K * (S * C * DXs.transpose()) * Y.transpose();
+    const Eigen::MatrixXd DXs = columns(st), SC = times_C(S, st);
+    const Eigen::Matrix2d KS_C_SK = sol.K * (SC * S.transpose()) * sol.K.transpose();
+    const Eigen::Matrix2d cross = sol.K * (SC * DXs.transpose()) * Y.transpose();
     const Eigen::Matrix2d V =
         (KS_C_SK + Y * SigmaX * Y.transpose() + cross + cross.transpose()) / double(n * n);
     for (int c = 0; c < kStartDriftSize; ++c)
