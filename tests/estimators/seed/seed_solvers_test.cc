@@ -280,6 +280,55 @@ TEST(Structure, CollinearDifferencesAreSingularAndNamed) {
   }
 }
 
+// A file of many starts with one row each (no opposite pairs anywhere) is refused at once, and
+// its message names the first ten unpaired positions and counts the rest instead of listing
+// every row.
+TEST(Structure, ManyUnpairedStartsAreNamedBoundedly) {
+  std::vector<test::SyntheticPosition> plan;
+  std::map<std::string, Eigen::Vector2d> w0;
+  for (int run = 0; run < 250; ++run)
+    for (test::SyntheticPosition p : EightPositionPlan()) {
+      p.start = p.label + "_" + std::to_string(run);
+      w0[p.start] = {-1.1, -0.9};
+      plan.push_back(p);
+    }
+  const MeasurementSet set =
+      SyntheticMeasurements(plan, test::Table2Gyro(), w0, StandPassport{}, kMoscow);
+  ASSERT_EQ(set.rows.size(), 2000u);
+  try {
+    BuildEightPositionProblem(set, "gyro", StandPassport{}, kMoscow);
+    FAIL() << "expected seed.structure";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "seed.structure");
+    const std::string what = e.what();
+    std::size_t listed = 0;
+    for (std::size_t at = what.find("unpaired: "); at != std::string::npos;
+         at = what.find("unpaired: ", at + 1))
+      ++listed;
+    EXPECT_EQ(listed, 10u) << what;
+    EXPECT_NE(what.find("... and 1990 more unpaired"), std::string::npos) << what;
+  }
+}
+
+// Fifty runs of the seed's plan at fifty base azimuths, all in one start of each theta group: every
+// position finds its opposite at its own azimuth inside the long start, and the answer is exact.
+TEST(Analytic, FiftyAzimuthsInOneStartPairAndRecover) {
+  std::vector<test::SyntheticPosition> plan;
+  for (int k = 0; k < 50; ++k)
+    for (const test::SyntheticPosition& p : EightPositionPlan(7.2 * k)) plan.push_back(p);
+  const GyroParameters g = test::Table2Gyro();
+  const MeasurementSet set =
+      SyntheticMeasurements(plan, g, Table2Drifts(), StandPassport{}, kMoscow);
+  const EightPositionProblem p = BuildEightPositionProblem(set, "gyro", StandPassport{}, kMoscow);
+  ASSERT_EQ(p.observations.size(), 400u);
+  EXPECT_EQ(p.pairs[0].size(), 100u);
+  EXPECT_EQ(p.pairs[1].size(), 100u);
+  for (int g_ = 0; g_ < 2; ++g_)
+    for (const OppositePair& pr : p.pairs[g_])
+      EXPECT_EQ(p.observations[pr.a].base_azimuth_deg, p.observations[pr.c].base_azimuth_deg);
+  ExpectRecovers(SolveAnalytic(p), g, Table2Drifts(), p, 1e-10, "one long start");
+}
+
 // Repeated rows of one (start, position) are averaged; more runs are solved in least squares.
 TEST(Analytic, RepeatedRowsAndSeveralRunsStillExact) {
   std::vector<test::SyntheticPosition> plan = EightPositionPlan();
