@@ -20,6 +20,7 @@
 
 #include "dtg/hw/archive/archive.h"
 #include "support/test_support.h"
+#include "support/write_lock_child.h"
 
 namespace dtg {
 namespace {
@@ -69,31 +70,6 @@ TEST(ArchiveConcurrency, EightCertifiesAtOnceAllCompleteAndNothingIsMeasuredTwic
   EXPECT_EQ(IntegrityCheck(db), "ok");
 }
 
-// A child process that takes the archive's write lock (BEGIN IMMEDIATE) and holds it until
-// killed, as another program writing the file would; returns its pid once it holds it.
-pid_t HoldTheWriteLock(const std::string& path) {
-  int ready[2];
-  if (pipe(ready) != 0) return -1;
-  const pid_t pid = fork();
-  if (pid == 0) {
-    close(ready[0]);
-    sqlite3* db = nullptr;
-    // The run commits every chunk of samples: wait for its short transactions like any writer.
-    if (sqlite3_open(path.c_str(), &db) != SQLITE_OK || sqlite3_busy_timeout(db, 5000) ||
-        sqlite3_exec(db, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr) != SQLITE_OK)
-      _exit(1);
-    const char byte = 1;
-    if (write(ready[1], &byte, 1) != 1) _exit(1);
-    for (;;) pause();
-  }
-  close(ready[1]);
-  char byte = 0;
-  const bool held = read(ready[0], &byte, 1) == 1;
-  close(ready[0]);
-  if (!held) waitpid(pid, nullptr, 0);
-  return held ? pid : -1;
-}
-
 // Two starts of four positions (phi 0, 90, 180, 270): each position has an opposite partner.
 constexpr const char* kShortPlan = R"(format: dtg-test-plan/1
 name: contention
@@ -140,7 +116,7 @@ TEST(ArchiveConcurrency, ALockHeldMidSessionStopsItAsBusyAndTheResumeRemeasuresN
                              "--session", "c", "--seed", "5", "--time-scale", "50"});
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(2500));
-  const pid_t holder = HoldTheWriteLock(db);
+  const pid_t holder = test::ChildHoldingTheWriteLock(db);
   run.join();
   ASSERT_GT(holder, 0);
 
@@ -154,8 +130,7 @@ TEST(ArchiveConcurrency, ALockHeldMidSessionStopsItAsBusyAndTheResumeRemeasuresN
       for (const hw::MeasurementRecord& m : archive.Measurements(p.id))
         if (m.state == "complete") complete_before[p.id] = m.id;
   }
-  kill(holder, SIGKILL);
-  waitpid(holder, nullptr, 0);
+  test::StopChild(holder);
 
   EXPECT_EQ(first.exit_code, 4) << first.err;
   EXPECT_NE(first.err.find("[archive.busy]"), std::string::npos) << first.err;

@@ -13,6 +13,7 @@
 
 #include "dtg/hw/archive/lock_holder.h"
 #include "support/test_support.h"
+#include "support/write_lock_child.h"
 
 namespace dtg::hw {
 namespace {
@@ -29,38 +30,6 @@ void MakeDatabase(const std::string& path, const char* journal_mode) {
   sqlite3_close(db);
 }
 
-// A child that holds the write lock until killed; returns its pid once it holds it.
-pid_t ChildHoldingTheWriteLock(const std::string& path) {
-  int ready[2];
-  if (pipe(ready) != 0) return -1;
-  const pid_t pid = fork();
-  if (pid == 0) {
-    close(ready[0]);
-    sqlite3* db = nullptr;
-    if (sqlite3_open(path.c_str(), &db) != SQLITE_OK ||
-        sqlite3_exec(db, "BEGIN IMMEDIATE; INSERT INTO t VALUES (1)", nullptr, nullptr, nullptr) !=
-            SQLITE_OK)
-      _exit(1);
-    const char byte = 1;
-    if (write(ready[1], &byte, 1) != 1) _exit(1);
-    for (;;) pause();
-  }
-  close(ready[1]);
-  char byte = 0;
-  const bool held = read(ready[0], &byte, 1) == 1;
-  close(ready[0]);
-  if (!held) {
-    waitpid(pid, nullptr, 0);
-    return -1;
-  }
-  return pid;
-}
-
-void Stop(pid_t pid) {
-  kill(pid, SIGKILL);
-  waitpid(pid, nullptr, 0);
-}
-
 class LockHolder : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(LockHolder, IsTheChildThatHoldsIt) {
@@ -68,10 +37,10 @@ TEST_P(LockHolder, IsTheChildThatHoldsIt) {
   const std::string path = d.File("a.db");
   MakeDatabase(path, GetParam());
   EXPECT_FALSE(WriteLockHolder(path).has_value()) << "nobody holds it yet";
-  const pid_t child = ChildHoldingTheWriteLock(path);
+  const pid_t child = test::ChildHoldingTheWriteLock(path, 0);
   ASSERT_GT(child, 0);
   const std::optional<hw::LockHolder> holder = WriteLockHolder(path);
-  Stop(child);
+  test::StopChild(child);
   ASSERT_TRUE(holder.has_value());
   EXPECT_EQ(holder->pid, child);
   // The child is a fork of this test: same command line, which names the test binary.
