@@ -98,25 +98,33 @@ TEST(ArchiveReadOnly, TablelessFileWithItsOwnVersionIsNotAdopted) {
   EXPECT_NO_THROW(Archive(dir.File("new.db"), OpenMode::kCreate));
 }
 
+// An archive with enough rows to spread one table over many pages, its WAL folded into the file.
+void MakeArchiveOfManyPages(const std::string& path) {
+  Archive archive(path, OpenMode::kCreate);
+  SqliteDb raw(path, OpenMode::kReadWrite);
+  raw.Exec(
+      "CREATE TABLE filler (x TEXT); WITH RECURSIVE n(i) AS (SELECT 1 UNION ALL SELECT i + 1 "
+      "FROM n WHERE i < 2000) INSERT INTO filler SELECT hex(randomblob(100)) FROM n;");
+  raw.Exec("PRAGMA wal_checkpoint(TRUNCATE)");
+}
+
+// Zeroes pages 20 and 21 (a disk or copy fault); returns the file's new bytes.
+std::string ZeroTwoPages(const std::string& path) {
+  std::string bytes = ReadFile(path);
+  EXPECT_GT(bytes.size(), 40u * 4096u);
+  if (bytes.size() < 22u * 4096u) return bytes;
+  std::fill(bytes.begin() + 20 * 4096, bytes.begin() + 22 * 4096, '\0');
+  { std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes; }
+  return bytes;
+}
+
 // Zeroed pages (a disk or copy fault): a writer refuses the file before writing anything
 // (issue 29: certify appended a session and a result), with the recovery route.
 TEST(ArchiveReadOnly, AWriterRefusesADamagedArchiveAndLeavesIt) {
   test::ScratchDir dir;
   const std::string path = dir.File("a.db");
-  { SqliteDb db(path, OpenMode::kCreate); }
-  {
-    Archive archive(path, OpenMode::kCreate);
-    SqliteDb raw(path, OpenMode::kReadWrite);
-    // Enough rows to spread one table over many pages.
-    raw.Exec(
-        "CREATE TABLE filler (x TEXT); WITH RECURSIVE n(i) AS (SELECT 1 UNION ALL SELECT i + 1 "
-        "FROM n WHERE i < 2000) INSERT INTO filler SELECT hex(randomblob(100)) FROM n;");
-    raw.Exec("PRAGMA wal_checkpoint(TRUNCATE)");
-  }
-  std::string bytes = ReadFile(path);
-  ASSERT_GT(bytes.size(), 40u * 4096u);
-  std::fill(bytes.begin() + 20 * 4096, bytes.begin() + 22 * 4096, '\0');
-  { std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes; }
+  MakeArchiveOfManyPages(path);
+  const std::string bytes = ZeroTwoPages(path);
   try {
     Archive archive(path, OpenMode::kReadWrite);
     ADD_FAILURE() << "a damaged archive was opened for writing";
@@ -134,24 +142,14 @@ TEST(ArchiveReadOnly, AWriterRefusesADamagedArchiveAndLeavesIt) {
 TEST(ArchiveReadOnly, AFileDamagedAfterThisProcessCheckedItIsCheckedAgain) {
   test::ScratchDir dir;
   const std::string path = dir.File("a.db");
-  {
-    Archive archive(path, OpenMode::kCreate);
-    SqliteDb raw(path, OpenMode::kReadWrite);
-    raw.Exec(
-        "CREATE TABLE filler (x TEXT); WITH RECURSIVE n(i) AS (SELECT 1 UNION ALL SELECT i + 1 "
-        "FROM n WHERE i < 2000) INSERT INTO filler SELECT hex(randomblob(100)) FROM n;");
-    raw.Exec("PRAGMA wal_checkpoint(TRUNCATE)");
-  }
+  MakeArchiveOfManyPages(path);
   EXPECT_NO_THROW(Archive(path, OpenMode::kReadWrite));  // checked, and left as it was
   EXPECT_TRUE(KnownUndamaged(path));
   EXPECT_NO_THROW(Archive(path, OpenMode::kReadWrite));  // not checked again
   // File times come from the kernel's coarse clock (a few ms): a change within one tick of the
   // close could keep the time. Another program's damage comes later than that.
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  std::string bytes = ReadFile(path);
-  ASSERT_GT(bytes.size(), 40u * 4096u);
-  std::fill(bytes.begin() + 20 * 4096, bytes.begin() + 22 * 4096, '\0');
-  { std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes; }
+  ZeroTwoPages(path);
   EXPECT_FALSE(KnownUndamaged(path));
   try {
     Archive archive(path, OpenMode::kReadWrite);
