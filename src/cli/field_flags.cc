@@ -40,6 +40,10 @@ const std::map<std::pair<std::string, std::string>, std::string>& Exceptions() {
       {{"", "pdf=false"}, "--no-pdf"},
       {{"report", "out_dir"}, "--out"},
       {{"certify", "out_dir"}, "--report"},
+      {{"coefficients", "result"}, "RESULT.json"},
+      {{"apply", "result"}, "RESULT.json"},
+      {{"apply", "samples"}, "SAMPLES.csv"},
+      {{"apply", "measurements"}, "--measurements"},
   };
   return table;
 }
