@@ -36,3 +36,6 @@ add_test(NAME cli_report_render
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_render_test.py
                  --dtgcal $<TARGET_FILE:dtgcal> --build ${CMAKE_BINARY_DIR})
 set_tests_properties(cli_report_render PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+# Compensation coefficients (the C header compiled and run) and compensated rates against the
+# simulation's truth (issue 27, items 1 and 2).
+dtg_add_test(cli_compensation_test SOURCES compensation_cli_test.cc)

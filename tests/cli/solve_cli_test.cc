@@ -283,8 +283,9 @@ TEST(Help, EveryOptionStatesItsUnit) {
 TEST(Help, TopLevelListsEverySubcommandAndATypoIsUsageError) {
   const CommandResult help = RunDtgcal({"--help"});
   EXPECT_EQ(help.exit_code, 0);
-  for (const char* c : {"allan", "certify", "emulator", "export", "history", "plan", "report",
-                        "run", "sessions", "simulate", "solve", "study"})
+  for (const char* c :
+       {"allan", "apply", "certify", "coefficients", "emulator", "export", "history", "plan",
+        "report", "run", "sessions", "simulate", "solve", "study"})
     EXPECT_NE(help.out.find(std::string("  ") + c + " "), std::string::npos) << c;
   const CommandResult typo = RunDtgcal({"sovle", "x.csv"});
   EXPECT_EQ(typo.exit_code, 2);

@@ -6,3 +6,4 @@ dtg_add_test(core_current_model_test SOURCES current_model_test.cc)
 dtg_add_test(core_kinematic_stand_test SOURCES kinematic_stand_test.cc)
 # Outputs as one set, the temporary files' sweep and signal clean-up (issue 29, item 9).
 dtg_add_test(core_output_set_test SOURCES output_set_test.cc)
+dtg_add_test(core_compensator_test SOURCES compensator_test.cc)
