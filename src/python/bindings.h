@@ -18,5 +18,6 @@ void BindStudy(pybind11::module_& m);
 void BindArchive(pybind11::module_& m);
 void BindPassport(pybind11::module_& m);
 void BindAllan(pybind11::module_& m);
+void BindCompensation(pybind11::module_& m);  // apply, coefficients
 
 }  // namespace dtg::python

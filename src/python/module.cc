@@ -17,4 +17,5 @@ PYBIND11_MODULE(_dtgcal, m) {
   dtg::python::BindArchive(m);
   dtg::python::BindPassport(m);
   dtg::python::BindAllan(m);
+  dtg::python::BindCompensation(m);
 }
