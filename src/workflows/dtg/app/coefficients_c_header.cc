@@ -76,7 +76,7 @@ std::array<std::array<double, 6>, 2> RateBasis(const ParameterInfo& p) {
   if (p.block == Block::kScale)
     b[static_cast<std::size_t>(p.row)][static_cast<std::size_t>(p.col)] = p.sign;
   else if (p.block == Block::kGDrift)
-    b[static_cast<std::size_t>(p.row)][static_cast<std::size_t>(2 + p.col)] = p.sign;
+    b[static_cast<std::size_t>(p.row)][static_cast<std::size_t>(p.col) + 2] = p.sign;
   else
     b[0][4] = b[1][5] = 1.0;
   return b;
@@ -201,7 +201,8 @@ struct HeaderWriter {
            "};\n\n";
   }
 
-  void Functions() {
+  // A start's index and the specific force of a position.
+  void Lookups() {
     out += "/* The index of start `name` in " + p + "_start_names, or " + P +
            "_TURN_ON_MEAN when the result has no such start\n * (a new turn-on). */\n"
            "static inline int " +
@@ -259,6 +260,10 @@ struct HeaderWriter {
         "  n_g[1] = y;\n"
         "  n_g[2] = z;\n"
         "}\n\n";
+  }
+
+  // The compensation at a specific force, in rad/s and at a position.
+  void Compensation() {
     out +=
         "/* The compensated rate of case x and y, deg/h: w = K J + w0 + Wn n + wh nz n, with the "
         "w0 of start\n * `start` (an index of " +
@@ -340,6 +345,10 @@ struct HeaderWriter {
         p +
         "_compensate_deg_h(Jx_mA, Jy_mA, n_g, start, w_deg_h);\n"
         "}\n\n";
+  }
+
+  // The rate's covariance, when the result has one.
+  void RateCovariance() {
     if (c.covariance_labels().empty()) return;
     out +=
         "/* The covariance of the compensated rate from the calibration's, (deg/h)^2: G C G^T, "
@@ -447,7 +456,9 @@ std::string CoefficientsCHeader(const Compensator& c, const CoefficientsValidity
           "#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n";
   w.Constants();
   w.Covariance();
-  w.Functions();
+  w.Lookups();
+  w.Compensation();
+  w.RateCovariance();
   w.out += "#ifdef __cplusplus\n}\n#endif\n\n#endif /* " + guard + " */\n";
   return w.out;
 }
