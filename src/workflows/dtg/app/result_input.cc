@@ -29,7 +29,7 @@ constexpr std::array<std::pair<const char*, const char*>, 17> kKinds = {{
     {"dtg-gyro-spec/1", "a gyro specification"},
     {"dtg-gyro-history/1", "a gyro history"},
     {"dtg-allan/1", "an Allan analysis"},
-    {"dtg-coefficients/1", "compensation coefficients"},
+    {"dtg-coefficients/1", "a compensation-coefficients document"},
     {"dtg-rates/1", "a compensated-rates file"},
 }};
 
