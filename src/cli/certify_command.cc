@@ -4,6 +4,7 @@
 // seed's analytic method, append the result to the archive and, with --report, write its
 // certificate.
 #include <iostream>
+#include <limits>
 #include <memory>
 
 #include "cli_common.h"
@@ -29,11 +30,18 @@ struct CertifyOptions {
   std::string report_dir;  // --report: the certificate of the stored result
   std::string spec;
   bool no_pdf = false;
+  std::string lab;
+  report::CertificateDetails details;
+  double temperature_c = std::numeric_limits<double>::quiet_NaN();
 };
 
 }  // namespace
 
-void PrintReportFiles(const report::ReportFiles& f);  // report_command.cc
+// report_command.cc
+void PrintReportFiles(const report::ReportFiles& f);
+void RegisterCertificateOptions(CLI::App* sub, std::string* lab_file,
+                                report::CertificateDetails* d, double* temperature_c);
+void TakeTemperature(double temperature_c, report::CertificateDetails* d);
 
 namespace {
 
@@ -52,6 +60,9 @@ int RunCertify(const CertifyOptions& o) {
   c.spec_file = o.spec;
   job.out_dir = o.report_dir;
   job.pdf = !o.no_pdf;
+  job.lab_file = o.lab;
+  job.details = o.details;
+  TakeTemperature(o.temperature_c, &job.details);
   TerminalPrompt prompt;
   jobs::CertifyJobHooks hooks;
   hooks.certify.run = TerminalRunHooks(&prompt);
@@ -108,6 +119,7 @@ void RegisterCertify(CLI::App& app, Action* action) {
                   "plausible range is not stored (exit 3, fit.implausible); with --report also "
                   "the PASS/FAIL/INDETERMINATE decision");
   sub->add_flag("--no-pdf", o->no_pdf, "with --report: HTML and JSON only (no Chromium)");
+  RegisterCertificateOptions(sub, &o->lab, &o->details, &o->temperature_c);
   sub->callback([o, action] { *action = [o] { return RunCertify(*o); }; });
 }
 

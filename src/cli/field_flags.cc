@@ -40,6 +40,9 @@ const std::map<std::pair<std::string, std::string>, std::string>& Exceptions() {
       {{"", "pdf=false"}, "--no-pdf"},
       {{"report", "out_dir"}, "--out"},
       {{"certify", "out_dir"}, "--report"},
+      {{"", "lab_file"}, "--lab"},
+      {{"", "conditions"}, "--condition"},
+      {{"", "deviations"}, "--deviation"},
   };
   return table;
 }

@@ -154,6 +154,7 @@ Archive::Archive(const std::string& path, OpenMode mode) : db_(path, mode) {
         db_.Exec(kSchema);
         db_.Exec(kOwnerTable);
         db_.Exec(kPassportTable);
+        db_.Exec(kCertificateTables);
         SqliteStatement(db_,
                         "INSERT INTO meta (key, value) VALUES ('format', 'dtg-archive'), "
                         "('schema_version', ?1)")
@@ -182,12 +183,15 @@ Archive::Archive(const std::string& path, OpenMode mode) : db_(path, mode) {
         db_.EnableWal();
         db_.Exec(kOwnerTable);
         db_.Exec(kPassportTable);
+        db_.Exec(kCertificateTables);
       }
     }
     has_owner_table_ =
         count("SELECT count(*) FROM sqlite_master WHERE name = 'session_owners'") > 0;
     has_passport_table_ =
         count("SELECT count(*) FROM sqlite_master WHERE name = 'stand_passports'") > 0;
+    has_lab_tables_ =
+        count("SELECT count(*) FROM sqlite_master WHERE name = 'certificate_numbers'") > 0;
   } catch (const dtg::Error& e) {
     if (e.id() != "archive.not-sqlite") throw;
     ThrowBadInput("archive.not-an-archive", path + ": not an archive of dtgcal: " + e.what());

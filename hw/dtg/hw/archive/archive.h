@@ -22,6 +22,10 @@
 //   session_owners           the process running a session (process_identity.h), so that a
 //                            session whose process was killed reads `interrupted`, not `running`
 //                            (added to version 1 archives when they are next written)
+//   labs                     versions of the lab file (dtg-lab/1 YAML text) given to certify or
+//                            report; append-only (archive_certificates.cc)
+//   certificate_numbers      the certificate numbers issued (the lab's prefix + a sequence kept
+//                            here), each for one stored result; append-only
 //
 // Readers open the file read-only (OpenMode::kReadOnly): a file that is not ours is refused and
 // left byte-identical, and an archive on a read-only filesystem can be read. The file is switched
@@ -96,6 +100,21 @@ struct PassportRecord {
   std::string json;
 };
 
+// One version of the lab file (dtg-lab/1 YAML, as given), kept once `--lab` was given.
+struct LabRecord {
+  int version = 0;  // 1, 2, ...
+  std::string created_utc, name, yaml;
+};
+
+// A certificate number the archive issued for one stored result: PREFIX + the prefix's sequence,
+// zero-padded to the lab's digits.
+struct CertificateNumberRecord {
+  std::string number, prefix;
+  std::int64_t sequence = 0, result_id = 0;
+  int lab_version = 0;
+  std::string created_utc;
+};
+
 std::string UtcNow();  // ISO 8601, seconds
 
 enum class NameClash { kRefuse, kAddSuffix };
@@ -164,6 +183,18 @@ class Archive {
   // The stand's latest version, if it has one.
   std::optional<PassportRecord> CurrentPassport(const std::string& stand_serial);
 
+  // The lab file: a new version when `yaml` differs from the latest one (else the latest's
+  // version is returned and nothing is written). Append-only, like the results.
+  int KeepLab(const std::string& name, const std::string& yaml);
+  std::vector<LabRecord> Labs();  // oldest first
+  std::optional<LabRecord> CurrentLab();
+  // The number of the certificate of `result_id` under `prefix`: the one issued before for that
+  // result and prefix (a draft printed again keeps its number), else the prefix's next sequence
+  // number, taken inside one write transaction so that two reports never share a number.
+  CertificateNumberRecord IssueCertificateNumber(const std::string& prefix, int digits,
+                                                 std::int64_t result_id, int lab_version);
+  std::vector<CertificateNumberRecord> CertificateNumbers();  // in the order issued
+
   SqliteDb& db() { return db_; }
 
  private:
@@ -174,6 +205,11 @@ class Archive {
   SqliteDb db_;
   bool has_owner_table_ = false;  // false in a version 1 archive read before any write
   bool has_passport_table_ = false;
+  bool has_lab_tables_ = false;  // labs and certificate_numbers
 };
+
+// The SQL of the labs and certificate_numbers tables (archive_certificates.cc), created by any
+// writer as the passports' table is.
+extern const char* const kCertificateTables;
 
 }  // namespace dtg::hw

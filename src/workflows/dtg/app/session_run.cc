@@ -101,6 +101,22 @@ static std::string NoSiteMessage(const RunOptions& o, const std::string& why) {
          " (only the simulator defaults to " + std::string(kDefaultLatitude) + " deg)";
 }
 
+// Who runs a new session: the request's operator, else $USER. A real stand's session names its
+// operator (the certificate states who calibrated): without either, it is refused before the
+// archive or the stand is touched; the simulator's may stay anonymous.
+static std::string OperatorOf(const RunOptions& o) {
+  const char* user = std::getenv("USER");
+  const std::string name = !o.operator_name.empty() ? o.operator_name : (user ? user : "");
+  if (name.find_first_not_of(" \t") == std::string::npos && o.backend != "sim")
+    ThrowBadField("request.operator",
+                  RequestField("backend", o.backend) +
+                      " is a real stand: its session records who calibrated, and $USER is not "
+                      "set; give " +
+                      RequestField("operator"),
+                  {"operator", name, "", "", {{"operator", ""}}});
+  return name;
+}
+
 RunStatus RunSession(const RunOptions& o, const RunHooks& hooks) {
   o.Validate();
   RunStatus status;
@@ -151,6 +167,7 @@ RunStatus RunSession(const RunOptions& o, const RunHooks& hooks) {
       }
     }
     if (!site_from_stand) site = site_spec.Resolve();
+    const std::string operator_name = OperatorOf(o);
     stored = BackendOptionsJson(o);
     archive = std::make_unique<hw::Archive>(o.archive, true);
     session = hw::SessionRecord{};
@@ -160,8 +177,7 @@ RunStatus RunSession(const RunOptions& o, const RunHooks& hooks) {
     session->plan_yaml = text;
     session->plan_name = plan.name;
     session->site_json = SiteJson(site).dump();
-    const char* user = std::getenv("USER");
-    session->operator_name = !o.operator_name.empty() ? o.operator_name : (user ? user : "");
+    session->operator_name = operator_name;
     session->software_version = kSoftwareVersion;
     session->backend = backend;
     session->backend_options_json = stored.dump();

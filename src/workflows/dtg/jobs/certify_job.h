@@ -14,9 +14,15 @@
 
 namespace dtg::jobs {
 
-// Request fields (dtg/error.h): certify's (certify.h, spec_file among them), out_dir, pdf.
+// Request fields (dtg/error.h): certify's (certify.h, spec_file among them), out_dir, pdf,
+// lab_file and the certificate's details.
 struct CertifyJobRequest {
   app::CertifyRequest certify;
+  // The lab file (dtg-lab/1), read before the run and kept by the archive once the result is
+  // stored (with or without a certificate); the certificate is issued under it. Empty: the lab
+  // the archive keeps, if any.
+  std::string lab_file;
+  report::CertificateDetails details;  // what the operator states on the certificate
   // The certificate of the stored result written into this directory (certificate.html, .json
   // and .pdf; created when missing); empty: no certificate. Its archive is certify's, its session
   // the one the run names, its specification to decide on certify's spec_file (whose plausible

@@ -15,6 +15,8 @@
 #include "dtg/error.h"
 #include "dtg/hw/archive/archive.h"
 #include "dtg/parameters.h"
+#include "dtg/report/certificate_iso.h"
+#include "dtg/report/certificate_lab.h"
 #include "dtg/report/decision_rule.h"
 #include "dtg/report/expanded_uncertainty.h"
 #include "dtg/report/gyro_history.h"
@@ -43,6 +45,7 @@ ordered_json ParameterLine(const std::string& name, const std::string& unit, con
   line["U"] = OrNull(rounded.U);
   line["value_text"] = rounded.value_text;
   line["U_text"] = rounded.U_text ? ordered_json(*rounded.U_text) : nullptr;
+  line["u_text"] = rounded.u_text ? ordered_json(*rounded.u_text) : nullptr;
   line["fitted"] = e.fitted;
   if (!e.budget.empty()) {
     // The lines that add in quadrature to u, in the certificate's order; a result stored before
@@ -58,12 +61,17 @@ ordered_json ParameterLine(const std::string& name, const std::string& unit, con
     ordered_json budget = ordered_json::array();
     for (const auto& [source, u_line] : lines) {
       if (!u_line) continue;
+      // Each line with two significant digits of its own: a small line stays readable beside
+      // the large ones (the value's rounding is U's business, not the lines').
       const RoundedResult r = RoundWithUncertainty(0.0, *u_line);
       budget.push_back({{"source", source},
                         {"u", *u_line},
+                        {"u_text", SignificantText(*u_line)},
                         {"U_text", r.U_text ? ordered_json(*r.U_text) : nullptr}});
     }
     line["budget"] = budget;
+    // The combined u beside its lines, to the same two significant digits they have.
+    if (e.sigma) line["budget_u_text"] = SignificantText(*e.sigma);
   }
   if (spec) {
     const auto it = spec->limits.find(name);
@@ -185,11 +193,71 @@ std::vector<allan::AllanSeries> SessionAllan(const CertificateRequest& rq,
   return series;
 }
 
+// The history a certificate shows: the results of the gyro comparable with this one (same plan,
+// method, stand and source), this result marked, and what was left out.
+ordered_json CertificateHistory(const std::string& archive, const hw::SessionRecord& session,
+                                std::int64_t result_id) {
+  const GyroHistory all = ReadGyroHistory(archive, session.gyro_serial);
+  int left_out = 0;
+  ordered_json history =
+      HistoryJson(ComparableHistory(all, result_id, &left_out), session.gyro_serial);
+  history["this_result"] = result_id;
+  history["scope"] = {
+      {"plan", session.plan_name},
+      {"stand", session.stand_serial},
+      {"simulated", session.backend == "sim"},
+      {"left_out", left_out},
+      {"text", fmt::format("results of this gyro with the same plan ({}), method, stand ({}) and "
+                           "source ({}); {} other result(s) of the gyro left out",
+                           session.plan_name, session.stand_serial,
+                           session.backend == "sim" ? "simulator" : "protocol backend",
+                           left_out)}};
+  return history;
+}
+
 }  // namespace
+
+void CertificateDetails::Validate() const {
+  auto one_line = [](const std::string& field, const std::string& text) {
+    if (text.find('\n') != std::string::npos || text.find('\r') != std::string::npos)
+      ThrowBadField("request." + field, RequestField(field) + " must be one line",
+                    {field, text, "one line", "", {}});
+  };
+  for (const auto& [field, text] :
+       std::vector<std::pair<std::string, std::string>>{{"customer", customer},
+                                                        {"item_model", item_model},
+                                                        {"owner_id", owner_id},
+                                                        {"received", received}})
+    one_line(field, text);
+  if (!received.empty() && !IsCalendarDate(received))
+    ThrowBadField("request.received",
+                  RequestField("received") + "='" + Excerpt(received) +
+                      "' is not a date YYYY-MM-DD",
+                  {"received", received, "YYYY-MM-DD", "", {}});
+  if (temperature_c)
+    CheckInRange("request.temperature_c", "temperature_c", *temperature_c,
+                 kAmbientTemperatureRange_c, "degC");
+  for (const std::string& c : conditions) {
+    one_line("conditions", c);
+    const std::size_t eq = c.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == c.size())
+      ThrowBadField("request.conditions",
+                    RequestField("conditions") + " '" + Excerpt(c) +
+                        "' is not NAME=VALUE (e.g. 'relative humidity=45 %')",
+                    {"conditions", c, "NAME=VALUE", "", {}});
+  }
+  for (const std::string& d : deviations) {
+    one_line("deviations", d);
+    if (d.find_first_not_of(" \t") == std::string::npos)
+      ThrowBadField("request.deviations", RequestField("deviations") + " is empty",
+                    {"deviations", d, "", "", {}});
+  }
+}
 
 void CertificateRequest::Validate() const {
   app::RequireField("archive", !archive.empty());
   app::RequireField("session", !session.empty());
+  details.Validate();
 }
 
 Certificate BuildCertificate(const CertificateRequest& rq) {
@@ -197,6 +265,8 @@ Certificate BuildCertificate(const CertificateRequest& rq) {
   // The specification is read first: a bad file is refused before the archive is touched.
   std::optional<app::GyroSpec> spec;
   if (!rq.spec_file.empty()) spec = app::ReadGyroSpecWithLimits(rq.spec_file);
+  std::optional<LabFile> given_lab;
+  if (!rq.lab_file.empty()) given_lab = ReadLabFile(rq.lab_file);
 
   hw::Archive archive(rq.archive, hw::OpenMode::kReadOnly);
   const hw::SessionRecord session = app::RequireStoredSession(archive, rq.archive, rq.session);
@@ -218,10 +288,14 @@ Certificate BuildCertificate(const CertificateRequest& rq) {
   const hw::ExportResult exported = app::ExportStoredSession(export_request);
   const std::string csv = app::FormatExportedCsv(exported, export_request);
 
+  // The lab and the number, once the session and its result are known (a refused report takes
+  // no number). Without a lab the archive is only read.
+  const AppliedLab lab = ApplyLab(rq.archive, given_lab);
   Certificate c;
   ordered_json& j = c.json;
   j["format"] = "dtg-certificate/1";
-  j["certificate_number"] = fmt::format("DTG-{}-R{}", session.name, stored.id);
+  j["certificate_number"] = lab.lab ? IssueNumber(rq.archive, lab, stored.id)
+                                    : fmt::format("DTG-{}-R{}", session.name, stored.id);
   j["issued_utc"] = hw::UtcNow();
   j["software_version"] = app::kSoftwareVersion;
   j["session"] = SessionPart(session, rq.archive, result);
@@ -267,13 +341,22 @@ Certificate BuildCertificate(const CertificateRequest& rq) {
   // The gyro's history in this archive, this result marked: how it compares with its earlier
   // certifications, and its turn-on to turn-on repeatability.
   try {
-    ordered_json history =
-        HistoryJson(ReadGyroHistory(rq.archive, session.gyro_serial), session.gyro_serial);
-    history["this_result"] = stored.id;
-    j["history"] = history;
+    j["history"] = CertificateHistory(rq.archive, session, stored.id);
   } catch (const Error&) {
     j["history"] = nullptr;  // another result of the gyro unreadable: no history, the rest holds
   }
+  IsoInputs iso;
+  iso.session = &session;
+  iso.events = archive.Events(session.id);
+  iso.stored = &stored;
+  iso.result = &result;
+  iso.lab = &lab;
+  iso.details = &rq.details;
+  if (result.provenance.passport && result.provenance.passport->version)
+    for (const hw::PassportRecord& p : archive.Passports(result.provenance.passport->stand))
+      if (p.version == *result.provenance.passport->version) iso.passport = p;
+  iso.issued_utc = j["issued_utc"];
+  AddIsoContent(iso, &j);
   c.allan = SessionAllan(rq, result, gyro.id);
   j["allan"] = AllanPart(c.allan);
   if (spec) {

@@ -3,15 +3,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <string>
 
 #include "dtg/text_number.h"
 
 namespace dtg::report {
 
-namespace {
-
-// `x` rounded to `decimals` places (negative: to tens, hundreds...), as text and as a number.
 // printf rounds the binary value, so a value like 0.125 (exact in binary) rounds to even; a
 // tie is nudged away from zero by half an ulp of the decimal step first.
 std::string RoundedText(double x, int decimals) {
@@ -29,7 +27,14 @@ std::string RoundedText(double x, int decimals) {
   return s;
 }
 
-}  // namespace
+std::string SignificantText(double x, int digits) {
+  if (x == 0.0 || !std::isfinite(x)) return x == 0.0 ? "0" : FormatDouble(x);
+  // %e rounds to the digits and carries (9.96e-3 -> 1.0e-02); its exponent gives the place.
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*e", digits - 1, x);
+  const int exponent = std::atoi(std::strchr(buf, 'e') + 1);
+  return RoundedText(std::strtod(buf, nullptr), digits - 1 - exponent);
+}
 
 RoundedResult RoundWithUncertainty(double value, std::optional<double> u) {
   RoundedResult r;
@@ -38,6 +43,7 @@ RoundedResult RoundWithUncertainty(double value, std::optional<double> u) {
     r.value = value;
     if (u && *u == 0.0) {
       r.U_text = "0";
+      r.u_text = "0";
       r.U = 0.0;
     }
     return r;
@@ -49,6 +55,7 @@ RoundedResult RoundWithUncertainty(double value, std::optional<double> u) {
   r.decimals = 1 - exponent;
   r.U_text = RoundedText(std::strtod(buf, nullptr), r.decimals);
   r.value_text = RoundedText(value, r.decimals);
+  r.u_text = RoundedText(*u, r.decimals);
   r.U = std::strtod(r.U_text->c_str(), nullptr);
   r.value = std::strtod(r.value_text.c_str(), nullptr);
   return r;

@@ -106,6 +106,23 @@ std::vector<TrendFlag> TrendTest(const std::vector<HistoryEntry>& entries) {
   return flags;
 }
 
+bool Comparable(const HistoryEntry& a, const HistoryEntry& b) {
+  return a.plan == b.plan && a.method == b.method && a.stand == b.stand &&
+         (a.backend == "sim") == (b.backend == "sim");
+}
+
+GyroHistory ComparableHistory(const GyroHistory& history, std::int64_t result_id, int* left_out) {
+  const auto like = std::find_if(history.entries.begin(), history.entries.end(),
+                                 [&](const HistoryEntry& e) { return e.result_id == result_id; });
+  GyroHistory out;
+  for (const HistoryEntry& e : history.entries)
+    if (like == history.entries.end() || Comparable(e, *like)) out.entries.push_back(e);
+  if (left_out) *left_out = static_cast<int>(history.entries.size() - out.entries.size());
+  out.trend = TrendTest(out.entries);
+  out.repeatability = RepeatabilityOf(out.entries);
+  return out;
+}
+
 GyroHistory ReadGyroHistory(const std::string& path, const std::string& gyro) {
   hw::Archive archive(path, hw::OpenMode::kReadOnly);
   GyroHistory h;
@@ -125,6 +142,9 @@ GyroHistory ReadGyroHistory(const std::string& path, const std::string& gyro) {
       e.created_utc = r.created_utc;
       e.session = s.name;
       e.method = r.method;
+      e.plan = s.plan_name;
+      e.stand = s.stand_serial;
+      e.backend = s.backend;
       e.result_id = r.id;
       e.passport = PassportUsed(result);
       e.parameters = result.gyros.front().parameters;
@@ -161,6 +181,9 @@ nlohmann::ordered_json HistoryJson(const GyroHistory& h, const std::string& gyro
          {"created_utc", e.created_utc},
          {"session", e.session},
          {"method", e.method},
+         {"plan", e.plan},
+         {"stand", e.stand},
+         {"backend", e.backend},
          {"passport", e.passport},
          {"consistent", e.consistent ? nlohmann::ordered_json(*e.consistent) : nullptr},
          {"parameters", params},

@@ -25,6 +25,7 @@ namespace dtg::report {
 
 struct HistoryEntry {
   std::string created_utc, session, method, passport;
+  std::string plan, stand, backend;  // the session's plan name, stand serial and backend
   std::int64_t result_id = 0;
   std::optional<bool> consistent;                        // nullopt: untested
   ParameterEstimates parameters;                         // the stored result's first gyro's
@@ -64,6 +65,14 @@ Repeatability RepeatabilityOf(const std::vector<HistoryEntry>& entries);
 // not dtg-calibration/1 (dtg/calibration_json.h), `history.gyro` when the gyro has no result in the
 // archive.
 GyroHistory ReadGyroHistory(const std::string& archive, const std::string& gyro);
+
+// Results a certificate compares with each other: the same plan, method and stand, and both from
+// the simulator or both not (a protocol backend's stand serial tells the emulator from a stand).
+bool Comparable(const HistoryEntry& a, const HistoryEntry& b);
+
+// The entries of `history` comparable with its entry of `result_id`, with their trend test and
+// repeatability; `left_out` receives how many were not (0 when the result is not among them).
+GyroHistory ComparableHistory(const GyroHistory& history, std::int64_t result_id, int* left_out);
 
 // The trend test over consecutive entries, for every gyro parameter with a sigma in both.
 std::vector<TrendFlag> TrendTest(const std::vector<HistoryEntry>& entries);

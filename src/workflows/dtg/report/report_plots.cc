@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "dtg/allan/allan_plot.h"
+#include "dtg/report/allan_figure.h"
 #include "dtg/error.h"
 #include "dtg/report/history_plot.h"
 #include "dtg/report/render_dir.h"
@@ -47,7 +47,8 @@ std::string ResidualSvg(const nlohmann::ordered_json& rows, const std::string& t
   gp += "set terminal svg size 900,420 noenhanced font 'sans,11'\nset output 'res.svg'\n";
   gp += "set title " + Quoted(title) + "\n";
   gp += "set xlabel 'start/position'\nset ylabel 'residual, measured - predicted (mA)'\n";
-  gp += "set grid ytics\nset key top right\nset xzeroaxis lt -1\n";
+  // The legend above the plot, under its title: never over a residual.
+  gp += "set grid ytics\nset key tmargin center horizontal\nset xzeroaxis lt -1\n";
   gp += fmt::format("set xrange [0.3:{}.7]\n", k);
   if (!tics.empty()) gp += "set xtics rotate by -45 (" + tics + ")\n";
   gp +=
@@ -81,20 +82,18 @@ std::string InlineSvg(const std::string& document) {
 
 ReportFigures RenderReportFigures(const nlohmann::ordered_json& residuals,
                                   const std::vector<allan::AllanSeries>& allan,
-                                  const std::string& title, const nlohmann::ordered_json& history) {
+                                  const std::string& title, const nlohmann::ordered_json& history,
+                                  const LimitLines& limits) {
   ReportFigures f;
   if (history.is_object() && history.contains("results"))
     f.history_svg = InlineSvg(HistorySvg(
-        history, "History of the gyro, " + title + ": this result in red",
+        history, "History of the gyro, " + title + ": this result ringed in red",
         history.contains("this_result") ? std::optional<std::int64_t>(history["this_result"])
-                                        : std::nullopt));
+                                        : std::nullopt,
+        limits));
   f.residuals_svg = InlineSvg(ResidualSvg(residuals, "Residuals per position, " + title));
   if (!allan.empty()) {
-    try {
-      f.allan_svg = InlineSvg(allan::RenderAllanPlot(allan, "Allan deviation, " + title).svg);
-    } catch (const Error& e) {
-      ThrowBadInput("report.plot", e.what());
-    }
+    f.allan_svg = InlineSvg(CertificateAllanSvg(allan, "Allan deviation, " + title));
   }
   return f;
 }

@@ -1,6 +1,7 @@
 // The certificate's figures as inline SVG, drawn by gnuplot's svg terminal (a subprocess, as
 // the study and Allan figures are): the residual of every row per position with the sigma of
-// its measured mean as bars, and the session's Allan curves (dtg/allan/allan_plot.h). The
+// its measured mean as bars (the legend above the plot), the session's Allan curves per axis
+// (allan_figure.h) and the history of comparable results (history_plot.h). The
 // XML prolog and DOCTYPE gnuplot writes are removed, so the <svg> element goes straight into the
 // HTML (no file, no network).
 #pragma once
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "dtg/allan/allan_series.h"
+#include "dtg/report/history_plot.h"
 #include "dtg/report/render_dir.h"
 
 namespace dtg::report {
@@ -20,12 +22,13 @@ struct ReportFigures {
 };
 
 // `residuals` is the certificate's `residuals` array, `history` its `history` (dtg-gyro-history/1
-// with `this_result`; null: no history figure). Throws dtg::Error (bad input, `report.plot`)
-// when gnuplot fails or is missing.
+// with `this_result`; null: no history figure), `limits` the specification's limits drawn in the
+// history. Throws dtg::Error (bad input, `report.plot`) when gnuplot fails or is missing.
 ReportFigures RenderReportFigures(const nlohmann::ordered_json& residuals,
                                   const std::vector<allan::AllanSeries>& allan,
                                   const std::string& title,
-                                  const nlohmann::ordered_json& history = nullptr);
+                                  const nlohmann::ordered_json& history = nullptr,
+                                  const LimitLines& limits = {});
 
 // Runs gnuplot on `script` (written into `dir` as NAME.gp, its log NAME.log) and returns the SVG
 // file `svg` it wrote in `dir`. Throws dtg::Error (bad input, `report.plot`) when gnuplot fails,

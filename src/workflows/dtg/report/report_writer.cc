@@ -7,6 +7,7 @@
 #include "dtg/app/output_paths.h"
 #include "dtg/error.h"
 #include "dtg/report/certificate_html.h"
+#include "dtg/report/lab_file.h"
 #include "dtg/report/pdf_print.h"
 #include "dtg/report/report_plots.h"
 
@@ -31,7 +32,9 @@ void ReportRequest::Validate() const {
   app::RequireField("out_dir", !out_dir.empty());
   app::RefuseStandardOutput("out_dir", out_dir, "a directory");
   const std::vector<std::string> targets = Targets(*this);
-  app::CheckOutputPaths({{"archive", certificate.archive}, {"spec_file", certificate.spec_file}},
+  app::CheckOutputPaths({{"archive", certificate.archive},
+                         {"spec_file", certificate.spec_file},
+                         {"lab_file", certificate.lab_file}},
                         {{"out_dir", targets[0], true},
                          {"out_dir", targets[1], true},
                          {"out_dir", targets[2], true}});
@@ -47,8 +50,11 @@ void CheckReportTargets(const ReportRequest& rq) {
                         RequestField("out_dir") + ")",
                     {"out_dir", rq.out_dir, "", "", {{"out_dir", ""}}});
   }
-  // A bad specification is refused before the work (certify: before the run), not after it.
+  // A bad specification or lab file is refused before the work (certify: before the run), not
+  // after it; so are the details the operator gave.
   if (!rq.certificate.spec_file.empty()) app::ReadGyroSpecWithLimits(rq.certificate.spec_file);
+  if (!rq.certificate.lab_file.empty()) ReadLabFile(rq.certificate.lab_file);
+  rq.certificate.details.Validate();
   if (rq.pdf && !FindChromium())
     ThrowBadField("report.chromium",
                   "no Chromium to print the PDF (install the Debian package chromium, set "
@@ -64,11 +70,17 @@ ReportFiles WriteReport(const ReportRequest& rq, OutputSet* outputs) {
   files.json = CertificatePath(rq.out_dir, "json");
   if (rq.pdf) files.pdf = CertificatePath(rq.out_dir, "pdf");
   const Certificate c = BuildCertificate(rq.certificate);
+  LimitLines limits;  // the specification's, drawn in the history
+  for (const auto* list : {&c.json["parameters"], &c.json["drift"]})
+    for (const auto& line : *list)
+      if (line.contains("spec"))
+        limits[line["name"]] = {line["spec"]["low"].get<double>(),
+                                line["spec"]["high"].get<double>()};
   const ReportFigures figures =
       RenderReportFigures(c.json["residuals"], c.allan,
                           c.json["certificate_number"].get<std::string>() + " (" +
                               c.json["session"]["gyro"].get<std::string>() + ")",
-                          c.json["history"]);
+                          c.json["history"], limits);
   const std::string html = CertificateHtml(c.json, figures);
   const std::string json = c.json.dump(2) + "\n";
   const std::string pdf = rq.pdf ? PrintPdf(html) : std::string();

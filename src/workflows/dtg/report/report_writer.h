@@ -12,7 +12,8 @@
 
 namespace dtg::report {
 
-// Request fields (dtg/error.h): the certificate's (archive, session, spec_file), out_dir, pdf.
+// Request fields (dtg/error.h): the certificate's (archive, session, spec_file, lab_file and the
+// details'), out_dir, pdf.
 struct ReportRequest {
   CertificateRequest certificate;
   std::string out_dir;  // created when missing
@@ -36,7 +37,8 @@ std::string CertificatePath(const std::string& out_dir, const std::string& exten
 
 // What can be known before any work (certify checks it before it runs the session): throws
 // dtg::Error (bad input) as Validate does (`request.output-clash` when a target is an input),
-// `report.exists` when a target file exists, `spec.*` for a bad specification, `report.chromium`
+// `report.exists` when a target file exists, `spec.*` for a bad specification, `lab.*` for a bad
+// lab file, `request.<field>` for the details, `report.chromium`
 // when the PDF is asked for and no Chromium is found (its remedy: pdf=false).
 void CheckReportTargets(const ReportRequest& request);
 

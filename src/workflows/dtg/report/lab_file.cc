@@ -1,0 +1,192 @@
+#include "dtg/report/lab_file.h"
+
+#include <set>
+
+#include "dtg/error.h"
+#include "dtg/input_file.h"
+#include "dtg/yaml_util.h"
+
+namespace dtg::report {
+
+namespace {
+
+constexpr InputKind kLabInput{"lab", "lab file", 1 * kMiB};
+// A certificate's header line, a table cell: a one-line text is short; an address or a survey
+// may run over a few lines.
+constexpr std::size_t kMaxLineChars = 300;
+constexpr std::size_t kMaxBlockChars = 2000;
+
+[[noreturn]] void Schema(const std::string& at, const std::string& what) {
+  ThrowBadInput("lab.schema", at + ": " + what);
+}
+
+// Every key of mapping `map` is one of `allowed` (listed in the message otherwise).
+void CheckKeys(const YAML::Node& map, const std::vector<std::string>& allowed,
+               const std::string& source, const std::string& what) {
+  for (const auto& kv : map) {
+    const std::string key = kv.first.as<std::string>();
+    bool known = false;
+    for (const std::string& a : allowed) known = known || key == a;
+    if (known) continue;
+    std::string list;
+    for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    Schema(YamlAt(source, kv.first),
+           "unknown key '" + Excerpt(key) + "' in " + what + " (expected " + list + ")");
+  }
+}
+
+// A text: a non-empty scalar, one line unless `block`, within its length.
+std::string TextOf(const YAML::Node& n, const std::string& source, const std::string& what,
+                   bool block = false) {
+  if (!n.IsScalar()) Schema(YamlAt(source, n), what + " must be text");
+  std::string t = n.as<std::string>();
+  while (!t.empty() && (t.back() == '\n' || t.back() == ' ')) t.pop_back();
+  if (t.find_first_not_of(" \t\n") == std::string::npos)
+    Schema(YamlAt(source, n), what + " is empty");
+  if (!block && t.find('\n') != std::string::npos)
+    Schema(YamlAt(source, n), what + " must be one line");
+  if (t.size() > (block ? kMaxBlockChars : kMaxLineChars))
+    Schema(YamlAt(source, n), what + " is longer than " +
+                                  std::to_string(block ? kMaxBlockChars : kMaxLineChars) +
+                                  " characters");
+  return t;
+}
+
+std::string Required(const YAML::Node& map, const std::string& key, const std::string& source,
+                     const std::string& what, bool block = false) {
+  if (!map[key]) Schema(YamlAt(source, map), what + " needs '" + key + "'");
+  return TextOf(map[key], source, what + "." + key, block);
+}
+
+std::string Optional(const YAML::Node& map, const std::string& key, const std::string& source,
+                     const std::string& what, bool block = false) {
+  return map[key] ? TextOf(map[key], source, what + "." + key, block) : std::string();
+}
+
+YAML::Node MapOf(const YAML::Node& root, const std::string& key, const std::string& source) {
+  const YAML::Node n = root[key];
+  if (!n) Schema(source, "the lab file needs '" + key + "'");
+  if (!n.IsMap()) Schema(YamlAt(source, n), "'" + key + "' must be a mapping");
+  return n;
+}
+
+// A non-empty list of mappings.
+YAML::Node ListOf(const YAML::Node& root, const std::string& key, const std::string& source,
+                  const std::string& item) {
+  const YAML::Node n = root[key];
+  if (!n) Schema(source, "the lab file needs '" + key + "' (at least one " + item + ")");
+  if (!n.IsSequence() || n.size() == 0)
+    Schema(YamlAt(source, n), "'" + key + "' must be a list of at least one " + item);
+  for (const auto& e : n)
+    if (!e.IsMap()) Schema(YamlAt(source, e), "each entry of '" + key + "' must be a mapping");
+  return n;
+}
+
+void ReadNumbering(const YAML::Node& root, const std::string& source, LabFile* lab) {
+  const YAML::Node c = MapOf(root, "certificates", source);
+  CheckKeys(c, {"prefix", "digits"}, source, "certificates");
+  lab->number_prefix = Required(c, "prefix", source, "certificates");
+  for (char ch : lab->number_prefix) {
+    const bool ok = (ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z') ||
+                    (ch >= '0' && ch <= '9') || ch == '.' || ch == '_' || ch == '/' || ch == '-';
+    if (!ok)
+      Schema(YamlAt(source, c["prefix"]),
+             "certificates.prefix may hold letters, digits and . _ / - only");
+  }
+  if (lab->number_prefix.size() > 32)
+    Schema(YamlAt(source, c["prefix"]), "certificates.prefix is longer than 32 characters");
+  if (!c["digits"]) return;
+  int digits = 0;
+  try {
+    digits = c["digits"].as<int>();
+  } catch (const YAML::Exception&) {
+    Schema(YamlAt(source, c["digits"]), "certificates.digits is not a whole number");
+  }
+  if (digits < 1 || digits > kMaxNumberDigits)
+    Schema(YamlAt(source, c["digits"]),
+           "certificates.digits must be in 1.." + std::to_string(kMaxNumberDigits));
+  lab->number_digits = digits;
+}
+
+void ReadSignatories(const YAML::Node& root, const std::string& source, LabFile* lab) {
+  std::set<std::string> names;
+  for (const auto& e : ListOf(root, "signatories", source, "signatory {name, role}")) {
+    CheckKeys(e, {"name", "role"}, source, "a signatory");
+    LabSignatory s{Required(e, "name", source, "signatory"),
+                   Required(e, "role", source, "signatory")};
+    if (!names.insert(s.name).second)
+      Schema(YamlAt(source, e["name"]), "signatory '" + Excerpt(s.name) + "' is listed twice");
+    lab->signatories.push_back(s);
+  }
+}
+
+void ReadChain(const YAML::Node& root, const std::string& source, LabFile* lab) {
+  for (const auto& e :
+       ListOf(root, "current_chain", source, "instrument {instrument, calibration, due}")) {
+    CheckKeys(e, {"instrument", "calibration", "due"}, source, "a current_chain entry");
+    LabInstrument i{Required(e, "instrument", source, "current_chain"),
+                    Required(e, "calibration", source, "current_chain"),
+                    Required(e, "due", source, "current_chain")};
+    if (!IsCalendarDate(i.due))
+      Schema(YamlAt(source, e["due"]),
+             "current_chain.due '" + Excerpt(i.due) + "' is not a date YYYY-MM-DD");
+    lab->current_chain.push_back(i);
+  }
+}
+
+}  // namespace
+
+bool IsCalendarDate(const std::string& t) {
+  if (t.size() != 10 || t[4] != '-' || t[7] != '-') return false;
+  for (int k : {0, 1, 2, 3, 5, 6, 8, 9})
+    if (t[k] < '0' || t[k] > '9') return false;
+  const int year = std::stoi(t.substr(0, 4)), month = std::stoi(t.substr(5, 2)),
+            day = std::stoi(t.substr(8, 2));
+  if (month < 1 || month > 12 || day < 1) return false;
+  const bool leap = (year % 4 == 0 && year % 100 != 0) || year % 400 == 0;
+  const int days[] = {31, leap ? 29 : 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+  return day <= days[month - 1];
+}
+
+LabFile ReadLabFile(const std::string& path) {
+  return ParseLabFile(ReadInputFile(path, kLabInput), path);
+}
+
+LabFile ParseLabFile(const std::string& text, const std::string& source) {
+  const YAML::Node root = LoadConfigYaml(text, source, "lab");
+  LabFile lab;
+  lab.source = source;
+  lab.text = text;
+  try {
+    if (!root.IsMap() || !root["format"] || !root["format"].IsScalar() ||
+        root["format"].as<std::string>() != "dtg-lab/1")
+      ThrowBadInput("lab.format", source + ": not a lab file (expected 'format: dtg-lab/1')");
+    CheckKeys(root,
+              {"format", "name", "address", "accreditation", "work_location", "site_survey",
+               "procedure", "certificates", "signatories", "current_chain", "customer"},
+              source, "the lab file");
+    lab.name = Required(root, "name", source, "the lab file");
+    lab.address = Required(root, "address", source, "the lab file", true);
+    lab.accreditation = Optional(root, "accreditation", source, "the lab file");
+    lab.work_location = Optional(root, "work_location", source, "the lab file", true);
+    lab.site_survey = Optional(root, "site_survey", source, "the lab file", true);
+    const YAML::Node procedure = MapOf(root, "procedure", source);
+    CheckKeys(procedure, {"id", "title"}, source, "procedure");
+    lab.procedure_id = Required(procedure, "id", source, "procedure");
+    lab.procedure_title = Required(procedure, "title", source, "procedure");
+    ReadNumbering(root, source, &lab);
+    ReadSignatories(root, source, &lab);
+    ReadChain(root, source, &lab);
+    if (root["customer"]) {
+      const YAML::Node c = MapOf(root, "customer", source);
+      CheckKeys(c, {"name", "address"}, source, "customer");
+      lab.customer = LabCustomer{Required(c, "name", source, "customer"),
+                                 Optional(c, "address", source, "customer", true)};
+    }
+  } catch (const YAML::Exception& e) {
+    ThrowBadInput("lab.schema", Where(source, e.mark.line + 1, e.mark.column + 1) + ": " + e.msg);
+  }
+  return lab;
+}
+
+}  // namespace dtg::report

@@ -1,0 +1,75 @@
+// The lab file (`dtg-lab/1` YAML, docs/formats.md#lab-file-yaml): who issues the certificate
+// (ISO/IEC 17025:2017 7.8.2.1 b, o), where the work is done, under which procedure (7.8.2.1 f),
+// how its certificates are numbered (7.8.2.1 c), who may authorise them, and the
+// current-measurement chain's instruments with their own calibration (the traceability of the
+// torquer currents, 6.5). Given as `--lab` to certify and report and kept by the archive
+// (hw::Archive::KeepLab), so later reports of the same archive use it without the flag.
+//
+//   format: dtg-lab/1
+//   name: Example Gyro Calibration Laboratory
+//   address: 12 Example Street, 101000 Example City
+//   accreditation: none                      # optional
+//   work_location: stand room 2, building 3  # optional: default, the lab's address
+//   site_survey: ...                         # optional: where the site's latitude, height, g come from
+//   procedure: {id: DTG-CP-01, title: ...}
+//   certificates: {prefix: EXL-2026-, digits: 4}
+//   signatories:
+//     - {name: A. N. Example, role: Head of laboratory}
+//   current_chain:
+//     - {instrument: ..., calibration: ..., due: 2027-03-31}
+//   customer: {name: ..., address: ...}     # optional: the default customer
+//
+// Signatories carry a name and a role; the approval step (issue 26, item 2) adds each one's public
+// key to the same entries.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dtg::report {
+
+struct LabSignatory {
+  std::string name, role;
+};
+
+// One instrument of the chain that measures the torquer currents, with its own calibration.
+struct LabInstrument {
+  std::string instrument;   // what it is, with its serial
+  std::string calibration;  // its calibration certificate: number and issuer
+  std::string due;          // YYYY-MM-DD: the calibration is due (valid until)
+};
+
+struct LabCustomer {
+  std::string name, address;  // address may be empty
+};
+
+struct LabFile {
+  std::string source;  // the file (or ARCHIVE: lab vN for a kept one)
+  std::string text;    // the file's text, as the archive keeps it
+  std::string name, address;
+  std::string accreditation;  // empty: none stated
+  std::string work_location;  // empty: at the lab's address
+  std::string site_survey;    // empty: not stated
+  std::string procedure_id, procedure_title;
+  std::string number_prefix;
+  int number_digits = 4;
+  std::vector<LabSignatory> signatories;
+  std::vector<LabInstrument> current_chain;
+  std::optional<LabCustomer> customer;  // the default customer
+};
+
+constexpr int kMaxNumberDigits = 12;
+
+// Throws dtg::Error (bad input) with file:line:column: `lab.*` as the input-file reader (1 MiB,
+// UTF-8) and LoadConfigYaml do, `lab.format` (missing or another format), `lab.schema` (an
+// unknown key, a required key missing, a text that is empty or too long, a prefix with other
+// characters than letters, digits and . _ / -, digits outside 1..12, no signatory or no
+// instrument, a signatory named twice, a due date that is not a calendar date YYYY-MM-DD).
+LabFile ReadLabFile(const std::string& path);
+LabFile ParseLabFile(const std::string& text, const std::string& source);
+
+// "YYYY-MM-DD" is a date of the Gregorian calendar.
+bool IsCalendarDate(const std::string& text);
+
+}  // namespace dtg::report
