@@ -39,8 +39,8 @@ struct CertifyOptions {
 
 // report_command.cc
 void PrintReportFiles(const report::ReportFiles& f);
-void RegisterCertificateOptions(CLI::App* sub, std::string* lab_file,
-                                report::CertificateDetails* d, double* temperature_c);
+void RegisterCertificateOptions(CLI::App* sub, std::string* lab_file, report::CertificateDetails* d,
+                                double* temperature_c);
 void TakeTemperature(double temperature_c, report::CertificateDetails* d);
 
 namespace {

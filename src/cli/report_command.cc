@@ -27,8 +27,8 @@ void PrintReportFiles(const report::ReportFiles& f) {
 
 // The certificate's options that certify and report share: the lab file and what the operator
 // states (customer, item, receipt, conditions, deviations). `temperature_c` is NaN until given.
-void RegisterCertificateOptions(CLI::App* sub, std::string* lab_file,
-                                report::CertificateDetails* d, double* temperature_c) {
+void RegisterCertificateOptions(CLI::App* sub, std::string* lab_file, report::CertificateDetails* d,
+                                double* temperature_c) {
   sub->add_option("--lab", *lab_file,
                   "lab file (dtg-lab/1 YAML): the laboratory, its procedure, certificate "
                   "numbering, signatories and current-measurement chain; kept by the archive, so "

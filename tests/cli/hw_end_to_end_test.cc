@@ -119,8 +119,9 @@ TEST(EndToEnd, TcpLoopbackRecoversTheEmulatorsGyro) {
   ChildProcess emulator({"emulator", "--tcp", "127.0.0.1:0", "--gyro", dir.File("g.yaml")});
   const std::string address = StartEmulator(emulator);
   ASSERT_EQ(address.rfind("127.0.0.1:", 0), 0u);
-  const auto r = RunDtgcal({"run", "--plan", Plan(), "--lat", "55.75", "--backend",
-                            "tcp:" + address, "--archive", dir.File("a.db"), "--session", "tcp1"});
+  const auto r =
+      RunDtgcal({"run", "--plan", Plan(), "--lat", "55.75", "--backend", "tcp:" + address,
+                 "--operator", "tester", "--archive", dir.File("a.db"), "--session", "tcp1"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Counts c = CountSamples(dir.File("a.db"), "tcp1");
   EXPECT_EQ(c.complete, 8);
@@ -143,20 +144,20 @@ TEST(EndToEnd, SiteStoredWithTheStand) {
       RunDtgcal({"run", "--plan", Plan(), "--backend", "sim", "--archive", db, "--session", "sim1"})
           .exit_code,
       0);
-  const auto none = RunDtgcal(
-      {"run", "--plan", Plan(), "--backend", backend, "--archive", db, "--session", "nosite"});
+  const auto none = RunDtgcal({"run", "--plan", Plan(), "--backend", backend, "--operator",
+                               "tester", "--archive", db, "--session", "nosite"});
   EXPECT_EQ(none.exit_code, 2) << none.err;
   EXPECT_NE(none.err.find("holds no earlier session of stand"), std::string::npos) << none.err;
   EXPECT_NE(none.err.find("[request.site]"), std::string::npos) << none.err;
   EXPECT_FALSE(
       RunDtgcal({"export", db, "--session", "nosite", "--csv", dir.File("x.csv")}).exit_code == 0);
-  ASSERT_EQ(RunDtgcal({"run", "--plan", Plan(), "--backend", backend, "--archive", db, "--session",
-                       "given", "--lat", "48.5", "--height", "300"})
+  ASSERT_EQ(RunDtgcal({"run", "--plan", Plan(), "--backend", backend, "--operator", "tester",
+                       "--archive", db, "--session", "given", "--lat", "48.5", "--height", "300"})
                 .exit_code,
             0);
   // certify on the same stand without a site: the stored one, said on stderr, echoed and used.
-  const auto later =
-      RunDtgcal({"certify", "--backend", backend, "--archive", db, "--session", "later"});
+  const auto later = RunDtgcal({"certify", "--backend", backend, "--operator", "tester",
+                                "--archive", db, "--session", "later"});
   ASSERT_EQ(later.exit_code, 0) << later.err;
   EXPECT_NE(later.err.find("latitude 48.5 deg, height 300 m, stored with stand"), std::string::npos)
       << later.err;
@@ -172,7 +173,7 @@ TEST(EndToEnd, PtyRecoversTheEmulatorsGyro) {
   ASSERT_EQ(device.rfind("/dev/pts/", 0), 0u);
   const auto r =
       RunDtgcal({"run", "--plan", Plan(), "--lat", "55.75", "--backend", "serial:" + device,
-                 "--archive", dir.File("a.db"), "--session", "pty1"});
+                 "--operator", "tester", "--archive", dir.File("a.db"), "--session", "pty1"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   ExpectRecoversGyro(dir, dir.File("a.db"), "pty1");
 }
@@ -187,7 +188,7 @@ TEST(EndToEnd, KillMinus9ThenResumeStoresEveryPlannedSampleOnce) {
   const std::string db = dir.File("a.db");
   {
     ChildProcess run({"run", "--plan", Plan(), "--lat", "55.75", "--backend", "tcp:" + address,
-                      "--archive", db, "--session", "k1"});
+                      "--operator", "tester", "--archive", db, "--session", "k1"});
     // Kill while the third position is being sampled (bounded wait).
     bool killed = false;
     for (int i = 0; i < 600 && !killed; ++i) {
@@ -251,9 +252,9 @@ void ExpectLinkDropStopsResumablyOrReconnects(bool pty) {
     args.insert(args.begin() + 1, transport.begin(), transport.end());
     ChildProcess emulator(args);
     const std::string backend = (pty ? "serial:" : "tcp:") + StartEmulator(emulator);
-    const auto r =
-        RunDtgcal({"run", "--plan", Plan(), "--lat", "55.75", "--backend", backend, "--archive", db,
-                   "--session", session, "--link-timeout", link_timeout_s, "--reply-timeout", "1"});
+    const auto r = RunDtgcal({"run", "--plan", Plan(), "--lat", "55.75", "--backend", backend,
+                              "--operator", "tester", "--archive", db, "--session", session,
+                              "--link-timeout", link_timeout_s, "--reply-timeout", "1"});
     if (link_timeout_s == "2") {
       EXPECT_EQ(r.exit_code, 4) << r.err;
       EXPECT_NE(r.err.find("link"), std::string::npos) << r.err;
@@ -287,8 +288,9 @@ void ExpectHardwareStop(const std::string& faults, const std::string& message_pa
   ChildProcess emulator({"emulator", "--tcp", "127.0.0.1:0", "--faults", faults});
   const std::string address = StartEmulator(emulator);
   const std::string db = dir.File("a.db");
-  const auto r = RunDtgcal({"run", "--plan", Plan(), "--lat", "55.75", "--backend",
-                            "tcp:" + address, "--archive", db, "--session", "f"});
+  const auto r =
+      RunDtgcal({"run", "--plan", Plan(), "--lat", "55.75", "--backend", "tcp:" + address,
+                 "--operator", "tester", "--archive", db, "--session", "f"});
   EXPECT_EQ(r.exit_code, 4) << r.err;
   EXPECT_NE(r.err.find(message_part), std::string::npos) << r.err;
   EXPECT_TRUE(HasEvent(db, "f", "fault", message_part));
@@ -317,8 +319,9 @@ TEST(EndToEnd, GarbledRepliesAreRetried) {
                          "--faults", "garble:p=0.02:seed=5"});
   const std::string address = StartEmulator(emulator);
   const std::string db = dir.File("a.db");
-  const auto r = RunDtgcal({"run", "--plan", Plan(), "--lat", "55.75", "--backend",
-                            "tcp:" + address, "--archive", db, "--session", "g"});
+  const auto r =
+      RunDtgcal({"run", "--plan", Plan(), "--lat", "55.75", "--backend", "tcp:" + address,
+                 "--operator", "tester", "--archive", db, "--session", "g"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(HasEvent(db, "g", "retry", "garbled"));
   EXPECT_EQ(CountSamples(db, "g").complete_samples, 8 * 6000);
@@ -331,7 +334,7 @@ TEST(EndToEnd, CtrlCLeavesTheGyroSafeAndTheSessionResumable) {
   const std::string address = StartEmulator(emulator);
   const std::string db = dir.File("a.db");
   ChildProcess run({"run", "--plan", Plan(), "--lat", "55.75", "--backend", "tcp:" + address,
-                    "--archive", db, "--session", "c"});
+                    "--operator", "tester", "--archive", db, "--session", "c"});
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   run.Signal(SIGINT);
   EXPECT_EQ(run.Wait(30), 130);
@@ -444,7 +447,7 @@ TEST(EndToEnd, ManualBaseAsksTheOperatorAndStopsResumablyWithoutOne) {
   const std::string backend = "tcp:" + StartEmulator(emulator);
   const std::string db = dir.File("a.db");
   const auto r = RunDtgcal({"run", "--plan", dir.File("two-az.yaml"), "--lat", "55.75", "--backend",
-                            backend, "--archive", db, "--session", "m"},
+                            backend, "--operator", "tester", "--archive", db, "--session", "m"},
                            "\n");
   EXPECT_EQ(r.exit_code, 4) << r.err;
   EXPECT_NE(r.err.find("turn the stand's base to 0 deg azimuth, then press Enter"),
@@ -483,8 +486,8 @@ TEST(EndToEnd, BadInputGivesExit2AndNoFiles) {
   EXPECT_EQ(RunDtgcal({"sessions", dir.File("none.db")}).exit_code, 2);
   EXPECT_EQ(RunDtgcal({"emulator", "--tcp", "10.0.0.1:5025"}).exit_code, 2);
   // A tcp backend with nothing listening: a link failure, exit 4.
-  EXPECT_EQ(RunDtgcal({"run", "--lat", "55.75", "--backend", "tcp:127.0.0.1:1", "--archive",
-                       dir.File("d.db"), "--link-timeout", "1"})
+  EXPECT_EQ(RunDtgcal({"run", "--lat", "55.75", "--backend", "tcp:127.0.0.1:1", "--operator",
+                       "tester", "--archive", dir.File("d.db"), "--link-timeout", "1"})
                 .exit_code,
             4);
 }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -164,7 +165,13 @@ TEST(ReportCli, BudgetLinesOfAStandPassport) {
   for (const auto& b : kx["budget"]) {
     sum2 += std::pow(b["u"].get<double>(), 2);
     sources.push_back(b["source"]);
-    EXPECT_NE(html.find(b["source"].get<std::string>() + ": u "), std::string::npos) << b;
+    // The budget is its own table: a column per source, each line's u with two significant
+    // digits in it.
+    const std::size_t budget = html.find("id=\"budget\"");
+    ASSERT_NE(budget, std::string::npos);
+    EXPECT_NE(html.find("<th>" + b["source"].get<std::string>(), budget), std::string::npos) << b;
+    EXPECT_NE(html.find(">" + b["u_text"].get<std::string>() + "<", budget), std::string::npos)
+        << b;
   }
   EXPECT_EQ(sources, (std::vector<std::string>{"noise", "stand", "lock", "drift"}));
   // The lines come from a propagation through the method (central differences), u from the
@@ -229,6 +236,191 @@ TEST(ReportCli, CertifyWritesTheReportOfTheStoredResult) {
   EXPECT_EQ(spec.exit_code, 2);
   EXPECT_NE(spec.err.find("[spec.schema]"), std::string::npos) << spec.err;
   EXPECT_EQ(RunDtgcal({"sessions", db}).out.find("run3"), std::string::npos);
+}
+
+// A certification with the shipped lab file and the operator's details: every ISO/IEC 17025
+// 7.8 item in the JSON twin (and so on the page), the lab kept by the archive, the number the
+// lab's prefix and the archive's sequence.
+TEST(ReportCli, LabFileGivesTheIsoContentAndTheNumber) {
+  ScratchDir dir;
+  const std::string db = dir.File("a.db");
+  const std::string lab = std::string(DTG_SOURCE_DIR) + "/data/labs/example-lab.yaml";
+  const CommandResult c = RunDtgcal({"certify",
+                                     "--backend",
+                                     "sim",
+                                     "--sim-model",
+                                     "first-order",
+                                     "--archive",
+                                     db,
+                                     "--session",
+                                     "run1",
+                                     "--lab",
+                                     lab,
+                                     "--report",
+                                     dir.File("cert"),
+                                     "--no-pdf",
+                                     "--item-model",
+                                     "GVK-6",
+                                     "--owner-id",
+                                     "INV-0815",
+                                     "--received",
+                                     "2026-12-01",
+                                     "--temperature-c",
+                                     "21.4",
+                                     "--condition",
+                                     "relative humidity=45 %",
+                                     "--deviation",
+                                     "Dwell shortened by the operator."});
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(dir.File("cert/certificate.json")));
+  const std::string html = ReadFile(dir.File("cert/certificate.html"));
+  EXPECT_EQ(j["certificate_number"], "EX-2026-0001");  // the lab's prefix, 4 digits, first
+  EXPECT_EQ(j["status"], "draft");
+  EXPECT_EQ(j["for_issue"], false);  // simulated data are never for issue
+  EXPECT_EQ(j["lab"]["name"], "Example Gyro Calibration Laboratory");
+  EXPECT_EQ(j["lab"]["archive_version"], 1);
+  EXPECT_NE(j["lab"]["work_location"].get<std::string>().find("Stand room 2"), std::string::npos);
+  EXPECT_EQ(j["customer"]["source"], "the lab file's default customer");
+  // The item's model, serial and owner's id are separate fields.
+  EXPECT_EQ(j["item"]["model"], "GVK-6");
+  EXPECT_EQ(j["item"]["serial"], "GVK6-T2");  // the simulated gyro's id (data/gyros/table2.yaml)
+  EXPECT_EQ(j["item"]["owner_id"], "INV-0815");
+  EXPECT_EQ(j["dates"]["received"], "2026-12-01");
+  EXPECT_EQ(j["dates"]["issued"], j["issued_utc"].get<std::string>().substr(0, 10));
+  EXPECT_EQ(j["procedure"]["id"], "EX-CP-DTG-01");
+  EXPECT_EQ(j["procedure"]["method"], "analytic");
+  EXPECT_EQ(j["conditions"][0]["value"], "21.4 degC");
+  EXPECT_EQ(j["conditions"][1]["quantity"], "relative humidity");
+  EXPECT_EQ(j["conditions"][1]["value"], "45 %");
+  // Traceability: the Earth rate is the WGS84 constant 7.292115e-5 rad/s = 15.041067 deg/h.
+  const std::string earth = j["traceability"][0]["value"];
+  char rate[32];
+  std::snprintf(rate, sizeof rate, "%.6f deg/h", 7.292115e-5 * 180.0 / M_PI * 3600.0);
+  EXPECT_NE(earth.find(rate), std::string::npos) << earth;
+  bool shunt = false;
+  for (const auto& t : j["traceability"])
+    shunt = shunt || t["value"].get<std::string>().find("EX-R-0042") != std::string::npos;
+  EXPECT_TRUE(shunt) << j["traceability"].dump();
+  // The ideal stand (no passport) is a deviation and a warning; the operator's deviation follows.
+  ASSERT_GE(j["deviations"].size(), 2u);
+  EXPECT_NE(j["deviations"][0].get<std::string>().find("taken as ideal"), std::string::npos);
+  EXPECT_EQ(j["deviations"].back(), "Dwell shortened by the operator.");
+  EXPECT_EQ(j["labels"]["ideal_stand"], true);
+  EXPECT_NE(j["labels"]["simulated"].get<std::string>().find("simulator"), std::string::npos);
+  EXPECT_NE(j["statements"][0].get<std::string>().find("relate only to the item calibrated"),
+            std::string::npos);
+  EXPECT_EQ(j["authorisation"]["status"], "draft");
+  EXPECT_TRUE(j["authorisation"]["signatory"].is_null());  // blank until approved
+  EXPECT_EQ(j["authorisation"]["authorised_signatories"].size(), 2u);
+  EXPECT_NE(j["uncertainty_statement"].get<std::string>().find("k = 2"), std::string::npos);
+  for (const char* id :
+       {"lab-name", "work-location", "customer", "item-model", "item-serial", "item-owner-id",
+        "date-received", "procedure", "conditions", "traceability", "deviations", "statement-item",
+        "authorisation", "budget", "watermark", "simulated", "ideal-stand"})
+    EXPECT_NE(html.find(std::string("id=\"") + id + "\""), std::string::npos) << id;
+  EXPECT_NE(html.find("counter(pages)"), std::string::npos);  // "page x of y" on every page
+
+  // The archive keeps the lab: a report without --lab uses it and keeps the result's number.
+  const CommandResult again =
+      RunDtgcal({"report", db, "--session", "run1", "--out", dir.File("again"), "--no-pdf"});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const nlohmann::json a = nlohmann::json::parse(ReadFile(dir.File("again/certificate.json")));
+  EXPECT_EQ(a["certificate_number"], "EX-2026-0001");
+  EXPECT_EQ(a["lab"]["name"], "Example Gyro Calibration Laboratory");
+  // The next result takes the next number.
+  ASSERT_EQ(RunDtgcal({"certify", "--backend", "sim", "--sim-model", "first-order", "--archive", db,
+                       "--session", "run2", "--report", dir.File("cert2"), "--no-pdf"})
+                .exit_code,
+            0);
+  EXPECT_EQ(
+      nlohmann::json::parse(ReadFile(dir.File("cert2/certificate.json")))["certificate_number"],
+      "EX-2026-0002");
+  // The history compares like with like: run1 and run2 (same plan, method, stand, simulator).
+  const nlohmann::json h = nlohmann::json::parse(ReadFile(dir.File("cert2/certificate.json")));
+  EXPECT_EQ(h["history"]["results"].size(), 2u);
+  EXPECT_EQ(h["history"]["scope"]["left_out"], 0);
+  hw::Archive archive(db, hw::OpenMode::kReadOnly);
+  EXPECT_EQ(archive.Labs().size(), 1u);
+  EXPECT_EQ(archive.CertificateNumbers().size(), 2u);
+}
+
+// Without a lab file, given or kept, the certificate says it is not for issue, and the archive is
+// not written.
+TEST(ReportCli, NoLabFileIsNotForIssue) {
+  ScratchDir dir;
+  const std::string db = CertifiedArchive(dir);
+  const CommandResult r =
+      RunDtgcal({"report", db, "--session", "run1", "--out", dir.File("c"), "--no-pdf"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(dir.File("c/certificate.json")));
+  const std::string html = ReadFile(dir.File("c/certificate.html"));
+  EXPECT_TRUE(j["lab"].is_null());
+  EXPECT_EQ(j["not_for_issue"], "no lab file: not for issue");
+  EXPECT_NE(html.find("id=\"not-for-issue\""), std::string::npos);
+  EXPECT_NE(html.find("No lab file: not for issue"), std::string::npos);
+  EXPECT_NE(html.find("no lab file: not for issue"), std::string::npos);  // the page header
+  EXPECT_EQ(j["certificate_number"], "DTG-run1-R1");
+  hw::Archive archive(db, hw::OpenMode::kReadOnly);
+  EXPECT_TRUE(archive.CertificateNumbers().empty());
+}
+
+// A bad lab file or a bad detail is refused before the run: no stand time, no session.
+TEST(ReportCli, BadLabFileAndDetailsAreRefusedBeforeTheRun) {
+  ScratchDir dir;
+  const std::string db = dir.File("a.db");
+  dir.Write("lab.yaml", "format: dtg-lab/1\nname: Lab\n");
+  auto certify = [&](std::vector<std::string> more) {
+    std::vector<std::string> args = {
+        "certify", "--backend", "sim", "--sim-model", "first-order", "--archive",
+        db,        "--session", "x",   "--report",    dir.File("c"), "--no-pdf"};
+    args.insert(args.end(), more.begin(), more.end());
+    return RunDtgcal(args);
+  };
+  const CommandResult lab = certify({"--lab", dir.File("lab.yaml")});
+  EXPECT_EQ(lab.exit_code, 2);
+  EXPECT_NE(lab.err.find("[lab.schema]"), std::string::npos) << lab.err;
+  const CommandResult date = certify({"--received", "2026-02-30"});
+  EXPECT_EQ(date.exit_code, 2);
+  EXPECT_NE(date.err.find("--received"), std::string::npos) << date.err;
+  EXPECT_NE(date.err.find("[request.received]"), std::string::npos) << date.err;
+  const CommandResult hot = certify({"--temperature-c", "95"});
+  EXPECT_EQ(hot.exit_code, 2);
+  EXPECT_NE(hot.err.find("--temperature-c=95 is outside"), std::string::npos) << hot.err;
+  const CommandResult cond = certify({"--condition", "humid"});
+  EXPECT_EQ(cond.exit_code, 2);
+  EXPECT_NE(cond.err.find("--condition"), std::string::npos) << cond.err;
+  EXPECT_NE(cond.err.find("[request.conditions]"), std::string::npos) << cond.err;
+  EXPECT_FALSE(std::filesystem::exists(db));
+  EXPECT_FALSE(std::filesystem::exists(dir.File("c")));
+}
+
+// A real stand's session names its operator: without --operator and $USER it is refused before
+// the archive or the stand is touched, naming the option; $USER is taken when set.
+TEST(ReportCli, RealBackendNeedsTheOperator) {
+  ScratchDir dir;
+  const char* user = std::getenv("USER");
+  const std::string saved = user ? user : "";
+  unsetenv("USER");
+  const CommandResult r = RunDtgcal(
+      {"certify", "--backend", "tcp:127.0.0.1:1", "--lat", "55.75", "--archive", dir.File("a.db")});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("give --operator [request.operator]"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("a.db")));
+  // With $USER the run goes on to the stand (nothing listens there: a link failure, exit 4).
+  setenv("USER", "tester", 1);
+  const CommandResult u = RunDtgcal({"run", "--backend", "tcp:127.0.0.1:1", "--lat", "55.75",
+                                     "--archive", dir.File("b.db"), "--link-timeout", "1"});
+  EXPECT_EQ(u.exit_code, 4) << u.err;
+  if (user)
+    setenv("USER", saved.c_str(), 1);
+  else
+    unsetenv("USER");
+  // The simulator may stay anonymous.
+  unsetenv("USER");
+  const CommandResult sim = RunDtgcal(
+      {"run", "--backend", "sim", "--sim-model", "first-order", "--archive", dir.File("c.db")});
+  EXPECT_EQ(sim.exit_code, 0) << sim.err;
+  if (user) setenv("USER", saved.c_str(), 1);
 }
 
 }  // namespace

@@ -327,7 +327,9 @@ def one_session(index, opts, can_mount):
         # A real backend has no default site: the first run names it, resumes take the
         # archive's.
         first[1:1] = ["--lat", "55.75"]  # before --sim-model: kept by the fresh rerun below
-        backend = ["--backend", "tcp:" + emulator.address, "--link-timeout",
+        # A real backend's session names its operator (no $USER in a CI container).
+        backend = ["--backend", "tcp:" + emulator.address, "--operator", "campaign",
+                   "--link-timeout",
                    "%.1f" % rng.uniform(1.0, 5.0), "--reply-timeout", "5"]
         if scenario == "emulator-kill-9":
             signal_after, sig = rng.uniform(0.05, 1.4), signal.SIGKILL

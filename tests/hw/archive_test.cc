@@ -159,6 +159,39 @@ TEST(Archive, ResultsAreAppendOnly) {
   EXPECT_EQ(archive.Results(id)[0].json, "{\"a\":1}");
 }
 
+// The lab file's versions and the certificate numbers (archive_certificates.cc): a version only
+// when the text changed, a number reused for the same result and prefix, the next one otherwise,
+// both tables append-only.
+TEST(Archive, LabVersionsAndCertificateNumbers) {
+  test::ScratchDir dir;
+  Archive archive(dir.File("a.db"), true);
+  EXPECT_FALSE(archive.CurrentLab().has_value());
+  EXPECT_EQ(archive.KeepLab("Lab", "format: dtg-lab/1\nname: Lab\n"), 1);
+  EXPECT_EQ(archive.KeepLab("Lab", "format: dtg-lab/1\nname: Lab\n"), 1);  // the same text
+  EXPECT_EQ(archive.KeepLab("Lab", "format: dtg-lab/1\nname: Lab 2\n"), 2);
+  ASSERT_EQ(archive.Labs().size(), 2u);
+  EXPECT_EQ(archive.CurrentLab()->yaml, "format: dtg-lab/1\nname: Lab 2\n");
+  const std::int64_t id = archive.CreateSession(fake::TestSession("run1"), TwoPositions());
+  const std::int64_t r1 = archive.AppendResult(id, "analytic", "{}");
+  const std::int64_t r2 = archive.AppendResult(id, "analytic", "{}");
+  EXPECT_EQ(archive.IssueCertificateNumber("L-", 4, r1, 2).number, "L-0001");
+  EXPECT_EQ(archive.IssueCertificateNumber("L-", 4, r2, 2).number, "L-0002");
+  // A draft printed again keeps its number; another prefix has its own sequence.
+  EXPECT_EQ(archive.IssueCertificateNumber("L-", 4, r1, 2).number, "L-0001");
+  EXPECT_EQ(archive.IssueCertificateNumber("M/", 6, r1, 2).number, "M/000001");
+  ASSERT_EQ(archive.CertificateNumbers().size(), 3u);
+  EXPECT_EQ(archive.CertificateNumbers()[1].result_id, r2);
+  EXPECT_THROW(archive.db().Exec("UPDATE labs SET yaml = 'x'"), dtg::Error);
+  EXPECT_THROW(archive.db().Exec("DELETE FROM labs"), dtg::Error);
+  EXPECT_THROW(archive.db().Exec("UPDATE certificate_numbers SET sequence = 9"), dtg::Error);
+  EXPECT_THROW(archive.db().Exec("DELETE FROM certificate_numbers"), dtg::Error);
+  // One number is never issued twice, even written by hand.
+  EXPECT_THROW(archive.db().Exec("INSERT INTO certificate_numbers (number, prefix, sequence, "
+                                 "result_id, lab_version, created_utc) VALUES ('L-0001', 'L-', "
+                                 "7, 1, 2, 'x')"),
+               dtg::Error);
+}
+
 TEST(Archive, RefusesDuplicateSessionsAndForeignFiles) {
   test::ScratchDir dir;
   {

@@ -57,5 +57,35 @@ TEST(ExpandedUncertainty, NoUncertaintyKeepsTheStoredValue) {
   EXPECT_EQ(r.value_text, "74.932");
 }
 
+// u is printed to the decimal place of U and of the value, its trailing zeros kept (issue 26:
+// "0.06" beside "0.12" read as if u had fewer digits than U).
+TEST(ExpandedUncertainty, UToTheSamePlaceWithTrailingZeros) {
+  // 2 x 0.0300 = 0.060 (3 decimals): u 0.030, value 74.93249 -> 74.932.
+  RoundedResult r = RoundWithUncertainty(74.93249, 0.0300);
+  EXPECT_EQ(*r.U_text, "0.060");
+  EXPECT_EQ(*r.u_text, "0.030");
+  EXPECT_EQ(r.value_text, "74.932");
+  // 2 x 0.0612 = 0.1224 -> 0.12 (2 decimals): u 0.0612 -> 0.06.
+  r = RoundWithUncertainty(1.5, 0.0612);
+  EXPECT_EQ(*r.U_text, "0.12");
+  EXPECT_EQ(*r.u_text, "0.06");
+  EXPECT_EQ(r.value_text, "1.50");
+  // A value that rounds to zero at that place has no sign: -0.0004 at 2 decimals is 0.00.
+  r = RoundWithUncertainty(-0.0004, 0.0612);
+  EXPECT_EQ(r.value_text, "0.00");
+  EXPECT_FALSE(RoundWithUncertainty(1.0, std::nullopt).u_text.has_value());
+}
+
+TEST(ExpandedUncertainty, SignificantDigitsOfABudgetLine) {
+  EXPECT_EQ(SignificantText(0.06), "0.060");       // trailing zero kept
+  EXPECT_EQ(SignificantText(0.0123456), "0.012");  // 1.2e-2
+  EXPECT_EQ(SignificantText(0.000996), "0.0010");  // 9.96e-4 carries to 1.0e-3
+  EXPECT_EQ(SignificantText(0.00000844), "0.0000084");
+  EXPECT_EQ(SignificantText(1234.0), "1200");  // two digits, to the hundreds
+  EXPECT_EQ(SignificantText(0.0), "0");
+  EXPECT_EQ(RoundedText(-0.0001, 2), "0.00");
+  EXPECT_EQ(RoundedText(-0.006, 2), "-0.01");
+}
+
 }  // namespace
 }  // namespace dtg::report

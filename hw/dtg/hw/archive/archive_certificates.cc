@@ -38,7 +38,8 @@ int Archive::KeepLab(const std::string& name, const std::string& yaml) {
     if (last.Text(1) == yaml) return version;  // the same file again: nothing new to keep
   }
   last.Reset();
-  SqliteStatement(db_, "INSERT INTO labs (version, created_utc, name, yaml) VALUES (?1, ?2, ?3, ?4)")
+  SqliteStatement(db_,
+                  "INSERT INTO labs (version, created_utc, name, yaml) VALUES (?1, ?2, ?3, ?4)")
       .Bind(1, static_cast<std::int64_t>(version + 1))
       .Bind(2, UtcNow())
       .Bind(3, name)
@@ -63,8 +64,7 @@ std::optional<LabRecord> Archive::CurrentLab() {
 }
 
 CertificateNumberRecord Archive::IssueCertificateNumber(const std::string& prefix, int digits,
-                                                        std::int64_t result_id,
-                                                        int lab_version) {
+                                                        std::int64_t result_id, int lab_version) {
   SqliteTransaction tx(db_);  // BEGIN IMMEDIATE: the next sequence is read and taken at once
   SqliteStatement known(db_,
                         "SELECT number, sequence, lab_version, created_utc FROM "
@@ -72,11 +72,7 @@ CertificateNumberRecord Archive::IssueCertificateNumber(const std::string& prefi
                         "LIMIT 1");
   known.Bind(1, result_id).Bind(2, prefix);
   if (known.Step())
-    return {known.Text(0),
-            prefix,
-            known.Int(1),
-            result_id,
-            static_cast<int>(known.Int(2)),
+    return {known.Text(0), prefix, known.Int(1), result_id, static_cast<int>(known.Int(2)),
             known.Text(3)};
   known.Reset();
   SqliteStatement last(

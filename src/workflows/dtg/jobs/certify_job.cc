@@ -38,9 +38,8 @@ void CertifyJobRequest::Validate() const {
     for (const char* extension : {"html", "json", "pdf"})
       if (pdf || std::string(extension) != "pdf")
         outputs.push_back({"out_dir", report::CertificatePath(out_dir, extension), true});
-  app::CheckOutputPaths({{"spec_file", out_dir.empty() ? "" : certify.spec_file},
-                         {"lab_file", lab_file}},
-                        outputs);
+  app::CheckOutputPaths(
+      {{"spec_file", out_dir.empty() ? "" : certify.spec_file}, {"lab_file", lab_file}}, outputs);
   certify.Validate();
   details.Validate();
   if (!out_dir.empty()) ReportOf(*this, "").Validate();

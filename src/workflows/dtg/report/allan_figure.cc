@@ -29,8 +29,7 @@ struct Group {
 std::vector<Group> GroupsOf(const std::vector<allan::AllanSeries>& all, const std::string& axis) {
   std::vector<std::string> starts;
   for (const allan::AllanSeries& s : all)
-    if (std::find(starts.begin(), starts.end(), s.start) == starts.end())
-      starts.push_back(s.start);
+    if (std::find(starts.begin(), starts.end(), s.start) == starts.end()) starts.push_back(s.start);
   const bool by_plan_start = starts.size() > kColourCount;
   auto key = [&](const std::string& start) {
     return by_plan_start ? start.substr(0, start.find('.')) : start;
@@ -59,8 +58,8 @@ std::string BandData(const Group& g) {
     }
   std::string out;
   for (const auto& [tau, lohi] : band)
-    out += FormatDouble(tau) + " " + FormatDouble(lohi.first) + " " + FormatDouble(lohi.second) +
-           "\n";
+    out +=
+        FormatDouble(tau) + " " + FormatDouble(lohi.first) + " " + FormatDouble(lohi.second) + "\n";
   return out;
 }
 
@@ -108,8 +107,9 @@ std::string CertificateAllanSvg(const std::vector<allan::AllanSeries>& series,
   gp += "set terminal svg size 960,470 noenhanced font 'sans,10'\nset output 'allan.svg'\n";
   gp += "set multiplot layout 1,2 title '" + quoted +
         " (lines: each position; bands: their 68.3 % intervals)'\n";
-  gp += "set logscale xy\nset grid xtics ytics mxtics mytics\nset format x '%g'\n"
-        "set format y '%g'\n";
+  gp +=
+      "set logscale xy\nset grid xtics ytics mxtics mytics\nset format x '%g'\n"
+      "set format y '%g'\n";
   gp += "set key outside below center horizontal font ',9'\n";
   gp += fmt::format("set xlabel 'tau (s)'\nset ylabel 'Allan deviation ({})'\n", unit);
   double tau_min = 0, tau_max = 0;

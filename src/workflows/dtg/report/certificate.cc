@@ -210,8 +210,7 @@ ordered_json CertificateHistory(const std::string& archive, const hw::SessionRec
       {"text", fmt::format("results of this gyro with the same plan ({}), method, stand ({}) and "
                            "source ({}); {} other result(s) of the gyro left out",
                            session.plan_name, session.stand_serial,
-                           session.backend == "sim" ? "simulator" : "protocol backend",
-                           left_out)}};
+                           session.backend == "sim" ? "simulator" : "protocol backend", left_out)}};
   return history;
 }
 
@@ -230,10 +229,10 @@ void CertificateDetails::Validate() const {
                                                         {"received", received}})
     one_line(field, text);
   if (!received.empty() && !IsCalendarDate(received))
-    ThrowBadField("request.received",
-                  RequestField("received") + "='" + Excerpt(received) +
-                      "' is not a date YYYY-MM-DD",
-                  {"received", received, "YYYY-MM-DD", "", {}});
+    ThrowBadField(
+        "request.received",
+        RequestField("received") + "='" + Excerpt(received) + "' is not a date YYYY-MM-DD",
+        {"received", received, "YYYY-MM-DD", "", {}});
   if (temperature_c)
     CheckInRange("request.temperature_c", "temperature_c", *temperature_c,
                  kAmbientTemperatureRange_c, "degC");

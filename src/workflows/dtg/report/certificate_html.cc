@@ -47,8 +47,8 @@ std::string T(const ordered_json& j) { return HtmlText(j); }
 // above; the draft mark, the simulated mark and the software below, on every page.
 std::string PageRule(const ordered_json& c) {
   const ordered_json& lab = c["lab"];
-  const std::string head = lab.is_object() ? lab["name"].get<std::string>()
-                                           : c["not_for_issue"].get<std::string>();
+  const std::string head =
+      lab.is_object() ? lab["name"].get<std::string>() : c["not_for_issue"].get<std::string>();
   const std::string simulated =
       c["labels"]["simulated"].is_string() ? "SIMULATED: not a calibration of a real gyro" : "";
   const std::string status = c["status"] == "draft" ? "DRAFT: not approved" : "";
@@ -73,7 +73,7 @@ std::string Banners(const ordered_json& c) {
     const std::string text = w.get<std::string>();
     const char* id = text.rfind("SIMULATED", 0) == 0     ? "simulated"
                      : text.rfind("Ideal stand", 0) == 0 ? "ideal-stand"
-                                                          : "not-for-issue";
+                                                         : "not-for-issue";
     h += std::string("<div class=\"banner") + (std::string(id) == "ideal-stand" ? " warn" : "") +
          "\" id=\"" + id + "\">" + HtmlEscape(text) + "</div>\n";
   }
@@ -117,10 +117,10 @@ std::string ItemDatesMethod(const ordered_json& c) {
                   {"serial number", T(it["serial"]), "item-serial"},
                   {"owner's identification", stated(it["owner_id"]), "item-owner-id"}});
   h += "<h2>3. Dates</h2>\n";
-  h += MetaTable({{"receipt of the item", stated(d["received"]), "date-received"},
-                  {"calibration", calibration + " (measurement and evaluation, UTC)",
-                   "date-calibration"},
-                  {"issue of this certificate", T(d["issued"]), "date-issued"}});
+  h += MetaTable(
+      {{"receipt of the item", stated(d["received"]), "date-received"},
+       {"calibration", calibration + " (measurement and evaluation, UTC)", "date-calibration"},
+       {"issue of this certificate", T(d["issued"]), "date-issued"}});
   h += "<h2>4. Method and procedure</h2>\n";
   h += MetaTable(
       {{"procedure",
@@ -128,11 +128,12 @@ std::string ItemDatesMethod(const ordered_json& c) {
         "procedure"},
        {"method", T(p["method"]) + ": " + T(p["method_text"]), "method"},
        {"test plan", T(p["plan"]), ""},
-       {"operator",
-        s["operator"] == "" ? std::string("<i>not recorded</i>") : T(s["operator"]), "operator"},
+       {"operator", s["operator"] == "" ? std::string("<i>not recorded</i>") : T(s["operator"]),
+        "operator"},
        {"session", T(s["name"]) + " (" + T(s["state"]) + ", backend " + T(s["backend"]) + ")", ""},
-       {"software", "acquisition " + T(s["acquisition_software"]) + "; evaluation and report " +
-                        T(c["software_version"]),
+       {"software",
+        "acquisition " + T(s["acquisition_software"]) + "; evaluation and report " +
+            T(c["software_version"]),
         ""}});
   return h;
 }
@@ -197,12 +198,12 @@ std::string DeviationsStatementsSignature(const ordered_json& c) {
     allowed += (allowed.empty() ? "" : "; ") + T(s["name"]) + " (" + T(s["role"]) + ")";
   h += "<h2>11. Authorisation</h2>\n<div class=\"signature keep\" id=\"authorisation\">\n";
   h += "<p><b>" + T(a["text"]) + "</b></p>\n";
-  h += MetaTable({{"authorised by (name)", T(a["signatory"]) == "-" ? "" : T(a["signatory"]),
-                   "signatory"},
-                  {"function", T(a["role"]) == "-" ? "" : T(a["role"]), "signatory-role"},
-                  {"date", T(a["signed_utc"]) == "-" ? "" : T(a["signed_utc"]), "signed"},
-                  {"signature", "", "signature"}},
-                 "signature-block");
+  h += MetaTable(
+      {{"authorised by (name)", T(a["signatory"]) == "-" ? "" : T(a["signatory"]), "signatory"},
+       {"function", T(a["role"]) == "-" ? "" : T(a["role"]), "signatory-role"},
+       {"date", T(a["signed_utc"]) == "-" ? "" : T(a["signed_utc"]), "signed"},
+       {"signature", "", "signature"}},
+      "signature-block");
   h += "<p class=\"note\">Authorised signatories of the laboratory: " +
        (allowed.empty() ? std::string("<i>none: no lab file</i>") : allowed) + ".</p>\n</div>\n";
   return h;
@@ -224,8 +225,9 @@ std::string Annex(const ordered_json& c, const ReportFigures& figures) {
                    "<code id=\"sha256\">" + T(c["measurements"]["sha256"]) + "</code><br>" +
                        T(c["measurements"]["rows"]) + " rows; " + T(c["measurements"]["how"]),
                    ""},
-                  {"result", T(c["result"]["id"]) + ", stored " + T(c["result"]["created_utc"]) +
-                                 " UTC, passport " + T(c["result"]["passport"]),
+                  {"result",
+                   T(c["result"]["id"]) + ", stored " + T(c["result"]["created_utc"]) +
+                       " UTC, passport " + T(c["result"]["passport"]),
                    ""}});
   h += HistorySection(c["history"], figures.history_svg);
   h += "<h2>Annex E. Residuals per position</h2>\n<div class=\"figure\" id=\"residuals\">" +

@@ -13,7 +13,9 @@ namespace {
 
 using ordered_json = nlohmann::ordered_json;
 
-ordered_json TextOrNull(const std::string& s) { return s.empty() ? ordered_json() : ordered_json(s); }
+ordered_json TextOrNull(const std::string& s) {
+  return s.empty() ? ordered_json() : ordered_json(s);
+}
 
 std::string DateOf(const std::string& utc) { return utc.substr(0, 10); }
 
@@ -55,7 +57,8 @@ ordered_json LabPart(const AppliedLab& applied) {
 ordered_json CustomerPart(const IsoInputs& in) {
   const CertificateDetails& d = *in.details;
   if (!d.customer.empty())
-    return {{"name", d.customer}, {"address", TextOrNull(d.customer_address)}, {"source", "request"}};
+    return {
+        {"name", d.customer}, {"address", TextOrNull(d.customer_address)}, {"source", "request"}};
   if (in.lab->lab && in.lab->lab->customer)
     return {{"name", in.lab->lab->customer->name},
             {"address", TextOrNull(in.lab->lab->customer->address)},
@@ -85,11 +88,11 @@ ordered_json ConditionsPart(const IsoInputs& in, const ResultSite& site) {
                      "recorded with the session"));
   try {
     const TestPlan plan = ParseTestPlanYaml(in.session->plan_yaml, in.session->name + ":plan");
-    out.push_back(Line("torquer-current sampling",
-                       fmt::format("{:g} Hz, {} positions, {:g} s measuring (dwell and settle)",
-                                   plan.sample_rate_hz, plan.PositionCount(),
-                                   plan.MeasuringTime_s()),
-                       "the session's test plan " + in.session->plan_name));
+    out.push_back(
+        Line("torquer-current sampling",
+             fmt::format("{:g} Hz, {} positions, {:g} s measuring (dwell and settle)",
+                         plan.sample_rate_hz, plan.PositionCount(), plan.MeasuringTime_s()),
+             "the session's test plan " + in.session->plan_name));
   } catch (const Error&) {
     // A plan stored by an older binary that no longer reads: its other lines still hold.
   }
@@ -137,12 +140,12 @@ ordered_json TraceabilityPart(const IsoInputs& in, const ResultSite& site) {
   lines.push_back(Line("site latitude and height",
                        fmt::format("{:.8g} deg, {:g} m", site.latitude_deg, site.height_m),
                        "survey: " + survey));
-  lines.push_back(Line("stand orientation errors", PassportTrace(in),
-                       "stand " + in.session->stand_serial));
+  lines.push_back(
+      Line("stand orientation errors", PassportTrace(in), "stand " + in.session->stand_serial));
   if (in.lab->lab) {
     for (const LabInstrument& i : in.lab->lab->current_chain)
-      lines.push_back(Line("torquer current", i.instrument,
-                           "calibrated: " + i.calibration + ", due " + i.due));
+      lines.push_back(
+          Line("torquer current", i.instrument, "calibrated: " + i.calibration + ", due " + i.due));
   } else {
     lines.push_back(Line("torquer current", "not stated",
                          "no lab file: the current-measurement chain is not named"));
@@ -180,8 +183,8 @@ ordered_json DeviationsPart(const IsoInputs& in, bool simulated) {
   if (in.lab->lab)
     for (const LabInstrument& i : in.lab->lab->current_chain)
       if (i.due < calibrated)
-        out.push_back("The instrument " + i.instrument + " was used after its calibration was due (" +
-                      i.due + ").");
+        out.push_back("The instrument " + i.instrument +
+                      " was used after its calibration was due (" + i.due + ").");
   if (!simulated && !in.details->temperature_c)
     out.push_back("The ambient temperature was not recorded.");
   for (const std::string& d : in.details->deviations) out.push_back(d);
@@ -219,8 +222,9 @@ ordered_json AuthorisationPart(const AppliedLab& lab) {
           {"role", nullptr},
           {"signed_utc", nullptr},
           {"authorised_signatories", signatories},
-          {"text", "DRAFT: not approved. The approval fills in the signatory, the role and the "
-                   "date."}};
+          {"text",
+           "DRAFT: not approved. The approval fills in the signatory, the role and the "
+           "date."}};
 }
 
 }  // namespace
@@ -243,7 +247,7 @@ void AddIsoContent(const IsoInputs& in, ordered_json* c) {
   j["title"] = "Calibration certificate";
   j["status"] = "draft";
   j["for_issue"] = lab != nullptr && !simulated;
-  j["not_for_issue"] = !lab         ? ordered_json("no lab file: not for issue")
+  j["not_for_issue"] = !lab        ? ordered_json("no lab file: not for issue")
                        : simulated ? ordered_json("simulated data: not for issue")
                                    : ordered_json();
   j["lab"] = LabPart(*in.lab);

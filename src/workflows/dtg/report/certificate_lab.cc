@@ -25,8 +25,7 @@ AppliedLab ApplyLab(const std::string& archive, const std::optional<LabFile>& gi
   return out;
 }
 
-std::string IssueNumber(const std::string& archive, const AppliedLab& lab,
-                        std::int64_t result_id) {
+std::string IssueNumber(const std::string& archive, const AppliedLab& lab, std::int64_t result_id) {
   hw::Archive a(archive, hw::OpenMode::kReadWrite);
   return a
       .IssueCertificateNumber(lab.lab->number_prefix, lab.lab->number_digits, result_id,

@@ -23,8 +23,8 @@ std::string ResultRow(const ordered_json& l, bool with_start, bool with_spec) {
   out += Cell(l["value_text"], "num");
   out += Cell(l.value("u_text", ordered_json()), "num");
   out += Cell(l["U_text"], "num");
-  out += "<td>" + HtmlText(l["unit"]) + (l["fitted"] == false ? " (held, not fitted)" : "") +
-         "</td>";
+  out +=
+      "<td>" + HtmlText(l["unit"]) + (l["fitted"] == false ? " (held, not fitted)" : "") + "</td>";
   if (with_spec) {
     if (l.contains("spec")) {
       const ordered_json& s = l["spec"];
@@ -53,9 +53,9 @@ std::vector<std::string> BudgetSources(const ordered_json& parameters, const ord
 }
 
 std::string BudgetRow(const ordered_json& l, const std::vector<std::string>& sources) {
-  const std::string name =
-      l.contains("start") ? l["name"].get<std::string>() + " (" + l["start"].get<std::string>() + ")"
-                          : l["name"].get<std::string>();
+  const std::string name = l.contains("start") ? l["name"].get<std::string>() + " (" +
+                                                     l["start"].get<std::string>() + ")"
+                                               : l["name"].get<std::string>();
   std::string out = "<tr><td><b>" + HtmlEscape(name) + "</b></td>" + Cell(l["unit"]);
   for (const std::string& source : sources) {
     ordered_json text;
@@ -129,9 +129,8 @@ std::string ResultTable(const ordered_json& lines, bool with_start, bool with_sp
                         const std::string& id) {
   std::string h = "<table class=\"params\" id=\"" + id + "\"><thead><tr>";
   if (with_start) h += "<th>start</th>";
-  h +=
-      "<th>parameter</th><th>IEEE Std 813 term</th><th>value</th><th>u</th><th>U (k = 2)</th>"
-      "<th>unit</th>";
+  h += "<th>parameter</th><th>IEEE Std 813 term</th><th>value</th><th>u</th><th>U (k = 2)</th>"
+       "<th>unit</th>";
   if (with_spec) h += "<th>specification</th><th>decision</th>";
   h += "</tr></thead>\n<tbody>\n";
   for (const ordered_json& l : lines) h += ResultRow(l, with_start, with_spec);
@@ -142,8 +141,9 @@ std::string BudgetTable(const ordered_json& parameters, const ordered_json& drif
                         bool ideal_stand) {
   const std::vector<std::string> sources = BudgetSources(parameters, drift);
   if (sources.empty()) return "";
-  std::string h = "<table class=\"params\" id=\"budget\"><thead><tr><th>parameter</th>"
-                  "<th>unit</th>";
+  std::string h =
+      "<table class=\"params\" id=\"budget\"><thead><tr><th>parameter</th>"
+      "<th>unit</th>";
   for (const std::string& s : sources)
     h += "<th>" + s + (s == "stand" && ideal_stand ? " *" : "") + "</th>";
   h += "<th>combined u</th></tr></thead>\n<tbody>\n";
@@ -165,14 +165,26 @@ std::string CorrelationTable(const ordered_json& cov) {
   if (!cov.is_object() || !cov.contains("matrix")) return "";
   const ordered_json& m = cov["matrix"];
   const ordered_json& labels = cov["labels"];
-  std::string h = "<p class=\"note\">From the result's covariance (in the JSON twin with its "
-                  "units): r = C<sub>ij</sub> / (u<sub>i</sub> u<sub>j</sub>).</p>\n";
+  // Columns: the gyro parameters (a turn-on drift's label names its start, "w0x[s1]"); with many
+  // starts the drifts' correlations among themselves would make the table wider than the page.
+  std::vector<std::size_t> columns;
+  for (std::size_t j = 0; j < labels.size(); ++j)
+    if (labels.size() <= 13 || labels[j].get<std::string>().find('[') == std::string::npos)
+      columns.push_back(j);
+  std::string h =
+      "<p class=\"note\">From the result's covariance (in the JSON twin with its "
+      "units): r = C<sub>ij</sub> / (u<sub>i</sub> u<sub>j</sub>)" +
+      std::string(columns.size() < labels.size()
+                      ? "; the turn-on drifts' correlations among themselves are in "
+                        "the JSON twin"
+                      : "") +
+      ".</p>\n";
   h += "<table class=\"params corr\" id=\"correlation\"><thead><tr><th></th>";
-  for (const auto& l : labels) h += "<th>" + HtmlText(l) + "</th>";
+  for (std::size_t j : columns) h += "<th>" + HtmlText(labels[j]) + "</th>";
   h += "</tr></thead>\n<tbody>\n";
   for (std::size_t i = 0; i < m.size(); ++i) {
     h += "<tr><th>" + HtmlText(labels[i]) + "</th>";
-    for (std::size_t j = 0; j < m.size(); ++j) {
+    for (std::size_t j : columns) {
       const double d = std::sqrt(m[i][i].get<double>() * m[j][j].get<double>());
       h += "<td class=\"num\">" +
            (d > 0 ? TwoDecimals(m[i][j].get<double>() / d) : std::string("-")) + "</td>";

@@ -89,23 +89,23 @@ std::vector<Panel> Panels(const nlohmann::ordered_json& results,
 // One panel's plot command; its data files written into `dir`.
 std::string PanelPlot(const RenderDir& dir, std::size_t k, const Panel& panel,
                       const LimitLines& limits) {
-  std::string plot, key = panel.series.size() > 1 ? "set key outside right top font ',8'\n"
-                                                  : "set key off\n";
+  std::string plot,
+      key = panel.series.size() > 1 ? "set key outside right top font ',8'\n" : "set key off\n";
   for (std::size_t s = 0; s < panel.series.size(); ++s) {
     if (panel.series[s].data.empty()) continue;
     const std::string file = fmt::format("p{}_{}.dat", k, s);
     std::ofstream(dir.path() / file) << panel.series[s].data;
-    plot += fmt::format("{}'{}' using 1:2:3 with yerrorbars pt 7 ps 0.5 lc rgb '{}' title '{}'",
-                        plot.empty() ? "" : ", ", file, kColours[s % 8],
-                        panel.series[s].label.rfind("start ", 0) == 0
-                            ? panel.series[s].label.substr(6)
-                            : panel.series[s].label);
+    plot +=
+        fmt::format("{}'{}' using 1:2:3 with yerrorbars pt 7 ps 0.5 lc rgb '{}' title '{}'",
+                    plot.empty() ? "" : ", ", file, kColours[s % 8],
+                    panel.series[s].label.rfind("start ", 0) == 0 ? panel.series[s].label.substr(6)
+                                                                  : panel.series[s].label);
   }
   if (!panel.marked.empty()) {
     const std::string file = fmt::format("p{}_m.dat", k);
     std::ofstream(dir.path() / file) << panel.marked;
-    plot += fmt::format(", '{}' using 1:2 with points pt 6 ps 1.6 lw 2 lc rgb '#c0392b' notitle",
-                        file);
+    plot +=
+        fmt::format(", '{}' using 1:2 with points pt 6 ps 1.6 lw 2 lc rgb '#c0392b' notitle", file);
   }
   if (const auto it = limits.find(panel.name); it != limits.end())
     plot += fmt::format(
@@ -150,7 +150,8 @@ std::string HistorySvg(const nlohmann::ordered_json& history, const std::string&
   // Four tics across the range, so that the dates do not run into each other.
   gp += fmt::format("set xrange [{}:{}]\nset xtics {} rotate by -30 font ',8'\n", t_min - pad,
                     t_max + pad, std::max((span + 2 * pad) / 4, 1LL));
-  gp += "set grid ytics\nset xlabel 'result stored (UTC)'\nset offsets 0, 0, graph 0.1, graph 0.1\n";
+  gp +=
+      "set grid ytics\nset xlabel 'result stored (UTC)'\nset offsets 0, 0, graph 0.1, graph 0.1\n";
   for (std::size_t k = 0; k < drawn.size(); ++k) gp += PanelPlot(dir, k, drawn[k], limits);
   gp += "unset multiplot\nset output\n";
   return RunGnuplot(dir, "history", gp, "history.svg");

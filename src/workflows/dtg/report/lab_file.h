@@ -10,9 +10,8 @@
 //   address: 12 Example Street, 101000 Example City
 //   accreditation: none                      # optional
 //   work_location: stand room 2, building 3  # optional: default, the lab's address
-//   site_survey: ...                         # optional: where the site's latitude, height, g come from
-//   procedure: {id: DTG-CP-01, title: ...}
-//   certificates: {prefix: EXL-2026-, digits: 4}
+//   site_survey: ...                         # optional: where the site's latitude, height, g come
+//   from procedure: {id: DTG-CP-01, title: ...} certificates: {prefix: EXL-2026-, digits: 4}
 //   signatories:
 //     - {name: A. N. Example, role: Head of laboratory}
 //   current_chain:

@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "dtg/report/allan_figure.h"
 #include "dtg/error.h"
+#include "dtg/report/allan_figure.h"
 #include "dtg/report/history_plot.h"
 #include "dtg/report/render_dir.h"
 #include "dtg/text_number.h"

@@ -1,0 +1,113 @@
+// The lab file reader (dtg-lab/1, docs/formats.md#lab-file-yaml): the shipped example reads as
+// written, and every rule violation is refused with its id and file:line:column.
+#include "dtg/report/lab_file.h"
+
+#include <gtest/gtest.h>
+
+#include "dtg/error.h"
+
+namespace dtg::report {
+namespace {
+
+const std::string kMinimal =
+    "format: dtg-lab/1\n"
+    "name: Lab\n"
+    "address: Street 1\n"
+    "procedure: {id: P-1, title: Calibration of DTGs}\n"
+    "certificates: {prefix: L-}\n"
+    "signatories:\n"
+    "  - {name: A, role: Head}\n"
+    "current_chain:\n"
+    "  - {instrument: shunt, calibration: cert 1, due: 2027-01-31}\n";
+
+// The id and the message of what `text` is refused with.
+std::pair<std::string, std::string> Refusal(const std::string& text) {
+  try {
+    ParseLabFile(text, "lab.yaml");
+  } catch (const Error& e) {
+    return {e.id(), e.what()};
+  }
+  return {"", "accepted"};
+}
+
+TEST(LabFile, TheShippedExampleReadsAsWritten) {
+  const LabFile lab = ReadLabFile(std::string(DTG_SOURCE_DIR) + "/data/labs/example-lab.yaml");
+  EXPECT_EQ(lab.name, "Example Gyro Calibration Laboratory");
+  EXPECT_EQ(lab.address, "12 Example Street\n101000 Example City");  // a block keeps its lines
+  EXPECT_EQ(lab.procedure_id, "EX-CP-DTG-01");
+  EXPECT_EQ(lab.number_prefix, "EX-2026-");
+  EXPECT_EQ(lab.number_digits, 4);
+  ASSERT_EQ(lab.signatories.size(), 2u);
+  EXPECT_EQ(lab.signatories[1].role, "Quality manager");
+  ASSERT_EQ(lab.current_chain.size(), 2u);
+  EXPECT_EQ(lab.current_chain[0].due, "2027-06-30");
+  ASSERT_TRUE(lab.customer.has_value());
+  EXPECT_FALSE(lab.site_survey.empty());
+  EXPECT_FALSE(lab.text.empty());  // what the archive keeps
+}
+
+TEST(LabFile, MinimalFileHasItsDefaults) {
+  const LabFile lab = ParseLabFile(kMinimal, "lab.yaml");
+  EXPECT_EQ(lab.number_digits, 4);
+  EXPECT_TRUE(lab.work_location.empty());
+  EXPECT_TRUE(lab.accreditation.empty());
+  EXPECT_FALSE(lab.customer.has_value());
+}
+
+TEST(LabFile, RefusedWithIdAndPlace) {
+  EXPECT_EQ(Refusal("format: dtg-gyro-spec/1\n").first, "lab.format");
+  // An unknown key, on line 2.
+  auto r = Refusal("format: dtg-lab/1\nlab_name: x\n");
+  EXPECT_EQ(r.first, "lab.schema");
+  EXPECT_NE(r.second.find("lab.yaml:2:1"), std::string::npos) << r.second;
+  EXPECT_NE(r.second.find("unknown key 'lab_name'"), std::string::npos) << r.second;
+  // No signatory: the approval has nobody to name.
+  std::string t = kMinimal;
+  t.replace(t.find("signatories:\n  - {name: A, role: Head}\n"),
+            std::string("signatories:\n  - {name: A, role: Head}\n").size(), "signatories: []\n");
+  EXPECT_EQ(Refusal(t).first, "lab.schema");
+  // A due date that is no calendar date, with its line (9).
+  t = kMinimal;
+  t.replace(t.find("2027-01-31"), 10, "2027-02-30");
+  r = Refusal(t);
+  EXPECT_EQ(r.first, "lab.schema");
+  EXPECT_NE(r.second.find("lab.yaml:9:"), std::string::npos) << r.second;
+  // A prefix with a blank, zero digits, a signatory twice, a key twice.
+  t = kMinimal;
+  t.replace(t.find("prefix: L-"), 10, "prefix: 'L 1'");
+  EXPECT_EQ(Refusal(t).first, "lab.schema");
+  t = kMinimal;
+  t.replace(t.find("prefix: L-}"), 11, "prefix: L-, digits: 0}");
+  EXPECT_EQ(Refusal(t).first, "lab.schema");
+  t = kMinimal;
+  t.replace(t.find("  - {name: A, role: Head}\n"), 0, "  - {name: A, role: Deputy}\n");
+  r = Refusal(t);
+  EXPECT_EQ(r.first, "lab.schema");
+  EXPECT_NE(r.second.find("listed twice"), std::string::npos) << r.second;
+  EXPECT_EQ(Refusal(kMinimal + "name: Other\n").first, "lab.duplicate");
+  // A one-line field written over two lines.
+  t = kMinimal;
+  t.replace(t.find("name: Lab\n"), 10, "name: |\n  Lab\n  two\n");
+  EXPECT_EQ(Refusal(t).first, "lab.schema");
+  // The procedure is required.
+  t = kMinimal;
+  t.erase(t.find("procedure:"),
+          std::string("procedure: {id: P-1, title: Calibration of DTGs}\n").size());
+  r = Refusal(t);
+  EXPECT_EQ(r.first, "lab.schema");
+  EXPECT_NE(r.second.find("'procedure'"), std::string::npos) << r.second;
+}
+
+TEST(LabFile, CalendarDates) {
+  EXPECT_TRUE(IsCalendarDate("2024-02-29"));  // divisible by 4
+  EXPECT_FALSE(IsCalendarDate("2023-02-29"));
+  EXPECT_TRUE(IsCalendarDate("2000-02-29"));   // divisible by 400
+  EXPECT_FALSE(IsCalendarDate("1900-02-29"));  // by 100, not 400
+  EXPECT_FALSE(IsCalendarDate("2026-04-31"));
+  EXPECT_FALSE(IsCalendarDate("2026-13-01"));
+  EXPECT_FALSE(IsCalendarDate("2026-1-01"));
+  EXPECT_FALSE(IsCalendarDate("2026/01/01"));
+}
+
+}  // namespace
+}  // namespace dtg::report
