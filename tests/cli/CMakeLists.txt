@@ -36,3 +36,11 @@ add_test(NAME cli_report_render
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_render_test.py
                  --dtgcal $<TARGET_FILE:dtgcal> --build ${CMAKE_BINARY_DIR})
 set_tests_properties(cli_report_render PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+# The ISO/IEC 17025 certificate (issue 26): sim, emulator and no lab file, in headless Chromium
+# (DOM), pdfinfo and pdftotext (every page numbered "page i of N", watermark, every 7.8 item);
+# skipped (77) without them.
+add_test(NAME cli_certificate_render
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/certificate_render_test.py
+                 --dtgcal $<TARGET_FILE:dtgcal> --build ${CMAKE_BINARY_DIR}
+                 --root ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_certificate_render PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
