@@ -3,6 +3,7 @@
 // The main job (dtg/jobs/certify_job.h): run (or resume) a session, export it, solve with the
 // seed's analytic method, append the result to the archive and, with --report, write its
 // certificate.
+#include <cmath>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -48,6 +49,15 @@ namespace {
 int RunCertify(const CertifyOptions& o) {
   if (o.no_pdf && o.report_dir.empty())
     ThrowBadInput("cli.usage", "--no-pdf goes with --report DIR");
+  const report::CertificateDetails& d = o.details;
+  if (o.report_dir.empty() &&
+      (!d.customer.empty() || !d.customer_address.empty() || !d.item_model.empty() ||
+       !d.owner_id.empty() || !d.received.empty() || !std::isnan(o.temperature_c) ||
+       !d.conditions.empty() || !d.deviations.empty()))
+    ThrowBadInput("cli.usage",
+                  "the certificate's details (--customer, --customer-address, --item-model, "
+                  "--owner-id, --received, --temperature-c, --condition, --deviation) go with "
+                  "--report DIR");
   jobs::CertifyJobRequest job;
   app::CertifyRequest& c = job.certify;
   c.run = o.run;

@@ -20,6 +20,7 @@
 #include "dtg/measurements.h"
 #include "dtg/passport.h"
 #include "dtg/plan.h"
+#include "dtg/report/lab_file.h"
 #include "dtg/samples_csv.h"
 #include "dtg/sim/gyro_description.h"
 #include "dtg/site.h"
@@ -36,6 +37,7 @@ void PlanYaml(const std::string& in) { ParseTestPlanYaml(in, "fuzz.yaml"); }
 void GyroYaml(const std::string& in) { sim::ParseGyroDescriptionYaml(in, "fuzz.yaml"); }
 void SiteYaml(const std::string& in) { ParseSiteYaml(in, "fuzz.yaml"); }
 void GyroSpecYaml(const std::string& in) { app::ParseGyroSpec(in, "fuzz.yaml"); }
+void LabYaml(const std::string& in) { report::ParseLabFile(in, "fuzz.yaml"); }
 
 // The raw-samples reader and what `dtgcal allan` does with what it accepts: the rate series (the
 // spacing check) and the whole analysis of each, in mA and through a K.
@@ -148,6 +150,8 @@ void ArchiveFile(const std::string& in) {
         for (const hw::MeasurementRecord& m : reader.Measurements(p.id)) reader.Samples(m.id);
     }
     reader.Passports("");
+    reader.Labs();
+    reader.CertificateNumbers();
   }
   hw::Archive writer(path, hw::OpenMode::kReadWrite);
   writer.Sessions();
@@ -169,6 +173,7 @@ const std::vector<FuzzTarget>& FuzzTargets() {
       {"session_metadata", &SessionMetadata},
       {"gyro_spec_yaml", &GyroSpecYaml},
       {"archive_file", &ArchiveFile},
+      {"lab_yaml", &LabYaml},
   };
   return targets;
 }
