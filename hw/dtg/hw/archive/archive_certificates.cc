@@ -40,7 +40,7 @@ int Archive::KeepLab(const std::string& name, const std::string& yaml) {
   last.Reset();
   SqliteStatement(db_,
                   "INSERT INTO labs (version, created_utc, name, yaml) VALUES (?1, ?2, ?3, ?4)")
-      .Bind(1, static_cast<std::int64_t>(version + 1))
+      .Bind(1, static_cast<std::int64_t>(version) + 1)
       .Bind(2, UtcNow())
       .Bind(3, name)
       .Bind(4, yaml)
