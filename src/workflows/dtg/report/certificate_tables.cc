@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dtg/report/expanded_uncertainty.h"
+
 namespace dtg::report {
 
 namespace {
@@ -70,7 +72,7 @@ std::string SpreadRow(const std::string& label, const ordered_json& l) {
   return "<tr><td>" + HtmlEscape(label) + "</td><td class=\"num\">" + HtmlText(l["n"]) +
          "</td><td class=\"num\">" + fmt::format("{:.4f}", l["mean"].get<double>()) +
          "</td><td class=\"num\">" +
-         (l["sd"].is_number() ? fmt::format("{:.2g}", l["sd"].get<double>()) : std::string("-")) +
+         (l["sd"].is_number() ? SignificantText(l["sd"].get<double>()) : std::string("-")) +
          "</td><td>" + HtmlText(l["unit"]) + "</td></tr>\n";
 }
 
@@ -201,7 +203,7 @@ std::string HistorySection(const ordered_json& history, const std::string& svg) 
        " comparable result(s), oldest first: " +
        (history.contains("scope") ? HtmlText(history["scope"]["text"]) : std::string("-")) +
        ". This result (" + HtmlText(history["this_result"]) +
-       ") in red; bars &plusmn;U; dashed lines: the specification's limits.</p>\n";
+       ") ringed in red; bars &plusmn;U; dashed lines: the specification's limits.</p>\n";
   if (!svg.empty()) h += "<div class=\"figure\" id=\"history\">" + svg + "</div>\n";
   const ordered_json& r = history["repeatability"];
   h += "<table class=\"params\" id=\"repeatability\"><thead><tr><th>turn-on to turn-on</th>"

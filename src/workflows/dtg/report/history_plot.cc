@@ -133,9 +133,10 @@ std::string HistorySvg(const nlohmann::ordered_json& history, const std::string&
   long long t_min = 0, t_max = 0;
   const std::vector<Panel> drawn = Panels(history["results"], marked_result, &t_min, &t_max);
   const RenderDir dir("dtgcal-history", "report.plot");
-  const int columns = 3, rows = (static_cast<int>(drawn.size()) + columns - 1) / columns;
+  // Four panels a row: the figure fits on a page below other content (a figure is never split).
+  const int columns = 4, rows = (static_cast<int>(drawn.size()) + columns - 1) / columns;
   std::string gp = "# gnuplot script written by dtgcal\n";
-  gp += fmt::format("set terminal svg size 960,{} noenhanced font 'sans,10'\n", 60 + 230 * rows);
+  gp += fmt::format("set terminal svg size 1000,{} noenhanced font 'sans,9'\n", 50 + 215 * rows);
   gp += "set output 'history.svg'\n";
   std::string quoted = title;  // goes into a single-quoted gnuplot string
   for (char& ch : quoted)
