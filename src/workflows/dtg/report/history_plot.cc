@@ -133,15 +133,20 @@ std::string HistorySvg(const nlohmann::ordered_json& history, const std::string&
   long long t_min = 0, t_max = 0;
   const std::vector<Panel> drawn = Panels(history["results"], marked_result, &t_min, &t_max);
   const RenderDir dir("dtgcal-history", "report.plot");
-  // Four panels a row: the figure fits on a page below other content (a figure is never split).
-  const int columns = 4, rows = (static_cast<int>(drawn.size()) + columns - 1) / columns;
+  // The gyro parameters four panels a row, the turn-on drifts below them two a row (their legend
+  // names every start): the figure fits on a page below other content (a figure is never split).
+  std::size_t gyro_panels = 0;
+  for (const Panel& p : drawn)
+    for (const ParameterInfo& g : kGyroParameterTable) gyro_panels += p.name == g.name;
+  const int gyro_rows = static_cast<int>((gyro_panels + 3) / 4);
+  const int rows = gyro_rows + (drawn.size() > gyro_panels ? 1 : 0);
   std::string gp = "# gnuplot script written by dtgcal\n";
-  gp += fmt::format("set terminal svg size 1000,{} noenhanced font 'sans,9'\n", 50 + 215 * rows);
+  gp += fmt::format("set terminal svg size 1000,{} noenhanced font 'sans,9'\n", 60 + 215 * rows);
   gp += "set output 'history.svg'\n";
   std::string quoted = title;  // goes into a single-quoted gnuplot string
   for (char& ch : quoted)
     if (ch == '\'') ch = '"';
-  gp += fmt::format("set multiplot layout {},{} title '{}'\n", rows, columns, quoted);
+  gp += fmt::format("set multiplot title '{}'\n", quoted);
   // Against the date the result was stored: a span of days reads as dates, a shorter one (the
   // same day's certifications) as hours.
   const long long span = t_max - t_min;
@@ -153,7 +158,17 @@ std::string HistorySvg(const nlohmann::ordered_json& history, const std::string&
                     t_max + pad, std::max((span + 2 * pad) / 4, 1LL));
   gp +=
       "set grid ytics\nset xlabel 'result stored (UTC)'\nset offsets 0, 0, graph 0.1, graph 0.1\n";
-  for (std::size_t k = 0; k < drawn.size(); ++k) gp += PanelPlot(dir, k, drawn[k], limits);
+  const double top = 1.0 - 40.0 / (60 + 215 * rows), row_height = top / std::max(rows, 1);
+  for (std::size_t k = 0; k < drawn.size(); ++k) {
+    const bool drift = k >= gyro_panels;
+    const std::size_t at = drift ? k - gyro_panels : k;
+    const int row = drift ? gyro_rows : static_cast<int>(at / 4);
+    const double width = drift ? 0.5 : 0.25;
+    gp += fmt::format(
+        "set origin {},{}\nset size {},{}\n", FormatDouble(width * (at % (drift ? 2 : 4))),
+        FormatDouble(top - (row + 1) * row_height), FormatDouble(width), FormatDouble(row_height));
+    gp += PanelPlot(dir, k, drawn[k], limits);
+  }
   gp += "unset multiplot\nset output\n";
   return RunGnuplot(dir, "history", gp, "history.svg");
 }
