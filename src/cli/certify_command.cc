@@ -3,7 +3,9 @@
 // The main job (dtg/jobs/certify_job.h): run (or resume) a session, export it, solve with the
 // seed's analytic method, append the result to the archive and, with --report, write its
 // certificate.
+#include <cmath>
 #include <iostream>
+#include <limits>
 #include <memory>
 
 #include "cli_common.h"
@@ -29,17 +31,33 @@ struct CertifyOptions {
   std::string report_dir;  // --report: the certificate of the stored result
   std::string spec;
   bool no_pdf = false;
+  std::string lab;
+  report::CertificateDetails details;
+  double temperature_c = std::numeric_limits<double>::quiet_NaN();
 };
 
 }  // namespace
 
-void PrintReportFiles(const report::ReportFiles& f);  // report_command.cc
+// report_command.cc
+void PrintReportFiles(const report::ReportFiles& f);
+void RegisterCertificateOptions(CLI::App* sub, std::string* lab_file, report::CertificateDetails* d,
+                                double* temperature_c);
+void TakeTemperature(double temperature_c, report::CertificateDetails* d);
 
 namespace {
 
 int RunCertify(const CertifyOptions& o) {
   if (o.no_pdf && o.report_dir.empty())
     ThrowBadInput("cli.usage", "--no-pdf goes with --report DIR");
+  const report::CertificateDetails& d = o.details;
+  if (o.report_dir.empty() &&
+      (!d.customer.empty() || !d.customer_address.empty() || !d.item_model.empty() ||
+       !d.owner_id.empty() || !d.received.empty() || !std::isnan(o.temperature_c) ||
+       !d.conditions.empty() || !d.deviations.empty()))
+    ThrowBadInput("cli.usage",
+                  "the certificate's details (--customer, --customer-address, --item-model, "
+                  "--owner-id, --received, --temperature-c, --condition, --deviation) go with "
+                  "--report DIR");
   jobs::CertifyJobRequest job;
   app::CertifyRequest& c = job.certify;
   c.run = o.run;
@@ -52,6 +70,9 @@ int RunCertify(const CertifyOptions& o) {
   c.spec_file = o.spec;
   job.out_dir = o.report_dir;
   job.pdf = !o.no_pdf;
+  job.lab_file = o.lab;
+  job.details = o.details;
+  TakeTemperature(o.temperature_c, &job.details);
   TerminalPrompt prompt;
   jobs::CertifyJobHooks hooks;
   hooks.certify.run = TerminalRunHooks(&prompt);
@@ -108,6 +129,7 @@ void RegisterCertify(CLI::App& app, Action* action) {
                   "plausible range is not stored (exit 3, fit.implausible); with --report also "
                   "the PASS/FAIL/INDETERMINATE decision");
   sub->add_flag("--no-pdf", o->no_pdf, "with --report: HTML and JSON only (no Chromium)");
+  RegisterCertificateOptions(sub, &o->lab, &o->details, &o->temperature_c);
   sub->callback([o, action] { *action = [o] { return RunCertify(*o); }; });
 }
 

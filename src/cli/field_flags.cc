@@ -44,6 +44,9 @@ const std::map<std::pair<std::string, std::string>, std::string>& Exceptions() {
       {{"apply", "result"}, "RESULT.json"},
       {{"apply", "samples"}, "SAMPLES.csv"},
       {{"apply", "measurements"}, "--measurements"},
+      {{"", "lab_file"}, "--lab"},
+      {{"", "conditions"}, "--condition"},
+      {{"", "deviations"}, "--deviation"},
   };
   return table;
 }

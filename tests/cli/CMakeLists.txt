@@ -39,3 +39,11 @@ set_tests_properties(cli_report_render PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60
 # Compensation coefficients (the C header compiled and run) and compensated rates against the
 # simulation's truth (issue 27, items 1 and 2).
 dtg_add_test(cli_compensation_test SOURCES compensation_cli_test.cc)
+# The ISO/IEC 17025 certificate (issue 26): sim, emulator and no lab file, in headless Chromium
+# (DOM), pdfinfo and pdftotext (every page numbered "page i of N", watermark, every 7.8 item);
+# skipped (77) without them.
+add_test(NAME cli_certificate_render
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/certificate_render_test.py
+                 --dtgcal $<TARGET_FILE:dtgcal> --build ${CMAKE_BINARY_DIR}
+                 --root ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_certificate_render PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
