@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "dtg/error.h"
+
 namespace dtg::cli {
 
 std::vector<RegisteredCommand>& CommandRegistry() {
@@ -29,18 +31,28 @@ std::size_t EditDistance(const std::string& a, const std::string& b) {
 
 }  // namespace
 
-std::string UnknownSubcommand(const std::string& name) {
-  std::string best, all;
+std::string NearestName(const std::string& word, const std::vector<std::string>& names) {
+  std::string best;
   std::size_t best_distance = 3;  // suggest within two edits only
-  for (const RegisteredCommand& c : CommandRegistry()) {
-    all += std::string(all.empty() ? "" : ", ") + c.name;
-    const std::size_t d = EditDistance(name, c.name);
+  for (const std::string& n : names) {
+    const std::size_t d = EditDistance(word, n);
     if (d < best_distance) {
       best_distance = d;
-      best = c.name;
+      best = n;
     }
   }
-  return "unknown subcommand '" + name + "' (" +
+  return best;
+}
+
+std::string UnknownSubcommand(const std::string& name) {
+  std::vector<std::string> names;
+  std::string all;
+  for (const RegisteredCommand& c : CommandRegistry()) {
+    names.push_back(c.name);
+    all += std::string(all.empty() ? "" : ", ") + c.name;
+  }
+  const std::string best = NearestName(Excerpt(name), names);
+  return "unknown subcommand '" + Excerpt(name) + "' (" +
          (best.empty() ? "subcommands: " + all : "did you mean " + best + "?") + ")";
 }
 

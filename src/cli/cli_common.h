@@ -34,6 +34,10 @@ struct CommandRegistration {
   }
 };
 
+// The name of `names` nearest to `word` (Levenshtein distance) within two edits; empty when none
+// is that near.
+std::string NearestName(const std::string& word, const std::vector<std::string>& names);
+
 // "unknown subcommand 'certfy' (did you mean certify?)": the nearest registered name within two
 // edits, else the list of subcommands.
 std::string UnknownSubcommand(const std::string& name);

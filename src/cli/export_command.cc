@@ -55,7 +55,8 @@ void RegisterExport(CLI::App& app, Action* action) {
       "duration_s; t_start_s; lock_repeatability_arcsec (see --lock-repeatability-arcsec), "
       "which the estimators add to sigma_J from their own gyro model.");
   sub->add_option("archive", r.archive, "session archive (SQLite)")->required();
-  sub->add_option("--session", r.session, "session name")->required();
+  sub->add_option("--session", r.session, "session name; latest: the archive's newest session")
+      ->required();
   sub->add_option("--csv", r.csv, "output measurements file");
   sub->add_option("--samples", r.samples,
                   "also (or only) write every raw sample of the positions with a complete "

@@ -44,9 +44,23 @@ const std::map<std::pair<std::string, std::string>, std::string>& Exceptions() {
   return table;
 }
 
+std::vector<std::pair<std::string, std::string>>& GivenValues() {
+  static std::vector<std::pair<std::string, std::string>> given;
+  return given;
+}
+
 }  // namespace
 
+void RecordGivenValues(std::vector<std::pair<std::string, std::string>> option_values) {
+  GivenValues() = std::move(option_values);
+}
+
 std::string FlagOf(const std::string& command, const FieldRef& ref) {
+  if (ref.field.empty()) {  // dtg::InputField: the option that named the file ref.value
+    for (const auto& [option, value] : GivenValues())
+      if (value == ref.value) return option;
+    return "the input";
+  }
   const auto& table = Exceptions();
   if (!ref.value.empty()) {
     const std::string with_value = ref.field + "=" + ref.value;

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "dtg/error.h"
 
@@ -13,6 +15,12 @@ namespace dtg::cli {
 // ("--method joint"; a switch on, value "true": "--allow-unobservable"; off: "without
 // --estimate-passport").
 std::string FlagOf(const std::string& command, const FieldRef& ref);
+
+// The options given on the command line, each with a value it was given ("--passport",
+// "spec.yaml"), so that a reader's reference to the input that named a file (dtg::InputField) is
+// spelled as that option. main() records them once parsed; FlagOf of an InputField is the first
+// option given that path, else "the input".
+void RecordGivenValues(std::vector<std::pair<std::string, std::string>> option_values);
 
 // The error's message in the command line's words.
 std::string CliMessage(const std::string& command, const Error& error);

@@ -29,12 +29,19 @@ void RunOptions::Register(CLI::App* app, bool certify) {
                       (certify ? "certify" : "PLAN-NAME") +
                       "-YYYYMMDDTHHMMSSZ, with -2, -3... appended when the archive has it");
   app->add_option("--resume", resume,
-                  certify ? "resume this interrupted certify session instead of starting one"
-                          : "resume this interrupted session (the plan and site come from the "
-                            "archive)");
+                  std::string(certify
+                                  ? "resume this interrupted certify session instead of starting one"
+                                  : "resume this interrupted session (the plan and site come from "
+                                    "the archive)") +
+                      "; latest: the archive's newest session (of --gyro-serial when given)");
   app->add_option("--gyro", gyro_file,
                   "sim: gyro description YAML (keys: docs/formats.md, gyro description); default: "
                   "data/gyros/table2.yaml, the seed's Table 2 gyro");
+  app->add_option("--gyro-serial", gyro_serial,
+                  "serial of the gyro on the stand, recorded for the session (sessions, history, "
+                  "report and the results name the gyro by it) in place of the controller's "
+                  "(*IDN?; sim: the description's id), which is kept beside it; default: the "
+                  "controller's");
   app->add_option("--stand-passport", passport_file,
                   "sim: orientation errors of the simulated stand: dtg-stand-passport/1 JSON, or a "
                   "kinematic stand truth .yaml (dtg-stand-kinematic/1, arcsec; every position)");
@@ -49,7 +56,10 @@ void RunOptions::Register(CLI::App* app, bool certify) {
                   "first-order loop, faster)")
       ->default_val("physics");
   app->add_option("--operator", operator_name, "operator recorded with the session; default $USER");
-  app->add_option("--seed", seed, "sim: seed of every random draw")->default_val(1);
+  app->add_option("--seed", seed,
+                  "sim: seed of every random draw, a whole number >= 0; default: a new one drawn "
+                  "for each session, said on stderr and recorded (sessions --events, the result's "
+                  "fit.sim_seed), so --seed N repeats the session");
   app->add_option("--reply-timeout", reply_timeout_s,
                   "protocol: seconds to wait for one reply before retrying")
       ->default_val(10.0);

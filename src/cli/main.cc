@@ -7,6 +7,7 @@
 #include <new>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "cli_common.h"
 #include "dtg/app/version.h"
@@ -14,12 +15,65 @@
 #include "dtg/input_file.h"
 #include "field_flags.h"
 #include "hw_cli.h"
+#include "parse_errors.h"
 
 namespace {
 
+// Every error line is bounded (dtg::kMaxErrorLineBytes), also the texts no dtg::Error carried:
+// an exception's what(), CLI11's.
 int Fail(const std::string& message, const std::string& id, int code = 2) {
-  std::cerr << "dtgcal: error: " << message << " [" << id << "]\n";
+  std::cerr << dtg::BoundErrorLines("dtgcal: error: " + message + " [" + id + "]") << "\n";
   return code;
+}
+
+// `dtgcal --help` lists the commands in the order of the lab's day (docs/lab-day.md): acquire on
+// the stand, the stand's passport, analyse, report; the tools last. A command not listed here
+// (added later) is still listed, under "Other commands".
+struct CommandGroup {
+  const char* title;
+  std::vector<std::string> commands;
+};
+const std::vector<CommandGroup>& CommandGroups() {
+  static const std::vector<CommandGroup> groups = {
+      {"Acquire (on the stand, into the session archive)", {"run", "certify", "sessions"}},
+      {"The stand (its passport from sessions)", {"passport"}},
+      {"Analyse", {"solve", "allan", "plan", "apply"}},
+      {"Report (certificates, history, exports)", {"report", "history", "export", "coefficients"}},
+      {"Tools (simulator, emulator, studies)", {"emulator", "simulate", "study"}},
+  };
+  return groups;
+}
+
+// What the parsed subcommand was given, for dtg::cli::FlagOf of a reader's dtg::InputField.
+void RecordGivenOptions(const CLI::App& app, const std::string& command) {
+  const CLI::App* sub = &app;
+  while (!sub->get_subcommands().empty()) sub = sub->get_subcommands().front();
+  std::vector<std::pair<std::string, std::string>> given;
+  for (const CLI::Option* o : sub->get_options()) {
+    const std::string name = o->get_positional() && o->get_lnames().empty() && o->get_snames().empty()
+                                 ? dtg::cli::FlagOf(command, {o->get_name(true), ""})
+                                 : o->get_name();
+    for (const std::string& value : o->results()) given.emplace_back(name, value);
+  }
+  dtg::cli::RecordGivenValues(std::move(given));
+}
+
+// Registers every command, grouped and ordered as CommandGroups() says.
+void RegisterAllCommands(CLI::App& app, dtg::cli::Action* action) {
+  std::vector<const dtg::cli::RegisteredCommand*> left;
+  for (const dtg::cli::RegisteredCommand& c : dtg::cli::CommandRegistry()) left.push_back(&c);
+  auto add = [&](const std::string& name, const std::string& group) {
+    for (auto it = left.begin(); it != left.end(); ++it)
+      if (name == (*it)->name) {
+        (*it)->registrar(app, action);
+        app.get_subcommand(name)->group(group);
+        left.erase(it);
+        return;
+      }
+  };
+  for (const CommandGroup& g : CommandGroups())
+    for (const std::string& name : g.commands) add(name, g.title);
+  while (!left.empty()) add(left.front()->name, "Other commands");
 }
 
 // The action, with every exception mapped to an exit status of the contract. Readers throw
@@ -56,6 +110,9 @@ int main(int argc, char** argv) {
       "dtgcal: certify dynamically tuned gyroscopes (DTG) on a two-axis test stand, using only "
       "Earth rate and gravity as references.\nExit status: 0 success, 2 bad usage or input, "
       "3 the data cannot answer, 4 hardware or link failure."};
+  app.footer(
+      "The lab's day, command by command: docs/lab-day.md. Every command and option: docs/cli.md, "
+      "or dtgcal COMMAND --help.");
   app.require_subcommand(1);
   app.set_version_flag("--version", dtg::app::kSoftwareVersion);
   dtg::cli::Action action;
@@ -68,13 +125,19 @@ int main(int argc, char** argv) {
   for (const dtg::cli::RegisteredCommand& c : dtg::cli::CommandRegistry())
     known = known || wanted == c.name;
   if (!wanted.empty() && !known) return Fail(dtg::cli::UnknownSubcommand(wanted), "cli.usage");
-  for (const dtg::cli::RegisteredCommand& c : dtg::cli::CommandRegistry())
-    if (!known || wanted == c.name) c.registrar(app, &action);
+  if (known) {
+    for (const dtg::cli::RegisteredCommand& c : dtg::cli::CommandRegistry())
+      if (wanted == c.name) c.registrar(app, &action);
+  } else {
+    RegisterAllCommands(app, &action);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    const dtg::cli::ParseFailure failure = dtg::cli::DescribeParseError(app, e);
+    return Fail(failure.message, failure.id);
   }
+  RecordGivenOptions(app, wanted);
   return RunAction(wanted, action);
 }

@@ -1,4 +1,5 @@
-// dtgcal report A.db --session S --out DIR [--spec SPEC.yaml] [--no-pdf]
+// dtgcal report A.db (--session S|latest [--gyro SN] | --gyro SN) --out DIR [--spec SPEC.yaml]
+//   [--no-pdf]
 // The calibration certificate of a stored session (dtg/report/report_writer.h): DIR/
 // certificate.html (self-contained, inline SVG), certificate.json (dtg-certificate/1) and
 // certificate.pdf (headless Chromium). The work is dtg_report's; this file declares and prints.
@@ -51,7 +52,11 @@ void RegisterReport(CLI::App& app, Action* action) {
       "--spec, PASS/FAIL/INDETERMINATE per parameter (docs/report.md).");
   sub->add_option("archive", o->request.certificate.archive, "session archive (SQLite)")
       ->required();
-  sub->add_option("--session", o->request.certificate.session, "session name")->required();
+  sub->add_option("--session", o->request.certificate.session,
+                  "session name; latest: the archive's newest session (of --gyro when given)");
+  sub->add_option("--gyro", o->request.certificate.gyro,
+                  "gyro serial: without --session, the session of that gyro's latest calibration "
+                  "result; with --session latest, that gyro's newest session");
   sub->add_option("--out", o->request.out_dir,
                   "directory for the certificate files (created when missing; existing "
                   "certificate files are never overwritten)")

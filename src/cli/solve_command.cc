@@ -48,8 +48,9 @@ void RegisterSolve(CLI::App& app, Action* action) {
                   "session archive holding the --session sessions (solved as exported, with the "
                   "stand's current passport unless --passport or --ideal-stand)");
   sub->add_option("--session", r.sessions,
-                  "archive session(s) to solve (repeatable; several: --method joint), their "
-                  "starts named SESSION/START; the site is theirs unless --lat/--site");
+                  "archive session(s) to solve (repeatable; several: --method joint; latest: the "
+                  "archive's newest), their starts named SESSION/START; the site is theirs unless "
+                  "--lat/--site");
   sub->add_flag("--ideal-stand", r.ideal_stand,
                 "with --archive: the ideal stand, not the stand's current passport");
   o->site.Register(sub);

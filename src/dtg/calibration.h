@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -187,6 +188,8 @@ struct ResultProvenance {
   std::optional<PassportReference> passport;  // absent: the ideal stand
   std::string archive;                        // the archive the rows came from
   std::vector<std::string> sessions;          // solve --archive: the sessions pooled
+  // certify on the simulator: the session's seed, with which it can be simulated again.
+  std::optional<std::uint64_t> sim_seed;
 };
 
 // How the noise levels were obtained and which parts of the uncertainty were propagated.

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "dtg/file_kind.h"
 #include "dtg/atomic_file.h"
 #include "dtg/error.h"
 #include "dtg/json_util.h"
@@ -242,6 +243,7 @@ ordered_json FitDetailsJson(const CalibrationResult& r) {
   if (p.passport) j["passport"] = PassportReferenceJson(*p.passport);
   if (!p.archive.empty()) j["archive"] = p.archive;
   if (!p.sessions.empty()) j["sessions"] = p.sessions;
+  if (p.sim_seed) j["sim_seed"] = *p.sim_seed;
   return j;
 }
 
@@ -550,6 +552,11 @@ void ReadFit(const Node& f, CalibrationResult* r) {
   p.session = f.OptString("session");
   p.archive = f.OptString("archive");
   if (f.HasValue("sessions")) p.sessions = f["sessions"].Strings();
+  if (f.HasValue("sim_seed")) {
+    const nlohmann::json& seed = f["sim_seed"].json();
+    if (!seed.is_number_unsigned()) f["sim_seed"].Fail("a whole number >= 0");
+    p.sim_seed = seed.get<std::uint64_t>();
+  }
   if (f.HasValue("passport")) {
     const Node n = f["passport"];
     n.Object();
@@ -672,6 +679,7 @@ void ReadObservability(const Node& o, CalibrationResult* r) {
 CalibrationResult CalibrationFromJson(const nlohmann::json& j, const std::string& source) {
   const Node root(j, source, "");
   root.Object();
+  RefuseOtherKind("calibration.format", source, JsonFileKind(j), {"dtg-calibration/1"});
   if (!root.Has("format") || root["format"].json() != "dtg-calibration/1")
     root["format"].Fail("\"dtg-calibration/1\" (the result solve and certify write)");
   CalibrationResult r;

@@ -23,7 +23,9 @@ std::string BoundLine(std::string_view line) {
          " bytes left out) ... " + std::string(line.substr(tail));
 }
 
-std::string BoundLines(const std::string& message) {
+}  // namespace
+
+std::string BoundErrorLines(const std::string& message) {
   if (message.size() <= kMaxErrorLineBytes) return message;
   std::string out;
   std::size_t begin = 0;
@@ -38,8 +40,6 @@ std::string BoundLines(const std::string& message) {
   return out;
 }
 
-}  // namespace
-
 std::string Excerpt(std::string_view text, std::size_t max_chars) {
   if (text.size() <= max_chars) return std::string(text);
   return std::string(text.substr(0, CharBoundary(text, max_chars - 3))) + "...";
@@ -50,7 +50,7 @@ Error::Error(ErrorKind kind, std::string id, const std::string& message, Reason 
     : std::runtime_error(""),
       kind_(kind),
       id_(std::move(id)),
-      template_(BoundLines(message)),
+      template_(BoundErrorLines(message)),
       reason_(reason),
       state_(state),
       facts_(std::move(facts)) {
@@ -76,6 +76,11 @@ std::string RequestField(std::string_view name, std::string_view value) {
   return token + "}";
 }
 
+std::string InputField(std::string_view path) {
+  if (path.empty() || path.find_first_of("{}") != std::string_view::npos) return "the input";
+  return RequestField("", path);
+}
+
 std::string SpellFields(const std::string& message, const FieldSpeller& spell) {
   std::string out;
   out.reserve(message.size());
@@ -96,6 +101,7 @@ std::string SpellFields(const std::string& message, const FieldSpeller& spell) {
 }
 
 std::string NeutralField(const FieldRef& ref) {
+  if (ref.field.empty()) return "the input";
   return ref.value.empty() ? ref.field : ref.field + "=" + ref.value;
 }
 

@@ -91,9 +91,14 @@ class Error : public std::runtime_error {
 // A reference to a request field inside an error message: RequestField("lat_deg") is "{@lat_deg}",
 // RequestField("model", "kinematic") "{@model=kinematic}".
 std::string RequestField(std::string_view name, std::string_view value = {});
+// A reference to the request field that named the input file `path`, for a reader, which knows
+// the path but not which field gave it: "{@=PATH}", FieldRef{"", PATH}. The CLI spells it as its
+// option that was given that path (--passport), neutrally it is "the input". A path with a brace
+// is not made a reference (it would end the token): "the input".
+std::string InputField(std::string_view path);
 // The message with each Field reference replaced by spell(ref) (the other text unchanged).
 std::string SpellFields(const std::string& message, const FieldSpeller& spell);
-// The neutral words of what(): "lat_deg", "model=kinematic".
+// The neutral words of what(): "lat_deg", "model=kinematic"; an InputField: "the input".
 std::string NeutralField(const FieldRef& ref);
 
 // An input's text as quoted in a message: at most kExcerptChars bytes, cut at a UTF-8 character
@@ -103,6 +108,9 @@ std::string Excerpt(std::string_view text, std::size_t max_chars = kExcerptChars
 // Every message line is at most this long: a longer one (input quoted without Excerpt) keeps its
 // head and tail around "... (N bytes left out) ...".
 inline constexpr std::size_t kMaxErrorLineBytes = 1024;
+// `message` with every line longer than kMaxErrorLineBytes cut so (what Error does to its
+// message), for the front ends' own texts: a command-line parser's, an exception's what().
+std::string BoundErrorLines(const std::string& message);
 
 // "file:line:column: message", the form compilers use, so editors can jump to it.
 std::string Where(const std::string& file, int line, int column);

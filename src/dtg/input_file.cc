@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "dtg/error.h"
+#include "dtg/file_kind.h"
 
 namespace dtg {
 
@@ -112,6 +113,9 @@ std::string ReadInputFile(const std::string& path, const InputKind& kind) {
     text.append(buffer, static_cast<std::size_t>(n));
     // Stop at the first NUL: a text file has none, and /dev/zero is all of them.
     const std::size_t nul = text.find('\0', before);
+    if (nul != std::string::npos && SniffFileKind(text).tag == kSqliteTag)
+      ThrowBadInput(Id(kind, ".binary"), path + ": this is " + SniffFileKind(text).noun + "; " +
+                                             InputField(path) + " takes a " + kind.what);
     if (nul != std::string::npos)
       ThrowBadInput(Id(kind, ".binary"), WhereInText(path, text, nul) +
                                              ": NUL byte: not a text file (expected a " +

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <set>
 
+#include "dtg/file_kind.h"
+#include "dtg/input_file.h"
 #include "dtg/error.h"
 #include "dtg/json_util.h"
 #include "dtg/units.h"
@@ -303,12 +305,19 @@ StandPassport PassportAtPositions(const StandPassport& passport,
 }
 
 StandPassport ReadStandFile(const std::string& path) {
+  // A passport (JSON) or a stand truth (YAML): the content says which, else the extension does.
   const std::string ext = std::filesystem::path(path).extension().string();
-  if (ext != ".yaml" && ext != ".yml") return ReadPassportJson(path);
+  const bool yaml_name = ext == ".yaml" || ext == ".yml";
+  const std::string text = ReadInputFile(path, yaml_name ? kStandInput : kPassportInput);
+  const FileKind kind = SniffFileKind(text);
+  RefuseOtherKind(yaml_name ? "stand.format" : "passport.format", path, kind,
+                  {"dtg-stand-passport/1", "dtg-stand-kinematic/1"});
+  if (kind.tag.empty() ? !yaml_name : kind.tag == "dtg-stand-passport/1")
+    return ParsePassportJson(text, path);
   StandPassport p;
   p.model = "kinematic";
   KinematicPassportModel m;
-  m.stand = ReadKinematicStandYaml(path);
+  m.stand = ParseKinematicStandYaml(text, path);
   p.stand = m.stand.stand;
   p.kinematic = m;
   return p;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "dtg/file_kind.h"
 #include "dtg/error.h"
 #include "dtg/input_file.h"
 #include "dtg/rotations.h"
@@ -215,6 +216,7 @@ KinematicStand ReadKinematicStandYaml(const std::string& path) {
 }
 
 KinematicStand ParseKinematicStandYaml(const std::string& text, const std::string& source) {
+  RefuseOtherKind("stand.format", source, text, {"dtg-stand-kinematic/1"});
   const YAML::Node root = LoadConfigYaml(text, source, "stand");
   try {
     return ReadRoot(root, source);

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "dtg/file_kind.h"
 #include "dtg/atomic_file.h"
 #include "dtg/csv_line.h"
 #include "dtg/error.h"
@@ -264,6 +265,7 @@ MeasurementSet ParseMeasurementsCsv(const std::string& text, const std::string& 
   MeasurementSet set;
   set.source = source;
   if (text.empty()) ThrowBadInput("csv.empty", source + ": empty file");
+  RefuseOtherKind("csv.format", source, text, {kMeasurementsTag});
   RejectControlBytes(text, source);
   std::istringstream in(text);
   std::string line;

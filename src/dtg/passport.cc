@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
+#include "dtg/file_kind.h"
 #include "dtg/atomic_file.h"
 #include "dtg/error.h"
 #include "dtg/json_util.h"
@@ -120,6 +121,7 @@ void ReadCovariance(const nlohmann::json& c, const std::string& path, StandPassp
 
 StandPassport PassportFromJson(const nlohmann::json& j, const std::string& path) {
   if (!j.is_object()) ThrowBadInput("passport.schema", path + ": expected a JSON object");
+  RefuseOtherKind("passport.format", path, JsonFileKind(j), {"dtg-stand-passport/1"});
   if (!j.contains("format") || j["format"] != "dtg-stand-passport/1")
     ThrowBadInput("passport.format", path + ": \"format\" must be \"dtg-stand-passport/1\"");
   StandPassport p;

@@ -9,6 +9,7 @@
 #include <set>
 #include <utility>
 
+#include "dtg/file_kind.h"
 #include "dtg/error.h"
 #include "dtg/input_file.h"
 #include "dtg/stand_geometry.h"
@@ -281,6 +282,7 @@ class PlanReader {
 TestPlan ParseTestPlanYaml(const std::string& text, const std::string& source) {
   if (text.find('\0') != std::string::npos)
     ThrowBadInput("plan.binary", source + ": NUL byte: not a YAML text file");
+  RefuseOtherKind("plan.format", source, text, {"dtg-test-plan/1"});
   const YAML::Node root = LoadConfigYaml(text, source, "plan");
   if (!root || root.IsNull()) ThrowBadInput("plan.empty", source + ": empty plan");
   try {

@@ -4,6 +4,7 @@
 #include <map>
 #include <sstream>
 
+#include "dtg/file_kind.h"
 #include "dtg/csv_line.h"
 #include "dtg/error.h"
 #include "dtg/samples_csv_writer.h"
@@ -33,6 +34,7 @@ std::vector<SampleBlock> ReadSamplesCsv(const std::string& path,
 
 std::vector<SampleBlock> ParseSamplesCsv(const std::string& text, const std::string& source,
                                          const std::function<void(double)>& progress) {
+  RefuseOtherKind("samples.format", source, text, {kSamplesTag});
   std::vector<SampleBlock> blocks;
   std::map<std::pair<std::string, std::string>, std::size_t> index;
   std::map<std::string, std::size_t> col;

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <vector>
 
+#include "dtg/file_kind.h"
 #include "dtg/error.h"
 #include "dtg/input_file.h"
 #include "dtg/request_checks.h"
@@ -140,6 +141,7 @@ Site ReadSiteYaml(const std::string& path) {
 }
 
 Site ParseSiteYaml(const std::string& text, const std::string& path) {
+  RefuseOtherKind("site.format", path, text, {kSiteTag});
   const YAML::Node root = LoadConfigYaml(text, path, "site");
   try {
     return ReadSiteRoot(root, path);

@@ -17,6 +17,7 @@ namespace {
 
 // A request field in Python's words: the keyword, with a value as Python writes it.
 std::string Keyword(const FieldRef& ref) {
+  if (ref.field.empty()) return "the argument";  // dtg::InputField: the one naming that file
   if (ref.value.empty()) return ref.field;
   if (ref.value == "true") return ref.field + "=True";
   if (ref.value == "false") return ref.field + "=False";

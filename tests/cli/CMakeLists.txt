@@ -30,6 +30,15 @@ add_test(NAME cli_readme_commands
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands_test.py
                  --dtgcal $<TARGET_FILE:dtgcal> --root ${PROJECT_SOURCE_DIR})
 dtg_add_test(cli_allan_test SOURCES allan_cli_test.cc)
+# Every refusal of the command line in one voice: typos, values, wrong kinds of file (issue 27, 5).
+dtg_add_test(cli_errors_test SOURCES cli_errors_cli_test.cc)
+# The lab's day as one path: latest sessions, --gyro-serial, drawn seeds, grouped help (issue 27, 4).
+dtg_add_test(cli_lab_day_test SOURCES lab_day_cli_test.cc LIBS SQLite::SQLite3)
+# Every command of docs/lab-day.md, in order, on the simulator (issue 27, item 4).
+add_test(NAME cli_lab_day_page
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/lab_day_test.py
+                 --dtgcal $<TARGET_FILE:dtgcal> --root ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_lab_day_page PROPERTIES TIMEOUT 900)
 dtg_add_test(cli_report_test SOURCES report_cli_test.cc LIBS dtg_report dtg_hw)
 # The certificate in headless Chromium and pdftotext (issue 13); skipped (77) without them.
 add_test(NAME cli_report_render

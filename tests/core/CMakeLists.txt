@@ -4,5 +4,7 @@ dtg_add_test(core_io_test SOURCES io_test.cc input_file_test.cc measurement_merg
 dtg_add_test(core_parameters_test SOURCES parameters_test.cc ieee813_names_test.cc)
 dtg_add_test(core_current_model_test SOURCES current_model_test.cc)
 dtg_add_test(core_kinematic_stand_test SOURCES kinematic_stand_test.cc)
+# What a file is, by its content, for the readers that refuse another kind (issue 27, item 5).
+dtg_add_test(core_file_kind_test SOURCES file_kind_test.cc)
 # Outputs as one set, the temporary files' sweep and signal clean-up (issue 29, item 9).
 dtg_add_test(core_output_set_test SOURCES output_set_test.cc)

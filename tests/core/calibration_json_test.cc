@@ -237,7 +237,11 @@ TEST(CalibrationJson, ValuesOfTheWrongKindAreRefusedNamingTheirPath) {
               R"([{}], "noise": {"drift_walk": {"source": "guessed", "value_deg_h_rth": 0}}})"),
       "r.json: /noise/drift_walk/source: expected \"given\", \"gyro description\", "
       "\"estimated\" or \"none\"");
-  EXPECT_EQ(Refusal(R"({"format": "dtg-plan/1"})"),
+  // A document of another kind is named as what it is (dtg/file_kind.h); the input that named
+  // it is the front end's to spell (neutral: "the input").
+  EXPECT_EQ(Refusal(R"({"format": "dtg-plan-report/1"})"),
+            "r.json: this is a dtg-plan-report/1 file; the input takes dtg-calibration/1");
+  EXPECT_EQ(Refusal(R"({"method": "analytic"})"),
             "r.json: /format: expected \"dtg-calibration/1\" (the result solve and certify "
             "write)");
 }

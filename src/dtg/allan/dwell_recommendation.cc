@@ -2,6 +2,7 @@
 
 #include <cassert>
 
+#include "dtg/file_kind.h"
 #include "dtg/error.h"
 #include "dtg/json_util.h"
 
@@ -34,6 +35,7 @@ nlohmann::ordered_json DwellJson(const DwellRecommendation& d) {
 
 DwellRecommendation ReadAllanDwell(const std::string& path) {
   const nlohmann::json j = ReadJsonFile(path, "allan");
+  RefuseOtherKind("allan.format", path, JsonFileKind(j), {"dtg-allan/1"});
   if (!j.is_object() || !j.contains("format") || j["format"] != "dtg-allan/1")
     ThrowBadInput("allan.format",
                   path + ": not a dtg-allan/1 file (the allan analysis writes one)");

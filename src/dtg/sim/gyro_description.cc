@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 
+#include "dtg/file_kind.h"
 #include "dtg/error.h"
 #include "dtg/input_file.h"
 #include "dtg/text_number.h"
@@ -142,6 +143,7 @@ void ValidateGyroDescription(const GyroDescription& g, const std::string& where,
 GyroDescription ParseGyroDescriptionYaml(const std::string& text, const std::string& source) {
   if (text.find('\0') != std::string::npos)
     ThrowBadInput("gyro.binary", source + ": NUL byte: not a YAML text file");
+  RefuseOtherKind("gyro.format", source, text, {kGyroDescriptionTag});
   const YAML::Node root = LoadConfigYaml(text, source, "gyro");
   if (!root || root.IsNull()) ThrowBadInput("gyro.empty", source + ": empty gyro description");
   try {

@@ -8,7 +8,7 @@ std::int64_t CreatePlannedSession(Archive& archive, SessionRecord session, const
                                   Rig& rig, NameClash clash, std::string* name_used) {
   const RigIdentity id = rig.Identity();
   session.stand_serial = id.stand_serial;
-  session.gyro_serial = id.gyro_serial;
+  if (session.gyro_serial.empty()) session.gyro_serial = id.gyro_serial;
   const PositionCode from = rig.stand().ReadPositionCode();
   const std::vector<ExecutionStep> steps = OrderPlan(plan, from, 0.0);
   session.planned_duration_s = PlannedDuration_s(steps, from, rig.Timing());

@@ -11,7 +11,7 @@
 namespace dtg::hw {
 
 // `session` carries the name, plan text, site, operator, version and backend; this fills the
-// stand and gyro serials from the rig, the planned duration, and returns the session id.
+// stand serial and (unless the session carries one: an operator's) the gyro serial from the rig, the planned duration, and returns the session id.
 // `clash` and `name_used` as in Archive::CreateSession.
 std::int64_t CreatePlannedSession(Archive& archive, SessionRecord session, const TestPlan& plan,
                                   Rig& rig, NameClash clash = NameClash::kRefuse,

@@ -2,6 +2,7 @@
 
 #include "dtg/allan/allan_plot.h"
 #include "dtg/app/output_paths.h"
+#include "dtg/app/session_pick.h"
 #include "dtg/app/session_samples.h"
 #include "dtg/output_set.h"
 
@@ -13,7 +14,8 @@ allan::AllanInput ReadInput(const allan::AllanRequest& r, const AllanHooks& hook
                             std::vector<std::string>* missing) {
   if (r.series) return allan::SeriesInput(*r.series, *r.rate_hz);
   if (r.session.empty()) return allan::ReadSamplesInput(r.samples, r.positions, hooks.read);
-  SessionSamples s = ReadSessionSamples(r.samples, r.session, r.positions);
+  SessionSamples s =
+      ReadSessionSamples(r.samples, ResolveSessionName(r.samples, r.session), r.positions);
   *missing = s.missing;
   return allan::AllanInput::FromSession(std::move(s.blocks), s.source, s.gyro_serial,
                                         s.result_json);

@@ -111,6 +111,10 @@ CertifyResult Certify(CertifyRequest o, const CertifyHooks& hooks, OutputSet* ou
   out.result.provenance.session = name;
   out.result.provenance.passport = choice.used;
   out.result.provenance.archive = o.run.archive;
+  if (session->backend == "sim") {
+    const nlohmann::json stored = SessionBackendOptions(*session);
+    if (stored.contains("seed")) out.result.provenance.sim_seed = stored["seed"].get<std::uint64_t>();
+  }
   out.result_id =
       archive.AppendResult(session->id, MethodName(out.result.method), ToJson(out.result).dump());
   archive.LogEvent(session->id, "result",

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "dtg/file_kind.h"
 #include "dtg/calibration.h"
 #include "dtg/error.h"
 #include "dtg/input_file.h"
@@ -112,6 +113,7 @@ GyroSpec ReadGyroSpec(const std::string& path) {
 }
 
 GyroSpec ParseGyroSpec(const std::string& text, const std::string& source) {
+  RefuseOtherKind("spec.format", source, text, {"dtg-gyro-spec/1"});
   const YAML::Node root = LoadConfigYaml(text, source, "spec");
   GyroSpec spec;
   spec.source = source;

@@ -3,6 +3,7 @@
 #include <optional>
 
 #include "dtg/app/output_paths.h"
+#include "dtg/app/session_pick.h"
 #include "dtg/app/session_samples.h"
 #include "dtg/app/session_site.h"
 #include "dtg/atomic_file.h"
@@ -24,8 +25,10 @@ void SessionExportRequest::Validate() const {
   options.Validate();
 }
 
-SessionExportOutcome Export(const SessionExportRequest& r) {
-  r.Validate();
+SessionExportOutcome Export(const SessionExportRequest& request) {
+  request.Validate();
+  SessionExportRequest r = request;  // with the name `latest` stands for, for every message
+  r.session = ResolveSessionName(r.archive, r.session);
   SessionExportOutcome out;
   // Both outputs are one set (dtg/output_set.h): renamed together once both are written, so that
   // a failure or a signal leaves neither.

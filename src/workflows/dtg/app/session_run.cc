@@ -8,9 +8,11 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <random>
 
 #include "dtg/app/backend.h"
 #include "dtg/app/plan_source.h"
+#include "dtg/app/session_pick.h"
 #include "dtg/app/session_site.h"
 #include "dtg/app/version.h"
 #include "dtg/error.h"
@@ -27,12 +29,12 @@ namespace dtg::app {
 
 namespace {
 
-// What a resume needs to rebuild the same backend.
-nlohmann::json BackendOptionsJson(const RunOptions& o) {
+// What a resume needs to rebuild the same backend, `seed` the session's.
+nlohmann::json BackendOptionsJson(const RunOptions& o, std::uint64_t seed) {
   nlohmann::json j;
   j["gyro_file"] = DefaultSimGyroFile(o.gyro_file);
   j["passport_file"] = o.passport_file;
-  j["seed"] = o.seed;
+  j["seed"] = seed;
   j["faults"] = o.faults;
   j["sim_model"] = o.sim_model;
   double lock = o.lock_repeatability_arcsec;
@@ -50,7 +52,7 @@ BackendOptions RigOptions(const RunOptions& o, const nlohmann::json& stored, int
   BackendOptions b;
   b.gyro_file = stored.value("gyro_file", std::string());
   b.passport_file = stored.value("passport_file", std::string());
-  b.seed = static_cast<std::uint64_t>(stored.value("seed", 1L));
+  b.seed = stored.value("seed", std::uint64_t{1});
   b.run_number = run_number;
   b.sim_model = stored.value("sim_model", std::string("physics"));
   b.time_scale = o.time_scale;
@@ -61,6 +63,24 @@ BackendOptions RigOptions(const RunOptions& o, const nlohmann::json& stored, int
 }
 
 }  // namespace
+
+std::uint64_t DrawSessionSeed() {
+  std::random_device device;
+  std::uint64_t seed = 0;
+  while (seed == 0)
+    seed = ((std::uint64_t{device()} << 32) ^ device()) & ((std::uint64_t{1} << 53) - 1);
+  return seed;
+}
+
+void CheckGyroSerial(const std::string& field, const std::string& serial) {
+  if (serial.empty() || serial.size() > 64 ||
+      serial.find_first_of(",\"\r\n") != std::string::npos)
+    ThrowBadField("request." + field,
+                  RequestField(field) + " '" + Excerpt(serial) +
+                      "' cannot name a gyro: 1 to 64 bytes, no comma, quote or line break (it is "
+                      "the gyro column of the exported measurements)",
+                  {field, serial, "1 to 64 bytes without , \" or a line break", "", {}});
+}
 
 std::string CompactUtc() {
   std::string out;
@@ -78,6 +98,8 @@ std::vector<NamedPath> RunOptions::Inputs() const {
 
 void RunOptions::Validate() const {
   RefuseStandardOutput("archive", archive, kArchiveIsNoStream);
+  if (resume.empty()) RefuseReservedSessionName("session", session);
+  if (!gyro_serial.empty()) CheckGyroSerial("gyro_serial", gyro_serial);
   CheckOutputPaths(Inputs(), {{"archive", archive}});
   site.Validate();
   ParseBackendSpec(backend);
@@ -112,11 +134,18 @@ RunStatus RunSession(const RunOptions& o, const RunHooks& hooks) {
   std::unique_ptr<hw::Archive> archive;
   std::optional<hw::SessionRecord> session;
   int run_number = 0;
+  std::uint64_t seed = 0;  // a new session's
   if (!o.resume.empty()) {
     archive = std::make_unique<hw::Archive>(o.archive, false);
-    session = archive->FindSession(o.resume);
+    const std::string name = ResolveSessionName(*archive, o.archive, o.resume, o.gyro_serial);
+    session = archive->FindSession(name);
     if (!session)
-      ThrowBadInput("archive.no-session", o.archive + ": no session '" + o.resume + "' to resume");
+      ThrowBadInput("archive.no-session", o.archive + ": no session '" + name + "' to resume");
+    if (!o.gyro_serial.empty() && o.gyro_serial != session->gyro_serial)
+      ThrowBadField("request.gyro_serial",
+                    "session '" + session->name + "' measures gyro '" + session->gyro_serial +
+                        "', not " + RequestField("gyro_serial") + " '" + o.gyro_serial + "'",
+                    {"gyro_serial", o.gyro_serial, session->gyro_serial, "", {}});
     if (session->state == "complete") {
       status.outcome = RunOutcome::kAlreadyComplete;
       status.session_name = session->name;
@@ -151,7 +180,8 @@ RunStatus RunSession(const RunOptions& o, const RunHooks& hooks) {
       }
     }
     if (!site_from_stand) site = site_spec.Resolve();
-    stored = BackendOptionsJson(o);
+    seed = o.seed ? *o.seed : DrawSessionSeed();
+    stored = BackendOptionsJson(o, seed);
     archive = std::make_unique<hw::Archive>(o.archive, true);
     session = hw::SessionRecord{};
     const std::string prefix =
@@ -193,15 +223,36 @@ RunStatus RunSession(const RunOptions& o, const RunHooks& hooks) {
                                          " Hz but the device at " +
                                          FormatDouble(rig->gyro().SampleRate_hz()) + " Hz");
   if (session->id == 0) {
+    // The gyro by the serial the operator gave, the controller's reply kept beside it.
+    session->gyro_serial = o.gyro_serial.empty() ? id.gyro_serial : o.gyro_serial;
+    if (!o.gyro_serial.empty()) {
+      stored["reported_gyro_serial"] = id.gyro_serial;
+      session->backend_options_json = stored.dump();
+    }
     // A default name is only unique to the second: two runs within one get NAME-2.
     session->id = hw::CreatePlannedSession(
         *archive, *session, plan, *rig,
         o.session.empty() ? hw::NameClash::kAddSuffix : hw::NameClash::kRefuse, &session->name);
-    session->gyro_serial = id.gyro_serial;
-  } else if (!session->gyro_serial.empty() && id.gyro_serial != session->gyro_serial) {
-    hw::ThrowHardware("hw.wrong-gyro", "the backend reports gyro '" + id.gyro_serial +
-                                           "' but session '" + session->name + "' measures '" +
-                                           session->gyro_serial + "'");
+    if (!o.gyro_serial.empty())
+      archive->LogEvent(session->id, "session",
+                        "gyro serial '" + o.gyro_serial + "' given by the operator; the " +
+                            (backend == "sim" ? "simulator" : "controller") + " reports '" +
+                            id.gyro_serial + "'");
+    if (backend == "sim") {
+      archive->LogEvent(session->id, "session",
+                        "sim seed " + std::to_string(seed) + (o.seed ? " (given)" : " (drawn)"));
+      if (!o.seed && hooks.log)
+        hooks.log("sim: seed " + std::to_string(seed) + " drawn for this session (" +
+                  RequestField("seed", std::to_string(seed)) + " repeats it)");
+    }
+  } else {
+    // The controller must be the one the session was created with: compare with what it
+    // reported then (an operator's serial stands beside it).
+    const std::string reported = stored.value("reported_gyro_serial", session->gyro_serial);
+    if (!reported.empty() && id.gyro_serial != reported)
+      hw::ThrowHardware("hw.wrong-gyro", "the backend reports gyro '" + id.gyro_serial +
+                                             "' but session '" + session->name + "' measures '" +
+                                             reported + "'");
   }
   status.session_name = session->name;
   if (!o.resume.empty())

@@ -3,7 +3,9 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,8 +27,9 @@ using hw::kLockRepeatabilityRange_arcsec;
 using hw::kTimeoutRange_s;
 
 // Everything a run or a certification takes. Request fields: plan, backend, archive, session,
-// resume, gyro, stand_passport, time_scale, faults, sim_model, operator, seed, reply_timeout_s,
-// link_timeout_s, lock_repeatability_arcsec and the site's (lat_deg, height_m, site).
+// resume, gyro, gyro_serial, stand_passport, time_scale, faults, sim_model, operator, seed,
+// reply_timeout_s, link_timeout_s, lock_repeatability_arcsec and the site's (lat_deg, height_m,
+// site).
 struct RunOptions {
   std::string plan_file;                  // empty: the shipped eight-position plan (plan_source.h)
   std::string backend = "sim";            // sim | serial:DEV | tcp:HOST:PORT (backend.h)
@@ -34,14 +37,26 @@ struct RunOptions {
   // Name of a new session; empty: PREFIX-YYYYMMDDTHHMMSSZ, with -2, -3... on a clash.
   std::string session;
   std::string default_session_prefix;  // PREFIX of the default name; empty: the plan's name
-  std::string resume;                  // resume this session instead of creating one
+  // Resume this session instead of creating one; `latest` (session_pick.h): the archive's newest
+  // session, of gyro_serial when given.
+  std::string resume;
   std::string gyro_file;               // sim; default DefaultSimGyroFile("")
+  // The serial of the gyro on the stand, recorded for the session (sessions, history, report and
+  // the results name the gyro by it) in place of the one the controller reports (*IDN?, the
+  // simulator: the description's id), which is kept beside it in the session's backend options
+  // (`reported_gyro_serial`) and its events. A resume checks the controller against what it
+  // reported when the session was created. Empty: the controller's.
+  std::string gyro_serial;
   std::string passport_file;           // sim: the simulated stand's orientation errors
   std::string time_scale = "max";
   std::string faults;                 // sim
   std::string sim_model = "physics";  // sim: physics | first-order
   std::string operator_name;          // empty: $USER
-  long seed = 1;
+  // sim: the seed of every random draw. Not given: a new one is drawn for each new session
+  // (DrawSessionSeed), so that repeated sessions are independent; either way it is recorded with
+  // the session (backend options `seed`, the events, the result's fit.sim_seed), so that the
+  // session can be repeated with it.
+  std::optional<std::uint64_t> seed;
   double reply_timeout_s = 10.0;  // protocol: one reply
   double link_timeout_s = 30.0;   // protocol: how long to keep reconnecting
   // The stand's locking repeatability, arcsec 1-sigma per angle per lock; < 0: the default
@@ -82,6 +97,15 @@ struct RunStatus {
 // Runs a new session or resumes one. Throws dtg::Error for bad input (exit 2) and hardware
 // faults (exit 4, the session stays resumable).
 RunStatus RunSession(const RunOptions& options, const RunHooks& hooks = {});
+
+// A seed for a simulated session: uniform in [1, 2^53) from std::random_device, so that any JSON
+// reader keeps it exactly.
+std::uint64_t DrawSessionSeed();
+
+// The serial a gyro may be recorded under: what a measurements file's gyro column can hold
+// (no comma, quote or line break, not empty) of at most 64 bytes. Throws dtg::Error (bad input,
+// request.<field>) otherwise.
+void CheckGyroSerial(const std::string& field, const std::string& serial);
 
 // "20261213T105355Z" (now, UTC), for default session names.
 std::string CompactUtc();

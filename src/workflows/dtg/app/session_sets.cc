@@ -1,4 +1,5 @@
 #include "dtg/app/session_sets.h"
+#include "dtg/app/session_pick.h"
 
 #include <fmt/format.h>
 
@@ -26,7 +27,9 @@ ArchivedSets LoadArchivedSessions(const std::string& archive_path,
   ArchivedSets out;
   out.site = site;
   hw::Archive archive(archive_path, hw::OpenMode::kReadOnly);
-  for (const std::string& name : sessions) {
+  for (const std::string& given : sessions) {
+    const std::string name = ResolveSessionName(archive, archive_path, given);
+    out.names.push_back(name);
     const std::optional<hw::SessionRecord> s = archive.FindSession(name);
     if (!s) ThrowBadInput("archive.no-session", archive_path + ": no session '" + name + "'");
     const Site session_site = SessionSite(*s);

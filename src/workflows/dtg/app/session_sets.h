@@ -15,12 +15,14 @@ namespace dtg::app {
 
 struct ArchivedSets {
   std::vector<NamedSet> sets;
+  std::vector<std::string> names;               // the sessions' names (`latest` resolved)
   std::vector<std::string> sources;             // "A.db:SESSION"
   std::optional<Site> site;                     // the sessions' (the one given when given)
   std::string stand;                            // the sessions' stand serial
   double simulated_drift_walk_deg_h_rth = 0.0;  // the largest of the sim sessions' (else 0)
 };
 
+// A session named `latest` is the archive's newest (dtg/app/session_pick.h).
 // Throws dtg::Error (bad input): a session the archive lacks (archive.no-session), sessions
 // measured at different sites than `site` or each other (request.site), on different stands
 // (passport.stands); and what the archive and the export throw.

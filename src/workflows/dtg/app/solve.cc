@@ -132,7 +132,7 @@ SolveOutcome Solve(const SolveRequest& r) {
   out.result.site = ResultSiteOf(site);
   if (!r.sessions.empty()) {
     out.result.provenance.archive = r.archive;
-    out.result.provenance.sessions = r.sessions;
+    out.result.provenance.sessions = archived.names;
   }
   out.result.provenance.passport = choice.used;
   if (spec) CheckPlausible(out.result, *spec, "spec");

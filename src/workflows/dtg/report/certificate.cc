@@ -8,6 +8,7 @@
 #include "dtg/app/gyro_spec.h"
 #include "dtg/app/output_paths.h"
 #include "dtg/app/session_export.h"
+#include "dtg/app/session_pick.h"
 #include "dtg/app/session_samples.h"
 #include "dtg/app/version.h"
 #include "dtg/calibration_json.h"
@@ -189,16 +190,21 @@ std::vector<allan::AllanSeries> SessionAllan(const CertificateRequest& rq,
 
 void CertificateRequest::Validate() const {
   app::RequireField("archive", !archive.empty());
-  app::RequireField("session", !session.empty());
+  app::RequireField("session", !session.empty() || !gyro.empty());
 }
 
-Certificate BuildCertificate(const CertificateRequest& rq) {
-  rq.Validate();
+Certificate BuildCertificate(const CertificateRequest& request) {
+  request.Validate();
   // The specification is read first: a bad file is refused before the archive is touched.
   std::optional<app::GyroSpec> spec;
-  if (!rq.spec_file.empty()) spec = app::ReadGyroSpecWithLimits(rq.spec_file);
+  if (!request.spec_file.empty()) spec = app::ReadGyroSpecWithLimits(request.spec_file);
 
-  hw::Archive archive(rq.archive, hw::OpenMode::kReadOnly);
+  hw::Archive archive(request.archive, hw::OpenMode::kReadOnly);
+  // The session by its own name from here on (messages, the export's fingerprint).
+  CertificateRequest rq = request;
+  rq.session = rq.session.empty()
+                   ? app::SessionOfLatestResult(archive, rq.archive, rq.gyro)
+                   : app::ResolveSessionName(archive, rq.archive, rq.session, rq.gyro);
   const hw::SessionRecord session = app::RequireStoredSession(archive, rq.archive, rq.session);
   const std::vector<hw::ResultRecord> results = archive.Results(session.id);
   if (results.empty())

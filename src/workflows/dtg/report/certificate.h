@@ -19,9 +19,13 @@ namespace dtg::report {
 // Request fields (dtg/error.h): archive, session, spec_file.
 struct CertificateRequest {
   std::string archive;    // session archive (read-only)
-  std::string session;    // session name; its latest stored result is certified
+  // Session name (`latest`: the archive's newest session, of `gyro` when given); its latest
+  // stored result is certified. Empty with `gyro`: the session of that gyro's latest result.
+  std::string session;
+  std::string gyro;       // gyro serial: which sessions `latest` and an empty session mean
   std::string spec_file;  // dtg-gyro-spec/1 YAML; empty: no conformity decision
-  // Throws dtg::Error (bad input, request.<field>) when the archive or the session is not named;
+  // Throws dtg::Error (bad input, request.<field>) when the archive, or the session and the gyro,
+  // are not named;
   // BuildCertificate calls it.
   void Validate() const;
 };

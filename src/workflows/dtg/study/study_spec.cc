@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <set>
 
+#include "dtg/file_kind.h"
 #include "dtg/error.h"
 #include "dtg/input_file.h"
 #include "dtg/text_number.h"
@@ -203,6 +204,7 @@ StudySpec ParseStudySpecText(const std::string& text, const std::string& path) {
   StudySpec s;
   s.source = path;
   s.text = text;
+  RefuseOtherKind("study.format", path, text, {"dtg-study/1"});
   const YAML::Node root = LoadConfigYaml(s.text, path, "study");
   if (!root.IsMap()) ThrowBadInput("study.syntax", path + ": expected a mapping (dtg-study/1)");
   const std::set<std::string> keys = {"format",
