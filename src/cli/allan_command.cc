@@ -72,11 +72,12 @@ void RegisterAllan(CLI::App& app, Action* action) {
       "Greenhall-Riley equivalent degrees of freedom of the noise identified at each tau, the "
       "IEEE 952 noise terms and the dwell where the curves bottom out (docs/allan.md). Units: "
       "mA, or deg/h through K.");
-  sub->add_option("input", r->samples,
+  sub->add_option("samples", r->samples,
                   "raw-samples CSV (start,position,t_s,Jx_mA,Jy_mA: simulate --samples-out, "
                   "export --samples), or a session archive with --session")
       ->required();
-  sub->add_option("--session", r->session, "session name (latest: the archive's newest): read the samples from the archive");
+  sub->add_option("--session", r->session,
+                  "session name (latest: the archive's newest): read the samples from the archive");
   sub->add_option("--position", r->positions, "analyse only this position label (repeatable)");
   sub->add_option("--taus", r->taus,
                   "averaging factors m (tau = m / rate_hz, s), all up to N/4 samples: octave "

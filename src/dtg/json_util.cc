@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "dtg/error.h"
+#include "dtg/file_kind.h"
 
 namespace dtg {
 
@@ -126,6 +127,18 @@ nlohmann::json ReadJsonFile(const std::string& path, const InputKind& kind) {
 
 nlohmann::json ReadJsonFile(const std::string& path, const std::string& id_prefix) {
   return ReadJsonFile(path, InputKind{id_prefix.c_str(), "JSON file", 4 * kMiB});
+}
+
+nlohmann::json ReadJsonFileOfKind(const std::string& path, const InputKind& kind,
+                                  const std::vector<std::string>& accepted) {
+  const std::string text = ReadInputFile(path, kind);
+  RefuseOtherKind(std::string(kind.id_prefix) + ".format", path, text, accepted);
+  return ParseJsonText(text, path, kind.id_prefix);
+}
+
+nlohmann::json ReadJsonFileOfKind(const std::string& path, const std::string& id_prefix,
+                                  const std::vector<std::string>& accepted) {
+  return ReadJsonFileOfKind(path, InputKind{id_prefix.c_str(), "JSON file", 4 * kMiB}, accepted);
 }
 
 double JsonNumber(const nlohmann::json& obj, const std::string& key, const std::string& where,

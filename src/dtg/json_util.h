@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "dtg/input_file.h"
 
@@ -17,6 +18,13 @@ namespace dtg {
 nlohmann::json ReadJsonFile(const std::string& path, const InputKind& kind);
 // The same with a limit of 4 MiB, for documents without their own InputKind.
 nlohmann::json ReadJsonFile(const std::string& path, const std::string& id_prefix);
+// The same for a document of one of the `accepted` kinds (dtg/file_kind.h: "dtg-allan/1"): a file
+// of another kind, JSON or not (a YAML specification given for a passport), is refused as what it
+// is (`<prefix>.format`) before it is parsed.
+nlohmann::json ReadJsonFileOfKind(const std::string& path, const InputKind& kind,
+                                  const std::vector<std::string>& accepted);
+nlohmann::json ReadJsonFileOfKind(const std::string& path, const std::string& id_prefix,
+                                  const std::vector<std::string>& accepted);
 // The same for a document's text; `source` names it in messages.
 nlohmann::json ParseJsonText(const std::string& text, const std::string& source,
                              const std::string& id_prefix);

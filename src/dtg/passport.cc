@@ -3,9 +3,9 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
-#include "dtg/file_kind.h"
 #include "dtg/atomic_file.h"
 #include "dtg/error.h"
+#include "dtg/file_kind.h"
 #include "dtg/json_util.h"
 #include "dtg/kinematic_passport.h"
 #include "dtg/text_number.h"
@@ -188,7 +188,7 @@ StandPassport PassportFromJson(const nlohmann::json& j, const std::string& path)
 }  // namespace
 
 StandPassport ReadPassportJson(const std::string& path) {
-  return PassportFromJson(ReadJsonFile(path, kPassportInput), path);
+  return PassportFromJson(ReadJsonFileOfKind(path, kPassportInput, {"dtg-stand-passport/1"}), path);
 }
 
 StandPassport ParsePassportJson(const std::string& text, const std::string& source) {

@@ -41,8 +41,9 @@ TEST(CliErrors, AnUnknownOptionGetsTheNearestOfItsSubcommand) {
   ExpectOneErrorLine({"certify", "--gyro-seral", "SN"}, "cli.option",
                      {"did you mean --gyro-serial?"});
   // A unit suffix left off: --sample-rate begins plan optimize's --sample-rate-hz only.
-  ExpectOneErrorLine({"plan", "optimize", "--lat", "55.75", "--sample-rate", "5"}, "cli.option",
-                     {"plan optimize has no option --sample-rate", "did you mean --sample-rate-hz?"});
+  ExpectOneErrorLine(
+      {"plan", "optimize", "--lat", "55.75", "--sample-rate", "5"}, "cli.option",
+      {"plan optimize has no option --sample-rate", "did you mean --sample-rate-hz?"});
   // Nothing near: no suggestion, but the help that lists them.
   const CommandResult far = RunDtgcal({"solve", "--zzzzzzzz"});
   EXPECT_EQ(far.exit_code, 2);
@@ -56,10 +57,11 @@ TEST(CliErrors, AnUnknownOptionGetsTheNearestOfItsSubcommand) {
 TEST(CliErrors, ValuesCli11RefusesAreWordedAsOptions) {
   ExpectOneErrorLine({"solve", "x.csv", "--lat"}, "cli.option", {"--lat needs a value"});
   // analytc is one insertion from analytic, of the three choices.
-  ExpectOneErrorLine({"solve", "x.csv", "--lat", "55.75", "--method", "analytc"}, "cli.option",
-                     {"--method 'analytc' is not one of analytic, iterative, joint",
-                      "did you mean analytic?"});
-  ExpectOneErrorLine({"run", "--seed", "abc"}, "cli.option", {"--seed 'abc' is not a whole number"});
+  ExpectOneErrorLine(
+      {"solve", "x.csv", "--lat", "55.75", "--method", "analytc"}, "cli.option",
+      {"--method 'analytc' is not one of analytic, iterative, joint", "did you mean analytic?"});
+  ExpectOneErrorLine({"run", "--seed", "abc"}, "cli.option",
+                     {"--seed 'abc' is not a whole number"});
   ExpectOneErrorLine({"export", "a.db", "--session", "s", "--batches", "many"}, "cli.option",
                      {"--batches 'many' is not a whole number"});
 }
@@ -80,7 +82,9 @@ TEST(CliErrors, HelpAndVersionStillExitZero) {
 }
 
 TEST(CliErrors, ErrorLinesAreBoundedWhateverTheArgument) {
-  const std::string huge(2 * 1024 * 1024, 'x');
+  // 100 KiB: within the kernel's limit of one argument (MAX_ARG_STRLEN, 128 KiB), a hundred
+  // times the line's bound.
+  const std::string huge(100 * 1024, 'x');
   for (const std::vector<std::string>& args :
        std::vector<std::vector<std::string>>{{"solve", "--" + huge},
                                              {"solve", "x.csv", "--lat", "55.75", "--method", huge},
@@ -90,10 +94,10 @@ TEST(CliErrors, ErrorLinesAreBoundedWhateverTheArgument) {
                                              {"report", "a.db", "--session", huge, "--out", "d"},
                                              {"solve", huge, "--lat", "55.75"}}) {
     const CommandResult r = RunDtgcal(args);
-    EXPECT_EQ(r.exit_code, 2) << args[0] << " " << args.size();
+    EXPECT_EQ(r.exit_code, 2) << args[0].substr(0, 20) << " " << args.size();
     EXPECT_EQ(r.err.rfind("dtgcal: error: ", 0), 0u) << r.err.substr(0, 200);
-    EXPECT_LE(r.err.size(), 1025u) << args[0] << " " << args.size() << ": "
-                                   << r.err.substr(0, 200);
+    EXPECT_LE(r.err.size(), 1025u)
+        << args[0].substr(0, 20) << " " << args.size() << ": " << r.err.substr(0, 200);
   }
 }
 
@@ -133,14 +137,17 @@ TEST(CliErrors, AFileOfTheWrongKindIsNamedAsWhatItIs) {
       {{"solve", csv, "--lat", "55.75", "--spec", passport},
        "spec.format",
        "this is a dtg-stand-passport/1 file; --spec takes dtg-gyro-spec/1"},
-      {{"solve", csv, "--site", plan}, "site.format", "this is a dtg-test-plan/1 file; --site takes"},
+      {{"solve", csv, "--site", plan},
+       "site.format",
+       "this is a dtg-test-plan/1 file; --site takes"},
       {{"simulate", "--plan", gyro, "--gyro", gyro, "--lat", "55.75", "--csv", d.File("o.csv")},
        "plan.format",
        "this is a gyro description (dtg-gyro/1); --plan takes dtg-test-plan/1"},
       {{"simulate", "--plan", plan, "--gyro", spec, "--lat", "55.75", "--csv", d.File("o.csv")},
        "gyro.format",
        "this is a dtg-gyro-spec/1 file; --gyro takes dtg-gyro/1"},
-      {{"allan", csv}, "samples.format",
+      {{"allan", csv},
+       "samples.format",
        "this is a dtg-measurements/1 file; SAMPLES takes a raw-samples CSV"},
       {{"allan", raw, "--calibration", passport},
        "calibration.format",
@@ -151,16 +158,17 @@ TEST(CliErrors, AFileOfTheWrongKindIsNamedAsWhatItIs) {
       {{"study", "run", site, "--out", d.File("s")},
        "study.format",
        "this is a site file; STUDY.yaml takes dtg-study/1"},
-      {{"run", "--archive", d.File("a.db"), "--plan", plan, "--stand-passport", site},
+      {{"run", "--archive", d.File("a.db"), "--lat", "55.75", "--plan", plan, "--stand-passport",
+        site},
        "stand.format",
        "this is a site file; --stand-passport takes dtg-stand-passport/1 or dtg-stand-kinematic/1"},
   };
   for (const Case& c : cases) ExpectOneErrorLine(c.args, c.id, {c.words});
   // An archive named as a file of text: said to be one.
-  ASSERT_EQ(RunDtgcal({"run", "--archive", d.File("a.db"), "--sim-model", "first-order", "--seed",
-                       "1"})
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      RunDtgcal({"run", "--archive", d.File("a.db"), "--sim-model", "first-order", "--seed", "1"})
+          .exit_code,
+      0);
   ExpectOneErrorLine({"solve", d.File("a.db"), "--lat", "55.75"}, "csv.binary",
                      {"this is an SQLite database (a session archive?); measurements takes"});
 }

@@ -19,8 +19,8 @@ namespace {
 // The fast simulator: the first-order loop, so that a session takes a fraction of a second.
 std::vector<std::string> SimRun(const std::string& command, const std::string& db,
                                 const std::string& session, std::vector<std::string> more = {}) {
-  std::vector<std::string> args = {command,   "--archive", db,           "--session",
-                                   session,   "--sim-model", "first-order"};
+  std::vector<std::string> args = {command, "--archive",   db,           "--session",
+                                   session, "--sim-model", "first-order"};
   args.insert(args.end(), more.begin(), more.end());
   return args;
 }
@@ -71,8 +71,8 @@ TEST(LabDay, LatestIsTheNewestSessionByCreationTime) {
   // The other readers of a session take it too.
   const CommandResult allan = RunDtgcal({"allan", db, "--session", "latest", "--taus", "decade"});
   EXPECT_EQ(allan.exit_code, 0) << allan.err;
-  const CommandResult solve = RunDtgcal(
-      {"solve", "--archive", db, "--session", "latest", "--json", d.File("r.json")});
+  const CommandResult solve =
+      RunDtgcal({"solve", "--archive", db, "--session", "latest", "--json", d.File("r.json")});
   ASSERT_EQ(solve.exit_code, 0) << solve.err;
   EXPECT_EQ(nlohmann::json::parse(ReadFile(d.File("r.json")))["fit"]["sessions"],
             nlohmann::json::array({"alpha"}));
@@ -109,18 +109,18 @@ TEST(LabDay, ReportOfAGyroIsItsLatestResult) {
   EXPECT_EQ(certified({"--session", "latest", "--gyro", "GB"}, "latest-gb")["name"], "c2");
   EXPECT_EQ(certified({"--gyro", "GB"}, "gb2")["gyro"], "GB");
   // A gyro without results, and a session of another gyro than the one named.
-  const CommandResult none = RunDtgcal({"report", db, "--gyro", "GC", "--out", d.File("gc"),
-                                        "--no-pdf"});
+  const CommandResult none =
+      RunDtgcal({"report", db, "--gyro", "GC", "--out", d.File("gc"), "--no-pdf"});
   EXPECT_EQ(none.exit_code, 2);
   EXPECT_NE(none.err.find("gyros with results: GA, GB"), std::string::npos) << none.err;
-  const CommandResult no_session = RunDtgcal({"report", db, "--session", "latest", "--gyro", "GC",
-                                              "--out", d.File("gc2"), "--no-pdf"});
+  const CommandResult no_session = RunDtgcal(
+      {"report", db, "--session", "latest", "--gyro", "GC", "--out", d.File("gc2"), "--no-pdf"});
   EXPECT_EQ(no_session.exit_code, 2);
   EXPECT_NE(no_session.err.find("no session of gyro 'GC'"), std::string::npos) << no_session.err;
   EXPECT_NE(no_session.err.find("gyros with sessions: GA, GB"), std::string::npos)
       << no_session.err;
-  const CommandResult other = RunDtgcal({"report", db, "--session", "c2", "--gyro", "GA", "--out",
-                                         d.File("other"), "--no-pdf"});
+  const CommandResult other = RunDtgcal(
+      {"report", db, "--session", "c2", "--gyro", "GA", "--out", d.File("other"), "--no-pdf"});
   EXPECT_EQ(other.exit_code, 2);
   EXPECT_NE(other.err.find("[request.gyro]"), std::string::npos) << other.err;
 }
@@ -141,7 +141,8 @@ TEST(LabDay, TheGyroSerialGivenIsTheOneRecorded) {
   EXPECT_EQ(RunDtgcal({"history", db, "--gyro", "SN-0107"}).exit_code, 0);
   EXPECT_NE(RunDtgcal({"sessions", db}).out.find("SN-0107"), std::string::npos);
   // A serial the measurements file's gyro column could not hold.
-  for (const std::string bad : {"a,b", "", "with \"quote\""}) {
+  for (const std::string& bad :
+       std::vector<std::string>{"a,b", "with \"quote\"", std::string(65, 'g')}) {
     const CommandResult r = RunDtgcal(SimRun("run", db, "bad", {"--gyro-serial", bad}));
     EXPECT_EQ(r.exit_code, 2) << bad;
     EXPECT_NE(r.err.find("[request.gyro_serial]"), std::string::npos) << r.err;
@@ -152,15 +153,17 @@ TEST(LabDay, AResumeOfAnOperatorNamedGyroChecksTheControllersSerial) {
   ScratchDir d;
   const std::string db = d.File("a.db");
   // The rotor stops after 100 s of device time: exit 4, resumable.
-  const CommandResult first = RunDtgcal(
-      {"run", "--archive", db, "--session", "r", "--gyro-serial", "SN-9", "--seed", "1",
-       "--faults", "rotor-stop:at=100"});
+  const CommandResult first = RunDtgcal({"run", "--archive", db, "--session", "r", "--gyro-serial",
+                                         "SN-9", "--seed", "1", "--faults", "rotor-stop:at=100"});
   ASSERT_EQ(first.exit_code, 4) << first.err;
   // Another serial than the session's is refused before anything runs.
   const CommandResult wrong =
-      RunDtgcal({"run", "--archive", db, "--resume", "latest", "--gyro-serial", "SN-8"});
+      RunDtgcal({"run", "--archive", db, "--resume", "r", "--gyro-serial", "SN-8"});
   EXPECT_EQ(wrong.exit_code, 2) << wrong.err;
-  EXPECT_NE(wrong.err.find("measures gyro 'SN-9'"), std::string::npos) << wrong.err;
+  EXPECT_NE(wrong.err.find("session 'r' measured gyro 'SN-9', not --gyro-serial 'SN-8'"),
+            std::string::npos)
+      << wrong.err;
+  EXPECT_NE(wrong.err.find("[request.gyro_serial]"), std::string::npos) << wrong.err;
   // The same gyro: the simulator reports its own serial, which is the one it reported at the
   // start, so the session goes on (before, GVK6-T2 was compared with SN-9: hw.wrong-gyro).
   const CommandResult resumed =
@@ -218,9 +221,10 @@ TEST(LabDay, HelpListsTheCommandsInTheLabsOrder) {
   ASSERT_EQ(h.exit_code, 0);
   // The order docs/lab-day.md follows: acquire, the stand, analyse, report, the tools.
   const std::vector<std::string> order = {
-      "Acquire", "\n  run ",   "\n  certify ", "\n  sessions ", "The stand", "\n  passport ",
-      "Analyse", "\n  solve ", "\n  allan ",   "\n  plan ",     "Report",    "\n  report ",
-      "\n  history ", "\n  export ", "Tools", "\n  emulator ", "\n  simulate ", "\n  study "};
+      "Acquire",       "\n  run ",      "\n  certify ", "\n  sessions ", "The stand",
+      "\n  passport ", "Analyse",       "\n  solve ",   "\n  allan ",    "\n  plan ",
+      "Report",        "\n  report ",   "\n  history ", "\n  export ",   "Tools",
+      "\n  emulator ", "\n  simulate ", "\n  study "};
   std::size_t at = 0;
   for (const std::string& word : order) {
     const std::size_t found = h.out.find(word, at);

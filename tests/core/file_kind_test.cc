@@ -35,17 +35,17 @@ TEST(FileKind, EveryShippedFileIsItsFormat) {
     const std::string text = Shipped(file);
     ASSERT_FALSE(text.empty()) << file;
     // The file's own statement of its format, where it has one (the CSV: its first comment).
-    if (std::string(file).find(".csv") == std::string::npos)
+    if (std::string(file).find(".csv") == std::string::npos) {
       EXPECT_NE(text.find(std::string("format") + (text[0] == '{' ? "\": \"" : ": ") + tag),
                 std::string::npos)
           << file;
+    }
     EXPECT_EQ(SniffFileKind(text).tag, tag) << file;
   }
 }
 
 TEST(FileKind, FilesWithoutAFormatKeyByTheirColumnsOrKeys) {
-  EXPECT_EQ(SniffFileKind("# raw\nstart,position,t_s,Jx_mA,Jy_mA\ns1,1A,0,1,2\n").tag,
-            kSamplesTag);
+  EXPECT_EQ(SniffFileKind("# raw\nstart,position,t_s,Jx_mA,Jy_mA\ns1,1A,0,1,2\n").tag, kSamplesTag);
   // Column order is free; unknown columns are ignored.
   EXPECT_EQ(SniffFileKind("Jy_mA,phi_deg,extra,theta_deg,position,Jx_mA,start\n").tag,
             kMeasurementsTag);
@@ -89,8 +89,8 @@ TEST(FileKind, TheRefusalNamesTheKindAndWhatIsTaken) {
               "dtg-stand-kinematic/1");
   }
   // Its own kind, and a kind nothing tells, pass.
-  EXPECT_NO_THROW(RefuseOtherKind("plan.format", "p.yaml", "format: dtg-test-plan/1\n",
-                                  {"dtg-test-plan/1"}));
+  EXPECT_NO_THROW(
+      RefuseOtherKind("plan.format", "p.yaml", "format: dtg-test-plan/1\n", {"dtg-test-plan/1"}));
   EXPECT_NO_THROW(RefuseOtherKind("plan.format", "p.yaml", "name: x\n", {"dtg-test-plan/1"}));
 }
 

@@ -152,8 +152,9 @@ AllanRun RunAllan(AllanInput input, const AllanRequest& rq,
     K = ScaleMatrixFromCalibration(*rq.calibration_json, rq.calibration_name, input.gyro);
     run.calibration_source = rq.calibration_name;
   } else if (!rq.calibration.empty()) {
-    K = ScaleMatrixFromCalibration(ReadJsonFile(rq.calibration, "calibration"), rq.calibration,
-                                   input.gyro);
+    K = ScaleMatrixFromCalibration(
+        ReadJsonFileOfKind(rq.calibration, "calibration", {"dtg-calibration/1"}), rq.calibration,
+        input.gyro);
     run.calibration_source = rq.calibration;
   } else if (rq.unit == "deg/h") {
     if (!input.stored_result)

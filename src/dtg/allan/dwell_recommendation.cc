@@ -2,8 +2,8 @@
 
 #include <cassert>
 
-#include "dtg/file_kind.h"
 #include "dtg/error.h"
+#include "dtg/file_kind.h"
 #include "dtg/json_util.h"
 
 namespace dtg::allan {
@@ -34,8 +34,7 @@ nlohmann::ordered_json DwellJson(const DwellRecommendation& d) {
 }
 
 DwellRecommendation ReadAllanDwell(const std::string& path) {
-  const nlohmann::json j = ReadJsonFile(path, "allan");
-  RefuseOtherKind("allan.format", path, JsonFileKind(j), {"dtg-allan/1"});
+  const nlohmann::json j = ReadJsonFileOfKind(path, "allan", {"dtg-allan/1"});
   if (!j.is_object() || !j.contains("format") || j["format"] != "dtg-allan/1")
     ThrowBadInput("allan.format",
                   path + ": not a dtg-allan/1 file (the allan analysis writes one)");

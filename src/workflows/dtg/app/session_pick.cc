@@ -19,16 +19,17 @@ std::string Listed(const std::set<std::string>& names) {
 }  // namespace
 
 std::string ResolveSessionName(hw::Archive& archive, const std::string& archive_path,
-                               const std::string& name, const std::string& gyro) {
+                               const std::string& name, const std::string& gyro,
+                               const std::string& gyro_field) {
   if (name != kLatestSession) {
     const std::optional<hw::SessionRecord> named =
         gyro.empty() ? std::nullopt : archive.FindSession(name);
     if (named && named->gyro_serial != gyro)
-      ThrowBadField("request.gyro",
+      ThrowBadField("request." + gyro_field,
                     archive_path + ": session '" + Excerpt(name) + "' measured gyro '" +
-                        Excerpt(named->gyro_serial) + "', not " + RequestField("gyro") + " '" +
+                        Excerpt(named->gyro_serial) + "', not " + RequestField(gyro_field) + " '" +
                         Excerpt(gyro) + "'",
-                    {"gyro", gyro, named->gyro_serial, "", {}});
+                    {gyro_field, gyro, named->gyro_serial, "", {}});
     return name;
   }
   std::optional<hw::SessionRecord> newest;

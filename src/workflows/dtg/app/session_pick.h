@@ -16,9 +16,11 @@ inline constexpr const char* kLatestSession = "latest";
 // `name`, or for `latest` the archive's newest session: the latest creation time, on a tie the
 // later created (the larger id); only sessions of `gyro` when it is not empty. Throws dtg::Error
 // (bad input, archive.no-session) when there is none (listing the gyros that have sessions), and
-// (request.gyro) when a session named with a gyro measured another.
+// (request.<gyro_field>, the request field that gave `gyro`) when a session named with a gyro
+// measured another.
 std::string ResolveSessionName(hw::Archive& archive, const std::string& archive_path,
-                               const std::string& name, const std::string& gyro = "");
+                               const std::string& name, const std::string& gyro = "",
+                               const std::string& gyro_field = "gyro");
 // The same, opening the archive read-only only when `name` is `latest` or a gyro is given.
 std::string ResolveSessionName(const std::string& archive_path, const std::string& name,
                                const std::string& gyro = "");

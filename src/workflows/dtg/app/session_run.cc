@@ -73,8 +73,7 @@ std::uint64_t DrawSessionSeed() {
 }
 
 void CheckGyroSerial(const std::string& field, const std::string& serial) {
-  if (serial.empty() || serial.size() > 64 ||
-      serial.find_first_of(",\"\r\n") != std::string::npos)
+  if (serial.empty() || serial.size() > 64 || serial.find_first_of(",\"\r\n") != std::string::npos)
     ThrowBadField("request." + field,
                   RequestField(field) + " '" + Excerpt(serial) +
                       "' cannot name a gyro: 1 to 64 bytes, no comma, quote or line break (it is "
@@ -137,15 +136,11 @@ RunStatus RunSession(const RunOptions& o, const RunHooks& hooks) {
   std::uint64_t seed = 0;  // a new session's
   if (!o.resume.empty()) {
     archive = std::make_unique<hw::Archive>(o.archive, false);
-    const std::string name = ResolveSessionName(*archive, o.archive, o.resume, o.gyro_serial);
+    const std::string name =
+        ResolveSessionName(*archive, o.archive, o.resume, o.gyro_serial, "gyro_serial");
     session = archive->FindSession(name);
     if (!session)
       ThrowBadInput("archive.no-session", o.archive + ": no session '" + name + "' to resume");
-    if (!o.gyro_serial.empty() && o.gyro_serial != session->gyro_serial)
-      ThrowBadField("request.gyro_serial",
-                    "session '" + session->name + "' measures gyro '" + session->gyro_serial +
-                        "', not " + RequestField("gyro_serial") + " '" + o.gyro_serial + "'",
-                    {"gyro_serial", o.gyro_serial, session->gyro_serial, "", {}});
     if (session->state == "complete") {
       status.outcome = RunOutcome::kAlreadyComplete;
       status.session_name = session->name;
