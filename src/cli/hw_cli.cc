@@ -28,12 +28,12 @@ void RunOptions::Register(CLI::App* app, bool certify) {
                   std::string("name of the new session; default: ") +
                       (certify ? "certify" : "PLAN-NAME") +
                       "-YYYYMMDDTHHMMSSZ, with -2, -3... appended when the archive has it");
-  app->add_option("--resume", resume,
-                  std::string(certify
-                                  ? "resume this interrupted certify session instead of starting one"
-                                  : "resume this interrupted session (the plan and site come from "
-                                    "the archive)") +
-                      "; latest: the archive's newest session (of --gyro-serial when given)");
+  app->add_option(
+      "--resume", resume,
+      std::string(certify ? "resume this interrupted certify session instead of starting one"
+                          : "resume this interrupted session (the plan and site come from "
+                            "the archive)") +
+          "; latest: the archive's newest session (of --gyro-serial when given)");
   app->add_option("--gyro", gyro_file,
                   "sim: gyro description YAML (keys: docs/formats.md, gyro description); default: "
                   "data/gyros/table2.yaml, the seed's Table 2 gyro");

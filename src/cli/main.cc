@@ -50,9 +50,10 @@ void RecordGivenOptions(const CLI::App& app, const std::string& command) {
   while (!sub->get_subcommands().empty()) sub = sub->get_subcommands().front();
   std::vector<std::pair<std::string, std::string>> given;
   for (const CLI::Option* o : sub->get_options()) {
-    const std::string name = o->get_positional() && o->get_lnames().empty() && o->get_snames().empty()
-                                 ? dtg::cli::FlagOf(command, {o->get_name(true), ""})
-                                 : o->get_name();
+    const std::string name =
+        o->get_positional() && o->get_lnames().empty() && o->get_snames().empty()
+            ? dtg::cli::FlagOf(command, {o->get_name(true), ""})
+            : o->get_name();
     for (const std::string& value : o->results()) given.emplace_back(name, value);
   }
   dtg::cli::RecordGivenValues(std::move(given));

@@ -94,8 +94,9 @@ ParseFailure Extras(const CLI::App& app, const CLI::App* sub, const std::string&
                 " lists its options",
             "cli.option"};
   }
-  return {"unexpected argument" + std::string(arguments.find(", ") == std::string::npos ? "" : "s") +
-              " " + arguments + " to " + where + "; " + help + " says what it takes",
+  return {"unexpected argument" +
+              std::string(arguments.find(", ") == std::string::npos ? "" : "s") + " " + arguments +
+              " to " + where + "; " + help + " says what it takes",
           "cli.usage"};
 }
 
@@ -120,7 +121,8 @@ ParseFailure DescribeParseError(const CLI::App& app, const CLI::ParseError& e) {
   const std::string name = text.substr(0, text.find(": "));  // "--lat" of "--lat: ..."
   const std::string rest = name.size() < text.size() ? text.substr(name.size() + 2) : "";
   auto ends_with = [&](const std::string& tail) {
-    return text.size() >= tail.size() && text.compare(text.size() - tail.size(), tail.size(), tail) == 0;
+    return text.size() >= tail.size() &&
+           text.compare(text.size() - tail.size(), tail.size(), tail) == 0;
   };
   if (dynamic_cast<const CLI::ExtrasError*>(&e)) return Extras(app, sub, command);
   if (dynamic_cast<const CLI::ArgumentMismatch*>(&e)) {
@@ -162,11 +164,12 @@ ParseFailure DescribeParseError(const CLI::App& app, const CLI::ParseError& e) {
       const std::size_t eq = text.find(" = ", kConvert.size());
       const std::string option = text.substr(kConvert.size(), eq - kConvert.size());
       const std::string value = eq == std::string::npos ? "" : text.substr(eq + 3);
-      return {Excerpt(option) + " " + Quoted(value) + " is not " +
-                  TypeWords(FindOption(sub, option)),
-              "cli.option"};
+      return {
+          Excerpt(option) + " " + Quoted(value) + " is not " + TypeWords(FindOption(sub, option)),
+          "cli.option"};
     }
-    if (ends_with(": too many inputs for a flag") || ends_with(": Should be true/false or a number"))
+    if (ends_with(": too many inputs for a flag") ||
+        ends_with(": Should be true/false or a number"))
       return {Excerpt(name) + " is a switch and takes no value", "cli.option"};
     return {Excerpt(text, 200), "cli.option"};
   }

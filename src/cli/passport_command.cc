@@ -87,7 +87,8 @@ void RegisterPassport(CLI::App& app, Action* action) {
   sub->add_option("measurements", o->request.files, "measurements CSVs (dtg-measurements/1)");
   sub->add_option("--archive", o->request.archive,
                   "session archive holding the --session sessions");
-  sub->add_option("--session", o->request.sessions, "archive session(s) to include (repeatable; latest: the archive's newest)");
+  sub->add_option("--session", o->request.sessions,
+                  "archive session(s) to include (repeatable; latest: the archive's newest)");
   o->site.Register(sub);
   sub->add_option("--model", o->request.model,
                   "stand model: free (angles per position label) or kinematic (the stand's error "

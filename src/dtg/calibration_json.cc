@@ -3,9 +3,9 @@
 #include <cmath>
 #include <limits>
 
-#include "dtg/file_kind.h"
 #include "dtg/atomic_file.h"
 #include "dtg/error.h"
+#include "dtg/file_kind.h"
 #include "dtg/json_util.h"
 #include "dtg/passport.h"
 #include "dtg/units.h"

@@ -25,7 +25,8 @@ std::string_view Unquote(std::string_view s) {
 }
 
 FileKind Known(const std::string& tag) {
-  if (tag == kSamplesTag) return {tag, "a raw-samples CSV file (start, position, t_s, Jx_mA, Jy_mA)"};
+  if (tag == kSamplesTag)
+    return {tag, "a raw-samples CSV file (start, position, t_s, Jx_mA, Jy_mA)"};
   if (tag == kSiteTag) return {tag, "a site file"};
   if (tag == kSqliteTag) return {tag, "an SQLite database (a session archive?)"};
   if (tag == kGyroDescriptionTag) return {tag, "a gyro description (dtg-gyro/1)"};

@@ -21,8 +21,9 @@ struct FileKind {
 
 // Tags of the files that carry no `format` key, told by their columns or keys.
 inline constexpr const char* kMeasurementsTag = "dtg-measurements/1";  // CSV header
-inline constexpr const char* kSamplesTag = "raw-samples";  // CSV: start, position, t_s, Jx_mA, Jy_mA
-inline constexpr const char* kSiteTag = "site";            // YAML with latitude_deg
+inline constexpr const char* kSamplesTag =
+    "raw-samples";                               // CSV: start, position, t_s, Jx_mA, Jy_mA
+inline constexpr const char* kSiteTag = "site";  // YAML with latitude_deg
 inline constexpr const char* kGyroDescriptionTag = "dtg-gyro/1";  // its format key is optional
 inline constexpr const char* kSqliteTag = "sqlite";               // a session archive, most likely
 

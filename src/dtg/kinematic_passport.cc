@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <set>
 
+#include "dtg/error.h"
 #include "dtg/file_kind.h"
 #include "dtg/input_file.h"
-#include "dtg/error.h"
 #include "dtg/json_util.h"
 #include "dtg/units.h"
 

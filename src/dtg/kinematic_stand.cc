@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "dtg/file_kind.h"
 #include "dtg/error.h"
+#include "dtg/file_kind.h"
 #include "dtg/input_file.h"
 #include "dtg/rotations.h"
 #include "dtg/text_number.h"

@@ -10,10 +10,10 @@
 #include <utility>
 #include <vector>
 
-#include "dtg/file_kind.h"
 #include "dtg/atomic_file.h"
 #include "dtg/csv_line.h"
 #include "dtg/error.h"
+#include "dtg/file_kind.h"
 #include "dtg/input_file.h"
 #include "dtg/text_number.h"
 

@@ -9,8 +9,8 @@
 #include <set>
 #include <utility>
 
-#include "dtg/file_kind.h"
 #include "dtg/error.h"
+#include "dtg/file_kind.h"
 #include "dtg/input_file.h"
 #include "dtg/stand_geometry.h"
 #include "dtg/text_number.h"

@@ -4,9 +4,9 @@
 #include <map>
 #include <sstream>
 
-#include "dtg/file_kind.h"
 #include "dtg/csv_line.h"
 #include "dtg/error.h"
+#include "dtg/file_kind.h"
 #include "dtg/samples_csv_writer.h"
 #include "dtg/text_number.h"
 

@@ -10,8 +10,8 @@
 #include <sstream>
 #include <vector>
 
-#include "dtg/file_kind.h"
 #include "dtg/error.h"
+#include "dtg/file_kind.h"
 #include "dtg/input_file.h"
 #include "dtg/request_checks.h"
 #include "dtg/text_number.h"

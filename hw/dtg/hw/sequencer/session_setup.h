@@ -11,8 +11,9 @@
 namespace dtg::hw {
 
 // `session` carries the name, plan text, site, operator, version and backend; this fills the
-// stand serial and (unless the session carries one: an operator's) the gyro serial from the rig, the planned duration, and returns the session id.
-// `clash` and `name_used` as in Archive::CreateSession.
+// stand serial and (unless the session carries one: an operator's) the gyro serial from the rig,
+// the planned duration, and returns the session id. `clash` and `name_used` as in
+// Archive::CreateSession.
 std::int64_t CreatePlannedSession(Archive& archive, SessionRecord session, const TestPlan& plan,
                                   Rig& rig, NameClash clash = NameClash::kRefuse,
                                   std::string* name_used = nullptr);

@@ -113,7 +113,8 @@ CertifyResult Certify(CertifyRequest o, const CertifyHooks& hooks, OutputSet* ou
   out.result.provenance.archive = o.run.archive;
   if (session->backend == "sim") {
     const nlohmann::json stored = SessionBackendOptions(*session);
-    if (stored.contains("seed")) out.result.provenance.sim_seed = stored["seed"].get<std::uint64_t>();
+    if (stored.contains("seed"))
+      out.result.provenance.sim_seed = stored["seed"].get<std::uint64_t>();
   }
   out.result_id =
       archive.AppendResult(session->id, MethodName(out.result.method), ToJson(out.result).dump());

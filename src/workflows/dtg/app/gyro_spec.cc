@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "dtg/file_kind.h"
 #include "dtg/calibration.h"
 #include "dtg/error.h"
+#include "dtg/file_kind.h"
 #include "dtg/input_file.h"
 #include "dtg/parameters.h"
 #include "dtg/text_number.h"

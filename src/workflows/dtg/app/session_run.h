@@ -40,14 +40,14 @@ struct RunOptions {
   // Resume this session instead of creating one; `latest` (session_pick.h): the archive's newest
   // session, of gyro_serial when given.
   std::string resume;
-  std::string gyro_file;               // sim; default DefaultSimGyroFile("")
+  std::string gyro_file;  // sim; default DefaultSimGyroFile("")
   // The serial of the gyro on the stand, recorded for the session (sessions, history, report and
   // the results name the gyro by it) in place of the one the controller reports (*IDN?, the
   // simulator: the description's id), which is kept beside it in the session's backend options
   // (`reported_gyro_serial`) and its events. A resume checks the controller against what it
   // reported when the session was created. Empty: the controller's.
   std::string gyro_serial;
-  std::string passport_file;           // sim: the simulated stand's orientation errors
+  std::string passport_file;  // sim: the simulated stand's orientation errors
   std::string time_scale = "max";
   std::string faults;                 // sim
   std::string sim_model = "physics";  // sim: physics | first-order

@@ -60,7 +60,8 @@ nlohmann::json SessionBackendOptions(const hw::SessionRecord& session) {
   const std::string where = "session '" + session.name + "': backend_options_json";
   nlohmann::json j = ParseStored(session.backend_options_json, where);
   if (!j.is_object()) ThrowBadInput("archive.corrupt", where + ": expected an object");
-  for (const char* key : {"gyro_file", "passport_file", "faults", "sim_model", "reported_gyro_serial"})
+  for (const char* key :
+       {"gyro_file", "passport_file", "faults", "sim_model", "reported_gyro_serial"})
     if (j.contains(key) && !j[key].is_string())
       ThrowBadInput("archive.corrupt", where + "/" + key + ": expected a string");
   if (j.contains("seed") && !j["seed"].is_number_unsigned())

@@ -18,7 +18,7 @@ namespace dtg::report {
 
 // Request fields (dtg/error.h): archive, session, spec_file.
 struct CertificateRequest {
-  std::string archive;    // session archive (read-only)
+  std::string archive;  // session archive (read-only)
   // Session name (`latest`: the archive's newest session, of `gyro` when given); its latest
   // stored result is certified. Empty with `gyro`: the session of that gyro's latest result.
   std::string session;

@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <set>
 
-#include "dtg/file_kind.h"
 #include "dtg/error.h"
+#include "dtg/file_kind.h"
 #include "dtg/input_file.h"
 #include "dtg/text_number.h"
 #include "dtg/yaml_util.h"
