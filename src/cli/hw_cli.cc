@@ -4,16 +4,33 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 
 #include "terminal_prompt.h"
 
 namespace dtg::cli {
+
+namespace {
+
+// CLI11 reads "-5" into an unsigned as 2^64 - 5 and clamps 2^64 to 2^64 - 1: a seed is refused
+// unless its text is the whole number it stands for.
+std::string SeedText(std::string& text) {
+  errno = 0;
+  char* end = nullptr;
+  const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+  std::strtoull(text.c_str(), &end, 10);
+  if (digits && errno != ERANGE) return "";
+  return "'" + Excerpt(text) + "' is not a whole number in [0, 2^64)";
+}
+
+}  // namespace
 
 void RunOptions::Register(CLI::App* app, bool certify) {
   app->add_option("--plan", plan_file,
@@ -59,7 +76,8 @@ void RunOptions::Register(CLI::App* app, bool certify) {
   app->add_option("--seed", seed,
                   "sim: seed of every random draw, a whole number >= 0; default: a new one drawn "
                   "for each session, said on stderr and recorded (sessions --events, the result's "
-                  "fit.sim_seed), so --seed N repeats the session");
+                  "fit.sim_seed), so --seed N repeats the session")
+      ->check(CLI::Validator(SeedText, "", "seed"));
   app->add_option("--reply-timeout", reply_timeout_s,
                   "protocol: seconds to wait for one reply before retrying")
       ->default_val(10.0);

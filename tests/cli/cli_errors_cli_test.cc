@@ -61,7 +61,14 @@ TEST(CliErrors, ValuesCli11RefusesAreWordedAsOptions) {
       {"solve", "x.csv", "--lat", "55.75", "--method", "analytc"}, "cli.option",
       {"--method 'analytc' is not one of analytic, iterative, joint", "did you mean analytic?"});
   ExpectOneErrorLine({"run", "--seed", "abc"}, "cli.option",
-                     {"--seed 'abc' is not a whole number"});
+                     {"--seed: 'abc' is not a whole number in [0, 2^64)"});
+  ExpectOneErrorLine({"solve", "x.csv", "--lat", "55.75", "--tolerance", "small"}, "cli.option",
+                     {"--tolerance 'small' is not a number"});
+  // CLI11 alone would read -5 as 2^64 - 5 and 2^64 as 2^64 - 1.
+  ExpectOneErrorLine({"run", "--seed", "-5"}, "cli.option",
+                     {"--seed: '-5' is not a whole number in [0, 2^64)"});
+  ExpectOneErrorLine({"run", "--seed", "18446744073709551616"}, "cli.option",
+                     {"'18446744073709551616' is not a whole number in [0, 2^64)"});
   ExpectOneErrorLine({"export", "a.db", "--session", "s", "--batches", "many"}, "cli.option",
                      {"--batches 'many' is not a whole number"});
 }

@@ -62,6 +62,24 @@ BackendOptions RigOptions(const RunOptions& o, const nlohmann::json& stored, int
   return b;
 }
 
+// The events that make a new session reproducible and its gyro traceable: the serial given with
+// the one the controller reported, the simulator's seed (and, drawn, said to the operator).
+void RecordIdentity(hw::Archive& archive, std::int64_t session_id, const RunOptions& o,
+                    const std::string& backend, const std::string& reported_gyro,
+                    std::uint64_t seed, const RunHooks& hooks) {
+  if (!o.gyro_serial.empty())
+    archive.LogEvent(session_id, "session",
+                     "gyro serial '" + o.gyro_serial + "' given by the operator; the " +
+                         (backend == "sim" ? "simulator" : "controller") + " reports '" +
+                         reported_gyro + "'");
+  if (backend != "sim") return;
+  archive.LogEvent(session_id, "session",
+                   "sim seed " + std::to_string(seed) + (o.seed ? " (given)" : " (drawn)"));
+  if (!o.seed && hooks.log)
+    hooks.log("sim: seed " + std::to_string(seed) + " drawn for this session (" +
+              RequestField("seed", std::to_string(seed)) + " repeats it)");
+}
+
 }  // namespace
 
 std::uint64_t DrawSessionSeed() {
@@ -228,18 +246,7 @@ RunStatus RunSession(const RunOptions& o, const RunHooks& hooks) {
     session->id = hw::CreatePlannedSession(
         *archive, *session, plan, *rig,
         o.session.empty() ? hw::NameClash::kAddSuffix : hw::NameClash::kRefuse, &session->name);
-    if (!o.gyro_serial.empty())
-      archive->LogEvent(session->id, "session",
-                        "gyro serial '" + o.gyro_serial + "' given by the operator; the " +
-                            (backend == "sim" ? "simulator" : "controller") + " reports '" +
-                            id.gyro_serial + "'");
-    if (backend == "sim") {
-      archive->LogEvent(session->id, "session",
-                        "sim seed " + std::to_string(seed) + (o.seed ? " (given)" : " (drawn)"));
-      if (!o.seed && hooks.log)
-        hooks.log("sim: seed " + std::to_string(seed) + " drawn for this session (" +
-                  RequestField("seed", std::to_string(seed)) + " repeats it)");
-    }
+    RecordIdentity(*archive, session->id, o, backend, id.gyro_serial, seed, hooks);
   } else {
     // The controller must be the one the session was created with: compare with what it
     // reported then (an operator's serial stands beside it).
