@@ -114,8 +114,8 @@ TEST(AllanCli, ArchiveSessionExportedSamplesAndDegreesPerHour) {
             "      - {label: 2C, theta_deg: 90, phi_deg: 180}\n"
             "      - {label: 2D, theta_deg: 90, phi_deg: 270}\n");
   const std::string db = dir.File("a.db");
-  const auto run = RunDtgcal({"run", "--plan", dir.File("p.yaml"), "--lat", "55.75", "--backend",
-                              "sim", "--archive", db, "--session", "n1"});
+  const auto run = RunDtgcal({"run", "--seed", "1", "--plan", dir.File("p.yaml"), "--lat", "55.75",
+                              "--backend", "sim", "--archive", db, "--session", "n1"});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto ex = RunDtgcal({"export", db, "--session", "n1", "--samples", dir.File("raw.csv"),
                              "--csv", dir.File("m.csv")});

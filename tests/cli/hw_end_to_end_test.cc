@@ -139,10 +139,10 @@ TEST(EndToEnd, SiteStoredWithTheStand) {
   const std::string backend = "tcp:" + StartEmulator(emulator);
   const std::string db = dir.File("a.db");
   // A simulator session in the archive says nothing about where the real stand is.
-  ASSERT_EQ(
-      RunDtgcal({"run", "--plan", Plan(), "--backend", "sim", "--archive", db, "--session", "sim1"})
-          .exit_code,
-      0);
+  ASSERT_EQ(RunDtgcal({"run", "--seed", "1", "--plan", Plan(), "--backend", "sim", "--archive", db,
+                       "--session", "sim1"})
+                .exit_code,
+            0);
   const auto none = RunDtgcal(
       {"run", "--plan", Plan(), "--backend", backend, "--archive", db, "--session", "nosite"});
   EXPECT_EQ(none.exit_code, 2) << none.err;
@@ -341,8 +341,8 @@ TEST(EndToEnd, CtrlCLeavesTheGyroSafeAndTheSessionResumable) {
 
 TEST(EndToEnd, CertifyWithDefaultsStoresAResult) {
   ScratchDir dir;
-  const auto r = RunDtgcal({"certify", "--backend", "sim", "--archive", dir.File("A.db"),
-                            "--session", "main", "--json", dir.File("r.json")});
+  const auto r = RunDtgcal({"certify", "--seed", "1", "--backend", "sim", "--archive",
+                            dir.File("A.db"), "--session", "main", "--json", dir.File("r.json")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("Kx"), std::string::npos);
   Archive archive(dir.File("A.db"), false);
@@ -376,9 +376,9 @@ starts:
       - {label: 1C, theta_deg: 0, phi_deg: 180}
 )");
   const std::string db = dir.File("a.db");
-  const auto r =
-      RunDtgcal({"run", "--plan", dir.File("two.yaml"), "--backend", "sim", "--sim-model",
-                 "first-order", "--time-scale", "5000", "--archive", db, "--session", "fast"});
+  const auto r = RunDtgcal({"run", "--seed", "1", "--plan", dir.File("two.yaml"), "--backend",
+                            "sim", "--sim-model", "first-order", "--time-scale", "5000",
+                            "--archive", db, "--session", "fast"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   Archive archive(db, false);
   SqliteStatement q(archive.db(),
@@ -407,8 +407,8 @@ TEST(EndToEnd, BackToBackCertifyRunsGetDistinctDefaultNames) {
   dir.Write("short.yaml", plan);
   const std::string db = dir.File("A.db");
   for (int i = 0; i < 2; ++i) {
-    const auto r = RunDtgcal(
-        {"certify", "--plan", dir.File("short.yaml"), "--time-scale", "max", "--archive", db});
+    const auto r = RunDtgcal({"certify", "--seed", "1", "--plan", dir.File("short.yaml"),
+                              "--time-scale", "max", "--archive", db});
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   Archive archive(db, false);

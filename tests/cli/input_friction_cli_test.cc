@@ -67,8 +67,8 @@ TEST(InputFriction, AWrongSessionNameListsTheSessions) {
           "      - {label: 1C, theta_deg: 0, phi_deg: 180}\n");
   for (const char* name : {"alpha", "beta"}) {
     const test::CommandResult run =
-        RunDtgcal({"run", "--plan", d.File("tiny.yaml"), "--archive", d.File("a.db"), "--session",
-                   name, "--sim-model", "first-order"});
+        RunDtgcal({"run", "--seed", "1", "--plan", d.File("tiny.yaml"), "--archive", d.File("a.db"),
+                   "--session", name, "--sim-model", "first-order"});
     ASSERT_EQ(run.exit_code, 0) << run.err;
   }
   const test::CommandResult r =

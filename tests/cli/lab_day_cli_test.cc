@@ -182,8 +182,10 @@ TEST(LabDay, EverySimulatedSessionDrawsItsSeedAndRecordsIt) {
   ScratchDir d;
   const std::string db = d.File("a.db");
   for (const char* n : {"1", "2"}) {
-    const CommandResult c = RunDtgcal(
-        SimRun("certify", db, std::string("c") + n, {"--json", d.File(std::string("r") + n)}));
+    // Stored even when a draw fails the consistency gate (p < 1e-3, now and then).
+    const CommandResult c =
+        RunDtgcal(SimRun("certify", db, std::string("c") + n,
+                         {"--json", d.File(std::string("r") + n), "--accept-inconsistent"}));
     ASSERT_EQ(c.exit_code, 0) << c.err;
     EXPECT_NE(c.err.find("seed "), std::string::npos) << c.err;
     EXPECT_NE(c.err.find("drawn for this session"), std::string::npos) << c.err;
@@ -201,8 +203,8 @@ TEST(LabDay, EverySimulatedSessionDrawsItsSeedAndRecordsIt) {
   EXPECT_EQ(options["seed"], r1["fit"]["sim_seed"]);
   // The recorded seed repeats the session: the same estimates, to the bit.
   const std::string seed = std::to_string(r1["fit"]["sim_seed"].get<std::uint64_t>());
-  const CommandResult again =
-      RunDtgcal(SimRun("certify", db, "again", {"--seed", seed, "--json", d.File("r3")}));
+  const CommandResult again = RunDtgcal(SimRun(
+      "certify", db, "again", {"--seed", seed, "--json", d.File("r3"), "--accept-inconsistent"}));
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_EQ(again.err.find("drawn for this session"), std::string::npos) << again.err;
   const nlohmann::json r3 = Result(d, "r3");

@@ -8,6 +8,10 @@ recorded by the serials given, each simulated session has a seed of its own, the
 passport versions, the certificate of "latest" is that of the newest session by creation time,
 and the gyro certified twice has a repeatability that is not 0.
 
+The page's sessions draw their seeds; here each run and certify without --seed is given one
+(1001, 1002, ... in page order), so that the test is the same every time (a drawn seed fails the
+consistency gate at its level, 1e-3, now and then, as a real session does).
+
 Usage: lab_day_test.py --dtgcal BUILD/dtgcal --root SOURCE_DIR
 """
 import argparse
@@ -92,6 +96,7 @@ def main():
     args = ap.parse_args()
     commands = page_commands(os.path.join(args.root, "docs", "lab-day.md"))
     failures = []
+    seeds = 0
     with tempfile.TemporaryDirectory() as work:
         os.symlink(os.path.join(args.root, "data"), os.path.join(work, "data"))
         for cmd, expected in commands:
@@ -100,6 +105,9 @@ def main():
                 failures.append("%s: not a dtgcal command" % cmd)
                 continue
             argv[0] = args.dtgcal
+            if argv[1] in ("run", "certify") and "--seed" not in argv:
+                seeds += 1
+                argv += ["--seed", str(1000 + seeds)]
             p = subprocess.run(argv, cwd=work, capture_output=True, text=True, timeout=600)
             if p.returncode != expected:
                 failures.append("%s: exit %d, the page says %d\n%s"

@@ -163,6 +163,8 @@ TEST(PassportCli, ArchiveKeepsVersionsAndCertifyAppliesTheCurrentOne) {
   auto certify = [&](const std::string& session, const std::string& plan,
                      std::vector<std::string> extra) {
     std::vector<std::string> args = {"certify",
+                                     "--seed",
+                                     "1",
                                      "--backend",
                                      "sim",
                                      "--sim-model",

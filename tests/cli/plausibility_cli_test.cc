@@ -160,8 +160,9 @@ TEST(PlausibilityCli, CertifyStoresNothingImplausibleAndTheSessionStays) {
             "format: dtg-gyro-spec/1\nname: another model\nparameters:\n"
             "  Kx: {plausible: [150, 250]}\n  Ky: {plausible: [150, 250]}\n");
   const std::string db = dir.File("a.db");
-  const std::vector<std::string> common = {"certify", "--sim-model", "first-order",     "--archive",
-                                           db,        "--json",      dir.File("r.json")};
+  const std::vector<std::string> common = {"certify",         "--seed",    "1", "--sim-model",
+                                           "first-order",     "--archive", db,  "--json",
+                                           dir.File("r.json")};
   std::vector<std::string> args = common;
   args.insert(args.end(), {"--session", "t1", "--spec", dir.File("other.yaml")});
   CommandResult r = RunDtgcal(args);

@@ -75,6 +75,10 @@ def main():
                 argv = shlex.split(cmd.rstrip("&").strip())
                 if argv[0] == "build/dtgcal":
                     argv[0] = args.dtgcal
+                # A simulated session draws its seed: pinned here, so that the test cannot meet
+                # the consistency gate's 1e-3 of honest refusals.
+                if argv[1] in ("run", "certify") and "--seed" not in argv:
+                    argv += ["--seed", "1"]
                 if cmd.endswith("&"):
                     emulator = subprocess.Popen(argv, cwd=work, stdout=subprocess.PIPE, text=True)
                     first = emulator.stdout.readline()

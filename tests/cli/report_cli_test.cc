@@ -150,9 +150,9 @@ TEST(ReportCli, BudgetLinesOfAStandPassport) {
                                      {"positions", positions}}
                           .dump());
   const CommandResult c =
-      RunDtgcal({"certify", "--backend", "sim", "--sim-model", "first-order", "--archive",
-                 dir.File("a.db"), "--session", "run1", "--passport", dir.File("p.json"),
-                 "--report", dir.File("cert"), "--no-pdf"});
+      RunDtgcal({"certify", "--seed", "1", "--backend", "sim", "--sim-model", "first-order",
+                 "--archive", dir.File("a.db"), "--session", "run1", "--passport",
+                 dir.File("p.json"), "--report", dir.File("cert"), "--no-pdf"});
   ASSERT_EQ(c.exit_code, 0) << c.err;
   const nlohmann::json j = nlohmann::json::parse(ReadFile(dir.File("cert/certificate.json")));
   const std::string html = ReadFile(dir.File("cert/certificate.html"));
@@ -208,24 +208,25 @@ TEST(ReportCli, CertifyWritesTheReportOfTheStoredResult) {
   ScratchDir dir;
   const std::string db = dir.File("a.db");
   const CommandResult c =
-      RunDtgcal({"certify", "--backend", "sim", "--sim-model", "first-order", "--archive", db,
-                 "--session", "run1", "--report", dir.File("cert"), "--no-pdf"});
+      RunDtgcal({"certify", "--seed", "1", "--backend", "sim", "--sim-model", "first-order",
+                 "--archive", db, "--session", "run1", "--report", dir.File("cert"), "--no-pdf"});
   ASSERT_EQ(c.exit_code, 0) << c.err;
   const nlohmann::json j = nlohmann::json::parse(ReadFile(dir.File("cert/certificate.json")));
   EXPECT_EQ(j["session"]["name"], "run1");
   EXPECT_NE(c.out.find("certificate DTG-run1-R"), std::string::npos) << c.out;
   // Targets are checked before the run: an existing certificate stops certify at once.
   const CommandResult again =
-      RunDtgcal({"certify", "--backend", "sim", "--sim-model", "first-order", "--archive", db,
-                 "--session", "run2", "--report", dir.File("cert"), "--no-pdf"});
+      RunDtgcal({"certify", "--seed", "1", "--backend", "sim", "--sim-model", "first-order",
+                 "--archive", db, "--session", "run2", "--report", dir.File("cert"), "--no-pdf"});
   EXPECT_EQ(again.exit_code, 2);
   EXPECT_NE(again.err.find("[report.exists]"), std::string::npos) << again.err;
   EXPECT_EQ(RunDtgcal({"sessions", db}).out.find("run2"), std::string::npos);
   // So is a bad specification.
   dir.Write("bad.yaml", "format: dtg-gyro-spec/1\nparameters: {}\n");
-  const CommandResult spec = RunDtgcal(
-      {"certify", "--backend", "sim", "--sim-model", "first-order", "--archive", db, "--session",
-       "run3", "--report", dir.File("cert3"), "--no-pdf", "--spec", dir.File("bad.yaml")});
+  const CommandResult spec =
+      RunDtgcal({"certify", "--seed", "1", "--backend", "sim", "--sim-model", "first-order",
+                 "--archive", db, "--session", "run3", "--report", dir.File("cert3"), "--no-pdf",
+                 "--spec", dir.File("bad.yaml")});
   EXPECT_EQ(spec.exit_code, 2);
   EXPECT_NE(spec.err.find("[spec.schema]"), std::string::npos) << spec.err;
   EXPECT_EQ(RunDtgcal({"sessions", db}).out.find("run3"), std::string::npos);

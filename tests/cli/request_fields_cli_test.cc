@@ -74,8 +74,8 @@ TEST(RequestFieldsCli, RunChecksItsBackendBeforeTheArchive) {
 TEST(RequestFieldsCli, ASessionNameTakenNamesTheResume) {
   ScratchDir d;
   const std::string a = d.File("a.db");
-  const std::vector<std::string> run = {"run", "--sim-model", "first-order", "--archive",
-                                        a,     "--session",   "s1"};
+  const std::vector<std::string> run = {
+      "run", "--seed", "1", "--sim-model", "first-order", "--archive", a, "--session", "s1"};
   ASSERT_EQ(RunDtgcal(run).exit_code, 0);
   ExpectRefused(run, "archive.session-exists", {"resume it (--resume s1)", "another --session"});
 }

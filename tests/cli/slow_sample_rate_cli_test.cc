@@ -26,8 +26,8 @@ TEST_P(SlowRate, RunEndsWithEverySampleOfThePlan) {
                          "      - {label: 1A, theta_deg: 0, phi_deg: 0}\n"
                          "      - {label: 1C, theta_deg: 0, phi_deg: 180}\n";
   const std::string db = d.File("a.db");
-  const test::CommandResult r = test::RunDtgcal(
-      {"run", "--backend", "sim", "--plan", plan, "--archive", db, "--session", "s"});
+  const test::CommandResult r = test::RunDtgcal({"run", "--seed", "1", "--backend", "sim", "--plan",
+                                                 plan, "--archive", db, "--session", "s"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   hw::Archive archive(db, hw::OpenMode::kReadOnly);
   const std::int64_t session = archive.FindSession("s")->id;

@@ -170,7 +170,11 @@ TEST(SolveCli, MalformedPassportRefused) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"{\"format\": \"dtg-stand-passport/1\",\n \"positions\": {\"1A\": {\"alpha_deg\": }}}",
        "p.json:2:36: invalid JSON"},
-      {"{\"format\": \"other/1\", \"positions\": {}}", "\"format\" must be"},
+      // Another format: named as what the file says it is, and what --passport takes.
+      {"{\"format\": \"other/1\", \"positions\": {}}",
+       "p.json: this is a file of format 'other/1'; --passport takes dtg-stand-passport/1 or "
+       "dtg-stand-kinematic/1"},
+      {"{\"positions\": {}}", "\"format\" must be"},
       {"{\"format\": \"dtg-stand-passport/1\", \"positions\": {\"1A\": {\"alpha_deg\": 0, "
        "\"beta_deg\": 0}}}",
        "/positions/1A: 'gamma_deg' is required"},

@@ -121,8 +121,8 @@ bool WaitRunning(const std::string& db, const std::string& name) {
 // A slow run: at 4 device s per wall s the first spin-up (20 device s) alone takes 5 wall s, and
 // the sequencer, waiting for it, cannot act on a stop before it ends.
 std::vector<std::string> SlowRun(const std::string& db, const std::string& name) {
-  return {"run", "--backend", "sim", "--time-scale", "4",          "--archive",
-          db,    "--session", name,  "--sim-model",  "first-order"};
+  return {"run",       "--seed", "1",         "--backend", "sim",         "--time-scale", "4",
+          "--archive", db,       "--session", name,        "--sim-model", "first-order"};
 }
 
 std::string SessionsLine(const std::string& db, const std::string& name) {

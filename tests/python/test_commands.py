@@ -104,7 +104,7 @@ def test_run_study_matches_the_cli(tmp_path):
 
 def test_archive_read_access(tmp_path):
     db = tmp_path / "a.db"
-    run_cli("certify", "--plan", PLAN, "--lat", LAT, "--backend", "sim", "--archive", db,
+    run_cli("certify", "--seed", "1", "--plan", PLAN, "--lat", LAT, "--backend", "sim", "--archive", db,
             "--session", "c1")
     run_cli("export", db, "--session", "c1", "--csv", tmp_path / "m.csv")
     a = dtgcal.Archive(db)
