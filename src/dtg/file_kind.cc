@@ -47,8 +47,14 @@ std::string_view NextLine(std::string_view text, std::size_t* at) {
   return line;
 }
 
+FileKind At(FileKind kind, int line, int column) {
+  kind.line = line;
+  kind.column = column;
+  return kind;
+}
+
 // A CSV by its header row (the first line that is neither blank nor a comment).
-FileKind CsvKind(std::string_view header) {
+FileKind CsvKind(std::string_view header, int line) {
   std::set<std::string, std::less<>> columns;
   std::size_t at = 0;
   while (at <= header.size()) {
@@ -59,16 +65,18 @@ FileKind CsvKind(std::string_view header) {
   auto has = [&](std::initializer_list<const char*> names) {
     return std::all_of(names.begin(), names.end(), [&](const char* n) { return columns.count(n); });
   };
-  if (has({"start", "position", "t_s", "Jx_mA", "Jy_mA"})) return Known(kSamplesTag);
-  if (has({"position", "theta_deg", "phi_deg", "Jx_mA", "Jy_mA"})) return Known(kMeasurementsTag);
+  if (has({"start", "position", "t_s", "Jx_mA", "Jy_mA"})) return At(Known(kSamplesTag), line, 1);
+  if (has({"position", "theta_deg", "phi_deg", "Jx_mA", "Jy_mA"}))
+    return At(Known(kMeasurementsTag), line, 1);
   return {};
 }
 
-// YAML: the top-level keys (lines that start with a key); `format` wins, then the keys.
-FileKind YamlKind(std::string_view text) {
+// YAML: the top-level keys (lines that start with a key); `format` wins, then the keys. `first`:
+// the line number of the text's first line.
+FileKind YamlKind(std::string_view text, int first) {
   bool latitude = false, scale = false, drift = false;
   std::size_t at = 0;
-  while (at < text.size()) {
+  for (int number = first; at < text.size(); ++number) {
     const std::string_view line = NextLine(text, &at);
     if (line.empty() || IsSpace(line[0]) || line[0] == '#' || line[0] == '-') continue;
     const std::size_t colon = line.find(':');
@@ -78,8 +86,11 @@ FileKind YamlKind(std::string_view text) {
       std::string_view value = line.substr(colon + 1);
       const std::size_t comment = value.find(" #");
       if (comment != std::string_view::npos) value = value.substr(0, comment);
+      const std::size_t leading = value.find_first_not_of(" \t");
       value = Unquote(value);
-      if (!value.empty()) return Known(std::string(value));
+      // Columns from 1: the value begins `leading` bytes after the colon.
+      if (!value.empty())
+        return At(Known(std::string(value)), number, static_cast<int>(colon + 2 + leading));
     }
     latitude = latitude || key == "latitude_deg";
     scale = scale || key == "Kx";
@@ -107,11 +118,12 @@ FileKind SniffFileKind(std::string_view text) {
   static constexpr std::string_view kSqlite("SQLite format 3\0", 16);
   if (text.substr(0, kSqlite.size()) == kSqlite) return Known(kSqliteTag);
   std::size_t at = 0;
-  while (at < text.size()) {
+  for (int number = 1; at < text.size(); ++number) {
     const std::size_t begin = at;
     const std::string_view line = Trim(NextLine(text, &at));
     if (line.empty() || line[0] == '#') {
-      if (line.find(kMeasurementsTag) != std::string_view::npos) return Known(kMeasurementsTag);
+      if (line.find(kMeasurementsTag) != std::string_view::npos)
+        return At(Known(kMeasurementsTag), number, 1);
       continue;
     }
     if (line[0] == '{' || line[0] == '[') {
@@ -122,8 +134,8 @@ FileKind SniffFileKind(std::string_view text) {
     // A header row has commas and no key; a YAML document has "key:" lines.
     const std::size_t colon = line.find(':'), comma = line.find(',');
     if (comma != std::string_view::npos && (colon == std::string_view::npos || comma < colon))
-      return CsvKind(line);
-    return YamlKind(text.substr(begin));
+      return CsvKind(line, number);
+    return YamlKind(text.substr(begin), number);
   }
   return {};
 }
@@ -139,7 +151,8 @@ std::string KindList(const std::vector<std::string>& tags) {
 
 std::string WrongKindMessage(const std::string& path, const FileKind& kind,
                              const std::vector<std::string>& accepted) {
-  return path + ": this is " + kind.noun + "; " + InputField(path) + " takes " + KindList(accepted);
+  return Where(path, kind.line, kind.column) + ": this is " + kind.noun + "; " + InputField(path) +
+         " takes " + KindList(accepted);
 }
 
 void RefuseOtherKind(const std::string& id, const std::string& path, const FileKind& kind,

@@ -17,6 +17,8 @@ struct FileKind {
   // of the tags below for the files without a format key; empty: nothing tells.
   std::string tag;
   std::string noun;  // "a dtg-gyro-spec/1 file", "a site file", ...
+  // Where the text says so (a YAML `format` value, a CSV header), from 1; 0: not known (JSON).
+  int line = 0, column = 0;
 };
 
 // Tags of the files that carry no `format` key, told by their columns or keys.
@@ -38,7 +40,8 @@ FileKind JsonFileKind(const nlohmann::json& document);
 // "dtg-stand-passport/1 or dtg-stand-kinematic/1", the tags as the message names them.
 std::string KindList(const std::vector<std::string>& tags);
 
-// "PATH: this is a dtg-gyro-spec/1 file; {@=PATH} takes dtg-stand-passport/1": the front end
+// "PATH[:LINE:COLUMN]: this is a dtg-gyro-spec/1 file; {@=PATH} takes dtg-stand-passport/1" (the
+// place where the file says what it is, when known): the front end
 // spells the reference as its option that named the file (dtg/error.h InputField).
 std::string WrongKindMessage(const std::string& path, const FileKind& kind,
                              const std::vector<std::string>& accepted);

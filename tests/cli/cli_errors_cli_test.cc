@@ -108,6 +108,15 @@ TEST(CliErrors, ErrorLinesAreBoundedWhateverTheArgument) {
   }
 }
 
+// The line of a YAML file's `format:` key, counted here.
+std::string FormatLine(const std::string& path) {
+  const std::string text = ReadFile(path);
+  const std::size_t at = text.find("\nformat: ");
+  int line = 2;
+  for (std::size_t k = 0; k < at; ++k) line += text[k] == '\n';
+  return std::to_string(line);
+}
+
 // A file of another kind given where one kind is read: the message says what it is and what the
 // option takes, the option as typed.
 TEST(CliErrors, AFileOfTheWrongKindIsNamedAsWhatItIs) {
@@ -132,8 +141,9 @@ TEST(CliErrors, AFileOfTheWrongKindIsNamedAsWhatItIs) {
   const std::vector<Case> cases = {
       {{"solve", csv, "--lat", "55.75", "--passport", spec},
        "stand.format",
-       spec + ": this is a dtg-gyro-spec/1 file; --passport takes dtg-stand-passport/1 or "
-              "dtg-stand-kinematic/1"},
+       spec + ":" + FormatLine(spec) +
+           ":9: this is a dtg-gyro-spec/1 file; --passport takes dtg-stand-passport/1 or "
+           "dtg-stand-kinematic/1"},
       {{"solve", csv, "--lat", "55.75", "--passport", plan},
        "stand.format",
        "this is a dtg-test-plan/1 file; --passport takes"},

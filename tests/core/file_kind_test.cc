@@ -78,15 +78,17 @@ TEST(FileKind, TheRefusalNamesTheKindAndWhatIsTaken) {
     FAIL() << "accepted";
   } catch (const Error& e) {
     EXPECT_EQ(e.id(), "passport.format");
-    EXPECT_STREQ(e.what(),
-                 "s.yaml: this is a dtg-gyro-spec/1 file; the input takes dtg-stand-passport/1 or "
-                 "dtg-stand-kinematic/1");
+    EXPECT_STREQ(
+        e.what(),
+        "s.yaml:1:9: this is a dtg-gyro-spec/1 file; the input takes dtg-stand-passport/1 or "
+        "dtg-stand-kinematic/1");
     // The front end spells the input as the option that named s.yaml.
-    EXPECT_EQ(e.Render([](const FieldRef& r) {
-      return r.field.empty() && r.value == "s.yaml" ? "--passport" : "?";
-    }),
-              "s.yaml: this is a dtg-gyro-spec/1 file; --passport takes dtg-stand-passport/1 or "
-              "dtg-stand-kinematic/1");
+    EXPECT_EQ(
+        e.Render([](const FieldRef& r) {
+          return r.field.empty() && r.value == "s.yaml" ? "--passport" : "?";
+        }),
+        "s.yaml:1:9: this is a dtg-gyro-spec/1 file; --passport takes dtg-stand-passport/1 or "
+        "dtg-stand-kinematic/1");
   }
   // Its own kind, and a kind nothing tells, pass.
   EXPECT_NO_THROW(
