@@ -1,5 +1,6 @@
-// dtgcal report A.db --session S --out DIR [--lab LAB.yaml] [--spec SPEC.yaml] [--no-pdf]
-//   [certificate details: --customer, --item-model, --owner-id, --received, --temperature-c, ...]
+// dtgcal report A.db (--session S|latest [--gyro SN] | --gyro SN) --out DIR [--lab LAB.yaml]
+//   [--spec SPEC.yaml] [--no-pdf] [certificate details: --customer, --item-model, --owner-id,
+//   --received, --temperature-c, ...]
 // The calibration certificate of a stored session (dtg/report/report_writer.h): DIR/
 // certificate.html (self-contained, inline SVG), certificate.json (dtg-certificate/1) and
 // certificate.pdf (headless Chromium). The work is dtg_report's; this file declares and prints.
@@ -88,7 +89,11 @@ void RegisterReport(CLI::App& app, Action* action) {
       "PASS/FAIL/INDETERMINATE per parameter (docs/report.md).");
   sub->add_option("archive", o->request.certificate.archive, "session archive (SQLite)")
       ->required();
-  sub->add_option("--session", o->request.certificate.session, "session name")->required();
+  sub->add_option("--session", o->request.certificate.session,
+                  "session name; latest: the archive's newest session (of --gyro when given)");
+  sub->add_option("--gyro", o->request.certificate.gyro,
+                  "gyro serial: without --session, the session of that gyro's latest calibration "
+                  "result; with --session latest, that gyro's newest session");
   sub->add_option("--out", o->request.out_dir,
                   "directory for the certificate files (created when missing; existing "
                   "certificate files are never overwritten)")

@@ -13,6 +13,7 @@
 #include "dtg/atomic_file.h"
 #include "dtg/csv_line.h"
 #include "dtg/error.h"
+#include "dtg/file_kind.h"
 #include "dtg/input_file.h"
 #include "dtg/text_number.h"
 
@@ -276,6 +277,7 @@ MeasurementSet ParseMeasurementsCsv(const std::string& text, const std::string& 
   MeasurementSet set;
   set.source = source;
   if (text.empty()) ThrowBadInput("csv.empty", source + ": empty file");
+  RefuseOtherKind("csv.format", source, text, {kMeasurementsTag});
   RejectControlBytes(text, source);
   // The rows at once: a vector grown by doubling holds up to twice the rows, and its last
   // reallocation both copies.

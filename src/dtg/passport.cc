@@ -5,6 +5,7 @@
 
 #include "dtg/atomic_file.h"
 #include "dtg/error.h"
+#include "dtg/file_kind.h"
 #include "dtg/json_util.h"
 #include "dtg/kinematic_passport.h"
 #include "dtg/text_number.h"
@@ -120,6 +121,7 @@ void ReadCovariance(const nlohmann::json& c, const std::string& path, StandPassp
 
 StandPassport PassportFromJson(const nlohmann::json& j, const std::string& path) {
   if (!j.is_object()) ThrowBadInput("passport.schema", path + ": expected a JSON object");
+  RefuseOtherKind("passport.format", path, JsonFileKind(j), {"dtg-stand-passport/1"});
   if (!j.contains("format") || j["format"] != "dtg-stand-passport/1")
     ThrowBadInput("passport.format", path + ": \"format\" must be \"dtg-stand-passport/1\"");
   StandPassport p;
@@ -186,7 +188,7 @@ StandPassport PassportFromJson(const nlohmann::json& j, const std::string& path)
 }  // namespace
 
 StandPassport ReadPassportJson(const std::string& path) {
-  return PassportFromJson(ReadJsonFile(path, kPassportInput), path);
+  return PassportFromJson(ReadJsonFileOfKind(path, kPassportInput, {"dtg-stand-passport/1"}), path);
 }
 
 StandPassport ParsePassportJson(const std::string& text, const std::string& source) {

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "dtg/error.h"
+#include "dtg/file_kind.h"
 #include "dtg/input_file.h"
 #include "dtg/stand_geometry.h"
 #include "dtg/text_number.h"
@@ -281,6 +282,7 @@ class PlanReader {
 TestPlan ParseTestPlanYaml(const std::string& text, const std::string& source) {
   if (text.find('\0') != std::string::npos)
     ThrowBadInput("plan.binary", source + ": NUL byte: not a YAML text file");
+  RefuseOtherKind("plan.format", source, text, {"dtg-test-plan/1"});
   const YAML::Node root = LoadConfigYaml(text, source, "plan");
   if (!root || root.IsNull()) ThrowBadInput("plan.empty", source + ": empty plan");
   try {

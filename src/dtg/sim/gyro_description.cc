@@ -7,6 +7,7 @@
 #include <set>
 
 #include "dtg/error.h"
+#include "dtg/file_kind.h"
 #include "dtg/input_file.h"
 #include "dtg/text_number.h"
 #include "dtg/yaml_util.h"
@@ -142,6 +143,7 @@ void ValidateGyroDescription(const GyroDescription& g, const std::string& where,
 GyroDescription ParseGyroDescriptionYaml(const std::string& text, const std::string& source) {
   if (text.find('\0') != std::string::npos)
     ThrowBadInput("gyro.binary", source + ": NUL byte: not a YAML text file");
+  RefuseOtherKind("gyro.format", source, text, {kGyroDescriptionTag});
   const YAML::Node root = LoadConfigYaml(text, source, "gyro");
   if (!root || root.IsNull()) ThrowBadInput("gyro.empty", source + ": empty gyro description");
   try {

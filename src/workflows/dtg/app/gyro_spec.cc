@@ -4,6 +4,7 @@
 
 #include "dtg/calibration.h"
 #include "dtg/error.h"
+#include "dtg/file_kind.h"
 #include "dtg/input_file.h"
 #include "dtg/parameters.h"
 #include "dtg/text_number.h"
@@ -112,6 +113,7 @@ GyroSpec ReadGyroSpec(const std::string& path) {
 }
 
 GyroSpec ParseGyroSpec(const std::string& text, const std::string& source) {
+  RefuseOtherKind("spec.format", source, text, {"dtg-gyro-spec/1"});
   const YAML::Node root = LoadConfigYaml(text, source, "spec");
   GyroSpec spec;
   spec.source = source;

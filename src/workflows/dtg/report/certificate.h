@@ -43,15 +43,18 @@ struct CertificateDetails {
 
 // Request fields (dtg/error.h): archive, session, spec_file, lab_file and the details'.
 struct CertificateRequest {
-  std::string archive;    // session archive (written only to keep the lab and take a number)
-  std::string session;    // session name; its latest stored result is certified
+  std::string archive;  // session archive (written only to keep the lab and take a number)
+  // Session name (`latest`: the archive's newest session, of `gyro` when given); its latest
+  // stored result is certified. Empty with `gyro`: the session of that gyro's latest result.
+  std::string session;
+  std::string gyro;       // gyro serial: which sessions `latest` and an empty session mean
   std::string spec_file;  // dtg-gyro-spec/1 YAML; empty: no conformity decision
   // dtg-lab/1 YAML (lab_file.h), kept by the archive; empty: the lab the archive keeps, else no
   // lab: the certificate is marked "no lab file: not for issue".
   std::string lab_file;
   CertificateDetails details;
-  // Throws dtg::Error (bad input, request.<field>) when the archive or the session is not named,
-  // and as the details' Validate; BuildCertificate calls it.
+  // Throws dtg::Error (bad input, request.<field>) when the archive, or the session and the gyro,
+  // are not named, and as the details' Validate; BuildCertificate calls it.
   void Validate() const;
 };
 
