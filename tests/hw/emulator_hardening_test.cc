@@ -137,9 +137,9 @@ TEST(EmulatorHardening, AHostMeetingABusyDeviceReconnectsAndCompletes) {
   TcpTestClient stale(address);  // a host that went silent holding the connection
   ASSERT_TRUE(stale.Send("*IDN?\n"));
   ASSERT_EQ(Payload(stale.ReadLine(10)).rfind("DTGLAB,", 0), 0u);
-  const dtg::test::CommandResult r =
-      dtg::test::RunDtgcal({"run", "--lat", "55.75", "--backend", "tcp:" + address, "--archive",
-                            dir.File("a.db"), "--session", "b", "--link-timeout", "20"});
+  const dtg::test::CommandResult r = dtg::test::RunDtgcal(
+      {"run", "--lat", "55.75", "--backend", "tcp:" + address, "--operator", "tester", "--archive",
+       dir.File("a.db"), "--session", "b", "--link-timeout", "20"});
   // Without the busy reply the host would wait in the backlog, and without reading it as a
   // link that is not there yet it would stop at *IDN? with a device error: exit 4 either way.
   EXPECT_EQ(r.exit_code, 0) << r.err;
