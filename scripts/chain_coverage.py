@@ -129,7 +129,7 @@ def one_chain(args, kind, model, seed, gyro2, work):
     if rc:
         return {"seed": seed, "refused": "run", "rc": rc, "why": why}
     cmd = [args.dtgcal, "passport", "estimate", "--archive", db, "--session", "cal", "--lat",
-           "55.75", "--model", model, "--store"]
+           "55.75", "--model", model, "--store", "--out", os.path.join(d, "passport.json")]
     if args.level_prior_arcsec is not None:
         cmd += ["--level-prior-arcsec", str(args.level_prior_arcsec)]
     if args.gauge_prior_arcsec is not None:
@@ -146,6 +146,9 @@ def one_chain(args, kind, model, seed, gyro2, work):
     g = json.load(open(out))["gyros"][0]["parameters"]
     z = {p: (g[p]["value"] - GYRO2[p]) / g[p]["sigma"] for p in PARAMS}
     res = {"seed": seed, "z": z}
+    # How the passport sized the directions it held (gauge_variance.h): the free model's choice.
+    held = json.load(open(os.path.join(d, "passport.json")))["estimation"].get("held_directions")
+    res["held_size"] = held.get("size", held.get("source")) if held else None
     res["stand_sigma"] = {p: g[p].get("budget", {}).get("stand") for p in ("Kxy", "Kyx")}
     # The stand's common rotation (the passport's gauge), arcsec: the truth's mean angles over
     # the plan's positions (a kinematic truth's, as the simulator places them).

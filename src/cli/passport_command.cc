@@ -102,8 +102,9 @@ void RegisterPassport(CLI::App& app, Action* action) {
                   "1-sigma (arcsec) of the stand along the directions no Earth-rate and gravity "
                   "data give (its common rotation about the case's z axis, which is the same as "
                   "turning the gyro in its mount; tilts common to a start's positions), which "
-                  "the fit holds at 0 and later certifications inherit; default: the positions' "
-                  "own scatter (docs/uncertainty.md)");
+                  "the fit holds at 0 and later certifications inherit (a common rotation of S "
+                  "turns every position by S); default: from the positions' own scatter, by the "
+                  "kind of stand their angles say (docs/uncertainty.md)");
   sub->add_option("--stand", o->request.stand,
                   "the stand's id in the passport; default: the sessions' stand serial, else "
                   "'stand'");

@@ -36,3 +36,5 @@ dtg_add_test(estimators_problem_jacobian_unit_test SOURCES joint/problem_jacobia
              LIBS dtg_estimators)
 dtg_add_test(estimators_joint_linear_map_unit_test SOURCES joint_linear_map_unit_test.cc
              LIBS dtg_estimators)
+dtg_add_test(estimators_gauge_variance_unit_test SOURCES joint/gauge_variance_unit_test.cc
+             LIBS dtg_estimators)

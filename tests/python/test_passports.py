@@ -78,6 +78,7 @@ def test_a_passport_without_priors_states_the_held_directions_with_the_gauge_pri
     assert held == read_json(tmp_path / "cli.json")["estimation"]["held_directions"]
     assert held["source"] == "gauge_prior_arcsec"
     assert held["sigma_arcsec"] == [300.0] * 5
-    # The mean gamma's held variance: each gamma's own variance grows by 300^2 / 8 at least.
+    # The common rotation's 1-sigma is 300 arcsec: it turns every gamma alike, so each gamma's
+    # own variance grows by 300^2 (not 300^2 / 8, a mean of eight independent errors).
     g = [e["sigma_gamma_deg"] * 3600 for e in p["positions"].values()]
-    assert min(g) > 300 / 8 ** 0.5
+    assert min(g) > 300

@@ -8,13 +8,14 @@ namespace dtg {
 GaugeVariance AddGaugeVariance(const std::vector<InnerConstraint>& constraints,
                                const std::vector<std::string>& labels,
                                const std::vector<std::array<double, 3>>& angles_rad,
-                               std::optional<double> given_sigma_rad,
+                               std::optional<double> given_sigma_rad, HeldDirectionSize size,
                                Eigen::MatrixXd* covariance_rad2) {
   GaugeVariance out;
   const int n = static_cast<int>(labels.size());
   Eigen::MatrixXd& C = *covariance_rad2;
   if (constraints.empty() || n == 0 || C.rows() != 3 * n) return out;
   out.given = given_sigma_rad.has_value();
+  out.size = size;
   if (!out.given && n >= 2) {
     // The spread about the mean of each component: what the positions' true errors scatter by,
     // plus the estimates' own noise (kept: the passport errs on the safe side when the stand's
@@ -28,29 +29,34 @@ GaugeVariance AddGaugeVariance(const std::vector<InnerConstraint>& constraints,
     }
   }
   for (const InnerConstraint& c : constraints) {
-    Eigen::VectorXd u = Eigen::VectorXd::Zero(3 * n);
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(3 * n);
     for (int p = 0; p < n; ++p) {
       const auto w = c.weights.find(labels[p]);
       if (w == c.weights.end()) continue;
-      for (int k = 0; k < 3; ++k) u[3 * p + k] = w->second[k];
+      for (int k = 0; k < 3; ++k) d[3 * p + k] = w->second[k];
     }
-    if (u.norm() == 0.0) {
+    const double largest = d.cwiseAbs().maxCoeff();
+    if (largest == 0.0) {
       out.sigma_rad.push_back(0.0);
       continue;
     }
-    u.normalize();
-    double var = 0.0;
+    d /= largest;  // the angles it moves most move by 1
+    const double d2 = d.squaredNorm();
+    double var_c = 0.0;
     if (out.given) {
-      var = *given_sigma_rad * *given_sigma_rad;
+      var_c = *given_sigma_rad * *given_sigma_rad;
     } else {
+      double weighted = 0.0;  // sum_pk d_pk^2 s_k^2
       for (int p = 0; p < n; ++p)
         for (int k = 0; k < 3; ++k)
-          var += u[3 * p + k] * u[3 * p + k] * std::pow(out.scatter_rad[k], 2);
+          weighted += d[3 * p + k] * d[3 * p + k] * std::pow(out.scatter_rad[k], 2);
+      // independent: sum u^2 s^2 / |d|^2 with u = d / |d|; common: the d^2-weighted mean of s^2.
+      var_c = size == HeldDirectionSize::kCommon ? weighted / d2 : weighted / (d2 * d2);
     }
-    out.sigma_rad.push_back(std::sqrt(var));
-    // The fit left (almost) nothing along u (the constraint's width): the direction's variance
+    out.sigma_rad.push_back(std::sqrt(var_c));
+    // The fit left (almost) nothing along d (the constraint's width): the direction's variance
     // is what the lab or the scatter says, not added to a variance the data gave.
-    C += var * u * u.transpose();
+    C += var_c * d * d.transpose();
   }
   return out;
 }

@@ -35,30 +35,38 @@ bool IsGyroParameter(const std::string& column) {
 
 // The free estimate reduced to the kinematic model (FitKinematicStand): its minimal set with
 // covariance, the angles it predicts at the source positions, the reduction's chi2 in the record.
-// The free fit's stated sigma of the stand's common rotation about case z (its mean-gamma
-// inner constraint, gauge_variance.h), 0 when it had none.
+// The stand's stated 1-sigma of its common rotation about case z, 0 when the free fit held
+// none: the lab's gauge prior, else the positions' gamma scatter (a kinematic stand's common
+// part, the mounting's rotation, is one error source among several of the scatter's size).
 double CommonGammaSigma(const CalibrationResult& fit, const GaugeVariance& gauge) {
-  const std::vector<InnerConstraint>& c = fit.details.inner_constraints;
-  for (size_t i = 0; i < c.size() && i < gauge.sigma_rad.size(); ++i) {
+  for (const InnerConstraint& c : fit.details.inner_constraints) {
     bool gamma_only = true;
-    for (const auto& [label, w] : c[i].weights) gamma_only = gamma_only && !w[0] && !w[1];
-    if (gamma_only) return gauge.sigma_rad[i];
+    for (const auto& [label, w] : c.weights) gamma_only = gamma_only && !w[0] && !w[1];
+    if (gamma_only) return gauge.given ? gauge.sigma_rad.front() : gauge.scatter_rad[kGamma];
   }
   return 0.0;
+}
+
+// The source stops of the covariance's labels, in its order, and their angles.
+std::vector<StandStop> StopsOfLabels(const MeasurementSet& set, const StandPassport& p,
+                                     Eigen::VectorXd* angles_rad) {
+  const std::vector<StandStop> all = StandStopsOf(set);
+  std::vector<StandStop> stops;
+  angles_rad->resize(3 * static_cast<int>(p.covariance_labels.size()));
+  for (size_t i = 0; i < p.covariance_labels.size(); ++i) {
+    const std::string& label = p.covariance_labels[i];
+    for (const StandStop& s : all)
+      if (s.label == label) stops.push_back(s);
+    for (int k = 0; k < 3; ++k) (*angles_rad)[3 * int(i) + k] = p.positions.at(label).angles_rad[k];
+  }
+  return stops;
 }
 
 void ReduceToKinematic(const MeasurementSet& set, const PassportEstimateRequest& o,
                        double common_gamma_sigma_rad, PassportEstimate* out) {
   StandPassport& p = out->passport;
-  const std::vector<StandStop> all = StandStopsOf(set);
-  std::vector<StandStop> stops;
-  Eigen::VectorXd e(3 * static_cast<int>(p.covariance_labels.size()));
-  for (size_t i = 0; i < p.covariance_labels.size(); ++i) {
-    const std::string& label = p.covariance_labels[i];
-    for (const StandStop& s : all)
-      if (s.label == label) stops.push_back(s);
-    for (int k = 0; k < 3; ++k) e[3 * int(i) + k] = p.positions.at(label).angles_rad[k];
-  }
+  Eigen::VectorXd e;
+  const std::vector<StandStop> stops = StopsOfLabels(set, p, &e);
   const KinematicFit kf = FitKinematicStand(stops, e, p.covariance_rad2, false);
   KinematicPassportModel m;
   m.parameterization = kf.parameterization;
@@ -118,7 +126,7 @@ void ReduceToKinematic(const MeasurementSet& set, const PassportEstimateRequest&
 // The directions the fit's inner constraints held get their variance (gauge_variance.h), and the
 // entries' sigmas follow the covariance.
 GaugeVariance StateGauge(const CalibrationResult& fit, const PassportEstimateRequest& o,
-                         StandPassport* p) {
+                         HeldDirectionSize size, StandPassport* p) {
   std::vector<std::array<double, 3>> angles;
   for (const std::string& label : p->covariance_labels)
     angles.push_back(p->positions.at(label).angles_rad);
@@ -126,7 +134,7 @@ GaugeVariance StateGauge(const CalibrationResult& fit, const PassportEstimateReq
       o.gauge_prior_arcsec ? std::optional<double>(*o.gauge_prior_arcsec * kArcsecToRad)
                            : std::nullopt;
   const GaugeVariance g = AddGaugeVariance(fit.details.inner_constraints, p->covariance_labels,
-                                           angles, given, &p->covariance_rad2);
+                                           angles, given, size, &p->covariance_rad2);
   for (size_t i = 0; i < p->covariance_labels.size(); ++i) {
     PassportEntry& e = p->positions.at(p->covariance_labels[i]);
     for (int k = 0; k < 3; ++k) {
@@ -135,6 +143,32 @@ GaugeVariance StateGauge(const CalibrationResult& fit, const PassportEstimateReq
     }
   }
   return g;
+}
+
+// The kind of stand the free angles say, for the size of the held directions without a gauge
+// prior (gauge_variance.h). Angles some kinematic stand explains (the reduction's chi2 at
+// p >= kSharedSourcesAlpha, on the covariance with the held directions at their independent
+// size) come from error sources the positions share: one of them, the mounting's rotation
+// about z, is as large as the scatter. Angles none explains, or too few to tell, err
+// independently. *p_value: the reduction's, when it ran.
+constexpr double kSharedSourcesAlpha = 0.01;
+HeldDirectionSize KindOfStand(const MeasurementSet& set, const CalibrationResult& fit,
+                              const PassportEstimateRequest& o, const StandPassport& free,
+                              std::optional<double>* p_value) {
+  StandPassport trial = free;
+  StateGauge(fit, o, HeldDirectionSize::kIndependent, &trial);
+  Eigen::VectorXd e;
+  const std::vector<StandStop> stops = StopsOfLabels(set, trial, &e);
+  if (stops.size() != trial.covariance_labels.size()) return HeldDirectionSize::kIndependent;
+  try {
+    const KinematicFit kf = FitKinematicStand(stops, e, trial.covariance_rad2, true);
+    if (kf.dof <= 0) return HeldDirectionSize::kIndependent;
+    *p_value = ChiSquaredUpperTail(kf.chi2, kf.dof);
+  } catch (const Error&) {  // no kinematic stand fits these stops: nothing to tell
+    return HeldDirectionSize::kIndependent;
+  }
+  return **p_value >= kSharedSourcesAlpha ? HeldDirectionSize::kCommon
+                                          : HeldDirectionSize::kIndependent;
 }
 
 }  // namespace
@@ -229,7 +263,13 @@ PassportEstimate EstimatePassport(const PassportEstimateRequest& o) {
   }
   p.covariance_labels = out.fit.passport_labels;
   p.covariance_rad2 = out.fit.passport_covariance_rad2;
-  const GaugeVariance gauge = StateGauge(out.fit, o, &p);
+  // The kinematic model states the common rotation itself (ReduceToKinematic), the free one by
+  // the kind of stand its angles say.
+  std::optional<double> kind_p_value;
+  const HeldDirectionSize size = o.model == "free" && !o.gauge_prior_arcsec
+                                     ? KindOfStand(set, out.fit, o, p, &kind_p_value)
+                                     : HeldDirectionSize::kIndependent;
+  const GaugeVariance gauge = StateGauge(out.fit, o, size, &p);
   for (const UnobservableDirection& d : out.fit.unobservable) {
     PassportDirection pd;
     pd.parameters = d.parameters;
@@ -253,6 +293,10 @@ PassportEstimate EstimatePassport(const PassportEstimateRequest& o) {
   if (!gauge.sigma_rad.empty()) {
     nlohmann::ordered_json g;
     g["source"] = gauge.given ? "gauge_prior_arcsec" : "scatter of the positions' angles";
+    if (!gauge.given) {
+      g["size"] = gauge.size == HeldDirectionSize::kCommon ? "common" : "independent";
+      if (kind_p_value) g["kinematic_p_value"] = *kind_p_value;
+    }
     nlohmann::ordered_json sig = nlohmann::ordered_json::array();
     for (double s : gauge.sigma_rad) sig.push_back(s / kArcsecToRad);
     g["sigma_arcsec"] = sig;
