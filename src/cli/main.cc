@@ -6,6 +6,7 @@
 #include <iostream>
 #include <new>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -100,6 +101,24 @@ int RunAction(const std::string& command, const dtg::cli::Action& action) {
   }
 }
 
+// Every command that writes a file says in its --help that `-` is standard output (the file
+// options' own texts would repeat it a hundred times).
+void MentionStandardOutput(CLI::App& app) {
+  static const std::set<std::string> kFileOutputs = {"json",       "csv",  "samples-out", "samples",
+                                                     "truth-json", "plot", "out"};
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+    MentionStandardOutput(*sub);
+    bool writes = false;
+    for (const CLI::Option* o : sub->get_options())
+      for (const std::string& name : o->get_lnames()) writes = writes || kFileOutputs.count(name);
+    if (writes)
+      sub->footer(
+          "An output FILE (not a directory) may be '-' for standard output; outputs are "
+          "written atomically and never overwrite each other or an input (docs/cli.md, "
+          "Conventions).");
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -132,6 +151,7 @@ int main(int argc, char** argv) {
   } else {
     RegisterAllCommands(app, &action);
   }
+  MentionStandardOutput(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

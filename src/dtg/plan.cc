@@ -179,10 +179,13 @@ class PlanReader {
     return azimuths;
   }
 
+  // Beyond it a plan's rows outgrow what a session is sized for (hours of stand time per row).
+  static constexpr int kMaxRepeats = 10000;
   int Repeats(const YAML::Node& root) {
     const double repeats_d = Number(root, "repeats", 1.0);
-    if (repeats_d < 1 || repeats_d != std::floor(repeats_d) || repeats_d > 10000)
-      ThrowBadInput("plan.range", At(root["repeats"]) + ": repeats must be a whole number >= 1");
+    if (repeats_d < 1 || repeats_d != std::floor(repeats_d) || repeats_d > kMaxRepeats)
+      ThrowBadInput("plan.range", At(root["repeats"]) + ": repeats must be a whole number in [1, " +
+                                      std::to_string(kMaxRepeats) + "]");
     return static_cast<int>(repeats_d);
   }
 

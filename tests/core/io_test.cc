@@ -248,6 +248,15 @@ TEST(Plan, ErrorsNameLineAndColumn) {
                                 "p.yaml");
             }).find("dwell_s = -1 is outside"),
             std::string::npos);
+  // repeats above its limit says the limit, not only the lower bound, at the key's line.
+  const std::string one = head.substr(24) + "      - {label: 1A, theta_deg: 0, phi_deg: 0}\n";
+  EXPECT_NE(ErrorOf([&] {
+              ParseTestPlanYaml("format: dtg-test-plan/1\nrepeats: 10001\n" + one, "p.yaml");
+            }).find("p.yaml:2:10: repeats must be a whole number in [1, 10000]"),
+            std::string::npos);
+  EXPECT_EQ(
+      ParseTestPlanYaml("format: dtg-test-plan/1\nrepeats: 10000\n" + one, "p.yaml").starts.size(),
+      10000u);  // the limit itself is allowed
 }
 
 }  // namespace

@@ -234,12 +234,14 @@ StudySpec ParseStudySpecText(const std::string& text, const std::string& path) {
   if (root["seed"]) {
     const double seed = Number(path, root["seed"], "seed");
     if (seed < 0 || seed != std::floor(seed) || seed > 9.0e15)
-      ThrowBadInput("study.range", At(path, root["seed"]) + ": seed must be a whole number >= 0");
+      ThrowBadInput("study.range",
+                    At(path, root["seed"]) + ": seed must be a whole number in [0, 9e15]");
     s.seed = static_cast<std::uint64_t>(seed);
   }
   const double trials = Number(path, need("trials"), "trials");
   if (trials < 1 || trials > 1e8 || trials != std::floor(trials))
-    ThrowBadInput("study.range", At(path, root["trials"]) + ": trials must be a whole number >= 1");
+    ThrowBadInput("study.range",
+                  At(path, root["trials"]) + ": trials must be a whole number in [1, 1e8]");
   s.trials_per_point = static_cast<int>(trials);
   s.plan_path = Resolve(path, need("plan").as<std::string>());
   s.gyro_path = Resolve(path, need("gyro").as<std::string>());
