@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -95,20 +96,57 @@ void UninstallLocked() {
   }
 }
 
-// PID of a name `prefix` + digits, or 0.
-pid_t PidOfTempName(const std::string& name, const std::string& prefix) {
-  if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) return 0;
-  const std::string digits = name.substr(prefix.size());
-  if (digits.size() > 10 || digits.find_first_not_of("0123456789") != std::string::npos) return 0;
-  const long long pid = std::strtoll(digits.c_str(), nullptr, 10);
-  if (pid <= 0 || pid > 0x7fffffffLL) return 0;
-  return static_cast<pid_t>(pid);
+// The start time of process `pid`, clock ticks since boot (/proc/PID/stat, field 22), or -1
+// when there is no such process. The name field before it may hold spaces and parentheses: the
+// fields are counted after its last ')'.
+long long StartTicksOf(pid_t pid) {
+  FILE* f = std::fopen(("/proc/" + std::to_string(pid) + "/stat").c_str(), "r");
+  if (!f) return -1;
+  char buf[1024];
+  const std::size_t n = std::fread(buf, 1, sizeof buf - 1, f);
+  std::fclose(f);
+  buf[n] = '\0';
+  const char* p = std::strrchr(buf, ')');
+  if (!p) return -1;
+  // The separators before fields 3 (state) to 22 (starttime): 20 to pass.
+  for (int field = 3; field <= 22 && p; ++field) p = std::strchr(p + 1, ' ');
+  return p ? std::strtoll(p + 1, nullptr, 10) : -1;
+}
+
+// A whole number of at most `max_digits` digits, or -1.
+long long WholeNumber(const std::string& digits, std::size_t max_digits) {
+  if (digits.empty() || digits.size() > max_digits ||
+      digits.find_first_not_of("0123456789") != std::string::npos)
+    return -1;
+  return std::strtoll(digits.c_str(), nullptr, 10);
+}
+
+// The writer of a temporary name `prefix` + PID[-START] (START: its process's start time, which
+// tells a reused PID from the writer), or pid 0 for another name; start -1 when not named.
+struct TempWriter {
+  pid_t pid = 0;
+  long long start = -1;
+};
+TempWriter WriterOfTempName(const std::string& name, const std::string& prefix) {
+  if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) return {};
+  const std::string rest = name.substr(prefix.size());
+  const std::size_t dash = rest.find('-');
+  const long long pid = WholeNumber(rest.substr(0, dash), 10);
+  if (pid <= 0 || pid > 0x7fffffffLL) return {};
+  TempWriter w{static_cast<pid_t>(pid), -1};
+  if (dash != std::string::npos) {
+    w.start = WholeNumber(rest.substr(dash + 1), 20);
+    if (w.start < 0) return {};
+  }
+  return w;
 }
 
 }  // namespace
 
 std::string TempNameFor(const std::string& target) {
-  return target + ".tmp." + std::to_string(::getpid());
+  static const long long start = StartTicksOf(::getpid());
+  const std::string pid = std::to_string(::getpid());
+  return target + ".tmp." + (start < 0 ? pid : pid + "-" + std::to_string(start));
 }
 
 int RegisterTempFile(const std::string& temp) {
@@ -146,10 +184,12 @@ int SweepStaleTempFiles(const std::string& target) {
   if (!d) return 0;
   int removed = 0;
   while (const dirent* e = ::readdir(d)) {
-    const pid_t pid = PidOfTempName(e->d_name, prefix);
-    if (pid == 0 || pid == ::getpid()) continue;
-    // EPERM: alive, another user's; only ESRCH says nobody has that PID.
-    if (::kill(pid, 0) == 0 || errno != ESRCH) continue;
+    const TempWriter w = WriterOfTempName(e->d_name, prefix);
+    if (w.pid == 0 || w.pid == ::getpid()) continue;
+    // EPERM: alive, another user's; only ESRCH says nobody has that PID. A live PID whose
+    // process started at another time than the name says is a reused one: the writer is gone.
+    const bool alive = ::kill(w.pid, 0) == 0 || errno != ESRCH;
+    if (alive && (w.start < 0 || StartTicksOf(w.pid) == w.start)) continue;
     const std::string stale = (fs::path(dir) / e->d_name).string();
     if (::unlink(stale.c_str()) == 0) ++removed;
   }

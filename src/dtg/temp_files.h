@@ -1,4 +1,5 @@
-// The temporary files of outputs being written (dtg/output_set.h): named TARGET.tmp.PID beside
+// The temporary files of outputs being written (dtg/output_set.h): named TARGET.tmp.PID-START
+// (START: the writer's start time, clock ticks since boot, which tells a reused PID) beside
 // their target, removed when SIGINT, SIGTERM or SIGHUP ends the process, and swept by the next
 // writer of the same target after a kill -9 (docs/reliability.md, "Interrupted outputs").
 //
@@ -11,7 +12,7 @@
 
 namespace dtg {
 
-// TARGET.tmp.PID: this process's temporary name for `target` (the path the kernel writes).
+// TARGET.tmp.PID-START: this process's temporary name for `target` (the path the kernel writes).
 std::string TempNameFor(const std::string& target);
 
 // Registers `temp` so that SIGINT, SIGTERM or SIGHUP unlinks it before the process dies of the
@@ -24,9 +25,10 @@ int RegisterTempFile(const std::string& temp);
 // The file was renamed or removed: no longer the handler's to unlink. -1 is ignored.
 void ForgetTempFile(int slot);
 
-// Removes the TARGET.tmp.PID files beside `target` whose PID is no live process (kill(PID, 0)
-// fails with ESRCH): the leftovers of a writer killed by SIGKILL or a power loss. A live process's
-// file (this process's included), another name and any error are left alone. Returns how many
+// Removes the TARGET.tmp.PID[-START] files beside `target` whose PID is no live process (kill(PID,
+// 0) fails with ESRCH) or a process started at another time than START (the PID reused): the
+// leftovers of a writer killed by SIGKILL or a power loss. A live writer's file (this process's
+// included), another name and any error are left alone. Returns how many
 // were removed.
 int SweepStaleTempFiles(const std::string& target);
 

@@ -217,7 +217,14 @@ TEST(InterruptedOutputs, KillNineLeavesTemporariesTheNextRunSweepsSparingALivePr
   ::kill(pid, SIGKILL);
   Reap(pid);
   const std::string dead = std::to_string(pid);
-  ASSERT_TRUE(FileExists(d.File("s.csv.tmp." + dead))) << Joined(TempFiles(d));
+  // The writer's name: TARGET.tmp.PID-START (its start time tells a reused PID).
+  auto temps_of_dead = [&](const std::string& target) {
+    std::vector<std::string> found;
+    for (const std::string& name : TempFiles(d))
+      if (name.rfind(target + ".tmp." + dead + "-", 0) == 0) found.push_back(name);
+    return found;
+  };
+  ASSERT_EQ(temps_of_dead("s.csv").size(), 1u) << Joined(TempFiles(d));
 
   // A live process's temporary file of the same target, names not of the form, another target's.
   const pid_t alive = ::fork();
@@ -235,7 +242,7 @@ TEST(InterruptedOutputs, KillNineLeavesTemporariesTheNextRunSweepsSparingALivePr
                  "--samples-out", d.File("s.csv")});
   EXPECT_EQ(again.exit_code, 0) << again.err;
   for (const std::string& t : kTargets) {
-    EXPECT_FALSE(FileExists(d.File(t + ".tmp." + dead))) << t << ": the stale file stays";
+    EXPECT_TRUE(temps_of_dead(t).empty()) << t << ": the stale file stays";
     EXPECT_TRUE(FileExists(d.File(t)));
   }
   EXPECT_EQ(ReadFile(d.File(live_temp)), "a live writer's bytes\n");

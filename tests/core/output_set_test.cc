@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <sstream>
 #include <string>
 
 #include "dtg/error.h"
@@ -90,6 +91,35 @@ TEST(OutputSet, ADirectoryIsRefused) {
   } catch (const Error& e) {
     EXPECT_EQ(e.id(), "output.kind");
   }
+}
+
+// The start time of a process by its own reading of /proc/PID/stat (field 22, counted after the
+// name's last ')'), as ps(1) documents it.
+std::string StartTimeOf(pid_t pid) {
+  const std::string stat = ReadFile("/proc/" + std::to_string(pid) + "/stat");
+  std::istringstream fields(stat.substr(stat.rfind(')') + 2));
+  std::string field;
+  for (int i = 3; i <= 22; ++i) fields >> field;
+  return field;
+}
+
+TEST(TempFiles, ALiveProcessThatIsNotTheWriterDoesNotKeepItsFile) {
+  ScratchDir d;
+  const std::string target = d.File("s.csv");
+  const std::string parent = std::to_string(::getppid()), start = StartTimeOf(::getppid());
+  ASSERT_FALSE(start.empty());
+  d.Write("s.csv.tmp." + parent + "-" + start, "the live writer's");
+  // The same PID with another start time: the PID was reused, its writer is gone.
+  const std::string other = std::to_string(std::stoll(start) + 1);
+  d.Write("s.csv.tmp." + parent + "-" + other, "a reused PID's");
+  d.Write("s.csv.tmp." + parent + "-x", "not a start time");
+  EXPECT_EQ(SweepStaleTempFiles(target), 1);
+  EXPECT_TRUE(FileExists(d.File("s.csv.tmp." + parent + "-" + start)));
+  EXPECT_FALSE(FileExists(d.File("s.csv.tmp." + parent + "-" + other)));
+  EXPECT_TRUE(FileExists(d.File("s.csv.tmp." + parent + "-x")));
+  // This process's own name carries its start time.
+  EXPECT_EQ(TempNameFor(target),
+            target + ".tmp." + std::to_string(::getpid()) + "-" + StartTimeOf(::getpid()));
 }
 
 TEST(TempFiles, TheSweepRemovesOnlyADeadWritersFile) {
