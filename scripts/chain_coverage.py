@@ -150,6 +150,7 @@ def one_chain(args, kind, model, seed, gyro2, work):
     held = json.load(open(os.path.join(d, "passport.json")))["estimation"].get("held_directions")
     res["held_size"] = held.get("size", held.get("source")) if held else None
     res["stand_sigma"] = {p: g[p].get("budget", {}).get("stand") for p in ("Kxy", "Kyx")}
+    res["sigma"] = {p: g[p]["sigma"] for p in PARAMS}
     # The stand's common rotation (the passport's gauge), arcsec: the truth's mean angles over
     # the plan's positions (a kinematic truth's, as the simulator places them).
     if truth.endswith(".json"):
