@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <set>
 #include <thread>
+#include <vector>
 
 #include "dtg/error.h"
 #include "dtg/output_target.h"
@@ -74,6 +75,10 @@ struct OutputWriter::Target {
   std::string buffer;
   bool finished = false;  // every byte written (a file: fsynced and closed)
   bool renamed = false;
+  // The old target while the set is renamed: none existed, kept as a hard link `old`, or not
+  // kept (the file system refused the link: that target cannot be rolled back).
+  enum class Old { kNone, kKept, kNotKept } old_state = Old::kNone;
+  std::string old;
 };
 
 OutputWriter::OutputWriter(std::unique_ptr<Target> target) : t_(std::move(target)) {}
@@ -145,6 +150,31 @@ void OutputWriter::Rename() {
   t_->slot = -1;
 }
 
+void OutputWriter::KeepOld() {
+  t_->old = t_->temp + ".old";
+  if (::link(t_->where.path.c_str(), t_->old.c_str()) == 0)
+    t_->old_state = Target::Old::kKept;
+  else
+    t_->old_state = errno == ENOENT ? Target::Old::kNone : Target::Old::kNotKept;
+}
+
+void OutputWriter::PutBack() {
+  if (!t_->renamed) {
+    DropOld();  // this target was not replaced
+    return;
+  }
+  if (t_->old_state == Target::Old::kKept)
+    std::rename(t_->old.c_str(), t_->where.path.c_str());
+  else if (t_->old_state == Target::Old::kNone)
+    ::unlink(t_->where.path.c_str());
+  t_->old_state = Target::Old::kNone;
+}
+
+void OutputWriter::DropOld() {
+  if (t_->old_state == Target::Old::kKept) ::unlink(t_->old.c_str());
+  t_->old_state = Target::Old::kNone;
+}
+
 void OutputWriter::Discard() {
   if (!t_) return;
   if (t_->fd >= 0) ::close(t_->fd);
@@ -212,11 +242,20 @@ void OutputSet::Commit() {
   std::set<std::string> directories;
   {
     const SignalsDeferred hold;
-    for (auto& w : writers_) {
-      if (w->t_->temp.empty()) continue;
-      w->Rename();
-      directories.insert(std::filesystem::path(w->t_->where.path).parent_path().string());
+    std::vector<OutputWriter*> files;
+    for (auto& w : writers_)
+      if (!w->t_->temp.empty()) files.push_back(w.get());
+    for (OutputWriter* w : files) w->KeepOld();
+    try {
+      for (OutputWriter* w : files) {
+        w->Rename();
+        directories.insert(std::filesystem::path(w->t_->where.path).parent_path().string());
+      }
+    } catch (...) {
+      for (OutputWriter* w : files) w->PutBack();
+      throw;
     }
+    for (OutputWriter* w : files) w->DropOld();
   }
   committed_ = true;
   // The renames themselves made durable (a power loss would otherwise be free to undo them).

@@ -4,7 +4,9 @@
 // SIGINT/SIGTERM/SIGHUP before that step changes no target and leaves no temporary file (the
 // signal's handler unlinks them: dtg/temp_files.h); a kill -9 leaves temporary files that the next
 // writer of the same target sweeps. Signals are held back during the renames, so that a set is
-// never left half renamed.
+// never left half renamed, and a rename that fails puts back the targets already replaced (their
+// old contents, kept as hard links until the last rename), so that a set is replaced whole or
+// not at all.
 //
 // Targets are resolved as dtg/output_target.h does: a symlink's target is replaced (the link
 // kept); a character device or a FIFO is written in place, never replaced, and so is `-`, the
@@ -40,6 +42,11 @@ class OutputWriter {
   void CopyOut();  // a stream: its spool to the target
   void Rename();   // a file: its temporary over the target
   void Discard();  // removes the temporary file, if any
+  // The rollback of a set whose renames fail part way: the old target kept as a hard link
+  // (TARGET.tmp.PID-START.old) before the renames, put back over a renamed one, else dropped.
+  void KeepOld();
+  void PutBack();
+  void DropOld();
 
   std::unique_ptr<Target> t_;
 };

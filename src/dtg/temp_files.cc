@@ -129,7 +129,10 @@ struct TempWriter {
 };
 TempWriter WriterOfTempName(const std::string& name, const std::string& prefix) {
   if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) return {};
-  const std::string rest = name.substr(prefix.size());
+  std::string rest = name.substr(prefix.size());
+  // TARGET.tmp.PID-START.old: an old target kept while a set was renamed (dtg/output_set.h).
+  if (rest.size() > 4 && rest.compare(rest.size() - 4, 4, ".old") == 0)
+    rest.resize(rest.size() - 4);
   const std::size_t dash = rest.find('-');
   const long long pid = WholeNumber(rest.substr(0, dash), 10);
   if (pid <= 0 || pid > 0x7fffffffLL) return {};

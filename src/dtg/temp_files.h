@@ -25,9 +25,9 @@ int RegisterTempFile(const std::string& temp);
 // The file was renamed or removed: no longer the handler's to unlink. -1 is ignored.
 void ForgetTempFile(int slot);
 
-// Removes the TARGET.tmp.PID[-START] files beside `target` whose PID is no live process (kill(PID,
-// 0) fails with ESRCH) or a process started at another time than START (the PID reused): the
-// leftovers of a writer killed by SIGKILL or a power loss. A live writer's file (this process's
+// Removes the TARGET.tmp.PID[-START][.old] files beside `target` whose PID is no live process
+// (kill(PID, 0) fails with ESRCH) or a process started at another time than START (the PID reused):
+// the leftovers of a writer killed by SIGKILL or a power loss. A live writer's file (this process's
 // included), another name and any error are left alone. Returns how many
 // were removed.
 int SweepStaleTempFiles(const std::string& target);

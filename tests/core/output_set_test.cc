@@ -3,11 +3,13 @@
 // else; a registered temporary file is unlinked by SIGTERM, and the process still dies of it.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "dtg/error.h"
 #include "dtg/output_set.h"
@@ -64,6 +66,26 @@ TEST(OutputSet, NothingChangesUntilTheCommitThenEverything) {
   EXPECT_EQ(ReadFile(d.File("a.txt")), "new a\n");
   EXPECT_EQ(ReadFile(d.File("b.txt")), expected);
   EXPECT_TRUE(NoTemporaries(d));
+}
+
+// A rename that fails part way (here the third target became a directory after it was staged:
+// rename(2) refuses with EISDIR) puts back what the first two replaced: the old contents of the
+// one that existed, no file for the one that did not.
+TEST(OutputSet, ARenameThatFailsPartWayPutsBackTheTargetsAlreadyReplaced) {
+  ScratchDir d;
+  d.Write("a.txt", "old a\n");
+  d.Write("c.txt", "old c\n");
+  OutputSet set;
+  set.Add(d.File("a.txt"), "new a\n");
+  set.Add(d.File("b.txt"), "new b\n");
+  set.Add(d.File("c.txt"), "new c\n");
+  ASSERT_EQ(::unlink(d.File("c.txt").c_str()), 0);
+  ASSERT_EQ(::mkdir(d.File("c.txt").c_str(), 0700), 0);
+  EXPECT_THROW(set.Commit(), Error);
+  EXPECT_EQ(ReadFile(d.File("a.txt")), "old a\n");
+  EXPECT_FALSE(FileExists(d.File("b.txt")));
+  // The staged temporaries go when the set is destroyed; no kept old target is left now.
+  for (const std::string& name : d.Files()) EXPECT_EQ(name.find(".old"), std::string::npos) << name;
 }
 
 TEST(OutputSet, OneTargetTwiceIsRefused) {
