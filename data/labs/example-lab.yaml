@@ -37,3 +37,9 @@ current_chain:
 customer:
   name: Example Navigation Systems (default customer)
   address: 1 Sample Avenue, 101001 Example City
+# The lab's decision rule for statements of conformity (ILAC-G8:09/2019): guarded acceptance with
+# the guard band w = U, non-binary (PASS, CONDITIONAL PASS, CONDITIONAL FAIL, FAIL).
+decision_rule:
+  rule: guarded-acceptance
+  guard_band_U: 1.0
+  non_binary: true

@@ -127,7 +127,8 @@ void RegisterCertify(CLI::App& app, Action* action) {
   sub->add_option("--spec", o->spec,
                   "gyro specification (dtg-gyro-spec/1 YAML): a result with a value outside a "
                   "plausible range is not stored (exit 3, fit.implausible); with --report also "
-                  "the PASS/FAIL/INDETERMINATE decision");
+                  "the decision under the lab's ILAC-G8 rule (PASS, CONDITIONAL PASS, CONDITIONAL "
+                  "FAIL, FAIL)");
   sub->add_flag("--no-pdf", o->no_pdf, "with --report: HTML and JSON only (no Chromium)");
   RegisterCertificateOptions(sub, &o->lab, &o->details, &o->temperature_c);
   sub->callback([o, action] { *action = [o] { return RunCertify(*o); }; });

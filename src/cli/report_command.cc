@@ -86,7 +86,8 @@ void RegisterReport(CLI::App& app, Action* action) {
       "--lab, customer, item, dates, procedure, conditions, traceability, deviations, a blank "
       "signature block), values with u and U = 2u (two significant digits), the budget, IEEE 813 "
       "names, the consistency test, residuals, Allan curves and, with --spec, "
-      "PASS/FAIL/INDETERMINATE per parameter (docs/report.md).");
+      "PASS / CONDITIONAL PASS / CONDITIONAL FAIL / FAIL per parameter under the lab's ILAC-G8 "
+      "decision rule (docs/report.md).");
   sub->add_option("archive", o->request.certificate.archive, "session archive (SQLite)")
       ->required();
   sub->add_option("--session", o->request.certificate.session,

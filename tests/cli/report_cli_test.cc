@@ -86,34 +86,66 @@ TEST(ReportCli, CertificateShowsEveryParameterWithItsUAndInlineFigures) {
   EXPECT_NE(again.err.find("[report.exists]"), std::string::npos) << again.err;
 }
 
-TEST(ReportCli, SpecificationDecidesPassFailIndeterminate) {
+// The specification's limits placed about each value by its own U (from a first report), so the
+// outcome of each rule is known by hand: Kx's tolerance 10 U about it (PASS), Ky 100 U away
+// (FAIL), Kxy's upper limit U/2 above it (inside the tolerance, within w = U of the limit:
+// CONDITIONAL PASS), Kyx's lower limit U/2 above it (outside by less than w: CONDITIONAL FAIL).
+// Under the lab's simple acceptance (U ignored) Kxy passes and Kyx fails.
+TEST(ReportCli, SpecificationDecidesUnderTheLabsDecisionRule) {
   ScratchDir dir;
   const std::string db = CertifiedArchive(dir);
   ASSERT_EQ(
       RunDtgcal({"report", db, "--session", "run1", "--out", dir.File("a"), "--no-pdf"}).exit_code,
       0);
   const nlohmann::json a = nlohmann::json::parse(ReadFile(dir.File("a/certificate.json")));
-  const auto& kx = a["parameters"][0];
-  ASSERT_EQ(kx["name"], "Kx");
-  const double v = kx["value"], U = kx["U"];
-  // Kx: nominal at the value with a tolerance 10 U (PASS); Ky: 100 U away (FAIL); Kxy: the
-  // limit at the value (INDETERMINATE).
-  const double ky = a["parameters"][1]["value"], ky_U = a["parameters"][1]["U"];
-  const double kxy = a["parameters"][2]["value"];
-  dir.Write("spec.yaml", "format: dtg-gyro-spec/1\nname: test\nparameters:\n  Kx: {nominal: " +
-                             std::to_string(v) + ", tolerance: " + std::to_string(10 * U) +
-                             "}\n  Ky: {nominal: " + std::to_string(ky + 100 * ky_U) +
-                             ", tolerance: " + std::to_string(ky_U) + "}\n  Kxy: {nominal: " +
-                             std::to_string(kxy - 1.0) + ", tolerance: 1.0}\n");
+  ASSERT_EQ(a["parameters"][0]["name"], "Kx");
+  ASSERT_EQ(a["parameters"][3]["name"], "Kyx");
+  auto value = [&](int k) { return a["parameters"][k]["value"].get<double>(); };
+  auto U = [&](int k) { return a["parameters"][k]["U"].get<double>(); };
+  auto entry = [](const char* name, double nominal, double tolerance) {
+    return std::string("  ") + name + ": {nominal: " + std::to_string(nominal) +
+           ", tolerance: " + std::to_string(tolerance) + "}\n";
+  };
+  dir.Write("spec.yaml", "format: dtg-gyro-spec/1\nname: test\nparameters:\n" +
+                             entry("Kx", value(0), 10 * U(0)) +
+                             entry("Ky", value(1) + 100 * U(1), U(1)) +
+                             entry("Kxy", value(2) + 0.5 * U(2) - 1.0, 1.0) +
+                             entry("Kyx", value(3) + 0.5 * U(3) + 1.0, 1.0));
   const CommandResult r = RunDtgcal({"report", db, "--session", "run1", "--out", dir.File("b"),
                                      "--no-pdf", "--spec", dir.File("spec.yaml")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json b = nlohmann::json::parse(ReadFile(dir.File("b/certificate.json")));
   EXPECT_EQ(b["parameters"][0]["spec"]["decision"], "PASS");
   EXPECT_EQ(b["parameters"][1]["spec"]["decision"], "FAIL");
-  EXPECT_EQ(b["parameters"][2]["spec"]["decision"], "INDETERMINATE");
+  EXPECT_EQ(b["parameters"][2]["spec"]["decision"], "CONDITIONAL PASS");
+  EXPECT_EQ(b["parameters"][3]["spec"]["decision"], "CONDITIONAL FAIL");
+  // The acceptance limits are the tolerance limits moved inwards by w = U.
+  const auto& kx = b["parameters"][0];
+  EXPECT_NEAR(kx["spec"]["acceptance_high"].get<double>(),
+              kx["spec"]["high"].get<double>() - kx["U"].get<double>(), 1e-12);
   EXPECT_EQ(b["specification"]["decision"], "FAIL");
+  EXPECT_EQ(b["specification"]["rule"]["kind"], "guarded-acceptance");
+  EXPECT_NEAR(b["specification"]["rule"]["false_acceptance_probability"].get<double>(), 0.0227501,
+              1e-7);  // Phi(-2): w / u = 2
   EXPECT_NE(r.out.find("specification: FAIL"), std::string::npos) << r.out;
+  const std::string html = ReadFile(dir.File("b/certificate.html"));
+  EXPECT_NE(html.find("ILAC-G8:09/2019 4.2.3"), std::string::npos);
+  EXPECT_NE(html.find("CONDITIONAL PASS"), std::string::npos);
+
+  // The lab states simple acceptance: the value against the tolerance limits alone.
+  std::string lab = ReadFile(std::string(DTG_SOURCE_DIR) + "/data/labs/example-lab.yaml");
+  lab = lab.substr(0, lab.find("decision_rule:")) + "decision_rule: {rule: simple-acceptance}\n";
+  dir.Write("lab.yaml", lab);
+  const CommandResult s =
+      RunDtgcal({"report", db, "--session", "run1", "--out", dir.File("c"), "--no-pdf", "--spec",
+                 dir.File("spec.yaml"), "--lab", dir.File("lab.yaml")});
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  const nlohmann::json c = nlohmann::json::parse(ReadFile(dir.File("c/certificate.json")));
+  EXPECT_EQ(c["parameters"][2]["spec"]["decision"], "PASS");
+  EXPECT_EQ(c["parameters"][3]["spec"]["decision"], "FAIL");
+  EXPECT_EQ(c["specification"]["rule"]["kind"], "simple-acceptance");
+  EXPECT_EQ(c["specification"]["rule"]["false_acceptance_probability"], 0.5);
+  EXPECT_EQ(c["specification"]["rule"]["source"], "the lab file's decision_rule");
 }
 
 TEST(ReportCli, InconsistentResultCarriesTheBanner) {

@@ -44,6 +44,9 @@ TEST(LabFile, TheShippedExampleReadsAsWritten) {
   ASSERT_TRUE(lab.customer.has_value());
   EXPECT_FALSE(lab.site_survey.empty());
   EXPECT_FALSE(lab.text.empty());  // what the archive keeps
+  ASSERT_TRUE(lab.decision_rule.has_value());
+  EXPECT_EQ(lab.decision_rule->kind, DecisionRuleKind::kGuardedAcceptance);
+  EXPECT_EQ(lab.decision_rule->guard_band_U, 1.0);
 }
 
 TEST(LabFile, MinimalFileHasItsDefaults) {
@@ -96,6 +99,36 @@ TEST(LabFile, RefusedWithIdAndPlace) {
   r = Refusal(t);
   EXPECT_EQ(r.first, "lab.schema");
   EXPECT_NE(r.second.find("'procedure'"), std::string::npos) << r.second;
+}
+
+TEST(LabFile, DecisionRuleAsStated) {
+  EXPECT_FALSE(ParseLabFile(kMinimal, "lab.yaml").decision_rule.has_value());
+  LabFile lab = ParseLabFile(kMinimal + "decision_rule: {rule: simple-acceptance}\n", "lab.yaml");
+  ASSERT_TRUE(lab.decision_rule.has_value());
+  EXPECT_EQ(lab.decision_rule->kind, DecisionRuleKind::kSimpleAcceptance);
+  lab = ParseLabFile(
+      kMinimal +
+          "decision_rule: {rule: guarded-acceptance, guard_band_U: 0.5, non_binary: false}\n",
+      "lab.yaml");
+  ASSERT_TRUE(lab.decision_rule.has_value());
+  EXPECT_EQ(lab.decision_rule->kind, DecisionRuleKind::kGuardedAcceptance);
+  EXPECT_EQ(lab.decision_rule->guard_band_U, 0.5);
+  EXPECT_FALSE(lab.decision_rule->non_binary);
+  // The guarded rule's defaults: w = U, non-binary.
+  lab = ParseLabFile(kMinimal + "decision_rule: {rule: guarded-acceptance}\n", "lab.yaml");
+  EXPECT_EQ(lab.decision_rule->guard_band_U, 1.0);
+  EXPECT_TRUE(lab.decision_rule->non_binary);
+  // Refused: another rule, a guard band of 0 or above 3 U, a guard band with simple acceptance.
+  auto r = Refusal(kMinimal + "decision_rule: {rule: shared-risk}\n");
+  EXPECT_EQ(r.first, "lab.schema");
+  EXPECT_NE(r.second.find("lab.yaml:10:"), std::string::npos) << r.second;
+  r = Refusal(kMinimal + "decision_rule: {rule: guarded-acceptance, guard_band_U: 0}\n");
+  EXPECT_NE(r.second.find("outside (0, 3]"), std::string::npos) << r.second;
+  EXPECT_EQ(
+      Refusal(kMinimal + "decision_rule: {rule: guarded-acceptance, guard_band_U: 3.5}\n").first,
+      "lab.schema");
+  EXPECT_EQ(Refusal(kMinimal + "decision_rule: {rule: simple-acceptance, guard_band_U: 1}\n").first,
+            "lab.schema");
 }
 
 TEST(LabFile, CalendarDates) {

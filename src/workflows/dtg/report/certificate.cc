@@ -35,7 +35,7 @@ ordered_json OrNull(const std::optional<double>& v) { return v ? ordered_json(*v
 // One line of the parameter table: the stored estimate, its rounded value and U, the budget
 // lines (each as u and U), the standard's name and, with a spec, the decision.
 ordered_json ParameterLine(const std::string& name, const std::string& unit, const Estimate& e,
-                           const app::GyroSpec* spec) {
+                           const app::GyroSpec* spec, const DecisionRule& rule) {
   ordered_json line;
   line["name"] = name;
   line["ieee813"] = std::string(Ieee813Name(name));  // the parameter table's column
@@ -78,11 +78,19 @@ ordered_json ParameterLine(const std::string& name, const std::string& unit, con
     const auto it = spec->limits.find(name);
     if (it != spec->limits.end()) {
       const app::SpecLimit& l = it->second;
-      const Decision d = Decide(rounded.value, rounded.U, l.low(), l.high());
+      const Decision d = Decide(rule, rounded.value, rounded.U, l.low(), l.high());
+      // The acceptance limits the rule compared with (the tolerance limits moved inwards by the
+      // guard band w); without U under a guarded rule there are none.
+      const bool simple = rule.kind == DecisionRuleKind::kSimpleAcceptance;
+      const bool has_band = simple || rounded.U.has_value();
+      const double w = simple ? 0.0 : rule.guard_band_U * rounded.U.value_or(0.0);
       line["spec"] = {{"nominal", l.nominal},
                       {"tolerance", l.tolerance},
                       {"low", l.low()},
                       {"high", l.high()},
+                      {"guard_band", has_band ? ordered_json(w) : ordered_json()},
+                      {"acceptance_low", has_band ? ordered_json(l.low() + w) : ordered_json()},
+                      {"acceptance_high", has_band ? ordered_json(l.high() - w) : ordered_json()},
                       {"decision", DecisionName(d)}};
     }
   }
@@ -322,14 +330,17 @@ Certificate BuildCertificate(const CertificateRequest& request) {
                             rq.session + " of " + rq.archive + " writes"}};
   j["coverage_factor"] = kCoverageFactor;
   const app::GyroSpec* spec_ptr = spec ? &*spec : nullptr;
+  // The lab's decision rule, else the default (guarded, non-binary, w = U): named either way.
+  const DecisionRule rule =
+      lab.lab && lab.lab->decision_rule ? *lab.lab->decision_rule : DecisionRule{};
   ordered_json params = ordered_json::array();
   for (const ParameterEstimates::ConstEntry& p : gyro.parameters.Entries())
-    params.push_back(ParameterLine(p.info.name, p.info.unit, p.estimate, spec_ptr));
+    params.push_back(ParameterLine(p.info.name, p.info.unit, p.estimate, spec_ptr, rule));
   j["parameters"] = params;
   ordered_json drift = ordered_json::array();
   for (const auto& [start, w0] : gyro.drift_deg_h)
     for (const ParameterInfo& p : kStartDriftTable) {
-      ordered_json line = ParameterLine(p.name, p.unit, w0[p.index], spec_ptr);
+      ordered_json line = ParameterLine(p.name, p.unit, w0[p.index], spec_ptr, rule);
       line["start"] = start;
       drift.push_back(line);
     }
@@ -365,15 +376,32 @@ Certificate BuildCertificate(const CertificateRequest& request) {
   c.allan = SessionAllan(rq, result, gyro.id);
   j["allan"] = AllanPart(c.allan);
   if (spec) {
-    std::string overall = "PASS";
+    Decision overall = Decision::kPass;
     for (const ordered_json* list : {&j["parameters"], &j["drift"]})
       for (const ordered_json& line : *list) {
         if (!line.contains("spec")) continue;
         const std::string d = line["spec"]["decision"];
-        if (d == "FAIL") overall = "FAIL";
-        if (d == "INDETERMINATE" && overall == "PASS") overall = "INDETERMINATE";
+        for (Decision each :
+             {Decision::kPass, Decision::kConditionalPass, Decision::kConditionalFail,
+              Decision::kFail, Decision::kIndeterminate})
+          if (d == DecisionName(each)) overall = WorseDecision(overall, each);
       }
-    j["specification"] = {{"file", spec->source}, {"name", spec->name}, {"decision", overall}};
+    const bool stated = lab.lab && lab.lab->decision_rule;
+    j["specification"] = {
+        {"file", spec->source},
+        {"name", spec->name},
+        {"decision", DecisionName(overall)},
+        {"rule",
+         {{"kind", rule.kind == DecisionRuleKind::kSimpleAcceptance ? "simple-acceptance"
+                                                                    : "guarded-acceptance"},
+          {"name", rule.Name()},
+          {"guard_band_U",
+           rule.kind == DecisionRuleKind::kSimpleAcceptance ? 0.0 : rule.guard_band_U},
+          {"non_binary", rule.kind == DecisionRuleKind::kGuardedAcceptance && rule.non_binary},
+          {"false_acceptance_probability", rule.FalseAcceptanceProbability(kCoverageFactor)},
+          {"source", stated ? "the lab file's decision_rule"
+                            : "the default (the lab file states no decision_rule)"},
+          {"text", rule.Statement(kCoverageFactor)}}}};
   } else {
     j["specification"] = nullptr;
   }

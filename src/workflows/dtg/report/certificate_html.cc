@@ -30,6 +30,8 @@ table.corr td, table.corr th { font-size: 8pt; padding: 0.5mm 0.8mm; }
 .labhead { font-size: 9pt; color: #333; margin-bottom: 2mm; }
 .labhead b { font-size: 11pt; color: #111; }
 .PASS { color: #0a6b2b; font-weight: bold; }
+.CONDITIONAL-PASS { color: #4d7a00; font-weight: bold; }
+.CONDITIONAL-FAIL { color: #b35a00; font-weight: bold; }
 .FAIL { color: #b00; font-weight: bold; }
 .INDETERMINATE { color: #9a6500; font-weight: bold; }
 .figure svg { width: 100%; height: auto; }
@@ -156,7 +158,8 @@ std::string Results(const ordered_json& c) {
     const ordered_json& sp = c["specification"];
     const std::string d = sp["decision"];
     h += "<p>Conformity with the specification " + T(sp["name"]) + " (" + T(sp["file"]) +
-         "): <span class=\"" + d + "\" id=\"decision\">" + d + "</span></p>\n";
+         "): <span class=\"" + DecisionClass(d) + "\" id=\"decision\">" + d +
+         "</span> under the decision rule " + T(sp["rule"]["name"]) + "</p>\n";
   }
   h += "<p class=\"note\">Gyro parameters of seed eq. 2, with the standard uncertainty u and the "
        "expanded uncertainty U.</p>\n";
@@ -167,9 +170,8 @@ std::string Results(const ordered_json& c) {
   }
   h += "<p class=\"keep\" id=\"uncertainty-statement\">" + T(c["uncertainty_statement"]) + "</p>\n";
   if (with_spec)
-    h += "<p class=\"note\">Decision (ILAC-G8): PASS when value &plusmn; U lies within nominal "
-         "&plusmn; tolerance, FAIL when it lies wholly outside, INDETERMINATE when it straddles a "
-         "limit or has no uncertainty.</p>\n";
+    h += "<p class=\"keep\" id=\"decision-rule\">" + T(c["specification"]["rule"]["text"]) + " (" +
+         T(c["specification"]["rule"]["source"]) + ")</p>\n";
   return h;
 }
 

@@ -32,7 +32,7 @@ std::string ResultRow(const ordered_json& l, bool with_start, bool with_spec) {
       const ordered_json& s = l["spec"];
       const std::string d = s["decision"];
       out += fmt::format("<td class=\"num\">{} &plusmn; {}</td><td class=\"{}\">{}</td>",
-                         HtmlText(s["nominal"]), HtmlText(s["tolerance"]), d, d);
+                         HtmlText(s["nominal"]), HtmlText(s["tolerance"]), DecisionClass(d), d);
     } else {
       out += "<td>-</td><td>-</td>";
     }
@@ -213,6 +213,13 @@ std::string HistorySection(const ordered_json& history, const std::string& svg) 
     for (const auto& [name, l] : lines.items()) h += SpreadRow(name + ", start " + start, l);
   for (const auto& [name, l] : r["parameters"].items()) h += SpreadRow(name + ", per result", l);
   return h + "</tbody></table>\n";
+}
+
+std::string DecisionClass(const std::string& decision) {
+  std::string out = decision;
+  for (char& ch : out)
+    if (ch == ' ') ch = '-';
+  return out;
 }
 
 }  // namespace dtg::report

@@ -37,6 +37,9 @@ std::string CorrelationTable(const nlohmann::ordered_json& covariance);
 // The history of comparable results: its scope, the figure, the repeatability table.
 std::string HistorySection(const nlohmann::ordered_json& history, const std::string& svg);
 
+// A decision's CSS class: its name with '-' for ' ' ("CONDITIONAL-PASS").
+std::string DecisionClass(const std::string& decision);
+
 // `x` with two decimals; a value that rounds to zero has no sign.
 std::string TwoDecimals(double x);
 

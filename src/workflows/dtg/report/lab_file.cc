@@ -134,6 +134,46 @@ void ReadChain(const YAML::Node& root, const std::string& source, LabFile* lab) 
   }
 }
 
+// decision_rule: {rule, guard_band_U, non_binary} (decision_rule.h).
+DecisionRule ReadDecisionRule(const YAML::Node& root, const std::string& source) {
+  const YAML::Node d = MapOf(root, "decision_rule", source);
+  CheckKeys(d, {"rule", "guard_band_U", "non_binary"}, source, "decision_rule");
+  const std::string rule = Required(d, "rule", source, "decision_rule");
+  DecisionRule out;
+  if (rule == "simple-acceptance") {
+    out.kind = DecisionRuleKind::kSimpleAcceptance;
+    for (const char* key : {"guard_band_U", "non_binary"})
+      if (d[key])
+        Schema(YamlAt(source, d[key]),
+               std::string("decision_rule.") + key + " applies to guarded-acceptance only");
+    return out;
+  }
+  if (rule != "guarded-acceptance")
+    Schema(YamlAt(source, d["rule"]), "decision_rule.rule '" + Excerpt(rule) +
+                                          "' is not simple-acceptance or guarded-acceptance");
+  if (d["guard_band_U"]) {
+    double r = 0.0;
+    try {
+      r = d["guard_band_U"].as<double>();
+    } catch (const YAML::Exception&) {
+      Schema(YamlAt(source, d["guard_band_U"]), "decision_rule.guard_band_U is not a number");
+    }
+    if (!kGuardBandRange_U.Contains(r))
+      Schema(YamlAt(source, d["guard_band_U"]), "decision_rule.guard_band_U=" + ValueText(r) +
+                                                    " is outside " + kGuardBandRange_U.Text() +
+                                                    " (a multiple of U)");
+    out.guard_band_U = r;
+  }
+  if (d["non_binary"]) {
+    try {
+      out.non_binary = d["non_binary"].as<bool>();
+    } catch (const YAML::Exception&) {
+      Schema(YamlAt(source, d["non_binary"]), "decision_rule.non_binary is not true or false");
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 bool IsCalendarDate(const std::string& t) {
@@ -161,10 +201,11 @@ LabFile ParseLabFile(const std::string& text, const std::string& source) {
     if (!root.IsMap() || !root["format"] || !root["format"].IsScalar() ||
         root["format"].as<std::string>() != "dtg-lab/1")
       ThrowBadInput("lab.format", source + ": not a lab file (expected 'format: dtg-lab/1')");
-    CheckKeys(root,
-              {"format", "name", "address", "accreditation", "work_location", "site_survey",
-               "procedure", "certificates", "signatories", "current_chain", "customer"},
-              source, "the lab file");
+    CheckKeys(
+        root,
+        {"format", "name", "address", "accreditation", "work_location", "site_survey", "procedure",
+         "certificates", "signatories", "current_chain", "customer", "decision_rule"},
+        source, "the lab file");
     lab.name = Required(root, "name", source, "the lab file");
     lab.address = Required(root, "address", source, "the lab file", true);
     lab.accreditation = Optional(root, "accreditation", source, "the lab file");
@@ -183,6 +224,7 @@ LabFile ParseLabFile(const std::string& text, const std::string& source) {
       lab.customer = LabCustomer{Required(c, "name", source, "customer"),
                                  Optional(c, "address", source, "customer", true)};
     }
+    if (root["decision_rule"]) lab.decision_rule = ReadDecisionRule(root, source);
   } catch (const YAML::Exception& e) {
     ThrowBadInput("lab.schema", Where(source, e.mark.line + 1, e.mark.column + 1) + ": " + e.msg);
   }

@@ -17,6 +17,10 @@
 //   current_chain:
 //     - {instrument: ..., calibration: ..., due: 2027-03-31}
 //   customer: {name: ..., address: ...}     # optional: the default customer
+//   decision_rule:                          # optional: default guarded, w = 1 U, non-binary
+//     rule: guarded-acceptance              # or simple-acceptance (ILAC-G8 4.2.1)
+//     guard_band_U: 1.0                     # w = r U, r in (0, 3] (guarded only)
+//     non_binary: true                      # conditional pass / fail (guarded only)
 //
 // Signatories carry a name and a role; the approval step (issue 26, item 2) adds each one's public
 // key to the same entries.
@@ -25,6 +29,8 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "dtg/report/decision_rule.h"
 
 namespace dtg::report {
 
@@ -56,6 +62,9 @@ struct LabFile {
   std::vector<LabSignatory> signatories;
   std::vector<LabInstrument> current_chain;
   std::optional<LabCustomer> customer;  // the default customer
+  // The lab's decision rule for statements of conformity (decision_rule.h); nullopt: not stated
+  // (the certificate applies the default and says so).
+  std::optional<DecisionRule> decision_rule;
 };
 
 constexpr int kMaxNumberDigits = 12;
@@ -64,7 +73,9 @@ constexpr int kMaxNumberDigits = 12;
 // UTF-8) and LoadConfigYaml do, `lab.format` (missing or another format), `lab.schema` (an
 // unknown key, a required key missing, a text that is empty or too long, a prefix with other
 // characters than letters, digits and . _ / -, digits outside 1..12, no signatory or no
-// instrument, a signatory named twice, a due date that is not a calendar date YYYY-MM-DD).
+// instrument, a signatory named twice, a due date that is not a calendar date YYYY-MM-DD, a
+// decision rule that is not simple-acceptance or guarded-acceptance, a guard band outside
+// kGuardBandRange_U or given with simple acceptance).
 LabFile ReadLabFile(const std::string& path);
 LabFile ParseLabFile(const std::string& text, const std::string& source);
 
