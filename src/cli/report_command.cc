@@ -18,7 +18,7 @@ namespace dtg::cli {
 // Prints what WriteReport wrote (stdout: the paths; stderr: an invalid calibration).
 void PrintReportFiles(const report::ReportFiles& f) {
   TextOut() << "certificate " << f.certificate_number << "\n  " << f.html << "\n  " << f.json
-            << "\n";
+            << "\n  " << f.dcc << "\n";
   if (!f.pdf.empty()) TextOut() << "  " << f.pdf << " (" << f.pdf_bytes << " bytes)\n";
   if (!f.decision.empty()) TextOut() << "specification: " << f.decision << "\n";
   if (!f.valid_calibration)
@@ -81,7 +81,8 @@ void RegisterReport(CLI::App& app, Action* action) {
   CLI::App* sub = app.add_subcommand(
       "report",
       "Calibration certificate of a stored session (its latest result): DIR/certificate.html "
-      "(self-contained, inline SVG figures), certificate.json (dtg-certificate/1) and "
+      "(self-contained, inline SVG figures), certificate.json (dtg-certificate/1), "
+      "certificate.dcc.xml (PTB's Digital Calibration Certificate 3.3.0) and "
       "certificate.pdf (headless Chromium): a DRAFT with the ISO/IEC 17025 content (lab from "
       "--lab, customer, item, dates, procedure, conditions, traceability, deviations, a blank "
       "signature block), values with u and U = 2u (two significant digits), the budget, IEEE 813 "

@@ -56,3 +56,9 @@ add_test(NAME cli_certificate_render
                  --dtgcal $<TARGET_FILE:dtgcal> --build ${CMAKE_BINARY_DIR}
                  --root ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_certificate_render PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+# The DCC (PTB's Digital Calibration Certificate 3.3.0) beside the certificate (issue 26, item 6):
+# the schema's rules checked with lxml, xmllint --schema when DTG_DCC_XSD names the schema.
+add_test(NAME cli_dcc_export
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/dcc_export_test.py
+                 --dtgcal $<TARGET_FILE:dtgcal> --root ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_dcc_export PROPERTIES TIMEOUT 300)

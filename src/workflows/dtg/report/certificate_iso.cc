@@ -48,6 +48,7 @@ ordered_json LabPart(const AppliedLab& applied) {
   j["name"] = l.name;
   j["address"] = l.address;
   j["accreditation"] = TextOrNull(l.accreditation);
+  j["country"] = TextOrNull(l.country);
   j["work_location"] = l.work_location.empty() ? "at the laboratory's address" : l.work_location;
   j["file"] = l.source;
   j["archive_version"] = applied.version;
@@ -70,10 +71,14 @@ ordered_json CustomerPart(const IsoInputs& in) {
 ordered_json ConditionsPart(const IsoInputs& in, const ResultSite& site) {
   const CertificateDetails& d = *in.details;
   ordered_json out = ordered_json::array();
-  out.push_back(d.temperature_c
-                    ? Line("ambient temperature", fmt::format("{:g} degC", *d.temperature_c),
-                           "stated by the operator")
-                    : Line("ambient temperature", "not recorded", "no temperature was stated"));
+  if (d.temperature_c) {
+    ordered_json t = Line("ambient temperature", fmt::format("{:g} degC", *d.temperature_c),
+                          "stated by the operator");
+    t["value_c"] = *d.temperature_c;  // the number, for the DCC's quantity
+    out.push_back(t);
+  } else {
+    out.push_back(Line("ambient temperature", "not recorded", "no temperature was stated"));
+  }
   for (const std::string& c : d.conditions) {
     const std::size_t eq = c.find('=');
     out.push_back(Line(c.substr(0, eq), c.substr(eq + 1), "stated by the operator"));

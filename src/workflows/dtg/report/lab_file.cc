@@ -203,12 +203,19 @@ LabFile ParseLabFile(const std::string& text, const std::string& source) {
       ThrowBadInput("lab.format", source + ": not a lab file (expected 'format: dtg-lab/1')");
     CheckKeys(
         root,
-        {"format", "name", "address", "accreditation", "work_location", "site_survey", "procedure",
-         "certificates", "signatories", "current_chain", "customer", "decision_rule"},
+        {"format", "name", "address", "accreditation", "country", "work_location", "site_survey",
+         "procedure", "certificates", "signatories", "current_chain", "customer", "decision_rule"},
         source, "the lab file");
     lab.name = Required(root, "name", source, "the lab file");
     lab.address = Required(root, "address", source, "the lab file", true);
     lab.accreditation = Optional(root, "accreditation", source, "the lab file");
+    lab.country = Optional(root, "country", source, "the lab file");
+    if (!lab.country.empty() &&
+        (lab.country.size() != 2 || lab.country[0] < 'A' || lab.country[0] > 'Z' ||
+         lab.country[1] < 'A' || lab.country[1] > 'Z'))
+      Schema(YamlAt(source, root["country"]),
+             "country '" + Excerpt(lab.country) +
+                 "' is not an ISO 3166-1 alpha-2 code (two capital letters)");
     lab.work_location = Optional(root, "work_location", source, "the lab file", true);
     lab.site_survey = Optional(root, "site_survey", source, "the lab file", true);
     const YAML::Node procedure = MapOf(root, "procedure", source);

@@ -9,6 +9,7 @@
 //   name: Example Gyro Calibration Laboratory
 //   address: 12 Example Street, 101000 Example City
 //   accreditation: none                      # optional
+//   country: DE                              # optional: ISO 3166-1 alpha-2 (the DCC's)
 //   work_location: stand room 2, building 3  # optional: default, the lab's address
 //   site_survey: ...                         # optional: where the site's latitude, height, g come
 //   from procedure: {id: DTG-CP-01, title: ...} certificates: {prefix: EXL-2026-, digits: 4}
@@ -54,6 +55,7 @@ struct LabFile {
   std::string text;    // the file's text, as the archive keeps it
   std::string name, address;
   std::string accreditation;  // empty: none stated
+  std::string country;        // ISO 3166-1 alpha-2 code, two capitals; empty: not stated
   std::string work_location;  // empty: at the lab's address
   std::string site_survey;    // empty: not stated
   std::string procedure_id, procedure_title;
@@ -74,8 +76,8 @@ constexpr int kMaxNumberDigits = 12;
 // unknown key, a required key missing, a text that is empty or too long, a prefix with other
 // characters than letters, digits and . _ / -, digits outside 1..12, no signatory or no
 // instrument, a signatory named twice, a due date that is not a calendar date YYYY-MM-DD, a
-// decision rule that is not simple-acceptance or guarded-acceptance, a guard band outside
-// kGuardBandRange_U or given with simple acceptance).
+// country that is not two capital letters, a decision rule that is not simple-acceptance or
+// guarded-acceptance, a guard band outside kGuardBandRange_U or given with simple acceptance).
 LabFile ReadLabFile(const std::string& path);
 LabFile ParseLabFile(const std::string& text, const std::string& source);
 

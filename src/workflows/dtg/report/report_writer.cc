@@ -6,6 +6,7 @@
 #include "dtg/app/gyro_spec.h"
 #include "dtg/app/output_paths.h"
 #include "dtg/error.h"
+#include "dtg/report/certificate_dcc.h"
 #include "dtg/report/certificate_html.h"
 #include "dtg/report/lab_file.h"
 #include "dtg/report/pdf_print.h"
@@ -21,6 +22,7 @@ namespace {
 
 std::vector<std::string> Targets(const ReportRequest& rq) {
   return {CertificatePath(rq.out_dir, "html"), CertificatePath(rq.out_dir, "json"),
+          CertificatePath(rq.out_dir, "dcc.xml"),
           rq.pdf ? CertificatePath(rq.out_dir, "pdf") : std::string()};
 }
 
@@ -37,7 +39,8 @@ void ReportRequest::Validate() const {
                          {"lab_file", certificate.lab_file}},
                         {{"out_dir", targets[0], true},
                          {"out_dir", targets[1], true},
-                         {"out_dir", targets[2], true}});
+                         {"out_dir", targets[2], true},
+                         {"out_dir", targets[3], true}});
 }
 
 void CheckReportTargets(const ReportRequest& rq) {
@@ -68,6 +71,7 @@ ReportFiles WriteReport(const ReportRequest& rq, OutputSet* outputs) {
   ReportFiles files;
   files.html = CertificatePath(rq.out_dir, "html");
   files.json = CertificatePath(rq.out_dir, "json");
+  files.dcc = CertificatePath(rq.out_dir, "dcc.xml");
   if (rq.pdf) files.pdf = CertificatePath(rq.out_dir, "pdf");
   const Certificate c = BuildCertificate(rq.certificate);
   LimitLines limits;  // the specification's, drawn in the history
@@ -83,6 +87,7 @@ ReportFiles WriteReport(const ReportRequest& rq, OutputSet* outputs) {
                           c.json["history"], limits);
   const std::string html = CertificateHtml(c.json, figures);
   const std::string json = c.json.dump(2) + "\n";
+  const std::string dcc = CertificateDcc(c.json);
   const std::string pdf = rq.pdf ? PrintPdf(html) : std::string();
 
   std::error_code ec;
@@ -92,6 +97,7 @@ ReportFiles WriteReport(const ReportRequest& rq, OutputSet* outputs) {
   OutputSet& staged = outputs ? *outputs : own_files;
   staged.Add(files.json, json);
   staged.Add(files.html, html);
+  staged.Add(files.dcc, dcc);
   if (rq.pdf) staged.Add(files.pdf, pdf);
   if (!outputs) staged.Commit();
   files.certificate_number = c.json["certificate_number"].get<std::string>();

@@ -1,6 +1,7 @@
 // The `report` workflow (and certify's report): the certificate of a stored session written into a
-// directory as certificate.html (self-contained), certificate.json (dtg-certificate/1) and
-// certificate.pdf (headless Chromium). Everything is built and printed in memory first, so a
+// directory as certificate.html (self-contained), certificate.json (dtg-certificate/1),
+// certificate.dcc.xml (PTB's DCC 3.3.0, certificate_dcc.h) and certificate.pdf (headless
+// Chromium). Everything is built and printed in memory first, so a
 // failure leaves no file; existing files are never replaced (a certificate once issued is not
 // silently rewritten).
 #pragma once
@@ -17,7 +18,7 @@ namespace dtg::report {
 struct ReportRequest {
   CertificateRequest certificate;
   std::string out_dir;  // created when missing
-  bool pdf = true;      // false: HTML and JSON only (no Chromium needed)
+  bool pdf = true;      // false: HTML, JSON and DCC only (no Chromium needed)
   // Throws dtg::Error (bad input, request.<field>): archive and out_dir given, no target file is
   // an input (the session is checked by BuildCertificate: certify names it after its run).
   // CheckReportTargets and WriteReport call it first.
@@ -25,7 +26,7 @@ struct ReportRequest {
 };
 
 struct ReportFiles {
-  std::string html, json, pdf;  // paths written (pdf empty without it)
+  std::string html, json, dcc, pdf;  // paths written (pdf empty without it)
   std::string certificate_number;
   bool valid_calibration = true;
   std::string decision;  // PASS, FAIL, INDETERMINATE; empty without a specification
