@@ -68,6 +68,10 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
+# libsodium (Debian libsodium-dev): the Ed25519 signatures of approved certificates
+# (dtg_report's signature.h; the fuzz build's lab file reader checks the signatories' keys).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 include(StaticNumerics)
 include(Allocator)
 include(DtgPython)

@@ -45,6 +45,11 @@ const std::map<std::pair<std::string, std::string>, std::string>& Exceptions() {
       {{"apply", "samples"}, "SAMPLES.csv"},
       {{"apply", "measurements"}, "--measurements"},
       {{"", "lab_file"}, "--lab"},
+      {{"approve", "archive"}, "ARCHIVE"},
+      {{"approve", "out_dir"}, "--out"},
+      {{"", "key_file"}, "--key"},
+      {{"", "signature_file"}, "--signature"},
+      {{"verify", "file"}, "FILE"},
       {{"", "conditions"}, "--condition"},
       {{"", "deviations"}, "--deviation"},
   };

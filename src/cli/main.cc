@@ -38,7 +38,8 @@ const std::vector<CommandGroup>& CommandGroups() {
       {"Acquire (on the stand, into the session archive)", {"run", "certify", "sessions"}},
       {"The stand (its passport from sessions)", {"passport"}},
       {"Analyse", {"solve", "allan", "plan", "apply"}},
-      {"Report (certificates, history, exports)", {"report", "history", "export", "coefficients"}},
+      {"Report (certificates, history, exports)",
+       {"report", "keygen", "approve", "verify", "history", "export", "coefficients"}},
       {"Tools (simulator, emulator, studies)", {"emulator", "simulate", "study"}},
   };
   return groups;

@@ -46,7 +46,9 @@ target_link_libraries(dtg_app PUBLIC dtg_core dtg_sim dtg_estimators dtg_study d
 # curves, so it sits on dtg_app and dtg_allan. Never prints.
 file(GLOB DTG_REPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dtg/report/*.cc)
 add_library(dtg_report ${DTG_REPORT_SOURCES})
-target_link_libraries(dtg_report PUBLIC dtg_app dtg_allan PRIVATE ${DTG_FMT} ${DTG_YAML_CPP})
+# libsodium: the Ed25519 signature of an approved certificate (dtg/report/signature.h).
+target_link_libraries(dtg_report PUBLIC dtg_app dtg_allan PRIVATE ${DTG_FMT} ${DTG_YAML_CPP}
+  PkgConfig::SODIUM)
 
 # dtg_jobs: what a front end asks for at once and two workflow libraries answer together, one
 # request and one entry each (dtg/jobs/certify_job.h: certify, then the certificate of the stored

@@ -62,3 +62,10 @@ add_test(NAME cli_dcc_export
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/dcc_export_test.py
                  --dtgcal $<TARGET_FILE:dtgcal> --root ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_dcc_export PROPERTIES TIMEOUT 300)
+# Approval and immutability (issue 26, item 2): keygen, approve, verify; the signature checked by
+# OpenSSL, the hashes by hashlib, one-byte tampering, the archive's append-only approvals,
+# amendments.
+add_test(NAME cli_approve_verify
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/approve_verify_test.py
+                 --dtgcal $<TARGET_FILE:dtgcal> --root ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_approve_verify PROPERTIES TIMEOUT 300)

@@ -18,9 +18,11 @@ if(DTG_FUZZ)
   target_sources(dtg_fuzz_targets PRIVATE ${CMAKE_SOURCE_DIR}/src/workflows/dtg/study/study_spec.cc
                                           ${CMAKE_SOURCE_DIR}/src/workflows/dtg/app/session_site.cc
                                           ${CMAKE_SOURCE_DIR}/src/workflows/dtg/app/gyro_spec.cc
-                                          ${CMAKE_SOURCE_DIR}/src/workflows/dtg/report/lab_file.cc)
+                                          ${CMAKE_SOURCE_DIR}/src/workflows/dtg/report/lab_file.cc
+                                          ${CMAKE_SOURCE_DIR}/src/workflows/dtg/report/decision_rule.cc
+                                          ${CMAKE_SOURCE_DIR}/src/workflows/dtg/report/signature.cc)
   target_include_directories(dtg_fuzz_targets PRIVATE ${CMAKE_SOURCE_DIR}/src/workflows)
-  target_link_libraries(dtg_fuzz_targets PRIVATE ${DTG_YAML_CPP})
+  target_link_libraries(dtg_fuzz_targets PRIVATE ${DTG_YAML_CPP} ${DTG_FMT} PkgConfig::SODIUM)
   foreach(t ${DTG_FUZZ_TARGETS})
     add_executable(fuzz_${t} fuzz_main.cc)
     target_compile_definitions(fuzz_${t} PRIVATE DTG_FUZZ_TARGET="${t}")

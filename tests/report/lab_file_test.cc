@@ -131,6 +131,21 @@ TEST(LabFile, DecisionRuleAsStated) {
             "lab.schema");
 }
 
+// A signatory's public key is Ed25519's: "ed25519:" and 32 bytes in base64 (44 characters).
+TEST(LabFile, SignatoryPublicKey) {
+  const std::string key = "ed25519:" + std::string(43, 'A') + "=";
+  std::string t = kMinimal;
+  t.replace(t.find("role: Head}"), 11, "role: Head, public_key: '" + key + "'}");
+  const LabFile lab = ParseLabFile(t, "lab.yaml");
+  EXPECT_EQ(lab.signatories[0].public_key, key);
+  EXPECT_TRUE(ParseLabFile(kMinimal, "lab.yaml").signatories[0].public_key.empty());
+  t = kMinimal;
+  t.replace(t.find("role: Head}"), 11, "role: Head, public_key: 'ed25519:AAAA'}");
+  const auto r = Refusal(t);
+  EXPECT_EQ(r.first, "lab.schema");
+  EXPECT_NE(r.second.find("lab.yaml:7:"), std::string::npos) << r.second;
+}
+
 TEST(LabFile, CalendarDates) {
   EXPECT_TRUE(IsCalendarDate("2024-02-29"));  // divisible by 4
   EXPECT_FALSE(IsCalendarDate("2023-02-29"));

@@ -26,6 +26,9 @@
 //                            report; append-only (archive_certificates.cc)
 //   certificate_numbers      the certificate numbers issued (the lab's prefix + a sequence kept
 //                            here), each for one stored result; append-only
+//   approvals                the approved certificates: number, version (an amendment is the
+//                            next), signatory, key, the signed manifest (the files' SHA-256),
+//                            the signature and the files themselves; append-only
 //
 // Readers open the file read-only (OpenMode::kReadOnly): a file that is not ours is refused and
 // left byte-identical, and an archive on a read-only filesystem can be read. The file is switched
@@ -115,6 +118,20 @@ struct CertificateNumberRecord {
   std::string created_utc;
 };
 
+// One approved certificate (dtgcal approve): its files, the manifest of their SHA-256 that was
+// signed, and the signature (dtg/report/signature.h).
+struct ApprovalRecord {
+  std::int64_t id = 0;
+  std::string number;       // this certificate's number (an amendment's has its own)
+  std::string base_number;  // the number of the certificate it is a version of
+  int version = 1;          // 1: the first approval; 2, 3...: amendments
+  std::int64_t result_id = 0;
+  std::string signatory, public_key, signed_utc;
+  std::string amends, reason;        // the number it replaces and why (empty for version 1)
+  std::string manifest, signature;   // the signed text and "ed25519:<base64>"
+  std::string html, json, dcc, pdf;  // the files as signed (pdf empty when not printed)
+};
+
 std::string UtcNow();  // ISO 8601, seconds
 
 enum class NameClash { kRefuse, kAddSuffix };
@@ -194,6 +211,10 @@ class Archive {
   CertificateNumberRecord IssueCertificateNumber(const std::string& prefix, int digits,
                                                  std::int64_t result_id, int lab_version);
   std::vector<CertificateNumberRecord> CertificateNumbers();  // in the order issued
+  // Appends an approved certificate in one transaction; a number or (base number, version) that
+  // is there already is refused by the table's UNIQUE constraints.
+  void AppendApproval(const ApprovalRecord& record);
+  std::vector<ApprovalRecord> Approvals();  // in the order approved
 
   SqliteDb& db() { return db_; }
 

@@ -1,6 +1,8 @@
-// The archive's part of the certificates (archive.h): the lab file's versions and the certificate
-// numbers issued. Both tables are append-only (triggers), as the results are: a number once
-// issued names one result forever, and the lab a certificate was issued under stays readable.
+// The archive's part of the certificates (archive.h): the lab file's versions, the certificate
+// numbers issued and the approved certificates (their files, signed manifest and signature). The
+// tables are append-only (triggers), as the results are: a number once issued names one result
+// forever, the lab a certificate was issued under stays readable, and an approved certificate is
+// never changed (an amendment is a new row, a new version).
 #include <fmt/format.h>
 
 #include "dtg/error.h"
@@ -27,6 +29,16 @@ CREATE TRIGGER IF NOT EXISTS certificate_numbers_append_only_update
 CREATE TRIGGER IF NOT EXISTS certificate_numbers_append_only_delete
   BEFORE DELETE ON certificate_numbers
   BEGIN SELECT RAISE(ABORT, 'certificate numbers are append-only'); END;
+CREATE TABLE IF NOT EXISTS approvals (id INTEGER PRIMARY KEY, number TEXT NOT NULL UNIQUE,
+  base_number TEXT NOT NULL, version INTEGER NOT NULL,
+  result_id INTEGER NOT NULL REFERENCES results(id), signatory TEXT NOT NULL,
+  public_key TEXT NOT NULL, signed_utc TEXT NOT NULL, amends TEXT, reason TEXT,
+  manifest TEXT NOT NULL, signature TEXT NOT NULL, html BLOB NOT NULL, json BLOB NOT NULL,
+  dcc BLOB NOT NULL, pdf BLOB, UNIQUE (base_number, version));
+CREATE TRIGGER IF NOT EXISTS approvals_append_only_update BEFORE UPDATE ON approvals
+  BEGIN SELECT RAISE(ABORT, 'approved certificates are append-only'); END;
+CREATE TRIGGER IF NOT EXISTS approvals_append_only_delete BEFORE DELETE ON approvals
+  BEGIN SELECT RAISE(ABORT, 'approved certificates are append-only'); END;
 )sql";
 
 int Archive::KeepLab(const std::string& name, const std::string& yaml) {
@@ -110,6 +122,79 @@ std::vector<CertificateNumberRecord> Archive::CertificateNumbers() {
   while (q.Step())
     out.push_back(
         {q.Text(0), q.Text(1), q.Int(2), q.Int(3), static_cast<int>(q.Int(4)), q.Text(5)});
+  return out;
+}
+
+namespace {
+
+std::string BlobText(const SqliteStatement& q, int column) {
+  const std::vector<unsigned char> b = q.Blob(column);
+  return std::string(b.begin(), b.end());
+}
+
+}  // namespace
+
+void Archive::AppendApproval(const ApprovalRecord& r) {
+  SqliteTransaction tx(db_);
+  SqliteStatement insert(db_,
+                         "INSERT INTO approvals (number, base_number, version, result_id, "
+                         "signatory, public_key, signed_utc, amends, reason, manifest, signature, "
+                         "html, json, dcc, pdf) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, "
+                         "?11, ?12, ?13, ?14, ?15)");
+  insert.Bind(1, r.number)
+      .Bind(2, r.base_number)
+      .Bind(3, static_cast<std::int64_t>(r.version))
+      .Bind(4, r.result_id)
+      .Bind(5, r.signatory)
+      .Bind(6, r.public_key)
+      .Bind(7, r.signed_utc);
+  if (r.amends.empty())
+    insert.BindNull(8).BindNull(9);
+  else
+    insert.Bind(8, r.amends).Bind(9, r.reason);
+  insert.Bind(10, r.manifest)
+      .Bind(11, r.signature)
+      .BindBlob(12, r.html.data(), r.html.size())
+      .BindBlob(13, r.json.data(), r.json.size())
+      .BindBlob(14, r.dcc.data(), r.dcc.size());
+  if (r.pdf.empty())
+    insert.BindNull(15);
+  else
+    insert.BindBlob(15, r.pdf.data(), r.pdf.size());
+  insert.Run();
+  tx.Commit();
+}
+
+std::vector<ApprovalRecord> Archive::Approvals() {
+  std::vector<ApprovalRecord> out;
+  SqliteStatement has(db_, "SELECT count(*) FROM sqlite_master WHERE name = 'approvals'");
+  has.Step();
+  if (has.Int(0) == 0) return out;  // an archive no approval was written to
+  has.Reset();
+  SqliteStatement q(db_,
+                    "SELECT id, number, base_number, version, result_id, signatory, public_key, "
+                    "signed_utc, coalesce(amends, ''), coalesce(reason, ''), manifest, signature, "
+                    "html, json, dcc, pdf FROM approvals ORDER BY id");
+  while (q.Step()) {
+    ApprovalRecord r;
+    r.id = q.Int(0);
+    r.number = q.Text(1);
+    r.base_number = q.Text(2);
+    r.version = static_cast<int>(q.Int(3));
+    r.result_id = q.Int(4);
+    r.signatory = q.Text(5);
+    r.public_key = q.Text(6);
+    r.signed_utc = q.Text(7);
+    r.amends = q.Text(8);
+    r.reason = q.Text(9);
+    r.manifest = q.Text(10);
+    r.signature = q.Text(11);
+    r.html = BlobText(q, 12);
+    r.json = BlobText(q, 13);
+    r.dcc = BlobText(q, 14);
+    r.pdf = BlobText(q, 15);
+    out.push_back(std::move(r));
+  }
   return out;
 }
 

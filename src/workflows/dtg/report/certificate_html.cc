@@ -46,30 +46,38 @@ code { font-size: 7.5pt; word-break: break-all; }
 std::string T(const ordered_json& j) { return HtmlText(j); }
 
 // The print's margin boxes: the lab (or the missing-lab mark) and the number with "page x of y"
-// above; the draft mark, the simulated mark and the software below, on every page.
+// above; the draft mark (or the approval), the simulated mark and the software below, on every
+// page.
 std::string PageRule(const ordered_json& c) {
   const ordered_json& lab = c["lab"];
   const std::string head =
       lab.is_object() ? lab["name"].get<std::string>() : c["not_for_issue"].get<std::string>();
   const std::string simulated =
       c["labels"]["simulated"].is_string() ? "SIMULATED: not a calibration of a real gyro" : "";
-  const std::string status = c["status"] == "draft" ? "DRAFT: not approved" : "";
+  const std::string status =
+      c["status"] == "draft" ? std::string("DRAFT: not approved")
+                             : "APPROVED: " + c["authorisation"]["signatory"].get<std::string>() +
+                                   ", " + c["dates"]["issued"].get<std::string>();
+  // The draft mark in red; the approval in the results' green.
+  const char* status_colour = c["status"] == "draft" ? "#b00" : "#0a6b2b";
   return fmt::format(
       "@page {{ size: A4; margin: 17mm 12mm 15mm 12mm;\n"
       "  @top-left {{ content: \"{}\"; font-size: 8pt; color: #333; }}\n"
       "  @top-right {{ content: \"Certificate {} \\2014  page \" counter(page) \" of \" "
       "counter(pages); font-size: 8pt; }}\n"
-      "  @bottom-left {{ content: \"{}\"; font-size: 8pt; color: #b00; font-weight: bold; }}\n"
+      "  @bottom-left {{ content: \"{}\"; font-size: 8pt; color: {}; font-weight: bold; }}\n"
       "  @bottom-center {{ content: \"{}\"; font-size: 8pt; color: #b00; font-weight: bold; }}\n"
       "  @bottom-right {{ content: \"{}\"; font-size: 7pt; color: #555; }}\n}}\n",
       CssString(head), CssString(c["certificate_number"].get<std::string>()), CssString(status),
-      CssString(simulated), CssString(c["software_version"].get<std::string>()));
+      status_colour, CssString(simulated), CssString(c["software_version"].get<std::string>()));
 }
 
 std::string Banners(const ordered_json& c) {
   std::string h;
   if (!c["banner"].is_null())
     h += "<div class=\"banner\" id=\"banner\">" + T(c["banner"]) + "</div>\n";
+  if (c.contains("amendment") && c["amendment"].is_object())
+    h += "<div class=\"banner warn\" id=\"amendment\">" + T(c["amendment"]["text"]) + "</div>\n";
   const ordered_json& labels = c["labels"];
   for (const ordered_json& w : labels["warnings"]) {
     const std::string text = w.get<std::string>();
@@ -204,7 +212,13 @@ std::string DeviationsStatementsSignature(const ordered_json& c) {
       {{"authorised by (name)", T(a["signatory"]) == "-" ? "" : T(a["signatory"]), "signatory"},
        {"function", T(a["role"]) == "-" ? "" : T(a["role"]), "signatory-role"},
        {"date", T(a["signed_utc"]) == "-" ? "" : T(a["signed_utc"]), "signed"},
-       {"signature", "", "signature"}},
+       {"signature",
+        a["status"] == "approved"
+            ? "electronic signature, " + T(a["signature_algorithm"]) + ", key <code>" +
+                  T(a["public_key"]) + "</code>; the signature is " + T(a["signature_file"]) +
+                  " (check any copy with dtgcal verify)"
+            : std::string(),
+        "signature"}},
       "signature-block");
   h += "<p class=\"note\">Authorised signatories of the laboratory: " +
        (allowed.empty() ? std::string("<i>none: no lab file</i>") : allowed) + ".</p>\n</div>\n";

@@ -4,6 +4,7 @@
 
 #include "dtg/error.h"
 #include "dtg/input_file.h"
+#include "dtg/report/signature.h"
 #include "dtg/yaml_util.h"
 
 namespace dtg::report {
@@ -111,9 +112,12 @@ void ReadNumbering(const YAML::Node& root, const std::string& source, LabFile* l
 void ReadSignatories(const YAML::Node& root, const std::string& source, LabFile* lab) {
   std::set<std::string> names;
   for (const auto& e : ListOf(root, "signatories", source, "signatory {name, role}")) {
-    CheckKeys(e, {"name", "role"}, source, "a signatory");
+    CheckKeys(e, {"name", "role", "public_key"}, source, "a signatory");
     LabSignatory s{Required(e, "name", source, "signatory"),
-                   Required(e, "role", source, "signatory")};
+                   Required(e, "role", source, "signatory"),
+                   Optional(e, "public_key", source, "signatory")};
+    if (!s.public_key.empty())
+      ParsePublicKey(s.public_key, "lab.schema", YamlAt(source, e["public_key"]) + ": public_key");
     if (!names.insert(s.name).second)
       Schema(YamlAt(source, e["name"]), "signatory '" + Excerpt(s.name) + "' is listed twice");
     lab->signatories.push_back(s);

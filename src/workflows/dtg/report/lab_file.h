@@ -14,7 +14,7 @@
 //   site_survey: ...                         # optional: where the site's latitude, height, g come
 //   from procedure: {id: DTG-CP-01, title: ...} certificates: {prefix: EXL-2026-, digits: 4}
 //   signatories:
-//     - {name: A. N. Example, role: Head of laboratory}
+//     - {name: A. N. Example, role: Head of laboratory, public_key: ed25519:...}
 //   current_chain:
 //     - {instrument: ..., calibration: ..., due: 2027-03-31}
 //   customer: {name: ..., address: ...}     # optional: the default customer
@@ -23,8 +23,9 @@
 //     guard_band_U: 1.0                     # w = r U, r in (0, 3] (guarded only)
 //     non_binary: true                      # conditional pass / fail (guarded only)
 //
-// Signatories carry a name and a role; the approval step (issue 26, item 2) adds each one's public
-// key to the same entries.
+// Signatories carry a name, a role and, to approve certificates, the public key of their Ed25519
+// key pair (`dtgcal keygen` prints it; signature.h): approve signs only with a listed key, and
+// verify accepts only signatures by the lab file's keys.
 #pragma once
 
 #include <optional>
@@ -37,6 +38,7 @@ namespace dtg::report {
 
 struct LabSignatory {
   std::string name, role;
+  std::string public_key;  // "ed25519:<base64>"; empty: this signatory cannot approve yet
 };
 
 // One instrument of the chain that measures the torquer currents, with its own calibration.
@@ -75,9 +77,10 @@ constexpr int kMaxNumberDigits = 12;
 // UTF-8) and LoadConfigYaml do, `lab.format` (missing or another format), `lab.schema` (an
 // unknown key, a required key missing, a text that is empty or too long, a prefix with other
 // characters than letters, digits and . _ / -, digits outside 1..12, no signatory or no
-// instrument, a signatory named twice, a due date that is not a calendar date YYYY-MM-DD, a
-// country that is not two capital letters, a decision rule that is not simple-acceptance or
-// guarded-acceptance, a guard band outside kGuardBandRange_U or given with simple acceptance).
+// instrument, a signatory named twice or with a public key that is not Ed25519's, a due date that
+// is not a calendar date YYYY-MM-DD, a country that is not two capital letters, a decision rule
+// that is not simple-acceptance or guarded-acceptance, a guard band outside kGuardBandRange_U or
+// given with simple acceptance).
 LabFile ReadLabFile(const std::string& path);
 LabFile ParseLabFile(const std::string& text, const std::string& source);
 

@@ -66,14 +66,7 @@ void CheckReportTargets(const ReportRequest& rq) {
                   {"pdf", "true", "", "", {{"pdf", "false"}}});
 }
 
-ReportFiles WriteReport(const ReportRequest& rq, OutputSet* outputs) {
-  CheckReportTargets(rq);
-  ReportFiles files;
-  files.html = CertificatePath(rq.out_dir, "html");
-  files.json = CertificatePath(rq.out_dir, "json");
-  files.dcc = CertificatePath(rq.out_dir, "dcc.xml");
-  if (rq.pdf) files.pdf = CertificatePath(rq.out_dir, "pdf");
-  const Certificate c = BuildCertificate(rq.certificate);
+RenderedCertificate RenderCertificate(const Certificate& c, bool pdf) {
   LimitLines limits;  // the specification's, drawn in the history
   for (const auto* list : {&c.json["parameters"], &c.json["drift"]})
     for (const auto& line : *list)
@@ -85,27 +78,44 @@ ReportFiles WriteReport(const ReportRequest& rq, OutputSet* outputs) {
                           c.json["certificate_number"].get<std::string>() + " (" +
                               c.json["session"]["gyro"].get<std::string>() + ")",
                           c.json["history"], limits);
-  const std::string html = CertificateHtml(c.json, figures);
-  const std::string json = c.json.dump(2) + "\n";
-  const std::string dcc = CertificateDcc(c.json);
-  const std::string pdf = rq.pdf ? PrintPdf(html) : std::string();
+  RenderedCertificate out;
+  out.html = CertificateHtml(c.json, figures);
+  out.json = c.json.dump(2) + "\n";
+  out.dcc = CertificateDcc(c.json);
+  if (pdf) out.pdf = PrintPdf(out.html);
+  return out;
+}
+
+ReportFiles WriteReport(const ReportRequest& rq, OutputSet* outputs) {
+  CheckReportTargets(rq);
+  ReportFiles files;
+  files.html = CertificatePath(rq.out_dir, "html");
+  files.json = CertificatePath(rq.out_dir, "json");
+  files.dcc = CertificatePath(rq.out_dir, "dcc.xml");
+  if (rq.pdf) files.pdf = CertificatePath(rq.out_dir, "pdf");
+  const Certificate c = BuildCertificate(rq.certificate);
+  const RenderedCertificate r = RenderCertificate(c, rq.pdf);
 
   std::error_code ec;
   std::filesystem::create_directories(rq.out_dir, ec);
   if (ec) ThrowBadInput("report.out", "cannot create " + rq.out_dir + ": " + ec.message());
   OutputSet own_files;
   OutputSet& staged = outputs ? *outputs : own_files;
-  staged.Add(files.json, json);
-  staged.Add(files.html, html);
-  staged.Add(files.dcc, dcc);
-  if (rq.pdf) staged.Add(files.pdf, pdf);
+  staged.Add(files.json, r.json);
+  staged.Add(files.html, r.html);
+  staged.Add(files.dcc, r.dcc);
+  if (rq.pdf) staged.Add(files.pdf, r.pdf);
   if (!outputs) staged.Commit();
-  files.certificate_number = c.json["certificate_number"].get<std::string>();
-  files.valid_calibration = c.json["valid_calibration"].get<bool>();
-  if (!c.json["specification"].is_null())
-    files.decision = c.json["specification"]["decision"].get<std::string>();
-  files.pdf_bytes = pdf.size();
+  FillReportFiles(c, r, &files);
   return files;
+}
+
+void FillReportFiles(const Certificate& c, const RenderedCertificate& r, ReportFiles* files) {
+  files->certificate_number = c.json["certificate_number"].get<std::string>();
+  files->valid_calibration = c.json["valid_calibration"].get<bool>();
+  if (!c.json["specification"].is_null())
+    files->decision = c.json["specification"]["decision"].get<std::string>();
+  files->pdf_bytes = r.pdf.size();
 }
 
 }  // namespace dtg::report

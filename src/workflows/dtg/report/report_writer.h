@@ -49,4 +49,14 @@ void CheckReportTargets(const ReportRequest& request);
 // renamed together, so that a failure or a signal leaves none of them.
 ReportFiles WriteReport(const ReportRequest& request, OutputSet* outputs = nullptr);
 
+// The files of a built certificate, in memory: the HTML with its figures, the JSON twin, the DCC
+// and (with `pdf`) the PDF. Throws as the figures and PrintPdf do.
+struct RenderedCertificate {
+  std::string html, json, dcc, pdf;
+};
+RenderedCertificate RenderCertificate(const Certificate& c, bool pdf);
+
+// The number, validity, decision and PDF size of a rendered certificate into `files`.
+void FillReportFiles(const Certificate& c, const RenderedCertificate& r, ReportFiles* files);
+
 }  // namespace dtg::report
