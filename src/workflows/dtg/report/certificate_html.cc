@@ -54,10 +54,9 @@ std::string PageRule(const ordered_json& c) {
       lab.is_object() ? lab["name"].get<std::string>() : c["not_for_issue"].get<std::string>();
   const std::string simulated =
       c["labels"]["simulated"].is_string() ? "SIMULATED: not a calibration of a real gyro" : "";
-  const std::string status =
-      c["status"] == "draft" ? std::string("DRAFT: not approved")
-                             : "APPROVED: " + c["authorisation"]["signatory"].get<std::string>() +
-                                   ", " + c["dates"]["issued"].get<std::string>();
+  const std::string status = c["status"] == "draft"
+                                 ? std::string("DRAFT: not approved")
+                                 : "APPROVED " + c["dates"]["issued"].get<std::string>();
   // The draft mark in red; the approval in the results' green.
   const char* status_colour = c["status"] == "draft" ? "#b00" : "#0a6b2b";
   return fmt::format(
