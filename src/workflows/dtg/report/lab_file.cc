@@ -4,6 +4,7 @@
 
 #include "dtg/error.h"
 #include "dtg/input_file.h"
+#include "dtg/report/signature.h"
 #include "dtg/yaml_util.h"
 
 namespace dtg::report {
@@ -111,9 +112,12 @@ void ReadNumbering(const YAML::Node& root, const std::string& source, LabFile* l
 void ReadSignatories(const YAML::Node& root, const std::string& source, LabFile* lab) {
   std::set<std::string> names;
   for (const auto& e : ListOf(root, "signatories", source, "signatory {name, role}")) {
-    CheckKeys(e, {"name", "role"}, source, "a signatory");
+    CheckKeys(e, {"name", "role", "public_key"}, source, "a signatory");
     LabSignatory s{Required(e, "name", source, "signatory"),
-                   Required(e, "role", source, "signatory")};
+                   Required(e, "role", source, "signatory"),
+                   Optional(e, "public_key", source, "signatory")};
+    if (!s.public_key.empty())
+      ParsePublicKey(s.public_key, "lab.schema", YamlAt(source, e["public_key"]) + ": public_key");
     if (!names.insert(s.name).second)
       Schema(YamlAt(source, e["name"]), "signatory '" + Excerpt(s.name) + "' is listed twice");
     lab->signatories.push_back(s);
@@ -132,6 +136,46 @@ void ReadChain(const YAML::Node& root, const std::string& source, LabFile* lab) 
              "current_chain.due '" + Excerpt(i.due) + "' is not a date YYYY-MM-DD");
     lab->current_chain.push_back(i);
   }
+}
+
+// decision_rule: {rule, guard_band_U, non_binary} (decision_rule.h).
+DecisionRule ReadDecisionRule(const YAML::Node& root, const std::string& source) {
+  const YAML::Node d = MapOf(root, "decision_rule", source);
+  CheckKeys(d, {"rule", "guard_band_U", "non_binary"}, source, "decision_rule");
+  const std::string rule = Required(d, "rule", source, "decision_rule");
+  DecisionRule out;
+  if (rule == "simple-acceptance") {
+    out.kind = DecisionRuleKind::kSimpleAcceptance;
+    for (const char* key : {"guard_band_U", "non_binary"})
+      if (d[key])
+        Schema(YamlAt(source, d[key]),
+               std::string("decision_rule.") + key + " applies to guarded-acceptance only");
+    return out;
+  }
+  if (rule != "guarded-acceptance")
+    Schema(YamlAt(source, d["rule"]), "decision_rule.rule '" + Excerpt(rule) +
+                                          "' is not simple-acceptance or guarded-acceptance");
+  if (d["guard_band_U"]) {
+    double r = 0.0;
+    try {
+      r = d["guard_band_U"].as<double>();
+    } catch (const YAML::Exception&) {
+      Schema(YamlAt(source, d["guard_band_U"]), "decision_rule.guard_band_U is not a number");
+    }
+    if (!kGuardBandRange_U.Contains(r))
+      Schema(YamlAt(source, d["guard_band_U"]), "decision_rule.guard_band_U=" + ValueText(r) +
+                                                    " is outside " + kGuardBandRange_U.Text() +
+                                                    " (a multiple of U)");
+    out.guard_band_U = r;
+  }
+  if (d["non_binary"]) {
+    try {
+      out.non_binary = d["non_binary"].as<bool>();
+    } catch (const YAML::Exception&) {
+      Schema(YamlAt(source, d["non_binary"]), "decision_rule.non_binary is not true or false");
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -161,13 +205,21 @@ LabFile ParseLabFile(const std::string& text, const std::string& source) {
     if (!root.IsMap() || !root["format"] || !root["format"].IsScalar() ||
         root["format"].as<std::string>() != "dtg-lab/1")
       ThrowBadInput("lab.format", source + ": not a lab file (expected 'format: dtg-lab/1')");
-    CheckKeys(root,
-              {"format", "name", "address", "accreditation", "work_location", "site_survey",
-               "procedure", "certificates", "signatories", "current_chain", "customer"},
-              source, "the lab file");
+    CheckKeys(
+        root,
+        {"format", "name", "address", "accreditation", "country", "work_location", "site_survey",
+         "procedure", "certificates", "signatories", "current_chain", "customer", "decision_rule"},
+        source, "the lab file");
     lab.name = Required(root, "name", source, "the lab file");
     lab.address = Required(root, "address", source, "the lab file", true);
     lab.accreditation = Optional(root, "accreditation", source, "the lab file");
+    lab.country = Optional(root, "country", source, "the lab file");
+    if (!lab.country.empty() &&
+        (lab.country.size() != 2 || lab.country[0] < 'A' || lab.country[0] > 'Z' ||
+         lab.country[1] < 'A' || lab.country[1] > 'Z'))
+      Schema(YamlAt(source, root["country"]),
+             "country '" + Excerpt(lab.country) +
+                 "' is not an ISO 3166-1 alpha-2 code (two capital letters)");
     lab.work_location = Optional(root, "work_location", source, "the lab file", true);
     lab.site_survey = Optional(root, "site_survey", source, "the lab file", true);
     const YAML::Node procedure = MapOf(root, "procedure", source);
@@ -183,6 +235,7 @@ LabFile ParseLabFile(const std::string& text, const std::string& source) {
       lab.customer = LabCustomer{Required(c, "name", source, "customer"),
                                  Optional(c, "address", source, "customer", true)};
     }
+    if (root["decision_rule"]) lab.decision_rule = ReadDecisionRule(root, source);
   } catch (const YAML::Exception& e) {
     ThrowBadInput("lab.schema", Where(source, e.mark.line + 1, e.mark.column + 1) + ": " + e.msg);
   }
