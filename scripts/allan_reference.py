@@ -12,7 +12,19 @@ averages, the equivalent degrees of freedom of Greenhall & Riley (2003), chi-squ
 writes a raw-samples file of series of known noise (white rate, white phase, random-walk rate,
 flicker rate, a quantized mixture), runs `dtgcal allan --json` on it with each tau selection,
 and compares every point: tau, adev, n, edf, ci68, ci95 (relative 1e-9), noise_alpha (equal),
-and every term (relative 1e-9, resolved equal). Exit 0 when all agree, 1 otherwise.
+and every term (relative 1e-9, resolved equal).
+
+Then the units people compare (docs/allan.md, section 5): six visits of a gyro whose rates carry
+white noise (angle random walk N) and a rate random walk (K) of known size, as currents through
+the K of a result, analysed in deg/h (`--calibration`, `--kalibr`). Checked: the pooled curve of
+each axis and its terms against the same pooling written here (EDF-weighted variances, relative
+1e-9), Bartlett's p (1e-9); N and K against the textbook reading of the numpy curve (a slope -1/2
+line through tau <= 1 s read at tau = 1 s, a slope +1/2 line through the longest taus read at
+tau = 3 s; 3 % and 15 %) and against the truth; the datasheet units from the terms by hand
+(deg/sqrt(h) = deg/h*s^0.5 / 60, rad/s/sqrt(Hz) = deg/sqrt(h) * pi/180 / 60, deg/h/sqrt(h) =
+deg/h/s^0.5 * 60, rad/s^2/sqrt(Hz) = deg/h/s^0.5 * pi/180 / 3600; 1e-12); the imu.yaml of
+`allan --kalibr` and of `coefficients --format kalibr` (the same numbers: the larger axis).
+Exit 0 when all agree, 1 otherwise.
 """
 import argparse
 import json
@@ -333,6 +345,7 @@ def check(args):
                 if theirs["resolved"] != t["resolved"]:
                     failures.append("%s: %s resolved %s vs %s" % (label, name, theirs["resolved"],
                                                                   t["resolved"]))
+    check_datasheet(args, failures)
     print("worst relative difference, dtgcal vs numpy (scipy chi2):")
     for key in sorted(worst):
         print("  %-6s %.3g" % (key, worst[key]))
@@ -342,6 +355,172 @@ def check(args):
         print("MISMATCH:", f)
     print("OK" if not failures else "%d mismatch(es)" % len(failures))
     return 0 if not failures else 1
+
+
+# ---- the units people compare: pooled curves, datasheet units, Kalibr -------------------------
+
+def pooled(curves):
+    """The EDF-weighted mean of the series' Allan variances at each factor m; edf the sum."""
+    by_m = {}
+    for points in curves:
+        for p in points:
+            by_m.setdefault(p["m"], []).append(p)
+    out = []
+    for m in sorted(by_m):
+        ps = by_m[m]
+        e = sum(p["edf"] for p in ps)
+        dev = math.sqrt(sum(p["edf"] * p["adev"] ** 2 for p in ps) / e)
+        out.append({"m": m, "adev": dev, "edf": e, "n": sum(p["n"] for p in ps),
+                    "ci68": interval(dev, e, ONE_SIGMA), "ci95": interval(dev, e, 0.95),
+                    "series": len(ps)})
+    return out
+
+
+def bartlett_p(avar, nu):
+    """Bartlett's test of equal variances from variances and their degrees of freedom."""
+    avar, nu = np.asarray(avar, float), np.asarray(nu, float)
+    k, total = len(avar), nu.sum()
+    pooled_var = np.sum(nu * avar) / total
+    M = total * math.log(pooled_var) - np.sum(nu * np.log(avar))
+    C = 1 + (np.sum(1 / nu) - 1 / total) / (3 * (k - 1))
+    return float(chi2.sf(max(M / C, 0.0), k - 1))
+
+
+def line_at(points, lo, hi, slope, tau_read):
+    """The line of the given log-log slope fitted (least squares in log adev) through the
+    points with lo <= tau <= hi, read at tau_read."""
+    chosen = [p for p in points if lo <= p["tau_s"] <= hi]
+    logs = [math.log(p["adev"]) - slope * math.log(p["tau_s"] / tau_read) for p in chosen]
+    return math.exp(sum(logs) / len(logs)), len(chosen)
+
+
+def yaml_value(text, key):
+    for line in text.splitlines():
+        if line.startswith(key + ":"):
+            return float(line.split(":", 1)[1].split("#")[0])
+    raise KeyError(key)
+
+
+def check_datasheet(args, failures):
+    rng = np.random.default_rng(20260311)
+    rate_hz, n, visits = 10.0, 20000, 6
+    N_true = np.array([0.10, 0.12])    # deg/h*s^0.5: white rate of PSD N^2
+    K_true = np.array([0.010, 0.008])  # deg/h/s^0.5: E b(t)^2 = K^2 t
+    data = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data")
+    work = args.workdir
+    result = os.path.join(work, "result.json")
+    subprocess.run([args.dtgcal, "solve", os.path.join(data, "examples", "table2-ideal.csv"),
+                    "--lat", "55.75", "--json", result], check=True, stdout=subprocess.DEVNULL)
+    p = json.load(open(result))["gyros"][0]["parameters"]
+    K = np.array([[p["Kx"]["value"], p["Kxy"]["value"]], [p["Kyx"]["value"], p["Ky"]["value"]]])
+    Kinv = np.linalg.inv(K)
+    rates = {}
+    csv = os.path.join(work, "datasheet_samples.csv")
+    with open(csv, "w") as f:
+        f.write("start,position,t_s,Jx_mA,Jy_mA\n")
+        for v in range(visits):
+            w = (rng.standard_normal((n, 2)) * N_true * math.sqrt(rate_hz) +
+                 np.cumsum(rng.standard_normal((n, 2)) * K_true / math.sqrt(rate_hz), axis=0))
+            w += np.array([30.0, -12.0]) * (v + 1)  # each visit its own offset
+            J = w @ Kinv.T
+            label = "P%d" % (v + 1)
+            rates[label] = J @ K.T  # what dtgcal's K J gives, to round-off
+            for i in range(n):
+                f.write("s1,%s,%r,%r,%r\n" % (label, i / rate_hz, float(J[i, 0]), float(J[i, 1])))
+    out, imu, imu2 = (os.path.join(work, x) for x in ("datasheet.json", "imu.yaml", "imu2.yaml"))
+    run = subprocess.run([args.dtgcal, "allan", csv, "--calibration", result, "--json", out,
+                          "--kalibr", imu], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                         text=True)
+    if run.returncode != 0:
+        failures.append("dtgcal allan --kalibr failed: " + run.stderr)
+        return
+    run = subprocess.run([args.dtgcal, "coefficients", result, "--format", "kalibr", "--allan",
+                          out, "--out", imu2], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                         text=True)
+    if run.returncode != 0:
+        failures.append("dtgcal coefficients --format kalibr failed: " + run.stderr)
+        return
+    doc = json.load(open(out))
+    worst = {}
+
+    def close(what, got, expected, tol):
+        r = rel(got, expected)
+        worst[what] = max(worst.get(what, 0.0), r)
+        if r > tol:
+            failures.append("%s: %r vs %r (relative %.3g > %g)" % (what, got, expected, r, tol))
+
+    rad = math.pi / 180 / 3600  # deg/h -> rad/s
+    larger = {"arw": 0.0, "rrw": 0.0}
+    for axis, a in (("x", 0), ("y", 1)):
+        curves = [analyse(rates[label][:, a], rate_hz, "octave")[0]
+                  for label in sorted(rates)]
+        ref = pooled(curves)
+        pool = [q for q in doc["pooled"] if q["axis"] == axis]
+        if len(pool) != 1 or pool[0]["unit"] != "deg/h" or len(pool[0]["series"]) != visits:
+            failures.append("axis %s: not one pool of %d series in deg/h" % (axis, visits))
+            continue
+        pool = pool[0]
+        for mine, theirs in zip(ref, pool["points"]):
+            close("pooled adev", theirs["adev"], mine["adev"], 1e-9)
+            close("pooled edf", theirs["edf"], mine["edf"], 1e-9)
+            close("pooled ci68", theirs["ci68"][1], mine["ci68"][1], 1e-9)
+        for q in ref:
+            q["tau_s"] = q["m"] / rate_hz
+        t = terms(ref)
+        for name in ("angle_random_walk", "bias_instability", "rate_random_walk"):
+            close("pooled terms", pool["terms"][name]["value"], t[name]["value"], 1e-9)
+            if pool["terms"][name]["resolved"] != t[name]["resolved"]:
+                failures.append("axis %s %s: resolved differs" % (axis, name))
+        arw, rrw = pool["terms"]["angle_random_walk"], pool["terms"]["rate_random_walk"]
+        if not (arw["resolved"] and rrw["resolved"]):
+            failures.append("axis %s: the pool does not resolve N and K" % axis)
+        # Bartlett's p where the angle random walk is read.
+        at = [p for c in curves for p in c if abs(p["tau_s"] - pool["homogeneity"]["tau_s"]) < 1e-12]
+        close("bartlett p", pool["homogeneity"]["bartlett_p"],
+              bartlett_p([p["adev"] ** 2 for p in at], [p["edf"] for p in at]), 1e-9)
+        # The textbook reading of the numpy curve.
+        N_line, used = line_at(ref, 0.0, 1.0, -0.5, 1.0)
+        K_line, used_k = line_at(ref, 100.0, 1e9, 0.5, 3.0)
+        if used < 3 or used_k < 2:
+            failures.append("axis %s: too few points for the line fits" % axis)
+        close("N vs the slope -1/2 line at 1 s", arw["value"], N_line, 0.03)
+        close("K vs the slope +1/2 line at 3 s", rrw["value"], K_line, 0.15)
+        close("N vs the truth", arw["value"], N_true[a], 0.05)
+        close("K vs the truth", rrw["value"], K_true[a], 0.3)
+        # The datasheet units, by hand.
+        d = pool["datasheet"]
+        N, B, Kr = arw["value"], pool["terms"]["bias_instability"]["value"], rrw["value"]
+        close("datasheet", d["angle_random_walk_deg_rth"]["value"], N / 60, 1e-12)
+        close("datasheet", d["angle_random_walk_rad_s_rthz"]["value"], N * rad, 1e-12)
+        close("datasheet", d["angle_random_walk_rad_s_rthz"]["value"],
+              d["angle_random_walk_deg_rth"]["value"] * math.pi / 180 / 60, 1e-12)
+        close("datasheet", d["bias_instability_deg_h"]["value"], B, 1e-12)
+        close("datasheet", d["rate_random_walk_deg_h_rth"]["value"], Kr * 60, 1e-12)
+        close("datasheet", d["rate_random_walk_rad_s2_rthz"]["value"], Kr * rad, 1e-12)
+        close("datasheet", d["angle_random_walk_deg_rth"]["ci68"][1], arw["ci68"][1] / 60, 1e-12)
+        larger["arw"] = max(larger["arw"], N_line * rad)
+        larger["rrw"] = max(larger["rrw"], K_line * rad)
+        for s in doc["series"]:
+            if s["axis"] == axis and s["datasheet"] is not None:
+                close("datasheet", s["datasheet"]["angle_random_walk_deg_rth"]["value"],
+                      s["terms"]["angle_random_walk"]["value"] / 60, 1e-12)
+    text, text2 = open(imu).read(), open(imu2).read()
+    pool_rad = max(q["datasheet"]["angle_random_walk_rad_s_rthz"]["value"] for q in doc["pooled"])
+    walk_rad = max(q["datasheet"]["rate_random_walk_rad_s2_rthz"]["value"] for q in doc["pooled"])
+    close("kalibr", yaml_value(text, "gyroscope_noise_density"), pool_rad, 1e-12)
+    close("kalibr", yaml_value(text, "gyroscope_random_walk"), walk_rad, 1e-12)
+    close("kalibr", yaml_value(text, "update_rate"), rate_hz, 1e-9)
+    close("kalibr vs the line fits", yaml_value(text, "gyroscope_noise_density"), larger["arw"],
+          0.03)
+    close("kalibr vs the line fits", yaml_value(text, "gyroscope_random_walk"), larger["rrw"],
+          0.15)
+    for key in ("gyroscope_noise_density", "gyroscope_random_walk", "update_rate"):
+        if yaml_value(text, key) != yaml_value(text2, key):
+            failures.append("%s: allan --kalibr %r, coefficients --format kalibr %r" % (
+                key, yaml_value(text, key), yaml_value(text2, key)))
+    print("units people compare, worst relative difference:")
+    for key in sorted(worst):
+        print("  %-34s %.3g" % (key, worst[key]))
 
 
 def main():

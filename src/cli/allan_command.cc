@@ -1,9 +1,10 @@
 // dtgcal allan SAMPLES.csv | A.db --session S [--position L]... [--taus all|octave|decade]
-//   [--calibration RESULT.json | --unit mA|deg/h] [--json OUT] [--plot PREFIX]
+//   [--calibration RESULT.json | --unit mA|deg/h] [--json OUT] [--kalibr IMU.yaml] [--plot PREFIX]
 // Overlapping Allan deviation of every (start, position, axis) series with chi-square intervals
-// from the Greenhall-Riley EDF, the IEEE 952 noise terms and the dwell where the curves bottom
-// out. The workflow is dtg_app's entry (dtg/app/allan.h) over dtg_allan's request, shared with the
-// Python module; this file fills the request, shows progress and prints the table.
+// from the Greenhall-Riley EDF, the IEEE 952 noise terms (in deg/h also in datasheet units), the
+// pooled curve of each axis and the dwell where the curves bottom out. The workflow is dtg_app's
+// entry (dtg/app/allan.h) over dtg_allan's request, shared with the Python module; this file fills
+// the request, shows progress and prints the table.
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -53,6 +54,7 @@ int RunAllanCommand(allan::AllanRequest r) {
   }
   TextOut() << allan::FormatAllanTable(out.run.series);
   if (!r.json.empty()) std::cerr << "dtgcal: wrote " << r.json << "\n";
+  if (!r.kalibr.empty()) std::cerr << "dtgcal: wrote " << r.kalibr << "\n";
   if (!r.plot.empty())
     std::cerr << "dtgcal: wrote " << r.PlotSvg() << " and " << r.PlotPng() << "\n";
   return 0;
@@ -70,8 +72,10 @@ void RegisterAllan(CLI::App& app, Action* action) {
       "Noise analysis of raw samples: overlapping Allan deviation of every (start, position, "
       "axis) series at tau = m/rate (s), with 68.3 % and 95 % chi-square intervals from the "
       "Greenhall-Riley equivalent degrees of freedom of the noise identified at each tau, the "
-      "IEEE 952 noise terms and the dwell where the curves bottom out (docs/allan.md). Units: "
-      "mA, or deg/h through K.");
+      "IEEE 952 noise terms, the pooled curve of each axis (the series that are one process) and "
+      "the dwell where the curves bottom out (docs/allan.md). Units: mA, or deg/h through K; in "
+      "deg/h the terms also in datasheet units (ARW deg/sqrt(h) and rad/s/sqrt(Hz), bias "
+      "instability deg/h, RRW deg/h/sqrt(h) and rad/s^2/sqrt(Hz)).");
   sub->add_option("samples", r->samples,
                   "raw-samples CSV (start,position,t_s,Jx_mA,Jy_mA: simulate --samples-out, "
                   "export --samples), or a session archive with --session")
@@ -93,6 +97,10 @@ void RegisterAllan(CLI::App& app, Action* action) {
       ->check(CLI::IsMember({"mA", "deg/h"}))
       ->default_val("mA");
   sub->add_option("--json", r->json, "write the analysis as dtg-allan/1 JSON here");
+  sub->add_option("--kalibr", r->kalibr,
+                  "write Kalibr's imu.yaml gyroscope keys here (gyroscope_noise_density "
+                  "rad/s/sqrt(Hz), gyroscope_random_walk rad/s^2/sqrt(Hz), update_rate Hz) from "
+                  "the pooled curve of each axis, the larger axis; needs the series in deg/h");
   sub->add_option("--plot", r->plot,
                   "write the log-log figure (68.3 % bars, fitted IEEE 952 slopes) to PREFIX.svg "
                   "and PREFIX.png (gnuplot)");

@@ -50,4 +50,13 @@ std::string FormatDouble(double value) {
   return fmt::format("{}", value);
 }
 
+std::string YamlFloat(double v) {
+  std::string s = FormatDouble(v);
+  const std::size_t e = s.find_first_of("eE");
+  std::string mantissa = s.substr(0, e), exponent = e == std::string::npos ? "" : s.substr(e + 1);
+  if (mantissa.find('.') == std::string::npos) mantissa += ".0";
+  if (!exponent.empty() && exponent[0] != '-' && exponent[0] != '+') exponent = "+" + exponent;
+  return exponent.empty() ? mantissa : mantissa + "e" + exponent;
+}
+
 }  // namespace dtg

@@ -14,5 +14,8 @@ std::optional<long> ParseLong(const std::string& text);
 
 // Shortest text that reads back to exactly `value` (round trip), e.g. "74.932", "1e-05".
 std::string FormatDouble(double value);
+// A float that YAML 1.1 (PyYAML, Kalibr) and 1.2 both read as a float: a decimal point in the
+// mantissa and a signed exponent ("1.0e-05", "75.0"), still round-tripping exactly.
+std::string YamlFloat(double v);
 
 }  // namespace dtg

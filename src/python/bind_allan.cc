@@ -1,11 +1,14 @@
 // dtgcal.allan: `dtgcal allan` through the same workflow (dtg/app/allan.h over dtg_allan's
 // request, whose fields are the keywords): samples as a numpy array at rate_hz, a raw-samples
-// CSV, or a session of an archive; returns the dtg-allan/1 document as a dict (and writes it to
-// `json`, the figure to `plot`).
+// CSV, or a session of an archive; returns the dtg-allan/1 document as a dict, each curve's points
+// as numpy columns (and writes it to `json`, Kalibr's imu.yaml to `kalibr`, the figure to
+// `plot`). dtgcal.oadev: one series in AllanTools' (taus, adev, adev_error, n) shape.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -61,6 +64,7 @@ Keywords AllanKeywords(allan::AllanRequest* r) {
               })
       .Text("unit", &r->unit)
       .Path("json", &r->json)
+      .Path("kalibr", &r->kalibr)
       .Path("plot", &r->plot);
   return k;
 }
@@ -83,6 +87,39 @@ py::object Allan(const py::object& samples, const py::object& rate_hz, const py:
   return ToPython(doc);
 }
 
+// AllanTools' oadev(data, rate, data_type="freq", taus=...) -> (taus, adev, adev_error, n) of one
+// rate series, through the same workflow: adev_error as AllanTools writes it, adev / sqrt(n).
+py::tuple Oadev(const py::object& samples, const py::object& rate_hz, const py::kwargs& kwargs) {
+  allan::AllanRequest r;
+  Keywords().Text("taus", &r.taus).Apply(kwargs);
+  py::dict positional;
+  positional["rate_hz"] = rate_hz;
+  Keywords().OptionalNumber("rate_hz", &r.rate_hz).Apply(py::kwargs(positional));
+  const Array a = samples.cast<Array>();
+  if (a.ndim() != 1)
+    ThrowBadField("request.samples",
+                  RequestField("samples") + " must be one series, an array of shape (N,), not of " +
+                      std::to_string(a.ndim()) + " dimensions (allan() analyses (N, 2))",
+                  {"samples", "", "(N,)", "", {}});
+  r.series = ArraySeries(a);
+  std::vector<allan::AllanPoint> points;
+  {
+    py::gil_scoped_release release;
+    points = app::Allan(r).run.series.front().points;
+  }
+  const auto n = static_cast<py::ssize_t>(points.size());
+  py::array_t<double> taus(n), adev(n), error(n);
+  py::array_t<std::int64_t> terms(n);
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const allan::AllanPoint& p = points[static_cast<std::size_t>(i)];
+    taus.mutable_at(i) = p.tau_s;
+    adev.mutable_at(i) = p.adev;
+    error.mutable_at(i) = p.adev / std::sqrt(static_cast<double>(p.terms));
+    terms.mutable_at(i) = p.terms;
+  }
+  return py::make_tuple(taus, adev, error, terms);
+}
+
 }  // namespace
 
 void BindAllan(py::module_& m) {
@@ -93,11 +130,20 @@ void BindAllan(py::module_& m) {
       "(Jx, Jy), sampled at rate_hz; or a raw-samples CSV path; or an archive path with "
       "session=NAME. taus: octave, decade or all. calibration: a dtg-calibration/1 result "
       "(path or dict) whose K gives deg/h; unit='deg/h' on a session takes its stored result. "
-      "Returns the dtg-allan/1 document as a dict (written to json when given; the figure to "
-      "plot.svg and plot.png when plot is given). Keywords, as `dtgcal allan --help` with - "
+      "Returns the dtg-allan/1 document as a dict, each curve's points as numpy columns (tau_s, "
+      "adev, ci68 (N, 2), ...; as_document() gives the JSON's records), the terms also in "
+      "datasheet units for deg/h, and the pooled curve of each axis (written to json when given; "
+      "Kalibr's imu.yaml to kalibr; the figure to plot.svg and plot.png when plot is given). "
+      "Keywords, as `dtgcal allan --help` with - "
       "written _: " +
       AllanKeywords(&r).Names() + ".";
   m.def("allan", &Allan, py::arg("samples"), py::arg("rate_hz") = py::none(), doc.c_str());
+  m.def("oadev", &Oadev, py::arg("samples"), py::arg("rate_hz") = py::none(),
+        "The overlapping Allan deviation of one rate series in AllanTools' shape: (taus, adev, "
+        "adev_error, n) numpy arrays, as allantools.oadev(samples, rate=rate_hz, "
+        "data_type='freq') returns them (adev_error = adev / sqrt(n), AllanTools' estimate; the "
+        "Greenhall-Riley intervals are allan()'s ci68 and ci95). samples: shape (N,). Keyword: "
+        "taus (octave, decade or all).");
 }
 
 }  // namespace dtg::python

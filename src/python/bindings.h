@@ -19,5 +19,6 @@ void BindArchive(pybind11::module_& m);
 void BindPassport(pybind11::module_& m);
 void BindAllan(pybind11::module_& m);
 void BindCompensation(pybind11::module_& m);  // apply, coefficients
+void BindDocuments(pybind11::module_& m);     // as_document
 
 }  // namespace dtg::python

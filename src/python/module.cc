@@ -18,4 +18,5 @@ PYBIND11_MODULE(_dtgcal, m) {
   dtg::python::BindPassport(m);
   dtg::python::BindAllan(m);
   dtg::python::BindCompensation(m);
+  dtg::python::BindDocuments(m);
 }

@@ -3,7 +3,7 @@
 dtg_add_test(allan_test
   SOURCES allan_variance_test.cc equivalent_dof_test.cc noise_identification_test.cc
           noise_terms_test.cc coverage_test.cc samples_test.cc request_test.cc
-          confidence_interval_test.cc
+          confidence_interval_test.cc pooled_series_test.cc
   LIBS dtg_allan)
 
 # The independent numpy implementation (scripts/allan_reference.py) against dtgcal's JSON, every

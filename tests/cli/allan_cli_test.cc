@@ -168,6 +168,30 @@ TEST(AllanCli, ArchiveSessionExportedSamplesAndDegreesPerHour) {
   EXPECT_EQ(s["unit"], "deg/h");
   EXPECT_NEAR(s["points"][0]["adev"].get<double>() / AdevOfOneSample(w), 1.0, 1e-9);
   EXPECT_EQ(s["terms"]["angle_random_walk"]["unit"], "deg/h*s^0.5");
+  // In deg/h the terms in datasheet units too: N / 60 deg/sqrt(h); the table says them.
+  EXPECT_NEAR(s["datasheet"]["angle_random_walk_deg_rth"]["value"].get<double>(),
+              s["terms"]["angle_random_walk"]["value"].get<double>() / 60.0, 1e-15);
+  EXPECT_NE(deg.out.find("in datasheet units: ARW "), std::string::npos) << deg.out;
+  EXPECT_NE(deg.out.find("pooled: axis x, 8 series"), std::string::npos) << deg.out;
+  EXPECT_TRUE(Json(dir.File("csv.json"))["series"][0]["datasheet"].is_null());  // mA: no rate
+  // The pool of axis x at m = 1: the series' variances weighted by their EDF, by hand.
+  double edf = 0, edf_avar = 0;
+  for (const nlohmann::json& x : deg_doc["series"])
+    if (x["axis"] == "x") {
+      const nlohmann::json& q = x["points"][0];
+      edf += q["edf"].get<double>();
+      edf_avar += q["edf"].get<double>() * std::pow(q["adev"].get<double>(), 2);
+    }
+  const nlohmann::json& pool = deg_doc["pooled"][0];
+  EXPECT_EQ(pool["axis"], "x");
+  EXPECT_NEAR(pool["points"][0]["adev"].get<double>(), std::sqrt(edf_avar / edf), 1e-12);
+  EXPECT_NEAR(pool["points"][0]["edf"].get<double>(), edf, 1e-9);
+  // Kalibr's noise is of rates: refused on currents, naming what would give rates.
+  const auto kalibr = RunDtgcal({"allan", dir.File("raw.csv"), "--kalibr", dir.File("imu.yaml")});
+  EXPECT_EQ(kalibr.exit_code, 2);
+  EXPECT_NE(kalibr.err.find("[request.kalibr]"), std::string::npos) << kalibr.err;
+  EXPECT_NE(kalibr.err.find("--calibration"), std::string::npos) << kalibr.err;
+  EXPECT_FALSE(FileExists(dir.File("imu.yaml")));
 }
 
 TEST(AllanCli, BadSamplesNameFileAndLineAndWriteNothing) {

@@ -545,33 +545,23 @@ TEST(CoefficientsCli, KalibrNoiseFromTheAllanAnalysisInKalibrUnits) {
   const auto run = RunDtgcal({"coefficients", r, "--format", "kalibr", "--allan",
                               dir.File("allan.json"), "--out", dir.File("imu.yaml")});
   ASSERT_EQ(run.exit_code, 0) << run.err;
-  // Expected, from the analysis' deg/h series: per axis the RMS of the resolved angle random
-  // walks, the larger axis, deg/h*s^0.5 -> rad/s/sqrt(Hz).
+  // Expected, from the analysis' pooled curve of each axis (its pooling is checked against numpy
+  // by scripts/allan_reference.py): the larger axis' term, deg/h*s^0.5 -> rad/s/sqrt(Hz) by hand.
   const nlohmann::json allan = nlohmann::json::parse(ReadFile(dir.File("allan.json")));
-  // Per axis the RMS of the resolved values of a term, or of its bounds where none is resolved;
-  // the larger axis.
-  auto larger_axis_rms = [&](const std::string& term) {
-    double sum[2][2] = {{0, 0}, {0, 0}};  // [resolved][axis]
-    int n[2][2] = {{0, 0}, {0, 0}};
-    for (const nlohmann::json& s : allan["series"]) {
-      EXPECT_EQ(s["unit"], "deg/h");
-      const int axis = s["axis"] == "y" ? 1 : 0;
-      const nlohmann::json& t = s["terms"][term];
-      const int resolved = t["resolved"].get<bool>() ? 1 : 0;
-      sum[resolved][axis] += t["value"].get<double>() * t["value"].get<double>();
-      ++n[resolved][axis];
+  ASSERT_EQ(allan["pooled"].size(), 2u);
+  auto larger_axis = [&](const std::string& term) {
+    double larger = 0.0;
+    for (const nlohmann::json& p : allan["pooled"]) {
+      EXPECT_EQ(p["unit"], "deg/h");
+      EXPECT_EQ(p["series"].size(), 8u);  // every visit of the axis
+      larger = std::max(larger, p["terms"][term]["value"].get<double>());
     }
-    double rms[2];
-    for (int a = 0; a < 2; ++a) {
-      const int k = n[1][a] > 0 ? 1 : 0;
-      rms[a] = std::sqrt(sum[k][a] / n[k][a]);
-    }
-    return std::max(rms[0], rms[1]);
+    return larger;
   };
   const double f = kPi / 180 / 3600;
-  const double density = larger_axis_rms("angle_random_walk") * f;
+  const double density = larger_axis("angle_random_walk") * f;
   // solve on a file states no drift walk: the rate random walk comes from the analysis.
-  const double walk = larger_axis_rms("rate_random_walk") * f;
+  const double walk = larger_axis("rate_random_walk") * f;
   const std::string yaml = ReadFile(dir.File("imu.yaml"));
   auto value = [&](const std::string& key) {
     const std::size_t at = yaml.find("\n" + key + ": ");
@@ -581,6 +571,17 @@ TEST(CoefficientsCli, KalibrNoiseFromTheAllanAnalysisInKalibrUnits) {
   EXPECT_NEAR(value("gyroscope_noise_density") / density, 1.0, 1e-12) << yaml;
   EXPECT_NEAR(value("gyroscope_random_walk") / walk, 1.0, 1e-12) << yaml;
   EXPECT_NEAR(value("update_rate"), 100.0, 1e-6);
+  // dtgcal allan --kalibr of the same samples writes the same keys.
+  ASSERT_EQ(RunDtgcal({"allan", dir.File("s.csv"), "--calibration", r, "--kalibr",
+                       dir.File("imu-allan.yaml")})
+                .exit_code,
+            0);
+  const std::string own = ReadFile(dir.File("imu-allan.yaml"));
+  for (const char* key : {"gyroscope_noise_density", "gyroscope_random_walk", "update_rate"}) {
+    const std::size_t at = own.find("\n" + std::string(key) + ": ");
+    ASSERT_NE(at, std::string::npos) << own;
+    EXPECT_EQ(std::stod(own.substr(at + std::string(key).size() + 3)), value(key)) << key;
+  }
   // An analysis in mA, turned into rate noise through K (the axes' currents independent), reads
   // the same white noise as the one of the rates.
   ASSERT_EQ(RunDtgcal({"allan", dir.File("s.csv"), "--json", dir.File("allan-mA.json")}).exit_code,

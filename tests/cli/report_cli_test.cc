@@ -60,6 +60,20 @@ TEST(ReportCli, CertificateShowsEveryParameterWithItsUAndInlineFigures) {
   EXPECT_EQ(j["history"]["this_result"], j["result"]["id"]);
   EXPECT_EQ(j["history"]["results"].size(), 1u);
   EXPECT_FALSE(j["allan"].empty());
+  // The noise table: per axis the pool of the session's series, in datasheet units (by hand:
+  // deg/sqrt(h) = deg/h*s^0.5 / 60, deg/h/sqrt(h) = deg/h/s^0.5 * 60).
+  ASSERT_EQ(j["allan_noise"].size(), 2u);
+  for (const auto& pool : j["allan_noise"]) {
+    EXPECT_EQ(pool["unit"], "deg/h");
+    EXPECT_EQ(pool["series"].size() * 2, j["allan"].size());
+    const auto& d = pool["datasheet"];
+    EXPECT_NEAR(d["angle_random_walk_deg_rth"]["value"].get<double>(),
+                pool["terms"]["angle_random_walk"]["value"].get<double>() / 60.0, 1e-15);
+    EXPECT_NEAR(d["rate_random_walk_deg_h_rth"]["value"].get<double>(),
+                pool["terms"]["rate_random_walk"]["value"].get<double>() * 60.0, 1e-12);
+  }
+  EXPECT_NE(html.find("id=\"noise\"", html.find("id=\"allan\"")), std::string::npos);
+  EXPECT_NE(html.find("angle random walk, deg/&radic;h"), std::string::npos);
   EXPECT_EQ(j["residuals"].size(), j["measurements"]["rows"].get<std::size_t>());
   // Self-contained: the figures are inline <svg>, nothing is fetched.
   EXPECT_NE(html.find("<svg", html.find("id=\"residuals\"")), std::string::npos);

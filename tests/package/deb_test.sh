@@ -35,6 +35,6 @@ truth = json.load(open(data + "/examples/table2-truth.json"))["gyro"]
 for name, value in truth.items():
     got = r["gyros"][0]["parameters"][name]["value"]
     assert abs(got - value) <= 1e-6 * max(1.0, abs(value)), (name, got, value)
-assert r == json.load(open(cli)), "Python and CLI results differ"
+assert dtgcal.as_document(r) == json.load(open(cli)), "Python and CLI results differ"
 print("python from the package:", dtgcal.__file__, "Kx", r["gyros"][0]["parameters"]["Kx"]["value"])
 PY

@@ -77,7 +77,11 @@ def assert_documents_close(got, expected, rel=1e-9, abs_=1e-12, path=""):
     """got == expected, numbers within rel (or abs_ near 0). The fits' last digits depend on the
     process's history (a dtgcal process always starts fresh; a Python session does not: measured
     at 1e-16 relative after an earlier simulate in the same process), so the round trips
-    compare documents to 1e-9, far below any stated sigma and far above round-off."""
+    compare documents to 1e-9, far below any stated sigma and far above round-off. A result
+    as Python holds it (numpy matrices and columns, math.inf) is compared as its document
+    (dtgcal.as_document), the JSON the CLI writes."""
+    if path == "":
+        got, expected = dtgcal.as_document(got), dtgcal.as_document(expected)
     if isinstance(expected, dict):
         assert isinstance(got, dict) and list(got) == list(expected), path
         for k in expected:

@@ -138,6 +138,12 @@ def test_errors_name_keywords(session):
 def test_coefficients_formats_are_one_document(session, tmp_path):
     doc = dtgcal.coefficients(session / "r.json")
     run_cli("coefficients", session / "r.json", "--format", "json", "--out", tmp_path / "c.json")
+    # K, K^-1, Wn, the turn-on scatter and the covariance are numpy matrices.
+    assert isinstance(doc["deg_h"]["K_deg_h_per_mA"], np.ndarray)
+    assert doc["deg_h"]["K_deg_h_per_mA"].shape == (2, 2)
+    n = len(doc["deg_h"]["covariance"]["labels"])
+    assert doc["deg_h"]["covariance"]["matrix"].shape == (n, n)
+    doc = dtgcal.as_document(doc)
     assert doc == json.load(open(tmp_path / "c.json"))
     yaml = pytest.importorskip("yaml")
     text = dtgcal.coefficients(session / "r.json", "yaml")

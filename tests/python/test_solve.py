@@ -114,4 +114,5 @@ def test_site_file_and_dict_equal_lat(tmp_path):
     a = dtgcal.solve(IDEAL, lat_deg=LAT)
     b = dtgcal.solve(IDEAL, site=site)
     c = dtgcal.solve(IDEAL, site={"latitude_deg": 55.75, "height_m": 0})
+    a, b, c = (dtgcal.as_document(x) for x in (a, b, c))
     assert a["gyros"] == b["gyros"] == c["gyros"]

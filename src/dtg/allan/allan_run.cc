@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "dtg/allan/allan_json.h"
+#include "dtg/allan/kalibr_imu.h"
 #include "dtg/allan/rate_series.h"
 #include "dtg/calibration_scale.h"
 #include "dtg/error.h"
@@ -76,6 +77,13 @@ void AllanRequest::Validate() const {
                         "from its t_s",
                     {"rate_hz", ValueText(*rate_hz), "", "Hz", {}});
   }
+  // Kalibr's noise is of rates: the series in deg/h.
+  if (!kalibr.empty() && unit != "deg/h" && calibration.empty() && !calibration_json)
+    ThrowBadField("request.kalibr",
+                  RequestField("kalibr") + " writes rate noise: it needs the series in deg/h (" +
+                      RequestField("calibration") + ", or " + RequestField("unit", "deg/h") +
+                      " on a session)",
+                  {"kalibr", kalibr, "", "", {{"calibration", ""}, {"unit", "deg/h"}}});
   // deg/h needs a K: the calibration given, else (a session only) its stored result.
   if (unit == "deg/h" && session.empty() && calibration.empty() && !calibration_json)
     ThrowBadField("allan.no-calibration",
@@ -93,6 +101,12 @@ TauSelection TauSelectionFromName(const std::string& taus) {
 
 nlohmann::ordered_json AllanRun::Json() const {
   return AllanJson(series, {source, taus, calibration_source});
+}
+
+std::vector<PooledSeries> AllanRun::Pooled() const { return PoolSeries(series); }
+
+std::string AllanRun::KalibrYaml() const {
+  return KalibrImuYaml(KalibrKeysOfAnalysis(Pooled(), source));
 }
 
 AllanInput ReadSamplesInput(const std::string& path, const std::vector<std::string>& positions,

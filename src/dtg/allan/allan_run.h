@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "dtg/allan/allan_series.h"
+#include "dtg/allan/pooled_series.h"
 #include "dtg/request_checks.h"
 #include "dtg/samples_csv.h"
 
@@ -31,7 +32,7 @@ struct SampleSeries {
 };
 
 // Request fields (dtg/error.h): samples, session, rate_hz, positions, taus, calibration, unit,
-// json, plot.
+// json, kalibr, plot.
 struct AllanRequest {
   // The samples: a raw-samples CSV (start,position,t_s,Jx_mA,Jy_mA), or with `session` the
   // session archive holding them; or `series` in memory at `rate_hz` (named `samples` too).
@@ -48,8 +49,11 @@ struct AllanRequest {
   std::string calibration_name = "calibration";
   std::string unit = "mA";  // mA, or deg/h (K from the calibration, else the stored result)
   std::string json;         // write the dtg-allan/1 document here (empty: not written)
-  std::string plot;         // write the figure to PLOT.svg and PLOT.png (empty: not drawn)
-  std::string plot_title;   // the figure's title before the source (empty: the source alone)
+  // Write Kalibr's imu.yaml gyroscope keys (kalibr_imu.h) from the pooled curves here (empty: not
+  // written); needs the series in deg/h (a calibration, or unit deg/h on a session).
+  std::string kalibr;
+  std::string plot;        // write the figure to PLOT.svg and PLOT.png (empty: not drawn)
+  std::string plot_title;  // the figure's title before the source (empty: the source alone)
 
   // Every field and their combinations; throws dtg::Error (bad input, request.<field>;
   // `samples.number` for a sample of `series` that is not finite; `allan.no-calibration` for
@@ -82,6 +86,10 @@ struct AllanRun {
   std::vector<AllanSeries> series;
   std::string source, taus, calibration_source;  // calibration_source "" for mA
   nlohmann::ordered_json Json() const;           // dtg-allan/1
+  // The pools of the series that are one process (pooled_series.h).
+  std::vector<PooledSeries> Pooled() const;
+  // Kalibr's imu.yaml of the pools (kalibr_imu.h); throws as KalibrKeysOfAnalysis.
+  std::string KalibrYaml() const;
 };
 
 // The tau selection of a name; throws dtg::Error (bad input, `request.taus`) for another.

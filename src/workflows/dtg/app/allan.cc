@@ -27,8 +27,9 @@ AllanOutcome Allan(const allan::AllanRequest& r, const AllanHooks& hooks) {
   r.Validate();
   RefuseStandardOutput("plot", r.plot,
                        "a plot (its name is the prefix of two files, .svg and .png)");
-  CheckOutputPaths({{"samples", r.samples}, {"calibration", r.calibration}},
-                   {{"json", r.json}, {"plot", r.PlotSvg()}, {"plot", r.PlotPng()}});
+  CheckOutputPaths(
+      {{"samples", r.samples}, {"calibration", r.calibration}},
+      {{"json", r.json}, {"kalibr", r.kalibr}, {"plot", r.PlotSvg()}, {"plot", r.PlotPng()}});
   AllanOutcome out;
   allan::AllanInput input = ReadInput(r, hooks, &out.missing);
   if (hooks.analysis_begins) {
@@ -40,6 +41,7 @@ AllanOutcome Allan(const allan::AllanRequest& r, const AllanHooks& hooks) {
 
   // Every output is formatted before the first is written.
   const std::string json = r.json.empty() ? "" : out.run.Json().dump(2) + "\n";
+  const std::string kalibr = r.kalibr.empty() ? "" : out.run.KalibrYaml();
   allan::PlotImages images;
   if (!r.plot.empty())
     images = allan::RenderAllanPlot(out.run.series, r.plot_title.empty()
@@ -47,6 +49,7 @@ AllanOutcome Allan(const allan::AllanRequest& r, const AllanHooks& hooks) {
                                                         : r.plot_title + " " + out.run.source);
   OutputSet files;  // renamed together: a failure or a signal leaves none of them
   if (!r.json.empty()) files.Add(r.json, json);
+  if (!r.kalibr.empty()) files.Add(r.kalibr, kalibr);
   if (!r.plot.empty()) {
     files.Add(r.PlotSvg(), images.svg);
     files.Add(r.PlotPng(), images.png);

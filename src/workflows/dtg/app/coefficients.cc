@@ -241,15 +241,6 @@ ordered_json CoefficientsDocument(const Compensator& c, const CoefficientsValidi
   return d;
 }
 
-std::string YamlFloat(double v) {
-  std::string s = FormatDouble(v);
-  const std::size_t e = s.find_first_of("eE");
-  std::string mantissa = s.substr(0, e), exponent = e == std::string::npos ? "" : s.substr(e + 1);
-  if (mantissa.find('.') == std::string::npos) mantissa += ".0";
-  if (!exponent.empty() && exponent[0] != '-' && exponent[0] != '+') exponent = "+" + exponent;
-  return exponent.empty() ? mantissa : mantissa + "e" + exponent;
-}
-
 namespace {
 
 std::string YamlScalar(const ordered_json& j) {

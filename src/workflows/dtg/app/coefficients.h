@@ -69,9 +69,6 @@ nlohmann::ordered_json CoefficientsDocument(const Compensator& c, const Coeffici
 // The document as block YAML: every float with a decimal point and a signed exponent, so that
 // YAML 1.1 readers (PyYAML, Kalibr's) read floats too.
 std::string CoefficientsYaml(const nlohmann::ordered_json& document);
-// A float that YAML 1.1 (PyYAML, Kalibr) and 1.2 both read as a float: a decimal point in the
-// mantissa and a signed exponent ("1.0e-05", "75.0"), still round-tripping exactly.
-std::string YamlFloat(double v);
 // The C header (docs/formats.md): every array and function named `prefix_...`.
 std::string CoefficientsCHeader(const Compensator& c, const CoefficientsValidity& v,
                                 const std::string& prefix);

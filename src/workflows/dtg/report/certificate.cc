@@ -21,6 +21,7 @@
 #include "dtg/report/decision_rule.h"
 #include "dtg/report/expanded_uncertainty.h"
 #include "dtg/report/gyro_history.h"
+#include "dtg/report/noise_table.h"
 #include "dtg/report/passport_used.h"
 #include "dtg/report/sha256.h"
 
@@ -364,6 +365,7 @@ Certificate BuildCertificate(const CertificateRequest& request) {
   AddIsoContent(iso, &j);
   c.allan = SessionAllan(rq, result, gyro.id);
   j["allan"] = AllanPart(c.allan);
+  j["allan_noise"] = CertificateNoiseJson(c.allan);
   if (spec) {
     std::string overall = "PASS";
     for (const ordered_json* list : {&j["parameters"], &j["drift"]})

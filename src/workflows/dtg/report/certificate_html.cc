@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "dtg/report/noise_table.h"
+
 namespace dtg::report {
 
 namespace {
@@ -236,6 +238,7 @@ std::string Annex(const ordered_json& c, const ReportFigures& figures) {
   h += figures.allan_svg.empty()
            ? "<p>No series long enough for an Allan curve.</p>\n"
            : "<div class=\"figure\" id=\"allan\">" + figures.allan_svg + "</div>\n";
+  h += NoiseTableHtml(c.value("allan_noise", nlohmann::ordered_json::array()));
   return h;
 }
 
