@@ -54,8 +54,10 @@ Error::Error(ErrorKind kind, std::string id, const std::string& message, Reason 
       reason_(reason),
       state_(state),
       facts_(std::move(facts)) {
-  // what() is the neutral wording: fields by their own names.
-  static_cast<std::runtime_error&>(*this) = std::runtime_error(Render(NeutralField));
+  // what() is the neutral wording, fields by their own names, with the id as the CLI ends its
+  // line, so that a C++ caller logging what() has the id to look up (docs/cli.md).
+  static_cast<std::runtime_error&>(*this) =
+      std::runtime_error(Render(NeutralField) + " [" + id_ + "]");
 }
 
 std::string Error::Render(const FieldSpeller& spell) const {

@@ -64,8 +64,8 @@ using FieldSpeller = std::function<std::string(const FieldRef& ref)>;
 class Error : public std::runtime_error {
  public:
   // `id` is a stable, greppable identifier such as "csv.missing-column". `message` may refer to
-  // request fields as RequestField("name") ("{@name}") or RequestField("name", "value")
-  // ("{@name=value}"); what() spells each as the field's own name (name, name=value).
+  // request fields as RequestField("name") ("{@name}") or RequestField("name", "value") (...=...);
+  // what() is "MESSAGE [ID]", each field by its own name (Render(NeutralField) without the id).
   Error(ErrorKind kind, std::string id, const std::string& message,
         Reason reason = Reason::kUnspecified, IterationState state = {}, ErrorFacts facts = {});
   ErrorKind kind() const { return kind_; }

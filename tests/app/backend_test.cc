@@ -45,8 +45,9 @@ TEST(BackendSpec, BadSpecsAreBadInputNamingTheBackendField) {
     const Error e = RejectionOf(spec);
     EXPECT_EQ(e.id(), "request.backend") << spec;
     EXPECT_EQ(e.kind(), ErrorKind::kBadInput) << spec;
-    EXPECT_EQ(std::string(e.what()),
-              "backend '" + spec + "' is not one of sim, serial:DEV, tcp:HOST:PORT");
+    EXPECT_EQ(
+        std::string(e.what()),
+        "backend '" + spec + "' is not one of sim, serial:DEV, tcp:HOST:PORT [request.backend]");
     EXPECT_EQ(e.facts().field, "backend");
     EXPECT_EQ(e.facts().value, spec);
   }

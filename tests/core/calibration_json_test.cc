@@ -206,14 +206,17 @@ TEST(CalibrationJson, TheDriftWalkNoteIsOptionalAndTyped) {
   EXPECT_EQ(ToJson(none)["noise"]["drift_walk"]["source"], "none");
 }
 
-// The message of reading `text`, which must be refused as calibration.format.
+// The message of reading `text`, which must be refused as calibration.format (what() ends with
+// the id; the message is what comes before it).
 std::string Refusal(const std::string& text) {
   try {
     CalibrationFromJsonText(text, "r.json");
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::kBadInput);
     EXPECT_EQ(e.id(), "calibration.format");
-    return e.what();
+    const std::string what = e.what(), id = " [calibration.format]";
+    EXPECT_EQ(what.substr(what.size() - id.size()), id);
+    return what.substr(0, what.size() - id.size());
   }
   ADD_FAILURE() << "accepted: " << text;
   return "";

@@ -81,7 +81,7 @@ TEST(FileKind, TheRefusalNamesTheKindAndWhatIsTaken) {
     EXPECT_STREQ(
         e.what(),
         "s.yaml:1:9: this is a dtg-gyro-spec/1 file; the input takes dtg-stand-passport/1 or "
-        "dtg-stand-kinematic/1");
+        "dtg-stand-kinematic/1 [passport.format]");
     // The front end spells the input as the option that named s.yaml.
     EXPECT_EQ(
         e.Render([](const FieldRef& r) {

@@ -109,6 +109,22 @@ TEST(ErrorExcerpt, EveryMessageLineIsBounded) {
   EXPECT_EQ(t.substr(0, 506), std::string(500, 'a') + " ... (") << t.substr(0, 600);
 }
 
+// what() carries the id, as the CLI ends its line (issue 27, item 6: a C++ caller logging what()
+// had no id to look up); the front ends' own wordings (Render) do not repeat it.
+TEST(ErrorWhat, EndsWithTheId) {
+  const Error e(ErrorKind::kBadInput, "request.lat_deg",
+                RequestField("lat_deg") + "=200 is outside [-90, 90] deg");
+  EXPECT_STREQ(e.what(), "lat_deg=200 is outside [-90, 90] deg [request.lat_deg]");
+  EXPECT_EQ(e.Render(NeutralField), "lat_deg=200 is outside [-90, 90] deg");
+  EXPECT_EQ(e.Render([](const FieldRef& r) { return "--" + r.field; }),
+            "--lat_deg=200 is outside [-90, 90] deg");
+  try {
+    ThrowBadInput("csv.open", "m.csv: cannot open");
+  } catch (const std::exception& any) {  // as a caller that knows nothing of dtg::Error sees it
+    EXPECT_STREQ(any.what(), "m.csv: cannot open [csv.open]");
+  }
+}
+
 // Numbers in messages in their shortest form (issue 29: std::to_string printed 1e152 in 160
 // fixed-point digits).
 TEST(ErrorNumbers, HugeAnglesInShortestForm) {

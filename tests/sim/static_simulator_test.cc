@@ -331,7 +331,7 @@ TEST(StaticSimulator, OptionsRefuseSamplesWithMeans) {
   } catch (const Error& e) {
     EXPECT_EQ(e.id(), "request.level");
     EXPECT_EQ(e.facts().field, "samples");
-    EXPECT_EQ(std::string(e.what()), "samples needs level=samples");
+    EXPECT_EQ(std::string(e.what()), "samples needs level=samples [request.level]");
   }
 }
 

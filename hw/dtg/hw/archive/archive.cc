@@ -194,7 +194,8 @@ Archive::Archive(const std::string& path, OpenMode mode) : db_(path, mode) {
         count("SELECT count(*) FROM sqlite_master WHERE name = 'certificate_numbers'") > 0;
   } catch (const dtg::Error& e) {
     if (e.id() != "archive.not-sqlite") throw;
-    ThrowBadInput("archive.not-an-archive", path + ": not an archive of dtgcal: " + e.what());
+    ThrowBadInput("archive.not-an-archive",
+                  path + ": not an archive of dtgcal: " + e.message_template());
   }
 }
 

@@ -76,7 +76,7 @@ std::string DeviceFirmware::RunPending() {
   try {
     op();
   } catch (const dtg::Error& e) {
-    return Error(-240, std::string("Hardware error; ") + e.what());
+    return Error(-240, "Hardware error; " + e.Render(NeutralField));
   }
   return "";
 }
@@ -250,7 +250,7 @@ std::string DeviceFirmware::Handle(const std::string& raw) {
     if (std::optional<std::string> reply = GyroCommand(header, args)) return *reply;
     if (std::optional<std::string> reply = DataCommand(header, args)) return *reply;
   } catch (const dtg::Error& e) {
-    return Error(-240, std::string("Hardware error; ") + e.what());
+    return Error(-240, "Hardware error; " + e.Render(NeutralField));
   }
   return Error(-113, "Undefined header; " + header);
 }

@@ -186,7 +186,7 @@ SequencerReport Sequencer::Run() {
     // resume aborts the open measurement itself.
     if (e.id() == "archive.busy") throw;
     try {
-      LogEvent("fault", std::string(e.what()) + " [" + e.id() + "]");
+      LogEvent("fault", e.what());  // the message with its id
       archive_.AbortOpenMeasurements(session_id_);
       archive_.SetSessionState(session_id_, "failed");
     } catch (...) {
