@@ -8,8 +8,8 @@ pybind11_add_module(dtgcal_python MODULE NO_EXTRAS ${DTG_PYTHON_SOURCES})
 set_target_properties(dtgcal_python PROPERTIES OUTPUT_NAME _dtgcal
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/dtgcal)
 target_include_directories(dtgcal_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dtgcal_python PRIVATE dtg_app dtg_allan dtg_core dtg_sim dtg_estimators
-  dtg_study dtg_hw ${DTG_FMT})
+target_link_libraries(dtgcal_python PRIVATE dtg_jobs dtg_report dtg_app dtg_allan dtg_core dtg_sim
+  dtg_estimators dtg_study dtg_hw ${DTG_FMT})
 
 file(GLOB DTG_PYTHON_PACKAGE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dtgcal/*.py)
 foreach(f ${DTG_PYTHON_PACKAGE})

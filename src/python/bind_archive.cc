@@ -1,7 +1,10 @@
 // dtgcal.Archive: read access to a session archive (dtg/hw/archive/archive.h), opened read-only
-// as `dtgcal sessions`, `history` and `export` do: sessions, their planned positions and
-// measurements, each measurement's raw samples as numpy arrays, stored results and events, and
-// the export of a session to measurements columns.
+// as `dtgcal sessions`, `history` and `export` do: sessions (through the sessions workflow,
+// dtg/app/session_list.h, as `dtgcal sessions` lists them), their planned positions and
+// measurements, each measurement's raw samples as numpy arrays, stored results and events, the
+// stand passports it keeps (dtg/app/passport_list.h, as `dtgcal passport list`), and the export of
+// a session to measurements columns (dtg/app/session_export.h). dtgcal.sessions and
+// dtgcal.passports are the two listings as functions of the archive's path.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -13,7 +16,9 @@
 
 #include "bindings.h"
 #include "convert.h"
+#include "dtg/app/passport_list.h"
 #include "dtg/app/session_export.h"
+#include "dtg/app/session_list.h"
 #include "dtg/error.h"
 #include "dtg/hw/archive/archive.h"
 #include "keywords.h"
@@ -48,17 +53,82 @@ py::dict SessionDict(const hw::SessionRecord& s) {
   return d;
 }
 
+py::dict EventDict(const hw::EventRecord& e) {
+  py::dict d;
+  d["time_utc"] = e.time_utc;
+  d["kind"] = e.kind;
+  d["message"] = e.message;
+  return d;
+}
+
+// One line of `dtgcal sessions`: the session, its complete and planned positions, its results.
+py::dict ListingDict(const app::SessionListing& l) {
+  py::dict d = SessionDict(l.session);
+  d["complete_positions"] = l.complete_positions;
+  d["planned_positions"] = l.planned_positions;
+  d["results"] = l.results;
+  d["latest_result_utc"] =
+      l.latest ? py::object(py::str(l.latest->created_utc)) : py::object(py::none());
+  d["latest_method"] = l.latest ? py::object(py::str(l.latest->method)) : py::object(py::none());
+  d["latest_inconsistent"] = l.latest_inconsistent;
+  py::list events;
+  for (const hw::EventRecord& e : l.events) events.append(EventDict(e));
+  d["events"] = events;
+  return d;
+}
+
+py::list ListSessions(const std::string& archive, bool events) {
+  app::SessionListRequest r;
+  r.archive = archive;
+  r.events = events;
+  std::vector<app::SessionListing> listing;
+  {
+    py::gil_scoped_release release;
+    listing = app::ListSessions(r);
+  }
+  py::list out;
+  for (const app::SessionListing& l : listing) out.append(ListingDict(l));
+  return out;
+}
+
+// Columns of `dtgcal passport list`: one entry per stored version.
+py::list ListPassports(const std::string& archive, const std::string& stand) {
+  app::PassportListRequest r;
+  r.archive = archive;
+  r.stand = stand;
+  std::vector<app::PassportListing> listing;
+  {
+    py::gil_scoped_release release;
+    listing = app::ListPassports(r);
+  }
+  py::list out;
+  for (const app::PassportListing& l : listing) {
+    py::dict d;
+    d["stand"] = l.record.stand_serial;
+    d["version"] = l.record.version;
+    d["created_utc"] = l.record.created_utc;
+    d["model"] = l.record.model;
+    d["rows"] = l.rows;
+    d["chi2"] = l.chi2;
+    d["dof"] = l.dof;
+    d["p_value"] = l.p_value;
+    d["sources"] = l.sources;
+    d["passport"] = JsonText(l.record.json);
+    out.append(d);
+  }
+  return out;
+}
+
 class ArchiveReader {
  public:
   explicit ArchiveReader(const py::object& path)
       : path_(OptionalPath(path, "path")),
         archive_(std::make_unique<hw::Archive>(path_, hw::OpenMode::kReadOnly)) {}
 
-  py::list Sessions() {
-    py::list out;
-    for (const hw::SessionRecord& s : archive_->Sessions()) out.append(SessionDict(s));
-    return out;
-  }
+  // The sessions workflow on this archive, as `dtgcal sessions [--events]` lists it.
+  py::list Sessions(bool events) { return ListSessions(path_, events); }
+
+  py::list Passports(const std::string& stand) { return ListPassports(path_, stand); }
 
   py::dict Session(const std::string& name) { return SessionDict(Find(name)); }
 
@@ -117,13 +187,7 @@ class ArchiveReader {
 
   py::list Events(const std::string& session) {
     py::list out;
-    for (const hw::EventRecord& e : archive_->Events(Find(session).id)) {
-      py::dict d;
-      d["time_utc"] = e.time_utc;
-      d["kind"] = e.kind;
-      d["message"] = e.message;
-      out.append(d);
-    }
+    for (const hw::EventRecord& e : archive_->Events(Find(session).id)) out.append(EventDict(e));
     return out;
   }
 
@@ -194,7 +258,11 @@ void BindArchive(py::module_& m) {
                             "A session archive (SQLite), opened read-only: what dtgcal run and "
                             "certify stored.")
       .def(py::init<const py::object&>(), py::arg("path"))
-      .def("sessions", &ArchiveReader::Sessions, "Every session as a dict (name, plan, state...)")
+      .def("sessions", &ArchiveReader::Sessions, py::arg("events") = false,
+           "Every session as `dtgcal sessions` lists it: name, plan, state, gyro, ..., "
+           "complete_positions, planned_positions, results (and events with events=True)")
+      .def("passports", &ArchiveReader::Passports, py::arg("stand") = "",
+           "The stand passports kept (passport estimate --store), as `dtgcal passport list`")
       .def("session", &ArchiveReader::Session, py::arg("name"))
       .def("positions", &ArchiveReader::Positions, py::arg("session"),
            "The planned positions in execution order (angles deg, times s)")
@@ -206,6 +274,23 @@ void BindArchive(py::module_& m) {
            "Stored calibration results: id, created_utc, method, result (dtg-calibration/1)")
       .def("events", &ArchiveReader::Events, py::arg("session"))
       .def("export", &ArchiveReader::Export, py::arg("session"), ExportDoc().c_str());
+  m.def(
+      "sessions",
+      [](const py::object& archive, bool events) {
+        return ListSessions(OptionalPath(archive, "archive"), events);
+      },
+      py::arg("archive"), py::arg("events") = false,
+      "dtgcal sessions: every session of the archive (state, complete/planned positions, gyro, "
+      "device time, results; events with events=True), as dicts");
+  m.def(
+      "passports",
+      [](const py::object& archive, const std::string& stand) {
+        return ListPassports(OptionalPath(archive, "archive"), stand);
+      },
+      py::arg("archive"), py::arg("stand") = "",
+      "dtgcal passport list: every stand passport version the archive keeps (stand, version, "
+      "created_utc, model, the estimation's rows, chi2, dof, p_value, its sources, and the "
+      "dtg-stand-passport/1 document), of one stand with stand=");
 }
 
 }  // namespace dtg::python

@@ -20,5 +20,7 @@ void BindPassport(pybind11::module_& m);
 void BindAllan(pybind11::module_& m);
 void BindCompensation(pybind11::module_& m);  // apply, coefficients
 void BindDocuments(pybind11::module_& m);     // as_document
+void BindCertify(pybind11::module_& m);
+void BindReport(pybind11::module_& m);  // report, history
 
 }  // namespace dtg::python
