@@ -18,4 +18,7 @@ PYBIND11_MODULE(_dtgcal, m) {
   dtg::python::BindPassport(m);
   dtg::python::BindAllan(m);
   dtg::python::BindCompensation(m);
+  dtg::python::BindDocuments(m);
+  dtg::python::BindCertify(m);
+  dtg::python::BindReport(m);
 }
