@@ -10,7 +10,9 @@
 #include <vector>
 
 #include "dtg/dtg_model.h"
+#include "dtg/label.h"
 #include "dtg/method.h"
+#include "dtg/packed_optional.h"
 #include "dtg/parameters.h"
 #include "dtg/site.h"
 
@@ -22,18 +24,20 @@ namespace dtg {
 // quadrature to sigma; measurement is the fit's own (the quadrature sum of the first three).
 // A line is absent where the sources were not separated.
 struct UncertaintyBudget {
-  std::optional<double> noise, lock, drift, stand, measurement;
+  PackedOptional<double> noise, lock, drift, stand, measurement;
   bool empty() const { return !noise && !lock && !drift && !stand && !measurement; }
 };
 
+// Its optional figures are PackedOptionals (80 bytes, not 144): a result holds two per start, and
+// a file of 10^5 starts has as many.
 struct Estimate {
   double value = 0.0;
-  std::optional<double> sigma;  // 1-sigma standard uncertainty; nullopt: the method gives none
-  bool fitted = true;           // false: held at `value`, not estimated
+  PackedOptional<double> sigma;  // 1-sigma standard uncertainty; nullopt: the method gives none
+  bool fitted = true;            // false: held at `value`, not estimated
   // Effective degrees of freedom of sigma (Welch-Satterthwaite, GUM G.4); nullopt: infinite
   // (every noise level known). The expanded uncertainty at 95 % is CoverageFactor(0.95, dof) sigma.
-  std::optional<double> dof;
-  std::optional<double> k95;  // coverage factor t_0.975(dof): U95 = k95 sigma
+  PackedOptional<double> dof;
+  PackedOptional<double> k95;  // coverage factor t_0.975(dof): U95 = k95 sigma
   UncertaintyBudget budget;
 };
 
@@ -98,20 +102,21 @@ struct UnobservableDirection {
   double relative_singular_value = 0.0;  // sigma_i / sigma_max of the scaled Jacobian
 };
 
-// One measurement row's residual and diagnostics (dtg/estimators/consistency/).
+// One measurement row's residual and diagnostics (dtg/estimators/consistency/). Names shared
+// with the rows (Label) and the diagnostics PackedOptionals: a result holds one per row.
 struct RowResidual {
-  std::string gyro, start, position;
+  Label gyro, start, position;
   int line = 0;                                           // in the measurements file; 0 if none
   Eigen::Vector2d residual_mA = Eigen::Vector2d::Zero();  // measured - predicted currents
   // Residual of the generalised least-squares projection in units of its own standard deviation
   // (internally studentized; with the estimated noise level when the rows have no sigmas).
-  std::optional<Eigen::Vector2d> residual_sigma;
-  std::optional<Eigen::Vector2d> leverage;  // 1 - var(residual) / var(measurement), per axis
+  PackedOptional<Eigen::Vector2d> residual_sigma;
+  PackedOptional<Eigen::Vector2d> leverage;  // 1 - var(residual) / var(measurement), per axis
   // Fall of chi2 when this row gets a free offset (the outlier-shift test), and that offset:
   // the deleted residual, mA.
-  std::optional<double> chi2_drop;
-  std::optional<Eigen::Vector2d> deleted_residual_mA;
-  std::optional<double> weight;  // robust loss weight of the row (1: full), when a loss was used
+  PackedOptional<Eigen::Vector2d> deleted_residual_mA;
+  PackedOptional<double> chi2_drop;
+  PackedOptional<double> weight;  // robust loss weight of the row (1: full), when a loss was used
 
   // The row's share of the misfit, for ordering rows largest first (the gate's message, the
   // text table): its chi2 drop, else its squared standardized residual, else 0.

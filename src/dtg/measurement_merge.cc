@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <set>
+#include <unordered_map>
 
 #include "dtg/error.h"
 
@@ -42,10 +43,15 @@ MeasurementSet MergeMeasurementSets(std::vector<NamedSet>&& sets) {
                                      ": one gives sigma_Jx_mA/sigma_Jy_mA, the other does not");
     bool default_gyro = true;
     for (const MeasurementRow& r : s.set.rows) default_gyro = default_gyro && r.gyro == "gyro";
+    // The rows of a start share its new name, as they shared the old one.
+    const Label gyro(s.name);
+    std::unordered_map<Label, Label> renamed;
     for (MeasurementRow& r : s.set.rows) {
       labels.Add(r, s.set.source);
-      r.start = s.name + "/" + r.start;
-      if (default_gyro) r.gyro = s.name;
+      const auto [it, fresh] = renamed.try_emplace(r.start);
+      if (fresh) it->second = Label(s.name + "/" + r.start);
+      r.start = it->second;
+      if (default_gyro) r.gyro = gyro;
       out.rows.push_back(std::move(r));
     }
     // The source's rows are in `out` now: its buffer goes before the next set's rows are moved.

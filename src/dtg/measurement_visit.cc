@@ -13,11 +13,11 @@ StandVisit VisitOf(const MeasurementRow& row) {
   return v;
 }
 
-MeasurementRow RowAt(const StandVisit& visit, const std::string& gyro) {
+MeasurementRow RowAt(const StandVisit& visit, const std::string& gyro, LabelPool* names) {
   MeasurementRow row;
-  row.gyro = gyro;
-  row.start = visit.start_id;
-  row.position = visit.label;
+  row.gyro = names ? (*names)(gyro) : Label(gyro);
+  row.start = names ? (*names)(visit.start_id) : Label(visit.start_id);
+  row.position = names ? (*names)(visit.label) : Label(visit.label);
   row.theta_deg = visit.theta_deg;
   row.phi_deg = visit.phi_deg;
   row.base_azimuth_deg = visit.base_azimuth_deg;

@@ -17,7 +17,8 @@ namespace dtg {
 StandVisit VisitOf(const MeasurementRow& row);
 
 // A row of gyro `gyro` measured at `visit`: start, position, angles and base azimuth from the
-// visit. What was measured there (currents, sigmas, samples, duration) is the caller's.
-MeasurementRow RowAt(const StandVisit& visit, const std::string& gyro);
+// visit. What was measured there (currents, sigmas, samples, duration) is the caller's. With
+// `names`, the row's names are shared with the other rows made through it.
+MeasurementRow RowAt(const StandVisit& visit, const std::string& gyro, LabelPool* names = nullptr);
 
 }  // namespace dtg

@@ -122,7 +122,7 @@ class RowReader {
   const Field& At(const char* name) const { return fields_[header_.col.at(name)]; }
   std::string WhereIs(const char* name) const { return Where(source_, line_no_, At(name).column); }
 
-  std::string Text(const char* name) const {
+  const std::string& Text(const char* name) const {
     const Field& f = At(name);
     if (f.text.empty()) ThrowBadInput("csv.empty-field", WhereIs(name) + ": empty " + name);
     return f.text;
@@ -208,13 +208,14 @@ double ReadSigmaDof(const RowReader& row, const MeasurementRow& r) {
   return nu;
 }
 
-// One row, field by field in the order the checks report them.
-MeasurementRow ReadRow(const RowReader& row, int line_no) {
+// One row, field by field in the order the checks report them; its names from `names`, so that
+// the rows of one start (position, gyro) share one text.
+MeasurementRow ReadRow(const RowReader& row, int line_no, LabelPool* names) {
   MeasurementRow r;
   r.line = line_no;
-  r.start = row.Text("start");
-  r.position = row.Text("position");
-  if (row.Has("gyro")) r.gyro = row.Text("gyro");
+  r.start = (*names)(row.Text("start"));
+  r.position = (*names)(row.Text("position"));
+  if (row.Has("gyro")) r.gyro = (*names)(row.Text("gyro"));
   r.theta_deg = row.Angle("theta_deg");
   r.phi_deg = row.Angle("phi_deg");
   if (row.Has("base_azimuth_deg")) r.base_azimuth_deg = row.Angle("base_azimuth_deg");
@@ -245,6 +246,11 @@ std::size_t ContentLines(const std::string& text) {
 
 }  // namespace
 
+const Label& MeasurementRow::DefaultGyro() {
+  static const Label gyro("gyro");
+  return gyro;
+}
+
 void ValidateMeasurementSet(const MeasurementSet& set) {
   if (set.rows.empty()) ThrowBadInput("csv.empty", set.source + ": no measurement rows");
   LabelAngleCheck labels;
@@ -265,7 +271,7 @@ void LabelAngleCheck::Add(const MeasurementRow& r, const std::string& source) {
   const std::string other =
       s.source == &source ? "line " + std::to_string(s.line) : Where(*s.source, s.line, 0);
   ThrowBadInput("csv.label-angles",
-                Where(source, r.line, 0) + ": position '" + Excerpt(r.position) +
+                Where(source, r.line, 0) + ": position '" + Excerpt(r.position.view()) +
                     "' has theta_deg=" + FormatDouble(r.theta_deg) +
                     ", phi_deg=" + FormatDouble(r.phi_deg) + " but " + other +
                     " gave it theta_deg=" + FormatDouble(s.theta_deg) +
@@ -283,6 +289,7 @@ MeasurementSet ParseMeasurementsCsv(const std::string& text, const std::string& 
   std::string line;
   int line_no = 0;
   std::optional<CsvHeader> header;
+  LabelPool names;
   // Line by line over the text itself (as std::getline splits it), not over a stream's copy.
   for (std::size_t pos = 0; pos < text.size();) {
     const std::size_t end = std::min(text.find('\n', pos), text.size());
@@ -297,7 +304,7 @@ MeasurementSet ParseMeasurementsCsv(const std::string& text, const std::string& 
       continue;
     }
     CheckRowShape(fields, *header, source, line_no);
-    set.rows.push_back(ReadRow(RowReader(fields, *header, source, line_no), line_no));
+    set.rows.push_back(ReadRow(RowReader(fields, *header, source, line_no), line_no, &names));
   }
   if (!header) ThrowBadInput("csv.empty", source + ": no header row (only comments?)");
   if (set.rows.empty()) ThrowBadInput("csv.empty", source + ": header but no measurement rows");

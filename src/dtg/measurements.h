@@ -9,31 +9,39 @@
 #include <vector>
 
 #include "dtg/kinematic_stand.h"
+#include "dtg/label.h"
+#include "dtg/packed_optional.h"
 
 namespace dtg {
 
+// One row. Names are shared Labels and the optional columns PackedOptionals (a NaN is "not
+// given"), so that a row is 128 bytes, not the 272 of std::strings and std::optionals: the rows of
+// a large file are most of what `solve` holds (docs/benchmarks.md, "Memory of solve").
 struct MeasurementRow {
-  std::string gyro = "gyro";
-  std::string start;     // turn-on id: rows of one start share one w0
-  std::string position;  // stand position label: rows of one label share one set of angles
+  Label gyro = DefaultGyro();
+  Label start;     // turn-on id: rows of one start share one w0
+  Label position;  // stand position label: rows of one label share one set of angles
   double theta_deg = 0.0;
   double phi_deg = 0.0;
   double base_azimuth_deg = 0.0;
   Eigen::Vector2d J_mA = Eigen::Vector2d::Zero();  // mean torquer currents
-  std::optional<Eigen::Vector2d> sigma_J_mA;       // standard uncertainty of those means
+  PackedOptional<Eigen::Vector2d> sigma_J_mA;      // standard uncertainty of those means
   // Degrees of freedom of sigma_J when it was estimated from the samples (batch means: batches
   // - 1); absent: sigma_J is known (type B). The estimators pool such sigmas and use it in the
   // consistency gate and the coverage factor (dtg/estimators/consistency/).
-  std::optional<double> sigma_dof;
-  std::optional<long> samples;
-  std::optional<double> duration_s;
+  PackedOptional<double> sigma_dof;
+  PackedOptional<long> samples;
+  PackedOptional<double> duration_s;
   // The stand's locking repeatability at this visit, arcsec 1-sigma per angle per lock: a noise
   // term the estimators add to sigma_J from their own gyro model (dtg/estimators/noise_terms.h);
   // sigma_J itself is what the samples gave.
-  std::optional<double> lock_repeatability_arcsec;
-  std::optional<double> t_start_s;  // device time of the visit's first sample
+  PackedOptional<double> lock_repeatability_arcsec;
+  PackedOptional<double> t_start_s;  // device time of the visit's first sample
 
   int line = 0;  // line in the source file, for messages; 0 when made in memory
+
+  // "gyro", the name of a file without a gyro column: one text shared by every such row.
+  static const Label& DefaultGyro();
 };
 
 struct MeasurementSet {

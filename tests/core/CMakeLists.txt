@@ -1,6 +1,8 @@
 dtg_add_test(core_model_test SOURCES model_test.cc)
 dtg_add_test(core_io_test SOURCES io_test.cc input_file_test.cc measurement_merge_test.cc
              calibration_json_test.cc measurement_visit_test.cc)
+# Labels and packed optionals: the compact rows of a large file (issue 29, item 10).
+dtg_add_test(core_compact_values_test SOURCES label_test.cc packed_optional_test.cc)
 dtg_add_test(core_parameters_test SOURCES parameters_test.cc ieee813_names_test.cc)
 dtg_add_test(core_current_model_test SOURCES current_model_test.cc)
 dtg_add_test(core_kinematic_stand_test SOURCES kinematic_stand_test.cc)

@@ -21,12 +21,12 @@ namespace dtg::test {
 // A budget line by its name in the result file ("noise", "lock", "drift", "stand",
 // "measurement"); fails the test (throws) when the line is absent.
 inline double BudgetLine(const UncertaintyBudget& b, const std::string& line) {
-  const std::optional<double>* v = line == "noise"         ? &b.noise
-                                   : line == "lock"        ? &b.lock
-                                   : line == "drift"       ? &b.drift
-                                   : line == "stand"       ? &b.stand
-                                   : line == "measurement" ? &b.measurement
-                                                           : nullptr;
+  const PackedOptional<double>* v = line == "noise"         ? &b.noise
+                                    : line == "lock"        ? &b.lock
+                                    : line == "drift"       ? &b.drift
+                                    : line == "stand"       ? &b.stand
+                                    : line == "measurement" ? &b.measurement
+                                                            : nullptr;
   if (!v || !*v) throw std::out_of_range("no budget line '" + line + "'");
   return **v;
 }

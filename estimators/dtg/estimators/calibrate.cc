@@ -65,8 +65,9 @@ CalibrationResult CalibrateOnce(const MeasurementSet& set, const StandPassport& 
       problems.back().start_covariance_mA2 = SeedInputCovariance(
           problems.back(), set, it->second->Values().K(), options.drift_walk_deg_h_rth);
   }
-  return options.method == Method::kAnalytic ? AnalyticCalibration(problems)
-                                             : IterativeCalibration(problems, options.iterative);
+  return options.method == Method::kAnalytic
+             ? AnalyticCalibration(std::move(problems))
+             : IterativeCalibration(std::move(problems), options.iterative);
 }
 
 // The rows for the first fit when the lock term is still to come: a component whose samples did

@@ -129,7 +129,7 @@ class Generator {
                                                  : DrawnMean_mA(v, n, clock.walk, visit);
     clock.t_s += v.dwell_s;
 
-    MeasurementRow row = RowAt(v, gyro_.id);
+    MeasurementRow row = RowAt(v, gyro_.id, &names_);
     row.J_mA = mean_mA;
     row.sigma_J_mA = SigmaOfMean_mA(v, passport_rad, n, visit.dwell_start_s);
     row.samples = n;
@@ -194,6 +194,7 @@ class Generator {
   const StaticSimulationOptions& options_;
   const CurrentAdc adc_;
   const Eigen::Matrix2d Kinv_;
+  LabelPool names_;  // the rows' names: one text per start, position and gyro
 };
 
 }  // namespace

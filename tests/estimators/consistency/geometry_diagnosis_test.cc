@@ -183,7 +183,7 @@ TEST(GeometryDiagnosis, HypothesesOfTheFourAzimuthPlan) {
       continue;
     }
     EXPECT_EQ(b.theta_deg, 0.0);
-    EXPECT_EQ(b.position, "1" + a.position.substr(1));
+    EXPECT_EQ(b.position, "1" + a.position.str().substr(1));
     EXPECT_EQ(b.phi_deg, a.phi_deg);
   }
   // The cap keeps the first ones.

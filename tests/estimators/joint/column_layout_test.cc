@@ -35,7 +35,7 @@ TEST(ColumnLayout, TwoGyrosWithThePassportEstimated) {
       {0, "Kx[A]"},      {1, "Kxy[A]"},     {2, "Kyx[A]"},     {3, "Ky[A]"},      {4, "wgx[A]"},
       {7, "wkvy[A]"},    {8, "w0x[A:s1]"},  {9, "w0y[A:s1]"},  {11, "w0y[A:s2]"}, {12, "Kx[B]"},
       {21, "w0y[B:s1]"}, {22, "alpha[1A]"}, {24, "gamma[1A]"}, {27, "gamma[2A]"}};
-  for (const auto& [column, name] : names) EXPECT_EQ(c.names[column], name) << column;
+  for (const auto& [column, name] : names) EXPECT_EQ(c.Name(column), name) << column;
 
   const ArrowPartition p = c.Partition();
   EXPECT_EQ(p.local_columns, (std::vector<std::pair<int, int>>{{0, 12}, {12, 22}}));
@@ -64,10 +64,10 @@ TEST(ColumnLayout, OneGyroWithWhFittedAndThePassportHeld) {
   EXPECT_EQ(c.shared_begin, 13);
   EXPECT_EQ(c.shared_end, 13);
   // One gyro: no gyro tag, a start by its name alone.
-  EXPECT_EQ(c.names[0], "Kx");
-  EXPECT_EQ(c.names[8], "wh");
-  EXPECT_EQ(c.names[9], "w0x[s1]");
-  EXPECT_EQ(c.names[12], "w0y[s2]");
+  EXPECT_EQ(c.Name(0), "Kx");
+  EXPECT_EQ(c.Name(8), "wh");
+  EXPECT_EQ(c.Name(9), "w0x[s1]");
+  EXPECT_EQ(c.Name(12), "w0y[s2]");
   const GyroBlockLayout b = c.gyros[0].BlockLayout(nullptr);
   EXPECT_EQ(b.size, 13);
   EXPECT_EQ(b.wh_offset, 8);

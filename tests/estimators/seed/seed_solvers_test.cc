@@ -259,7 +259,12 @@ TEST(Structure, ObservationIsTheVisitOfItsRows) {
   EXPECT_EQ(o.base_azimuth_deg, 90.0);
   EXPECT_EQ(o.rows, 2);
   EXPECT_EQ(o.dwell_s, 90.0);
-  EXPECT_EQ(o.settle_s, 0.0);
+  // Its rows: the first of the set and the one appended.
+  ASSERT_EQ(p.set_rows_begin.size(), 9u);
+  ASSERT_EQ(p.set_rows_begin[1] - p.set_rows_begin[0], 2);
+  EXPECT_EQ(p.set_rows[0], 0);
+  EXPECT_EQ(p.set_rows[1], static_cast<int>(set.rows.size()) - 1);
+  EXPECT_EQ(p.set_rows_begin.back(), static_cast<int>(set.rows.size()));
   EXPECT_EQ(p.observations[1].dwell_s, 60.0);
 }
 

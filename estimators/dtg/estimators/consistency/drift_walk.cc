@@ -67,7 +67,8 @@ std::vector<Eigen::MatrixXd> SeedInputCovariance(const EightPositionProblem& p,
     for (int k = 0; k < n; ++k) {
       const PositionObservation& o = p.observations[obs[k]];
       if (o.sigma_J_mA) C.block<2, 2>(2 * k, 2 * k) = o.sigma_J_mA->cwiseAbs2().asDiagonal();
-      for (int r : o.set_rows) {
+      for (int j = p.set_rows_begin[obs[k]]; j < p.set_rows_begin[obs[k] + 1]; ++j) {
+        const int r = p.set_rows[j];
         t.push_back(*set.rows[r].t_start_s);
         d.push_back(*set.rows[r].duration_s);
         local.push_back(k);

@@ -34,7 +34,7 @@ bool HasDwellTimes(const MeasurementSet& set);
 
 // The seed problem's input covariance per start (EightPositionProblem::start_covariance_mA2),
 // mA^2: the observations' own variances on the diagonal plus the walk between the observations
-// of the start, from the rows each observation averaged (PositionObservation::set_rows); a start
+// of the start, from the rows each observation averaged (EightPositionProblem::set_rows); a start
 // of more than kMaxWalkBlockRows rows keeps the diagonal, as in the gate and the joint fit.
 std::vector<Eigen::MatrixXd> SeedInputCovariance(const EightPositionProblem& problem,
                                                  const MeasurementSet& set,

@@ -100,7 +100,7 @@ void MoveFrame(const std::vector<StandStop>& stops, double theta_deg, Measuremen
       row->position = s.label;
       return;
     }
-  row->position += fmt::format("@theta{:g}", theta_deg);
+  row->position = row->position + fmt::format("@theta{:g}", theta_deg);
 }
 
 // Collects hypotheses, dropping any whose rows equal the original's or an earlier one's.
@@ -196,11 +196,11 @@ MeasurementSet Swapped(const MeasurementSet& set, const StandStop& x, const Stan
 void SwapHypotheses(const MeasurementSet& set, HypothesisList* out) {
   const std::vector<StandStop> stops = StandStopsOf(set);
   std::vector<std::string> starts;
-  for (const MeasurementRow& r : set.rows) AddOnce(&starts, r.start);
+  for (const MeasurementRow& r : set.rows) AddOnce(&starts, r.start.str());
   auto starts_of = [&](const std::string& label) {
     std::vector<std::string> s;
     for (const MeasurementRow& r : set.rows)
-      if (r.position == label) AddOnce(&s, r.start);
+      if (r.position == label) AddOnce(&s, r.start.str());
     return s;
   };
   for (size_t i = 0; i < stops.size(); ++i)

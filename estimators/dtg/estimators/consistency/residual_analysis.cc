@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <optional>
 #include <tuple>
@@ -37,24 +38,24 @@ struct Columns {
 
 // One (gyro, start): the rows whose drift w0 is shared, eliminated as local columns.
 // Its Jacobians are not kept (at ten thousand gyros they would be hundreds of MB): each pass
-// evaluates them again from the rows.
+// evaluates them again from the rows; nor are its rows' sigmas (the diagonal of its covariance),
+// read again from the rows (a file of 10^5 starts had 200 bytes a start here).
 struct StartBlock {
-  int gyro = 0;           // index into Columns::gyro_size
-  std::vector<int> rows;  // indices into the set, kept rows only
-  // Covariance: diagonal (sd) unless the walk makes it dense (llt).
-  VectorXd sd;
-  bool dense = false;
-  // Engaged only when dense: a default-constructed LLT has an uninitialised status that its
-  // move constructor reads (UBSan), and blocks are moved into a vector.
-  std::optional<Eigen::LLT<MatrixXd>> llt;
-  MatrixXd Whiten(const MatrixXd& m) const {  // C^-1/2 m (L^-1 m)
-    if (!dense) return sd.cwiseInverse().asDiagonal() * m;
-    return llt->matrixL().solve(m);
+  int gyro = 0;              // index into Columns::gyro_size
+  int first = 0, count = 0;  // its rows (kept rows only): BlockRows::rows[first, first + count)
+  // The walk's dense covariance, factored; null: diagonal (the rows' sigmas).
+  std::unique_ptr<Eigen::LLT<MatrixXd>> llt;
+  bool dense() const { return llt != nullptr; }
+};
+
+// Every block's rows (indices into the set) in one array.
+struct StartBlocks {
+  std::vector<int> rows;
+  std::vector<StartBlock> blocks;
+  std::vector<int> RowsOf(const StartBlock& b) const {
+    return std::vector<int>(rows.begin() + b.first, rows.begin() + b.first + b.count);
   }
-  MatrixXd Dual(const MatrixXd& whitened) const {  // L^-T w: C^-1 m from L^-1 m
-    if (!dense) return sd.cwiseInverse().asDiagonal() * whitened;
-    return llt->matrixU().solve(whitened);
-  }
+  int Row(const StartBlock& b, int k) const { return rows[b.first + k]; }
 };
 
 // The robust loss's weight rho'(s) of a row with squared whitened norm s (Ceres' Huber/Cauchy).
@@ -160,7 +161,7 @@ class Analyser {
       out_->diagnostics = false;
       Note(fmt::format("{} stand angles: per-row diagnostics skipped", c.angles));
     }
-    std::vector<StartBlock> blocks = BlocksOf(c);
+    const StartBlocks blocks = BlocksOf(c);
     const Constraints cons = ConstraintsOf(c);
     Solve(c, blocks, cons);
   }
@@ -226,14 +227,34 @@ class Analyser {
     return row.sigma_J_mA->cwiseMax(1e-300);
   }
 
+  // The diagonal of a block's covariance: its rows' sigmas, x and y per row.
+  VectorXd SdOf(const StartBlocks& blocks, const StartBlock& b) const {
+    VectorXd sd(2 * b.count);
+    for (int m = 0; m < b.count; ++m) sd.segment<2>(2 * m) = SigmaOf(blocks.Row(b, m));
+    return sd;
+  }
+  // C^-1/2 m (L^-1 m); sd: SdOf(b).
+  static MatrixXd Whiten(const StartBlock& b, const VectorXd& sd, const MatrixXd& m) {
+    if (!b.dense()) return sd.cwiseInverse().asDiagonal() * m;
+    return b.llt->matrixL().solve(m);
+  }
+  // L^-T w: C^-1 m from L^-1 m.
+  static MatrixXd Dual(const StartBlock& b, const VectorXd& sd, const MatrixXd& whitened) {
+    if (!b.dense()) return sd.cwiseInverse().asDiagonal() * whitened;
+    return b.llt->matrixU().solve(whitened);
+  }
+
   // Rows by (gyro, start), robust-rejected rows left out.
-  std::vector<StartBlock> BlocksOf(const Columns& c) {
+  StartBlocks BlocksOf(const Columns& c) {
     const MeasurementSet& set = *in_.effective;
+    StartBlocks out;
     const RowsByStart by_start = GroupByStart(set);
-    std::vector<StartBlock> blocks;
+    out.rows.reserve(by_start.rows.size());
+    out.blocks.reserve(by_start.runs.size());
     for (const auto& [first, last] : by_start.runs) {
       StartBlock b;
       b.gyro = c.gyro_index.at(set.rows[by_start.rows[first]].gyro);
+      b.first = static_cast<int>(out.rows.size());
       const int cols = c.gyro_size[b.gyro] + c.angles;
       const std::vector<int> rows(by_start.rows.begin() + first, by_start.rows.begin() + last);
       const int all = static_cast<int>(rows.size());
@@ -253,44 +274,42 @@ class Analyser {
             continue;
           }
         }
-        b.rows.push_back(i);
+        out.rows.push_back(i);
+        ++b.count;
       }
-      if (b.rows.empty()) continue;
-      b.sd.resize(2 * static_cast<int>(b.rows.size()));
-      for (std::size_t m = 0; m < b.rows.size(); ++m)
-        b.sd.segment<2>(2 * static_cast<int>(m)) = SigmaOf(b.rows[m]);
-      AddWalk(set.rows[rows.front()].gyro, &b);
-      blocks.push_back(std::move(b));
+      if (b.count == 0) continue;
+      AddWalk(set.rows[rows.front()].gyro, out, &b);
+      out.blocks.push_back(std::move(b));
     }
-    return blocks;
+    return out;
   }
 
   // The drift's random walk between the rows of the start (dtg/estimators/consistency/
   // drift_walk.h), in current space.
-  void AddWalk(const std::string& gyro, StartBlock* b) {
+  void AddWalk(const std::string& gyro, const StartBlocks& blocks, StartBlock* b) {
     if (!(in_.drift_walk_deg_h_rth > 0) || !has_sigmas_) return;
     const MeasurementSet& set = *in_.effective;
-    for (int i : b->rows)
-      if (!set.rows[i].t_start_s || !set.rows[i].duration_s) {
+    for (int m = 0; m < b->count; ++m) {
+      const MeasurementRow& row = set.rows[blocks.Row(*b, m)];
+      if (!row.t_start_s || !row.duration_s) {
         Note("the drift walk needs t_start_s and duration_s on every row: not applied");
         return;
       }
-    const int n = static_cast<int>(b->rows.size());
-    if (n > kMaxWalkBlockRows) {
+    }
+    if (b->count > kMaxWalkBlockRows) {
       Note(fmt::format("a start with more than {} rows: its walk covariance not applied",
                        kMaxWalkBlockRows));
       return;
     }
-    MatrixXd C =
-        StartWalkCovariance_mA2(set, b->rows, gyros_.at(gyro).values.K(), in_.drift_walk_deg_h_rth);
-    C.diagonal() += b->sd.cwiseAbs2();
-    b->llt.emplace(C);
-    if (b->llt->info() != Eigen::Success) {
-      b->llt.reset();
+    MatrixXd C = StartWalkCovariance_mA2(set, blocks.RowsOf(*b), gyros_.at(gyro).values.K(),
+                                         in_.drift_walk_deg_h_rth);
+    C.diagonal() += SdOf(blocks, *b).cwiseAbs2();
+    auto llt = std::make_unique<Eigen::LLT<MatrixXd>>(C);
+    if (llt->info() != Eigen::Success) {
       Note("a walk covariance was not positive definite: not applied");
       return;
     }
-    b->dense = true;
+    b->llt = std::move(llt);
     out_->walk_applied = true;
   }
 
@@ -381,16 +400,18 @@ class Analyser {
     VectorXd b;
     Eigen::Matrix2d Ml_inv;
   };
-  Whitened WhitenBlock(const StartBlock& b, const Columns& c) const {
-    const int n = static_cast<int>(b.rows.size());
+  Whitened WhitenBlock(const StartBlocks& blocks, const StartBlock& b, const Columns& c) const {
+    const int n = b.count;
     MatrixXd G(2 * n, c.gyro_size[b.gyro] + c.angles), L(2 * n, 2);
     VectorXd r(2 * n);
     for (int m = 0; m < n; ++m)
-      RowModel(b.rows[m], c, G.middleRows(2 * m, 2), L.middleRows(2 * m, 2), r.segment(2 * m, 2));
+      RowModel(blocks.Row(b, m), c, G.middleRows(2 * m, 2), L.middleRows(2 * m, 2),
+               r.segment(2 * m, 2));
+    const VectorXd sd = b.dense() ? VectorXd() : SdOf(blocks, b);
     Whitened w;
-    w.Ag = b.Whiten(G);
-    w.Al = b.Whiten(L);
-    w.b = b.Whiten(r);
+    w.Ag = Whiten(b, sd, G);
+    w.Al = Whiten(b, sd, L);
+    w.b = Whiten(b, sd, r);
     w.Ml_inv = (w.Al.transpose() * w.Al).inverse();
     return w;
   }
@@ -406,7 +427,8 @@ class Analyser {
   // For a positive semi-definite N = [A B; B^T D], range(B) lies in range(A), so
   // rank(N) = rank(A) + rank(D - B^T A^+ B), and the blocks below form a generalised inverse of
   // N, under which the hat matrix (leverages, residual covariances) does not depend on the choice.
-  void Solve(const Columns& c, const std::vector<StartBlock>& blocks, const Constraints& cons) {
+  void Solve(const Columns& c, const StartBlocks& start_blocks, const Constraints& cons) {
+    const std::vector<StartBlock>& blocks = start_blocks.blocks;
     const int A = c.angles;
     const int gauge = static_cast<int>(cons.gauge_rows.size());
     std::vector<GyroSystem> gyro(c.gyro_size.size());
@@ -421,7 +443,7 @@ class Analyser {
     VectorXd diag_a = VectorXd::Zero(A);  // Saa's diagonal before the gyros are eliminated
     int comps = 0;
     for (size_t k = 0; k < blocks.size(); ++k) {
-      const Whitened w = WhitenBlock(blocks[k], c);
+      const Whitened w = WhitenBlock(start_blocks, blocks[k], c);
       const MatrixXd AlAg = w.Al.transpose() * w.Ag;  // 2 x (p + A)
       const MatrixXd N = w.Ag.transpose() * w.Ag - AlAg.transpose() * w.Ml_inv * AlAg;
       const VectorXd rhs =
@@ -477,7 +499,7 @@ class Analyser {
     // Each gyro's covariance of [its columns | angles], built when its first block needs it.
     std::vector<MatrixXd> local(gyro.size());
     for (size_t k = 0; k < blocks.size(); ++k) {
-      const Whitened w = WhitenBlock(blocks[k], c);
+      const Whitened w = WhitenBlock(start_blocks, blocks[k], c);
       const int g = blocks[k].gyro;
       VectorXd delta(w.Ag.cols());
       delta << delta_g[g], delta_a;
@@ -487,7 +509,7 @@ class Analyser {
       chi2 += e.squaredNorm();
       if (!out_->diagnostics) continue;
       if (!local[g].size()) local[g] = LocalCovariance(gyro[g], Sigma_aa);
-      RowDiagnostics(blocks[k], w.Ag, w.Al, w.Ml_inv, local[g], e);
+      RowDiagnostics(start_blocks, blocks[k], w.Ag, w.Al, w.Ml_inv, local[g], e);
     }
     out_->chi2 += chi2;
     out_->dof += comps + static_cast<int>(cons.priors.size() + cons.held.rows()) + gauge - rank -
@@ -513,8 +535,9 @@ class Analyser {
   // Per row: v = C^-1 e (the dual residual), its covariance C^-1 - C^-1 G Sigma G^T C^-1 with
   // Sigma the full (globals, this block's w0) covariance, then the standardized residual, the
   // leverage and the outlier-shift statistic.
-  void RowDiagnostics(const StartBlock& b, const MatrixXd& Ag, const MatrixXd& Al,
-                      const Eigen::Matrix2d& Ml_inv, const MatrixXd& Sgg, const VectorXd& e) {
+  void RowDiagnostics(const StartBlocks& blocks, const StartBlock& b, const MatrixXd& Ag,
+                      const MatrixXd& Al, const Eigen::Matrix2d& Ml_inv, const MatrixXd& Sgg,
+                      const VectorXd& e) {
     const int P = static_cast<int>(Ag.cols());
     const MatrixXd AlAg = Al.transpose() * Ag;
     const MatrixXd Slg = -Ml_inv * AlAg * Sgg;  // 2 x P
@@ -526,22 +549,23 @@ class Analyser {
     S.bottomRightCorner(2, 2) = Sll;
     MatrixXd A(Ag.rows(), P + 2);
     A << Ag, Al;
-    const MatrixXd Ac = b.Dual(A);  // C^-1 G (whitened columns brought back: L^-T L^-1 G)
+    const VectorXd sd = b.dense() ? VectorXd() : SdOf(blocks, b);
+    const MatrixXd Ac = Dual(b, sd, A);  // C^-1 G (whitened columns brought back: L^-T L^-1 G)
     const MatrixXd AcS = Ac * S;
-    const VectorXd v = b.Dual(e);  // C^-1 (r - G delta)
+    const VectorXd v = Dual(b, sd, e);  // C^-1 (r - G delta)
     // diag blocks of C^-1.
-    const int n = static_cast<int>(b.rows.size());
+    const int n = b.count;
     MatrixXd Cinv_rows;
-    if (b.dense) Cinv_rows = b.llt->solve(MatrixXd::Identity(2 * n, 2 * n));
+    if (b.dense()) Cinv_rows = b.llt->solve(MatrixXd::Identity(2 * n, 2 * n));
     for (int k = 0; k < n; ++k) {
       Eigen::Matrix2d Ci;
-      if (b.dense)
+      if (b.dense())
         Ci = Cinv_rows.block<2, 2>(2 * k, 2 * k);
       else
-        Ci = b.sd.segment<2>(2 * k).cwiseAbs2().cwiseInverse().asDiagonal();
+        Ci = sd.segment<2>(2 * k).cwiseAbs2().cwiseInverse().asDiagonal();
       const Eigen::Matrix2d V = Ci - AcS.middleRows(2 * k, 2) * Ac.middleRows(2 * k, 2).transpose();
       const Eigen::Vector2d vk = v.segment<2>(2 * k);
-      RowResidual& rr = out_->rows[b.rows[k]];
+      RowResidual& rr = out_->rows[blocks.Row(b, k)];
       Eigen::Vector2d z, lev;
       for (int a = 0; a < 2; ++a) {
         z(a) = V(a, a) > 0 ? vk(a) / std::sqrt(V(a, a)) : 0.0;

@@ -1,21 +1,18 @@
 #include "dtg/estimators/joint/column_layout.h"
 
+#include <algorithm>
+
 #include "dtg/parameters.h"
 
 namespace dtg {
 
 namespace {
 
-// The column names of a parameter block in its layout order, from the parameter table, with a
-// suffix such as "[s1]" or "[1A]".
-void AppendBlockNames(Block block, int size, const std::string& suffix,
-                      std::vector<std::string>* names) {
-  for (int i = 0; i < size; ++i) {
-    const char* name = block == Block::kStartDrift ? kStartDriftTable[i].name
-                       : block == Block::kAngles   ? kAngleTable[i].name
-                                                   : GyroParameterAt(block, i).name;
-    names->push_back(name + suffix);
-  }
+// The name of column `index` of a parameter block, from the parameter table.
+const char* BlockColumnName(Block block, int index) {
+  return block == Block::kStartDrift ? kStartDriftTable[index].name
+         : block == Block::kAngles   ? kAngleTable[index].name
+                                     : GyroParameterAt(block, index).name;
 }
 
 }  // namespace
@@ -41,37 +38,58 @@ ArrowPartition ColumnLayout::Partition() const {
   return p;
 }
 
+std::string ColumnLayout::Name(int column) const {
+  if (column >= shared_begin) {
+    const int p = (column - shared_begin) / kAngleSize;
+    return std::string(BlockColumnName(Block::kAngles, (column - shared_begin) % kAngleSize)) +
+           "[" + position_labels.at(p) + "]";
+  }
+  // The gyro whose columns hold it: the last that begins at or before it.
+  const auto it = std::upper_bound(gyros.begin(), gyros.end(), column,
+                                   [](int c, const GyroColumns& g) { return c < g.begin; });
+  const std::size_t g = static_cast<std::size_t>(it - gyros.begin()) - 1;
+  const GyroColumns& c = gyros.at(g);
+  const std::string tag = many_gyros ? "[" + gyro_ids[g] + "]" : "";
+  if (column < c.gdrift) return BlockColumnName(Block::kScale, column - c.scale) + tag;
+  if (column < c.gdrift + kGDriftSize)
+    return BlockColumnName(Block::kGDrift, column - c.gdrift) + tag;
+  if (column == c.wh) return BlockColumnName(Block::kAniso, 0) + tag;
+  const int s = (column - c.w0.front()) / kStartDriftSize;
+  const Label& start = gyro_starts[g].at(s);
+  return BlockColumnName(Block::kStartDrift, (column - c.w0.front()) % kStartDriftSize) +
+         (many_gyros ? "[" + gyro_ids[g] + ":" + start + "]" : "[" + start + "]");
+}
+
 ColumnLayout MakeColumnLayout(const std::vector<GyroStarts>& gyros,
                               const std::vector<std::string>& position_labels, bool fit_wh,
                               bool estimate_passport) {
   ColumnLayout L;
-  const bool many_gyros = gyros.size() > 1;
+  L.many_gyros = gyros.size() > 1;
   for (const GyroStarts& g : gyros) {
-    const std::string tag = many_gyros ? "[" + g.id + "]" : "";
     GyroColumns c;
-    c.begin = c.scale = L.size();
-    AppendBlockNames(Block::kScale, kScaleSize, tag, &L.names);
-    c.gdrift = L.size();
-    AppendBlockNames(Block::kGDrift, kGDriftSize, tag, &L.names);
-    if (fit_wh) {
-      c.wh = L.size();
-      AppendBlockNames(Block::kAniso, 1, tag, &L.names);
+    c.begin = c.scale = L.columns;
+    L.columns += kScaleSize;
+    c.gdrift = L.columns;
+    L.columns += kGDriftSize;
+    if (fit_wh) c.wh = L.columns++;
+    c.w0.reserve(g.starts.size());
+    for (std::size_t s = 0; s < g.starts.size(); ++s) {
+      c.w0.push_back(L.columns);
+      L.columns += kStartDriftSize;
     }
-    for (const std::string& s : g.starts) {
-      c.w0.push_back(L.size());
-      AppendBlockNames(Block::kStartDrift, kStartDriftSize,
-                       many_gyros ? "[" + g.id + ":" + s + "]" : "[" + s + "]", &L.names);
-    }
-    c.end = L.size();
+    c.end = L.columns;
     L.gyros.push_back(std::move(c));
+    L.gyro_ids.push_back(g.id);
+    L.gyro_starts.push_back(g.starts);
   }
-  L.shared_begin = L.size();
+  L.shared_begin = L.columns;
   if (estimate_passport)
     for (const std::string& label : position_labels) {
-      L.angles.push_back(L.size());
-      AppendBlockNames(Block::kAngles, kAngleSize, "[" + label + "]", &L.names);
+      L.angles.push_back(L.columns);
+      L.columns += kAngleSize;
+      L.position_labels.push_back(label);
     }
-  L.shared_end = L.size();
+  L.shared_end = L.columns;
   return L;
 }
 

@@ -15,6 +15,7 @@
 
 #include "dtg/estimators/joint/gyro_block_residual.h"
 #include "dtg/estimators/observability/observability.h"
+#include "dtg/label.h"
 
 namespace dtg {
 
@@ -33,17 +34,26 @@ struct ColumnLayout {
   std::vector<GyroColumns> gyros;
   std::vector<int> angles;  // first of each position's kAngleSize columns; empty: passport held
   int shared_begin = 0, shared_end = 0;  // [begin, end): the angles (the analysis' shared group)
-  std::vector<std::string> names;        // one per column: "Kx", "w0x[s1]", "alpha[1A]", ...
-  int size() const { return static_cast<int>(names.size()); }
+  int size() const { return columns; }
+  // A column's name: "Kx", "w0x[s1]", "alpha[1A]", ... Made when asked (a message, a direction)
+  // from the gyros' ids and starts and the positions' labels, not kept for every column: a file
+  // of 10^5 starts has 2 10^5 w0 columns.
+  std::string Name(int column) const;
   // The analysis' partition: one local group per gyro, its starts' w0 as sub-blocks, the angles
   // shared.
   ArrowPartition Partition() const;
+
+  int columns = 0;
+  bool many_gyros = false;                      // names carry the gyro's id
+  std::vector<std::string> gyro_ids;            // per gyro
+  std::vector<std::vector<Label>> gyro_starts;  // per gyro, its starts in column order
+  std::vector<std::string> position_labels;     // of the estimated angles, in column order
 };
 
 // One gyro as the layout needs it: its id and its starts, in the order of the fit's state.
 struct GyroStarts {
   std::string id;
-  std::vector<std::string> starts;
+  std::vector<Label> starts;
 };
 
 // Names carry the block's position in brackets: "[s1]" and "[1A]"; with several gyros every

@@ -56,8 +56,8 @@ struct GyroState {
   std::array<double, kScaleSize> scale{};
   std::array<double, kGDriftSize> gdrift{};
   std::array<double, 1> wh{};
-  std::vector<std::string> starts;
-  std::unordered_map<std::string, int> start_index;
+  std::vector<Label> starts;
+  std::unordered_map<Label, int> start_index;
   std::vector<std::array<double, kStartDriftSize>> w0;
   std::vector<int> rows;
 };
@@ -69,10 +69,17 @@ struct PositionState {
   std::array<double, kAngleSize> prior_rad{};
 };
 
+// A row's place in the fit. Its nominal rotation A(theta, phi) R3(psi) is made again from the
+// row where it is needed (SetPositionOf) rather than kept: 72 bytes a row.
 struct RowIndex {
   int gyro = 0, start = 0, position = 0;
-  Eigen::Matrix3d set_position_R_c_g;  // A(theta, phi) R3(psi)
 };
+
+// A(theta, phi) R3(psi) of a row: the nominal geographic-to-case rotation.
+Eigen::Matrix3d SetPositionOf(const MeasurementRow& row) {
+  return SetPosition(row.theta_deg * kDegToRad, row.phi_deg * kDegToRad) *
+         R3(row.base_azimuth_deg * kDegToRad);
+}
 
 // The fit's state: gyros, starts and positions in the order the rows first name them (the
 // order of the columns and of the result).
@@ -122,8 +129,6 @@ Layout MakeLayout(const MeasurementSet& set, const StandPassport& passport) {
     ri.gyro = git->second;
     ri.start = sit->second;
     ri.position = pit->second;
-    ri.set_position_R_c_g = SetPosition(row.theta_deg * kDegToRad, row.phi_deg * kDegToRad) *
-                            R3(row.base_azimuth_deg * kDegToRad);
     g.rows.push_back(static_cast<int>(L.rows.size()));
     L.rows.push_back(ri);
   }
@@ -352,7 +357,7 @@ std::vector<bool> AddStartGlsBlocks(const MeasurementSet& set, const Layout& L, 
         auto [it, added] = local.emplace(ri.position, static_cast<int>(local.size()));
         if (added) angle_blocks.push_back(B->store.Angles(ri.position));
         position_of_row.push_back(it->second);
-        nominal.push_back(NominalRowOf(ri.set_position_R_c_g, w_g));
+        nominal.push_back(NominalRowOf(SetPositionOf(set.rows[r]), w_g));
         J.push_back(set.rows[r].J_mA);
         taken[r] = true;
       }
@@ -384,10 +389,9 @@ void AddRowResiduals(const MeasurementSet& set, const Layout& L, const Site& sit
     ceres::LossFunction* loss = nullptr;
     if (o.loss == JointLoss::kHuber) loss = new ceres::HuberLoss(o.loss_scale);
     if (o.loss == JointLoss::kCauchy) loss = new ceres::CauchyLoss(o.loss_scale);
-    B->AddMeasurement(
-        ri.gyro, ri.start,
-        WhitenedCurrentResidual::Create(ri.set_position_R_c_g, w_g, row.J_mA, inv_sigma), loss,
-        {B->store.Angles(ri.position)});
+    B->AddMeasurement(ri.gyro, ri.start,
+                      WhitenedCurrentResidual::Create(SetPositionOf(row), w_g, row.J_mA, inv_sigma),
+                      loss, {B->store.Angles(ri.position)});
     B->data_residuals += 2;
   }
 }
@@ -569,7 +573,8 @@ RowResiduals ComputeRowResiduals(const MeasurementSet& set, const Layout& L, con
     const RowIndex& ri = L.rows[r];
     const GyroState& g = L.gyros[ri.gyro];
     const auto& ang = L.positions[ri.position].angles_rad;
-    const Mat3<double> At = OrientationError(ang[0], ang[1], ang[2]) * ri.set_position_R_c_g;
+    const Eigen::Matrix3d set_position_R_c_g = SetPositionOf(set.rows[r]);
+    const Mat3<double> At = OrientationError(ang[0], ang[1], ang[2]) * set_position_R_c_g;
     const CaseInputs<double> in = CaseInputsOf<double>(At, w_g);
     const double* w0 = g.w0[ri.start].data();
     const Eigen::Vector2d J = PredictCurrents_mA(g.scale.data(), g.gdrift.data(), g.wh[0], w0, in);
@@ -589,6 +594,15 @@ struct Fit {
   int iterations = 0, dof = 0;
   double noise_mA = 0.0;      // the estimated common noise level (no sigma columns), mA
   double sigma_factor = 1.0;  // the analysis' sigmas times this are the reported ones
+  // What the result needs of the problem once it is gone (ReleaseProblem).
+  int gauge = 0, gls_starts = 0;
+  // The problem's memory (its residual blocks: a few hundred bytes a row) goes before the
+  // analysis of its Jacobian needs its own.
+  void ReleaseProblem() {
+    gauge = problem->gauge;
+    gls_starts = problem->gls_starts;
+    problem.reset();
+  }
 };
 
 // Solve. Without sigma columns the rows are weighted by one noise level s estimated from the
@@ -714,15 +728,17 @@ void ChooseGauges(const MeasurementSet& set, const ColumnLayout& columns, const 
       if (!prior) candidates.push_back(c.normalized());
     }
   if (candidates.empty()) return;
-  const std::unique_ptr<BuiltProblem> B = Build(set, *L, columns, site, o, 1.0);
+  std::unique_ptr<BuiltProblem> B = Build(set, *L, columns, site, o, 1.0);
   double cost = 0.0;
   const ceres::CRSMatrix J = JacobianAtSolution(B.get(), &cost);
+  const int gauge = B->gauge;
+  B.reset();  // before the analysis needs its memory
   // Column norms of the data rows (the analysis' scaling), to bring its directions back.
   Eigen::VectorXd norm2 = Eigen::VectorXd::Zero(J.num_cols);
-  for (int r = 0; r < J.num_rows - B->gauge; ++r)
+  for (int r = 0; r < J.num_rows - gauge; ++r)
     for (int k = J.rows[r]; k < J.rows[r + 1]; ++k) norm2[J.cols[k]] += J.values[k] * J.values[k];
   // Every column of each direction, for its full angle part.
-  const JacobianAnalysis an = Analyse(J, columns, B->gauge, o, /*significant_weight=*/0.0);
+  const JacobianAnalysis an = Analyse(J, columns, gauge, o, /*significant_weight=*/0.0);
   std::vector<Eigen::VectorXd> lacking;  // angle parts of the directions below near_threshold
   for (const JacobianDirection& d : an.directions) {
     if (d.relative_singular_value >= o.near_threshold) continue;
@@ -760,7 +776,7 @@ std::vector<UnobservableDirection> NamedDirections(const JacobianAnalysis& an,
   std::vector<UnobservableDirection> out;
   for (const JacobianDirection& d : an.directions) {
     UnobservableDirection u;
-    for (int c : d.columns) u.parameters.push_back(columns.names[c]);
+    for (int c : d.columns) u.parameters.push_back(columns.Name(c));
     u.weights = d.weights;
     u.relative_singular_value = d.relative_singular_value;
     out.push_back(u);
@@ -847,7 +863,7 @@ void FillEstimates(const Layout& L, const ColumnLayout& columns, const JacobianA
       std::array<Estimate, kStartDriftSize>& w0 = gc.drift_deg_h[g.starts[s]];
       for (int k = 0; k < kStartDriftSize; ++k) w0[k] = estimate(g.w0[s][k], c.w0[s] + k, 1.0);
     }
-    res->gyros.push_back(gc);
+    res->gyros.push_back(std::move(gc));
   }
   if (columns.angles.empty()) return;
   std::map<std::string, std::array<Estimate, kAngleSize>> angles;
@@ -877,7 +893,6 @@ void FillFitSummary(const MeasurementSet& set, const Layout& L, const Site& site
   res->residual_rms_deg_h = std::sqrt(rr.rate_sq_deg2_h2 / rr.components);
   res->dof = fit.dof;
   if (L.has_sigmas) res->chi2 = 2.0 * cost;
-  const BuiltProblem& B = *fit.problem;
   FitDetails& d = res->details;
   d.iterations = fit.iterations;
   d.linear_solver = ceres::LinearSolverTypeToString(fit.summary.linear_solver_type_used);
@@ -899,7 +914,7 @@ void FillFitSummary(const MeasurementSet& set, const Layout& L, const Site& site
                           text.empty() ? "" : ", ", tilts);
     d.gauge = text.empty() ? "priors" : text;
   }
-  if (B.gls_starts) d.walk_covariance_starts = B.gls_starts;
+  if (fit.gls_starts) d.walk_covariance_starts = fit.gls_starts;
   if (o.loss != JointLoss::kNone) d.loss = o.loss == JointLoss::kHuber ? "huber" : "cauchy";
 }
 
@@ -915,8 +930,12 @@ CalibrationResult JointCalibration(const MeasurementSet& set, const StandPasspor
   if (o.estimate_passport) ChooseGauges(set, columns, site, o, &L);
   Fit fit = SolveWithNoiseLevel(set, columns, site, o, &L);
   double cost = 0.0;
-  const ceres::CRSMatrix jacobian = JacobianAtSolution(fit.problem.get(), &cost);
-  const JacobianAnalysis an = Analyse(jacobian, columns, fit.problem->gauge, o);
+  JacobianAnalysis an;
+  {
+    const ceres::CRSMatrix jacobian = JacobianAtSolution(fit.problem.get(), &cost);
+    fit.ReleaseProblem();
+    an = Analyse(jacobian, columns, fit.gauge, o);
+  }  // the Jacobian goes before the estimates are filled in
 
   CalibrationResult res;
   res.method = Method::kJoint;

@@ -62,7 +62,8 @@ struct Factor {
   int rank = 0;
 };
 
-Factor Eliminate(const MatrixXd& M, int n, double s_ref, double null_threshold, MatrixXd* up) {
+// M is taken (and let go once its QR holds a copy): a gyro's core rows are a large matrix.
+Factor Eliminate(MatrixXd M, int n, double s_ref, double null_threshold, MatrixXd* up) {
   Factor f;
   f.n = n;
   const int n_rest = static_cast<int>(M.cols()) - n;
@@ -77,6 +78,7 @@ Factor Eliminate(const MatrixXd& M, int n, double s_ref, double null_threshold, 
   const int k = std::min(m, static_cast<int>(M.cols()));
   const int k1 = std::min(k, n);
   Eigen::HouseholderQR<MatrixXd> qr(M);
+  M = MatrixXd();
   const MatrixXd R = qr.matrixQR().topRows(k).triangularView<Eigen::Upper>();
   MatrixXd U = MatrixXd::Identity(k1, k1);
   if (k1 > 0) {
@@ -307,6 +309,8 @@ int EliminateGroup(const ceres::CRSMatrix& J, int g, double s_ref, double null_t
   const int n_core = static_cast<int>(G.core.size());
   int rank = 0;
   std::vector<MatrixXd> pieces;
+  pieces.reserve(G.sub.size() + 1);
+  G.sub_factor.reserve(G.sub.size());
   int up_rows = 0;
   for (size_t s = 0; s < G.sub.size(); ++s) {
     const int n_own = G.sub[s].second - G.sub[s].first;
@@ -320,13 +324,16 @@ int EliminateGroup(const ceres::CRSMatrix& J, int g, double s_ref, double null_t
   }
   pieces.push_back(ScaledRows(J, *S, G.core_rows, g, 0, -1));
   up_rows += static_cast<int>(pieces.back().rows());
+  // Each piece goes once it is copied: the pieces and their stack are not held twice over.
   MatrixXd core_rows(up_rows, n_core + S->n_p);
   int at = 0;
-  for (const MatrixXd& p : pieces) {
+  for (MatrixXd& p : pieces) {
     core_rows.middleRows(at, p.rows()) = p;
     at += static_cast<int>(p.rows());
+    p = MatrixXd();
   }
-  G.core_factor = Eliminate(core_rows, n_core, s_ref, null_threshold, up);
+  std::vector<MatrixXd>().swap(pieces);
+  G.core_factor = Eliminate(std::move(core_rows), n_core, s_ref, null_threshold, up);
   return rank + G.core_factor.rank;
 }
 

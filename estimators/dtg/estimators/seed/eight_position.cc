@@ -12,7 +12,6 @@
 
 #include "dtg/dtg_model.h"
 #include "dtg/error.h"
-#include "dtg/measurement_visit.h"
 #include "dtg/units.h"
 
 namespace dtg {
@@ -178,8 +177,8 @@ EightPositionProblem BuildEightPositionProblem(const MeasurementSet& set, const 
   // hold).
   const std::vector<int> first = FirstOfKey(set, gyro.rows);
   std::vector<int> observation_of(gyro.rows.size(), -1);  // by position in gyro.rows
-  std::map<std::string, int> start_index;
-  std::vector<Eigen::Vector2d> var_sum;
+  std::unordered_map<Label, int> start_index;
+  p.has_sigmas = set.rows.front().sigma_J_mA.has_value();
   p.observations.reserve(gyro.rows.size());
   for (std::size_t k = 0; k < gyro.rows.size(); ++k) {
     const int row_index = gyro.rows[k];
@@ -188,29 +187,42 @@ EightPositionProblem BuildEightPositionProblem(const MeasurementSet& set, const 
     if (slot < 0) {
       slot = static_cast<int>(p.observations.size());
       PositionObservation o;
-      static_cast<StandVisit&>(o) = VisitOf(r);
-      o.dwell_s = 0.0;  // the sum over its rows, below
+      o.start_id = r.start;
+      o.label = r.position;
+      o.theta_deg = r.theta_deg;
+      o.phi_deg = r.phi_deg;
+      o.base_azimuth_deg = r.base_azimuth_deg;
       auto [s, fresh] = start_index.emplace(r.start, static_cast<int>(p.starts.size()));
       if (fresh) p.starts.push_back(r.start);
       o.start_index = s->second;
+      // With sigmas, the sum of the rows' variances until the mean is taken below.
+      if (p.has_sigmas) o.sigma_J_mA = Eigen::Vector2d::Zero();
       p.observations.push_back(o);
-      var_sum.push_back(Eigen::Vector2d::Zero());
     }
     PositionObservation& o = p.observations[slot];
     o.J_mA += r.J_mA;
     o.dwell_s += r.duration_s.value_or(0.0);
-    if (r.sigma_J_mA) var_sum[slot] += r.sigma_J_mA->cwiseAbs2();
+    if (r.sigma_J_mA && o.sigma_J_mA) *o.sigma_J_mA += r.sigma_J_mA->cwiseAbs2();
     ++o.rows;
-    o.set_rows.push_back(static_cast<int>(row_index));
+  }
+  p.observations.shrink_to_fit();
+  // Each observation's rows, in the order of gyro.rows (ascending).
+  p.set_rows_begin.assign(p.observations.size() + 1, 0);
+  for (std::size_t i = 0; i < p.observations.size(); ++i)
+    p.set_rows_begin[i + 1] = p.set_rows_begin[i] + p.observations[i].rows;
+  p.set_rows.resize(gyro.rows.size());
+  {
+    std::vector<int> at(p.set_rows_begin.begin(), p.set_rows_begin.end() - 1);
+    for (std::size_t k = 0; k < gyro.rows.size(); ++k)
+      p.set_rows[at[observation_of[first[k]]]++] = gyro.rows[k];
   }
   if (p.observations.empty())
     ThrowBadInput("seed.gyro", set.source + ": no rows for gyro '" + gyro.gyro + "'");
-  p.has_sigmas = set.rows.front().sigma_J_mA.has_value();
   for (size_t i = 0; i < p.observations.size(); ++i) {
     PositionObservation& o = p.observations[i];
     o.J_mA /= o.rows;
     // The mean of k rows with variances s_i^2 has variance sum(s_i^2) / k^2.
-    if (p.has_sigmas) o.sigma_J_mA = var_sum[i].cwiseSqrt() / o.rows;
+    if (p.has_sigmas) o.sigma_J_mA = Eigen::Vector2d(o.sigma_J_mA->cwiseSqrt() / o.rows);
     const std::array<double, 3> e = passport.AnglesRad(o.label);
     const Mat3<double> At = CaseFromGeo(o.theta_deg * kDegToRad, o.phi_deg * kDegToRad,
                                         o.base_azimuth_deg * kDegToRad, e[0], e[1], e[2]);

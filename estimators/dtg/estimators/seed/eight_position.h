@@ -13,25 +13,30 @@
 #include <string>
 #include <vector>
 
+#include "dtg/label.h"
 #include "dtg/measurements.h"
+#include "dtg/packed_optional.h"
 #include "dtg/passport.h"
 #include "dtg/site.h"
-#include "dtg/stand_visit.h"
 
 namespace dtg {
 
 // One (start, position, base azimuth) of one gyro: that visit of the stand (its rows' start,
 // label, angles and base azimuth; dwell_s the total duration_s of its rows, 0 when the file gives
-// none; settle_s 0, which a measurements file does not record) with the rows' currents; repeated
-// rows are averaged into it.
-struct PositionObservation : StandVisit {
+// none) with the rows' currents; repeated rows are averaged into it. 128 bytes: a file of 10^6
+// one-row visits holds 10^6 of them next to its rows (names shared with the rows, no list of its
+// own: the problem's set_rows say which rows it averaged).
+struct PositionObservation {
+  Label start_id;
+  Label label;
+  double theta_deg = 0.0, phi_deg = 0.0, base_azimuth_deg = 0.0;
+  double dwell_s = 0.0;
   Eigen::Vector2d J_mA = Eigen::Vector2d::Zero();     // mean currents
-  std::optional<Eigen::Vector2d> sigma_J_mA;          // of the mean
+  PackedOptional<Eigen::Vector2d> sigma_J_mA;         // of the mean
   Eigen::Vector2d w_deg_h = Eigen::Vector2d::Zero();  // case rate (x, y) from At
   Eigen::Vector3d n_g = Eigen::Vector3d::Zero();      // load factor from At
   int start_index = 0;
-  int rows = 0;               // measurement rows averaged
-  std::vector<int> set_rows;  // their indices in the measurement set
+  int rows = 0;  // measurement rows averaged
 };
 
 // Opposite positions a, c (indices into observations): same start, same group, phi differing by
@@ -43,7 +48,10 @@ struct OppositePair {
 struct EightPositionProblem {
   std::string gyro;
   std::vector<PositionObservation> observations;
-  std::vector<std::string> starts;
+  std::vector<Label> starts;
+  // The measurement set's rows each observation averaged, ascending: observation i's are
+  // set_rows[set_rows_begin[i]] .. set_rows[set_rows_begin[i + 1] - 1].
+  std::vector<int> set_rows, set_rows_begin;
   // Group 0: the theta whose spin axis is nearest the vertical (the seed's group 1: n ~ 0, it
   // determines K); group 1: the other (spin axis horizontal: determines Wn).
   std::array<double, 2> group_theta_deg{};

@@ -271,50 +271,60 @@ int W0Row(std::size_t start, int component) {
 // so d(X A) = dB gives dX = sign (E_j du_j^T - X e_c u_j^T) A^-1, du_j = e_c where u_j holds dJ.
 // The iteration stops within its tolerance of the fixed point; so do these derivatives, which the
 // Jets of the iteration itself would reach only with one pass per input (O(n^2)).
-Eigen::MatrixXd XJacobian(const EightPositionProblem& p, const Solution<double>& sol,
-                          bool iterative) {
-  const int m = static_cast<int>(p.pairs[0].size() + p.pairs[1].size());
-  Eigen::MatrixXd M(4, m), U(4, m), E(2, m);
-  std::vector<std::pair<int, int>> pair_of(p.observations.size(), {-1, 0});
-  std::vector<bool> u_holds_dJ(m);
-  Eigen::Matrix<double, 2, 4> X;
-  X << sol.K, sol.Wn;
-  const Currents<double> in{p};
-  int j = 0;
-  for (int g = 0; g < 2; ++g)
-    for (const OppositePair& pr : p.pairs[g]) {
-      V2<double> dJ;
-      Eigen::Vector2d dn, dw;
-      PairColumn(p, in, pr, &dJ, &dn, &dw);
-      M.col(j) << dJ, dn;
-      u_holds_dJ[j] = !iterative || g == 0;
-      if (!iterative)
-        U.col(j) = M.col(j);
-      else if (g == 0)
-        U.col(j) << dJ, Eigen::Vector2d::Zero();
-      else
-        U.col(j) << Eigen::Vector2d::Zero(), dn;
-      E.col(j) = dw - X * M.col(j);
-      pair_of[pr.a] = {j, +1};
-      pair_of[pr.c] = {j, -1};
-      ++j;
-    }
-  const Eigen::Matrix4d A_inv = (M * U.transpose()).inverse();
-  const Eigen::MatrixXd UtA_inv = U.transpose() * A_inv;  // row j: u_j^T A^-1
-  const int n_in = 2 * static_cast<int>(p.observations.size());
-  Eigen::MatrixXd DX = Eigen::MatrixXd::Zero(8, n_in);
-  for (size_t o = 0; o < p.observations.size(); ++o) {
-    const auto [col, sign] = pair_of[o];
-    if (col < 0) continue;  // in no pair: does not enter K, Wn
-    for (int c = 0; c < 2; ++c) {
-      Eigen::Matrix<double, 2, 4> dX = -X.col(c) * UtA_inv.row(col);
-      if (u_holds_dJ[col]) dX += E.col(col) * A_inv.row(c);
-      dX *= sign;
-      DX.col(2 * o + c) = Eigen::Map<const Eigen::Matrix<double, 8, 1>>(dX.data());
-    }
+// Kept as the factors of those columns (O(pairs)) rather than as the 8 x 2n matrix DX (128 bytes
+// an observation, as much as the observations themselves): a column is made where it is used,
+// the same numbers each time.
+class XSensitivity {
+ public:
+  XSensitivity(const EightPositionProblem& p, const Solution<double>& sol, bool iterative) {
+    const int m = static_cast<int>(p.pairs[0].size() + p.pairs[1].size());
+    Eigen::MatrixXd M(4, m), U(4, m);
+    E_.resize(2, m);
+    pair_of_.assign(p.observations.size(), {-1, 0});
+    u_holds_dJ_.resize(m);
+    X_ << sol.K, sol.Wn;
+    const Currents<double> in{p};
+    int j = 0;
+    for (int g = 0; g < 2; ++g)
+      for (const OppositePair& pr : p.pairs[g]) {
+        V2<double> dJ;
+        Eigen::Vector2d dn, dw;
+        PairColumn(p, in, pr, &dJ, &dn, &dw);
+        M.col(j) << dJ, dn;
+        u_holds_dJ_[j] = !iterative || g == 0;
+        if (!iterative)
+          U.col(j) = M.col(j);
+        else if (g == 0)
+          U.col(j) << dJ, Eigen::Vector2d::Zero();
+        else
+          U.col(j) << Eigen::Vector2d::Zero(), dn;
+        E_.col(j) = dw - X_ * M.col(j);
+        pair_of_[pr.a] = {j, +1};
+        pair_of_[pr.c] = {j, -1};
+        ++j;
+      }
+    A_inv_ = (M * U.transpose()).inverse();
+    UtA_inv_ = U.transpose() * A_inv_;  // row j: u_j^T A^-1
   }
-  return DX;
-}
+
+  // Column 2 o + c of DX: d vec(X) / d J_c of observation o (zero for one in no pair: it does
+  // not enter K, Wn).
+  Eigen::Matrix<double, 8, 1> Column(int o, int c) const {
+    const auto [col, sign] = pair_of_[o];
+    if (col < 0) return Eigen::Matrix<double, 8, 1>::Zero();
+    Eigen::Matrix<double, 2, 4> dX = -X_.col(c) * UtA_inv_.row(col);
+    if (u_holds_dJ_[col]) dX += E_.col(col) * A_inv_.row(c);
+    dX *= sign;
+    return Eigen::Map<const Eigen::Matrix<double, 8, 1>>(dX.data());
+  }
+
+ private:
+  Eigen::Matrix<double, 2, 4> X_;
+  Eigen::Matrix4d A_inv_;
+  Eigen::MatrixXd E_, UtA_inv_;
+  std::vector<std::pair<int, int>> pair_of_;  // per observation: its pair's column and sign
+  std::vector<bool> u_holds_dJ_;
+};
 
 // First-order sigmas of the seed's parameters (table order), then of each start's w0, from the
 // sensitivities DX of X = [K Wn], in O(inputs): with the input noise e, covariance C (per start:
@@ -322,7 +332,7 @@ Eigen::MatrixXd XJacobian(const EightPositionProblem& p, const Solution<double>&
 //   dX = DX e,   dw0_s = -(1/n_s) (K S_s e + Y_s DX e),   Y_s = [sum J; sum n]^T (x) I_2,
 // S_s summing the start's inputs per axis.
 Eigen::VectorXd SeedSigmaVector(const EightPositionProblem& p, const Solution<double>& sol,
-                                const Eigen::MatrixXd& DX) {
+                                const XSensitivity& DX) {
   const int n_starts = static_cast<int>(p.starts.size());
   std::vector<std::vector<int>> obs_of(n_starts);
   for (size_t o = 0; o < p.observations.size(); ++o)
@@ -341,7 +351,7 @@ Eigen::VectorXd SeedSigmaVector(const EightPositionProblem& p, const Solution<do
   auto columns = [&](int st) {  // the start's columns of DX
     Eigen::MatrixXd D(8, 2 * obs_of[st].size());
     for (size_t k = 0; k < obs_of[st].size(); ++k)
-      D.middleCols<2>(2 * k) = DX.middleCols<2>(2 * obs_of[st][k]);
+      for (int c = 0; c < 2; ++c) D.col(2 * k + c) = DX.Column(obs_of[st][k], c);
     return D;
   };
   // Each start's blocks are made again in the second pass instead of kept from the first: kept,
@@ -379,9 +389,9 @@ Eigen::VectorXd SeedSigmaVector(const EightPositionProblem& p, const Solution<do
   return out;
 }
 
-void Fill(const EightPositionProblem& p, const Solution<double>& s,
-          const std::optional<Eigen::VectorXd>& sigma, GyroCalibration* g, double* sum_sq,
-          double* chi2, int* n_res) {
+// The gyro's estimates: K, Wn and each start's w0, with their sigmas when given.
+void FillEstimates(const EightPositionProblem& p, const Solution<double>& s,
+                   const std::optional<Eigen::VectorXd>& sigma, GyroCalibration* g) {
   g->id = p.gyro;
   GyroParameters gp;
   gp.SetK(s.K);
@@ -403,6 +413,11 @@ void Fill(const EightPositionProblem& p, const Solution<double>& s,
       if (sigma) w0[c].sigma = (*sigma)(W0Row(st, c));
     }
   }
+}
+
+// The observations' rate residuals: their sum of squares, count and chi2 (with sigmas).
+void SumResiduals(const EightPositionProblem& p, const Solution<double>& s, double* sum_sq,
+                  double* chi2, int* n_res) {
   const Currents<double> in{p};
   for (size_t i = 0; i < p.observations.size(); ++i) {
     const PositionObservation& o = p.observations[i];
@@ -418,23 +433,36 @@ void Fill(const EightPositionProblem& p, const Solution<double>& s,
   }
 }
 
-// `sensitivity(p, solution)` gives DX, the sensitivities of [K Wn] to the input currents.
+// `sensitivity(p, solution)` gives DX, the sensitivities of [K Wn] to the input currents. With
+// `owned` (the same problems, the caller's to let go), each problem's observations go once its
+// residuals are summed, before its drift estimates are made: for a file of 10^5 starts both are
+// tens of MB.
 template <typename SolveDouble, typename Sensitivity>
 CalibrationResult Calibrate(const std::vector<EightPositionProblem>& gyros, Method method,
-                            SolveDouble solve_double, Sensitivity sensitivity) {
+                            SolveDouble solve_double, Sensitivity sensitivity,
+                            std::vector<EightPositionProblem>* owned = nullptr) {
   CalibrationResult r;
   r.method = method;
   double sum_sq = 0, chi2 = 0;
   int n_res = 0;
   bool sigmas = true;
-  for (const EightPositionProblem& p : gyros) {
+  for (std::size_t k = 0; k < gyros.size(); ++k) {
+    const EightPositionProblem& p = gyros[k];
     const Solution<double> s = solve_double(p);
     std::optional<Eigen::VectorXd> sigma;
     if (p.has_sigmas) sigma = SeedSigmaVector(p, s, sensitivity(p, s));
     sigmas = sigmas && p.has_sigmas;
+    SumResiduals(p, s, &sum_sq, &chi2, &n_res);
+    if (owned) {
+      EightPositionProblem& q = (*owned)[k];
+      std::vector<PositionObservation>().swap(q.observations);
+      std::vector<int>().swap(q.set_rows);
+      std::vector<int>().swap(q.set_rows_begin);
+      q.start_covariance_mA2.reset();
+    }
     GyroCalibration g;
-    Fill(p, s, sigma, &g, &sum_sq, &chi2, &n_res);
-    r.gyros.push_back(g);
+    FillEstimates(p, s, sigma, &g);
+    r.gyros.push_back(std::move(g));
     const int n_par = W0Row(p.starts.size(), 0);
     r.parameter_count += n_par;
     r.rank += n_par;  // CheckSolvable guarantees full rank
@@ -468,8 +496,7 @@ SeedSigmas SeedParameterSigmas(const EightPositionProblem& problem, bool iterati
     ThrowBadInput("seed.sigmas", "gyro '" + problem.gyro + "': no sigma_J to propagate");
   const Solution<double> sol = iterative ? Iterative(problem, Currents<double>{problem}, options)
                                          : Analytic(problem, Currents<double>{problem});
-  const Eigen::MatrixXd DX = XJacobian(problem, sol, iterative);
-  const Eigen::VectorXd v = SeedSigmaVector(problem, sol, DX);
+  const Eigen::VectorXd v = SeedSigmaVector(problem, sol, XSensitivity(problem, sol, iterative));
   SeedSigmas out;
   for (std::size_t i = 0; i < kSeedParameterCount; ++i) out.gyro[i] = v(i);
   out.w0.resize(problem.starts.size());
@@ -490,22 +517,27 @@ SeedSolution SolveIterative(const EightPositionProblem& problem, const Iterative
   return s;
 }
 
-CalibrationResult AnalyticCalibration(const std::vector<EightPositionProblem>& gyros) {
+namespace {
+
+CalibrationResult AnalyticOfEach(const std::vector<EightPositionProblem>& gyros,
+                                 std::vector<EightPositionProblem>* owned) {
   for (const EightPositionProblem& p : gyros) CheckSolvable(p);
+  int pairs = 0;
+  for (const EightPositionProblem& p : gyros) pairs += p.pairs[0].size() + p.pairs[1].size();
   CalibrationResult r = Calibrate(
       gyros, Method::kAnalytic,
       [](const EightPositionProblem& p) { return Analytic(p, Currents<double>{p}); },
       [](const EightPositionProblem& p, const Solution<double>& s) {
-        return XJacobian(p, s, /*iterative=*/false);
-      });
-  int pairs = 0;
-  for (const EightPositionProblem& p : gyros) pairs += p.pairs[0].size() + p.pairs[1].size();
+        return XSensitivity(p, s, /*iterative=*/false);
+      },
+      owned);
   r.details.opposite_pairs = pairs;
   return r;
 }
 
-CalibrationResult IterativeCalibration(const std::vector<EightPositionProblem>& gyros,
-                                       const IterativeOptions& options) {
+CalibrationResult IterativeOfEach(const std::vector<EightPositionProblem>& gyros,
+                                  const IterativeOptions& options,
+                                  std::vector<EightPositionProblem>* owned) {
   options.Validate();
   int max_iterations = 0;
   double max_rho = 0;
@@ -533,11 +565,32 @@ CalibrationResult IterativeCalibration(const std::vector<EightPositionProblem>& 
       gyros, Method::kIterative,
       [&](const EightPositionProblem& p) { return Iterative(p, Currents<double>{p}, options); },
       [](const EightPositionProblem& p, const Solution<double>& s) {
-        return XJacobian(p, s, /*iterative=*/true);
-      });
+        return XSensitivity(p, s, /*iterative=*/true);
+      },
+      owned);
   r.details.iterations = max_iterations;
   r.details.spectral_radius = max_rho;
   return r;
+}
+
+}  // namespace
+
+CalibrationResult AnalyticCalibration(const std::vector<EightPositionProblem>& gyros) {
+  return AnalyticOfEach(gyros, nullptr);
+}
+
+CalibrationResult AnalyticCalibration(std::vector<EightPositionProblem>&& gyros) {
+  return AnalyticOfEach(gyros, &gyros);
+}
+
+CalibrationResult IterativeCalibration(const std::vector<EightPositionProblem>& gyros,
+                                       const IterativeOptions& options) {
+  return IterativeOfEach(gyros, options, nullptr);
+}
+
+CalibrationResult IterativeCalibration(std::vector<EightPositionProblem>&& gyros,
+                                       const IterativeOptions& options) {
+  return IterativeOfEach(gyros, options, &gyros);
 }
 
 }  // namespace dtg

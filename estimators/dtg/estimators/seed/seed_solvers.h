@@ -71,5 +71,10 @@ double IterationSpectralRadius(const EightPositionProblem& problem);
 CalibrationResult AnalyticCalibration(const std::vector<EightPositionProblem>& gyros);
 CalibrationResult IterativeCalibration(const std::vector<EightPositionProblem>& gyros,
                                        const IterativeOptions& options);
+// The same, letting each problem's observations go once they are used, before its start drifts'
+// estimates are made (for a file of 10^5 starts, tens of MB each): what Calibrate calls.
+CalibrationResult AnalyticCalibration(std::vector<EightPositionProblem>&& gyros);
+CalibrationResult IterativeCalibration(std::vector<EightPositionProblem>&& gyros,
+                                       const IterativeOptions& options);
 
 }  // namespace dtg
