@@ -304,7 +304,8 @@ class XSensitivity {
         ++j;
       }
     A_inv_ = (M * U.transpose()).inverse();
-    UtA_inv_ = U.transpose() * A_inv_;  // row j: u_j^T A^-1
+    M = Eigen::MatrixXd();                        // before the next product needs its room
+    UtA_inv_.noalias() = U.transpose() * A_inv_;  // row j: u_j^T A^-1
   }
 
   // Column 2 o + c of DX: d vec(X) / d J_c of observation o (zero for one in no pair: it does
