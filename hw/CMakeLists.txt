@@ -16,3 +16,6 @@ target_include_directories(dtg_hw PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(dtg_hw PUBLIC ASIO_STANDALONE ASIO_NO_DEPRECATED)
 target_link_libraries(dtg_hw PUBLIC dtg_core dtg_sim ${DTG_SQLITE} Threads::Threads PRIVATE ${DTG_FMT})
+
+# The reference firmware of the stand controller: its portable core for the host (hw/firmware).
+add_subdirectory(firmware)

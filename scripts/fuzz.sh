@@ -28,7 +28,7 @@ while [ $# -gt 0 ]; do
   shift
 done
 ALL=(measurements_csv passport_json plan_yaml gyro_yaml study_yaml site_yaml samples_csv
-     gyro_spec_yaml protocol_command protocol_reply session_metadata archive_file)
+     gyro_spec_yaml protocol_command protocol_reply session_metadata archive_file firmware_command)
 [ ${#targets[@]} -eq 0 ] && targets=("${ALL[@]}")
 
 BUILD_DIR=${BUILD_DIR:-build-fuzz}
@@ -40,6 +40,7 @@ cmake --build "$BUILD_DIR" -j"${JOBS:-2}" --target $(printf 'fuzz_%s ' "${target
 max_len() {
   case "$1" in
     protocol_command|protocol_reply) echo 1024 ;;
+    firmware_command) echo 8192 ;;  # past the 4096-byte line limit
     session_metadata|site_yaml|passport_json) echo 2048 ;;
     archive_file) echo 131072 ;;  # the seeds are small archives of ~100 KB
     *) echo 4096 ;;
@@ -57,7 +58,7 @@ dict() {
   case "$1" in
     measurements_csv|samples_csv) echo tests/fuzz/dict/measurements_csv.dict ;;
     passport_json|session_metadata) echo tests/fuzz/dict/json.dict ;;
-    protocol_command) echo tests/fuzz/dict/protocol_command.dict ;;
+    protocol_command|firmware_command) echo tests/fuzz/dict/protocol_command.dict ;;
     protocol_reply) echo tests/fuzz/dict/protocol_reply.dict ;;
     archive_file) echo tests/fuzz/dict/sqlite.dict ;;
     *) echo tests/fuzz/dict/yaml.dict ;;

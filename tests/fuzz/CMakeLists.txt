@@ -3,12 +3,13 @@
 # in every other build, the GoogleTest that replays tests/fuzz/regressions/ and corpus/ through the
 # same parse functions.
 set(DTG_FUZZ_TARGETS measurements_csv passport_json plan_yaml gyro_yaml study_yaml site_yaml
-    samples_csv protocol_command protocol_reply session_metadata gyro_spec_yaml archive_file)
+    samples_csv protocol_command protocol_reply session_metadata gyro_spec_yaml archive_file
+    firmware_command)
 
 add_library(dtg_fuzz_targets STATIC fuzz_targets.cc)
 target_include_directories(dtg_fuzz_targets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(dtg_fuzz_targets PRIVATE DTG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(dtg_fuzz_targets PUBLIC dtg_core dtg_sim dtg_hw dtg_allan)
+target_link_libraries(dtg_fuzz_targets PUBLIC dtg_core dtg_sim dtg_hw dtg_allan dtg_fw_host)
 
 if(DTG_FUZZ)
   # The study reader, the session metadata reader and the gyro specification reader, compiled

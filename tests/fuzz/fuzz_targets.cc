@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 
 #include "dtg/allan/allan_series.h"
 #include "dtg/allan/rate_series.h"
@@ -25,6 +26,7 @@
 #include "dtg/site.h"
 #include "dtg/study/study_spec.h"
 #include "dtg/text_number.h"
+#include "fw_host.h"
 
 namespace dtg::fuzz {
 
@@ -76,6 +78,33 @@ void ProtocolCommand(const std::string& in) {
   // cheap; every command is still reached from the first lines of an input.
   for (int n = 0; n < 32 && std::getline(lines, line) && rig->DeviceTime_s() < 120.0; ++n)
     firmware.Handle(line);
+}
+
+// The stand controller's firmware core (hw/firmware/core) on the host's simulated board: the bytes
+// as a client sends them, at most 300 device-s of it. Beyond memory errors, two findings: a reply
+// whose frame or CRC is wrong, and the frame (xi) turning with the drive on or the loop closed.
+void FirmwareCommand(const std::string& in) {
+  fw_host_options o;
+  fw_host_default_options(&o);
+  std::string out;
+  fw_host_start(
+      &o,
+      [](void* context, std::uint8_t byte) {
+        static_cast<std::string*>(context)->push_back(static_cast<char>(byte));
+      },
+      &out);
+  fw_host_feed(reinterpret_cast<const std::uint8_t*>(in.data()), in.size());
+  fw_host_run(300.0);
+  while (!out.empty()) {
+    const long length = hw::protocol::ReplyFrameLength(out);
+    std::string payload;
+    bool is_block = false;
+    if (length <= 0 || !hw::protocol::UnframeReply(out.substr(0, static_cast<std::size_t>(length)),
+                                                   &payload, &is_block))
+      throw std::logic_error("firmware reply without a good frame: " + out.substr(0, 80));
+    out.erase(0, static_cast<std::size_t>(length));
+  }
+  if (fw_host_unsafe_steps() != 0) throw std::logic_error("the frame turned unsafely");
 }
 
 // The host's reply parser: frames cut from the byte stream as the link does, their CRC checked,
@@ -169,6 +198,7 @@ const std::vector<FuzzTarget>& FuzzTargets() {
       {"session_metadata", &SessionMetadata},
       {"gyro_spec_yaml", &GyroSpecYaml},
       {"archive_file", &ArchiveFile},
+      {"firmware_command", &FirmwareCommand},
   };
   return targets;
 }

@@ -174,11 +174,13 @@ std::optional<std::string> DeviceFirmware::GyroCommand(const std::string& header
   return std::nullopt;
 }
 
-// DATA:*: sample rate, next sequence number, sample blocks.
+// DATA:*: sample rate, next sequence number, buffer depth, sample blocks.
 std::optional<std::string> DeviceFirmware::DataCommand(const std::string& header,
                                                        const std::vector<std::string>& args) {
   if (header == "DATA:RATE?") return FrameLine(Number(rig_.SampleRate_hz()));
   if (header == "DATA:NEXT?") return FrameLine(std::to_string(rig_.NextSeq()));
+  // The ring's capacity (docs/protocol.md, DATA:DEPTH?): what a fetch's MIN may be at most.
+  if (header == "DATA:DEPTH?") return FrameLine(std::to_string(rig_.BufferCapacity()));
   if (header == "DATA:FETCH?") {
     std::optional<long> first, min_count, max_count;
     if (args.size() == 3) {
