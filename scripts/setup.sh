@@ -23,6 +23,7 @@ PACKAGES=(
   clang-14 libclang-rt-14-dev   # scripts/fuzz.sh: clang++-14 and its libFuzzer/ASan runtimes
   clang-tidy-14   # scripts/clang_tidy.sh (.clang-tidy)
   chromium poppler-utils fonts-dejavu-core   # dtgcal report: the PDF (headless Chromium); its test reads it (pdftotext)
+  gcc-avr avr-libc simavr libsimavr-dev   # hw/firmware: the ATmega2560 firmware and its simulated chip (hw/hil)
 )
 
 missing=()

@@ -7,3 +7,10 @@ dtg_add_test(firmware_units_test SOURCES fw_units_test.cc LIBS dtg_fw_test_suppo
 dtg_add_test(firmware_reference_test SOURCES fw_reference_test.cc LIBS dtg_fw_test_support)
 dtg_add_test(firmware_protocol_test SOURCES fw_protocol_test.cc LIBS dtg_fw_test_support)
 dtg_add_test(firmware_stand_test SOURCES fw_stand_test.cc LIBS dtg_fw_test_support)
+# The chip's image, where the build made one (hw/firmware/CMakeLists.txt: Release, avr-gcc).
+if(DTG_FIRMWARE_ELF)
+  dtg_add_test(firmware_size_test SOURCES fw_size_test.cc)
+  add_dependencies(firmware_size_test dtg_firmware_avr)
+  target_compile_definitions(firmware_size_test PRIVATE DTG_FIRMWARE_ELF="${DTG_FIRMWARE_ELF}"
+                                                        DTG_FIRMWARE_SIZE="${DTG_FIRMWARE_SIZE}")
+endif()
