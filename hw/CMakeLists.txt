@@ -19,3 +19,11 @@ target_link_libraries(dtg_hw PUBLIC dtg_core dtg_sim ${DTG_SQLITE} Threads::Thre
 
 # The reference firmware of the stand controller: its portable core for the host (hw/firmware).
 add_subdirectory(firmware)
+
+# Hardware in the loop on a simulated chip (hw/hil): where simavr is installed. Its pkg-config
+# file names libelf's, which Debian's libsimavr-dev does not pull in: found by path instead.
+find_path(DTG_SIMAVR_INCLUDE_DIR sim_avr.h PATH_SUFFIXES simavr)
+find_library(DTG_SIMAVR_LIBRARY simavr)
+if(DTG_SIMAVR_INCLUDE_DIR AND DTG_SIMAVR_LIBRARY)
+  add_subdirectory(hil)
+endif()

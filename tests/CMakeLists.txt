@@ -11,16 +11,17 @@ target_compile_definitions(dtg_test_support PUBLIC
   DTG_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
 )
 
-# dtg_add_test(NAME SOURCES... LIBS ...): one gtest executable registered with CTest.
+# dtg_add_test(NAME SOURCES... LIBS ... [LABELS ...]): one gtest executable registered with CTest
+# (LABELS: for ctest -L / -LE, e.g. hil).
 function(dtg_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE dtg_test_support ${T_LIBS} GTest::gtest_main)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   if(NOT DTG_TSAN)  # the TSan build has the hw tests only, which do not run dtgcal
     add_dependencies(${name} dtgcal)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS "${T_LABELS}")
 endfunction()
 
 # DTG_TEST_ONLY (a list such as "core;cli") limits the build to some test folders while a

@@ -13,6 +13,9 @@ set_target_properties(dtg_fw_core PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED O
                                              C_EXTENSIONS OFF)
 add_library(dtg_fw_host STATIC host/fw_host_board.c)
 target_link_libraries(dtg_fw_host PUBLIC dtg_fw_core)
+# The simulated board has the chip's figures (not its fw_port.h: hence by path, not a folder).
+target_compile_definitions(dtg_fw_host PRIVATE
+  DTG_FW_BOARD_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/avr/board_config.h")
 set_target_properties(dtg_fw_host PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 
 # The chip's build, with its own toolchain, in the Release variant only (the sanitizer, thread and

@@ -1,5 +1,6 @@
-// dtgcal emulator --tcp 127.0.0.1:PORT | --pty [--gyro G.yaml] [--time-scale X] [--faults SPEC]
-//                 [--idle-timeout-s S]: the emulator workflow (dtg/app/emulator.h); this file
+// dtgcal emulator --tcp 127.0.0.1:PORT | --pty [--firmware FW.elf] [--gyro G.yaml]
+//                 [--time-scale X] [--faults SPEC] [--idle-timeout-s S]: the emulator workflow
+//                 (dtg/app/emulator.h); this file
 // fills the request, prints where it listens and serves.
 #include <cstdio>
 #include <iostream>
@@ -46,6 +47,9 @@ void RegisterEmulator(CLI::App& app, Action* action) {
       "ADDRESS`; runs until killed.");
   sub->add_option("--tcp", r.address, "listen on 127.0.0.1:PORT (port 0 picks a free port)");
   sub->add_flag("--pty", r.pty, "serve on a new pseudo-terminal; ADDRESS is its /dev/pts path");
+  sub->add_option("--firmware", r.firmware,
+                  "the reference firmware's ELF (hw/firmware/avr) as the device, on a simulated "
+                  "ATmega2560 wired to the physics model (docs/firmware.md)");
   sub->add_option("--gyro", r.gyro, "gyro description YAML; default: data/gyros/table2.yaml");
   sub->add_option("--stand-passport", r.stand_passport,
                   "orientation errors of the simulated stand: passport JSON or kinematic stand "

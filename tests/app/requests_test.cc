@@ -134,6 +134,20 @@ TEST(EmulatorRequest, EachBadFieldIsNamed) {
               "request.site", "lat_deg");
 }
 
+// emulator --firmware (docs/firmware.md): the chip is wired to the dynamic model, and only the
+// link faults apply; a program without simavr (this test links no dtg_hil) names the field.
+TEST(EmulatorRequest, WhatAFirmwareAllowsIsNamed) {
+  EmulatorRequest r = GoodEmulator();
+  r.firmware = "fw.elf";
+  ExpectField(ErrorOf([&] { r.Validate(); }), "request.sim_model", "sim_model");
+  r.sim_model = "physics";
+  r.faults = "stuck:move=2";
+  ExpectField(ErrorOf([&] { r.Validate(); }), "request.faults", "faults");
+  r.faults = "garble:p=0.1";
+  EXPECT_NO_THROW(r.Validate());
+  ExpectField(ErrorOf([&] { OpenEmulator(r); }), "request.firmware", "firmware");
+}
+
 TEST(EmulatorRequest, AnAddressOffTheLoopbackIsNamed) {
   EmulatorRequest r = GoodEmulator();
   r.address = "10.0.0.1:5025";

@@ -9,8 +9,9 @@ dtg_add_test(firmware_protocol_test SOURCES fw_protocol_test.cc LIBS dtg_fw_test
 dtg_add_test(firmware_stand_test SOURCES fw_stand_test.cc LIBS dtg_fw_test_support)
 # The chip's image, where the build made one (hw/firmware/CMakeLists.txt: Release, avr-gcc).
 if(DTG_FIRMWARE_ELF)
-  dtg_add_test(firmware_size_test SOURCES fw_size_test.cc)
+  dtg_add_test(firmware_size_test SOURCES fw_size_test.cc)  # DTG_SOURCE_DIR: dtg_test_support
   add_dependencies(firmware_size_test dtg_firmware_avr)
   target_compile_definitions(firmware_size_test PRIVATE DTG_FIRMWARE_ELF="${DTG_FIRMWARE_ELF}"
                                                         DTG_FIRMWARE_SIZE="${DTG_FIRMWARE_SIZE}")
 endif()
+dtg_add_test(firmware_compliance_test SOURCES fw_compliance_test.cc LIBS dtg_fw_test_support)

@@ -31,7 +31,7 @@ TEST(FirmwareProtocol, FramesRepliesAsTheProtocolsExamples) {
   EXPECT_EQ(dev.Query("GYRO:STAT?"), "0,0,0,0,0");
   EXPECT_EQ(dev.Query("STAND:POS?"), "0,0");
   EXPECT_EQ(dev.Query("STAND:LOCK?"), "1");
-  EXPECT_EQ(dev.Query("DATA:DEPTH?"), "1200");
+  EXPECT_EQ(dev.Query("DATA:DEPTH?"), "1884");  // 1900 slots less 16 guard (board_config.h)
   // headers are case-insensitive, a trailing '\r' is ignored
   EXPECT_EQ(dev.Query("stand:mot? z\r"), "IDLE");
 }
@@ -113,8 +113,8 @@ TEST(FirmwareProtocol, FetchFollowsTheContract) {
   // everything before 260 is discarded now
   EXPECT_EQ(dev.Query("DATA:FETCH? 100,1,1"),
             "ERR -230,\"Data corrupt or stale; samples 100..259 no longer held, oldest held 260\"");
-  EXPECT_EQ(dev.Query("DATA:FETCH? 0,1201,2000"),
-            "ERR -222,\"Data out of range; DATA:FETCH? MIN above the buffer of 1200 samples\"");
+  EXPECT_EQ(dev.Query("DATA:FETCH? 0,1885,2000"),
+            "ERR -222,\"Data out of range; DATA:FETCH? MIN above the buffer of 1884 samples\"");
   EXPECT_EQ(dev.Query("DATA:FETCH? 350001,0,0"),
             "ERR -222,\"Data out of range; DATA:FETCH? FIRST beyond NEXT + 100000\"");
   for (const char* bad : {"DATA:FETCH? 1,2", "DATA:FETCH? -1,0,0", "DATA:FETCH? 0,5,4",
@@ -123,16 +123,16 @@ TEST(FirmwareProtocol, FetchFollowsTheContract) {
   // a refused fetch changes nothing: still 260 next, 260 oldest
   EXPECT_EQ(dev.Query("DATA:NEXT?"), "260");
   EXPECT_EQ(Block(dev, "DATA:FETCH? 260,0,0").size(), 0u);
-  // the ring holds the newest 1200: after 20 s, FIRST 260 is gone, the gap is stated
+  // the ring holds the newest 1884: after 20 s, FIRST 260 is gone, the gap is stated
   dev.Advance(20.0);
-  EXPECT_EQ(dev.Query("DATA:FETCH? 260,1,1"),
-            "ERR -230,\"Data corrupt or stale; samples 260..1059 no longer held, oldest held "
-            "1060\"");
   const std::uint64_t next = std::stoull(dev.Query("DATA:NEXT?"));
+  EXPECT_EQ(next, 2260u);
+  EXPECT_EQ(dev.Query("DATA:FETCH? 260,1,1"),
+            "ERR -230,\"Data corrupt or stale; samples 260..375 no longer held, oldest held 376\"");
   const std::vector<hw::CurrentSample> tail =
-      Block(dev, "DATA:FETCH? " + std::to_string(next - 1200) + ",1200,1200");
-  ASSERT_EQ(tail.size(), 1200u);
-  EXPECT_EQ(tail.front().seq, next - 1200);
+      Block(dev, "DATA:FETCH? " + std::to_string(next - 1884) + ",1884,1884");
+  ASSERT_EQ(tail.size(), 1884u);
+  EXPECT_EQ(tail.front().seq, next - 1884);
   EXPECT_EQ(tail.back().seq, next - 1);
 }
 

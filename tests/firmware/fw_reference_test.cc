@@ -27,13 +27,13 @@ using test::HostDevice;
 using test::Reply;
 using test::SplitReplies;
 
-// The reference device with the core's buffer (1200 samples) and a real stand's base (-113).
+// The reference device with the core's buffer (1884 samples) and a real stand's base (-113).
 class ReferenceDevice {
  public:
   ReferenceDevice() {
     hw::SimBackendOptions o;
     o.site = Site{};
-    o.rig.buffer_s = 12.0;
+    o.rig.buffer_s = 18.845;  // x 100 Hz: 1884
     TestPlan plan;
     plan.sample_rate_hz = 100.0;
     rig_ = hw::MakeSimRig(o, plan);
@@ -145,9 +145,9 @@ class LineMaker {
                           "-4",
                           "5",
                           "20",
-                          "1199",
-                          "1200",
-                          "1201",
+                          "1883",
+                          "1884",
+                          "1885",
                           "99999",
                           "100000",
                           "100001",

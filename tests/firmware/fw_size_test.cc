@@ -1,7 +1,7 @@
 // The ATmega2560 firmware as built (hw/firmware/avr): an AVR executable whose program fits the
 // chip's 256 KiB of flash (less the Arduino Mega's 8 KiB bootloader) and whose static data leave
 // the stack its budget of the 8 KiB of SRAM. The sections are read from the ELF itself and
-// compared with what avr-size reported at build time.
+// compared with what avr-size reported at build time and with what docs/firmware.md states.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -85,6 +85,14 @@ TEST(FirmwareImage, IsAnAvrExecutableWithinTheChipsFlashAndSram) {
   EXPECT_EQ(a.at(".text"), s.at(".text"));
   EXPECT_EQ(a.at(".data"), s.at(".data"));
   EXPECT_EQ(a.at(".bss"), s.at(".bss"));
+  // docs/firmware.md states the figures (its "Size" table): within 5 % of the build's
+  const std::string docs = ReadBytes(std::string(DTG_SOURCE_DIR) + "/docs/firmware.md");
+  auto documented = [&](const std::string& row) {
+    const std::size_t at = docs.find("| " + row + " | ");
+    return at == std::string::npos ? 0.0 : std::stod(docs.substr(at + row.size() + 5));
+  };
+  EXPECT_NEAR(documented("flash (`.text` + `.data`)"), flash, 0.05 * flash);
+  EXPECT_NEAR(documented("SRAM, static (`.data` + `.bss`)"), sram, 0.05 * sram);
   RecordProperty("flash_bytes", static_cast<int>(flash));
   RecordProperty("sram_static_bytes", static_cast<int>(sram));
 }

@@ -168,7 +168,8 @@ TEST(FetchContract, TheHostReportsMinus230AsSamplesLost) {
 }
 
 // A one-connection device that answers *IDN?, DATA:RATE? and any DATA:FETCH? with a block of
-// `records` from `block_first`, whatever FIRST was: a firmware that sends what it has.
+// `records` from `block_first`, whatever FIRST was: a firmware that sends what it has. It knows
+// no other command (-113).
 std::string ServeGappyDevice(std::uint64_t block_first, std::size_t records) {
   const int listener = socket(AF_INET, SOCK_STREAM, 0);
   sockaddr_in a{};
@@ -194,6 +195,9 @@ std::string ServeGappyDevice(std::uint64_t block_first, std::size_t records) {
           for (std::size_t i = 0; i < records; ++i) s[i].seq = block_first + i;
           reply = protocol::FrameBlock(protocol::EncodeSamples(s));
         }
+        // every other command (DATA:DEPTH? among them): undefined, as on any protocol device
+        if (reply.empty())
+          reply = protocol::FrameLine("ERR -113,\"Undefined header; " + line + "\"");
         if (write(fd, reply.data(), reply.size()) < 0) return;
       }
     }

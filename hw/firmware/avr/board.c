@@ -54,7 +54,7 @@ ISR(USART0_RX_vect) {
 
 ISR(USART0_UDRE_vect) {
   if (g_tx_head == g_tx_tail) {
-    UCSR0B &= (uint8_t)~(1u << UDRIE0);
+    UCSR0B &= (uint8_t) ~(1u << UDRIE0);
     return;
   }
   UDR0 = g_tx[g_tx_head];
@@ -98,7 +98,7 @@ void fw_board_stand_inputs(fw_stand_inputs* in) {
 }
 
 static void ApplyMotors(void) {
-  uint8_t out = (uint8_t)(PORTA & (uint8_t)~(OUT_XI_RUN | OUT_XI_DIR | OUT_Z_RUN | OUT_Z_DIR));
+  uint8_t out = (uint8_t)(PORTA & (uint8_t) ~(OUT_XI_RUN | OUT_XI_DIR | OUT_Z_RUN | OUT_Z_DIR));
   const int8_t xi = g_stand.axis[FW_XI].direction, z = g_stand.axis[FW_Z].direction;
   if (xi) out |= (uint8_t)(OUT_XI_RUN | (xi > 0 ? OUT_XI_DIR : 0));
   if (z) out |= (uint8_t)(OUT_Z_RUN | (z > 0 ? OUT_Z_DIR : 0));
@@ -113,7 +113,7 @@ ISR(TIMER1_COMPA_vect) {
   ++g_periods;
   fw_board_stand_inputs(&in);
   fw_stand_tick(&g_stand, &in, 1000000ul / FW_SAMPLE_RATE_HZ,
-                (uint8_t)!(PORTA & (OUT_DRIVE | OUT_LOOP)));
+                (uint8_t) !(PORTA & (OUT_DRIVE | OUT_LOOP)));
   ApplyMotors();
 }
 
@@ -147,7 +147,7 @@ uint64_t fw_board_ticks(void) {
 
 void fw_board_set_gyro(uint8_t drive_on, uint8_t loop_closed) {
   FW_CRITICAL_BEGIN();
-  PORTA = (uint8_t)((PORTA & (uint8_t)~(OUT_DRIVE | OUT_LOOP)) | (drive_on ? OUT_DRIVE : 0) |
+  PORTA = (uint8_t)((PORTA & (uint8_t) ~(OUT_DRIVE | OUT_LOOP)) | (drive_on ? OUT_DRIVE : 0) |
                     (loop_closed ? OUT_LOOP : 0));
   FW_CRITICAL_END();
 }
@@ -188,7 +188,7 @@ const fw_config* board_init(void) {
   DDRA = (uint8_t)(OUT_DRIVE | OUT_LOOP | OUT_XI_RUN | OUT_XI_DIR | OUT_Z_RUN | OUT_Z_DIR);
   DDRC = 0;
   PORTC = 0xFF; /* pull-ups */
-  DDRL &= (uint8_t)~(IN_SPUN | IN_STOP | IN_SAT);
+  DDRL &= (uint8_t) ~(IN_SPUN | IN_STOP | IN_SAT);
   PORTL |= (uint8_t)(IN_SPUN | IN_STOP | IN_SAT);
 
   /* USART0: 115200 8N1, double speed (UBRR 16: 117647 baud, +2.1 %, as the Arduino core) */

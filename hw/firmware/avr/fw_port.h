@@ -13,8 +13,8 @@
 #define FW_FLASH_BYTE(p) pgm_read_byte(p)
 #define FW_FLASH_WORD(p) pgm_read_word(p)
 #define FW_FLASH_POINTER(p) pgm_read_ptr(p)
-#define FW_CRITICAL_BEGIN() \
-  {                         \
+#define FW_CRITICAL_BEGIN()        \
+  {                                \
     const uint8_t fw_sreg_ = SREG; \
     cli();
 #define FW_CRITICAL_END() \

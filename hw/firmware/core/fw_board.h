@@ -14,7 +14,7 @@ uint64_t fw_board_ticks(void); /* the device clock, fw_config.tick_hz, from powe
 void fw_board_set_gyro(uint8_t drive_on, uint8_t loop_closed);
 uint8_t fw_board_gyro_inputs(void); /* FW_IN_* bits */
 void fw_board_stand_inputs(fw_stand_inputs* in);
-int16_t fw_board_getc(void);     /* a received byte, -1 when none */
+int16_t fw_board_getc(void);      /* a received byte, -1 when none */
 void fw_board_putc(uint8_t byte); /* waits for room in the transmitter */
 
 #endif

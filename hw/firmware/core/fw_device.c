@@ -47,9 +47,9 @@ static const char kHDataDepth[] FW_FLASH = "DATA:DEPTH?";
 static const char kHDataFetch[] FW_FLASH = "DATA:FETCH?";
 
 static const char* const kHeaders[kCommandCount] FW_FLASH = {
-    kHIdn,      kHRst,       kHCls,       kHOpc,       kHSystErr,  kHSystTime,
-    kHSystTiming, kHStandMove, kHStandPos, kHStandLock, kHStandMot, kHGyroDrive,
-    kHGyroLoop, kHGyroStat,  kHDataRate,  kHDataNext,  kHDataDepth, kHDataFetch,
+    kHIdn,        kHRst,       kHCls,      kHOpc,       kHSystErr,   kHSystTime,
+    kHSystTiming, kHStandMove, kHStandPos, kHStandLock, kHStandMot,  kHGyroDrive,
+    kHGyroLoop,   kHGyroStat,  kHDataRate, kHDataNext,  kHDataDepth, kHDataFetch,
 };
 
 static const char kXi[] FW_FLASH = "XI";
@@ -396,10 +396,12 @@ static void Record(fw_device* dev, uint64_t seq, uint16_t a, uint16_t b) {
   fw_out_le64(&dev->out, seq);
   fw_out_le64(&dev->out, fw_f64_from_ratio(seq + 1u, k->sample_rate_hz));
   /* (code + 1/2 - zero) 2^e = (2 code + 1 - 2 zero) 2^(e-1): exact */
-  fw_out_le64(&dev->out, fw_f64_from_int_pow2((int32_t)(2 * (int32_t)a + 1 - 2 * (int32_t)k->zero_code),
-                                              (int16_t)(k->lsb_exp2 - 1)));
-  fw_out_le64(&dev->out, fw_f64_from_int_pow2((int32_t)(2 * (int32_t)b + 1 - 2 * (int32_t)k->zero_code),
-                                              (int16_t)(k->lsb_exp2 - 1)));
+  fw_out_le64(&dev->out,
+              fw_f64_from_int_pow2((int32_t)(2 * (int32_t)a + 1 - 2 * (int32_t)k->zero_code),
+                                   (int16_t)(k->lsb_exp2 - 1)));
+  fw_out_le64(&dev->out,
+              fw_f64_from_int_pow2((int32_t)(2 * (int32_t)b + 1 - 2 * (int32_t)k->zero_code),
+                                   (int16_t)(k->lsb_exp2 - 1)));
 }
 
 /* 1 when the fetch has its reply */
@@ -433,25 +435,65 @@ static uint8_t FetchContinue(fw_device* dev) {
 
 static void Execute(fw_device* dev, const fw_command* c) {
   switch (Lookup(c)) {
-    case kIdn: Idn(dev); break;
-    case kRst: fw_device_reset(dev); Ok(dev); break;
-    case kCls: fw_errq_clear(&dev->errors); Ok(dev); break;
-    case kOpc: dev->wait = FW_WAIT_OPC; break;
-    case kSystErr: SystErr(dev); break;
-    case kSystTime: Fixed(dev, fw_board_ticks(), dev->config->tick_hz); break;
-    case kSystTiming: Timing(dev); break;
-    case kStandMove: StandMove(dev, c); break;
-    case kStandPos: StandPos(dev); break;
-    case kStandLock: StandLock(dev); break;
-    case kStandMot: StandMot(dev, c); break;
-    case kGyroDrive: GyroDrive(dev, c); break;
-    case kGyroLoop: GyroLoop(dev, c); break;
-    case kGyroStat: GyroStat(dev); break;
-    case kDataRate: Fixed(dev, dev->config->sample_rate_hz, 1); break;
-    case kDataNext: Number(dev, fw_ring_next(dev->ring)); break;
-    case kDataDepth: Number(dev, dev->ring->capacity); break;
-    case kDataFetch: FetchStart(dev, c); break;
-    default: UndefinedHeader(dev, c); break;
+    case kIdn:
+      Idn(dev);
+      break;
+    case kRst:
+      fw_device_reset(dev);
+      Ok(dev);
+      break;
+    case kCls:
+      fw_errq_clear(&dev->errors);
+      Ok(dev);
+      break;
+    case kOpc:
+      dev->wait = FW_WAIT_OPC;
+      break;
+    case kSystErr:
+      SystErr(dev);
+      break;
+    case kSystTime:
+      Fixed(dev, fw_board_ticks(), dev->config->tick_hz);
+      break;
+    case kSystTiming:
+      Timing(dev);
+      break;
+    case kStandMove:
+      StandMove(dev, c);
+      break;
+    case kStandPos:
+      StandPos(dev);
+      break;
+    case kStandLock:
+      StandLock(dev);
+      break;
+    case kStandMot:
+      StandMot(dev, c);
+      break;
+    case kGyroDrive:
+      GyroDrive(dev, c);
+      break;
+    case kGyroLoop:
+      GyroLoop(dev, c);
+      break;
+    case kGyroStat:
+      GyroStat(dev);
+      break;
+    case kDataRate:
+      Fixed(dev, dev->config->sample_rate_hz, 1);
+      break;
+    case kDataNext:
+      Number(dev, fw_ring_next(dev->ring));
+      break;
+    case kDataDepth:
+      Number(dev, dev->ring->capacity);
+      break;
+    case kDataFetch:
+      FetchStart(dev, c);
+      break;
+    default:
+      UndefinedHeader(dev, c);
+      break;
   }
 }
 

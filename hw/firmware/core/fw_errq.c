@@ -18,7 +18,8 @@ static const char kFetchArgs[] FW_FLASH =
     "Data out of range; DATA:FETCH? FIRST,MIN,MAX (MAX <= 100000)";
 static const char kFetchAhead[] FW_FLASH =
     "Data out of range; DATA:FETCH? FIRST beyond NEXT + 100000";
-static const char kFetchMinCap[] FW_FLASH = "Data out of range; DATA:FETCH? MIN above the buffer of ";
+static const char kFetchMinCap[] FW_FLASH =
+    "Data out of range; DATA:FETCH? MIN above the buffer of ";
 static const char kSamples[] FW_FLASH = " samples";
 static const char kStale[] FW_FLASH = "Data corrupt or stale; samples ";
 static const char kNoLongerHeld[] FW_FLASH = " no longer held, oldest held ";
@@ -41,12 +42,11 @@ typedef struct {
 } MessageRow;
 
 static const MessageRow kMessages[FW_MSG_COUNT] FW_FLASH = {
-    {-113, kUndefinedHeader}, {-109, kMotMissing},      {-109, kMoveMissing},
-    {-104, kMoveType},        {-222, kIndexRange},      {-221, kXiInterlock},
-    {-104, kDriveType},       {-104, kLoopType},        {-221, kSwitchInterlock},
-    {-222, kFetchArgs},       {-222, kFetchAhead},      {-222, kFetchMinCap},
-    {-230, kStale},           {-223, kTooLong},         {-240, kStalled},
-    {-240, kSpinUp},          {-240, kInterlockStop},   {-350, kOverflow},
+    {-113, kUndefinedHeader}, {-109, kMotMissing},  {-109, kMoveMissing}, {-104, kMoveType},
+    {-222, kIndexRange},      {-221, kXiInterlock}, {-104, kDriveType},   {-104, kLoopType},
+    {-221, kSwitchInterlock}, {-222, kFetchArgs},   {-222, kFetchAhead},  {-222, kFetchMinCap},
+    {-230, kStale},           {-223, kTooLong},     {-240, kStalled},     {-240, kSpinUp},
+    {-240, kInterlockStop},   {-350, kOverflow},
 };
 
 int16_t fw_message_code(uint8_t message) {

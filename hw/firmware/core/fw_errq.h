@@ -29,8 +29,8 @@ typedef enum fw_message {
   FW_MSG_FETCH_MIN_CAP, /* number[0]: the buffer's samples */
   FW_MSG_STALE,         /* number[0]: FIRST, number[1]: OLDEST */
   FW_MSG_TOO_LONG,
-  FW_MSG_STALLED,  /* number[0]: 0 xi, 1 z; number[1]: the stall time, s */
-  FW_MSG_SPIN_UP,  /* number[0]: the spin-up time limit, s */
+  FW_MSG_STALLED, /* number[0]: 0 xi, 1 z; number[1]: the stall time, s */
+  FW_MSG_SPIN_UP, /* number[0]: the spin-up time limit, s */
   FW_MSG_INTERLOCK_STOP,
   FW_MSG_OVERFLOW,
   FW_MSG_COUNT

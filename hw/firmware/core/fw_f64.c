@@ -6,7 +6,8 @@
 /* sign, unbiased exponent of the leading bit, 53-bit significand with its leading bit set */
 static uint64_t Pack(int negative, int16_t exponent, uint64_t significand) {
   return (negative ? ((uint64_t)1) << 63 : 0u) |
-         ((uint64_t)(uint16_t)(exponent + FW_F64_BIAS) << 52) | (significand & FW_F64_FRACTION_MASK);
+         ((uint64_t)(uint16_t)(exponent + FW_F64_BIAS) << 52) |
+         (significand & FW_F64_FRACTION_MASK);
 }
 
 uint64_t fw_f64_from_int_pow2(int32_t n, int16_t exp2) {

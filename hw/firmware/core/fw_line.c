@@ -9,13 +9,7 @@ enum { kHeader = 0, kArguments = 1, kDiscarding = 2 };
 /* Run flags. In the header: a space (the separator), and after it a space or a '\r' (the first
  * argument's); the '\r' before the first space are counted (run_crs). In the arguments: a space,
  * a '\r'. */
-enum {
-  kRunAny = 1,
-  kRunSpace = 4,
-  kRunSpaceAfter = 8,
-  kRunCrAfter = 16,
-  kRunCr = 32
-};
+enum { kRunAny = 1, kRunSpace = 4, kRunSpaceAfter = 8, kRunCrAfter = 16, kRunCr = 32 };
 
 /* The integer grammar: [ \t\r\v\f]* [+-]? [0-9]+ [ \t\r]* */
 enum { kIntLead = 0, kIntSign, kIntDigits, kIntTrail, kIntBad };
@@ -61,8 +55,7 @@ static void HeaderChar(fw_command* c, uint8_t byte) {
 }
 
 static fw_arg* CurrentArg(fw_line* line) {
-  return line->command.arg_count < FW_ARGS_KEPT ? &line->command.args[line->command.arg_count]
-                                                : 0;
+  return line->command.arg_count < FW_ARGS_KEPT ? &line->command.args[line->command.arg_count] : 0;
 }
 
 static void IntChar(fw_arg* a, uint8_t c) {
@@ -136,9 +129,9 @@ static void HeaderRunThen(fw_line* line, uint8_t byte) {
   line->run = 0;
   if (run & kRunSpace) {
     line->state = kArguments;
-    line->run = (uint8_t)(((run & kRunSpaceAfter) ? kRunSpace : 0) |
-                          ((run & kRunCrAfter) ? kRunCr : 0) |
-                          ((run & (kRunSpaceAfter | kRunCrAfter)) ? kRunAny : 0));
+    line->run =
+        (uint8_t)(((run & kRunSpaceAfter) ? kRunSpace : 0) | ((run & kRunCrAfter) ? kRunCr : 0) |
+                  ((run & (kRunSpaceAfter | kRunCrAfter)) ? kRunAny : 0));
     ArgChar(line, byte);
     return;
   }

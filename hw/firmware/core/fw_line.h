@@ -36,8 +36,8 @@ typedef struct fw_arg {
 typedef struct fw_command {
   char header[FW_HEADER_KEEP + 1]; /* upper-cased, NUL-terminated */
   uint8_t header_length;
-  uint8_t header_long;  /* more than FW_HEADER_KEEP characters: no command's */
-  uint8_t arg_count;    /* all of them, up to 255 */
+  uint8_t header_long; /* more than FW_HEADER_KEEP characters: no command's */
+  uint8_t arg_count;   /* all of them, up to 255 */
   fw_arg args[FW_ARGS_KEPT];
 } fw_command;
 

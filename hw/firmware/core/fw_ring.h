@@ -18,12 +18,12 @@
 #define FW_RING_SLOT_BYTES 3
 
 typedef struct fw_ring {
-  uint8_t* slots;       /* slot_count x FW_RING_SLOT_BYTES */
-  uint16_t slot_count;  /* capacity + guard */
-  uint16_t capacity;    /* samples held at most (DATA:DEPTH?) */
-  uint16_t write_slot;  /* where sample `next` goes */
-  uint64_t next;        /* seq of the next sample */
-  uint64_t oldest;      /* seq of the oldest sample held; next when none */
+  uint8_t* slots;      /* slot_count x FW_RING_SLOT_BYTES */
+  uint16_t slot_count; /* capacity + guard */
+  uint16_t capacity;   /* samples held at most (DATA:DEPTH?) */
+  uint16_t write_slot; /* where sample `next` goes */
+  uint64_t next;       /* seq of the next sample */
+  uint64_t oldest;     /* seq of the oldest sample held; next when none */
 } fw_ring;
 
 void fw_ring_init(fw_ring* ring, uint8_t* storage, uint16_t slot_count, uint16_t guard);

@@ -40,9 +40,17 @@ void fw_stand_stop(fw_stand* stand) {
   uint8_t a;
   FW_CRITICAL_BEGIN();
   for (a = 0; a < 2; ++a) {
-    stand->axis[a].direction = 0;
-    stand->axis[a].phase = FW_AXIS_IDLE;
-    stand->axis[a].fault = FW_FAULT_NONE;
+    volatile fw_axis_state* s = &stand->axis[a];
+    /* a motor that ran still turns for a moment: the axis settles as after a move, so that the
+     * frame is not reported still (and the drive allowed on) while it coasts */
+    if (s->direction || s->phase == FW_AXIS_SETTLING) {
+      s->phase = FW_AXIS_SETTLING;
+      s->settle_us = 0;
+    } else {
+      s->phase = FW_AXIS_IDLE;
+    }
+    s->direction = 0;
+    s->fault = FW_FAULT_NONE;
   }
   FW_CRITICAL_END();
 }
@@ -86,8 +94,8 @@ static void TickAxis(fw_stand* stand, uint8_t a, const fw_stand_inputs* in, uint
   switch (s->phase) {
     case FW_AXIS_RUNNING: {
       const uint8_t at_target =
-          (uint8_t)(locked && (a == FW_Z ? index == (int8_t)((s->target % 8 + 8) % 8)
-                                         : index == s->target));
+          (uint8_t)(locked &&
+                    (a == FW_Z ? index == (int8_t)((s->target % 8 + 8) % 8) : index == s->target));
       if (at_target) {
         s->direction = 0;
         s->settle_us = 0;

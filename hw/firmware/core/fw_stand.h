@@ -62,7 +62,8 @@ typedef struct fw_stand {
 void fw_stand_init(fw_stand* stand, uint32_t stall_us, const fw_stand_inputs* now);
 /* main loop */
 void fw_stand_move(fw_stand* stand, uint8_t axis, int8_t target);
-void fw_stand_stop(fw_stand* stand); /* both motors off, moves dropped (reset) */
+/* both motors off, moves dropped (reset); an axis whose motor ran settles first */
+void fw_stand_stop(fw_stand* stand);
 uint8_t fw_stand_phase(const fw_stand* stand, uint8_t axis);
 uint8_t fw_stand_take_fault(fw_stand* stand, uint8_t axis);
 /* the frame is turning or may still turn: a move not done */

@@ -28,7 +28,7 @@ typedef void (*fw_host_sampler)(void* context, uint64_t seq, uint16_t* code_a, u
 
 typedef struct fw_host_options {
   uint16_t sample_rate_hz;
-  uint16_t ring_slots;  /* at most FW_HOST_MAX_SLOTS */
+  uint16_t ring_slots; /* at most FW_HOST_MAX_SLOTS */
   uint16_t ring_guard;
   double index_step_s;
   double spin_up_s;
@@ -37,6 +37,7 @@ typedef struct fw_host_options {
 
 #define FW_HOST_MAX_SLOTS 20000
 
+/* the ATmega2560 board's rate, ring, stand timing and conversion (avr/board_config.h) */
 void fw_host_default_options(fw_host_options* o);
 /* a fresh board and device (power-up) */
 void fw_host_start(const fw_host_options* o, fw_host_sink sink, void* sink_context);

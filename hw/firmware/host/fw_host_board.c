@@ -3,6 +3,7 @@
 
 #include "fw_board.h"
 #include "fw_host.h"
+#include DTG_FW_BOARD_CONFIG
 
 #define TICK_HZ 250000u
 #define QUEUE_BYTES 65536u
@@ -30,12 +31,13 @@ static struct {
   long unsafe_steps;
 } b;
 
+/* the ATmega2560 board's figures (the chip's board_config.h, named by the build) */
 void fw_host_default_options(fw_host_options* o) {
-  o->sample_rate_hz = 100;
-  o->ring_slots = 1216;
-  o->ring_guard = 16;
-  o->index_step_s = 360.0 / 22.0;
-  o->spin_up_s = 20.0;
+  o->sample_rate_hz = FW_SAMPLE_RATE_HZ;
+  o->ring_slots = FW_RING_SLOTS;
+  o->ring_guard = FW_RING_GUARD;
+  o->index_step_s = FW_INDEX_STEP_US / 1e6;
+  o->spin_up_s = FW_SPIN_UP_US / 1e6;
   o->xi_index = 0;
   o->z_index = 0;
 }
@@ -130,10 +132,10 @@ void fw_host_start(const fw_host_options* o, fw_host_sink sink, void* sink_conte
   b.config.sample_rate_hz = o->sample_rate_hz;
   b.config.index_step_us = (uint32_t)(o->index_step_s * 1e6 + 0.5);
   b.config.spin_up_us = (uint32_t)(o->spin_up_s * 1e6 + 0.5);
-  b.config.spin_up_timeout_s = 120;
-  b.config.stall_s = 20;
-  b.config.zero_code = 512;
-  b.config.lsb_exp2 = -8;
+  b.config.spin_up_timeout_s = FW_SPIN_UP_TIMEOUT_S;
+  b.config.stall_s = FW_STALL_S;
+  b.config.zero_code = FW_ADC_ZERO_CODE;
+  b.config.lsb_exp2 = FW_ADC_LSB_EXP2;
   fw_ring_init(&b.ring, b.slots, b.o.ring_slots, b.o.ring_guard);
   fw_board_stand_inputs(&in);
   fw_stand_init(&b.stand, (uint32_t)b.config.stall_s * 1000000ul, &in);

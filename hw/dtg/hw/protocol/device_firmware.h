@@ -15,23 +15,24 @@
 #include <string>
 #include <vector>
 
+#include "dtg/hw/protocol/protocol_device.h"
 #include "dtg/hw/sim_backend/sim_rig.h"
 
 namespace dtg::hw::protocol {
 
-class DeviceFirmware {
+class DeviceFirmware : public ProtocolDevice {
  public:
   // `base_command` false: behave as a real stand, whose base is turned by hand: STAND:BASE is
   // then an undefined header (-113) like any unknown command.
   explicit DeviceFirmware(SimRig& rig, bool base_command = true)
       : rig_(rig), base_command_(base_command) {}
   // One command line (without '\n'); returns the framed reply (line or block, '\n' included).
-  std::string Handle(const std::string& line);
+  std::string Handle(const std::string& line) override;
   // Puts the device in its safe state (loop open, drive off), as on power-up or *RST.
   void Reset();
   // The reply to a command line longer than the input buffer (line_assembler.h): -223, queued
   // like any error; nothing of the line is echoed.
-  std::string LineTooLong(std::size_t limit_bytes);
+  std::string LineTooLong(std::size_t limit_bytes) override;
 
  private:
   std::string Error(int code, const std::string& message);

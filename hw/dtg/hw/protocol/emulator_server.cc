@@ -51,12 +51,21 @@ EmulatorServer::EmulatorServer(std::unique_ptr<SimRig> rig, FaultSpec faults, bo
                                double idle_timeout_s)
     : impl_(std::make_unique<Impl>()),
       rig_(std::move(rig)),
-      firmware_(*rig_, base_command),
       faults_(faults),
       garble_rng_(faults.garble_seed),
       idle_timeout_s_(idle_timeout_s) {
-  firmware_.Reset();
+  auto firmware = std::make_unique<DeviceFirmware>(*rig_, base_command);
+  firmware->Reset();
+  device_ = std::move(firmware);
 }
+
+EmulatorServer::EmulatorServer(std::unique_ptr<ProtocolDevice> device, FaultSpec faults,
+                               double idle_timeout_s)
+    : impl_(std::make_unique<Impl>()),
+      device_(std::move(device)),
+      faults_(faults),
+      garble_rng_(faults.garble_seed),
+      idle_timeout_s_(idle_timeout_s) {}
 
 EmulatorServer::~EmulatorServer() {
   if (impl_->pty_master >= 0) close(impl_->pty_master);
@@ -145,7 +154,7 @@ bool EmulatorServer::DropNow() {
 }
 
 std::string EmulatorServer::Reply(const std::string& line) {
-  std::string reply = firmware_.Handle(line);
+  std::string reply = device_->Handle(line);
   if (faults_.garble_probability > 0.0 &&
       std::uniform_real_distribution<double>(0.0, 1.0)(garble_rng_) < faults_.garble_probability &&
       reply.size() > 6) {
@@ -246,7 +255,7 @@ void EmulatorServer::Process(const std::shared_ptr<Client>& client) {
   const AssembledLine line = std::move(client->waiting.front());
   client->waiting.pop_front();
   if (DropNow()) return Close(client);  // the socket closes: the client sees the link go
-  client->reply = line.too_long ? firmware_.LineTooLong(kMaxCommandLine) : Reply(line.text);
+  client->reply = line.too_long ? device_->LineTooLong(kMaxCommandLine) : Reply(line.text);
   asio::async_write(client->socket, asio::buffer(client->reply),
                     [this, client](asio::error_code ec, std::size_t) {
                       if (ec) return Close(client);
@@ -294,7 +303,7 @@ void EmulatorServer::ServePty() {
         break;
       }
       const std::string reply =
-          line.too_long ? firmware_.LineTooLong(kMaxCommandLine) : Reply(line.text);
+          line.too_long ? device_->LineTooLong(kMaxCommandLine) : Reply(line.text);
       std::size_t written = 0;
       while (written < reply.size()) {
         const ssize_t w = write(impl_->pty_master, reply.data() + written, reply.size() - written);

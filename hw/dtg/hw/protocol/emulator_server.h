@@ -17,6 +17,7 @@
 #include <string>
 
 #include "dtg/hw/protocol/device_firmware.h"
+#include "dtg/hw/protocol/protocol_device.h"
 #include "dtg/hw/sim_backend/fault_spec.h"
 #include "dtg/hw/sim_backend/sim_rig.h"
 #include "dtg/request_checks.h"
@@ -29,6 +30,10 @@ class EmulatorServer {
   // `idle_timeout_s` (TCP only; 0: never): below the host's default link timeout of 30 s, so a
   // host that reconnects after a half-open connection still gets in.
   EmulatorServer(std::unique_ptr<SimRig> rig, FaultSpec faults, bool base_command = true,
+                 double idle_timeout_s = kDefaultIdleTimeout_s);
+  // Serves another device (the reference firmware on a simulated chip, hw/hil), with the link
+  // faults of `faults` (the device's own are the device's).
+  EmulatorServer(std::unique_ptr<ProtocolDevice> device, FaultSpec faults,
                  double idle_timeout_s = kDefaultIdleTimeout_s);
   static constexpr double kDefaultIdleTimeout_s = 20.0;
   // The idle timeout's range, s: [0, 1 day] (0: never).
@@ -60,8 +65,8 @@ class EmulatorServer {
 
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  std::unique_ptr<SimRig> rig_;
-  DeviceFirmware firmware_;
+  std::unique_ptr<SimRig> rig_;  // the sim backend behind DeviceFirmware; null for another device
+  std::unique_ptr<ProtocolDevice> device_;
   FaultSpec faults_;
   std::mt19937_64 garble_rng_;
   double idle_timeout_s_;

@@ -76,6 +76,11 @@ class ProtocolRig : public Rig, private Stand, private GyroElectronics {
     // The device may need min_count / rate of its time to produce them; a real device runs at
     // time scale 1, the emulator at least as fast.
     const double wait_s = o_.reply_timeout_s + static_cast<double>(min_count) / rate_hz_;
+    // A device that states its ring's depth (DATA:DEPTH?) can never hold more from FIRST at once.
+    if (depth_ && min_count > *depth_)
+      ThrowHardware("hw.device-buffer", "the device holds at most " + std::to_string(*depth_) +
+                                            " samples, fewer than the " +
+                                            std::to_string(min_count) + " needed at once");
     max_count = std::max(min_count, std::min(max_count, MaxFetch()));
     return WithLink([&] {
       const std::string data =
@@ -107,12 +112,14 @@ class ProtocolRig : public Rig, private Stand, private GyroElectronics {
 
  private:
   // A block must arrive within the reply timeout: over a serial line (10 bits a byte) at most
-  // half the timeout's worth of 32-byte records; never more than the protocol's 100000.
+  // half the timeout's worth of 32-byte records; never more than the protocol's 100000, nor than
+  // the device's ring holds (DATA:DEPTH?).
   std::size_t MaxFetch() const {
     constexpr std::size_t kProtocolMax = 100000;
-    if (o_.serial_device.empty()) return kProtocolMax;
+    const std::size_t limit = depth_ ? std::min(*depth_, kProtocolMax) : kProtocolMax;
+    if (o_.serial_device.empty()) return limit;
     const double records = 0.5 * o_.reply_timeout_s * (o_.baud / 10.0) / 32.0;
-    return std::clamp<std::size_t>(static_cast<std::size_t>(records), 1, kProtocolMax);
+    return std::clamp<std::size_t>(static_cast<std::size_t>(records), 1, limit);
   }
   void Move(StandAxis axis, int index) override {
     known_code_.reset();  // unknown until read back after the move
@@ -228,6 +235,7 @@ class ProtocolRig : public Rig, private Stand, private GyroElectronics {
     identity_ = id;
     rate_hz_ = Number(Exchange("DATA:RATE?", o_.reply_timeout_s, false));
     if (!(rate_hz_ > 0)) ThrowHardware("hw.protocol", "the device reports no sample rate");
+    depth_ = Depth();
     if (connected_once_) {
       const PositionCode code = ParseCode(Exchange("STAND:POS?", o_.reply_timeout_s, false));
       if (known_code_ && !move_in_flight_ && code != *known_code_)
@@ -245,6 +253,18 @@ class ProtocolRig : public Rig, private Stand, private GyroElectronics {
     }
     connected_once_ = true;
     connected_ = true;
+  }
+
+  // DATA:DEPTH? (docs/protocol.md); a device without it (-113) keeps at least 10 minutes' worth.
+  std::optional<std::size_t> Depth() {
+    try {
+      const std::optional<long> v = ParseLong(Exchange("DATA:DEPTH?", o_.reply_timeout_s, false));
+      if (!v || *v < 1) ThrowHardware("hw.protocol", "bad DATA:DEPTH? reply");
+      return static_cast<std::size_t>(*v);
+    } catch (const dtg::Error& e) {
+      if (e.id() != "hw.device-undefined-header") throw;
+      return std::nullopt;
+    }
   }
 
   template <typename F>
@@ -285,6 +305,7 @@ class ProtocolRig : public Rig, private Stand, private GyroElectronics {
   EventSink events_;
   RigIdentity identity_;
   double rate_hz_ = 100.0;
+  std::optional<std::size_t> depth_;  // the device's ring (DATA:DEPTH?); none: 10 minutes' worth
   bool connected_ = false, connected_once_ = false, move_in_flight_ = false;
   std::optional<PositionCode> known_code_;
   std::optional<bool> expected_drive_, expected_loop_;

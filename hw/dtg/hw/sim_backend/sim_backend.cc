@@ -23,30 +23,44 @@ void SimBackendOptions::Validate() const {
   rig.Validate();
 }
 
+namespace {
+FirstOrderWorld::StandAngles AnglesOf(const SimBackendOptions& options, const TestPlan& plan) {
+  if (options.passport_file.empty()) return {};
+  return sim::physics::MakePassportByIndex(
+      plan, PassportAtPositions(ReadStandFile(options.passport_file), StandStopsOf(plan),
+                                options.passport_file));
+}
+}  // namespace
+
+sim::physics::GyroOnStandConfig PhysicsConfigOf(const SimBackendOptions& options,
+                                                const TestPlan& plan) {
+  sim::physics::GyroOnStandConfig config;
+  config.gyro = LoadSimGyro(options.gyro_file);
+  config.site = options.site;
+  config.passport = AnglesOf(options, plan);
+  config.seed = options.seed;
+  return config;
+}
+
 std::unique_ptr<SimRig> MakeSimRig(const SimBackendOptions& options, const TestPlan& plan) {
   options.Validate();
-  const sim::GyroDescription gyro = LoadSimGyro(options.gyro_file);
-  FirstOrderWorld::StandAngles angles;
-  if (!options.passport_file.empty())
-    angles = sim::physics::MakePassportByIndex(
-        plan, PassportAtPositions(ReadStandFile(options.passport_file), StandStopsOf(plan),
-                                  options.passport_file));
   SimRigOptions rig = options.rig;
   rig.sample_rate_hz = plan.sample_rate_hz;
   std::unique_ptr<SimWorld> world;
+  std::string gyro_id;
   if (options.model == "physics") {
-    sim::physics::GyroOnStandConfig config;
-    config.gyro = gyro;
-    config.site = options.site;
-    config.passport = angles;
-    config.seed = options.seed;
+    const sim::physics::GyroOnStandConfig config = PhysicsConfigOf(options, plan);
+    gyro_id = config.gyro.id;
     world = std::make_unique<PhysicsWorld>(config);
   } else {  // first-order (Validate)
+    const sim::GyroDescription gyro = LoadSimGyro(options.gyro_file);
+    gyro_id = gyro.id;
     FirstOrderWorldOptions first_order;
     first_order.seed = options.seed;
-    world = std::make_unique<FirstOrderWorld>(gyro, options.site, angles, first_order);
+    world =
+        std::make_unique<FirstOrderWorld>(gyro, options.site, AnglesOf(options, plan), first_order);
   }
-  return std::make_unique<SimRig>(std::move(world), gyro.id, rig);
+  return std::make_unique<SimRig>(std::move(world), gyro_id, rig);
 }
 
 }  // namespace dtg::hw

@@ -10,6 +10,7 @@
 #include "dtg/passport.h"
 #include "dtg/plan.h"
 #include "dtg/sim/gyro_description.h"
+#include "dtg/sim/physics/gyro_on_stand.h"
 #include "dtg/site.h"
 
 namespace dtg::hw {
@@ -38,5 +39,11 @@ sim::GyroDescription LoadSimGyro(const std::string& gyro_file);
 // `plan` maps the passport's labels to position codes; positions of the passport not in the plan
 // are ignored (the stand has no labels of its own).
 std::unique_ptr<SimRig> MakeSimRig(const SimBackendOptions& options, const TestPlan& plan);
+
+// The dynamic model's configuration that MakeSimRig uses for the model "physics" (the gyro, the
+// site, the passport by stand index, the seed); also what the emulator's simulated chip is wired
+// to (hw/hil). Throws dtg::Error as MakeSimRig does for the files.
+sim::physics::GyroOnStandConfig PhysicsConfigOf(const SimBackendOptions& options,
+                                                const TestPlan& plan);
 
 }  // namespace dtg::hw

@@ -4,6 +4,8 @@
 #include "dtg/app/plan_source.h"
 #include "dtg/app/session_run.h"
 #include "dtg/error.h"
+#include "dtg/hw/protocol/firmware_device.h"
+#include "dtg/hw/sim_backend/fault_spec.h"
 #include "dtg/hw/sim_backend/sim_backend.h"
 #include "dtg/plan.h"
 #include "dtg/request_checks.h"
@@ -44,6 +46,17 @@ void EmulatorRequest::Validate() const {
                "Hz");
   CheckInRange("request.idle_timeout_s", "idle_timeout_s", idle_timeout_s,
                hw::protocol::EmulatorServer::kIdleTimeoutRange_s, "s");
+  if (firmware.empty()) return;
+  // The simulated chip is wired to the dynamic model's stand; its own faults are the firmware's.
+  CheckOneOf("request.sim_model", "sim_model", sim_model, {"physics"});
+  const hw::FaultSpec f = hw::ParseFaultSpec(faults);
+  if (f.wrong_code_move || f.stuck_move || f.rotor_stop_at_s)
+    ThrowBadField("request.faults",
+                  "with " + RequestField("firmware") +
+                      " only the link faults apply (link-drop, "
+                      "garble), not '" +
+                      faults + "'",
+                  {"faults", faults, "link-drop, garble", "", {}});
 }
 
 OpenedEmulator OpenEmulator(const EmulatorRequest& r,
@@ -60,8 +73,17 @@ OpenedEmulator OpenEmulator(const EmulatorRequest& r,
   }
   plan.sample_rate_hz = r.sample_rate_hz;
   OpenedEmulator out;
-  out.server = std::make_unique<hw::protocol::EmulatorServer>(hw::MakeSimRig(s, plan), s.rig.faults,
-                                                              !r.manual_base, r.idle_timeout_s);
+  if (!r.firmware.empty()) {
+    hw::protocol::FirmwareDeviceSpec chip;
+    chip.elf = r.firmware;
+    chip.physics = hw::PhysicsConfigOf(s, plan);
+    chip.time_scale = s.rig.time_scale;
+    out.server = std::make_unique<hw::protocol::EmulatorServer>(
+        hw::protocol::MakeFirmwareDevice(chip), s.rig.faults, r.idle_timeout_s);
+  } else {
+    out.server = std::make_unique<hw::protocol::EmulatorServer>(
+        hw::MakeSimRig(s, plan), s.rig.faults, !r.manual_base, r.idle_timeout_s);
+  }
   out.address = r.pty ? out.server->OpenPty() : out.server->ListenTcp(r.address);
   return out;
 }

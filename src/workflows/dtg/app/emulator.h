@@ -12,13 +12,18 @@
 
 namespace dtg::app {
 
-// Request fields (dtg/error.h): address, pty, gyro, stand_passport, plan, time_scale, faults,
-// sim_model, manual_base, sample_rate_hz, idle_timeout_s, seed and the site's (lat_deg,
+// Request fields (dtg/error.h): address, pty, firmware, gyro, stand_passport, plan, time_scale,
+// faults, sim_model, manual_base, sample_rate_hz, idle_timeout_s, seed and the site's (lat_deg,
 // height_m, site).
 struct EmulatorRequest {
   std::string address;  // listen on this loopback HOST:PORT (port 0 picks a free port)
   bool pty = false;     // instead: serve on a new pseudo-terminal
-  std::string gyro;     // gyro description YAML; empty: the shipped Table 2 gyro
+  // The reference firmware's ELF (hw/firmware/avr): it is the device, on a simulated ATmega2560
+  // wired to the physics model (hw/hil, simavr); empty: the reference device of
+  // device_firmware.cc. With it the stand's base is turned by hand (-113), the sample rate is the
+  // firmware's, and only the link faults (link-drop, garble) apply.
+  std::string firmware;
+  std::string gyro;  // gyro description YAML; empty: the shipped Table 2 gyro
   // Orientation errors of the simulated stand (passport JSON or kinematic stand truth .yaml);
   // its labels are `plan`'s.
   std::string stand_passport;
@@ -34,7 +39,8 @@ struct EmulatorRequest {
   long seed = 1;  // of every random draw
   SiteSpec site;  // neither lat_deg nor site: kDefaultLatitude, height 0
   // Throws dtg::Error (bad input, request.<field>; `sim.model`, faults.* as the sim backend
-  // checks them): exactly one of address and pty, the site, the ranges. OpenEmulator calls it.
+  // checks them): exactly one of address and pty, the site, the ranges, what a firmware allows.
+  // OpenEmulator calls it.
   void Validate() const;
 };
 
