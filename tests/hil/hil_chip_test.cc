@@ -47,6 +47,9 @@ class HilChip : public ::testing::Test {
 // conversions: (code + 1/2 - 512) / 256 mA, exactly.
 TEST_F(HilChip, ReportsTheConvertedCodesExactly) {
   MeasureAt(device_, 0, 2);
+  // a move and a spin-up: the chip mostly asleep (the simulation's speed, docs/firmware.md)
+  std::printf("idle: chip %.1f s in %.3f s wall: %.0f chip-s per wall-s\n", device_.ChipSeconds(),
+              device_.RunWallSeconds(), device_.ChipSeconds() / device_.RunWallSeconds());
   const std::uint64_t next = std::stoull(Query(device_, "DATA:NEXT?"));
   const std::vector<CurrentSample> s = Fetch(device_, next, 500, 500);
   ASSERT_EQ(s.size(), 500u);
