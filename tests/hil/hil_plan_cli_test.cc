@@ -10,7 +10,11 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <utility>
+#include <vector>
 
+#include "dtg/hw/protocol/codec.h"
+#include "hw/tcp_test_client.h"
 #include "support/child_process.h"
 #include "support/test_support.h"
 
@@ -127,6 +131,45 @@ TEST(HilPlan, PtyRunsAPlanThroughTheFirmware) {
   EXPECT_NE(csv.find("TEST-G1,s1,1A,0,0,0,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("TEST-G1,s1,1B,0,90,0,"), std::string::npos) << csv;
   EXPECT_NE(csv.find(",1000,10"), std::string::npos) << csv;  // 1000 samples, 10 s
+}
+
+// Hostile lines to the firmware's port (through the emulator's server, as a client sends them):
+// each gets its documented error, with a good CRC, and the firmware keeps serving.
+TEST(HilPlan, HostileLinesOnThePortGetDocumentedErrors) {
+  ScratchDir dir;
+  ChildProcess emulator({"emulator", "--firmware", DTG_FIRMWARE_ELF, "--tcp", "127.0.0.1:0"});
+  test::TcpTestClient client(StartEmulator(emulator));
+  const std::vector<std::pair<std::string, std::string>> exchanges = {
+      {std::string("\x01\x7f\xff") + "STAND:POS?\n", "ERR -113,"},
+      {std::string(5000, 'A') + "\n",
+       "ERR -223,\"Too much data; command line longer than 4096 bytes"},
+      {"GYRO:DRIVE ON\n", "OK"},
+      {"STAND:MOVE XI,1\n", "ERR -221,"},
+      {"STAND:MOVE XI,1e9\n", "ERR -104,"},
+      {"DATA:FETCH? -5,0,0\n", "ERR -222,"},
+      {"DATA:FETCH? 0,5000,6000\n",
+       "ERR -222,\"Data out of range; DATA:FETCH? MIN above the buffer"},
+      {"STAND:BASE 90\n", "ERR -113,"},
+      {"SYST:ERR?\n", "-113,"},
+      {"*IDN?\n", "DTGLAB,DTG-STAND-FW,HIL-STAND-1,"}};
+  for (const auto& [line, reply] : exchanges) {
+    SCOPED_TRACE(line.substr(0, 40));
+    ASSERT_TRUE(client.Send(line));
+    const std::string frame = client.ReadLine(30.0);
+    std::string payload;
+    ASSERT_TRUE(protocol::UnframeLine(frame.substr(0, frame.size() - 1), &payload)) << frame;
+    EXPECT_EQ(payload.rfind(reply, 0), 0u) << payload;
+  }
+}
+
+// Something that is not the firmware's ELF is refused before anything listens.
+TEST(HilPlan, ANonFirmwareIsRefused) {
+  ScratchDir dir;
+  dir.Write("not.elf", "not an ELF\n");
+  const auto r = RunDtgcal({"emulator", "--firmware", dir.File("not.elf"), "--tcp", "127.0.0.1:0"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("is not an AVR executable"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("[request.firmware]"), std::string::npos) << r.err;
 }
 
 }  // namespace

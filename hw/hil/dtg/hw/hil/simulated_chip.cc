@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdarg>
 #include <deque>
+#include <fstream>
 #include <map>
 
 #include "dtg/error.h"
@@ -84,13 +85,34 @@ struct SimulatedChip::Impl {
   }
 };
 
+namespace {
+
+[[noreturn]] void NotAFirmware(const std::string& elf, const std::string& why) {
+  ThrowBadField("request.firmware", RequestField("firmware") + " '" + elf + "' " + why,
+                {"firmware", elf, "an AVR executable ELF (hw/firmware/avr)", "", {}});
+}
+
+// simavr loads whatever it is given (and says why not on stderr): the file is checked first, an
+// ELF32 executable for the AVR (e_machine 83).
+void CheckAvrElf(const std::string& elf) {
+  std::ifstream in(elf, std::ios::binary);
+  if (!in) NotAFirmware(elf, "cannot be read");
+  unsigned char h[20] = {};
+  in.read(reinterpret_cast<char*>(h), sizeof h);
+  const bool elf32_le = in.gcount() == sizeof h && h[0] == 0x7F && h[1] == 'E' && h[2] == 'L' &&
+                        h[3] == 'F' && h[4] == 1 && h[5] == 1;
+  if (!elf32_le || (h[16] | h[17] << 8) != 2 || (h[18] | h[19] << 8) != 83)
+    NotAFirmware(elf, "is not an AVR executable (ELF32, EM_AVR)");
+}
+
+}  // namespace
+
 SimulatedChip::SimulatedChip(const ChipOptions& options) : impl_(std::make_unique<Impl>()) {
   avr_global_logger_set(&QuietLogger);
+  CheckAvrElf(options.elf);
   elf_firmware_t firmware{};
   if (elf_read_firmware(options.elf.c_str(), &firmware) != 0)
-    ThrowBadField("request.firmware",
-                  RequestField("firmware") + " '" + options.elf + "' is not a firmware ELF",
-                  {"firmware", options.elf, "an AVR ELF (hw/firmware/avr)", "", {}});
+    NotAFirmware(options.elf, "cannot be loaded by simavr");
   impl_->avr = avr_make_mcu_by_name("atmega2560");
   if (!impl_->avr) ThrowBadInput("firmware.mcu", "simavr has no ATmega2560 core");
   avr_t* avr = impl_->avr;
