@@ -167,6 +167,21 @@ TEST(FetchContract, TheHostReportsMinus230AsSamplesLost) {
   EXPECT_EQ(gyro.Read(4901, 1, 1).front().seq, 4901u);  // the link is still good
 }
 
+// The device states its ring (DATA:DEPTH?, here 100 samples): the host refuses a MIN it can
+// never get at once before it asks, and takes a whole ring at once.
+TEST(FetchContract, TheHostKeepsWithinTheDeviceStatedDepth) {
+  auto server = std::make_unique<protocol::EmulatorServer>(Sim(1.0), FaultSpec{});
+  const std::string address = server->ListenTcp("127.0.0.1:0");
+  std::thread([s = server.release()] { s->Serve(); }).detach();  // lives until the process ends
+  std::unique_ptr<Rig> host = MakeProtocolRig(HostOn(address));
+  const dtg::Error refused = Thrown([&] { host->gyro().Read(0, 101, 200); });
+  EXPECT_EQ(refused.id(), "hw.device-buffer");
+  EXPECT_NE(std::string(refused.what()).find("at most 100 samples, fewer than the 101"),
+            std::string::npos)
+      << refused.what();
+  EXPECT_EQ(host->gyro().Read(0, 100, 100000).size(), 100u);  // a whole ring at once
+}
+
 // A one-connection device that answers *IDN?, DATA:RATE? and any DATA:FETCH? with a block of
 // `records` from `block_first`, whatever FIRST was: a firmware that sends what it has. It knows
 // no other command (-113).
