@@ -8,7 +8,10 @@
 #include <avr/io.h>
 #include <avr/pgmspace.h>
 #include <stdint.h>
+#include <util/crc16.h>
 
+/* CRC-16/CCITT-FALSE's byte step is XMODEM's (the initial value differs, fw_crc.h) */
+#define FW_PORT_CRC16_UPDATE(crc, byte) _crc_xmodem_update((crc), (byte))
 #define FW_FLASH PROGMEM
 #define FW_FLASH_BYTE(p) pgm_read_byte(p)
 #define FW_FLASH_WORD(p) pgm_read_word(p)
