@@ -16,3 +16,14 @@ target_include_directories(dtg_hw PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(dtg_hw PUBLIC ASIO_STANDALONE ASIO_NO_DEPRECATED)
 target_link_libraries(dtg_hw PUBLIC dtg_core dtg_sim ${DTG_SQLITE} Threads::Threads PRIVATE ${DTG_FMT})
+
+# The reference firmware of the stand controller: its portable core for the host (hw/firmware).
+add_subdirectory(firmware)
+
+# Hardware in the loop on a simulated chip (hw/hil): where simavr is installed. Its pkg-config
+# file names libelf's, which Debian's libsimavr-dev does not pull in: found by path instead.
+find_path(DTG_SIMAVR_INCLUDE_DIR sim_avr.h PATH_SUFFIXES simavr)
+find_library(DTG_SIMAVR_LIBRARY simavr)
+if(DTG_SIMAVR_INCLUDE_DIR AND DTG_SIMAVR_LIBRARY)
+  add_subdirectory(hil)
+endif()

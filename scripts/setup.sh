@@ -25,6 +25,7 @@ PACKAGES=(
   chromium poppler-utils fonts-dejavu-core   # dtgcal report: the PDF (headless Chromium); its test reads it (pdftotext)
   libsodium-dev   # dtgcal keygen, approve, verify: Ed25519 signatures of certificates
   python3-lxml libxml2-utils   # tests/cli/dcc_export_test.py: the DCC's schema rules (lxml), xmllint
+  gcc-avr avr-libc simavr libsimavr-dev   # hw/firmware: the ATmega2560 firmware and its simulated chip (hw/hil)
 )
 
 missing=()
