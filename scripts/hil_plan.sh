@@ -42,7 +42,7 @@ backend="tcp:$address"
 start=$(date +%s.%N)
 # the base is turned by hand on a real stand: one Enter confirms it
 echo | "$dtgcal" run --plan data/plans/eight-position.yaml --lat 55.75 --backend "$backend" \
-  --archive "$work/a.db" --session full 2>"$work/run.err"
+  --archive "$work/a.db" --session full --operator "${USER:-hil_plan.sh}" 2>"$work/run.err"
 end=$(date +%s.%N)
 tail -1 "$work/run.err"
 "$dtgcal" export "$work/a.db" --session full --csv "$work/m.csv" >/dev/null

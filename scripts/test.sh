@@ -24,6 +24,10 @@ if [ "$sanitize" = 1 ]; then
   # Abort on the first error so that CTest reports it as a failure.
   export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+  # Monte Carlo repetitions (hundreds of solves of one path to measure a coverage or a rate): the
+  # Release run has them; under the sanitizers the same paths run once in the other tests, and
+  # these would cost about 3 CPU-minutes of CI for no new code.
+  ctest_args=(-E '^(ApplyCli\.CompensatedRatesCoverTheTrueRatesWithinTheirSigmas|PriorConflict\.PriorsThatFitPassAtTheAlphaRate|JointWalk\.SigmasCoverTheScatterOnlyWithTheWalk|UncertaintyBudget\.EachLineMatchesMonteCarloWithOnlyThatSourceOn|DriftWalkEstimate\.RecoversTheSimulatorsWalkOnLongStarts)$' "${ctest_args[@]}")
 elif [ "$sanitize" = tsan ]; then
   # DTG_TSAN builds only the hw tests and the libraries they link (tests/hw/CMakeLists.txt).
   export BUILD_DIR=${BUILD_DIR:-build-tsan}

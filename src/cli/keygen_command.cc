@@ -1,4 +1,4 @@
-// dtgcal keygen --signatory NAME --out KEYFILE
+// dtgcal keygen --signatory NAME --out KEYFILE [--lab LAB.yaml --lab-out NEW.yaml]
 // A signatory's Ed25519 key pair (dtg/report/keygen.h): KEYFILE (mode 0600) and the public key
 // to add to the lab file's entry of the signatory.
 #include <memory>
@@ -13,10 +13,14 @@ namespace {
 int RunKeygen(const report::KeygenRequest& r) {
   const report::KeygenOutcome out = report::Keygen(r);
   TextOut() << "key file " << out.key_file << " (keep it secret: it signs certificates)\n"
-            << "public key " << out.public_key << "\n"
-            << "add it to the lab file's signatory:\n"
-            << "  - {name: " << r.signatory << ", role: ROLE, public_key: " << out.public_key
-            << "}\n";
+            << "public key " << out.public_key << "\n";
+  if (!out.lab_out.empty())
+    TextOut() << "lab file " << out.lab_out << ": " << r.lab_file << " with " << r.signatory
+              << "'s public_key (give it to approve and verify as --lab)\n";
+  else
+    TextOut() << "add it to the lab file's signatory (or give --lab and --lab-out):\n"
+              << "  - {name: " << r.signatory << ", role: ROLE, public_key: " << out.public_key
+              << "}\n";
   return 0;
 }
 
@@ -34,6 +38,10 @@ void RegisterKeygen(CLI::App& app, Action* action) {
   sub->add_option("--signatory", r->signatory, "the signatory's name, as the lab file lists it")
       ->required();
   sub->add_option("--out", r->out, "the key file to write")->required();
+  sub->add_option("--lab", r->lab_file,
+                  "a lab file (dtg-lab/1) listing the signatory: copied to --lab-out with the "
+                  "signatory's public_key added, nothing else changed");
+  sub->add_option("--lab-out", r->lab_out, "where that copy goes (never overwritten)");
   sub->callback([r, action] { *action = [r] { return RunKeygen(*r); }; });
 }
 

@@ -182,6 +182,42 @@ def main():
               "the DCC names the signatory as the main signer")
         r = run("verify", p("amend", "certificate.html"), "--archive", db)
         check(r.returncode == 0 and "(version 2)" in r.stdout, "the amendment verifies")
+
+        # keygen --lab/--lab-out: the example lab file with one line added, as this test writes
+        # it by hand (the line after the signatory's name, at its indentation), and the
+        # signatory can approve with that copy; a refusal writes neither file.
+        example = os.path.join(a.root, "data/labs/example-lab.yaml")
+        r = run("keygen", "--signatory", "B. M. Sample", "--out", p("b.key"), "--lab", example,
+                "--lab-out", p("lab-b.yaml"))
+        b_public = [w for w in r.stdout.split() if w.startswith("ed25519:")][0]
+        by_hand = open(example).read().replace(
+            "  - name: B. M. Sample\n", "  - name: B. M. Sample\n    public_key: " + b_public + "\n")
+        check(r.returncode == 0 and open(p("lab-b.yaml")).read() == by_hand,
+              "keygen --lab-out: the lab file with the key's one line added, nothing else")
+        r = run("certify", "--backend", "sim", "--sim-model", "first-order", "--archive",
+                p("b.db"), "--session", "b1", "--seed", "4")
+        r = run("approve", p("b.db"), "--session", "b1", "--lab", p("lab-b.yaml"), "--signatory",
+                "B. M. Sample", "--key", p("b.key"), "--out", p("b-ok"), "--no-pdf")
+        check(r.returncode == 0, "the signatory approves with the lab file keygen wrote")
+        r = run("verify", p("b-ok", "certificate.json"), "--lab", p("lab-b.yaml"))
+        check(r.returncode == 0 and r.stdout.startswith("VALID"), "and it verifies")
+        r = run("keygen", "--signatory", "Nobody", "--out", p("n.key"), "--lab", example,
+                "--lab-out", p("lab-n.yaml"))
+        check(r.returncode == 2 and "[request.signatory]" in r.stderr and "B. M. Sample" in r.stderr
+              and not os.path.exists(p("n.key")) and not os.path.exists(p("lab-n.yaml")),
+              "a name the lab file does not list: exit 2, neither file written")
+        r = run("keygen", "--signatory", "B. M. Sample", "--out", p("b2.key"), "--lab",
+                p("lab-b.yaml"), "--lab-out", p("lab-b2.yaml"))
+        check(r.returncode == 2 and "[lab.has-key]" in r.stderr and not os.path.exists(p("b2.key")),
+              "a signatory with a key already: exit 2, no key file")
+        r = run("keygen", "--signatory", "A. N. Example", "--out", p("a2.key"), "--lab", example,
+                "--lab-out", p("lab-b.yaml"))
+        check(r.returncode == 2 and "[keygen.exists]" in r.stderr and not os.path.exists(p("a2.key"))
+              and open(p("lab-b.yaml")).read() == by_hand,
+              "an existing --lab-out is not overwritten, and no key file is left")
+        r = run("keygen", "--signatory", "A. N. Example", "--out", p("a3.key"), "--lab", example)
+        check(r.returncode == 2 and "--lab-out" in r.stderr and not os.path.exists(p("a3.key")),
+              "--lab without --lab-out is refused")
     print(f"{len(failures)} failed" if failures else "all passed")
     return 1 if failures else 0
 

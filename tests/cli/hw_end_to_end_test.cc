@@ -14,6 +14,7 @@
 #include "dtg/hw/archive/sqlite_db.h"
 #include "dtg/hw/protocol/protocol_rig.h"
 #include "support/child_process.h"
+#include "support/clean_table2_gyro.h"
 #include "support/test_support.h"
 
 namespace dtg::hw {
@@ -26,27 +27,8 @@ using dtg::test::ScratchDir;
 using test::ChildProcess;
 using test::StartEmulator;
 
-// The Table 2 gyro with a clean stand (no lock scatter), so that the reported sigmas are the
-// whole error budget and "within the sigmas" is a sharp test.
-constexpr const char* kGyroYaml = R"(id: TEST-G1
-Kx: 74.932
-Ky: 74.437
-Kxy: 1.502
-Kyx: -1.436
-wgx: 2.050
-wgy: 2.070
-wkvx: 0.279
-wkvy: 0.260
-w0x: -1.101
-w0y: -0.881
-turn_on_spread_deg_h: 0.02
-noise_current_sigma_mA: 0.002
-lock_repeatability_arcsec: 0
-)";
-
-const std::map<std::string, double> kTruth = {{"Kx", 74.932},  {"Ky", 74.437}, {"Kxy", 1.502},
-                                              {"Kyx", -1.436}, {"wgx", 2.050}, {"wgy", 2.070},
-                                              {"wkvx", 0.279}, {"wkvy", 0.260}};
+const char* const kGyroYaml = dtg::test::kCleanTable2GyroYaml;
+const std::map<std::string, double>& kTruth = dtg::test::kTable2Truth;
 
 std::string Plan() { return std::string(DTG_SOURCE_DIR) + "/data/plans/eight-position.yaml"; }
 

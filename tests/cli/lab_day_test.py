@@ -80,6 +80,20 @@ def check_facts(work):
         c = json.load(open(os.path.join(work, "cert", serial, "certificate.json")))
         if c["session"]["gyro"] != serial:
             problems.append("report --gyro %s certified gyro %s" % (serial, c["session"]["gyro"]))
+    # The approval (section 4): stored once, by the signatory whose key keygen made and wrote into
+    # the lab file's copy, which is the shipped example with that one line more.
+    approvals = db.execute("SELECT number, signatory, public_key FROM approvals").fetchall()
+    key_file = open(os.path.join(work, "a-n-example.key")).read()
+    lab_copy = open(os.path.join(work, "lab.yaml")).read().splitlines()
+    shipped = open(os.path.join(work, "data", "labs", "example-lab.yaml")).read().splitlines()
+    added = [line for line in lab_copy if line not in shipped]
+    if len(approvals) != 1 or approvals[0][1] != "A. N. Example":
+        problems.append("approvals stored: %s, expected one by A. N. Example" % approvals)
+    elif (len(lab_copy) != len(shipped) + 1 or len(added) != 1
+          or added[0].strip() != "public_key: " + approvals[0][2]):
+        problems.append("lab.yaml is not the example with the approval's key added: %s" % added)
+    elif "\npublic_key: " + approvals[0][2] + "\n" not in key_file:
+        problems.append("the key file does not hold the approval's public key")
     history = json.load(open(os.path.join(work, "history-0101.json")))
     if len(history["results"]) != 2:
         problems.append("GVK6-0101 has %d results, expected 2" % len(history["results"]))
@@ -113,7 +127,12 @@ def main():
                 failures.append("%s: exit %d, the page says %d\n%s"
                                 % (cmd, p.returncode, expected, (p.stdout + p.stderr)[-2000:]))
                 continue
-            if expected != 0:
+            if argv[1] == "verify":
+                word = "VALID" if expected == 0 else "INVALID"
+                if not p.stdout.startswith(word):
+                    failures.append("%s: exit %d without %s first\n%s"
+                                    % (cmd, p.returncode, word, p.stdout[-1500:]))
+            elif expected != 0:
                 if not re.fullmatch(r"dtgcal: error: .*\[[a-z_-]+\.[a-z_.-]+\]\n", p.stderr):
                     failures.append("%s: exit %d without one error line and id\n%s"
                                     % (cmd, p.returncode, p.stderr[-1500:]))

@@ -16,6 +16,7 @@
 #include "dtg/hw/protocol/codec.h"
 #include "hw/tcp_test_client.h"
 #include "support/child_process.h"
+#include "support/clean_table2_gyro.h"
 #include "support/test_support.h"
 
 namespace dtg::hw {
@@ -27,27 +28,8 @@ using dtg::test::ScratchDir;
 using test::ChildProcess;
 using test::StartEmulator;
 
-// The Table 2 gyro with a clean stand (no lock scatter) and the reading noise of
-// hw_end_to_end_test.cc, so that the reported sigmas are the whole budget.
-constexpr const char* kGyroYaml = R"(id: TEST-G1
-Kx: 74.932
-Ky: 74.437
-Kxy: 1.502
-Kyx: -1.436
-wgx: 2.050
-wgy: 2.070
-wkvx: 0.279
-wkvy: 0.260
-w0x: -1.101
-w0y: -0.881
-turn_on_spread_deg_h: 0.02
-noise_current_sigma_mA: 0.002
-lock_repeatability_arcsec: 0
-)";
-
-const std::map<std::string, double> kTruth = {{"Kx", 74.932},  {"Ky", 74.437}, {"Kxy", 1.502},
-                                              {"Kyx", -1.436}, {"wgx", 2.050}, {"wgy", 2.070},
-                                              {"wkvx", 0.279}, {"wkvy", 0.260}};
+const char* const kGyroYaml = dtg::test::kCleanTable2GyroYaml;
+const std::map<std::string, double>& kTruth = dtg::test::kTable2Truth;
 
 std::string ShortPlan(const ScratchDir& dir) {
   std::string plan = ReadFile(std::string(DTG_SOURCE_DIR) + "/data/plans/eight-position.yaml");
@@ -62,7 +44,7 @@ std::string ShortPlan(const ScratchDir& dir) {
 void RunAndRecover(const ScratchDir& dir, const std::string& backend) {
   const std::string db = dir.File("a.db");
   const auto r = RunDtgcal({"run", "--plan", ShortPlan(dir), "--lat", "55.75", "--backend", backend,
-                            "--archive", db, "--session", "fw"},
+                            "--archive", db, "--session", "fw", "--operator", "HIL test"},
                            "\n");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("turn the stand's base to 0 deg azimuth"), std::string::npos) << r.err;
@@ -120,9 +102,10 @@ TEST(HilPlan, PtyRunsAPlanThroughTheFirmware) {
       {"emulator", "--firmware", DTG_FIRMWARE_ELF, "--pty", "--gyro", dir.File("g.yaml")});
   const std::string device = StartEmulator(emulator);
   ASSERT_EQ(device.rfind("/dev/pts/", 0), 0u);
-  const auto r = RunDtgcal({"run", "--plan", dir.File("two.yaml"), "--lat", "55.75", "--backend",
-                            "serial:" + device, "--archive", dir.File("a.db"), "--session", "pty"},
-                           "\n");
+  const auto r = RunDtgcal(
+      {"run", "--plan", dir.File("two.yaml"), "--lat", "55.75", "--backend", "serial:" + device,
+       "--archive", dir.File("a.db"), "--session", "pty", "--operator", "HIL test"},
+      "\n");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto e =
       RunDtgcal({"export", dir.File("a.db"), "--session", "pty", "--csv", dir.File("m.csv")});
