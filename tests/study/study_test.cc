@@ -1,7 +1,10 @@
 // Study engine: reproducibility across threads and shards, and the physics it must show.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "dtg/error.h"
 #include "dtg/study/plan_design.h"
@@ -69,6 +72,72 @@ TEST(Study, ShardedAndMergedEqualsSingleRunByteForByte) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("missing"), std::string::npos) << bad.err;
   EXPECT_FALSE(FileExists(dir.File("bad/summary.json")));
+}
+
+// Sets an environment variable for this scope (the dtgcal children inherit it).
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const std::string& value) : name_(name) {
+    if (const char* old = std::getenv(name)) old_ = old;
+    ::setenv(name, value.c_str(), 1);
+  }
+  ~ScopedEnv() {
+    if (old_) {
+      ::setenv(name_, old_->c_str(), 1);
+    } else {
+      ::unsetenv(name_);
+    }
+  }
+
+ private:
+  const char* name_;
+  std::optional<std::string> old_;
+};
+
+// The figure is part of the study's set (docs/studies.md): rendered in a private temporary
+// directory that is gone afterwards, renamed in with the data; a run without a figure (gnuplot
+// failing, --no-plots) leaves none of an earlier run beside its new data.
+TEST(Study, TheFigureIsWrittenWithTheDataOrNotAtAll) {
+  ScratchDir dir;
+  const std::string study = SmallStudy(dir);
+  const std::string tmp = dir.File("tmp");
+  std::filesystem::create_directory(tmp);
+  const ScopedEnv tmpdir("TMPDIR", tmp);
+  const std::string out = dir.File("out");
+  const CommandResult r = RunDtgcal({"study", "run", study, "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string svg = ReadFile(out + "/plot.svg"), png = ReadFile(out + "/plot.png");
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);  // whole
+  EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_FALSE(FileExists(out + "/plot.log"));
+  EXPECT_TRUE(std::filesystem::is_empty(tmp)) << "the render directory was left in TMPDIR";
+  for (const auto& e : std::filesystem::directory_iterator(out))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+
+  // A gnuplot that fails: a warning with its words, the data and script written, no figure.
+  std::filesystem::create_directory(dir.File("bin"));
+  dir.Write("bin/gnuplot", "#!/bin/sh\necho 'plot.gp line 3: broken terminal' >&2\nexit 3\n");
+  std::filesystem::permissions(dir.File("bin/gnuplot"), std::filesystem::perms::owner_all);
+  {
+    const ScopedEnv path("PATH", dir.File("bin") + ":/usr/bin:/bin");
+    const CommandResult f = RunDtgcal({"study", "run", study, "--out", out});
+    ASSERT_EQ(f.exit_code, 0) << f.err;
+    EXPECT_NE(f.err.find("broken terminal"), std::string::npos) << f.err;
+  }
+  EXPECT_FALSE(FileExists(out + "/plot.svg"));
+  EXPECT_FALSE(FileExists(out + "/plot.png"));
+  EXPECT_NE(ReadFile(out + "/plot.gp").find("set terminal svg"), std::string::npos);
+  EXPECT_TRUE(FileExists(out + "/plot.dat"));
+  EXPECT_TRUE(std::filesystem::is_empty(tmp));
+
+  // Drawn again, then --no-plots: the earlier figure goes with the earlier data.
+  ASSERT_EQ(RunDtgcal({"study", "run", study, "--out", out}).exit_code, 0);
+  ASSERT_TRUE(FileExists(out + "/plot.svg"));
+  ASSERT_EQ(RunDtgcal({"study", "run", study, "--out", out, "--no-plots"}).exit_code, 0);
+  EXPECT_FALSE(FileExists(out + "/plot.svg"));
+  EXPECT_FALSE(FileExists(out + "/plot.png"));
+  EXPECT_TRUE(FileExists(out + "/trials.csv"));
 }
 
 // Ignoring misalignment biases K (error grows with it); the passport removes it; noise-level

@@ -9,18 +9,12 @@
 #include <sstream>
 
 #include "dtg/error.h"
+#include "dtg/render_dir.h"
 #include "dtg/text_number.h"
 
 namespace dtg::allan {
 
 namespace {
-
-std::string ReadWhole(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // The gnuplot expression of a term's line C g(x) (noise_terms.h), x = tau in s.
 std::string TermExpression(const NoiseTerm& t) {
@@ -40,24 +34,10 @@ std::string TermExpression(const NoiseTerm& t) {
   return c;
 }
 
-// Removes the directory however the rendering ended.
-struct TempDir {
-  std::filesystem::path path;
-  ~TempDir() {
-    std::error_code ec;
-    if (!path.empty()) std::filesystem::remove_all(path, ec);
-  }
-};
-
 }  // namespace
 
 PlotImages RenderAllanPlot(const std::vector<AllanSeries>& series, const std::string& title) {
-  TempDir dir;
-  std::string tmpl = (std::filesystem::temp_directory_path() / "dtgcal-allan-XXXXXX").string();
-  if (!mkdtemp(tmpl.data()))
-    ThrowBadInput("allan.plot", "cannot create a temporary directory for the plot in " +
-                                    std::filesystem::temp_directory_path().string());
-  dir.path = tmpl;
+  const RenderDir dir("dtgcal-allan", "allan.plot");
   std::string dat;
   for (const AllanSeries& s : series) {
     dat += "# " + s.Label() + "\n";
@@ -66,7 +46,7 @@ PlotImages RenderAllanPlot(const std::vector<AllanSeries>& series, const std::st
              " " + FormatDouble(p.ci68[1]) + "\n";
     dat += "\n\n";
   }
-  std::ofstream(dir.path / "allan.dat") << dat;
+  std::ofstream(dir.path() / "allan.dat") << dat;
   const std::string unit = series.empty() ? "" : series.front().unit;
   std::string body = "plot ";
   for (std::size_t k = 0; k < series.size(); ++k) {
@@ -101,15 +81,15 @@ PlotImages RenderAllanPlot(const std::vector<AllanSeries>& series, const std::st
   gp +=
       "set output\nset terminal pngcairo size 1100,640 noenhanced\nset output 'allan.png'\n" + body;
   gp += "set output\n";
-  std::ofstream(dir.path / "allan.gp") << gp;
-  const std::string cmd = "cd '" + dir.path.string() + "' && gnuplot allan.gp > allan.log 2>&1";
+  std::ofstream(dir.path() / "allan.gp") << gp;
+  const std::string cmd = "cd '" + dir.path().string() + "' && gnuplot allan.gp > allan.log 2>&1";
   const int rc = std::system(cmd.c_str());
   if (rc != 0)
     ThrowBadInput("allan.plot", fmt::format("gnuplot failed (exit {}): {}", WEXITSTATUS(rc),
-                                            ReadWhole(dir.path / "allan.log").substr(0, 400)));
+                                            dir.Read("allan.log").substr(0, 400)));
   PlotImages images;
-  images.svg = ReadWhole(dir.path / "allan.svg");
-  images.png = ReadWhole(dir.path / "allan.png");
+  images.svg = dir.Read("allan.svg");
+  images.png = dir.Read("allan.png");
   images.script = gp;
   if (images.svg.empty() || images.png.empty())
     ThrowBadInput("allan.plot", "gnuplot wrote no image");

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <map>
 
-#include "dtg/report/render_dir.h"
+#include "dtg/render_dir.h"
 #include "dtg/report/report_plots.h"
 #include "dtg/text_number.h"
 

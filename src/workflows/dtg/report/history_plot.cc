@@ -11,7 +11,7 @@
 #include "dtg/error.h"
 #include "dtg/parameters.h"
 #include "dtg/report/expanded_uncertainty.h"
-#include "dtg/report/render_dir.h"
+#include "dtg/render_dir.h"
 #include "dtg/report/report_plots.h"
 #include "dtg/text_number.h"
 

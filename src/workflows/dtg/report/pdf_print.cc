@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "dtg/error.h"
-#include "dtg/report/render_dir.h"
+#include "dtg/render_dir.h"
 
 namespace dtg::report {
 

@@ -10,7 +10,7 @@
 #include "dtg/error.h"
 #include "dtg/report/allan_figure.h"
 #include "dtg/report/history_plot.h"
-#include "dtg/report/render_dir.h"
+#include "dtg/render_dir.h"
 #include "dtg/text_number.h"
 
 namespace dtg::report {

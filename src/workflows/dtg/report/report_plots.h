@@ -12,7 +12,7 @@
 
 #include "dtg/allan/allan_series.h"
 #include "dtg/report/history_plot.h"
-#include "dtg/report/render_dir.h"
+#include "dtg/render_dir.h"
 
 namespace dtg::report {
 

@@ -189,7 +189,8 @@ PlotStatus WriteStudyOutput(const std::string& dir, const StudySpec& spec, long 
   const PlotStatus staged = plots ? StageStudyPlot(dir, spec, nlohmann::json::parse(summary), files)
                                   : PlotStatus{false, "plots not requested"};
   files.Commit();
-  return staged.rendered ? RunStudyGnuplot(dir) : staged;
+  if (!staged.rendered) RemoveStaleStudyFigure(dir);
+  return staged;
 }
 
 PlotStatus MergeStudyOutputs(const std::vector<std::string>& dirs, const std::string& out_dir,

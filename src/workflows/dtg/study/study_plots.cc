@@ -4,9 +4,13 @@
 #include <sys/wait.h>
 
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <map>
 
 #include "dtg/calibration.h"
+#include "dtg/error.h"
+#include "dtg/render_dir.h"
 #include "dtg/text_number.h"
 
 namespace dtg::study {
@@ -48,6 +52,27 @@ std::string MetricLabel(const std::string& metric, const std::string& parameter)
 struct Panel {
   std::string metric, parameter;  // parameter empty for method metrics
 };
+
+// gnuplot run on the script and its data in a private directory, before anything is committed:
+// the figure joins the set (DIR/plot.svg, DIR/plot.png), so that it is renamed with the study's
+// other files or not at all, and a signal or a failure never leaves a half-written image.
+PlotStatus RenderInto(const std::string& dir, const std::string& dat, const std::string& gp,
+                      OutputSet& files) {
+  const RenderDir scratch("dtgcal-study", "study.plot");
+  std::ofstream(scratch.path() / "plot.dat") << dat;
+  std::ofstream(scratch.path() / "plot.gp") << gp;
+  const std::string cmd = "cd '" + scratch.path().string() + "' && gnuplot plot.gp > plot.log 2>&1";
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0)
+    return {false, fmt::format("gnuplot failed (exit {}): {}", WEXITSTATUS(rc),
+                               Excerpt(scratch.Read("plot.log")))};
+  const std::string svg = scratch.Read("plot.svg"), png = scratch.Read("plot.png");
+  if (svg.find("<svg") == std::string::npos || png.empty())
+    return {false, "gnuplot wrote no image"};
+  files.Add(dir + "/plot.svg", svg);
+  files.Add(dir + "/plot.png", png);
+  return {true, ""};
+}
 
 }  // namespace
 
@@ -130,15 +155,14 @@ PlotStatus StageStudyPlot(const std::string& dir, const StudySpec& spec,
     gp += body + "unset multiplot\nset output\n";
   }
   files.Add(dir + "/plot.gp", gp);
-  return {true, ""};
+  return RenderInto(dir, dat, gp, files);
 }
 
-PlotStatus RunStudyGnuplot(const std::string& dir) {
-  const std::string cmd = "cd '" + dir + "' && gnuplot plot.gp > plot.log 2>&1";
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0)
-    return {false, fmt::format("gnuplot failed (exit {}): see {}/plot.log", WEXITSTATUS(rc), dir)};
-  return {true, ""};
+void RemoveStaleStudyFigure(const std::string& dir) {
+  for (const char* name : {"/plot.svg", "/plot.png", "/plot.log"}) {
+    std::error_code ec;  // absent is the usual case
+    std::filesystem::remove(dir + name, ec);
+  }
 }
 
 }  // namespace dtg::study

@@ -14,12 +14,18 @@ namespace dtg::study {
 // The unit of an axis from its name's suffix ("misalignment_deg" -> "deg").
 std::string AxisUnit(const std::string& axis);
 
-// Stages the figure's data and gnuplot script (DIR/plot.dat, DIR/plot.gp) in `files`, with the
-// study's other files; {true, ""} when staged, else {false, why there is nothing to plot}.
+// Stages the figure in `files`, with the study's other files: its data and gnuplot script
+// (DIR/plot.dat, DIR/plot.gp) and, rendered by gnuplot in a private temporary directory now,
+// DIR/plot.svg and DIR/plot.png. {true, ""} when all four are staged; else {false, why}: nothing
+// to plot (no data or script staged), or gnuplot failed (its log's excerpt; data and script
+// staged, so that the user can run gnuplot there). Throws dtg::Error (bad input, study.plot) when
+// no temporary directory can be made.
 PlotStatus StageStudyPlot(const std::string& dir, const StudySpec& spec,
                           const nlohmann::json& summary, OutputSet& files);
 
-// Once the set is committed: gnuplot renders DIR/plot.gp to plot.svg and plot.png.
-PlotStatus RunStudyGnuplot(const std::string& dir);
+// After a commit without a figure: the figure of an earlier run in DIR (plot.svg, plot.png and
+// the plot.log that earlier versions wrote) removed, so that no figure stands beside data it was
+// not drawn from.
+void RemoveStaleStudyFigure(const std::string& dir);
 
 }  // namespace dtg::study

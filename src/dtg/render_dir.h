@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <string>
 
-namespace dtg::report {
+namespace dtg {
 
 class RenderDir {
  public:
@@ -22,4 +22,4 @@ class RenderDir {
   std::filesystem::path path_;
 };
 
-}  // namespace dtg::report
+}  // namespace dtg

@@ -1,4 +1,4 @@
-#include "dtg/report/render_dir.h"
+#include "dtg/render_dir.h"
 
 #include <stdlib.h>
 
@@ -7,7 +7,7 @@
 
 #include "dtg/error.h"
 
-namespace dtg::report {
+namespace dtg {
 
 RenderDir::RenderDir(const std::string& prefix, const std::string& id) {
   std::string tmpl = (std::filesystem::temp_directory_path() / (prefix + "-XXXXXX")).string();
@@ -29,4 +29,4 @@ std::string RenderDir::Read(const std::string& name) const {
   return s.str();
 }
 
-}  // namespace dtg::report
+}  // namespace dtg
