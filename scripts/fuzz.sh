@@ -27,8 +27,9 @@ while [ $# -gt 0 ]; do
   esac
   shift
 done
-ALL=(measurements_csv passport_json plan_yaml gyro_yaml study_yaml site_yaml samples_csv
-     gyro_spec_yaml protocol_command protocol_reply session_metadata archive_file firmware_command)
+# Every target the build defines (tests/fuzz/CMakeLists.txt's list), so that none is left out here.
+read -r -a ALL <<< "$(sed -n '/^set(DTG_FUZZ_TARGETS/,/)/p' tests/fuzz/CMakeLists.txt |
+                       sed -e 's/set(DTG_FUZZ_TARGETS//' -e 's/)//' | tr '\n' ' ')"
 [ ${#targets[@]} -eq 0 ] && targets=("${ALL[@]}")
 
 BUILD_DIR=${BUILD_DIR:-build-fuzz}
