@@ -9,8 +9,10 @@ add_library(dtg_fw_core STATIC ${DTG_FW_CORE_SOURCES})
 # fw_port.h comes from the board's folder: host/ here, avr/ on the chip.
 target_include_directories(dtg_fw_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core
                                               ${CMAKE_CURRENT_SOURCE_DIR}/host)
+# UNITY_BUILD OFF: each file's static strings are named for its own messages (a unity build of
+# the sanitizer variant would put two files' kXi in one translation unit).
 set_target_properties(dtg_fw_core PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
-                                             C_EXTENSIONS OFF)
+                                             C_EXTENSIONS OFF UNITY_BUILD OFF)
 add_library(dtg_fw_host STATIC host/fw_host_board.c)
 target_link_libraries(dtg_fw_host PUBLIC dtg_fw_core)
 # The simulated board has the chip's figures (not its fw_port.h: hence by path, not a folder).

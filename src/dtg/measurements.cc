@@ -22,9 +22,8 @@ namespace dtg {
 namespace {
 
 constexpr double kMaxAngle_deg = 360.0;
-// Physical limits (docs/formats.md, measurements CSV). A DTG's torquer currents are tens of mA;
-// 10 A is no torquer. Below 1 pA or above 1 A a sigma is a unit error, and 1e308 squares to inf.
-constexpr double kMaxCurrent_mA = 1e4;
+// Physical limits (docs/formats.md, measurements CSV); the currents' is kMaxTorquerCurrent_mA.
+// Below 1 pA or above 1 A a sigma is a unit error, and 1e308 squares to inf.
 constexpr double kMinSigma_mA = 1e-9, kMaxSigma_mA = 1e3;
 constexpr double kMaxLock_arcsec = 3600.0;  // as --lock-repeatability-arcsec
 constexpr double kMaxTime_s = 1e10;         // ~300 years
@@ -220,8 +219,8 @@ MeasurementRow ReadRow(const RowReader& row, int line_no, LabelPool* names) {
   r.theta_deg = row.Angle("theta_deg");
   r.phi_deg = row.Angle("phi_deg");
   if (row.Has("base_azimuth_deg")) r.base_azimuth_deg = row.Angle("base_azimuth_deg");
-  r.J_mA = {row.Bounded("Jx_mA", -kMaxCurrent_mA, kMaxCurrent_mA, "mA"),
-            row.Bounded("Jy_mA", -kMaxCurrent_mA, kMaxCurrent_mA, "mA")};
+  r.J_mA = {row.Bounded("Jx_mA", -kMaxTorquerCurrent_mA, kMaxTorquerCurrent_mA, "mA"),
+            row.Bounded("Jy_mA", -kMaxTorquerCurrent_mA, kMaxTorquerCurrent_mA, "mA")};
   if (row.Has("lock_repeatability_arcsec"))
     r.lock_repeatability_arcsec =
         row.Bounded("lock_repeatability_arcsec", 0.0, kMaxLock_arcsec, "arcsec");

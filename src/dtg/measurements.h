@@ -14,6 +14,10 @@
 
 namespace dtg {
 
+// A DTG's torquer currents are tens of mA: a reading beyond 10 A is no torquer's (the limit of
+// the measurements file and the raw-samples file, docs/formats.md).
+inline constexpr double kMaxTorquerCurrent_mA = 1e4;
+
 // One row. Names are shared Labels and the optional columns PackedOptionals (a NaN is "not
 // given"), so that a row is 128 bytes, not the 272 of std::strings and std::optionals: the rows of
 // a large file are most of what `solve` holds (docs/benchmarks.md, "Memory of solve").

@@ -7,6 +7,7 @@
 #include "dtg/csv_line.h"
 #include "dtg/error.h"
 #include "dtg/file_kind.h"
+#include "dtg/measurements.h"
 #include "dtg/samples_csv_writer.h"
 #include "dtg/text_number.h"
 
@@ -14,7 +15,6 @@ namespace dtg {
 
 namespace {
 
-constexpr double kMaxCurrent_mA = 1e4;  // as the measurements file: 10 A is no torquer
 const std::vector<const char*> kColumns = {"start", "position", "t_s", "Jx_mA", "Jy_mA"};
 
 }  // namespace
@@ -79,7 +79,7 @@ std::vector<SampleBlock> ParseSamplesCsv(const std::string& text, const std::str
     const double jx = number("Jx_mA"), jy = number("Jy_mA");
     for (const char* name : {"Jx_mA", "Jy_mA"}) {
       const double v = name[1] == 'x' ? jx : jy;
-      if (std::fabs(v) > kMaxCurrent_mA)
+      if (std::fabs(v) > kMaxTorquerCurrent_mA)
         ThrowBadInput("samples.range", Where(source, line_no, field(name).column) + ": " + name +
                                            " = " + field(name).text + " mA is beyond 1e4 mA");
     }
