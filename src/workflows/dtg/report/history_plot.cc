@@ -10,8 +10,8 @@
 
 #include "dtg/error.h"
 #include "dtg/parameters.h"
-#include "dtg/report/expanded_uncertainty.h"
 #include "dtg/render_dir.h"
+#include "dtg/report/expanded_uncertainty.h"
 #include "dtg/report/report_plots.h"
 #include "dtg/text_number.h"
 

@@ -8,9 +8,9 @@
 #include <fstream>
 
 #include "dtg/error.h"
+#include "dtg/render_dir.h"
 #include "dtg/report/allan_figure.h"
 #include "dtg/report/history_plot.h"
-#include "dtg/render_dir.h"
 #include "dtg/text_number.h"
 
 namespace dtg::report {

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "dtg/allan/allan_series.h"
-#include "dtg/report/history_plot.h"
 #include "dtg/render_dir.h"
+#include "dtg/report/history_plot.h"
 
 namespace dtg::report {
 
