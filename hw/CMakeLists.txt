@@ -4,6 +4,10 @@
 # estimators (the link graph enforces the direction).
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
+# The archive on a PostgreSQL server (dtg/hw/archive/pg_db.h): libpq's C API (Debian libpq-dev),
+# by CMake's own FindPostgreSQL (the client library only), so that dtgcalConfig.cmake finds the
+# same target for a consumer of the installed static dtg_hw.
+find_package(PostgreSQL REQUIRED)
 file(GLOB_RECURSE DTG_HW_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dtg/*.cc)
 # The sim backend's built-in gyro is compiled in from its data file (as src/cli embeds the plan).
 set(DTG_TABLE2_GYRO_FILE ${CMAKE_SOURCE_DIR}/data/gyros/table2.yaml)
@@ -15,7 +19,8 @@ add_library(dtg_hw ${DTG_HW_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/embedded_table2
 target_include_directories(dtg_hw PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(dtg_hw PUBLIC ASIO_STANDALONE ASIO_NO_DEPRECATED)
-target_link_libraries(dtg_hw PUBLIC dtg_core dtg_sim ${DTG_SQLITE} Threads::Threads PRIVATE ${DTG_FMT})
+target_link_libraries(dtg_hw PUBLIC dtg_core dtg_sim ${DTG_SQLITE} Threads::Threads PRIVATE ${DTG_FMT}
+  PostgreSQL::PostgreSQL)
 
 # The reference firmware of the stand controller: its portable core for the host (hw/firmware).
 add_subdirectory(firmware)

@@ -26,6 +26,7 @@ PACKAGES=(
   libsodium-dev   # dtgcal keygen, approve, verify: Ed25519 signatures of certificates
   python3-lxml libxml2-utils   # tests/cli/dcc_export_test.py: the DCC's schema rules (lxml), xmllint
   gcc-avr avr-libc simavr libsimavr-dev   # hw/firmware: the ATmega2560 firmware and its simulated chip (hw/hil)
+  libpq-dev postgresql   # the archive on a PostgreSQL server (libpq); the pg tests' throwaway cluster (scripts/pg_test_cluster.sh)
 )
 
 missing=()

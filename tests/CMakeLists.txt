@@ -11,17 +11,44 @@ target_compile_definitions(dtg_test_support PUBLIC
   DTG_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
 )
 
-# dtg_add_test(NAME SOURCES... LIBS ... [LABELS ...]): one gtest executable registered with CTest
-# (LABELS: for ctest -L / -LE, e.g. hil).
+# The tests that need a PostgreSQL server (label pg, option PG of dtg_add_test) share one
+# throwaway cluster: ctest starts it before the first of them (fixture setup) and stops it after
+# the last, also when they fail (fixture cleanup); scripts/pg_test_cluster.sh. Not in the
+# sanitizer builds (their archive code is the same; the Release run covers the server).
+set(DTG_PG_STATE ${CMAKE_BINARY_DIR}/pg-test-cluster.state)
+if(NOT DTG_SANITIZE AND NOT DTG_TSAN)
+  set(DTG_PG_TESTS ON)
+  add_test(NAME pg_cluster_start
+           COMMAND ${CMAKE_SOURCE_DIR}/scripts/pg_test_cluster.sh start ${DTG_PG_STATE})
+  add_test(NAME pg_cluster_stop
+           COMMAND ${CMAKE_SOURCE_DIR}/scripts/pg_test_cluster.sh stop ${DTG_PG_STATE})
+  set_tests_properties(pg_cluster_start PROPERTIES FIXTURES_SETUP pg_server LABELS pg TIMEOUT 60)
+  set_tests_properties(pg_cluster_stop PROPERTIES FIXTURES_CLEANUP pg_server LABELS pg TIMEOUT 60)
+else()
+  set(DTG_PG_TESTS OFF)
+endif()
+
+# dtg_add_test(NAME SOURCES... LIBS ... [LABELS ...] [PG]): one gtest executable registered with
+# CTest (LABELS: for ctest -L / -LE, e.g. hil; PG: needs the PostgreSQL fixture above, label pg;
+# not added where DTG_PG_TESTS is off).
 function(dtg_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "PG" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(T_PG AND NOT DTG_PG_TESTS)
+    return()
+  endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE dtg_test_support ${T_LIBS} GTest::gtest_main)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   if(NOT DTG_TSAN)  # the TSan build has the hw tests only, which do not run dtgcal
     add_dependencies(${name} dtgcal)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS "${T_LABELS}")
+  set(extra "")
+  if(T_PG)
+    list(APPEND T_LABELS pg)
+    set(extra FIXTURES_REQUIRED pg_server ENVIRONMENT "DTG_TEST_PG_URI_FILE=${DTG_PG_STATE}")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS "${T_LABELS}"
+                       ${extra})
 endfunction()
 
 # DTG_TEST_ONLY (a list such as "core;cli") limits the build to some test folders while a

@@ -36,7 +36,8 @@ struct CommandGroup {
 };
 const std::vector<CommandGroup>& CommandGroups() {
   static const std::vector<CommandGroup> groups = {
-      {"Acquire (on the stand, into the session archive)", {"run", "certify", "sessions"}},
+      {"Acquire (on the stand, into the session archive)",
+       {"run", "certify", "sessions", "archive"}},
       {"The stand (its passport from sessions)", {"passport"}},
       {"Analyse", {"solve", "allan", "plan", "apply"}},
       {"Report (certificates, history, exports)",

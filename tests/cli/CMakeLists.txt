@@ -16,6 +16,10 @@ dtg_add_test(cli_slow_sample_rate_test SOURCES slow_sample_rate_cli_test.cc LIBS
 dtg_add_test(cli_interrupted_output_test SOURCES interrupted_output_cli_test.cc)
 dtg_add_test(cli_archive_concurrency_test SOURCES archive_concurrency_cli_test.cc
              LIBS dtg_hw SQLite::SQLite3)
+# Eight runs at once into one PostgreSQL archive, readers on snapshots (issue 30, item 3; pg).
+dtg_add_test(cli_archive_pg_test SOURCES archive_pg_cli_test.cc LIBS dtg_hw PG)
+# dtgcal archive copy SQLite -> PostgreSQL -> SQLite, compared by exports and hashes (item 7; pg).
+dtg_add_test(cli_archive_copy_test SOURCES archive_copy_cli_test.cc LIBS dtg_hw PG)
 dtg_add_test(cli_input_friction_test SOURCES input_friction_cli_test.cc)
 dtg_add_test(cli_consistency_test SOURCES consistency_cli_test.cc)
 # Plausible ranges of a gyro specification: a label swap, a reversed axis (issue 25, item 6).

@@ -384,7 +384,7 @@ starts:
                             "--archive", db, "--session", "fast"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   Archive archive(db, false);
-  SqliteStatement q(archive.db(),
+  SqliteStatement q(archive.sqlite_db(),
                     "SELECT count(*), sum(c.count), count(DISTINCT c.first_seq), "
                     "max(c.first_seq + c.count) - min(c.first_seq) FROM sample_chunks c "
                     "JOIN measurements m ON m.id = c.measurement_id WHERE m.state = 'complete' "

@@ -1,6 +1,16 @@
 # Hardware module: archive, sequencer (with the safety property), sim backend, protocol, CLI.
 find_package(rapidcheck REQUIRED)
 dtg_add_test(hw_archive_test SOURCES archive_test.cc LIBS dtg_hw)
+# The archive's semantics, one suite per backend (issue 30, item 1): SQLite always, PostgreSQL on
+# the test cluster (label pg).
+if(NOT DTG_TSAN)
+  dtg_add_test(hw_archive_semantics_test SOURCES archive_semantics_test.cc LIBS dtg_hw)
+  target_compile_definitions(hw_archive_semantics_test PRIVATE DTG_ARCHIVE_BACKEND="sqlite")
+  dtg_add_test(hw_archive_pg_test SOURCES archive_semantics_test.cc LIBS dtg_hw PG)
+  if(TARGET hw_archive_pg_test)
+    target_compile_definitions(hw_archive_pg_test PRIVATE DTG_ARCHIVE_BACKEND="postgresql")
+  endif()
+endif()
 dtg_add_test(hw_sequencer_test SOURCES sequencer_test.cc LIBS dtg_hw)
 dtg_add_test(hw_protocol_test SOURCES protocol_test.cc LIBS dtg_hw)
 dtg_add_test(hw_sim_gyro_test SOURCES sim_gyro_test.cc LIBS dtg_hw)

@@ -1,5 +1,6 @@
-// The session archive: schema, durability settings, chunks, append-only results, export with
-// batch-means uncertainties that stay honest for correlated noise.
+// The session archive's SQLite file: durability settings, chunks in one commit (SQLite's own
+// hooks), a foreign file, a full disk; batch-means uncertainties that stay honest for correlated
+// noise. What both backends share is archive_semantics_test.cc, run against each.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -40,65 +41,12 @@ std::vector<CurrentSample> Samples(std::uint64_t first, int n, double jx) {
 TEST(Archive, UsesWalAndFullSync) {
   test::ScratchDir dir;
   Archive archive(dir.File("a.db"), true);
-  SqliteStatement mode(archive.db(), "PRAGMA journal_mode");
+  SqliteStatement mode(archive.sqlite_db(), "PRAGMA journal_mode");
   ASSERT_TRUE(mode.Step());
   EXPECT_EQ(mode.Text(0), "wal");
-  SqliteStatement sync(archive.db(), "PRAGMA synchronous");
+  SqliteStatement sync(archive.sqlite_db(), "PRAGMA synchronous");
   ASSERT_TRUE(sync.Step());
   EXPECT_EQ(sync.Int(0), 2);  // FULL
-}
-
-TEST(Archive, StoresChunksAndSupersedesAndExports) {
-  test::ScratchDir dir;
-  Archive archive(dir.File("a.db"), true);
-  const std::int64_t id = archive.CreateSession(fake::TestSession("run1"), TwoPositions());
-  const std::vector<PositionRecord> positions = archive.Positions(id);
-  ASSERT_EQ(positions.size(), 2u);
-  const std::string turn_on = archive.NewTurnOn(id, "s1");
-  EXPECT_EQ(turn_on, "s1");
-  EXPECT_EQ(archive.NewTurnOn(id, "s1"), "s1.2");
-  for (const PositionRecord& p : positions) {
-    const std::int64_t m = archive.BeginMeasurement(p.id, turn_on);
-    archive.AppendChunk(m, Samples(0, 32, 0.1 * (p.seq + 1)));
-    archive.AppendChunk(m, Samples(32, 32, 0.1 * (p.seq + 1)));
-    archive.CompleteMeasurement(m);
-  }
-  // A second complete measurement of 1A supersedes the first.
-  const std::int64_t again = archive.BeginMeasurement(positions[0].id, "s1.2");
-  archive.AppendChunk(again, Samples(100, 64, 0.5));
-  archive.CompleteMeasurement(again);
-  const std::vector<MeasurementRecord> ms = archive.Measurements(positions[0].id);
-  ASSERT_EQ(ms.size(), 2u);
-  EXPECT_EQ(ms[0].state, "superseded");
-  EXPECT_EQ(ms[1].state, "complete");
-  EXPECT_EQ(ms[1].samples, 64);
-  EXPECT_EQ(archive.Samples(again).front().seq, 100u);
-
-  const ExportResult e = ExportSession(archive, "run1");
-  ASSERT_EQ(e.set.rows.size(), 2u);
-  EXPECT_EQ(e.set.rows[0].start, "s1.2");
-  EXPECT_EQ(e.set.rows[0].gyro, "G1");
-  EXPECT_NEAR(e.set.rows[0].J_mA(0), 0.5 + 1.5e-3, 1e-12);
-  EXPECT_EQ(*e.set.rows[1].samples, 64);
-  EXPECT_TRUE(e.missing.empty());
-}
-
-TEST(Archive, OpenMeasurementsBecomeAbortedAndAreNotExported) {
-  test::ScratchDir dir;
-  Archive archive(dir.File("a.db"), true);
-  const std::int64_t id = archive.CreateSession(fake::TestSession("run1"), TwoPositions());
-  const std::vector<PositionRecord> positions = archive.Positions(id);
-  const std::string t = archive.NewTurnOn(id, "s1");
-  const std::int64_t m = archive.BeginMeasurement(positions[0].id, t);
-  archive.AppendChunk(m, Samples(0, 32, 0.1));
-  EXPECT_EQ(archive.AbortOpenMeasurements(id), 1);
-  EXPECT_EQ(archive.Measurements(positions[0].id)[0].state, "aborted");
-  try {
-    ExportSession(archive, "run1");
-    FAIL() << "exported a session without a complete position";
-  } catch (const dtg::Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kUnanswerable);
-  }
 }
 
 // A new archive with one measurement open (of 1A, turn-on s1).
@@ -115,11 +63,11 @@ TEST(Archive, AppendChunksStoresManyChunksInOneTransaction) {
   OpenMeasurement open;
   Archive& archive = open.archive;
   const std::int64_t m = open.m;
-  probe::ChunkCommitCounter counter(archive.db());
+  probe::ChunkCommitCounter counter(archive.sqlite_db());
   archive.AppendChunks(m, Samples(1000, 250, 0.2), 100);
   EXPECT_EQ(counter.commits(), 1);
   EXPECT_EQ(counter.rows(), 3);
-  SqliteStatement rows(archive.db(),
+  SqliteStatement rows(archive.sqlite_db(),
                        "SELECT first_seq, count FROM sample_chunks ORDER BY first_seq");
   std::vector<std::pair<std::int64_t, std::int64_t>> got;
   while (rows.Step()) got.emplace_back(rows.Int(0), rows.Int(1));
@@ -131,65 +79,6 @@ TEST(Archive, AppendChunksStoresManyChunksInOneTransaction) {
   EXPECT_EQ(back.back().seq, 1249u);
   EXPECT_DOUBLE_EQ(back[249].Jx_mA, 0.2 + 1e-3 * (249 % 4));
   EXPECT_THROW(archive.AppendChunks(m, Samples(0, 10, 0.2), 0), dtg::Error);
-}
-
-// All or nothing: the second chunk collides with a stored one (same first_seq), so the first,
-// new chunk of the same call must not be stored either.
-TEST(Archive, AppendChunksIsAllOrNothing) {
-  OpenMeasurement open;
-  Archive& archive = open.archive;
-  const std::int64_t m = open.m;
-  archive.AppendChunk(m, Samples(100, 10, 0.1));
-  EXPECT_THROW(archive.AppendChunks(m, Samples(0, 200, 0.1), 100), dtg::Error);
-  SqliteStatement count(archive.db(), "SELECT count(*), sum(count) FROM sample_chunks");
-  ASSERT_TRUE(count.Step());
-  EXPECT_EQ(count.Int(0), 1);
-  EXPECT_EQ(count.Int(1), 10);
-}
-
-TEST(Archive, ResultsAreAppendOnly) {
-  test::ScratchDir dir;
-  Archive archive(dir.File("a.db"), true);
-  const std::int64_t id = archive.CreateSession(fake::TestSession("run1"), TwoPositions());
-  archive.AppendResult(id, "analytic", "{\"a\":1}");
-  archive.AppendResult(id, "analytic", "{\"a\":2}");
-  EXPECT_THROW(archive.db().Exec("UPDATE results SET json = 'x'"), dtg::Error);
-  EXPECT_THROW(archive.db().Exec("DELETE FROM results"), dtg::Error);
-  ASSERT_EQ(archive.Results(id).size(), 2u);
-  EXPECT_EQ(archive.Results(id)[0].json, "{\"a\":1}");
-}
-
-// The lab file's versions and the certificate numbers (archive_certificates.cc): a version only
-// when the text changed, a number reused for the same result and prefix, the next one otherwise,
-// both tables append-only.
-TEST(Archive, LabVersionsAndCertificateNumbers) {
-  test::ScratchDir dir;
-  Archive archive(dir.File("a.db"), true);
-  EXPECT_FALSE(archive.CurrentLab().has_value());
-  EXPECT_EQ(archive.KeepLab("Lab", "format: dtg-lab/1\nname: Lab\n"), 1);
-  EXPECT_EQ(archive.KeepLab("Lab", "format: dtg-lab/1\nname: Lab\n"), 1);  // the same text
-  EXPECT_EQ(archive.KeepLab("Lab", "format: dtg-lab/1\nname: Lab 2\n"), 2);
-  ASSERT_EQ(archive.Labs().size(), 2u);
-  EXPECT_EQ(archive.CurrentLab()->yaml, "format: dtg-lab/1\nname: Lab 2\n");
-  const std::int64_t id = archive.CreateSession(fake::TestSession("run1"), TwoPositions());
-  const std::int64_t r1 = archive.AppendResult(id, "analytic", "{}");
-  const std::int64_t r2 = archive.AppendResult(id, "analytic", "{}");
-  EXPECT_EQ(archive.IssueCertificateNumber("L-", 4, r1, 2).number, "L-0001");
-  EXPECT_EQ(archive.IssueCertificateNumber("L-", 4, r2, 2).number, "L-0002");
-  // A draft printed again keeps its number; another prefix has its own sequence.
-  EXPECT_EQ(archive.IssueCertificateNumber("L-", 4, r1, 2).number, "L-0001");
-  EXPECT_EQ(archive.IssueCertificateNumber("M/", 6, r1, 2).number, "M/000001");
-  ASSERT_EQ(archive.CertificateNumbers().size(), 3u);
-  EXPECT_EQ(archive.CertificateNumbers()[1].result_id, r2);
-  EXPECT_THROW(archive.db().Exec("UPDATE labs SET yaml = 'x'"), dtg::Error);
-  EXPECT_THROW(archive.db().Exec("DELETE FROM labs"), dtg::Error);
-  EXPECT_THROW(archive.db().Exec("UPDATE certificate_numbers SET sequence = 9"), dtg::Error);
-  EXPECT_THROW(archive.db().Exec("DELETE FROM certificate_numbers"), dtg::Error);
-  // One number is never issued twice, even written by hand.
-  EXPECT_THROW(archive.db().Exec("INSERT INTO certificate_numbers (number, prefix, sequence, "
-                                 "result_id, lab_version, created_utc) VALUES ('L-0001', 'L-', "
-                                 "7, 1, 2, 'x')"),
-               dtg::Error);
 }
 
 TEST(Archive, RefusesDuplicateSessionsAndForeignFiles) {
@@ -219,7 +108,7 @@ TEST(Archive, AFullDiskIsAHardwareFailureAndStoresNothingOfTheChunk) {
   const std::int64_t id = archive.CreateSession(fake::TestSession("run1"), TwoPositions());
   archive.NewTurnOn(id, "s1");
   const std::int64_t m = archive.BeginMeasurement(archive.Positions(id)[0].id, "s1");
-  SqliteStatement pages(archive.db(), "PRAGMA page_count");
+  SqliteStatement pages(archive.sqlite_db(), "PRAGMA page_count");
   ASSERT_TRUE(pages.Step());
   archive.db().Exec("PRAGMA max_page_count = " + std::to_string(pages.Int(0)));
   try {
@@ -230,21 +119,6 @@ TEST(Archive, AFullDiskIsAHardwareFailureAndStoresNothingOfTheChunk) {
     EXPECT_EQ(e.id(), "archive.disk-full");
   }
   EXPECT_TRUE(archive.Samples(m).empty());
-}
-
-TEST(Archive, DefaultNamesGetTheFirstFreeSuffix) {
-  test::ScratchDir dir;
-  Archive archive(dir.File("a.db"), true);
-  std::vector<std::string> names(3);
-  for (std::string& name : names)
-    archive.CreateSession(fake::TestSession("certify-T"), TwoPositions(), NameClash::kAddSuffix,
-                          &name);
-  EXPECT_EQ(names, (std::vector<std::string>{"certify-T", "certify-T-2", "certify-T-3"}));
-  EXPECT_EQ(archive.Sessions().size(), 3u);
-  EXPECT_EQ(archive.Positions(archive.FindSession("certify-T-3")->id).size(), 2u);
-  // An explicit name is still refused, and refusing stores nothing.
-  EXPECT_THROW(archive.CreateSession(fake::TestSession("certify-T-2"), TwoPositions()), dtg::Error);
-  EXPECT_EQ(archive.Sessions().size(), 3u);
 }
 
 // AR(1) noise x_k = a x_{k-1} + e_k: the variance of the mean of N samples is

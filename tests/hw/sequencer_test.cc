@@ -84,7 +84,7 @@ BacklogRun RunWithBacklog(std::size_t backlog, std::size_t max_chunks_per_commit
       CreatePlannedSession(archive, fake::TestSession("s"), EightPositionPlan(), rig);
   SequencerOptions options;
   options.max_chunks_per_commit = max_chunks_per_commit;
-  probe::ChunkCommitCounter counter(archive.db());
+  probe::ChunkCommitCounter counter(archive.sqlite_db());
   Sequencer seq(rig, archive, id, options);
   EXPECT_EQ(seq.Run().outcome, SequencerOutcome::kComplete);
   BacklogRun r{counter.commits(), counter.rows(), StoredCompleteSamples(archive, id)};

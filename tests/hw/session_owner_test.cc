@@ -27,7 +27,7 @@ using dtg::test::ScratchDir;
 using test::ChildProcess;
 
 void SetOwner(Archive& archive, std::int64_t session, const ProcessIdentity& p) {
-  SqliteStatement(archive.db(),
+  SqliteStatement(archive.sqlite_db(),
                   "UPDATE session_owners SET pid = ?2, host = ?3, start_ticks = ?4 "
                   "WHERE session_id = ?1")
       .Bind(1, session)

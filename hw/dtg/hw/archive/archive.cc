@@ -6,6 +6,8 @@
 
 #include "dtg/error.h"
 #include "dtg/hw/archive/integrity_memo.h"
+#include "dtg/hw/archive/pg_db.h"
+#include "dtg/hw/archive/pg_schema.h"
 
 namespace dtg::hw {
 
@@ -89,7 +91,7 @@ std::vector<unsigned char> PackSamples(const std::vector<CurrentSample>& samples
   return blob;
 }
 
-SessionRecord ReadSession(const SqliteStatement& s) {
+SessionRecord ReadSession(const Statement& s) {
   SessionRecord r;
   r.id = s.Int(0);
   r.name = s.Text(1);
@@ -127,71 +129,75 @@ std::string UtcNow() {
   return text;
 }
 
-Archive::Archive(const std::string& path, OpenMode mode) : db_(path, mode) {
+Archive::Archive(const std::string& path, OpenMode mode) : db_(OpenSqlDb(path, mode)) {
   // A file that is not SQLite fails at the first statement: report it as "not an archive".
-  // Nothing is written before the file is known to be ours (or new and empty).
+  // Nothing is written before the archive is known to be ours (or new and empty).
   // Each query is finished before the next step: the journal mode cannot change while a
   // statement holds a read transaction open.
   auto count = [this](const char* sql) {
-    SqliteStatement q(db_, sql);
+    Statement q(*db_, sql);
     q.Step();
     return q.Int(0);
   };
+  const bool sqlite = db_->backend() == SqlBackend::kSqlite;
   try {
-    const bool has_meta = count("SELECT count(*) FROM sqlite_master WHERE name = 'meta'") > 0;
-    if (!has_meta) {
-      // Only a new, empty file is adopted: a SQLite file without tables but with a version or an
-      // application id of its own is someone else's (it is left untouched).
-      if (count("SELECT count(*) FROM sqlite_master") > 0 || mode != OpenMode::kCreate ||
-          count("PRAGMA user_version") != 0 || count("PRAGMA application_id") != 0)
+    if (!db_->HasTable("meta")) {
+      // Only a new, empty file (or database) is adopted: a SQLite file without tables but with a
+      // version or an application id of its own is someone else's (it is left untouched), as is
+      // a PostgreSQL database (schema) that holds tables of its own.
+      if (db_->TableCount() > 0 || mode != OpenMode::kCreate ||
+          (sqlite && (count("PRAGMA user_version") != 0 || count("PRAGMA application_id") != 0)))
         ThrowBadInput("archive.not-an-archive",
-                      path + ": not an archive of dtgcal (no meta table)");
-      db_.EnableWal();
+                      db_->path() + ": not an archive of dtgcal (no meta table)");
+      if (sqlite) sqlite_db().EnableWal();
       // Two processes creating one archive at once: the first to take the write lock makes the
       // schema; the other waits for it (busy timeout) and finds it made.
-      SqliteTransaction tx(db_);
-      if (count("SELECT count(*) FROM sqlite_master WHERE name = 'meta'") == 0) {
-        db_.Exec(kSchema);
-        db_.Exec(kOwnerTable);
-        db_.Exec(kPassportTable);
-        db_.Exec(kCertificateTables);
-        SqliteStatement(db_,
-                        "INSERT INTO meta (key, value) VALUES ('format', 'dtg-archive'), "
-                        "('schema_version', ?1)")
+      Transaction tx(*db_);
+      if (!db_->HasTable("meta")) {
+        if (sqlite) {
+          db_->Exec(kSchema);
+          db_->Exec(kOwnerTable);
+          db_->Exec(kPassportTable);
+          db_->Exec(kCertificateTables);
+        } else {
+          db_->Exec(kPgSchema);
+        }
+        Statement(*db_,
+                  "INSERT INTO meta (key, value) VALUES ('format', 'dtg-archive'), "
+                  "('schema_version', ?1)")
             .Bind(1, std::to_string(kSchemaVersion))
             .Run();
       }
       tx.Commit();
     } else {
       {
-        SqliteStatement version(db_, "SELECT value FROM meta WHERE key = 'schema_version'");
+        Statement version(*db_, "SELECT value FROM meta WHERE key = 'schema_version'");
         if (!version.Step() || version.Text(0) != std::to_string(kSchemaVersion))
-          ThrowBadInput("archive.version", path + ": archive schema version " +
+          ThrowBadInput("archive.version", db_->path() + ": archive schema version " +
                                                (version.Text(0).empty() ? "?" : version.Text(0)) +
                                                " is not supported (expected " +
                                                std::to_string(kSchemaVersion) + ")");
       }
-      if (mode != OpenMode::kReadOnly) {
+      // The tables added to schema version 1 after its first release exist from the start in a
+      // PostgreSQL archive; a SQLite file of an older binary gets them from its next writer.
+      if (mode != OpenMode::kReadOnly && sqlite) {
         // A writer never appends to a damaged file: it would bury good data under new pages.
         if (!KnownUndamaged(path)) {
-          SqliteStatement check(db_, "PRAGMA quick_check(1)");
+          Statement check(*db_, "PRAGMA quick_check(1)");
           if (check.Step() && check.Text(0) != "ok")
             ThrowBadInput("archive.damaged",
                           DamagedArchiveMessage(path + ": quick_check: " + check.Text(0)));
         }
         undamaged_.Arm(path);
-        db_.EnableWal();
-        db_.Exec(kOwnerTable);
-        db_.Exec(kPassportTable);
-        db_.Exec(kCertificateTables);
+        sqlite_db().EnableWal();
+        db_->Exec(kOwnerTable);
+        db_->Exec(kPassportTable);
+        db_->Exec(kCertificateTables);
       }
     }
-    has_owner_table_ =
-        count("SELECT count(*) FROM sqlite_master WHERE name = 'session_owners'") > 0;
-    has_passport_table_ =
-        count("SELECT count(*) FROM sqlite_master WHERE name = 'stand_passports'") > 0;
-    has_lab_tables_ =
-        count("SELECT count(*) FROM sqlite_master WHERE name = 'certificate_numbers'") > 0;
+    has_owner_table_ = db_->HasTable("session_owners");
+    has_passport_table_ = db_->HasTable("stand_passports");
+    has_lab_tables_ = db_->HasTable("certificate_numbers");
   } catch (const dtg::Error& e) {
     if (e.id() != "archive.not-sqlite") throw;
     ThrowBadInput("archive.not-an-archive",
@@ -199,13 +205,21 @@ Archive::Archive(const std::string& path, OpenMode mode) : db_(path, mode) {
   }
 }
 
+SqliteDb& Archive::sqlite_db() {
+  if (db_->backend() != SqlBackend::kSqlite)
+    ThrowBadInput("archive.backend", db_->path() + ": not a SQLite archive");
+  return static_cast<SqliteDb&>(*db_);
+}
+
+bool Archive::on_server() const { return db_->backend() == SqlBackend::kPostgres; }
+
 std::int64_t Archive::EnsureSerial(const std::string& table, const std::string& serial) {
-  SqliteStatement(db_,
-                  "INSERT OR IGNORE INTO " + table + " (serial, first_seen_utc) VALUES (?1, ?2)")
+  Statement(*db_, "INSERT INTO " + table +
+                      " (serial, first_seen_utc) VALUES (?1, ?2) ON CONFLICT (serial) DO NOTHING")
       .Bind(1, serial)
       .Bind(2, UtcNow())
       .Run();
-  SqliteStatement q(db_, "SELECT id FROM " + table + " WHERE serial = ?1");
+  Statement q(*db_, "SELECT id FROM " + table + " WHERE serial = ?1");
   q.Bind(1, serial);
   q.Step();
   return q.Int(0);
@@ -214,12 +228,12 @@ std::int64_t Archive::EnsureSerial(const std::string& table, const std::string& 
 std::int64_t Archive::CreateSession(const SessionRecord& s,
                                     const std::vector<PositionRecord>& positions, NameClash clash,
                                     std::string* name_used) {
-  SqliteTransaction tx(db_);  // BEGIN IMMEDIATE: no other writer between the check and the insert
+  Transaction tx(*db_);  // BEGIN IMMEDIATE: no other writer between the check and the insert
   std::string name = s.name;
   for (int n = 2; FindSession(name); ++n) {
     if (clash == NameClash::kRefuse)
       ThrowBadField("archive.session-exists",
-                    db_.path() + ": session '" + s.name + "' already exists; resume it (" +
+                    db_->path() + ": session '" + s.name + "' already exists; resume it (" +
                         RequestField("resume", s.name) + ") or choose another " +
                         RequestField("session"),
                     {"session", s.name, "", "", {{"resume", s.name}, {"session", ""}}});
@@ -227,12 +241,13 @@ std::int64_t Archive::CreateSession(const SessionRecord& s,
   }
   const std::int64_t stand_id = EnsureSerial("stands", s.stand_serial);
   const std::int64_t gyro_id = EnsureSerial("gyros", s.gyro_serial);
-  SqliteStatement(db_,
-                  "INSERT INTO sessions (name, stand_id, gyro_id, plan_yaml, plan_name, "
-                  "site_json, operator, software_version, backend, backend_options_json, state, "
-                  "created_utc, planned_duration_s) VALUES "
-                  "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)")
-      .Bind(1, name)
+  Statement insert_session(
+      *db_,
+      "INSERT INTO sessions (name, stand_id, gyro_id, plan_yaml, plan_name, "
+      "site_json, operator, software_version, backend, backend_options_json, state, "
+      "created_utc, planned_duration_s) VALUES "
+      "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13) RETURNING id");
+  insert_session.Bind(1, name)
       .Bind(2, stand_id)
       .Bind(3, gyro_id)
       .Bind(4, s.plan_yaml)
@@ -244,14 +259,16 @@ std::int64_t Archive::CreateSession(const SessionRecord& s,
       .Bind(10, s.backend_options_json)
       .Bind(11, s.state)
       .Bind(12, UtcNow())
-      .Bind(13, s.planned_duration_s)
-      .Run();
-  const std::int64_t session_id = db_.LastInsertId();
+      .Bind(13, s.planned_duration_s);
+  insert_session.Step();
+  const std::int64_t session_id = insert_session.Int(0);
+  insert_session.Reset();
   WriteOwner(session_id, CurrentProcess());
-  SqliteStatement insert(db_,
-                         "INSERT INTO positions (session_id, seq, start_id, label, theta_deg, "
-                         "phi_deg, base_azimuth_deg, dwell_s, settle_s, planned_samples) VALUES "
-                         "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+  TakeOwnerLock(session_id);  // a new id: nobody else holds it
+  Statement insert(*db_,
+                   "INSERT INTO positions (session_id, seq, start_id, label, theta_deg, "
+                   "phi_deg, base_azimuth_deg, dwell_s, settle_s, planned_samples) VALUES "
+                   "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
   for (const PositionRecord& p : positions) {
     insert.Bind(1, session_id)
         .Bind(2, static_cast<std::int64_t>(p.seq))
@@ -273,7 +290,7 @@ std::int64_t Archive::CreateSession(const SessionRecord& s,
 std::optional<SessionRecord> Archive::FindSession(const std::string& name) {
   SessionRecord found;
   {
-    SqliteStatement q(db_, std::string(kSessionColumns) + "WHERE s.name = ?1");
+    Statement q(*db_, std::string(kSessionColumns) + "WHERE s.name = ?1");
     q.Bind(1, name);
     if (!q.Step()) return std::nullopt;
     found = ReadSession(q);
@@ -284,7 +301,7 @@ std::optional<SessionRecord> Archive::FindSession(const std::string& name) {
 std::vector<SessionRecord> Archive::Sessions() {
   std::vector<SessionRecord> out;
   {
-    SqliteStatement q(db_, std::string(kSessionColumns) + "ORDER BY s.id");
+    Statement q(*db_, std::string(kSessionColumns) + "ORDER BY s.id");
     while (q.Step()) out.push_back(ReadSession(q));
   }
   for (SessionRecord& s : out) s = Resolved(s);
@@ -296,27 +313,64 @@ SessionRecord Archive::Resolved(SessionRecord session) {
   // (a reader may be read-only), the next run or resume writes the real state.
   if (session.state != "running" && session.state != "new") return session;
   const std::optional<ProcessIdentity> owner = Owner(session.id);
-  if (owner && Check(*owner) == Liveness::kGone) {
+  if (owner && !OwnerAlive(session.id, *owner)) {
     session.state = "interrupted";
     session.orphaned = true;
   }
   return session;
 }
 
+bool Archive::OwnerAlive(std::int64_t session_id, const ProcessIdentity& owner) {
+  // This machine's kernel knows best about its own processes.
+  const Liveness here = Check(owner);
+  if (here != Liveness::kUnknown) return here == Liveness::kAlive;
+  // Another host's process in a file: nothing here can tell, so the stored state stands.
+  if (!on_server()) return true;
+  // Another host's process, on a server: alive while its connection holds the session's owner
+  // lock. A process killed (kill -9, a crash, a power cut) loses its connection, and the server
+  // releases the lock when it notices (at once for a closed socket; after the TCP keepalive for
+  // a host that vanished).
+  Statement q(*db_,
+              "SELECT count(*) FROM pg_catalog.pg_locks WHERE locktype = 'advisory' AND granted "
+              "AND database = (SELECT oid FROM pg_catalog.pg_database WHERE datname = "
+              "current_database()) AND classid::bigint = ?1 AND objid::bigint = ?2 AND "
+              "objsubid = 2");
+  q.Bind(1, static_cast<std::int64_t>(kPgOwnerLockKey)).Bind(2, session_id);
+  q.Step();
+  return q.Int(0) > 0;
+}
+
 std::optional<ProcessIdentity> Archive::Owner(std::int64_t session_id) {
   if (!has_owner_table_) return std::nullopt;
-  SqliteStatement q(db_,
-                    "SELECT pid, boot_id, host, start_ticks FROM session_owners "
-                    "WHERE session_id = ?1");
+  Statement q(*db_,
+              "SELECT pid, boot_id, host, start_ticks FROM session_owners "
+              "WHERE session_id = ?1");
   q.Bind(1, session_id);
   if (!q.Step()) return std::nullopt;
   return ProcessIdentity{q.Int(0), q.Text(1), q.Text(2), q.Int(3)};
 }
 
+bool Archive::TakeOwnerLock(std::int64_t session_id) {
+  if (!on_server()) return true;
+  // A session-level lock: held until this connection ends, whatever transactions do.
+  Statement q(*db_, "SELECT pg_try_advisory_lock(?1::int, ?2::int)");
+  q.Bind(1, static_cast<std::int64_t>(kPgOwnerLockKey)).Bind(2, session_id);
+  q.Step();
+  return q.Int(0) == 1;
+}
+
+void Archive::ReleaseOwnerLock(std::int64_t session_id) {
+  Statement q(*db_, "SELECT pg_advisory_unlock(?1::int, ?2::int)");
+  q.Bind(1, static_cast<std::int64_t>(kPgOwnerLockKey)).Bind(2, session_id);
+  q.Run();
+}
+
 void Archive::WriteOwner(std::int64_t session_id, const ProcessIdentity& owner) {
-  SqliteStatement(db_,
-                  "INSERT OR REPLACE INTO session_owners (session_id, pid, boot_id, host, "
-                  "start_ticks, claimed_utc) VALUES (?1, ?2, ?3, ?4, ?5, ?6)")
+  Statement(*db_,
+            "INSERT INTO session_owners (session_id, pid, boot_id, host, start_ticks, "
+            "claimed_utc) VALUES (?1, ?2, ?3, ?4, ?5, ?6) ON CONFLICT (session_id) DO UPDATE SET "
+            "pid = excluded.pid, boot_id = excluded.boot_id, host = excluded.host, "
+            "start_ticks = excluded.start_ticks, claimed_utc = excluded.claimed_utc")
       .Bind(1, session_id)
       .Bind(2, owner.pid)
       .Bind(3, owner.boot_id)
@@ -327,41 +381,52 @@ void Archive::WriteOwner(std::int64_t session_id, const ProcessIdentity& owner) 
 }
 
 void Archive::ClaimSession(std::int64_t session_id) {
-  SqliteTransaction tx(db_);  // no other process between the check and the claim
+  Transaction tx(*db_);  // no other process between the check and the claim
   const ProcessIdentity self = CurrentProcess();
   const std::optional<ProcessIdentity> owner = Owner(session_id);
   const bool is_self = owner && owner->pid == self.pid && owner->host == self.host &&
                        owner->boot_id == self.boot_id && owner->start_ticks == self.start_ticks;
-  if (owner && !is_self && Check(*owner) == Liveness::kAlive)
+  // On a server the owner lock decides for a process of another host: taken here, the owner's
+  // connection is gone; refused, it still runs (another connection of this process is this
+  // process).
+  const bool locked = TakeOwnerLock(session_id);
+  bool alive = false;
+  if (owner && !is_self) {
+    const Liveness here = Check(*owner);
+    alive = here == Liveness::kAlive || (here == Liveness::kUnknown && on_server() && !locked);
+  }
+  if (alive) {
+    if (locked && on_server()) ReleaseOwnerLock(session_id);
     ThrowBadInput("archive.session-busy",
-                  db_.path() + ": the session is being run by process " +
+                  db_->path() + ": the session is being run by process " +
                       std::to_string(owner->pid) + " on " + owner->host +
                       "; wait for it or stop it (Ctrl-C, kill PID) before resuming");
+  }
   WriteOwner(session_id, self);
   tx.Commit();
 }
 
 void Archive::SetSessionState(std::int64_t session_id, const std::string& state) {
-  SqliteStatement(db_, "UPDATE sessions SET state = ?2 WHERE id = ?1")
+  Statement(*db_, "UPDATE sessions SET state = ?2 WHERE id = ?1")
       .Bind(1, session_id)
       .Bind(2, state)
       .Run();
 }
 
 void Archive::AddActualDuration(std::int64_t session_id, double seconds) {
-  SqliteStatement(db_,
-                  "UPDATE sessions SET actual_duration_s = actual_duration_s + ?2 "
-                  "WHERE id = ?1")
+  Statement(*db_,
+            "UPDATE sessions SET actual_duration_s = actual_duration_s + ?2 "
+            "WHERE id = ?1")
       .Bind(1, session_id)
       .Bind(2, seconds)
       .Run();
 }
 
 std::vector<PositionRecord> Archive::Positions(std::int64_t session_id) {
-  SqliteStatement q(db_,
-                    "SELECT id, seq, start_id, label, theta_deg, phi_deg, base_azimuth_deg, "
-                    "dwell_s, settle_s, planned_samples FROM positions WHERE session_id = ?1 "
-                    "ORDER BY seq");
+  Statement q(*db_,
+              "SELECT id, seq, start_id, label, theta_deg, phi_deg, base_azimuth_deg, "
+              "dwell_s, settle_s, planned_samples FROM positions WHERE session_id = ?1 "
+              "ORDER BY seq");
   q.Bind(1, session_id);
   std::vector<PositionRecord> out;
   while (q.Step()) {
@@ -385,20 +450,20 @@ std::string Archive::NewTurnOn(std::int64_t session_id, const std::string& start
   // The write lock first (BEGIN IMMEDIATE waits for it): a read left open while writing would be
   // refused at once when another process writes (SQLite cannot promote it without a deadlock),
   // and no other process may take the same turn-on number between the count and the insert.
-  SqliteTransaction tx(db_);
+  Transaction tx(*db_);
   std::int64_t n = 0;
   {
-    SqliteStatement count(db_,
-                          "SELECT count(*) FROM turn_ons WHERE session_id = ?1 AND "
-                          "start_id = ?2");
+    Statement count(*db_,
+                    "SELECT count(*) FROM turn_ons WHERE session_id = ?1 AND "
+                    "start_id = ?2");
     count.Bind(1, session_id).Bind(2, start_id);
     count.Step();
     n = count.Int(0);
   }
   const std::string name = n == 0 ? start_id : start_id + "." + std::to_string(n + 1);
-  SqliteStatement(db_,
-                  "INSERT INTO turn_ons (session_id, start_id, name, created_utc) "
-                  "VALUES (?1, ?2, ?3, ?4)")
+  Statement(*db_,
+            "INSERT INTO turn_ons (session_id, start_id, name, created_utc) "
+            "VALUES (?1, ?2, ?3, ?4)")
       .Bind(1, session_id)
       .Bind(2, start_id)
       .Bind(3, name)
@@ -409,17 +474,16 @@ std::string Archive::NewTurnOn(std::int64_t session_id, const std::string& start
 }
 
 std::int64_t Archive::BeginMeasurement(std::int64_t position_id, const std::string& turn_on) {
-  SqliteStatement(db_,
-                  "INSERT INTO measurements (position_id, turn_on_id, state, started_utc) "
-                  "SELECT ?1, t.id, 'measuring', ?3 FROM turn_ons t JOIN positions p "
-                  "ON p.session_id = t.session_id WHERE p.id = ?1 AND t.name = ?2")
-      .Bind(1, position_id)
-      .Bind(2, turn_on)
-      .Bind(3, UtcNow())
-      .Run();
-  if (db_.Changes() != 1)
-    ThrowBadInput("archive.turn-on", db_.path() + ": no turn-on '" + turn_on + "' in the session");
-  return db_.LastInsertId();
+  Statement insert(*db_,
+                   "INSERT INTO measurements (position_id, turn_on_id, state, started_utc) "
+                   "SELECT ?1, t.id, 'measuring', ?3 FROM turn_ons t JOIN positions p "
+                   "ON p.session_id = t.session_id WHERE p.id = ?1 AND t.name = ?2 RETURNING id");
+  insert.Bind(1, position_id).Bind(2, turn_on).Bind(3, UtcNow());
+  if (!insert.Step())
+    ThrowBadInput("archive.turn-on", db_->path() + ": no turn-on '" + turn_on + "' in the session");
+  const std::int64_t id = insert.Int(0);
+  insert.Reset();
+  return id;
 }
 
 void Archive::AppendChunk(std::int64_t measurement_id, const std::vector<CurrentSample>& samples) {
@@ -434,10 +498,10 @@ void Archive::AppendChunks(std::int64_t measurement_id, const std::vector<Curren
     if (samples[i].seq != samples[0].seq + i)
       ThrowBadInput("archive.chunk-gap", "a chunk of samples is not contiguous in seq");
   // One transaction for every chunk: one fsync however many chunks, and all-or-nothing.
-  SqliteTransaction tx(db_);
-  SqliteStatement insert(db_,
-                         "INSERT INTO sample_chunks (measurement_id, first_seq, count, data) "
-                         "VALUES (?1, ?2, ?3, ?4)");
+  Transaction tx(*db_);
+  Statement insert(*db_,
+                   "INSERT INTO sample_chunks (measurement_id, first_seq, count, data) "
+                   "VALUES (?1, ?2, ?3, ?4)");
   for (std::size_t first = 0; first < samples.size(); first += chunk_size) {
     const std::vector<CurrentSample> chunk(
         samples.begin() + static_cast<std::ptrdiff_t>(first),
@@ -454,13 +518,13 @@ void Archive::AppendChunks(std::int64_t measurement_id, const std::vector<Curren
 }
 
 void Archive::CompleteMeasurement(std::int64_t measurement_id) {
-  SqliteTransaction tx(db_);
-  SqliteStatement(db_,
-                  "UPDATE measurements SET state = 'superseded' WHERE state = 'complete' "
-                  "AND position_id = (SELECT position_id FROM measurements WHERE id = ?1)")
+  Transaction tx(*db_);
+  Statement(*db_,
+            "UPDATE measurements SET state = 'superseded' WHERE state = 'complete' "
+            "AND position_id = (SELECT position_id FROM measurements WHERE id = ?1)")
       .Bind(1, measurement_id)
       .Run();
-  SqliteStatement(db_, "UPDATE measurements SET state = 'complete', ended_utc = ?2 WHERE id = ?1")
+  Statement(*db_, "UPDATE measurements SET state = 'complete', ended_utc = ?2 WHERE id = ?1")
       .Bind(1, measurement_id)
       .Bind(2, UtcNow())
       .Run();
@@ -468,29 +532,29 @@ void Archive::CompleteMeasurement(std::int64_t measurement_id) {
 }
 
 int Archive::AbortOpenMeasurements(std::int64_t session_id) {
-  SqliteStatement(db_,
-                  "UPDATE measurements SET state = 'aborted', ended_utc = ?2 "
-                  "WHERE state = 'measuring' AND position_id IN "
-                  "(SELECT id FROM positions WHERE session_id = ?1)")
+  Statement(*db_,
+            "UPDATE measurements SET state = 'aborted', ended_utc = ?2 "
+            "WHERE state = 'measuring' AND position_id IN "
+            "(SELECT id FROM positions WHERE session_id = ?1)")
       .Bind(1, session_id)
       .Bind(2, UtcNow())
       .Run();
-  return db_.Changes();
+  return db_->Changes();
 }
 
 void Archive::Supersede(std::int64_t measurement_id) {
-  SqliteStatement(db_, "UPDATE measurements SET state = 'superseded' WHERE id = ?1")
+  Statement(*db_, "UPDATE measurements SET state = 'superseded' WHERE id = ?1")
       .Bind(1, measurement_id)
       .Run();
 }
 
 std::vector<MeasurementRecord> Archive::Measurements(std::int64_t position_id) {
-  SqliteStatement q(db_,
-                    "SELECT m.id, m.position_id, t.name, m.state, "
-                    "(SELECT COALESCE(SUM(count), 0) FROM sample_chunks c "
-                    "WHERE c.measurement_id = m.id) FROM measurements m "
-                    "JOIN turn_ons t ON t.id = m.turn_on_id WHERE m.position_id = ?1 "
-                    "ORDER BY m.id");
+  Statement q(*db_,
+              "SELECT m.id, m.position_id, t.name, m.state, "
+              "(SELECT COALESCE(SUM(count), 0) FROM sample_chunks c "
+              "WHERE c.measurement_id = m.id) FROM measurements m "
+              "JOIN turn_ons t ON t.id = m.turn_on_id WHERE m.position_id = ?1 "
+              "ORDER BY m.id");
   q.Bind(1, position_id);
   std::vector<MeasurementRecord> out;
   while (q.Step()) {
@@ -512,9 +576,9 @@ std::optional<MeasurementRecord> Archive::CompleteMeasurementOf(std::int64_t pos
 }
 
 std::vector<CurrentSample> Archive::Samples(std::int64_t measurement_id) {
-  SqliteStatement q(db_,
-                    "SELECT first_seq, count, data FROM sample_chunks "
-                    "WHERE measurement_id = ?1 ORDER BY first_seq");
+  Statement q(*db_,
+              "SELECT first_seq, count, data FROM sample_chunks "
+              "WHERE measurement_id = ?1 ORDER BY first_seq");
   q.Bind(1, measurement_id);
   std::vector<CurrentSample> out;
   while (q.Step()) {
@@ -522,7 +586,7 @@ std::vector<CurrentSample> Archive::Samples(std::int64_t measurement_id) {
     const std::int64_t count = q.Int(1);
     const std::vector<unsigned char> blob = q.Blob(2);
     if (static_cast<std::int64_t>(blob.size()) != 24 * count)
-      ThrowBadInput("archive.damaged", db_.path() + ": a sample chunk has the wrong size");
+      ThrowBadInput("archive.damaged", db_->path() + ": a sample chunk has the wrong size");
     for (std::int64_t i = 0; i < count; ++i) {
       double v[3];
       std::memcpy(v, blob.data() + 24 * i, 24);
@@ -534,9 +598,9 @@ std::vector<CurrentSample> Archive::Samples(std::int64_t measurement_id) {
 
 void Archive::LogEvent(std::int64_t session_id, const std::string& kind,
                        const std::string& message) {
-  SqliteStatement(db_,
-                  "INSERT INTO events (session_id, time_utc, kind, message) "
-                  "VALUES (?1, ?2, ?3, ?4)")
+  Statement(*db_,
+            "INSERT INTO events (session_id, time_utc, kind, message) "
+            "VALUES (?1, ?2, ?3, ?4)")
       .Bind(1, session_id)
       .Bind(2, UtcNow())
       .Bind(3, kind)
@@ -545,9 +609,9 @@ void Archive::LogEvent(std::int64_t session_id, const std::string& kind,
 }
 
 std::vector<EventRecord> Archive::Events(std::int64_t session_id) {
-  SqliteStatement q(db_,
-                    "SELECT time_utc, kind, message FROM events WHERE session_id = ?1 "
-                    "ORDER BY id");
+  Statement q(*db_,
+              "SELECT time_utc, kind, message FROM events WHERE session_id = ?1 "
+              "ORDER BY id");
   q.Bind(1, session_id);
   std::vector<EventRecord> out;
   while (q.Step()) out.push_back({q.Text(0), q.Text(1), q.Text(2)});
@@ -556,21 +620,20 @@ std::vector<EventRecord> Archive::Events(std::int64_t session_id) {
 
 std::int64_t Archive::AppendResult(std::int64_t session_id, const std::string& method,
                                    const std::string& json) {
-  SqliteStatement(db_,
-                  "INSERT INTO results (session_id, created_utc, method, json) "
-                  "VALUES (?1, ?2, ?3, ?4)")
-      .Bind(1, session_id)
-      .Bind(2, UtcNow())
-      .Bind(3, method)
-      .Bind(4, json)
-      .Run();
-  return db_.LastInsertId();
+  Statement insert(*db_,
+                   "INSERT INTO results (session_id, created_utc, method, json) "
+                   "VALUES (?1, ?2, ?3, ?4) RETURNING id");
+  insert.Bind(1, session_id).Bind(2, UtcNow()).Bind(3, method).Bind(4, json);
+  insert.Step();
+  const std::int64_t id = insert.Int(0);
+  insert.Reset();
+  return id;
 }
 
 std::vector<ResultRecord> Archive::Results(std::int64_t session_id) {
-  SqliteStatement q(db_,
-                    "SELECT id, created_utc, method, json FROM results WHERE session_id = ?1 "
-                    "ORDER BY id");
+  Statement q(*db_,
+              "SELECT id, created_utc, method, json FROM results WHERE session_id = ?1 "
+              "ORDER BY id");
   q.Bind(1, session_id);
   std::vector<ResultRecord> out;
   while (q.Step()) out.push_back({q.Int(0), q.Text(1), q.Text(2), q.Text(3)});
@@ -579,17 +642,16 @@ std::vector<ResultRecord> Archive::Results(std::int64_t session_id) {
 
 int Archive::AppendPassport(const std::string& stand_serial, const std::string& model,
                             const std::string& sources_json, const std::string& json) {
-  SqliteTransaction tx(db_);  // BEGIN IMMEDIATE: two writers never take one version number
+  Transaction tx(*db_);  // BEGIN IMMEDIATE: two writers never take one version number
   const std::int64_t stand_id = EnsureSerial("stands", stand_serial);
-  SqliteStatement last(db_,
-                       "SELECT coalesce(max(version), 0) FROM stand_passports WHERE stand_id = ?1");
+  Statement last(*db_, "SELECT coalesce(max(version), 0) FROM stand_passports WHERE stand_id = ?1");
   last.Bind(1, stand_id);
   last.Step();
   const int version = static_cast<int>(last.Int(0)) + 1;
   last.Reset();
-  SqliteStatement(db_,
-                  "INSERT INTO stand_passports (stand_id, version, created_utc, model, "
-                  "sources_json, json) VALUES (?1, ?2, ?3, ?4, ?5, ?6)")
+  Statement(*db_,
+            "INSERT INTO stand_passports (stand_id, version, created_utc, model, "
+            "sources_json, json) VALUES (?1, ?2, ?3, ?4, ?5, ?6)")
       .Bind(1, stand_id)
       .Bind(2, static_cast<std::int64_t>(version))
       .Bind(3, UtcNow())
@@ -604,10 +666,10 @@ int Archive::AppendPassport(const std::string& stand_serial, const std::string& 
 std::vector<PassportRecord> Archive::Passports(const std::string& stand_serial) {
   std::vector<PassportRecord> out;
   if (!has_passport_table_) return out;
-  SqliteStatement q(db_,
-                    "SELECT st.serial, p.version, p.created_utc, p.model, p.sources_json, p.json "
-                    "FROM stand_passports p JOIN stands st ON st.id = p.stand_id "
-                    "WHERE ?1 = '' OR st.serial = ?1 ORDER BY st.serial, p.version");
+  Statement q(*db_,
+              "SELECT st.serial, p.version, p.created_utc, p.model, p.sources_json, p.json "
+              "FROM stand_passports p JOIN stands st ON st.id = p.stand_id "
+              "WHERE ?1 = '' OR st.serial = ?1 ORDER BY st.serial, p.version");
   q.Bind(1, stand_serial);
   while (q.Step())
     out.push_back(

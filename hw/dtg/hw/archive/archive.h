@@ -36,6 +36,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -143,6 +144,8 @@ class Archive {
   Archive(const std::string& path, bool create)
       : Archive(path, create ? OpenMode::kCreate : OpenMode::kReadWrite) {}
   // kReadOnly: what sessions, history and export use; writing methods then fail (bad input).
+  // `path` is a SQLite file, or a PostgreSQL connection URI (postgresql://... or postgres://...,
+  // IsServerLocation): every command opens its archive here, so every command takes both.
   Archive(const std::string& path, OpenMode mode);
 
   // Creates a session with its planned positions in one transaction. An existing name is refused
@@ -216,14 +219,23 @@ class Archive {
   void AppendApproval(const ApprovalRecord& record);
   std::vector<ApprovalRecord> Approvals();  // in the order approved
 
-  SqliteDb& db() { return db_; }
+  // The connection, whichever backend holds the archive (sql_db.h).
+  SqlDb& db() { return *db_; }
+  // The SQLite connection of a file archive (tests, SQLite's own checks); bad input on a server.
+  SqliteDb& sqlite_db();
+  bool on_server() const;  // PostgreSQL
 
  private:
   std::int64_t EnsureSerial(const std::string& table, const std::string& serial);
   void WriteOwner(std::int64_t session_id, const ProcessIdentity& owner);
+  // On PostgreSQL: this connection's session-level advisory lock of the session, held while it
+  // lives (true when taken; always true on SQLite, which has no such lock).
+  bool TakeOwnerLock(std::int64_t session_id);
+  void ReleaseOwnerLock(std::int64_t session_id);
+  bool OwnerAlive(std::int64_t session_id, const ProcessIdentity& owner);
   SessionRecord Resolved(SessionRecord session);  // state of an orphaned session: interrupted
   UndamagedMark undamaged_;  // before db_: destroyed after the connection closed
-  SqliteDb db_;
+  std::unique_ptr<SqlDb> db_;
   bool has_owner_table_ = false;  // false in a version 1 archive read before any write
   bool has_passport_table_ = false;
   bool has_lab_tables_ = false;  // labs and certificate_numbers

@@ -42,16 +42,15 @@ CREATE TRIGGER IF NOT EXISTS approvals_append_only_delete BEFORE DELETE ON appro
 )sql";
 
 int Archive::KeepLab(const std::string& name, const std::string& yaml) {
-  SqliteTransaction tx(db_);  // BEGIN IMMEDIATE: two writers never take one version number
-  SqliteStatement last(db_, "SELECT version, yaml FROM labs ORDER BY version DESC LIMIT 1");
+  Transaction tx(*db_);  // BEGIN IMMEDIATE: two writers never take one version number
+  Statement last(*db_, "SELECT version, yaml FROM labs ORDER BY version DESC LIMIT 1");
   int version = 0;
   if (last.Step()) {
     version = static_cast<int>(last.Int(0));
     if (last.Text(1) == yaml) return version;  // the same file again: nothing new to keep
   }
   last.Reset();
-  SqliteStatement(db_,
-                  "INSERT INTO labs (version, created_utc, name, yaml) VALUES (?1, ?2, ?3, ?4)")
+  Statement(*db_, "INSERT INTO labs (version, created_utc, name, yaml) VALUES (?1, ?2, ?3, ?4)")
       .Bind(1, static_cast<std::int64_t>(version) + 1)
       .Bind(2, UtcNow())
       .Bind(3, name)
@@ -64,7 +63,7 @@ int Archive::KeepLab(const std::string& name, const std::string& yaml) {
 std::vector<LabRecord> Archive::Labs() {
   std::vector<LabRecord> out;
   if (!has_lab_tables_) return out;
-  SqliteStatement q(db_, "SELECT version, created_utc, name, yaml FROM labs ORDER BY version");
+  Statement q(*db_, "SELECT version, created_utc, name, yaml FROM labs ORDER BY version");
   while (q.Step()) out.push_back({static_cast<int>(q.Int(0)), q.Text(1), q.Text(2), q.Text(3)});
   return out;
 }
@@ -77,18 +76,18 @@ std::optional<LabRecord> Archive::CurrentLab() {
 
 CertificateNumberRecord Archive::IssueCertificateNumber(const std::string& prefix, int digits,
                                                         std::int64_t result_id, int lab_version) {
-  SqliteTransaction tx(db_);  // BEGIN IMMEDIATE: the next sequence is read and taken at once
-  SqliteStatement known(db_,
-                        "SELECT number, sequence, lab_version, created_utc FROM "
-                        "certificate_numbers WHERE result_id = ?1 AND prefix = ?2 ORDER BY id "
-                        "LIMIT 1");
+  Transaction tx(*db_);  // BEGIN IMMEDIATE: the next sequence is read and taken at once
+  Statement known(*db_,
+                  "SELECT number, sequence, lab_version, created_utc FROM "
+                  "certificate_numbers WHERE result_id = ?1 AND prefix = ?2 ORDER BY id "
+                  "LIMIT 1");
   known.Bind(1, result_id).Bind(2, prefix);
   if (known.Step())
     return {known.Text(0), prefix, known.Int(1), result_id, static_cast<int>(known.Int(2)),
             known.Text(3)};
   known.Reset();
-  SqliteStatement last(
-      db_, "SELECT coalesce(max(sequence), 0) FROM certificate_numbers WHERE prefix = ?1");
+  Statement last(*db_,
+                 "SELECT coalesce(max(sequence), 0) FROM certificate_numbers WHERE prefix = ?1");
   last.Bind(1, prefix);
   last.Step();
   CertificateNumberRecord r;
@@ -99,9 +98,9 @@ CertificateNumberRecord Archive::IssueCertificateNumber(const std::string& prefi
   r.result_id = result_id;
   r.lab_version = lab_version;
   r.created_utc = UtcNow();
-  SqliteStatement(db_,
-                  "INSERT INTO certificate_numbers (number, prefix, sequence, result_id, "
-                  "lab_version, created_utc) VALUES (?1, ?2, ?3, ?4, ?5, ?6)")
+  Statement(*db_,
+            "INSERT INTO certificate_numbers (number, prefix, sequence, result_id, "
+            "lab_version, created_utc) VALUES (?1, ?2, ?3, ?4, ?5, ?6)")
       .Bind(1, r.number)
       .Bind(2, prefix)
       .Bind(3, r.sequence)
@@ -116,9 +115,9 @@ CertificateNumberRecord Archive::IssueCertificateNumber(const std::string& prefi
 std::vector<CertificateNumberRecord> Archive::CertificateNumbers() {
   std::vector<CertificateNumberRecord> out;
   if (!has_lab_tables_) return out;
-  SqliteStatement q(db_,
-                    "SELECT number, prefix, sequence, result_id, lab_version, created_utc FROM "
-                    "certificate_numbers ORDER BY id");
+  Statement q(*db_,
+              "SELECT number, prefix, sequence, result_id, lab_version, created_utc FROM "
+              "certificate_numbers ORDER BY id");
   while (q.Step())
     out.push_back(
         {q.Text(0), q.Text(1), q.Int(2), q.Int(3), static_cast<int>(q.Int(4)), q.Text(5)});
@@ -127,7 +126,7 @@ std::vector<CertificateNumberRecord> Archive::CertificateNumbers() {
 
 namespace {
 
-std::string BlobText(const SqliteStatement& q, int column) {
+std::string BlobText(const Statement& q, int column) {
   const std::vector<unsigned char> b = q.Blob(column);
   return std::string(b.begin(), b.end());
 }
@@ -135,12 +134,12 @@ std::string BlobText(const SqliteStatement& q, int column) {
 }  // namespace
 
 void Archive::AppendApproval(const ApprovalRecord& r) {
-  SqliteTransaction tx(db_);
-  SqliteStatement insert(db_,
-                         "INSERT INTO approvals (number, base_number, version, result_id, "
-                         "signatory, public_key, signed_utc, amends, reason, manifest, signature, "
-                         "html, json, dcc, pdf) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, "
-                         "?11, ?12, ?13, ?14, ?15)");
+  Transaction tx(*db_);
+  Statement insert(*db_,
+                   "INSERT INTO approvals (number, base_number, version, result_id, "
+                   "signatory, public_key, signed_utc, amends, reason, manifest, signature, "
+                   "html, json, dcc, pdf) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, "
+                   "?11, ?12, ?13, ?14, ?15)");
   insert.Bind(1, r.number)
       .Bind(2, r.base_number)
       .Bind(3, static_cast<std::int64_t>(r.version))
@@ -167,14 +166,11 @@ void Archive::AppendApproval(const ApprovalRecord& r) {
 
 std::vector<ApprovalRecord> Archive::Approvals() {
   std::vector<ApprovalRecord> out;
-  SqliteStatement has(db_, "SELECT count(*) FROM sqlite_master WHERE name = 'approvals'");
-  has.Step();
-  if (has.Int(0) == 0) return out;  // an archive no approval was written to
-  has.Reset();
-  SqliteStatement q(db_,
-                    "SELECT id, number, base_number, version, result_id, signatory, public_key, "
-                    "signed_utc, coalesce(amends, ''), coalesce(reason, ''), manifest, signature, "
-                    "html, json, dcc, pdf FROM approvals ORDER BY id");
+  if (!db_->HasTable("approvals")) return out;  // an archive no approval was written to
+  Statement q(*db_,
+              "SELECT id, number, base_number, version, result_id, signatory, public_key, "
+              "signed_utc, coalesce(amends, ''), coalesce(reason, ''), manifest, signature, "
+              "html, json, dcc, pdf FROM approvals ORDER BY id");
   while (q.Step()) {
     ApprovalRecord r;
     r.id = q.Int(0);

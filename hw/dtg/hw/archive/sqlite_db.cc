@@ -3,6 +3,7 @@
 #include <sqlite3.h>
 
 #include <cctype>
+#include <memory>
 #include <optional>
 
 #include "dtg/error.h"
@@ -143,6 +144,31 @@ void SqliteDb::Exec(const std::string& sql) {
     sqlite3_free(error);
     ThrowSqlite(rc, path_, path_ + ": " + message);
   }
+}
+
+std::unique_ptr<SqlStatement> SqliteDb::Prepare(const std::string& sql) {
+  return std::make_unique<SqliteStatement>(*this, sql);
+}
+
+void SqliteDb::BeginWrite() { Exec("BEGIN IMMEDIATE"); }
+void SqliteDb::BeginRead() { Exec("BEGIN"); }
+void SqliteDb::Commit() { Exec("COMMIT"); }
+void SqliteDb::Rollback() noexcept {
+  if (InTransaction()) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+}
+bool SqliteDb::InTransaction() const { return sqlite3_get_autocommit(db_) == 0; }
+
+bool SqliteDb::HasTable(const std::string& name) {
+  SqliteStatement q(*this, "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = ?1");
+  q.Bind(1, name);
+  q.Step();
+  return q.Int(0) > 0;
+}
+
+std::int64_t SqliteDb::TableCount() {
+  SqliteStatement q(*this, "SELECT count(*) FROM sqlite_master");
+  q.Step();
+  return q.Int(0);
 }
 
 std::int64_t SqliteDb::LastInsertId() const { return sqlite3_last_insert_rowid(db_); }

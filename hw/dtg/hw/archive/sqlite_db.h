@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "dtg/hw/archive/sql_db.h"
+
 struct sqlite3;
 struct sqlite3_stmt;
 
@@ -20,43 +22,40 @@ std::string DamagedArchiveMessage(const std::string& what);
 
 class SqliteDb;
 
-class SqliteStatement {
+class SqliteStatement : public SqlStatement {
  public:
   SqliteStatement(SqliteDb& db, const std::string& sql);
-  ~SqliteStatement();
+  ~SqliteStatement() override;
   SqliteStatement(const SqliteStatement&) = delete;
   SqliteStatement& operator=(const SqliteStatement&) = delete;
 
   // Parameters are 1-based, as in SQL's ?1, ?2.
-  SqliteStatement& Bind(int index, std::int64_t value);
-  SqliteStatement& Bind(int index, double value);
-  SqliteStatement& Bind(int index, const std::string& value);
-  SqliteStatement& BindBlob(int index, const void* data, std::size_t bytes);
-  SqliteStatement& BindNull(int index);
+  SqliteStatement& Bind(int index, std::int64_t value) override;
+  SqliteStatement& Bind(int index, double value) override;
+  SqliteStatement& Bind(int index, const std::string& value) override;
+  SqliteStatement& BindBlob(int index, const void* data, std::size_t bytes) override;
+  SqliteStatement& BindNull(int index) override;
   // Steps once: true when a row is available, false when done.
-  bool Step();
+  bool Step() override;
   // Steps to the end (for statements without rows).
-  void Run();
-  void Reset();
+  void Run() override;
+  void Reset() override;
 
   // Columns are 0-based.
-  std::int64_t Int(int column) const;
-  double Real(int column) const;
-  std::string Text(int column) const;
-  std::vector<unsigned char> Blob(int column) const;
-  bool IsNull(int column) const;
+  std::int64_t Int(int column) const override;
+  double Real(int column) const override;
+  std::string Text(int column) const override;
+  std::vector<unsigned char> Blob(int column) const override;
+  bool IsNull(int column) const override;
 
  private:
   SqliteDb& db_;
   sqlite3_stmt* stmt_ = nullptr;
 };
 
-// How a connection opens its file. kReadOnly never writes a byte to the file or its directory's
-// journal files it did not find there (a reader of somebody else's file, a read-only filesystem,
-// a chmod 444 archive); the writing modes may create the file (kCreate) and write to it.
-enum class OpenMode { kReadOnly, kReadWrite, kCreate };
-
-class SqliteDb {
+// kReadOnly (sql_db.h) never writes a byte to the file or its directory's journal files it did
+// not find there (a reader of somebody else's file, a read-only filesystem, a chmod 444 archive).
+class SqliteDb : public SqlDb {
  public:
   // Opens the file with a busy timeout (a concurrent reader, dtgcal sessions during a run, must
   // not fail) and, unless read-only, synchronous=FULL and foreign keys. The journal mode is
@@ -65,17 +64,26 @@ class SqliteDb {
   // created: read-only directory or filesystem) it reopens with `immutable=1`, which SQLite
   // documents as safe only when nobody writes the file, true of a read-only filesystem.
   SqliteDb(const std::string& path, OpenMode mode);
-  ~SqliteDb();
+  ~SqliteDb() override;
   SqliteDb(const SqliteDb&) = delete;
   SqliteDb& operator=(const SqliteDb&) = delete;
 
-  void Exec(const std::string& sql);
+  SqlBackend backend() const override { return SqlBackend::kSqlite; }
+  std::unique_ptr<SqlStatement> Prepare(const std::string& sql) override;
+  void Exec(const std::string& sql) override;
+  void BeginWrite() override;  // BEGIN IMMEDIATE
+  void BeginRead() override;   // BEGIN (deferred): a WAL snapshot from the first read on
+  void Commit() override;
+  void Rollback() noexcept override;
+  bool InTransaction() const override;
+  bool HasTable(const std::string& name) override;
+  std::int64_t TableCount() override;
   // journal_mode=WAL (persistent in the file): readers never block the writer.
   void EnableWal();
-  bool read_only() const { return mode_ == OpenMode::kReadOnly; }
+  bool read_only() const override { return mode_ == OpenMode::kReadOnly; }
   std::int64_t LastInsertId() const;
-  int Changes() const;  // rows changed by the last statement
-  const std::string& path() const { return path_; }
+  int Changes() const override;  // rows changed by the last statement
+  const std::string& path() const override { return path_; }
   sqlite3* handle() { return db_; }
   [[noreturn]] void Fail(const std::string& what) const;
 

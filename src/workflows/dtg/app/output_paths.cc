@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "dtg/error.h"
+#include "dtg/hw/archive/sql_db.h"
 #include "dtg/output_target.h"
 
 namespace dtg::app {
@@ -36,12 +37,13 @@ void CheckOutputPaths(const std::vector<NamedPath>& inputs, const std::vector<Na
   // Inputs, then the outputs so far, each as the file the kernel would open.
   std::vector<std::pair<const NamedPath*, OutputTarget>> seen;
   // An input spelled `-` is a file of that name; only an output `-` is standard output.
+  // An archive on a server (a postgresql:// URI) is no file: its connection is checked instead.
   for (const NamedPath& in : inputs)
-    if (!in.path.empty())
+    if (!in.path.empty() && !hw::IsServerLocation(in.path))
       seen.emplace_back(&in, ResolveOutput(in.path == kStandardOutputPath ? "./-" : in.path));
   const std::size_t n_inputs = seen.size();
   for (const NamedPath& out : outputs) {
-    if (out.path.empty()) continue;
+    if (out.path.empty() || hw::IsServerLocation(out.path)) continue;
     const OutputTarget id = ResolveOutput(out.path);
     for (std::size_t k = 0; k < seen.size(); ++k) {
       const OutputTarget& other_id = seen[k].second;

@@ -201,7 +201,7 @@ void PassportEstimateRequest::Validate() const {
                   "give " + RequestField("out") + ", " + RequestField("store", "true") + " (into " +
                       RequestField("archive") + "), or both",
                   {"out", "", "", "", {{"out", ""}, {"store", "true"}}});
-  if (store && !std::filesystem::exists(archive))
+  if (store && !hw::IsServerLocation(archive) && !std::filesystem::exists(archive))
     ThrowBadInput("archive.missing", archive + ": no such archive");
   fit.Validate();
 }

@@ -12,6 +12,8 @@ void PassportListRequest::Validate() const { RequireField("archive", !archive.em
 std::vector<PassportListing> ListPassports(const PassportListRequest& r) {
   r.Validate();
   hw::Archive archive(r.archive, hw::OpenMode::kReadOnly);
+  // One snapshot for every read: a session written meanwhile is seen whole or not at all.
+  hw::ReadSnapshot snapshot(archive.db());
   std::vector<PassportListing> out;
   for (hw::PassportRecord& record : archive.Passports(r.stand)) {
     PassportListing l;

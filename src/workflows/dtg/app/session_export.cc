@@ -69,6 +69,8 @@ hw::SessionRecord RequireStoredSession(hw::Archive& archive, const std::string& 
 
 hw::ExportResult ExportStoredSession(const SessionExportRequest& r) {
   hw::Archive archive(r.archive, hw::OpenMode::kReadOnly);
+  // One snapshot for every read: a session written meanwhile is seen whole or not at all.
+  hw::ReadSnapshot snapshot(archive.db());
   const hw::SessionRecord session = RequireStoredSession(archive, r.archive, r.session);
   return hw::ExportSession(
       archive, session,

@@ -11,6 +11,8 @@ void SessionListRequest::Validate() const { RequireField("archive", !archive.emp
 std::vector<SessionListing> ListSessions(const SessionListRequest& r) {
   r.Validate();
   hw::Archive archive(r.archive, hw::OpenMode::kReadOnly);
+  // One snapshot for every read: a session written meanwhile is seen whole or not at all.
+  hw::ReadSnapshot snapshot(archive.db());
   std::vector<SessionListing> out;
   for (hw::SessionRecord& s : archive.Sessions()) {
     SessionListing l;

@@ -196,7 +196,7 @@ RunStatus RunSession(const RunOptions& o, const RunHooks& hooks) {
       // given, or stored with the stand (its last session in this archive), looked up once the
       // stand has said who it is.
       if (o.backend != "sim") {
-        if (!std::filesystem::exists(o.archive))
+        if (!hw::IsServerLocation(o.archive) && !std::filesystem::exists(o.archive))
           ThrowBadInput("request.site", NoSiteMessage(o, "there is no archive " + o.archive +
                                                              " holding an earlier session of it"));
         site_from_stand = true;

@@ -11,6 +11,8 @@ namespace dtg::app {
 SessionSamples ReadSessionSamples(const std::string& archive_path, const std::string& name,
                                   const std::vector<std::string>& positions) {
   hw::Archive archive(archive_path, hw::OpenMode::kReadOnly);
+  // One snapshot for every read: a session written meanwhile is seen whole or not at all.
+  hw::ReadSnapshot snapshot(archive.db());
   const hw::SessionRecord session = RequireStoredSession(archive, archive_path, name);
   const std::vector<hw::PositionRecord> planned = archive.Positions(session.id);
   for (const std::string& label : positions)

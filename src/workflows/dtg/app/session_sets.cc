@@ -27,6 +27,8 @@ ArchivedSets LoadArchivedSessions(const std::string& archive_path,
   ArchivedSets out;
   out.site = site;
   hw::Archive archive(archive_path, hw::OpenMode::kReadOnly);
+  // One snapshot for every read: a session written meanwhile is seen whole or not at all.
+  hw::ReadSnapshot snapshot(archive.db());
   for (const std::string& given : sessions) {
     const std::string name = ResolveSessionName(archive, archive_path, given);
     out.names.push_back(name);

@@ -125,6 +125,8 @@ GyroHistory ComparableHistory(const GyroHistory& history, std::int64_t result_id
 
 GyroHistory ReadGyroHistory(const std::string& path, const std::string& gyro) {
   hw::Archive archive(path, hw::OpenMode::kReadOnly);
+  // One snapshot for every read: a session written meanwhile is seen whole or not at all.
+  hw::ReadSnapshot snapshot(archive.db());
   GyroHistory h;
   std::string calibrated;  // the serials with a result, for the message when `gyro` has none
   for (const hw::SessionRecord& s : archive.Sessions()) {

@@ -1,0 +1,171 @@
+// Many writers on one PostgreSQL archive (issue 30, item 3): eight `dtgcal run` processes, as from
+// eight stands, write one archive at once. All complete, every planned sample is stored exactly
+// once, the database's own checks pass afterwards (amcheck on every index, every foreign key
+// and chunk sequence by query), and readers running during the writes (this process on one
+// snapshot, and dtgcal sessions / export / history) see consistent data: within one snapshot a
+// measurement's sample count and its stored samples agree, and every command exits 0.
+// Label pg: needs the test server (scripts/pg_test_cluster.sh); skipped, saying why, without one.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "dtg/hw/archive/archive.h"
+#include "dtg/hw/archive/pg_db.h"
+#include "support/pg_test_db.h"
+#include "support/test_support.h"
+
+namespace dtg {
+namespace {
+
+// Two starts of four positions at 20 Hz, 4 s each: 8 positions of 80 planned samples.
+constexpr const char* kPlan = R"(format: dtg-test-plan/1
+name: stands
+sample_rate_hz: 20
+dwell_s: 4
+settle_s: 2
+base_azimuths_deg: [0]
+repeats: 1
+starts:
+  - id: s1
+    positions:
+      - {label: 1A, theta_deg: 0, phi_deg: 0}
+      - {label: 1B, theta_deg: 0, phi_deg: 90}
+      - {label: 1C, theta_deg: 0, phi_deg: 180}
+      - {label: 1D, theta_deg: 0, phi_deg: 270}
+  - id: s2
+    positions:
+      - {label: 2A, theta_deg: 90, phi_deg: 0}
+      - {label: 2B, theta_deg: 90, phi_deg: 90}
+      - {label: 2C, theta_deg: 90, phi_deg: 180}
+      - {label: 2D, theta_deg: 90, phi_deg: 270}
+)";
+constexpr int kPositions = 8;
+constexpr std::int64_t kPlannedSamples = 20 * 4;  // sample_rate_hz * dwell_s
+
+std::int64_t Count(hw::Archive& a, const std::string& sql) {
+  hw::Statement q(a.db(), sql);
+  q.Step();
+  return q.Int(0);
+}
+
+TEST(ArchivePostgres, EightRunsAtOnceAllCompleteEverySampleOnceAndReadersSeeSnapshots) {
+  test::PgTestDatabase pg;
+  if (!pg.available()) GTEST_SKIP() << pg.why();
+  test::ScratchDir d;
+  const std::string plan = d.File("plan.yaml");
+  std::ofstream(plan) << kPlan;
+  constexpr int kWriters = 8;
+  // The archive made first (as a lab's administrator would): the writers then only write.
+  { hw::Archive(pg.uri(), true); }
+
+  std::atomic<bool> writing{true};
+  std::atomic<int> finished{0};
+  std::vector<test::CommandResult> results(kWriters);
+  std::vector<std::thread> writers;
+  for (int i = 0; i < kWriters; ++i)
+    writers.emplace_back([&, i] {
+      results[i] = test::RunDtgcal({"run", "--backend", "sim", "--plan", plan, "--archive",
+                                    pg.uri(), "--session", "stand" + std::to_string(i + 1),
+                                    "--gyro-serial", "G" + std::to_string(i + 1), "--seed",
+                                    std::to_string(i + 1), "--time-scale", "50"});
+      ++finished;
+    });
+
+  // Readers while the writers write: in-process snapshots, and the commands.
+  int snapshots = 0, measurements_seen = 0, commands = 0;
+  std::vector<std::string> reader_failures;
+  std::thread commands_reader([&] {
+    while (writing) {
+      for (const std::vector<std::string>& args :
+           {std::vector<std::string>{"sessions", pg.uri()},
+            std::vector<std::string>{"export", pg.uri(), "--session", "stand1", "--csv",
+                                     d.File("e.csv")},
+            std::vector<std::string>{"history", pg.uri(), "--gyro", "G2"}}) {
+        const test::CommandResult r = test::RunDtgcal(args);
+        ++commands;
+        // export and history may find nothing complete yet (exit 3, export.empty or
+        // history.no-result); never an error of the archive.
+        if (r.exit_code != 0 && r.err.find("[archive.") != std::string::npos)
+          reader_failures.push_back(args[0] + ": " + r.err);
+      }
+    }
+  });
+  hw::Archive reader(pg.uri(), hw::OpenMode::kReadOnly);
+  while (writing) {
+    {
+      hw::ReadSnapshot snapshot(reader.db());
+      for (const hw::SessionRecord& s : reader.Sessions())
+        for (const hw::PositionRecord& p : reader.Positions(s.id))
+          for (const hw::MeasurementRecord& m : reader.Measurements(p.id)) {
+            // Two statements, one snapshot: chunks committed between them are not seen by
+            // either.
+            EXPECT_EQ(static_cast<std::int64_t>(reader.Samples(m.id).size()), m.samples)
+                << s.name << " " << p.label;
+            ++measurements_seen;
+          }
+      ++snapshots;
+    }
+    if (finished == kWriters) writing = false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  for (std::thread& t : writers) t.join();
+  commands_reader.join();
+  for (int i = 0; i < kWriters; ++i) EXPECT_EQ(results[i].exit_code, 0) << results[i].err;
+  EXPECT_TRUE(reader_failures.empty()) << reader_failures.front();
+  EXPECT_GT(snapshots, 3);
+  EXPECT_GT(measurements_seen, 0);
+  EXPECT_GT(commands, 0);
+  std::printf("readers during the writes: %d snapshots (%d measurements compared), %d commands\n",
+              snapshots, measurements_seen, commands);
+
+  hw::Archive archive(pg.uri(), hw::OpenMode::kReadOnly);
+  const std::vector<hw::SessionRecord> sessions = archive.Sessions();
+  ASSERT_EQ(static_cast<int>(sessions.size()), kWriters);
+  for (const hw::SessionRecord& s : sessions) {
+    EXPECT_EQ(s.state, "complete") << s.name;
+    const std::vector<hw::PositionRecord> positions = archive.Positions(s.id);
+    ASSERT_EQ(static_cast<int>(positions.size()), kPositions) << s.name;
+    for (const hw::PositionRecord& p : positions) {
+      EXPECT_EQ(p.planned_samples, kPlannedSamples);
+      const std::vector<hw::MeasurementRecord> m = archive.Measurements(p.id);
+      ASSERT_EQ(m.size(), 1u) << s.name << " " << p.label << ": measured more than once";
+      EXPECT_EQ(m[0].state, "complete");
+      const std::vector<hw::CurrentSample> samples = archive.Samples(m[0].id);
+      ASSERT_EQ(static_cast<std::int64_t>(samples.size()), kPlannedSamples)
+          << s.name << " " << p.label;
+      for (std::size_t k = 1; k < samples.size(); ++k)
+        ASSERT_EQ(samples[k].seq, samples[k - 1].seq + 1) << s.name << " " << p.label;
+    }
+  }
+  // Integrity, by the database: each chunk follows the one before it, no row points nowhere.
+  EXPECT_EQ(Count(archive,
+                  "SELECT count(*) FROM (SELECT first_seq, lag(first_seq + count) OVER (PARTITION "
+                  "BY measurement_id ORDER BY first_seq) AS expected FROM sample_chunks) c "
+                  "WHERE expected IS NOT NULL AND expected <> first_seq"),
+            0);
+  EXPECT_EQ(Count(archive,
+                  "SELECT count(*) FROM sample_chunks c LEFT JOIN measurements m ON m.id = "
+                  "c.measurement_id WHERE m.id IS NULL"),
+            0);
+  EXPECT_EQ(
+      Count(archive, "SELECT count(*) FROM sample_chunks"),
+      Count(archive, "SELECT count(DISTINCT (measurement_id, first_seq)) FROM sample_chunks"));
+  // amcheck (PostgreSQL's contrib): every B-tree index of the archive is consistent with its
+  // table.
+  hw::PgDb admin(pg.uri(), hw::OpenMode::kReadWrite);
+  admin.Exec("CREATE EXTENSION IF NOT EXISTS amcheck");
+  hw::Statement indexes(admin,
+                        "SELECT c.relname, bt_index_check(c.oid, true)::text FROM pg_index i "
+                        "JOIN pg_class c ON c.oid = i.indexrelid JOIN pg_namespace n ON "
+                        "n.oid = c.relnamespace WHERE n.nspname = current_schema()");
+  int checked = 0;
+  while (indexes.Step()) ++checked;  // a damaged index fails the statement (dtg::Error)
+  EXPECT_GT(checked, 10);
+}
+
+}  // namespace
+}  // namespace dtg
