@@ -169,3 +169,34 @@ TEST(ArchivePostgres, EightRunsAtOnceAllCompleteEverySampleOnceAndReadersSeeSnap
 
 }  // namespace
 }  // namespace dtg
+
+namespace dtg {
+namespace {
+
+// No server where the URI points: a clear error naming the database and the host, exit 4 (the
+// machine's failure, like a stand that does not answer), never a crash; for readers and writers.
+TEST(ArchivePostgres, AnUnreachableServerIsAClearErrorNamingHostAndDatabase) {
+  test::ScratchDir d;
+  const std::string uri = "postgresql://dtg@/labarchive?host=" + d.path() + "&connect_timeout=2";
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"sessions", uri},
+        std::vector<std::string>{"run", "--backend", "sim", "--archive", uri, "--session", "x"}}) {
+    const test::CommandResult r = test::RunDtgcal(args);
+    EXPECT_EQ(r.exit_code, 4) << args[0] << ": " << r.err;
+    EXPECT_NE(r.err.find("[archive.unreachable]"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("'labarchive'"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(d.path()), std::string::npos) << r.err;
+  }
+}
+
+// A password in the URI never reaches a message.
+TEST(ArchivePostgres, MessagesNeverShowTheUrisPassword) {
+  test::ScratchDir d;
+  const test::CommandResult r = test::RunDtgcal(
+      {"sessions", "postgresql://dtg:s3cret@/labarchive?host=" + d.path() + "&password=s3cret"});
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_EQ(r.err.find("s3cret"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace dtg
