@@ -1,8 +1,11 @@
 // dtgcal archive copy SRC DST: the archive copy workflow (dtg/report/archive_copy.h), printed:
 // the rows copied per table, then each comparison that showed the copy equal to its source.
+// dtgcal archive init A [--no-roles]: the archive created, on PostgreSQL the lab's roles granted
+// (dtg/app/archive_admin.h).
 #include <cstdio>
 #include <memory>
 
+#include "dtg/app/archive_admin.h"
 #include "dtg/report/archive_copy.h"
 #include "hw_cli.h"
 
@@ -22,6 +25,21 @@ int RunCopy(const report::ArchiveCopyRequest& r) {
   return 0;
 }
 
+int RunInit(const app::ArchiveInitRequest& r) {
+  const app::ArchiveInitOutcome out = app::InitArchive(r);
+  std::printf("%s: %s\n", r.archive.c_str(),
+              out.created ? "archive created" : "already an archive (left as it was)");
+  if (out.roles_granted)
+    std::printf(
+        "roles granted: dtg_viewer (read), dtg_operator (sessions, results, passports), "
+        "dtg_signatory (approvals), dtg_admin (equipment, users)\n");
+  else if (!hw::IsServerLocation(r.archive))
+    std::printf(
+        "a SQLite file has no database roles: who may write it is the file's "
+        "permissions\n");
+  return 0;
+}
+
 }  // namespace
 
 void RegisterArchive(CLI::App& app, Action* action);
@@ -29,7 +47,9 @@ const CommandRegistration kRegistration("archive", &RegisterArchive);
 
 void RegisterArchive(CLI::App& app, Action* action) {
   CLI::App* group = app.add_subcommand(
-      "archive", "Manage a session archive as a whole (copy it between SQLite and PostgreSQL)");
+      "archive",
+      "Manage a session archive as a whole: create it with the lab's roles, copy it between "
+      "SQLite and PostgreSQL");
   group->require_subcommand(1);
   auto r = std::make_shared<report::ArchiveCopyRequest>();
   CLI::App* copy = group->add_subcommand(
@@ -43,6 +63,17 @@ void RegisterArchive(CLI::App& app, Action* action) {
                    "the new archive (a file, created; or an empty PostgreSQL database)")
       ->required();
   copy->callback([r, action] { *action = [r] { return RunCopy(*r); }; });
+
+  auto init = std::make_shared<app::ArchiveInitRequest>();
+  CLI::App* init_cmd = group->add_subcommand(
+      "init",
+      "Create an archive (a SQLite file, or the tables in an empty PostgreSQL database) and, on "
+      "PostgreSQL, the lab's roles with their grants: dtg_viewer, dtg_operator, dtg_signatory, "
+      "dtg_admin (docs/hardware.md). Run it as the database's owner.");
+  init_cmd->add_option("archive", init->archive, "the archive (A.db or postgresql://...)")
+      ->required();
+  init_cmd->add_flag("!--no-roles", init->roles, "PostgreSQL: create the tables only");
+  init_cmd->callback([init, action] { *action = [init] { return RunInit(*init); }; });
 }
 
 }  // namespace dtg::cli

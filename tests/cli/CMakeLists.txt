@@ -20,6 +20,8 @@ dtg_add_test(cli_archive_concurrency_test SOURCES archive_concurrency_cli_test.c
 dtg_add_test(cli_archive_pg_test SOURCES archive_pg_cli_test.cc LIBS dtg_hw PG)
 # dtgcal archive copy SQLite -> PostgreSQL -> SQLite, compared by exports and hashes (item 7; pg).
 dtg_add_test(cli_archive_copy_test SOURCES archive_copy_cli_test.cc LIBS dtg_hw PG)
+# The lab's roles and the audit trail, enforced by the server (item 4; pg).
+dtg_add_test(cli_archive_roles_test SOURCES archive_roles_cli_test.cc LIBS dtg_hw PG)
 dtg_add_test(cli_input_friction_test SOURCES input_friction_cli_test.cc)
 dtg_add_test(cli_consistency_test SOURCES consistency_cli_test.cc)
 # Plausible ranges of a gyro specification: a label swap, a reversed axis (issue 25, item 6).

@@ -159,6 +159,7 @@ Archive::Archive(const std::string& path, OpenMode mode) : db_(OpenSqlDb(path, m
           db_->Exec(kOwnerTable);
           db_->Exec(kPassportTable);
           db_->Exec(kCertificateTables);
+          db_->Exec(kAuditTable);
         } else {
           db_->Exec(kPgSchema);
         }
@@ -193,11 +194,13 @@ Archive::Archive(const std::string& path, OpenMode mode) : db_(OpenSqlDb(path, m
         db_->Exec(kOwnerTable);
         db_->Exec(kPassportTable);
         db_->Exec(kCertificateTables);
+        db_->Exec(kAuditTable);
       }
     }
     has_owner_table_ = db_->HasTable("session_owners");
     has_passport_table_ = db_->HasTable("stand_passports");
     has_lab_tables_ = db_->HasTable("certificate_numbers");
+    has_audit_table_ = db_->HasTable("audit");
   } catch (const dtg::Error& e) {
     if (e.id() != "archive.not-sqlite") throw;
     ThrowBadInput("archive.not-an-archive",
@@ -282,6 +285,9 @@ std::int64_t Archive::CreateSession(const SessionRecord& s,
         .Bind(10, p.planned_samples)
         .Run();
   }
+  Audit("session.create", session_id, 0,
+        name + ": plan " + s.plan_name + ", backend " + s.backend + ", operator " +
+            s.operator_name + ", stand " + s.stand_serial + ", gyro " + s.gyro_serial);
   tx.Commit();
   if (name_used) *name_used = name;
   return session_id;
@@ -403,6 +409,11 @@ void Archive::ClaimSession(std::int64_t session_id) {
                       "; wait for it or stop it (Ctrl-C, kill PID) before resuming");
   }
   WriteOwner(session_id, self);
+  Audit("session.claim", session_id, 0,
+        "process " + std::to_string(self.pid) + " on " + self.host +
+            (owner && !is_self
+                 ? " (after process " + std::to_string(owner->pid) + " on " + owner->host + ")"
+                 : ""));
   tx.Commit();
 }
 
@@ -620,6 +631,7 @@ std::vector<EventRecord> Archive::Events(std::int64_t session_id) {
 
 std::int64_t Archive::AppendResult(std::int64_t session_id, const std::string& method,
                                    const std::string& json) {
+  Transaction tx(*db_);  // the result and its audit entry together
   Statement insert(*db_,
                    "INSERT INTO results (session_id, created_utc, method, json) "
                    "VALUES (?1, ?2, ?3, ?4) RETURNING id");
@@ -627,6 +639,8 @@ std::int64_t Archive::AppendResult(std::int64_t session_id, const std::string& m
   insert.Step();
   const std::int64_t id = insert.Int(0);
   insert.Reset();
+  Audit("result.store", session_id, id, "result " + std::to_string(id) + " (" + method + ")");
+  tx.Commit();
   return id;
 }
 
@@ -659,6 +673,8 @@ int Archive::AppendPassport(const std::string& stand_serial, const std::string& 
       .Bind(5, sources_json)
       .Bind(6, json)
       .Run();
+  Audit("passport.version", 0, 0,
+        "stand " + stand_serial + " version " + std::to_string(version) + " (" + model + ")");
   tx.Commit();
   return version;
 }

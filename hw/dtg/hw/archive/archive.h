@@ -133,6 +133,20 @@ struct ApprovalRecord {
   std::string html, json, dcc, pdf;  // the files as signed (pdf empty when not printed)
 };
 
+// One entry of the audit trail (archive_audit.cc): who did what when. Actions: session.create,
+// session.claim (a run or resume took the session), result.store, passport.version,
+// lab.version, certificate.number, approval, amendment.
+struct AuditRecord {
+  std::int64_t id = 0;
+  std::string time_utc;  // the database's clock
+  std::string db_user;   // PostgreSQL: the server's session_user; SQLite: empty (no users)
+  std::string os_user, host;
+  std::string action;
+  std::string session;      // the session's name, when the action is about one
+  std::int64_t ref_id = 0;  // the result (result.store, certificate.number, approval, amendment)
+  std::string detail;
+};
+
 std::string UtcNow();  // ISO 8601, seconds
 
 enum class NameClash { kRefuse, kAddSuffix };
@@ -219,6 +233,9 @@ class Archive {
   void AppendApproval(const ApprovalRecord& record);
   std::vector<ApprovalRecord> Approvals();  // in the order approved
 
+  // The audit trail, oldest first (empty for an archive no writer of this version opened).
+  std::vector<AuditRecord> AuditTrail();
+
   // The connection, whichever backend holds the archive (sql_db.h).
   SqlDb& db() { return *db_; }
   // The SQLite connection of a file archive (tests, SQLite's own checks); bad input on a server.
@@ -233,16 +250,22 @@ class Archive {
   bool TakeOwnerLock(std::int64_t session_id);
   void ReleaseOwnerLock(std::int64_t session_id);
   bool OwnerAlive(std::int64_t session_id, const ProcessIdentity& owner);
+  // Appends to the audit trail (inside the caller's transaction); ids <= 0 are stored as NULL.
+  void Audit(const std::string& action, std::int64_t session_id, std::int64_t ref_id,
+             const std::string& detail);
   SessionRecord Resolved(SessionRecord session);  // state of an orphaned session: interrupted
   UndamagedMark undamaged_;  // before db_: destroyed after the connection closed
   std::unique_ptr<SqlDb> db_;
   bool has_owner_table_ = false;  // false in a version 1 archive read before any write
   bool has_passport_table_ = false;
   bool has_lab_tables_ = false;  // labs and certificate_numbers
+  bool has_audit_table_ = false;
 };
 
 // The SQL of the labs and certificate_numbers tables (archive_certificates.cc), created by any
 // writer as the passports' table is.
 extern const char* const kCertificateTables;
+// The SQL of the audit table on SQLite (archive_audit.cc).
+extern const char* const kAuditTable;
 
 }  // namespace dtg::hw

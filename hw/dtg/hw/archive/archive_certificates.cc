@@ -56,6 +56,7 @@ int Archive::KeepLab(const std::string& name, const std::string& yaml) {
       .Bind(3, name)
       .Bind(4, yaml)
       .Run();
+  Audit("lab.version", 0, 0, "version " + std::to_string(version + 1) + ": " + name);
   tx.Commit();
   return version + 1;
 }
@@ -108,6 +109,7 @@ CertificateNumberRecord Archive::IssueCertificateNumber(const std::string& prefi
       .Bind(5, static_cast<std::int64_t>(lab_version))
       .Bind(6, r.created_utc)
       .Run();
+  Audit("certificate.number", 0, result_id, r.number + " for result " + std::to_string(result_id));
   tx.Commit();
   return r;
 }
@@ -161,6 +163,9 @@ void Archive::AppendApproval(const ApprovalRecord& r) {
   else
     insert.BindBlob(15, r.pdf.data(), r.pdf.size());
   insert.Run();
+  Audit(r.version > 1 ? "amendment" : "approval", 0, r.result_id,
+        r.number + " (version " + std::to_string(r.version) + ") signed by " + r.signatory +
+            (r.amends.empty() ? "" : ", replacing " + r.amends + ": " + r.reason));
   tx.Commit();
 }
 

@@ -125,6 +125,17 @@ const std::vector<Table>& Tables() {
         {"json", B},
         {"dcc", B},
         {"pdf", B}}},
+      {"audit",
+       "id",
+       {{"id", I},
+        {"time_utc", T},
+        {"db_user", T},
+        {"os_user", T},
+        {"host", T},
+        {"action", T},
+        {"session_id", I},
+        {"ref_id", I},
+        {"detail", T}}},
   };
   return tables;
 }
