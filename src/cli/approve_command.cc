@@ -54,7 +54,8 @@ void RegisterApprove(CLI::App& app, Action* action) {
       "the lab file lists its public key). The approved files and the signature are stored "
       "append-only in the archive. An approved certificate is approved once; "
       "--amendment-reason issues an amendment that substitutes it (docs/report.md).");
-  sub->add_option("archive", c.archive, "session archive (SQLite)")->required();
+  sub->add_option("archive", c.archive, "session archive: a SQLite file or a postgresql:// URI")
+      ->required();
   sub->add_option("--session", c.session,
                   "session name; latest: the archive's newest session (of --gyro when given)");
   sub->add_option("--gyro", c.gyro,

@@ -54,7 +54,8 @@ void RegisterExport(CLI::App& app, Action* action) {
       "sigma_J*_mA: batch means of the samples (honest for correlated noise); samples; "
       "duration_s; t_start_s; lock_repeatability_arcsec (see --lock-repeatability-arcsec), "
       "which the estimators add to sigma_J from their own gyro model.");
-  sub->add_option("archive", r.archive, "session archive (SQLite)")->required();
+  sub->add_option("archive", r.archive, "session archive: a SQLite file or a postgresql:// URI")
+      ->required();
   sub->add_option("--session", r.session, "session name; latest: the archive's newest session")
       ->required();
   sub->add_option("--csv", r.csv, "output measurements file");

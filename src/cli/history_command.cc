@@ -91,7 +91,8 @@ void RegisterHistory(CLI::App& app, Action* action) {
       "Every calibration result of one gyro in an archive, oldest first, value +- standard "
       "uncertainty (K* deg/h/mA, wg*/wkv* deg/h/g, wh deg/h/g^2), and the trend test: a change "
       "between consecutive results larger than 2 sqrt(u1^2 + u2^2) is flagged.");
-  sub->add_option("archive", o->archive, "session archive (SQLite)")->required();
+  sub->add_option("archive", o->archive, "session archive: a SQLite file or a postgresql:// URI")
+      ->required();
   sub->add_option("--gyro", o->gyro, "gyro serial, as 'dtgcal sessions' lists it")->required();
   sub->add_option("--json", o->json,
                   "also write the history as dtg-gyro-history/1 JSON (values, sigmas, trend "

@@ -39,7 +39,8 @@ void RunOptions::Register(CLI::App* app, bool certify) {
                   "sim (in-process simulator), serial:DEV (e.g. serial:/dev/ttyUSB0) or "
                   "tcp:HOST:PORT (e.g. tcp:127.0.0.1:5025)")
       ->default_val("sim");
-  app->add_option("--archive", archive, "session archive (SQLite), created when missing")
+  app->add_option("--archive", archive,
+                  "session archive: a SQLite file (created when missing) or a postgresql:// URI")
       ->default_val(app::kDefaultArchive);
   app->add_option("--session", session,
                   std::string("name of the new session; default: ") +

@@ -121,7 +121,8 @@ void RegisterPassport(CLI::App& app, Action* action) {
       "list",
       "The stand passports an archive keeps: every version with its date, model, fit "
       "and source sessions.");
-  list->add_option("archive", l->archive, "session archive (SQLite)")->required();
+  list->add_option("archive", l->archive, "session archive: a SQLite file or a postgresql:// URI")
+      ->required();
   list->add_option("--stand", l->stand, "only this stand's versions");
   list->callback([l, action] { *action = [l] { return RunList(*l); }; });
 }

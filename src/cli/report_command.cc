@@ -89,7 +89,8 @@ void RegisterReport(CLI::App& app, Action* action) {
       "names, the consistency test, residuals, Allan curves and, with --spec, "
       "PASS / CONDITIONAL PASS / CONDITIONAL FAIL / FAIL per parameter under the lab's ILAC-G8 "
       "decision rule (docs/report.md).");
-  sub->add_option("archive", o->request.certificate.archive, "session archive (SQLite)")
+  sub->add_option("archive", o->request.certificate.archive,
+                  "session archive: a SQLite file or a postgresql:// URI")
       ->required();
   sub->add_option("--session", o->request.certificate.session,
                   "session name; latest: the archive's newest session (of --gyro when given)");

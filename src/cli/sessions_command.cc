@@ -42,7 +42,8 @@ void RegisterSessions(CLI::App& app, Action* action) {
       "sessions",
       "List the sessions of an archive: state, complete/planned positions, gyro, "
       "planned and actual device time, calibration results.");
-  sub->add_option("archive", r->archive, "session archive (SQLite)")->required();
+  sub->add_option("archive", r->archive, "session archive: a SQLite file or a postgresql:// URI")
+      ->required();
   sub->add_flag("--events", r->events, "also list every event (faults, retries, operator actions)");
   sub->callback([r, action] { *action = [r] { return RunSessions(*r); }; });
 }

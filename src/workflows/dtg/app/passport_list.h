@@ -12,7 +12,7 @@ namespace dtg::app {
 
 // Request fields (dtg/error.h): archive, stand.
 struct PassportListRequest {
-  std::string archive;  // session archive (SQLite); must exist
+  std::string archive;  // session archive (a SQLite file or a postgresql:// URI); must exist
   std::string stand;    // only this stand's versions; empty: every stand's
   // Throws dtg::Error (bad input, request.archive) when no archive is named; ListPassports calls
   // it.

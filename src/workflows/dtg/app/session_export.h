@@ -14,7 +14,7 @@ namespace dtg::app {
 // Request fields (dtg/error.h): archive, session, batches, lock_repeatability_arcsec, csv,
 // samples.
 struct SessionExportRequest {
-  std::string archive;  // session archive (SQLite); must exist
+  std::string archive;  // session archive (a SQLite file or a postgresql:// URI); must exist
   std::string session;  // session name
   int batches = 16;     // batches for the standard uncertainty of each mean (hw::kBatchesRange)
   // The stand's locking repeatability, arcsec (hw::kLockRepeatabilityRange_arcsec); not given:

@@ -14,7 +14,7 @@ namespace dtg::app {
 
 // Request fields (dtg/error.h): archive, events.
 struct SessionListRequest {
-  std::string archive;  // session archive (SQLite); must exist
+  std::string archive;  // session archive (a SQLite file or a postgresql:// URI); must exist
   bool events = false;  // also every event of each session (faults, retries, operator actions)
   // Throws dtg::Error (bad input, request.archive) when no archive is named; ListSessions calls it.
   void Validate() const;
