@@ -4,6 +4,9 @@
 #                                                 server there, write its connection URI to
 #                                                 STATE_FILE (and print it)
 #   scripts/pg_test_cluster.sh stop STATE_FILE    stop that server, remove its directory
+#   scripts/pg_test_cluster.sh pause STATE_FILE   stop the server, keeping its data (a test of a
+#                                                 server that goes away mid-session)
+#   scripts/pg_test_cluster.sh resume STATE_FILE  start it again on the same data and socket
 # The server listens on a Unix socket in its own directory only (listen_addresses = ''), so it
 # never meets another server's port, and accepts the cluster's owner without a password (trust,
 # local socket only). PostgreSQL refuses to run as root: as root (CI) the cluster belongs to
@@ -13,12 +16,18 @@
 set -euo pipefail
 action=${1:-}
 state=${2:-}
-[ -n "$action" ] && [ -n "$state" ] || { echo "usage: $0 start|stop STATE_FILE" >&2; exit 2; }
+[ -n "$action" ] && [ -n "$state" ] || { echo "usage: $0 start|stop|pause|resume STATE_FILE" >&2; exit 2; }
 
 bindir=""
 for d in /usr/lib/postgresql/*/bin; do [ -x "$d/initdb" ] && bindir=$d; done
 as_owner() {
   if [ "$(id -u)" -eq 0 ]; then runuser -u nobody -- "$@"; else "$@"; fi
+}
+start_server() {  # DIR: the cluster's directory (data/, the socket, server.log)
+  as_owner "$bindir/pg_ctl" -D "$1/data" -l "$1/server.log" -w -t 30 \
+    -o "-c listen_addresses='' -c unix_socket_directories='$1' -c fsync=off \
+        -c synchronous_commit=off -c full_page_writes=off -c max_connections=100" \
+    start >/dev/null || { cat "$1/server.log" >&2; exit 1; }
 }
 
 case "$action" in
@@ -34,10 +43,7 @@ case "$action" in
     [ "$(id -u)" -eq 0 ] && chown nobody "$dir"
     as_owner "$bindir/initdb" -D "$dir/data" -U dtg --auth=trust --encoding=UTF8 --no-sync \
       >"$dir/initdb.log" 2>&1 || { cat "$dir/initdb.log" >&2; exit 1; }
-    as_owner "$bindir/pg_ctl" -D "$dir/data" -l "$dir/server.log" -w -t 30 \
-      -o "-c listen_addresses='' -c unix_socket_directories='$dir' -c fsync=off \
-          -c synchronous_commit=off -c full_page_writes=off -c max_connections=100" \
-      start >/dev/null || { cat "$dir/server.log" >&2; exit 1; }
+    start_server "$dir"
     uri="postgresql://dtg@/postgres?host=$dir"
     printf '%s\n%s\n' "$uri" "$dir" >"$state"
     echo "$uri"
@@ -51,8 +57,15 @@ case "$action" in
     case "$dir" in /tmp/dtg-pg.*) rm -rf "$dir" ;; esac
     rm -f "$state"
     ;;
+  pause)
+    dir=$(sed -n 2p "$state")
+    as_owner "$bindir/pg_ctl" -D "$dir/data" -m fast -w stop >/dev/null
+    ;;
+  resume)
+    start_server "$(sed -n 2p "$state")"
+    ;;
   *)
-    echo "usage: $0 start|stop STATE_FILE" >&2
+    echo "usage: $0 start|stop|pause|resume STATE_FILE" >&2
     exit 2
     ;;
 esac

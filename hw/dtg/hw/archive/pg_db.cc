@@ -110,7 +110,16 @@ std::string RedactedUri(const std::string& uri) {
 }
 
 PgDb::PgDb(const std::string& uri, OpenMode mode) : location_(RedactedUri(uri)), mode_(mode) {
-  conn_ = PQconnectdb(uri.c_str());
+  // Defaults first, the URI after: its own parameters override them (PQconnectdbParams applies
+  // later keywords over earlier ones, and expands the URI where it stands). A server that does
+  // not answer is given up after 10 s; an established connection whose server or network
+  // vanished fails a statement within 15 s (tcp_user_timeout, keepalives) instead of blocking
+  // for the kernel's retransmission timeout (minutes) while the stand measures.
+  const char* keywords[] = {
+      "connect_timeout",  "tcp_user_timeout", "keepalives_idle", "keepalives_interval",
+      "keepalives_count", "application_name", "dbname",          nullptr};
+  const char* values[] = {"10", "15000", "10", "5", "3", "dtgcal", uri.c_str(), nullptr};
+  conn_ = PQconnectdbParams(keywords, values, 1);
   if (!conn_) ThrowHardware("archive.unreachable", location_ + ": out of memory connecting");
   if (PQstatus(conn_) != CONNECTION_OK) {
     const std::string message = Trimmed(PQerrorMessage(conn_));

@@ -184,7 +184,8 @@ SequencerReport Sequencer::Run() {
     // The archive was busy for the whole wait: recording the fault would wait as long again. The
     // session's owner is this process, so once it exits the session reads interrupted, and the
     // resume aborts the open measurement itself.
-    if (e.id() == "archive.busy") throw;
+    // The same for a server that cannot be reached: every write would fail (or wait) too.
+    if (e.id() == "archive.busy" || e.id() == "archive.unreachable") throw;
     try {
       LogEvent("fault", e.what());  // the message with its id
       archive_.AbortOpenMeasurements(session_id_);
