@@ -4,7 +4,7 @@
 # the application library's (dtg_app, src/workflows/dtg/app), which also finds the shipped data.
 file(GLOB DTG_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_executable(dtgcal ${DTG_CLI_SOURCES})
-target_link_libraries(dtgcal PRIVATE dtg_jobs dtg_report dtg_app dtg_core dtg_sim dtg_estimators dtg_study dtg_hw dtg_allan
+target_link_libraries(dtgcal PRIVATE dtg_web dtg_jobs dtg_report dtg_app dtg_core dtg_sim dtg_estimators dtg_study dtg_hw dtg_allan
   CLI11::CLI11 ${DTG_FMT} dtg_allocator)
 # The simulated chip of `emulator --firmware` (hw/hil), where simavr is installed.
 if(TARGET dtg_hil)

@@ -47,6 +47,7 @@ const std::map<std::pair<std::string, std::string>, std::string>& Exceptions() {
       {{"", "lab_file"}, "--lab"},
       {{"approve", "archive"}, "ARCHIVE"},
       {{"approve", "out_dir"}, "--out"},
+      {{"serve", "users_file"}, "--users"},
       {{"", "key_file"}, "--key"},
       {{"", "signature_file"}, "--signature"},
       {{"verify", "file"}, "FILE"},

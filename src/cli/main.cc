@@ -40,7 +40,7 @@ const std::vector<CommandGroup>& CommandGroups() {
       {"The stand (its passport from sessions)", {"passport"}},
       {"Analyse", {"solve", "allan", "plan", "apply"}},
       {"Report (certificates, history, exports)",
-       {"report", "keygen", "approve", "verify", "history", "export", "coefficients"}},
+       {"report", "keygen", "approve", "verify", "history", "export", "coefficients", "serve"}},
       {"Tools (simulator, emulator, studies)", {"emulator", "simulate", "study"}},
   };
   return groups;
