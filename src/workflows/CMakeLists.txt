@@ -59,18 +59,14 @@ add_library(dtg_jobs ${DTG_JOBS_SOURCES})
 target_link_libraries(dtg_jobs PUBLIC dtg_app dtg_report)
 
 # dtg_web: the archive's web view (`dtgcal serve`, docs/web.md): pages, sign-in, approval
-# through the page, over cpp-httplib (Debian's libcpp-httplib-dev, header only; Debian ships no
-# CMake config for it, so its header is found). Above dtg_report, whose workflows it calls.
-# Never prints.
-find_path(HTTPLIB_INCLUDE_DIR httplib.h)
-if(NOT HTTPLIB_INCLUDE_DIR)
-  message(FATAL_ERROR "httplib.h not found: install libcpp-httplib-dev (scripts/setup.sh)")
-endif()
+# through the page, over cpp-httplib (Debian's libcpp-httplib-dev: the header and its compiled
+# part, libcpp-httplib.so, found through its pkg-config file; Debian ships no CMake config).
+# Above dtg_report, whose workflows it calls. Never prints.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)  # GLOBAL: tests/web links it too
 file(GLOB DTG_WEB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dtg/web/*.cc)
 add_library(dtg_web ${DTG_WEB_SOURCES})
-target_include_directories(dtg_web SYSTEM PRIVATE ${HTTPLIB_INCLUDE_DIR})
 target_link_libraries(dtg_web PUBLIC dtg_report dtg_app PRIVATE ${DTG_FMT} ${DTG_YAML_CPP}
-  PkgConfig::SODIUM Threads::Threads)
+  PkgConfig::SODIUM PkgConfig::HTTPLIB Threads::Threads)
 
 # This folder's root holds dtg/app, dtg/report, dtg/jobs, ...: included as "dtg/..." like the
 # core's headers.

@@ -91,8 +91,8 @@ std::string AddMonths(const std::string& date, int months) {
   static const int kDays[] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
   const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
   const int last = m == 2 && leap ? 29 : kDays[m - 1];
-  char text[16];
-  std::snprintf(text, sizeof text, "%04d-%02d-%02d", y, m, std::min(d, last));
+  char text[32];
+  std::snprintf(text, sizeof text, "%04d-%02d-%02d", y % 10000, m, std::min(d, last));
   return text;
 }
 

@@ -37,10 +37,6 @@ std::string SessionLink(const std::string& name) {
   return "<a href=\"/sessions/" + UrlEncode(name) + "\">" + Escape(name) + "</a>";
 }
 
-bool Running(const SessionProgress& p) {
-  return p.session.state == "running" || p.session.state == "new";
-}
-
 std::string ProgressCells(const SessionProgress& p) {
   return fmt::format(
       "<td class=\"num\"><span data-field=\"complete_positions\">{}</span> / {}</td>"

@@ -2,6 +2,7 @@
 
 #include <arpa/inet.h>
 #include <stdlib.h>
+#include <sys/socket.h>
 
 #include <atomic>
 #include <cerrno>
@@ -563,6 +564,12 @@ WebServer::WebServer(const ServeRequest& request, std::unique_ptr<Authenticator>
   const int threads = request.threads;
   impl_->http.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
   impl_->http.set_payload_max_length(64 * 1024);  // forms only
+  // SO_REUSEADDR only: cpp-httplib's default adds SO_REUSEPORT, with which a second serve on the
+  // same port would bind too and share its connections instead of being told the port is in use.
+  impl_->http.set_socket_options([](int sock) {
+    int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   impl_->Routes();
 }
 

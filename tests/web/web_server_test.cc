@@ -1,0 +1,376 @@
+// The web view's handlers (dtg/web/server.h) through cpp-httplib's client on loopback, an
+// ephemeral port: sign-in, the roles, the CSRF token, the approval stored in the archive and its
+// signature checked by the verify workflow, and the progress JSON against counts read from the
+// archive's tables with SQL here (not through hw::Archive or the web view's readers).
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <thread>
+
+#include "dtg/hw/archive/archive.h"
+#include "dtg/report/verify.h"
+#include "dtg/web/server.h"
+#include "dtg/web/users_file.h"
+#include "support/test_support.h"
+
+// After the project's headers (httplib.h's system headers clash with Eigen's macros).
+#include <httplib.h>
+
+namespace dtg::web {
+namespace {
+
+using dtg::test::ReadFile;
+using dtg::test::RunDtgcal;
+using dtg::test::ScratchDir;
+
+const char* const kSignatory = "A. N. Example";
+
+// One certified session (its lab kept, with the signatory's key) and one stopped part-way by a
+// fault, built once with the real dtgcal; each test serves its own copy.
+class Archives {
+ public:
+  Archives() {
+    db_ = dir_.File("a.db");
+    Run({"certify", "--backend", "sim", "--sim-model", "first-order", "--archive", db_, "--session",
+         "run1", "--seed", "3", "--gyro-serial", "G-17"});
+    const test::CommandResult k =
+        RunDtgcal({"keygen", "--signatory", kSignatory, "--out", dir_.File("a.key")});
+    EXPECT_EQ(k.exit_code, 0) << k.err;
+    std::string public_key;
+    for (std::size_t p = k.out.find("ed25519:"); p != std::string::npos;) {
+      public_key = k.out.substr(p, k.out.find_first_of(" \n", p) - p);
+      break;
+    }
+    std::string lab = ReadFile(std::string(DTG_SOURCE_DIR) + "/data/labs/example-lab.yaml");
+    const std::string role = "    role: Head of laboratory\n";
+    lab.replace(lab.find(role), role.size(), role + "    public_key: " + public_key + "\n");
+    dir_.Write("lab.yaml", lab);
+    Run({"report", db_, "--session", "run1", "--out", dir_.File("draft"), "--no-pdf", "--lab",
+         dir_.File("lab.yaml")});
+    // Stopped by the simulated rotor at 500 s: some positions measured, the rest not.
+    const test::CommandResult part =
+        RunDtgcal({"run", "--backend", "sim", "--sim-model", "first-order", "--archive", db_,
+                   "--session", "part", "--faults", "rotor-stop:at=500"});
+    EXPECT_EQ(part.exit_code, 4) << part.err;
+    AddUser(dir_.File("users.yaml"), {"vera", Role::kViewer, HashPassword("v-pass"), "", ""});
+    AddUser(dir_.File("users.yaml"), {"otto", Role::kOperator, HashPassword("o-pass"), "", ""});
+    AddUser(dir_.File("users.yaml"),
+            {"sina", Role::kSignatory, HashPassword("s-pass"), kSignatory, "a.key"});
+  }
+  const std::string& db() const { return db_; }
+  std::string File(const std::string& name) const { return dir_.File(name); }
+
+ private:
+  static void Run(const std::vector<std::string>& args) {
+    const test::CommandResult r = RunDtgcal(args);
+    ASSERT_EQ(r.exit_code, 0) << args[0] << ": " << r.err;
+  }
+  ScratchDir dir_;
+  std::string db_;
+};
+
+const Archives& Shared() {
+  static const Archives* a = new Archives();
+  return *a;
+}
+
+// COUNT/SUM straight from the tables.
+std::int64_t Sql(const std::string& db, const std::string& query) {
+  sqlite3* h = nullptr;
+  EXPECT_EQ(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  sqlite3_stmt* s = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(h, query.c_str(), -1, &s, nullptr), SQLITE_OK) << query;
+  std::int64_t v = -1;
+  if (sqlite3_step(s) == SQLITE_ROW) v = sqlite3_column_int64(s, 0);
+  sqlite3_finalize(s);
+  sqlite3_close(h);
+  return v;
+}
+
+class Served : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const Archives& shared = Shared();
+    db_ = dir_.File("a.db");
+    std::filesystem::copy_file(shared.db(), db_);
+    ServeRequest r;
+    r.archive = db_;
+    r.listen = "127.0.0.1:0";
+    r.users_file = shared.File("users.yaml");
+    r.interval_months = 12;
+    server_ = std::make_unique<WebServer>(
+        r, std::make_unique<UsersFileAuthenticator>(shared.File("users.yaml")));
+    port_ = server_->Bind();
+    thread_ = std::thread([this] { server_->Run(); });
+  }
+  void TearDown() override {
+    server_->Stop();
+    thread_.join();
+  }
+
+  httplib::Client Client() {
+    httplib::Client c("127.0.0.1", port_);
+    c.set_read_timeout(std::chrono::seconds(120));
+    return c;
+  }
+  // The session cookie of a sign-in ("" when refused).
+  std::string SignIn(const std::string& user, const std::string& password, int* status = nullptr) {
+    httplib::Client c = Client();
+    const auto r = c.Post("/signin", httplib::Params{{"user", user}, {"password", password}});
+    EXPECT_TRUE(r);
+    if (status) *status = r->status;
+    const std::string set = r->get_header_value("Set-Cookie");
+    if (r->status != 303 || set.empty()) return "";
+    EXPECT_NE(set.find("HttpOnly"), std::string::npos);
+    EXPECT_NE(set.find("SameSite=Strict"), std::string::npos);
+    return set.substr(0, set.find(';'));
+  }
+  httplib::Result Get(const std::string& cookie, const std::string& path) {
+    httplib::Client c = Client();
+    return c.Get(path.c_str(), httplib::Headers{{"Cookie", cookie}});
+  }
+  httplib::Result Post(const std::string& cookie, const std::string& path,
+                       const httplib::Params& form) {
+    httplib::Client c = Client();
+    return c.Post(path.c_str(), httplib::Headers{{"Cookie", cookie}}, form);
+  }
+  static std::string Csrf(const std::string& html) {
+    std::smatch m;
+    return std::regex_search(html, m, std::regex("name=\"csrf\" value=\"([0-9a-f]{64})\""))
+               ? m[1].str()
+               : "";
+  }
+  std::int64_t ResultId() {
+    return Sql(db_,
+               "SELECT max(r.id) FROM results r JOIN sessions s ON s.id = r.session_id "
+               "WHERE s.name = 'run1'");
+  }
+  std::int64_t Approvals() { return Sql(db_, "SELECT count(*) FROM approvals"); }
+
+  ScratchDir dir_;
+  std::string db_;
+  std::unique_ptr<WebServer> server_;
+  std::thread thread_;
+  int port_ = 0;
+};
+
+TEST_F(Served, PagesNeedASignIn) {
+  for (const char* path : {"/gyros", "/sessions", "/results", "/audit", "/passports"}) {
+    const auto r = Get("", path);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 303) << path;
+    EXPECT_EQ(r->get_header_value("Location").rfind("/signin?next=", 0), 0u) << path;
+  }
+  const auto api = Get("", "/api/sessions");
+  EXPECT_EQ(api->status, 401);
+  EXPECT_EQ(Get("dtg_session=" + std::string(64, 'a'), "/gyros")->status, 303);
+}
+
+TEST_F(Served, WrongPasswordsAreRefusedAndThrottled) {
+  int status = 0;
+  EXPECT_EQ(SignIn("vera", "wrong", &status), "");
+  EXPECT_EQ(status, 401);
+  EXPECT_EQ(SignIn("nobody", "v-pass", &status), "");
+  EXPECT_EQ(status, 401);
+  for (int i = 0; i < 3; ++i) SignIn("vera", "wrong", &status);
+  EXPECT_EQ(status, 401);
+  // The sixth failure from this address: refused before the password is even checked.
+  EXPECT_EQ(SignIn("vera", "v-pass", &status), "");
+  EXPECT_EQ(status, 429);
+}
+
+TEST_F(Served, PagesShowTheArchive) {
+  const std::string cookie = SignIn("vera", "v-pass");
+  ASSERT_FALSE(cookie.empty());
+  const auto gyros = Get(cookie, "/gyros");
+  ASSERT_EQ(gyros->status, 200);
+  EXPECT_NE(gyros->body.find("G-17"), std::string::npos);
+  EXPECT_NE(gyros->body.find("no certificate yet"), std::string::npos);  // none approved
+  EXPECT_NE(gyros->body.find("Current-measurement chain"), std::string::npos);
+  const auto sessions = Get(cookie, "/sessions");
+  EXPECT_NE(sessions->body.find("run1"), std::string::npos);
+  EXPECT_NE(sessions->body.find("part"), std::string::npos);
+  EXPECT_EQ(sessions->get_header_value("X-Frame-Options"), "DENY");
+  const std::int64_t id = ResultId();
+  const auto result = Get(cookie, "/results/" + std::to_string(id));
+  ASSERT_EQ(result->status, 200);
+  EXPECT_NE(result->body.find("Kx"), std::string::npos);
+  EXPECT_EQ(result->body.find("id=\"approve-form\""), std::string::npos);  // not a signatory's
+  EXPECT_EQ(Get(cookie, "/results/" + std::to_string(id) + "/draft")->status, 403);
+  EXPECT_EQ(Get(cookie, "/results/999999")->status, 404);
+  EXPECT_EQ(Get(cookie, "/sessions/nope")->status, 404);
+  const auto audit = Get(cookie, "/audit");
+  EXPECT_NE(audit->body.find("session created"), std::string::npos);
+  EXPECT_NE(audit->body.find("lab file version"), std::string::npos);
+  EXPECT_EQ(Get(cookie, "/passports")->status, 200);
+}
+
+TEST_F(Served, ProgressMatchesTheArchiveTables) {
+  const std::string cookie = SignIn("otto", "o-pass");
+  for (const std::string name : {"run1", "part"}) {
+    const auto r = Get(cookie, "/api/sessions/" + name + "/progress");
+    ASSERT_EQ(r->status, 200);
+    const nlohmann::json j = nlohmann::json::parse(r->body);
+    const std::string sid = "(SELECT id FROM sessions WHERE name = '" + name + "')";
+    const std::int64_t planned_positions =
+        Sql(db_, "SELECT count(*) FROM positions WHERE session_id = " + sid);
+    const std::int64_t planned_samples = Sql(
+        db_, "SELECT coalesce(sum(planned_samples), 0) FROM positions WHERE session_id = " + sid);
+    const std::int64_t complete_positions =
+        Sql(db_,
+            "SELECT count(DISTINCT m.position_id) FROM measurements m JOIN positions p ON "
+            "p.id = m.position_id WHERE m.state = 'complete' AND p.session_id = " +
+                sid);
+    // No measurement is under way in either (run1 complete, part stopped): the samples are the
+    // complete measurements' chunks.
+    const std::int64_t measured =
+        Sql(db_,
+            "SELECT coalesce(sum(c.count), 0) FROM sample_chunks c JOIN measurements m ON m.id = "
+            "c.measurement_id JOIN positions p ON p.id = m.position_id WHERE m.state = "
+            "'complete' AND p.session_id = " +
+                sid);
+    EXPECT_EQ(j["planned_positions"], planned_positions) << name;
+    EXPECT_EQ(j["planned_samples"], planned_samples) << name;
+    EXPECT_EQ(j["complete_positions"], complete_positions) << name;
+    EXPECT_EQ(j["measured_samples"], measured) << name;
+    if (name == "run1") {
+      EXPECT_EQ(j["state"], "complete");
+      EXPECT_EQ(complete_positions, planned_positions);
+    } else {
+      EXPECT_NE(j["state"], "complete");
+      EXPECT_LT(complete_positions, planned_positions);
+      EXPECT_GT(planned_samples, 0);
+    }
+  }
+  const auto all = Get(cookie, "/api/sessions");
+  EXPECT_EQ(nlohmann::json::parse(all->body).size(),
+            static_cast<std::size_t>(Sql(db_, "SELECT count(*) FROM sessions")));
+}
+
+TEST_F(Served, OnlyASignatoryWithTheSessionsTokenApproves) {
+  const std::string path = "/results/" + std::to_string(ResultId()) + "/approve";
+  for (const auto& [user, password] :
+       std::vector<std::pair<std::string, std::string>>{{"vera", "v-pass"}, {"otto", "o-pass"}}) {
+    const std::string cookie = SignIn(user, password);
+    const std::string csrf = Csrf(Get(cookie, "/gyros")->body);  // the sign-out form's
+    ASSERT_FALSE(csrf.empty());
+    const auto r = Post(cookie, path, {{"csrf", csrf}});
+    EXPECT_EQ(r->status, 403) << user;
+  }
+  EXPECT_EQ(Approvals(), 0);
+
+  const std::string cookie = SignIn("sina", "s-pass");
+  const std::string page = Get(cookie, "/results/" + std::to_string(ResultId()))->body;
+  EXPECT_NE(page.find("id=\"approve-form\""), std::string::npos);
+  const std::string csrf = Csrf(page);
+  EXPECT_EQ(Post(cookie, path, {})->status, 403);                                // no token
+  EXPECT_EQ(Post(cookie, path, {{"csrf", std::string(64, '0')}})->status, 403);  // another
+  EXPECT_EQ(Post("", path, {{"csrf", csrf}})->status, 403);                      // no session
+  // Another session's token (the viewer's) is not this one's.
+  const std::string other = Csrf(Get(SignIn("vera", "v-pass"), "/gyros")->body);
+  EXPECT_EQ(Post(cookie, path, {{"csrf", other}})->status, 403);
+  httplib::Client c = Client();
+  const auto cross =
+      c.Post(path.c_str(), httplib::Headers{{"Cookie", cookie}, {"Origin", "http://evil.example"}},
+             httplib::Params{{"csrf", csrf}});
+  EXPECT_EQ(cross->status, 403);
+  EXPECT_EQ(Approvals(), 0);
+
+  const auto ok = Post(cookie, path, {{"csrf", csrf}});
+  ASSERT_EQ(ok->status, 303) << ok->body;
+  const std::string location = ok->get_header_value("Location");
+  ASSERT_EQ(location.rfind("/certificates/", 0), 0u);
+  EXPECT_EQ(Approvals(), 1);
+  hw::Archive archive(db_, hw::OpenMode::kReadOnly);
+  const std::vector<hw::ApprovalRecord> stored = archive.Approvals();
+  ASSERT_EQ(stored.size(), 1u);
+  EXPECT_EQ(stored[0].signatory, kSignatory);
+  EXPECT_EQ(stored[0].result_id, ResultId());
+  EXPECT_EQ("/certificates/" + stored[0].number, location);
+
+  // The page serves the signed HTML; its copy verifies against the archive's approval.
+  const auto cert = Get(cookie, location);
+  ASSERT_EQ(cert->status, 200);
+  EXPECT_EQ(cert->body, stored[0].html);
+  const std::string copy = dir_.File("copy.html");
+  std::ofstream(copy, std::ios::binary) << cert->body;
+  report::VerifyRequest v;
+  v.file = copy;
+  v.archive = db_;
+  const report::VerifyOutcome out = report::Verify(v);
+  EXPECT_TRUE(out.valid) << out.reason;
+  EXPECT_EQ(out.signatory, kSignatory);
+  const test::CommandResult cli = RunDtgcal({"verify", copy, "--archive", db_});
+  EXPECT_EQ(cli.exit_code, 0) << cli.out << cli.err;
+
+  // Approved once: a second approval without a reason is refused, nothing more stored.
+  const auto again = Post(cookie, path, {{"csrf", csrf}});
+  EXPECT_EQ(again->status, 409);
+  EXPECT_NE(again->body.find("approve.approved"), std::string::npos);
+  EXPECT_EQ(Approvals(), 1);
+  const auto gyros = Get(cookie, "/gyros");
+  EXPECT_NE(gyros->body.find(stored[0].number), std::string::npos);
+  EXPECT_NE(gyros->body.find("in date"), std::string::npos);  // 12 months from today
+}
+
+TEST_F(Served, SignOutEndsTheSession) {
+  const std::string cookie = SignIn("otto", "o-pass");
+  const std::string csrf = Csrf(Get(cookie, "/gyros")->body);
+  EXPECT_EQ(Post(cookie, "/signout", {{"csrf", csrf}})->status, 303);
+  EXPECT_EQ(Get(cookie, "/gyros")->status, 303);
+}
+
+TEST(ServeRequest, ListenIsCheckedAndLoopbackByDefault) {
+  EXPECT_EQ(ParseListen("127.0.0.1:8080").port, 8080);
+  EXPECT_EQ(ParseListen("[::1]:0").host, "::1");
+  for (const char* bad : {"8080", "host:", ":80", "1.2.3.4:70000", "::1:80", "a b:80"})
+    EXPECT_THROW(ParseListen(bad), Error) << bad;
+  EXPECT_TRUE(IsLoopback("127.1.2.3"));
+  EXPECT_FALSE(IsLoopback("0.0.0.0"));
+  EXPECT_FALSE(IsLoopback("192.168.1.5"));
+  ServeRequest r;
+  r.archive = "a.db";
+  r.users_file = "u.yaml";
+  r.listen = "0.0.0.0:8080";
+  try {
+    r.Validate();
+    ADD_FAILURE() << "a non-loopback address was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), "request.listen");
+    EXPECT_NE(std::string(e.what()).find("reverse-proxy"), std::string::npos);
+  }
+  r.allow_remote = true;
+  EXPECT_NO_THROW(r.Validate());
+}
+
+TEST(UsersFile, HashesVerifyAndTheFileIsTheOwners) {
+  ScratchDir dir;
+  const std::string path = dir.File("u.yaml");
+  AddUser(path, {"ada", Role::kAdministrator, HashPassword("pw"), "", ""});
+  EXPECT_EQ(std::filesystem::status(path).permissions() & std::filesystem::perms::all,
+            std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  EXPECT_EQ(ReadFile(path).find("pw\""), std::string::npos);
+  EXPECT_THROW(AddUser(path, {"ada", Role::kViewer, HashPassword("x"), "", ""}), Error);
+  UsersFileAuthenticator auth(path);
+  EXPECT_TRUE(auth.SignIn("ada", "pw"));
+  EXPECT_EQ(auth.SignIn("ada", "pw")->role, Role::kAdministrator);
+  EXPECT_FALSE(auth.SignIn("ada", "pW"));
+  EXPECT_FALSE(auth.SignIn("eve", "pw"));
+  EXPECT_THROW(ParseUsersFile("format: dtg-web-users/1\nusers:\n  - {name: s, role: signatory, "
+                              "password_hash: \"" +
+                                  HashPassword("a") + "\"}\n",
+                              "t"),
+               Error);  // a signatory without a key
+  EXPECT_THROW(ParseUsersFile("format: dtg-web-users/1\nusers:\n  - {name: s, role: viewer, "
+                              "password_hash: plain}\n",
+                              "t"),
+               Error);
+}
+
+}  // namespace
+}  // namespace dtg::web
