@@ -32,9 +32,11 @@ class Browser:
         self.proc = subprocess.Popen(
             [chromium, "--headless", "--disable-gpu", "--no-sandbox", "--no-first-run",
              "--disable-extensions", "--disable-dev-shm-usage", "--remote-debugging-pipe",
+             "--no-proxy-server",
              "--user-data-dir=" + profile, "--window-size=1280,900", "about:blank"],
-            preexec_fn=fds, pass_fds=(to_r, from_w), stdout=subprocess.DEVNULL,
-            stderr=subprocess.DEVNULL)
+            # 3 and 4 kept too: subprocess closes every other descriptor after preexec_fn.
+            preexec_fn=fds, pass_fds=(to_r, from_w, 3, 4), stdout=subprocess.DEVNULL,
+            stderr=open(profile + ".log", "w"))
         os.close(to_r)
         os.close(from_w)
         self.next_id, self.buffer, self.events = 0, b"", []
@@ -145,10 +147,11 @@ def main():
         db = p("a.db")
         r = run("certify", "--backend", "sim", "--sim-model", "first-order", "--archive", db,
                 "--session", "run1", "--seed", "3", "--gyro-serial", "G-17")
-        check(r.returncode == 0, "a certified session " + r.stderr[-300:])
+        check(r.returncode == 0, "a certified session" + (r.returncode and r.stderr[-300:] or ""))
         r = run("certify", "--backend", "sim", "--sim-model", "first-order", "--archive", db,
                 "--session", "run2", "--seed", "4", "--gyro-serial", "G-17")
-        check(r.returncode == 0, "a second certification of the gyro " + r.stderr[-300:])
+        check(r.returncode == 0,
+              "a second certification" + (r.returncode and r.stderr[-300:] or ""))
         r = run("keygen", "--signatory", "A. N. Example", "--out", p("a.key"))
         public = [w for w in r.stdout.split() if w.startswith("ed25519:")][0]
         lab = open(os.path.join(a.root, "data/labs/example-lab.yaml")).read()
@@ -258,7 +261,9 @@ def main():
                   and path == "/certificates/" + rows[0][0],
                   "the archive holds the approval, by the signatory, of that result")
             if rows:
-                open(p("approved.html"), "w").write(rows[0][3])
+                html = rows[0][3]
+                open(p("approved.html"), "wb").write(html if isinstance(html, bytes)
+                                                     else html.encode())
                 r = run("verify", p("approved.html"), "--archive", db)
                 check(r.returncode == 0 and "VALID" in r.stdout.upper(),
                       "dtgcal verify: the approved HTML's signature " + r.stdout[-200:])

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -16,6 +17,7 @@
 #include "dtg/report/verify.h"
 #include "dtg/web/server.h"
 #include "dtg/web/users_file.h"
+#include "support/child_process.h"
 #include "support/test_support.h"
 
 // After the project's headers (httplib.h's system headers clash with Eigen's macros).
@@ -244,6 +246,7 @@ TEST_F(Served, ProgressMatchesTheArchiveTables) {
     } else {
       EXPECT_NE(j["state"], "complete");
       EXPECT_LT(complete_positions, planned_positions);
+      EXPECT_GT(complete_positions, 0);  // stopped part-way, not at the start
       EXPECT_GT(planned_samples, 0);
     }
   }
@@ -370,6 +373,36 @@ TEST(UsersFile, HashesVerifyAndTheFileIsTheOwners) {
                               "password_hash: plain}\n",
                               "t"),
                Error);
+}
+
+// The command's exit codes (docs/cli.md): a port in use 4, a bad or remote address and a missing
+// archive 2, SIGINT a clean stop (0).
+TEST(ServeCommand, ExitCodesAndACleanStop) {
+  const Archives& shared = Shared();
+  hw::test::ChildProcess serve({"serve", "--archive", shared.db(), "--users",
+                                shared.File("users.yaml"), "--listen", "127.0.0.1:0"});
+  const std::string line = serve.ReadLine(30);
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(line, m, std::regex("http://127\\.0\\.0\\.1:(\\d+)/"))) << line;
+  const std::string taken = "127.0.0.1:" + m[1].str();
+  const test::CommandResult busy = RunDtgcal(
+      {"serve", "--archive", shared.db(), "--users", shared.File("users.yaml"), "--listen", taken});
+  EXPECT_EQ(busy.exit_code, 4) << busy.err;
+  EXPECT_NE(busy.err.find("[serve.listen]"), std::string::npos) << busy.err;
+  EXPECT_NE(busy.err.find("in use"), std::string::npos) << busy.err;
+  const test::CommandResult remote =
+      RunDtgcal({"serve", "--archive", shared.db(), "--users", shared.File("users.yaml"),
+                 "--listen", "0.0.0.0:0"});
+  EXPECT_EQ(remote.exit_code, 2);
+  EXPECT_NE(remote.err.find("--allow-remote"), std::string::npos) << remote.err;
+  EXPECT_NE(remote.err.find("[request.listen]"), std::string::npos) << remote.err;
+  const test::CommandResult missing =
+      RunDtgcal({"serve", "--archive", shared.File("nope.db"), "--users", shared.File("users.yaml"),
+                 "--listen", "127.0.0.1:0"});
+  EXPECT_EQ(missing.exit_code, 2) << missing.err;
+  EXPECT_FALSE(std::filesystem::exists(shared.File("nope.db")));  // not created by a reader
+  serve.Signal(SIGINT);
+  EXPECT_EQ(serve.Wait(30), 0);
 }
 
 }  // namespace

@@ -80,6 +80,8 @@ a { color: var(--accent); }
 .bar > span { display: block; height: 100%; background: var(--accent); }
 .box { border: 1px solid var(--line); padding: .8em 1em; margin: 1em 0; background: #fbfcfd;
   max-width: 44em; }
+.box.signin { max-width: 22em; }
+.t { white-space: nowrap; font-variant-numeric: tabular-nums; }
 .box.error { border-color: #b3261e; color: #b3261e; background: #fdf3f2; }
 form.inline { display: inline; }
 label { display: block; margin: .4em 0 .15em; }
@@ -97,6 +99,8 @@ pre { background: var(--band); padding: .6em; overflow-x: auto; font-size: .85em
 
 }  // namespace
 
+std::string Utc(const std::string& time) { return "<span class=\"t\">" + Escape(time) + "</span>"; }
+
 std::string Page(const PageFrame& f, const std::string& body) {
   std::string who;
   if (!f.user.empty())
@@ -104,17 +108,19 @@ std::string Page(const PageFrame& f, const std::string& body) {
           ")<form method=\"post\" action=\"/signout\"><input type=\"hidden\" name=\"csrf\" "
           "value=\"" +
           Escape(f.csrf) + "\"><button type=\"submit\">Sign out</button></form></span>";
-  else
-    who = "<span class=\"who\"><a style=\"color:#fff\" href=\"/signin\">Sign in</a></span>";
+  // Signed out, the navigation would only lead back to the sign-in.
+  const std::string nav = f.user.empty() ? ""
+                                         : "<nav><a href=\"/gyros\">Gyros</a><a "
+                                           "href=\"/sessions\">Sessions</a><a "
+                                           "href=\"/results\">Results</a><a "
+                                           "href=\"/passports\">Passports</a><a "
+                                           "href=\"/audit\">Audit</a></nav>";
   return "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
          "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"
          "<title>" +
          Escape(f.title) + " - dtgcal</title><style>" + kStyle + "</style>" + f.head_extra +
-         "</head><body><header><span class=\"brand\">dtgcal</span><nav>"
-         "<a href=\"/gyros\">Gyros</a><a href=\"/sessions\">Sessions</a>"
-         "<a href=\"/results\">Results</a><a href=\"/passports\">Passports</a>"
-         "<a href=\"/audit\">Audit</a></nav>" +
-         who + "</header><main>" + body + "</main></body></html>\n";
+         "</head><body><header><span class=\"brand\">dtgcal</span>" + nav + who +
+         "</header><main>" + body + "</main></body></html>\n";
 }
 
 }  // namespace dtg::web

@@ -12,6 +12,9 @@ std::string Escape(const std::string& text);
 // Percent-encoding of everything but A-Z a-z 0-9 - . _ ~ (one path segment or query value).
 std::string UrlEncode(const std::string& text);
 
+// A time as a table shows it: on one line.
+std::string Utc(const std::string& time);
+
 struct PageFrame {
   std::string title;
   std::string user, role;  // empty user: not signed in

@@ -33,6 +33,10 @@ std::string Bar(double fraction) {
       100 * fraction, 100 * fraction);
 }
 
+std::string Operator(const std::string& name) {
+  return name.empty() ? "<span class=\"muted\">not recorded</span>" : Escape(name);
+}
+
 std::string SessionLink(const std::string& name) {
   return "<a href=\"/sessions/" + UrlEncode(name) + "\">" + Escape(name) + "</a>";
 }
@@ -100,13 +104,12 @@ std::string GyrosBody(const std::vector<GyroSummary>& gyros,
                                    ? "<span class=\"muted\">none approved</span>"
                                    : "<a href=\"/certificates/" + UrlEncode(g.last_certificate) +
                                          "\">" + Escape(g.last_certificate) + "</a> " +
-                                         Escape(g.last_certificate_utc);
+                                         Utc(g.last_certificate_utc);
       out += fmt::format(
           "<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td>{}</td><td>{}</td>"
           "<td>{}</td><td><a href=\"/gyros/{}/history\">history</a></td></tr>",
           Escape(g.serial), g.sessions, g.results,
-          g.last_result_utc.empty() ? "-" : Escape(g.last_result_utc), cert, due,
-          UrlEncode(g.serial));
+          g.last_result_utc.empty() ? "-" : Utc(g.last_result_utc), cert, due, UrlEncode(g.serial));
     }
     out += "</table>";
   }
@@ -142,7 +145,7 @@ std::string SessionsBody(const std::vector<SessionProgress>& sessions) {
     const hw::SessionRecord& s = p.session;
     out += "<tr data-progress=\"" + Escape(s.name) + "\"><td>" + SessionLink(s.name) + "</td><td>" +
            Escape(s.gyro_serial) + "</td><td>" + Escape(s.stand_serial) + "</td><td>" +
-           Escape(s.operator_name) + "</td><td>" + Escape(s.created_utc) + "</td><td>" +
+           Operator(s.operator_name) + "</td><td>" + Utc(s.created_utc) + "</td><td>" +
            StateTag(s.state) + (s.orphaned ? " <span class=\"muted\">(process gone)</span>" : "") +
            "</td>" + ProgressCells(p) + "</tr>";
   }
@@ -166,7 +169,7 @@ std::string SessionBody(const SessionProgress& p, const std::vector<hw::EventRec
   row("Gyro", Escape(s.gyro_serial));
   row("Stand", Escape(s.stand_serial));
   row("Plan", Escape(s.plan_name));
-  row("Operator", Escape(s.operator_name));
+  row("Operator", Operator(s.operator_name));
   row("Backend", Escape(s.backend));
   row("Software", Escape(s.software_version));
   row("Created (UTC)", Escape(s.created_utc));
@@ -182,7 +185,7 @@ std::string SessionBody(const SessionProgress& p, const std::vector<hw::EventRec
       out += fmt::format(
           "<tr><td><a href=\"/results/{0}\">result {0}</a></td><td>{1}</td>"
           "<td>{2}</td></tr>",
-          r.id, Escape(r.created_utc), Escape(r.method));
+          r.id, Utc(r.created_utc), Escape(r.method));
     out += "</table>";
   }
   out +=
@@ -201,7 +204,7 @@ std::string SessionBody(const SessionProgress& p, const std::vector<hw::EventRec
   else {
     out += "<table><tr><th>Time (UTC)</th><th>Kind</th><th>Message</th></tr>";
     for (const hw::EventRecord& e : events)
-      out += "<tr><td>" + Escape(e.time_utc) + "</td><td>" + Escape(e.kind) + "</td><td>" +
+      out += "<tr><td>" + Utc(e.time_utc) + "</td><td>" + Escape(e.kind) + "</td><td>" +
              Escape(e.message) + "</td></tr>";
     out += "</table>";
   }
@@ -223,7 +226,7 @@ std::string ResultsBody(const std::vector<ResultRef>& results,
     out += fmt::format(
         "<tr><td><a href=\"/results/{0}\">result {0}</a></td><td>{1}</td><td>{2}</td><td>{3}</td>"
         "<td>{4}</td><td>{5}</td></tr>",
-        it->result.id, Escape(it->result.created_utc), SessionLink(it->session.name),
+        it->result.id, Utc(it->result.created_utc), SessionLink(it->session.name),
         Escape(it->session.gyro_serial), Escape(it->result.method), cert);
   }
   return out + "</table>";
@@ -263,8 +266,8 @@ std::string ResultBody(const ResultView& v) {
       out += fmt::format(
           "<tr><td><a href=\"/certificates/{0}\">{1}</a></td><td class=\"num\">{2}</td>"
           "<td>{3}</td><td>{4}</td><td>{5}</td></tr>",
-          UrlEncode(a.number), Escape(a.number), a.version, Escape(a.signatory),
-          Escape(a.signed_utc), a.amends.empty() ? "" : Escape(a.amends + ": " + a.reason));
+          UrlEncode(a.number), Escape(a.number), a.version, Escape(a.signatory), Utc(a.signed_utc),
+          a.amends.empty() ? "" : Escape(a.amends + ": " + a.reason));
     out += "</table>";
   } else {
     out += "<p>Not approved yet.</p>";
@@ -324,7 +327,7 @@ std::string PassportsBody(const std::vector<hw::PassportRecord>& passports) {
     out += fmt::format(
         "<tr><td>{0}</td><td class=\"num\"><a href=\"/passports/{1}/{2}\">v{2}</a>"
         "</td><td>{3}</td><td>{4}</td><td>{5}</td></tr>",
-        Escape(it->stand_serial), UrlEncode(it->stand_serial), it->version, Escape(it->created_utc),
+        Escape(it->stand_serial), UrlEncode(it->stand_serial), it->version, Utc(it->created_utc),
         Escape(it->model), Escape(it->sources_json));
   return out + "</table>";
 }
@@ -344,7 +347,7 @@ std::string AuditBody(const std::vector<AuditEntry>& entries) {
       "what the archive records with a time.</p>";
   out += "<table><tr><th>Time (UTC)</th><th>What</th><th>Who</th><th>About</th></tr>";
   for (const AuditEntry& e : entries)
-    out += "<tr><td>" + Escape(e.time_utc) + "</td><td>" + Escape(e.what) + "</td><td>" +
+    out += "<tr><td>" + Utc(e.time_utc) + "</td><td>" + Escape(e.what) + "</td><td>" +
            Escape(e.who) + "</td><td>" +
            (e.link.empty() ? Escape(e.detail)
                            : "<a href=\"" + Escape(e.link) + "\">" + Escape(e.detail) + "</a>") +
