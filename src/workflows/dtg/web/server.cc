@@ -564,6 +564,9 @@ WebServer::WebServer(const ServeRequest& request, std::unique_ptr<Authenticator>
   const int threads = request.threads;
   impl_->http.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
   impl_->http.set_payload_max_length(64 * 1024);  // forms only
+  // The headers and the body are written separately: without TCP_NODELAY the body waits for the
+  // client's delayed ACK of the headers, 40 ms on every answer of a kept-alive connection.
+  impl_->http.set_tcp_nodelay(true);
   // SO_REUSEADDR only: cpp-httplib's default adds SO_REUSEPORT, with which a second serve on the
   // same port would bind too and share its connections instead of being told the port is in use.
   impl_->http.set_socket_options([](int sock) {
