@@ -152,6 +152,14 @@ def main():
                 "--session", "run2", "--seed", "4", "--gyro-serial", "G-17")
         check(r.returncode == 0,
               "a second certification" + (r.returncode and r.stderr[-300:] or ""))
+        # Four base azimuths: enough for the stand's passport, stored as its version 1.
+        r = run("certify", "--backend", "sim", "--sim-model", "first-order", "--archive", db,
+                "--plan", os.path.join(a.root, "data/plans/four-azimuths.yaml"), "--session",
+                "az4", "--gyro-serial", "G-17")
+        check(r.returncode == 0, "a four-azimuth session" + (r.returncode and r.stderr[-300:] or ""))
+        r = run("passport", "estimate", "--archive", db, "--session", "az4",
+                "--level-prior-arcsec", "900", "--store")
+        check(r.returncode == 0, "the stand's passport stored " + r.stderr[-300:])
         r = run("keygen", "--signatory", "A. N. Example", "--out", p("a.key"))
         public = [w for w in r.stdout.split() if w.startswith("ed25519:")][0]
         lab = open(os.path.join(a.root, "data/labs/example-lab.yaml")).read()
@@ -280,7 +288,15 @@ def main():
             check(ok, "the history figure loads")
             browser.shot(s, os.path.join(a.shots, "11-history.png"))
             browser.goto(s, base + "/passports")
+            check("SIM-STAND-1" in browser.eval(s, "document.body.innerText"),
+                  "the passports page lists the stand's version")
             browser.shot(s, os.path.join(a.shots, "12-passports.png"))
+            browser.submit(s, "document.querySelector('main table a').click()")
+            check(browser.eval(s, "location.pathname") == "/passports/SIM-STAND-1/1"
+                  and "dtg-stand-passport/1" in browser.eval(s, "document.body.textContent")
+                  and "alpha" in browser.eval(s, "document.body.innerText"),
+                  "a passport version's page shows its JSON")
+            browser.shot(s, os.path.join(a.shots, "12b-passport.png"))
             browser.goto(s, base + "/audit")
             check("certificate approved" in browser.eval(s, "document.body.innerText"),
                   "the audit trail lists the approval")

@@ -37,6 +37,16 @@ std::string Operator(const std::string& name) {
   return name.empty() ? "<span class=\"muted\">not recorded</span>" : Escape(name);
 }
 
+// A JSON array of texts (a passport's sources) as "a, b"; another text as it is.
+std::string Sources(const std::string& json) {
+  const nlohmann::json j = nlohmann::json::parse(json, nullptr, false);
+  if (!j.is_array()) return Escape(json);
+  std::string out;
+  for (const nlohmann::json& e : j)
+    out += (out.empty() ? "" : ", ") + Escape(e.is_string() ? e.get<std::string>() : e.dump());
+  return out;
+}
+
 std::string SessionLink(const std::string& name) {
   return "<a href=\"/sessions/" + UrlEncode(name) + "\">" + Escape(name) + "</a>";
 }
@@ -328,17 +338,47 @@ std::string PassportsBody(const std::vector<hw::PassportRecord>& passports) {
         "<tr><td>{0}</td><td class=\"num\"><a href=\"/passports/{1}/{2}\">v{2}</a>"
         "</td><td>{3}</td><td>{4}</td><td>{5}</td></tr>",
         Escape(it->stand_serial), UrlEncode(it->stand_serial), it->version, Utc(it->created_utc),
-        Escape(it->model), Escape(it->sources_json));
+        Escape(it->model), Sources(it->sources_json));
   return out + "</table>";
 }
 
 std::string PassportBody(const hw::PassportRecord& p) {
   const nlohmann::json j = nlohmann::json::parse(p.json, nullptr, false);
-  return fmt::format(
-      "<h1>Passport of stand {} v{}</h1><p>Stored {} (model {}), from {}.</p>"
-      "<pre>{}</pre>",
-      Escape(p.stand_serial), p.version, Escape(p.created_utc), Escape(p.model),
-      Escape(p.sources_json), Escape(j.is_discarded() ? p.json : j.dump(2)));
+  std::string out = fmt::format(
+      "<h1>Passport of stand {} v{}</h1><p>Stored {} (model {}), from "
+      "{}.</p>",
+      Escape(p.stand_serial), p.version, Utc(p.created_utc), Escape(p.model),
+      Escape(p.sources_json));
+  // The orientation errors per position, in arcsec as the lab reads them (the file's are deg).
+  if (j.is_object() && j.contains("positions") && j["positions"].is_object()) {
+    out +=
+        "<h2>Orientation errors per position (arcsec, &plusmn; u)</h2><table><tr>"
+        "<th>Position</th><th class=\"num\">alpha</th><th class=\"num\">beta</th>"
+        "<th class=\"num\">gamma</th></tr>";
+    auto cell = [](const nlohmann::json& pos, const std::string& angle) {
+      const std::string key = angle + "_deg", sigma = "sigma_" + angle + "_deg";
+      if (!pos.contains(key) || !pos[key].is_number()) return std::string("-");
+      std::string c = fmt::format("{:.1f}", 3600 * pos[key].get<double>());
+      if (pos.contains(sigma) && pos[sigma].is_number())
+        c += fmt::format(" &plusmn; {:.1f}", 3600 * pos[sigma].get<double>());
+      return c;
+    };
+    for (const auto& [label, pos] : j["positions"].items())
+      out += "<tr><td>" + Escape(label) + "</td><td class=\"num\">" + cell(pos, "alpha") +
+             "</td><td class=\"num\">" + cell(pos, "beta") + "</td><td class=\"num\">" +
+             cell(pos, "gamma") + "</td></tr>";
+    out += "</table>";
+  }
+  // The whole document, one member per line (the covariance is long: folded away).
+  std::string text;
+  if (j.is_object())
+    for (const auto& [key, value] : j.items()) text += "\"" + key + "\": " + value.dump() + "\n";
+  else
+    text = p.json;
+  return out +
+         "<details><summary>The passport's JSON (dtg-stand-passport/1)</summary><pre "
+         "style=\"white-space: pre-wrap; word-break: break-all\">" +
+         Escape(text) + "</pre></details>";
 }
 
 std::string AuditBody(const std::vector<AuditEntry>& entries) {
