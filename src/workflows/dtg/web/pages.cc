@@ -348,7 +348,7 @@ std::string PassportBody(const hw::PassportRecord& p) {
       "<h1>Passport of stand {} v{}</h1><p>Stored {} (model {}), from "
       "{}.</p>",
       Escape(p.stand_serial), p.version, Utc(p.created_utc), Escape(p.model),
-      Escape(p.sources_json));
+      Sources(p.sources_json));
   // The orientation errors per position, in arcsec as the lab reads them (the file's are deg).
   if (j.is_object() && j.contains("positions") && j["positions"].is_object()) {
     out +=
