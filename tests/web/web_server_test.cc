@@ -15,6 +15,7 @@
 
 #include "dtg/hw/archive/archive.h"
 #include "dtg/report/verify.h"
+#include "dtg/web/archive_reads.h"
 #include "dtg/web/server.h"
 #include "dtg/web/users_file.h"
 #include "support/child_process.h"
@@ -319,6 +320,51 @@ TEST_F(Served, OnlyASignatoryWithTheSessionsTokenApproves) {
   const auto gyros = Get(cookie, "/gyros");
   EXPECT_NE(gyros->body.find(stored[0].number), std::string::npos);
   EXPECT_NE(gyros->body.find("in date"), std::string::npos);  // 12 months from today
+
+  // Due 12 months after the certificate's date: in date on that day, overdue the day after.
+  const std::string signed_day = stored[0].signed_utc.substr(0, 10);
+  const int year = std::stoi(signed_day.substr(0, 4));
+  const std::string due = std::to_string(year + 1) + signed_day.substr(4);
+  const std::string after = std::to_string(year + 2) + "-01-01";
+  // The stopped session's gyro (the simulator's own serial) has no certificate.
+  auto g17 = [&](std::optional<int> months, const std::string& today) {
+    for (const GyroSummary& g : GyroSummaries(archive, months, today))
+      if (g.serial == "G-17") return g;
+    ADD_FAILURE() << "no G-17";
+    return GyroSummary{};
+  };
+  const GyroSummary g = g17(12, due);
+  EXPECT_EQ(g.last_certificate, stored[0].number);
+  if (signed_day.substr(5) != "02-29") {
+    EXPECT_EQ(g.due, due);
+  }
+  EXPECT_FALSE(g.overdue);
+  EXPECT_TRUE(g17(12, after).overdue);
+  EXPECT_FALSE(g17(std::nullopt, after).interval_months);
+}
+
+TEST(Dates, MonthsAddedClampToTheMonthsLastDay) {
+  EXPECT_EQ(AddMonths("2026-01-31", 1), "2026-02-28");
+  EXPECT_EQ(AddMonths("2028-01-31", 1), "2028-02-29");  // leap year
+  EXPECT_EQ(AddMonths("2100-01-31", 1), "2100-02-28");  // not a leap year (century)
+  EXPECT_EQ(AddMonths("2026-11-15", 14), "2028-01-15");
+  EXPECT_EQ(AddMonths("2026-12-25", 12), "2027-12-25");
+  EXPECT_EQ(AddMonths("not a date", 1), "");
+}
+
+TEST_F(Served, SignInGoesBackOnlyToThisSite) {
+  httplib::Client c = Client();
+  for (const char* next :
+       {"//evil.example/x", "/\\evil.example", "http://evil.example/", "/\t/evil.example"}) {
+    const std::string n = next;
+    const auto r =
+        c.Post("/signin", httplib::Params{{"user", "vera"}, {"password", "v-pass"}, {"next", n}});
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->get_header_value("Location"), "/gyros") << next;
+  }
+  const auto r = c.Post(
+      "/signin", httplib::Params{{"user", "vera"}, {"password", "v-pass"}, {"next", "/audit"}});
+  EXPECT_EQ(r->get_header_value("Location"), "/audit");
 }
 
 TEST_F(Served, SignOutEndsTheSession) {
@@ -400,6 +446,11 @@ TEST(ServeCommand, ExitCodesAndACleanStop) {
       RunDtgcal({"serve", "--archive", shared.File("nope.db"), "--users", shared.File("users.yaml"),
                  "--listen", "127.0.0.1:0"});
   EXPECT_EQ(missing.exit_code, 2) << missing.err;
+  const test::CommandResult no_users =
+      RunDtgcal({"serve", "--archive", shared.db(), "--users", shared.File("none.yaml"), "--listen",
+                 "127.0.0.1:0"});
+  EXPECT_EQ(no_users.exit_code, 2);
+  EXPECT_NE(no_users.err.find("[web.users.open]"), std::string::npos) << no_users.err;
   EXPECT_FALSE(std::filesystem::exists(shared.File("nope.db")));  // not created by a reader
   serve.Signal(SIGINT);
   EXPECT_EQ(serve.Wait(30), 0);

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <sys/socket.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -82,7 +83,11 @@ std::string ErrorText(const std::exception& e) {
 
 // A local path for a next= given to sign-in (never another site: no scheme, no //host).
 std::string LocalPath(const std::string& next) {
-  if (next.empty() || next[0] != '/' || next.rfind("//", 0) == 0 || next.find('\\') != next.npos)
+  // A browser drops tabs and newlines from a URL ("/\t/evil" is "//evil"): no control character.
+  const bool control = std::any_of(next.begin(), next.end(),
+                                   [](char c) { return static_cast<unsigned char>(c) < 0x20; });
+  if (next.empty() || next[0] != '/' || next.rfind("//", 0) == 0 || next.find('\\') != next.npos ||
+      control)
     return "/gyros";
   return next;
 }
