@@ -9,6 +9,7 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <csignal>
 #include <ctime>
 #include <iostream>
@@ -84,12 +85,19 @@ int RunServe(ServeCliOptions o) {
   const std::string host = a.host.find(':') != std::string::npos ? "[" + a.host + "]" : a.host;
   TextOut() << "serving " << o.request.archive << " on http://" << host << ":" << port
             << "/ (Ctrl-C stops)" << std::endl;
-  std::thread serving([&server] { server.Run(); });
+  std::atomic<bool> ended{false};
+  std::thread serving([&server, &ended] {
+    server.Run();
+    ended = true;
+  });
   const timespec tick{0, 200'000'000};
   int signal = -1;
-  while (signal < 0) signal = sigtimedwait(&stop_signals, nullptr, &tick);
+  while (signal < 0 && !ended) signal = sigtimedwait(&stop_signals, nullptr, &tick);
   server.Stop();
   serving.join();
+  if (signal < 0)  // the listening socket failed under the server: not a stop anyone asked for
+    throw Error(ErrorKind::kHardware, "serve.listen",
+                "stopped listening on " + o.request.listen + " without a signal");
   TextOut() << "stopped (" << (signal == SIGINT ? "SIGINT" : "SIGTERM") << ")" << std::endl;
   return 0;
 }

@@ -317,12 +317,23 @@ TEST_F(Served, OnlyASignatoryWithTheSessionsTokenApproves) {
   EXPECT_EQ(again->status, 409);
   EXPECT_NE(again->body.find("approve.approved"), std::string::npos);
   EXPECT_EQ(Approvals(), 1);
+  EXPECT_NE(again->body.find("the reason for the amendment"), std::string::npos);  // its words
+  // An amendment through the same form, with its reason: version 2, substituting the first.
+  const auto amended =
+      Post(cookie, path, {{"csrf", csrf}, {"amendment_reason", "customer address corrected"}});
+  ASSERT_EQ(amended->status, 303) << amended->body;
+  EXPECT_EQ(Sql(db_, "SELECT count(*) FROM approvals WHERE version = 2 AND amends = '" +
+                         stored[0].number + "' AND reason = 'customer address corrected'"),
+            1);
   const auto gyros = Get(cookie, "/gyros");
-  EXPECT_NE(gyros->body.find(stored[0].number), std::string::npos);
+  EXPECT_NE(gyros->body.find(stored[0].number + "-A1"), std::string::npos);
   EXPECT_NE(gyros->body.find("in date"), std::string::npos);  // 12 months from today
 
   // Due 12 months after the certificate's date: in date on that day, overdue the day after.
-  const std::string signed_day = stored[0].signed_utc.substr(0, 10);
+  // The newest approval (the amendment) is the gyro's last certificate.
+  const hw::ApprovalRecord last = archive.Approvals().back();
+  EXPECT_EQ(last.version, 2);
+  const std::string signed_day = last.signed_utc.substr(0, 10);
   const int year = std::stoi(signed_day.substr(0, 4));
   const std::string due = std::to_string(year + 1) + signed_day.substr(4);
   const std::string after = std::to_string(year + 2) + "-01-01";
@@ -334,7 +345,7 @@ TEST_F(Served, OnlyASignatoryWithTheSessionsTokenApproves) {
     return GyroSummary{};
   };
   const GyroSummary g = g17(12, due);
-  EXPECT_EQ(g.last_certificate, stored[0].number);
+  EXPECT_EQ(g.last_certificate, last.number);
   if (signed_day.substr(5) != "02-29") {
     EXPECT_EQ(g.due, due);
   }

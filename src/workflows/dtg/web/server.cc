@@ -75,9 +75,21 @@ bool SameOrigin(const httplib::Request& req) {
 
 std::string Today() { return hw::UtcNow().substr(0, 10); }
 
+// A request field as the page's reader knows it: the approval form's field by its label, the
+// server's own options (the spec, the archive) by the name they have on the command line.
+std::string WebField(const FieldRef& ref) {
+  if (ref.field == "amendment_reason") return "the reason for the amendment";
+  if (ref.field == "spec_file") return "serve's --spec";
+  if (ref.field == "lab_file")
+    return "a lab file (dtgcal report --lab once: the archive keeps it for the pages)";
+  if (ref.field == "key_file") return "the signatory's key file (the users file's key_file)";
+  if (ref.field == "signatory") return "the users file's signatory name";
+  return NeutralField(ref);
+}
+
 std::string ErrorText(const std::exception& e) {
   if (const auto* d = dynamic_cast<const Error*>(&e))
-    return d->Render(NeutralField) + " [" + d->id() + "]";
+    return d->Render(WebField) + " [" + d->id() + "]";
   return e.what();
 }
 
