@@ -281,6 +281,12 @@ def main():
             check(rows and rows[0][0] in browser.eval(s, "document.body.innerText"),
                   "the gyros page names the last certificate")
             browser.shot(s, os.path.join(a.shots, "10-gyros-approved.png"))
+            # On paper: no navigation, no forms (the sign-out button).
+            browser.send("Emulation.setEmulatedMedia", {"media": "print"}, session=s)
+            check(browser.eval(s, "getComputedStyle(document.querySelector('header nav'))"
+                                  ".display") == "none", "printed, the page has no navigation")
+            browser.shot(s, os.path.join(a.shots, "10b-gyros-print.png"))
+            browser.send("Emulation.setEmulatedMedia", {"media": ""}, session=s)
             browser.goto(s, base + "/gyros/G-17/history")
             time.sleep(1)
             ok = browser.eval(s, "(() => { const i = document.querySelector('img.figure');"

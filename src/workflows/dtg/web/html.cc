@@ -92,6 +92,7 @@ pre { background: var(--band); padding: .6em; overflow-x: auto; font-size: .85em
 @media print {
   header nav, header .who form, form, .noprint { display: none !important; }
   header { background: none; color: var(--ink); border-bottom: 1px solid #000; }
+  header .who { color: var(--ink); }
   a { color: inherit; text-decoration: none; }
   main { max-width: none; }
 }
