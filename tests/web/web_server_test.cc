@@ -17,6 +17,7 @@
 #include "dtg/report/verify.h"
 #include "dtg/web/archive_reads.h"
 #include "dtg/web/server.h"
+#include "dtg/web/sign_in_sessions.h"
 #include "dtg/web/users_file.h"
 #include "support/child_process.h"
 #include "support/test_support.h"
@@ -352,6 +353,39 @@ TEST_F(Served, OnlyASignatoryWithTheSessionsTokenApproves) {
   EXPECT_FALSE(g.overdue);
   EXPECT_TRUE(g17(12, after).overdue);
   EXPECT_FALSE(g17(std::nullopt, after).interval_months);
+}
+
+TEST(SignInSessions, EndAfterIdleTimeAndAtSignOut) {
+  SignInSessions sessions(std::chrono::milliseconds(200));
+  const std::string a = sessions.Open({"a", Role::kViewer, "", ""});
+  const std::string b = sessions.Open({"b", Role::kSignatory, "S", "k"});
+  ASSERT_EQ(a.size(), 64u);
+  EXPECT_NE(a, b);
+  const std::optional<SignedIn> in = sessions.Find(b);
+  ASSERT_TRUE(in);
+  EXPECT_EQ(in->who.user, "b");
+  EXPECT_NE(in->csrf, sessions.Find(a)->csrf);  // each session its own token
+  EXPECT_FALSE(sessions.Find(std::string(64, '0')));
+  sessions.Close(a);
+  EXPECT_FALSE(sessions.Find(a));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_FALSE(sessions.Find(b));  // idle too long
+  EXPECT_TRUE(SameSecret(in->csrf, in->csrf));
+  EXPECT_FALSE(SameSecret(in->csrf, in->csrf.substr(1)));
+  EXPECT_FALSE(SameSecret("", ""));
+}
+
+TEST(SignInThrottle, RefusesAfterTheFailuresUntilTheWindowPassed) {
+  SignInThrottle t(3, std::chrono::milliseconds(200));
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_TRUE(t.Allowed("u", "1.2.3.4"));
+    t.Failed("u", "1.2.3.4");
+  }
+  EXPECT_FALSE(t.Allowed("u", "5.6.7.8"));  // the user name's count
+  EXPECT_FALSE(t.Allowed("v", "1.2.3.4"));  // the address's count
+  EXPECT_TRUE(t.Allowed("v", "5.6.7.8"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_TRUE(t.Allowed("u", "1.2.3.4"));
 }
 
 TEST(Dates, MonthsAddedClampToTheMonthsLastDay) {

@@ -1,7 +1,8 @@
 // The web view's signed-in sessions: a random token (libsodium randombytes, 256 bits) in an
 // HttpOnly, SameSite=Strict cookie names one; each has its own CSRF token that every form of the
-// session carries back (docs/web.md#sign-in-sessions-csrf). Tokens are kept by their hash, so the
-// map is never searched with the secret itself, and compared in constant time (sodium_memcmp).
+// session carries back (docs/web.md#sign-in-sessions-csrf). Session tokens are kept by their hash,
+// so the map is never searched with the secret itself; CSRF tokens are compared in constant time
+// (sodium_memcmp).
 // Sessions end after `idle` without a request, and at sign-out. Failed sign-ins are throttled per
 // user name and per client address. Safe to use from the server's threads at once.
 #pragma once
