@@ -344,6 +344,15 @@ struct WebServer::Impl {
 
   void Routes() {
     http.set_default_headers(SecurityHeaders());
+    SignInRoutes();
+    GyroRoutes();
+    SessionRoutes();
+    ResultRoutes();
+    RecordRoutes();
+  }
+
+  // /, sign-in and sign-out.
+  void SignInRoutes() {
     http.Get("/", [](const httplib::Request&, httplib::Response& res) {
       res.set_redirect("/gyros", 303);
     });
@@ -385,7 +394,10 @@ struct WebServer::Impl {
            res.set_redirect("/signin", 303);
            return std::string();
          });
+  }
 
+  // The gyros with their due dates, their history figures.
+  void GyroRoutes() {
     Get("/gyros",
         [this](const httplib::Request&, const SignedIn&, PageFrame& f, httplib::Response&) {
           f.title = "Gyros";
@@ -428,7 +440,10 @@ struct WebServer::Impl {
                  res.set_content(ErrorText(e), "text/plain; charset=utf-8");
                }
              });
+  }
 
+  // The sessions with their progress, as pages and as JSON.
+  void SessionRoutes() {
     Get("/sessions",
         [this](const httplib::Request&, const SignedIn&, PageFrame& f, httplib::Response&) {
           f.title = "Sessions";
@@ -472,7 +487,10 @@ struct WebServer::Impl {
       }
       return ProgressJson(ProgressOf(*a, *s));
     });
+  }
 
+  // The results, their drafts, the approval and the approved certificates.
+  void ResultRoutes() {
     Get("/results",
         [this](const httplib::Request&, const SignedIn&, PageFrame& f, httplib::Response&) {
           f.title = "Results";
@@ -542,7 +560,10 @@ struct WebServer::Impl {
                           "text/plain; charset=utf-8");
           return std::string();
         });
+  }
 
+  // The passports and the audit trail.
+  void RecordRoutes() {
     Get("/passports",
         [this](const httplib::Request&, const SignedIn&, PageFrame& f, httplib::Response&) {
           f.title = "Passports";
