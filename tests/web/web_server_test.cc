@@ -312,6 +312,16 @@ TEST_F(Served, OnlyASignatoryWithTheSessionsTokenApproves) {
   EXPECT_EQ(out.signatory, kSignatory);
   const test::CommandResult cli = RunDtgcal({"verify", copy, "--archive", db_});
   EXPECT_EQ(cli.exit_code, 0) << cli.out << cli.err;
+  // The JSON as downloaded and the signature file beside it verify without the archive's help.
+  std::filesystem::create_directory(dir_.File("dl"));
+  std::ofstream(dir_.File("dl/certificate.json"), std::ios::binary)
+      << Get(cookie, location + "/certificate.json")->body;
+  std::ofstream(dir_.File("dl/certificate.sig"), std::ios::binary)
+      << Get(cookie, location + "/certificate.sig")->body;
+  const test::CommandResult sig =
+      RunDtgcal({"verify", dir_.File("dl/certificate.json"), "--lab", Shared().File("lab.yaml")});
+  EXPECT_EQ(sig.exit_code, 0) << sig.out << sig.err;
+  EXPECT_EQ(Get(cookie, location + "/certificate.pdf")->status, 404);  // approved without it
 
   // Approved once: a second approval without a reason is refused, nothing more stored.
   const auto again = Post(cookie, path, {{"csrf", csrf}});

@@ -271,13 +271,19 @@ std::string ResultBody(const ResultView& v) {
   if (!v.approvals.empty()) {
     out +=
         "<table><tr><th>Number</th><th>Version</th><th>Signatory</th><th>Signed (UTC)</th>"
-        "<th>Substitutes</th></tr>";
-    for (const hw::ApprovalRecord& a : v.approvals)
+        "<th>Substitutes</th><th>Files</th></tr>";
+    for (const hw::ApprovalRecord& a : v.approvals) {
+      const std::string at = "/certificates/" + UrlEncode(a.number);
+      std::string files = "<a href=\"" + at + "/certificate.json\">JSON</a> <a href=\"" + at +
+                          "/certificate.dcc.xml\">DCC</a>";
+      if (!a.pdf.empty()) files += " <a href=\"" + at + "/certificate.pdf\">PDF</a>";
+      files += " <a href=\"" + at + "/certificate.sig\">signature</a>";
       out += fmt::format(
-          "<tr><td><a href=\"/certificates/{0}\">{1}</a></td><td class=\"num\">{2}</td>"
-          "<td>{3}</td><td>{4}</td><td>{5}</td></tr>",
-          UrlEncode(a.number), Escape(a.number), a.version, Escape(a.signatory), Utc(a.signed_utc),
-          a.amends.empty() ? "" : Escape(a.amends + ": " + a.reason));
+          "<tr><td><a href=\"{0}\">{1}</a></td><td class=\"num\">{2}</td>"
+          "<td>{3}</td><td>{4}</td><td>{5}</td><td>{6}</td></tr>",
+          at, Escape(a.number), a.version, Escape(a.signatory), Utc(a.signed_utc),
+          a.amends.empty() ? "" : Escape(a.amends + ": " + a.reason), files);
+    }
     out += "</table>";
   } else {
     out += "<p>Not approved yet.</p>";

@@ -547,17 +547,35 @@ struct WebServer::Impl {
           res.set_content(ap->html, "text/html; charset=utf-8");
           return std::string();
         });
-    Get(R"(/certificates/([^/]+)/certificate\.sig)",
+    // The approved certificate's other files as signed, and its signature file: what
+    // `dtgcal verify` checks (a file missing from the approval, the PDF without --approve-pdf,
+    // is 404).
+    Get(R"(/certificates/([^/]+)/certificate\.(sig|json|dcc\.xml|pdf))",
         [this](const httplib::Request& req, const SignedIn&, PageFrame& f, httplib::Response& res) {
           auto a = OpenForReading(request.archive);
           const std::optional<hw::ApprovalRecord> ap = FindApproval(*a, req.matches[1]);
-          if (!ap) {
-            res.status = 404;
-            f.title = "No such certificate";
-            return MessageBody(f.title, "No such certificate.");
+          const std::string kind = req.matches[2];
+          const std::string* body = !ap                 ? nullptr
+                                    : kind == "json"    ? &ap->json
+                                    : kind == "dcc.xml" ? &ap->dcc
+                                    : kind == "pdf"     ? &ap->pdf
+                                                        : nullptr;
+          if (ap && kind == "sig") {
+            res.set_content(ap->manifest + "signature " + ap->signature + "\n",
+                            "text/plain; charset=utf-8");
+            return std::string();
           }
-          res.set_content(ap->manifest + "signature " + ap->signature + "\n",
-                          "text/plain; charset=utf-8");
+          if (!body || body->empty()) {
+            res.status = 404;
+            f.title = "No such file";
+            return MessageBody(f.title,
+                               "The archive holds no such file of an approved certificate.");
+          }
+          res.set_content(*body, kind == "json"  ? "application/json"
+                                 : kind == "pdf" ? "application/pdf"
+                                                 : "application/xml");
+          res.set_header("Content-Disposition",
+                         "attachment; filename=\"certificate." + kind + "\"");
           return std::string();
         });
   }
