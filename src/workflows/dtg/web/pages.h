@@ -16,7 +16,7 @@ std::string SignInBody(const std::string& next, const std::string& message);
 std::string GyrosBody(const std::vector<GyroSummary>& gyros,
                       const std::optional<report::LabFile>& lab, const std::string& lab_error,
                       const std::string& today);
-// The sessions with their progress; `any_running` makes the page poll /api/sessions.
+// The sessions with their progress (the server adds ProgressScript when one is running).
 std::string SessionsBody(const std::vector<SessionProgress>& sessions);
 std::string SessionBody(const SessionProgress& p, const std::vector<hw::EventRecord>& events,
                         const std::vector<hw::ResultRecord>& results);
