@@ -53,6 +53,7 @@ const std::map<std::pair<std::string, std::string>, std::string>& Exceptions() {
       {{"verify", "file"}, "FILE"},
       {{"", "conditions"}, "--condition"},
       {{"", "deviations"}, "--deviation"},
+      {{"equipment", "archive"}, "ARCHIVE"},
   };
   return table;
 }

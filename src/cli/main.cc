@@ -37,7 +37,7 @@ struct CommandGroup {
 const std::vector<CommandGroup>& CommandGroups() {
   static const std::vector<CommandGroup> groups = {
       {"Acquire (on the stand, into the session archive)",
-       {"run", "certify", "sessions", "archive", "audit"}},
+       {"run", "certify", "sessions", "archive", "audit", "equipment"}},
       {"The stand (its passport from sessions)", {"passport"}},
       {"Analyse", {"solve", "allan", "plan", "apply"}},
       {"Report (certificates, history, exports)",

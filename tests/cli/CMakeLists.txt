@@ -22,6 +22,13 @@ dtg_add_test(cli_archive_pg_test SOURCES archive_pg_cli_test.cc LIBS dtg_hw PG)
 dtg_add_test(cli_archive_copy_test SOURCES archive_copy_cli_test.cc LIBS dtg_hw PG)
 # The lab's roles and the audit trail, enforced by the server (item 4; pg).
 dtg_add_test(cli_archive_roles_test SOURCES archive_roles_cli_test.cc LIBS dtg_hw PG)
+# The equipment register (item 5): certify's due-date check, the certificate's traceability,
+# archive copy both ways (the PostgreSQL part on the test cluster).
+dtg_add_test(cli_equipment_test SOURCES equipment_cli_test.cc LIBS dtg_hw)
+dtg_add_test(cli_equipment_pg_test SOURCES equipment_cli_test.cc LIBS dtg_hw PG)
+if(TARGET cli_equipment_pg_test)
+  target_compile_definitions(cli_equipment_pg_test PRIVATE DTG_EQUIPMENT_PG_ONLY)
+endif()
 dtg_add_test(cli_input_friction_test SOURCES input_friction_cli_test.cc)
 dtg_add_test(cli_consistency_test SOURCES consistency_cli_test.cc)
 # Plausible ranges of a gyro specification: a label swap, a reversed axis (issue 25, item 6).

@@ -160,8 +160,10 @@ Archive::Archive(const std::string& path, OpenMode mode) : db_(OpenSqlDb(path, m
           db_->Exec(kPassportTable);
           db_->Exec(kCertificateTables);
           db_->Exec(kAuditTable);
+          db_->Exec(kEquipmentTable);
         } else {
           db_->Exec(kPgSchema);
+          db_->Exec(kPgEquipmentTable);
         }
         Statement(*db_,
                   "INSERT INTO meta (key, value) VALUES ('format', 'dtg-archive'), "
@@ -195,12 +197,14 @@ Archive::Archive(const std::string& path, OpenMode mode) : db_(OpenSqlDb(path, m
         db_->Exec(kPassportTable);
         db_->Exec(kCertificateTables);
         db_->Exec(kAuditTable);
+        db_->Exec(kEquipmentTable);
       }
     }
     has_owner_table_ = db_->HasTable("session_owners");
     has_passport_table_ = db_->HasTable("stand_passports");
     has_lab_tables_ = db_->HasTable("certificate_numbers");
     has_audit_table_ = db_->HasTable("audit");
+    has_equipment_table_ = db_->HasTable("equipment");
   } catch (const dtg::Error& e) {
     if (e.id() != "archive.not-sqlite") throw;
     ThrowBadInput("archive.not-an-archive",

@@ -41,6 +41,7 @@
 #include <string>
 #include <vector>
 
+#include "dtg/hw/archive/archive_equipment.h"
 #include "dtg/hw/archive/integrity_memo.h"
 #include "dtg/hw/archive/process_identity.h"
 #include "dtg/hw/archive/sqlite_db.h"
@@ -236,6 +237,14 @@ class Archive {
   // The audit trail, oldest first (empty for an archive no writer of this version opened).
   std::vector<AuditRecord> AuditTrail();
 
+  // The equipment register (archive_equipment.h): `r` stored as the next version of its item
+  // (kind, serial), with its audit entry equipment.KIND, in one transaction; returns the version.
+  int AppendEquipment(EquipmentRecord r);
+  // Every version (kind, serial empty: all), by kind, serial and version.
+  std::vector<EquipmentRecord> EquipmentHistory(const std::string& kind, const std::string& serial);
+  // The latest version of each item of `kind` (empty: every kind), by kind and serial.
+  std::vector<EquipmentRecord> Equipment(const std::string& kind);
+
   // The connection, whichever backend holds the archive (sql_db.h).
   SqlDb& db() { return *db_; }
   // The SQLite connection of a file archive (tests, SQLite's own checks); bad input on a server.
@@ -260,6 +269,7 @@ class Archive {
   bool has_passport_table_ = false;
   bool has_lab_tables_ = false;  // labs and certificate_numbers
   bool has_audit_table_ = false;
+  bool has_equipment_table_ = false;
 };
 
 // The SQL of the labs and certificate_numbers tables (archive_certificates.cc), created by any

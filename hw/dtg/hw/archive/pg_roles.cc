@@ -30,6 +30,8 @@ GRANT UPDATE (state, ended_utc) ON measurements TO dtg_operator;
 GRANT UPDATE ON session_owners TO dtg_operator;
 GRANT INSERT ON labs, certificate_numbers, approvals TO dtg_signatory;
 GRANT INSERT, UPDATE ON stands, gyros TO dtg_admin;
+GRANT INSERT (kind, serial, version, model, owner, interval_months, description, certificate,
+  issuer, due, changed_utc) ON equipment TO dtg_admin;
 GRANT INSERT (os_user, host, action, session_id, ref_id, detail) ON audit
   TO dtg_operator, dtg_signatory, dtg_admin;
 )sql";

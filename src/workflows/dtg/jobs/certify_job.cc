@@ -2,7 +2,9 @@
 
 #include <vector>
 
+#include "dtg/app/equipment.h"
 #include "dtg/app/output_paths.h"
+#include "dtg/jobs/equipment_check.h"
 #include "dtg/output_set.h"
 #include "dtg/report/certificate_lab.h"
 #include "dtg/report/lab_file.h"
@@ -51,6 +53,8 @@ CertifyJobOutcome Certify(const CertifyJobRequest& r, const CertifyJobHooks& hoo
   // A bad lab file costs no stand time: read before the run (CheckReportTargets read it too).
   std::optional<report::LabFile> lab;
   if (!r.lab_file.empty()) lab = report::ReadLabFile(r.lab_file);
+  for (const std::string& w : CheckEquipmentDue(r.certify.run.archive, lab, app::Today("")))
+    if (hooks.warning) hooks.warning(w);
   CertifyJobOutcome out;
   // Certify's csv and json and the certificate's files are one set, renamed together at the end:
   // a certificate that fails (or a signal) leaves none of them.

@@ -9,11 +9,33 @@ int KeepLab(const std::string& archive, const LabFile& lab) {
   return a.KeepLab(lab.name, lab.text);
 }
 
+namespace {
+
+// The register's instruments, when it has any, stand for the lab file's chain: the register is
+// where the lab keeps them current (each change recorded and audited), the lab file a fallback.
+void ChainFromRegister(hw::Archive& a, AppliedLab* out) {
+  if (!out->lab) return;
+  const std::vector<hw::EquipmentRecord> instruments = a.Equipment("instrument");
+  if (instruments.empty()) return;
+  out->lab->current_chain.clear();
+  for (const hw::EquipmentRecord& i : instruments)
+    out->lab->current_chain.push_back({i.serial + ": " + i.description,
+                                       "certificate " + i.certificate + " by " + i.issuer +
+                                           " (equipment register, version " +
+                                           std::to_string(i.version) + ")",
+                                       i.due});
+  out->chain_from_register = true;
+}
+
+}  // namespace
+
 AppliedLab ApplyLab(const std::string& archive, const std::optional<LabFile>& given) {
   AppliedLab out;
   if (given) {
     out.lab = given;
     out.version = KeepLab(archive, *given);
+    hw::Archive a(archive, hw::OpenMode::kReadOnly);
+    ChainFromRegister(a, &out);
     return out;
   }
   hw::Archive a(archive, hw::OpenMode::kReadOnly);
@@ -22,6 +44,7 @@ AppliedLab ApplyLab(const std::string& archive, const std::optional<LabFile>& gi
   out.lab = ParseLabFile(kept->yaml, archive + ": lab v" + std::to_string(kept->version));
   out.version = kept->version;
   out.kept = true;
+  ChainFromRegister(a, &out);
   return out;
 }
 

@@ -16,6 +16,9 @@ struct AppliedLab {
   std::optional<LabFile> lab;  // nullopt: no lab given nor kept (not for issue)
   int version = 0;             // the archive's version of it
   bool kept = false;           // taken from the archive, not given
+  // lab->current_chain is the archive's equipment register's instruments (their ids, their own
+  // certificates and due dates), not the lab file's list: the register has entries.
+  bool chain_from_register = false;
 };
 
 // Keeps `lab` in the archive (opened for writing): its version, new when the text changed.
@@ -23,8 +26,9 @@ struct AppliedLab {
 int KeepLab(const std::string& archive, const LabFile& lab);
 
 // The lab of a certificate: `given` (already read) kept in the archive, else the archive's latest
-// lab (read back; `lab.*` when it no longer reads), else none. Opens the archive for writing only
-// when a lab is given.
+// lab (read back; `lab.*` when it no longer reads), else none. Its current_chain is the equipment
+// register's instruments when the register holds any (chain_from_register). Opens the archive for
+// writing only when a lab is given.
 AppliedLab ApplyLab(const std::string& archive, const std::optional<LabFile>& given);
 
 // The number of the certificate of `result_id` under `lab` (the archive opened for writing).

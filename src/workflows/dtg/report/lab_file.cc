@@ -205,11 +205,11 @@ LabFile ParseLabFile(const std::string& text, const std::string& source) {
     if (!root.IsMap() || !root["format"] || !root["format"].IsScalar() ||
         root["format"].as<std::string>() != "dtg-lab/1")
       ThrowBadInput("lab.format", source + ": not a lab file (expected 'format: dtg-lab/1')");
-    CheckKeys(
-        root,
-        {"format", "name", "address", "accreditation", "country", "work_location", "site_survey",
-         "procedure", "certificates", "signatories", "current_chain", "customer", "decision_rule"},
-        source, "the lab file");
+    CheckKeys(root,
+              {"format", "name", "address", "accreditation", "country", "work_location",
+               "site_survey", "procedure", "certificates", "signatories", "current_chain",
+               "customer", "decision_rule", "equipment_policy"},
+              source, "the lab file");
     lab.name = Required(root, "name", source, "the lab file");
     lab.address = Required(root, "address", source, "the lab file", true);
     lab.accreditation = Optional(root, "accreditation", source, "the lab file");
@@ -236,6 +236,15 @@ LabFile ParseLabFile(const std::string& text, const std::string& source) {
                                  Optional(c, "address", source, "customer", true)};
     }
     if (root["decision_rule"]) lab.decision_rule = ReadDecisionRule(root, source);
+    if (root["equipment_policy"]) {
+      const YAML::Node p = MapOf(root, "equipment_policy", source);
+      CheckKeys(p, {"past_due"}, source, "equipment_policy");
+      const std::string past_due = Required(p, "past_due", source, "equipment_policy");
+      if (past_due != "warn" && past_due != "refuse")
+        Schema(YamlAt(source, p["past_due"]),
+               "equipment_policy.past_due '" + Excerpt(past_due) + "' is not warn or refuse");
+      lab.refuse_past_due = past_due == "refuse";
+    }
   } catch (const YAML::Exception& e) {
     ThrowBadInput("lab.schema", Where(source, e.mark.line + 1, e.mark.column + 1) + ": " + e.msg);
   }

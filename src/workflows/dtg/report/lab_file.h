@@ -22,6 +22,7 @@
 //     rule: guarded-acceptance              # or simple-acceptance (ILAC-G8 4.2.1)
 //     guard_band_U: 1.0                     # w = r U, r in (0, 3] (guarded only)
 //     non_binary: true                      # conditional pass / fail (guarded only)
+//   equipment_policy: {past_due: warn}      # optional: or refuse (an instrument past due)
 //
 // Signatories carry a name, a role and, to approve certificates, the public key of their Ed25519
 // key pair (`dtgcal keygen` prints it; signature.h): approve signs only with a listed key, and
@@ -69,6 +70,10 @@ struct LabFile {
   // The lab's decision rule for statements of conformity (decision_rule.h); nullopt: not stated
   // (the certificate applies the default and says so).
   std::optional<DecisionRule> decision_rule;
+  // equipment_policy.past_due: refuse: certify and run refuse to start while an instrument of
+  // the archive's equipment register is past its calibration due date (equipment.past-due);
+  // warn (the default): they say so on standard error and go on.
+  bool refuse_past_due = false;
 };
 
 constexpr int kMaxNumberDigits = 12;
@@ -80,7 +85,7 @@ constexpr int kMaxNumberDigits = 12;
 // instrument, a signatory named twice or with a public key that is not Ed25519's, a due date that
 // is not a calendar date YYYY-MM-DD, a country that is not two capital letters, a decision rule
 // that is not simple-acceptance or guarded-acceptance, a guard band outside kGuardBandRange_U or
-// given with simple acceptance).
+// given with simple acceptance, an equipment_policy.past_due that is not warn or refuse).
 LabFile ReadLabFile(const std::string& path);
 LabFile ParseLabFile(const std::string& text, const std::string& source);
 

@@ -120,9 +120,20 @@ std::vector<GyroSummary> GyroSummaries(hw::Archive& archive, std::optional<int> 
       g.last_certificate = a.number;
     }
   }
+  std::map<std::string, hw::EquipmentRecord> registered;
+  for (hw::EquipmentRecord& e : archive.Equipment("gyro")) {
+    by_serial[e.serial].serial = e.serial;
+    registered[e.serial] = std::move(e);
+  }
   std::vector<GyroSummary> out;
   for (auto& [serial, g] : by_serial) {
     g.interval_months = interval_months;
+    if (const auto it = registered.find(serial); it != registered.end()) {
+      g.registered = true;
+      g.interval_months = it->second.interval_months;
+      g.model = it->second.model;
+      g.owner = it->second.owner;
+    }
     if (interval_months && !g.last_certificate_utc.empty()) {
       g.due = AddMonths(g.last_certificate_utc.substr(0, 10), *interval_months);
       g.overdue = !g.due.empty() && g.due < today;

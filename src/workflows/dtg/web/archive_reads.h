@@ -62,12 +62,14 @@ struct GyroSummary {
   std::string last_result_utc;
   std::string last_certificate, last_certificate_utc;  // the newest approved certificate
   std::optional<int> interval_months;                  // nullopt: no interval recorded
-  std::string due;                                     // YYYY-MM-DD; empty: not known
+  bool registered = false;  // in the equipment register: its interval, model and owner
+  std::string model, owner;
+  std::string due;  // YYYY-MM-DD; empty: not known
   bool overdue = false;
 };
-// Every gyro serial the sessions name, in serial order. `interval_months` is the lab's
-// recalibration interval (until the equipment register holds one per gyro): the due date is the
-// last certificate's date plus that many months, overdue when before `today` (YYYY-MM-DD).
+// Every gyro serial the sessions or the equipment register name, in serial order. The interval is
+// the register's for a gyro it holds, else `interval_months` (the lab-wide fallback): the due
+// date is the last certificate's date plus that many months, overdue when before `today`.
 std::vector<GyroSummary> GyroSummaries(hw::Archive& archive, std::optional<int> interval_months,
                                        const std::string& today);
 // YYYY-MM-DD plus `months`, the day clamped to the month's last (2026-01-31 + 1: 2026-02-28).

@@ -88,7 +88,8 @@ std::string SignInBody(const std::string& next, const std::string& message) {
 
 std::string GyrosBody(const std::vector<GyroSummary>& gyros,
                       const std::optional<report::LabFile>& lab, const std::string& lab_error,
-                      const std::string& today) {
+                      const std::string& today,
+                      const std::vector<hw::EquipmentRecord>& instruments) {
   std::string out =
       "<h1>Gyros</h1><p class=\"muted\">Every gyro the archive's sessions name, with "
       "its last approved certificate and when it is due again (today: " +
@@ -109,7 +110,8 @@ std::string GyrosBody(const std::vector<GyroSummary>& gyros,
         due = Escape(g.due) +
               (g.overdue ? " <span class=\"tag bad\">overdue</span>"
                          : " <span class=\"tag ok\">in date</span>") +
-              fmt::format(" <span class=\"muted\">({} months)</span>", *g.interval_months);
+              fmt::format(" <span class=\"muted\">({} months, {})</span>", *g.interval_months,
+                          g.registered ? "register" : "lab-wide interval");
       const std::string cert = g.last_certificate.empty()
                                    ? "<span class=\"muted\">none approved</span>"
                                    : "<a href=\"/certificates/" + UrlEncode(g.last_certificate) +
@@ -118,13 +120,28 @@ std::string GyrosBody(const std::vector<GyroSummary>& gyros,
       out += fmt::format(
           "<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td>{}</td><td>{}</td>"
           "<td>{}</td><td><a href=\"/gyros/{}/history\">history</a></td></tr>",
-          Escape(g.serial), g.sessions, g.results,
-          g.last_result_utc.empty() ? "-" : Utc(g.last_result_utc), cert, due, UrlEncode(g.serial));
+          Escape(g.serial) + (g.registered ? "<br><span class=\"muted\">" + Escape(g.model) + ", " +
+                                                 Escape(g.owner) + "</span>"
+                                           : std::string()),
+          g.sessions, g.results, g.last_result_utc.empty() ? "-" : Utc(g.last_result_utc), cert,
+          due, UrlEncode(g.serial));
     }
     out += "</table>";
   }
   out += "<h2>Current-measurement chain</h2>";
-  if (!lab_error.empty())
+  if (!instruments.empty()) {
+    out +=
+        "<p class=\"muted\">The instruments of the archive's equipment register (their latest "
+        "versions); certificates cite these.</p><table id=\"instruments\"><tr><th>Instrument</th>"
+        "<th>Calibration</th><th>Due</th></tr>";
+    for (const hw::EquipmentRecord& i : instruments)
+      out += "<tr><td>" + Escape(i.serial) + ": " + Escape(i.description) + "</td><td>" +
+             Escape(i.certificate) + " (" + Escape(i.issuer) + ")</td><td>" + Escape(i.due) +
+             (i.due < today ? " <span class=\"tag bad\">overdue</span>"
+                            : " <span class=\"tag ok\">in date</span>") +
+             "</td></tr>";
+    out += "</table>";
+  } else if (!lab_error.empty())
     out += "<div class=\"box error\">" + Escape(lab_error) + "</div>";
   else if (!lab)
     out +=

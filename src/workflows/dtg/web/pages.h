@@ -13,9 +13,11 @@
 namespace dtg::web {
 
 std::string SignInBody(const std::string& next, const std::string& message);
+// `instruments`: the equipment register's (shown instead of the lab file's chain when any).
 std::string GyrosBody(const std::vector<GyroSummary>& gyros,
                       const std::optional<report::LabFile>& lab, const std::string& lab_error,
-                      const std::string& today);
+                      const std::string& today,
+                      const std::vector<hw::EquipmentRecord>& instruments = {});
 // The sessions with their progress (the server adds ProgressScript when one is running).
 std::string SessionsBody(const std::vector<SessionProgress>& sessions);
 std::string SessionBody(const SessionProgress& p, const std::vector<hw::EventRecord>& events,

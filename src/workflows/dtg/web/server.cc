@@ -14,6 +14,7 @@
 #include <mutex>
 #include <thread>
 
+#include "dtg/app/equipment.h"
 #include "dtg/error.h"
 #include "dtg/report/approve.h"
 #include "dtg/report/certificate.h"
@@ -73,7 +74,8 @@ bool SameOrigin(const httplib::Request& req) {
   return scheme != std::string::npos && origin.substr(scheme + 3) == req.get_header_value("Host");
 }
 
-std::string Today() { return hw::UtcNow().substr(0, 10); }
+// $DTGCAL_TODAY when set (app::Today: tests fix the date), else the UTC date.
+std::string Today() { return app::Today(""); }
 
 // A request field as the page's reader knows it: the approval form's field by its label, the
 // server's own options (the spec, the archive) by the name they have on the command line.
@@ -410,7 +412,7 @@ struct WebServer::Impl {
             lab_error = "The lab file the archive keeps does not read: " + ErrorText(e);
           }
           return GyrosBody(GyroSummaries(*a, request.interval_months, Today()), lab, lab_error,
-                           Today());
+                           Today(), a->Equipment("instrument"));
         });
     Get(R"(/gyros/([^/]+)/history)",
         [this](const httplib::Request& req, const SignedIn&, PageFrame& f, httplib::Response&) {

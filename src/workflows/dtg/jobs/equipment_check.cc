@@ -1,0 +1,42 @@
+#include "dtg/jobs/equipment_check.h"
+
+#include <filesystem>
+
+#include "dtg/app/equipment.h"
+#include "dtg/error.h"
+#include "dtg/hw/archive/archive.h"
+
+namespace dtg::jobs {
+
+std::vector<std::string> CheckEquipmentDue(const std::string& archive,
+                                           const std::optional<report::LabFile>& given,
+                                           const std::string& today) {
+  std::vector<std::string> warnings;
+  if (!hw::IsServerLocation(archive) && !std::filesystem::exists(archive)) return warnings;
+  hw::Archive a(archive, hw::OpenMode::kReadOnly);
+  const std::vector<hw::EquipmentRecord> past = app::PastDueInstruments(a, today);
+  if (past.empty()) return warnings;
+  bool refuse = false;
+  if (given) {
+    refuse = given->refuse_past_due;
+  } else if (const std::optional<hw::LabRecord> kept = a.CurrentLab()) {
+    refuse = report::ParseLabFile(kept->yaml, archive + ": lab v" + std::to_string(kept->version))
+                 .refuse_past_due;
+  }
+  std::string list;
+  for (const hw::EquipmentRecord& i : past) {
+    const std::string one = "instrument " + i.serial + " (" + i.description + ", certificate " +
+                            i.certificate + ") was due for calibration on " + i.due;
+    list += (list.empty() ? "" : "; ") + one;
+    warnings.push_back(one + " (today " + today + "; equipment register of " + archive + ")");
+  }
+  if (refuse)
+    ThrowBadInput("equipment.past-due",
+                  list + " (today " + today +
+                      "); the lab's equipment_policy is past_due: refuse, so nothing is measured: "
+                      "record the instrument's new calibration (dtgcal equipment add-instrument "
+                      "with its new --certificate and --due) or change the policy");
+  return warnings;
+}
+
+}  // namespace dtg::jobs
