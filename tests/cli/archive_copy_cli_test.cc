@@ -77,10 +77,10 @@ TEST(ArchiveCopy, SqliteToPostgresAndBackIsLossless) {
     archive.CreateSession(s, archive.Positions(archive.FindSession("run1")->id));
   }
 
-  // SQLite -> PostgreSQL.
+  // SQLite -> PostgreSQL (16 tables: the equipment register's among them).
   const CommandResult to_pg = RunDtgcal({"archive", "copy", a, pg.uri()});
   ASSERT_EQ(to_pg.exit_code, 0) << to_pg.err;
-  EXPECT_NE(to_pg.out.find("verified: every row of 15 tables equal"), std::string::npos)
+  EXPECT_NE(to_pg.out.find("verified: every row of 16 tables equal"), std::string::npos)
       << to_pg.out;
   EXPECT_NE(to_pg.out.find("verified: export of session run1: SHA-256 "), std::string::npos)
       << to_pg.out;
