@@ -86,6 +86,15 @@ TEST(EQUIPMENT_SUITE, PastDueInstrumentWarnsOrRefusesAndTheCertificateCitesTheRe
     }
     EXPECT_EQ(chain, 1) << j["traceability"].dump();  // the register's, not the lab file's two
     EXPECT_EQ(j.dump().find("EX-R-0042"), std::string::npos);
+    // The DCC's measuring equipment is the same instrument (the element dcc_export_test.py checks
+    // against schema 3.3.0's content model).
+    const std::string dcc = ReadFile(dir.File("cert/certificate.dcc.xml"));
+    const std::size_t eq = dcc.find("<dcc:measuringEquipment>");
+    ASSERT_NE(eq, std::string::npos) << dcc;
+    const std::string item = dcc.substr(eq, dcc.find("</dcc:measuringEquipment>", eq) - eq);
+    EXPECT_NE(item.find("SH-9: shunt 10 ohm"), std::string::npos) << item;
+    EXPECT_NE(item.find("CAL-2025-117"), std::string::npos) << item;
+    EXPECT_EQ(dcc.find("EX-R-0042"), std::string::npos);
 
     // The policy refuse: nothing measured, no session stored.
     const CommandResult r = Certify(db, "refused", dir.File("refuse.yaml"));
