@@ -363,6 +363,42 @@ TEST_F(Served, OnlyASignatoryWithTheSessionsTokenApproves) {
   EXPECT_FALSE(g.overdue);
   EXPECT_TRUE(g17(12, after).overdue);
   EXPECT_FALSE(g17(std::nullopt, after).interval_months);
+
+  // The equipment register's interval wins over the lab-wide one: 6 months after the same date;
+  // the page names the register's instrument instead of the lab file's chain.
+  {
+    hw::Archive writer(db_, hw::OpenMode::kReadWrite);
+    hw::EquipmentRecord e;
+    e.kind = "gyro";
+    e.serial = "G-17";
+    e.model = "DTG-20";
+    e.owner = "Example Owner";
+    e.interval_months = 6;
+    writer.AppendEquipment(e);
+    hw::EquipmentRecord i;
+    i.kind = "instrument";
+    i.serial = "SH-77";
+    i.description = "shunt";
+    i.certificate = "CAL-77";
+    i.issuer = "Example Metrology";
+    i.due = "2020-01-31";
+    writer.AppendEquipment(i);
+  }
+  const int month = std::stoi(signed_day.substr(5, 2));
+  char six[16];
+  std::snprintf(six, sizeof six, "%04d-%02d-", month > 6 ? year + 1 : year,
+                month > 6 ? month - 6 : month + 6);
+  const GyroSummary r = g17(12, due);
+  EXPECT_TRUE(r.registered);
+  EXPECT_EQ(r.interval_months, 6);
+  EXPECT_EQ(r.model, "DTG-20");
+  if (std::stoi(signed_day.substr(8, 2)) <= 28) {
+    EXPECT_EQ(r.due, six + signed_day.substr(8, 2));
+  }
+  const auto registered = Get(cookie, "/gyros");
+  EXPECT_NE(registered->body.find("6 months, register"), std::string::npos) << registered->body;
+  EXPECT_NE(registered->body.find("SH-77: shunt"), std::string::npos);
+  EXPECT_NE(registered->body.find("CAL-77"), std::string::npos);
 }
 
 TEST(SignInSessions, EndAfterIdleTimeAndAtSignOut) {

@@ -134,8 +134,8 @@ std::vector<GyroSummary> GyroSummaries(hw::Archive& archive, std::optional<int> 
       g.model = it->second.model;
       g.owner = it->second.owner;
     }
-    if (interval_months && !g.last_certificate_utc.empty()) {
-      g.due = AddMonths(g.last_certificate_utc.substr(0, 10), *interval_months);
+    if (g.interval_months && !g.last_certificate_utc.empty()) {
+      g.due = AddMonths(g.last_certificate_utc.substr(0, 10), *g.interval_months);
       g.overdue = !g.due.empty() && g.due < today;
     }
     out.push_back(std::move(g));
