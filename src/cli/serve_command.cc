@@ -18,6 +18,8 @@
 
 #include "cli_common.h"
 #include "dtg/error.h"
+#include "dtg/hw/archive/sql_db.h"
+#include "dtg/web/pg_authenticator.h"
 #include "dtg/web/server.h"
 #include "dtg/web/users_file.h"
 
@@ -78,8 +80,13 @@ int RunServe(ServeCliOptions o) {
   sigaddset(&stop_signals, SIGINT);
   sigaddset(&stop_signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
-  web::WebServer server(o.request,
-                        std::make_unique<web::UsersFileAuthenticator>(o.request.users_file));
+  // A PostgreSQL archive: its logins sign in; a file: the users file's.
+  std::unique_ptr<web::Authenticator> auth;
+  if (hw::IsServerLocation(o.request.archive))
+    auth = std::make_unique<web::PgLoginAuthenticator>(o.request.archive, o.request.users_file);
+  else
+    auth = std::make_unique<web::UsersFileAuthenticator>(o.request.users_file);
+  web::WebServer server(o.request, std::move(auth));
   const int port = server.Bind();
   const web::ListenAddress a = web::ParseListen(o.request.listen);
   const std::string host = a.host.find(':') != std::string::npos ? "[" + a.host + "]" : a.host;
@@ -119,8 +126,9 @@ void RegisterServe(CLI::App& app, Action* action) {
       "--add-user: add a user to the users file, the password read from standard input.");
   sub->add_option("--archive", r.archive, "session archive (SQLite)");
   sub->add_option("--users", r.users_file,
-                  "users file (dtg-web-users/1: names, roles, Argon2id password hashes)")
-      ->required();
+                  "users file (dtg-web-users/1: names, roles, Argon2id password hashes); "
+                  "required for a SQLite archive. On PostgreSQL the database's logins sign in "
+                  "and the file, when given, names the signatories' key files");
   sub->add_option("--listen", r.listen, "HOST:PORT to listen on (port 0: any free port)")
       ->capture_default_str();
   sub->add_flag("--allow-remote", r.allow_remote,

@@ -13,3 +13,7 @@ if(DTG_CHROMIUM)
                    --shots ${CMAKE_BINARY_DIR}/tests/web-screenshots)
   set_tests_properties(web_browser PROPERTIES TIMEOUT 600)
 endif()
+
+# On a PostgreSQL archive: the database's logins sign in, their grants decide (label pg).
+dtg_add_test(web_pg_signin_test SOURCES web_pg_signin_test.cc
+  LIBS dtg_web dtg_report dtg_hw PkgConfig::HTTPLIB PG)

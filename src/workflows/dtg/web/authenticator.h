@@ -1,7 +1,7 @@
 // Sign-in for the web view: a user name and a password checked by an Authenticator, which answers
 // with who signed in and in which role. The users file (users_file.h) is the SQLite archive's;
-// the PostgreSQL archive's will be the database's own login (the role: membership in dtg_viewer,
-// dtg_signatory, ...), another implementation of this interface.
+// the PostgreSQL archive's is the database's own login (pg_authenticator.h: the role is the
+// login's membership in dtg_viewer, dtg_signatory, ...).
 #pragma once
 
 #include <optional>
@@ -18,6 +18,10 @@ struct Identity {
   // signs with on the signatory's behalf (docs/web.md, "Approval"). Empty for other roles.
   std::string signatory;
   std::string key_file;
+  // The archive as this user writes it: on PostgreSQL the URI with the user's own login
+  // (pg_authenticator.h), so that the database's grants decide what a draft or an approval may
+  // store; empty: the server's archive (a SQLite file: its file permissions decide).
+  std::string archive;
 };
 
 class Authenticator {

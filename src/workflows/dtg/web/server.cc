@@ -111,7 +111,8 @@ std::string LocalPath(const std::string& next) {
 void ServeRequest::Validate() const {
   if (archive.empty())
     ThrowBadField("request.archive", "no archive given", {"archive", "", "", "", {}});
-  if (users_file.empty())
+  // A PostgreSQL archive signs users in with their database logins (pg_authenticator.h).
+  if (users_file.empty() && !hw::IsServerLocation(archive))
     ThrowBadField("request.users_file",
                   "no users file given: " + RequestField("users_file") +
                       " lists who may sign in (docs/web.md#users-file)",
@@ -312,7 +313,8 @@ struct WebServer::Impl {
                                         : "No such result.");
     }
     report::ApproveRequest r;
-    r.report.certificate.archive = request.archive;
+    // Written as the signed-in user (their own login on PostgreSQL): the database decides.
+    r.report.certificate.archive = in.who.archive.empty() ? request.archive : in.who.archive;
     r.report.certificate.session = ref->session.name;
     r.report.certificate.spec_file = request.spec_file;
     r.report.pdf = request.approve_pdf;
@@ -526,7 +528,7 @@ struct WebServer::Impl {
                                : "No such result.");
       }
       report::CertificateRequest c;
-      c.archive = request.archive;
+      c.archive = in.who.archive.empty() ? request.archive : in.who.archive;
       c.session = ref->session.name;
       c.spec_file = request.spec_file;
       res.set_content(report::RenderCertificate(report::BuildCertificate(c), false).html,

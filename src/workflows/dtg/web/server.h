@@ -29,14 +29,17 @@ struct ServeRequest {
   // The pages are only for this machine unless this is set: a lab network reaches them through a
   // TLS reverse proxy (docs/web.md#reverse-proxy).
   bool allow_remote = false;
-  std::string users_file;              // users_file.h; required until the archive signs in
+  // users_file.h; required for a SQLite archive. On PostgreSQL the database's logins sign in
+  // (pg_authenticator.h) and the file, when given, names the signatories' key files.
+  std::string users_file;
   std::optional<int> interval_months;  // the lab's recalibration interval; none: not recorded
   std::string spec_file;               // the gyro specification of drafts and approvals
   bool approve_pdf = false;            // an approval also prints and signs the PDF (Chromium)
   bool secure_cookie = false;          // the cookie is sent over HTTPS only (behind the proxy)
   int threads = 16;
-  // Throws dtg::Error (bad input, request.<field>): archive and users_file given, listen as
-  // ParseListen reads it and loopback unless allow_remote, interval_months and threads in range.
+  // Throws dtg::Error (bad input, request.<field>): archive given, users_file for a SQLite archive,
+  // listen as ParseListen reads it and loopback unless allow_remote, interval_months and threads in
+  // range.
   void Validate() const;
 };
 
