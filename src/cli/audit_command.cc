@@ -32,8 +32,8 @@ void RegisterAudit(CLI::App& app, Action* action) {
   CLI::App* sub = app.add_subcommand(
       "audit",
       "The archive's audit trail: every session created or taken over, result stored, passport "
-      "and lab file version, certificate number and approval, with who (database user, OS user "
-      "and host) and when (the database's clock).");
+      "and lab file version, certificate number, approval and equipment register change, with who "
+      "(database user, OS user and host) and when (the database's clock).");
   sub->add_option("archive", r->archive, "session archive (A.db or postgresql://...)")->required();
   sub->add_option("--session", r->session, "only this session's entries");
   sub->callback([r, action] { *action = [r] { return RunAudit(*r); }; });

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "bindings.h"
 #include "convert.h"
@@ -182,12 +183,18 @@ py::object Certify(const py::kwargs& kwargs) {
       stop = true;
     }
   };
+  // The equipment register's warnings (an instrument past due): Python's warnings once the GIL is
+  // back, so that `warnings.simplefilter("error")` makes them errors.
+  std::vector<std::string> warnings;
+  hooks.warning = [&warnings](const std::string& w) { warnings.push_back(w); };
   jobs::CertifyJobOutcome out;
   {
     py::gil_scoped_release release;  // the run, the fit and the certificate run in C++ only
     out = jobs::Certify(job, hooks);
   }
   if (error) throw std::move(*error);
+  for (const std::string& w : warnings)
+    if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 1) != 0) throw py::error_already_set();
   if (interrupted_by_user) {  // the session is resumable: say its name
     const std::string text = "session " + out.certify.run.session_name +
                              " interrupted; resumable with resume='" +

@@ -29,6 +29,8 @@
 //   approvals                the approved certificates: number, version (an amendment is the
 //                            next), signatory, key, the signed manifest (the files' SHA-256),
 //                            the signature and the files themselves; append-only
+//   equipment                the equipment register: versions of the lab's gyros, stands and the
+//                            current chain's instruments (archive_equipment.h); append-only
 //
 // Readers open the file read-only (OpenMode::kReadOnly): a file that is not ours is refused and
 // left byte-identical, and an archive on a read-only filesystem can be read. The file is switched
@@ -136,7 +138,8 @@ struct ApprovalRecord {
 
 // One entry of the audit trail (archive_audit.cc): who did what when. Actions: session.create,
 // session.claim (a run or resume took the session), result.store, passport.version,
-// lab.version, certificate.number, approval, amendment.
+// lab.version, certificate.number, approval, amendment, equipment.gyro, equipment.stand,
+// equipment.instrument.
 struct AuditRecord {
   std::int64_t id = 0;
   std::string time_utc;  // the database's clock

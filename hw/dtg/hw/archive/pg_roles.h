@@ -5,7 +5,8 @@
 //                  measurements, samples, events, results, stand passports; draft certificates'
 //                  numbers and the lab file's versions
 //   dtg_signatory  a viewer that approves certificates (approvals) and issues their numbers
-//   dtg_admin      a viewer that manages the equipment (stands, gyros) and the users (CREATEROLE:
+//   dtg_admin      a viewer that manages the equipment (stands, gyros, the equipment register:
+//                  the only role that may add to it) and the users (CREATEROLE:
 //                  `SET ROLE dtg_admin; CREATE ROLE alice LOGIN IN ROLE dtg_operator`)
 // Nobody of these may UPDATE or DELETE what is append-only (the triggers refuse even the owner),
 // nor write the audit trail's time or database user (the server fills them). The tables belong
