@@ -1,6 +1,7 @@
 #include "dtg/jobs/equipment_check.h"
 
 #include <filesystem>
+#include <memory>
 
 #include "dtg/app/equipment.h"
 #include "dtg/error.h"
@@ -13,7 +14,16 @@ std::vector<std::string> CheckEquipmentDue(const std::string& archive,
                                            const std::string& today) {
   std::vector<std::string> warnings;
   if (!hw::IsServerLocation(archive) && !std::filesystem::exists(archive)) return warnings;
-  hw::Archive a(archive, hw::OpenMode::kReadOnly);
+  std::unique_ptr<hw::Archive> opened;
+  try {
+    opened = std::make_unique<hw::Archive>(archive, hw::OpenMode::kReadOnly);
+  } catch (const dtg::Error& e) {
+    // An empty PostgreSQL database (or file) that certify is about to make an archive of has no
+    // register yet; anything else wrong with it is certify's own error to give.
+    if (e.id() == "archive.not-an-archive") return warnings;
+    throw;
+  }
+  hw::Archive& a = *opened;
   const std::vector<hw::EquipmentRecord> past = app::PastDueInstruments(a, today);
   if (past.empty()) return warnings;
   bool refuse = false;
