@@ -168,6 +168,13 @@ TEST(ServedOnPostgresql, DatabaseLoginsSignInAndTheGrantsDecideTheApproval) {
     const auto ok = s.Post(sc, path, {{"csrf", Csrf(page)}});
     ASSERT_EQ(ok->status, 303) << ok->body;
     EXPECT_EQ(approvals(), 1u);
+    // The certificate names the archive, never the login's password it was written with.
+    const hw::ApprovalRecord stored =
+        hw::Archive(pg.uri(), hw::OpenMode::kReadOnly).Approvals().back();
+    EXPECT_EQ(stored.json.find("s-pass"), std::string::npos)
+        << stored.json.substr(stored.json.find("s-pass") - 100, 200);
+    EXPECT_EQ(stored.html.find("s-pass"), std::string::npos);
+    EXPECT_EQ(stored.dcc.find("s-pass"), std::string::npos);
   }
   {
     // A forged page: the viewer's login claims the signatory's role and key. The database
@@ -182,6 +189,7 @@ TEST(ServedOnPostgresql, DatabaseLoginsSignInAndTheGrantsDecideTheApproval) {
         s.Post(v, path, {{"csrf", Csrf(page)}, {"amendment_reason", "forged by a viewer"}});
     EXPECT_EQ(refused->status, 409) << refused->body;
     EXPECT_NE(refused->body.find("archive.permission"), std::string::npos) << refused->body;
+    EXPECT_EQ(refused->body.find("v-pass"), std::string::npos) << refused->body;
     EXPECT_EQ(approvals(), 1u);
   }
   // Who approved is the server's word: the signatory's login.

@@ -30,15 +30,16 @@ std::vector<std::string> CheckEquipmentDue(const std::string& archive,
   if (given) {
     refuse = given->refuse_past_due;
   } else if (const std::optional<hw::LabRecord> kept = a.CurrentLab()) {
-    refuse = report::ParseLabFile(kept->yaml, archive + ": lab v" + std::to_string(kept->version))
-                 .refuse_past_due;
+    refuse =
+        report::ParseLabFile(kept->yaml, a.db().path() + ": lab v" + std::to_string(kept->version))
+            .refuse_past_due;
   }
   std::string list;
   for (const hw::EquipmentRecord& i : past) {
     const std::string one = "instrument " + i.serial + " (" + i.description + ", certificate " +
                             i.certificate + ") was due for calibration on " + i.due;
     list += (list.empty() ? "" : "; ") + one;
-    warnings.push_back(one + " (today " + today + "; equipment register of " + archive + ")");
+    warnings.push_back(one + " (today " + today + "; equipment register of " + a.db().path() + ")");
   }
   if (refuse)
     ThrowBadInput("equipment.past-due",

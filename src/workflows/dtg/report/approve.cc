@@ -27,8 +27,7 @@ LabFile LabOf(const ApproveRequest& rq) {
                       ": no lab file, given or kept, names the signatories (give " +
                       RequestField("lab_file") + ")",
                   {"lab_file", "", "", "", {{"lab_file", ""}}});
-  return ParseLabFile(kept->yaml,
-                      rq.report.certificate.archive + ": lab v" + std::to_string(kept->version));
+  return ParseLabFile(kept->yaml, a.db().path() + ": lab v" + std::to_string(kept->version));
 }
 
 // The signatory of the lab file the request names, holding the key file's public key.

@@ -15,6 +15,7 @@
 #include "dtg/calibration_scale.h"
 #include "dtg/error.h"
 #include "dtg/hw/archive/archive.h"
+#include "dtg/hw/archive/pg_db.h"
 #include "dtg/parameters.h"
 #include "dtg/report/certificate_iso.h"
 #include "dtg/report/certificate_lab.h"
@@ -312,7 +313,11 @@ Certificate BuildCertificate(const CertificateRequest& request) {
                                     : fmt::format("DTG-{}-R{}", session.name, stored.id);
   j["issued_utc"] = hw::UtcNow();
   j["software_version"] = app::kSoftwareVersion;
-  j["session"] = SessionPart(session, rq.archive, result);
+  // The archive as the certificate names it: never a password of the URI it was opened with (the
+  // web view opens it with the signed-in user's login).
+  const std::string where =
+      hw::IsServerLocation(rq.archive) ? hw::RedactedUri(rq.archive) : rq.archive;
+  j["session"] = SessionPart(session, where, result);
   ordered_json& r = j["result"];
   r["id"] = stored.id;
   r["created_utc"] = stored.created_utc;
@@ -328,7 +333,7 @@ Certificate BuildCertificate(const CertificateRequest& request) {
                        {"how",
                         "SHA-256 of the measurements file (dtg-measurements/1) that the "
                         "export of session " +
-                            rq.session + " of " + rq.archive + " writes"}};
+                            rq.session + " of " + where + " writes"}};
   j["coverage_factor"] = kCoverageFactor;
   const app::GyroSpec* spec_ptr = spec ? &*spec : nullptr;
   // The lab's decision rule, else the default (guarded, non-binary, w = U): named either way.

@@ -41,7 +41,7 @@ AppliedLab ApplyLab(const std::string& archive, const std::optional<LabFile>& gi
   hw::Archive a(archive, hw::OpenMode::kReadOnly);
   const std::optional<hw::LabRecord> kept = a.CurrentLab();
   if (!kept) return out;
-  out.lab = ParseLabFile(kept->yaml, archive + ": lab v" + std::to_string(kept->version));
+  out.lab = ParseLabFile(kept->yaml, a.db().path() + ": lab v" + std::to_string(kept->version));
   out.version = kept->version;
   out.kept = true;
   ChainFromRegister(a, &out);

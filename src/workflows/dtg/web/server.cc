@@ -16,6 +16,7 @@
 
 #include "dtg/app/equipment.h"
 #include "dtg/error.h"
+#include "dtg/hw/archive/pg_db.h"
 #include "dtg/report/approve.h"
 #include "dtg/report/certificate.h"
 #include "dtg/report/gyro_history.h"
@@ -76,6 +77,17 @@ bool SameOrigin(const httplib::Request& req) {
 
 // $DTGCAL_TODAY when set (app::Today: tests fix the date), else the UTC date.
 std::string Today() { return app::Today(""); }
+
+// `text` with the signed-in user's archive URI (which carries their password on PostgreSQL)
+// spelled without the password.
+std::string WithoutLogin(std::string text, const SignedIn& in) {
+  const std::string& uri = in.who.archive;
+  if (uri.empty()) return text;
+  const std::string shown = hw::RedactedUri(uri);
+  for (std::size_t p = text.find(uri); p != std::string::npos; p = text.find(uri, p + shown.size()))
+    text.replace(p, uri.size(), shown);
+  return text;
+}
 
 // A request field as the page's reader knows it: the approval form's field by its label, the
 // server's own options (the spec, the archive) by the name they have on the command line.
@@ -212,7 +224,7 @@ struct WebServer::Impl {
         const std::string html = body(req, *in, frame, res);
         if (!html.empty()) Html(res, res.status, Page(frame, html));
       } catch (const std::exception& e) {
-        Refuse(res, 400, in, "Cannot show this page", ErrorText(e));
+        Refuse(res, 400, in, "Cannot show this page", WithoutLogin(ErrorText(e), *in));
       }
     });
   }
@@ -255,7 +267,7 @@ struct WebServer::Impl {
         const std::string html = body(req, *in, frame, res);
         if (!html.empty()) Html(res, res.status, Page(frame, html));
       } catch (const std::exception& e) {
-        Refuse(res, 400, in, "Refused", ErrorText(e));
+        Refuse(res, 400, in, "Refused", WithoutLogin(ErrorText(e), *in));
       }
     });
   }
@@ -334,7 +346,7 @@ struct WebServer::Impl {
       std::lock_guard<std::mutex> lock(approve_mutex);
       number = report::Approve(r).certificate_number;
     } catch (const std::exception& e) {
-      message = ErrorText(e);
+      message = WithoutLogin(ErrorText(e), in);
     }
     std::error_code ignored;
     std::filesystem::remove_all(folder, ignored);
