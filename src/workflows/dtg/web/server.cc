@@ -14,7 +14,9 @@
 #include <mutex>
 #include <thread>
 
+#include "dtg/app/equipment.h"
 #include "dtg/error.h"
+#include "dtg/hw/archive/pg_db.h"
 #include "dtg/report/approve.h"
 #include "dtg/report/certificate.h"
 #include "dtg/report/gyro_history.h"
@@ -73,7 +75,19 @@ bool SameOrigin(const httplib::Request& req) {
   return scheme != std::string::npos && origin.substr(scheme + 3) == req.get_header_value("Host");
 }
 
-std::string Today() { return hw::UtcNow().substr(0, 10); }
+// $DTGCAL_TODAY when set (app::Today: tests fix the date), else the UTC date.
+std::string Today() { return app::Today(""); }
+
+// `text` with the signed-in user's archive URI (which carries their password on PostgreSQL)
+// spelled without the password.
+std::string WithoutLogin(std::string text, const SignedIn& in) {
+  const std::string& uri = in.who.archive;
+  if (uri.empty()) return text;
+  const std::string shown = hw::RedactedUri(uri);
+  for (std::size_t p = text.find(uri); p != std::string::npos; p = text.find(uri, p + shown.size()))
+    text.replace(p, uri.size(), shown);
+  return text;
+}
 
 // A request field as the page's reader knows it: the approval form's field by its label, the
 // server's own options (the spec, the archive) by the name they have on the command line.
@@ -109,7 +123,8 @@ std::string LocalPath(const std::string& next) {
 void ServeRequest::Validate() const {
   if (archive.empty())
     ThrowBadField("request.archive", "no archive given", {"archive", "", "", "", {}});
-  if (users_file.empty())
+  // A PostgreSQL archive signs users in with their database logins (pg_authenticator.h).
+  if (users_file.empty() && !hw::IsServerLocation(archive))
     ThrowBadField("request.users_file",
                   "no users file given: " + RequestField("users_file") +
                       " lists who may sign in (docs/web.md#users-file)",
@@ -209,7 +224,7 @@ struct WebServer::Impl {
         const std::string html = body(req, *in, frame, res);
         if (!html.empty()) Html(res, res.status, Page(frame, html));
       } catch (const std::exception& e) {
-        Refuse(res, 400, in, "Cannot show this page", ErrorText(e));
+        Refuse(res, 400, in, "Cannot show this page", WithoutLogin(ErrorText(e), *in));
       }
     });
   }
@@ -252,7 +267,7 @@ struct WebServer::Impl {
         const std::string html = body(req, *in, frame, res);
         if (!html.empty()) Html(res, res.status, Page(frame, html));
       } catch (const std::exception& e) {
-        Refuse(res, 400, in, "Refused", ErrorText(e));
+        Refuse(res, 400, in, "Refused", WithoutLogin(ErrorText(e), *in));
       }
     });
   }
@@ -310,7 +325,8 @@ struct WebServer::Impl {
                                         : "No such result.");
     }
     report::ApproveRequest r;
-    r.report.certificate.archive = request.archive;
+    // Written as the signed-in user (their own login on PostgreSQL): the database decides.
+    r.report.certificate.archive = in.who.archive.empty() ? request.archive : in.who.archive;
     r.report.certificate.session = ref->session.name;
     r.report.certificate.spec_file = request.spec_file;
     r.report.pdf = request.approve_pdf;
@@ -330,7 +346,7 @@ struct WebServer::Impl {
       std::lock_guard<std::mutex> lock(approve_mutex);
       number = report::Approve(r).certificate_number;
     } catch (const std::exception& e) {
-      message = ErrorText(e);
+      message = WithoutLogin(ErrorText(e), in);
     }
     std::error_code ignored;
     std::filesystem::remove_all(folder, ignored);
@@ -410,7 +426,7 @@ struct WebServer::Impl {
             lab_error = "The lab file the archive keeps does not read: " + ErrorText(e);
           }
           return GyrosBody(GyroSummaries(*a, request.interval_months, Today()), lab, lab_error,
-                           Today());
+                           Today(), a->Equipment("instrument"));
         });
     Get(R"(/gyros/([^/]+)/history)",
         [this](const httplib::Request& req, const SignedIn&, PageFrame& f, httplib::Response&) {
@@ -524,7 +540,7 @@ struct WebServer::Impl {
                                : "No such result.");
       }
       report::CertificateRequest c;
-      c.archive = request.archive;
+      c.archive = in.who.archive.empty() ? request.archive : in.who.archive;
       c.session = ref->session.name;
       c.spec_file = request.spec_file;
       res.set_content(report::RenderCertificate(report::BuildCertificate(c), false).html,
