@@ -2,6 +2,7 @@
 // who (the database user, the OS user and host) did what when.
 #include <cstdio>
 #include <memory>
+#include <vector>
 
 #include "dtg/app/archive_admin.h"
 #include "hw_cli.h"
@@ -11,9 +12,10 @@ namespace dtg::cli {
 namespace {
 
 int RunAudit(const app::AuditListRequest& r) {
+  const std::vector<hw::AuditRecord> trail = app::ListAudit(r);  // read first: no partial output
   std::printf("%-20s %-14s %-24s %-18s %-20s %s\n", "time (UTC)", "db user", "os user@host",
               "action", "session", "detail");
-  for (const hw::AuditRecord& a : app::ListAudit(r)) {
+  for (const hw::AuditRecord& a : trail) {
     const std::string who = a.os_user + "@" + a.host;
     std::printf("%-20s %-14s %-24s %-18s %-20s %s\n", a.time_utc.c_str(),
                 a.db_user.empty() ? "-" : a.db_user.c_str(), who.c_str(), a.action.c_str(),

@@ -124,7 +124,7 @@ void RegisterServe(CLI::App& app, Action* action) {
       "roles from --users, approval by a signatory through the page. Loopback only unless "
       "--allow-remote (use a TLS reverse proxy). SIGINT or SIGTERM stop it (exit 0). With "
       "--add-user: add a user to the users file, the password read from standard input.");
-  sub->add_option("--archive", r.archive, "session archive (SQLite)");
+  sub->add_option("--archive", r.archive, "session archive (A.db or postgresql://...)");
   sub->add_option("--users", r.users_file,
                   "users file (dtg-web-users/1: names, roles, Argon2id password hashes); "
                   "required for a SQLite archive. On PostgreSQL the database's logins sign in "

@@ -2,6 +2,7 @@
 
 #include <set>
 
+#include "dtg/app/equipment.h"
 #include "dtg/error.h"
 #include "dtg/input_file.h"
 #include "dtg/report/signature.h"
@@ -180,17 +181,7 @@ DecisionRule ReadDecisionRule(const YAML::Node& root, const std::string& source)
 
 }  // namespace
 
-bool IsCalendarDate(const std::string& t) {
-  if (t.size() != 10 || t[4] != '-' || t[7] != '-') return false;
-  for (int k : {0, 1, 2, 3, 5, 6, 8, 9})
-    if (t[k] < '0' || t[k] > '9') return false;
-  const int year = std::stoi(t.substr(0, 4)), month = std::stoi(t.substr(5, 2)),
-            day = std::stoi(t.substr(8, 2));
-  if (month < 1 || month > 12 || day < 1) return false;
-  const bool leap = (year % 4 == 0 && year % 100 != 0) || year % 400 == 0;
-  const int days[] = {31, leap ? 29 : 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
-  return day <= days[month - 1];
-}
+bool IsCalendarDate(const std::string& t) { return app::IsIsoDate(t); }
 
 LabFile ReadLabFile(const std::string& path) {
   return ParseLabFile(ReadInputFile(path, kLabInput), path);

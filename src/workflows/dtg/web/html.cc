@@ -2,34 +2,12 @@
 
 #include <cctype>
 
+#include "dtg/report/certificate_tables.h"
+
 namespace dtg::web {
 
-std::string Escape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
+// The certificate's escaping: the pages and the certificate's HTML quote text alike.
+std::string Escape(const std::string& text) { return report::HtmlEscape(text); }
 
 std::string UrlEncode(const std::string& text) {
   static const char* hex = "0123456789ABCDEF";
