@@ -88,7 +88,7 @@ KalibrKeys KalibrKeysOfAnalysis(const std::vector<PooledSeries>& pools, const st
   const double f = RadPerSecondPerDegPerHour();
   KalibrKeys k;
   k.header =
-      "# Kalibr imu.yaml, gyroscope keys, written by dtgcal allan --kalibr from " + source +
+      "# Kalibr imu.yaml, gyroscope keys, written by dtgcal's Allan analysis from " + source +
       ":\n# the pooled Allan curve of each axis (every series of the axis); a DTG measures two "
       "axes,\n# x and y, Kalibr takes one value per sensor: the larger axis. The accelerometer "
       "keys\n# belong to the IMU's accelerometers: add them before Kalibr reads this file.\n";

@@ -86,7 +86,7 @@ int Archive::AppendEquipment(EquipmentRecord r) {
     ThrowBadInput("archive.no-equipment",
                   db_->path() +
                       ": this PostgreSQL archive was created before the equipment register; "
-                      "copy it into a new one (dtgcal archive copy) to have the register");
+                      "copy it into a new archive to have the register");
   Transaction tx(*db_);  // the version is read and taken at once, with its audit entry
   {
     Statement last(*db_,
