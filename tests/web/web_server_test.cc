@@ -13,6 +13,7 @@
 #include <regex>
 #include <thread>
 
+#include "dtg/app/equipment.h"
 #include "dtg/hw/archive/archive.h"
 #include "dtg/report/verify.h"
 #include "dtg/web/archive_reads.h"
@@ -435,12 +436,12 @@ TEST(SignInThrottle, RefusesAfterTheFailuresUntilTheWindowPassed) {
 }
 
 TEST(Dates, MonthsAddedClampToTheMonthsLastDay) {
-  EXPECT_EQ(AddMonths("2026-01-31", 1), "2026-02-28");
-  EXPECT_EQ(AddMonths("2028-01-31", 1), "2028-02-29");  // leap year
-  EXPECT_EQ(AddMonths("2100-01-31", 1), "2100-02-28");  // not a leap year (century)
-  EXPECT_EQ(AddMonths("2026-11-15", 14), "2028-01-15");
-  EXPECT_EQ(AddMonths("2026-12-25", 12), "2027-12-25");
-  EXPECT_EQ(AddMonths("not a date", 1), "");
+  EXPECT_EQ(app::AddMonths("2026-01-31", 1), "2026-02-28");
+  EXPECT_EQ(app::AddMonths("2028-01-31", 1), "2028-02-29");  // leap year
+  EXPECT_EQ(app::AddMonths("2100-01-31", 1), "2100-02-28");  // not a leap year (century)
+  EXPECT_EQ(app::AddMonths("2026-11-15", 14), "2028-01-15");
+  EXPECT_EQ(app::AddMonths("2026-12-25", 12), "2027-12-25");
+  EXPECT_EQ(app::AddMonths("not a date", 1), "");
 }
 
 TEST_F(Served, SignInGoesBackOnlyToThisSite) {

@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 
+#include "dtg/app/equipment.h"
 #include "dtg/web/html.h"
 
 namespace dtg::web {
@@ -81,21 +82,6 @@ std::optional<hw::ApprovalRecord> FindApproval(hw::Archive& archive, const std::
   return std::nullopt;
 }
 
-std::string AddMonths(const std::string& date, int months) {
-  if (!report::IsCalendarDate(date)) return "";
-  int y = std::stoi(date.substr(0, 4)), m = std::stoi(date.substr(5, 2));
-  const int d = std::stoi(date.substr(8, 2));
-  const int total = y * 12 + (m - 1) + months;
-  y = total / 12;
-  m = total % 12 + 1;
-  static const int kDays[] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
-  const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
-  const int last = m == 2 && leap ? 29 : kDays[m - 1];
-  char text[32];
-  std::snprintf(text, sizeof text, "%04d-%02d-%02d", y % 10000, m, std::min(d, last));
-  return text;
-}
-
 std::vector<GyroSummary> GyroSummaries(hw::Archive& archive, std::optional<int> interval_months,
                                        const std::string& today) {
   std::map<std::string, GyroSummary> by_serial;
@@ -135,7 +121,7 @@ std::vector<GyroSummary> GyroSummaries(hw::Archive& archive, std::optional<int> 
       g.owner = it->second.owner;
     }
     if (g.interval_months && !g.last_certificate_utc.empty()) {
-      g.due = AddMonths(g.last_certificate_utc.substr(0, 10), *g.interval_months);
+      g.due = app::AddMonths(g.last_certificate_utc.substr(0, 10), *g.interval_months);
       g.overdue = !g.due.empty() && g.due < today;
     }
     out.push_back(std::move(g));

@@ -72,8 +72,6 @@ struct GyroSummary {
 // date is the last certificate's date plus that many months, overdue when before `today`.
 std::vector<GyroSummary> GyroSummaries(hw::Archive& archive, std::optional<int> interval_months,
                                        const std::string& today);
-// YYYY-MM-DD plus `months`, the day clamped to the month's last (2026-01-31 + 1: 2026-02-28).
-std::string AddMonths(const std::string& date, int months);
 
 // The lab file the archive keeps (its latest version), nullopt without one. Throws dtg::Error
 // (`lab.*`) when the kept text no longer reads.
