@@ -13,6 +13,7 @@
 #include <functional>
 #include <mutex>
 #include <thread>
+#include <utility>
 
 #include "dtg/app/equipment.h"
 #include "dtg/error.h"
@@ -283,6 +284,15 @@ struct WebServer::Impl {
     return r.empty() ? 0 : r.back().id;
   }
 
+  // Result `id` and its session's latest result (0 when there is no such result): the approval
+  // and the draft are of the latest only, as the report workflow certifies it.
+  std::pair<std::optional<ResultRef>, std::int64_t> ResultAndLatest(std::int64_t id) {
+    auto a = OpenForReading(request.archive);
+    std::optional<ResultRef> ref = FindResult(*a, id);
+    const std::int64_t latest = ref ? LatestOf(*a, ref->session) : 0;
+    return {std::move(ref), latest};
+  }
+
   std::string ResultPage(const httplib::Request& req, const SignedIn& in, PageFrame& f,
                          httplib::Response& res, const std::string& message) {
     const std::int64_t id = std::stoll(req.matches[1]);
@@ -309,13 +319,7 @@ struct WebServer::Impl {
                              RoleName(in.who.role) + ".");
     }
     const std::int64_t id = std::stoll(req.matches[1]);
-    std::optional<ResultRef> ref;
-    std::int64_t latest = 0;
-    {
-      auto a = OpenForReading(request.archive);
-      ref = FindResult(*a, id);
-      if (ref) latest = LatestOf(*a, ref->session);
-    }
+    const auto [ref, latest] = ResultAndLatest(id);
     if (!ref || latest != id) {
       res.status = ref ? 409 : 404;
       return MessageBody("Refused", ref ? "Result " + std::to_string(id) +
@@ -526,13 +530,7 @@ struct WebServer::Impl {
                            "operator, signatory or administrator builds it.");
       }
       const std::int64_t id = std::stoll(req.matches[1]);
-      std::optional<ResultRef> ref;
-      std::int64_t latest = 0;
-      {
-        auto a = OpenForReading(request.archive);
-        ref = FindResult(*a, id);
-        if (ref) latest = LatestOf(*a, ref->session);
-      }
+      const auto [ref, latest] = ResultAndLatest(id);
       if (!ref || latest != id) {
         res.status = ref ? 409 : 404;
         return MessageBody("No draft",
