@@ -23,7 +23,7 @@ PACKAGES=(
   clang-14 libclang-rt-14-dev   # scripts/fuzz.sh: clang++-14 and its libFuzzer/ASan runtimes
   clang-tidy-14   # scripts/clang_tidy.sh (.clang-tidy)
   chromium poppler-utils fonts-dejavu-core   # dtgcal report: the PDF (headless Chromium); its test reads it (pdftotext)
-  libcpp-httplib-dev   # dtgcal serve: the archive's web view over HTTP (header-only cpp-httplib)
+  libcpp-httplib-dev   # dtgcal serve: the archive's web view over HTTP (cpp-httplib: Debian ships it as a library with a pkg-config file)
   libsodium-dev   # dtgcal keygen, approve, verify: Ed25519 signatures of certificates
   python3-lxml libxml2-utils   # tests/cli/dcc_export_test.py: the DCC's schema rules (lxml), xmllint
   gcc-avr avr-libc simavr libsimavr-dev   # hw/firmware: the ATmega2560 firmware and its simulated chip (hw/hil)
