@@ -141,19 +141,24 @@ Archive::Archive(const std::string& path, OpenMode mode) : db_(OpenSqlDb(path, m
   };
   const bool sqlite = db_->backend() == SqlBackend::kSqlite;
   try {
+    // Two processes creating one archive at once: the first to take the write lock makes the
+    // schema; the other waits for it (busy timeout), finds it made, and opens it as any archive.
+    // The adoption check runs under that lock too: a file seen empty, then given tables by
+    // another creator, is not someone else's.
+    bool created_here = false;
     if (!db_->HasTable("meta")) {
-      // Only a new, empty file (or database) is adopted: a SQLite file without tables but with a
-      // version or an application id of its own is someone else's (it is left untouched), as is
-      // a PostgreSQL database (schema) that holds tables of its own.
-      if (db_->TableCount() > 0 || mode != OpenMode::kCreate ||
-          (sqlite && (count("PRAGMA user_version") != 0 || count("PRAGMA application_id") != 0)))
+      if (mode != OpenMode::kCreate)
         ThrowBadInput("archive.not-an-archive",
                       db_->path() + ": not an archive of dtgcal (no meta table)");
-      if (sqlite) sqlite_db().EnableWal();
-      // Two processes creating one archive at once: the first to take the write lock makes the
-      // schema; the other waits for it (busy timeout) and finds it made.
       Transaction tx(*db_);
       if (!db_->HasTable("meta")) {
+        // Only a new, empty file (or database) is adopted: a SQLite file without tables but with
+        // a version or an application id of its own is someone else's (it is left untouched),
+        // as is a PostgreSQL database (schema) that holds tables of its own.
+        if (db_->TableCount() > 0 ||
+            (sqlite && (count("PRAGMA user_version") != 0 || count("PRAGMA application_id") != 0)))
+          ThrowBadInput("archive.not-an-archive",
+                        db_->path() + ": not an archive of dtgcal (no meta table)");
         if (sqlite) {
           db_->Exec(kSchema);
           db_->Exec(kOwnerTable);
@@ -170,9 +175,14 @@ Archive::Archive(const std::string& path, OpenMode mode) : db_(OpenSqlDb(path, m
                   "('schema_version', ?1)")
             .Bind(1, std::to_string(kSchemaVersion))
             .Run();
+        created_here = true;
       }
       tx.Commit();
-    } else {
+      // The journal mode changes outside a transaction; the schema above was written with the
+      // rollback journal, which is as safe.
+      if (sqlite) sqlite_db().EnableWal();
+    }
+    if (!created_here) {
       {
         Statement version(*db_, "SELECT value FROM meta WHERE key = 'schema_version'");
         if (!version.Step() || version.Text(0) != std::to_string(kSchemaVersion))

@@ -3,8 +3,10 @@
 #include <sqlite3.h>
 
 #include <cctype>
+#include <chrono>
 #include <memory>
 #include <optional>
+#include <thread>
 
 #include "dtg/error.h"
 #include "dtg/hw/archive/lock_holder.h"
@@ -126,7 +128,19 @@ void SqliteDb::Close() {
 }
 
 void SqliteDb::EnableWal() {
-  if (mode_ != OpenMode::kReadOnly) Exec("PRAGMA journal_mode=WAL");
+  if (mode_ == OpenMode::kReadOnly) return;
+  // The switch takes the file's exclusive lock without SQLite's busy handler: while another
+  // process reads or writes (a second creator, a session under way) it fails at once with
+  // SQLITE_BUSY. Wait for it here as every other statement waits, then report it as they do.
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::milliseconds(kBusyTimeout_ms);
+  for (;;) {
+    const int rc = sqlite3_exec(db_, "PRAGMA journal_mode=WAL", nullptr, nullptr, nullptr);
+    if (rc == SQLITE_OK) return;
+    if ((rc & 0xff) != SQLITE_BUSY || std::chrono::steady_clock::now() >= deadline)
+      Fail("the archive's journal mode cannot be set");
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
 }
 
 SqliteDb::~SqliteDb() { Close(); }
