@@ -26,8 +26,11 @@ if [ "$sanitize" = 1 ]; then
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
   # Monte Carlo repetitions (hundreds of solves of one path to measure a coverage or a rate): the
   # Release run has them; under the sanitizers the same paths run once in the other tests, and
-  # these would cost about 3 CPU-minutes of CI for no new code.
-  ctest_args=(-E '^(ApplyCli\.CompensatedRatesCoverTheTrueRatesWithinTheirSigmas|PriorConflict\.PriorsThatFitPassAtTheAlphaRate|JointWalk\.SigmasCoverTheScatterOnlyWithTheWalk|UncertaintyBudget\.EachLineMatchesMonteCarloWithOnlyThatSourceOn|DriftWalkEstimate\.RecoversTheSimulatorsWalkOnLongStarts)$' "${ctest_args[@]}")
+  # these would cost about 3 CPU-minutes of CI for no new code. So would the walks through the
+  # docs (the README's commands, the lab's day), the Chromium-driven web test (the browser is not
+  # instrumented; web_server_test runs the server's code under the sanitizers) and the comparison
+  # with numpy (the Allan code runs in the allan tests): about 2 CPU-minutes more.
+  ctest_args=(-E '^(ApplyCli\.CompensatedRatesCoverTheTrueRatesWithinTheirSigmas|PriorConflict\.PriorsThatFitPassAtTheAlphaRate|JointWalk\.SigmasCoverTheScatterOnlyWithTheWalk|UncertaintyBudget\.EachLineMatchesMonteCarloWithOnlyThatSourceOn|DriftWalkEstimate\.RecoversTheSimulatorsWalkOnLongStarts|cli_readme_commands|cli_lab_day_page|web_browser|allan_numpy_reference)$' "${ctest_args[@]}")
 elif [ "$sanitize" = tsan ]; then
   # DTG_TSAN builds only the hw tests and the libraries they link (tests/hw/CMakeLists.txt).
   export BUILD_DIR=${BUILD_DIR:-build-tsan}
