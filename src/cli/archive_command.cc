@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "dtg/app/archive_admin.h"
+#include "dtg/app/buffer_upload.h"
 #include "dtg/report/archive_copy.h"
 #include "hw_cli.h"
 
@@ -40,6 +41,22 @@ int RunInit(const app::ArchiveInitRequest& r) {
   return 0;
 }
 
+int RunUpload(const app::BufferUploadRequest& r) {
+  const app::BufferUploadOutcome out = app::UploadSessionBuffer(r);
+  const hw::UploadReport& u = out.report;
+  std::printf(
+      "%s -> %s, session '%s': %lld write(s) uploaded (%lld measurement(s), %lld sample(s), "
+      "%lld event(s))",
+      r.buffer.c_str(), out.archive.c_str(), out.session.c_str(), static_cast<long long>(u.writes),
+      static_cast<long long>(u.measurements), static_cast<long long>(u.samples),
+      static_cast<long long>(u.events));
+  if (u.already_stored)
+    std::printf("; %lld stored by an earlier upload, not again",
+                static_cast<long long>(u.already_stored));
+  std::printf("; the buffer removed; the session is %s\n", out.state.c_str());
+  return 0;
+}
+
 }  // namespace
 
 void RegisterArchive(CLI::App& app, Action* action);
@@ -49,7 +66,7 @@ void RegisterArchive(CLI::App& app, Action* action) {
   CLI::App* group = app.add_subcommand(
       "archive",
       "Manage a session archive as a whole: create it with the lab's roles, copy it between "
-      "SQLite and PostgreSQL");
+      "SQLite and PostgreSQL, upload a stand's buffer");
   group->require_subcommand(1);
   auto r = std::make_shared<report::ArchiveCopyRequest>();
   CLI::App* copy = group->add_subcommand(
@@ -63,6 +80,18 @@ void RegisterArchive(CLI::App& app, Action* action) {
                    "the new archive (a file, created; or an empty PostgreSQL database)")
       ->required();
   copy->callback([r, action] { *action = [r] { return RunCopy(*r); }; });
+
+  auto upload = std::make_shared<app::BufferUploadRequest>();
+  CLI::App* upload_cmd = group->add_subcommand(
+      "upload",
+      "Upload a session buffer (the writes a run kept locally while the archive's server could "
+      "not be reached; docs/hardware.md) into its archive without measuring: stored once, with "
+      "a marker, in one transaction; then the file is removed. run --resume does this itself "
+      "on the stand's host.");
+  upload_cmd->add_option("buffer", upload->buffer, "the buffer file (.dtgbuf)")->required();
+  upload_cmd->add_option("--archive", upload->archive,
+                         "the archive (postgresql://...); default: the one the buffer names");
+  upload_cmd->callback([upload, action] { *action = [upload] { return RunUpload(*upload); }; });
 
   auto init = std::make_shared<app::ArchiveInitRequest>();
   CLI::App* init_cmd = group->add_subcommand(

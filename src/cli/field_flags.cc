@@ -54,6 +54,7 @@ const std::map<std::pair<std::string, std::string>, std::string>& Exceptions() {
       {{"", "conditions"}, "--condition"},
       {{"", "deviations"}, "--deviation"},
       {{"equipment", "archive"}, "ARCHIVE"},
+      {{"archive", "buffer"}, "BUFFER"},
   };
   return table;
 }

@@ -91,6 +91,11 @@ void RunOptions::Register(CLI::App* app, bool certify) {
                   "with the session, exported in the lock_repeatability_arcsec column and added to "
                   "sigma_J by the estimators (docs/hardware.md); "
                   "default: sim, the gyro description's value; a real stand, 30 (docs/physics.md)");
+  app->add_option("--buffer-dir", buffer_dir,
+                  "a postgresql:// archive: the directory where the session's writes wait while "
+                  "the server cannot be reached (the stand measures on; uploaded when the server "
+                  "answers again, or by --resume on this host); made 0700, its files 0600; "
+                  "default: $XDG_STATE_HOME/dtgcal/buffers, else ~/.local/state/dtgcal/buffers");
   RegisterSiteOptions(app, &site);
 }
 

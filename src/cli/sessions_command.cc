@@ -25,6 +25,23 @@ int RunSessions(const app::SessionListRequest& r) {
       std::printf("  %d calibration result(s), last %s (%s)%s\n", l.results,
                   l.latest->created_utc.c_str(), l.latest->method.c_str(),
                   l.latest_inconsistent ? ", INCONSISTENT (stored by --accept-inconsistent)" : "");
+    // Where samples the server lacks are: a stand's buffer (its run lost the server).
+    for (const hw::BufferState& b : l.buffers) {
+      const std::string where = b.place.host + ":" + b.place.path;
+      if (b.waiting)
+        std::printf(
+            "  buffered: %lld write(s) not on the server (%lld measurement(s), %lld sample(s), "
+            "since %s) wait in %s; dtgcal run --resume %s --archive ARCHIVE on %s uploads them\n",
+            static_cast<long long>(b.waiting->writes),
+            static_cast<long long>(b.waiting->measurements),
+            static_cast<long long>(b.waiting->samples), b.waiting->created_utc.c_str(),
+            where.c_str(), s.name.c_str(), b.place.host.c_str());
+      else
+        std::printf(
+            "  buffer: writes that did not reach the server may wait in %s (a resume on %s "
+            "uploads them)\n",
+            where.c_str(), b.place.host.c_str());
+    }
     for (const hw::EventRecord& e : l.events)
       std::printf("  %s %-9s %s\n", e.time_utc.c_str(), e.kind.c_str(), e.message.c_str());
   }

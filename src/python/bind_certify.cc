@@ -56,6 +56,7 @@ void AddRunKeywords(Keywords* k, app::RunOptions* r, py::object* lat_deg) {
       .Number("reply_timeout_s", &r->reply_timeout_s)
       .Number("link_timeout_s", &r->link_timeout_s)
       .Number("lock_repeatability_arcsec", &r->lock_repeatability_arcsec)
+      .Path("buffer_dir", &r->buffer_dir)
       .Custom("lat_deg",
               [lat_deg](const py::handle& v) { *lat_deg = py::reinterpret_borrow<py::object>(v); })
       .Number("height_m", &r->site.height_m)

@@ -78,19 +78,6 @@ CREATE TRIGGER IF NOT EXISTS stand_passports_append_only_delete BEFORE DELETE ON
   BEGIN SELECT RAISE(ABORT, 'stand passports are append-only'); END;
 )sql";
 
-// Samples are stored as float64 triples in little-endian order (the host order on every target
-// the project builds for; checked at compile time).
-static_assert(sizeof(double) == 8, "float64 samples");
-
-std::vector<unsigned char> PackSamples(const std::vector<CurrentSample>& samples) {
-  std::vector<unsigned char> blob(samples.size() * 24);
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    const double v[3] = {samples[i].t_s, samples[i].Jx_mA, samples[i].Jy_mA};
-    std::memcpy(blob.data() + 24 * i, v, 24);
-  }
-  return blob;
-}
-
 SessionRecord ReadSession(const Statement& s) {
   SessionRecord r;
   r.id = s.Int(0);
@@ -119,6 +106,19 @@ constexpr const char* kSessionColumns =
     "LEFT JOIN gyros g ON g.id = s.gyro_id ";
 
 }  // namespace
+
+// Samples are stored as float64 triples in little-endian order (the host order on every target
+// the project builds for; checked at compile time).
+static_assert(sizeof(double) == 8, "float64 samples");
+
+std::vector<unsigned char> PackSamples(const std::vector<CurrentSample>& samples) {
+  std::vector<unsigned char> blob(samples.size() * 24);
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const double v[3] = {samples[i].t_s, samples[i].Jx_mA, samples[i].Jy_mA};
+    std::memcpy(blob.data() + 24 * i, v, 24);
+  }
+  return blob;
+}
 
 std::string UtcNow() {
   const std::time_t now = std::time(nullptr);

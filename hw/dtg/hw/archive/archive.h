@@ -46,6 +46,7 @@
 #include "dtg/hw/archive/archive_equipment.h"
 #include "dtg/hw/archive/integrity_memo.h"
 #include "dtg/hw/archive/process_identity.h"
+#include "dtg/hw/archive/session_writer.h"
 #include "dtg/hw/archive/sqlite_db.h"
 #include "dtg/hw/gyro_electronics.h"
 #include "dtg/stand_visit.h"
@@ -71,21 +72,6 @@ struct SessionRecord {
   std::string created_utc;
   double planned_duration_s = 0.0;
   double actual_duration_s = 0.0;  // device time spent, summed over every run of the session
-};
-
-// A planned visit as stored (start_id: the plan's start), with its row id and execution order.
-struct PositionRecord : StandVisit {
-  std::int64_t id = 0;
-  int seq = 0;  // execution order, 0-based
-  std::int64_t planned_samples = 0;
-};
-
-struct MeasurementRecord {
-  std::int64_t id = 0;
-  std::int64_t position_id = 0;
-  std::string turn_on;  // name of the turn-on (export's `start`)
-  std::string state;    // measuring, complete, aborted, superseded
-  std::int64_t samples = 0;
 };
 
 struct EventRecord {
@@ -153,9 +139,12 @@ struct AuditRecord {
 
 std::string UtcNow();  // ISO 8601, seconds
 
+// The data of a sample_chunks row: little-endian float64 triples (t_s, Jx_mA, Jy_mA).
+std::vector<unsigned char> PackSamples(const std::vector<CurrentSample>& samples);
+
 enum class NameClash { kRefuse, kAddSuffix };
 
-class Archive {
+class Archive : public SessionWriter {
  public:
   // Opens for reading and writing, creating the file and the schema when missing (`create`);
   // refuses a file that is not a dtgcal archive (dtg::Error, bad input) without changing it.
@@ -176,37 +165,38 @@ class Archive {
                              std::string* name_used = nullptr);
   std::optional<SessionRecord> FindSession(const std::string& name);
   std::vector<SessionRecord> Sessions();
-  void SetSessionState(std::int64_t session_id, const std::string& state);
+  void SetSessionState(std::int64_t session_id, const std::string& state) override;
   // Records this process as the one running the session. Refuses (bad input,
   // archive.session-busy) when another process that still runs on this machine owns it: two
   // processes must never measure one session.
-  void ClaimSession(std::int64_t session_id);
+  void ClaimSession(std::int64_t session_id) override;
   std::optional<ProcessIdentity> Owner(std::int64_t session_id);
-  void AddActualDuration(std::int64_t session_id, double seconds);
+  void AddActualDuration(std::int64_t session_id, double seconds) override;
 
-  std::vector<PositionRecord> Positions(std::int64_t session_id);
+  std::vector<PositionRecord> Positions(std::int64_t session_id) override;
 
   // Turn-ons of a plan start in this session: the next one is named start_id, then start_id.2...
-  std::string NewTurnOn(std::int64_t session_id, const std::string& start_id);
+  std::string NewTurnOn(std::int64_t session_id, const std::string& start_id) override;
 
-  std::int64_t BeginMeasurement(std::int64_t position_id, const std::string& turn_on);
+  std::int64_t BeginMeasurement(std::int64_t position_id, const std::string& turn_on) override;
   // Appends one chunk in its own transaction (committed before returning).
   void AppendChunk(std::int64_t measurement_id, const std::vector<CurrentSample>& samples);
   // Appends contiguous samples as consecutive chunks of `chunk_size` (one sample_chunks row each;
   // the last may be shorter) in ONE transaction, committed before returning: a host that fell
   // behind catches up with one fsync for many chunks, and a crash stores all of them or none.
   void AppendChunks(std::int64_t measurement_id, const std::vector<CurrentSample>& samples,
-                    std::size_t chunk_size);
+                    std::size_t chunk_size) override;
   // Marks complete and supersedes any earlier complete measurement of the same position.
-  void CompleteMeasurement(std::int64_t measurement_id);
+  void CompleteMeasurement(std::int64_t measurement_id) override;
   // Every measurement still `measuring` in the session becomes `aborted` (after a crash/kill).
-  int AbortOpenMeasurements(std::int64_t session_id);
+  int AbortOpenMeasurements(std::int64_t session_id) override;
   void Supersede(std::int64_t measurement_id);
   std::vector<MeasurementRecord> Measurements(std::int64_t position_id);
-  std::optional<MeasurementRecord> CompleteMeasurementOf(std::int64_t position_id);
+  std::optional<MeasurementRecord> CompleteMeasurementOf(std::int64_t position_id) override;
   std::vector<CurrentSample> Samples(std::int64_t measurement_id);
 
-  void LogEvent(std::int64_t session_id, const std::string& kind, const std::string& message);
+  void LogEvent(std::int64_t session_id, const std::string& kind,
+                const std::string& message) override;
   std::vector<EventRecord> Events(std::int64_t session_id);
 
   std::int64_t AppendResult(std::int64_t session_id, const std::string& method,

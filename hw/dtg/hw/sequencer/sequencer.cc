@@ -33,8 +33,9 @@ void SequencerOptions::Validate() const {
                static_cast<double>(max_chunks_per_commit), kCountRange, "");
 }
 
-Sequencer::Sequencer(Rig& rig, Archive& archive, std::int64_t session_id, SequencerOptions options,
-                     ProgressSink progress, const std::atomic<bool>* stop, OperatorPrompt* prompt)
+Sequencer::Sequencer(Rig& rig, SessionWriter& archive, std::int64_t session_id,
+                     SequencerOptions options, ProgressSink progress, const std::atomic<bool>* stop,
+                     OperatorPrompt* prompt)
     : rig_(rig),
       archive_(archive),
       session_id_(session_id),

@@ -22,6 +22,7 @@
 #include <string>
 
 #include "dtg/hw/archive/archive.h"
+#include "dtg/hw/archive/session_writer.h"
 #include "dtg/hw/operator_prompt.h"
 #include "dtg/hw/rig.h"
 #include "dtg/hw/safety_guard.h"
@@ -73,10 +74,11 @@ struct SequencerReport {
 class Sequencer {
  public:
   // `prompt`: the operator, asked to turn the base when the rig cannot (nullptr: nobody, so such
-  // a run stops with hw.no-operator).
-  Sequencer(Rig& rig, Archive& archive, std::int64_t session_id, SequencerOptions options = {},
-            ProgressSink progress = nullptr, const std::atomic<bool>* stop = nullptr,
-            OperatorPrompt* prompt = nullptr);
+  // a run stops with hw.no-operator). `archive`: the Archive itself, or a writer that buffers
+  // locally while the archive's server cannot be reached (session_buffer.h).
+  Sequencer(Rig& rig, SessionWriter& archive, std::int64_t session_id,
+            SequencerOptions options = {}, ProgressSink progress = nullptr,
+            const std::atomic<bool>* stop = nullptr, OperatorPrompt* prompt = nullptr);
   // Runs (or resumes) the session. Throws dtg::Error after leaving the gyro safe and recording
   // the failure; returns kInterrupted after a stop request.
   SequencerReport Run();
@@ -93,7 +95,7 @@ class Sequencer {
   void Report(const std::string& phase, double fraction);
 
   Rig& rig_;
-  Archive& archive_;
+  SessionWriter& archive_;
   std::int64_t session_id_;
   SequencerOptions options_;
   ProgressSink progress_;

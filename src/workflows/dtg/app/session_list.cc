@@ -30,6 +30,7 @@ std::vector<SessionListing> ListSessions(const SessionListRequest& r) {
           last["fit"]["consistent"].is_boolean() && !last["fit"]["consistent"].get<bool>();
     }
     if (r.events) l.events = archive.Events(s.id);
+    l.buffers = hw::SessionBufferStates(archive, s);
     l.session = std::move(s);
     out.push_back(std::move(l));
   }

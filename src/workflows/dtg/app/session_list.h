@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dtg/hw/archive/archive.h"
+#include "dtg/hw/archive/session_buffer.h"
 
 namespace dtg::app {
 
@@ -29,6 +30,9 @@ struct SessionListing {
   // The latest result says fit.consistent: false (stored although the gate refused it).
   bool latest_inconsistent = false;
   std::vector<hw::EventRecord> events;  // when asked
+  // A session on a server that is not complete: the stands' buffers that may hold writes the
+  // server lacks (those of this host looked at: what waits there).
+  std::vector<hw::BufferState> buffers;
 };
 
 // Every session of the archive, in the archive's order. Throws dtg::Error as hw::Archive does for

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -17,6 +18,7 @@
 #include "dtg/app/version.h"
 #include "dtg/error.h"
 #include "dtg/hw/archive/archive.h"
+#include "dtg/hw/archive/session_buffer.h"
 #include "dtg/hw/hw_error.h"
 #include "dtg/hw/sequencer/session_setup.h"
 #include "dtg/hw/sim_backend/sim_backend.h"
@@ -78,6 +80,38 @@ void RecordIdentity(hw::Archive& archive, std::int64_t session_id, const RunOpti
   if (!o.seed && hooks.log)
     hooks.log("sim: seed " + std::to_string(seed) + " drawn for this session (" +
               RequestField("seed", std::to_string(seed)) + " repeats it)");
+}
+
+std::string BufferDir(const RunOptions& o) {
+  return o.buffer_dir.empty() ? hw::DefaultBufferDir() : o.buffer_dir;
+}
+
+// A resume on a server: the writes the session's earlier runs on this host kept in their
+// buffers (the server was away when they ended) go to the server first, so that nothing they
+// measured is measured again.
+void UploadLeftBuffers(hw::Archive& archive, const hw::SessionRecord& session, const RunOptions& o,
+                       const RunHooks& hooks) {
+  const std::string host = hw::CurrentProcess().host;
+  std::vector<std::string> paths;
+  for (const hw::BufferPlace& p : hw::RecordedBufferPlaces(archive, session.id))
+    if (p.host == host) paths.push_back(p.path);
+  paths.push_back(hw::SessionBufferPath(BufferDir(o), o.archive, session.id, session.name));
+  bool claimed = false;
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    if (std::find(paths.begin(), paths.begin() + i, paths[i]) != paths.begin() + i) continue;
+    if (!std::filesystem::exists(paths[i])) continue;
+    // Claimed first: a buffer whose run still measures (its process alive) is refused there.
+    if (!claimed) archive.ClaimSession(session.id);
+    claimed = true;
+    const hw::UploadReport r = hw::UploadBuffer(archive, session, paths[i]);
+    if (hooks.log)
+      hooks.log(fmt::format(
+          "buffer {}: {} write(s) uploaded ({} measurement(s), {} sample(s), {} event(s)){}",
+          paths[i], r.writes, r.measurements, r.samples, r.events,
+          r.already_stored
+              ? fmt::format("; {} stored by an earlier upload, not again", r.already_stored)
+              : std::string()));
+  }
 }
 
 }  // namespace
@@ -175,6 +209,10 @@ RunStatus RunSession(const RunOptions& o, const RunHooks& hooks) {
     session = archive->FindSession(name);
     if (!session)
       ThrowBadInput("archive.no-session", o.archive + ": no session '" + name + "' to resume");
+    if (archive->on_server()) {
+      UploadLeftBuffers(*archive, *session, o, hooks);
+      session = archive->FindSession(name);  // the buffers may have completed it
+    }
     if (session->state == "complete") {
       status.outcome = RunOutcome::kAlreadyComplete;
       status.session_name = session->name;
@@ -276,10 +314,41 @@ RunStatus RunSession(const RunOptions& o, const RunHooks& hooks) {
   if (!o.resume.empty())
     archive->LogEvent(session->id, "operator", "resume requested on " + backend);
 
+  // On a server the writes go through a buffer that keeps them while the server cannot be
+  // reached; where it would be is recorded first, so that the archive's readers can say where
+  // such samples are.
+  hw::SessionWriter* writer = archive.get();
+  std::unique_ptr<hw::BufferedSessionWriter> buffered;
+  if (archive->on_server()) {
+    const std::string path =
+        hw::SessionBufferPath(BufferDir(o), o.archive, session->id, session->name);
+    archive->LogEvent(session->id, "buffer",
+                      hw::BufferEventMessage({hw::CurrentProcess().host, path}));
+    const hw::SessionRecord stored = archive->FindSession(session->name).value();
+    std::function<void(const std::string&)> note;
+    if (hooks.log) note = [log = hooks.log](const std::string& m) { log("note: " + m); };
+    buffered = std::make_unique<hw::BufferedSessionWriter>(std::move(archive), o.archive, stored,
+                                                           path, note);
+    writer = buffered.get();
+  }
+
   const std::atomic<bool>* stop = hooks.begin_sequence ? hooks.begin_sequence() : nullptr;
-  hw::Sequencer sequencer(*rig, *archive, session->id, {}, hooks.progress, stop, hooks.prompt);
-  status.report = sequencer.Run();
+  hw::Sequencer sequencer(*rig, *writer, session->id, {}, hooks.progress, stop, hooks.prompt);
+  try {
+    status.report = sequencer.Run();
+  } catch (const dtg::Error&) {
+    // The fault is what the run ends with; where its writes wait is said beside it.
+    if (buffered && !buffered->Finish() && hooks.log) {
+      try {
+        buffered->ThrowBuffered();
+      } catch (const dtg::Error& b) {
+        hooks.log("note: " + b.message_template() + " [" + b.id() + "]");
+      }
+    }
+    throw;
+  }
   if (hooks.end_sequence) hooks.end_sequence();
+  if (buffered && !buffered->Finish()) buffered->ThrowBuffered();
   status.outcome = status.report.outcome == hw::SequencerOutcome::kInterrupted
                        ? RunOutcome::kInterrupted
                        : RunOutcome::kComplete;

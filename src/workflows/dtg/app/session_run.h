@@ -28,8 +28,8 @@ using hw::kTimeoutRange_s;
 
 // Everything a run or a certification takes. Request fields: plan, backend, archive, session,
 // resume, gyro, gyro_serial, stand_passport, time_scale, faults, sim_model, operator, seed,
-// reply_timeout_s, link_timeout_s, lock_repeatability_arcsec and the site's (lat_deg, height_m,
-// site).
+// reply_timeout_s, link_timeout_s, lock_repeatability_arcsec, buffer_dir and the site's (lat_deg,
+// height_m, site).
 struct RunOptions {
   std::string plan_file;                  // empty: the shipped eight-position plan (plan_source.h)
   std::string backend = "sim";            // sim | serial:DEV | tcp:HOST:PORT (backend.h)
@@ -63,6 +63,10 @@ struct RunOptions {
   // (sim: the simulated gyro description's value; otherwise kStandLockRepeatability_arcsec).
   double lock_repeatability_arcsec = -1.0;
   SiteSpec site;  // a new session's site; neither given: kDefaultLatitude, height 0 (sim only)
+  // A session on a PostgreSQL archive: where its writes wait while the server cannot be reached
+  // (hw/dtg/hw/archive/session_buffer.h); empty: hw::DefaultBufferDir(). A resume also uploads
+  // the buffers the session's runs on this host left there.
+  std::string buffer_dir;
   // The files the run reads, by request field (plan, gyro, stand_passport, site).
   std::vector<NamedPath> Inputs() const;
   // Throws dtg::Error (bad input, request.<field>): no input file is the archive, the backend
@@ -95,7 +99,8 @@ struct RunStatus {
 };
 
 // Runs a new session or resumes one. Throws dtg::Error for bad input (exit 2) and hardware
-// faults (exit 4, the session stays resumable).
+// faults (exit 4, the session stays resumable); on a PostgreSQL archive whose server could not
+// be reached at the end, archive.buffered (exit 4) naming the buffer that holds the writes.
 RunStatus RunSession(const RunOptions& options, const RunHooks& hooks = {});
 
 // A seed for a simulated session: uniform in [1, 2^53) from std::random_device, so that any JSON
