@@ -18,6 +18,8 @@ dtg_add_test(cli_archive_concurrency_test SOURCES archive_concurrency_cli_test.c
              LIBS dtg_hw SQLite::SQLite3)
 # Eight runs at once into one PostgreSQL archive, readers on snapshots (issue 30, item 3; pg).
 dtg_add_test(cli_archive_pg_test SOURCES archive_pg_cli_test.cc LIBS dtg_hw PG)
+# A server stopped mid-session: the stand buffers locally and uploads (item 2; pg, own cluster).
+dtg_add_test(cli_archive_buffer_pg_test SOURCES archive_buffer_pg_cli_test.cc LIBS dtg_hw PG)
 # dtgcal archive copy SQLite -> PostgreSQL -> SQLite, compared by exports and hashes (item 7; pg).
 dtg_add_test(cli_archive_copy_test SOURCES archive_copy_cli_test.cc LIBS dtg_hw PG)
 # The lab's roles and the audit trail, enforced by the server (item 4; pg).

@@ -13,12 +13,10 @@
 #include <thread>
 #include <vector>
 
-#include <csignal>
 #include <cstdlib>
 
 #include "dtg/hw/archive/archive.h"
 #include "dtg/hw/archive/pg_db.h"
-#include "support/child_process.h"
 #include "support/pg_test_db.h"
 #include "support/test_support.h"
 
@@ -190,89 +188,6 @@ TEST(ArchivePostgres, AnUnreachableServerIsAClearErrorNamingHostAndDatabase) {
     EXPECT_NE(r.err.find("[archive.unreachable]"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("'labarchive'"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find(d.path()), std::string::npos) << r.err;
-  }
-}
-
-// A cluster of this test's own (the shared one serves the other tests): started, paused
-// (server stopped, data kept), resumed and removed by scripts/pg_test_cluster.sh.
-class OwnCluster {
- public:
-  explicit OwnCluster(const test::ScratchDir& dir) : state_(dir.File("cluster.state")) {
-    if (Script("start") != 0) return;
-    std::ifstream in(state_);
-    std::getline(in, uri_);
-  }
-  ~OwnCluster() { Script("stop"); }
-  int Script(const std::string& action) const {
-    return std::system((std::string(DTG_SOURCE_DIR) + "/scripts/pg_test_cluster.sh " + action +
-                        " " + state_ + " >/dev/null")
-                           .c_str());
-  }
-  const std::string& uri() const { return uri_; }
-
- private:
-  std::string state_, uri_;
-};
-
-int CompleteMeasurements(const std::string& uri) {
-  try {
-    hw::Archive a(uri, hw::OpenMode::kReadOnly);
-    int n = 0;
-    for (const hw::SessionRecord& s : a.Sessions())
-      for (const hw::PositionRecord& p : a.Positions(s.id))
-        if (a.CompleteMeasurementOf(p.id)) ++n;
-    return n;
-  } catch (const dtg::Error&) {
-    return 0;  // not made yet
-  }
-}
-
-// The server stops mid-session (an administrator's restart, a crash): the run does not hang on
-// the dead connection: it makes the gyro safe and ends with archive.unreachable (exit 4) within
-// seconds; once the server is back, the resume completes the session with every planned sample
-// stored once. (Buffering the samples locally meanwhile, issue 30 item 2, is not built.)
-TEST(ArchivePostgres, AServerStoppedMidSessionEndsTheRunResumablyAndTheResumeCompletesIt) {
-  test::ScratchDir d;
-  OwnCluster cluster(d);
-  if (cluster.uri().empty()) GTEST_SKIP() << "no PostgreSQL server binaries to start a cluster";
-  const std::string plan = d.File("plan.yaml");
-  std::ofstream(plan) << kPlan;
-  {
-    hw::test::ChildProcess run(
-        {"run", "--backend", "sim", "--plan", plan, "--archive", cluster.uri(), "--session", "cut",
-         "--seed", "2", "--time-scale", "20"},
-        d.File("run.err"));
-    for (int i = 0; i < 600 && CompleteMeasurements(cluster.uri()) < 2; ++i)
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    ASSERT_GE(CompleteMeasurements(cluster.uri()), 2) << test::ReadFile(d.File("run.err"));
-    ASSERT_EQ(cluster.Script("pause"), 0);
-    const auto t0 = std::chrono::steady_clock::now();
-    EXPECT_EQ(run.Wait(30), 4) << test::ReadFile(d.File("run.err"));
-    const double ended_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    EXPECT_LT(ended_s, 20.0);
-    std::printf("the run ended %.1f s after the server stopped\n", ended_s);
-    EXPECT_NE(test::ReadFile(d.File("run.err")).find("[archive.unreachable]"), std::string::npos)
-        << test::ReadFile(d.File("run.err"));
-  }
-  ASSERT_EQ(cluster.Script("resume"), 0);
-  const test::CommandResult list = test::RunDtgcal({"sessions", cluster.uri()});
-  EXPECT_NE(list.out.find(" interrupted "), std::string::npos) << list.out;
-  const test::CommandResult resume =
-      test::RunDtgcal({"run", "--resume", "cut", "--archive", cluster.uri()});
-  ASSERT_EQ(resume.exit_code, 0) << resume.err;
-  hw::Archive archive(cluster.uri(), hw::OpenMode::kReadOnly);
-  const hw::SessionRecord s = archive.FindSession("cut").value();
-  EXPECT_EQ(s.state, "complete");
-  for (const hw::PositionRecord& p : archive.Positions(s.id)) {
-    int complete = 0;
-    for (const hw::MeasurementRecord& m : archive.Measurements(p.id))
-      if (m.state == "complete") {
-        ++complete;
-        EXPECT_EQ(m.samples, kPlannedSamples) << p.label;
-        EXPECT_EQ(static_cast<std::int64_t>(archive.Samples(m.id).size()), kPlannedSamples);
-      }
-    EXPECT_EQ(complete, 1) << p.label;
   }
 }
 
