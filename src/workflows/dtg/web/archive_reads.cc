@@ -37,6 +37,7 @@ SessionProgress ProgressOf(hw::Archive& archive, const hw::SessionRecord& sessio
     p.positions.push_back(std::move(pp));
   }
   p.planned_positions = static_cast<int>(p.positions.size());
+  p.buffers = hw::SessionBufferStates(archive, session);
   return p;
 }
 

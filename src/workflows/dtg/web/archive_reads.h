@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "dtg/hw/archive/archive.h"
+#include "dtg/hw/archive/session_buffer.h"
 #include "dtg/report/lab_file.h"
 
 namespace dtg::web {
@@ -38,6 +39,9 @@ struct SessionProgress {
   // operator sees grow while the session runs (superseded and aborted attempts are not counted).
   std::int64_t measured_samples = 0;
   std::vector<PositionProgress> positions;
+  // A session on a server that is not complete: the stands' buffers that may hold samples the
+  // server lacks (hw/dtg/hw/archive/session_buffer.h).
+  std::vector<hw::BufferState> buffers;
 };
 
 SessionProgress ProgressOf(hw::Archive& archive, const hw::SessionRecord& session);

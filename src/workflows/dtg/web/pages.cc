@@ -161,6 +161,17 @@ std::string GyrosBody(const std::vector<GyroSummary>& gyros,
   return out;
 }
 
+// Where samples the server lacks are: the stands' buffers of a session whose run lost it.
+static std::string BufferNote(const SessionProgress& p) {
+  std::string out;
+  for (const hw::BufferState& b : p.buffers)
+    out += " <span class=\"muted\" data-field=\"buffer\">" +
+           (b.waiting ? fmt::format("{} sample(s) wait in the buffer ", b.waiting->samples)
+                      : std::string("samples may wait in the buffer ")) +
+           Escape(b.place.host + ":" + b.place.path) + "</span>";
+  return out;
+}
+
 std::string SessionsBody(const std::vector<SessionProgress>& sessions) {
   std::string out = "<h1>Sessions</h1>";
   if (sessions.empty()) return out + "<p>The archive holds no session yet.</p>";
@@ -174,7 +185,7 @@ std::string SessionsBody(const std::vector<SessionProgress>& sessions) {
            Escape(s.gyro_serial) + "</td><td>" + Escape(s.stand_serial) + "</td><td>" +
            Operator(s.operator_name) + "</td><td>" + Utc(s.created_utc) + "</td><td>" +
            StateTag(s.state) + (s.orphaned ? " <span class=\"muted\">(process gone)</span>" : "") +
-           "</td>" + ProgressCells(p) + "</tr>";
+           BufferNote(p) + "</td>" + ProgressCells(p) + "</tr>";
   }
   return out + "</table>";
 }
@@ -187,7 +198,8 @@ std::string SessionBody(const SessionProgress& p, const std::vector<hw::EventRec
   auto row = [&](const std::string& k, const std::string& v) {
     out += "<tr><th>" + k + "</th><td>" + v + "</td></tr>";
   };
-  row("State", StateTag(s.state) + (s.orphaned ? " (its process is gone: resumable)" : ""));
+  row("State",
+      StateTag(s.state) + (s.orphaned ? " (its process is gone: resumable)" : "") + BufferNote(p));
   row("Progress", fmt::format("<span data-field=\"complete_positions\">{}</span> of {} positions, "
                               "<span data-field=\"measured_samples\">{}</span> of {} samples ",
                               p.complete_positions, p.planned_positions, p.measured_samples,
