@@ -82,8 +82,11 @@ void RecordIdentity(hw::Archive& archive, std::int64_t session_id, const RunOpti
               RequestField("seed", std::to_string(seed)) + " repeats it)");
 }
 
+// Absolute: the session records the place, and a resume from another directory must find it.
 std::string BufferDir(const RunOptions& o) {
-  return o.buffer_dir.empty() ? hw::DefaultBufferDir() : o.buffer_dir;
+  return std::filesystem::absolute(o.buffer_dir.empty() ? hw::DefaultBufferDir() : o.buffer_dir)
+      .lexically_normal()
+      .string();
 }
 
 // A resume on a server: the writes the session's earlier runs on this host kept in their
