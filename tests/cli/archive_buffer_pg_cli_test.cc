@@ -122,10 +122,12 @@ int Mode(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0 ? static_cast<int>(st.st_mode & 0777) : -1;
 }
 
+// The buffers in `dir` (not the journal a write in progress has beside one).
 std::vector<std::string> BufferFiles(const std::string& dir) {
   std::vector<std::string> out;
   if (!std::filesystem::exists(dir)) return out;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) out.push_back(e.path().string());
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().extension() == ".dtgbuf") out.push_back(e.path().string());
   return out;
 }
 
