@@ -86,7 +86,6 @@ int RunCertify(const CertifyOptions& o) {
               << r.result_id << ")\n";
     TextOut() << FormatCalibrationTable(r.result);
   };
-  hooks.warning = [](const std::string& w) { std::cerr << "dtgcal: warning: " << w << "\n"; };
   const jobs::CertifyJobOutcome out = jobs::Certify(job, hooks);
   if (run_status != 0) return run_status;
   if (out.report) PrintReportFiles(*out.report);

@@ -173,6 +173,7 @@ app::RunHooks TerminalRunHooks(hw::OperatorPrompt* prompt) {
     std::cerr << "dtgcal: "
               << SpellFields(line, [](const FieldRef& ref) { return FlagOf("", ref); }) << "\n";
   };
+  hooks.warning = [](const std::string& w) { std::cerr << "dtgcal: warning: " << w << "\n"; };
   return hooks;
 }
 

@@ -186,7 +186,7 @@ py::object Certify(const py::kwargs& kwargs) {
   // The equipment register's warnings (an instrument past due): Python's warnings once the GIL is
   // back, so that `warnings.simplefilter("error")` makes them errors.
   std::vector<std::string> warnings;
-  hooks.warning = [&warnings](const std::string& w) { warnings.push_back(w); };
+  hooks.certify.run.warning = [&warnings](const std::string& w) { warnings.push_back(w); };
   jobs::CertifyJobOutcome out;
   {
     py::gil_scoped_release release;  // the run, the fit and the certificate run in C++ only

@@ -141,6 +141,82 @@ TEST(EQUIPMENT_SUITE, PastDueInstrumentWarnsOrRefusesAndTheCertificateCitesTheRe
   EXPECT_NE(audit.out.find("equipment.gyro"), std::string::npos) << audit.out;
 }
 
+CommandResult SimRun(const std::string& db, const std::vector<std::string>& more) {
+  std::vector<std::string> args = {
+      "run", "--backend", "sim", "--sim-model", "first-order", "--archive", db, "--seed", "5"};
+  args.insert(args.end(), more.begin(), more.end());
+  return RunDtgcal(args);
+}
+
+// The rows of the session's measurements (SQLite, read here as counts of hw::Archive's records).
+std::size_t MeasurementRows(const std::string& db, const std::string& session) {
+  hw::Archive a(db, hw::OpenMode::kReadOnly);
+  std::size_t n = 0;
+  for (const hw::PositionRecord& p : a.Positions(a.FindSession(session)->id))
+    n += a.Measurements(p.id).size();
+  return n;
+}
+
+// `dtgcal run` checks the register as certify does, under the policy of the lab the archive keeps
+// (run takes no lab file): no lab kept, a warning; a kept lab that refuses, exit 2 before a new
+// session is stored or a resumed one measures again.
+TEST(EQUIPMENT_SUITE, RunChecksTheRegisterUnderTheKeptLabsPolicy) {
+#ifdef DTG_EQUIPMENT_PG_ONLY
+  GTEST_SKIP() << "SQLite only: cli_equipment_test runs it";
+#endif
+  ScratchDir dir;
+  const std::string db = dir.File("a.db");
+  const std::string example = ReadFile(std::string(DTG_SOURCE_DIR) + "/data/labs/example-lab.yaml");
+  dir.Write("refuse.yaml", example + "\nequipment_policy: {past_due: refuse}\n");
+  ASSERT_EQ(RunDtgcal({"equipment", "add-instrument", db, "--id", "SH-9", "--description",
+                       "shunt 10 ohm", "--certificate", "CAL-2025-117", "--issuer",
+                       "Example Metrology", "--due", "2026-03-31"})
+                .exit_code,
+            0);
+  {
+    // No lab kept yet: past due is a warning, and the run measures.
+    Today today("2026-04-01");
+    const CommandResult r = SimRun(db, {"--session", "warned"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("dtgcal: warning: instrument SH-9"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("was due for calibration on 2026-03-31"), std::string::npos) << r.err;
+  }
+  {
+    // In date: the refusing lab is kept by a certification, and a run stops part-way.
+    Today today("2026-03-31");
+    const CommandResult c = Certify(db, "kept", dir.File("refuse.yaml"));
+    ASSERT_EQ(c.exit_code, 0) << c.err;
+    const CommandResult cut = SimRun(db, {"--session", "cut", "--faults", "rotor-stop:at=300"});
+    ASSERT_EQ(cut.exit_code, 4) << cut.err;
+    EXPECT_EQ(cut.err.find("SH-9"), std::string::npos) << cut.err;
+  }
+  Today today("2026-04-01");
+  const std::size_t before = MeasurementRows(db, "cut");
+  const CommandResult refused = SimRun(db, {"--session", "refused"});
+  EXPECT_EQ(refused.exit_code, 2) << refused.err;
+  EXPECT_NE(refused.err.find("[equipment.past-due]"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("SH-9"), std::string::npos) << refused.err;
+  EXPECT_FALSE(hw::Archive(db, hw::OpenMode::kReadOnly).FindSession("refused").has_value());
+  const CommandResult resume = RunDtgcal({"run", "--resume", "cut", "--archive", db});
+  EXPECT_EQ(resume.exit_code, 2) << resume.err;
+  EXPECT_NE(resume.err.find("[equipment.past-due]"), std::string::npos) << resume.err;
+  EXPECT_EQ(MeasurementRows(db, "cut"), before);
+  EXPECT_NE(hw::Archive(db, hw::OpenMode::kReadOnly).FindSession("cut")->state, "complete");
+  // A complete session resumed is nothing to measure: no check, no refusal.
+  const CommandResult done = RunDtgcal({"run", "--resume", "warned", "--archive", db});
+  EXPECT_EQ(done.exit_code, 0) << done.err;
+  EXPECT_NE(done.err.find("already complete"), std::string::npos) << done.err;
+  // The instrument recalibrated (its next version): the run measures again.
+  ASSERT_EQ(RunDtgcal({"equipment", "add-instrument", db, "--id", "SH-9", "--description",
+                       "shunt 10 ohm", "--certificate", "CAL-2026-031", "--issuer",
+                       "Example Metrology", "--due", "2027-03-31"})
+                .exit_code,
+            0);
+  const CommandResult again = RunDtgcal({"run", "--resume", "cut", "--archive", db});
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(again.err.find("SH-9"), std::string::npos) << again.err;
+}
+
 TEST(EQUIPMENT_SUITE, ErrorsNameTheField) {
 #ifdef DTG_EQUIPMENT_PG_ONLY
   GTEST_SKIP() << "SQLite only: cli_equipment_test runs it";

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "dtg/app/backend.h"
+#include "dtg/app/equipment.h"
 #include "dtg/app/plan_source.h"
 #include "dtg/app/session_pick.h"
 #include "dtg/app/session_site.h"
@@ -226,6 +227,12 @@ RunStatus RunSession(const RunOptions& o, const RunHooks& hooks) {
     session->backend_options_json = stored.dump();
     session->state = "new";
   }
+
+  // The register's due dates before the rig is built and the session stored: a lab whose
+  // policy refuses measures nothing with an instrument past due (an archive just created has no
+  // register).
+  for (const std::string& w : CheckEquipmentDue(*archive, o.past_due_policy, Today("")))
+    if (hooks.warning) hooks.warning(w);
 
   BackendOptions rig_options = RigOptions(o, stored, run_number);
   if (hooks.log) rig_options.note = [log = hooks.log](const std::string& m) { log("note: " + m); };

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "dtg/app/equipment_due.h"
 #include "dtg/app/output_paths.h"
 #include "dtg/app/site_spec.h"
 #include "dtg/hw/archive/export.h"
@@ -63,6 +64,10 @@ struct RunOptions {
   // (sim: the simulated gyro description's value; otherwise kStandLockRepeatability_arcsec).
   double lock_repeatability_arcsec = -1.0;
   SiteSpec site;  // a new session's site; neither given: kDefaultLatitude, height 0 (sim only)
+  // What to do while an instrument of the archive's equipment register is past due
+  // (equipment_due.h): the lab file's equipment_policy when the caller has one (certify's lab
+  // file, jobs::Certify); nullopt: the policy of the lab the archive keeps, else warn.
+  std::optional<PastDuePolicy> past_due_policy;
   // The files the run reads, by request field (plan, gyro, stand_passport, site).
   std::vector<NamedPath> Inputs() const;
   // Throws dtg::Error (bad input, request.<field>): no input file is the archive, the backend
@@ -80,6 +85,9 @@ struct RunHooks {
   std::function<void()> end_sequence;           // called when the sequencer has returned
   hw::OperatorPrompt* prompt = nullptr;         // asked to turn the base by hand (nullptr: nobody)
   std::function<void(const std::string&)> log;  // notes for the operator (e.g. a default site)
+  // Warnings for the operator before anything is measured: an instrument of the equipment
+  // register past its calibration due date under the lab's policy warn (equipment_due.h).
+  std::function<void(const std::string&)> warning;
 };
 
 enum class RunOutcome {
@@ -94,8 +102,10 @@ struct RunStatus {
   hw::SequencerReport report;  // of this run (not kAlreadyComplete)
 };
 
-// Runs a new session or resumes one. Throws dtg::Error for bad input (exit 2) and hardware
-// faults (exit 4, the session stays resumable).
+// Runs a new session or resumes one. Before the stand is touched and before a session is stored,
+// the equipment register's due dates (CheckEquipmentDue: hooks.warning, or equipment.past-due
+// under the policy refuse). Throws dtg::Error for bad input (exit 2) and hardware faults (exit 4,
+// the session stays resumable).
 RunStatus RunSession(const RunOptions& options, const RunHooks& hooks = {});
 
 // A seed for a simulated session: uniform in [1, 2^53) from std::random_device, so that any JSON

@@ -4,7 +4,6 @@
 
 #include "dtg/app/equipment.h"
 #include "dtg/app/output_paths.h"
-#include "dtg/jobs/equipment_check.h"
 #include "dtg/output_set.h"
 #include "dtg/report/certificate_lab.h"
 #include "dtg/report/lab_file.h"
@@ -53,13 +52,14 @@ CertifyJobOutcome Certify(const CertifyJobRequest& r, const CertifyJobHooks& hoo
   // A bad lab file costs no stand time: read before the run (CheckReportTargets read it too).
   std::optional<report::LabFile> lab;
   if (!r.lab_file.empty()) lab = report::ReadLabFile(r.lab_file);
-  for (const std::string& w : CheckEquipmentDue(r.certify.run.archive, lab, app::Today("")))
-    if (hooks.warning) hooks.warning(w);
+  // The run checks the register's due dates under the given lab's policy (else the kept lab's).
+  app::CertifyRequest certify = r.certify;
+  if (lab) certify.run.past_due_policy = lab->past_due;
   CertifyJobOutcome out;
   // Certify's csv and json and the certificate's files are one set, renamed together at the end:
   // a certificate that fails (or a signal) leaves none of them.
   OutputSet files;
-  out.certify = app::Certify(r.certify, hooks.certify, &files);
+  out.certify = app::Certify(certify, hooks.certify, &files);
   if (out.certify.run.outcome == app::RunOutcome::kInterrupted) return out;
   if (hooks.certified) hooks.certified(out.certify);
   if (!r.out_dir.empty())

@@ -41,9 +41,6 @@ struct CertifyJobHooks {
   // Called once the result is stored, before the certificate is made and before any output file
   // is renamed into place (so a certificate that fails still leaves the stored result said).
   std::function<void(const app::CertifyResult&)> certified;
-  // Called before the run with each warning for the operator: an instrument of the equipment
-  // register past its calibration due date under the lab's policy warn (equipment_check.h).
-  std::function<void(const std::string&)> warning;
 };
 
 struct CertifyJobOutcome {
@@ -51,11 +48,12 @@ struct CertifyJobOutcome {
   std::optional<report::ReportFiles> report;  // with out_dir, once the result is stored
 };
 
-// The job's entry. Before the run: Validate, the equipment register's due dates
-// (equipment_check.h: a warning, or equipment.past-due under the lab's policy refuse) and, with
-// out_dir, what the certificate's targets allow to know (report::CheckReportTargets: existing
+// The job's entry. Before the run: Validate, the lab file and, with out_dir, what the
+// certificate's targets allow to know (report::CheckReportTargets: existing
 // files, the specification, Chromium), so a session measured for an hour does not end in a refused
-// certificate. Throws dtg::Error as those checks, app::Certify and report::WriteReport do.
+// certificate. The run checks the equipment register's due dates under the lab file's
+// equipment_policy (app::RunOptions::past_due_policy; certify.run.warning, or equipment.past-due).
+// Throws dtg::Error as those checks, app::Certify and report::WriteReport do.
 // Certify's csv and json and the certificate's files are one set (dtg/output_set.h), renamed
 // together at the end: a failure leaves none.
 CertifyJobOutcome Certify(const CertifyJobRequest& request, const CertifyJobHooks& hooks = {});

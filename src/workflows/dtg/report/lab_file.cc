@@ -227,15 +227,7 @@ LabFile ParseLabFile(const std::string& text, const std::string& source) {
                                  Optional(c, "address", source, "customer", true)};
     }
     if (root["decision_rule"]) lab.decision_rule = ReadDecisionRule(root, source);
-    if (root["equipment_policy"]) {
-      const YAML::Node p = MapOf(root, "equipment_policy", source);
-      CheckKeys(p, {"past_due"}, source, "equipment_policy");
-      const std::string past_due = Required(p, "past_due", source, "equipment_policy");
-      if (past_due != "warn" && past_due != "refuse")
-        Schema(YamlAt(source, p["past_due"]),
-               "equipment_policy.past_due '" + Excerpt(past_due) + "' is not warn or refuse");
-      lab.refuse_past_due = past_due == "refuse";
-    }
+    lab.past_due = app::ReadEquipmentPolicy(root, source);
   } catch (const YAML::Exception& e) {
     ThrowBadInput("lab.schema", Where(source, e.mark.line + 1, e.mark.column + 1) + ": " + e.msg);
   }

@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "dtg/app/equipment_policy.h"
 #include "dtg/report/decision_rule.h"
 
 namespace dtg::report {
@@ -73,7 +74,7 @@ struct LabFile {
   // equipment_policy.past_due: refuse: certify and run refuse to start while an instrument of
   // the archive's equipment register is past its calibration due date (equipment.past-due);
   // warn (the default): they say so on standard error and go on.
-  bool refuse_past_due = false;
+  app::PastDuePolicy past_due = app::PastDuePolicy::kWarn;
 };
 
 constexpr int kMaxNumberDigits = 12;
