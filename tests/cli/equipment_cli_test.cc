@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -215,6 +216,61 @@ TEST(EQUIPMENT_SUITE, RunChecksTheRegisterUnderTheKeptLabsPolicy) {
   const CommandResult again = RunDtgcal({"run", "--resume", "cut", "--archive", db});
   EXPECT_EQ(again.exit_code, 0) << again.err;
   EXPECT_EQ(again.err.find("SH-9"), std::string::npos) << again.err;
+}
+
+// The example lab file without its current_chain (the lines from its comment to `customer:`).
+std::string WithoutChain(const std::string& lab) {
+  const std::size_t from = lab.find("# The chain that measures");
+  return lab.substr(0, from) + lab.substr(lab.find("customer:"));
+}
+
+// A lab file may leave current_chain to the register: certified with the register's instrument,
+// the certificate cites it; with an empty register the certificate is refused before the run,
+// naming the file and the field (lab.no-chain), nothing measured.
+TEST(EQUIPMENT_SUITE, TheRegisterStandsForTheLabFilesChain) {
+#ifdef DTG_EQUIPMENT_PG_ONLY
+  GTEST_SKIP() << "SQLite only: cli_equipment_test runs it";
+#endif
+  ScratchDir dir;
+  const std::string lab =
+      WithoutChain(ReadFile(std::string(DTG_SOURCE_DIR) + "/data/labs/example-lab.yaml"));
+  ASSERT_EQ(lab.find("current_chain"), std::string::npos) << lab;
+  dir.Write("lab.yaml", lab);
+  Today today("2026-04-01");
+
+  const std::string empty = dir.File("empty.db");
+  const CommandResult refused = Certify(empty, "s1", dir.File("lab.yaml"), dir.File("c1"));
+  EXPECT_EQ(refused.exit_code, 2) << refused.err;
+  EXPECT_NE(refused.err.find("[lab.no-chain]"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find(dir.File("lab.yaml") + ": current_chain"), std::string::npos)
+      << refused.err;
+  EXPECT_FALSE(std::filesystem::exists(empty));  // refused before the run made the archive
+  // report of an existing archive without instruments: refused too, no number taken.
+  const std::string db = dir.File("a.db");
+  ASSERT_EQ(SimRun(db, {"--session", "s2"}).exit_code, 0);
+  const CommandResult report = RunDtgcal({"report", db, "--session", "s2", "--out", dir.File("c2"),
+                                          "--no-pdf", "--lab", dir.File("lab.yaml")});
+  EXPECT_EQ(report.exit_code, 2) << report.err;
+  EXPECT_NE(report.err.find("[lab.no-chain]"), std::string::npos) << report.err;
+  EXPECT_TRUE(hw::Archive(db, hw::OpenMode::kReadOnly).CertificateNumbers().empty());
+
+  ASSERT_EQ(RunDtgcal({"equipment", "add-instrument", db, "--id", "SH-9", "--description",
+                       "shunt 10 ohm", "--certificate", "CAL-2026-031", "--issuer",
+                       "Example Metrology", "--due", "2027-03-31"})
+                .exit_code,
+            0);
+  const CommandResult c = Certify(db, "s3", dir.File("lab.yaml"), dir.File("c3"));
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(dir.File("c3/certificate.json")));
+  std::vector<std::string> chain;
+  for (const auto& t : j["traceability"])
+    if (t["quantity"] == "torquer current") chain.push_back(t["value"].get<std::string>());
+  ASSERT_EQ(chain.size(), 1u) << j["traceability"].dump();
+  EXPECT_EQ(chain[0], "SH-9: shunt 10 ohm");
+  // The kept lab (no chain) serves a later report without --lab, through the register.
+  const CommandResult again =
+      RunDtgcal({"report", db, "--session", "s3", "--out", dir.File("c4"), "--no-pdf"});
+  EXPECT_EQ(again.exit_code, 0) << again.err;
 }
 
 TEST(EQUIPMENT_SUITE, ErrorsNameTheField) {

@@ -101,6 +101,37 @@ TEST(LabFile, RefusedWithIdAndPlace) {
   EXPECT_NE(r.second.find("'procedure'"), std::string::npos) << r.second;
 }
 
+// current_chain may be left out (the archive's equipment register then holds the instruments:
+// certificate_lab.h refuses a certificate with neither); given, it lists at least one.
+TEST(LabFile, CurrentChainIsOptionalButNeverEmpty) {
+  std::string t = kMinimal;
+  const std::string chain =
+      "current_chain:\n  - {instrument: shunt, calibration: cert 1, due: 2027-01-31}\n";
+  t.erase(t.find(chain), chain.size());
+  EXPECT_TRUE(ParseLabFile(t, "lab.yaml").current_chain.empty());
+  const auto r = Refusal(t + "current_chain: []\n");
+  EXPECT_EQ(r.first, "lab.schema");
+  EXPECT_NE(r.second.find("current_chain"), std::string::npos) << r.second;
+}
+
+// equipment_policy: {past_due: warn|refuse}, warn when absent; anything else refused in place.
+TEST(LabFile, EquipmentPolicy) {
+  EXPECT_EQ(ParseLabFile(kMinimal, "lab.yaml").past_due, app::PastDuePolicy::kWarn);
+  EXPECT_EQ(ParseLabFile(kMinimal + "equipment_policy: {past_due: refuse}\n", "lab.yaml").past_due,
+            app::PastDuePolicy::kRefuse);
+  EXPECT_EQ(ParseLabFile(kMinimal + "equipment_policy: {past_due: warn}\n", "lab.yaml").past_due,
+            app::PastDuePolicy::kWarn);
+  auto r = Refusal(kMinimal + "equipment_policy: {past_due: maybe}\n");
+  EXPECT_EQ(r.first, "lab.schema");
+  EXPECT_NE(r.second.find("lab.yaml:10:"), std::string::npos) << r.second;
+  EXPECT_NE(r.second.find("equipment_policy.past_due 'maybe'"), std::string::npos) << r.second;
+  r = Refusal(kMinimal + "equipment_policy: {overdue: refuse}\n");
+  EXPECT_NE(r.second.find("unknown key 'overdue'"), std::string::npos) << r.second;
+  r = Refusal(kMinimal + "equipment_policy: {}\n");
+  EXPECT_NE(r.second.find("needs 'past_due'"), std::string::npos) << r.second;
+  EXPECT_EQ(Refusal(kMinimal + "equipment_policy: refuse\n").first, "lab.schema");
+}
+
 TEST(LabFile, DecisionRuleAsStated) {
   EXPECT_FALSE(ParseLabFile(kMinimal, "lab.yaml").decision_rule.has_value());
   LabFile lab = ParseLabFile(kMinimal + "decision_rule: {rule: simple-acceptance}\n", "lab.yaml");

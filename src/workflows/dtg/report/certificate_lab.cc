@@ -1,6 +1,11 @@
 #include "dtg/report/certificate_lab.h"
 
+#include <filesystem>
+#include <memory>
+
+#include "dtg/error.h"
 #include "dtg/hw/archive/archive.h"
+#include "dtg/hw/archive/pg_db.h"
 
 namespace dtg::report {
 
@@ -27,11 +32,38 @@ void ChainFromRegister(hw::Archive& a, AppliedLab* out) {
   out->chain_from_register = true;
 }
 
+[[noreturn]] void NoChain(const LabFile& lab, const std::string& archive) {
+  ThrowBadInput(
+      "lab.no-chain",
+      lab.source +
+          ": current_chain: the lab file lists no instrument of the "
+          "current-measurement chain and the equipment register of " +
+          archive +
+          " holds none; a certificate names the chain that measured the torquer "
+          "currents: list it under current_chain, or add the instruments to the register");
+}
+
 }  // namespace
+
+void RequireChain(const LabFile& lab, const std::string& archive) {
+  if (!lab.current_chain.empty()) return;
+  if (!hw::IsServerLocation(archive) && !std::filesystem::exists(archive)) NoChain(lab, archive);
+  std::unique_ptr<hw::Archive> a;
+  try {
+    a = std::make_unique<hw::Archive>(archive, hw::OpenMode::kReadOnly);
+  } catch (const dtg::Error& e) {
+    // An empty database (or file) certify is about to make an archive of: no register yet.
+    if (e.id() == "archive.not-an-archive")
+      NoChain(lab, hw::IsServerLocation(archive) ? hw::RedactedUri(archive) : archive);
+    throw;
+  }
+  if (a->Equipment("instrument").empty()) NoChain(lab, a->db().path());
+}
 
 AppliedLab ApplyLab(const std::string& archive, const std::optional<LabFile>& given) {
   AppliedLab out;
   if (given) {
+    RequireChain(*given, archive);
     out.lab = given;
     out.version = KeepLab(archive, *given);
     hw::Archive a(archive, hw::OpenMode::kReadOnly);
@@ -45,6 +77,7 @@ AppliedLab ApplyLab(const std::string& archive, const std::optional<LabFile>& gi
   out.version = kept->version;
   out.kept = true;
   ChainFromRegister(a, &out);
+  if (out.lab->current_chain.empty()) NoChain(*out.lab, a.db().path());
   return out;
 }
 

@@ -125,7 +125,10 @@ void ReadSignatories(const YAML::Node& root, const std::string& source, LabFile*
   }
 }
 
+// Optional: a lab whose archive's equipment register holds the instruments may leave it out
+// (certificate_lab.h, RequireChain, refuses a certificate with neither).
 void ReadChain(const YAML::Node& root, const std::string& source, LabFile* lab) {
+  if (!root["current_chain"]) return;
   for (const auto& e :
        ListOf(root, "current_chain", source, "instrument {instrument, calibration, due}")) {
     CheckKeys(e, {"instrument", "calibration", "due"}, source, "a current_chain entry");

@@ -15,7 +15,7 @@
 //   from procedure: {id: DTG-CP-01, title: ...} certificates: {prefix: EXL-2026-, digits: 4}
 //   signatories:
 //     - {name: A. N. Example, role: Head of laboratory, public_key: ed25519:...}
-//   current_chain:
+//   current_chain:                          # optional when the archive's register holds them
 //     - {instrument: ..., calibration: ..., due: 2027-03-31}
 //   customer: {name: ..., address: ...}     # optional: the default customer
 //   decision_rule:                          # optional: default guarded, w = 1 U, non-binary
@@ -66,6 +66,8 @@ struct LabFile {
   std::string number_prefix;
   int number_digits = 4;
   std::vector<LabSignatory> signatories;
+  // Empty: not in the file (the archive's equipment register holds the instruments: a certificate
+  // without either is refused, certificate_lab.h).
   std::vector<LabInstrument> current_chain;
   std::optional<LabCustomer> customer;  // the default customer
   // The lab's decision rule for statements of conformity (decision_rule.h); nullopt: not stated
@@ -83,10 +85,11 @@ constexpr int kMaxNumberDigits = 12;
 // UTF-8) and LoadConfigYaml do, `lab.format` (missing or another format), `lab.schema` (an
 // unknown key, a required key missing, a text that is empty or too long, a prefix with other
 // characters than letters, digits and . _ / -, digits outside 1..12, no signatory or no
-// instrument, a signatory named twice or with a public key that is not Ed25519's, a due date that
-// is not a calendar date YYYY-MM-DD, a country that is not two capital letters, a decision rule
-// that is not simple-acceptance or guarded-acceptance, a guard band outside kGuardBandRange_U or
-// given with simple acceptance, an equipment_policy.past_due that is not warn or refuse).
+// instrument in a current_chain given, a signatory named twice or with a public key that is not
+// Ed25519's, a due date that is not a calendar date YYYY-MM-DD, a country that is not two capital
+// letters, a decision rule that is not simple-acceptance or guarded-acceptance, a guard band
+// outside kGuardBandRange_U or given with simple acceptance, an equipment_policy.past_due that is
+// not warn or refuse).
 LabFile ReadLabFile(const std::string& path);
 LabFile ParseLabFile(const std::string& text, const std::string& source);
 

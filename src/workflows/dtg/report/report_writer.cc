@@ -8,6 +8,7 @@
 #include "dtg/error.h"
 #include "dtg/report/certificate_dcc.h"
 #include "dtg/report/certificate_html.h"
+#include "dtg/report/certificate_lab.h"
 #include "dtg/report/lab_file.h"
 #include "dtg/report/pdf_print.h"
 #include "dtg/report/report_plots.h"
@@ -56,7 +57,8 @@ void CheckReportTargets(const ReportRequest& rq) {
   // A bad specification or lab file is refused before the work (certify: before the run), not
   // after it; so are the details the operator gave.
   if (!rq.certificate.spec_file.empty()) app::ReadGyroSpecWithLimits(rq.certificate.spec_file);
-  if (!rq.certificate.lab_file.empty()) ReadLabFile(rq.certificate.lab_file);
+  if (!rq.certificate.lab_file.empty())
+    RequireChain(ReadLabFile(rq.certificate.lab_file), rq.certificate.archive);
   rq.certificate.details.Validate();
   if (rq.pdf && !FindChromium())
     ThrowBadField("report.chromium",

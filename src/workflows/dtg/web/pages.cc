@@ -146,6 +146,10 @@ std::string GyrosBody(const std::vector<GyroSummary>& gyros,
   else if (!lab)
     out +=
         "<p class=\"muted\">The archive keeps no lab file (give --lab to certify or report).</p>";
+  else if (lab->current_chain.empty())
+    out += "<p class=\"muted\">" + Escape(lab->name) +
+           "'s lab file lists no instrument and the equipment register holds none: no "
+           "certificate can be issued until one of them names the chain.</p>";
   else {
     out += "<p class=\"muted\">The instruments of " + Escape(lab->name) +
            "'s lab file, as the archive keeps it.</p><table><tr><th>Instrument</th>"
