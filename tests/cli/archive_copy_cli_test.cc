@@ -7,6 +7,7 @@
 // sessions afterwards (its ids continue after the copied ones). Label pg.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -139,6 +140,68 @@ TEST(ArchiveCopy, SqliteToPostgresAndBackIsLossless) {
     hw::Archive copy(archive, hw::OpenMode::kReadOnly);
     EXPECT_EQ(copy.FindSession("run2")->id, 3) << archive;
   }
+}
+
+// The source as its own destination, however spelled, is refused as such (not as a destination
+// that is not empty), before anything is opened for writing: the file's bytes stay as they were
+// and SQLite leaves no journal beside it.
+TEST(ArchiveCopy, TheSourceUnderAnotherSpellingIsRefusedAsTheSameArchive) {
+  ScratchDir dir;
+  const std::string a = dir.File("a.db");
+  ASSERT_EQ(RunDtgcal({"equipment", "add-stand", a, "--serial", "ST-1", "--description", "stand"})
+                .exit_code,
+            0);
+  std::filesystem::create_directory(dir.File("sub"));
+  std::filesystem::create_symlink(a, dir.File("link.db"));
+  std::filesystem::create_hard_link(a, dir.File("hard.db"));
+  const std::string before = ReadFile(a);
+  const auto modified = std::filesystem::last_write_time(a);
+  for (const std::string& other : {a, dir.path() + "/./a.db", dir.File("sub/../a.db"),
+                                   dir.File("link.db"), dir.File("hard.db")}) {
+    const CommandResult r = RunDtgcal({"archive", "copy", a, other});
+    EXPECT_EQ(r.exit_code, 2) << other << ": " << r.err;
+    EXPECT_NE(r.err.find("the same archive"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("[archive.copy-same]"), std::string::npos) << r.err;
+    // Either way round.
+    EXPECT_NE(RunDtgcal({"archive", "copy", other, a}).err.find("[archive.copy-same]"),
+              std::string::npos)
+        << other;
+  }
+  EXPECT_EQ(ReadFile(a), before);
+  EXPECT_EQ(std::filesystem::last_write_time(a), modified);
+  for (const char* side : {"a.db-journal", "a.db-wal", "a.db-shm"})
+    EXPECT_FALSE(std::filesystem::exists(dir.File(side))) << side;
+  // Another file is another archive: copied.
+  EXPECT_EQ(RunDtgcal({"archive", "copy", a, dir.File("b.db")}).exit_code, 0);
+}
+
+TEST(ArchiveCopy, TwoUrisOfOneDatabaseAreTheSameArchive) {
+  PgTestDatabase pg;
+  if (!pg.available()) GTEST_SKIP() << pg.why();
+  ASSERT_EQ(RunDtgcal({"archive", "init", pg.uri()}).exit_code, 0);
+  const std::size_t audit = hw::Archive(pg.uri(), hw::OpenMode::kReadOnly).AuditTrail().size();
+  // The test cluster's URI is postgresql://dtg@/DB?host=SOCKET_DIR: the same database with the
+  // socket directory in the authority (percent-encoded) and a trailing '/', the default port
+  // written out, another user and another scheme spelling.
+  const std::string uri = pg.uri();
+  const std::size_t h = uri.find("host=");
+  ASSERT_NE(h, std::string::npos) << uri;
+  const std::string socket = uri.substr(h + 5, uri.find('&', h) - h - 5);
+  std::string encoded;
+  for (char c : socket + "/") encoded += c == '/' ? std::string("%2F") : std::string(1, c);
+  for (const std::string& other :
+       {"postgres://someone@" + encoded + ":5432/" + pg.name(),
+        "postgresql:///" + pg.name() + "?host=" + socket + "/&port=5432&user=dtg"}) {
+    const CommandResult r = RunDtgcal({"archive", "copy", uri, other});
+    EXPECT_EQ(r.exit_code, 2) << other << ": " << r.err;
+    EXPECT_NE(r.err.find("[archive.copy-same]"), std::string::npos) << other << ": " << r.err;
+  }
+  EXPECT_EQ(hw::Archive(pg.uri(), hw::OpenMode::kReadOnly).AuditTrail().size(), audit);
+  // Another database of the same server is another archive: copied.
+  PgTestDatabase other;
+  ASSERT_TRUE(other.available()) << other.why();
+  const CommandResult copied = RunDtgcal({"archive", "copy", uri, other.uri()});
+  EXPECT_EQ(copied.exit_code, 0) << copied.err;
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 
 #include "dtg/error.h"
 #include "dtg/hw/archive/archive.h"
+#include "dtg/hw/archive/pg_db.h"
+#include "dtg/output_target.h"
 
 namespace dtg::hw {
 
@@ -199,7 +201,24 @@ const std::vector<std::string>& ArchiveTables() {
   return names;
 }
 
+void RefuseSameArchive(const std::string& source, const std::string& destination) {
+  const bool server = IsServerLocation(source);
+  if (server != IsServerLocation(destination)) return;
+  const bool same = server ? PgDatabaseIdentity(source) == PgDatabaseIdentity(destination)
+                           : source == destination ||
+                                 ResolveOutput(source).SameFileAs(ResolveOutput(destination));
+  if (!same) return;
+  const std::string a = server ? RedactedUri(source) : source;
+  const std::string b = server ? RedactedUri(destination) : destination;
+  ThrowBadInput("archive.copy-same",
+                a + (a == b ? "" : " and " + b) + (server ? " name" : " are") +
+                    " the same archive" +
+                    (server ? " (database " + PgDatabaseIdentity(source) + ")" : std::string()) +
+                    ": a copy goes into another archive, new or empty; nothing was opened");
+}
+
 std::vector<TableRows> CopyArchive(const std::string& source, const std::string& destination) {
+  RefuseSameArchive(source, destination);
   Archive from(source, OpenMode::kReadOnly);
   SqlDb& src = from.db();
   ReadSnapshot snapshot(src);  // one state of the source, whoever writes it meanwhile

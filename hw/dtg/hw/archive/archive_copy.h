@@ -19,9 +19,17 @@ struct TableRows {
 // The archive's tables in the order their foreign keys need (meta is each archive's own).
 const std::vector<std::string>& ArchiveTables();
 
+// Throws dtg::Error (bad input, archive.copy-same) when `source` and `destination` are one
+// archive however spelled, before either is opened: two files with the same st_dev and st_ino
+// (a symlink, a hard link, `./a.db`, `sub/../a.db`; dtg/output_target.h), two PostgreSQL URIs
+// naming the same database (PgDatabaseIdentity: host, port and database after libpq's parse and
+// defaults; the user and the other parameters do not matter).
+void RefuseSameArchive(const std::string& source, const std::string& destination);
+
 // Copies `source` into `destination` (created when missing; SQLite file or PostgreSQL URI).
-// Refuses (bad input, archive.copy-not-empty) a destination holding any row, and a source that
-// is not an archive, without changing either. Returns the rows copied per table.
+// Refuses (bad input) the source itself as destination (RefuseSameArchive), a destination
+// holding any row (archive.copy-not-empty) and a source that is not an archive, without changing
+// either. Returns the rows copied per table.
 std::vector<TableRows> CopyArchive(const std::string& source, const std::string& destination);
 
 // Every row of every table of `a` equals the row of the same key in `b`: the rows compared per

@@ -1,8 +1,10 @@
 #include "dtg/hw/archive/pg_db.h"
 
 #include <libpq-fe.h>
+#include <pg_config_manual.h>  // DEFAULT_PGSOCKET_DIR: where libpq looks without a host
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -107,6 +109,36 @@ std::string RedactedUri(const std::string& uri) {
   }
   // password=... among the query parameters
   return std::regex_replace(out, std::regex("([?&])password=[^&]*&?"), "$1");
+}
+
+std::string PgDatabaseIdentity(const std::string& uri) {
+  char* error = nullptr;
+  PQconninfoOption* given = PQconninfoParse(uri.c_str(), &error);
+  if (!given) {
+    const std::string why = Trimmed(error);
+    PQfreemem(error);
+    ThrowBadInput("archive.open", RedactedUri(uri) + ": not a PostgreSQL connection URI: " + why);
+  }
+  PQconninfoOption* defaults = PQconndefaults();
+  auto value = [&](const char* key) {
+    for (PQconninfoOption* o = given; o && o->keyword; ++o)
+      if (std::strcmp(o->keyword, key) == 0 && o->val && *o->val) return std::string(o->val);
+    for (PQconninfoOption* o = defaults; o && o->keyword; ++o)
+      if (std::strcmp(o->keyword, key) == 0 && o->val && *o->val) return std::string(o->val);
+    return std::string();
+  };
+  std::string host = value("host"), port = value("port"), db = value("dbname");
+  if (db.empty()) db = value("user");  // libpq's default database is the user's name
+  PQconninfoFree(given);
+  PQconninfoFree(defaults);
+  if (port.empty()) port = "5432";
+  if (host.empty()) host = DEFAULT_PGSOCKET_DIR;
+  if (!host.empty() && host[0] == '/') {
+    while (host.size() > 1 && host.back() == '/') host.pop_back();
+  } else {
+    for (char& c : host) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  }
+  return host + " " + port + " " + db;
 }
 
 PgDb::PgDb(const std::string& uri, OpenMode mode) : location_(RedactedUri(uri)), mode_(mode) {

@@ -99,6 +99,15 @@ class PgDb : public SqlDb {
 // The URI with any password removed (user:secret@host -> user@host, password=... dropped).
 std::string RedactedUri(const std::string& uri);
 
+// The database a connection URI names, as "host port dbname": libpq's own parse of the URI (its
+// query parameters included) with libpq's defaults for what it leaves out ($PGHOST else the
+// default socket directory, $PGPORT else 5432, $PGDATABASE else the user), host names in lower case
+// and socket directories without a trailing '/'. Two URIs with the same identity reach the same
+// database (`?host=/tmp/x` and
+// `@%2Ftmp%2Fx`, an explicit port 5432 or none). Throws dtg::Error (bad input, archive.open) for a
+// URI libpq does not parse.
+std::string PgDatabaseIdentity(const std::string& uri);
+
 // The advisory-lock keys (pg_advisory_lock(int4, int4)) of the archive: the writers' lock and the
 // sessions' owner locks (second key: the session id).
 inline constexpr int kPgWriteLockKey = 0x64746701;

@@ -39,10 +39,7 @@ std::optional<std::string> ExportText(const std::string& archive, const std::str
 void ArchiveCopyRequest::Validate() const {
   app::RequireField("source", !source.empty());
   app::RequireField("destination", !destination.empty());
-  if (source == destination)
-    ThrowBadField("request.destination",
-                  RequestField("destination") + " is the source archive: copy into another one",
-                  {"destination", destination, "", "", {}});
+  hw::RefuseSameArchive(source, destination);
 }
 
 ArchiveCopyOutcome CopyArchive(const ArchiveCopyRequest& request) {

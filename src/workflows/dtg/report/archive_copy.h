@@ -14,7 +14,8 @@ namespace dtg::report {
 struct ArchiveCopyRequest {
   std::string source;       // an archive: SQLite file or postgresql:// URI
   std::string destination;  // a new or empty archive: file (created) or URI
-  // Both given and not the same location (request.destination).
+  // Both given (request.<field>) and not one archive however spelled (archive.copy-same,
+  // hw::RefuseSameArchive).
   void Validate() const;
 };
 
