@@ -3,7 +3,8 @@
 // dtg/app/session_list.h, as `dtgcal sessions` lists them), their planned positions and
 // measurements, each measurement's raw samples as numpy arrays, stored results and events, the
 // stand passports it keeps (dtg/app/passport_list.h, as `dtgcal passport list`), and the export of
-// a session to measurements columns (dtg/app/session_export.h). dtgcal.sessions and
+// a session to measurements columns (dtg/app/session_export.h), and the equipment register with
+// its due dates (bind_equipment.cc, as `dtgcal equipment list`). dtgcal.sessions and
 // dtgcal.passports are the two listings as functions of the archive's path.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -129,6 +130,9 @@ class ArchiveReader {
   py::list Sessions(bool events) { return ListSessions(path_, events); }
 
   py::list Passports(const std::string& stand) { return ListPassports(path_, stand); }
+
+  // The equipment workflow on this archive, as `dtgcal equipment list --json` lists it.
+  py::dict Equipment(const py::kwargs& kwargs) { return EquipmentDict(path_, kwargs); }
 
   py::dict Session(const std::string& name) { return SessionDict(Find(name)); }
 
@@ -263,6 +267,7 @@ void BindArchive(py::module_& m) {
            "complete_positions, planned_positions, results (and events with events=True)")
       .def("passports", &ArchiveReader::Passports, py::arg("stand") = "",
            "The stand passports kept (passport estimate --store), as `dtgcal passport list`")
+      .def("equipment", &ArchiveReader::Equipment, EquipmentListDoc().c_str())
       .def("session", &ArchiveReader::Session, py::arg("name"))
       .def("positions", &ArchiveReader::Positions, py::arg("session"),
            "The planned positions in execution order (angles deg, times s)")

@@ -6,6 +6,8 @@
 
 #include <pybind11/pybind11.h>
 
+#include <string>
+
 namespace dtg::python {
 
 void BindErrors(pybind11::module_& m);  // first: the others' errors map to dtgcal.Error
@@ -17,10 +19,16 @@ void BindPlan(pybind11::module_& m);
 void BindStudy(pybind11::module_& m);
 void BindArchive(pybind11::module_& m);
 void BindPassport(pybind11::module_& m);
+void BindEquipment(pybind11::module_& m);  // add_gyro, add_stand, add_instrument, equipment
 void BindAllan(pybind11::module_& m);
 void BindCompensation(pybind11::module_& m);  // apply, coefficients
 void BindDocuments(pybind11::module_& m);     // as_document
 void BindCertify(pybind11::module_& m);
 void BindReport(pybind11::module_& m);  // report, history
+
+// The equipment register's listing (bind_equipment.cc), also Archive.equipment: the archive's
+// path and the keywords (today), and its docstring.
+pybind11::dict EquipmentDict(const std::string& archive, const pybind11::kwargs& kwargs);
+std::string EquipmentListDoc();
 
 }  // namespace dtg::python

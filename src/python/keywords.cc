@@ -81,6 +81,19 @@ Keywords& Keywords::Path(const char* name, std::string* target) {
   return Custom(name, [=](const py::handle& v) { *target = OptionalPath(v, name); });
 }
 
+Keywords& Keywords::Date(const char* name, std::string* target) {
+  return Custom(name, [=](const py::handle& v) {
+    const py::module_ datetime = py::module_::import("datetime");
+    // A datetime is a date too, but carries a time of day the date would silently drop.
+    if (py::isinstance(v, datetime.attr("date")) && !py::isinstance(v, datetime.attr("datetime")))
+      *target = py::str(v.attr("isoformat")()).cast<std::string>();
+    else if (py::isinstance<py::str>(v))
+      *target = v.cast<std::string>();
+    else
+      WrongType(v, name, "a datetime.date or a str YYYY-MM-DD");
+  });
+}
+
 Keywords& Keywords::Texts(const char* name, std::vector<std::string>* target) {
   return Custom(name, [=](const py::handle& v) {
     if (py::isinstance<py::str>(v)) {  // one name where a list is expected

@@ -27,6 +27,8 @@ class Keywords {
   Keywords& Text(const char* name, std::string* target);
   Keywords& OptionalText(const char* name, std::optional<std::string>* target);
   Keywords& Path(const char* name, std::string* target);  // str or os.PathLike; None: ""
+  // A calendar date: a datetime.date, or its text "YYYY-MM-DD" (the request checks the date).
+  Keywords& Date(const char* name, std::string* target);
   Keywords& Texts(const char* name, std::vector<std::string>* target);
   Keywords& Numbers(const char* name, std::vector<double>* target);  // a list of numbers
   // A dict of numbers by name ({"Kx": 0.01}).

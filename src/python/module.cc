@@ -16,6 +16,7 @@ PYBIND11_MODULE(_dtgcal, m) {
   dtg::python::BindStudy(m);
   dtg::python::BindArchive(m);
   dtg::python::BindPassport(m);
+  dtg::python::BindEquipment(m);
   dtg::python::BindAllan(m);
   dtg::python::BindCompensation(m);
   dtg::python::BindDocuments(m);
