@@ -102,6 +102,29 @@ TEST_P(ArchiveSemantics, StoresChunksSupersedesAndExports) {
   EXPECT_EQ(ms[1].samples, 64);
   EXPECT_EQ(archive.Samples(again).front().seq, 100u);
   EXPECT_THROW(archive.BeginMeasurement(positions[0].id, "s9"), dtg::Error);  // no such turn-on
+  // The one-statement read of every position with its measurements (the web view's progress) is
+  // the per-position reads, and keeps a position without a measurement.
+  const std::int64_t empty = archive.CreateSession(fake::TestSession("run2"), TwoPositions());
+  for (const std::int64_t session : {id, empty}) {
+    const std::vector<PositionMeasurements> all = archive.PositionsWithMeasurements(session);
+    const std::vector<PositionRecord> each = archive.Positions(session);
+    ASSERT_EQ(all.size(), each.size());
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      EXPECT_EQ(all[i].position.id, each[i].id);
+      EXPECT_EQ(all[i].position.label, each[i].label);
+      EXPECT_EQ(all[i].position.planned_samples, each[i].planned_samples);
+      const std::vector<MeasurementRecord> m = archive.Measurements(each[i].id);
+      ASSERT_EQ(all[i].measurements.size(), m.size());
+      for (std::size_t k = 0; k < m.size(); ++k) {
+        EXPECT_EQ(all[i].measurements[k].id, m[k].id);
+        EXPECT_EQ(all[i].measurements[k].state, m[k].state);
+        EXPECT_EQ(all[i].measurements[k].samples, m[k].samples);
+        EXPECT_EQ(all[i].measurements[k].turn_on, m[k].turn_on);
+      }
+    }
+  }
+  EXPECT_EQ(archive.PositionsWithMeasurements(id)[0].measurements.size(), 2u);
+  EXPECT_TRUE(archive.PositionsWithMeasurements(empty)[1].measurements.empty());
 
   const ExportResult e = ExportSession(archive, "run1");
   ASSERT_EQ(e.set.rows.size(), 2u);

@@ -6,7 +6,8 @@ loopback. A signatory signs in through the sign-in form and approves a result by
 page's button; what is asserted is read here, not from the server: the archives's approvals row
 (sqlite3), the approved HTML verifying with `dtgcal verify`, a viewer's POST of the same form
 refused (403) with nothing stored, and the live progress of a running session growing in the
-page without a reload. Every page is captured as a PNG (--shots DIR) for a person to look at."""
+page without a reload: its progress line and its positions table, each position's state, samples
+and attempts between the archive's tables read just before and after. Every page is captured as a PNG (--shots DIR) for a person to look at."""
 import argparse
 import base64
 import json
@@ -124,6 +125,40 @@ class Browser:
             self.proc.wait()
 
 
+# The session page's positions table as the browser shows it: [seq, state, samples, attempts].
+ROWS = ("Array.from(document.querySelectorAll('#positions tr[data-seq]')).map(r => ["
+        "+r.dataset.seq, r.querySelector('[data-pos=state]').textContent,"
+        "+r.querySelector('[data-pos=samples]').textContent,"
+        "+r.querySelector('[data-pos=attempts]').textContent])")
+# A position's state as a rank that only grows while a session measures without faults.
+RANK = {"planned": 0, "aborted": 1, "measuring": 2, "complete": 3}
+
+
+def position_rows(db, session):
+    """Per position from the tables: (seq, state rank, samples of the complete measurement else of
+    the one under way, attempts), with plain SQL (not through dtgcal's readers)."""
+    s = ("(SELECT sum(c.count) FROM sample_chunks c JOIN measurements m ON m.id = c.measurement_id "
+         "WHERE m.position_id = p.id AND m.state = ")
+    con = sqlite3.connect(db, timeout=10)
+    rows = con.execute(
+        "SELECT p.seq, CASE WHEN EXISTS (SELECT 1 FROM measurements m WHERE m.position_id = p.id "
+        "AND m.state = 'complete') THEN 3 WHEN (SELECT m.state FROM measurements m WHERE "
+        "m.position_id = p.id ORDER BY m.id DESC LIMIT 1) = 'measuring' THEN 2 WHEN EXISTS "
+        "(SELECT 1 FROM measurements m WHERE m.position_id = p.id) THEN 1 ELSE 0 END, coalesce(" +
+        s + "'complete'), " + s + "'measuring'), 0), (SELECT count(*) FROM measurements m WHERE "
+        "m.position_id = p.id) FROM positions p WHERE p.session_id = (SELECT id FROM sessions "
+        "WHERE name = ?) ORDER BY p.seq", (session,)).fetchall()
+    con.close()
+    return [tuple(r) for r in rows]
+
+
+def between(before, mid, after):
+    """Each position's values lie between the tables read before and after (they only grow)."""
+    return (len(before) == len(mid) == len(after) > 0 and
+            all(b[0] == m[0] == c[0] and all(b[k] <= m[k] <= c[k] for k in (1, 2, 3))
+                for b, m, c in zip(before, mid, after)))
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--dtgcal", required=True)
@@ -208,12 +243,28 @@ def main():
 
             time.sleep(2)
             browser.goto(s, base + "/sessions/live")
+            browser.eval(s, "window.notReloaded = true")  # a reload would clear it
             q = "document.querySelector('[data-field=measured_samples]').textContent"
+            # The page shows what its last poll (every second) read: the tables read 2.5 s before
+            # it are a lower bound, those read just after it an upper one.
+            t0 = position_rows(db, "live")
+            time.sleep(2.5)
             first = int(browser.eval(s, q))
-            time.sleep(4)
+            first_rows = browser.eval(s, ROWS)
+            t1 = position_rows(db, "live")
+            time.sleep(2.5)
             later = int(browser.eval(s, q))
-            check(later > first, f"the running session's samples grow in the page ({first} -> "
-                                 f"{later}) without a reload")
+            later_rows = browser.eval(s, ROWS)
+            t2 = position_rows(db, "live")
+            still = browser.eval(s, "window.notReloaded === true")
+            check(later > first and still, f"the running session's samples grow in the page "
+                                           f"({first} -> {later}) without a reload")
+            ranked = lambda rows: [(r[0], RANK[r[1]], r[2], r[3]) for r in rows]  # noqa: E731
+            check(between(t0, ranked(first_rows), t1) and between(t1, ranked(later_rows), t2),
+                  "the positions table (state, samples, attempts per position) lies between the "
+                  "archive's tables read before and after it: " + json.dumps(later_rows))
+            check(later_rows != first_rows and still,
+                  "the positions table changes in the page without a reload")
             browser.shot(s, os.path.join(a.shots, "03-session-live.png"))
             browser.goto(s, base + "/sessions")
             browser.shot(s, os.path.join(a.shots, "04-sessions.png"))

@@ -17,6 +17,7 @@
 #include "dtg/hw/archive/archive.h"
 #include "dtg/report/verify.h"
 #include "dtg/web/archive_reads.h"
+#include "dtg/web/pages.h"
 #include "dtg/web/server.h"
 #include "dtg/web/sign_in_sessions.h"
 #include "dtg/web/users_file.h"
@@ -256,6 +257,190 @@ TEST_F(Served, ProgressMatchesTheArchiveTables) {
   const auto all = Get(cookie, "/api/sessions");
   EXPECT_EQ(nlohmann::json::parse(all->body).size(),
             static_cast<std::size_t>(Sql(db_, "SELECT count(*) FROM sessions")));
+}
+
+// Every row of `query` as integers (each column read as an int64).
+std::vector<std::vector<std::int64_t>> SqlRows(const std::string& db, const std::string& query) {
+  sqlite3* h = nullptr;
+  EXPECT_EQ(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  sqlite3_busy_timeout(h, 10000);  // a session writes meanwhile
+  sqlite3_stmt* s = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(h, query.c_str(), -1, &s, nullptr), SQLITE_OK) << query;
+  std::vector<std::vector<std::int64_t>> rows;
+  while (sqlite3_step(s) == SQLITE_ROW) {
+    rows.emplace_back();
+    for (int c = 0; c < sqlite3_column_count(s); ++c)
+      rows.back().push_back(sqlite3_column_int64(s, c));
+  }
+  sqlite3_finalize(s);
+  sqlite3_close(h);
+  return rows;
+}
+
+// A position's state as a rank that only grows while a session measures without faults:
+// planned 0, aborted 1, measuring 2, complete 3.
+int StateRank(const std::string& state) {
+  return state == "complete" ? 3 : state == "measuring" ? 2 : state == "aborted" ? 1 : 0;
+}
+
+// Per position of session `name` in execution order, from the tables: {seq, state rank, samples
+// (of the complete measurement, else of the one under way), attempts}.
+std::vector<std::vector<std::int64_t>> PositionRows(const std::string& db,
+                                                    const std::string& name) {
+  const std::string sum =
+      "(SELECT sum(c.count) FROM sample_chunks c JOIN measurements m ON m.id = c.measurement_id "
+      "WHERE m.position_id = p.id AND m.state = ";
+  return SqlRows(
+      db,
+      "SELECT p.seq, CASE WHEN EXISTS (SELECT 1 FROM measurements m WHERE m.position_id = p.id "
+      "AND m.state = 'complete') THEN 3 WHEN (SELECT m.state FROM measurements m WHERE "
+      "m.position_id = p.id ORDER BY m.id DESC LIMIT 1) = 'measuring' THEN 2 WHEN EXISTS (SELECT 1 "
+      "FROM measurements m WHERE m.position_id = p.id) THEN 1 ELSE 0 END, coalesce(" +
+          sum + "'complete'), " + sum +
+          "'measuring'), 0), (SELECT count(*) FROM measurements m WHERE m.position_id = p.id) "
+          "FROM positions p WHERE p.session_id = (SELECT id FROM sessions WHERE name = '" +
+          name + "') ORDER BY p.seq");
+}
+
+// The progress JSON's positions as PositionRows has them.
+std::vector<std::vector<std::int64_t>> JsonRows(const nlohmann::json& j) {
+  std::vector<std::vector<std::int64_t>> rows;
+  for (const nlohmann::json& q : j["positions"])
+    rows.push_back({q["seq"].get<std::int64_t>(), StateRank(q["state"]),
+                    q["samples"].get<std::int64_t>(), q["attempts"].get<std::int64_t>()});
+  return rows;
+}
+
+// The session page's positions table as PositionRows has it (data-seq, data-pos cells).
+std::vector<std::vector<std::int64_t>> PageRows(const std::string& html) {
+  std::vector<std::vector<std::int64_t>> rows;
+  const std::regex row(
+      "<tr data-seq=\"(\\d+)\">.*?data-pos=\"state\">([a-z]+)<.*?data-pos=\"samples\">(\\d+)<"
+      ".*?data-pos=\"attempts\">(\\d+)<");
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), row); it != std::sregex_iterator();
+       ++it)
+    rows.push_back(
+        {std::stoll((*it)[1]), StateRank((*it)[2]), std::stoll((*it)[3]), std::stoll((*it)[4])});
+  return rows;
+}
+
+// `mid` lies between the tables read before and after it, position by position (what a running
+// session writes only grows).
+void ExpectBetween(const std::vector<std::vector<std::int64_t>>& before,
+                   const std::vector<std::vector<std::int64_t>>& mid,
+                   const std::vector<std::vector<std::int64_t>>& after, const std::string& what) {
+  ASSERT_EQ(mid.size(), before.size()) << what;
+  ASSERT_EQ(mid.size(), after.size()) << what;
+  for (std::size_t i = 0; i < mid.size(); ++i) {
+    EXPECT_EQ(mid[i][0], before[i][0]) << what;
+    for (std::size_t c = 1; c < mid[i].size(); ++c) {
+      EXPECT_LE(before[i][c], mid[i][c]) << what << ": position " << i << " column " << c;
+      EXPECT_LE(mid[i][c], after[i][c]) << what << ": position " << i << " column " << c;
+    }
+  }
+}
+
+// The session page's positions table while a session writes into the served archive (another
+// process, `dtgcal run`): the polled JSON's positions and the page's rows lie between the tables
+// read just before and just after them, they grow from one poll to the next, and once the run is
+// stopped they equal the tables.
+TEST_F(Served, ThePositionsTableFollowsARunningSession) {
+  const std::string cookie = SignIn("otto", "o-pass");
+  hw::test::ChildProcess run({"run", "--backend", "sim", "--sim-model", "first-order", "--archive",
+                              db_, "--session", "live", "--time-scale", "40", "--seed", "7"});
+  const std::string url = "/api/sessions/live/progress";
+  std::int64_t first_total = -1;
+  nlohmann::json first;
+  bool grew = false;
+  for (int k = 0; k < 400 && !grew; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const auto before = PositionRows(db_, "live");
+    const auto r = Get(cookie, url);
+    const auto page = Get(cookie, "/sessions/live");
+    const auto after = PositionRows(db_, "live");
+    if (r->status == 404) continue;  // not created yet
+    ASSERT_EQ(r->status, 200) << r->body;
+    const nlohmann::json j = nlohmann::json::parse(r->body);
+    if (j["state"] != "running" || before.empty()) continue;
+    ExpectBetween(before, JsonRows(j), after, "JSON");
+    if (page->status == 200) {
+      EXPECT_NE(page->body.find("<table id=\"positions\" data-positions=\"live\">"),
+                std::string::npos);
+      EXPECT_NE(page->body.find(url), std::string::npos);  // the page polls its progress
+    }
+    std::int64_t total = 0;
+    for (const auto& q : JsonRows(j)) total += q[2];
+    if (total == 0) continue;
+    if (first_total < 0) {
+      first_total = total;
+      first = j;
+    } else if (total > first_total) {
+      grew = JsonRows(j) != JsonRows(first);
+    }
+  }
+  EXPECT_TRUE(grew) << "the positions did not change while the session ran";
+  run.Signal(SIGINT);
+  EXPECT_EQ(run.Wait(60), 130);
+  const auto tables = PositionRows(db_, "live");
+  EXPECT_EQ(JsonRows(nlohmann::json::parse(Get(cookie, url)->body)), tables);
+  EXPECT_EQ(PageRows(Get(cookie, "/sessions/live")->body), tables);
+  EXPECT_EQ(tables.size(), 8u);
+}
+
+// The progress of a session is read in one statement (not one per position), and reads what the
+// archive's per-position reads give: the sessions page is the same, byte for byte.
+TEST_F(Served, ProgressIsOneStatementPerSessionWithTheSameOutput) {
+  std::unique_ptr<hw::Archive> a = OpenForReading(db_);
+  std::vector<SessionProgress> all;
+  std::vector<std::string> statements;
+  sqlite3_trace_v2(
+      a->sqlite_db().handle(), SQLITE_TRACE_STMT,
+      [](unsigned, void* list, void* stmt, void*) {
+        static_cast<std::vector<std::string>*>(list)->push_back(
+            sqlite3_sql(static_cast<sqlite3_stmt*>(stmt)));
+        return 0;
+      },
+      &statements);
+  const std::vector<hw::SessionRecord> sessions = a->Sessions();
+  statements.clear();
+  for (const hw::SessionRecord& s : sessions) all.push_back(ProgressOf(*a, s));
+  sqlite3_trace_v2(a->sqlite_db().handle(), 0, nullptr, nullptr);
+  EXPECT_EQ(statements.size(), sessions.size());
+  // The same progress through the per-position reads (Positions, then Measurements of each).
+  std::vector<SessionProgress> per_position;
+  for (const hw::SessionRecord& s : sessions) {
+    SessionProgress p;
+    p.session = s;
+    for (const hw::PositionRecord& pos : a->Positions(s.id)) {
+      PositionProgress pp;
+      pp.position = pos;
+      const std::vector<hw::MeasurementRecord> ms = a->Measurements(pos.id);
+      pp.attempts = static_cast<int>(ms.size());
+      for (const hw::MeasurementRecord& m : ms)
+        if (m.state == "complete") {
+          pp.state = "complete";
+          pp.samples = m.samples;
+        }
+      if (pp.state != "complete" && !ms.empty()) {
+        pp.state = ms.back().state == "measuring" ? "measuring" : "aborted";
+        pp.samples = ms.back().state == "measuring" ? ms.back().samples : 0;
+      }
+      p.planned_samples += pos.planned_samples;
+      p.measured_samples += pp.samples;
+      p.complete_positions += pp.state == "complete";
+      p.positions.push_back(pp);
+    }
+    p.planned_positions = static_cast<int>(p.positions.size());
+    per_position.push_back(p);
+  }
+  EXPECT_EQ(SessionsBody(all), SessionsBody(per_position));
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    EXPECT_EQ(SessionBody(all[i], {}, {}), SessionBody(per_position[i], {}, {}));
+    EXPECT_EQ(PositionsJson(all[i]), PositionsJson(per_position[i]));
+  }
+  const std::string cookie = SignIn("vera", "v-pass");
+  const auto page = Get(cookie, "/sessions");
+  EXPECT_NE(page->body.find(SessionsBody(per_position)), std::string::npos);
 }
 
 TEST_F(Served, OnlyASignatoryWithTheSessionsTokenApproves) {

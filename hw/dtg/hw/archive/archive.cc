@@ -594,6 +594,45 @@ std::vector<MeasurementRecord> Archive::Measurements(std::int64_t position_id) {
   return out;
 }
 
+std::vector<PositionMeasurements> Archive::PositionsWithMeasurements(std::int64_t session_id) {
+  Statement q(*db_,
+              "SELECT p.id, p.seq, p.start_id, p.label, p.theta_deg, p.phi_deg, "
+              "p.base_azimuth_deg, p.dwell_s, p.settle_s, p.planned_samples, m.id, t.name, "
+              "m.state, (SELECT COALESCE(SUM(count), 0) FROM sample_chunks c "
+              "WHERE c.measurement_id = m.id) FROM positions p "
+              "LEFT JOIN measurements m ON m.position_id = p.id "
+              "LEFT JOIN turn_ons t ON t.id = m.turn_on_id WHERE p.session_id = ?1 "
+              "ORDER BY p.seq, m.id");
+  q.Bind(1, session_id);
+  std::vector<PositionMeasurements> out;
+  while (q.Step()) {
+    const std::int64_t position_id = q.Int(0);
+    if (out.empty() || out.back().position.id != position_id) {
+      PositionRecord p;
+      p.id = position_id;
+      p.seq = static_cast<int>(q.Int(1));
+      p.start_id = q.Text(2);
+      p.label = q.Text(3);
+      p.theta_deg = q.Real(4);
+      p.phi_deg = q.Real(5);
+      p.base_azimuth_deg = q.Real(6);
+      p.dwell_s = q.Real(7);
+      p.settle_s = q.Real(8);
+      p.planned_samples = q.Int(9);
+      out.push_back({p, {}});
+    }
+    if (q.IsNull(10)) continue;  // a position not measured yet
+    MeasurementRecord m;
+    m.id = q.Int(10);
+    m.position_id = position_id;
+    m.turn_on = q.Text(11);
+    m.state = q.Text(12);
+    m.samples = q.Int(13);
+    out.back().measurements.push_back(m);
+  }
+  return out;
+}
+
 std::optional<MeasurementRecord> Archive::CompleteMeasurementOf(std::int64_t position_id) {
   for (const MeasurementRecord& m : Measurements(position_id))
     if (m.state == "complete") return m;

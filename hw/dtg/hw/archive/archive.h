@@ -88,6 +88,12 @@ struct MeasurementRecord {
   std::int64_t samples = 0;
 };
 
+// A planned position with every measurement of it (its attempts, by id).
+struct PositionMeasurements {
+  PositionRecord position;
+  std::vector<MeasurementRecord> measurements;
+};
+
 struct EventRecord {
   std::string time_utc, kind, message;
 };
@@ -204,6 +210,10 @@ class Archive {
   void Supersede(std::int64_t measurement_id);
   std::vector<MeasurementRecord> Measurements(std::int64_t position_id);
   std::optional<MeasurementRecord> CompleteMeasurementOf(std::int64_t position_id);
+  // The session's positions in execution order, each with its measurements as Measurements
+  // gives them, read in ONE statement: a page of every session's progress reads one per session,
+  // not one per position.
+  std::vector<PositionMeasurements> PositionsWithMeasurements(std::int64_t session_id);
   std::vector<CurrentSample> Samples(std::int64_t measurement_id);
 
   void LogEvent(std::int64_t session_id, const std::string& kind, const std::string& message);

@@ -17,10 +17,11 @@ std::unique_ptr<hw::Archive> OpenForReading(const std::string& archive) {
 SessionProgress ProgressOf(hw::Archive& archive, const hw::SessionRecord& session) {
   SessionProgress p;
   p.session = session;
-  for (const hw::PositionRecord& pos : archive.Positions(session.id)) {
+  for (const hw::PositionMeasurements& read : archive.PositionsWithMeasurements(session.id)) {
+    const hw::PositionRecord& pos = read.position;
+    const std::vector<hw::MeasurementRecord>& ms = read.measurements;
     PositionProgress pp;
     pp.position = pos;
-    const std::vector<hw::MeasurementRecord> ms = archive.Measurements(pos.id);
     pp.attempts = static_cast<int>(ms.size());
     const auto complete =
         std::find_if(ms.rbegin(), ms.rend(), [](const auto& m) { return m.state == "complete"; });
@@ -38,6 +39,18 @@ SessionProgress ProgressOf(hw::Archive& archive, const hw::SessionRecord& sessio
   }
   p.planned_positions = static_cast<int>(p.positions.size());
   return p;
+}
+
+nlohmann::ordered_json PositionsJson(const SessionProgress& p) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const PositionProgress& pp : p.positions)
+    list.push_back({{"seq", pp.position.seq},
+                    {"position", pp.position.label},
+                    {"state", pp.state},
+                    {"samples", pp.samples},
+                    {"planned_samples", pp.position.planned_samples},
+                    {"attempts", pp.attempts}});
+  return list;
 }
 
 nlohmann::ordered_json ProgressJson(const SessionProgress& p) {

@@ -40,10 +40,15 @@ struct SessionProgress {
   std::vector<PositionProgress> positions;
 };
 
+// One statement for the positions and their measurements (hw::Archive::
+// PositionsWithMeasurements), so the sessions page reads one per session.
 SessionProgress ProgressOf(hw::Archive& archive, const hw::SessionRecord& session);
 // {"session", "state", "planned_positions", "complete_positions", "planned_samples",
-//  "measured_samples", "fraction"}: the JSON the session page polls.
+//  "measured_samples", "fraction"}: the JSON the sessions page polls.
 nlohmann::ordered_json ProgressJson(const SessionProgress& p);
+// [{"seq", "position", "state", "samples", "planned_samples", "attempts"}] in execution order: what
+// the session page's positions table shows, polled with its progress.
+nlohmann::ordered_json PositionsJson(const SessionProgress& p);
 
 struct ResultRef {
   hw::ResultRecord result;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "dtg/web/html.h"
 
@@ -10,14 +11,23 @@ namespace dtg::web {
 
 namespace {
 
-std::string StateTag(const std::string& state) {
-  const char* cls = state == "complete"                          ? "ok"
-                    : state == "running" || state == "measuring" ? "run"
-                    : state == "failed" || state == "aborted"    ? "bad"
-                    : state == "interrupted"                     ? "warn"
-                                                                 : "muted";
-  return "<span class=\"tag " + std::string(cls) + "\" data-field=\"state\">" + Escape(state) +
-         "</span>";
+// The label colour of a state (the word is there too, for paper in black and white); any other
+// state (new, planned) is muted. The polling script colours the states it updates by this table.
+constexpr std::pair<const char*, const char*> kStateClasses[] = {
+    {"complete", "ok"}, {"running", "run"}, {"measuring", "run"},
+    {"failed", "bad"},  {"aborted", "bad"}, {"interrupted", "warn"}};
+
+const char* StateClass(const std::string& state) {
+  for (const auto& [name, cls] : kStateClasses)
+    if (state == name) return cls;
+  return "muted";
+}
+
+// `field`: the attribute the polling script finds it by (data-field="state" for the session's
+// state, data-pos="state" for a position's).
+std::string StateTag(const std::string& state, const char* field = "data-field") {
+  return "<span class=\"tag " + std::string(StateClass(state)) + "\" " + field + "=\"state\">" +
+         Escape(state) + "</span>";
 }
 
 double Fraction(const SessionProgress& p) {
@@ -219,16 +229,20 @@ std::string SessionBody(const SessionProgress& p, const std::vector<hw::EventRec
           r.id, Utc(r.created_utc), Escape(r.method));
     out += "</table>";
   }
-  out +=
-      "<h2>Positions</h2><table><tr><th class=\"num\">#</th><th>Position</th><th>Start</th>"
-      "<th>State</th><th class=\"num\">Samples</th><th class=\"num\">Planned</th>"
-      "<th class=\"num\">Attempts</th></tr>";
+  // Rows by execution order (data-seq) with their state, samples and attempts (data-pos): the
+  // polling script updates them from the progress JSON's positions.
+  out += "<h2>Positions</h2><table id=\"positions\" data-positions=\"" + Escape(s.name) +
+         "\"><tr><th class=\"num\">#</th><th>Position</th><th>Start</th>"
+         "<th>State</th><th class=\"num\">Samples</th><th class=\"num\">Planned</th>"
+         "<th class=\"num\">Attempts</th></tr>";
   for (const PositionProgress& pp : p.positions)
     out += fmt::format(
-        "<tr><td class=\"num\">{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"num\">{}</td>"
-        "<td class=\"num\">{}</td><td class=\"num\">{}</td></tr>",
-        pp.position.seq + 1, Escape(pp.position.label), Escape(pp.position.start_id),
-        StateTag(pp.state), pp.samples, pp.position.planned_samples, pp.attempts);
+        "<tr data-seq=\"{}\"><td class=\"num\">{}</td><td>{}</td><td>{}</td><td>{}</td>"
+        "<td class=\"num\" data-pos=\"samples\">{}</td><td class=\"num\">{}</td>"
+        "<td class=\"num\" data-pos=\"attempts\">{}</td></tr>",
+        pp.position.seq, pp.position.seq + 1, Escape(pp.position.label),
+        Escape(pp.position.start_id), StateTag(pp.state, "data-pos"), pp.samples,
+        pp.position.planned_samples, pp.attempts);
   out += "</table><h2>Events</h2>";
   if (events.empty())
     out += "<p class=\"muted\">None.</p>";
@@ -427,11 +441,33 @@ std::string MessageBody(const std::string& title, const std::string& message) {
 }
 
 std::string ProgressScript(const std::string& url, int period_ms) {
+  nlohmann::json classes = nlohmann::json::object();
+  for (const auto& [name, cls] : kStateClasses) classes[name] = cls;
   return fmt::format(R"js(<script>
 (function () {{
+  var classes = {};
+  // A session page's positions table: each row's state (its label's colour too), samples and
+  // attempts.
+  function positions(p) {{
+    document.querySelectorAll('[data-positions]').forEach(function (t) {{
+      if (t.getAttribute('data-positions') !== p.session) return;
+      p.positions.forEach(function (q) {{
+        var row = t.querySelector('tr[data-seq="' + q.seq + '"]');
+        if (!row) return;
+        row.querySelectorAll('[data-pos]').forEach(function (x) {{
+          var f = x.getAttribute('data-pos');
+          if (f === 'state') {{
+            x.textContent = q.state;
+            x.className = 'tag ' + (classes[q.state] || 'muted');
+          }} else if (f in q) x.textContent = q[f];
+        }});
+      }});
+    }});
+  }}
   function update(list) {{
     var reload = false;
     list.forEach(function (p) {{
+      if (p.positions) positions(p);
       document.querySelectorAll('[data-progress]').forEach(function (el) {{
         if (el.getAttribute('data-progress') !== p.session) return;
         function set(f, v) {{ el.querySelectorAll('[data-field="' + f + '"]').forEach(
@@ -455,7 +491,7 @@ std::string ProgressScript(const std::string& url, int period_ms) {
   setTimeout(poll, {});
 }})();
 </script>)js",
-                     url, period_ms, period_ms);
+                     classes.dump(), url, period_ms, period_ms);
 }
 
 }  // namespace dtg::web

@@ -41,8 +41,9 @@ std::string AuditBody(const std::vector<AuditEntry>& entries);
 std::string MessageBody(const std::string& title, const std::string& message);
 
 // The inline script of a page with running sessions: polls `url` every `period_ms` and updates
-// the elements data-progress="NAME" (their bar, counts and state) from its JSON; reloads the page
-// once a session's state changes.
+// the elements data-progress="NAME" (their bar, counts and state) from its JSON, and, when the
+// JSON has them (a session's own progress), the rows of its positions table data-positions="NAME"
+// (each row's state, samples and attempts); reloads the page once a session's state changes.
 std::string ProgressScript(const std::string& url, int period_ms);
 
 }  // namespace dtg::web

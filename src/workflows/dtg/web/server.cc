@@ -505,7 +505,10 @@ struct WebServer::Impl {
         *status = 404;
         return nlohmann::ordered_json{{"error", "no such session"}};
       }
-      return ProgressJson(ProgressOf(*a, *s));
+      const SessionProgress p = ProgressOf(*a, *s);
+      nlohmann::ordered_json j = ProgressJson(p);
+      j["positions"] = PositionsJson(p);  // the session page's table, refreshed with the bar
+      return j;
     });
   }
 
