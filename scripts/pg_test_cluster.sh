@@ -9,8 +9,10 @@
 #   scripts/pg_test_cluster.sh resume STATE_FILE  start it again on the same data and socket
 # The server listens on a Unix socket in its own directory only (listen_addresses = ''), so it
 # never meets another server's port, and accepts the cluster's owner without a password (trust,
-# local socket only). PostgreSQL refuses to run as root: as root (CI) the cluster belongs to
-# `nobody` (runuser); otherwise to the calling user. The database superuser is named `dtg`.
+# local socket only), as every login except the members of the role dtg_password_login: those
+# give their password (scram-sha-256), so that a test of a wrong password has one to get wrong
+# (`CREATE ROLE u LOGIN PASSWORD 'p' IN ROLE dtg_password_login`). PostgreSQL refuses to run as
+# root: as root (CI) the cluster belongs to `nobody` (runuser); otherwise to the calling user. The database superuser is named `dtg`.
 # Tests read the URI from $DTG_TEST_PG_URI, or from the file $DTG_TEST_PG_URI_FILE names.
 # fsync is off: the cluster's data never outlive the test run.
 set -euo pipefail
@@ -43,7 +45,10 @@ case "$action" in
     [ "$(id -u)" -eq 0 ] && chown nobody "$dir"
     as_owner "$bindir/initdb" -D "$dir/data" -U dtg --auth=trust --encoding=UTF8 --no-sync \
       >"$dir/initdb.log" 2>&1 || { cat "$dir/initdb.log" >&2; exit 1; }
+    as_owner sed -i '1i local all +dtg_password_login scram-sha-256' "$dir/data/pg_hba.conf"
     start_server "$dir"
+    as_owner "$bindir/psql" -q -h "$dir" -U dtg -d postgres \
+      -c "CREATE ROLE dtg_password_login NOLOGIN" >/dev/null
     uri="postgresql://dtg@/postgres?host=$dir"
     printf '%s\n%s\n' "$uri" "$dir" >"$state"
     echo "$uri"

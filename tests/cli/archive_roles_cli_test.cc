@@ -147,5 +147,52 @@ TEST(ArchiveRoles, ASqliteArchiveKeepsTheAuditTrailToo) {
   EXPECT_NE(init.out.find("no database roles"), std::string::npos) << init.out;
 }
 
+// A login's wrong password in the URI, as userinfo or as password=: the server refuses the
+// connection (the test cluster checks the passwords of dtg_password_login's members,
+// scripts/pg_test_cluster.sh), the command exits 2 with archive.open (docs/cli.md) naming the
+// user, before anything is read or stored, and the password is in none of its output.
+TEST(ArchiveRoles, AWrongPasswordIsRefusedAndNeverPrinted) {
+  PgTestDatabase pg;
+  if (!pg.available()) GTEST_SKIP() << pg.why();
+  {
+    hw::PgDb db(pg.base(), hw::OpenMode::kReadOnly);
+    hw::Statement q(db, "SELECT count(*) FROM pg_roles WHERE rolname = 'dtg_password_login'");
+    q.Step();
+    if (q.Int(0) != 1)
+      GTEST_SKIP() << "the server has no dtg_password_login (scripts/pg_test_cluster.sh makes it)";
+  }
+  ASSERT_EQ(RunDtgcal({"archive", "init", pg.uri()}).exit_code, 0);
+  const std::string op = pg.name() + "_po";
+  {
+    hw::PgDb admin(pg.uri(), hw::OpenMode::kReadWrite);
+    admin.Exec("CREATE ROLE " + op +
+               " LOGIN PASSWORD 'Right-9731' IN ROLE dtg_operator, dtg_password_login");
+  }
+  ASSERT_NE(pg.uri().find("://dtg@"), std::string::npos) << pg.uri();
+  const std::string as_userinfo = Replaced(pg.uri(), "://dtg@", "://" + op + ":Wr0ng-4412@");
+  const std::string as_parameter =
+      Replaced(pg.uri(), "://dtg@", "://" + op + "@") + "&password=Wr0ng-4412";
+  for (const std::string& uri : {as_userinfo, as_parameter}) {
+    for (const std::vector<std::string>& args :
+         {std::vector<std::string>{"sessions", uri},
+          std::vector<std::string>{"certify", "--backend", "sim", "--sim-model", "first-order",
+                                   "--archive", uri, "--session", "run1", "--seed", "3"}}) {
+      const CommandResult r = RunDtgcal(args);
+      EXPECT_EQ(r.exit_code, 2) << args[0] << ": " << r.err;
+      EXPECT_NE(r.err.find("[archive.open]"), std::string::npos) << r.err;
+      EXPECT_NE(r.err.find("password authentication failed for user \"" + op + "\""),
+                std::string::npos)
+          << r.err;
+      EXPECT_EQ(r.err.find("Wr0ng-4412"), std::string::npos) << r.err;
+      EXPECT_EQ(r.out.find("Wr0ng-4412"), std::string::npos) << r.out;
+    }
+  }
+  EXPECT_TRUE(hw::Archive(pg.uri(), hw::OpenMode::kReadOnly).Sessions().empty());
+  // The right password connects.
+  const CommandResult right =
+      RunDtgcal({"sessions", Replaced(pg.uri(), "://dtg@", "://" + op + ":Right-9731@")});
+  EXPECT_EQ(right.exit_code, 0) << right.err;
+}
+
 }  // namespace
 }  // namespace dtg::test

@@ -4,8 +4,8 @@
 // viewer whose page were forged into a signatory's (a test authenticator that lies about the
 // role) is refused by the database itself (archive.permission), nothing stored; the signatory
 // approves, and the audit trail names the signatory's login, filled by the server.
-// (The test cluster trusts its local logins, so a wrong password is not refused here; a lab's
-// server checks it: docs/web.md.)
+// A wrong password is refused by the server itself: the test cluster checks the passwords of the
+// members of dtg_password_login (scripts/pg_test_cluster.sh), and trusts its other logins.
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -200,6 +200,57 @@ TEST(ServedOnPostgresql, DatabaseLoginsSignInAndTheGrantsDecideTheApproval) {
       EXPECT_EQ(a.db_user, sig);
     }
   EXPECT_TRUE(audited);
+}
+
+// Whether the server checks the passwords of dtg_password_login's members (the test cluster
+// does, scripts/pg_test_cluster.sh; another server given as DTG_TEST_PG_URI may not have it).
+bool ChecksPasswords(const std::string& uri) {
+  hw::PgDb db(uri, hw::OpenMode::kReadOnly);
+  hw::Statement q(db, "SELECT count(*) FROM pg_roles WHERE rolname = 'dtg_password_login'");
+  q.Step();
+  return q.Int(0) == 1;
+}
+
+// A database login's wrong password: the server refuses the connection, so the page refuses the
+// sign-in (401, no session cookie), the throttle counts it like any other failure (the sixth
+// attempt is refused before the password is tried, even the right one), and the password is
+// nowhere in the page.
+TEST(ServedOnPostgresql, AWrongPasswordIsRefusedAndThrottled) {
+  test::PgTestDatabase pg;
+  if (!pg.available()) GTEST_SKIP() << pg.why();
+  if (!ChecksPasswords(pg.base()))
+    GTEST_SKIP() << "the server has no dtg_password_login (scripts/pg_test_cluster.sh makes it)";
+  ASSERT_EQ(RunDtgcal({"archive", "init", pg.uri()}).exit_code, 0);
+  const std::string viewer = pg.name() + "_pv";
+  {
+    hw::PgDb owner(pg.uri(), hw::OpenMode::kReadWrite);
+    owner.Exec("CREATE ROLE " + viewer +
+               " LOGIN PASSWORD 'right-pass' IN ROLE dtg_viewer, dtg_password_login");
+  }
+  ServeRequest r;
+  r.archive = pg.uri();
+  r.listen = "127.0.0.1:0";
+  PgServe s(r, std::make_unique<PgLoginAuthenticator>(pg.uri(), ""));
+  auto post = [&](const std::string& password) {
+    httplib::Client c = s.Client();
+    httplib::Result res =
+        c.Post("/signin", httplib::Params{{"user", viewer}, {"password", password}});
+    EXPECT_TRUE(res);
+    return res ? res.value() : httplib::Response();
+  };
+  // The right password signs in (the login is real and checked), a wrong one does not.
+  const httplib::Response ok = post("right-pass");
+  ASSERT_EQ(ok.status, 303) << ok.body;
+  EXPECT_NE(ok.get_header_value("Set-Cookie").find("dtg_session="), std::string::npos);
+  for (int i = 0; i < 5; ++i) {
+    const httplib::Response wrong = post("wrong-pass-" + std::to_string(i));
+    EXPECT_EQ(wrong.status, 401) << i;
+    EXPECT_FALSE(wrong.has_header("Set-Cookie")) << i;
+    EXPECT_EQ(wrong.body.find("wrong-pass"), std::string::npos) << wrong.body;
+  }
+  const httplib::Response throttled = post("right-pass");
+  EXPECT_EQ(throttled.status, 429);
+  EXPECT_FALSE(throttled.has_header("Set-Cookie"));
 }
 
 }  // namespace
