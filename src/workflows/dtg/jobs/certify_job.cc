@@ -2,7 +2,6 @@
 
 #include <vector>
 
-#include "dtg/app/equipment.h"
 #include "dtg/app/output_paths.h"
 #include "dtg/output_set.h"
 #include "dtg/report/certificate_lab.h"
