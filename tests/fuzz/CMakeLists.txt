@@ -18,7 +18,9 @@ if(DTG_FUZZ)
   target_sources(dtg_fuzz_targets PRIVATE ${CMAKE_SOURCE_DIR}/src/workflows/dtg/study/study_spec.cc
                                           ${CMAKE_SOURCE_DIR}/src/workflows/dtg/app/session_site.cc
                                           ${CMAKE_SOURCE_DIR}/src/workflows/dtg/app/gyro_spec.cc
+                                          ${CMAKE_SOURCE_DIR}/src/workflows/dtg/app/equipment.cc
                                           ${CMAKE_SOURCE_DIR}/src/workflows/dtg/app/equipment_policy.cc
+                                          ${CMAKE_SOURCE_DIR}/src/workflows/dtg/app/output_paths.cc
                                           ${CMAKE_SOURCE_DIR}/src/workflows/dtg/report/lab_file.cc
                                           ${CMAKE_SOURCE_DIR}/src/workflows/dtg/report/decision_rule.cc
                                           ${CMAKE_SOURCE_DIR}/src/workflows/dtg/report/signature.cc)
