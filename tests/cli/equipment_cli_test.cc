@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -139,6 +140,137 @@ TEST(EQUIPMENT_SUITE, PastDueInstrumentWarnsOrRefusesAndTheCertificateCitesTheRe
   ASSERT_EQ(audit.exit_code, 0) << audit.err;
   EXPECT_NE(audit.out.find("equipment.instrument"), std::string::npos) << audit.out;
   EXPECT_NE(audit.out.find("equipment.gyro"), std::string::npos) << audit.out;
+}
+
+CommandResult SimRun(const std::string& db, const std::vector<std::string>& more) {
+  std::vector<std::string> args = {
+      "run", "--backend", "sim", "--sim-model", "first-order", "--archive", db, "--seed", "5"};
+  args.insert(args.end(), more.begin(), more.end());
+  return RunDtgcal(args);
+}
+
+// The rows of the session's measurements (SQLite, read here as counts of hw::Archive's records).
+std::size_t MeasurementRows(const std::string& db, const std::string& session) {
+  hw::Archive a(db, hw::OpenMode::kReadOnly);
+  std::size_t n = 0;
+  for (const hw::PositionRecord& p : a.Positions(a.FindSession(session)->id))
+    n += a.Measurements(p.id).size();
+  return n;
+}
+
+// `dtgcal run` checks the register as certify does, under the policy of the lab the archive keeps
+// (run takes no lab file): no lab kept, a warning; a kept lab that refuses, exit 2 before a new
+// session is stored or a resumed one measures again.
+TEST(EQUIPMENT_SUITE, RunChecksTheRegisterUnderTheKeptLabsPolicy) {
+#ifdef DTG_EQUIPMENT_PG_ONLY
+  GTEST_SKIP() << "SQLite only: cli_equipment_test runs it";
+#endif
+  ScratchDir dir;
+  const std::string db = dir.File("a.db");
+  const std::string example = ReadFile(std::string(DTG_SOURCE_DIR) + "/data/labs/example-lab.yaml");
+  dir.Write("refuse.yaml", example + "\nequipment_policy: {past_due: refuse}\n");
+  ASSERT_EQ(RunDtgcal({"equipment", "add-instrument", db, "--id", "SH-9", "--description",
+                       "shunt 10 ohm", "--certificate", "CAL-2025-117", "--issuer",
+                       "Example Metrology", "--due", "2026-03-31"})
+                .exit_code,
+            0);
+  {
+    // No lab kept yet: past due is a warning, and the run measures.
+    Today today("2026-04-01");
+    const CommandResult r = SimRun(db, {"--session", "warned"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("dtgcal: warning: instrument SH-9"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("was due for calibration on 2026-03-31"), std::string::npos) << r.err;
+  }
+  {
+    // In date: the refusing lab is kept by a certification, and a run stops part-way.
+    Today today("2026-03-31");
+    const CommandResult c = Certify(db, "kept", dir.File("refuse.yaml"));
+    ASSERT_EQ(c.exit_code, 0) << c.err;
+    const CommandResult cut = SimRun(db, {"--session", "cut", "--faults", "rotor-stop:at=300"});
+    ASSERT_EQ(cut.exit_code, 4) << cut.err;
+    EXPECT_EQ(cut.err.find("SH-9"), std::string::npos) << cut.err;
+  }
+  Today today("2026-04-01");
+  const std::size_t before = MeasurementRows(db, "cut");
+  const CommandResult refused = SimRun(db, {"--session", "refused"});
+  EXPECT_EQ(refused.exit_code, 2) << refused.err;
+  EXPECT_NE(refused.err.find("[equipment.past-due]"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("SH-9"), std::string::npos) << refused.err;
+  EXPECT_FALSE(hw::Archive(db, hw::OpenMode::kReadOnly).FindSession("refused").has_value());
+  const CommandResult resume = RunDtgcal({"run", "--resume", "cut", "--archive", db});
+  EXPECT_EQ(resume.exit_code, 2) << resume.err;
+  EXPECT_NE(resume.err.find("[equipment.past-due]"), std::string::npos) << resume.err;
+  EXPECT_EQ(MeasurementRows(db, "cut"), before);
+  EXPECT_NE(hw::Archive(db, hw::OpenMode::kReadOnly).FindSession("cut")->state, "complete");
+  // A complete session resumed is nothing to measure: no check, no refusal.
+  const CommandResult done = RunDtgcal({"run", "--resume", "warned", "--archive", db});
+  EXPECT_EQ(done.exit_code, 0) << done.err;
+  EXPECT_NE(done.err.find("already complete"), std::string::npos) << done.err;
+  // The instrument recalibrated (its next version): the run measures again.
+  ASSERT_EQ(RunDtgcal({"equipment", "add-instrument", db, "--id", "SH-9", "--description",
+                       "shunt 10 ohm", "--certificate", "CAL-2026-031", "--issuer",
+                       "Example Metrology", "--due", "2027-03-31"})
+                .exit_code,
+            0);
+  const CommandResult again = RunDtgcal({"run", "--resume", "cut", "--archive", db});
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(again.err.find("SH-9"), std::string::npos) << again.err;
+}
+
+// The example lab file without its current_chain (the lines from its comment to `customer:`).
+std::string WithoutChain(const std::string& lab) {
+  const std::size_t from = lab.find("# The chain that measures");
+  return lab.substr(0, from) + lab.substr(lab.find("customer:"));
+}
+
+// A lab file may leave current_chain to the register: certified with the register's instrument,
+// the certificate cites it; with an empty register the certificate is refused before the run,
+// naming the file and the field (lab.no-chain), nothing measured.
+TEST(EQUIPMENT_SUITE, TheRegisterStandsForTheLabFilesChain) {
+#ifdef DTG_EQUIPMENT_PG_ONLY
+  GTEST_SKIP() << "SQLite only: cli_equipment_test runs it";
+#endif
+  ScratchDir dir;
+  const std::string lab =
+      WithoutChain(ReadFile(std::string(DTG_SOURCE_DIR) + "/data/labs/example-lab.yaml"));
+  ASSERT_EQ(lab.find("current_chain"), std::string::npos) << lab;
+  dir.Write("lab.yaml", lab);
+  Today today("2026-04-01");
+
+  const std::string empty = dir.File("empty.db");
+  const CommandResult refused = Certify(empty, "s1", dir.File("lab.yaml"), dir.File("c1"));
+  EXPECT_EQ(refused.exit_code, 2) << refused.err;
+  EXPECT_NE(refused.err.find("[lab.no-chain]"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find(dir.File("lab.yaml") + ": current_chain"), std::string::npos)
+      << refused.err;
+  EXPECT_FALSE(std::filesystem::exists(empty));  // refused before the run made the archive
+  // report of an existing archive without instruments: refused too, no number taken.
+  const std::string db = dir.File("a.db");
+  ASSERT_EQ(SimRun(db, {"--session", "s2"}).exit_code, 0);
+  const CommandResult report = RunDtgcal({"report", db, "--session", "s2", "--out", dir.File("c2"),
+                                          "--no-pdf", "--lab", dir.File("lab.yaml")});
+  EXPECT_EQ(report.exit_code, 2) << report.err;
+  EXPECT_NE(report.err.find("[lab.no-chain]"), std::string::npos) << report.err;
+  EXPECT_TRUE(hw::Archive(db, hw::OpenMode::kReadOnly).CertificateNumbers().empty());
+
+  ASSERT_EQ(RunDtgcal({"equipment", "add-instrument", db, "--id", "SH-9", "--description",
+                       "shunt 10 ohm", "--certificate", "CAL-2026-031", "--issuer",
+                       "Example Metrology", "--due", "2027-03-31"})
+                .exit_code,
+            0);
+  const CommandResult c = Certify(db, "s3", dir.File("lab.yaml"), dir.File("c3"));
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(dir.File("c3/certificate.json")));
+  std::vector<std::string> chain;
+  for (const auto& t : j["traceability"])
+    if (t["quantity"] == "torquer current") chain.push_back(t["value"].get<std::string>());
+  ASSERT_EQ(chain.size(), 1u) << j["traceability"].dump();
+  EXPECT_EQ(chain[0], "SH-9: shunt 10 ohm");
+  // The kept lab (no chain) serves a later report without --lab, through the register.
+  const CommandResult again =
+      RunDtgcal({"report", db, "--session", "s3", "--out", dir.File("c4"), "--no-pdf"});
+  EXPECT_EQ(again.exit_code, 0) << again.err;
 }
 
 TEST(EQUIPMENT_SUITE, ErrorsNameTheField) {

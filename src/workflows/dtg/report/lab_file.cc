@@ -125,7 +125,10 @@ void ReadSignatories(const YAML::Node& root, const std::string& source, LabFile*
   }
 }
 
+// Optional: a lab whose archive's equipment register holds the instruments may leave it out
+// (certificate_lab.h, RequireChain, refuses a certificate with neither).
 void ReadChain(const YAML::Node& root, const std::string& source, LabFile* lab) {
+  if (!root["current_chain"]) return;
   for (const auto& e :
        ListOf(root, "current_chain", source, "instrument {instrument, calibration, due}")) {
     CheckKeys(e, {"instrument", "calibration", "due"}, source, "a current_chain entry");
@@ -227,15 +230,7 @@ LabFile ParseLabFile(const std::string& text, const std::string& source) {
                                  Optional(c, "address", source, "customer", true)};
     }
     if (root["decision_rule"]) lab.decision_rule = ReadDecisionRule(root, source);
-    if (root["equipment_policy"]) {
-      const YAML::Node p = MapOf(root, "equipment_policy", source);
-      CheckKeys(p, {"past_due"}, source, "equipment_policy");
-      const std::string past_due = Required(p, "past_due", source, "equipment_policy");
-      if (past_due != "warn" && past_due != "refuse")
-        Schema(YamlAt(source, p["past_due"]),
-               "equipment_policy.past_due '" + Excerpt(past_due) + "' is not warn or refuse");
-      lab.refuse_past_due = past_due == "refuse";
-    }
+    lab.past_due = app::ReadEquipmentPolicy(root, source);
   } catch (const YAML::Exception& e) {
     ThrowBadInput("lab.schema", Where(source, e.mark.line + 1, e.mark.column + 1) + ": " + e.msg);
   }
