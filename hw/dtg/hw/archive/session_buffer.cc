@@ -172,6 +172,53 @@ std::string Plural(std::int64_t n, const std::string& what) {
   return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
 }
 
+// Another run may have measured the session while this buffer waited (a resume on another
+// host): its measurements, begun after the last one this buffer's process saw, are not ours.
+// Uploading would then measure positions twice; refused, the file kept. A measurement row
+// without samples, never completed, is harmless (a commit the lost connection hid).
+void RefuseIfMeasuredElsewhere(SqlDb& server, SqlDb& buffer, const SessionRecord& session,
+                               const std::string& path,
+                               const std::map<std::int64_t, std::int64_t>& uploaded_ids) {
+  std::set<std::int64_t> ours;
+  for (const auto& [local, id] : uploaded_ids) ours.insert(id);
+  Statement q(server,
+              "SELECT m.id, p.label, m.state FROM measurements m JOIN positions p ON p.id = "
+              "m.position_id WHERE p.session_id = ?1 AND m.id > ?2 AND (m.state IN "
+              "('complete', 'superseded') OR EXISTS (SELECT 1 FROM sample_chunks c WHERE "
+              "c.measurement_id = m.id)) ORDER BY m.id");
+  q.Bind(1, session.id).Bind(2, MetaInt(buffer, "server_last_measurement"));
+  while (q.Step())
+    if (!ours.count(q.Int(0)))
+      ThrowBadInput("archive.buffer-stale",
+                    path + ": session '" + session.name +
+                        "' was measured by another run after this buffer began (measurement " +
+                        std::to_string(q.Int(0)) + " of position " + q.Text(1) + ", " + q.Text(2) +
+                        "): the buffer's writes are not uploaded, they would measure positions "
+                        "twice; the file is kept");
+}
+
+// The marker of an upload of writes first..last, stored by `event` in the upload's transaction:
+// it is stored exactly when the writes are.
+void WriteMarker(Statement& event, SqlDb& buffer, const SessionRecord& session,
+                 const std::string& path, const std::string& buffer_id, std::int64_t first,
+                 std::int64_t last, const UploadReport& r) {
+  std::string ids;
+  for (const auto& [local, id] : r.ids)
+    ids += (ids.empty() ? "" : ",") + std::to_string(local) + "=" + std::to_string(id);
+  std::string message = "buffer " + buffer_id + " ops " + std::to_string(first) + ".." +
+                        std::to_string(last) + " uploaded from " + Meta(buffer, "host") + ":" +
+                        path + " (buffered since " + Meta(buffer, "created_utc") +
+                        "): " + Plural(r.turn_ons, "turn-on") + ", " +
+                        Plural(r.measurements, "measurement") + ", " + Plural(r.chunks, "chunk") +
+                        " of " + Plural(r.samples, "sample") + ", " + Plural(r.events, "event");
+  if (!ids.empty()) message += "; ids " + ids;
+  event.Bind(1, session.id)
+      .Bind(2, UtcNow())
+      .Bind(3, std::string(kMarkerKind))
+      .Bind(4, message)
+      .Run();
+}
+
 // Stores the writes after the marker's in the caller's transaction; returns what was stored.
 UploadReport ApplyOps(SqlDb& server, SqlDb& buffer, const SessionRecord& session,
                       const std::string& path) {
@@ -193,29 +240,7 @@ UploadReport ApplyOps(SqlDb& server, SqlDb& buffer, const SessionRecord& session
     done.Step();
     r.already_stored = done.Int(0);
   }
-  // Another run may have measured the session while this buffer waited (a resume on another
-  // host): its measurements, begun after the last one this buffer's process saw, are not ours.
-  // Uploading would then measure positions twice; refused, the file kept. A measurement row
-  // without samples, never completed, is harmless (a commit the lost connection hid).
-  {
-    std::set<std::int64_t> ours;
-    for (const auto& [local, id] : r.ids) ours.insert(id);
-    Statement q(server,
-                "SELECT m.id, p.label, m.state FROM measurements m JOIN positions p ON p.id = "
-                "m.position_id WHERE p.session_id = ?1 AND m.id > ?2 AND (m.state IN "
-                "('complete', 'superseded') OR EXISTS (SELECT 1 FROM sample_chunks c WHERE "
-                "c.measurement_id = m.id)) ORDER BY m.id");
-    q.Bind(1, session.id).Bind(2, MetaInt(buffer, "server_last_measurement"));
-    while (q.Step())
-      if (!ours.count(q.Int(0)))
-        ThrowBadInput("archive.buffer-stale",
-                      path + ": session '" + session.name +
-                          "' was measured by another run after this buffer began (measurement " +
-                          std::to_string(q.Int(0)) + " of position " + q.Text(1) + ", " +
-                          q.Text(2) +
-                          "): the buffer's writes are not uploaded, they would measure positions "
-                          "twice; the file is kept");
-  }
+  RefuseIfMeasuredElsewhere(server, buffer, session, path, r.ids);
   auto resolve = [&](std::int64_t id) {
     if (id > 0) return id;
     const auto it = r.ids.find(id);
@@ -308,22 +333,7 @@ UploadReport ApplyOps(SqlDb& server, SqlDb& buffer, const SessionRecord& session
     }
   }
   if (r.writes == 0) return r;
-  // The marker, in the same transaction: it is stored exactly when the writes are.
-  std::string ids;
-  for (const auto& [local, id] : r.ids)
-    ids += (ids.empty() ? "" : ",") + std::to_string(local) + "=" + std::to_string(id);
-  std::string message = "buffer " + buffer_id + " ops " + std::to_string(first) + ".." +
-                        std::to_string(last) + " uploaded from " + Meta(buffer, "host") + ":" +
-                        path + " (buffered since " + Meta(buffer, "created_utc") +
-                        "): " + Plural(r.turn_ons, "turn-on") + ", " +
-                        Plural(r.measurements, "measurement") + ", " + Plural(r.chunks, "chunk") +
-                        " of " + Plural(r.samples, "sample") + ", " + Plural(r.events, "event");
-  if (!ids.empty()) message += "; ids " + ids;
-  event.Bind(1, session.id)
-      .Bind(2, UtcNow())
-      .Bind(3, std::string(kMarkerKind))
-      .Bind(4, message)
-      .Run();
+  WriteMarker(event, buffer, session, path, buffer_id, first, last, r);
   return r;
 }
 

@@ -194,6 +194,48 @@ static std::string OperatorOf(const RunOptions& o) {
   return name;
 }
 
+// Runs the session's sequencer on `rig`. On a server the writes go through a buffer that keeps
+// them while the server cannot be reached; where it would be is recorded first, so that the
+// archive's readers can say where such samples are.
+hw::SequencerReport Sequence(hw::Rig& rig, std::unique_ptr<hw::Archive> archive,
+                             const hw::SessionRecord& session, const RunOptions& o,
+                             const RunHooks& hooks) {
+  hw::SessionWriter* writer = archive.get();
+  std::unique_ptr<hw::BufferedSessionWriter> buffered;
+  if (archive->on_server()) {
+    const std::string path =
+        hw::SessionBufferPath(BufferDir(o), o.archive, session.id, session.name);
+    archive->LogEvent(session.id, "buffer",
+                      hw::BufferEventMessage({hw::CurrentProcess().host, path}));
+    const hw::SessionRecord stored = archive->FindSession(session.name).value();
+    std::function<void(const std::string&)> note;
+    if (hooks.log) note = [log = hooks.log](const std::string& m) { log("note: " + m); };
+    buffered = std::make_unique<hw::BufferedSessionWriter>(std::move(archive), o.archive, stored,
+                                                           path, note);
+    writer = buffered.get();
+  }
+
+  const std::atomic<bool>* stop = hooks.begin_sequence ? hooks.begin_sequence() : nullptr;
+  hw::Sequencer sequencer(rig, *writer, session.id, {}, hooks.progress, stop, hooks.prompt);
+  hw::SequencerReport report;
+  try {
+    report = sequencer.Run();
+  } catch (const dtg::Error&) {
+    // The fault is what the run ends with; where its writes wait is said beside it.
+    if (buffered && !buffered->Finish() && hooks.log) {
+      try {
+        buffered->ThrowBuffered();
+      } catch (const dtg::Error& b) {
+        hooks.log("note: " + b.message_template() + " [" + b.id() + "]");
+      }
+    }
+    throw;
+  }
+  if (hooks.end_sequence) hooks.end_sequence();
+  if (buffered && !buffered->Finish()) buffered->ThrowBuffered();
+  return report;
+}
+
 RunStatus RunSession(const RunOptions& o, const RunHooks& hooks) {
   o.Validate();
   RunStatus status;
@@ -324,41 +366,7 @@ RunStatus RunSession(const RunOptions& o, const RunHooks& hooks) {
   if (!o.resume.empty())
     archive->LogEvent(session->id, "operator", "resume requested on " + backend);
 
-  // On a server the writes go through a buffer that keeps them while the server cannot be
-  // reached; where it would be is recorded first, so that the archive's readers can say where
-  // such samples are.
-  hw::SessionWriter* writer = archive.get();
-  std::unique_ptr<hw::BufferedSessionWriter> buffered;
-  if (archive->on_server()) {
-    const std::string path =
-        hw::SessionBufferPath(BufferDir(o), o.archive, session->id, session->name);
-    archive->LogEvent(session->id, "buffer",
-                      hw::BufferEventMessage({hw::CurrentProcess().host, path}));
-    const hw::SessionRecord stored = archive->FindSession(session->name).value();
-    std::function<void(const std::string&)> note;
-    if (hooks.log) note = [log = hooks.log](const std::string& m) { log("note: " + m); };
-    buffered = std::make_unique<hw::BufferedSessionWriter>(std::move(archive), o.archive, stored,
-                                                           path, note);
-    writer = buffered.get();
-  }
-
-  const std::atomic<bool>* stop = hooks.begin_sequence ? hooks.begin_sequence() : nullptr;
-  hw::Sequencer sequencer(*rig, *writer, session->id, {}, hooks.progress, stop, hooks.prompt);
-  try {
-    status.report = sequencer.Run();
-  } catch (const dtg::Error&) {
-    // The fault is what the run ends with; where its writes wait is said beside it.
-    if (buffered && !buffered->Finish() && hooks.log) {
-      try {
-        buffered->ThrowBuffered();
-      } catch (const dtg::Error& b) {
-        hooks.log("note: " + b.message_template() + " [" + b.id() + "]");
-      }
-    }
-    throw;
-  }
-  if (hooks.end_sequence) hooks.end_sequence();
-  if (buffered && !buffered->Finish()) buffered->ThrowBuffered();
+  status.report = Sequence(*rig, std::move(archive), *session, o, hooks);
   status.outcome = status.report.outcome == hw::SequencerOutcome::kInterrupted
                        ? RunOutcome::kInterrupted
                        : RunOutcome::kComplete;
