@@ -21,6 +21,7 @@
 
 #include "dtg/hw/archive/archive.h"
 #include "dtg/hw/archive/process_identity.h"
+#include "dtg/hw/archive/sql_db.h"
 #include "support/child_process.h"
 #include "support/pg_own_cluster.h"
 #include "support/test_support.h"
@@ -229,6 +230,23 @@ TEST(ArchiveBuffer, AServerAwayAtTheEndLeavesABufferThatTheResumeUploadsOnceEven
   EXPECT_NE(list.out.find("buffered: "), std::string::npos) << list.out;
   EXPECT_NE(list.out.find(hw::CurrentProcess().host + ":" + buffer), std::string::npos) << list.out;
 
+  // A begin whose commit reached the server while its reply was lost: the server holds a row of
+  // the first buffered measurement's position and turn-on, `measuring`, without samples. The
+  // upload takes that row rather than making a second (each position keeps one measurement).
+  {
+    std::unique_ptr<hw::SqlDb> file = hw::OpenSqlDb(buffer, hw::OpenMode::kReadOnly);
+    hw::Statement op(
+        *file, "SELECT position, name FROM ops WHERE op = 'measurement' ORDER BY seq LIMIT 1");
+    ASSERT_TRUE(op.Step()) << "the outage began no measurement";
+    hw::Archive server(cluster.uri(), hw::OpenMode::kReadWrite);
+    const hw::SessionRecord s = server.FindSession("cut").value();
+    hw::Statement lost(server.db(),
+                       "INSERT INTO measurements (position_id, turn_on_id, state, started_utc) "
+                       "SELECT ?1, t.id, 'measuring', '2026-12-25T00:00:00Z' FROM turn_ons t "
+                       "WHERE t.session_id = ?2 AND t.name = ?3");
+    lost.Bind(1, op.Int(0)).Bind(2, s.id).Bind(3, op.Text(1)).Run();
+    ASSERT_EQ(server.db().Changes(), 1) << "the buffered measurement's turn-on is on the server";
+  }
   const std::string copy = d.File("before-upload.dtgbuf");
   std::filesystem::copy_file(buffer, copy);
   const test::CommandResult upload =

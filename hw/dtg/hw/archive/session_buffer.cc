@@ -275,6 +275,20 @@ UploadReport ApplyOps(SqlDb& server, SqlDb& buffer, const SessionRecord& session
       turn_on.Bind(1, session.id).Bind(2, o.text).Bind(3, o.name).Bind(4, o.time_utc).Run();
       ++r.turn_ons;
     } else if (o.op == "measurement") {
+      // A begin whose commit reached the server while its reply was lost left a row of this
+      // position and turn-on `measuring`, without samples: the sequencer begins a position once
+      // per turn-on, so that row is this one, and is taken rather than made twice.
+      Statement lost(server,
+                     "SELECT m.id FROM measurements m JOIN turn_ons t ON t.id = m.turn_on_id "
+                     "WHERE m.position_id = ?1 AND t.name = ?2 AND t.session_id = ?3 AND "
+                     "m.state = 'measuring' AND NOT EXISTS (SELECT 1 FROM sample_chunks c WHERE "
+                     "c.measurement_id = m.id) ORDER BY m.id DESC LIMIT 1");
+      lost.Bind(1, o.position).Bind(2, o.name).Bind(3, session.id);
+      if (lost.Step()) {
+        r.ids[o.measurement] = lost.Int(0);
+        ++r.measurements;
+        continue;
+      }
       Statement insert(server,
                        "INSERT INTO measurements (position_id, turn_on_id, state, started_utc) "
                        "SELECT ?1, t.id, 'measuring', ?3 FROM turn_ons t JOIN positions p ON "
