@@ -47,7 +47,7 @@ table { border-collapse: collapse; margin: .4em 0 1em; }
 th, td { text-align: left; padding: .3em .7em; border-bottom: 1px solid var(--line);
   vertical-align: top; }
 th { background: var(--band); font-weight: 600; }
-td.num, th.num { text-align: right; font-variant-numeric: tabular-nums; }
+td.num, th.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
 a { color: var(--accent); }
 .muted { color: var(--muted); }
 .tag { display: inline-block; padding: 0 .45em; border-radius: 3px; font-size: .85em;

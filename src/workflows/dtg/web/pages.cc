@@ -38,13 +38,19 @@ double Fraction(const SessionProgress& p) {
 
 std::string Bar(double fraction) {
   return fmt::format(
-      "<span class=\"bar\"><span data-field=\"bar\" style=\"width:{:.1f}%\"></span>"
-      "</span> <span data-field=\"percent\">{:.0f} %</span>",
+      "<span class=\"t\"><span class=\"bar\"><span data-field=\"bar\" "
+      "style=\"width:{:.1f}%\"></span></span>&nbsp;<span data-field=\"percent\">{:.0f}&nbsp;%"
+      "</span></span>",
       100 * fraction, 100 * fraction);
 }
 
+// A serial such as SIM-STAND-1 on one line (a browser breaks it at the hyphen).
+std::string Name(const std::string& text) {
+  return "<span class=\"t\">" + Escape(text) + "</span>";
+}
+
 std::string Operator(const std::string& name) {
-  return name.empty() ? "<span class=\"muted\">not recorded</span>" : Escape(name);
+  return name.empty() ? "<span class=\"muted t\">not recorded</span>" : Escape(name);
 }
 
 // A JSON array of texts (a passport's sources) as "a, b"; another text as it is.
@@ -196,7 +202,7 @@ std::string SessionsBody(const std::vector<SessionProgress>& sessions) {
   for (const SessionProgress& p : sessions) {
     const hw::SessionRecord& s = p.session;
     out += "<tr data-progress=\"" + Escape(s.name) + "\"><td>" + SessionLink(s.name) + "</td><td>" +
-           Escape(s.gyro_serial) + "</td><td>" + Escape(s.stand_serial) + "</td><td>" +
+           Name(s.gyro_serial) + "</td><td>" + Name(s.stand_serial) + "</td><td>" +
            Operator(s.operator_name) + "</td><td>" + Utc(s.created_utc) + "</td><td>" +
            StateTag(s.state) + (s.orphaned ? " <span class=\"muted\">(process gone)</span>" : "") +
            BufferNote(p) + "</td>" + ProgressCells(p) + "</tr>";
@@ -486,7 +492,7 @@ std::string ProgressScript(const std::string& url, int period_ms) {
           function (x) {{ x.textContent = v; }}); }}
         set('complete_positions', p.complete_positions);
         set('measured_samples', p.measured_samples);
-        set('percent', Math.round(100 * p.fraction) + ' %');
+        set('percent', Math.round(100 * p.fraction) + '\u00a0%');
         el.querySelectorAll('[data-field="bar"]').forEach(function (x) {{
           x.style.width = (100 * p.fraction).toFixed(1) + '%'; }});
         var st = el.querySelector('[data-field="state"]');
