@@ -83,10 +83,11 @@ std::string KalibrImuYaml(const CalibrationResult& result, const Compensator& c,
   }
   k.header = "# Kalibr imu.yaml, gyroscope keys, for the compensated rates of gyro " + v.gyro +
              " (K J + w0 + Wn n + wh nz n:\n"
-             "# the C header or dtgcal apply of the same result). Written by dtgcal "
-             "coefficients from\n# " +
+             "# the C header or the compensated rates of the same result). Written by dtgcal's "
+             "coefficient export from\n# " +
              v.source + " and " + allan_source +
-             ": the pooled Allan curve of each axis (as dtgcal allan\n# --kalibr reads it). A "
+             ": the pooled Allan curve of each axis (as the Allan analysis's\n# Kalibr output "
+             "reads it). A "
              "DTG measures two axes, x and y; Kalibr takes one value per sensor:\n# the larger "
              "axis. The accelerometer keys belong to the IMU's accelerometers, which a\n# gyro "
              "calibration does not give: add them before Kalibr reads this file.\n";

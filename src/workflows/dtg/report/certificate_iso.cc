@@ -210,7 +210,7 @@ ordered_json LabelsPart(const IsoInputs& in, const std::optional<std::string>& s
         "uncertainty are not in these results (every stand line is 0).");
   if (!in.lab->lab)
     warnings.push_back(
-        "No lab file: not for issue. Give the lab file (--lab LAB.yaml) to name the laboratory, "
+        "No lab file: not for issue. Give a lab file (dtg-lab/1) to name the laboratory, "
         "its procedure, signatories and current-measurement chain, and to number the "
         "certificate.");
   j["warnings"] = warnings;
