@@ -78,6 +78,23 @@ CREATE TRIGGER IF NOT EXISTS stand_passports_append_only_delete BEFORE DELETE ON
   BEGIN SELECT RAISE(ABORT, 'stand passports are append-only'); END;
 )sql";
 
+// A position from columns 0-9: id, seq, start_id, label, theta_deg, phi_deg, base_azimuth_deg,
+// dwell_s, settle_s, planned_samples.
+PositionRecord ReadPosition(const Statement& q) {
+  PositionRecord p;
+  p.id = q.Int(0);
+  p.seq = static_cast<int>(q.Int(1));
+  p.start_id = q.Text(2);
+  p.label = q.Text(3);
+  p.theta_deg = q.Real(4);
+  p.phi_deg = q.Real(5);
+  p.base_azimuth_deg = q.Real(6);
+  p.dwell_s = q.Real(7);
+  p.settle_s = q.Real(8);
+  p.planned_samples = q.Int(9);
+  return p;
+}
+
 SessionRecord ReadSession(const Statement& s) {
   SessionRecord r;
   r.id = s.Int(0);
@@ -455,18 +472,7 @@ std::vector<PositionRecord> Archive::Positions(std::int64_t session_id) {
   q.Bind(1, session_id);
   std::vector<PositionRecord> out;
   while (q.Step()) {
-    PositionRecord p;
-    p.id = q.Int(0);
-    p.seq = static_cast<int>(q.Int(1));
-    p.start_id = q.Text(2);
-    p.label = q.Text(3);
-    p.theta_deg = q.Real(4);
-    p.phi_deg = q.Real(5);
-    p.base_azimuth_deg = q.Real(6);
-    p.dwell_s = q.Real(7);
-    p.settle_s = q.Real(8);
-    p.planned_samples = q.Int(9);
-    out.push_back(p);
+    out.push_back(ReadPosition(q));
   }
   return out;
 }
@@ -608,18 +614,7 @@ std::vector<PositionMeasurements> Archive::PositionsWithMeasurements(std::int64_
   while (q.Step()) {
     const std::int64_t position_id = q.Int(0);
     if (out.empty() || out.back().position.id != position_id) {
-      PositionRecord p;
-      p.id = position_id;
-      p.seq = static_cast<int>(q.Int(1));
-      p.start_id = q.Text(2);
-      p.label = q.Text(3);
-      p.theta_deg = q.Real(4);
-      p.phi_deg = q.Real(5);
-      p.base_azimuth_deg = q.Real(6);
-      p.dwell_s = q.Real(7);
-      p.settle_s = q.Real(8);
-      p.planned_samples = q.Int(9);
-      out.push_back({p, {}});
+      out.push_back({ReadPosition(q), {}});
     }
     if (q.IsNull(10)) continue;  // a position not measured yet
     MeasurementRecord m;

@@ -360,29 +360,6 @@ std::string FirstLine(const std::string& text) { return text.substr(0, text.find
                 "measurement " + std::to_string(id) + " was begun in no buffer of this writer");
 }
 
-// The upload's transaction: BEGIN without the archive's write lock (Transaction's), which every
-// other stand's writer waits for at most lock_timeout: a long buffer must not hold them up. The
-// upload reads nothing another writer could change under it: the session is this process's
-// (claimed), its rows are written by nobody else, and two uploads of one buffer are kept apart
-// by the claim.
-class UploadTransaction {
- public:
-  explicit UploadTransaction(SqlDb& db) : db_(db) { db_.Exec("BEGIN"); }
-  ~UploadTransaction() {
-    if (!done_) db_.Rollback();
-  }
-  UploadTransaction(const UploadTransaction&) = delete;
-  UploadTransaction& operator=(const UploadTransaction&) = delete;
-  void Commit() {
-    db_.Commit();
-    done_ = true;
-  }
-
- private:
-  SqlDb& db_;
-  bool done_ = false;
-};
-
 std::string WithConnectTimeout(const std::string& uri, int seconds) {
   // A later keyword of a libpq URI overrides an earlier one.
   return uri + (uri.find('?') == std::string::npos ? "?" : "&") +
@@ -584,7 +561,11 @@ UploadReport UploadBuffer(Archive& server, const SessionRecord& session, const s
   UploadReport r;
   {
     SqliteDb buffer(path, OpenMode::kReadWrite);
-    UploadTransaction tx(server.db());
+    // Without the archive's write lock, which every other stand's writer waits for at most
+    // lock_timeout: a long buffer must not hold them up. The upload reads nothing another writer
+    // could change under it: the session is this process's (claimed), its rows are written by
+    // nobody else, and two uploads of one buffer are kept apart by the claim.
+    Transaction tx(server.db(), WriteLock::kRowsOnly);
     r = ApplyOps(server.db(), buffer, session, path);
     tx.Commit();
   }
@@ -696,7 +677,7 @@ void BufferedSessionWriter::MaybeReconnect(bool force) {
     server->ClaimSession(session_.id);
     UploadReport r;
     {
-      UploadTransaction tx(server->db());
+      Transaction tx(server->db(), WriteLock::kRowsOnly);  // as in UploadBuffer
       r = ApplyOps(server->db(), buffer_->db(), session_, path_);
       tx.Commit();
     }

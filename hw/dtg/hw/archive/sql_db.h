@@ -104,10 +104,22 @@ class Statement {
   std::unique_ptr<SqlStatement> s_;
 };
 
-// BeginWrite on construction; rolled back unless Commit() was called.
+// Which lock a write transaction takes. kArchive: BeginWrite, the archive's write lock (SQLite's
+// BEGIN IMMEDIATE, PostgreSQL's advisory lock) that every writer takes in turn. kRowsOnly: a
+// plain BEGIN, for a writer whose rows no other writer touches and who reads nothing another
+// could change under it (a session buffer's upload, session_buffer.cc), so that a long one holds
+// up no other stand.
+enum class WriteLock { kArchive, kRowsOnly };
+
+// A write transaction begun on construction; rolled back unless Commit() was called.
 class Transaction {
  public:
-  explicit Transaction(SqlDb& db) : db_(db) { db_.BeginWrite(); }
+  explicit Transaction(SqlDb& db, WriteLock lock = WriteLock::kArchive) : db_(db) {
+    if (lock == WriteLock::kArchive)
+      db_.BeginWrite();
+    else
+      db_.Exec("BEGIN");
+  }
   ~Transaction() {
     if (!done_) db_.Rollback();
   }
