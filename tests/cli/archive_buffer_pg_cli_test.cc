@@ -25,34 +25,14 @@
 #include "support/child_process.h"
 #include "support/pg_own_cluster.h"
 #include "support/test_support.h"
+#include "support/two_start_plan.h"
 
 namespace dtg {
 namespace {
 
-// Two starts of four positions at 20 Hz, 4 s each: 8 positions of 80 planned samples.
-constexpr const char* kPlan = R"(format: dtg-test-plan/1
-name: stands
-sample_rate_hz: 20
-dwell_s: 4
-settle_s: 2
-base_azimuths_deg: [0]
-repeats: 1
-starts:
-  - id: s1
-    positions:
-      - {label: 1A, theta_deg: 0, phi_deg: 0}
-      - {label: 1B, theta_deg: 0, phi_deg: 90}
-      - {label: 1C, theta_deg: 0, phi_deg: 180}
-      - {label: 1D, theta_deg: 0, phi_deg: 270}
-  - id: s2
-    positions:
-      - {label: 2A, theta_deg: 90, phi_deg: 0}
-      - {label: 2B, theta_deg: 90, phi_deg: 90}
-      - {label: 2C, theta_deg: 90, phi_deg: 180}
-      - {label: 2D, theta_deg: 90, phi_deg: 270}
-)";
-constexpr int kPositions = 8;
-constexpr std::int64_t kPlannedSamples = 20 * 4;  // sample_rate_hz * dwell_s
+constexpr const char* kPlan = test::kTwoStartPlan;
+constexpr int kPositions = test::kTwoStartPositions;
+constexpr std::int64_t kPlannedSamples = test::kTwoStartPlannedSamples;
 
 // Complete measurements in the archive; -1 while it cannot be read (the server away).
 int CompleteMeasurements(const std::string& uri) {
@@ -74,11 +54,7 @@ void WaitForCompleteMeasurements(const std::string& uri, int n, const std::strin
   ASSERT_GE(CompleteMeasurements(uri), n) << test::ReadFile(err_file);
 }
 
-std::int64_t Count(hw::Archive& a, const std::string& sql) {
-  hw::Statement q(a.db(), sql);
-  q.Step();
-  return q.Int(0);
-}
+using test::SqlCount;
 
 // Every planned position measured once (one measurement row, complete) with every planned
 // sample once and in sequence; the database's own view agrees: each chunk follows the one before
@@ -95,19 +71,8 @@ void ExpectEveryPositionMeasuredOnce(hw::Archive& archive, const hw::SessionReco
     for (std::size_t k = 1; k < samples.size(); ++k)
       ASSERT_EQ(samples[k].seq, samples[k - 1].seq + 1) << p.label;
   }
-  EXPECT_EQ(Count(archive,
-                  "SELECT count(*) FROM (SELECT first_seq, lag(first_seq + count) OVER (PARTITION "
-                  "BY measurement_id ORDER BY first_seq) AS expected FROM sample_chunks) c "
-                  "WHERE expected IS NOT NULL AND expected <> first_seq"),
-            0);
-  EXPECT_EQ(
-      Count(archive, "SELECT count(*) FROM sample_chunks"),
-      Count(archive, "SELECT count(DISTINCT (measurement_id, first_seq)) FROM sample_chunks"));
-  EXPECT_EQ(Count(archive,
-                  "SELECT count(*) FROM sample_chunks c LEFT JOIN measurements m ON m.id = "
-                  "c.measurement_id WHERE m.id IS NULL"),
-            0);
-  EXPECT_EQ(Count(archive, "SELECT coalesce(sum(count), 0) FROM sample_chunks"),
+  test::ExpectChunksChainedOnceEach(archive);
+  EXPECT_EQ(SqlCount(archive, "SELECT coalesce(sum(count), 0) FROM sample_chunks"),
             kPositions * kPlannedSamples);
 }
 
@@ -173,7 +138,7 @@ TEST(ArchiveBuffer, AServerStoppedForSecondsMidSessionLosesNoStandTimeAndStoresE
   const hw::SessionRecord s = archive.FindSession("cut").value();
   EXPECT_EQ(s.state, "complete");
   ExpectEveryPositionMeasuredOnce(archive, s);
-  EXPECT_EQ(Count(archive, "SELECT count(*) FROM turn_ons"), 2) << "one turn-on per start";
+  EXPECT_EQ(SqlCount(archive, "SELECT count(*) FROM turn_ons"), 2) << "one turn-on per start";
   EXPECT_TRUE(EventsOf(archive, s.id, "fault").empty());
   const std::vector<hw::EventRecord> markers = EventsOf(archive, s.id, "buffer-upload");
   ASSERT_EQ(markers.size(), 1u);
@@ -257,8 +222,8 @@ TEST(ArchiveBuffer, AServerAwayAtTheEndLeavesABufferThatTheResumeUploadsOnceEven
   std::int64_t chunks = 0, events = 0;
   {
     hw::Archive archive(cluster.uri(), hw::OpenMode::kReadOnly);
-    chunks = Count(archive, "SELECT count(*) FROM sample_chunks");
-    events = Count(archive, "SELECT count(*) FROM events");
+    chunks = SqlCount(archive, "SELECT count(*) FROM sample_chunks");
+    events = SqlCount(archive, "SELECT count(*) FROM events");
   }
 
   std::filesystem::copy_file(copy, buffer);
@@ -274,10 +239,10 @@ TEST(ArchiveBuffer, AServerAwayAtTheEndLeavesABufferThatTheResumeUploadsOnceEven
   const hw::SessionRecord s = archive.FindSession("cut").value();
   EXPECT_EQ(s.state, "complete");
   ExpectEveryPositionMeasuredOnce(archive, s);
-  EXPECT_EQ(Count(archive, "SELECT count(*) FROM sample_chunks"), chunks);
-  EXPECT_EQ(Count(archive, "SELECT count(*) FROM events"), events);
+  EXPECT_EQ(SqlCount(archive, "SELECT count(*) FROM sample_chunks"), chunks);
+  EXPECT_EQ(SqlCount(archive, "SELECT count(*) FROM events"), events);
   EXPECT_EQ(EventsOf(archive, s.id, "buffer-upload").size(), 1u);
-  EXPECT_EQ(Count(archive, "SELECT count(*) FROM turn_ons"), 2);
+  EXPECT_EQ(SqlCount(archive, "SELECT count(*) FROM turn_ons"), 2);
   const std::vector<hw::EventRecord> runs = EventsOf(archive, s.id, "run");
   ASSERT_FALSE(runs.empty());
   EXPECT_EQ(runs.back().message.rfind("complete:", 0), 0u) << runs.back().message;

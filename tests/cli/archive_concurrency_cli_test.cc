@@ -20,6 +20,7 @@
 
 #include "dtg/hw/archive/archive.h"
 #include "support/test_support.h"
+#include "support/two_start_plan.h"
 #include "support/write_lock_child.h"
 
 namespace dtg {
@@ -71,27 +72,7 @@ TEST(ArchiveConcurrency, EightCertifiesAtOnceAllCompleteAndNothingIsMeasuredTwic
 }
 
 // Two starts of four positions (phi 0, 90, 180, 270): each position has an opposite partner.
-constexpr const char* kShortPlan = R"(format: dtg-test-plan/1
-name: contention
-sample_rate_hz: 20
-dwell_s: 4
-settle_s: 2
-base_azimuths_deg: [0]
-repeats: 1
-starts:
-  - id: s1
-    positions:
-      - {label: 1A, theta_deg: 0, phi_deg: 0}
-      - {label: 1B, theta_deg: 0, phi_deg: 90}
-      - {label: 1C, theta_deg: 0, phi_deg: 180}
-      - {label: 1D, theta_deg: 0, phi_deg: 270}
-  - id: s2
-    positions:
-      - {label: 2A, theta_deg: 90, phi_deg: 0}
-      - {label: 2B, theta_deg: 90, phi_deg: 90}
-      - {label: 2C, theta_deg: 90, phi_deg: 180}
-      - {label: 2D, theta_deg: 90, phi_deg: 270}
-)";
+constexpr const char* kShortPlan = test::kTwoStartPlan;
 
 bool Opposite(const hw::PositionRecord& a, const hw::PositionRecord& b) {
   return a.start_id == b.start_id && a.id != b.id && a.theta_deg == b.theta_deg &&

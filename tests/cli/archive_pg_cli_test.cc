@@ -19,40 +19,16 @@
 #include "dtg/hw/archive/pg_db.h"
 #include "support/pg_test_db.h"
 #include "support/test_support.h"
+#include "support/two_start_plan.h"
 
 namespace dtg {
 namespace {
 
-// Two starts of four positions at 20 Hz, 4 s each: 8 positions of 80 planned samples.
-constexpr const char* kPlan = R"(format: dtg-test-plan/1
-name: stands
-sample_rate_hz: 20
-dwell_s: 4
-settle_s: 2
-base_azimuths_deg: [0]
-repeats: 1
-starts:
-  - id: s1
-    positions:
-      - {label: 1A, theta_deg: 0, phi_deg: 0}
-      - {label: 1B, theta_deg: 0, phi_deg: 90}
-      - {label: 1C, theta_deg: 0, phi_deg: 180}
-      - {label: 1D, theta_deg: 0, phi_deg: 270}
-  - id: s2
-    positions:
-      - {label: 2A, theta_deg: 90, phi_deg: 0}
-      - {label: 2B, theta_deg: 90, phi_deg: 90}
-      - {label: 2C, theta_deg: 90, phi_deg: 180}
-      - {label: 2D, theta_deg: 90, phi_deg: 270}
-)";
-constexpr int kPositions = 8;
-constexpr std::int64_t kPlannedSamples = 20 * 4;  // sample_rate_hz * dwell_s
+constexpr const char* kPlan = test::kTwoStartPlan;
+constexpr int kPositions = test::kTwoStartPositions;
+constexpr std::int64_t kPlannedSamples = test::kTwoStartPlannedSamples;
 
-std::int64_t Count(hw::Archive& a, const std::string& sql) {
-  hw::Statement q(a.db(), sql);
-  q.Step();
-  return q.Int(0);
-}
+using test::SqlCount;
 
 TEST(ArchivePostgres, EightRunsAtOnceAllCompleteEverySampleOnceAndReadersSeeSnapshots) {
   test::PgTestDatabase pg;
@@ -144,18 +120,7 @@ TEST(ArchivePostgres, EightRunsAtOnceAllCompleteEverySampleOnceAndReadersSeeSnap
     }
   }
   // Integrity, by the database: each chunk follows the one before it, no row points nowhere.
-  EXPECT_EQ(Count(archive,
-                  "SELECT count(*) FROM (SELECT first_seq, lag(first_seq + count) OVER (PARTITION "
-                  "BY measurement_id ORDER BY first_seq) AS expected FROM sample_chunks) c "
-                  "WHERE expected IS NOT NULL AND expected <> first_seq"),
-            0);
-  EXPECT_EQ(Count(archive,
-                  "SELECT count(*) FROM sample_chunks c LEFT JOIN measurements m ON m.id = "
-                  "c.measurement_id WHERE m.id IS NULL"),
-            0);
-  EXPECT_EQ(
-      Count(archive, "SELECT count(*) FROM sample_chunks"),
-      Count(archive, "SELECT count(DISTINCT (measurement_id, first_seq)) FROM sample_chunks"));
+  test::ExpectChunksChainedOnceEach(archive);
   // amcheck (PostgreSQL's contrib): every B-tree index of the archive is consistent with its
   // table.
   hw::PgDb admin(pg.uri(), hw::OpenMode::kReadWrite);
